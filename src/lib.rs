@@ -1,0 +1,15 @@
+//! slushsim: the sub-block – slush layers – drum model of "Investigation of
+//! tire force transmission on interaction with slush", with verified stiff
+//! numerics.
+//!
+//! Layers, inside out: [`model`] (physics, no I/O) → [`solver`] (integrators)
+//! → [`run`] (driver, observers, budgets) → [`claims`] (the paper's checks);
+//! at the edge [`scenario`] (TOML files) and [`output`] (CSV, JSON, atomic
+//! writes); the `slushsim` binary is the CLI.
+
+pub mod claims;
+pub mod model;
+pub mod output;
+pub mod run;
+pub mod scenario;
+pub mod solver;

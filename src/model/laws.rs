@@ -1,0 +1,211 @@
+//! Constitutive laws: slush viscosity (eq. 1–2, MODEL.md section 3) and the
+//! tire–slush friction law (eq. 11 restored, MODEL.md section 5), each with
+//! the exact derivative the stiff integrator's Jacobian needs.
+
+use super::params::{FrictionParams, PressureFactorArgument, SignLaw};
+
+/// Viscous interface law `F = A·μ(I)·γ̇`, `μ = μ0 + a·I^b`, `I = |γ̇|·scale`.
+#[derive(Debug, Clone, Copy)]
+pub struct Viscous {
+    /// μ0 [Pa·s].
+    pub mu0: f64,
+    /// a [Pa·s per unit of I^b].
+    pub a: f64,
+    /// b [-], > 0.
+    pub b: f64,
+    /// Contact area A [m²].
+    pub area: f64,
+}
+
+/// What one interface transmits.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Shear {
+    /// Shear rate γ̇ [1/s].
+    pub rate: f64,
+    /// Viscosity μ [Pa·s].
+    pub viscosity: f64,
+    /// Force F = τ·A [N] (positive when the upper body is faster).
+    pub force: f64,
+    /// ∂F/∂(v_upper − v_lower) [N·s/m].
+    pub slope: f64,
+}
+
+impl Viscous {
+    /// Shear across an interface of thickness `delta` [m] with velocity jump
+    /// `dv = v_upper − v_lower` [m/s]; `scale` turns |γ̇| into I.
+    ///
+    /// `∂F/∂γ̇ = A·(μ0 + (1 + b)·a·I^b)`: finite at `γ̇ = 0` for every `b > 0`,
+    /// although `dμ/dγ̇` itself is not when `b < 1`.
+    #[inline]
+    pub fn shear(&self, dv: f64, delta: f64, scale: f64) -> Shear {
+        let rate = dv / delta;
+        let i = rate.abs() * scale;
+        // b = 0.5 is the reference: sqrt is several times cheaper than powf.
+        let ib = if self.b == 0.5 { i.sqrt() } else { i.powf(self.b) };
+        let viscosity = self.mu0 + self.a * ib;
+        Shear {
+            rate,
+            viscosity,
+            force: self.area * viscosity * rate,
+            slope: self.area * (self.mu0 + (1.0 + self.b) * self.a * ib) / delta,
+        }
+    }
+}
+
+/// The regularised friction force `Φ(Δv) = F_n·μ_f(Δv, p)·s(Δv)` and its slope.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Contact {
+    /// Friction force magnitude F_T = F_n·μ_f [N].
+    pub magnitude: f64,
+    /// Transmitted force Φ = F_T·s(Δv) [N]: acts +Φ on layer N, −Φ on the sub-block.
+    pub force: f64,
+    /// dΦ/dΔv [N·s/m].
+    pub slope: f64,
+}
+
+/// Friction law with the load-dependent parts evaluated once per time.
+#[derive(Debug, Clone)]
+pub struct Friction {
+    p: FrictionParams,
+}
+
+impl Friction {
+    pub fn new(p: &FrictionParams) -> Self {
+        Friction { p: p.clone() }
+    }
+
+    /// Velocity factor `μ_v1 + (μ_v0 − μ_v1)·exp(−γ_v|Δv|)` and its derivative.
+    #[inline]
+    fn velocity_factor(&self, dv: f64) -> (f64, f64) {
+        let e = (-self.p.gamma_v * dv.abs()).exp();
+        let span = self.p.mu_v0 - self.p.mu_v1;
+        (
+            self.p.mu_v1 + span * e,
+            -self.p.gamma_v * dv.signum() * span * e,
+        )
+    }
+
+    /// Pressure factor and its derivative in Δv, for contact pressure `p` [Pa].
+    #[inline]
+    fn pressure_factor(&self, dv: f64, pressure: f64) -> (f64, f64) {
+        let span = self.p.mu_p0 - self.p.mu_p1;
+        match self.p.pressure_factor_argument {
+            PressureFactorArgument::Pressure => {
+                (self.p.mu_p1 + span * (-self.p.gamma_p * pressure).exp(), 0.0)
+            }
+            PressureFactorArgument::SlipVelocity => {
+                let e = (-self.p.gamma_p * dv.abs()).exp();
+                (
+                    self.p.mu_p1 + span * e,
+                    -self.p.gamma_p * dv.signum() * span * e,
+                )
+            }
+        }
+    }
+
+    /// Regularised sign `s(Δv)` and `ds/dΔv`.
+    #[inline]
+    pub fn sign(&self, dv: f64) -> (f64, f64) {
+        let x = dv / self.p.epsilon_v;
+        match self.p.sign {
+            SignLaw::Tanh => {
+                let s = x.tanh();
+                (s, (1.0 - s * s) / self.p.epsilon_v)
+            }
+            SignLaw::Linear => {
+                if x.abs() < 1.0 {
+                    (x, 1.0 / self.p.epsilon_v)
+                } else {
+                    (x.signum(), 0.0)
+                }
+            }
+        }
+    }
+
+    /// Friction coefficient μ_f(Δv, p) [-].
+    pub fn coefficient(&self, dv: f64, pressure: f64) -> f64 {
+        self.velocity_factor(dv).0 * self.pressure_factor(dv, pressure).0
+    }
+
+    /// Contact force for slip velocity `dv = v_b − v_N` [m/s], load `f_n` [N]
+    /// and contact pressure `pressure` [Pa].
+    #[inline]
+    pub fn contact(&self, dv: f64, f_n: f64, pressure: f64) -> Contact {
+        let (fv, dfv) = self.velocity_factor(dv);
+        let (fp, dfp) = self.pressure_factor(dv, pressure);
+        let (s, ds) = self.sign(dv);
+        let magnitude = f_n * fv * fp;
+        Contact {
+            magnitude,
+            force: magnitude * s,
+            slope: f_n * ((dfv * fp + fv * dfp) * s + fv * fp * ds),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn viscosity_is_mu0_at_rest_and_slope_matches_difference() {
+        let law = Viscous {
+            mu0: 200.0,
+            a: 5000.0,
+            b: 0.5,
+            area: 1e-4,
+        };
+        let s = law.shear(0.0, 0.004, 6e-5);
+        assert_eq!(s.viscosity, 200.0);
+        assert_eq!(s.force, 0.0);
+        for b in [0.3, 0.5, 1.0, 1.7] {
+            let law = Viscous { b, ..law };
+            for dv in [-2.0, -0.01, 0.3, 4.0] {
+                let h = 1e-6 * dv.abs();
+                let fd = (law.shear(dv + h, 0.004, 6e-5).force
+                    - law.shear(dv - h, 0.004, 6e-5).force)
+                    / (2.0 * h);
+                let an = law.shear(dv, 0.004, 6e-5).slope;
+                assert!((fd - an).abs() <= 1e-6 * an.abs(), "b={b} dv={dv}: {fd} vs {an}");
+            }
+        }
+    }
+
+    #[test]
+    fn friction_peaks_at_static_value_and_decays_with_slip() {
+        let f = Friction::new(&FrictionParams::default());
+        let p = 20.94 / 1e-4;
+        let stat = f.coefficient(0.0, p);
+        // 0.32 * (0.8 + 0.2 exp(-0.419))
+        assert!((stat - 0.32 * (0.8 + 0.2 * (-2e-6f64 * p).exp())).abs() < 1e-12);
+        assert!(f.coefficient(5.0, p) < f.coefficient(1.0, p));
+        assert!(f.coefficient(1.0, p) < stat);
+        // sign law: odd and saturating
+        let c = f.contact(0.1, 20.0, p);
+        let m = f.contact(-0.1, 20.0, p);
+        assert!((c.force + m.force).abs() < 1e-12);
+        assert!(c.force > 0.99 * c.magnitude);
+    }
+
+    #[test]
+    fn friction_slope_matches_difference_for_every_option() {
+        for sign in [SignLaw::Tanh, SignLaw::Linear] {
+            for arg in [PressureFactorArgument::Pressure, PressureFactorArgument::SlipVelocity] {
+                let f = Friction::new(&FrictionParams {
+                    sign,
+                    pressure_factor_argument: arg,
+                    gamma_p: if arg == PressureFactorArgument::Pressure { 2e-6 } else { 0.7 },
+                    ..FrictionParams::default()
+                });
+                for dv in [-3.0, -4e-4, 3e-4, 0.002, 2.5] {
+                    let h = 1e-9;
+                    let fd = (f.contact(dv + h, 21.0, 2e5).force
+                        - f.contact(dv - h, 21.0, 2e5).force)
+                        / (2.0 * h);
+                    let an = f.contact(dv, 21.0, 2e5).slope;
+                    assert!((fd - an).abs() <= 1e-5 * an.abs().max(1.0), "{sign:?} {arg:?} {dv}: {fd} vs {an}");
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,550 @@
+//! The sub-block – slush layers – drum model (MODEL.md sections 1–9).
+//!
+//! State (MODEL.md section 1, one change): `y = [q_1..q_N, d, v_1..v_N, v_b]`
+//! with `d = q_b − x_T` the sub-block deflection in place of `q_b`. Why: `q_b`
+//! and `x_T = ∫V_T dt` both grow to ≈ 190 m in the reference run while their
+//! difference, the only thing the forces see, is ≈ 1e-4 m. Integrating `q_b`
+//! would make an error tolerance relative to 190 m swamp the deflection and
+//! cancel ten digits in `k_e (q_b − x_T)`; `ḋ = v_b − V_T` has neither problem.
+//! `q_b = d + x_T` is restored for output, with `x_T` exact from the drive.
+//!
+//! Equations of motion (eq. 4, 7, 8, 9, 10 as repaired in MODEL.md section 6):
+//!
+//! ```text
+//! m_i v̇_i = −F_{i−1} + F_i − c (v_i − v_ref) − ṁ_i v_i     (F_N := Φ(v_b − v_N))
+//! m_b v̇_b = −k_e d − c_e (v_b − V_T) − Φ(v_b − v_N) + m_b ω_T² R_dyn sin γ
+//! tan γ = d / R_dyn
+//! ```
+
+pub mod column;
+pub mod laws;
+pub mod params;
+pub mod signal;
+
+pub use params::*;
+pub use signal::{Signal, SignalError};
+
+use column::{Column, ColumnState};
+use laws::{Contact, Friction, Shear, Viscous};
+
+/// Tire drive: speed given directly or through slip on the drum speed.
+#[derive(Debug, Clone)]
+enum Tire {
+    Speed(Signal),
+    Slip(Signal),
+}
+
+/// Load: wheel load scaled to the sub-block, or the sub-block load itself.
+#[derive(Debug, Clone)]
+enum Load {
+    Wheel(Signal),
+    SubBlock(Signal),
+}
+
+/// Everything time-dependent the right-hand side needs at one `t`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Inputs {
+    /// Drum speed V_dr [m/s].
+    pub drum_speed: f64,
+    /// Tire speed V_T [m/s].
+    pub tire_speed: f64,
+    /// Slip S_x = (V_T − V_dr)/V_dr [-].
+    pub slip: f64,
+    /// Sub-block load F_n [N].
+    pub load: f64,
+    /// Wheel load F_z [N] (F_n·A_print/A when the sub-block load is given).
+    pub wheel_load: f64,
+    /// Dynamic radius R_dyn [m].
+    pub radius: f64,
+    /// Tire angular velocity ω_T = V_T/R_dyn [rad/s].
+    pub omega: f64,
+    /// Contact pressure p = F_n/A [Pa].
+    pub pressure: f64,
+    /// Factor turning |γ̇| into the inertial number I.
+    pub inertia_scale: f64,
+    /// Column height, density, masses.
+    pub column: ColumnState,
+}
+
+/// Instantaneous forces and powers at one state (MODEL.md sections 4, 5, 8, 9).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Observation {
+    pub inputs: Inputs,
+    /// Interfaces j = 0..N−1 (0 = drum–layer 1).
+    pub shear: Vec<Shear>,
+    /// Tire–slush contact.
+    pub contact: Contact,
+    /// Heat flow of each layer Q_i [W] (section 8).
+    pub heat: Vec<f64>,
+    /// Tire contact heat P_T [W].
+    pub contact_heat: f64,
+    /// Budget powers [W], section 9.
+    pub power: Powers,
+}
+
+/// The power terms of the energy budget [W] (MODEL.md section 9).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Powers {
+    /// P_drum = −F_0·V_dr.
+    pub drum: f64,
+    /// P_carcass = −[k_e d + c_e (v_b − V_T)]·V_T.
+    pub carcass: f64,
+    /// P_cf = m_b ω_T² R_dyn sin γ · v_b.
+    pub centrifugal: f64,
+    /// Σ_j P_j + P_T, all frictional heat.
+    pub friction_heat: f64,
+    /// P_ce = c_e (v_b − V_T)².
+    pub sub_block_damping: f64,
+    /// W_damp = Σ c (v_i − v_ref)·v_i.
+    pub layer_damping: f64,
+    /// W_mass = Σ ½ ṁ_i v_i².
+    pub mass_change: f64,
+}
+
+impl Powers {
+    /// Right-hand side of `d(K + U)/dt` [W].
+    pub fn net(&self) -> f64 {
+        self.drum + self.carcass + self.centrifugal
+            - self.friction_heat
+            - self.sub_block_damping
+            - self.layer_damping
+            - self.mass_change
+    }
+}
+
+/// Layout of the quadrature vector integrated along the state
+/// (cumulative heat per layer, budget integrals, tire position).
+#[derive(Debug, Clone, Copy)]
+pub struct QuadLayout {
+    pub layers: usize,
+}
+
+impl QuadLayout {
+    /// Cumulative heat E_i of layer i (0-based) [J].
+    pub fn heat(&self, i: usize) -> usize {
+        i
+    }
+    pub const DRUM: usize = 0;
+    pub const CARCASS: usize = 1;
+    pub const CENTRIFUGAL: usize = 2;
+    pub const SUB_BLOCK_DAMPING: usize = 3;
+    pub const LAYER_DAMPING: usize = 4;
+    pub const MASS_CHANGE: usize = 5;
+    /// ∫ (|P_drum| + |P_carcass| + |P_cf|) dt: gross energy exchanged at the boundaries.
+    pub const GROSS_INPUT: usize = 6;
+    /// x_T = ∫ V_T dt.
+    pub const TIRE_POSITION: usize = 7;
+    /// Index of a budget integral.
+    pub fn budget(&self, k: usize) -> usize {
+        self.layers + k
+    }
+    /// Length of the quadrature vector.
+    pub fn len(&self) -> usize {
+        self.layers + 8
+    }
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+}
+
+/// The compiled model: validated parameters and drive signals.
+#[derive(Debug, Clone)]
+pub struct Model {
+    params: ModelParams,
+    n: usize,
+    column: Column,
+    viscous: Viscous,
+    friction: Friction,
+    drum: Signal,
+    tire: Tire,
+    load: Load,
+    radius: Signal,
+}
+
+fn compile(spec: &SignalSpec, key: &str, duration: f64) -> Result<Signal, ParamError> {
+    let wrap = |e: SignalError| ParamError::new(key, "(signal)", e.to_string());
+    match spec {
+        SignalSpec::Constant { value } => {
+            if value.is_finite() {
+                Ok(Signal::Constant(*value))
+            } else {
+                Err(ParamError::new(format!("{key}.value"), value, "must be a finite number"))
+            }
+        }
+        SignalSpec::Ramp {
+            from,
+            to,
+            t_start,
+            t_end,
+        } => Signal::ramp(*from, *to, *t_start, t_end.unwrap_or(duration)).map_err(wrap),
+        SignalSpec::Table { t, values } => Signal::table(t.clone(), values.clone()).map_err(wrap),
+    }
+}
+
+/// Checks that a signal stays inside `(lo, ∞)` over the run.
+fn check_min(s: &Signal, key: &str, duration: f64, lo: f64, what: &str) -> Result<(), ParamError> {
+    let (min, _) = s.range(0.0, duration);
+    if min.is_finite() && min > lo {
+        Ok(())
+    } else {
+        Err(ParamError::new(key, min, format!("{what} (smallest value over the run shown)")))
+    }
+}
+
+impl Model {
+    /// Validates `params` and compiles the drive for a run of `duration` [s].
+    ///
+    /// # Example
+    /// ```
+    /// use slushsim::model::{Model, ModelParams};
+    /// let model = Model::new(ModelParams::default(), 14.0).unwrap();
+    /// assert_eq!(model.layers(), 9);
+    /// ```
+    pub fn new(params: ModelParams, duration: f64) -> Result<Self, ParamError> {
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(ParamError::new("run.duration", duration, "must be a finite number > 0 (s)"));
+        }
+        params.validate()?;
+        let area = params.sub_block.contact_area;
+        let column = Column::new(&params.column, area, duration)?;
+        let d = &params.drive;
+        let drum = compile(&d.drum_speed, "drive.drum_speed", duration)?;
+        check_min(&drum, "drive.drum_speed", duration, 0.0, "drum speed must stay > 0 m/s")?;
+        let tire = match (&d.tire_speed, &d.slip) {
+            (Some(v), _) => Tire::Speed(compile(v, "drive.tire_speed", duration)?),
+            (None, Some(s)) => Tire::Slip(compile(s, "drive.slip", duration)?),
+            (None, None) => Tire::Slip(Signal::ramp(0.0, 0.30, 0.0, duration).expect("valid")),
+        };
+        let load = match (&d.sub_block_load, &d.wheel_load) {
+            (Some(f), _) => {
+                let s = compile(f, "drive.sub_block_load", duration)?;
+                check_min(&s, "drive.sub_block_load", duration, 0.0, "load must stay > 0 N")?;
+                Load::SubBlock(s)
+            }
+            (None, Some(f)) => {
+                let s = compile(f, "drive.wheel_load", duration)?;
+                check_min(&s, "drive.wheel_load", duration, 0.0, "load must stay > 0 N")?;
+                Load::Wheel(s)
+            }
+            (None, None) => Load::Wheel(Signal::Constant(4000.0)),
+        };
+        let radius = compile(&d.dynamic_radius, "drive.dynamic_radius", duration)?;
+        check_min(&radius, "drive.dynamic_radius", duration, 0.0, "radius must stay > 0 m")?;
+        let v = &params.viscosity;
+        Ok(Model {
+            n: params.column.layers,
+            viscous: Viscous {
+                mu0: v.mu0,
+                a: v.a,
+                b: v.b,
+                area,
+            },
+            friction: Friction::new(&params.friction),
+            column,
+            drum,
+            tire,
+            load,
+            radius,
+            params,
+        })
+    }
+
+    /// Parameters as validated.
+    pub fn params(&self) -> &ModelParams {
+        &self.params
+    }
+
+    /// Number of layers N.
+    pub fn layers(&self) -> usize {
+        self.n
+    }
+
+    /// State dimension 2N + 2.
+    pub fn dim(&self) -> usize {
+        2 * self.n + 2
+    }
+
+    /// Index of q_i (0-based layer i).
+    pub fn iq(&self, i: usize) -> usize {
+        i
+    }
+    /// Index of the deflection d.
+    pub fn id(&self) -> usize {
+        self.n
+    }
+    /// Index of v_i (0-based layer i).
+    pub fn iv(&self, i: usize) -> usize {
+        self.n + 1 + i
+    }
+    /// Index of v_b.
+    pub fn ivb(&self) -> usize {
+        2 * self.n + 1
+    }
+
+    /// Quadrature layout.
+    pub fn quad_layout(&self) -> QuadLayout {
+        QuadLayout { layers: self.n }
+    }
+
+    /// Drive and column at time `t` [s].
+    #[inline]
+    pub fn inputs(&self, t: f64) -> Inputs {
+        let drum_speed = self.drum.value(t);
+        let tire_speed = match &self.tire {
+            Tire::Speed(s) => s.value(t),
+            Tire::Slip(s) => drum_speed * (1.0 + s.value(t)),
+        };
+        let sb = &self.params.sub_block;
+        let (load, wheel_load) = match &self.load {
+            Load::Wheel(s) => {
+                let fz = s.value(t);
+                (fz * sb.contact_area / sb.print_area, fz)
+            }
+            Load::SubBlock(s) => {
+                let f = s.value(t);
+                (f, f * sb.print_area / sb.contact_area)
+            }
+        };
+        let radius = self.radius.value(t);
+        let column = self.column.at(t);
+        let pressure = load / sb.contact_area;
+        let v = &self.params.viscosity;
+        let inertia_scale = match v.inertial_number {
+            InertialNumber::Paper => (column.layer_mass / v.reference_pressure).sqrt(),
+            InertialNumber::Granular => {
+                let p = match v.confining_pressure {
+                    ConfiningPressure::Reference => v.reference_pressure,
+                    ConfiningPressure::Contact => pressure,
+                };
+                v.grain_diameter * (v.grain_density / p).sqrt()
+            }
+        };
+        Inputs {
+            drum_speed,
+            tire_speed,
+            slip: (tire_speed - drum_speed) / drum_speed,
+            load,
+            wheel_load,
+            radius,
+            omega: tire_speed / radius,
+            pressure,
+            inertia_scale,
+            column,
+        }
+    }
+
+    fn damping_reference(&self, inp: &Inputs) -> f64 {
+        match self.params.layer_damping.reference {
+            DampingReference::Ground => 0.0,
+            DampingReference::Drum => inp.drum_speed,
+        }
+    }
+
+    /// Centrifugal force m_b ω² R sin γ and its derivative in d.
+    #[inline]
+    fn centrifugal(&self, inp: &Inputs, d: f64) -> (f64, f64) {
+        if !self.params.sub_block.centrifugal {
+            return (0.0, 0.0);
+        }
+        let r = inp.radius;
+        let w = self.params.sub_block.mass * inp.omega * inp.omega * r;
+        let root = (r * r + d * d).sqrt();
+        // sin γ = d/√(R² + d²) from tan γ = d/R; d(sin γ)/dd = R²/(R² + d²)^{3/2}
+        (w * d / root, w * r * r / (root * root * root))
+    }
+
+    /// Initial state of MODEL.md section 6 (or as set in [`InitialParams`]).
+    pub fn initial_state(&self) -> Vec<f64> {
+        let inp = self.inputs(0.0);
+        let mut y = vec![0.0; self.dim()];
+        let vl = self.params.initial.layer_velocity.unwrap_or(inp.drum_speed);
+        for i in 0..self.n {
+            y[self.iv(i)] = vl;
+        }
+        y[self.id()] = self.params.initial.deflection;
+        y[self.ivb()] = self.params.initial.sub_block_velocity.unwrap_or(inp.tire_speed);
+        y
+    }
+
+    /// Velocity jump and thickness across interface j.
+    #[inline]
+    fn interface(&self, j: usize, y: &[f64], inp: &Inputs) -> (f64, f64) {
+        let dh = inp.column.layer_thickness;
+        if j == 0 {
+            (y[self.iv(0)] - inp.drum_speed, 0.5 * dh)
+        } else {
+            (y[self.iv(j)] - y[self.iv(j - 1)], dh)
+        }
+    }
+
+    /// Right-hand side `dydt = f(t, y)`, in place and allocation-free.
+    pub fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let inp = self.inputs(t);
+        let n = self.n;
+        let (iv0, ivb, id) = (self.iv(0), self.ivb(), self.id());
+        for i in 0..n {
+            dydt[i] = y[iv0 + i];
+            dydt[iv0 + i] = 0.0;
+        }
+        dydt[id] = y[ivb] - inp.tire_speed;
+        for j in 0..n {
+            let (dv, delta) = self.interface(j, y, &inp);
+            let f = self.viscous.shear(dv, delta, inp.inertia_scale).force;
+            dydt[iv0 + j] -= f;
+            if j > 0 {
+                dydt[iv0 + j - 1] += f;
+            }
+        }
+        let contact = self
+            .friction
+            .contact(y[ivb] - y[iv0 + n - 1], inp.load, inp.pressure);
+        dydt[iv0 + n - 1] += contact.force;
+        let c = self.params.layer_damping.coefficient;
+        let vref = self.damping_reference(&inp);
+        let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
+        for i in 0..n {
+            let v = y[iv0 + i];
+            dydt[iv0 + i] = (dydt[iv0 + i] - c * (v - vref) - mdot * v) / m;
+        }
+        let sb = &self.params.sub_block;
+        let d = y[id];
+        let (cf, _) = self.centrifugal(&inp, d);
+        dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force + cf)
+            / sb.mass;
+    }
+
+    /// Analytic Jacobian `∂f/∂y`, row-major `dim × dim`, written in place.
+    pub fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
+        let inp = self.inputs(t);
+        let n = self.n;
+        let dim = self.dim();
+        jac.iter_mut().for_each(|x| *x = 0.0);
+        let (iv0, ivb, id) = (self.iv(0), self.ivb(), self.id());
+        let at = |r: usize, c: usize| r * dim + c;
+        for i in 0..n {
+            jac[at(i, iv0 + i)] = 1.0;
+        }
+        jac[at(id, ivb)] = 1.0;
+        let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
+        let c = self.params.layer_damping.coefficient;
+        for j in 0..n {
+            let (dv, delta) = self.interface(j, y, &inp);
+            let k = self.viscous.shear(dv, delta, inp.inertia_scale).slope / m;
+            // −F_j on the upper layer j, +F_j on the lower layer j−1
+            jac[at(iv0 + j, iv0 + j)] -= k;
+            if j > 0 {
+                jac[at(iv0 + j, iv0 + j - 1)] += k;
+                jac[at(iv0 + j - 1, iv0 + j - 1)] -= k;
+                jac[at(iv0 + j - 1, iv0 + j)] += k;
+            }
+        }
+        for i in 0..n {
+            jac[at(iv0 + i, iv0 + i)] -= (c + mdot) / m;
+        }
+        let top = iv0 + n - 1;
+        let slope = self
+            .friction
+            .contact(y[ivb] - y[top], inp.load, inp.pressure)
+            .slope;
+        jac[at(top, top)] -= slope / m;
+        jac[at(top, ivb)] += slope / m;
+        let sb = &self.params.sub_block;
+        let (_, dcf) = self.centrifugal(&inp, y[id]);
+        jac[at(ivb, id)] = (-sb.stiffness + dcf) / sb.mass;
+        jac[at(ivb, ivb)] = (-sb.damping - slope) / sb.mass;
+        jac[at(ivb, top)] = slope / sb.mass;
+    }
+
+    /// A fresh observation buffer sized for this model.
+    pub fn new_observation(&self) -> Observation {
+        Observation {
+            shear: vec![Shear::default(); self.n],
+            heat: vec![0.0; self.n],
+            ..Observation::default()
+        }
+    }
+
+    /// Forces, heat flows and budget powers at `(t, y)`.
+    pub fn observe(&self, t: f64, y: &[f64], obs: &mut Observation) {
+        let inp = self.inputs(t);
+        let n = self.n;
+        obs.inputs = inp;
+        let mut viscous_heat = 0.0;
+        for j in 0..n {
+            let (dv, delta) = self.interface(j, y, &inp);
+            let s = self.viscous.shear(dv, delta, inp.inertia_scale);
+            obs.shear[j] = s;
+            // P_j = F_j·γ̇_j·δ_j = F_j·Δv_j ≥ 0
+            obs.heat[j] = s.force * dv;
+            viscous_heat += obs.heat[j];
+        }
+        let (iv0, ivb, id) = (self.iv(0), self.ivb(), self.id());
+        let dv_t = y[ivb] - y[iv0 + n - 1];
+        obs.contact = self.friction.contact(dv_t, inp.load, inp.pressure);
+        obs.contact_heat = obs.contact.force * dv_t;
+        obs.heat[n - 1] += obs.contact_heat;
+        let sb = &self.params.sub_block;
+        let (cf, _) = self.centrifugal(&inp, y[id]);
+        let rel = y[ivb] - inp.tire_speed;
+        let c = self.params.layer_damping.coefficient;
+        let vref = self.damping_reference(&inp);
+        let mut layer_damping = 0.0;
+        let mut mass_change = 0.0;
+        for i in 0..n {
+            let v = y[iv0 + i];
+            layer_damping += c * (v - vref) * v;
+            mass_change += 0.5 * inp.column.layer_mass_rate * v * v;
+        }
+        obs.power = Powers {
+            drum: -obs.shear[0].force * inp.drum_speed,
+            carcass: -(sb.stiffness * y[id] + sb.damping * rel) * inp.tire_speed,
+            centrifugal: cf * y[ivb],
+            friction_heat: viscous_heat + obs.contact_heat,
+            sub_block_damping: sb.damping * rel * rel,
+            layer_damping,
+            mass_change,
+        };
+    }
+
+    /// Integrands of the quadrature vector (see [`QuadLayout`]) from an observation.
+    pub fn integrands(&self, obs: &Observation, g: &mut [f64]) {
+        let q = self.quad_layout();
+        g[..self.n].copy_from_slice(&obs.heat);
+        let p = &obs.power;
+        g[q.budget(QuadLayout::DRUM)] = p.drum;
+        g[q.budget(QuadLayout::CARCASS)] = p.carcass;
+        g[q.budget(QuadLayout::CENTRIFUGAL)] = p.centrifugal;
+        g[q.budget(QuadLayout::SUB_BLOCK_DAMPING)] = p.sub_block_damping;
+        g[q.budget(QuadLayout::LAYER_DAMPING)] = p.layer_damping;
+        g[q.budget(QuadLayout::MASS_CHANGE)] = p.mass_change;
+        g[q.budget(QuadLayout::GROSS_INPUT)] = p.drum.abs() + p.carcass.abs() + p.centrifugal.abs();
+        g[q.budget(QuadLayout::TIRE_POSITION)] = obs.inputs.tire_speed;
+    }
+
+    /// Mechanical energy K + U [J] at `(t, y)` (MODEL.md section 9).
+    pub fn mechanical_energy(&self, t: f64, y: &[f64]) -> f64 {
+        let m = self.column.at(t).layer_mass;
+        let sb = &self.params.sub_block;
+        let mut k = 0.0;
+        for i in 0..self.n {
+            k += 0.5 * m * y[self.iv(i)].powi(2);
+        }
+        k += 0.5 * sb.mass * y[self.ivb()].powi(2);
+        k + 0.5 * sb.stiffness * y[self.id()].powi(2)
+    }
+
+    /// Estimated spectral radius of the Jacobian [1/s], for explicit step limits.
+    ///
+    /// Power iteration on `J`, bounded above by the Gershgorin radius; the
+    /// dominant eigenvalues of this model are real and negative (contact and
+    /// viscous damping), for which power iteration converges.
+    pub fn spectral_radius(&self, t: f64, y: &[f64]) -> f64 {
+        let dim = self.dim();
+        let mut jac = vec![0.0; dim * dim];
+        self.jacobian(t, y, &mut jac);
+        crate::solver::linalg::spectral_radius(&jac, dim)
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,540 @@
+//! Physical parameters of the sub-block – slush layers – drum model, with the
+//! reference values of MODEL.md section 11 as defaults.
+//!
+//! These structs are plain data (they derive serde so that the scenario edge can
+//! read and echo them; the core itself never touches a file). Every field states
+//! its unit and its default. [`ModelParams::validate`] checks ranges and names
+//! the offending key the way a scenario file spells it.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// One invalid parameter: which key, what it was, what is allowed.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("invalid `{key}` = {value}: {allowed}")]
+pub struct ParamError {
+    /// Dotted key as in the scenario file, e.g. `sub_block.mass`.
+    pub key: String,
+    /// The value as given.
+    pub value: String,
+    /// What would be valid.
+    pub allowed: String,
+}
+
+impl ParamError {
+    pub fn new(key: impl Into<String>, value: impl ToString, allowed: impl Into<String>) -> Self {
+        ParamError {
+            key: key.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+/// A time signal as written in a scenario (compiled into [`super::Signal`]).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SignalSpec {
+    /// `value` at all times.
+    Constant { value: f64 },
+    /// `from` until `t_start` [s] (default 0), linear to `to` at `t_end` [s]
+    /// (default: the run duration), then `to`.
+    Ramp {
+        from: f64,
+        to: f64,
+        #[serde(default)]
+        t_start: f64,
+        #[serde(default)]
+        t_end: Option<f64>,
+    },
+    /// Samples `(t[k], values[k])`, monotone cubic (PCHIP) in between.
+    Table { t: Vec<f64>, values: Vec<f64> },
+}
+
+impl SignalSpec {
+    pub fn constant(value: f64) -> Self {
+        SignalSpec::Constant { value }
+    }
+}
+
+/// Shape of the slush height `h(t)` (MODEL.md section 2).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum HeightProfile {
+    /// `h0 → h1` linearly over `height_change_time` (default: the run), then `h1`.
+    Linear,
+    /// `h(t) = h1 + (h0 − h1)·exp(−t/τ_h)`.
+    Exponential,
+    /// `height_table` samples, PCHIP in between.
+    Table,
+}
+
+/// Slush column: layers, height profile, compaction (MODEL.md section 2).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct ColumnParams {
+    /// Number of slush layers N [-] (default: 9, paper).
+    pub layers: usize,
+    /// Initial slush height h0 [m] (default: 0.040, paper).
+    pub height_initial: f64,
+    /// Final slush height h1 [m] (default: 0.020, paper).
+    pub height_final: f64,
+    /// Height profile (default: `linear`).
+    pub height_profile: HeightProfile,
+    /// Duration of the linear height change [s] (default: the run duration).
+    pub height_change_time: Option<f64>,
+    /// Time constant τ_h of the exponential profile [s] (default: 5.0, assumed).
+    pub height_time_constant: f64,
+    /// `(t [s], h [m])` samples of the `table` profile (default: none).
+    pub height_table: Option<HeightTable>,
+    /// Slush density at the initial height ρ0 [kg/m³] (default: 850, derived).
+    pub density_initial: f64,
+    /// Largest density of compacted slush ρ_max [kg/m³] (default: 950, assumed).
+    pub density_max: f64,
+    /// Compaction exponent κ in `ρ = min(ρ_max, ρ0 (h0/h)^κ)` [-] (default: 0).
+    pub compaction_exponent: f64,
+}
+
+/// Samples of a height table.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HeightTable {
+    /// Times [s], strictly increasing.
+    pub t: Vec<f64>,
+    /// Heights [m], positive.
+    pub h: Vec<f64>,
+}
+
+impl Default for ColumnParams {
+    fn default() -> Self {
+        ColumnParams {
+            layers: 9,
+            height_initial: 0.040,
+            height_final: 0.020,
+            height_profile: HeightProfile::Linear,
+            height_change_time: None,
+            height_time_constant: 5.0,
+            height_table: None,
+            density_initial: 850.0,
+            density_max: 950.0,
+            compaction_exponent: 0.0,
+        }
+    }
+}
+
+/// Which inertial number enters the viscosity law (MODEL.md section 3).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum InertialNumber {
+    /// Eq. 2: `I = |γ̇|·sqrt(m/p0)` (unit m^½, absorbed by `a`).
+    Paper,
+    /// GDR MiDi: `I = |γ̇|·d_g·sqrt(ρ_s/p)`, dimensionless.
+    Granular,
+}
+
+/// Confining pressure `p` of the granular inertial number.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ConfiningPressure {
+    /// `p = p0` (`reference_pressure`).
+    Reference,
+    /// `p = F_n / A`, the sub-block contact pressure.
+    Contact,
+}
+
+/// Slush viscosity law `μ = μ0 + a·I^b` (eq. 1–2, MODEL.md section 3).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct ViscosityParams {
+    /// Base viscosity μ0 [Pa·s] (default: 200, assumed).
+    pub mu0: f64,
+    /// Coefficient a [Pa·s per unit of I^b] (default: 5000, assumed).
+    pub a: f64,
+    /// Exponent b [-], > 0 (default: 0.5, assumed).
+    pub b: f64,
+    /// Form of the inertial number (default: `paper`).
+    pub inertial_number: InertialNumber,
+    /// Reference pressure p0 [Pa] (default: 1e5, paper).
+    pub reference_pressure: f64,
+    /// Grain diameter d_g of the `granular` form [m] (default: 1e-3, assumed).
+    pub grain_diameter: f64,
+    /// Grain (ice) density ρ_s of the `granular` form [kg/m³] (default: 917).
+    pub grain_density: f64,
+    /// Confining pressure of the `granular` form (default: `reference`).
+    pub confining_pressure: ConfiningPressure,
+}
+
+impl Default for ViscosityParams {
+    fn default() -> Self {
+        ViscosityParams {
+            mu0: 200.0,
+            a: 5000.0,
+            b: 0.5,
+            inertial_number: InertialNumber::Paper,
+            reference_pressure: 1e5,
+            grain_diameter: 1e-3,
+            grain_density: 917.0,
+            confining_pressure: ConfiningPressure::Reference,
+        }
+    }
+}
+
+/// Velocity the layer damping acts against (MODEL.md section 6).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum DampingReference {
+    /// `v_ref = 0` (the paper).
+    Ground,
+    /// `v_ref = V_dr`.
+    Drum,
+}
+
+/// Layer damping `c_i (v_i − v_ref)` (eq. 4, 7, 8).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct LayerDampingParams {
+    /// Damping coefficient c_i of every layer [N·s/m] (default: 0.04, assumed).
+    pub coefficient: f64,
+    /// Reference velocity (default: `ground`).
+    pub reference: DampingReference,
+}
+
+impl Default for LayerDampingParams {
+    fn default() -> Self {
+        LayerDampingParams {
+            coefficient: 0.04,
+            reference: DampingReference::Ground,
+        }
+    }
+}
+
+/// The tread sub-block (MODEL.md section 7, eq. 9–10).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct SubBlockParams {
+    /// Sub-block mass m_b [kg] (default: 0.88e-3, paper).
+    pub mass: f64,
+    /// Stiffness k_e [N/m] (default: 19e3, paper).
+    pub stiffness: f64,
+    /// Damping c_e [N·s/m] (default: 2.0, paper).
+    pub damping: f64,
+    /// Contact area A of the sub-block and of the slush column under it [m²]
+    /// (default: 1.0e-4, assumed).
+    pub contact_area: f64,
+    /// Net tire print area A_print for `F_n = F_z·A/A_print` [m²]
+    /// (default: 0.0191 = 4200 N / 2.2 bar, assumed).
+    pub print_area: f64,
+    /// Whether the centrifugal term `m_b ω_T² R_dyn sin γ` acts (default: true).
+    pub centrifugal: bool,
+}
+
+impl Default for SubBlockParams {
+    fn default() -> Self {
+        SubBlockParams {
+            mass: 0.88e-3,
+            stiffness: 19e3,
+            damping: 2.0,
+            contact_area: 1.0e-4,
+            print_area: 0.0191,
+            centrifugal: true,
+        }
+    }
+}
+
+/// Regularisation of the sign function in the friction law.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SignLaw {
+    /// `s = tanh(Δv/ε_v)`.
+    Tanh,
+    /// `s = clamp(Δv/ε_v, −1, 1)`.
+    Linear,
+}
+
+/// Argument of the second factor of the friction law.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PressureFactorArgument {
+    /// `exp(−γ_p·p)`, `p = F_n/A` (MODEL.md's restoration).
+    Pressure,
+    /// `exp(−γ_p·|Δv|)`, the printed eq. 11.
+    SlipVelocity,
+}
+
+/// Tire–slush friction law (eq. 11 restored, MODEL.md section 5).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct FrictionParams {
+    /// μ_v0, velocity factor at zero slip [-] (default: 0.32, assumed).
+    pub mu_v0: f64,
+    /// μ_v1, velocity factor at large slip [-] (default: 0.20, assumed).
+    pub mu_v1: f64,
+    /// γ_v [s/m] (default: 0.5, assumed).
+    pub gamma_v: f64,
+    /// μ_p0, pressure factor at zero pressure [-] (default: 1.0, assumed).
+    pub mu_p0: f64,
+    /// μ_p1, pressure factor at large pressure [-] (default: 0.8, assumed).
+    pub mu_p1: f64,
+    /// γ_p [1/Pa] with `pressure`, [s/m] with `slip_velocity` (default: 2e-6).
+    pub gamma_p: f64,
+    /// Regularisation velocity ε_v [m/s] (default: 1e-3, assumed).
+    pub epsilon_v: f64,
+    /// Sign regularisation (default: `tanh`).
+    pub sign: SignLaw,
+    /// Argument of the pressure factor (default: `pressure`).
+    pub pressure_factor_argument: PressureFactorArgument,
+}
+
+impl Default for FrictionParams {
+    fn default() -> Self {
+        FrictionParams {
+            mu_v0: 0.32,
+            mu_v1: 0.20,
+            gamma_v: 0.5,
+            mu_p0: 1.0,
+            mu_p1: 0.8,
+            gamma_p: 2e-6,
+            epsilon_v: 1e-3,
+            sign: SignLaw::Tanh,
+            pressure_factor_argument: PressureFactorArgument::Pressure,
+        }
+    }
+}
+
+/// Drum-bench drive signals (MODEL.md sections 1, 7, 10, 11).
+///
+/// Give exactly one of `slip` and `tire_speed`, and at most one of
+/// `wheel_load` and `sub_block_load`; what is left out takes the reference
+/// (slip ramp 0 → 0.30 over the run, wheel load 4000 N).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct DriveParams {
+    /// Drum surface speed V_dr [m/s] (default: constant 48 km/h = 13.333 m/s).
+    pub drum_speed: SignalSpec,
+    /// Longitudinal slip S_x [-], `V_T = V_dr (1 + S_x)` (default: ramp 0 → 0.30 over the run).
+    pub slip: Option<SignalSpec>,
+    /// Tire circumferential speed V_T [m/s] (instead of `slip`).
+    pub tire_speed: Option<SignalSpec>,
+    /// Wheel load F_z [N] (default: constant 4000).
+    pub wheel_load: Option<SignalSpec>,
+    /// Sub-block load F_n [N] (instead of `wheel_load`).
+    pub sub_block_load: Option<SignalSpec>,
+    /// Dynamic radius R_dyn [m] (default: constant 0.30, assumed).
+    pub dynamic_radius: SignalSpec,
+    /// Drum radius R_drum [m] (default: 1.9, paper). Used for ω_dr only.
+    pub drum_radius: f64,
+}
+
+/// Reference drum speed: 48 km/h [m/s].
+pub const REFERENCE_DRUM_SPEED: f64 = 48.0 / 3.6;
+
+impl Default for DriveParams {
+    fn default() -> Self {
+        DriveParams {
+            drum_speed: SignalSpec::constant(REFERENCE_DRUM_SPEED),
+            slip: None,
+            tire_speed: None,
+            wheel_load: None,
+            sub_block_load: None,
+            dynamic_radius: SignalSpec::constant(0.30),
+            drum_radius: 1.9,
+        }
+    }
+}
+
+/// Initial state (MODEL.md section 6).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct InitialParams {
+    /// Velocity of every layer at t = 0 [m/s] (default: V_dr(0)).
+    pub layer_velocity: Option<f64>,
+    /// Sub-block velocity at t = 0 [m/s] (default: V_T(0)).
+    pub sub_block_velocity: Option<f64>,
+    /// Sub-block deflection q_b − x_T at t = 0 [m] (default: 0).
+    pub deflection: f64,
+}
+
+/// Everything the physics needs.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct ModelParams {
+    pub column: ColumnParams,
+    pub viscosity: ViscosityParams,
+    pub layer_damping: LayerDampingParams,
+    pub sub_block: SubBlockParams,
+    pub friction: FrictionParams,
+    pub drive: DriveParams,
+    pub initial: InitialParams,
+}
+
+/// Range checks, in the order a reader of the file meets the keys.
+struct Check(Vec<ParamError>);
+
+impl Check {
+    fn positive(&mut self, key: &str, v: f64, unit: &str) {
+        if !(v.is_finite() && v > 0.0) {
+            self.0.push(ParamError::new(
+                key,
+                v,
+                format!("must be a finite number > 0 ({unit})"),
+            ));
+        }
+    }
+    fn non_negative(&mut self, key: &str, v: f64, unit: &str) {
+        if !(v.is_finite() && v >= 0.0) {
+            self.0.push(ParamError::new(
+                key,
+                v,
+                format!("must be a finite number >= 0 ({unit})"),
+            ));
+        }
+    }
+    fn finite(&mut self, key: &str, v: f64, unit: &str) {
+        if !v.is_finite() {
+            self.0
+                .push(ParamError::new(key, v, format!("must be a finite number ({unit})")));
+        }
+    }
+}
+
+impl ModelParams {
+    /// Checks every range; returns the first problem found.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let mut c = Check(Vec::new());
+        let col = &self.column;
+        if !(1..=10_000).contains(&col.layers) {
+            c.0.push(ParamError::new(
+                "column.layers",
+                col.layers,
+                "must be a whole number from 1 to 10000",
+            ));
+        }
+        c.positive("column.height_initial", col.height_initial, "m");
+        c.positive("column.height_final", col.height_final, "m");
+        if let Some(tc) = col.height_change_time {
+            c.positive("column.height_change_time", tc, "s");
+        }
+        c.positive("column.height_time_constant", col.height_time_constant, "s");
+        if col.height_profile == HeightProfile::Table {
+            match &col.height_table {
+                None => c.0.push(ParamError::new(
+                    "column.height_table",
+                    "(missing)",
+                    "must be given as { t = [...], h = [...] } when height_profile = \"table\"",
+                )),
+                Some(tab) => {
+                    for (i, &h) in tab.h.iter().enumerate() {
+                        if !(h.is_finite() && h > 0.0) {
+                            c.0.push(ParamError::new(
+                                format!("column.height_table.h[{i}]"),
+                                h,
+                                "must be a finite height > 0 (m)",
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        c.positive("column.density_initial", col.density_initial, "kg/m³");
+        c.positive("column.density_max", col.density_max, "kg/m³");
+        if col.density_max.is_finite() && col.density_max < col.density_initial {
+            c.0.push(ParamError::new(
+                "column.density_max",
+                col.density_max,
+                format!(
+                    "must be >= column.density_initial = {} (kg/m³)",
+                    col.density_initial
+                ),
+            ));
+        }
+        c.non_negative("column.compaction_exponent", col.compaction_exponent, "-");
+
+        let v = &self.viscosity;
+        c.positive("viscosity.mu0", v.mu0, "Pa·s");
+        c.non_negative("viscosity.a", v.a, "Pa·s per unit of I^b");
+        c.positive("viscosity.b", v.b, "-; b > 0 so that I = 0 gives μ = μ0");
+        c.positive("viscosity.reference_pressure", v.reference_pressure, "Pa");
+        c.positive("viscosity.grain_diameter", v.grain_diameter, "m");
+        c.positive("viscosity.grain_density", v.grain_density, "kg/m³");
+
+        c.non_negative("layer_damping.coefficient", self.layer_damping.coefficient, "N·s/m");
+
+        let s = &self.sub_block;
+        c.positive("sub_block.mass", s.mass, "kg");
+        c.positive("sub_block.stiffness", s.stiffness, "N/m");
+        c.non_negative("sub_block.damping", s.damping, "N·s/m");
+        c.positive("sub_block.contact_area", s.contact_area, "m²");
+        c.positive("sub_block.print_area", s.print_area, "m²");
+
+        let f = &self.friction;
+        for (k, x) in [
+            ("friction.mu_v0", f.mu_v0),
+            ("friction.mu_v1", f.mu_v1),
+            ("friction.mu_p0", f.mu_p0),
+            ("friction.mu_p1", f.mu_p1),
+        ] {
+            c.non_negative(k, x, "-");
+        }
+        c.non_negative("friction.gamma_v", f.gamma_v, "s/m");
+        c.non_negative("friction.gamma_p", f.gamma_p, "1/Pa");
+        c.positive("friction.epsilon_v", f.epsilon_v, "m/s");
+
+        let d = &self.drive;
+        c.positive("drive.drum_radius", d.drum_radius, "m");
+        if d.slip.is_some() && d.tire_speed.is_some() {
+            c.0.push(ParamError::new(
+                "drive.tire_speed",
+                "(given together with drive.slip)",
+                "give either drive.slip or drive.tire_speed, not both",
+            ));
+        }
+        if d.wheel_load.is_some() && d.sub_block_load.is_some() {
+            c.0.push(ParamError::new(
+                "drive.sub_block_load",
+                "(given together with drive.wheel_load)",
+                "give either drive.wheel_load or drive.sub_block_load, not both",
+            ));
+        }
+        let i = &self.initial;
+        if let Some(x) = i.layer_velocity {
+            c.finite("initial.layer_velocity", x, "m/s");
+        }
+        if let Some(x) = i.sub_block_velocity {
+            c.finite("initial.sub_block_velocity", x, "m/s");
+        }
+        c.finite("initial.deflection", i.deflection, "m");
+        match c.0.into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reference_parameters_are_valid() {
+        ModelParams::default().validate().unwrap();
+    }
+
+    #[test]
+    fn negative_mass_names_the_key_and_the_range() {
+        let mut p = ModelParams::default();
+        p.sub_block.mass = -1.0;
+        let e = p.validate().unwrap_err();
+        assert_eq!(e.key, "sub_block.mass");
+        assert!(e.to_string().contains("> 0"), "{e}");
+    }
+
+    #[test]
+    fn b_must_be_positive_and_nan_is_rejected() {
+        let mut p = ModelParams::default();
+        p.viscosity.b = 0.0;
+        assert_eq!(p.validate().unwrap_err().key, "viscosity.b");
+        let mut p = ModelParams::default();
+        p.friction.epsilon_v = f64::NAN;
+        assert_eq!(p.validate().unwrap_err().key, "friction.epsilon_v");
+    }
+}

@@ -1,0 +1,382 @@
+//! Time signals that drive the model: drum speed `V_dr(t)`, tire speed `V_T(t)`
+//! or slip `S_x(t)`, wheel load `F_z(t)`, dynamic radius `R_dyn(t)` and the
+//! slush height `h(t)` of a `table` profile (MODEL.md sections 2, 6, 11).
+//!
+//! A signal is a constant, a linear ramp, or a table of `(t, value)` samples.
+//! Tables are interpolated with the monotone piecewise-cubic Hermite scheme of
+//! Fritsch & Carlson (PCHIP). Why PCHIP and not straight lines: the stiff
+//! integrator takes steps across many samples and wants a drive whose first
+//! derivative is continuous (piecewise-linear drive makes `∂f/∂t` jump at every
+//! sample and costs rejected steps), and, unlike a natural cubic spline, PCHIP
+//! never overshoots the data, so a speed, load or height that is positive in the
+//! table stays positive between samples. Outside the table the end values are
+//! held constant.
+//!
+//! ## References
+//! - Fritsch F. N., Carlson R. E. Monotone piecewise cubic interpolation.
+//!   SIAM J. Numer. Anal. 17, 238–246 (1980).
+
+use thiserror::Error;
+
+/// Why a signal could not be built.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SignalError {
+    #[error("table needs at least 2 samples, got {0}")]
+    TooFewSamples(usize),
+    #[error("table has {t} time values but {v} signal values; they must be equal")]
+    LengthMismatch { t: usize, v: usize },
+    #[error("table time must increase strictly, but t[{index}] = {t1} follows t[{prev}] = {t0}", prev = index - 1)]
+    NotIncreasing { index: usize, t0: f64, t1: f64 },
+    #[error("value {value} at index {index} is not a finite number")]
+    NotFinite { index: usize, value: f64 },
+    #[error("ramp must end after it starts, got t_start = {t_start} s, t_end = {t_end} s")]
+    BadRamp { t_start: f64, t_end: f64 },
+}
+
+/// A scalar function of time with its exact first derivative.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Signal {
+    /// The same value at all times.
+    Constant(f64),
+    /// `from` until `t_start`, then linear to `to` at `t_end` [s], then `to`.
+    Ramp {
+        from: f64,
+        to: f64,
+        t_start: f64,
+        t_end: f64,
+    },
+    /// Monotone cubic Hermite interpolation of samples.
+    Table(Pchip),
+}
+
+impl Signal {
+    /// A ramp, checked.
+    pub fn ramp(from: f64, to: f64, t_start: f64, t_end: f64) -> Result<Self, SignalError> {
+        for (i, v) in [from, to, t_start, t_end].into_iter().enumerate() {
+            if !v.is_finite() {
+                return Err(SignalError::NotFinite { index: i, value: v });
+            }
+        }
+        if t_end <= t_start {
+            return Err(SignalError::BadRamp { t_start, t_end });
+        }
+        Ok(Signal::Ramp {
+            from,
+            to,
+            t_start,
+            t_end,
+        })
+    }
+
+    /// A table signal, checked (see [`Pchip::new`]).
+    pub fn table(t: Vec<f64>, v: Vec<f64>) -> Result<Self, SignalError> {
+        Ok(Signal::Table(Pchip::new(t, v)?))
+    }
+
+    /// Value at time `t` [s].
+    pub fn value(&self, t: f64) -> f64 {
+        self.eval(t).0
+    }
+
+    /// Value and time derivative at `t` [s].
+    pub fn eval(&self, t: f64) -> (f64, f64) {
+        match self {
+            Signal::Constant(c) => (*c, 0.0),
+            Signal::Ramp {
+                from,
+                to,
+                t_start,
+                t_end,
+            } => {
+                if t <= *t_start {
+                    (*from, 0.0)
+                } else if t >= *t_end {
+                    (*to, 0.0)
+                } else {
+                    let slope = (to - from) / (t_end - t_start);
+                    (from + slope * (t - t_start), slope)
+                }
+            }
+            Signal::Table(p) => p.eval(t),
+        }
+    }
+
+    /// Smallest and largest value the signal takes on `[t0, t1]`.
+    ///
+    /// Exact for constants and ramps; for tables the sample values bound the
+    /// interpolant because PCHIP does not overshoot.
+    pub fn range(&self, t0: f64, t1: f64) -> (f64, f64) {
+        match self {
+            Signal::Constant(c) => (*c, *c),
+            Signal::Ramp { .. } => {
+                let a = self.value(t0);
+                let b = self.value(t1);
+                (a.min(b), a.max(b))
+            }
+            Signal::Table(p) => {
+                let mut lo = p.value(t0).min(p.value(t1));
+                let mut hi = p.value(t0).max(p.value(t1));
+                for (&ti, &vi) in p.t.iter().zip(&p.v) {
+                    if ti > t0 && ti < t1 {
+                        lo = lo.min(vi);
+                        hi = hi.max(vi);
+                    }
+                }
+                (lo, hi)
+            }
+        }
+    }
+
+    /// `∫₀ᵗ value dt` exactly (used for the tire position `x_T`).
+    pub fn integral(&self, t: f64) -> f64 {
+        match self {
+            Signal::Constant(c) => c * t,
+            Signal::Ramp {
+                from,
+                to,
+                t_start,
+                t_end,
+            } => {
+                let seg = |a: f64, b: f64| -> f64 {
+                    // integral of the ramp from a to b, both inside [t_start, t_end]
+                    let va = self.value(a);
+                    let vb = self.value(b);
+                    0.5 * (va + vb) * (b - a)
+                };
+                if t <= *t_start {
+                    from * t
+                } else if t <= *t_end {
+                    from * t_start + seg(*t_start, t)
+                } else {
+                    from * t_start + seg(*t_start, *t_end) + to * (t - t_end)
+                }
+            }
+            Signal::Table(p) => p.integral(t),
+        }
+    }
+}
+
+/// Monotone piecewise cubic Hermite interpolant (Fritsch–Carlson slopes).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pchip {
+    t: Vec<f64>,
+    v: Vec<f64>,
+    /// Slopes at the knots.
+    d: Vec<f64>,
+    /// `∫_{t_0}^{t_k}` of the interpolant, for the exact integral.
+    cum: Vec<f64>,
+}
+
+impl Pchip {
+    /// Builds the interpolant; `t` must increase strictly and all values be finite.
+    pub fn new(t: Vec<f64>, v: Vec<f64>) -> Result<Self, SignalError> {
+        if t.len() != v.len() {
+            return Err(SignalError::LengthMismatch {
+                t: t.len(),
+                v: v.len(),
+            });
+        }
+        if t.len() < 2 {
+            return Err(SignalError::TooFewSamples(t.len()));
+        }
+        for (i, (&ti, &vi)) in t.iter().zip(&v).enumerate() {
+            if !ti.is_finite() {
+                return Err(SignalError::NotFinite { index: i, value: ti });
+            }
+            if !vi.is_finite() {
+                return Err(SignalError::NotFinite { index: i, value: vi });
+            }
+            if i > 0 && ti <= t[i - 1] {
+                return Err(SignalError::NotIncreasing {
+                    index: i,
+                    t0: t[i - 1],
+                    t1: ti,
+                });
+            }
+        }
+        let n = t.len();
+        let h: Vec<f64> = (0..n - 1).map(|k| t[k + 1] - t[k]).collect();
+        let delta: Vec<f64> = (0..n - 1).map(|k| (v[k + 1] - v[k]) / h[k]).collect();
+        let mut d = vec![0.0; n];
+        if n == 2 {
+            d[0] = delta[0];
+            d[1] = delta[0];
+        } else {
+            for k in 1..n - 1 {
+                if delta[k - 1] * delta[k] > 0.0 {
+                    // weighted harmonic mean (Fritsch–Butland form used by SciPy/MATLAB)
+                    let w1 = 2.0 * h[k] + h[k - 1];
+                    let w2 = h[k] + 2.0 * h[k - 1];
+                    d[k] = (w1 + w2) / (w1 / delta[k - 1] + w2 / delta[k]);
+                }
+            }
+            d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
+            d[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+        }
+        let mut p = Pchip {
+            t,
+            v,
+            d,
+            cum: vec![0.0; n],
+        };
+        for k in 1..n {
+            p.cum[k] = p.cum[k - 1] + p.segment_integral(k - 1, p.t[k]);
+        }
+        Ok(p)
+    }
+
+    /// Time samples [s].
+    pub fn times(&self) -> &[f64] {
+        &self.t
+    }
+
+    /// Value at `t`.
+    pub fn value(&self, t: f64) -> f64 {
+        self.eval(t).0
+    }
+
+    fn segment(&self, t: f64) -> usize {
+        // index k with t_k <= t < t_{k+1}
+        match self.t.binary_search_by(|x| x.partial_cmp(&t).expect("finite")) {
+            Ok(k) => k.min(self.t.len() - 2),
+            Err(k) => k.saturating_sub(1).min(self.t.len() - 2),
+        }
+    }
+
+    /// Value and derivative at `t`; constant extrapolation outside the table.
+    pub fn eval(&self, t: f64) -> (f64, f64) {
+        let n = self.t.len();
+        if t.is_nan() {
+            return (f64::NAN, f64::NAN);
+        }
+        if t <= self.t[0] {
+            return (self.v[0], 0.0);
+        }
+        if t >= self.t[n - 1] {
+            return (self.v[n - 1], 0.0);
+        }
+        let k = self.segment(t);
+        let h = self.t[k + 1] - self.t[k];
+        let s = (t - self.t[k]) / h;
+        let (y0, y1, d0, d1) = (self.v[k], self.v[k + 1], self.d[k] * h, self.d[k + 1] * h);
+        let h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
+        let h10 = s * (1.0 - s) * (1.0 - s);
+        let h01 = s * s * (3.0 - 2.0 * s);
+        let h11 = s * s * (s - 1.0);
+        let val = h00 * y0 + h10 * d0 + h01 * y1 + h11 * d1;
+        let dh00 = 6.0 * s * (s - 1.0);
+        let dh10 = (1.0 - s) * (1.0 - 3.0 * s);
+        let dh01 = -dh00;
+        let dh11 = s * (3.0 * s - 2.0);
+        let der = (dh00 * y0 + dh10 * d0 + dh01 * y1 + dh11 * d1) / h;
+        (val, der)
+    }
+
+    /// `∫_{t_k}^{x}` of segment k, `x` within the segment.
+    fn segment_integral(&self, k: usize, x: f64) -> f64 {
+        let h = self.t[k + 1] - self.t[k];
+        let s = ((x - self.t[k]) / h).clamp(0.0, 1.0);
+        let (y0, y1, d0, d1) = (self.v[k], self.v[k + 1], self.d[k] * h, self.d[k + 1] * h);
+        // antiderivatives of the Hermite basis functions in s
+        let s2 = s * s;
+        let s3 = s2 * s;
+        let s4 = s3 * s;
+        let i00 = s - s3 + 0.5 * s4;
+        let i10 = 0.5 * s2 - 2.0 / 3.0 * s3 + 0.25 * s4;
+        let i01 = s3 - 0.5 * s4;
+        let i11 = 0.25 * s4 - s3 / 3.0;
+        h * (i00 * y0 + i10 * d0 + i01 * y1 + i11 * d1)
+    }
+
+    /// `∫₀ᵗ` of the interpolant, with the end values held outside the table.
+    pub fn integral(&self, t: f64) -> f64 {
+        let n = self.t.len();
+        let t0 = self.t[0];
+        if t <= t0 {
+            return self.v[0] * t;
+        }
+        // ∫₀^{t_0} v_0 dt (negative when t_0 < 0) plus the interpolant from t_0 on
+        let rest = if t >= self.t[n - 1] {
+            self.cum[n - 1] + self.v[n - 1] * (t - self.t[n - 1])
+        } else {
+            let k = self.segment(t);
+            self.cum[k] + self.segment_integral(k, t)
+        };
+        self.v[0] * t0 + rest
+    }
+}
+
+fn end_slope(h0: f64, h1: f64, del0: f64, del1: f64) -> f64 {
+    // shape-preserving three-point end condition
+    let d = ((2.0 * h0 + h1) * del0 - h0 * del1) / (h0 + h1);
+    if d.signum() != del0.signum() {
+        0.0
+    } else if del0.signum() != del1.signum() && d.abs() > (3.0 * del0).abs() {
+        3.0 * del0
+    } else {
+        d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ramp_value_derivative_integral() {
+        let s = Signal::ramp(0.0, 0.3, 0.0, 14.0).unwrap();
+        assert_eq!(s.eval(7.0), (0.15, 0.3 / 14.0));
+        assert_eq!(s.value(20.0), 0.3);
+        // ∫0^14 0.3 t/14 = 0.3*14/2 = 2.1, then 0.3 per second
+        assert!((s.integral(14.0) - 2.1).abs() < 1e-12);
+        assert!((s.integral(16.0) - 2.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pchip_reproduces_linear_data_and_integrates_exactly() {
+        let t = vec![0.0, 1.0, 2.5, 4.0];
+        let v: Vec<f64> = t.iter().map(|x| 2.0 + 3.0 * x).collect();
+        let p = Pchip::new(t, v).unwrap();
+        for x in [0.3, 1.7, 3.9] {
+            let (val, der) = p.eval(x);
+            assert!((val - (2.0 + 3.0 * x)).abs() < 1e-12);
+            assert!((der - 3.0).abs() < 1e-12);
+            assert!((p.integral(x) - (2.0 * x + 1.5 * x * x)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn pchip_does_not_overshoot_a_step() {
+        let p = Pchip::new(vec![0.0, 1.0, 2.0, 3.0], vec![0.0, 0.0, 1.0, 1.0]).unwrap();
+        for i in 0..=300 {
+            let v = p.value(i as f64 * 0.01);
+            assert!((-1e-15..=1.0 + 1e-15).contains(&v), "overshoot {v}");
+        }
+    }
+
+    #[test]
+    fn pchip_derivative_matches_finite_difference() {
+        let p = Pchip::new(vec![0.0, 0.5, 1.2, 2.0, 3.1], vec![1.0, 1.4, 1.3, 2.0, 2.2]).unwrap();
+        for x in [0.1, 0.7, 1.5, 2.9] {
+            let h = 1e-6;
+            let fd = (p.value(x + h) - p.value(x - h)) / (2.0 * h);
+            assert!((fd - p.eval(x).1).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn bad_tables_are_rejected() {
+        assert_eq!(
+            Pchip::new(vec![0.0], vec![1.0]).unwrap_err(),
+            SignalError::TooFewSamples(1)
+        );
+        assert!(matches!(
+            Pchip::new(vec![0.0, 1.0, 1.0], vec![1.0, 2.0, 3.0]).unwrap_err(),
+            SignalError::NotIncreasing { index: 2, .. }
+        ));
+        assert!(matches!(
+            Pchip::new(vec![0.0, 1.0], vec![1.0, f64::NAN]).unwrap_err(),
+            SignalError::NotFinite { index: 1, .. }
+        ));
+    }
+}

@@ -1,0 +1,239 @@
+//! Time integrators for `y' = f(t, y)` (MODEL.md section 14).
+//!
+//! - [`Rk4`]: classical fixed-step Runge–Kutta 4, the paper's set-up, with
+//!   divergence detection.
+//! - [`Dopri5`]: adaptive Dormand–Prince 5(4) with the 4th-order dense output.
+//! - [`Rodas4`]: the stiffly accurate, L-stable Rosenbrock method RODAS of
+//!   Hairer & Wanner, order 4(3), with the analytic Jacobian; the default,
+//!   because the stick contact has eigenvalues near −1e7 1/s.
+//!
+//! Every integrator advances one accepted step at a time ([`Stepper::step`])
+//! and interpolates inside the last step ([`Stepper::dense`]); the run driver
+//! samples output and integrates the heat and energy quadratures on that.
+//!
+//! Error control: the scaled RMS norm of SciPy and Hairer,
+//! `err = sqrt(1/n Σ (e_i / (atol + rtol·max(|y_i|, |ŷ_i|)))²)`, a step is
+//! accepted when `err ≤ 1`, and the next step is `h·clamp(0.9·err^(−1/(q+1)))`
+//! with `q` the order of the embedded estimate.
+//!
+//! ## References
+//! - Hairer E., Nørsett S. P., Wanner G. Solving Ordinary Differential
+//!   Equations I, 2nd ed., Springer 1993 (DOPRI5, II.5).
+//! - Hairer E., Wanner G. Solving Ordinary Differential Equations II, 2nd ed.,
+//!   Springer 1996 (RODAS, IV.7).
+
+pub mod dopri5;
+pub mod linalg;
+pub mod rk4;
+pub mod rodas;
+
+pub use dopri5::Dopri5;
+pub use rk4::Rk4;
+pub use rodas::Rodas4;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// A right-hand side with its Jacobian.
+pub trait OdeSystem {
+    /// State dimension.
+    fn dim(&self) -> usize;
+    /// `dydt = f(t, y)`.
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]);
+    /// Row-major `∂f/∂y`.
+    fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]);
+    /// Estimate of the Jacobian's spectral radius [1/s].
+    fn spectral_radius(&self, t: f64, y: &[f64]) -> f64 {
+        let n = self.dim();
+        let mut j = vec![0.0; n * n];
+        self.jacobian(t, y, &mut j);
+        linalg::spectral_radius(&j, n)
+    }
+}
+
+impl OdeSystem for crate::model::Model {
+    fn dim(&self) -> usize {
+        crate::model::Model::dim(self)
+    }
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        crate::model::Model::rhs(self, t, y, dydt)
+    }
+    fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
+        crate::model::Model::jacobian(self, t, y, jac)
+    }
+}
+
+/// Which integrator.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Fixed-step RK4.
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4).
+    Dopri5,
+    /// Adaptive Rosenbrock RODAS 4(3), stiff (default).
+    Rodas4,
+}
+
+impl Method {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Rk4 => "rk4",
+            Method::Dopri5 => "dopri5",
+            Method::Rodas4 => "rodas4",
+        }
+    }
+}
+
+/// All numerical knobs of a solve.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct SolverOptions {
+    /// Integrator (default: `rodas4`).
+    pub method: Method,
+    /// Relative tolerance of the adaptive methods [-] (default: 1e-8; with
+    /// `atol` 1e-10 this gives < 1e-6 relative error in the layer velocities
+    /// of the reference run, measured against rtol 1e-12).
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive methods, in state units [m, m/s] (default: 1e-10).
+    pub atol: f64,
+    /// Fixed step of `rk4` [s] (default: 1e-7, inside the reference run's
+    /// stability limit of ≈ 1.2e-7 s; the paper's 1e-5 is unstable).
+    pub dt: f64,
+    /// First trial step of the adaptive methods [s] (default: 1e-6).
+    pub initial_step: f64,
+    /// Largest step of the adaptive methods [s] (default: 0.1).
+    pub max_step: f64,
+    /// Most steps before giving up [-] (default: 100_000_000).
+    pub max_steps: u64,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            method: Method::Rodas4,
+            rtol: 1e-8,
+            atol: 1e-10,
+            dt: 1e-7,
+            initial_step: 1e-6,
+            max_step: 0.1,
+            max_steps: 100_000_000,
+        }
+    }
+}
+
+impl SolverOptions {
+    /// Range checks, naming the scenario key.
+    pub fn validate(&self) -> Result<(), crate::model::ParamError> {
+        use crate::model::ParamError;
+        let pos = |k: &str, v: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(ParamError::new(k, v, format!("must be a finite number > 0 ({unit})")))
+            }
+        };
+        pos("solver.rtol", self.rtol, "-")?;
+        pos("solver.atol", self.atol, "state units")?;
+        pos("solver.dt", self.dt, "s")?;
+        pos("solver.initial_step", self.initial_step, "s")?;
+        pos("solver.max_step", self.max_step, "s")?;
+        if self.rtol < 1e-14 {
+            return Err(ParamError::new("solver.rtol", self.rtol, "must be >= 1e-14 (below that rounding error dominates)"));
+        }
+        if self.max_steps == 0 {
+            return Err(ParamError::new("solver.max_steps", 0, "must be >= 1"));
+        }
+        Ok(())
+    }
+}
+
+/// Work done by a solve.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+    /// Jacobian evaluations.
+    pub jacobian_evals: u64,
+    /// LU factorisations.
+    pub lu_decompositions: u64,
+}
+
+/// Why an integrator could not go on.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum SolverError {
+    #[error(
+        "fixed-step RK4 is unstable at t = {t:.6e} s with step dt = {dt:.3e} s ({cause}); the \
+         estimated explicit stability limit is dt < {limit:.3e} s (spectral radius of the Jacobian \
+         {radius:.3e} 1/s); use solver.dt below the limit or the stiff solver (solver.method = \"rodas4\")"
+    )]
+    Diverged {
+        t: f64,
+        dt: f64,
+        limit: f64,
+        radius: f64,
+        cause: &'static str,
+    },
+    #[error("step size fell to {h:.3e} s at t = {t:.6e} s: the solution is not smooth enough for rtol/atol, or it blows up")]
+    StepTooSmall { t: f64, h: f64 },
+    #[error("gave up after {steps} steps at t = {t:.6e} s (solver.max_steps); {hint}")]
+    TooManySteps { t: f64, steps: u64, hint: &'static str },
+    #[error("the iteration matrix is singular at t = {t:.6e} s (column {column})")]
+    Singular { t: f64, column: usize },
+}
+
+/// One-step integrator with dense output.
+pub trait Stepper {
+    /// Method name.
+    fn name(&self) -> &'static str;
+    /// Current time [s].
+    fn t(&self) -> f64;
+    /// Start of the last accepted step [s].
+    fn t_prev(&self) -> f64;
+    /// Current state.
+    fn y(&self) -> &[f64];
+    /// Takes one accepted step, never past `t_end`.
+    fn step(&mut self, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError>;
+    /// State at `t ∈ [t_prev, t]` from the last step's interpolant.
+    fn dense(&self, t: f64, out: &mut [f64]);
+    /// Work so far.
+    fn stats(&self) -> Stats;
+}
+
+/// Builds the stepper of `opts.method` at `(t0, y0)`.
+pub fn make_stepper(opts: &SolverOptions, sys: &dyn OdeSystem, t0: f64, y0: &[f64]) -> Box<dyn Stepper> {
+    match opts.method {
+        Method::Rk4 => Box::new(Rk4::new(sys, t0, y0, opts.dt)),
+        Method::Dopri5 => Box::new(Dopri5::new(sys, t0, y0, opts)),
+        Method::Rodas4 => Box::new(Rodas4::new(sys, t0, y0, opts)),
+    }
+}
+
+/// Scaled RMS error norm (see the module docs).
+#[inline]
+pub(crate) fn error_norm(err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f64) -> f64 {
+    let mut s = 0.0;
+    for i in 0..err.len() {
+        let sc = atol + rtol * y0[i].abs().max(y1[i].abs());
+        let e = err[i] / sc;
+        s += e * e;
+    }
+    let r = (s / err.len() as f64).sqrt();
+    if r.is_nan() { f64::INFINITY } else { r }
+}
+
+/// Step factor of an accepted/rejected step, `0.9·err^(−1/(q+1))`, clamped.
+#[inline]
+pub(crate) fn step_factor(err: f64, order_plus_one: f64, fmin: f64, fmax: f64) -> f64 {
+    if err == 0.0 {
+        return fmax;
+    }
+    (0.9 * err.powf(-1.0 / order_plus_one)).clamp(fmin, fmax)
+}
+
+#[cfg(test)]
+pub(crate) mod testprobs;

@@ -1,0 +1,280 @@
+//! RODAS: the stiffly accurate, L-stable Rosenbrock method of order 4 with an
+//! embedded order-3 estimate and a 3rd-order dense output (Hairer & Wanner,
+//! Solving ODEs II, IV.7; coefficients of their `rodas.f`, METH = 1).
+//!
+//! Each stage solves a linear system with the same matrix
+//! `M = I/(γh) − J` (γ = 1/4, `J` the analytic Jacobian at the step start):
+//!
+//! ```text
+//! M k_i = f(t + c_i h, y + Σ_j a_ij k_j) + h d_i ∂f/∂t + (Σ_j c_ij k_j)/h
+//! ```
+//!
+//! with `y_{n+1} = y + Σ a_6j k_j + k_6` and the error estimate `k_6`. Why a
+//! hand-written Rosenbrock method: the Jacobian is small and dense (20 × 20 in
+//! the reference run), so one LU and six back-substitutions per step cost less
+//! than a Newton iteration of an implicit Runge–Kutta or BDF code, there is no
+//! convergence failure to handle in the stiff stick phase, and L-stability
+//! damps the ≈ −2e7 1/s contact mode in one step whatever the step size.
+//! `∂f/∂t` comes from one forward difference in `t` (the drive signals are
+//! piecewise smooth; the difference is taken on the side of the step).
+
+use super::linalg::{lu_factor, lu_solve};
+use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper, error_norm};
+
+/// γ, the diagonal of the method.
+pub const GAMMA: f64 = 0.25;
+/// Stage times c_i.
+pub const C: [f64; 6] = [0.0, 0.386, 0.21, 0.63, 1.0, 1.0];
+/// Coefficients d_i of `h ∂f/∂t` (sums of the γ_ij row).
+pub const D: [f64; 6] = [0.25, -0.1043, 0.1035, -0.036_200_000_000_000_23, 0.0, 0.0];
+/// Stage arguments a_ij (transformed form); row 6 is row 5 plus `k_5`.
+pub const A: [[f64; 5]; 6] = [
+    [0.0; 5],
+    [1.544, 0.0, 0.0, 0.0, 0.0],
+    [0.946_678_528_081_582_6, 0.255_701_169_898_328_4, 0.0, 0.0, 0.0],
+    [3.314_825_187_068_521, 2.896_124_015_972_201, 0.998_641_913_997_781_7, 0.0, 0.0],
+    [1.221_224_509_226_641, 6.019_134_481_288_629, 12.537_083_329_320_87, -0.687_886_036_105_895, 0.0],
+    [1.221_224_509_226_641, 6.019_134_481_288_629, 12.537_083_329_320_87, -0.687_886_036_105_895, 1.0],
+];
+/// Stage couplings c_ij (transformed form).
+pub const CC: [[f64; 5]; 6] = [
+    [0.0; 5],
+    [-5.6688, 0.0, 0.0, 0.0, 0.0],
+    [-2.430_093_356_833_875, -0.206_359_915_709_191_5, 0.0, 0.0, 0.0],
+    [-0.107_352_905_815_137_5, -9.594_562_251_023_355, -20.470_286_148_096_16, 0.0, 0.0],
+    [7.496_443_313_967_647, -10.246_804_314_643_52, -33.999_903_528_199_05, 11.708_908_932_061_6, 0.0],
+    [8.083_246_795_921_522, -7.981_132_988_064_893, -31.521_594_328_743_71, 16.319_305_431_231_36, -6.058_818_238_834_054],
+];
+/// Dense output: `y(θ) = (1−θ) y_n + θ (y_{n+1} + (1−θ)(Σ D2_j k_j + θ Σ D3_j k_j))`.
+const D2: [f64; 5] = [
+    10.126_235_083_445_86,
+    -7.487_995_877_610_167,
+    -34.800_918_615_557_47,
+    -7.992_771_707_568_823,
+    1.025_137_723_295_662,
+];
+const D3: [f64; 5] = [
+    -0.676_280_339_280_125_3,
+    6.087_714_651_680_015,
+    16.430_843_208_924_78,
+    24.767_225_114_183_86,
+    -6.594_389_125_716_872,
+];
+
+/// Rosenbrock RODAS 4(3).
+pub struct Rodas4 {
+    rtol: f64,
+    atol: f64,
+    h: f64,
+    h_max: f64,
+    max_steps: u64,
+    t: f64,
+    t_prev: f64,
+    y: Vec<f64>,
+    y_prev: Vec<f64>,
+    f0: Vec<f64>,
+    ft: Vec<f64>,
+    jac: Vec<f64>,
+    lu: Vec<f64>,
+    piv: Vec<usize>,
+    k: [Vec<f64>; 6],
+    arg: Vec<f64>,
+    fx: Vec<f64>,
+    cont: [Vec<f64>; 2],
+    /// Controller memory (Gustafsson's predictive controller).
+    h_old: f64,
+    err_old: f64,
+    first: bool,
+    rejected_last: bool,
+    stats: Stats,
+}
+
+impl Rodas4 {
+    pub fn new(sys: &dyn OdeSystem, t0: f64, y0: &[f64], opts: &SolverOptions) -> Self {
+        let n = y0.len();
+        let z = || vec![0.0; n];
+        let mut f0 = z();
+        sys.rhs(t0, y0, &mut f0);
+        Rodas4 {
+            rtol: opts.rtol,
+            atol: opts.atol,
+            h: opts.initial_step,
+            h_max: opts.max_step,
+            max_steps: opts.max_steps,
+            t: t0,
+            t_prev: t0,
+            y: y0.to_vec(),
+            y_prev: y0.to_vec(),
+            f0,
+            ft: z(),
+            jac: vec![0.0; n * n],
+            lu: vec![0.0; n * n],
+            piv: vec![0; n],
+            k: [z(), z(), z(), z(), z(), z()],
+            arg: z(),
+            fx: z(),
+            cont: [z(), z()],
+            h_old: 0.0,
+            err_old: 1.0,
+            first: true,
+            rejected_last: false,
+            stats: Stats {
+                rhs_evals: 1,
+                ..Stats::default()
+            },
+        }
+    }
+
+    /// The six stages for step `h`; leaves `y + Σ… + k_6` in `arg`, `k_6` in `k[5]`.
+    fn stages(&mut self, sys: &dyn OdeSystem, h: f64) -> Result<(), SolverError> {
+        let n = self.y.len();
+        let inv = 1.0 / (GAMMA * h);
+        for (l, j) in self.lu.iter_mut().zip(&self.jac) {
+            *l = -j;
+        }
+        for i in 0..n {
+            self.lu[i * n + i] += inv;
+        }
+        lu_factor(&mut self.lu, n, &mut self.piv).map_err(|e| SolverError::Singular {
+            t: self.t,
+            column: e.column,
+        })?;
+        self.stats.lu_decompositions += 1;
+        for s in 0..6 {
+            // stage argument and right-hand side
+            if s == 0 {
+                self.fx.copy_from_slice(&self.f0);
+            } else {
+                for i in 0..n {
+                    let mut a = self.y[i];
+                    for j in 0..s {
+                        a += A[s][j] * self.k[j][i];
+                    }
+                    self.arg[i] = a;
+                }
+                sys.rhs(self.t + C[s] * h, &self.arg, &mut self.fx);
+                self.stats.rhs_evals += 1;
+            }
+            let (done, rest) = self.k.split_at_mut(s);
+            let ks = &mut rest[0];
+            for i in 0..n {
+                let mut coup = 0.0;
+                for j in 0..s {
+                    coup += CC[s][j] * done[j][i];
+                }
+                ks[i] = self.fx[i] + h * D[s] * self.ft[i] + coup / h;
+            }
+            lu_solve(&self.lu, n, &self.piv, ks);
+        }
+        for i in 0..n {
+            self.arg[i] += self.k[5][i];
+        }
+        Ok(())
+    }
+}
+
+impl Stepper for Rodas4 {
+    fn name(&self) -> &'static str {
+        "rodas4"
+    }
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+    fn y(&self) -> &[f64] {
+        &self.y
+    }
+    fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    fn step(&mut self, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError> {
+        let n = self.y.len();
+        sys.jacobian(self.t, &self.y, &mut self.jac);
+        self.stats.jacobian_evals += 1;
+        // ∂f/∂t by a forward difference
+        let dt = 1e-7 * self.t.abs().max(1e-2);
+        sys.rhs(self.t + dt, &self.y, &mut self.ft);
+        self.stats.rhs_evals += 1;
+        for i in 0..n {
+            self.ft[i] = (self.ft[i] - self.f0[i]) / dt;
+        }
+        loop {
+            if self.stats.steps + self.stats.rejected_steps >= self.max_steps {
+                return Err(SolverError::TooManySteps {
+                    t: self.t,
+                    steps: self.stats.steps,
+                    hint: "loosen rtol/atol or check the scenario",
+                });
+            }
+            let mut h = self.h.min(self.h_max);
+            let last = self.t + h >= t_end - 1e-12 * h;
+            if last {
+                h = t_end - self.t;
+            }
+            if h <= 1e-14 * self.t.abs().max(1.0) {
+                return Err(SolverError::StepTooSmall { t: self.t, h });
+            }
+            self.stages(sys, h)?;
+            let err = error_norm(&self.k[5], &self.y, &self.arg, self.rtol, self.atol);
+            // Gustafsson's predictive controller, as in Hairer's rodas.f
+            let mut fac = (err.powf(0.25) / 0.9).clamp(1.0 / 6.0, 5.0);
+            if err <= 1.0 {
+                if !self.first {
+                    let pred = ((self.h_old / h) * (err * err / self.err_old).powf(0.25) / 0.9)
+                        .clamp(1.0 / 6.0, 5.0);
+                    fac = fac.max(pred);
+                }
+                let mut h_new = h / fac;
+                if self.rejected_last {
+                    h_new = h_new.min(h);
+                }
+                self.first = false;
+                self.h_old = h;
+                self.err_old = err.max(1e-2);
+                self.rejected_last = false;
+                // dense output before the state moves on
+                for i in 0..n {
+                    let mut c2 = 0.0;
+                    let mut c3 = 0.0;
+                    for j in 0..5 {
+                        c2 += D2[j] * self.k[j][i];
+                        c3 += D3[j] * self.k[j][i];
+                    }
+                    self.cont[0][i] = c2;
+                    self.cont[1][i] = c3;
+                }
+                self.y_prev.copy_from_slice(&self.y);
+                self.y.copy_from_slice(&self.arg);
+                self.t_prev = self.t;
+                self.t = if last { t_end } else { self.t + h };
+                sys.rhs(self.t, &self.y, &mut self.f0);
+                self.stats.rhs_evals += 1;
+                self.stats.steps += 1;
+                if !last {
+                    self.h = h_new;
+                }
+                return Ok(());
+            }
+            self.stats.rejected_steps += 1;
+            self.rejected_last = true;
+            self.h = h / fac;
+        }
+    }
+
+    fn dense(&self, t: f64, out: &mut [f64]) {
+        let h = self.t - self.t_prev;
+        if h <= 0.0 {
+            out.copy_from_slice(&self.y);
+            return;
+        }
+        let s = (t - self.t_prev) / h;
+        let s1 = 1.0 - s;
+        for i in 0..out.len() {
+            out[i] = self.y_prev[i] * s1
+                + s * (self.y[i] + s1 * (self.cont[0][i] + s * self.cont[1][i]));
+        }
+    }
+}
