@@ -1,0 +1,154 @@
+//! Result files: `timeseries.csv` and `summary.json`, written atomically
+//! (to a temporary file in the same directory, then renamed), so a failed or
+//! interrupted run never leaves a half-written result.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::io::Write;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::claims::ClaimCheck;
+use crate::run::{Budget, Recorder, RunResult};
+use crate::scenario::Scenario;
+use crate::solver::Stats;
+
+/// Writes `bytes` to `path` atomically.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".slushsim-")
+        .suffix(".partial")
+        .tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// Column names of `timeseries.csv` for N layers, with units (README.md).
+pub fn csv_header(n: usize) -> Vec<String> {
+    let mut h = vec!["t".to_string()];
+    h.extend((1..=n).map(|i| format!("v_{i}")));
+    h.extend(["v_b", "V_T", "V_dr", "F_n", "F_T", "mu_T"].map(String::from));
+    h.extend((1..=n).map(|i| format!("Q_{i}")));
+    h.extend((1..=n).map(|i| format!("E_{i}")));
+    h.extend(["h", "rho", "energy_residual", "S_x", "F_z", "q_b", "deflection"].map(String::from));
+    h.extend((1..=n).map(|i| format!("q_{i}")));
+    h
+}
+
+/// The time series as CSV text.
+pub fn timeseries_csv(rec: &Recorder) -> String {
+    let n = rec.v.len();
+    let mut s = String::with_capacity(rec.len() * (40 + 5 * n) * 12);
+    s.push_str(&csv_header(n).join(","));
+    s.push('\n');
+    for k in 0..rec.len() {
+        let mut row: Vec<f64> = Vec::with_capacity(16 + 4 * n);
+        row.push(rec.t[k]);
+        row.extend((0..n).map(|i| rec.v[i][k]));
+        row.extend([
+            rec.v_b[k],
+            rec.tire_speed[k],
+            rec.drum_speed[k],
+            rec.load[k],
+            rec.friction_force[k],
+            rec.force_coefficient[k],
+        ]);
+        row.extend((0..n).map(|i| rec.heat_flow[i][k]));
+        row.extend((0..n).map(|i| rec.heat[i][k]));
+        row.extend([
+            rec.height[k],
+            rec.density[k],
+            rec.energy_residual[k],
+            rec.slip[k],
+            rec.wheel_load[k],
+            rec.q_b[k],
+            rec.deflection[k],
+        ]);
+        row.extend((0..n).map(|i| rec.q[i][k]));
+        for (j, v) in row.iter().enumerate() {
+            if j > 0 {
+                s.push(',');
+            }
+            // shortest representation that reads back to the same f64
+            let _ = write!(s, "{v:e}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Solver name and work.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct SolverSummary {
+    pub name: String,
+    pub rtol: f64,
+    pub atol: f64,
+    /// Fixed step [s] (rk4 only).
+    pub dt: Option<f64>,
+    #[serde(flatten)]
+    pub stats: Stats,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Summary {
+    pub slushsim_version: String,
+    /// The scenario as run, every parameter explicit.
+    pub scenario: Scenario,
+    /// Largest F_T/F_n over the samples [-].
+    pub peak_force_coefficient: f64,
+    /// Its time [s].
+    pub peak_time: f64,
+    /// Slip S_x at the peak [-].
+    pub peak_slip: f64,
+    /// Cumulative heat per layer E_1..E_N [J].
+    pub heat_per_layer: Vec<f64>,
+    /// Energy budget [J] and its relative residual.
+    pub energy_budget: Budget,
+    pub solver: SolverSummary,
+    /// Wall time of the integration [s].
+    pub solve_wall_s: f64,
+    /// Number of rows in timeseries.csv.
+    pub samples: usize,
+    /// The paper's claims C1–C4 on this run.
+    pub claims: Vec<ClaimCheck>,
+}
+
+impl Summary {
+    pub fn new(scenario: &Scenario, rec: &Recorder, res: &RunResult, claims: Vec<ClaimCheck>) -> Self {
+        let p = rec.peak_index();
+        let rk4 = res.solver == "rk4";
+        Summary {
+            slushsim_version: env!("CARGO_PKG_VERSION").to_string(),
+            scenario: scenario.clone(),
+            peak_force_coefficient: rec.force_coefficient[p],
+            peak_time: rec.t[p],
+            peak_slip: rec.slip[p],
+            heat_per_layer: res.heat_per_layer.clone(),
+            energy_budget: res.budget,
+            solver: SolverSummary {
+                name: res.solver.clone(),
+                rtol: scenario.solver.rtol,
+                atol: scenario.solver.atol,
+                dt: rk4.then_some(scenario.solver.dt),
+                stats: res.stats,
+            },
+            solve_wall_s: res.solve_wall_s,
+            samples: res.samples,
+            claims,
+        }
+    }
+}
+
+/// Writes `timeseries.csv` and `summary.json` into `dir` (created if missing).
+pub fn write_results(dir: &Path, rec: &Recorder, summary: &Summary) -> std::io::Result<()> {
+    fs::create_dir_all(dir)?;
+    let json = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)?;
+    write_atomic(&dir.join("timeseries.csv"), timeseries_csv(rec).as_bytes())?;
+    write_atomic(&dir.join("summary.json"), json.as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,216 @@
+//! Scenario files (TOML): every parameter of the model, the run and the
+//! solver, each optional, the reference value (MODEL.md section 11) where it
+//! is left out. Unknown keys and wrong types are rejected by the parser with
+//! the key and its line; ranges are checked by [`Scenario::build`], naming
+//! the key, the value and what is allowed.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::model::{
+    ColumnParams, DriveParams, FrictionParams, InitialParams, LayerDampingParams, Model, ModelParams,
+    ParamError, SubBlockParams, ViscosityParams,
+};
+use crate::run::RunOptions;
+use crate::solver::SolverOptions;
+
+/// A complete scenario.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    pub run: RunOptions,
+    pub solver: SolverOptions,
+    pub column: ColumnParams,
+    pub viscosity: ViscosityParams,
+    pub layer_damping: LayerDampingParams,
+    pub sub_block: SubBlockParams,
+    pub friction: FrictionParams,
+    pub drive: DriveParams,
+    pub initial: InitialParams,
+}
+
+/// Why a scenario could not be used.
+#[derive(Debug, Error)]
+pub enum ScenarioError {
+    #[error("scenario {source_name}: {message}")]
+    Parse { source_name: String, message: String },
+    #[error("scenario {source_name}: {error}")]
+    Invalid { source_name: String, error: ParamError },
+}
+
+impl Scenario {
+    /// Parses TOML text; `source_name` names the file in messages.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            source_name: source_name.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })
+    }
+
+    /// The physics part.
+    pub fn model_params(&self) -> ModelParams {
+        ModelParams {
+            column: self.column.clone(),
+            viscosity: self.viscosity.clone(),
+            layer_damping: self.layer_damping.clone(),
+            sub_block: self.sub_block.clone(),
+            friction: self.friction.clone(),
+            drive: self.drive.clone(),
+            initial: self.initial.clone(),
+        }
+    }
+
+    /// Validates everything and compiles the model.
+    pub fn build(&self, source_name: &str) -> Result<Model, ScenarioError> {
+        let invalid = |error| ScenarioError::Invalid {
+            source_name: source_name.to_string(),
+            error,
+        };
+        self.run.validate().map_err(invalid)?;
+        self.solver.validate().map_err(invalid)?;
+        Model::new(self.model_params(), self.run.duration).map_err(invalid)
+    }
+
+    /// The scenario as TOML (for summary.json's record of what was run).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+}
+
+/// The reference scenario as a commented file a user can copy and edit.
+pub const REFERENCE_TOML: &str = r#"# slushsim scenario: the reference run of MODEL.md section 11.
+# Every key is optional; a key left out takes the value shown here.
+# SI units throughout. Signals are { kind = "constant", value = ... },
+# { kind = "ramp", from = ..., to = ..., t_start = 0.0, t_end = <run.duration> }
+# or { kind = "table", t = [...], values = [...] } (monotone cubic in between).
+
+[run]
+duration = 14.0            # t_end [s] (paper: one ~14 s acceleration run)
+output_interval = 0.001    # sampling of timeseries.csv [s]
+
+[solver]
+method = "rodas4"          # "rodas4" (stiff, default) | "dopri5" | "rk4"
+rtol = 1e-8                # relative tolerance (adaptive methods)
+atol = 1e-10               # absolute tolerance [m, m/s]
+dt = 1e-7                  # fixed step of rk4 [s]; the paper's 1e-5 is unstable here
+initial_step = 1e-6        # first trial step [s]
+max_step = 0.1             # largest step [s]
+max_steps = 100000000      # give up after this many steps
+
+[column]
+layers = 9                 # N slush layers (paper)
+height_initial = 0.040     # h0 [m] (paper: 40 mm)
+height_final = 0.020       # h1 [m] (paper: 20 mm)
+height_profile = "linear"  # "linear" | "exponential" | "table"
+# height_change_time = 14.0  # span of the linear profile [s] (default: run.duration)
+height_time_constant = 5.0 # tau_h of the exponential profile [s]
+# height_table = { t = [0.0, 7.0, 14.0], h = [0.040, 0.028, 0.020] }  # for "table"
+density_initial = 850.0    # rho0 [kg/m^3] (110 l water + 22 l snow)
+density_max = 950.0        # rho_max [kg/m^3]
+compaction_exponent = 0.0  # kappa: 0 = constant density, 1 = constant mass
+
+[viscosity]                # mu = mu0 + a * I^b
+mu0 = 200.0                # [Pa s]
+a = 5000.0                 # [Pa s per unit of I^b]
+b = 0.5                    # [-], > 0
+inertial_number = "paper"  # "paper": I = |dv/dh| sqrt(m/p0); "granular": I = |dv/dh| d_g sqrt(rho_s/p)
+reference_pressure = 1e5   # p0 [Pa]
+grain_diameter = 0.001     # d_g [m] (granular form)
+grain_density = 917.0      # rho_s [kg/m^3] (ice; granular form)
+confining_pressure = "reference"  # granular form: "reference" (p0) | "contact" (F_n/A)
+
+[layer_damping]
+coefficient = 0.04         # c_i of every layer [N s/m]
+reference = "ground"       # "ground" (v_ref = 0, paper) | "drum" (v_ref = V_dr)
+
+[sub_block]
+mass = 0.00088             # m_b [kg] (paper: 0.88 g)
+stiffness = 19000.0        # k_e [N/m] (paper)
+damping = 2.0              # c_e [N s/m] (paper)
+contact_area = 1.0e-4      # A [m^2] (10 mm x 10 mm)
+print_area = 0.0191        # A_print [m^2], F_n = F_z A / A_print
+centrifugal = true         # include m_b omega_T^2 R_dyn sin(gamma)
+
+[friction]                 # mu_f = [mu_v1 + (mu_v0-mu_v1) e^(-gamma_v |dv|)] [mu_p1 + (mu_p0-mu_p1) e^(-gamma_p p)]
+mu_v0 = 0.32
+mu_v1 = 0.20
+gamma_v = 0.5              # [s/m]
+mu_p0 = 1.0
+mu_p1 = 0.8
+gamma_p = 2e-6             # [1/Pa] ([s/m] with pressure_factor_argument = "slip_velocity")
+epsilon_v = 0.001          # regularisation velocity [m/s]
+sign = "tanh"              # "tanh" | "linear"
+pressure_factor_argument = "pressure"  # "pressure" | "slip_velocity" (the printed eq. 11)
+
+[drive]
+drum_radius = 1.9          # R_drum [m] (3.8 m drum)
+drum_speed = { kind = "constant", value = 13.333333333333332 }   # V_dr [m/s] = 48 km/h
+slip = { kind = "ramp", from = 0.0, to = 0.30 }                   # S_x [-]; V_T = V_dr (1 + S_x)
+# tire_speed = { kind = "constant", value = 14.0 }                # V_T [m/s], instead of slip
+wheel_load = { kind = "constant", value = 4000.0 }                # F_z [N]
+# sub_block_load = { kind = "constant", value = 20.9 }            # F_n [N], instead of wheel_load
+dynamic_radius = { kind = "constant", value = 0.30 }              # R_dyn [m]
+
+[initial]
+# layer_velocity = 13.333  # every layer [m/s] (default: V_dr(0))
+# sub_block_velocity = 13.333  # [m/s] (default: V_T(0))
+deflection = 0.0           # q_b - x_T at t = 0 [m]
+"#;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reference_template_is_the_reference_scenario() {
+        let s = Scenario::from_toml(REFERENCE_TOML, "template").unwrap();
+        let d = Scenario::default();
+        assert_eq!(s.run, d.run);
+        assert_eq!(s.solver, d.solver);
+        assert_eq!(s.column, d.column);
+        assert_eq!(s.viscosity, d.viscosity);
+        assert_eq!(s.layer_damping, d.layer_damping);
+        assert_eq!(s.sub_block, d.sub_block);
+        assert_eq!(s.friction, d.friction);
+        assert_eq!(s.initial, d.initial);
+        let a = s.build("template").unwrap();
+        let b = d.build("default").unwrap();
+        for t in [0.0, 3.3, 7.0, 13.9, 14.0] {
+            assert_eq!(a.inputs(t), b.inputs(t), "t = {t}");
+        }
+    }
+
+    #[test]
+    fn unknown_key_is_named_with_what_is_allowed() {
+        let e = Scenario::from_toml("[sub_block]\nmas = 1.0\n", "x.toml").unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("x.toml") && m.contains("mas") && m.contains("mass"), "{m}");
+    }
+
+    #[test]
+    fn wrong_type_is_named() {
+        let e = Scenario::from_toml("[column]\nlayers = \"nine\"\n", "x.toml").unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("layers") && m.contains("line 2") && m.contains("expected usize"), "{m}");
+    }
+
+    #[test]
+    fn unknown_signal_field_and_kind_are_rejected() {
+        let e = Scenario::from_toml(
+            "[drive]\ndrum_speed = { kind = \"constant\", value = 1.0, extra = 2 }\n",
+            "x.toml",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("extra"), "{e}");
+        let e = Scenario::from_toml("[drive]\ndrum_speed = { kind = \"sine\", value = 1.0 }\n", "x.toml")
+            .unwrap_err();
+        assert!(e.to_string().contains("sine") && e.to_string().contains("ramp"), "{e}");
+    }
+
+    #[test]
+    fn out_of_range_value_names_key_value_and_range() {
+        let s = Scenario::from_toml("[sub_block]\nmass = -0.001\n", "x.toml").unwrap();
+        let e = s.build("x.toml").unwrap_err().to_string();
+        assert!(e.contains("sub_block.mass") && e.contains("-0.001") && e.contains("> 0"), "{e}");
+    }
+}

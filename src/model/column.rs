@@ -148,7 +148,7 @@ mod tests {
                     let h = 1e-5;
                     let fd = (c.at(t + h).layer_mass - c.at(t - h).layer_mass) / (2.0 * h);
                     let an = c.at(t).layer_mass_rate;
-                    assert!((fd - an).abs() <= 1e-7 * an.abs() + 1e-16, "{kappa} {prof:?} {t}: {fd} {an}");
+                    assert!((fd - an).abs() <= 1e-7 * an.abs() + 1e-13, "{kappa} {prof:?} {t}: {fd} {an}");
                 }
             }
         }

@@ -160,7 +160,7 @@ mod tests {
         assert_eq!(s.force, 0.0);
         for b in [0.3, 0.5, 1.0, 1.7] {
             let law = Viscous { b, ..law };
-            for dv in [-2.0, -0.01, 0.3, 4.0] {
+            for dv in [-2.0f64, -0.01, 0.3, 4.0] {
                 let h = 1e-6 * dv.abs();
                 let fd = (law.shear(dv + h, 0.004, 6e-5).force
                     - law.shear(dv - h, 0.004, 6e-5).force)
