@@ -35,7 +35,14 @@ pub fn check(rec: &Recorder) -> Vec<ClaimCheck> {
     if n < 3 || rec.len() < 2 {
         return ["C1", "C2", "C3", "C4"]
             .iter()
-            .map(|id| claim(id, "needs N >= 3 layers and a recorded run", false, "not applicable".into()))
+            .map(|id| {
+                claim(
+                    id,
+                    "needs N >= 3 layers and a recorded run",
+                    false,
+                    "not applicable".into(),
+                )
+            })
             .collect();
     }
     let p = rec.peak_index();

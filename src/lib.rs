@@ -7,6 +7,10 @@
 //! at the edge [`scenario`] (TOML files) and [`output`] (CSV, JSON, atomic
 //! writes); the `slushsim` binary is the CLI.
 
+// Index loops mirror the formulas of the numerical kernels (stage sums over
+// i, j of a tableau); iterator chains would hide them.
+#![allow(clippy::needless_range_loop)]
+
 pub mod claims;
 pub mod model;
 pub mod output;

@@ -16,7 +16,11 @@ use slushsim::scenario::{REFERENCE_TOML, Scenario};
 use slushsim::solver::Method;
 
 #[derive(Parser)]
-#[command(name = "slushsim", version, about = "Tire tread force transmission through slush: the sub-block – slush layers – drum model")]
+#[command(
+    name = "slushsim",
+    version,
+    about = "Tire tread force transmission through slush: the sub-block – slush layers – drum model"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -70,6 +74,9 @@ struct Progress {
 }
 
 impl Observer for Progress {
+    fn on_start(&mut self, model: &Model, samples: usize) {
+        self.rec.on_start(model, samples)
+    }
     fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), String> {
         self.rec.on_sample(model, sample)
     }
@@ -78,8 +85,15 @@ impl Observer for Progress {
             self.last = Instant::now();
             let el = self.started.elapsed().as_secs_f64();
             let frac = t / t_end;
-            let eta = if frac > 0.0 { el * (1.0 - frac) / frac } else { 0.0 };
-            eprint!("\r  t = {t:8.4} s of {t_end} s  ({:5.1} %)  elapsed {el:6.1} s  remaining ~{eta:6.1} s ", 100.0 * frac);
+            let eta = if frac > 0.0 {
+                el * (1.0 - frac) / frac
+            } else {
+                0.0
+            };
+            eprint!(
+                "\r  t = {t:8.4} s of {t_end} s  ({:5.1} %)  elapsed {el:6.1} s  remaining ~{eta:6.1} s ",
+                100.0 * frac
+            );
         }
     }
 }
@@ -89,7 +103,8 @@ fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String)> {
         None => Ok((Scenario::default(), "(built-in reference)".to_string())),
         Some(p) => {
             let name = p.display().to_string();
-            let text = std::fs::read_to_string(p).with_context(|| format!("cannot read scenario file {name}"))?;
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read scenario file {name}"))?;
             Ok((Scenario::from_toml(&text, &name)?, name))
         }
     }
@@ -142,7 +157,12 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         println!("slushsim: {name}");
         println!(
             "  solver {}: {} steps ({} rejected), {} rhs, {} Jacobian evaluations, {:.4} s",
-            res.solver, res.stats.steps, res.stats.rejected_steps, res.stats.rhs_evals, res.stats.jacobian_evals, res.solve_wall_s
+            res.solver,
+            res.stats.steps,
+            res.stats.rejected_steps,
+            res.stats.rhs_evals,
+            res.stats.jacobian_evals,
+            res.solve_wall_s
         );
         println!(
             "  peak F_T/F_n = {:.4} at t = {:.3} s (slip {:.4})",
@@ -161,9 +181,18 @@ fn cmd_run(a: RunArgs) -> Result<()> {
             b.residual, b.relative_residual, b.gross_input
         );
         for c in &summary.claims {
-            println!("  {} {}: {}", c.id, if c.pass { "pass" } else { "FAIL" }, c.detail);
+            println!(
+                "  {} {}: {}",
+                c.id,
+                if c.pass { "pass" } else { "FAIL" },
+                c.detail
+            );
         }
-        println!("  wrote {}/timeseries.csv ({} rows) and summary.json", a.out.display(), res.samples);
+        println!(
+            "  wrote {}/timeseries.csv ({} rows) and summary.json",
+            a.out.display(),
+            res.samples
+        );
     }
     Ok(())
 }

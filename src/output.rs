@@ -16,13 +16,23 @@ use crate::solver::Stats;
 
 /// Writes `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let mut tmp = tempfile::Builder::new()
         .prefix(".slushsim-")
         .suffix(".partial")
         .tempfile_in(dir)?;
     tmp.write_all(bytes)?;
     tmp.as_file().sync_all()?;
+    // tempfile creates 0600; results are ordinary files
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(fs::Permissions::from_mode(0o644))?;
+    }
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
 }
@@ -34,7 +44,18 @@ pub fn csv_header(n: usize) -> Vec<String> {
     h.extend(["v_b", "V_T", "V_dr", "F_n", "F_T", "mu_T"].map(String::from));
     h.extend((1..=n).map(|i| format!("Q_{i}")));
     h.extend((1..=n).map(|i| format!("E_{i}")));
-    h.extend(["h", "rho", "energy_residual", "S_x", "F_z", "q_b", "deflection"].map(String::from));
+    h.extend(
+        [
+            "h",
+            "rho",
+            "energy_residual",
+            "S_x",
+            "F_z",
+            "q_b",
+            "deflection",
+        ]
+        .map(String::from),
+    );
     h.extend((1..=n).map(|i| format!("q_{i}")));
     h
 }
@@ -119,7 +140,12 @@ pub struct Summary {
 }
 
 impl Summary {
-    pub fn new(scenario: &Scenario, rec: &Recorder, res: &RunResult, claims: Vec<ClaimCheck>) -> Self {
+    pub fn new(
+        scenario: &Scenario,
+        rec: &Recorder,
+        res: &RunResult,
+        claims: Vec<ClaimCheck>,
+    ) -> Self {
         let p = rec.peak_index();
         let rk4 = res.solver == "rk4";
         Summary {

@@ -40,7 +40,11 @@ impl Default for RunOptions {
 impl RunOptions {
     pub fn validate(&self) -> Result<(), ParamError> {
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return Err(ParamError::new("run.duration", self.duration, "must be a finite number > 0 (s)"));
+            return Err(ParamError::new(
+                "run.duration",
+                self.duration,
+                "must be a finite number > 0 (s)",
+            ));
         }
         if !(self.output_interval.is_finite() && self.output_interval > 0.0) {
             return Err(ParamError::new(
@@ -54,7 +58,9 @@ impl RunOptions {
             return Err(ParamError::new(
                 "run.output_interval",
                 self.output_interval,
-                format!("gives {count:.3e} samples; must give at most 5e7 (choose a larger interval)"),
+                format!(
+                    "gives {count:.3e} samples; must give at most 5e7 (choose a larger interval)"
+                ),
             ));
         }
         Ok(())
@@ -113,6 +119,8 @@ pub struct Sample<'a> {
 
 /// Receives samples and progress; CSV writers, recorders and progress bars.
 pub trait Observer {
+    /// Called once before the first sample with the number of samples to come.
+    fn on_start(&mut self, _model: &Model, _samples: usize) {}
     /// Called at every output time, in order.
     fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), String>;
     /// Called after every accepted step with the time reached [s].
@@ -191,7 +199,9 @@ fn partial_weights(sigma: f64) -> [f64; 3] {
 
 fn net_work(q: &[f64], l: &QuadLayout) -> f64 {
     let heat: f64 = (0..l.layers).map(|i| q[l.heat(i)]).sum();
-    q[l.budget(QuadLayout::DRUM)] + q[l.budget(QuadLayout::CARCASS)] + q[l.budget(QuadLayout::CENTRIFUGAL)]
+    q[l.budget(QuadLayout::DRUM)]
+        + q[l.budget(QuadLayout::CARCASS)]
+        + q[l.budget(QuadLayout::CENTRIFUGAL)]
         - heat
         - q[l.budget(QuadLayout::SUB_BLOCK_DAMPING)]
         - q[l.budget(QuadLayout::LAYER_DAMPING)]
@@ -235,7 +245,12 @@ pub fn run(
     let mut contact_heat = 0.0;
     let mut next = 0usize;
 
-    let emit = |t: f64, y: &[f64], q: &[f64], obs: &mut Observation, observer: &mut dyn Observer| -> Result<(), RunError> {
+    let emit = |t: f64,
+                y: &[f64],
+                q: &[f64],
+                obs: &mut Observation,
+                observer: &mut dyn Observer|
+     -> Result<(), RunError> {
         model.observe(t, y, obs);
         let me = model.mechanical_energy(t, y);
         let s = Sample {
@@ -252,6 +267,7 @@ pub fn run(
             .map_err(|message| RunError::Observer { t, message })
     };
 
+    observer.on_start(model, times.len());
     emit(0.0, &y0, &quad, &mut obs, observer)?;
     next += 1;
     while stepper.t() < t_end {
@@ -280,7 +296,8 @@ pub fn run(
             next += 1;
         }
         for i in 0..nq {
-            quad[i] += h * (GL_WEIGHTS[0] * g[0][i] + GL_WEIGHTS[1] * g[1][i] + GL_WEIGHTS[2] * g[2][i]);
+            quad[i] +=
+                h * (GL_WEIGHTS[0] * g[0][i] + GL_WEIGHTS[1] * g[1][i] + GL_WEIGHTS[2] * g[2][i]);
         }
         observer.on_progress(b, t_end);
     }
@@ -302,7 +319,11 @@ pub fn run(
         mechanical_energy_change: me_change,
         gross_input: gross,
         residual,
-        relative_residual: if gross > 0.0 { residual / gross } else { residual },
+        relative_residual: if gross > 0.0 {
+            residual / gross
+        } else {
+            residual
+        },
     };
     Ok(RunResult {
         stop_reason: StopReason::Finished,
@@ -371,13 +392,37 @@ impl Recorder {
 }
 
 impl Observer for Recorder {
+    fn on_start(&mut self, model: &Model, samples: usize) {
+        let n = model.layers();
+        let col = || Vec::with_capacity(samples);
+        *self = Recorder {
+            t: col(),
+            v: (0..n).map(|_| col()).collect(),
+            q: (0..n).map(|_| col()).collect(),
+            v_b: col(),
+            q_b: col(),
+            deflection: col(),
+            tire_speed: col(),
+            drum_speed: col(),
+            slip: col(),
+            wheel_load: col(),
+            load: col(),
+            friction_force: col(),
+            force_coefficient: col(),
+            heat_flow: (0..n).map(|_| col()).collect(),
+            heat: (0..n).map(|_| col()).collect(),
+            height: col(),
+            density: col(),
+            energy_residual: col(),
+            budget: Vec::with_capacity(samples),
+            mechanical_energy: col(),
+        };
+    }
+
     fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), String> {
         let n = model.layers();
-        if self.v.is_empty() {
-            self.v = vec![Vec::new(); n];
-            self.q = vec![Vec::new(); n];
-            self.heat_flow = vec![Vec::new(); n];
-            self.heat = vec![Vec::new(); n];
+        if self.v.len() != n {
+            self.on_start(model, 0);
         }
         let l = model.quad_layout();
         self.t.push(s.t);

@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::model::{
-    ColumnParams, DriveParams, FrictionParams, InitialParams, LayerDampingParams, Model, ModelParams,
-    ParamError, SubBlockParams, ViscosityParams,
+    ColumnParams, DriveParams, FrictionParams, InitialParams, LayerDampingParams, Model,
+    ModelParams, ParamError, SubBlockParams, ViscosityParams,
 };
 use crate::run::RunOptions;
 use crate::solver::SolverOptions;
@@ -33,9 +33,15 @@ pub struct Scenario {
 #[derive(Debug, Error)]
 pub enum ScenarioError {
     #[error("scenario {source_name}: {message}")]
-    Parse { source_name: String, message: String },
+    Parse {
+        source_name: String,
+        message: String,
+    },
     #[error("scenario {source_name}: {error}")]
-    Invalid { source_name: String, error: ParamError },
+    Invalid {
+        source_name: String,
+        error: ParamError,
+    },
 }
 
 impl Scenario {
@@ -184,14 +190,20 @@ mod tests {
     fn unknown_key_is_named_with_what_is_allowed() {
         let e = Scenario::from_toml("[sub_block]\nmas = 1.0\n", "x.toml").unwrap_err();
         let m = e.to_string();
-        assert!(m.contains("x.toml") && m.contains("mas") && m.contains("mass"), "{m}");
+        assert!(
+            m.contains("x.toml") && m.contains("mas") && m.contains("mass"),
+            "{m}"
+        );
     }
 
     #[test]
     fn wrong_type_is_named() {
         let e = Scenario::from_toml("[column]\nlayers = \"nine\"\n", "x.toml").unwrap_err();
         let m = e.to_string();
-        assert!(m.contains("layers") && m.contains("line 2") && m.contains("expected usize"), "{m}");
+        assert!(
+            m.contains("layers") && m.contains("line 2") && m.contains("expected usize"),
+            "{m}"
+        );
     }
 
     #[test]
@@ -202,15 +214,24 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("extra"), "{e}");
-        let e = Scenario::from_toml("[drive]\ndrum_speed = { kind = \"sine\", value = 1.0 }\n", "x.toml")
-            .unwrap_err();
-        assert!(e.to_string().contains("sine") && e.to_string().contains("ramp"), "{e}");
+        let e = Scenario::from_toml(
+            "[drive]\ndrum_speed = { kind = \"sine\", value = 1.0 }\n",
+            "x.toml",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("sine") && e.to_string().contains("ramp"),
+            "{e}"
+        );
     }
 
     #[test]
     fn out_of_range_value_names_key_value_and_range() {
         let s = Scenario::from_toml("[sub_block]\nmass = -0.001\n", "x.toml").unwrap();
         let e = s.build("x.toml").unwrap_err().to_string();
-        assert!(e.contains("sub_block.mass") && e.contains("-0.001") && e.contains("> 0"), "{e}");
+        assert!(
+            e.contains("sub_block.mass") && e.contains("-0.001") && e.contains("> 0"),
+            "{e}"
+        );
     }
 }

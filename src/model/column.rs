@@ -68,10 +68,9 @@ impl Column {
                         "must be given when height_profile = \"table\"",
                     )
                 })?;
-                Height::Signal(
-                    Signal::table(tab.t.clone(), tab.h.clone())
-                        .map_err(|e| ParamError::new("column.height_table", "(table)", e.to_string()))?,
-                )
+                Height::Signal(Signal::table(tab.t.clone(), tab.h.clone()).map_err(|e| {
+                    ParamError::new("column.height_table", "(table)", e.to_string())
+                })?)
             }
         };
         let mut c = Column {
@@ -148,7 +147,10 @@ mod tests {
                     let h = 1e-5;
                     let fd = (c.at(t + h).layer_mass - c.at(t - h).layer_mass) / (2.0 * h);
                     let an = c.at(t).layer_mass_rate;
-                    assert!((fd - an).abs() <= 1e-7 * an.abs() + 1e-13, "{kappa} {prof:?} {t}: {fd} {an}");
+                    assert!(
+                        (fd - an).abs() <= 1e-7 * an.abs() + 1e-13,
+                        "{kappa} {prof:?} {t}: {fd} {an}"
+                    );
                 }
             }
         }

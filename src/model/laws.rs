@@ -41,7 +41,11 @@ impl Viscous {
         let rate = dv / delta;
         let i = rate.abs() * scale;
         // b = 0.5 is the reference: sqrt is several times cheaper than powf.
-        let ib = if self.b == 0.5 { i.sqrt() } else { i.powf(self.b) };
+        let ib = if self.b == 0.5 {
+            i.sqrt()
+        } else {
+            i.powf(self.b)
+        };
         let viscosity = self.mu0 + self.a * ib;
         Shear {
             rate,
@@ -90,9 +94,10 @@ impl Friction {
     fn pressure_factor(&self, dv: f64, pressure: f64) -> (f64, f64) {
         let span = self.p.mu_p0 - self.p.mu_p1;
         match self.p.pressure_factor_argument {
-            PressureFactorArgument::Pressure => {
-                (self.p.mu_p1 + span * (-self.p.gamma_p * pressure).exp(), 0.0)
-            }
+            PressureFactorArgument::Pressure => (
+                self.p.mu_p1 + span * (-self.p.gamma_p * pressure).exp(),
+                0.0,
+            ),
             PressureFactorArgument::SlipVelocity => {
                 let e = (-self.p.gamma_p * dv.abs()).exp();
                 (
@@ -166,7 +171,10 @@ mod tests {
                     - law.shear(dv - h, 0.004, 6e-5).force)
                     / (2.0 * h);
                 let an = law.shear(dv, 0.004, 6e-5).slope;
-                assert!((fd - an).abs() <= 1e-6 * an.abs(), "b={b} dv={dv}: {fd} vs {an}");
+                assert!(
+                    (fd - an).abs() <= 1e-6 * an.abs(),
+                    "b={b} dv={dv}: {fd} vs {an}"
+                );
             }
         }
     }
@@ -190,11 +198,18 @@ mod tests {
     #[test]
     fn friction_slope_matches_difference_for_every_option() {
         for sign in [SignLaw::Tanh, SignLaw::Linear] {
-            for arg in [PressureFactorArgument::Pressure, PressureFactorArgument::SlipVelocity] {
+            for arg in [
+                PressureFactorArgument::Pressure,
+                PressureFactorArgument::SlipVelocity,
+            ] {
                 let f = Friction::new(&FrictionParams {
                     sign,
                     pressure_factor_argument: arg,
-                    gamma_p: if arg == PressureFactorArgument::Pressure { 2e-6 } else { 0.7 },
+                    gamma_p: if arg == PressureFactorArgument::Pressure {
+                        2e-6
+                    } else {
+                        0.7
+                    },
                     ..FrictionParams::default()
                 });
                 for dv in [-3.0, -4e-4, 3e-4, 0.002, 2.5] {
@@ -203,7 +218,10 @@ mod tests {
                         - f.contact(dv - h, 21.0, 2e5).force)
                         / (2.0 * h);
                     let an = f.contact(dv, 21.0, 2e5).slope;
-                    assert!((fd - an).abs() <= 1e-5 * an.abs().max(1.0), "{sign:?} {arg:?} {dv}: {fd} vs {an}");
+                    assert!(
+                        (fd - an).abs() <= 1e-5 * an.abs().max(1.0),
+                        "{sign:?} {arg:?} {dv}: {fd} vs {an}"
+                    );
                 }
             }
         }

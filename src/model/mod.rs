@@ -168,7 +168,11 @@ fn compile(spec: &SignalSpec, key: &str, duration: f64) -> Result<Signal, ParamE
             if value.is_finite() {
                 Ok(Signal::Constant(*value))
             } else {
-                Err(ParamError::new(format!("{key}.value"), value, "must be a finite number"))
+                Err(ParamError::new(
+                    format!("{key}.value"),
+                    value,
+                    "must be a finite number",
+                ))
             }
         }
         SignalSpec::Ramp {
@@ -187,7 +191,11 @@ fn check_min(s: &Signal, key: &str, duration: f64, lo: f64, what: &str) -> Resul
     if min.is_finite() && min > lo {
         Ok(())
     } else {
-        Err(ParamError::new(key, min, format!("{what} (smallest value over the run shown)")))
+        Err(ParamError::new(
+            key,
+            min,
+            format!("{what} (smallest value over the run shown)"),
+        ))
     }
 }
 
@@ -202,14 +210,24 @@ impl Model {
     /// ```
     pub fn new(params: ModelParams, duration: f64) -> Result<Self, ParamError> {
         if !(duration.is_finite() && duration > 0.0) {
-            return Err(ParamError::new("run.duration", duration, "must be a finite number > 0 (s)"));
+            return Err(ParamError::new(
+                "run.duration",
+                duration,
+                "must be a finite number > 0 (s)",
+            ));
         }
         params.validate()?;
         let area = params.sub_block.contact_area;
         let column = Column::new(&params.column, area, duration)?;
         let d = &params.drive;
         let drum = compile(&d.drum_speed, "drive.drum_speed", duration)?;
-        check_min(&drum, "drive.drum_speed", duration, 0.0, "drum speed must stay > 0 m/s")?;
+        check_min(
+            &drum,
+            "drive.drum_speed",
+            duration,
+            0.0,
+            "drum speed must stay > 0 m/s",
+        )?;
         let tire = match (&d.tire_speed, &d.slip) {
             (Some(v), _) => Tire::Speed(compile(v, "drive.tire_speed", duration)?),
             (None, Some(s)) => Tire::Slip(compile(s, "drive.slip", duration)?),
@@ -218,18 +236,36 @@ impl Model {
         let load = match (&d.sub_block_load, &d.wheel_load) {
             (Some(f), _) => {
                 let s = compile(f, "drive.sub_block_load", duration)?;
-                check_min(&s, "drive.sub_block_load", duration, 0.0, "load must stay > 0 N")?;
+                check_min(
+                    &s,
+                    "drive.sub_block_load",
+                    duration,
+                    0.0,
+                    "load must stay > 0 N",
+                )?;
                 Load::SubBlock(s)
             }
             (None, Some(f)) => {
                 let s = compile(f, "drive.wheel_load", duration)?;
-                check_min(&s, "drive.wheel_load", duration, 0.0, "load must stay > 0 N")?;
+                check_min(
+                    &s,
+                    "drive.wheel_load",
+                    duration,
+                    0.0,
+                    "load must stay > 0 N",
+                )?;
                 Load::Wheel(s)
             }
             (None, None) => Load::Wheel(Signal::Constant(4000.0)),
         };
         let radius = compile(&d.dynamic_radius, "drive.dynamic_radius", duration)?;
-        check_min(&radius, "drive.dynamic_radius", duration, 0.0, "radius must stay > 0 m")?;
+        check_min(
+            &radius,
+            "drive.dynamic_radius",
+            duration,
+            0.0,
+            "radius must stay > 0 m",
+        )?;
         let v = &params.viscosity;
         Ok(Model {
             n: params.column.layers,
@@ -362,7 +398,11 @@ impl Model {
             y[self.iv(i)] = vl;
         }
         y[self.id()] = self.params.initial.deflection;
-        y[self.ivb()] = self.params.initial.sub_block_velocity.unwrap_or(inp.tire_speed);
+        y[self.ivb()] = self
+            .params
+            .initial
+            .sub_block_velocity
+            .unwrap_or(inp.tire_speed);
         y
     }
 
@@ -409,7 +449,8 @@ impl Model {
         let sb = &self.params.sub_block;
         let d = y[id];
         let (cf, _) = self.centrifugal(&inp, d);
-        dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force + cf)
+        dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force
+            + cf)
             / sb.mass;
     }
 

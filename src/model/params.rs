@@ -391,8 +391,11 @@ impl Check {
     }
     fn finite(&mut self, key: &str, v: f64, unit: &str) {
         if !v.is_finite() {
-            self.0
-                .push(ParamError::new(key, v, format!("must be a finite number ({unit})")));
+            self.0.push(ParamError::new(
+                key,
+                v,
+                format!("must be a finite number ({unit})"),
+            ));
         }
     }
 }
@@ -457,7 +460,11 @@ impl ModelParams {
         c.positive("viscosity.grain_diameter", v.grain_diameter, "m");
         c.positive("viscosity.grain_density", v.grain_density, "kg/m³");
 
-        c.non_negative("layer_damping.coefficient", self.layer_damping.coefficient, "N·s/m");
+        c.non_negative(
+            "layer_damping.coefficient",
+            self.layer_damping.coefficient,
+            "N·s/m",
+        );
 
         let s = &self.sub_block;
         c.positive("sub_block.mass", s.mass, "kg");

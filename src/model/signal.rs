@@ -181,10 +181,16 @@ impl Pchip {
         }
         for (i, (&ti, &vi)) in t.iter().zip(&v).enumerate() {
             if !ti.is_finite() {
-                return Err(SignalError::NotFinite { index: i, value: ti });
+                return Err(SignalError::NotFinite {
+                    index: i,
+                    value: ti,
+                });
             }
             if !vi.is_finite() {
-                return Err(SignalError::NotFinite { index: i, value: vi });
+                return Err(SignalError::NotFinite {
+                    index: i,
+                    value: vi,
+                });
             }
             if i > 0 && ti <= t[i - 1] {
                 return Err(SignalError::NotIncreasing {
@@ -237,7 +243,10 @@ impl Pchip {
 
     fn segment(&self, t: f64) -> usize {
         // index k with t_k <= t < t_{k+1}
-        match self.t.binary_search_by(|x| x.partial_cmp(&t).expect("finite")) {
+        match self
+            .t
+            .binary_search_by(|x| x.partial_cmp(&t).expect("finite"))
+        {
             Ok(k) => k.min(self.t.len() - 2),
             Err(k) => k.saturating_sub(1).min(self.t.len() - 2),
         }

@@ -1,0 +1,172 @@
+//! Model invariants over random states: the analytic Jacobian against finite
+//! differences, and the instantaneous energy identity of MODEL.md section 9.
+
+use super::*;
+use proptest::prelude::*;
+
+/// A family of parameter sets covering every option.
+fn variant(k: u8) -> ModelParams {
+    let mut p = ModelParams::default();
+    match k % 6 {
+        0 => {}
+        1 => {
+            p.viscosity.inertial_number = InertialNumber::Granular;
+            p.viscosity.confining_pressure = ConfiningPressure::Contact;
+            p.friction.sign = SignLaw::Linear;
+        }
+        2 => {
+            p.column.compaction_exponent = 0.7;
+            p.column.height_profile = HeightProfile::Exponential;
+            p.layer_damping.reference = DampingReference::Drum;
+            p.viscosity.b = 1.3;
+        }
+        3 => {
+            p.friction.pressure_factor_argument = PressureFactorArgument::SlipVelocity;
+            p.friction.gamma_p = 0.8;
+            p.column.layers = 3;
+            p.drive.tire_speed = Some(SignalSpec::Table {
+                t: vec![0.0, 4.0, 9.0, 14.0],
+                values: vec![13.0, 14.5, 15.0, 17.0],
+            });
+        }
+        4 => {
+            p.column.layers = 1;
+            p.drive.sub_block_load = Some(SignalSpec::Ramp {
+                from: 15.0,
+                to: 25.0,
+                t_start: 1.0,
+                t_end: Some(10.0),
+            });
+        }
+        _ => {
+            p.column.height_profile = HeightProfile::Table;
+            p.column.height_table = Some(HeightTable {
+                t: vec![0.0, 5.0, 14.0],
+                h: vec![0.04, 0.03, 0.022],
+            });
+            p.column.compaction_exponent = 1.0;
+            p.viscosity.inertial_number = InertialNumber::Granular;
+        }
+    }
+    p
+}
+
+/// A state near the physical range: velocities around the drum speed, slips
+/// across the regularisation width, deflection of the order of F/k.
+fn state(m: &Model, seeds: &[f64]) -> Vec<f64> {
+    let mut y = m.initial_state();
+    let n = m.layers();
+    for i in 0..n {
+        y[m.iq(i)] = 10.0 * seeds[i % seeds.len()];
+        y[m.iv(i)] = 13.3 + 2.0 * seeds[(i + 1) % seeds.len()];
+    }
+    y[m.id()] = 3e-4 * seeds[0];
+    // slip velocity of the contact from −5 ε_v to +5 ε_v, or large
+    let dv = if seeds[1] > 0.5 {
+        5e-3 * seeds[2]
+    } else {
+        2.0 * seeds[2]
+    };
+    y[m.ivb()] = y[m.iv(n - 1)] + dv;
+    y
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, rng_seed: proptest::test_runner::RngSeed::Fixed(7), ..ProptestConfig::default() })]
+
+    #[test]
+    fn analytic_jacobian_matches_finite_differences(
+        k in 0u8..6,
+        t in 0.0f64..14.0,
+        seeds in proptest::collection::vec(-1.0f64..1.0, 4),
+    ) {
+        let m = Model::new(variant(k), 14.0).unwrap();
+        let y = state(&m, &seeds);
+        let n = m.dim();
+        let mut jac = vec![0.0; n * n];
+        m.jacobian(t, &y, &mut jac);
+        let mut fp = vec![0.0; n];
+        let mut fm = vec![0.0; n];
+        let mut yp = y.clone();
+        for c in 0..n {
+            let h = 1e-7 * y[c].abs().max(1e-3);
+            // the |Δv| kink and the linear-sign clamp are not differentiable:
+            // central differences straddling them are skipped
+            yp.copy_from_slice(&y);
+            yp[c] = y[c] + h;
+            m.rhs(t, &yp, &mut fp);
+            yp[c] = y[c] - h;
+            m.rhs(t, &yp, &mut fm);
+            for r in 0..n {
+                let fd = (fp[r] - fm[r]) / (2.0 * h);
+                let an = jac[r * n + c];
+                let scale = an.abs().max(fd.abs()).max(1.0);
+                prop_assert!((fd - an).abs() <= 1e-4 * scale,
+                    "variant {} t {} d f[{}]/d y[{}]: analytic {} vs difference {}", k, t, r, c, an, fd);
+            }
+        }
+    }
+
+    #[test]
+    fn power_balance_holds_at_every_state(
+        k in 0u8..6,
+        t in 0.0f64..14.0,
+        seeds in proptest::collection::vec(-1.0f64..1.0, 4),
+    ) {
+        // d(K+U)/dt from the equations of motion equals the budget's right-hand side
+        let m = Model::new(variant(k), 14.0).unwrap();
+        let y = state(&m, &seeds);
+        let mut f = vec![0.0; m.dim()];
+        m.rhs(t, &y, &mut f);
+        let mut obs = m.new_observation();
+        m.observe(t, &y, &mut obs);
+        let c = obs.inputs.column;
+        let mut de = 0.0;
+        for i in 0..m.layers() {
+            let v = y[m.iv(i)];
+            de += 0.5 * c.layer_mass_rate * v * v + c.layer_mass * v * f[m.iv(i)];
+        }
+        let sb = &m.params().sub_block;
+        de += sb.mass * y[m.ivb()] * f[m.ivb()] + sb.stiffness * y[m.id()] * f[m.id()];
+        let scale = obs.power.drum.abs() + obs.power.carcass.abs() + obs.power.layer_damping.abs() + 1.0;
+        prop_assert!((de - obs.power.net()).abs() <= 1e-9 * scale, "{} vs {}", de, obs.power.net());
+        // every frictional heat flow is ≥ 0
+        for q in &obs.heat {
+            prop_assert!(*q >= 0.0);
+        }
+        prop_assert!(obs.contact_heat >= 0.0);
+    }
+}
+
+#[test]
+fn reference_sub_block_load_and_static_friction() {
+    let m = Model::new(ModelParams::default(), 14.0).unwrap();
+    let inp = m.inputs(0.0);
+    // F_n = 4000 N · 1e-4 / 0.0191
+    assert!((inp.load - 20.942_408_376_963_35).abs() < 1e-9);
+    assert!((inp.drum_speed - 13.333_333_333_333_334).abs() < 1e-12);
+    let end = m.inputs(14.0);
+    assert!((end.slip - 0.30).abs() < 1e-12);
+    assert!((end.column.height - 0.020).abs() < 1e-15);
+}
+
+#[test]
+fn invalid_drive_is_rejected_with_its_key() {
+    let mut p = ModelParams::default();
+    p.drive.drum_speed = SignalSpec::Ramp {
+        from: 13.0,
+        to: -1.0,
+        t_start: 0.0,
+        t_end: None,
+    };
+    let e = Model::new(p, 14.0).unwrap_err();
+    assert_eq!(e.key, "drive.drum_speed");
+    let mut p = ModelParams::default();
+    p.drive.slip = Some(SignalSpec::Table {
+        t: vec![0.0, 1.0],
+        values: vec![0.0],
+    });
+    let e = Model::new(p, 14.0).unwrap_err();
+    assert_eq!(e.key, "drive.slip");
+    assert!(e.allowed.contains("2 time values but 1"), "{e}");
+}

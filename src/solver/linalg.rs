@@ -116,7 +116,9 @@ mod tests {
     fn lu_solves_a_pivoting_system() {
         let a0 = vec![0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0];
         let x = [1.0, -2.0, 0.5];
-        let b: Vec<f64> = (0..3).map(|i| (0..3).map(|j| a0[i * 3 + j] * x[j]).sum()).collect();
+        let b: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| a0[i * 3 + j] * x[j]).sum())
+            .collect();
         let mut a = a0.clone();
         let mut piv = [0; 3];
         lu_factor(&mut a, 3, &mut piv).unwrap();
@@ -126,7 +128,10 @@ mod tests {
             assert!((s[i] - x[i]).abs() < 1e-14);
         }
         let mut z = vec![0.0; 4];
-        assert_eq!(lu_factor(&mut z, 2, &mut piv[..2]), Err(Singular { column: 0 }));
+        assert_eq!(
+            lu_factor(&mut z, 2, &mut piv[..2]),
+            Err(Singular { column: 0 })
+        );
     }
 
     #[test]

@@ -130,7 +130,11 @@ impl SolverOptions {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(ParamError::new(k, v, format!("must be a finite number > 0 ({unit})")))
+                Err(ParamError::new(
+                    k,
+                    v,
+                    format!("must be a finite number > 0 ({unit})"),
+                ))
             }
         };
         pos("solver.rtol", self.rtol, "-")?;
@@ -139,7 +143,11 @@ impl SolverOptions {
         pos("solver.initial_step", self.initial_step, "s")?;
         pos("solver.max_step", self.max_step, "s")?;
         if self.rtol < 1e-14 {
-            return Err(ParamError::new("solver.rtol", self.rtol, "must be >= 1e-14 (below that rounding error dominates)"));
+            return Err(ParamError::new(
+                "solver.rtol",
+                self.rtol,
+                "must be >= 1e-14 (below that rounding error dominates)",
+            ));
         }
         if self.max_steps == 0 {
             return Err(ParamError::new("solver.max_steps", 0, "must be >= 1"));
@@ -178,10 +186,16 @@ pub enum SolverError {
         radius: f64,
         cause: &'static str,
     },
-    #[error("step size fell to {h:.3e} s at t = {t:.6e} s: the solution is not smooth enough for rtol/atol, or it blows up")]
+    #[error(
+        "step size fell to {h:.3e} s at t = {t:.6e} s: the solution is not smooth enough for rtol/atol, or it blows up"
+    )]
     StepTooSmall { t: f64, h: f64 },
     #[error("gave up after {steps} steps at t = {t:.6e} s (solver.max_steps); {hint}")]
-    TooManySteps { t: f64, steps: u64, hint: &'static str },
+    TooManySteps {
+        t: f64,
+        steps: u64,
+        hint: &'static str,
+    },
     #[error("the iteration matrix is singular at t = {t:.6e} s (column {column})")]
     Singular { t: f64, column: usize },
 }
@@ -205,7 +219,12 @@ pub trait Stepper {
 }
 
 /// Builds the stepper of `opts.method` at `(t0, y0)`.
-pub fn make_stepper(opts: &SolverOptions, sys: &dyn OdeSystem, t0: f64, y0: &[f64]) -> Box<dyn Stepper> {
+pub fn make_stepper(
+    opts: &SolverOptions,
+    sys: &dyn OdeSystem,
+    t0: f64,
+    y0: &[f64],
+) -> Box<dyn Stepper> {
     match opts.method {
         Method::Rk4 => Box::new(Rk4::new(sys, t0, y0, opts.dt)),
         Method::Dopri5 => Box::new(Dopri5::new(sys, t0, y0, opts)),

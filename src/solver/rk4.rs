@@ -89,7 +89,11 @@ impl Rk4 {
         // CHECK_EVERY steps back) still shows the dynamics that went unstable
         let radius = sys.spectral_radius(self.good_t, &self.good_y);
         SolverError::Diverged {
-            t: if cause == RUNAWAY { self.t_prev } else { self.good_t },
+            t: if cause == RUNAWAY {
+                self.t_prev
+            } else {
+                self.good_t
+            },
             dt: self.dt,
             limit: STABILITY_INTERVAL / radius,
             radius,
@@ -126,7 +130,7 @@ impl Stepper for Rk4 {
         }
         let n = self.y.len();
         let t = self.t;
-        if self.stats.steps % CHECK_EVERY == 0 {
+        if self.stats.steps.is_multiple_of(CHECK_EVERY) {
             self.good_t = t;
             self.good_y.copy_from_slice(&self.y);
             let radius = sys.spectral_radius(t, &self.y);

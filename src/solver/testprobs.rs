@@ -1,0 +1,271 @@
+//! Known-answer tests of the integrators: Butcher-tableau identities,
+//! measured convergence order, tolerance proportionality, dense output,
+//! stiff stability and the RK4 stability limit.
+
+use super::*;
+
+/// Harmonic oscillator y'' = −ω² y, exact y = cos ωt.
+struct Oscillator {
+    w: f64,
+}
+
+impl OdeSystem for Oscillator {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
+        f[0] = y[1];
+        f[1] = -self.w * self.w * y[0];
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
+        j.copy_from_slice(&[0.0, 1.0, -self.w * self.w, 0.0]);
+    }
+}
+
+/// Prothero–Robinson: y' = λ (y − cos t) − sin t, exact y = cos t for any λ.
+/// Stiff for λ ≪ 0, non-autonomous (exercises ∂f/∂t).
+struct Prothero {
+    lambda: f64,
+}
+
+impl OdeSystem for Prothero {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, y: &[f64], f: &mut [f64]) {
+        f[0] = self.lambda * (y[0] - t.cos()) - t.sin();
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
+        j[0] = self.lambda;
+    }
+}
+
+fn integrate(st: &mut dyn Stepper, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError> {
+    while st.t() < t_end {
+        st.step(sys, t_end)?;
+    }
+    Ok(())
+}
+
+fn opts(method: Method, rtol: f64) -> SolverOptions {
+    SolverOptions {
+        method,
+        rtol,
+        atol: rtol * 1e-3,
+        max_step: 1.0,
+        ..SolverOptions::default()
+    }
+}
+
+#[test]
+fn rk4_tableau_identities_and_order_conditions() {
+    let (a, b, c) = rk4::TABLEAU;
+    assert!((b.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+    for i in 0..4 {
+        assert!((a[i].iter().sum::<f64>() - c[i]).abs() < 1e-15);
+    }
+    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>();
+    let c2: Vec<f64> = c.iter().map(|x| x * x).collect();
+    let c3: Vec<f64> = c.iter().map(|x| x * x * x).collect();
+    let ac: Vec<f64> = (0..4).map(|i| dot(&a[i], &c)).collect();
+    assert!((dot(&b, &c) - 0.5).abs() < 1e-15);
+    assert!((dot(&b, &c2) - 1.0 / 3.0).abs() < 1e-15);
+    assert!((dot(&b, &ac) - 1.0 / 6.0).abs() < 1e-15);
+    assert!((dot(&b, &c3) - 0.25).abs() < 1e-15);
+}
+
+#[test]
+fn dopri5_tableau_identities_and_order_conditions() {
+    use dopri5::{A, B, B_HAT, C};
+    assert!((B.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+    assert!((B_HAT.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+    for i in 0..7 {
+        assert!((A[i].iter().sum::<f64>() - C[i]).abs() < 1e-14, "row {i}");
+    }
+    // FSAL: the last row of A is B
+    for j in 0..6 {
+        assert_eq!(A[6][j], B[j]);
+    }
+    // bushy-tree conditions Σ b c^k = 1/(k+1): order 5 for B, 4 for B_HAT
+    for k in 0..5 {
+        let s: f64 = (0..7).map(|i| B[i] * C[i].powi(k)).sum();
+        assert!((s - 1.0 / (k as f64 + 1.0)).abs() < 1e-14, "B, k = {k}");
+    }
+    for k in 0..4 {
+        let s: f64 = (0..7).map(|i| B_HAT[i] * C[i].powi(k)).sum();
+        assert!((s - 1.0 / (k as f64 + 1.0)).abs() < 1e-14, "B_HAT, k = {k}");
+    }
+    // Σ b_i a_ij c_j = 1/6 (a third-order tree)
+    let s: f64 = (0..7)
+        .map(|i| B[i] * (0..6).map(|j| A[i][j] * C[j]).sum::<f64>())
+        .sum();
+    assert!((s - 1.0 / 6.0).abs() < 1e-14);
+}
+
+/// Stability function R(z) of RODAS from one step on y' = λy (h = 1, z = λ).
+fn rodas_r(z: f64) -> f64 {
+    struct Lin(f64);
+    impl OdeSystem for Lin {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
+            f[0] = self.0 * y[0];
+        }
+        fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
+            j[0] = self.0;
+        }
+    }
+    let lin = Lin(z);
+    let o = SolverOptions {
+        rtol: 1e300,
+        atol: 1e300,
+        initial_step: 1.0,
+        max_step: 1.0,
+        ..SolverOptions::default()
+    };
+    let mut st = Rodas4::new(&lin, 0.0, &[1.0], &o);
+    st.step(&lin, 1.0).unwrap();
+    st.y()[0]
+}
+
+#[test]
+fn rodas_stability_function_is_order_4_and_l_stable() {
+    use rodas::{A, C, CC, D, GAMMA};
+    assert_eq!(GAMMA, 0.25);
+    assert_eq!(C[0], 0.0);
+    assert_eq!(D[0], GAMMA);
+    // stages 5 and 6 are evaluated at t + h: stiffly accurate
+    assert_eq!((C[4], C[5]), (1.0, 1.0));
+    assert_eq!(A[5][4], 1.0);
+    assert_eq!(CC[0], [0.0; 5]);
+    // R(z) − e^z = O(z^5): the ratio for halved z falls by ≈ 2^5
+    let e1 = (rodas_r(-0.2) - (-0.2f64).exp()).abs();
+    let e2 = (rodas_r(-0.1) - (-0.1f64).exp()).abs();
+    let order = (e1 / e2).log2() - 1.0;
+    assert!(order > 3.7, "local order {order}");
+    // L-stability: R(−∞) = 0, and |R| < 1 along the negative axis
+    assert!(rodas_r(-1e12).abs() < 1e-6);
+    for z in [-1.0, -10.0, -1e3, -1e6] {
+        assert!(rodas_r(z).abs() < 1.0, "z = {z}");
+    }
+}
+
+fn rk4_error(dt: f64) -> f64 {
+    let sys = Oscillator { w: 2.0 };
+    let mut st = Rk4::new(&sys, 0.0, &[1.0, 0.0], dt);
+    integrate(&mut st, &sys, 3.0).unwrap();
+    (st.y()[0] - (6.0f64).cos()).abs()
+}
+
+#[test]
+fn rk4_converges_with_order_four() {
+    let e1 = rk4_error(0.02);
+    let e2 = rk4_error(0.01);
+    let order = (e1 / e2).log2();
+    assert!((3.8..4.2).contains(&order), "measured order {order}");
+}
+
+fn adaptive_error(
+    method: Method,
+    rtol: f64,
+    sys: &dyn OdeSystem,
+    y0: f64,
+    exact: f64,
+    t_end: f64,
+) -> f64 {
+    let o = opts(method, rtol);
+    let mut st = make_stepper(&o, sys, 0.0, &[y0, 0.0][..sys.dim()]);
+    integrate(st.as_mut(), sys, t_end).unwrap();
+    (st.y()[0] - exact).abs()
+}
+
+#[test]
+fn adaptive_error_scales_with_tolerance() {
+    let osc = Oscillator { w: 2.0 };
+    for m in [Method::Dopri5, Method::Rodas4] {
+        let e: Vec<f64> = [1e-4, 1e-6, 1e-8]
+            .iter()
+            .map(|&r| adaptive_error(m, r, &osc, 1.0, 20.0f64.cos(), 10.0))
+            .collect();
+        for w in e.windows(2) {
+            // two decades of tolerance buy between one and three decades of error
+            let gain = w[0] / w[1];
+            assert!((10.0..1e3).contains(&gain), "{m:?}: errors {e:?}");
+        }
+        // and the error is of the order of the tolerance
+        assert!(e[2] < 1e-6, "{m:?}: {e:?}");
+    }
+}
+
+#[test]
+fn rodas_is_accurate_and_cheap_on_a_very_stiff_problem() {
+    let sys = Prothero { lambda: -1e8 };
+    let o = opts(Method::Rodas4, 1e-8);
+    let mut st = Rodas4::new(&sys, 0.0, &[1.0], &o);
+    integrate(&mut st, &sys, 5.0).unwrap();
+    assert!((st.y()[0] - 5.0f64.cos()).abs() < 1e-7, "{}", st.y()[0]);
+    // an explicit method would need 5 / (3.3e-8) ≈ 1.5e8 steps
+    assert!(st.stats().steps < 2000, "{:?}", st.stats());
+}
+
+#[test]
+fn dense_output_is_accurate_inside_steps() {
+    let sys = Oscillator { w: 1.0 };
+    for m in [Method::Dopri5, Method::Rodas4, Method::Rk4] {
+        let mut o = opts(m, 1e-9);
+        o.dt = 1e-3;
+        let mut st = make_stepper(&o, &sys, 0.0, &[1.0, 0.0]);
+        let mut worst: f64 = 0.0;
+        let mut out = [0.0; 2];
+        while st.t() < 6.0 {
+            st.step(&sys, 6.0).unwrap();
+            for s in [0.25, 0.5, 0.75] {
+                let t = st.t_prev() + s * (st.t() - st.t_prev());
+                st.dense(t, &mut out);
+                worst = worst.max((out[0] - t.cos()).abs());
+            }
+        }
+        assert!(worst < 1e-7, "{m:?}: dense error {worst}");
+    }
+}
+
+#[test]
+fn rk4_refuses_a_step_beyond_its_stability_limit() {
+    let sys = Prothero { lambda: -1e6 };
+    // limit 2.785e-6 s
+    let mut st = Rk4::new(&sys, 0.0, &[1.0], 1e-5);
+    match st.step(&sys, 1.0) {
+        Err(SolverError::Diverged { t, dt, limit, .. }) => {
+            assert_eq!(t, 0.0);
+            assert_eq!(dt, 1e-5);
+            assert!((limit - 2.785e-6).abs() < 1e-8, "{limit}");
+        }
+        other => panic!("expected divergence, got {other:?}"),
+    }
+    let mut st = Rk4::new(&sys, 0.0, &[1.0], 2e-6);
+    integrate(&mut st, &sys, 1e-3).unwrap();
+    assert!((st.y()[0] - 1e-3f64.cos()).abs() < 1e-9);
+}
+
+#[test]
+fn rk4_detects_a_runaway_solution() {
+    // y' = y² blows up at t = 1; no NaN is ever returned as a state
+    struct Blow;
+    impl OdeSystem for Blow {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
+            f[0] = y[0] * y[0];
+        }
+        fn jacobian(&self, _t: f64, y: &[f64], j: &mut [f64]) {
+            j[0] = 2.0 * y[0];
+        }
+    }
+    let mut st = Rk4::new(&Blow, 0.0, &[1.0], 1e-4);
+    let e = integrate(&mut st, &Blow, 2.0).unwrap_err();
+    assert!(matches!(e, SolverError::Diverged { .. }), "{e}");
+    assert!(st.y()[0].is_finite());
+    assert!(st.t() < 1.0);
+}

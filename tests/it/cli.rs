@@ -1,0 +1,236 @@
+//! The `slushsim` command line: the reference run, the scenario template,
+//! and every kind of bad input (clear message, exit code 2, no output file).
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+use crate::{tempdir, write};
+
+fn slushsim() -> Command {
+    Command::cargo_bin("slushsim").unwrap()
+}
+
+#[test]
+fn reference_run_writes_csv_and_summary() {
+    let dir = tempdir();
+    let out = dir.path().join("res");
+    slushsim()
+        .args(["run", "--out"])
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("peak F_T/F_n = 0.29"))
+        .stdout(predicate::str::contains("C4 pass"));
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut want = vec!["t".to_string()];
+    want.extend((1..=9).map(|i| format!("v_{i}")));
+    want.extend(["v_b", "V_T", "V_dr", "F_n", "F_T", "mu_T"].map(String::from));
+    want.extend((1..=9).map(|i| format!("Q_{i}")));
+    want.extend((1..=9).map(|i| format!("E_{i}")));
+    want.extend(["h", "rho", "energy_residual"].map(String::from));
+    assert_eq!(
+        &header[..want.len()],
+        &want.iter().map(|s| s.as_str()).collect::<Vec<_>>()[..]
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 14001);
+    assert_eq!(rows[0][0], 0.0);
+    assert_eq!(rows.last().unwrap()[0], 14.0);
+    assert!(
+        rows.iter()
+            .all(|r| r.len() == header.len() && r.iter().all(|x| x.is_finite()))
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let peak = summary["peak_force_coefficient"].as_f64().unwrap();
+    assert!((0.27..0.33).contains(&peak));
+    assert_eq!(summary["solver"]["name"], "rodas4");
+    assert!(summary["solve_wall_s"].as_f64().unwrap() > 0.0);
+    assert!(summary["solver"]["steps"].as_u64().unwrap() > 0);
+    assert_eq!(summary["heat_per_layer"].as_array().unwrap().len(), 9);
+    assert!(
+        summary["energy_budget"]["relative_residual"]
+            .as_f64()
+            .unwrap()
+            .abs()
+            < 1e-6
+    );
+    assert_eq!(summary["scenario"]["column"]["layers"], 9);
+    assert_eq!(summary["claims"].as_array().unwrap().len(), 4);
+    // no temporary files are left behind
+    let names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+}
+
+#[test]
+fn scenario_template_round_trips_through_run() {
+    let dir = tempdir();
+    let out = slushsim()
+        .arg("scenario")
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    assert!(text.contains("[sub_block]") && text.contains("# m_b [kg]"));
+    // a shortened copy of the template runs
+    let edited = text.replace("duration = 14.0", "duration = 0.2");
+    let f = write(dir.path(), "s.toml", &edited);
+    slushsim()
+        .arg("run")
+        .arg(&f)
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .assert()
+        .success();
+    let csv = std::fs::read_to_string(dir.path().join("o/timeseries.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 201);
+}
+
+/// Runs a bad scenario: exit code 2, stderr contains every `needle`, no output.
+fn rejects(scenario: &str, extra: &[&str], needles: &[&str]) {
+    let dir = tempdir();
+    let f = write(dir.path(), "bad.toml", scenario);
+    let out = dir.path().join("out");
+    let a = slushsim()
+        .arg("run")
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .args(extra)
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    for n in needles {
+        assert!(err.contains(n), "missing {n:?} in: {err}");
+    }
+    assert!(!out.join("timeseries.csv").exists() && !out.join("summary.json").exists());
+}
+
+#[test]
+fn malformed_toml_is_an_error_with_its_line() {
+    rejects("[run\nduration = 1\n", &[], &["bad.toml", "line 1"]);
+}
+
+#[test]
+fn unknown_key_is_named() {
+    rejects(
+        "[friction]\nmu_static = 0.3\n",
+        &[],
+        &["mu_static", "mu_v0"],
+    );
+}
+
+#[test]
+fn wrong_type_is_named() {
+    rejects(
+        "[sub_block]\nmass = \"light\"\n",
+        &[],
+        &["mass", "expected f64"],
+    );
+}
+
+#[test]
+fn negative_mass_is_named_with_the_allowed_range() {
+    rejects(
+        "[sub_block]\nmass = -0.00088\n",
+        &[],
+        &["sub_block.mass", "-0.00088", "> 0"],
+    );
+}
+
+#[test]
+fn nan_is_rejected() {
+    rejects(
+        "[viscosity]\nmu0 = nan\n",
+        &[],
+        &["viscosity.mu0", "NaN", "finite"],
+    );
+}
+
+#[test]
+fn unstable_step_is_a_clear_error() {
+    rejects(
+        "[run]\nduration = 1.0\n[solver]\nmethod = \"rk4\"\ndt = 1e-5\n",
+        &[],
+        &[
+            "unstable",
+            "t = 0",
+            "dt = 1.000e-5 s",
+            "stability limit",
+            "no results were written",
+        ],
+    );
+}
+
+#[test]
+fn unstable_step_from_the_command_line_is_a_clear_error() {
+    rejects(
+        "",
+        &["--method", "rk4", "--dt", "1e-5"],
+        &["unstable", "stability limit"],
+    );
+}
+
+#[test]
+fn conflicting_drive_is_an_error() {
+    rejects(
+        "[drive]\ntire_speed = { kind = \"constant\", value = 14.0 }\nslip = { kind = \"constant\", value = 0.1 }\n",
+        &[],
+        &["drive.tire_speed", "not both"],
+    );
+}
+
+#[test]
+fn bad_signal_table_is_named() {
+    rejects(
+        "[drive]\nwheel_load = { kind = \"table\", t = [0.0, 2.0, 1.0], values = [4000.0, 4100.0, 3900.0] }\n",
+        &[],
+        &["drive.wheel_load", "increase"],
+    );
+}
+
+#[test]
+fn missing_scenario_file_is_an_error() {
+    let dir = tempdir();
+    slushsim()
+        .arg("run")
+        .arg(dir.path().join("nope.toml"))
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("cannot read scenario file"));
+}
+
+#[test]
+fn a_failed_run_keeps_earlier_results_intact() {
+    let dir = tempdir();
+    let out = dir.path().join("o");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("summary.json"), "{\"old\": true}").unwrap();
+    let f = write(
+        dir.path(),
+        "bad.toml",
+        "[solver]\nmethod = \"rk4\"\ndt = 1e-5\n",
+    );
+    slushsim()
+        .arg("run")
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(2);
+    assert_eq!(
+        std::fs::read_to_string(out.join("summary.json")).unwrap(),
+        "{\"old\": true}"
+    );
+}

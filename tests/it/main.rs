@@ -1,0 +1,22 @@
+#![allow(clippy::needless_range_loop)]
+//! Integration tests: one binary, a module per feature (STYLE.md).
+
+mod cli;
+mod physics;
+
+use std::path::PathBuf;
+
+/// A fresh temporary directory, removed on drop.
+pub fn tempdir() -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix("slushsim-test-")
+        .tempdir()
+        .unwrap()
+}
+
+/// Writes `text` to `dir/name` and returns the path.
+pub fn write(dir: &std::path::Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
