@@ -60,7 +60,14 @@ fn max_rel_err(a: &Recorder, r: &Recorder) -> f64 {
     w
 }
 
-fn row(label: &str, method: Method, duration: f64, interval: f64, repeats: usize, refr: Option<&Recorder>) {
+fn row(
+    label: &str,
+    method: Method,
+    duration: f64,
+    interval: f64,
+    repeats: usize,
+    refr: Option<&Recorder>,
+) {
     let mut times = Vec::new();
     let mut last = None;
     for _ in 0..repeats {
@@ -70,7 +77,9 @@ fn row(label: &str, method: Method, duration: f64, interval: f64, repeats: usize
     }
     times.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
     let (rec, res) = last.expect("at least one run");
-    let err = refr.map(|r| format!("{:.2e}", max_rel_err(&rec, r))).unwrap_or_else(|| "-".into());
+    let err = refr
+        .map(|r| format!("{:.2e}", max_rel_err(&rec, r)))
+        .unwrap_or_else(|| "-".into());
     let s = res.stats;
     println!(
         "{label:<34} {:>10.3} {:>10.3} {:>9} {:>8} {:>10} {:>8} {:>10}",
@@ -93,11 +102,46 @@ fn main() {
     );
     let r14 = reference(14.0);
     let r05 = reference(0.5);
-    row("rodas4, 14 s, 1 ms output", Method::Rodas4, 14.0, 1e-3, 50, Some(&r14));
-    row("rodas4, 14 s, solve only", Method::Rodas4, 14.0, 14.0, 50, None);
-    row("rodas4, first 0.5 s", Method::Rodas4, 0.5, 1e-3, 50, Some(&r05));
-    row("dopri5, first 0.5 s", Method::Dopri5, 0.5, 1e-3, 3, Some(&r05));
-    row("rk4 dt 1e-7, first 0.5 s", Method::Rk4, 0.5, 1e-3, 3, Some(&r05));
+    row(
+        "rodas4, 14 s, 1 ms output",
+        Method::Rodas4,
+        14.0,
+        1e-3,
+        50,
+        Some(&r14),
+    );
+    row(
+        "rodas4, 14 s, solve only",
+        Method::Rodas4,
+        14.0,
+        14.0,
+        50,
+        None,
+    );
+    row(
+        "rodas4, first 0.5 s",
+        Method::Rodas4,
+        0.5,
+        1e-3,
+        50,
+        Some(&r05),
+    );
+    row(
+        "dopri5, first 0.5 s",
+        Method::Dopri5,
+        0.5,
+        1e-3,
+        3,
+        Some(&r05),
+    );
+    row(
+        "rk4 dt 1e-7, first 0.5 s",
+        Method::Rk4,
+        0.5,
+        1e-3,
+        3,
+        Some(&r05),
+    );
     if full {
         row("dopri5, 14 s", Method::Dopri5, 14.0, 1e-3, 1, Some(&r14));
         row("rk4 dt 1e-7, 14 s", Method::Rk4, 14.0, 1e-3, 1, Some(&r14));

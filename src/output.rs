@@ -2,7 +2,6 @@
 //! (to a temporary file in the same directory, then renamed), so a failed or
 //! interrupted run never leaves a half-written result.
 
-use std::fmt::Write as _;
 use std::fs;
 use std::io::Write;
 use std::path::Path;
@@ -66,8 +65,10 @@ pub fn timeseries_csv(rec: &Recorder) -> String {
     let mut s = String::with_capacity(rec.len() * (40 + 5 * n) * 12);
     s.push_str(&csv_header(n).join(","));
     s.push('\n');
+    let mut fmt = ryu::Buffer::new();
+    let mut row: Vec<f64> = Vec::with_capacity(16 + 4 * n);
     for k in 0..rec.len() {
-        let mut row: Vec<f64> = Vec::with_capacity(16 + 4 * n);
+        row.clear();
         row.push(rec.t[k]);
         row.extend((0..n).map(|i| rec.v[i][k]));
         row.extend([
@@ -94,8 +95,9 @@ pub fn timeseries_csv(rec: &Recorder) -> String {
             if j > 0 {
                 s.push(',');
             }
-            // shortest representation that reads back to the same f64
-            let _ = write!(s, "{v:e}");
+            // shortest representation that reads back to the same f64 (ryu:
+            // several times faster than core::fmt on 770 000 numbers)
+            s.push_str(fmt.format(*v));
         }
         s.push('\n');
     }

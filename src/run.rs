@@ -103,7 +103,7 @@ pub enum StopReason {
 pub struct Sample<'a> {
     /// Time [s].
     pub t: f64,
-    /// State `[q_1..q_N, d, v_1..v_N, v_b]`.
+    /// State `[d, v_1..v_N, v_b]`.
     pub y: &'a [f64],
     /// Forces, heat flows and powers at `(t, y)`.
     pub obs: &'a Observation,
@@ -278,7 +278,7 @@ pub fn run(
             let tk = a + GL_NODES[k] * h;
             stepper.dense(tk, &mut ys);
             model.observe(tk, &ys, &mut obs);
-            model.integrands(&obs, &mut g[k]);
+            model.integrands(&ys, &obs, &mut g[k]);
             contact_heat += h * GL_WEIGHTS[k] * obs.contact_heat;
         }
         while next < times.len() && times[next] <= b {
@@ -428,7 +428,7 @@ impl Observer for Recorder {
         self.t.push(s.t);
         for i in 0..n {
             self.v[i].push(s.y[model.iv(i)]);
-            self.q[i].push(s.y[model.iq(i)]);
+            self.q[i].push(s.quad[l.position(i)]);
             self.heat_flow[i].push(s.obs.heat[i]);
             self.heat[i].push(s.quad[l.heat(i)]);
         }

@@ -1,12 +1,19 @@
 //! The sub-block – slush layers – drum model (MODEL.md sections 1–9).
 //!
-//! State (MODEL.md section 1, one change): `y = [q_1..q_N, d, v_1..v_N, v_b]`
-//! with `d = q_b − x_T` the sub-block deflection in place of `q_b`. Why: `q_b`
-//! and `x_T = ∫V_T dt` both grow to ≈ 190 m in the reference run while their
-//! difference, the only thing the forces see, is ≈ 1e-4 m. Integrating `q_b`
-//! would make an error tolerance relative to 190 m swamp the deflection and
-//! cancel ten digits in `k_e (q_b − x_T)`; `ḋ = v_b − V_T` has neither problem.
-//! `q_b = d + x_T` is restored for output, with `x_T` exact from the drive.
+//! Integrated state (MODEL.md section 1, two changes): `y = [d, v_1..v_N, v_b]`,
+//! N + 2 values, with
+//!
+//! - `d = q_b − x_T`, the sub-block deflection, in place of `q_b`. Why: `q_b`
+//!   and `x_T = ∫V_T dt` both grow to ≈ 190 m in the reference run while their
+//!   difference, the only thing the forces see, is ≈ 1e-4 m. Integrating `q_b`
+//!   would make a tolerance relative to 190 m swamp the deflection and cancel
+//!   ten digits in `k_e (q_b − x_T)`; `ḋ = v_b − V_T` has neither problem.
+//! - the layer displacements `q_i` and `x_T` integrated as quadratures
+//!   (`q_i = ∫ v_i dt`, like the heat) instead of as ODE states. They do not
+//!   enter any force, so their rows and columns of the 2N + 2 Jacobian are
+//!   trivial (`∂q̇_i/∂v_i = 1`, zero columns): carrying them through the LU of
+//!   every implicit step would triple its cost for no information. They are
+//!   reported at every sample all the same, and `q_b = d + x_T`.
 //!
 //! Equations of motion (eq. 4, 7, 8, 9, 10 as repaired in MODEL.md section 6):
 //!
@@ -113,7 +120,8 @@ impl Powers {
 }
 
 /// Layout of the quadrature vector integrated along the state
-/// (cumulative heat per layer, budget integrals, tire position).
+/// (cumulative heat per layer, layer displacements, budget integrals, tire
+/// position).
 #[derive(Debug, Clone, Copy)]
 pub struct QuadLayout {
     pub layers: usize,
@@ -123,6 +131,10 @@ impl QuadLayout {
     /// Cumulative heat E_i of layer i (0-based) [J].
     pub fn heat(&self, i: usize) -> usize {
         i
+    }
+    /// Displacement q_i of layer i (0-based) [m].
+    pub fn position(&self, i: usize) -> usize {
+        self.layers + i
     }
     pub const DRUM: usize = 0;
     pub const CARCASS: usize = 1;
@@ -136,11 +148,11 @@ impl QuadLayout {
     pub const TIRE_POSITION: usize = 7;
     /// Index of a budget integral.
     pub fn budget(&self, k: usize) -> usize {
-        self.layers + k
+        2 * self.layers + k
     }
     /// Length of the quadrature vector.
     pub fn len(&self) -> usize {
-        self.layers + 8
+        2 * self.layers + 8
     }
     pub fn is_empty(&self) -> bool {
         false
@@ -295,26 +307,22 @@ impl Model {
         self.n
     }
 
-    /// State dimension 2N + 2.
+    /// State dimension N + 2.
     pub fn dim(&self) -> usize {
-        2 * self.n + 2
+        self.n + 2
     }
 
-    /// Index of q_i (0-based layer i).
-    pub fn iq(&self, i: usize) -> usize {
-        i
-    }
     /// Index of the deflection d.
     pub fn id(&self) -> usize {
-        self.n
+        0
     }
     /// Index of v_i (0-based layer i).
     pub fn iv(&self, i: usize) -> usize {
-        self.n + 1 + i
+        1 + i
     }
     /// Index of v_b.
     pub fn ivb(&self) -> usize {
-        2 * self.n + 1
+        self.n + 1
     }
 
     /// Quadrature layout.
@@ -423,7 +431,6 @@ impl Model {
         let n = self.n;
         let (iv0, ivb, id) = (self.iv(0), self.ivb(), self.id());
         for i in 0..n {
-            dydt[i] = y[iv0 + i];
             dydt[iv0 + i] = 0.0;
         }
         dydt[id] = y[ivb] - inp.tire_speed;
@@ -462,9 +469,6 @@ impl Model {
         jac.iter_mut().for_each(|x| *x = 0.0);
         let (iv0, ivb, id) = (self.iv(0), self.ivb(), self.id());
         let at = |r: usize, c: usize| r * dim + c;
-        for i in 0..n {
-            jac[at(i, iv0 + i)] = 1.0;
-        }
         jac[at(id, ivb)] = 1.0;
         let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
         let c = self.params.layer_damping.coefficient;
@@ -547,10 +551,14 @@ impl Model {
         };
     }
 
-    /// Integrands of the quadrature vector (see [`QuadLayout`]) from an observation.
-    pub fn integrands(&self, obs: &Observation, g: &mut [f64]) {
+    /// Integrands of the quadrature vector (see [`QuadLayout`]) at state `y`
+    /// with its observation `obs`.
+    pub fn integrands(&self, y: &[f64], obs: &Observation, g: &mut [f64]) {
         let q = self.quad_layout();
         g[..self.n].copy_from_slice(&obs.heat);
+        for i in 0..self.n {
+            g[q.position(i)] = y[self.iv(i)];
+        }
         let p = &obs.power;
         g[q.budget(QuadLayout::DRUM)] = p.drum;
         g[q.budget(QuadLayout::CARCASS)] = p.carcass;

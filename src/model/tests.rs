@@ -57,7 +57,6 @@ fn state(m: &Model, seeds: &[f64]) -> Vec<f64> {
     let mut y = m.initial_state();
     let n = m.layers();
     for i in 0..n {
-        y[m.iq(i)] = 10.0 * seeds[i % seeds.len()];
         y[m.iv(i)] = 13.3 + 2.0 * seeds[(i + 1) % seeds.len()];
     }
     y[m.id()] = 3e-4 * seeds[0];

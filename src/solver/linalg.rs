@@ -1,7 +1,7 @@
 //! Small dense linear algebra for the implicit integrator: LU with partial
 //! pivoting on a row-major matrix, and a spectral-radius estimate.
 //!
-//! Hand-written because the systems are tiny (2N + 2 = 20 unknowns in the
+//! Hand-written because the systems are tiny (N + 2 = 11 unknowns in the
 //! reference run): a general linear-algebra crate would add allocation and
 //! dispatch per call for no gain, and this loop is the inner kernel of every
 //! implicit step.

@@ -10,7 +10,7 @@
 //! ```
 //!
 //! with `y_{n+1} = y + Σ a_6j k_j + k_6` and the error estimate `k_6`. Why a
-//! hand-written Rosenbrock method: the Jacobian is small and dense (20 × 20 in
+//! hand-written Rosenbrock method: the Jacobian is small and dense (11 × 11 in
 //! the reference run), so one LU and six back-substitutions per step cost less
 //! than a Newton iteration of an implicit Runge–Kutta or BDF code, there is no
 //! convergence failure to handle in the stiff stick phase, and L-stability
