@@ -12,6 +12,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod claims;
+pub mod measure;
 pub mod model;
 pub mod output;
 pub mod run;

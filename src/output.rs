@@ -59,11 +59,14 @@ pub fn csv_header(n: usize) -> Vec<String> {
     h
 }
 
-/// The time series as CSV text.
-pub fn timeseries_csv(rec: &Recorder) -> String {
+/// The time series as CSV text; `measured` adds a `mu_x_measured` column.
+pub fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
     let n = rec.v.len();
     let mut s = String::with_capacity(rec.len() * (40 + 5 * n) * 12);
     s.push_str(&csv_header(n).join(","));
+    if measured.is_some() {
+        s.push_str(",mu_x_measured");
+    }
     s.push('\n');
     let mut fmt = ryu::Buffer::new();
     let mut row: Vec<f64> = Vec::with_capacity(16 + 4 * n);
@@ -91,6 +94,9 @@ pub fn timeseries_csv(rec: &Recorder) -> String {
             rec.deflection[k],
         ]);
         row.extend((0..n).map(|i| rec.q[i][k]));
+        if let Some(m) = measured {
+            row.push(m[k]);
+        }
         for (j, v) in row.iter().enumerate() {
             if j > 0 {
                 s.push(',');
@@ -139,6 +145,44 @@ pub struct Summary {
     pub samples: usize,
     /// The paper's claims C1–C4 on this run.
     pub claims: Vec<ClaimCheck>,
+    /// Model against measurement, when a measurement drove the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measurement: Option<Comparison>,
+}
+
+/// Model force coefficient F_T/F_n against the measured μ_x = F_x/F_z.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Comparison {
+    pub file: String,
+    pub synthetic: bool,
+    pub cutoff_hz: Option<f64>,
+    /// RMS of (F_T/F_n − μ_x) over the output samples [-].
+    pub rms_difference: f64,
+    /// Largest |F_T/F_n − μ_x| [-].
+    pub max_abs_difference: f64,
+    /// Peak of the measured μ_x over the samples [-].
+    pub measured_peak: f64,
+}
+
+impl Comparison {
+    pub fn new(
+        file: &str,
+        synthetic: bool,
+        cutoff_hz: Option<f64>,
+        model: &[f64],
+        measured: &[f64],
+    ) -> Self {
+        let n = model.len().max(1) as f64;
+        let d: Vec<f64> = model.iter().zip(measured).map(|(a, b)| a - b).collect();
+        Comparison {
+            file: file.to_string(),
+            synthetic,
+            cutoff_hz,
+            rms_difference: (d.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
+            max_abs_difference: d.iter().fold(0.0, |a, x| a.max(x.abs())),
+            measured_peak: measured.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
 }
 
 impl Summary {
@@ -168,15 +212,24 @@ impl Summary {
             solve_wall_s: res.solve_wall_s,
             samples: res.samples,
             claims,
+            measurement: None,
         }
     }
 }
 
 /// Writes `timeseries.csv` and `summary.json` into `dir` (created if missing).
-pub fn write_results(dir: &Path, rec: &Recorder, summary: &Summary) -> std::io::Result<()> {
+pub fn write_results(
+    dir: &Path,
+    rec: &Recorder,
+    measured: Option<&[f64]>,
+    summary: &Summary,
+) -> std::io::Result<()> {
     fs::create_dir_all(dir)?;
     let json = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)?;
-    write_atomic(&dir.join("timeseries.csv"), timeseries_csv(rec).as_bytes())?;
+    write_atomic(
+        &dir.join("timeseries.csv"),
+        timeseries_csv(rec, measured).as_bytes(),
+    )?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     Ok(())
 }

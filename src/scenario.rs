@@ -27,6 +27,42 @@ pub struct Scenario {
     pub friction: FrictionParams,
     pub drive: DriveParams,
     pub initial: InitialParams,
+    /// A measurement that drives the run (replaces the drive signals).
+    pub measurement: Option<MeasurementSource>,
+}
+
+/// `[measurement]`: a drum-test CSV whose V_dr(t), V_T(t), F_z(t) and
+/// R_dyn(t) drive the model (monotone cubic between samples); the run then
+/// lasts as long as the measurement, and the output carries its μ_x.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MeasurementSource {
+    /// CSV file; relative paths are relative to the scenario file.
+    pub file: String,
+    /// Channel → column name (see `slushsim measure analyze --help`).
+    #[serde(default)]
+    pub columns: std::collections::BTreeMap<String, String>,
+    /// Channel → unit.
+    #[serde(default)]
+    pub units: std::collections::BTreeMap<String, String>,
+    /// R_dyn [m] when the file has no R_dyn column (default: 0.30).
+    #[serde(default)]
+    pub dynamic_radius: Option<f64>,
+    /// Zero-phase low-pass cut-off [Hz] applied to the channels before they drive the model.
+    #[serde(default)]
+    pub cutoff_hz: Option<f64>,
+}
+
+impl MeasurementSource {
+    /// Import options for this source with the scenario's drum radius.
+    pub fn import_options(&self, drum_radius: f64) -> crate::measure::csv::ImportOptions {
+        crate::measure::csv::ImportOptions {
+            columns: self.columns.clone(),
+            units: self.units.clone(),
+            dynamic_radius: self.dynamic_radius.unwrap_or(0.30),
+            drum_radius,
+        }
+    }
 }
 
 /// Why a scenario could not be used.
@@ -75,6 +111,19 @@ impl Scenario {
         self.run.validate().map_err(invalid)?;
         self.solver.validate().map_err(invalid)?;
         Model::new(self.model_params(), self.run.duration).map_err(invalid)
+    }
+
+    /// A copy whose drive signals and duration come from a measurement.
+    pub fn with_measured_drive(
+        &self,
+        m: &crate::measure::Measurement,
+        filtered: Option<&crate::measure::Derived>,
+    ) -> Scenario {
+        let (drive, duration) = m.drive(&self.drive, filtered);
+        let mut s = self.clone();
+        s.drive = drive;
+        s.run.duration = duration;
+        s
     }
 
     /// The scenario as TOML (for summary.json's record of what was run).
@@ -156,6 +205,13 @@ slip = { kind = "ramp", from = 0.0, to = 0.30 }                   # S_x [-]; V_T
 wheel_load = { kind = "constant", value = 4000.0 }                # F_z [N]
 # sub_block_load = { kind = "constant", value = 20.9 }            # F_n [N], instead of wheel_load
 dynamic_radius = { kind = "constant", value = 0.30 }              # R_dyn [m]
+
+# [measurement]            # drive the model with a drum-test CSV instead of the signals above
+# file = "drum-test.csv"   # relative to this file
+# columns = { t = "time", F_z = "Fz" }  # channel = column name, where they differ
+# units = { t = "ms", F_z = "kN" }      # channel = unit, where not SI
+# dynamic_radius = 0.30    # R_dyn [m] if the file has no R_dyn column
+# cutoff_hz = 20.0         # zero-phase low-pass of the channels [Hz]
 
 [initial]
 # layer_velocity = 13.333  # every layer [m/s] (default: V_dr(0))

@@ -1,0 +1,364 @@
+//! Least-squares fit of the longitudinal Magic Formula (Pacejka)
+//!
+//! ```text
+//! μ_x(S) = D·sin(C·atan(B·x − E·(B·x − atan(B·x)))) + S_v,   x = S + S_h
+//! ```
+//!
+//! to measured `(S_x, μ_x)` points, by Levenberg–Marquardt with the analytic
+//! Jacobian. Hand-written: four to six parameters and one residual per sample
+//! make the normal equations a 6 × 6 solve; a general optimisation crate would
+//! bring a linear-algebra stack for that. Standard errors come from the
+//! covariance `s²·(JᵀJ)⁻¹` at the optimum, `s² = SSR/(n − p)`.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::solver::linalg::{lu_factor, lu_solve};
+
+/// Magic Formula coefficients.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct MagicFormula {
+    /// Stiffness factor B [-].
+    pub b: f64,
+    /// Shape factor C [-].
+    pub c: f64,
+    /// Peak value D [-].
+    pub d: f64,
+    /// Curvature factor E [-].
+    pub e: f64,
+    /// Horizontal shift S_h [-].
+    pub sh: f64,
+    /// Vertical shift S_v [-].
+    pub sv: f64,
+}
+
+impl MagicFormula {
+    /// μ_x at slip `s`.
+    pub fn eval(&self, s: f64) -> f64 {
+        let bx = self.b * (s + self.sh);
+        self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
+    }
+
+    /// Value and gradient in (B, C, D, E, S_h, S_v).
+    fn grad(&self, s: f64) -> (f64, [f64; 6]) {
+        let x = s + self.sh;
+        let bx = self.b * x;
+        let at = bx.atan();
+        let phi = bx - self.e * (bx - at);
+        let ap = phi.atan();
+        let arg = self.c * ap;
+        let (sn, cs) = arg.sin_cos();
+        let val = self.d * sn + self.sv;
+        let dphi_dbx = 1.0 - self.e * (1.0 - 1.0 / (1.0 + bx * bx));
+        let dap = 1.0 / (1.0 + phi * phi);
+        let common = self.d * cs * self.c * dap * dphi_dbx;
+        (
+            val,
+            [
+                common * x,
+                self.d * cs * ap,
+                sn,
+                self.d * cs * self.c * dap * (-(bx - at)),
+                common * self.b,
+                1.0,
+            ],
+        )
+    }
+}
+
+/// A fit with its uncertainty.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct FitResult {
+    pub coefficients: MagicFormula,
+    /// Standard errors of (B, C, D, E, S_h, S_v); 0 for parameters held fixed.
+    pub standard_errors: MagicFormula,
+    /// Root-mean-square residual [-].
+    pub rms: f64,
+    /// Number of points fitted.
+    pub points: usize,
+    /// Levenberg–Marquardt iterations.
+    pub iterations: usize,
+    /// Whether the shifts were fitted.
+    pub shifts: bool,
+}
+
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum FitError {
+    #[error("the fit needs at least {need} finite (slip, force coefficient) points, got {got}")]
+    TooFewPoints { need: usize, got: usize },
+    #[error("the fit did not converge in {0} iterations")]
+    NoConvergence(usize),
+    #[error("the fit is degenerate (the points do not determine the coefficients)")]
+    Singular,
+}
+
+fn ssr(mf: &MagicFormula, s: &[f64], mu: &[f64]) -> f64 {
+    s.iter()
+        .zip(mu)
+        .map(|(&a, &m)| (mf.eval(a) - m).powi(2))
+        .sum()
+}
+
+fn initial_guess(s: &[f64], mu: &[f64]) -> MagicFormula {
+    let (mut ip, mut dmax) = (0, 0.0f64);
+    for (i, m) in mu.iter().enumerate() {
+        if m.abs() > dmax.abs() {
+            dmax = *m;
+            ip = i;
+        }
+    }
+    let s_peak = s[ip].abs().max(1e-3);
+    let c = 1.6;
+    // peak of sin(C atan(Bx)) at Bx = tan(π/(2C)) when E = 0
+    let b = (std::f64::consts::PI / (2.0 * c)).tan() / s_peak;
+    MagicFormula {
+        b,
+        c,
+        d: dmax,
+        e: 0.0,
+        sh: 0.0,
+        sv: 0.0,
+    }
+}
+
+/// Fits the Magic Formula to `(s, mu)`; with `shifts` also S_h and S_v.
+pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResult, FitError> {
+    let pts: Vec<(f64, f64)> = s
+        .iter()
+        .zip(mu)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(a, b)| (*a, *b))
+        .collect();
+    let p = if shifts { 6 } else { 4 };
+    if pts.len() < p + 2 {
+        return Err(FitError::TooFewPoints {
+            need: p + 2,
+            got: pts.len(),
+        });
+    }
+    let (s, mu): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
+    let mut mf = initial_guess(&s, &mu);
+    let mut cost = ssr(&mf, &s, &mu);
+    let mut lambda = 1e-3;
+    let max_iter = 500;
+    let mut iterations = 0;
+    let mut jtj = vec![0.0; p * p];
+    let mut jtr = vec![0.0; p];
+    let mut converged = false;
+    while iterations < max_iter {
+        iterations += 1;
+        jtj.iter_mut().for_each(|x| *x = 0.0);
+        jtr.iter_mut().for_each(|x| *x = 0.0);
+        for (&si, &mi) in s.iter().zip(&mu) {
+            let (v, g) = mf.grad(si);
+            let r = mi - v;
+            for a in 0..p {
+                jtr[a] += g[a] * r;
+                for b in 0..p {
+                    jtj[a * p + b] += g[a] * g[b];
+                }
+            }
+        }
+        let mut improved = false;
+        for _ in 0..30 {
+            let mut m = jtj.clone();
+            for a in 0..p {
+                m[a * p + a] += lambda * jtj[a * p + a].max(1e-12);
+            }
+            let mut piv = vec![0; p];
+            if lu_factor(&mut m, p, &mut piv).is_err() {
+                lambda *= 10.0;
+                continue;
+            }
+            let mut step = jtr.clone();
+            lu_solve(&m, p, &piv, &mut step);
+            let mut trial = mf;
+            trial.b += step[0];
+            trial.c += step[1];
+            trial.d += step[2];
+            trial.e += step[3];
+            if shifts {
+                trial.sh += step[4];
+                trial.sv += step[5];
+            }
+            let c_new = ssr(&trial, &s, &mu);
+            if c_new.is_finite() && c_new < cost {
+                let rel = (cost - c_new) / cost.max(1e-300);
+                mf = trial;
+                cost = c_new;
+                lambda = (lambda / 10.0).max(1e-12);
+                improved = true;
+                if rel < 1e-12 {
+                    converged = true;
+                }
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved || converged {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return Err(FitError::NoConvergence(max_iter));
+    }
+    // covariance at the optimum
+    jtj.iter_mut().for_each(|x| *x = 0.0);
+    for &si in &s {
+        let (_, g) = mf.grad(si);
+        for a in 0..p {
+            for b in 0..p {
+                jtj[a * p + b] += g[a] * g[b];
+            }
+        }
+    }
+    let n = s.len();
+    let s2 = cost / (n - p) as f64;
+    let mut piv = vec![0; p];
+    let mut lu = jtj.clone();
+    lu_factor(&mut lu, p, &mut piv).map_err(|_| FitError::Singular)?;
+    let mut se = [0.0; 6];
+    for a in 0..p {
+        let mut col = vec![0.0; p];
+        col[a] = 1.0;
+        lu_solve(&lu, p, &piv, &mut col);
+        se[a] = (s2 * col[a]).max(0.0).sqrt();
+    }
+    Ok(FitResult {
+        coefficients: mf,
+        standard_errors: MagicFormula {
+            b: se[0],
+            c: se[1],
+            d: se[2],
+            e: se[3],
+            sh: se[4],
+            sv: se[5],
+        },
+        rms: (cost / n as f64).sqrt(),
+        points: n,
+        iterations,
+        shifts,
+    })
+}
+
+/// The fit as a `[LONGITUDINAL_COEFFICIENTS]` block of a Magic Formula
+/// tire property file (pure longitudinal slip, nominal load: every load,
+/// camber and pressure dependence coefficient is 0, so
+/// `C_x = PCX1`, `D_x/F_z = PDX1`, `E_x = PEX1`, `K_x/F_z = PKX1 = B·C·D`,
+/// `S_Hx = PHX1`, `S_Vx/F_z = PVX1`).
+pub fn tir_block(fit: &FitResult, fz_nominal: f64) -> String {
+    let m = &fit.coefficients;
+    let se = &fit.standard_errors;
+    let mut s = String::new();
+    s.push_str("$---------------------------------------------------longitudinal\n");
+    s.push_str("$ fitted by slushsim measure fit: pure longitudinal slip at nominal load\n");
+    s.push_str(&format!(
+        "$ FNOMIN = {fz_nominal:.1} N; points = {}, RMS = {:.5}\n",
+        fit.points, fit.rms
+    ));
+    s.push_str("[LONGITUDINAL_COEFFICIENTS]\n");
+    let line = |name: &str, v: f64, e: f64, what: &str| {
+        format!("{name:<8}= {v:<14.6e} $ {what} (std. error {e:.3e})\n")
+    };
+    s.push_str(&line("PCX1", m.c, se.c, "shape factor C"));
+    s.push_str(&line("PDX1", m.d, se.d, "peak friction D = mu_x,max"));
+    s.push_str("PDX2    = 0.0            $ variation of friction with load\n");
+    s.push_str(&line("PEX1", m.e, se.e, "curvature factor E"));
+    s.push_str("PEX2    = 0.0            $ variation of curvature with load\n");
+    let k = m.b * m.c * m.d;
+    let ke = k * ((se.b / m.b).powi(2) + (se.c / m.c).powi(2) + (se.d / m.d).powi(2)).sqrt();
+    s.push_str(&line("PKX1", k, ke, "slip stiffness K_x/F_z = B*C*D"));
+    s.push_str("PKX2    = 0.0            $ variation of slip stiffness with load\n");
+    s.push_str("PKX3    = 0.0            $ exponent of slip stiffness with load\n");
+    s.push_str(&line("PHX1", m.sh, se.sh, "horizontal shift S_h"));
+    s.push_str(&line("PVX1", m.sv, se.sv, "vertical shift S_v/F_z"));
+    s.push_str(&format!(
+        "$ B (stiffness factor) = {:.6e} (std. error {:.3e})\n",
+        m.b, se.b
+    ));
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gradient_matches_finite_differences() {
+        let mf = MagicFormula {
+            b: 12.0,
+            c: 1.6,
+            d: 0.3,
+            e: -0.4,
+            sh: 0.01,
+            sv: 0.005,
+        };
+        for s in [0.02, 0.1, 0.27] {
+            let (_, g) = mf.grad(s);
+            let h = 1e-7;
+            let mut params = [mf.b, mf.c, mf.d, mf.e, mf.sh, mf.sv];
+            for k in 0..6 {
+                let orig = params[k];
+                params[k] = orig + h;
+                let up = MagicFormula {
+                    b: params[0],
+                    c: params[1],
+                    d: params[2],
+                    e: params[3],
+                    sh: params[4],
+                    sv: params[5],
+                }
+                .eval(s);
+                params[k] = orig - h;
+                let dn = MagicFormula {
+                    b: params[0],
+                    c: params[1],
+                    d: params[2],
+                    e: params[3],
+                    sh: params[4],
+                    sv: params[5],
+                }
+                .eval(s);
+                params[k] = orig;
+                assert!(
+                    ((up - dn) / (2.0 * h) - g[k]).abs() < 1e-6,
+                    "param {k} at s = {s}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn recovers_exact_coefficients_from_clean_points() {
+        let truth = MagicFormula {
+            b: 14.0,
+            c: 1.65,
+            d: 0.30,
+            e: -0.2,
+            sh: 0.0,
+            sv: 0.0,
+        };
+        let s: Vec<f64> = (0..300).map(|i| i as f64 * 0.001).collect();
+        let mu: Vec<f64> = s.iter().map(|&x| truth.eval(x)).collect();
+        let f = fit_magic_formula(&s, &mu, false).unwrap();
+        let c = f.coefficients;
+        assert!(
+            (c.b - 14.0).abs() < 1e-5 && (c.c - 1.65).abs() < 1e-6,
+            "{c:?}"
+        );
+        assert!(
+            (c.d - 0.30).abs() < 1e-7 && (c.e + 0.2).abs() < 1e-5,
+            "{c:?}"
+        );
+        assert!(f.rms < 1e-9);
+    }
+
+    #[test]
+    fn too_few_points_is_an_error() {
+        assert_eq!(
+            fit_magic_formula(&[0.1, 0.2], &[0.2, 0.3], false).unwrap_err(),
+            FitError::TooFewPoints { need: 6, got: 2 }
+        );
+    }
+}

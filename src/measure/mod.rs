@@ -1,0 +1,297 @@
+//! Drum-test measurements (MODEL.md sections 7 and 10): the measured channels,
+//! the derived quantities, optional zero-phase filtering, summary figures,
+//! the Magic Formula fit of μ_x(S_x), a synthetic reference test, and the
+//! drive signals that let the model run on a measurement.
+//!
+//! Derived, for every sample:
+//!
+//! ```text
+//! V_dr = ω_dr·R_drum      V_T = ω_T·R_dyn      S_x = (V_T − V_dr)/V_dr
+//! μ_x = F_x/F_z           F_n = F_z·A/A_print
+//! ```
+//!
+//! Parsing of CSV text lives in [`csv`]; this module only computes.
+
+pub mod csv;
+pub mod filter;
+pub mod fit;
+pub mod synth;
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::{DriveParams, Signal, SignalSpec};
+
+/// Measured channels in SI units, time strictly increasing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    /// Where it came from (file name).
+    pub source: String,
+    /// Whether the file declares itself synthetic.
+    pub synthetic: bool,
+    /// Time [s].
+    pub t: Vec<f64>,
+    /// Wheel load F_z [N].
+    pub wheel_load: Vec<f64>,
+    /// Longitudinal force F_x [N].
+    pub longitudinal_force: Vec<f64>,
+    /// Tire speed V_T [m/s] (ω_T·R_dyn, or measured directly).
+    pub tire_speed: Vec<f64>,
+    /// Drum speed V_dr [m/s] (ω_dr·R_drum, or measured directly).
+    pub drum_speed: Vec<f64>,
+    /// Dynamic radius R_dyn [m].
+    pub dynamic_radius: Vec<f64>,
+    /// Where the sampling has gaps (reported, never filled in).
+    pub gaps: Vec<Gap>,
+}
+
+/// A step in time larger than 1.5 × the median step.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct Gap {
+    /// File line of the sample after the gap.
+    pub line: u64,
+    /// Time before and after [s].
+    pub from: f64,
+    pub to: f64,
+}
+
+/// Median time step [s].
+pub fn median_step(t: &[f64]) -> f64 {
+    let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    if d.is_empty() {
+        return f64::NAN;
+    }
+    d.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
+    d[d.len() / 2]
+}
+
+/// Gaps of `t` (with the file line of each sample in `lines`).
+pub fn find_gaps(t: &[f64], lines: &[u64]) -> Vec<Gap> {
+    let m = median_step(t);
+    t.windows(2)
+        .enumerate()
+        .filter(|(_, w)| w[1] - w[0] > 1.5 * m)
+        .map(|(k, w)| Gap {
+            line: lines[k + 1],
+            from: w[0],
+            to: w[1],
+        })
+        .collect()
+}
+
+/// Settings of the analysis.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct AnalysisOptions {
+    /// Low-pass cut-off [Hz]; `None`: no filtering.
+    pub cutoff_hz: Option<f64>,
+    /// Sub-block contact area A [m²].
+    pub contact_area: f64,
+    /// Tire print area A_print [m²].
+    pub print_area: f64,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        AnalysisOptions {
+            cutoff_hz: None,
+            contact_area: 1.0e-4,
+            print_area: 0.0191,
+        }
+    }
+}
+
+/// Derived series of one kind (raw or filtered).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Derived {
+    pub wheel_load: Vec<f64>,
+    pub longitudinal_force: Vec<f64>,
+    pub tire_speed: Vec<f64>,
+    pub drum_speed: Vec<f64>,
+    /// S_x [-].
+    pub slip: Vec<f64>,
+    /// μ_x [-].
+    pub force_coefficient: Vec<f64>,
+    /// F_n [N].
+    pub sub_block_load: Vec<f64>,
+}
+
+fn derive(fz: &[f64], fx: &[f64], vt: &[f64], vd: &[f64], o: &AnalysisOptions) -> Derived {
+    Derived {
+        wheel_load: fz.to_vec(),
+        longitudinal_force: fx.to_vec(),
+        tire_speed: vt.to_vec(),
+        drum_speed: vd.to_vec(),
+        slip: vt.iter().zip(vd).map(|(a, b)| (a - b) / b).collect(),
+        force_coefficient: fx.iter().zip(fz).map(|(a, b)| a / b).collect(),
+        sub_block_load: fz
+            .iter()
+            .map(|f| f * o.contact_area / o.print_area)
+            .collect(),
+    }
+}
+
+/// Summary figures of a test (`measurement.json`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct AnalysisSummary {
+    pub source: String,
+    pub synthetic: bool,
+    pub samples: usize,
+    /// t_last − t_first [s].
+    pub duration_s: f64,
+    /// Median sampling rate [Hz].
+    pub sample_rate_hz: f64,
+    /// Cut-off of the zero-phase filter [Hz], if used; the peak is then taken from the filtered series.
+    pub cutoff_hz: Option<f64>,
+    /// Largest μ_x [-].
+    pub peak_force_coefficient: f64,
+    /// Slip at the peak [-].
+    pub peak_slip: f64,
+    /// Time of the peak [s].
+    pub peak_time_s: f64,
+    pub wheel_load_mean_n: f64,
+    pub wheel_load_min_n: f64,
+    pub wheel_load_max_n: f64,
+    /// Mean drum speed [m/s] and [km/h].
+    pub drum_speed_mean_m_s: f64,
+    pub drum_speed_mean_km_h: f64,
+    pub gaps: Vec<Gap>,
+}
+
+/// A complete analysis.
+#[derive(Debug, Clone)]
+pub struct Analysis {
+    pub raw: Derived,
+    pub filtered: Option<Derived>,
+    pub summary: AnalysisSummary,
+}
+
+/// Why an analysis could not be made.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum AnalysisError {
+    #[error("filtering {channel}: {error}")]
+    Filter {
+        channel: &'static str,
+        error: filter::FilterError,
+    },
+}
+
+impl Measurement {
+    /// Derived quantities, filtered copies and summary.
+    pub fn analyze(&self, o: &AnalysisOptions) -> Result<Analysis, AnalysisError> {
+        let raw = derive(
+            &self.wheel_load,
+            &self.longitudinal_force,
+            &self.tire_speed,
+            &self.drum_speed,
+            o,
+        );
+        let dt = median_step(&self.t);
+        let fs = 1.0 / dt;
+        let filtered = match o.cutoff_hz {
+            None => None,
+            Some(fc) => {
+                let f = |channel: &'static str, x: &[f64]| {
+                    filter::lowpass_zero_phase(x, fs, fc)
+                        .map_err(|error| AnalysisError::Filter { channel, error })
+                };
+                Some(derive(
+                    &f("F_z", &self.wheel_load)?,
+                    &f("F_x", &self.longitudinal_force)?,
+                    &f("V_T", &self.tire_speed)?,
+                    &f("V_dr", &self.drum_speed)?,
+                    o,
+                ))
+            }
+        };
+        let src = filtered.as_ref().unwrap_or(&raw);
+        let mut p = 0;
+        for (k, m) in src.force_coefficient.iter().enumerate() {
+            if *m > src.force_coefficient[p] {
+                p = k;
+            }
+        }
+        let n = self.t.len();
+        let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+        let vd = mean(&self.drum_speed);
+        let summary = AnalysisSummary {
+            source: self.source.clone(),
+            synthetic: self.synthetic,
+            samples: n,
+            duration_s: self.t[n - 1] - self.t[0],
+            sample_rate_hz: fs,
+            cutoff_hz: o.cutoff_hz,
+            peak_force_coefficient: src.force_coefficient[p],
+            peak_slip: src.slip[p],
+            peak_time_s: self.t[p],
+            wheel_load_mean_n: mean(&self.wheel_load),
+            wheel_load_min_n: self
+                .wheel_load
+                .iter()
+                .cloned()
+                .fold(f64::INFINITY, f64::min),
+            wheel_load_max_n: self
+                .wheel_load
+                .iter()
+                .cloned()
+                .fold(f64::NEG_INFINITY, f64::max),
+            drum_speed_mean_m_s: vd,
+            drum_speed_mean_km_h: vd * 3.6,
+            gaps: self.gaps.clone(),
+        };
+        Ok(Analysis {
+            raw,
+            filtered,
+            summary,
+        })
+    }
+
+    /// Drive signals for the model: tables of V_dr, V_T, F_z and R_dyn with time
+    /// shifted so that the first sample is t = 0, and the run duration [s].
+    ///
+    /// With `filtered`, the channels of that analysis are used.
+    pub fn drive(&self, base: &DriveParams, filtered: Option<&Derived>) -> (DriveParams, f64) {
+        let t0 = self.t[0];
+        let t: Vec<f64> = self.t.iter().map(|x| x - t0).collect();
+        let (vd, vt, fz) = match filtered {
+            Some(d) => (
+                d.drum_speed.clone(),
+                d.tire_speed.clone(),
+                d.wheel_load.clone(),
+            ),
+            None => (
+                self.drum_speed.clone(),
+                self.tire_speed.clone(),
+                self.wheel_load.clone(),
+            ),
+        };
+        let table = |v: Vec<f64>| SignalSpec::Table {
+            t: t.clone(),
+            values: v,
+        };
+        let d = DriveParams {
+            drum_speed: table(vd),
+            slip: None,
+            tire_speed: Some(table(vt)),
+            wheel_load: Some(table(fz)),
+            sub_block_load: None,
+            dynamic_radius: table(self.dynamic_radius.clone()),
+            drum_radius: base.drum_radius,
+        };
+        (d, t[t.len() - 1])
+    }
+
+    /// Measured μ_x as a signal of model time (first sample at t = 0).
+    pub fn force_coefficient_signal(&self, filtered: Option<&Derived>) -> Signal {
+        let t0 = self.t[0];
+        let t: Vec<f64> = self.t.iter().map(|x| x - t0).collect();
+        let mu = match filtered {
+            Some(d) => d.force_coefficient.clone(),
+            None => self
+                .longitudinal_force
+                .iter()
+                .zip(&self.wheel_load)
+                .map(|(a, b)| a / b)
+                .collect(),
+        };
+        Signal::table(t, mu).expect("validated on import")
+    }
+}
