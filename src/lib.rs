@@ -12,9 +12,11 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod claims;
+pub mod figures;
 pub mod measure;
 pub mod model;
 pub mod output;
+pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod solver;

@@ -9,12 +9,13 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
+use slushsim::figures::{Columns, PlotOptions, Results, render_all};
 use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
 use slushsim::measure::fit::{fit_magic_formula, tir_block};
 use slushsim::measure::synth::{SynthOptions, generate};
 use slushsim::measure::{AnalysisOptions, Measurement};
 use slushsim::model::Model;
-use slushsim::output::{Comparison, Summary, write_atomic, write_results};
+use slushsim::output::{Comparison, Summary, timeseries_csv, write_atomic, write_results};
 use slushsim::run::{Observer, Recorder, Sample, run};
 use slushsim::scenario::{MeasurementSource, REFERENCE_TOML, Scenario};
 use slushsim::solver::Method;
@@ -39,6 +40,20 @@ enum Command {
         /// Write it to this file instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Redraw the figures of a results directory into DIR/figures.
+    Plot {
+        /// Results directory (timeseries.csv and summary.json).
+        dir: PathBuf,
+        #[command(flatten)]
+        plot: PlotArgs,
+    },
+    /// Write DIR/report.html: figures, scenario, summary, solver statistics, energy budget, claims C1–C4.
+    Report {
+        /// Results directory (timeseries.csv and summary.json).
+        dir: PathBuf,
+        #[command(flatten)]
+        plot: PlotArgs,
     },
     /// Drum-test measurements: analyze, fit a Magic Formula, make a synthetic test.
     #[command(subcommand)]
@@ -85,6 +100,63 @@ enum MeasureCommand {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+}
+
+/// Which layers and instants the figures show.
+#[derive(clap::Args, Clone, Default)]
+struct PlotArgs {
+    /// Layers of the velocity figure, comma-separated, 1-based [default: N-1,N].
+    #[arg(long, value_delimiter = ',')]
+    layers: Option<Vec<usize>>,
+    /// Layers of the heat-flow figure [default: N-1,N/2].
+    #[arg(long, value_delimiter = ',')]
+    heat_layers: Option<Vec<usize>>,
+    /// Instants of the velocity profile [s] [default: 0.1 t_end, peak, 0.75 t_end, t_end].
+    #[arg(long, value_delimiter = ',')]
+    instants: Option<Vec<f64>>,
+}
+
+impl PlotArgs {
+    fn options(&self) -> PlotOptions {
+        PlotOptions {
+            velocity_layers: self.layers.clone(),
+            heat_layers: self.heat_layers.clone(),
+            instants: self.instants.clone(),
+        }
+    }
+}
+
+fn load_results(dir: &Path) -> Result<Results> {
+    let csv_path = dir.join("timeseries.csv");
+    let json_path = dir.join("summary.json");
+    let csv = std::fs::read_to_string(&csv_path)
+        .with_context(|| format!("cannot read {}", csv_path.display()))?;
+    let json = std::fs::read_to_string(&json_path)
+        .with_context(|| format!("cannot read {}", json_path.display()))?;
+    let summary: Summary = serde_json::from_str(&json)
+        .with_context(|| format!("{} is not a slushsim summary", json_path.display()))?;
+    let columns =
+        Columns::parse(&csv, &csv_path.display().to_string()).map_err(anyhow::Error::msg)?;
+    Ok(Results { columns, summary })
+}
+
+fn write_figures(dir: &Path, r: &Results, o: &PlotOptions) -> Result<usize> {
+    let figs = render_all(r, o).map_err(anyhow::Error::msg)?;
+    let fdir = dir.join("figures");
+    std::fs::create_dir_all(&fdir).with_context(|| format!("cannot create {}", fdir.display()))?;
+    for f in &figs {
+        write_atomic(&fdir.join(format!("{}.png", f.name)), &f.png)?;
+        write_atomic(&fdir.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
+    }
+    Ok(figs.len())
+}
+
+fn write_report(dir: &Path, r: &Results, o: &PlotOptions) -> Result<PathBuf> {
+    let figs = render_all(r, o).map_err(anyhow::Error::msg)?;
+    let path = dir.join("report.html");
+    write_atomic(&path, slushsim::report::html(r, &figs).as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path)
 }
 
 /// How to read a measurement CSV.
@@ -170,17 +242,31 @@ struct RunArgs {
     drive: Option<PathBuf>,
     #[command(flatten)]
     import: ImportArgs,
-    /// Print nothing but errors.
+    /// Print nothing but errors (and no progress bar).
     #[arg(long, short)]
     quiet: bool,
+    /// Do not draw DIR/figures.
+    #[arg(long)]
+    no_figures: bool,
+    #[command(flatten)]
+    plot: PlotArgs,
 }
 
-/// Records samples and shows progress on a terminal.
+/// Records samples and shows a progress bar on a terminal for runs that
+/// take more than a moment.
 struct Progress {
     rec: Recorder,
     show: bool,
     started: Instant,
-    last: Instant,
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress {
+    fn finish(&mut self) {
+        if let Some(b) = self.bar.take() {
+            b.finish_and_clear();
+        }
+    }
 }
 
 impl Observer for Progress {
@@ -191,19 +277,25 @@ impl Observer for Progress {
         self.rec.on_sample(model, sample)
     }
     fn on_progress(&mut self, t: f64, t_end: f64) {
-        if self.show && self.last.elapsed().as_secs_f64() > 0.25 {
-            self.last = Instant::now();
-            let el = self.started.elapsed().as_secs_f64();
-            let frac = t / t_end;
-            let eta = if frac > 0.0 {
-                el * (1.0 - frac) / frac
-            } else {
-                0.0
-            };
-            eprint!(
-                "\r  t = {t:8.4} s of {t_end} s  ({:5.1} %)  elapsed {el:6.1} s  remaining ~{eta:6.1} s ",
-                100.0 * frac
+        if !self.show {
+            return;
+        }
+        if self.bar.is_none() && self.started.elapsed().as_secs_f64() > 0.5 {
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(1000),
+                indicatif::ProgressDrawTarget::stderr(),
             );
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "  {bar:40} {percent:>3}%  {msg}  elapsed {elapsed}, remaining ~{eta}",
+                )
+                .expect("valid template"),
+            );
+            self.bar = Some(b);
+        }
+        if let Some(b) = &self.bar {
+            b.set_position((1000.0 * t / t_end) as u64);
+            b.set_message(format!("t = {t:.4} of {t_end} s"));
         }
     }
 }
@@ -304,12 +396,10 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         rec: Recorder::default(),
         show,
         started: Instant::now(),
-        last: Instant::now(),
+        bar: None,
     };
     let res = run(&model, &run_sc.run, &run_sc.solver, &mut obs);
-    if show {
-        eprint!("\r{:100}\r", "");
-    }
+    obs.finish();
     let res = res.with_context(|| format!("run of {name} failed; no results were written"))?;
     let rec = obs.rec;
     let claims = slushsim::claims::check(&rec);
@@ -327,8 +417,22 @@ fn cmd_run(a: RunArgs) -> Result<()> {
             mu,
         ));
     }
-    write_results(&a.out, &rec, mu_measured.as_deref(), &summary)
+    let csv = timeseries_csv(&rec, mu_measured.as_deref());
+    write_results(&a.out, &csv, &summary)
         .with_context(|| format!("cannot write results into {}", a.out.display()))?;
+    let figures = if a.no_figures {
+        None
+    } else {
+        let r = Results {
+            columns: Columns::parse(&csv, "timeseries.csv").map_err(anyhow::Error::msg)?,
+            summary: summary.clone(),
+        };
+        Some(
+            write_figures(&a.out, &r, &a.plot.options()).with_context(|| {
+                format!("results are in {}, but the figures failed", a.out.display())
+            })?,
+        )
+    };
     if !a.quiet {
         let b = &summary.energy_budget;
         match &measured {
@@ -386,6 +490,12 @@ fn cmd_run(a: RunArgs) -> Result<()> {
             a.out.display(),
             res.samples
         );
+        if let Some(k) = figures {
+            println!(
+                "  drew {k} figures into {}/figures (PNG and SVG)",
+                a.out.display()
+            );
+        }
     }
     Ok(())
 }
@@ -533,6 +643,19 @@ fn main() -> ExitCode {
         Command::Scenario { out: Some(p) } => write_atomic(&p, REFERENCE_TOML.as_bytes())
             .with_context(|| format!("cannot write {}", p.display())),
         Command::Measure(c) => cmd_measure(c),
+        Command::Plot { dir, plot } => load_results(&dir).and_then(|r| {
+            let k = write_figures(&dir, &r, &plot.options())?;
+            println!(
+                "slushsim plot: drew {k} figures into {}/figures (PNG and SVG)",
+                dir.display()
+            );
+            Ok(())
+        }),
+        Command::Report { dir, plot } => load_results(&dir).and_then(|r| {
+            let p = write_report(&dir, &r, &plot.options())?;
+            println!("slushsim report: wrote {}", p.display());
+            Ok(())
+        }),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

@@ -56,8 +56,22 @@ pub fn csv_header(n: usize) -> Vec<String> {
         .map(String::from),
     );
     h.extend((1..=n).map(|i| format!("q_{i}")));
+    h.extend(BUDGET_COLUMNS.map(String::from));
     h
 }
+
+/// Cumulative budget integrals [J] (MODEL.md section 9), in [`crate::model::QuadLayout`]
+/// budget order, then the mechanical energy K + U [J].
+pub const BUDGET_COLUMNS: [&str; 8] = [
+    "W_drum",
+    "W_carcass",
+    "W_centrifugal",
+    "W_sub_block_damping",
+    "W_layer_damping",
+    "W_mass_change",
+    "W_gross",
+    "mechanical_energy",
+];
 
 /// The time series as CSV text; `measured` adds a `mu_x_measured` column.
 pub fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
@@ -94,6 +108,8 @@ pub fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
             rec.deflection[k],
         ]);
         row.extend((0..n).map(|i| rec.q[i][k]));
+        row.extend(&rec.budget[k][..7]);
+        row.push(rec.mechanical_energy[k]);
         if let Some(m) = measured {
             row.push(m[k]);
         }
@@ -217,19 +233,12 @@ impl Summary {
     }
 }
 
-/// Writes `timeseries.csv` and `summary.json` into `dir` (created if missing).
-pub fn write_results(
-    dir: &Path,
-    rec: &Recorder,
-    measured: Option<&[f64]>,
-    summary: &Summary,
-) -> std::io::Result<()> {
+/// Writes `timeseries.csv` (the text of [`timeseries_csv`]) and
+/// `summary.json` into `dir` (created if missing).
+pub fn write_results(dir: &Path, csv: &str, summary: &Summary) -> std::io::Result<()> {
     fs::create_dir_all(dir)?;
     let json = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)?;
-    write_atomic(
-        &dir.join("timeseries.csv"),
-        timeseries_csv(rec, measured).as_bytes(),
-    )?;
+    write_atomic(&dir.join("timeseries.csv"), csv.as_bytes())?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     Ok(())
 }

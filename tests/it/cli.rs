@@ -62,11 +62,17 @@ fn reference_run_writes_csv_and_summary() {
     assert_eq!(summary["scenario"]["column"]["layers"], 9);
     assert_eq!(summary["claims"].as_array().unwrap().len(), 4);
     // no temporary files are left behind
-    let names: Vec<String> = std::fs::read_dir(&out)
+    let mut names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(names.len(), 2, "{names:?}");
+    names.sort();
+    assert_eq!(names, ["figures", "summary.json", "timeseries.csv"]);
+    let partial = std::fs::read_dir(out.join("figures"))
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().contains("partial"))
+        .count();
+    assert_eq!(partial, 0);
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! Integration tests: one binary, a module per feature (STYLE.md).
 
 mod cli;
+mod figures;
 mod measure;
 mod physics;
 
