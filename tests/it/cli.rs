@@ -70,7 +70,13 @@ fn reference_run_writes_csv_and_summary() {
     assert_eq!(names, ["figures", "summary.json", "timeseries.csv"]);
     let partial = std::fs::read_dir(out.join("figures"))
         .unwrap()
-        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().contains("partial"))
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .contains("partial")
+        })
         .count();
     assert_eq!(partial, 0);
 }
