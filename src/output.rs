@@ -36,6 +36,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
+/// Appends one CSV row of numbers, each in the shortest form that reads back
+/// to the same f64 (ryu: several times faster than `core::fmt` on the 770 000
+/// numbers of a reference run).
+pub fn push_csv_row(s: &mut String, row: &[f64], fmt: &mut ryu::Buffer) {
+    for (j, v) in row.iter().enumerate() {
+        if j > 0 {
+            s.push(',');
+        }
+        s.push_str(fmt.format(*v));
+    }
+    s.push('\n');
+}
+
 /// Column names of `timeseries.csv` for N layers, with units (README.md).
 pub fn csv_header(n: usize) -> Vec<String> {
     let mut h = vec!["t".to_string()];
@@ -113,15 +126,7 @@ pub fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
         if let Some(m) = measured {
             row.push(m[k]);
         }
-        for (j, v) in row.iter().enumerate() {
-            if j > 0 {
-                s.push(',');
-            }
-            // shortest representation that reads back to the same f64 (ryu:
-            // several times faster than core::fmt on 770 000 numbers)
-            s.push_str(fmt.format(*v));
-        }
-        s.push('\n');
+        push_csv_row(&mut s, &row, &mut fmt);
     }
     s
 }

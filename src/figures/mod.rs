@@ -11,6 +11,7 @@ pub mod data;
 use std::sync::Once;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 pub use data::{Columns, Results};
@@ -149,6 +150,35 @@ fn err<E: std::fmt::Display>(e: E) -> String {
     format!("drawing failed: {e}")
 }
 
+/// The chart frame every line figure shares: caption, margins, labelled mesh.
+fn axes<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    xl: &str,
+    yl: &str,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>, String> {
+    let size = if title.chars().count() > 60 { 26 } else { 28 };
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", size))
+        .margin(18)
+        .x_label_area_size(62)
+        .y_label_area_size(100)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(xl)
+        .y_desc(yl)
+        .label_style(("sans-serif", 19))
+        .axis_desc_style(("sans-serif", 22))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
 /// Draws a line chart with legend (upper left) into `area`.
 fn line_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -169,24 +199,14 @@ fn line_chart_at<DB: DrawingBackend>(
     lines: &[Line],
     legend: SeriesLabelPosition,
 ) -> DrawResult {
-    let (x0, x1) = range(lines, 0, 0.0);
-    let (y0, y1) = range(lines, 1, 0.06);
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 28))
-        .margin(18)
-        .x_label_area_size(62)
-        .y_label_area_size(100)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(xl)
-        .y_desc(yl)
-        .label_style(("sans-serif", 19))
-        .axis_desc_style(("sans-serif", 22))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(err)?;
+    let mut chart = axes(
+        area,
+        title,
+        xl,
+        yl,
+        range(lines, 0, 0.0),
+        range(lines, 1, 0.06),
+    )?;
     for l in lines {
         let style = l.color.stroke_width(l.width);
         let c = l.color;
@@ -615,24 +635,14 @@ fn draw_with_scatter<DB: DrawingBackend>(
             markers: false,
         })
         .collect();
-    let (x0, x1) = range(&owned, 0, 0.0);
-    let (y0, y1) = range(&owned, 1, 0.06);
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 26))
-        .margin(18)
-        .x_label_area_size(62)
-        .y_label_area_size(100)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(xl)
-        .y_desc(yl)
-        .label_style(("sans-serif", 19))
-        .axis_desc_style(("sans-serif", 22))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(err)?;
+    let mut chart = axes(
+        area,
+        title,
+        xl,
+        yl,
+        range(&owned, 0, 0.0),
+        range(&owned, 1, 0.06),
+    )?;
     let c = scatter.color;
     chart
         .draw_series(

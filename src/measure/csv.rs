@@ -378,13 +378,7 @@ pub fn derived_csv(m: &Measurement, a: &Analysis) -> String {
                 f.sub_block_load[k],
             ]);
         }
-        for (j, v) in row.iter().enumerate() {
-            if j > 0 {
-                s.push(',');
-            }
-            s.push_str(buf.format(*v));
-        }
-        s.push('\n');
+        crate::output::push_csv_row(&mut s, &row, &mut buf);
     }
     s
 }

@@ -33,6 +33,23 @@ pub struct MagicFormula {
 }
 
 impl MagicFormula {
+    /// From (B, C, D, E, S_h, S_v).
+    pub fn from_params(p: [f64; 6]) -> Self {
+        MagicFormula {
+            b: p[0],
+            c: p[1],
+            d: p[2],
+            e: p[3],
+            sh: p[4],
+            sv: p[5],
+        }
+    }
+
+    /// (B, C, D, E, S_h, S_v).
+    pub fn params(&self) -> [f64; 6] {
+        [self.b, self.c, self.d, self.e, self.sh, self.sv]
+    }
+
     /// μ_x at slip `s`.
     pub fn eval(&self, s: f64) -> f64 {
         let bx = self.b * (s + self.sh);
@@ -172,15 +189,11 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
             }
             let mut step = jtr.clone();
             lu_solve(&m, p, &piv, &mut step);
-            let mut trial = mf;
-            trial.b += step[0];
-            trial.c += step[1];
-            trial.d += step[2];
-            trial.e += step[3];
-            if shifts {
-                trial.sh += step[4];
-                trial.sv += step[5];
+            let mut tp = mf.params();
+            for (a, d) in tp.iter_mut().zip(&step) {
+                *a += d;
             }
+            let trial = MagicFormula::from_params(tp);
             let c_new = ssr(&trial, &s, &mu);
             if c_new.is_finite() && c_new < cost {
                 let rel = (cost - c_new) / cost.max(1e-300);
@@ -227,14 +240,7 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
     }
     Ok(FitResult {
         coefficients: mf,
-        standard_errors: MagicFormula {
-            b: se[0],
-            c: se[1],
-            d: se[2],
-            e: se[3],
-            sh: se[4],
-            sv: se[5],
-        },
+        standard_errors: MagicFormula::from_params(se),
         rms: (cost / n as f64).sqrt(),
         points: n,
         iterations,
@@ -297,29 +303,13 @@ mod tests {
         for s in [0.02, 0.1, 0.27] {
             let (_, g) = mf.grad(s);
             let h = 1e-7;
-            let mut params = [mf.b, mf.c, mf.d, mf.e, mf.sh, mf.sv];
+            let mut params = mf.params();
             for k in 0..6 {
                 let orig = params[k];
                 params[k] = orig + h;
-                let up = MagicFormula {
-                    b: params[0],
-                    c: params[1],
-                    d: params[2],
-                    e: params[3],
-                    sh: params[4],
-                    sv: params[5],
-                }
-                .eval(s);
+                let up = MagicFormula::from_params(params).eval(s);
                 params[k] = orig - h;
-                let dn = MagicFormula {
-                    b: params[0],
-                    c: params[1],
-                    d: params[2],
-                    e: params[3],
-                    sh: params[4],
-                    sv: params[5],
-                }
-                .eval(s);
+                let dn = MagicFormula::from_params(params).eval(s);
                 params[k] = orig;
                 assert!(
                     ((up - dn) / (2.0 * h) - g[k]).abs() < 1e-6,

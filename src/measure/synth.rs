@@ -164,23 +164,15 @@ impl Synthetic {
         s.push_str("t,F_z,F_x,omega_T,omega_dr,R_dyn\n");
         let mut b = ryu::Buffer::new();
         for k in 0..m.t.len() {
-            for (j, v) in [
+            let row = [
                 m.t[k],
                 m.wheel_load[k],
                 m.longitudinal_force[k],
                 self.omega_tire[k],
                 self.omega_drum[k],
                 m.dynamic_radius[k],
-            ]
-            .iter()
-            .enumerate()
-            {
-                if j > 0 {
-                    s.push(',');
-                }
-                s.push_str(b.format(*v));
-            }
-            s.push('\n');
+            ];
+            crate::output::push_csv_row(&mut s, &row, &mut b);
         }
         s
     }
