@@ -70,6 +70,8 @@ pub fn csv_header(n: usize) -> Vec<String> {
     );
     h.extend((1..=n).map(|i| format!("q_{i}")));
     h.extend(BUDGET_COLUMNS.map(String::from));
+    h.extend((0..n).map(|j| format!("P_{j}")));
+    h.push("P_T".to_string());
     h
 }
 
@@ -123,6 +125,8 @@ pub fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
         row.extend((0..n).map(|i| rec.q[i][k]));
         row.extend(&rec.budget[k][..7]);
         row.push(rec.mechanical_energy[k]);
+        row.extend((0..n).map(|j| rec.interface_heat[j][k]));
+        row.push(rec.contact_heat[k]);
         if let Some(m) = measured {
             row.push(m[k]);
         }

@@ -363,6 +363,10 @@ pub struct Recorder {
     pub heat_flow: Vec<Vec<f64>>,
     /// Cumulative heat E_i [J].
     pub heat: Vec<Vec<f64>>,
+    /// Heat flow of each viscous interface P_j [W], j = 0..N−1.
+    pub interface_heat: Vec<Vec<f64>>,
+    /// Heat flow of the tire contact P_T [W].
+    pub contact_heat: Vec<f64>,
     pub height: Vec<f64>,
     pub density: Vec<f64>,
     pub energy_residual: Vec<f64>,
@@ -411,6 +415,8 @@ impl Observer for Recorder {
             force_coefficient: col(),
             heat_flow: (0..n).map(|_| col()).collect(),
             heat: (0..n).map(|_| col()).collect(),
+            interface_heat: (0..n).map(|_| col()).collect(),
+            contact_heat: col(),
             height: col(),
             density: col(),
             energy_residual: col(),
@@ -431,7 +437,9 @@ impl Observer for Recorder {
             self.q[i].push(s.quad[l.position(i)]);
             self.heat_flow[i].push(s.obs.heat[i]);
             self.heat[i].push(s.quad[l.heat(i)]);
+            self.interface_heat[i].push(s.obs.interface_heat[i]);
         }
+        self.contact_heat.push(s.obs.contact_heat);
         let inp = &s.obs.inputs;
         self.v_b.push(s.y[model.ivb()]);
         self.q_b.push(s.sub_block_position);

@@ -83,6 +83,8 @@ pub struct Observation {
     pub contact: Contact,
     /// Heat flow of each layer Q_i [W] (section 8).
     pub heat: Vec<f64>,
+    /// Heat dissipated at each viscous interface P_j [W] (j = 0: drum).
+    pub interface_heat: Vec<f64>,
     /// Tire contact heat P_T [W].
     pub contact_heat: f64,
     /// Budget powers [W], section 9.
@@ -505,6 +507,7 @@ impl Model {
         Observation {
             shear: vec![Shear::default(); self.n],
             heat: vec![0.0; self.n],
+            interface_heat: vec![0.0; self.n],
             ..Observation::default()
         }
     }
@@ -520,7 +523,8 @@ impl Model {
             let s = self.viscous.shear(dv, delta, inp.inertia_scale);
             obs.shear[j] = s;
             // P_j = F_j·γ̇_j·δ_j = F_j·Δv_j ≥ 0
-            obs.heat[j] = s.force * dv;
+            obs.interface_heat[j] = s.force * dv;
+            obs.heat[j] = obs.interface_heat[j];
             viscous_heat += obs.heat[j];
         }
         let (iv0, ivb, id) = (self.iv(0), self.ivb(), self.id());

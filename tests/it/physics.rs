@@ -128,6 +128,19 @@ fn energy_budget_closes_on_the_reference_run() {
     // frictional heat is the sum of the layers'
     let s: f64 = res.heat_per_layer.iter().sum();
     assert!((s - b.friction_heat).abs() < 1e-12 * s);
+    // every contact counted once: Q_i = P_{i-1}, Q_N = P_{N-1} + P_T, all >= 0
+    let n = rec.v.len();
+    for k in 0..rec.len() {
+        for i in 0..n - 1 {
+            assert_eq!(rec.heat_flow[i][k], rec.interface_heat[i][k]);
+            assert!(rec.interface_heat[i][k] >= 0.0);
+        }
+        let top = rec.interface_heat[n - 1][k] + rec.contact_heat[k];
+        assert!((rec.heat_flow[n - 1][k] - top).abs() <= 1e-12 * top.max(1e-300));
+        assert!(rec.contact_heat[k] >= 0.0);
+    }
+    // the contact's share integrates to the budget's contact heat
+    assert!(b.contact_heat > 0.5 * b.friction_heat && b.contact_heat < b.friction_heat);
 }
 
 #[test]
