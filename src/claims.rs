@@ -14,10 +14,23 @@ pub struct ClaimCheck {
     pub id: String,
     /// What the paper says, as a testable statement.
     pub statement: String,
-    /// Whether the run shows it.
+    /// Whether the run shows it (false when not applicable).
     pub pass: bool,
+    /// Whether the claim can be checked on this run (N >= 3 layers).
+    pub applicable: bool,
     /// The numbers behind the verdict.
     pub detail: String,
+}
+
+impl ClaimCheck {
+    /// `pass`, `FAIL` or `n/a`.
+    pub fn verdict(&self) -> &'static str {
+        match (self.applicable, self.pass) {
+            (false, _) => "n/a",
+            (true, true) => "pass",
+            (true, false) => "FAIL",
+        }
+    }
 }
 
 fn claim(id: &str, statement: &str, pass: bool, detail: String) -> ClaimCheck {
@@ -25,6 +38,7 @@ fn claim(id: &str, statement: &str, pass: bool, detail: String) -> ClaimCheck {
         id: id.into(),
         statement: statement.into(),
         pass,
+        applicable: true,
         detail,
     }
 }
@@ -35,12 +49,16 @@ pub fn check(rec: &Recorder) -> Vec<ClaimCheck> {
     if n < 3 || rec.len() < 2 {
         return ["C1", "C2", "C3", "C4"]
             .iter()
-            .map(|id| {
-                claim(
+            .map(|id| ClaimCheck {
+                applicable: false,
+                ..claim(
                     id,
-                    "needs N >= 3 layers and a recorded run",
+                    "the paper's claims speak of layers N, N-1 and N/2 of a recorded run",
                     false,
-                    "not applicable".into(),
+                    format!(
+                        "not applicable: {n} layer(s), {} sample(s); the checks need N >= 3",
+                        rec.len()
+                    ),
                 )
             })
             .collect();

@@ -469,12 +469,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
             b.residual, b.relative_residual, b.gross_input
         );
         for c in &summary.claims {
-            println!(
-                "  {} {}: {}",
-                c.id,
-                if c.pass { "pass" } else { "FAIL" },
-                c.detail
-            );
+            println!("  {} {}: {}", c.id, c.verdict(), c.detail);
         }
         if let Some(c) = &summary.measurement {
             println!(

@@ -26,7 +26,7 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
     h.push_str(
         "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1250px;margin:2em auto;padding:0 1em;color:#222}\n\
          table{border-collapse:collapse;margin:0.5em 0 1.5em}th,td{border:1px solid #bbb;padding:0.3em 0.7em;text-align:left;vertical-align:top}\n\
-         th{background:#f2f2f2}td.num{text-align:right;font-family:monospace}.pass{color:#176b1d;font-weight:bold}.fail{color:#b00;font-weight:bold}\n\
+         th{background:#f2f2f2}td.num{text-align:right;font-family:monospace}.pass{color:#176b1d;font-weight:bold}.fail{color:#b00;font-weight:bold}.na{color:#777}\n\
          figure{margin:1.5em 0}img{max-width:100%;border:1px solid #ddd}figcaption{color:#555}pre{background:#f7f7f7;padding:1em;overflow:auto;font-size:90%}\n",
     );
     h.push_str("</style></head><body>\n");
@@ -55,8 +55,8 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
             "<tr><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
             esc(&c.id),
             esc(&c.statement),
-            if c.pass { "pass" } else { "fail" },
-            if c.pass { "pass" } else { "FAIL" },
+            c.verdict().replace('/', "").to_lowercase(),
+            c.verdict(),
             esc(&c.detail)
         ));
     }
