@@ -103,7 +103,7 @@ pub enum StopReason {
 pub struct Sample<'a> {
     /// Time [s].
     pub t: f64,
-    /// State `[d, v_1..v_N, v_b]`.
+    /// State `[v_1..v_N, v_b, d]`.
     pub y: &'a [f64],
     /// Forces, heat flows and powers at `(t, y)`.
     pub obs: &'a Observation,

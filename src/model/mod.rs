@@ -1,7 +1,9 @@
 //! The sub-block – slush layers – drum model (MODEL.md sections 1–9).
 //!
-//! Integrated state (MODEL.md section 1, two changes): `y = [d, v_1..v_N, v_b]`,
-//! N + 2 values, with
+//! Integrated state (MODEL.md section 1, two changes): `y = [v_1..v_N, v_b, d]`,
+//! N + 2 values, in this order because every body then couples only to its
+//! neighbours and the Jacobian is tridiagonal (the implicit solver factorises
+//! it in O(N)), with
 //!
 //! - `d = q_b − x_T`, the sub-block deflection, in place of `q_b`. Why: `q_b`
 //!   and `x_T = ∫V_T dt` both grow to ≈ 190 m in the reference run while their
@@ -316,15 +318,15 @@ impl Model {
 
     /// Index of the deflection d.
     pub fn id(&self) -> usize {
-        0
+        self.n + 1
     }
     /// Index of v_i (0-based layer i).
     pub fn iv(&self, i: usize) -> usize {
-        1 + i
+        i
     }
     /// Index of v_b.
     pub fn ivb(&self) -> usize {
-        self.n + 1
+        self.n
     }
 
     /// Quadrature layout.

@@ -84,6 +84,15 @@ proptest! {
         let n = m.dim();
         let mut jac = vec![0.0; n * n];
         m.jacobian(t, &y, &mut jac);
+        // the declared band holds: nothing outside the tridiagonal
+        let (kl, ku) = crate::solver::OdeSystem::bandwidth(&m).unwrap();
+        for r in 0..n {
+            for c in 0..n {
+                if c + kl < r || r + ku < c {
+                    prop_assert_eq!(jac[r * n + c], 0.0, "J[{}][{}] outside the band", r, c);
+                }
+            }
+        }
         let mut fp = vec![0.0; n];
         let mut fm = vec![0.0; n];
         let mut yp = y.clone();

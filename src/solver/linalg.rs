@@ -15,10 +15,35 @@ pub struct Singular {
 
 /// In-place LU factorisation `P A = L U` of an `n × n` row-major matrix.
 pub fn lu_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> Result<(), Singular> {
+    let b = n.saturating_sub(1);
+    lu_factor_banded(a, n, b, b, piv)
+}
+
+/// Solves `A x = b` in place (`b` becomes `x`) with the factors of [`lu_factor`].
+pub fn lu_solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+    let w = n.saturating_sub(1);
+    lu_solve_banded(lu, n, w, w, piv, b)
+}
+
+/// [`lu_factor`] for a matrix with `kl` sub- and `ku` super-diagonals (zero
+/// outside them), stored dense. Partial pivoting as in LAPACK's `gbtrf`:
+/// the pivot is searched among the `kl` rows below, so `U` fills up to
+/// `kl + ku` super-diagonals; the multipliers of step k stay in column k,
+/// rows k+1..k+kl, and the diagonal holds `1/U_kk`. Nothing outside the band is read or written, so the cost
+/// is O(n·kl·(kl + ku)) instead of O(n³).
+pub fn lu_factor_banded(
+    a: &mut [f64],
+    n: usize,
+    kl: usize,
+    ku: usize,
+    piv: &mut [usize],
+) -> Result<(), Singular> {
     for k in 0..n {
+        let last_row = (k + kl).min(n - 1);
+        let last_col = (k + kl + ku).min(n - 1);
         let mut p = k;
         let mut max = a[k * n + k].abs();
-        for i in k + 1..n {
+        for i in k + 1..=last_row {
             let v = a[i * n + k].abs();
             if v > max {
                 max = v;
@@ -30,17 +55,25 @@ pub fn lu_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> Result<(), Singu
         }
         piv[k] = p;
         if p != k {
-            for j in 0..n {
+            // only the active part moves: the multipliers of earlier steps stay
+            // where they were computed, and the solve applies each interchange
+            // at its own step (LAPACK's gbtrf/gbtrs convention)
+            for j in k..=last_col {
                 a.swap(k * n + j, p * n + j);
             }
         }
         let inv = 1.0 / a[k * n + k];
-        for i in k + 1..n {
-            let l = a[i * n + k] * inv;
-            a[i * n + k] = l;
+        // the diagonal keeps 1/U_kk: the back substitution is a chain of
+        // dependent steps, and a multiply is several times shorter than a divide
+        a[k * n + k] = inv;
+        let (top, bottom) = a.split_at_mut((k + 1) * n);
+        let pivot_row = &top[k * n + k + 1..=k * n + last_col];
+        for row in bottom.chunks_exact_mut(n).take(last_row - k) {
+            let l = row[k] * inv;
+            row[k] = l;
             if l != 0.0 {
-                for j in k + 1..n {
-                    a[i * n + j] -= l * a[k * n + j];
+                for (x, p) in row[k + 1..=last_col].iter_mut().zip(pivot_row) {
+                    *x -= l * p;
                 }
             }
         }
@@ -48,27 +81,28 @@ pub fn lu_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> Result<(), Singu
     Ok(())
 }
 
-/// Solves `A x = b` in place (`b` becomes `x`) with the factors of [`lu_factor`].
-pub fn lu_solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+/// Solves with the factors of [`lu_factor_banded`] (same `kl`, `ku`).
+pub fn lu_solve_banded(lu: &[f64], n: usize, kl: usize, ku: usize, piv: &[usize], b: &mut [f64]) {
+    // apply the interchanges and L together, in elimination order, as LAPACK's
+    // gbtrs does: each step touches only the kl rows below the pivot
     for k in 0..n {
         let p = piv[k];
         if p != k {
             b.swap(k, p);
         }
-    }
-    for i in 0..n {
-        let mut s = b[i];
-        for j in 0..i {
-            s -= lu[i * n + j] * b[j];
+        let bk = b[k];
+        if bk != 0.0 {
+            for i in k + 1..=(k + kl).min(n.saturating_sub(1)) {
+                b[i] -= lu[i * n + k] * bk;
+            }
         }
-        b[i] = s;
     }
     for i in (0..n).rev() {
-        let mut s = b[i];
-        for j in i + 1..n {
-            s -= lu[i * n + j] * b[j];
-        }
-        b[i] = s / lu[i * n + i];
+        let end = (i + kl + ku + 1).min(n);
+        let row = &lu[i * n + i + 1..i * n + end];
+        let (head, tail) = b.split_at_mut(i + 1);
+        let s = head[i] - row.iter().zip(tail.iter()).map(|(u, x)| u * x).sum::<f64>();
+        head[i] = s * lu[i * n + i];
     }
 }
 
@@ -132,6 +166,45 @@ mod tests {
             lu_factor(&mut z, 2, &mut piv[..2]),
             Err(Singular { column: 0 })
         );
+    }
+
+    #[test]
+    fn banded_lu_matches_dense_on_a_tridiagonal_system_that_needs_pivoting() {
+        // tridiagonal with small diagonal entries: partial pivoting swaps rows
+        let n = 12;
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            a[i * n + i] = if i % 3 == 0 { 1e-3 } else { 2.0 + i as f64 };
+            if i > 0 {
+                a[i * n + i - 1] = -1.5 - 0.1 * i as f64;
+            }
+            if i + 1 < n {
+                a[i * n + i + 1] = 3.0 - 0.2 * i as f64;
+            }
+        }
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin() + 0.3).collect();
+        let rhs: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| a[i * n + j] * x[j]).sum())
+            .collect();
+        let mut band = a.clone();
+        let mut piv = vec![0; n];
+        lu_factor_banded(&mut band, n, 1, 1, &mut piv).unwrap();
+        assert!(
+            piv.iter().enumerate().any(|(k, &p)| p != k),
+            "the test must pivot"
+        );
+        let mut s = rhs.clone();
+        lu_solve_banded(&band, n, 1, 1, &piv, &mut s);
+        for i in 0..n {
+            assert!((s[i] - x[i]).abs() < 1e-12, "{i}: {} vs {}", s[i], x[i]);
+        }
+        let mut dense = a.clone();
+        lu_factor(&mut dense, n, &mut piv).unwrap();
+        let mut d = rhs.clone();
+        lu_solve(&dense, n, &piv, &mut d);
+        for i in 0..n {
+            assert!((d[i] - x[i]).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -42,6 +42,12 @@ pub trait OdeSystem {
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]);
     /// Row-major `∂f/∂y`.
     fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]);
+    /// `(kl, ku)` when `∂f/∂y` is zero outside `kl` sub- and `ku`
+    /// super-diagonals at every state; the implicit solver then factorises
+    /// banded. `None` (the default): dense.
+    fn bandwidth(&self) -> Option<(usize, usize)> {
+        None
+    }
     /// Estimate of the Jacobian's spectral radius [1/s].
     fn spectral_radius(&self, t: f64, y: &[f64]) -> f64 {
         let n = self.dim();
@@ -60,6 +66,10 @@ impl OdeSystem for crate::model::Model {
     }
     fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
         crate::model::Model::jacobian(self, t, y, jac)
+    }
+    fn bandwidth(&self) -> Option<(usize, usize)> {
+        // state [v_1..v_N, v_b, d]: each body couples to its neighbours only
+        Some((1, 1))
     }
 }
 

@@ -18,7 +18,7 @@
 //! `∂f/∂t` comes from one forward difference in `t` (the drive signals are
 //! piecewise smooth; the difference is taken on the side of the step).
 
-use super::linalg::{lu_factor, lu_solve};
+use super::linalg::{lu_factor_banded, lu_solve_banded};
 use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper, error_norm};
 
 /// γ, the diagonal of the method.
@@ -125,6 +125,8 @@ pub struct Rodas4 {
     jac: Vec<f64>,
     lu: Vec<f64>,
     piv: Vec<usize>,
+    /// Sub- and super-diagonals of the Jacobian (dense: n − 1 each).
+    band: (usize, usize),
     k: [Vec<f64>; 6],
     arg: Vec<f64>,
     fx: Vec<f64>,
@@ -158,6 +160,9 @@ impl Rodas4 {
             jac: vec![0.0; n * n],
             lu: vec![0.0; n * n],
             piv: vec![0; n],
+            band: sys
+                .bandwidth()
+                .unwrap_or((n.saturating_sub(1), n.saturating_sub(1))),
             k: [z(), z(), z(), z(), z(), z()],
             arg: z(),
             fx: z(),
@@ -183,9 +188,12 @@ impl Rodas4 {
         for i in 0..n {
             self.lu[i * n + i] += inv;
         }
-        lu_factor(&mut self.lu, n, &mut self.piv).map_err(|e| SolverError::Singular {
-            t: self.t,
-            column: e.column,
+        let (kl, ku) = self.band;
+        lu_factor_banded(&mut self.lu, n, kl, ku, &mut self.piv).map_err(|e| {
+            SolverError::Singular {
+                t: self.t,
+                column: e.column,
+            }
         })?;
         self.stats.lu_decompositions += 1;
         for s in 0..6 {
@@ -212,7 +220,7 @@ impl Rodas4 {
                 }
                 ks[i] = self.fx[i] + h * D[s] * self.ft[i] + coup / h;
             }
-            lu_solve(&self.lu, n, &self.piv, ks);
+            lu_solve_banded(&self.lu, n, kl, ku, &self.piv, ks);
         }
         for i in 0..n {
             self.arg[i] += self.k[5][i];
