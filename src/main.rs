@@ -72,10 +72,10 @@ enum MeasureCommand {
         #[command(flatten)]
         import: ImportArgs,
         /// Sub-block contact area A [m²] for F_n.
-        #[arg(long, default_value_t = 1.0e-4)]
+        #[arg(long, allow_hyphen_values = true, default_value_t = 1.0e-4)]
         contact_area: f64,
         /// Tire print area A_print [m²] for F_n.
-        #[arg(long, default_value_t = 0.0191)]
+        #[arg(long, allow_hyphen_values = true, default_value_t = 0.0191)]
         print_area: f64,
     },
     /// Least-squares Magic Formula fit of mu_x(S_x); prints B, C, D, E and a [LONGITUDINAL_COEFFICIENTS] block.
@@ -112,7 +112,7 @@ struct PlotArgs {
     #[arg(long, value_delimiter = ',')]
     heat_layers: Option<Vec<usize>>,
     /// Instants of the velocity profile [s] [default: 0.1 t_end, peak, 0.75 t_end, t_end].
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
     instants: Option<Vec<f64>>,
 }
 
@@ -169,13 +169,13 @@ struct ImportArgs {
     #[arg(long = "unit", value_name = "CHANNEL=UNIT")]
     units: Vec<String>,
     /// Constant dynamic radius [m] when the file has no R_dyn column [default: 0.30].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     dynamic_radius: Option<f64>,
     /// Drum radius [m] [default: 1.9].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     drum_radius: Option<f64>,
     /// Zero-phase Butterworth low-pass of the channels, cut-off [Hz].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     cutoff: Option<f64>,
 }
 
@@ -226,16 +226,16 @@ struct RunArgs {
     #[arg(long, value_parser = ["rodas4", "dopri5", "rk4"])]
     method: Option<String>,
     /// Override solver.rtol.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     rtol: Option<f64>,
     /// Override solver.atol.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     atol: Option<f64>,
     /// Override solver.dt (rk4 step) [s].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
     /// Override run.duration [s].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     duration: Option<f64>,
     /// Drive the model with this measurement CSV (as [measurement] file = ... in a scenario).
     #[arg(long)]

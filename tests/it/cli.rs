@@ -193,6 +193,12 @@ fn unstable_step_from_the_command_line_is_a_clear_error() {
 }
 
 #[test]
+fn negative_numbers_on_the_command_line_reach_the_range_check() {
+    rejects("", &["--duration", "-1"], &["run.duration", "-1", "> 0"]);
+    rejects("", &["--rtol", "nan"], &["solver.rtol", "NaN", "finite"]);
+}
+
+#[test]
 fn conflicting_drive_is_an_error() {
     rejects(
         "[drive]\ntire_speed = { kind = \"constant\", value = 14.0 }\nslip = { kind = \"constant\", value = 0.1 }\n",
