@@ -9,12 +9,18 @@
 //! M k_i = f(t + c_i h, y + Σ_j a_ij k_j) + h d_i ∂f/∂t + (Σ_j c_ij k_j)/h
 //! ```
 //!
-//! with `y_{n+1} = y + Σ a_6j k_j + k_6` and the error estimate `k_6`. Why a
-//! hand-written Rosenbrock method: the Jacobian is small and dense (11 × 11 in
-//! the reference run), so one LU and six back-substitutions per step cost less
-//! than a Newton iteration of an implicit Runge–Kutta or BDF code, there is no
-//! convergence failure to handle in the stiff stick phase, and L-stability
-//! damps the ≈ −2e7 1/s contact mode in one step whatever the step size.
+//! with `y_{n+1} = y + Σ a_6j k_j + k_6` and the error estimate `k_6`.
+//!
+//! Why a hand-written Rosenbrock method and not a crate: the Jacobian is
+//! small and tridiagonal (11 unknowns in the reference run), so one banded LU
+//! and six O(N) back-substitutions per step cost less than the Newton
+//! iterations of BDF, there is no convergence failure to handle in the stiff
+//! stick phase, and L-stability damps the ≈ −2e7 1/s contact mode in one step
+//! whatever the step size. Measured (`cargo bench --bench diffsol --features
+//! compare-diffsol`): to reach the 1e-6 target in the layer velocities,
+//! diffsol 0.19's BDF needs rtol 1e-8 and 3.59 ms (3579 steps, error 2.4e-7;
+//! at rtol 1e-6 it takes 0.85 ms but misses the target with 2.3e-5), this
+//! RODAS 0.88 ms (465 steps, error 1.3e-7).
 //! `∂f/∂t` comes from one forward difference in `t` (the drive signals are
 //! piecewise smooth; the difference is taken on the side of the step).
 
