@@ -16,7 +16,9 @@ pub struct ClaimCheck {
     pub statement: String,
     /// Whether the run shows it (false when not applicable).
     pub pass: bool,
-    /// Whether the claim can be checked on this run (N >= 3 layers).
+    /// Whether the claim can be checked on this run (N >= 3 layers; absent
+    /// in summaries written before this field existed, which were all applicable).
+    #[serde(default = "yes")]
     pub applicable: bool,
     /// The numbers behind the verdict.
     pub detail: String,
@@ -31,6 +33,10 @@ impl ClaimCheck {
             (true, false) => "FAIL",
         }
     }
+}
+
+fn yes() -> bool {
+    true
 }
 
 fn claim(id: &str, statement: &str, pass: bool, detail: String) -> ClaimCheck {
@@ -147,4 +153,27 @@ pub fn check(rec: &Recorder) -> Vec<ClaimCheck> {
         ),
     );
     vec![c1, c2, c3, c4]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summaries_written_before_applicable_existed_still_read() {
+        let c: ClaimCheck =
+            serde_json::from_str(r#"{"id":"C1","statement":"s","pass":true,"detail":"d"}"#)
+                .unwrap();
+        assert!(c.applicable && c.pass);
+        assert_eq!(c.verdict(), "pass");
+    }
+
+    #[test]
+    fn fewer_than_three_layers_are_not_applicable() {
+        let mut rec = Recorder::default();
+        rec.v = vec![vec![1.0, 1.0]; 2];
+        rec.t = vec![0.0, 1.0];
+        let c = check(&rec);
+        assert!(c.iter().all(|c| !c.applicable && c.verdict() == "n/a"));
+    }
 }
