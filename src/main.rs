@@ -71,10 +71,10 @@ enum MeasureCommand {
         out: PathBuf,
         #[command(flatten)]
         import: ImportArgs,
-        /// Sub-block contact area A [m²] for F_n.
+        /// Sub-block contact area A \[m²\] for F_n.
         #[arg(long, allow_hyphen_values = true, default_value_t = 1.0e-4)]
         contact_area: f64,
-        /// Tire print area A_print [m²] for F_n.
+        /// Tire print area A_print \[m²\] for F_n.
         #[arg(long, allow_hyphen_values = true, default_value_t = 0.0191)]
         print_area: f64,
     },
@@ -111,7 +111,7 @@ struct PlotArgs {
     /// Layers of the heat-flow figure [default: N-1,N/2].
     #[arg(long, value_delimiter = ',')]
     heat_layers: Option<Vec<usize>>,
-    /// Instants of the velocity profile [s] [default: 0.1 t_end, peak, 0.75 t_end, t_end].
+    /// Instants of the velocity profile \[s\] [default: 0.1 t_end, peak, 0.75 t_end, t_end].
     #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
     instants: Option<Vec<f64>>,
 }
@@ -168,13 +168,13 @@ struct ImportArgs {
     /// Unit of a channel, CHANNEL=UNIT (t: s|ms; F_z, F_x: N|kN; omega_*: rad/s|rpm|deg/s; V_*: m/s|km/h; R_dyn: m|mm).
     #[arg(long = "unit", value_name = "CHANNEL=UNIT")]
     units: Vec<String>,
-    /// Constant dynamic radius [m] when the file has no R_dyn column [default: 0.30].
+    /// Constant dynamic radius \[m\] when the file has no R_dyn column [default: 0.30].
     #[arg(long, allow_hyphen_values = true)]
     dynamic_radius: Option<f64>,
-    /// Drum radius [m] [default: 1.9].
+    /// Drum radius \[m\] [default: 1.9].
     #[arg(long, allow_hyphen_values = true)]
     drum_radius: Option<f64>,
-    /// Zero-phase Butterworth low-pass of the channels, cut-off [Hz].
+    /// Zero-phase Butterworth low-pass of the channels, cut-off \[Hz\].
     #[arg(long, allow_hyphen_values = true)]
     cutoff: Option<f64>,
 }
@@ -231,10 +231,10 @@ struct RunArgs {
     /// Override solver.atol.
     #[arg(long, allow_hyphen_values = true)]
     atol: Option<f64>,
-    /// Override solver.dt (rk4 step) [s].
+    /// Override solver.dt (rk4 step) \[s\].
     #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
-    /// Override run.duration [s].
+    /// Override run.duration \[s\].
     #[arg(long, allow_hyphen_values = true)]
     duration: Option<f64>,
     /// Drive the model with this measurement CSV (as [measurement] file = ... in a scenario).

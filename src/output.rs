@@ -75,8 +75,8 @@ pub fn csv_header(n: usize) -> Vec<String> {
     h
 }
 
-/// Cumulative budget integrals [J] (MODEL.md section 9), in [`crate::model::QuadLayout`]
-/// budget order, then the mechanical energy K + U [J].
+/// Cumulative budget integrals \[J\] (MODEL.md section 9), in [`crate::model::QuadLayout`]
+/// budget order, then the mechanical energy K + U \[J\].
 pub const BUDGET_COLUMNS: [&str; 8] = [
     "W_drum",
     "W_carcass",
@@ -141,7 +141,7 @@ pub struct SolverSummary {
     pub name: String,
     pub rtol: f64,
     pub atol: f64,
-    /// Fixed step [s] (rk4 only).
+    /// Fixed step \[s\] (rk4 only).
     pub dt: Option<f64>,
     #[serde(flatten)]
     pub stats: Stats,
@@ -155,16 +155,16 @@ pub struct Summary {
     pub scenario: Scenario,
     /// Largest F_T/F_n over the samples [-].
     pub peak_force_coefficient: f64,
-    /// Its time [s].
+    /// Its time \[s\].
     pub peak_time: f64,
     /// Slip S_x at the peak [-].
     pub peak_slip: f64,
-    /// Cumulative heat per layer E_1..E_N [J].
+    /// Cumulative heat per layer E_1..E_N \[J\].
     pub heat_per_layer: Vec<f64>,
-    /// Energy budget [J] and its relative residual.
+    /// Energy budget \[J\] and its relative residual.
     pub energy_budget: Budget,
     pub solver: SolverSummary,
-    /// Wall time of the integration [s].
+    /// Wall time of the integration \[s\].
     pub solve_wall_s: f64,
     /// Number of rows in timeseries.csv.
     pub samples: usize,

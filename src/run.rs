@@ -22,9 +22,9 @@ use crate::solver::{SolverError, SolverOptions, Stats, make_stepper};
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct RunOptions {
-    /// End time t_end [s] (default: 14.0, paper).
+    /// End time t_end \[s\] (default: 14.0, paper).
     pub duration: f64,
-    /// Output sampling interval [s] (default: 1e-3).
+    /// Output sampling interval \[s\] (default: 1e-3).
     pub output_interval: f64,
 }
 
@@ -101,7 +101,7 @@ pub enum StopReason {
 
 /// One output sample.
 pub struct Sample<'a> {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// State `[v_1..v_N, v_b, d]`.
     pub y: &'a [f64],
@@ -109,11 +109,11 @@ pub struct Sample<'a> {
     pub obs: &'a Observation,
     /// Quadratures at `t` (see [`QuadLayout`]).
     pub quad: &'a [f64],
-    /// Sub-block position q_b = d + x_T [m].
+    /// Sub-block position q_b = d + x_T \[m\].
     pub sub_block_position: f64,
-    /// Mechanical energy K + U [J].
+    /// Mechanical energy K + U \[J\].
     pub mechanical_energy: f64,
-    /// Energy residual `(K+U)(t) − (K+U)(0) − ∫ rhs dt` [J].
+    /// Energy residual `(K+U)(t) − (K+U)(0) − ∫ rhs dt` \[J\].
     pub energy_residual: f64,
 }
 
@@ -123,11 +123,11 @@ pub trait Observer {
     fn on_start(&mut self, _model: &Model, _samples: usize) {}
     /// Called at every output time, in order.
     fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), String>;
-    /// Called after every accepted step with the time reached [s].
+    /// Called after every accepted step with the time reached \[s\].
     fn on_progress(&mut self, _t: f64, _t_end: f64) {}
 }
 
-/// Final energy budget [J] (MODEL.md section 9).
+/// Final energy budget \[J\] (MODEL.md section 9).
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]
 pub struct Budget {
     /// ∫ P_drum dt.
@@ -150,7 +150,7 @@ pub struct Budget {
     pub mechanical_energy_change: f64,
     /// ∫ (|P_drum| + |P_carcass| + |P_cf|) dt, the gross energy exchanged.
     pub gross_input: f64,
-    /// Residual of the balance [J].
+    /// Residual of the balance \[J\].
     pub residual: f64,
     /// residual / gross_input [-].
     pub relative_residual: f64,
@@ -163,11 +163,11 @@ pub struct RunResult {
     /// Integrator name.
     pub solver: String,
     pub stats: Stats,
-    /// Wall time of the integration loop [s] (sampling and quadrature included).
+    /// Wall time of the integration loop \[s\] (sampling and quadrature included).
     pub solve_wall_s: f64,
     /// Number of samples delivered.
     pub samples: usize,
-    /// Cumulative heat per layer E_i [J].
+    /// Cumulative heat per layer E_i \[J\].
     pub heat_per_layer: Vec<f64>,
     pub budget: Budget,
 }
@@ -342,35 +342,35 @@ pub struct Recorder {
     pub t: Vec<f64>,
     /// Layer velocities v_i [m/s], one vector per layer.
     pub v: Vec<Vec<f64>>,
-    /// Layer displacements q_i [m].
+    /// Layer displacements q_i \[m\].
     pub q: Vec<Vec<f64>>,
     /// Sub-block velocity v_b [m/s].
     pub v_b: Vec<f64>,
-    /// Sub-block position q_b [m].
+    /// Sub-block position q_b \[m\].
     pub q_b: Vec<f64>,
-    /// Deflection d = q_b − x_T [m].
+    /// Deflection d = q_b − x_T \[m\].
     pub deflection: Vec<f64>,
     pub tire_speed: Vec<f64>,
     pub drum_speed: Vec<f64>,
     pub slip: Vec<f64>,
     pub wheel_load: Vec<f64>,
     pub load: Vec<f64>,
-    /// Transmitted friction force F_T·s(Δv) [N].
+    /// Transmitted friction force F_T·s(Δv) \[N\].
     pub friction_force: Vec<f64>,
     /// F_T·s(Δv)/F_n [-].
     pub force_coefficient: Vec<f64>,
-    /// Heat flow Q_i [W].
+    /// Heat flow Q_i \[W\].
     pub heat_flow: Vec<Vec<f64>>,
-    /// Cumulative heat E_i [J].
+    /// Cumulative heat E_i \[J\].
     pub heat: Vec<Vec<f64>>,
-    /// Heat flow of each viscous interface P_j [W], j = 0..N−1.
+    /// Heat flow of each viscous interface P_j \[W\], j = 0..N−1.
     pub interface_heat: Vec<Vec<f64>>,
-    /// Heat flow of the tire contact P_T [W].
+    /// Heat flow of the tire contact P_T \[W\].
     pub contact_heat: Vec<f64>,
     pub height: Vec<f64>,
     pub density: Vec<f64>,
     pub energy_residual: Vec<f64>,
-    /// Budget integrals [J] per sample, in [`QuadLayout`] budget order.
+    /// Budget integrals \[J\] per sample, in [`QuadLayout`] budget order.
     pub budget: Vec<[f64; 8]>,
     pub mechanical_energy: Vec<f64>,
 }

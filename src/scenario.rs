@@ -45,10 +45,10 @@ pub struct MeasurementSource {
     /// Channel → unit.
     #[serde(default)]
     pub units: std::collections::BTreeMap<String, String>,
-    /// R_dyn [m] when the file has no R_dyn column (default: 0.30).
+    /// R_dyn \[m\] when the file has no R_dyn column (default: 0.30).
     #[serde(default)]
     pub dynamic_radius: Option<f64>,
-    /// Zero-phase low-pass cut-off [Hz] applied to the channels before they drive the model.
+    /// Zero-phase low-pass cut-off \[Hz\] applied to the channels before they drive the model.
     #[serde(default)]
     pub cutoff_hz: Option<f64>,
 }

@@ -38,7 +38,7 @@ pub struct PlotOptions {
     pub velocity_layers: Option<Vec<usize>>,
     /// Layers of the heat-flow figure, 1-based (default: N−1 and N/2).
     pub heat_layers: Option<Vec<usize>>,
-    /// Instants of the velocity profile [s] (default: 0.1·t_end, the peak, 0.75·t_end, t_end).
+    /// Instants of the velocity profile \[s\] (default: 0.1·t_end, the peak, 0.75·t_end, t_end).
     pub instants: Option<Vec<f64>>,
 }
 

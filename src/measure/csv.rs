@@ -1,9 +1,9 @@
 //! Reading a drum-test time series from CSV text, with user-mapped column
 //! names and units, and writing derived series back as CSV text.
 //!
-//! Channels and their default column names: `t` [s], `F_z` [N], `F_x` [N],
+//! Channels and their default column names: `t` \[s\], `F_z` \[N\], `F_x` \[N\],
 //! `omega_T` [rad/s] (or `V_T` [m/s]), `omega_dr` [rad/s] (or `V_dr` [m/s]),
-//! `R_dyn` [m] (optional: a constant radius is used when the column is
+//! `R_dyn` \[m\] (optional: a constant radius is used when the column is
 //! absent). Lines starting with `#` are comments; a comment containing
 //! `SYNTHETIC` marks the file as synthetic.
 //!
@@ -30,9 +30,9 @@ pub struct ImportOptions {
     pub columns: BTreeMap<String, String>,
     /// Channel → unit, where it is not SI.
     pub units: BTreeMap<String, String>,
-    /// R_dyn [m] when the file has no R_dyn column (default: 0.30).
+    /// R_dyn \[m\] when the file has no R_dyn column (default: 0.30).
     pub dynamic_radius: f64,
-    /// R_drum [m] for ω_dr → V_dr (default: 1.9).
+    /// R_drum \[m\] for ω_dr → V_dr (default: 1.9).
     pub drum_radius: f64,
 }
 

@@ -53,7 +53,7 @@ fn pass(c: &[f64; 5], x: &[f64]) -> Vec<f64> {
     y
 }
 
-/// Zero-phase Butterworth low-pass of `x` sampled at `fs` [Hz], cut-off `cutoff` [Hz].
+/// Zero-phase Butterworth low-pass of `x` sampled at `fs` \[Hz\], cut-off `cutoff` \[Hz\].
 pub fn lowpass_zero_phase(x: &[f64], fs: f64, cutoff: f64) -> Result<Vec<f64>, FilterError> {
     let nyquist = 0.5 * fs;
     if !(cutoff.is_finite() && cutoff > 0.0 && cutoff < nyquist) {

@@ -28,17 +28,17 @@ pub struct Measurement {
     pub source: String,
     /// Whether the file declares itself synthetic.
     pub synthetic: bool,
-    /// Time [s].
+    /// Time \[s\].
     pub t: Vec<f64>,
-    /// Wheel load F_z [N].
+    /// Wheel load F_z \[N\].
     pub wheel_load: Vec<f64>,
-    /// Longitudinal force F_x [N].
+    /// Longitudinal force F_x \[N\].
     pub longitudinal_force: Vec<f64>,
     /// Tire speed V_T [m/s] (ω_T·R_dyn, or measured directly).
     pub tire_speed: Vec<f64>,
     /// Drum speed V_dr [m/s] (ω_dr·R_drum, or measured directly).
     pub drum_speed: Vec<f64>,
-    /// Dynamic radius R_dyn [m].
+    /// Dynamic radius R_dyn \[m\].
     pub dynamic_radius: Vec<f64>,
     /// Where the sampling has gaps (reported, never filled in).
     pub gaps: Vec<Gap>,
@@ -49,12 +49,12 @@ pub struct Measurement {
 pub struct Gap {
     /// File line of the sample after the gap.
     pub line: u64,
-    /// Time before and after [s].
+    /// Time before and after \[s\].
     pub from: f64,
     pub to: f64,
 }
 
-/// Median time step [s].
+/// Median time step \[s\].
 pub fn median_step(t: &[f64]) -> f64 {
     let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     if d.is_empty() {
@@ -81,11 +81,11 @@ pub fn find_gaps(t: &[f64], lines: &[u64]) -> Vec<Gap> {
 /// Settings of the analysis.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct AnalysisOptions {
-    /// Low-pass cut-off [Hz]; `None`: no filtering.
+    /// Low-pass cut-off \[Hz\]; `None`: no filtering.
     pub cutoff_hz: Option<f64>,
-    /// Sub-block contact area A [m²].
+    /// Sub-block contact area A \[m²\].
     pub contact_area: f64,
-    /// Tire print area A_print [m²].
+    /// Tire print area A_print \[m²\].
     pub print_area: f64,
 }
 
@@ -110,7 +110,7 @@ pub struct Derived {
     pub slip: Vec<f64>,
     /// μ_x [-].
     pub force_coefficient: Vec<f64>,
-    /// F_n [N].
+    /// F_n \[N\].
     pub sub_block_load: Vec<f64>,
 }
 
@@ -135,17 +135,17 @@ pub struct AnalysisSummary {
     pub source: String,
     pub synthetic: bool,
     pub samples: usize,
-    /// t_last − t_first [s].
+    /// t_last − t_first \[s\].
     pub duration_s: f64,
-    /// Median sampling rate [Hz].
+    /// Median sampling rate \[Hz\].
     pub sample_rate_hz: f64,
-    /// Cut-off of the zero-phase filter [Hz], if used; the peak is then taken from the filtered series.
+    /// Cut-off of the zero-phase filter \[Hz\], if used; the peak is then taken from the filtered series.
     pub cutoff_hz: Option<f64>,
     /// Largest μ_x [-].
     pub peak_force_coefficient: f64,
     /// Slip at the peak [-].
     pub peak_slip: f64,
-    /// Time of the peak [s].
+    /// Time of the peak \[s\].
     pub peak_time_s: f64,
     pub wheel_load_mean_n: f64,
     pub wheel_load_min_n: f64,
@@ -245,7 +245,7 @@ impl Measurement {
     }
 
     /// Drive signals for the model: tables of V_dr, V_T, F_z and R_dyn with time
-    /// shifted so that the first sample is t = 0, and the run duration [s].
+    /// shifted so that the first sample is t = 0, and the run duration \[s\].
     ///
     /// With `filtered`, the channels of that analysis are used.
     pub fn drive(&self, base: &DriveParams, filtered: Option<&Derived>) -> (DriveParams, f64) {

@@ -16,21 +16,21 @@ use super::{Measurement, find_gaps};
 #[derive(Debug, Clone, PartialEq)]
 pub struct SynthOptions {
     pub seed: u64,
-    /// Sampling rate [Hz] (default: 1000).
+    /// Sampling rate \[Hz\] (default: 1000).
     pub rate_hz: f64,
-    /// Duration [s] (default: 14).
+    /// Duration \[s\] (default: 14).
     pub duration: f64,
     /// Drum speed [m/s] (default: 48 km/h).
     pub drum_speed: f64,
-    /// Drum radius [m] (default: 1.9).
+    /// Drum radius \[m\] (default: 1.9).
     pub drum_radius: f64,
-    /// Mean wheel load [N] (default: 4000).
+    /// Mean wheel load \[N\] (default: 4000).
     pub wheel_load: f64,
     /// Slip at the end of the run [-] (default: 0.30).
     pub final_slip: f64,
     /// True μ_x(S_x) (default: B = 14, C = 1.65, D = 0.30, E = 0).
     pub truth: MagicFormula,
-    /// Noise standard deviations: F_z [N], F_x [N], ω_T and ω_dr [rad/s].
+    /// Noise standard deviations: F_z \[N\], F_x \[N\], ω_T and ω_dr [rad/s].
     pub noise: [f64; 4],
 }
 

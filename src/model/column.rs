@@ -5,7 +5,7 @@
 use super::params::{ColumnParams, HeightProfile, ParamError};
 use super::signal::Signal;
 
-/// Height law `h(t)` [m] with exact derivative.
+/// Height law `h(t)` \[m\] with exact derivative.
 #[derive(Debug, Clone)]
 enum Height {
     Signal(Signal),
@@ -15,7 +15,7 @@ enum Height {
 /// State of the column at one time.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ColumnState {
-    /// Slush height h [m].
+    /// Slush height h \[m\].
     pub height: f64,
     /// dh/dt [m/s].
     pub height_rate: f64,
@@ -23,11 +23,11 @@ pub struct ColumnState {
     pub density: f64,
     /// dρ/dt [kg/(m³·s)].
     pub density_rate: f64,
-    /// Mass of each layer m_i [kg].
+    /// Mass of each layer m_i \[kg\].
     pub layer_mass: f64,
     /// dm_i/dt [kg/s].
     pub layer_mass_rate: f64,
-    /// Layer thickness Δh = h/N [m].
+    /// Layer thickness Δh = h/N \[m\].
     pub layer_thickness: f64,
 }
 
@@ -44,7 +44,7 @@ pub struct Column {
 }
 
 impl Column {
-    /// `duration` [s] is the run length, the default span of the linear profile.
+    /// `duration` \[s\] is the run length, the default span of the linear profile.
     pub fn new(p: &ColumnParams, area: f64, duration: f64) -> Result<Self, ParamError> {
         let height = match p.height_profile {
             HeightProfile::Linear => {
@@ -96,7 +96,7 @@ impl Column {
         }
     }
 
-    /// Column state at time `t` [s].
+    /// Column state at time `t` \[s\].
     #[inline]
     pub fn at(&self, t: f64) -> ColumnState {
         let (h, hdot) = self.height_at(t);

@@ -13,7 +13,7 @@ pub struct Viscous {
     pub a: f64,
     /// b [-], > 0.
     pub b: f64,
-    /// Contact area A [m²].
+    /// Contact area A \[m²\].
     pub area: f64,
 }
 
@@ -24,14 +24,14 @@ pub struct Shear {
     pub rate: f64,
     /// Viscosity μ [Pa·s].
     pub viscosity: f64,
-    /// Force F = τ·A [N] (positive when the upper body is faster).
+    /// Force F = τ·A \[N\] (positive when the upper body is faster).
     pub force: f64,
     /// ∂F/∂(v_upper − v_lower) [N·s/m].
     pub slope: f64,
 }
 
 impl Viscous {
-    /// Shear across an interface of thickness `delta` [m] with velocity jump
+    /// Shear across an interface of thickness `delta` \[m\] with velocity jump
     /// `dv = v_upper − v_lower` [m/s]; `scale` turns |γ̇| into I.
     ///
     /// `∂F/∂γ̇ = A·(μ0 + (1 + b)·a·I^b)`: finite at `γ̇ = 0` for every `b > 0`,
@@ -59,9 +59,9 @@ impl Viscous {
 /// The regularised friction force `Φ(Δv) = F_n·μ_f(Δv, p)·s(Δv)` and its slope.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Contact {
-    /// Friction force magnitude F_T = F_n·μ_f [N].
+    /// Friction force magnitude F_T = F_n·μ_f \[N\].
     pub magnitude: f64,
-    /// Transmitted force Φ = F_T·s(Δv) [N]: acts +Φ on layer N, −Φ on the sub-block.
+    /// Transmitted force Φ = F_T·s(Δv) \[N\]: acts +Φ on layer N, −Φ on the sub-block.
     pub force: f64,
     /// dΦ/dΔv [N·s/m].
     pub slope: f64,
@@ -89,7 +89,7 @@ impl Friction {
         )
     }
 
-    /// Pressure factor and its derivative in Δv, for contact pressure `p` [Pa].
+    /// Pressure factor and its derivative in Δv, for contact pressure `p` \[Pa\].
     #[inline]
     fn pressure_factor(&self, dv: f64, pressure: f64) -> (f64, f64) {
         let span = self.p.mu_p0 - self.p.mu_p1;
@@ -132,8 +132,8 @@ impl Friction {
         self.velocity_factor(dv).0 * self.pressure_factor(dv, pressure).0
     }
 
-    /// Contact force for slip velocity `dv = v_b − v_N` [m/s], load `f_n` [N]
-    /// and contact pressure `pressure` [Pa].
+    /// Contact force for slip velocity `dv = v_b − v_N` [m/s], load `f_n` \[N\]
+    /// and contact pressure `pressure` \[Pa\].
     #[inline]
     pub fn contact(&self, dv: f64, f_n: f64, pressure: f64) -> Contact {
         let (fv, dfv) = self.velocity_factor(dv);

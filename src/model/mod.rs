@@ -59,15 +59,15 @@ pub struct Inputs {
     pub tire_speed: f64,
     /// Slip S_x = (V_T − V_dr)/V_dr [-].
     pub slip: f64,
-    /// Sub-block load F_n [N].
+    /// Sub-block load F_n \[N\].
     pub load: f64,
-    /// Wheel load F_z [N] (F_n·A_print/A when the sub-block load is given).
+    /// Wheel load F_z \[N\] (F_n·A_print/A when the sub-block load is given).
     pub wheel_load: f64,
-    /// Dynamic radius R_dyn [m].
+    /// Dynamic radius R_dyn \[m\].
     pub radius: f64,
     /// Tire angular velocity ω_T = V_T/R_dyn [rad/s].
     pub omega: f64,
-    /// Contact pressure p = F_n/A [Pa].
+    /// Contact pressure p = F_n/A \[Pa\].
     pub pressure: f64,
     /// Factor turning |γ̇| into the inertial number I.
     pub inertia_scale: f64,
@@ -83,17 +83,17 @@ pub struct Observation {
     pub shear: Vec<Shear>,
     /// Tire–slush contact.
     pub contact: Contact,
-    /// Heat flow of each layer Q_i [W] (section 8).
+    /// Heat flow of each layer Q_i \[W\] (section 8).
     pub heat: Vec<f64>,
-    /// Heat dissipated at each viscous interface P_j [W] (j = 0: drum).
+    /// Heat dissipated at each viscous interface P_j \[W\] (j = 0: drum).
     pub interface_heat: Vec<f64>,
-    /// Tire contact heat P_T [W].
+    /// Tire contact heat P_T \[W\].
     pub contact_heat: f64,
-    /// Budget powers [W], section 9.
+    /// Budget powers \[W\], section 9.
     pub power: Powers,
 }
 
-/// The power terms of the energy budget [W] (MODEL.md section 9).
+/// The power terms of the energy budget \[W\] (MODEL.md section 9).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Powers {
     /// P_drum = −F_0·V_dr.
@@ -113,7 +113,7 @@ pub struct Powers {
 }
 
 impl Powers {
-    /// Right-hand side of `d(K + U)/dt` [W].
+    /// Right-hand side of `d(K + U)/dt` \[W\].
     pub fn net(&self) -> f64 {
         self.drum + self.carcass + self.centrifugal
             - self.friction_heat
@@ -132,11 +132,11 @@ pub struct QuadLayout {
 }
 
 impl QuadLayout {
-    /// Cumulative heat E_i of layer i (0-based) [J].
+    /// Cumulative heat E_i of layer i (0-based) \[J\].
     pub fn heat(&self, i: usize) -> usize {
         i
     }
-    /// Displacement q_i of layer i (0-based) [m].
+    /// Displacement q_i of layer i (0-based) \[m\].
     pub fn position(&self, i: usize) -> usize {
         self.layers + i
     }
@@ -216,7 +216,7 @@ fn check_min(s: &Signal, key: &str, duration: f64, lo: f64, what: &str) -> Resul
 }
 
 impl Model {
-    /// Validates `params` and compiles the drive for a run of `duration` [s].
+    /// Validates `params` and compiles the drive for a run of `duration` \[s\].
     ///
     /// # Example
     /// ```
@@ -334,7 +334,7 @@ impl Model {
         QuadLayout { layers: self.n }
     }
 
-    /// Drive and column at time `t` [s].
+    /// Drive and column at time `t` \[s\].
     #[inline]
     pub fn inputs(&self, t: f64) -> Inputs {
         let drum_speed = self.drum.value(t);
@@ -576,7 +576,7 @@ impl Model {
         g[q.budget(QuadLayout::TIRE_POSITION)] = obs.inputs.tire_speed;
     }
 
-    /// Mechanical energy K + U [J] at `(t, y)` (MODEL.md section 9).
+    /// Mechanical energy K + U \[J\] at `(t, y)` (MODEL.md section 9).
     pub fn mechanical_energy(&self, t: f64, y: &[f64]) -> f64 {
         let m = self.column.at(t).layer_mass;
         let sb = &self.params.sub_block;

@@ -37,7 +37,7 @@ impl ParamError {
 pub enum SignalSpec {
     /// `value` at all times.
     Constant { value: f64 },
-    /// `from` until `t_start` [s] (default 0), linear to `to` at `t_end` [s]
+    /// `from` until `t_start` \[s\] (default 0), linear to `to` at `t_end` \[s\]
     /// (default: the run duration), then `to`.
     Ramp {
         from: f64,
@@ -75,17 +75,17 @@ pub enum HeightProfile {
 pub struct ColumnParams {
     /// Number of slush layers N [-] (default: 9, paper).
     pub layers: usize,
-    /// Initial slush height h0 [m] (default: 0.040, paper).
+    /// Initial slush height h0 \[m\] (default: 0.040, paper).
     pub height_initial: f64,
-    /// Final slush height h1 [m] (default: 0.020, paper).
+    /// Final slush height h1 \[m\] (default: 0.020, paper).
     pub height_final: f64,
     /// Height profile (default: `linear`).
     pub height_profile: HeightProfile,
-    /// Duration of the linear height change [s] (default: the run duration).
+    /// Duration of the linear height change \[s\] (default: the run duration).
     pub height_change_time: Option<f64>,
-    /// Time constant τ_h of the exponential profile [s] (default: 5.0, assumed).
+    /// Time constant τ_h of the exponential profile \[s\] (default: 5.0, assumed).
     pub height_time_constant: f64,
-    /// `(t [s], h [m])` samples of the `table` profile (default: none).
+    /// `(t \[s\], h \[m\])` samples of the `table` profile (default: none).
     pub height_table: Option<HeightTable>,
     /// Slush density at the initial height ρ0 [kg/m³] (default: 850, derived).
     pub density_initial: f64,
@@ -99,9 +99,9 @@ pub struct ColumnParams {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct HeightTable {
-    /// Times [s], strictly increasing.
+    /// Times \[s\], strictly increasing.
     pub t: Vec<f64>,
-    /// Heights [m], positive.
+    /// Heights \[m\], positive.
     pub h: Vec<f64>,
 }
 
@@ -154,9 +154,9 @@ pub struct ViscosityParams {
     pub b: f64,
     /// Form of the inertial number (default: `paper`).
     pub inertial_number: InertialNumber,
-    /// Reference pressure p0 [Pa] (default: 1e5, paper).
+    /// Reference pressure p0 \[Pa\] (default: 1e5, paper).
     pub reference_pressure: f64,
-    /// Grain diameter d_g of the `granular` form [m] (default: 1e-3, assumed).
+    /// Grain diameter d_g of the `granular` form \[m\] (default: 1e-3, assumed).
     pub grain_diameter: f64,
     /// Grain (ice) density ρ_s of the `granular` form [kg/m³] (default: 917).
     pub grain_density: f64,
@@ -212,16 +212,16 @@ impl Default for LayerDampingParams {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct SubBlockParams {
-    /// Sub-block mass m_b [kg] (default: 0.88e-3, paper).
+    /// Sub-block mass m_b \[kg\] (default: 0.88e-3, paper).
     pub mass: f64,
     /// Stiffness k_e [N/m] (default: 19e3, paper).
     pub stiffness: f64,
     /// Damping c_e [N·s/m] (default: 2.0, paper).
     pub damping: f64,
-    /// Contact area A of the sub-block and of the slush column under it [m²]
+    /// Contact area A of the sub-block and of the slush column under it \[m²\]
     /// (default: 1.0e-4, assumed).
     pub contact_area: f64,
-    /// Net tire print area A_print for `F_n = F_z·A/A_print` [m²]
+    /// Net tire print area A_print for `F_n = F_z·A/A_print` \[m²\]
     /// (default: 0.0191 = 4200 N / 2.2 bar, assumed).
     pub print_area: f64,
     /// Whether the centrifugal term `m_b ω_T² R_dyn sin γ` acts (default: true).
@@ -315,13 +315,13 @@ pub struct DriveParams {
     pub slip: Option<SignalSpec>,
     /// Tire circumferential speed V_T [m/s] (instead of `slip`).
     pub tire_speed: Option<SignalSpec>,
-    /// Wheel load F_z [N] (default: constant 4000).
+    /// Wheel load F_z \[N\] (default: constant 4000).
     pub wheel_load: Option<SignalSpec>,
-    /// Sub-block load F_n [N] (instead of `wheel_load`).
+    /// Sub-block load F_n \[N\] (instead of `wheel_load`).
     pub sub_block_load: Option<SignalSpec>,
-    /// Dynamic radius R_dyn [m] (default: constant 0.30, assumed).
+    /// Dynamic radius R_dyn \[m\] (default: constant 0.30, assumed).
     pub dynamic_radius: SignalSpec,
-    /// Drum radius R_drum [m] (default: 1.9, paper). Used for ω_dr only.
+    /// Drum radius R_drum \[m\] (default: 1.9, paper). Used for ω_dr only.
     pub drum_radius: f64,
 }
 
@@ -350,7 +350,7 @@ pub struct InitialParams {
     pub layer_velocity: Option<f64>,
     /// Sub-block velocity at t = 0 [m/s] (default: V_T(0)).
     pub sub_block_velocity: Option<f64>,
-    /// Sub-block deflection q_b − x_T at t = 0 [m] (default: 0).
+    /// Sub-block deflection q_b − x_T at t = 0 \[m\] (default: 0).
     pub deflection: f64,
 }
 

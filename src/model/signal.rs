@@ -38,7 +38,7 @@ pub enum SignalError {
 pub enum Signal {
     /// The same value at all times.
     Constant(f64),
-    /// `from` until `t_start`, then linear to `to` at `t_end` [s], then `to`.
+    /// `from` until `t_start`, then linear to `to` at `t_end` \[s\], then `to`.
     Ramp {
         from: f64,
         to: f64,
@@ -73,12 +73,12 @@ impl Signal {
         Ok(Signal::Table(Pchip::new(t, v)?))
     }
 
-    /// Value at time `t` [s].
+    /// Value at time `t` \[s\].
     pub fn value(&self, t: f64) -> f64 {
         self.eval(t).0
     }
 
-    /// Value and time derivative at `t` [s].
+    /// Value and time derivative at `t` \[s\].
     pub fn eval(&self, t: f64) -> (f64, f64) {
         match self {
             Signal::Constant(c) => (*c, 0.0),
@@ -231,7 +231,7 @@ impl Pchip {
         Ok(p)
     }
 
-    /// Time samples [s].
+    /// Time samples \[s\].
     pub fn times(&self) -> &[f64] {
         &self.t
     }

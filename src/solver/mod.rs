@@ -107,12 +107,12 @@ pub struct SolverOptions {
     pub rtol: f64,
     /// Absolute tolerance of the adaptive methods, in state units [m, m/s] (default: 1e-10).
     pub atol: f64,
-    /// Fixed step of `rk4` [s] (default: 1e-7, inside the reference run's
+    /// Fixed step of `rk4` \[s\] (default: 1e-7, inside the reference run's
     /// stability limit of ≈ 1.2e-7 s; the paper's 1e-5 is unstable).
     pub dt: f64,
-    /// First trial step of the adaptive methods [s] (default: 1e-6).
+    /// First trial step of the adaptive methods \[s\] (default: 1e-6).
     pub initial_step: f64,
-    /// Largest step of the adaptive methods [s] (default: 0.1).
+    /// Largest step of the adaptive methods \[s\] (default: 0.1).
     pub max_step: f64,
     /// Most steps before giving up [-] (default: 100_000_000).
     pub max_steps: u64,
@@ -214,9 +214,9 @@ pub enum SolverError {
 pub trait Stepper {
     /// Method name.
     fn name(&self) -> &'static str;
-    /// Current time [s].
+    /// Current time \[s\].
     fn t(&self) -> f64;
-    /// Start of the last accepted step [s].
+    /// Start of the last accepted step \[s\].
     fn t_prev(&self) -> f64;
     /// Current state.
     fn y(&self) -> &[f64];
