@@ -170,9 +170,11 @@ mod tests {
 
     #[test]
     fn fewer_than_three_layers_are_not_applicable() {
-        let mut rec = Recorder::default();
-        rec.v = vec![vec![1.0, 1.0]; 2];
-        rec.t = vec![0.0, 1.0];
+        let rec = Recorder {
+            v: vec![vec![1.0, 1.0]; 2],
+            t: vec![0.0, 1.0],
+            ..Recorder::default()
+        };
         let c = check(&rec);
         assert!(c.iter().all(|c| !c.applicable && c.verdict() == "n/a"));
     }
