@@ -388,15 +388,7 @@ impl Ctx<'_> {
                     n,
                     "velocity layers",
                 )?;
-                let mut lines = Vec::new();
-                for (k, &i) in ls.iter().enumerate() {
-                    lines.push(Line::new(
-                        format!("layer {i}, v_{i}"),
-                        t,
-                        self.col(&format!("v_{i}"))?,
-                        k,
-                    ));
-                }
+                let mut lines = self.layer_lines(&ls, "v")?;
                 let mut d = Line::new("drum V_dr", t, self.col("V_dr")?, 5);
                 d.width = 1;
                 let mut tt = Line::new("tire V_T", t, self.col("V_T")?, 3);
@@ -441,15 +433,7 @@ impl Ctx<'_> {
                     n,
                     "heat layers",
                 )?;
-                let mut lines = Vec::new();
-                for (k, &i) in ls.iter().enumerate() {
-                    lines.push(Line::new(
-                        format!("layer {i}, Q_{i}"),
-                        t,
-                        self.col(&format!("Q_{i}"))?,
-                        k,
-                    ));
-                }
+                let lines = self.layer_lines(&ls, "Q")?;
                 line_chart(
                     root,
                     "Heat flow of slush layers (paper Figs. 8–9)",
@@ -497,6 +481,19 @@ impl Ctx<'_> {
                 )
             }
         }
+    }
+
+    /// One line per layer of the column `SYM_i` against time.
+    fn layer_lines(&self, layers: &[usize], sym: &str) -> Result<Vec<Line>, String> {
+        let t = self.col("t")?;
+        layers
+            .iter()
+            .enumerate()
+            .map(|(k, &i)| {
+                let y = self.col(&format!("{sym}_{i}"))?;
+                Ok(Line::new(format!("layer {i}, {sym}_{i}"), t, y, k))
+            })
+            .collect()
     }
 
     fn velocity_profile<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
