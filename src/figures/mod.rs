@@ -121,7 +121,7 @@ impl Line {
     }
 }
 
-fn range(lines: &[Line], axis: usize, pad: f64) -> (f64, f64) {
+fn range<'a>(lines: impl Iterator<Item = &'a Line>, axis: usize, pad: f64) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for l in lines {
@@ -146,6 +146,8 @@ fn range(lines: &[Line], axis: usize, pad: f64) -> (f64, f64) {
 
 type DrawResult = Result<(), String>;
 
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
 fn err<E: std::fmt::Display>(e: E) -> String {
     format!("drawing failed: {e}")
 }
@@ -158,7 +160,7 @@ fn axes<'a, DB: DrawingBackend>(
     yl: &str,
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
-) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>, String> {
+) -> Result<Chart<'a, DB>, String> {
     let size = if title.chars().count() > 60 { 26 } else { 28 };
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", size))
@@ -204,14 +206,25 @@ fn line_chart_at<DB: DrawingBackend>(
         title,
         xl,
         yl,
-        range(lines, 0, 0.0),
-        range(lines, 1, 0.06),
+        range(lines.iter(), 0, 0.0),
+        range(lines.iter(), 1, 0.06),
     )?;
+    draw_lines(&mut chart, lines)?;
+    if lines.len() > 1 {
+        draw_legend(&mut chart, legend)?;
+    }
+    Ok(())
+}
+
+/// Draws `lines` (with markers where asked) and registers their legend entries.
+fn draw_lines<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, lines: &[Line]) -> DrawResult {
     for l in lines {
-        let style = l.color.stroke_width(l.width);
         let c = l.color;
         chart
-            .draw_series(LineSeries::new(l.points.iter().copied(), style))
+            .draw_series(LineSeries::new(
+                l.points.iter().copied(),
+                c.stroke_width(l.width),
+            ))
             .map_err(err)?
             .label(l.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 28, y)], c.stroke_width(4)));
@@ -221,17 +234,22 @@ fn line_chart_at<DB: DrawingBackend>(
                 .map_err(err)?;
         }
     }
-    if lines.len() > 1 {
-        chart
-            .configure_series_labels()
-            .position(legend)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .label_font(("sans-serif", 20))
-            .draw()
-            .map_err(err)?;
-    }
     Ok(())
+}
+
+/// The legend box at `pos`.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    pos: SeriesLabelPosition,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .label_font(("sans-serif", 20))
+        .draw()
+        .map_err(err)
 }
 
 /// Which figure.
@@ -329,7 +347,8 @@ impl Ctx<'_> {
                 let mu = self.col("mu_x_measured")?;
                 let fit = fit_magic_formula(s, mu, false).ok();
                 let step = (s.len() / 2500).max(1);
-                let mut meas = Line {
+                // drawn as dots only: no line through the measured points
+                let scatter = Line {
                     label: "μ_x measured".into(),
                     points: s
                         .iter()
@@ -341,12 +360,11 @@ impl Ctx<'_> {
                     width: 0,
                     markers: false,
                 };
-                meas.markers = true;
-                let mut lines = vec![meas];
+                let mut lines = Vec::new();
                 let title = match &fit {
                     Some(f) => {
                         let m: MagicFormula = f.coefficients;
-                        let (lo, hi) = range(&lines, 0, 0.0);
+                        let (lo, hi) = range(std::iter::once(&scatter), 0, 0.0);
                         let xs: Vec<f64> = (0..=400)
                             .map(|k| lo + (hi - lo) * k as f64 / 400.0)
                             .collect();
@@ -363,8 +381,6 @@ impl Ctx<'_> {
                     None => "μ_x against slip (Magic Formula fit failed)".to_string(),
                 };
                 lines.push(Line::new("F_T/F_n, model", s, self.col("mu_T")?, 0));
-                // scatter only: no line through the measured points
-                let scatter = lines.remove(0);
                 draw_with_scatter(
                     root,
                     &title,
@@ -621,24 +637,14 @@ fn draw_with_scatter<DB: DrawingBackend>(
     scatter: &Line,
     lines: &[Line],
 ) -> DrawResult {
-    let all: Vec<&Line> = std::iter::once(scatter).chain(lines.iter()).collect();
-    let owned: Vec<Line> = all
-        .iter()
-        .map(|l| Line {
-            label: String::new(),
-            points: l.points.clone(),
-            color: l.color,
-            width: 1,
-            markers: false,
-        })
-        .collect();
+    let all = || std::iter::once(scatter).chain(lines.iter());
     let mut chart = axes(
         area,
         title,
         xl,
         yl,
-        range(&owned, 0, 0.0),
-        range(&owned, 1, 0.06),
+        range(all(), 0, 0.0),
+        range(all(), 1, 0.06),
     )?;
     let c = scatter.color;
     chart
@@ -651,26 +657,8 @@ fn draw_with_scatter<DB: DrawingBackend>(
         .map_err(err)?
         .label(scatter.label.as_str())
         .legend(move |(x, y)| Circle::new((x + 14, y), 4, c.filled()));
-    for l in lines {
-        let lc = l.color;
-        chart
-            .draw_series(LineSeries::new(
-                l.points.iter().copied(),
-                lc.stroke_width(l.width),
-            ))
-            .map_err(err)?
-            .label(l.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 28, y)], lc.stroke_width(4)));
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .label_font(("sans-serif", 20))
-        .draw()
-        .map_err(err)?;
-    Ok(())
+    draw_lines(&mut chart, lines)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
 
 fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, String> {
