@@ -15,6 +15,11 @@ use crate::run::RunOptions;
 use crate::solver::SolverOptions;
 
 /// A complete scenario.
+///
+/// The physics sections repeat the fields of [`ModelParams`] instead of
+/// embedding it with `#[serde(flatten)]`, because serde cannot combine
+/// `flatten` with `deny_unknown_fields`, and an unknown key must be an error;
+/// [`Scenario::model_params`] is the one place that maps them across.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct Scenario {
