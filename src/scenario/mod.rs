@@ -12,6 +12,8 @@ use crate::model::{
     ModelParams, ParamError, SubBlockParams, ViscosityParams,
 };
 use crate::run::RunOptions;
+
+pub mod keys;
 use crate::solver::SolverOptions;
 
 /// A complete scenario.
