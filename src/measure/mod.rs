@@ -12,6 +12,7 @@
 //!
 //! Parsing of CSV text lives in [`csv`]; this module only computes.
 
+pub mod arrays;
 pub mod csv;
 pub mod filter;
 pub mod fit;

@@ -1,0 +1,50 @@
+"""slushsim from Python: the sub-block – slush layers – drum model of tire
+force transmission through slush, at the Rust engine's speed.
+
+Quick start::
+
+    import slushsim
+
+    sc = slushsim.reference_scenario()        # MODEL.md section 11, dict-like
+    sc["friction"]["mu_v0"] = 0.35
+    r = slushsim.run(sc, output_interval=0.01)
+    r.t, r["v_9"], r["F_T"]                   # float64 NumPy arrays
+    r.to_pandas()                             # the columns of timeseries.csv
+    r.summary["peak_force_coefficient"]       # summary.json as a dict
+    r.claims                                  # the paper's claims C1-C4
+    r.save("results")                         # what `slushsim run --out results` writes
+
+Every computation is the Rust library's, the same functions the ``slushsim``
+command line calls; errors are :class:`ScenarioError`,
+:class:`MeasurementError` (both ``ValueError``) and :class:`RunError` (a
+``RuntimeError``) with the command line's messages.
+"""
+
+from ._slushsim import MeasurementError, RunError, ScenarioError, __version__
+from ._scenario import Scenario, Section, reference_scenario, reference_toml
+from ._run import RunResult, run
+from ._measure import (
+    Analysis,
+    Measurement,
+    fit_magic_formula,
+    synthetic_csv,
+    synthetic_measurement,
+)
+
+__all__ = [
+    "Analysis",
+    "Measurement",
+    "MeasurementError",
+    "RunError",
+    "RunResult",
+    "Scenario",
+    "ScenarioError",
+    "Section",
+    "__version__",
+    "fit_magic_formula",
+    "reference_scenario",
+    "reference_toml",
+    "run",
+    "synthetic_csv",
+    "synthetic_measurement",
+]

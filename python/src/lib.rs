@@ -1,0 +1,43 @@
+//! `slushsim._slushsim`: the Python extension over the slushsim library
+//! (PyO3, abi3). It only converts: every computation is a call into the
+//! library, the same functions the `slushsim` command line calls, and every
+//! library error becomes a Python exception with the library's message:
+//!
+//! | library error | Python exception |
+//! |---|---|
+//! | scenario parse / range / key errors | `slushsim.ScenarioError` (a `ValueError`) |
+//! | measurement import, analysis, filter, fit | `slushsim.MeasurementError` (a `ValueError`) |
+//! | a run that fails (unstable RK4 step, step limit, …) | `slushsim.RunError` (a `RuntimeError`) |
+//! | a file that cannot be written | `OSError` |
+//!
+//! The Python package (python/slushsim/) puts the dict-like scenario, the
+//! pandas conversion and the type stubs around this module.
+
+use pyo3::prelude::*;
+
+mod convert;
+mod errors;
+mod measure;
+mod pipeline;
+mod result;
+mod scenario;
+
+pub use errors::{MeasurementError, RunError, ScenarioError};
+
+#[pymodule]
+fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
+    m.add("MeasurementError", py.get_type::<MeasurementError>())?;
+    m.add("RunError", py.get_type::<RunError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("REFERENCE_TOML", slushsim::scenario::REFERENCE_TOML)?;
+    m.add_class::<scenario::PyScenario>()?;
+    m.add_class::<result::PyRunResult>()?;
+    m.add_class::<measure::PyMeasurement>()?;
+    m.add_class::<measure::PyAnalysis>()?;
+    m.add_function(wrap_pyfunction!(result::run, m)?)?;
+    m.add_function(wrap_pyfunction!(measure::fit_magic_formula, m)?)?;
+    m.add_function(wrap_pyfunction!(measure::synthetic_measurement, m)?)?;
+    Ok(())
+}

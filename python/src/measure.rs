@@ -1,0 +1,320 @@
+//! Drum-test measurements, as `slushsim measure`: a CSV with its
+//! column/unit mapping ([`slushsim::measure::csv::parse`]) or NumPy arrays
+//! ([`Measurement::from_arrays`]); the derived quantities and zero-phase
+//! filter ([`Measurement::analyze`]); the Magic Formula fit
+//! ([`slushsim::measure::fit::fit_magic_formula`]); the synthetic test.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use slushsim::measure::arrays::Channels;
+use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
+use slushsim::measure::fit::{self, FitResult, tir_block};
+use slushsim::measure::synth::{SynthOptions, generate};
+use slushsim::measure::{Analysis, AnalysisOptions, Derived, Measurement};
+use slushsim::output::write_atomic;
+
+use crate::convert::to_py_via_json;
+use crate::errors::measurement_err;
+
+/// A drum-test measurement in SI units.
+#[pyclass(name = "_Measurement", module = "slushsim._slushsim", frozen)]
+#[derive(Clone)]
+pub struct PyMeasurement {
+    pub inner: Measurement,
+    /// How it was read (recorded in a run's summary when it drives one).
+    pub import: ImportOptions,
+}
+
+/// An analysis: derived series (raw and filtered) and the summary of
+/// `measurement.json`.
+#[pyclass(name = "_Analysis", module = "slushsim._slushsim", frozen)]
+pub struct PyAnalysis {
+    m: Measurement,
+    a: Analysis,
+}
+
+fn import_options(
+    columns: Option<BTreeMap<String, String>>,
+    units: Option<BTreeMap<String, String>>,
+    dynamic_radius: Option<f64>,
+    drum_radius: Option<f64>,
+) -> ImportOptions {
+    let d = ImportOptions::default();
+    ImportOptions {
+        columns: columns.unwrap_or_default(),
+        units: units.unwrap_or_default(),
+        dynamic_radius: dynamic_radius.unwrap_or(d.dynamic_radius),
+        drum_radius: drum_radius.unwrap_or(d.drum_radius),
+    }
+}
+
+fn derived_dict<'py>(
+    py: Python<'py>,
+    m: &Measurement,
+    d: &Derived,
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let arr = |v: &[f64]| PyArray1::from_slice(py, v);
+    out.set_item("t", arr(&m.t))?;
+    out.set_item("F_z", arr(&d.wheel_load))?;
+    out.set_item("F_x", arr(&d.longitudinal_force))?;
+    out.set_item("R_dyn", arr(&m.dynamic_radius))?;
+    out.set_item("V_dr", arr(&d.drum_speed))?;
+    out.set_item("V_T", arr(&d.tire_speed))?;
+    out.set_item("S_x", arr(&d.slip))?;
+    out.set_item("mu_x", arr(&d.force_coefficient))?;
+    out.set_item("F_n", arr(&d.sub_block_load))?;
+    Ok(out)
+}
+
+fn fit_dict<'py>(py: Python<'py>, f: &FitResult, fz_nominal: f64) -> PyResult<Bound<'py, PyAny>> {
+    let d = to_py_via_json(py, f)?;
+    d.set_item("tir", tir_block(f, fz_nominal))?;
+    Ok(d)
+}
+
+#[pymethods]
+impl PyMeasurement {
+    /// Parses CSV text (`source_name` names it in messages), with
+    /// channel → column name and channel → unit mappings.
+    #[staticmethod]
+    #[pyo3(signature = (text, source_name, columns=None, units=None, dynamic_radius=None, drum_radius=None))]
+    fn from_csv(
+        text: &str,
+        source_name: &str,
+        columns: Option<BTreeMap<String, String>>,
+        units: Option<BTreeMap<String, String>>,
+        dynamic_radius: Option<f64>,
+        drum_radius: Option<f64>,
+    ) -> PyResult<Self> {
+        let import = import_options(columns, units, dynamic_radius, drum_radius);
+        let inner = parse(text, source_name, &import).map_err(measurement_err)?;
+        Ok(PyMeasurement { inner, import })
+    }
+
+    /// Builds a measurement from float arrays by channel name (SI units).
+    #[staticmethod]
+    #[pyo3(signature = (channels, source_name, dynamic_radius=None, drum_radius=None, synthetic=false))]
+    fn from_arrays(
+        channels: BTreeMap<String, PyReadonlyArray1<'_, f64>>,
+        source_name: &str,
+        dynamic_radius: Option<f64>,
+        drum_radius: Option<f64>,
+        synthetic: bool,
+    ) -> PyResult<Self> {
+        let import = import_options(None, None, dynamic_radius, drum_radius);
+        let mut c = Channels::default();
+        for (k, v) in channels {
+            c.series.insert(k, v.as_array().to_vec());
+        }
+        let inner = Measurement::from_arrays(
+            source_name,
+            &c,
+            import.dynamic_radius,
+            import.drum_radius,
+            synthetic,
+        )
+        .map_err(measurement_err)?;
+        Ok(PyMeasurement { inner, import })
+    }
+
+    #[getter]
+    fn source(&self) -> &str {
+        &self.inner.source
+    }
+
+    #[getter]
+    fn synthetic(&self) -> bool {
+        self.inner.synthetic
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.t.len()
+    }
+
+    /// The channels in SI units: t, F_z, F_x, V_T, V_dr, R_dyn (new float64 arrays).
+    fn channels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = &self.inner;
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("t", &m.t),
+            ("F_z", &m.wheel_load),
+            ("F_x", &m.longitudinal_force),
+            ("V_T", &m.tire_speed),
+            ("V_dr", &m.drum_speed),
+            ("R_dyn", &m.dynamic_radius),
+        ] {
+            d.set_item(k, PyArray1::from_slice(py, v))?;
+        }
+        Ok(d)
+    }
+
+    /// Gaps in the sampling (reported, never filled in): list of dicts line, from, to.
+    #[getter]
+    fn gaps<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py_via_json(py, &self.inner.gaps)
+    }
+
+    /// Derived quantities and the summary, as `slushsim measure analyze`.
+    #[pyo3(signature = (cutoff_hz=None, contact_area=1.0e-4, print_area=0.0191))]
+    fn analyze(
+        &self,
+        py: Python<'_>,
+        cutoff_hz: Option<f64>,
+        contact_area: f64,
+        print_area: f64,
+    ) -> PyResult<PyAnalysis> {
+        for (k, v) in [("contact_area", contact_area), ("print_area", print_area)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(measurement_err(format!(
+                    "{k} {v}: must be a finite number > 0 (m²)"
+                )));
+            }
+        }
+        let o = AnalysisOptions {
+            cutoff_hz,
+            contact_area,
+            print_area,
+        };
+        let a = py
+            .detach(|| self.inner.analyze(&o))
+            .map_err(measurement_err)?;
+        Ok(PyAnalysis {
+            m: self.inner.clone(),
+            a,
+        })
+    }
+
+    /// Least-squares Magic Formula fit of μ_x(S_x), as `slushsim measure
+    /// fit`: on the filtered series with `cutoff_hz`; with `shifts` also S_h,
+    /// S_v. Returns fit.json as a dict plus `tir` (the .tir block); with
+    /// `out`, writes `out/fit.json` and `out/longitudinal.tir` too.
+    #[pyo3(signature = (cutoff_hz=None, shifts=false, out=None))]
+    fn fit<'py>(
+        &self,
+        py: Python<'py>,
+        cutoff_hz: Option<f64>,
+        shifts: bool,
+        out: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let m = &self.inner;
+        let (f, fz) = py
+            .detach(|| -> Result<(FitResult, f64), String> {
+                let an = m
+                    .analyze(&AnalysisOptions {
+                        cutoff_hz,
+                        ..AnalysisOptions::default()
+                    })
+                    .map_err(|e| e.to_string())?;
+                let d = an.filtered.as_ref().unwrap_or(&an.raw);
+                let f = fit::fit_magic_formula(&d.slip, &d.force_coefficient, shifts)
+                    .map_err(|e| e.to_string())?;
+                Ok((f, an.summary.wheel_load_mean_n))
+            })
+            .map_err(measurement_err)?;
+        if let Some(dir) = out {
+            let io = |e: std::io::Error| {
+                pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", dir.display()))
+            };
+            std::fs::create_dir_all(&dir).map_err(io)?;
+            let json = serde_json::to_string_pretty(&f)
+                .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+            write_atomic(&dir.join("fit.json"), json.as_bytes()).map_err(io)?;
+            write_atomic(&dir.join("longitudinal.tir"), tir_block(&f, fz).as_bytes())
+                .map_err(io)?;
+        }
+        fit_dict(py, &f, fz)
+    }
+}
+
+#[pymethods]
+impl PyAnalysis {
+    /// measurement.json as a dict.
+    #[getter]
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py_via_json(py, &self.a.summary)
+    }
+
+    /// Derived series of the raw channels: t, F_z, F_x, R_dyn, V_dr, V_T, S_x, mu_x, F_n.
+    #[getter]
+    fn raw<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        derived_dict(py, &self.m, &self.a.raw)
+    }
+
+    /// The same of the filtered channels (None without a cut-off).
+    #[getter]
+    fn filtered<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.a
+            .filtered
+            .as_ref()
+            .map(|f| derived_dict(py, &self.m, f))
+            .transpose()
+    }
+
+    /// derived.csv as text.
+    fn to_csv(&self) -> String {
+        derived_csv(&self.m, &self.a)
+    }
+
+    /// Writes `dir/derived.csv` and `dir/measurement.json`, as `slushsim measure analyze --out dir`.
+    fn save(&self, dir: PathBuf) -> PyResult<()> {
+        let io = |e: std::io::Error| {
+            pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", dir.display()))
+        };
+        std::fs::create_dir_all(&dir).map_err(io)?;
+        write_atomic(&dir.join("derived.csv"), self.to_csv().as_bytes()).map_err(io)?;
+        let json = serde_json::to_string_pretty(&self.a.summary)
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+        write_atomic(&dir.join("measurement.json"), json.as_bytes()).map_err(io)
+    }
+}
+
+/// The Magic Formula fit of `mu` against `slip` (float arrays); returns
+/// fit.json as a dict plus `tir` (at nominal load `fz_nominal` \[N\]).
+#[pyfunction]
+#[pyo3(signature = (slip, mu, shifts=false, fz_nominal=4000.0))]
+pub fn fit_magic_formula<'py>(
+    py: Python<'py>,
+    slip: PyReadonlyArray1<'py, f64>,
+    mu: PyReadonlyArray1<'py, f64>,
+    shifts: bool,
+    fz_nominal: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (s, m) = (slip.as_array().to_vec(), mu.as_array().to_vec());
+    if s.len() != m.len() {
+        return Err(measurement_err(format!(
+            "slip has {} points, mu has {}",
+            s.len(),
+            m.len()
+        )));
+    }
+    let f = py
+        .detach(|| fit::fit_magic_formula(&s, &m, shifts))
+        .map_err(measurement_err)?;
+    fit_dict(py, &f, fz_nominal)
+}
+
+/// The synthetic reference drum test (`slushsim measure synth`): its CSV
+/// text and the measurement read back from that text (so it is the same
+/// measurement as the file `slushsim measure synth` writes, read).
+#[pyfunction]
+#[pyo3(signature = (seed=1))]
+pub fn synthetic_measurement(seed: u64) -> PyResult<(PyMeasurement, String)> {
+    let s = generate(&SynthOptions {
+        seed,
+        ..SynthOptions::default()
+    });
+    let text = s.to_csv();
+    let import = ImportOptions::default();
+    let inner = parse(
+        &text,
+        &format!("synthetic drum test (seed {seed})"),
+        &import,
+    )
+    .map_err(measurement_err)?;
+    Ok((PyMeasurement { inner, import }, text))
+}

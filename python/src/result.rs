@@ -1,0 +1,253 @@
+//! `run()` and its result: the time series by column name as NumPy arrays
+//! (the columns of timeseries.csv, same names, same numbers), the summary
+//! as the dict summary.json holds, and `save()` / `figures()` writing what
+//! `slushsim run --out` writes. The solve runs with the GIL released.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use numpy::PyArray1;
+use pyo3::exceptions::PyKeyError;
+use pyo3::prelude::*;
+use slushsim::figures::{Columns, PlotOptions, Results};
+use slushsim::output::{BUDGET_COLUMNS, csv_header};
+use slushsim::run::Recorder;
+
+use crate::convert::to_py_via_json;
+use crate::measure::PyMeasurement;
+use crate::pipeline::{self, Drive, RunOutput};
+use crate::scenario::PyScenario;
+
+/// The result of one run.
+#[pyclass(name = "_RunResult", module = "slushsim._slushsim", frozen)]
+pub struct PyRunResult {
+    out: RunOutput,
+    /// Wall time of the library call (measurement analysis, model build,
+    /// solve and sampling, claims, summary) \[s\].
+    library_wall_s: f64,
+    /// Wall-clock start and end of that call, UNIX time \[s\].
+    wall_interval: (f64, f64),
+}
+
+/// Now as UNIX time \[s\].
+fn unix_now() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
+/// Runs `scenario` (named `name` in messages). A `[measurement]` file is
+/// read relative to `base_dir`; `drive` (a measurement) replaces it.
+#[pyfunction]
+#[pyo3(signature = (scenario, name, base_dir=None, drive=None, cutoff_hz=None))]
+pub fn run(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    name: &str,
+    base_dir: Option<PathBuf>,
+    drive: Option<&PyMeasurement>,
+    cutoff_hz: Option<f64>,
+) -> PyResult<PyRunResult> {
+    let mut sc = scenario.inner.clone();
+    let given = drive.map(|m| Drive {
+        measurement: m.inner.clone(),
+        import: m.import.clone(),
+        cutoff_hz,
+    });
+    if let Some(d) = &given {
+        sc.measurement = Some(pipeline::source_of(d));
+    }
+    let sc = &sc;
+    let (out, library_wall_s, wall_interval) = py
+        .detach(|| {
+            let wall_start = unix_now();
+            let start = Instant::now();
+            let drive = match given {
+                Some(d) => Some(d),
+                None => pipeline::read_source(sc, base_dir.as_deref())?,
+            };
+            let out = pipeline::execute(sc, name, drive.as_ref())?;
+            let took = start.elapsed().as_secs_f64();
+            Ok((out, took, (wall_start, unix_now())))
+        })
+        .map_err(pipeline::Failure::into_py)?;
+    Ok(PyRunResult {
+        out,
+        library_wall_s,
+        wall_interval,
+    })
+}
+
+/// Plot options: layers and instants of the figures (as `--layers`,
+/// `--heat-layers`, `--instants`).
+pub fn plot_options(
+    layers: Option<Vec<usize>>,
+    heat_layers: Option<Vec<usize>>,
+    instants: Option<Vec<f64>>,
+) -> PlotOptions {
+    PlotOptions {
+        velocity_layers: layers,
+        heat_layers,
+        instants,
+    }
+}
+
+/// Column `name` of timeseries.csv from the recorder, `None` if there is no
+/// such column.
+fn column(rec: &Recorder, mu: Option<&[f64]>, name: &str) -> Option<Vec<f64>> {
+    let per_layer = |prefix: &str, of: &Vec<Vec<f64>>, base: usize| {
+        let i: usize = name.strip_prefix(prefix)?.parse().ok()?;
+        let k = i.checked_sub(base)?;
+        of.get(k).cloned()
+    };
+    let fixed: Option<&Vec<f64>> = match name {
+        "t" => Some(&rec.t),
+        "v_b" => Some(&rec.v_b),
+        "V_T" => Some(&rec.tire_speed),
+        "V_dr" => Some(&rec.drum_speed),
+        "F_n" => Some(&rec.load),
+        "F_T" => Some(&rec.friction_force),
+        "mu_T" => Some(&rec.force_coefficient),
+        "h" => Some(&rec.height),
+        "rho" => Some(&rec.density),
+        "energy_residual" => Some(&rec.energy_residual),
+        "S_x" => Some(&rec.slip),
+        "F_z" => Some(&rec.wheel_load),
+        "q_b" => Some(&rec.q_b),
+        "deflection" => Some(&rec.deflection),
+        "mechanical_energy" => Some(&rec.mechanical_energy),
+        "P_T" => Some(&rec.contact_heat),
+        _ => None,
+    };
+    if let Some(v) = fixed {
+        return Some(v.clone());
+    }
+    if name == "mu_x_measured" {
+        return mu.map(<[f64]>::to_vec);
+    }
+    if let Some(k) = BUDGET_COLUMNS[..7].iter().position(|c| *c == name) {
+        return Some(rec.budget.iter().map(|b| b[k]).collect());
+    }
+    per_layer("v_", &rec.v, 1)
+        .or_else(|| per_layer("q_", &rec.q, 1))
+        .or_else(|| per_layer("Q_", &rec.heat_flow, 1))
+        .or_else(|| per_layer("E_", &rec.heat, 1))
+        .or_else(|| per_layer("P_", &rec.interface_heat, 0))
+}
+
+impl PyRunResult {
+    fn names(&self) -> Vec<String> {
+        let mut h = csv_header(self.out.rec.v.len());
+        if self.out.mu_measured.is_some() {
+            h.push("mu_x_measured".to_string());
+        }
+        h
+    }
+
+    fn results(&self) -> PyResult<Results> {
+        let csv = pipeline::csv_text(&self.out);
+        Ok(Results {
+            columns: Columns::parse(&csv, "timeseries.csv")
+                .map_err(pyo3::exceptions::PyValueError::new_err)?,
+            summary: self.out.summary.clone(),
+        })
+    }
+}
+
+#[pymethods]
+impl PyRunResult {
+    /// Column names, in the order of timeseries.csv.
+    #[getter]
+    fn columns(&self) -> Vec<String> {
+        self.names()
+    }
+
+    /// One column as a new float64 array of shape (samples,).
+    fn column<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = column(&self.out.rec, self.out.mu_measured.as_deref(), name)
+            .filter(|_| self.names().iter().any(|n| n == name))
+            .ok_or_else(|| {
+                PyKeyError::new_err(format!(
+                    "no column `{name}` (columns: {})",
+                    self.names().join(", ")
+                ))
+            })?;
+        Ok(PyArray1::from_vec(py, v))
+    }
+
+    /// Number of samples (rows of timeseries.csv).
+    fn __len__(&self) -> usize {
+        self.out.rec.len()
+    }
+
+    /// summary.json as a dict.
+    #[getter]
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py_via_json(py, &self.out.summary)
+    }
+
+    /// The claims C1–C4 as a list of dicts (id, statement, pass, applicable, detail).
+    #[getter]
+    fn claims<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py_via_json(py, &self.out.summary.claims)
+    }
+
+    /// Wall time of the library call behind `run()` \[s\] (analysis, build, solve, sampling, summary).
+    #[getter]
+    fn library_wall_s(&self) -> f64 {
+        self.library_wall_s
+    }
+
+    /// Wall-clock start and end of the library call, UNIX time \[s\]: runs in
+    /// other threads whose intervals overlap this one ran at the same time
+    /// (the GIL is released for the call).
+    #[getter]
+    fn wall_interval(&self) -> (f64, f64) {
+        self.wall_interval
+    }
+
+    /// Wall time of the integration alone \[s\] (summary.json's `solve_wall_s`).
+    #[getter]
+    fn solve_wall_s(&self) -> f64 {
+        self.out.res.solve_wall_s
+    }
+
+    /// timeseries.csv as text.
+    fn to_csv(&self, py: Python<'_>) -> String {
+        py.detach(|| pipeline::csv_text(&self.out))
+    }
+
+    /// Writes what `slushsim run --out DIR` writes (timeseries.csv,
+    /// summary.json, and the figures unless `figures=False`).
+    #[pyo3(signature = (dir, figures=true, layers=None, heat_layers=None, instants=None))]
+    fn save(
+        &self,
+        py: Python<'_>,
+        dir: PathBuf,
+        figures: bool,
+        layers: Option<Vec<usize>>,
+        heat_layers: Option<Vec<usize>>,
+        instants: Option<Vec<f64>>,
+    ) -> PyResult<()> {
+        let o = plot_options(layers, heat_layers, instants);
+        py.detach(|| pipeline::save(&self.out, &dir, figures.then_some(&o)))
+            .map_err(pipeline::Failure::into_py)
+    }
+
+    /// Draws the figures of this run into `dir/figures` (PNG and SVG), as
+    /// `slushsim run` and `slushsim plot` do; returns how many.
+    #[pyo3(signature = (dir, layers=None, heat_layers=None, instants=None))]
+    fn figures(
+        &self,
+        py: Python<'_>,
+        dir: PathBuf,
+        layers: Option<Vec<usize>>,
+        heat_layers: Option<Vec<usize>>,
+        instants: Option<Vec<f64>>,
+    ) -> PyResult<usize> {
+        let o = plot_options(layers, heat_layers, instants);
+        let r = self.results()?;
+        py.detach(|| pipeline::draw(&r, &dir, &o))
+            .map_err(pipeline::Failure::into_py)
+    }
+}
