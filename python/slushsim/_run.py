@@ -85,6 +85,11 @@ class RunResult:
         return self._inner.library_wall_s
 
     @property
+    def library_cpu_s(self) -> float:
+        """CPU time of the calling thread in that library call [s] (NaN if unknown)."""
+        return self._inner.library_cpu_s
+
+    @property
     def wall_interval(self) -> tuple:
         """Wall-clock (start, end) of the library call, UNIX time [s].
 
@@ -94,14 +99,14 @@ class RunResult:
         return self._inner.wall_interval
 
     def to_numpy(self) -> np.ndarray:
-        """All columns as one float64 array of shape (samples, columns)."""
-        return np.column_stack([self._inner.column(c) for c in self.columns])
+        """All columns as one float64 array of shape (samples, columns), in file order."""
+        return self._inner.table().T
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The time series as a DataFrame with the columns of timeseries.csv."""
         import pandas as pd
 
-        return pd.DataFrame({c: self._inner.column(c) for c in self.columns})
+        return pd.DataFrame(self._inner.table().T, columns=self.columns)
 
     def to_csv(self) -> str:
         """timeseries.csv as text (the bytes ``slushsim run`` writes)."""

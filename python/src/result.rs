@@ -25,8 +25,27 @@ pub struct PyRunResult {
     /// Wall time of the library call (measurement analysis, model build,
     /// solve and sampling, claims, summary) \[s\].
     library_wall_s: f64,
+    /// CPU time of this thread in that call \[s\] (NaN where unknown).
+    library_cpu_s: f64,
     /// Wall-clock start and end of that call, UNIX time \[s\].
     wall_interval: (f64, f64),
+}
+
+/// CPU time of the calling thread \[s\] (NaN where the platform has no such clock).
+fn thread_cpu_s() -> f64 {
+    #[cfg(unix)]
+    {
+        let mut ts = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: clock_gettime writes one timespec into the valid `ts`.
+        let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+        if rc == 0 {
+            return ts.tv_sec as f64 + 1e-9 * ts.tv_nsec as f64;
+        }
+    }
+    f64::NAN
 }
 
 /// Now as UNIX time \[s\].
@@ -58,9 +77,10 @@ pub fn run(
         sc.measurement = Some(pipeline::source_of(d));
     }
     let sc = &sc;
-    let (out, library_wall_s, wall_interval) = py
+    let (out, library_wall_s, library_cpu_s, wall_interval) = py
         .detach(|| {
             let wall_start = unix_now();
+            let cpu_start = thread_cpu_s();
             let start = Instant::now();
             let drive = match given {
                 Some(d) => Some(d),
@@ -68,12 +88,14 @@ pub fn run(
             };
             let out = pipeline::execute(sc, name, drive.as_ref())?;
             let took = start.elapsed().as_secs_f64();
-            Ok((out, took, (wall_start, unix_now())))
+            let cpu = thread_cpu_s() - cpu_start;
+            Ok((out, took, cpu, (wall_start, unix_now())))
         })
         .map_err(pipeline::Failure::into_py)?;
     Ok(PyRunResult {
         out,
         library_wall_s,
+        library_cpu_s,
         wall_interval,
     })
 }
@@ -175,6 +197,20 @@ impl PyRunResult {
         Ok(PyArray1::from_vec(py, v))
     }
 
+    /// Every column, one row each: a float64 array of shape (columns,
+    /// samples), C-contiguous (its transpose is the table of timeseries.csv).
+    fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let names = self.names();
+        let (rec, mu) = (&self.out.rec, self.out.mu_measured.as_deref());
+        let mut flat = Vec::with_capacity(names.len() * rec.len());
+        for n in &names {
+            flat.extend(column(rec, mu, n).unwrap_or_default());
+        }
+        PyArray1::from_vec(py, flat)
+            .into_any()
+            .call_method1("reshape", ((names.len(), rec.len()),))
+    }
+
     /// Number of samples (rows of timeseries.csv).
     fn __len__(&self) -> usize {
         self.out.rec.len()
@@ -196,6 +232,13 @@ impl PyRunResult {
     #[getter]
     fn library_wall_s(&self) -> f64 {
         self.library_wall_s
+    }
+
+    /// CPU time of the calling thread in the library call behind `run()` \[s\]
+    /// (NaN where the platform has no thread CPU clock).
+    #[getter]
+    fn library_cpu_s(&self) -> f64 {
+        self.library_cpu_s
     }
 
     /// Wall-clock start and end of the library call, UNIX time \[s\]: runs in

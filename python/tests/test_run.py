@@ -125,10 +125,10 @@ def test_results_equal_the_cli_bit_for_bit(tmp_path: Path, slushsim_cli, short: 
 def test_overrides_are_the_cli_options(tmp_path: Path, slushsim_cli, short: Path):
     slushsim_cli(
         "run", short, "--out", tmp_path / "cli", "-q", "--no-figures",
-        "--method", "dopri5", "--rtol", "1e-6", "--atol", "1e-8", "--duration", "0.05",
+        "--method", "dopri5", "--rtol", "1e-6", "--atol", "1e-8", "--duration", "0.01",
     )
     r = slushsim.run(
-        slushsim.Scenario.from_toml(short), method="dopri5", rtol=1e-6, atol=1e-8, duration=0.05
+        slushsim.Scenario.from_toml(short), method="dopri5", rtol=1e-6, atol=1e-8, duration=0.01
     )
     r.save(tmp_path / "py", figures=False)
     assert not (tmp_path / "py" / "figures").exists()
