@@ -166,14 +166,16 @@ impl PyRunResult {
         h
     }
 
-    fn results(&self) -> PyResult<Results> {
-        let csv = pipeline::csv_text(&self.out);
-        Ok(Results {
-            columns: Columns::parse(&csv, "timeseries.csv")
-                .map_err(pyo3::exceptions::PyValueError::new_err)?,
-            summary: self.out.summary.clone(),
-        })
-    }
+}
+
+/// What the figures are drawn from: the time series as timeseries.csv has it
+/// and the summary (as `slushsim plot` reads them back).
+fn results_of(out: &RunOutput) -> Result<Results, pipeline::Failure> {
+    let csv = pipeline::csv_text(out);
+    Ok(Results {
+        columns: Columns::parse(&csv, "timeseries.csv").map_err(pipeline::Failure::Io)?,
+        summary: out.summary.clone(),
+    })
 }
 
 #[pymethods]
@@ -289,8 +291,7 @@ impl PyRunResult {
         instants: Option<Vec<f64>>,
     ) -> PyResult<usize> {
         let o = plot_options(layers, heat_layers, instants);
-        let r = self.results()?;
-        py.detach(|| pipeline::draw(&r, &dir, &o))
+        py.detach(|| pipeline::draw(&results_of(&self.out)?, &dir, &o))
             .map_err(pipeline::Failure::into_py)
     }
 }
