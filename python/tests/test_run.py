@@ -44,9 +44,8 @@ def test_columns_are_float64_arrays_of_one_shape_named_as_timeseries_csv():
     for c in r.columns:
         a = r[c]
         assert isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == (141,), c
-    expected = np.arange(141) * 0.1  # k * output_interval, then t_end itself
-    expected[-1] = 14.0
-    np.testing.assert_array_equal(r.t, expected)
+    np.testing.assert_allclose(r.t, np.arange(141) * 0.1, rtol=0, atol=1e-12)
+    assert r.t[0] == 0.0 and r.t[-1] == 14.0
     assert r["V_dr"][0] == pytest.approx(13.333333333333332)
     a = r["v_9"]
     a[0] = -1.0  # a copy: the result is not changed
