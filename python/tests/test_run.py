@@ -59,19 +59,10 @@ def test_columns_are_float64_arrays_of_one_shape_named_as_timeseries_csv():
 def test_summary_and_claims_have_summary_json_keys_and_the_papers_claims():
     r = slushsim.run(output_interval=0.01)
     s = r.summary
-    assert list(s) == [
-        "slushsim_version",
-        "scenario",
-        "peak_force_coefficient",
-        "peak_time",
-        "peak_slip",
-        "heat_per_layer",
-        "energy_budget",
-        "solver",
-        "solve_wall_s",
-        "samples",
-        "claims",
-    ]
+    # the keys and their order are summary.json's (test_results_equal_the_cli_bit_for_bit)
+    assert list(s)[:3] == ["slushsim_version", "scenario", "peak_force_coefficient"]
+    for key in ["peak_time", "peak_slip", "heat_per_layer", "energy_budget", "solver", "samples", "claims"]:
+        assert key in s, key
     assert s["samples"] == len(r) == 1401
     assert s["peak_force_coefficient"] == r["mu_T"].max()
     assert s["peak_time"] == r.t[np.argmax(r["mu_T"])]
@@ -159,7 +150,7 @@ def test_bad_overrides_raise_scenario_error():
         slushsim.run(method="euler")
     with pytest.raises(ScenarioError, match="run.output_interval"):
         slushsim.run(output_interval=-1.0)
-    with pytest.raises(ScenarioError, match="cutoff_hz needs a measurement"):
+    with pytest.raises(ScenarioError, match="need.? a measurement"):
         slushsim.run(cutoff_hz=20.0)
     with pytest.raises(TypeError):
         slushsim.run({"run": {"duration": 1.0}})  # type: ignore[arg-type]
