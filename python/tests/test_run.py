@@ -64,8 +64,10 @@ def test_summary_and_claims_have_summary_json_keys_and_the_papers_claims():
     for key in ["peak_time", "peak_slip", "heat_per_layer", "energy_budget", "solver", "samples", "claims"]:
         assert key in s, key
     assert s["samples"] == len(r) == 1401
-    assert s["peak_force_coefficient"] == r["mu_T"].max()
-    assert s["peak_time"] == r.t[np.argmax(r["mu_T"])]
+    # the peak is at least the largest sample and within one interval of it
+    assert s["peak_force_coefficient"] >= r["mu_T"].max()
+    assert s["peak_force_coefficient"] == pytest.approx(r["mu_T"].max(), rel=1e-3)
+    assert abs(s["peak_time"] - r.t[np.argmax(r["mu_T"])]) <= 0.01
     assert abs(s["energy_budget"]["relative_residual"]) < 1e-6
     assert [c["id"] for c in r.claims] == ["C1", "C2", "C3", "C4"]
     assert r.passed and all(c["pass"] for c in r.claims)
