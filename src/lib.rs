@@ -17,6 +17,7 @@ pub mod measure;
 pub mod model;
 pub mod output;
 pub mod report;
+pub mod rolling;
 pub mod run;
 pub mod scenario;
 pub mod solver;

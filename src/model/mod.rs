@@ -26,10 +26,12 @@
 //! ```
 
 pub mod column;
+pub mod contact;
 pub mod laws;
 pub mod params;
 pub mod signal;
 
+pub use contact::{ContactMode, ContactParams, PassageWindow, PressureDistribution};
 pub use params::*;
 pub use signal::{Signal, SignalError};
 
@@ -175,6 +177,8 @@ pub struct Model {
     tire: Tire,
     load: Load,
     radius: Signal,
+    /// Rolling contact: the passage the inputs describe (MODEL.md section 17).
+    passage: Option<PassageWindow>,
 }
 
 fn compile(spec: &SignalSpec, key: &str, duration: f64) -> Result<Signal, ParamError> {
@@ -298,6 +302,7 @@ impl Model {
             load,
             radius,
             params,
+            passage: None,
         })
     }
 
@@ -334,6 +339,27 @@ impl Model {
         QuadLayout { layers: self.n }
     }
 
+    /// Sets (or clears) the rolling-contact passage window: inside it the
+    /// load is shaped by the pressure distribution and the column is frozen
+    /// at the passage start (MODEL.md section 17; [`contact`]).
+    pub fn set_passage(&mut self, window: Option<PassageWindow>) {
+        self.passage = window;
+    }
+
+    /// The passage window, if rolling contact is set.
+    pub fn passage(&self) -> Option<&PassageWindow> {
+        self.passage.as_ref()
+    }
+
+    /// The column at `t` \[s\]: the profile's, or the passage's frozen one.
+    #[inline]
+    pub fn column_at(&self, t: f64) -> column::ColumnState {
+        match &self.passage {
+            Some(w) => w.column,
+            None => self.column.at(t),
+        }
+    }
+
     /// Drive and column at time `t` \[s\].
     #[inline]
     pub fn inputs(&self, t: f64) -> Inputs {
@@ -353,8 +379,12 @@ impl Model {
                 (f, f * sb.print_area / sb.contact_area)
             }
         };
+        let load = match &self.passage {
+            Some(w) => load * w.load_factor(t),
+            None => load,
+        };
         let radius = self.radius.value(t);
-        let column = self.column.at(t);
+        let column = self.column_at(t);
         let pressure = load / sb.contact_area;
         let v = &self.params.viscosity;
         let inertia_scale = match v.inertial_number {
@@ -578,7 +608,7 @@ impl Model {
 
     /// Mechanical energy K + U \[J\] at `(t, y)` (MODEL.md section 9).
     pub fn mechanical_energy(&self, t: f64, y: &[f64]) -> f64 {
-        let m = self.column.at(t).layer_mass;
+        let m = self.column_at(t).layer_mass;
         let sb = &self.params.sub_block;
         let mut k = 0.0;
         for i in 0..self.n {

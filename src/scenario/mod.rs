@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::model::{
-    ColumnParams, DriveParams, FrictionParams, InitialParams, LayerDampingParams, Model,
-    ModelParams, ParamError, SubBlockParams, ViscosityParams,
+    ColumnParams, ContactParams, DriveParams, FrictionParams, InitialParams, LayerDampingParams,
+    Model, ModelParams, ParamError, SubBlockParams, ViscosityParams,
 };
 use crate::run::RunOptions;
 
@@ -36,6 +36,8 @@ pub struct Scenario {
     pub initial: InitialParams,
     /// A measurement that drives the run (replaces the drive signals).
     pub measurement: Option<MeasurementSource>,
+    /// Contact mode: continuous (the paper) or rolling (MODEL.md section 17).
+    pub contact: ContactParams,
 }
 
 /// `[measurement]`: a drum-test CSV whose V_dr(t), V_T(t), F_z(t) and
@@ -117,6 +119,7 @@ impl Scenario {
         };
         self.run.validate().map_err(invalid)?;
         self.solver.validate().map_err(invalid)?;
+        self.contact.validate().map_err(invalid)?;
         Model::new(self.model_params(), self.run.duration).map_err(invalid)
     }
 
@@ -220,6 +223,13 @@ dynamic_radius = { kind = "constant", value = 0.30 }              # R_dyn [m]
 # dynamic_radius = 0.30    # R_dyn [m] if the file has no R_dyn column
 # cutoff_hz = 20.0         # zero-phase low-pass of the channels [Hz]
 
+[contact]                  # MODEL.md section 17
+mode = "continuous"        # "continuous" (the paper) | "rolling" (one passage per wheel revolution)
+# length = 0.119375        # contact length L_c [m] (default: sub_block.print_area / 0.16 m)
+pressure_distribution = "parabolic"  # "parabolic" (1.5 (1 - xi^2)) | "uniform"
+every = 1                  # simulate only every k-th passage
+passage_samples = 201      # samples of a recorded passage's passage_K.csv
+
 [initial]
 # layer_velocity = 13.333  # every layer [m/s] (default: V_dr(0))
 # sub_block_velocity = 13.333  # [m/s] (default: V_T(0))
@@ -242,6 +252,7 @@ mod tests {
         assert_eq!(s.sub_block, d.sub_block);
         assert_eq!(s.friction, d.friction);
         assert_eq!(s.initial, d.initial);
+        assert_eq!(s.contact, d.contact);
         let a = s.build("template").unwrap();
         let b = d.build("default").unwrap();
         for t in [0.0, 3.3, 7.0, 13.9, 14.0] {

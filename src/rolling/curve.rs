@@ -1,0 +1,174 @@
+//! The model's force coefficient over slip, `μ̄(S_x)`, from the passages of
+//! a rolling run (MODEL.md section 17): its peak, its slope near zero slip,
+//! its value at zero slip (the offset of ground-referenced layer damping), a
+//! Magic Formula fit (reusing [`crate::measure::fit`]) and the comparison
+//! with a measured `μ_x(S_x)`.
+
+use serde::{Deserialize, Serialize};
+
+use super::{Passage, RollingResult};
+use crate::measure::fit::{FitError, FitResult, MagicFormula, fit_magic_formula};
+use crate::model::Signal;
+
+/// Slip range from zero over which the slip stiffness is fitted [-].
+pub const STIFFNESS_SLIP_WINDOW: f64 = 0.02;
+
+/// Peak and small-slip behaviour of `μ̄(S_x)`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct CurveSummary {
+    /// Largest μ̄ over the passages [-].
+    pub peak_mu_bar: f64,
+    /// Slip of that passage [-].
+    pub peak_slip: f64,
+    /// Revolution index of that passage [-].
+    pub peak_index: usize,
+    /// Slip stiffness dμ̄/dS_x near zero slip [-]: slope of the least-squares
+    /// line through the passages with |S_x| ≤ 0.02 (at least the three of
+    /// smallest |S_x|); `None` with fewer than two passages.
+    pub slip_stiffness: Option<f64>,
+    /// μ̄ at S_x = 0 of that line [-]: 0 without ground-referenced layer
+    /// damping, its offset with it.
+    pub mu_bar_at_zero_slip: Option<f64>,
+    /// Passages in that fit [-].
+    pub stiffness_points: usize,
+}
+
+impl CurveSummary {
+    /// From the passages (in any order).
+    pub fn new(passages: &[Passage]) -> Self {
+        let mut best = 0;
+        for (i, p) in passages.iter().enumerate() {
+            if p.mu_bar > passages[best].mu_bar {
+                best = i;
+            }
+        }
+        let (peak_mu_bar, peak_slip, peak_index) = passages
+            .get(best)
+            .map(|p| (p.mu_bar, p.slip, p.index))
+            .unwrap_or((f64::NAN, f64::NAN, 0));
+        let mut near: Vec<&Passage> = passages
+            .iter()
+            .filter(|p| p.slip.abs() <= STIFFNESS_SLIP_WINDOW)
+            .collect();
+        if near.len() < 3 {
+            near = passages.iter().collect();
+            near.sort_by(|a, b| a.slip.abs().total_cmp(&b.slip.abs()));
+            near.truncate(3);
+        }
+        let line = least_squares_line(
+            &near.iter().map(|p| p.slip).collect::<Vec<_>>(),
+            &near.iter().map(|p| p.mu_bar).collect::<Vec<_>>(),
+        );
+        CurveSummary {
+            peak_mu_bar,
+            peak_slip,
+            peak_index,
+            slip_stiffness: line.map(|l| l.1),
+            mu_bar_at_zero_slip: line.map(|l| l.0),
+            stiffness_points: near.len(),
+        }
+    }
+}
+
+/// `(intercept, slope)` of the least-squares line, `None` if `x` does not
+/// spread.
+fn least_squares_line(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {
+    let n = x.len() as f64;
+    if x.len() < 2 {
+        return None;
+    }
+    let mx = x.iter().sum::<f64>() / n;
+    let my = y.iter().sum::<f64>() / n;
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    if sxx <= 1e-30 {
+        return None;
+    }
+    let slope = sxy / sxx;
+    Some((my - slope * mx, slope))
+}
+
+/// Magic Formula fit of the run's `μ̄(S_x)`; `shifts` also fits S_h, S_v
+/// (the zero-slip offset of ground-referenced layer damping is an S_v).
+pub fn fit(result: &RollingResult, shifts: bool) -> Result<FitResult, FitError> {
+    let (s, mu) = result.mu_slip();
+    fit_magic_formula(&s, &mu, shifts)
+}
+
+/// `μ̄(S_x)` of the model against a measured `μ_x(S_x)`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct MeasuredComparison {
+    /// Measured μ_x at each passage's start, in passage order [-].
+    pub measured: Vec<f64>,
+    /// RMS of μ̄_k − μ_x(t_k) over the passages [-].
+    pub rms_difference: f64,
+    /// Peak of the measured Magic Formula fit over the passages' slip range [-].
+    pub measured_peak: f64,
+    /// Its slip [-].
+    pub measured_peak_slip: f64,
+    /// Model peak μ̄ − measured peak [-].
+    pub peak_difference: f64,
+    /// Slip of the model's peak − slip of the measured peak [-].
+    pub peak_slip_difference: f64,
+    /// The measurement's Magic Formula fit (over all its samples).
+    pub measured_fit: MagicFormula,
+}
+
+impl MeasuredComparison {
+    /// Compares the passages with the measured `μ_x(t)` (a signal of model
+    /// time) and the Magic Formula fit of the measurement.
+    pub fn new(result: &RollingResult, mu_x: &Signal, measured_fit: MagicFormula) -> Self {
+        let measured: Vec<f64> = result
+            .passages
+            .iter()
+            .map(|p| mu_x.value(p.start))
+            .collect();
+        let n = measured.len().max(1) as f64;
+        let rms = (result
+            .passages
+            .iter()
+            .zip(&measured)
+            .map(|(p, m)| (p.mu_bar - m).powi(2))
+            .sum::<f64>()
+            / n)
+            .sqrt();
+        let (lo, hi) = result
+            .passages
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.slip), b.max(p.slip))
+            });
+        let (mut peak, mut peak_slip) = (f64::NEG_INFINITY, lo);
+        for i in 0..=2000 {
+            let s = lo + (hi - lo) * i as f64 / 2000.0;
+            let v = measured_fit.eval(s);
+            if v > peak {
+                peak = v;
+                peak_slip = s;
+            }
+        }
+        MeasuredComparison {
+            measured,
+            rms_difference: rms,
+            measured_peak: peak,
+            measured_peak_slip: peak_slip,
+            peak_difference: result.curve.peak_mu_bar - peak,
+            peak_slip_difference: result.curve.peak_slip - peak_slip,
+            measured_fit,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_through_exact_points() {
+        let x = [0.0, 0.01, 0.02];
+        let y: Vec<f64> = x.iter().map(|s| 0.1 + 0.5 * s).collect();
+        let (a, b) = least_squares_line(&x, &y).unwrap();
+        assert!((a - 0.1).abs() < 1e-14 && (b - 0.5).abs() < 1e-12);
+        assert!(least_squares_line(&[0.01, 0.01], &[1.0, 2.0]).is_none());
+    }
+}
