@@ -282,9 +282,12 @@ fn step_extremes(
     (peak, sliding)
 }
 
+/// `(F_T/F_n, |Δv| − threshold)` at a time, evaluated on the dense output.
+type Probe<'a> = dyn Fn(f64, &mut [f64]) -> (f64, f64) + 'a;
+
 /// Root of `g` in `[lo, hi]` by bisection (`g(lo)` has the sign of `g_lo`).
 fn crossing(
-    g: &dyn Fn(f64, &mut [f64]) -> (f64, f64),
+    g: &Probe,
     mut lo: f64,
     mut hi: f64,
     g_lo: f64,
