@@ -9,6 +9,8 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
+mod cli;
+
 use slushsim::figures::{Columns, PlotOptions, Results, render_all};
 use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
 use slushsim::measure::fit::{fit_magic_formula, tir_block};
@@ -250,6 +252,12 @@ struct RunArgs {
     no_figures: bool,
     #[command(flatten)]
     plot: PlotArgs,
+    /// Override contact.mode: continuous (the paper) or rolling (one passage per wheel revolution).
+    #[arg(long, value_parser = ["continuous", "rolling"])]
+    contact: Option<String>,
+    /// Rolling contact: passages (revolution indices) to write as passage_K.csv [default: first, nearest the mu_bar peak, last].
+    #[arg(long, value_delimiter = ',')]
+    passages: Option<Vec<usize>>,
 }
 
 /// Records samples and shows a progress bar on a terminal for runs that
@@ -333,6 +341,12 @@ fn cmd_run(a: RunArgs) -> Result<()> {
     if let Some(v) = a.duration {
         sc.run.duration = v;
     }
+    if let Some(c) = &a.contact {
+        sc.contact.mode = match c.as_str() {
+            "rolling" => slushsim::model::ContactMode::Rolling,
+            _ => slushsim::model::ContactMode::Continuous,
+        };
+    }
     if let Some(f) = &a.drive {
         sc.measurement = Some(MeasurementSource {
             file: f.display().to_string(),
@@ -388,6 +402,22 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         }
     };
     let model = run_sc.build(&name)?;
+    if run_sc.contact.mode == slushsim::model::ContactMode::Rolling {
+        return cli::rolling::run(cli::rolling::RollingRun {
+            name: &name,
+            scenario: &sc,
+            run_scenario: &run_sc,
+            model: &model,
+            measured: measured.as_ref().map(|(m, mu)| (m, mu)),
+            out: &a.out,
+            passages: a.passages.as_deref(),
+            quiet: a.quiet,
+            no_figures: a.no_figures,
+        });
+    }
+    if a.passages.is_some() {
+        bail!("--passages needs rolling contact (contact.mode = \"rolling\" or --contact rolling)");
+    }
     if a.out.exists() && !a.out.is_dir() {
         bail!("--out {} exists and is not a directory", a.out.display());
     }
@@ -638,6 +668,10 @@ fn main() -> ExitCode {
         Command::Scenario { out: Some(p) } => write_atomic(&p, REFERENCE_TOML.as_bytes())
             .with_context(|| format!("cannot write {}", p.display())),
         Command::Measure(c) => cmd_measure(c),
+        Command::Plot { dir, .. } if cli::rolling::is_rolling_dir(&dir) => cli::rolling::plot(&dir),
+        Command::Report { dir, .. } if cli::rolling::is_rolling_dir(&dir) => {
+            cli::rolling::report(&dir)
+        }
         Command::Plot { dir, plot } => load_results(&dir).and_then(|r| {
             let k = write_figures(&dir, &r, &plot.options())?;
             println!(

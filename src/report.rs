@@ -155,3 +155,132 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
     h.push_str("</pre>\n</body></html>\n");
     h
 }
+
+/// The report of a rolling run (MODEL.md section 17) as HTML text: the
+/// model's μ̄(S_x) (peak, slip stiffness, the zero-slip offset), its Magic
+/// Formula fit as a `.tir` block, the comparison with a measurement that
+/// drove the run, solver work, the passages' energy residual and the figures.
+pub fn rolling_html(
+    s: &crate::rolling::output::RollingSummary,
+    tir: Option<&str>,
+    figures: &[Figure],
+) -> String {
+    let mut h = String::new();
+    h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>slushsim rolling-contact report</title>\n<style>\n");
+    h.push_str(
+        "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1250px;margin:2em auto;padding:0 1em;color:#222}\n\
+         table{border-collapse:collapse;margin:0.5em 0 1.5em}th,td{border:1px solid #bbb;padding:0.3em 0.7em;text-align:left;vertical-align:top}\n\
+         th{background:#f2f2f2}figure{margin:1.5em 0}img{max-width:100%;border:1px solid #ddd}figcaption{color:#555}pre{background:#f7f7f7;padding:1em;overflow:auto;font-size:90%}\n",
+    );
+    h.push_str("</style></head><body>\n<h1>slushsim rolling-contact report</h1>\n");
+    h.push_str(&format!(
+        "<p>slushsim {} — rolling contact (MODEL.md section 17): {} passages of {} revolutions, contact length {:.4} m. Peak mean force coefficient <b>μ̄ = {:.4}</b> at S_x = {:.4} (passage {}).</p>\n",
+        esc(&s.slushsim_version),
+        s.passages,
+        s.revolutions,
+        s.contact_length,
+        s.mu_bar_peak,
+        s.mu_bar_peak_slip,
+        s.mu_bar_peak_index
+    ));
+    let opt = |v: Option<f64>| v.map_or("n/a".to_string(), |x| format!("{x:.5}"));
+    h.push_str("<h2>μ̄(S_x)</h2>\n<table>\n");
+    h.push_str(&row("peak μ̄ [-]", format!("{:.6}", s.mu_bar_peak)));
+    h.push_str(&row(
+        "slip at the peak [-]",
+        format!("{:.5}", s.mu_bar_peak_slip),
+    ));
+    h.push_str(&row(
+        "slip stiffness dμ̄/dS_x near S_x = 0 [-]",
+        opt(s.slip_stiffness),
+    ));
+    h.push_str(&row("μ̄ at S_x = 0 [-]", opt(s.mu_bar_at_zero_slip)));
+    h.push_str("</table>\n");
+    if let Some(z) = s.mu_bar_at_zero_slip
+        && z.abs() > 0.01
+    {
+        h.push_str(&format!(
+            "<p><b>Zero-slip offset μ̄(0) = {z:.3}.</b> A free-rolling tire transmits almost no force; this offset comes from the ground-referenced layer damping (<code>layer_damping.reference = \"ground\"</code>), which brakes the slush against the ground even at zero slip (MODEL.md section 17). It is a property of that damping, not a result; with <code>reference = \"drum\"</code> it vanishes.</p>\n"
+        ));
+    }
+    if let Some(m) = &s.measurement {
+        h.push_str(&format!(
+            "<h2>Against the measurement</h2>\n<p>Driven by <code>{}</code>{}.</p>\n<table>\n",
+            esc(&m.file),
+            if m.synthetic {
+                " (<b>synthetic</b>, not a measurement)"
+            } else {
+                ""
+            }
+        ));
+        h.push_str(&row(
+            "RMS(μ̄ − μ_x) over the passages [-]",
+            format!("{:.5}", m.rms_difference),
+        ));
+        h.push_str(&row(
+            "measured peak (Magic Formula fit) [-]",
+            format!(
+                "{:.5} at S_x = {:.4}",
+                m.measured_peak, m.measured_peak_slip
+            ),
+        ));
+        h.push_str(&row(
+            "model peak − measured peak [-]",
+            format!("{:+.5}", m.peak_difference),
+        ));
+        h.push_str(&row(
+            "slip of the peaks, model − measured [-]",
+            format!("{:+.5}", m.peak_slip_difference),
+        ));
+        h.push_str("</table>\n");
+    }
+    h.push_str("<h2>Magic Formula fit of the model's μ̄(S_x)</h2>\n");
+    match (&s.magic_formula, tir) {
+        (Some(f), Some(t)) => {
+            let c = &f.coefficients;
+            h.push_str(&format!(
+                "<p>B = {:.4}, C = {:.4}, D = {:.4}, E = {:.4}, S_h = {:.5}, S_v = {:.5}; RMS {:.5} over {} passages.</p>\n<pre>{}</pre>\n",
+                c.b, c.c, c.d, c.e, c.sh, c.sv, f.rms, f.points, esc(t)
+            ));
+        }
+        _ => h.push_str(&format!(
+            "<p>No fit: {}</p>\n",
+            esc(s.magic_formula_error.as_deref().unwrap_or("not computed"))
+        )),
+    }
+    h.push_str("<h2>Solver and energy budget</h2>\n<table>\n");
+    let st = &s.solver;
+    h.push_str(&row("method", st.name.clone()));
+    h.push_str(&row(
+        "rtol / atol",
+        format!("{:e} / {:e}", st.rtol, st.atol),
+    ));
+    h.push_str(&row(
+        "accepted / rejected steps (all passages)",
+        format!("{} / {}", st.stats.steps, st.stats.rejected_steps),
+    ));
+    h.push_str(&row(
+        "right-hand-side / Jacobian evaluations",
+        format!("{} / {}", st.stats.rhs_evals, st.stats.jacobian_evals),
+    ));
+    h.push_str(&row(
+        "solve wall time [s]",
+        format!("{:.4}", s.solve_wall_s),
+    ));
+    h.push_str(&row(
+        "largest |relative energy residual| of a passage",
+        format!("{:.3e}", s.max_relative_residual),
+    ));
+    h.push_str("</table>\n<h2>Figures</h2>\n");
+    let b64 = base64::engine::general_purpose::STANDARD;
+    for f in figures {
+        h.push_str(&format!(
+            "<figure id=\"{}\"><img alt=\"{}\" width=\"{}\" height=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{}</figcaption></figure>\n",
+            esc(&f.name), esc(&f.title), f.width, f.height, b64.encode(&f.png), esc(&f.title)
+        ));
+    }
+    h.push_str("<h2>Scenario as run</h2>\n<pre>");
+    h.push_str(&esc(&toml::to_string(&s.scenario).unwrap_or_default()));
+    h.push_str("</pre>\n</body></html>\n");
+    h
+}

@@ -23,6 +23,7 @@
 //! what a drum test measures as μ_x(S_x) ([`curve`]).
 
 pub mod curve;
+pub mod output;
 pub mod passage;
 
 use std::time::Instant;

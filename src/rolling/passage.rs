@@ -286,13 +286,7 @@ fn step_extremes(
 type Probe<'a> = dyn Fn(f64, &mut [f64]) -> (f64, f64) + 'a;
 
 /// Root of `g` in `[lo, hi]` by bisection (`g(lo)` has the sign of `g_lo`).
-fn crossing(
-    g: &Probe,
-    mut lo: f64,
-    mut hi: f64,
-    g_lo: f64,
-    ys: &mut [f64],
-) -> f64 {
+fn crossing(g: &Probe, mut lo: f64, mut hi: f64, g_lo: f64, ys: &mut [f64]) -> f64 {
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
         if mid <= lo || mid >= hi {

@@ -1,0 +1,3 @@
+//! Command-line front ends of the library capabilities, one file each.
+
+pub mod rolling;

@@ -1,0 +1,336 @@
+//! `slushsim run` with `contact.mode = "rolling"` (MODEL.md section 17), and
+//! `plot` / `report` of a rolling results directory: a thin front over
+//! [`slushsim::rolling`].
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+
+use slushsim::figures::Columns;
+use slushsim::figures::rolling::{RollingData, render_rolling};
+use slushsim::measure::fit::{fit_magic_formula, tir_block};
+use slushsim::measure::{AnalysisOptions, Measurement};
+use slushsim::model::{Model, Signal};
+use slushsim::output::write_atomic;
+use slushsim::rolling::curve::{self, MeasuredComparison};
+use slushsim::rolling::output::{RollingMeasurement, RollingSummary, passage_csv, passages_csv};
+use slushsim::rolling::{RollingResult, record_passage, rolling};
+use slushsim::scenario::Scenario;
+
+/// Everything `run` has prepared for a rolling run.
+pub struct RollingRun<'a> {
+    /// Name of the scenario for messages.
+    pub name: &'a str,
+    /// The scenario as given (recorded in summary.json).
+    pub scenario: &'a Scenario,
+    /// The scenario as run (drive and duration from a measurement, if any).
+    pub run_scenario: &'a Scenario,
+    pub model: &'a Model,
+    /// The measurement and its μ_x(t), when one drives the run.
+    pub measured: Option<(&'a Measurement, &'a Signal)>,
+    pub out: &'a Path,
+    /// `--passages`: revolution indices to record.
+    pub passages: Option<&'a [usize]>,
+    pub quiet: bool,
+    pub no_figures: bool,
+}
+
+/// First, nearest the μ̄ peak, last (the default `--passages`).
+fn default_passages(r: &RollingResult) -> Vec<usize> {
+    let mut v = vec![
+        r.passages[0].index,
+        r.curve.peak_index,
+        r.passages[r.passages.len() - 1].index,
+    ];
+    v.dedup();
+    v.sort_unstable();
+    v.dedup();
+    v
+}
+
+fn chosen(r: &RollingResult, asked: Option<&[usize]>, every: usize) -> Result<Vec<usize>> {
+    let Some(asked) = asked else {
+        return Ok(default_passages(r));
+    };
+    let last = r.passages[r.passages.len() - 1].index;
+    for &k in asked {
+        if r.position(k).is_none() {
+            bail!(
+                "--passages {k}: no such passage; the run simulated passages 0 to {last}{}",
+                if every > 1 {
+                    format!(" in steps of contact.every = {every}")
+                } else {
+                    String::new()
+                }
+            );
+        }
+    }
+    let mut v = asked.to_vec();
+    v.sort_unstable();
+    v.dedup();
+    Ok(v)
+}
+
+/// The measured comparison: the measurement's own Magic Formula fit and μ_x
+/// at the passages.
+fn compare(
+    sc: &Scenario,
+    r: &RollingResult,
+    m: &Measurement,
+    mu: &Signal,
+) -> Result<MeasuredComparison> {
+    let an = m.analyze(&AnalysisOptions {
+        cutoff_hz: sc.measurement.as_ref().and_then(|s| s.cutoff_hz),
+        contact_area: sc.sub_block.contact_area,
+        print_area: sc.sub_block.print_area,
+    })?;
+    let d = an.filtered.as_ref().unwrap_or(&an.raw);
+    let fit = fit_magic_formula(&d.slip, &d.force_coefficient, false)
+        .with_context(|| format!("Magic Formula fit of the measurement {}", m.source))?;
+    Ok(MeasuredComparison::new(r, mu, fit.coefficients))
+}
+
+/// Runs the rolling contact and writes passages.csv, passage_K.csv,
+/// summary.json, mu_bar.tir and the figures.
+pub fn run(a: RollingRun) -> Result<()> {
+    let sc = a.run_scenario;
+    let r = rolling(a.model, &sc.contact, &sc.solver, sc.run.duration)
+        .with_context(|| format!("rolling run of {} failed; no results were written", a.name))?;
+    let picks = chosen(&r, a.passages, sc.contact.every)?;
+    let mut series = Vec::new();
+    for &k in &picks {
+        let p = &r.passages[r.position(k).expect("checked")];
+        let s = record_passage(
+            a.model,
+            &sc.contact,
+            &sc.solver,
+            p,
+            sc.contact.passage_samples,
+        )?;
+        series.push((k, passage_csv(&s, p.start)));
+    }
+    let mut summary = RollingSummary::new(a.scenario, &r, sc.solver.method.name());
+    summary.scenario.run.duration = sc.run.duration;
+    summary.recorded_passages = picks.clone();
+    let mean_fz = r.passages.iter().map(|p| p.mean_load).sum::<f64>() / r.passages.len() as f64
+        * sc.sub_block.print_area
+        / sc.sub_block.contact_area;
+    let tir = match curve::fit(&r, true) {
+        Ok(f) => {
+            let t = tir_block(&f, mean_fz).replace(
+                "fitted by slushsim measure fit",
+                "fitted by slushsim to the model's rolling-contact mu_bar(S_x)",
+            );
+            summary.magic_formula = Some(f);
+            Some(t)
+        }
+        Err(e) => {
+            summary.magic_formula_error = Some(e.to_string());
+            None
+        }
+    };
+    let mut measured_mu = None;
+    if let Some((m, mu)) = a.measured {
+        let c = compare(sc, &r, m, mu)?;
+        summary.measurement = Some(RollingMeasurement::new(&m.source, m.synthetic, &c));
+        measured_mu = Some(c.measured);
+    }
+    let table = passages_csv(&r, measured_mu.as_deref());
+    let json = serde_json::to_string_pretty(&summary)?;
+    if a.out.exists() && !a.out.is_dir() {
+        bail!("--out {} exists and is not a directory", a.out.display());
+    }
+    std::fs::create_dir_all(a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
+    let write = |name: &str, bytes: &[u8]| {
+        let p = a.out.join(name);
+        write_atomic(&p, bytes).with_context(|| format!("cannot write {}", p.display()))
+    };
+    write("passages.csv", table.as_bytes())?;
+    for (k, text) in &series {
+        write(&format!("passage_{k}.csv"), text.as_bytes())?;
+    }
+    if let Some(t) = &tir {
+        write("mu_bar.tir", t.as_bytes())?;
+    }
+    write("summary.json", json.as_bytes())?;
+    let figures = if a.no_figures {
+        None
+    } else {
+        let data = RollingData {
+            summary: summary.clone(),
+            passages: Columns::parse(&table, "passages.csv").map_err(anyhow::Error::msg)?,
+            series: series
+                .iter()
+                .map(|(k, t)| {
+                    Ok((
+                        *k,
+                        Columns::parse(t, "passage.csv").map_err(anyhow::Error::msg)?,
+                    ))
+                })
+                .collect::<Result<_>>()?,
+        };
+        Some(write_figures(a.out, &data)?)
+    };
+    if !a.quiet {
+        print_summary(&a, &r, &summary, &picks, figures);
+    }
+    Ok(())
+}
+
+fn print_summary(
+    a: &RollingRun,
+    r: &RollingResult,
+    s: &RollingSummary,
+    picks: &[usize],
+    figures: Option<usize>,
+) {
+    match a.measured {
+        Some((m, _)) => println!(
+            "slushsim: {}, rolling contact, driven by {}{}",
+            a.name,
+            m.source,
+            if m.synthetic { " (SYNTHETIC)" } else { "" }
+        ),
+        None => println!("slushsim: {}, rolling contact", a.name),
+    }
+    let st = &r.stats;
+    println!(
+        "  {} passages of {} revolutions (contact length {:.4} m); solver {}: {} steps ({} rejected), {} rhs, {} Jacobian evaluations, {:.4} s",
+        r.passages.len(),
+        r.revolutions,
+        r.contact_length,
+        s.solver.name,
+        st.steps,
+        st.rejected_steps,
+        st.rhs_evals,
+        st.jacobian_evals,
+        r.solve_wall_s
+    );
+    println!(
+        "  peak mu_bar = {:.4} at S_x = {:.4} (passage {})",
+        s.mu_bar_peak, s.mu_bar_peak_slip, s.mu_bar_peak_index
+    );
+    if let (Some(k), Some(z)) = (s.slip_stiffness, s.mu_bar_at_zero_slip) {
+        println!(
+            "  slip stiffness near zero slip {k:.4}, mu_bar at S_x = 0: {z:.4}{}",
+            if z.abs() > 0.01 {
+                " (offset of the ground-referenced layer damping)"
+            } else {
+                ""
+            }
+        );
+    }
+    match &s.magic_formula {
+        Some(f) => {
+            let c = &f.coefficients;
+            println!(
+                "  Magic Formula fit of mu_bar: B = {:.3}, C = {:.3}, D = {:.4}, E = {:.3}, S_h = {:.5}, S_v = {:.4} (RMS {:.5})",
+                c.b, c.c, c.d, c.e, c.sh, c.sv, f.rms
+            );
+        }
+        None => println!(
+            "  Magic Formula fit of mu_bar failed: {}",
+            s.magic_formula_error.as_deref().unwrap_or("")
+        ),
+    }
+    if let Some(m) = &s.measurement {
+        println!(
+            "  against the measurement{}: RMS(mu_bar - mu_x) = {:.4}; peaks: model {:.4} at S_x = {:.4}, measured fit {:.4} at S_x = {:.4} (difference {:+.4})",
+            if m.synthetic { " (synthetic)" } else { "" },
+            m.rms_difference,
+            s.mu_bar_peak,
+            s.mu_bar_peak_slip,
+            m.measured_peak,
+            m.measured_peak_slip,
+            m.peak_difference
+        );
+    }
+    println!(
+        "  energy budget: largest relative residual of a passage {:.3e}",
+        s.max_relative_residual
+    );
+    let names: Vec<String> = picks.iter().map(|k| format!("passage_{k}.csv")).collect();
+    println!(
+        "  wrote {}/passages.csv, {}, summary.json{}",
+        a.out.display(),
+        names.join(", "),
+        if s.magic_formula.is_some() {
+            ", mu_bar.tir"
+        } else {
+            ""
+        }
+    );
+    if let Some(k) = figures {
+        println!(
+            "  drew {k} figures into {}/figures (PNG and SVG)",
+            a.out.display()
+        );
+    }
+}
+
+fn write_figures(dir: &Path, data: &RollingData) -> Result<usize> {
+    let figs = render_rolling(data).map_err(anyhow::Error::msg)?;
+    let fdir = dir.join("figures");
+    std::fs::create_dir_all(&fdir).with_context(|| format!("cannot create {}", fdir.display()))?;
+    for f in &figs {
+        write_atomic(&fdir.join(format!("{}.png", f.name)), &f.png)?;
+        write_atomic(&fdir.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
+    }
+    Ok(figs.len())
+}
+
+/// Whether `dir/summary.json` is a rolling run's.
+pub fn is_rolling_dir(dir: &Path) -> bool {
+    std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|v| v.get("mode").and_then(|m| m.as_str()) == Some("rolling"))
+}
+
+fn read(dir: &Path, name: &str) -> Result<String> {
+    let p = dir.join(name);
+    std::fs::read_to_string(&p).with_context(|| format!("cannot read {}", p.display()))
+}
+
+fn load(dir: &Path) -> Result<RollingData> {
+    let summary: RollingSummary = serde_json::from_str(&read(dir, "summary.json")?)
+        .with_context(|| format!("{}/summary.json is not a rolling summary", dir.display()))?;
+    let passages =
+        Columns::parse(&read(dir, "passages.csv")?, "passages.csv").map_err(anyhow::Error::msg)?;
+    let mut series = Vec::new();
+    for &k in &summary.recorded_passages {
+        let name = format!("passage_{k}.csv");
+        series.push((
+            k,
+            Columns::parse(&read(dir, &name)?, &name).map_err(anyhow::Error::msg)?,
+        ));
+    }
+    Ok(RollingData {
+        summary,
+        passages,
+        series,
+    })
+}
+
+/// `slushsim plot DIR` of a rolling run.
+pub fn plot(dir: &Path) -> Result<()> {
+    let k = write_figures(dir, &load(dir)?)?;
+    println!(
+        "slushsim plot: drew {k} figures into {}/figures (PNG and SVG)",
+        dir.display()
+    );
+    Ok(())
+}
+
+/// `slushsim report DIR` of a rolling run.
+pub fn report(dir: &Path) -> Result<()> {
+    let data = load(dir)?;
+    let figs = render_rolling(&data).map_err(anyhow::Error::msg)?;
+    let tir = std::fs::read_to_string(dir.join("mu_bar.tir")).ok();
+    let html = slushsim::report::rolling_html(&data.summary, tir.as_deref(), &figs);
+    let path = dir.join("report.html");
+    write_atomic(&path, html.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    println!("slushsim report: wrote {}", path.display());
+    Ok(())
+}

@@ -1,0 +1,252 @@
+//! Figures of a rolling run (MODEL.md section 17): the model's μ̄ against
+//! slip (with the measured μ_x and its Magic Formula fit when a measurement
+//! drove the run, and the zero-slip offset of ground-referenced layer
+//! damping marked), and F_T/F_n, Δv and the layer velocities within the
+//! recorded passages.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{
+    Columns, DrawResult, Figure, H, Line, W, draw_with_scatter, encode_png, err, line_chart,
+    line_chart_at, range, register_font,
+};
+use crate::measure::fit::MagicFormula;
+use crate::rolling::output::RollingSummary;
+
+/// What the rolling figures are drawn from: `summary.json`, `passages.csv`
+/// and each recorded `passage_K.csv` with its index K.
+#[derive(Debug, Clone)]
+pub struct RollingData {
+    pub summary: RollingSummary,
+    pub passages: Columns,
+    pub series: Vec<(usize, Columns)>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    MuSlip,
+    Coefficient,
+    SlipVelocity,
+    /// Layer velocities of the i-th recorded passage.
+    Layers(usize),
+}
+
+/// Points of a Magic Formula curve over `[lo, hi]`.
+fn curve(m: &MagicFormula, lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    let xs: Vec<f64> = (0..=300)
+        .map(|k| lo + (hi - lo) * k as f64 / 300.0)
+        .collect();
+    let ys = xs.iter().map(|&x| m.eval(x)).collect();
+    (xs, ys)
+}
+
+impl RollingData {
+    fn draw<DB: DrawingBackend>(&self, kind: Kind, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        root.fill(&WHITE).map_err(err)?;
+        match kind {
+            Kind::MuSlip => self.mu_slip(root),
+            Kind::Coefficient => {
+                self.per_passage(root, "mu_T", "F_T/F_n within the passages", "F_T/F_n [-]")
+            }
+            Kind::SlipVelocity => self.per_passage(
+                root,
+                "dv",
+                "Slip velocity Δv = v_b − v_N within the passages",
+                "Δv [m/s]",
+            ),
+            Kind::Layers(i) => self.layers(root, i),
+        }
+    }
+
+    fn mu_slip<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let s = self.passages.get("S_x")?;
+        let mu = self.passages.get("mu_bar")?;
+        let mut model = Line::new("μ̄ model (one point per passage)", s, mu, 0);
+        model.markers = true;
+        let (lo, hi) = range(std::iter::once(&model), 0, 0.0);
+        let mut lines = vec![model];
+        let sm = &self.summary;
+        if let Some(f) = &sm.magic_formula {
+            let (x, y) = curve(&f.coefficients, lo, hi);
+            let mut l = Line::new(
+                format!("Magic Formula fit of μ̄ (RMS {:.4})", f.rms),
+                &x,
+                &y,
+                2,
+            );
+            l.width = 2;
+            lines.push(l);
+        }
+        if let Some(z) = sm.mu_bar_at_zero_slip
+            && z.abs() > 0.01
+        {
+            let mut l = Line::new(
+                format!("μ̄ at S_x = 0: {z:.3} (offset of ground-referenced layer damping)"),
+                &[lo, hi],
+                &[z, z],
+                5,
+            );
+            l.width = 1;
+            lines.push(l);
+        }
+        let title = format!(
+            "Model μ̄(S_x): peak {:.3} at S_x = {:.3}",
+            sm.mu_bar_peak, sm.mu_bar_peak_slip
+        );
+        match (&sm.measurement, self.passages.has("mu_x_measured")) {
+            (Some(m), true) => {
+                let (x, y) = curve(&m.measured_fit, lo, hi);
+                let mut l = Line::new("Magic Formula fit of the measured μ_x", &x, &y, 1);
+                l.width = 3;
+                lines.push(l);
+                let mut scatter = Line::new(
+                    format!(
+                        "μ_x measured{} at the passages",
+                        if m.synthetic { " (synthetic)" } else { "" }
+                    ),
+                    s,
+                    self.passages.get("mu_x_measured")?,
+                    5,
+                );
+                scatter.color = RGBColor(150, 150, 150);
+                draw_with_scatter(
+                    root,
+                    &format!("{title}; RMS(μ̄ − μ_x) = {:.3}", m.rms_difference),
+                    "longitudinal slip S_x [-]",
+                    "force coefficient [-]",
+                    &scatter,
+                    &lines,
+                )
+            }
+            _ => line_chart_at(
+                root,
+                &title,
+                "longitudinal slip S_x [-]",
+                "force coefficient [-]",
+                &lines,
+                SeriesLabelPosition::LowerRight,
+            ),
+        }
+    }
+
+    fn per_passage<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        col: &str,
+        title: &str,
+        yl: &str,
+    ) -> DrawResult {
+        let mut lines = Vec::new();
+        for (k, (index, c)) in self.series.iter().enumerate() {
+            let tau: Vec<f64> = c.get("tau")?.iter().map(|t| t * 1e3).collect();
+            let s = self
+                .passage_slip(*index)
+                .map(|s| format!(" (S_x = {s:.3})"))
+                .unwrap_or_default();
+            lines.push(Line::new(
+                format!("passage {index}{s}"),
+                &tau,
+                c.get(col)?,
+                k,
+            ));
+        }
+        line_chart(root, title, "time in the patch τ [ms]", yl, &lines)
+    }
+
+    fn layers<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, i: usize) -> DrawResult {
+        let (index, c) = &self.series[i];
+        let tau: Vec<f64> = c.get("tau")?.iter().map(|t| t * 1e3).collect();
+        let n = c.layers();
+        let mut lines = Vec::new();
+        for l in 1..=n {
+            let mut line = Line::new(format!("v_{l}"), &tau, c.get(&format!("v_{l}"))?, l - 1);
+            line.width = if l == n { 3 } else { 1 };
+            lines.push(line);
+        }
+        let mut b = Line::new("sub-block v_b", &tau, c.get("v_b")?, 5);
+        b.width = 3;
+        lines.push(b);
+        let s = self
+            .passage_slip(*index)
+            .map(|s| format!(", S_x = {s:.3}"))
+            .unwrap_or_default();
+        line_chart_at(
+            root,
+            &format!("Layer velocities in passage {index}{s} (1 = drum, {n} = top)"),
+            "time in the patch τ [ms]",
+            "velocity [m/s]",
+            &lines,
+            SeriesLabelPosition::LowerRight,
+        )
+    }
+
+    fn passage_slip(&self, index: usize) -> Option<f64> {
+        let idx = self.passages.get("index").ok()?;
+        let k = idx.iter().position(|&x| x == index as f64)?;
+        self.passages.get("S_x").ok().map(|s| s[k])
+    }
+}
+
+fn name(kind: Kind, data: &RollingData) -> (String, String) {
+    match kind {
+        Kind::MuSlip => (
+            "rolling_mu_slip".into(),
+            "Mean force coefficient μ̄ of each passage against slip, with its Magic Formula fit (and the measured μ_x when a measurement drove the run).".into(),
+        ),
+        Kind::Coefficient => (
+            "rolling_passage_force_coefficient".into(),
+            "F_T/F_n within the recorded passages.".into(),
+        ),
+        Kind::SlipVelocity => (
+            "rolling_passage_slip_velocity".into(),
+            "Slip velocity Δv between sub-block and top layer within the recorded passages.".into(),
+        ),
+        Kind::Layers(i) => {
+            let k = data.series[i].0;
+            (
+                format!("rolling_passage_{k}_velocities"),
+                format!("Layer and sub-block velocities within passage {k}."),
+            )
+        }
+    }
+}
+
+/// Draws every rolling figure (PNG and SVG).
+pub fn render_rolling(data: &RollingData) -> Result<Vec<Figure>, String> {
+    register_font();
+    if data.passages.is_empty() {
+        return Err("passages.csv has no passages to draw".into());
+    }
+    let mut kinds = vec![Kind::MuSlip];
+    if !data.series.is_empty() {
+        kinds.extend([Kind::Coefficient, Kind::SlipVelocity]);
+        kinds.extend((0..data.series.len()).map(Kind::Layers));
+    }
+    let mut figs = Vec::new();
+    for kind in kinds {
+        let mut rgb = vec![0u8; (W * H * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (W, H)).into_drawing_area();
+            data.draw(kind, &root)?;
+            root.present().map_err(err)?;
+        }
+        let png = encode_png(&rgb, W, H)?;
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (W, H)).into_drawing_area();
+            data.draw(kind, &root)?;
+            root.present().map_err(err)?;
+        }
+        let (name, title) = name(kind, data);
+        figs.push(Figure {
+            name,
+            title,
+            width: W,
+            height: H,
+            png,
+            svg,
+        });
+    }
+    Ok(figs)
+}

@@ -1,0 +1,223 @@
+//! What a rolling run writes (as text; files are written by the caller):
+//! `passages.csv`, one row per passage; `passage_K.csv`, the time series of
+//! passage K; and the `summary.json` record [`RollingSummary`].
+
+use serde::{Deserialize, Serialize};
+
+use super::curve::MeasuredComparison;
+use super::{PassageSeries, RollingResult};
+use crate::measure::fit::FitResult;
+use crate::output::push_csv_row;
+use crate::scenario::Scenario;
+use crate::solver::Stats;
+
+/// Header of `passages.csv` for N layers.
+pub fn passages_header(n: usize, measured: bool) -> Vec<String> {
+    let mut h: Vec<String> = [
+        "index",
+        "t_start",
+        "t_c",
+        "S_x",
+        "V_dr",
+        "V_T",
+        "F_n_mean",
+        "h",
+        "mu_bar",
+        "mu_peak",
+        "sliding_fraction",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    h.extend((1..=n).map(|i| format!("E_{i}")));
+    h.extend(
+        ["E_contact", "energy_residual", "relative_residual", "steps"]
+            .iter()
+            .map(|s| s.to_string()),
+    );
+    if measured {
+        h.push("mu_x_measured".into());
+    }
+    h
+}
+
+/// `passages.csv`: one row per passage (units in the README).
+pub fn passages_csv(r: &RollingResult, measured: Option<&[f64]>) -> String {
+    let n = r.passages.first().map_or(0, |p| p.heat_per_layer.len());
+    let mut s = passages_header(n, measured.is_some()).join(",");
+    s.push('\n');
+    let mut fmt = ryu::Buffer::new();
+    let mut row = Vec::new();
+    for (k, p) in r.passages.iter().enumerate() {
+        row.clear();
+        row.extend([
+            p.index as f64,
+            p.start,
+            p.duration,
+            p.slip,
+            p.drum_speed,
+            p.tire_speed,
+            p.mean_load,
+            p.height,
+            p.mu_bar,
+            p.peak_coefficient,
+            p.sliding_fraction,
+        ]);
+        row.extend(&p.heat_per_layer);
+        row.extend([
+            p.contact_heat,
+            p.energy_residual,
+            p.relative_residual,
+            p.stats.steps as f64,
+        ]);
+        if let Some(m) = measured {
+            row.push(m[k]);
+        }
+        push_csv_row(&mut s, &row, &mut fmt);
+    }
+    s
+}
+
+/// `passage_K.csv`: the passage's time series, `tau = t − t_k`.
+pub fn passage_csv(series: &PassageSeries, start: f64) -> String {
+    let n = series.layer_velocity.len();
+    let mut h: Vec<String> = ["t", "tau", "F_n", "F_T", "mu_T", "dv"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    h.extend((1..=n).map(|i| format!("v_{i}")));
+    h.extend(["v_b", "deflection", "P_T"].iter().map(|s| s.to_string()));
+    let mut s = h.join(",");
+    s.push('\n');
+    let mut fmt = ryu::Buffer::new();
+    let mut row = Vec::new();
+    for k in 0..series.t.len() {
+        row.clear();
+        row.extend([
+            series.t[k],
+            series.t[k] - start,
+            series.load[k],
+            series.force[k],
+            series.coefficient[k],
+            series.slip_velocity[k],
+        ]);
+        row.extend(series.layer_velocity.iter().map(|v| v[k]));
+        row.extend([
+            series.sub_block_velocity[k],
+            series.deflection[k],
+            series.contact_heat_flow[k],
+        ]);
+        push_csv_row(&mut s, &row, &mut fmt);
+    }
+    s
+}
+
+/// Solver settings and work of a rolling run.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct RollingSolver {
+    pub name: String,
+    pub rtol: f64,
+    pub atol: f64,
+    /// Summed over all passages.
+    pub stats: Stats,
+}
+
+/// The measured comparison as recorded.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct RollingMeasurement {
+    /// Measurement file.
+    pub file: String,
+    /// Whether the file says it is synthetic.
+    pub synthetic: bool,
+    /// RMS of μ̄_k − μ_x(t_k) [-].
+    pub rms_difference: f64,
+    /// Peak of the measurement's Magic Formula fit over the passages' slips [-].
+    pub measured_peak: f64,
+    pub measured_peak_slip: f64,
+    /// Model peak − measured peak [-].
+    pub peak_difference: f64,
+    pub peak_slip_difference: f64,
+    /// The measurement's fit (B, C, D, E, S_h, S_v).
+    pub measured_fit: crate::measure::fit::MagicFormula,
+}
+
+impl RollingMeasurement {
+    pub fn new(file: &str, synthetic: bool, c: &MeasuredComparison) -> Self {
+        RollingMeasurement {
+            file: file.to_string(),
+            synthetic,
+            rms_difference: c.rms_difference,
+            measured_peak: c.measured_peak,
+            measured_peak_slip: c.measured_peak_slip,
+            peak_difference: c.peak_difference,
+            peak_slip_difference: c.peak_slip_difference,
+            measured_fit: c.measured_fit,
+        }
+    }
+}
+
+/// `summary.json` of a rolling run.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct RollingSummary {
+    /// Always `"rolling"` (tells `plot` and `report` what the directory holds).
+    pub mode: String,
+    pub slushsim_version: String,
+    /// Every parameter as run.
+    pub scenario: Scenario,
+    /// Contact length L_c \[m\].
+    pub contact_length: f64,
+    /// Revolutions in the run and passages simulated [-].
+    pub revolutions: usize,
+    pub passages: usize,
+    /// Peak of μ̄(S_x) [-], its slip [-] and revolution index.
+    pub mu_bar_peak: f64,
+    pub mu_bar_peak_slip: f64,
+    pub mu_bar_peak_index: usize,
+    /// dμ̄/dS_x near zero slip [-] and the line's μ̄ at S_x = 0 [-].
+    pub slip_stiffness: Option<f64>,
+    pub mu_bar_at_zero_slip: Option<f64>,
+    /// Largest |energy residual / gross energy| of any passage [-].
+    pub max_relative_residual: f64,
+    pub solver: RollingSolver,
+    /// Wall time of all passages \[s\].
+    pub solve_wall_s: f64,
+    /// Revolution indices written as passage_K.csv.
+    pub recorded_passages: Vec<usize>,
+    /// Magic Formula fit of the model's μ̄(S_x) (with S_h, S_v), if it converged.
+    pub magic_formula: Option<FitResult>,
+    /// Why the fit failed, if it did.
+    pub magic_formula_error: Option<String>,
+    /// The comparison with a measurement that drove the run.
+    pub measurement: Option<RollingMeasurement>,
+}
+
+impl RollingSummary {
+    pub fn new(sc: &Scenario, r: &RollingResult, solver_name: &str) -> Self {
+        let c = &r.curve;
+        RollingSummary {
+            mode: "rolling".into(),
+            slushsim_version: env!("CARGO_PKG_VERSION").into(),
+            scenario: sc.clone(),
+            contact_length: r.contact_length,
+            revolutions: r.revolutions,
+            passages: r.passages.len(),
+            mu_bar_peak: c.peak_mu_bar,
+            mu_bar_peak_slip: c.peak_slip,
+            mu_bar_peak_index: c.peak_index,
+            slip_stiffness: c.slip_stiffness,
+            mu_bar_at_zero_slip: c.mu_bar_at_zero_slip,
+            max_relative_residual: r.max_relative_residual(),
+            solver: RollingSolver {
+                name: solver_name.into(),
+                rtol: sc.solver.rtol,
+                atol: sc.solver.atol,
+                stats: r.stats,
+            },
+            solve_wall_s: r.solve_wall_s,
+            recorded_passages: Vec::new(),
+            magic_formula: None,
+            magic_formula_error: None,
+            measurement: None,
+        }
+    }
+}
