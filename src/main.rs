@@ -36,7 +36,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario (default: the built-in reference) and write timeseries.csv and summary.json.
-    Run(RunArgs),
+    Run(Box<RunArgs>),
     /// Print the reference scenario as a commented TOML file to copy and edit.
     Scenario {
         /// Write it to this file instead of standard output.
@@ -660,7 +660,7 @@ fn cmd_measure(c: MeasureCommand) -> Result<()> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let r = match cli.command {
-        Command::Run(a) => cmd_run(a),
+        Command::Run(a) => cmd_run(*a),
         Command::Scenario { out: None } => {
             print!("{REFERENCE_TOML}");
             Ok(())
