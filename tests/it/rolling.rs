@@ -1,0 +1,177 @@
+//! Rolling contact from the command line (MODEL.md section 17): the files it
+//! writes, the report and the figures, the measured comparison, and bad input.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+use crate::{tempdir, write};
+
+fn slushsim() -> Command {
+    Command::cargo_bin("slushsim").unwrap()
+}
+
+const SHORT: &str = "[run]\nduration = 1.5\n[contact]\nmode = \"rolling\"\n";
+
+#[test]
+fn rolling_run_writes_passages_summary_figures_and_a_report() {
+    let dir = tempdir();
+    let sc = write(dir.path(), "r.toml", SHORT);
+    let out = dir.path().join("res");
+    slushsim()
+        .arg("run")
+        .arg(&sc)
+        .arg("--out")
+        .arg(&out)
+        .args(["--passages", "0,5"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("13 passages of 13 revolutions"))
+        .stdout(predicate::str::contains(
+            "offset of the ground-referenced layer damping",
+        ));
+    let csv = std::fs::read_to_string(out.join("passages.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(
+        &header[..11],
+        [
+            "index",
+            "t_start",
+            "t_c",
+            "S_x",
+            "V_dr",
+            "V_T",
+            "F_n_mean",
+            "h",
+            "mu_bar",
+            "mu_peak",
+            "sliding_fraction"
+        ]
+    );
+    assert!(header.contains(&"E_9") && header.contains(&"energy_residual"));
+    assert_eq!(csv.lines().count(), 1 + 13);
+    let p5 = std::fs::read_to_string(out.join("passage_5.csv")).unwrap();
+    assert_eq!(p5.lines().count(), 1 + 201);
+    assert!(p5.starts_with("t,tau,F_n,F_T,mu_T,dv,v_1,"));
+    assert!(!out.join("passage_12.csv").exists() && !out.join("timeseries.csv").exists());
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["mode"], "rolling");
+    assert_eq!(s["recorded_passages"], serde_json::json!([0, 5]));
+    assert!(s["max_relative_residual"].as_f64().unwrap() < 1e-6);
+    let zero = s["mu_bar_at_zero_slip"].as_f64().unwrap();
+    assert!(zero > 0.09 && zero < 0.13, "{zero}");
+    for f in [
+        "rolling_mu_slip",
+        "rolling_passage_force_coefficient",
+        "rolling_passage_5_velocities",
+    ] {
+        assert!(out.join(format!("figures/{f}.png")).exists(), "{f}");
+        assert!(out.join(format!("figures/{f}.svg")).exists(), "{f}");
+    }
+    slushsim().arg("report").arg(&out).assert().success();
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("Zero-slip offset") && html.contains("data:image/png;base64,"));
+    slushsim()
+        .arg("plot")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("drew 5 figures"));
+}
+
+#[test]
+fn driven_rolling_run_compares_with_the_measured_mu_x() {
+    let dir = tempdir();
+    let m = dir.path().join("synth.csv");
+    slushsim()
+        .args(["measure", "synth", "--out"])
+        .arg(&m)
+        .assert()
+        .success();
+    let out = dir.path().join("res");
+    slushsim()
+        .args(["run", "--contact", "rolling", "--no-figures", "--drive"])
+        .arg(&m)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains(
+            "against the measurement (synthetic): RMS(mu_bar - mu_x)",
+        ));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let c = &s["measurement"];
+    // the synthetic test's Magic Formula peaks at 0.30 near S_x = 0.10
+    assert!(
+        (c["measured_peak"].as_f64().unwrap() - 0.30).abs() < 0.01,
+        "{c}"
+    );
+    let diff = c["peak_difference"].as_f64().unwrap();
+    assert!(
+        (s["mu_bar_peak"].as_f64().unwrap() - c["measured_peak"].as_f64().unwrap() - diff).abs()
+            < 1e-12
+    );
+    assert!(c["rms_difference"].as_f64().unwrap() > 0.0);
+    let csv = std::fs::read_to_string(out.join("passages.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().ends_with(",mu_x_measured"));
+    assert!(
+        std::fs::read_to_string(out.join("mu_bar.tir"))
+            .unwrap()
+            .contains("[LONGITUDINAL_COEFFICIENTS]")
+    );
+}
+
+/// A bad rolling invocation: exit code 2, stderr names the problem, nothing written.
+fn rejects(scenario: &str, extra: &[&str], needles: &[&str]) {
+    let dir = tempdir();
+    let f = write(dir.path(), "bad.toml", scenario);
+    let out = dir.path().join("out");
+    let a = slushsim()
+        .arg("run")
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .args(extra)
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    for n in needles {
+        assert!(err.contains(n), "missing {n:?} in: {err}");
+    }
+    assert!(!out.join("passages.csv").exists() && !out.join("summary.json").exists());
+}
+
+#[test]
+fn bad_rolling_input_is_named() {
+    rejects(
+        SHORT,
+        &["--passages", "13"],
+        &["--passages 13", "passages 0 to 12"],
+    );
+    rejects(
+        &format!("{SHORT}every = 0\n"),
+        &[],
+        &["contact.every", ">= 1"],
+    );
+    rejects(
+        &format!("{SHORT}length = -0.1\n"),
+        &[],
+        &["contact.length", "> 0"],
+    );
+    rejects(
+        "[contact]\nmode = \"sliding\"\n",
+        &[],
+        &["sliding", "rolling"],
+    );
+    rejects(
+        &format!("{SHORT}[initial]\ndeflection = 1e-4\n"),
+        &[],
+        &["initial", "entry state"],
+    );
+    rejects(
+        "[run]\nduration = 0.1\n",
+        &["--passages", "0"],
+        &["--passages needs rolling contact"],
+    );
+}
