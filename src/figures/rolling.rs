@@ -8,8 +8,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    Columns, DrawResult, Figure, H, Line, W, draw_with_scatter, encode_png, err, line_chart,
-    line_chart_at, range, register_font,
+    Columns, DrawResult, Figure, H, Line, W, axes, draw_legend, draw_lines, encode_png, err,
+    line_chart, line_chart_at, range, register_font,
 };
 use crate::measure::fit::MagicFormula;
 use crate::rolling::output::RollingSummary;
@@ -110,7 +110,7 @@ impl RollingData {
                     5,
                 );
                 scatter.color = RGBColor(150, 150, 150);
-                draw_with_scatter(
+                scatter_chart(
                     root,
                     &format!("{title}; RMS(μ̄ − μ_x) = {:.3}", m.rms_difference),
                     "longitudinal slip S_x [-]",
@@ -186,6 +186,40 @@ impl RollingData {
         let k = idx.iter().position(|&x| x == index as f64)?;
         self.passages.get("S_x").ok().map(|s| s[k])
     }
+}
+
+/// Lines over a scatter of dots, legend at the lower right (the curves rise
+/// to the upper left).
+fn scatter_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    xl: &str,
+    yl: &str,
+    scatter: &Line,
+    lines: &[Line],
+) -> DrawResult {
+    let all = || std::iter::once(scatter).chain(lines.iter());
+    let mut chart = axes(
+        area,
+        title,
+        xl,
+        yl,
+        range(all(), 0, 0.0),
+        range(all(), 1, 0.06),
+    )?;
+    let c = scatter.color;
+    chart
+        .draw_series(
+            scatter
+                .points
+                .iter()
+                .map(|&p| Circle::new(p, 3, c.filled())),
+        )
+        .map_err(err)?
+        .label(scatter.label.as_str())
+        .legend(move |(x, y)| Circle::new((x + 14, y), 4, c.filled()));
+    draw_lines(&mut chart, lines)?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)
 }
 
 fn name(kind: Kind, data: &RollingData) -> (String, String) {

@@ -301,3 +301,25 @@ fn a_set_initial_state_and_a_stopped_tire_are_errors() {
     .unwrap_err();
     assert!(matches!(e, RollingError::NoPassage { .. }), "{e}");
 }
+
+#[test]
+fn drum_referenced_passages_close_the_budget_to_the_integration_error_of_k() {
+    let mut p = ModelParams::default();
+    p.layer_damping.reference = DampingReference::Drum;
+    let model = Model::new(p, 14.0).unwrap();
+    let c = ContactParams {
+        every: 4,
+        ..contact(PressureDistribution::Parabolic)
+    };
+    let r = rolling(&model, &c, &SolverOptions::default(), 3.0).unwrap();
+    for p in &r.passages {
+        // kinetic energy the column carries in: ½ ρ A h V_dr²
+        let k = 0.5 * 850.0 * 1e-4 * p.height * p.drum_speed.powi(2);
+        assert!(
+            p.energy_residual.abs() < 1e-7 * k,
+            "passage {}: {} J of {k} J",
+            p.index,
+            p.energy_residual
+        );
+    }
+}
