@@ -89,6 +89,16 @@ impl RollingData {
             );
             l.width = 1;
             lines.push(l);
+            // the axis then starts at 0, so the offset reads as one
+            let mut zero = Line::new(
+                "zero force (a free-rolling tire)",
+                &[lo, hi],
+                &[0.0, 0.0],
+                5,
+            );
+            zero.color = RGBColor(190, 190, 190);
+            zero.width = 1;
+            lines.push(zero);
         }
         let title = format!(
             "Model μ̄(S_x): peak {:.3} at S_x = {:.3}",
@@ -160,11 +170,20 @@ impl RollingData {
         let n = c.layers();
         let mut lines = Vec::new();
         for l in 1..=n {
-            let mut line = Line::new(format!("v_{l}"), &tau, c.get(&format!("v_{l}"))?, l - 1);
-            line.width = if l == n { 3 } else { 1 };
+            let mut line = Line::new(format!("v_{l}"), &tau, c.get(&format!("v_{l}"))?, 0);
+            // graded from blue (drum) to red (top), so neighbouring layers read as neighbours
+            let f = if n > 1 {
+                (l - 1) as f64 / (n - 1) as f64
+            } else {
+                1.0
+            };
+            let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
+            line.color = RGBColor(mix(31, 214), mix(119, 39), mix(180, 40));
+            line.width = if l == n { 3 } else { 2 };
             lines.push(line);
         }
         let mut b = Line::new("sub-block v_b", &tau, c.get("v_b")?, 5);
+        b.color = BLACK.into();
         b.width = 3;
         lines.push(b);
         let s = self
@@ -177,7 +196,7 @@ impl RollingData {
             "time in the patch τ [ms]",
             "velocity [m/s]",
             &lines,
-            SeriesLabelPosition::LowerRight,
+            SeriesLabelPosition::MiddleLeft,
         )
     }
 

@@ -78,15 +78,17 @@ pub struct PassageSeries {
     pub contact_heat_flow: Vec<f64>,
 }
 
-/// The entry state of MODEL.md section 17 at the window's start: every
-/// layer at V_dr, the sub-block at V_T, deflection 0.
+/// The entry state of MODEL.md section 17 at time `t` \[s\]: every layer at
+/// V_dr(t), the sub-block at V_T(t), deflection 0. Built on the model's own
+/// initial state, so any state the model adds keeps its initial value.
 pub fn entry_state(model: &Model, t: f64) -> Vec<f64> {
     let inp = model.inputs(t);
-    let mut y = vec![0.0; model.dim()];
+    let mut y = model.initial_state();
     for i in 0..model.layers() {
         y[model.iv(i)] = inp.drum_speed;
     }
     y[model.ivb()] = inp.tire_speed;
+    y[model.id()] = 0.0;
     y
 }
 
@@ -143,17 +145,16 @@ impl Sampler {
     }
 }
 
-/// Integrates the passage `model.passage()` (which must be set) from the
-/// entry state; with `samples`, also records the dense output at that many
-/// equally spaced times, ends included.
-pub fn simulate(
+/// Integrates the passage `model.passage()` (set by
+/// [`super::simulate_passage`] and [`super::rolling`]) from the entry state;
+/// with `samples`, also records the dense output at that many equally spaced
+/// times, ends included.
+pub(crate) fn simulate(
     model: &Model,
     solver: &SolverOptions,
     samples: Option<usize>,
 ) -> Result<(PassageOutcome, Option<PassageSeries>), SolverError> {
-    let w: PassageWindow = *model
-        .passage()
-        .expect("rolling::simulate needs a passage window on the model");
+    let w: PassageWindow = *model.passage().expect("callers set the passage window");
     let (t0, t1) = (w.start, w.start + w.duration);
     let friction = Friction::new(&model.params().friction);
     let layout = model.quad_layout();
