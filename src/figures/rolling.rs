@@ -183,7 +183,7 @@ impl RollingData {
             lines.push(line);
         }
         let mut b = Line::new("sub-block v_b", &tau, c.get("v_b")?, 5);
-        b.color = BLACK.into();
+        b.color = BLACK;
         b.width = 3;
         lines.push(b);
         let s = self
