@@ -4,6 +4,8 @@
 //!
 //! Layers, inside out: [`model`] (physics, no I/O) → [`solver`] (integrators)
 //! → [`run`] (driver, observers, budgets) → [`claims`] (the paper's checks);
+//! [`rolling`] runs the model as a rolling contact, one passage per wheel
+//! revolution, for its μ̄(S_x) curve (MODEL.md section 17);
 //! at the edge [`scenario`] (TOML files) and [`output`] (CSV, JSON, atomic
 //! writes); the `slushsim` binary is the CLI.
 

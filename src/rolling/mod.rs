@@ -13,7 +13,7 @@
 //! and lasts `t_c = L_c / V_T(t_k)`; each passage starts from the entry state
 //! (deflection 0, `v_b = V_T`, every layer at `V_dr`, the column of the
 //! height profile at `t_k`) and is integrated with the stiff solver of the run
-//! ([`passage::simulate`]); out of the patch nothing is integrated. The
+//! ([`simulate_passage`]); out of the patch nothing is integrated. The
 //! passage's load distribution and frozen column are inputs of the model
 //! ([`crate::model::PassageWindow`]), its equations are those of section 6.
 //!
