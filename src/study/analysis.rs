@@ -1,0 +1,491 @@
+//! After the runs: the sorted `runs.csv`, `study.json` (plan, counts,
+//! failures, timings), the Sobol' indices of every metric
+//! (`sensitivity.csv`, `.json`), the merge of shard files, and the shard
+//! taken from a scheduler's environment (Slurm job arrays, Kubernetes
+//! Indexed Jobs).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::StudyError;
+use super::design::Plan;
+use super::exec::{ExecOutcome, Shard};
+use super::metrics::metric_names;
+use super::sensitivity::{Estimate, Indices, sobol_indices};
+use super::table::{Row, csv_line, header, number, parse_rows, write_sorted};
+
+fn io(path: &Path, e: impl std::fmt::Display) -> StudyError {
+    StudyError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// The shard from the environment: `SLURM_ARRAY_TASK_ID` (minus
+/// `SLURM_ARRAY_TASK_MIN`, so `--array=1-4` works too) of
+/// `SLURM_ARRAY_TASK_COUNT`, or `JOB_COMPLETION_INDEX` of `count` (a
+/// Kubernetes Indexed Job; its count comes from the command line).
+pub fn shard_from_env(
+    get: impl Fn(&str) -> Option<String>,
+    count: Option<usize>,
+) -> Result<Option<Shard>, StudyError> {
+    let num = |name: &str| -> Result<Option<usize>, StudyError> {
+        match get(name) {
+            None => Ok(None),
+            Some(v) => v.trim().parse().map(Some).map_err(|_| StudyError::Shard {
+                message: format!("{name} = `{v}` is not a whole number"),
+            }),
+        }
+    };
+    if let (Some(id), Some(n)) = (num("SLURM_ARRAY_TASK_ID")?, num("SLURM_ARRAY_TASK_COUNT")?) {
+        let min = num("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+        let k = id.checked_sub(min).ok_or_else(|| StudyError::Shard {
+            message: format!("SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}"),
+        })?;
+        return Shard::new(k, count.unwrap_or(n)).map(Some);
+    }
+    if let Some(k) = num("JOB_COMPLETION_INDEX")? {
+        let Some(n) = count else {
+            return Err(StudyError::Shard {
+                message: format!(
+                    "JOB_COMPLETION_INDEX = {k} is set: give the number of shards with --shard-count N (the Job's completions)"
+                ),
+            });
+        };
+        return Shard::new(k, n).map(Some);
+    }
+    Ok(None)
+}
+
+/// A failed run in study.json.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Failure {
+    pub index: usize,
+    pub status: String,
+    pub error: String,
+}
+
+/// `study.json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StudyInfo {
+    pub slushsim_version: String,
+    pub source: String,
+    pub design: String,
+    pub points: usize,
+    pub parameters: Vec<String>,
+    /// Metric columns and their units.
+    pub metrics: Vec<(String, String)>,
+    pub ok: usize,
+    pub failed: usize,
+    pub failures: Vec<Failure>,
+    /// Shards merged (None: one process).
+    pub shards: Option<usize>,
+    /// Wall time of the run or of the merge \[s\].
+    pub wall_s: f64,
+    /// Sum of the runs' wall times \[s\].
+    pub run_wall_total_s: f64,
+    /// Their mean \[s\].
+    pub run_wall_mean_s: f64,
+    /// Sobol' indices written (sensitivity.csv, .json).
+    pub sensitivity: bool,
+    pub plan: Plan,
+}
+
+/// Sobol' indices of every metric (`sensitivity.json`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Sensitivity {
+    pub base_samples: usize,
+    pub parameters: Vec<String>,
+    pub bootstrap: usize,
+    pub confidence: f64,
+    pub metrics: Vec<MetricIndices>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct MetricIndices {
+    pub metric: String,
+    #[serde(flatten)]
+    pub indices: Indices,
+}
+
+/// The numbers of one column of the rows (NaN where empty or failed).
+pub fn column(rows: &[&Row], header: &[String], name: &str) -> Option<Vec<f64>> {
+    let j = header.iter().position(|h| h == name)?;
+    let status = header.len() - 2;
+    Some(
+        rows.iter()
+            .map(|r| {
+                if r.fields[status] == "ok" {
+                    r.fields[j].parse().unwrap_or(f64::NAN)
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect(),
+    )
+}
+
+/// Metrics whose Sobol' indices are computed (all but the wall time).
+pub fn analysed_metrics(plan: &Plan) -> Vec<String> {
+    metric_names(plan.layers)
+        .into_iter()
+        .map(|m| m.0)
+        .filter(|m| m != "wall_s")
+        .collect()
+}
+
+fn sensitivity(plan: &Plan, rows: &[&Row], head: &[String]) -> Option<Sensitivity> {
+    let s = plan.saltelli?;
+    let a = &plan.analysis;
+    let metrics = analysed_metrics(plan)
+        .into_iter()
+        .filter_map(|m| {
+            let y = column(rows, head, &m)?;
+            let indices = sobol_indices(&s, &y, a.bootstrap, a.confidence, plan.design.seed);
+            Some(MetricIndices { metric: m, indices })
+        })
+        .collect();
+    Some(Sensitivity {
+        base_samples: s.n,
+        parameters: plan.parameters.iter().map(|p| p.key.clone()).collect(),
+        bootstrap: a.bootstrap,
+        confidence: a.confidence,
+        metrics,
+    })
+}
+
+fn sensitivity_csv(s: &Sensitivity) -> String {
+    let mut fmt = ryu::Buffer::new();
+    let h = [
+        "metric",
+        "parameter",
+        "S1",
+        "S1_low",
+        "S1_high",
+        "ST",
+        "ST_low",
+        "ST_high",
+        "samples_used",
+    ]
+    .map(String::from);
+    let mut out = csv_line(&h);
+    for m in &s.metrics {
+        for (j, p) in s.parameters.iter().enumerate() {
+            let (f, t): (Estimate, Estimate) = (m.indices.first[j], m.indices.total[j]);
+            let mut row = vec![m.metric.clone(), p.clone()];
+            for v in [f.value, f.low, f.high, t.value, t.low, t.high] {
+                row.push(number(v, &mut fmt));
+            }
+            row.push(m.indices.samples_used.to_string());
+            out.push_str(&csv_line(&row));
+        }
+    }
+    out
+}
+
+/// Writes the sorted runs.csv, study.json and (Sobol' designs) the indices.
+pub fn finish(
+    plan: &Plan,
+    out: &Path,
+    rows: &[&Row],
+    wall_s: f64,
+    shards: Option<usize>,
+) -> Result<StudyInfo, StudyError> {
+    let head = header(plan);
+    write_sorted(&out.join("runs.csv"), &head, rows)?;
+    let status = head.len() - 2;
+    let failures: Vec<Failure> = {
+        let mut f: Vec<Failure> = rows
+            .iter()
+            .filter(|r| r.fields[status] != "ok")
+            .map(|r| Failure {
+                index: r.index,
+                status: r.fields[status].clone(),
+                error: r.fields[status + 1].clone(),
+            })
+            .collect();
+        f.sort_by_key(|f| f.index);
+        f
+    };
+    let walls: Vec<f64> = column(rows, &head, "wall_s")
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|w| w.is_finite())
+        .collect();
+    let total: f64 = walls.iter().sum();
+    let sens = sensitivity(plan, rows, &head);
+    if let Some(s) = &sens {
+        let json = serde_json::to_string_pretty(s).map_err(|e| io(out, e))?;
+        let p = out.join("sensitivity.json");
+        crate::output::write_atomic(&p, json.as_bytes()).map_err(|e| io(&p, e))?;
+        let p = out.join("sensitivity.csv");
+        crate::output::write_atomic(&p, sensitivity_csv(s).as_bytes()).map_err(|e| io(&p, e))?;
+    }
+    let info = StudyInfo {
+        slushsim_version: env!("CARGO_PKG_VERSION").to_string(),
+        source: plan.source.clone(),
+        design: format!("{:?}", plan.design.kind).to_lowercase(),
+        points: plan.len(),
+        parameters: plan.parameters.iter().map(|p| p.key.clone()).collect(),
+        metrics: metric_names(plan.layers)
+            .into_iter()
+            .map(|(n, u)| (n, u.to_string()))
+            .collect(),
+        ok: rows.len() - failures.len(),
+        failed: failures.len(),
+        failures,
+        shards,
+        wall_s,
+        run_wall_total_s: total,
+        run_wall_mean_s: if walls.is_empty() {
+            f64::NAN
+        } else {
+            total / walls.len() as f64
+        },
+        sensitivity: sens.is_some(),
+        plan: plan.clone(),
+    };
+    let p = out.join("study.json");
+    let json = serde_json::to_string_pretty(&info).map_err(|e| io(&p, e))?;
+    crate::output::write_atomic(&p, json.as_bytes()).map_err(|e| io(&p, e))?;
+    Ok(info)
+}
+
+/// After a single-process run: finishes the study if every point is done.
+pub fn finish_if_complete(
+    plan: &Plan,
+    out: &Path,
+    outcome: &ExecOutcome,
+) -> Result<Option<StudyInfo>, StudyError> {
+    let head = header(plan);
+    let path = &outcome.rows_file;
+    let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
+    let rows = parse_rows(&text, &head, &path.display().to_string())?;
+    let by_index: BTreeMap<usize, &Row> = rows.iter().map(|r| (r.index, r)).collect();
+    if by_index.len() < plan.len() {
+        return Ok(None);
+    }
+    let rows: Vec<&Row> = by_index.into_values().collect();
+    finish(plan, out, &rows, outcome.wall_s, None).map(Some)
+}
+
+/// `shards/K-of-N.json`: a shard's counts.
+pub fn write_shard_info(out: &Path, shard: Shard, o: &ExecOutcome) -> Result<(), StudyError> {
+    let p = out
+        .join("shards")
+        .join(format!("{}-of-{}.json", shard.k, shard.n));
+    let v = serde_json::json!({
+        "shard": shard.k, "of": shard.n, "points": o.points,
+        "already_done": o.already_done, "ran": o.ran, "failures": o.failures,
+        "wall_s": o.wall_s,
+    });
+    crate::output::write_atomic(&p, v.to_string().as_bytes()).map_err(|e| io(&p, e))
+}
+
+/// What a merge found.
+#[derive(Debug, Clone)]
+pub struct MergeOutcome {
+    pub shards: usize,
+    pub info: StudyInfo,
+}
+
+fn read_plan(dir: &Path) -> Result<Plan, StudyError> {
+    let p = dir.join("plan.json");
+    let text = std::fs::read_to_string(&p).map_err(|e| StudyError::NotAStudy {
+        dir: dir.display().to_string(),
+        message: format!("no study here ({}: {e})", p.display()),
+    })?;
+    serde_json::from_str(&text).map_err(|e| io(&p, e))
+}
+
+/// Merges `DIR/shards/K-of-N.csv`: every index exactly once, then [`finish`].
+pub fn merge(dir: &Path) -> Result<MergeOutcome, StudyError> {
+    let start = std::time::Instant::now();
+    let plan = read_plan(dir)?;
+    let sdir = dir.join("shards");
+    let d = dir.display().to_string();
+    let mut files: Vec<(Shard, std::path::PathBuf)> = Vec::new();
+    for e in std::fs::read_dir(&sdir)
+        .map_err(|e| StudyError::NotAStudy {
+            dir: d.clone(),
+            message: format!("no shard files ({}: {e})", sdir.display()),
+        })?
+        .flatten()
+    {
+        let name = e.file_name().to_string_lossy().to_string();
+        let Some(stem) = name.strip_suffix(".csv") else {
+            continue;
+        };
+        let Some((k, n)) = stem.split_once("-of-") else {
+            continue;
+        };
+        if let (Ok(k), Ok(n)) = (k.parse(), n.parse()) {
+            files.push((Shard::new(k, n)?, e.path()));
+        }
+    }
+    files.sort_by_key(|(s, _)| (s.n, s.k));
+    let counts: std::collections::BTreeSet<usize> = files.iter().map(|(s, _)| s.n).collect();
+    let n = match counts.len() {
+        0 => {
+            return Err(StudyError::NotAStudy {
+                dir: d,
+                message: format!("{} holds no K-of-N.csv shard files", sdir.display()),
+            });
+        }
+        1 => *counts.iter().next().expect("one"),
+        _ => {
+            return Err(StudyError::NotAStudy {
+                dir: d,
+                message: format!(
+                    "shard files of different shard counts ({counts:?}); keep the files of one count"
+                ),
+            });
+        }
+    };
+    let head = header(&plan);
+    let mut all: Vec<Row> = Vec::new();
+    let mut owner: BTreeMap<usize, String> = BTreeMap::new();
+    for (_, path) in &files {
+        let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
+        // an interrupted shard may end in an incomplete line: not a row
+        let end = text.rfind('\n').map_or(0, |p| p + 1);
+        let name = path.display().to_string();
+        for r in parse_rows(&text[..end], &head, &name)? {
+            if let Some(prev) = owner.insert(r.index, name.clone()) {
+                return Err(StudyError::Duplicate {
+                    dir: d,
+                    index: r.index,
+                    files: format!("{prev}, {name}"),
+                });
+            }
+            all.push(r);
+        }
+    }
+    let missing: Vec<usize> = (0..plan.len()).filter(|i| !owner.contains_key(i)).collect();
+    if !missing.is_empty() {
+        let mut by_shard: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+        for &i in &missing {
+            by_shard.entry(i % n).or_default().push(i);
+        }
+        let listing = by_shard
+            .iter()
+            .map(|(k, v)| {
+                let shown: Vec<String> = v.iter().take(10).map(|i| i.to_string()).collect();
+                let more = if v.len() > 10 {
+                    format!(" and {} more", v.len() - 10)
+                } else {
+                    String::new()
+                };
+                format!("shard {k}/{n}: {}{more}", shown.join(", "))
+            })
+            .collect::<Vec<_>>()
+            .join("; ");
+        return Err(StudyError::Missing {
+            dir: d,
+            count: missing.len(),
+            total: plan.len(),
+            listing,
+        });
+    }
+    let rows: Vec<&Row> = all.iter().filter(|r| r.index < plan.len()).collect();
+    let info = finish(&plan, dir, &rows, start.elapsed().as_secs_f64(), Some(n))?;
+    Ok(MergeOutcome { shards: n, info })
+}
+
+/// A finished study directory, for figures and the report.
+#[derive(Debug, Clone)]
+pub struct StudyData {
+    pub info: StudyInfo,
+    pub header: Vec<String>,
+    pub rows: Vec<Row>,
+    pub sensitivity: Option<Sensitivity>,
+}
+
+impl StudyData {
+    /// A column of runs.csv as numbers (NaN for failed runs and empty cells).
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let rows: Vec<&Row> = self.rows.iter().collect();
+        column(&rows, &self.header, name)
+    }
+    /// Parameter `j` of every run as a number.
+    pub fn parameter(&self, j: usize) -> Vec<f64> {
+        let p = &self.info.plan;
+        self.rows
+            .iter()
+            .map(|r| p.parameters[j].numeric(&p.points[r.index][j]))
+            .collect()
+    }
+}
+
+/// Reads a finished study directory (study.json, runs.csv, sensitivity.json).
+pub fn load(dir: &Path) -> Result<StudyData, StudyError> {
+    let p = dir.join("study.json");
+    let text = std::fs::read_to_string(&p).map_err(|e| StudyError::NotAStudy {
+        dir: dir.display().to_string(),
+        message: format!(
+            "{}: {e} (a study is finished by its last run or by `slushsim study merge`)",
+            p.display()
+        ),
+    })?;
+    let info: StudyInfo = serde_json::from_str(&text).map_err(|e| io(&p, e))?;
+    let head = header(&info.plan);
+    let rp = dir.join("runs.csv");
+    let text = std::fs::read_to_string(&rp).map_err(|e| io(&rp, e))?;
+    let rows = parse_rows(&text, &head, &rp.display().to_string())?;
+    let sp = dir.join("sensitivity.json");
+    let sensitivity = if info.sensitivity {
+        let t = std::fs::read_to_string(&sp).map_err(|e| io(&sp, e))?;
+        Some(serde_json::from_str(&t).map_err(|e| io(&sp, e))?)
+    } else {
+        None
+    };
+    Ok(StudyData {
+        info,
+        header: head,
+        rows,
+        sensitivity,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn env(pairs: &[(&str, &str)]) -> impl Fn(&str) -> Option<String> {
+        let m: BTreeMap<String, String> = pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        move |k| m.get(k).cloned()
+    }
+
+    #[test]
+    fn shards_come_from_slurm_or_kubernetes() {
+        let s = shard_from_env(
+            env(&[
+                ("SLURM_ARRAY_TASK_ID", "2"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ]),
+            None,
+        );
+        assert_eq!(s.unwrap(), Some(Shard { k: 2, n: 4 }));
+        let s = shard_from_env(
+            env(&[
+                ("SLURM_ARRAY_TASK_ID", "4"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+                ("SLURM_ARRAY_TASK_MIN", "1"),
+            ]),
+            None,
+        );
+        assert_eq!(s.unwrap(), Some(Shard { k: 3, n: 4 }));
+        let s = shard_from_env(env(&[("JOB_COMPLETION_INDEX", "1")]), Some(3));
+        assert_eq!(s.unwrap(), Some(Shard { k: 1, n: 3 }));
+        let e = shard_from_env(env(&[("JOB_COMPLETION_INDEX", "1")]), None).unwrap_err();
+        assert!(e.to_string().contains("--shard-count"), "{e}");
+        let e = shard_from_env(env(&[("JOB_COMPLETION_INDEX", "5")]), Some(3)).unwrap_err();
+        assert!(e.to_string().contains("5 of 3"), "{e}");
+        assert_eq!(shard_from_env(env(&[]), None).unwrap(), None);
+    }
+}

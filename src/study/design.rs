@@ -1,0 +1,534 @@
+//! Designs: the list of parameter points a study runs, each keyed by its
+//! index. `grid` is the full factorial (first parameter slowest); `lhs` a
+//! Latin hypercube (one stratum per point in every dimension, jittered);
+//! `sobol` Saltelli's scheme (Saltelli 2002, 2010) on an Owen-scrambled
+//! Sobol' sequence (Burley 2020, crate `sobol_burley`); `list` the rows of a
+//! CSV file.
+//!
+//! Saltelli layout: for k parameters the sequence has 2k dimensions, the
+//! first k are matrix A, the last k matrix B. Base sample i gives the
+//! k + 2 (or 2k + 2 with second order) rows i·(k+2) + …: A_i, then
+//! AB_i^(j) (A_i with column j from B_i) for j = 1..k, [then BA_i^(j)],
+//! then B_i; the order SALib uses.
+//!
+//! ## References
+//! - A. Saltelli et al., Variance based sensitivity analysis of model output,
+//!   Comput. Phys. Commun. 181 (2010) 259–270.
+//! - B. Burley, Practical hash-based Owen scrambling, JCGT 9(4) (2020).
+
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+use super::StudyError;
+use super::params::{Domain, Parameter, resolve};
+use super::plan::{AnalysisSpec, DesignKind, DesignSpec, KeepSpec, StudyFile};
+use crate::scenario::Scenario;
+
+/// Largest design (points), a guard against a typing slip in a grid.
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// A study ready to run: every point known, keyed by its index.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Plan {
+    pub slushsim_version: String,
+    /// The study file it came from.
+    pub source: String,
+    pub base: Scenario,
+    pub parameters: Vec<Parameter>,
+    pub design: DesignSpec,
+    /// Saltelli layout of a sobol design.
+    pub saltelli: Option<Saltelli>,
+    pub keep: Keep,
+    pub analysis: AnalysisSpec,
+    /// Layers of the heat columns (the most any point has).
+    pub layers: usize,
+    /// Parameter values of each point, in parameter order.
+    pub points: Vec<Vec<toml::Value>>,
+}
+
+/// Which runs keep their full outputs.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Keep {
+    None,
+    All,
+    Indices(Vec<usize>),
+}
+
+impl Keep {
+    pub fn contains(&self, i: usize) -> bool {
+        match self {
+            Keep::None => false,
+            Keep::All => true,
+            Keep::Indices(v) => v.contains(&i),
+        }
+    }
+}
+
+/// Saltelli's sample layout: N base samples of k parameters.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+pub struct Saltelli {
+    pub n: usize,
+    pub k: usize,
+    pub second_order: bool,
+}
+
+impl Saltelli {
+    /// Rows per base sample.
+    pub fn stride(&self) -> usize {
+        if self.second_order {
+            2 * self.k + 2
+        } else {
+            self.k + 2
+        }
+    }
+    pub fn runs(&self) -> usize {
+        self.n * self.stride()
+    }
+    /// Row of A_i, AB_i^(j), BA_i^(j), B_i.
+    pub fn a(&self, i: usize) -> usize {
+        i * self.stride()
+    }
+    pub fn ab(&self, i: usize, j: usize) -> usize {
+        i * self.stride() + 1 + j
+    }
+    pub fn ba(&self, i: usize, j: usize) -> usize {
+        i * self.stride() + 1 + self.k + j
+    }
+    pub fn b(&self, i: usize) -> usize {
+        i * self.stride() + self.stride() - 1
+    }
+
+    /// Unit points of the design (Owen-scrambled Sobol', seed `seed`).
+    pub fn unit_points(&self, seed: u32) -> Vec<Vec<f64>> {
+        let k = self.k;
+        let mut rows = Vec::with_capacity(self.runs());
+        for i in 0..self.n {
+            let a: Vec<f64> = (0..k)
+                .map(|d| sobol_burley::sample(i as u32, d as u32, seed) as f64)
+                .collect();
+            let b: Vec<f64> = (0..k)
+                .map(|d| sobol_burley::sample(i as u32, (k + d) as u32, seed) as f64)
+                .collect();
+            rows.push(a.clone());
+            for j in 0..k {
+                let mut r = a.clone();
+                r[j] = b[j];
+                rows.push(r);
+            }
+            if self.second_order {
+                for j in 0..k {
+                    let mut r = b.clone();
+                    r[j] = a[j];
+                    rows.push(r);
+                }
+            }
+            rows.push(b);
+        }
+        rows
+    }
+}
+
+fn bad(f: &StudyFile, key: &str, message: impl Into<String>) -> StudyError {
+    StudyError::Plan {
+        file: f.source_name.clone(),
+        key: key.to_string(),
+        message: message.into(),
+    }
+}
+
+impl Plan {
+    /// Checks a study file and lays out its design.
+    pub fn new(f: &StudyFile) -> Result<Plan, StudyError> {
+        let kind = f.design.kind;
+        let (parameters, points, saltelli) = if kind == DesignKind::List {
+            if !f.parameters.is_empty() {
+                return Err(bad(
+                    f,
+                    "parameter",
+                    "a list design takes its parameters from the header of design.file; remove the [[parameter]] tables",
+                ));
+            }
+            let (p, pts) = list_points(f)?;
+            (p, pts, None)
+        } else {
+            check_design_keys(f)?;
+            let mut ps = Vec::new();
+            for s in &f.parameters {
+                if ps.iter().any(|p: &Parameter| p.key == s.key) {
+                    return Err(bad(f, &format!("parameter {}", s.key), "given twice"));
+                }
+                ps.push(resolve(s, &f.base, kind, &f.source_name)?);
+            }
+            if ps.is_empty() {
+                return Err(bad(
+                    f,
+                    "parameter",
+                    "a study needs at least one [[parameter]]",
+                ));
+            }
+            let (pts, salt) = sampled_points(f, &ps)?;
+            (ps, pts, salt)
+        };
+        let keep = match &f.keep {
+            None => Keep::None,
+            Some(KeepSpec::Words(w)) if w.iter().all(|w| w == "timeseries") && !w.is_empty() => {
+                Keep::All
+            }
+            Some(KeepSpec::Words(w)) => {
+                return Err(bad(
+                    f,
+                    "keep",
+                    format!("{w:?}: expected [\"timeseries\"] or a list of run indices"),
+                ));
+            }
+            Some(KeepSpec::Indices(v)) => {
+                if let Some(i) = v.iter().find(|i| **i >= points.len()) {
+                    return Err(bad(
+                        f,
+                        "keep",
+                        format!("run {i} does not exist; runs are 0 to {}", points.len() - 1),
+                    ));
+                }
+                Keep::Indices(v.clone())
+            }
+        };
+        let a = &f.analysis;
+        if !(a.confidence > 0.0 && a.confidence < 1.0) || a.bootstrap < 10 {
+            return Err(bad(
+                f,
+                "analysis",
+                format!(
+                    "confidence = {} must be in (0, 1) and bootstrap = {} at least 10",
+                    a.confidence, a.bootstrap
+                ),
+            ));
+        }
+        let layers = max_layers(&f.base, &parameters, &points);
+        Ok(Plan {
+            slushsim_version: env!("CARGO_PKG_VERSION").to_string(),
+            source: f.source_name.clone(),
+            base: f.base.clone(),
+            parameters,
+            design: f.design.clone(),
+            saltelli,
+            keep,
+            analysis: f.analysis.clone(),
+            layers,
+            points,
+        })
+    }
+
+    /// Number of design points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// The scenario of point `i`.
+    pub fn scenario(&self, i: usize) -> Result<Scenario, crate::scenario::ScenarioError> {
+        let values: Vec<(String, toml::Value)> = self
+            .parameters
+            .iter()
+            .zip(&self.points[i])
+            .map(|(p, v)| (p.key.clone(), v.clone()))
+            .collect();
+        self.base.with_values(&values)
+    }
+
+    /// Point `i` as numbers (words by their position in `values`).
+    pub fn numeric(&self, i: usize) -> Vec<f64> {
+        self.parameters
+            .iter()
+            .zip(&self.points[i])
+            .map(|(p, v)| p.numeric(v))
+            .collect()
+    }
+
+    /// Same study, for a restart check (ignores version and file name).
+    pub fn same_study(&self, other: &Plan) -> bool {
+        self.base == other.base
+            && self.parameters == other.parameters
+            && self.design.kind == other.design.kind
+            && self.points == other.points
+            && self.keep == other.keep
+    }
+}
+
+fn check_design_keys(f: &StudyFile) -> Result<(), StudyError> {
+    let d = &f.design;
+    let need_n = matches!(d.kind, DesignKind::Lhs | DesignKind::Sobol);
+    match d.n {
+        None if need_n => Err(bad(f, "design.n", "lhs and sobol designs need n")),
+        Some(0) => Err(bad(f, "design.n", "n = 0: the design would be empty")),
+        Some(_) if !need_n => Err(bad(f, "design.n", "n is for lhs and sobol designs")),
+        _ if d.file.is_some() => Err(bad(f, "design.file", "file is for list designs")),
+        _ if d.second_order && d.kind != DesignKind::Sobol => Err(bad(
+            f,
+            "design.second_order",
+            "second_order is for sobol designs",
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn sampled_points(
+    f: &StudyFile,
+    ps: &[Parameter],
+) -> Result<(Vec<Vec<toml::Value>>, Option<Saltelli>), StudyError> {
+    let k = ps.len();
+    match f.design.kind {
+        DesignKind::Grid => {
+            let levels: Vec<Vec<toml::Value>> = ps.iter().map(|p| p.levels()).collect();
+            let total = levels
+                .iter()
+                .try_fold(1usize, |a, l| a.checked_mul(l.len()))
+                .filter(|t| *t <= MAX_POINTS)
+                .ok_or_else(|| {
+                    bad(
+                        f,
+                        "design",
+                        format!("the grid has more than {MAX_POINTS} points"),
+                    )
+                })?;
+            let mut pts = Vec::with_capacity(total);
+            for mut r in 0..total {
+                let mut row = vec![toml::Value::Integer(0); k];
+                for j in (0..k).rev() {
+                    let n = levels[j].len();
+                    row[j] = levels[j][r % n].clone();
+                    r /= n;
+                }
+                pts.push(row);
+            }
+            Ok((pts, None))
+        }
+        DesignKind::Lhs => {
+            let n = f.design.n.expect("checked");
+            if n > MAX_POINTS {
+                return Err(bad(
+                    f,
+                    "design.n",
+                    format!("n must be at most {MAX_POINTS}"),
+                ));
+            }
+            let unit = lhs(n, k, f.design.seed);
+            Ok((map_unit(ps, &unit), None))
+        }
+        DesignKind::Sobol => {
+            let n = f.design.n.expect("checked");
+            if n > 1 << 16 {
+                return Err(bad(
+                    f,
+                    "design.n",
+                    format!("n = {n}: the scrambled Sobol' sequence has at most 65536 points"),
+                ));
+            }
+            if 2 * k > 256 {
+                return Err(bad(
+                    f,
+                    "parameter",
+                    "sobol designs take at most 128 parameters",
+                ));
+            }
+            let seed = u32::try_from(f.design.seed).map_err(|_| {
+                bad(
+                    f,
+                    "design.seed",
+                    "the Sobol' scrambling seed must be below 2^32",
+                )
+            })?;
+            let s = Saltelli {
+                n,
+                k,
+                second_order: f.design.second_order,
+            };
+            Ok((map_unit(ps, &s.unit_points(seed)), Some(s)))
+        }
+        DesignKind::List => unreachable!("handled by the caller"),
+    }
+}
+
+fn map_unit(ps: &[Parameter], unit: &[Vec<f64>]) -> Vec<Vec<toml::Value>> {
+    unit.iter()
+        .map(|u| ps.iter().zip(u).map(|(p, &x)| p.at_unit(x)).collect())
+        .collect()
+}
+
+/// Latin hypercube on [0, 1)^k: in each dimension one point per stratum
+/// [m/n, (m+1)/n), strata permuted, jittered uniformly inside (Pcg64, `seed`).
+pub fn lhs(n: usize, k: usize, seed: u64) -> Vec<Vec<f64>> {
+    use rand::seq::SliceRandom;
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let mut pts = vec![vec![0.0; k]; n];
+    for j in 0..k {
+        let mut perm: Vec<usize> = (0..n).collect();
+        perm.shuffle(&mut rng);
+        for (i, row) in pts.iter_mut().enumerate() {
+            let jitter: f64 = rng.random();
+            row[j] = (perm[i] as f64 + jitter) / n as f64;
+        }
+    }
+    pts
+}
+
+/// The points of a list design: header = key paths, one row per point.
+fn list_points(f: &StudyFile) -> Result<(Vec<Parameter>, Vec<Vec<toml::Value>>), StudyError> {
+    let Some(file) = &f.design.file else {
+        return Err(bad(
+            f,
+            "design.file",
+            "a list design needs file = \"points.csv\"",
+        ));
+    };
+    if f.design.n.is_some() || f.design.second_order {
+        return Err(bad(
+            f,
+            "design",
+            "n and second_order are not for list designs",
+        ));
+    }
+    let path = f.dir.join(file);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        bad(
+            f,
+            "design.file",
+            format!("cannot read {}: {e}", path.display()),
+        )
+    })?;
+    let mut rd = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let keys: Vec<String> = rd
+        .headers()
+        .map_err(|e| bad(f, "design.file", format!("{}: {e}", path.display())))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let integer: Vec<bool> = keys
+        .iter()
+        .map(|k| matches!(f.base.value_at(k), Some(toml::Value::Integer(_))))
+        .collect();
+    let mut pts = Vec::new();
+    for (r, rec) in rd.records().enumerate() {
+        let rec = rec.map_err(|e| bad(f, "design.file", format!("{}: {e}", path.display())))?;
+        let mut row = Vec::with_capacity(keys.len());
+        for (j, cell) in rec.iter().enumerate() {
+            if cell.is_empty() {
+                return Err(bad(
+                    f,
+                    "design.file",
+                    format!("{} line {}: `{}` is empty", path.display(), r + 2, keys[j]),
+                ));
+            }
+            row.push(match cell.parse::<f64>() {
+                Ok(x) if integer[j] && x.fract() == 0.0 => toml::Value::Integer(x as i64),
+                Ok(x) => toml::Value::Float(x),
+                Err(_) => toml::Value::String(cell.to_string()),
+            });
+        }
+        pts.push(row);
+    }
+    if pts.is_empty() {
+        return Err(bad(
+            f,
+            "design.file",
+            format!("{} has no rows", path.display()),
+        ));
+    }
+    let mut ps = Vec::new();
+    for (j, key) in keys.iter().enumerate() {
+        let mut values: Vec<toml::Value> = Vec::new();
+        for row in &pts {
+            if !values.contains(&row[j]) {
+                values.push(row[j].clone());
+            }
+        }
+        let p = Parameter {
+            key: key.clone(),
+            domain: Domain::Values { values },
+            integer: integer[j],
+        };
+        f.base
+            .with_values(&[(key.clone(), pts[0][j].clone())])
+            .map_err(|e| {
+                bad(
+                    f,
+                    &format!("design.file column {key}"),
+                    format!("cannot be set in the base scenario: {e}"),
+                )
+            })?;
+        ps.push(p);
+    }
+    Ok((ps, pts))
+}
+
+fn max_layers(base: &Scenario, ps: &[Parameter], pts: &[Vec<toml::Value>]) -> usize {
+    let mut n = base.column.layers;
+    if let Some(j) = ps.iter().position(|p| p.key == "column.layers") {
+        for row in pts {
+            if let toml::Value::Integer(v) = row[j] {
+                n = n.max(v.clamp(0, 10_000) as usize);
+            }
+        }
+    }
+    n
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lhs_puts_one_point_in_every_stratum() {
+        let p = lhs(50, 3, 7);
+        for j in 0..3 {
+            let mut seen = [false; 50];
+            for row in &p {
+                seen[(row[j] * 50.0) as usize] = true;
+            }
+            assert!(seen.iter().all(|s| *s), "dimension {j}");
+        }
+        assert_eq!(p, lhs(50, 3, 7));
+        assert_ne!(p, lhs(50, 3, 8));
+    }
+
+    #[test]
+    fn saltelli_rows_share_columns_with_a_and_b() {
+        let s = Saltelli {
+            n: 8,
+            k: 3,
+            second_order: true,
+        };
+        let u = s.unit_points(0);
+        assert_eq!(u.len(), s.runs());
+        for i in 0..8 {
+            let (a, b) = (&u[s.a(i)], &u[s.b(i)]);
+            for j in 0..3 {
+                for c in 0..3 {
+                    let want = if c == j { b[c] } else { a[c] };
+                    assert_eq!(u[s.ab(i, j)][c], want);
+                    let want = if c == j { a[c] } else { b[c] };
+                    assert_eq!(u[s.ba(i, j)][c], want);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn scrambled_sobol_first_points_are_stratified() {
+        // The first 2^m points of a (scrambled) Sobol' sequence put one point
+        // in each interval [l/2^m, (l+1)/2^m) of every dimension.
+        for d in 0..8 {
+            let mut seen = [false; 64];
+            for i in 0..64 {
+                let x = sobol_burley::sample(i, d, 3) as f64;
+                seen[(x * 64.0) as usize] = true;
+            }
+            assert!(seen.iter().all(|s| *s), "dimension {d}");
+        }
+    }
+}

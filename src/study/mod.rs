@@ -1,0 +1,83 @@
+//! Studies: parameter sweeps and global sensitivity analysis over scenario
+//! variants (issue 8; MODEL.md is silent on studies, docs/decisions.md
+//! records the choices). A study file ([`plan`]) names a base scenario and
+//! parameters by scenario key path ([`crate::scenario::Scenario::with_values`]);
+//! a [`Plan`] lays out every design point ([`design`]); [`execute`] runs
+//! them in parallel, appending one row per point to `runs.csv` (or to a
+//! shard's file) so an interrupted study resumes where it stopped;
+//! [`finish`] and [`merge`] write the sorted `runs.csv`, `study.json` and,
+//! for a Sobol' design, the indices of [`sensitivity`].
+//!
+//! Layout of a study directory:
+//! - `plan.json`: the plan as run (every point), the restart check
+//! - `runs.csv`: one row per point, sorted by index when complete
+//! - `shards/K-of-N.csv`, `shards/K-of-N.json`: a shard's rows and counts
+//! - `study.json`, `sensitivity.csv`, `sensitivity.json`, `figures/`, `report.html`
+//! - `runs/<index>/`: kept full outputs (`keep`)
+
+pub mod analysis;
+pub mod design;
+pub mod exec;
+pub mod metrics;
+pub mod params;
+pub mod plan;
+pub mod sensitivity;
+pub mod table;
+
+use thiserror::Error;
+
+pub use analysis::{
+    MergeOutcome, StudyData, StudyInfo, finish, finish_if_complete, load, merge, shard_from_env,
+    write_shard_info,
+};
+pub use design::{Keep, Plan, Saltelli};
+pub use exec::{ExecOptions, ExecOutcome, Progress, Quiet, Shard, execute};
+pub use metrics::{metric_names, metrics};
+pub use plan::{TEMPLATE, parse_study, read_study_file};
+
+/// Why a study could not be planned, run or merged.
+#[derive(Debug, Error)]
+pub enum StudyError {
+    #[error("study {file}: {key}: {message}")]
+    Plan {
+        file: String,
+        key: String,
+        message: String,
+    },
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    #[error("{file} line {line}: {message}")]
+    Corrupt {
+        file: String,
+        line: usize,
+        message: String,
+    },
+    #[error(
+        "{dir} holds another study (its plan.json differs from this plan); use another --out directory, or remove {dir} to start over"
+    )]
+    DifferentStudy { dir: String },
+    #[error("shard: {message}")]
+    Shard { message: String },
+    #[error(
+        "merge {dir}: {count} of {total} design points are missing: {listing}; run those shards again (the same command resumes them), then merge"
+    )]
+    Missing {
+        dir: String,
+        count: usize,
+        total: usize,
+        listing: String,
+    },
+    #[error("merge {dir}: design point {index} is in more than one file: {files}")]
+    Duplicate {
+        dir: String,
+        index: usize,
+        files: String,
+    },
+    #[error("{dir}: {message}")]
+    NotAStudy { dir: String, message: String },
+}
+
+/// Reads, checks and lays out a study file.
+pub fn plan_from_file(path: &std::path::Path) -> Result<Plan, StudyError> {
+    Plan::new(&read_study_file(path)?)
+}

@@ -1,0 +1,514 @@
+//! Parameters as the study uses them: a scenario key path and its domain
+//! (explicit values, a range, or a distribution), checked against the base
+//! scenario through [`Scenario::with_values`], and the map from a unit
+//! coordinate u ∈ [0, 1) to a value (inverse transform sampling).
+
+use serde::{Deserialize, Serialize};
+
+use super::StudyError;
+use super::plan::{DesignKind, DistributionKind, ParameterSpec, Spacing};
+use crate::scenario::Scenario;
+
+/// Where a parameter's values come from.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Domain {
+    /// Explicit values; lhs/sobol draw one of them with equal probability.
+    Values {
+        values: Vec<toml::Value>,
+    },
+    /// `from`..`to`: `steps` points (grid), or uniform / log-uniform (lhs, sobol).
+    Range {
+        from: f64,
+        to: f64,
+        steps: Option<usize>,
+        log: bool,
+    },
+    Uniform {
+        low: f64,
+        high: f64,
+    },
+    LogUniform {
+        low: f64,
+        high: f64,
+    },
+    /// Normal, optionally truncated to [low, high].
+    Normal {
+        mean: f64,
+        sd: f64,
+        low: Option<f64>,
+        high: Option<f64>,
+    },
+}
+
+/// A checked parameter.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Parameter {
+    /// Scenario key path.
+    pub key: String,
+    pub domain: Domain,
+    /// The key holds an integer (e.g. `column.layers`): drawn values are rounded.
+    pub integer: bool,
+}
+
+impl Parameter {
+    /// The grid levels (grid designs only).
+    pub fn levels(&self) -> Vec<toml::Value> {
+        match &self.domain {
+            Domain::Values { values } => values.clone(),
+            Domain::Range {
+                from,
+                to,
+                steps,
+                log,
+            } => {
+                let n = steps.unwrap_or(1);
+                (0..n)
+                    .map(|i| {
+                        let s = if n == 1 {
+                            0.0
+                        } else {
+                            i as f64 / (n - 1) as f64
+                        };
+                        let x = if *log {
+                            (from.ln() + s * (to.ln() - from.ln())).exp()
+                        } else {
+                            from + s * (to - from)
+                        };
+                        // the ends exactly as written
+                        let x = if i == 0 {
+                            *from
+                        } else if i + 1 == n {
+                            *to
+                        } else {
+                            x
+                        };
+                        self.number(x)
+                    })
+                    .collect()
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    /// The value at unit coordinate `u` ∈ [0, 1) (lhs and sobol designs).
+    pub fn at_unit(&self, u: f64) -> toml::Value {
+        let lin = |a: f64, b: f64| a + u * (b - a);
+        let log = |a: f64, b: f64| (a.ln() + u * (b.ln() - a.ln())).exp();
+        let x = match &self.domain {
+            Domain::Values { values } => {
+                let k = ((u * values.len() as f64) as usize).min(values.len() - 1);
+                return values[k].clone();
+            }
+            Domain::Range {
+                from,
+                to,
+                log: true,
+                ..
+            } => log(*from, *to),
+            Domain::Range { from, to, .. } => lin(*from, *to),
+            Domain::Uniform { low, high } => lin(*low, *high),
+            Domain::LogUniform { low, high } => log(*low, *high),
+            Domain::Normal {
+                mean,
+                sd,
+                low,
+                high,
+            } => {
+                let (pa, pb) = truncation(*mean, *sd, *low, *high);
+                let p = (pa + u * (pb - pa)).clamp(1e-300, 1.0 - 1e-16);
+                mean + sd * normal_quantile(p)
+            }
+        };
+        self.number(x)
+    }
+
+    fn number(&self, x: f64) -> toml::Value {
+        if self.integer {
+            toml::Value::Integer(x.round() as i64)
+        } else {
+            toml::Value::Float(x)
+        }
+    }
+
+    /// The value as a number for the analysis: itself, or for a word its
+    /// position in `values`.
+    pub fn numeric(&self, v: &toml::Value) -> f64 {
+        match v {
+            toml::Value::Float(x) => *x,
+            toml::Value::Integer(i) => *i as f64,
+            other => match &self.domain {
+                Domain::Values { values } => values
+                    .iter()
+                    .position(|w| w == other)
+                    .map_or(f64::NAN, |k| k as f64),
+                _ => f64::NAN,
+            },
+        }
+    }
+}
+
+/// Φ(a), Φ(b) of the truncation bounds (0, 1 without them).
+fn truncation(mean: f64, sd: f64, low: Option<f64>, high: Option<f64>) -> (f64, f64) {
+    let cdf = |x: f64| 0.5 * libm::erfc(-(x - mean) / (sd * std::f64::consts::SQRT_2));
+    (low.map_or(0.0, cdf), high.map_or(1.0, cdf))
+}
+
+/// Standard normal quantile Φ⁻¹(p): Acklam's rational approximation
+/// (relative error 1.2e-9) refined by one Halley step on Φ computed with
+/// `erfc`, which brings it to full double precision.
+pub fn normal_quantile(p: f64) -> f64 {
+    const A: [f64; 6] = [
+        -3.969683028665376e+01,
+        2.209460984245205e+02,
+        -2.759285104469687e+02,
+        1.383577518672690e+02,
+        -3.066479806614716e+01,
+        2.506628277459239e+00,
+    ];
+    const B: [f64; 5] = [
+        -5.447609879822406e+01,
+        1.615858368580409e+02,
+        -1.556989798598866e+02,
+        6.680131188771972e+01,
+        -1.328068155288572e+01,
+    ];
+    const C: [f64; 6] = [
+        -7.784894002430293e-03,
+        -3.223964580411365e-01,
+        -2.400758277161838e+00,
+        -2.549732539343734e+00,
+        4.374664141464968e+00,
+        2.938163982698783e+00,
+    ];
+    const D: [f64; 4] = [
+        7.784695709041462e-03,
+        3.224671290700398e-01,
+        2.445134137142996e+00,
+        3.754408661907416e+00,
+    ];
+    if p <= 0.0 {
+        return f64::NEG_INFINITY;
+    }
+    if p >= 1.0 {
+        return f64::INFINITY;
+    }
+    let tail = |q: f64| {
+        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5])
+            / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+    };
+    let x = if p < 0.02425 {
+        tail((-2.0 * p.ln()).sqrt())
+    } else if p > 1.0 - 0.02425 {
+        -tail((-2.0 * (1.0 - p).ln()).sqrt())
+    } else {
+        let q = p - 0.5;
+        let r = q * q;
+        (((((A[0] * r + A[1]) * r + A[2]) * r + A[3]) * r + A[4]) * r + A[5]) * q
+            / (((((B[0] * r + B[1]) * r + B[2]) * r + B[3]) * r + B[4]) * r + 1.0)
+    };
+    let e = 0.5 * libm::erfc(-x / std::f64::consts::SQRT_2) - p;
+    let u = e * (2.0 * std::f64::consts::PI).sqrt() * (x * x / 2.0).exp();
+    x - u / (1.0 + x * u / 2.0)
+}
+
+fn bad(file: &str, key: &str, message: impl Into<String>) -> StudyError {
+    StudyError::Plan {
+        file: file.to_string(),
+        key: key.to_string(),
+        message: message.into(),
+    }
+}
+
+/// Checks a `[[parameter]]` against the base scenario and the design.
+pub fn resolve(
+    spec: &ParameterSpec,
+    base: &Scenario,
+    kind: DesignKind,
+    file: &str,
+) -> Result<Parameter, StudyError> {
+    let key = format!("parameter {}", spec.key);
+    let err = |m: String| bad(file, &key, m);
+    let integer = matches!(base.value_at(&spec.key), Some(toml::Value::Integer(_)));
+    let has_range = spec.from.is_some() || spec.to.is_some() || spec.steps.is_some();
+    let given = [
+        spec.values.is_some(),
+        has_range,
+        spec.distribution.is_some(),
+    ];
+    if given.iter().filter(|g| **g).count() != 1 {
+        return Err(err(
+            "give exactly one of `values = [...]`, a range (`from`, `to`, `steps`) or a `distribution`".into(),
+        ));
+    }
+    let domain = if let Some(values) = &spec.values {
+        values_domain(values).map_err(err)?
+    } else if has_range {
+        range_domain(spec, kind).map_err(err)?
+    } else {
+        distribution_domain(spec).map_err(err)?
+    };
+    let extra = extra_fields(spec, &domain);
+    if let Some(f) = extra {
+        return Err(err(format!(
+            "`{f}` does not apply to this parameter's domain"
+        )));
+    }
+    if kind == DesignKind::Grid
+        && !matches!(
+            domain,
+            Domain::Values { .. } | Domain::Range { steps: Some(_), .. }
+        )
+    {
+        return Err(err(
+            "a grid design needs `values = [...]` or `from`, `to` and `steps`".into(),
+        ));
+    }
+    let p = Parameter {
+        key: spec.key.clone(),
+        domain,
+        integer,
+    };
+    // the key must exist and take this kind of value: set it once on the base
+    let probe = match &p.domain {
+        Domain::Values { values } => values[0].clone(),
+        _ => p.at_unit(0.5),
+    };
+    base.with_values(&[(p.key.clone(), probe)])
+        .map_err(|e| err(format!("cannot be set in the base scenario: {e}")))?;
+    Ok(p)
+}
+
+fn values_domain(values: &[toml::Value]) -> Result<Domain, String> {
+    if values.is_empty() {
+        return Err("`values` is empty".into());
+    }
+    let numeric = |v: &toml::Value| matches!(v, toml::Value::Float(_) | toml::Value::Integer(_));
+    let all_num = values.iter().all(numeric);
+    let all_word = values
+        .iter()
+        .all(|v| matches!(v, toml::Value::String(_) | toml::Value::Boolean(_)));
+    if !(all_num || all_word) {
+        return Err("`values` must be all numbers or all words (strings, booleans)".into());
+    }
+    if let Some(v) = values
+        .iter()
+        .find(|v| matches!(v, toml::Value::Float(x) if !x.is_finite()))
+    {
+        return Err(format!("`values` holds {v}; values must be finite"));
+    }
+    Ok(Domain::Values {
+        values: values.to_vec(),
+    })
+}
+
+fn range_domain(spec: &ParameterSpec, kind: DesignKind) -> Result<Domain, String> {
+    let (Some(from), Some(to)) = (spec.from, spec.to) else {
+        return Err("a range needs both `from` and `to`".into());
+    };
+    if !(from.is_finite() && to.is_finite()) {
+        return Err(format!("range {from} to {to}: bounds must be finite"));
+    }
+    let log = spec.spacing == Some(Spacing::Log);
+    if log && from <= 0.0 {
+        return Err(format!("log spacing needs from > 0, got from = {from}"));
+    }
+    if from > to {
+        return Err(format!(
+            "range bounds in the wrong order: from = {from} > to = {to}"
+        ));
+    }
+    match (kind, spec.steps) {
+        (DesignKind::Grid, None) => {
+            return Err("a grid range needs `steps` (the number of points)".into());
+        }
+        (DesignKind::Grid, Some(0)) => return Err("empty range: steps = 0".into()),
+        (DesignKind::Grid, Some(s)) if s > 1 && from == to => {
+            return Err(format!(
+                "empty range: from = to = {from} with steps = {s}; use values = [{from}]"
+            ));
+        }
+        (DesignKind::Grid, _) => {}
+        (_, Some(_)) => {
+            return Err(
+                "`steps` is for grid designs; lhs and sobol draw from the whole range".into(),
+            );
+        }
+        (_, None) if from == to => {
+            return Err(format!("empty range: from = to = {from}"));
+        }
+        _ => {}
+    }
+    Ok(Domain::Range {
+        from,
+        to,
+        steps: spec.steps,
+        log,
+    })
+}
+
+fn distribution_domain(spec: &ParameterSpec) -> Result<Domain, String> {
+    let bounds = |log: bool| -> Result<(f64, f64), String> {
+        let (Some(low), Some(high)) = (spec.low, spec.high) else {
+            return Err("this distribution needs `low` and `high`".into());
+        };
+        if !(low.is_finite() && high.is_finite()) {
+            return Err(format!("bounds {low}, {high} must be finite"));
+        }
+        if low >= high {
+            return Err(format!(
+                "bounds in the wrong order: low = {low} must be < high = {high}"
+            ));
+        }
+        if log && low <= 0.0 {
+            return Err(format!("log_uniform needs low > 0, got low = {low}"));
+        }
+        Ok((low, high))
+    };
+    match spec.distribution.expect("checked by the caller") {
+        DistributionKind::Uniform => bounds(false).map(|(low, high)| Domain::Uniform { low, high }),
+        DistributionKind::LogUniform => {
+            bounds(true).map(|(low, high)| Domain::LogUniform { low, high })
+        }
+        DistributionKind::Normal => {
+            let (Some(mean), Some(sd)) = (spec.mean, spec.sd) else {
+                return Err("normal needs `mean` and `sd`".into());
+            };
+            if !(mean.is_finite() && sd.is_finite() && sd > 0.0) {
+                return Err(format!(
+                    "normal needs a finite mean and sd > 0, got mean = {mean}, sd = {sd}"
+                ));
+            }
+            if let (Some(l), Some(h)) = (spec.low, spec.high)
+                && l >= h
+            {
+                return Err(format!(
+                    "truncation bounds in the wrong order: low = {l} must be < high = {h}"
+                ));
+            }
+            let (pa, pb) = truncation(mean, sd, spec.low, spec.high);
+            if pb - pa < 1e-12 {
+                return Err(format!(
+                    "the truncation [{:?}, {:?}] holds no probability of normal({mean}, {sd})",
+                    spec.low, spec.high
+                ));
+            }
+            Ok(Domain::Normal {
+                mean,
+                sd,
+                low: spec.low,
+                high: spec.high,
+            })
+        }
+    }
+}
+
+/// A field given that the domain does not use.
+fn extra_fields(spec: &ParameterSpec, d: &Domain) -> Option<&'static str> {
+    let range_ok = matches!(d, Domain::Range { .. });
+    let bounds_ok = matches!(
+        d,
+        Domain::Uniform { .. } | Domain::LogUniform { .. } | Domain::Normal { .. }
+    );
+    let normal_ok = matches!(d, Domain::Normal { .. });
+    [
+        (spec.spacing.is_some() && !range_ok, "spacing"),
+        (spec.low.is_some() && !bounds_ok, "low"),
+        (spec.high.is_some() && !bounds_ok, "high"),
+        (spec.mean.is_some() && !normal_ok, "mean"),
+        (spec.sd.is_some() && !normal_ok, "sd"),
+    ]
+    .into_iter()
+    .find(|(bad, _)| *bad)
+    .map(|(_, f)| f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normal_quantile_is_exact_to_double_precision() {
+        assert_eq!(normal_quantile(0.5), 0.0);
+        assert!((normal_quantile(0.975) - 1.959_963_984_540_054).abs() < 1e-14);
+        assert!((normal_quantile(0.841_344_746_068_542_9) - 1.0).abs() < 1e-13);
+        assert!((normal_quantile(1e-10) + 6.361_340_902_404_056).abs() < 1e-11);
+        for k in 1..1000 {
+            let p = k as f64 / 1000.0;
+            let x = normal_quantile(p);
+            let back = 0.5 * libm::erfc(-x / std::f64::consts::SQRT_2);
+            assert!((back - p).abs() < 1e-15, "p = {p}");
+        }
+    }
+
+    fn spec(key: &str) -> ParameterSpec {
+        ParameterSpec {
+            key: key.into(),
+            ..ParameterSpec::default()
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        let base = Scenario::default();
+        let check = |s: ParameterSpec, kind, want: &[&str]| {
+            let e = resolve(&s, &base, kind, "s.toml").unwrap_err().to_string();
+            for w in want {
+                assert!(e.contains(w), "{e} lacks {w}");
+            }
+        };
+        let mut s = spec("column.nosuch");
+        s.values = Some(vec![toml::Value::Float(1.0)]);
+        check(s, DesignKind::Grid, &["column.nosuch", "nosuch"]);
+        let mut s = spec("column.height_initial");
+        s.from = Some(0.05);
+        s.to = Some(0.02);
+        s.steps = Some(3);
+        check(
+            s,
+            DesignKind::Grid,
+            &["column.height_initial", "wrong order"],
+        );
+        let mut s = spec("column.height_initial");
+        s.from = Some(0.05);
+        s.to = Some(0.06);
+        s.steps = Some(0);
+        check(s, DesignKind::Grid, &["empty range"]);
+        let mut s = spec("column.height_initial");
+        s.values = Some(vec![]);
+        check(s, DesignKind::Grid, &["empty"]);
+        let mut s = spec("friction.mu_v0");
+        s.distribution = Some(DistributionKind::Uniform);
+        s.low = Some(0.4);
+        s.high = Some(0.3);
+        check(s, DesignKind::Sobol, &["friction.mu_v0", "wrong order"]);
+        let mut s = spec("friction.mu_v0");
+        s.distribution = Some(DistributionKind::Uniform);
+        s.low = Some(0.3);
+        s.high = Some(0.4);
+        check(s.clone(), DesignKind::Grid, &["grid design needs"]);
+        s.mean = Some(1.0);
+        check(s, DesignKind::Sobol, &["`mean`"]);
+    }
+
+    #[test]
+    fn integer_keys_are_rounded_and_signals_accept_numbers() {
+        let base = Scenario::default();
+        let mut s = spec("column.layers");
+        s.distribution = Some(DistributionKind::Uniform);
+        s.low = Some(3.0);
+        s.high = Some(12.0);
+        let p = resolve(&s, &base, DesignKind::Lhs, "s").unwrap();
+        assert!(p.integer);
+        assert_eq!(p.at_unit(0.5), toml::Value::Integer(8));
+        let mut s = spec("drive.drum_speed");
+        s.from = Some(10.0);
+        s.to = Some(20.0);
+        s.steps = Some(3);
+        let p = resolve(&s, &base, DesignKind::Grid, "s").unwrap();
+        assert_eq!(
+            p.levels(),
+            [10.0, 15.0, 20.0].map(toml::Value::Float).to_vec()
+        );
+    }
+}
