@@ -9,6 +9,8 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
+mod cli;
+
 use slushsim::figures::{Columns, PlotOptions, Results, render_all};
 use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
 use slushsim::measure::fit::{fit_magic_formula, tir_block};
@@ -48,7 +50,7 @@ enum Command {
         #[command(flatten)]
         plot: PlotArgs,
     },
-    /// Write DIR/report.html: figures, scenario, summary, solver statistics, energy budget, claims C1–C4.
+    /// Write DIR/report.html: figures, scenario, summary, solver statistics, energy budget, claims C1–C4 (of a study directory: design, indices, figures, failures).
     Report {
         /// Results directory (timeseries.csv and summary.json).
         dir: PathBuf,
@@ -58,6 +60,8 @@ enum Command {
     /// Drum-test measurements: analyze, fit a Magic Formula, make a synthetic test.
     #[command(subcommand)]
     Measure(MeasureCommand),
+    /// Parameter sweeps and Sobol' sensitivity: run a study file, `study template`, `study merge DIR`.
+    Study(cli::study::StudyArgs),
 }
 
 #[derive(Subcommand)]
@@ -646,6 +650,8 @@ fn main() -> ExitCode {
             );
             Ok(())
         }),
+        Command::Study(a) => cli::study::cmd(a),
+        Command::Report { dir, .. } if dir.join("study.json").exists() => cli::study::report(&dir),
         Command::Report { dir, plot } => load_results(&dir).and_then(|r| {
             let p = write_report(&dir, &r, &plot.options())?;
             println!("slushsim report: wrote {}", p.display());

@@ -6,7 +6,7 @@ use base64::Engine as _;
 
 use crate::figures::{Figure, Results};
 
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

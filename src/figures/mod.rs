@@ -7,6 +7,7 @@
 //! maximum of each bucket, so peaks survive.
 
 pub mod data;
+pub mod study;
 
 use std::sync::Once;
 

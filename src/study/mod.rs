@@ -21,6 +21,7 @@ pub mod exec;
 pub mod metrics;
 pub mod params;
 pub mod plan;
+pub mod report;
 pub mod sensitivity;
 pub mod table;
 

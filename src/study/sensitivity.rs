@@ -3,10 +3,14 @@
 //! of [`Saltelli`] and V = Var([f_A, f_B]),
 //!
 //! - first order (Saltelli et al. 2010, Table 2 (b)):
-//!   S_j = mean(f_B · (f_AB^(j) − f_A)) / V
+//!   S_j = mean((f_B − f̄) · (f_AB^(j) − f_A)) / V, with f̄ the mean of
+//!   [f_A, f_B]: centring f_B leaves the expectation unchanged (E f_AB = E f_A)
+//!   and makes the estimate independent of an offset of f, whose variance
+//!   otherwise grows with f̄²/V (a force coefficient of 0.24 ± 0.002)
 //! - total order (Jansen 1999; Saltelli et al. 2010, Table 2 (f)):
 //!   S_Tj = mean((f_A − f_AB^(j))²) / (2V)
-//! - second order (Saltelli 2002): S_jl = mean(f_BA^(j) · f_AB^(l) − f_A · f_B) / V − S_j − S_l
+//! - second order (Saltelli 2002), on f − f̄ likewise:
+//!   S_jl = mean(f_BA^(j) · f_AB^(l) − f_A · f_B) / V − S_j − S_l
 //!
 //! Confidence intervals: percentile bootstrap over the base samples (each
 //! resample draws N base samples with replacement and recomputes V and the
@@ -76,7 +80,8 @@ fn estimate(s: &Saltelli, y: &[f64], base: &[usize]) -> Point {
         let (a, b) = (y[s.a(i)], y[s.b(i)]);
         for j in 0..k {
             let ab = y[s.ab(i, j)];
-            first[j] += b * (ab - a);
+            // centred f_B: same expectation, far smaller variance when |mean| ≫ sd
+            first[j] += (b - mean) * (ab - a);
             total[j] += (a - ab) * (a - ab);
         }
     }
@@ -90,7 +95,8 @@ fn estimate(s: &Saltelli, y: &[f64], base: &[usize]) -> Point {
             for l in j + 1..k {
                 let mut acc = 0.0;
                 for &i in base {
-                    acc += y[s.ba(i, j)] * y[s.ab(i, l)] - y[s.a(i)] * y[s.b(i)];
+                    let c = |r: usize| y[r] - mean;
+                    acc += c(s.ba(i, j)) * c(s.ab(i, l)) - c(s.a(i)) * c(s.b(i));
                 }
                 second.push(acc / (m * var) - first[j] - first[l]);
             }

@@ -1,0 +1,279 @@
+//! `slushsim study`: run a study file (all cores, or one shard), print the
+//! template, merge shards; and the report of a study directory. A thin
+//! front over [`slushsim::study`].
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use anyhow::{Context, Result};
+use clap::{Args, Subcommand};
+
+use slushsim::output::write_atomic;
+use slushsim::study::{
+    self, ExecOptions, Progress, Shard, StudyData, StudyInfo, TEMPLATE, finish_if_complete,
+    shard_from_env,
+};
+
+#[derive(Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct StudyArgs {
+    #[command(subcommand)]
+    command: Option<StudyCommand>,
+    /// Study file (TOML); `slushsim study template` prints a commented example.
+    #[arg(required = true)]
+    plan: Option<PathBuf>,
+    /// Study directory (created if missing; the same command resumes an interrupted study).
+    #[arg(long, default_value = "study")]
+    out: PathBuf,
+    /// Run only shard K of N (0 ≤ K < N): the design points with index mod N = K,
+    /// into DIR/shards/K-of-N.csv. Default: from SLURM_ARRAY_TASK_ID/COUNT or
+    /// JOB_COMPLETION_INDEX with --shard-count, else every point.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Number of shards N for a Kubernetes Indexed Job (JOB_COMPLETION_INDEX gives K).
+    #[arg(long, value_name = "N")]
+    shard_count: Option<usize>,
+    /// Worker threads [default: one per core].
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print nothing but errors (and no progress bar).
+    #[arg(long, short)]
+    quiet: bool,
+    /// Do not draw DIR/figures at the end.
+    #[arg(long)]
+    no_figures: bool,
+}
+
+#[derive(Subcommand)]
+enum StudyCommand {
+    /// Print a commented example study file.
+    Template {
+        /// Write it to this file instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Merge DIR/shards/*.csv into DIR/runs.csv (every design point exactly once), then analyse.
+    Merge {
+        /// Study directory.
+        dir: PathBuf,
+        /// Do not draw DIR/figures.
+        #[arg(long)]
+        no_figures: bool,
+        #[arg(long, short)]
+        quiet: bool,
+    },
+}
+
+/// Progress bar: done/total, failures, ETA (on a terminal only).
+struct Bar {
+    bar: Option<indicatif::ProgressBar>,
+    failed: AtomicUsize,
+}
+
+impl Progress for Bar {
+    fn start(&self, total: usize, done: usize, failed: usize) {
+        self.failed.store(failed, Ordering::Relaxed);
+        if let Some(b) = &self.bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+            b.reset_eta();
+            b.set_message(format!("{failed} failed"));
+        }
+    }
+    fn run_done(&self, ok: bool) {
+        let f = if ok {
+            self.failed.load(Ordering::Relaxed)
+        } else {
+            self.failed.fetch_add(1, Ordering::Relaxed) + 1
+        };
+        if let Some(b) = &self.bar {
+            b.inc(1);
+            if !ok {
+                b.set_message(format!("{f} failed"));
+            }
+        }
+    }
+}
+
+pub fn cmd(a: StudyArgs) -> Result<()> {
+    match a.command {
+        Some(StudyCommand::Template { out: None }) => {
+            print!("{TEMPLATE}");
+            Ok(())
+        }
+        Some(StudyCommand::Template { out: Some(p) }) => write_atomic(&p, TEMPLATE.as_bytes())
+            .with_context(|| format!("cannot write {}", p.display())),
+        Some(StudyCommand::Merge {
+            dir,
+            no_figures,
+            quiet,
+        }) => {
+            let m = study::merge(&dir)?;
+            if !quiet {
+                println!(
+                    "slushsim study merge: {} shards, {} design points",
+                    m.shards, m.info.points
+                );
+                print_info(&dir, &m.info);
+            }
+            if !no_figures {
+                draw(&dir, quiet)?;
+            }
+            Ok(())
+        }
+        None => run(a),
+    }
+}
+
+fn run(a: StudyArgs) -> Result<()> {
+    let path = a.plan.clone().context("a study file is required")?;
+    let plan = study::plan_from_file(&path)?;
+    let shard = match &a.shard {
+        Some(s) => Some(Shard::parse(s)?),
+        None => shard_from_env(|k| std::env::var(k).ok(), a.shard_count)?,
+    };
+    if a.out.exists() && !a.out.is_dir() {
+        anyhow::bail!("--out {} exists and is not a directory", a.out.display());
+    }
+    let show = !a.quiet && std::io::stderr().is_terminal();
+    let bar = Bar {
+        bar: show.then(|| {
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(plan.len() as u64),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "  {bar:40} {pos}/{len} runs, {msg}, elapsed {elapsed}, remaining ~{eta}",
+                )
+                .expect("valid template"),
+            );
+            b
+        }),
+        failed: AtomicUsize::new(0),
+    };
+    let opts = ExecOptions {
+        shard,
+        threads: a.threads,
+    };
+    let o = study::execute(&plan, &a.out, &opts, &bar);
+    if let Some(b) = &bar.bar {
+        b.finish_and_clear();
+    }
+    let o = o?;
+    if !a.quiet {
+        let what = shard.map_or_else(String::new, |s| format!(" shard {}/{}", s.k, s.n));
+        println!(
+            "slushsim study{what}: {} ({} design points{})",
+            path.display(),
+            o.points,
+            if shard.is_some() {
+                format!(" of {}", plan.len())
+            } else {
+                String::new()
+            }
+        );
+        if o.already_done > 0 || o.dropped_bytes > 0 {
+            println!(
+                "  resumed: {} already done{}",
+                o.already_done,
+                if o.dropped_bytes > 0 {
+                    format!(
+                        ", dropped an incomplete last line ({} bytes)",
+                        o.dropped_bytes
+                    )
+                } else {
+                    String::new()
+                }
+            );
+        }
+        println!(
+            "  ran {} in {:.2} s ({:.1} runs/s), {} failed in all",
+            o.ran,
+            o.wall_s,
+            o.ran as f64 / o.wall_s.max(1e-9),
+            o.failures
+        );
+    }
+    if let Some(s) = shard {
+        study::write_shard_info(&a.out, s, &o)?;
+        if !a.quiet {
+            println!(
+                "  wrote {}; when every shard is done: slushsim study merge {}",
+                o.rows_file.display(),
+                a.out.display()
+            );
+        }
+        return Ok(());
+    }
+    match finish_if_complete(&plan, &a.out, &o)? {
+        Some(info) => {
+            if !a.quiet {
+                print_info(&a.out, &info);
+            }
+            if !a.no_figures {
+                draw(&a.out, a.quiet)?;
+            }
+        }
+        None => anyhow::bail!(
+            "{} is not complete; run the same command again",
+            o.rows_file.display()
+        ),
+    }
+    Ok(())
+}
+
+fn print_info(dir: &Path, i: &StudyInfo) {
+    println!(
+        "  {} ok, {} failed; wrote {}/runs.csv and study.json{}",
+        i.ok,
+        i.failed,
+        dir.display(),
+        if i.sensitivity {
+            ", sensitivity.csv and sensitivity.json"
+        } else {
+            ""
+        }
+    );
+    for f in i.failures.iter().take(5) {
+        println!("  run {} {}: {}", f.index, f.status, f.error);
+    }
+    if i.failures.len() > 5 {
+        println!("  … {} more failures in runs.csv", i.failures.len() - 5);
+    }
+}
+
+fn figures(dir: &Path) -> Result<(StudyData, Vec<slushsim::figures::Figure>)> {
+    let d = study::load(dir)?;
+    let figs = slushsim::figures::study::render(&d).map_err(anyhow::Error::msg)?;
+    Ok((d, figs))
+}
+
+fn draw(dir: &Path, quiet: bool) -> Result<()> {
+    let (_, figs) = figures(dir)?;
+    let fdir = dir.join("figures");
+    std::fs::create_dir_all(&fdir).with_context(|| format!("cannot create {}", fdir.display()))?;
+    for f in &figs {
+        write_atomic(&fdir.join(format!("{}.png", f.name)), &f.png)?;
+        write_atomic(&fdir.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
+    }
+    if !quiet {
+        println!(
+            "  drew {} figures into {} (PNG and SVG)",
+            figs.len(),
+            fdir.display()
+        );
+    }
+    Ok(())
+}
+
+/// `slushsim report DIR` on a study directory.
+pub fn report(dir: &Path) -> Result<()> {
+    let (d, figs) = figures(dir)?;
+    let path = dir.join("report.html");
+    write_atomic(&path, slushsim::study::report::html(&d, &figs).as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    println!("slushsim report: wrote {} (study)", path.display());
+    Ok(())
+}
