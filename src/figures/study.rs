@@ -50,6 +50,16 @@ fn viridis(s: f64) -> RGBColor {
     RGBColor(m(a.0, b.0), m(a.1, b.1), m(a.2, b.2))
 }
 
+/// `v` with enough digits to tell values `span` apart.
+fn short(v: f64, span: f64) -> String {
+    let digits = if span > 0.0 && span.is_finite() {
+        (2.0 - span.log10().floor()).clamp(0.0, 12.0) as usize
+    } else {
+        4
+    };
+    format!("{v:.digits$}")
+}
+
 fn finite_range(v: &[f64]) -> (f64, f64) {
     let lo = v
         .iter()
@@ -344,7 +354,7 @@ impl Ctx<'_> {
                     let s = (v - z0) / (z1 - z0);
                     let col = if s > 0.6 { BLACK } else { WHITE };
                     Text::new(
-                        format!("{v:.4}"),
+                        short(v, z1 - z0),
                         (a - 0.25, b),
                         ("sans-serif", 16).into_font().color(&col),
                     )
@@ -372,7 +382,7 @@ impl Ctx<'_> {
             (bottom, z0),
         ] {
             area.draw(&Text::new(
-                format!("{v:.4}"),
+                short(v, z1 - z0),
                 (58, p - 8),
                 ("sans-serif", 17),
             ))

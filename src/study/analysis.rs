@@ -142,6 +142,7 @@ fn sensitivity(plan: &Plan, rows: &[&Row], head: &[String]) -> Option<Sensitivit
     let metrics = analysed_metrics(plan)
         .into_iter()
         .filter_map(|m| {
+            // by design index (rows are sorted and complete)
             let y = column(rows, head, &m)?;
             let indices = sobol_indices(&s, &y, a.bootstrap, a.confidence, plan.design.seed);
             Some(MetricIndices { metric: m, indices })
@@ -185,7 +186,8 @@ fn sensitivity_csv(s: &Sensitivity) -> String {
     out
 }
 
-/// Writes the sorted runs.csv, study.json and (Sobol' designs) the indices.
+/// Writes the sorted runs.csv, study.json and (Sobol' designs) the indices;
+/// `rows` holds every design point once.
 pub fn finish(
     plan: &Plan,
     out: &Path,
@@ -194,6 +196,9 @@ pub fn finish(
     shards: Option<usize>,
 ) -> Result<StudyInfo, StudyError> {
     let head = header(plan);
+    let mut rows = rows.to_vec();
+    rows.sort_by_key(|r| r.index);
+    let rows = &rows[..];
     write_sorted(&out.join("runs.csv"), &head, rows)?;
     let status = head.len() - 2;
     let failures: Vec<Failure> = {

@@ -5,6 +5,7 @@ mod cli;
 mod figures;
 mod measure;
 mod physics;
+mod study;
 
 use std::path::PathBuf;
 
