@@ -651,7 +651,7 @@ fn main() -> ExitCode {
             Ok(())
         }),
         Command::Study(a) => cli::study::cmd(a),
-        Command::Report { dir, .. } if dir.join("study.json").exists() => cli::study::report(&dir),
+        Command::Report { dir, .. } if dir.join("plan.json").exists() => cli::study::report(&dir),
         Command::Report { dir, plot } => load_results(&dir).and_then(|r| {
             let p = write_report(&dir, &r, &plot.options())?;
             println!("slushsim report: wrote {}", p.display());
