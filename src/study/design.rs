@@ -518,6 +518,64 @@ mod tests {
         }
     }
 
+    fn study(text: &str, dir: &std::path::Path) -> Result<Plan, StudyError> {
+        Plan::new(&super::super::plan::parse_study(text, "s.toml", dir)?)
+    }
+
+    #[test]
+    fn a_list_design_takes_keys_from_the_header_and_types_from_the_scenario() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("p.csv"),
+            "column.layers, layer_damping.reference,friction.mu_v0\n6,drum,0.3\n12,ground,0.35\n6,ground,0.3\n",
+        )
+        .unwrap();
+        let p = study("[design]\nkind = \"list\"\nfile = \"p.csv\"\n", dir.path()).unwrap();
+        assert_eq!(p.len(), 3);
+        let keys: Vec<&str> = p.parameters.iter().map(|q| q.key.as_str()).collect();
+        assert_eq!(
+            keys,
+            ["column.layers", "layer_damping.reference", "friction.mu_v0"]
+        );
+        assert_eq!(p.points[1][0], toml::Value::Integer(12));
+        assert_eq!(p.points[1][1], toml::Value::String("ground".into()));
+        assert_eq!(p.numeric(1), vec![12.0, 1.0, 0.35]);
+        assert_eq!(p.layers, 12);
+        let sc = p.scenario(1).unwrap();
+        assert_eq!((sc.column.layers, sc.friction.mu_v0), (12, 0.35));
+        std::fs::write(dir.path().join("q.csv"), "friction.mu_v0\n0.3\n\n,\n").unwrap();
+        let e = study("[design]\nkind = \"list\"\nfile = \"q.csv\"\n", dir.path());
+        assert!(e.is_err());
+        std::fs::write(dir.path().join("r.csv"), "friction.nosuch\n0.3\n").unwrap();
+        let e = study("[design]\nkind = \"list\"\nfile = \"r.csv\"\n", dir.path())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("friction.nosuch"), "{e}");
+    }
+
+    #[test]
+    fn a_grid_is_the_full_factorial_first_parameter_slowest() {
+        let p = study(
+            "[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"viscosity.mu0\"\nfrom = 10.0\nto = 1000.0\nsteps = 3\nspacing = \"log\"\n[[parameter]]\nkey = \"column.layers\"\nvalues = [3, 9]\n",
+            std::path::Path::new(""),
+        )
+        .unwrap();
+        let got: Vec<Vec<f64>> = (0..p.len()).map(|i| p.numeric(i)).collect();
+        let mid = (10f64.ln() + 0.5 * (1000f64.ln() - 10f64.ln())).exp();
+        assert_eq!(
+            got,
+            vec![
+                vec![10.0, 3.0],
+                vec![10.0, 9.0],
+                vec![mid, 3.0],
+                vec![mid, 9.0],
+                vec![1000.0, 3.0],
+                vec![1000.0, 9.0]
+            ]
+        );
+        assert!((mid - 100.0).abs() < 1e-9);
+    }
+
     #[test]
     fn scrambled_sobol_first_points_are_stratified() {
         // The first 2^m points of a (scrambled) Sobol' sequence put one point
