@@ -163,38 +163,7 @@ fn run(a: StudyArgs) -> Result<()> {
     }
     let o = o?;
     if !a.quiet {
-        let what = shard.map_or_else(String::new, |s| format!(" shard {}/{}", s.k, s.n));
-        println!(
-            "slushsim study{what}: {} ({} design points{})",
-            path.display(),
-            o.points,
-            if shard.is_some() {
-                format!(" of {}", plan.len())
-            } else {
-                String::new()
-            }
-        );
-        if o.already_done > 0 || o.dropped_bytes > 0 {
-            println!(
-                "  resumed: {} already done{}",
-                o.already_done,
-                if o.dropped_bytes > 0 {
-                    format!(
-                        ", dropped an incomplete last line ({} bytes)",
-                        o.dropped_bytes
-                    )
-                } else {
-                    String::new()
-                }
-            );
-        }
-        println!(
-            "  ran {} in {:.2} s ({:.1} runs/s), {} failed in all",
-            o.ran,
-            o.wall_s,
-            o.ran as f64 / o.wall_s.max(1e-9),
-            o.failures
-        );
+        print_run(&path, shard, plan.len(), &o);
     }
     if let Some(s) = shard {
         study::write_shard_info(&a.out, s, &o)?;
@@ -222,6 +191,42 @@ fn run(a: StudyArgs) -> Result<()> {
         ),
     }
     Ok(())
+}
+
+/// What a run did: points, resumed rows, runs, failures.
+fn print_run(path: &Path, shard: Option<Shard>, total: usize, o: &study::ExecOutcome) {
+    let what = shard.map_or_else(String::new, |s| format!(" shard {}/{}", s.k, s.n));
+    println!(
+        "slushsim study{what}: {} ({} design points{})",
+        path.display(),
+        o.points,
+        if shard.is_some() {
+            format!(" of {}", total)
+        } else {
+            String::new()
+        }
+    );
+    if o.already_done > 0 || o.dropped_bytes > 0 {
+        println!(
+            "  resumed: {} already done{}",
+            o.already_done,
+            if o.dropped_bytes > 0 {
+                format!(
+                    ", dropped an incomplete last line ({} bytes)",
+                    o.dropped_bytes
+                )
+            } else {
+                String::new()
+            }
+        );
+    }
+    println!(
+        "  ran {} in {:.2} s ({:.1} runs/s), {} failed in all",
+        o.ran,
+        o.wall_s,
+        o.ran as f64 / o.wall_s.max(1e-9),
+        o.failures
+    );
 }
 
 fn print_info(dir: &Path, i: &StudyInfo) {

@@ -305,54 +305,76 @@ fn read_plan(dir: &Path) -> Result<Plan, StudyError> {
     serde_json::from_str(&text).map_err(|e| io(&p, e))
 }
 
-/// Merges `DIR/shards/K-of-N.csv`: every index exactly once, then [`finish`].
-pub fn merge(dir: &Path) -> Result<MergeOutcome, StudyError> {
-    let start = std::time::Instant::now();
-    let plan = read_plan(dir)?;
+/// The shard files `DIR/shards/K-of-N.csv` (all of one N) and that N.
+fn shard_files(dir: &Path) -> Result<(usize, Vec<std::path::PathBuf>), StudyError> {
     let sdir = dir.join("shards");
     let d = dir.display().to_string();
     let mut files: Vec<(Shard, std::path::PathBuf)> = Vec::new();
-    for e in std::fs::read_dir(&sdir)
-        .map_err(|e| StudyError::NotAStudy {
-            dir: d.clone(),
-            message: format!("no shard files ({}: {e})", sdir.display()),
-        })?
-        .flatten()
-    {
+    let entries = std::fs::read_dir(&sdir).map_err(|e| StudyError::NotAStudy {
+        dir: d.clone(),
+        message: format!("no shard files ({}: {e})", sdir.display()),
+    })?;
+    for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().to_string();
-        let Some(stem) = name.strip_suffix(".csv") else {
-            continue;
-        };
-        let Some((k, n)) = stem.split_once("-of-") else {
-            continue;
-        };
-        if let (Ok(k), Ok(n)) = (k.parse(), n.parse()) {
+        let parsed = name
+            .strip_suffix(".csv")
+            .and_then(|stem| stem.split_once("-of-"))
+            .and_then(|(k, n)| Some((k.parse().ok()?, n.parse().ok()?)));
+        if let Some((k, n)) = parsed {
             files.push((Shard::new(k, n)?, e.path()));
         }
     }
     files.sort_by_key(|(s, _)| (s.n, s.k));
     let counts: std::collections::BTreeSet<usize> = files.iter().map(|(s, _)| s.n).collect();
-    let n = match counts.len() {
-        0 => {
-            return Err(StudyError::NotAStudy {
-                dir: d,
-                message: format!("{} holds no K-of-N.csv shard files", sdir.display()),
-            });
-        }
-        1 => *counts.iter().next().expect("one"),
-        _ => {
-            return Err(StudyError::NotAStudy {
-                dir: d,
-                message: format!(
-                    "shard files of different shard counts ({counts:?}); keep the files of one count"
-                ),
-            });
-        }
-    };
+    match counts.len() {
+        0 => Err(StudyError::NotAStudy {
+            dir: d,
+            message: format!("{} holds no K-of-N.csv shard files", sdir.display()),
+        }),
+        1 => Ok((
+            *counts.iter().next().expect("one"),
+            files.into_iter().map(|f| f.1).collect(),
+        )),
+        _ => Err(StudyError::NotAStudy {
+            dir: d,
+            message: format!(
+                "shard files of different shard counts ({counts:?}); keep the files of one count"
+            ),
+        }),
+    }
+}
+
+/// `shard 2/4: 2, 6, 10; shard 3/4: …` (at most 10 indices a shard).
+fn missing_listing(missing: &[usize], n: usize) -> String {
+    let mut by_shard: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for &i in missing {
+        by_shard.entry(i % n).or_default().push(i);
+    }
+    by_shard
+        .iter()
+        .map(|(k, v)| {
+            let shown: Vec<String> = v.iter().take(10).map(|i| i.to_string()).collect();
+            let more = if v.len() > 10 {
+                format!(" and {} more", v.len() - 10)
+            } else {
+                String::new()
+            };
+            format!("shard {k}/{n}: {}{more}", shown.join(", "))
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Merges `DIR/shards/K-of-N.csv`: every index exactly once, then [`finish`].
+pub fn merge(dir: &Path) -> Result<MergeOutcome, StudyError> {
+    let start = std::time::Instant::now();
+    let plan = read_plan(dir)?;
+    let d = dir.display().to_string();
+    let (n, files) = shard_files(dir)?;
     let head = header(&plan);
     let mut all: Vec<Row> = Vec::new();
     let mut owner: BTreeMap<usize, String> = BTreeMap::new();
-    for (_, path) in &files {
+    for path in &files {
         let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
         // an interrupted shard may end in an incomplete line: not a row
         let end = text.rfind('\n').map_or(0, |p| p + 1);
@@ -370,28 +392,11 @@ pub fn merge(dir: &Path) -> Result<MergeOutcome, StudyError> {
     }
     let missing: Vec<usize> = (0..plan.len()).filter(|i| !owner.contains_key(i)).collect();
     if !missing.is_empty() {
-        let mut by_shard: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
-        for &i in &missing {
-            by_shard.entry(i % n).or_default().push(i);
-        }
-        let listing = by_shard
-            .iter()
-            .map(|(k, v)| {
-                let shown: Vec<String> = v.iter().take(10).map(|i| i.to_string()).collect();
-                let more = if v.len() > 10 {
-                    format!(" and {} more", v.len() - 10)
-                } else {
-                    String::new()
-                };
-                format!("shard {k}/{n}: {}{more}", shown.join(", "))
-            })
-            .collect::<Vec<_>>()
-            .join("; ");
         return Err(StudyError::Missing {
             dir: d,
             count: missing.len(),
             total: plan.len(),
-            listing,
+            listing: missing_listing(&missing, n),
         });
     }
     let rows: Vec<&Row> = all.iter().filter(|r| r.index < plan.len()).collect();
