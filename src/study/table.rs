@@ -35,10 +35,13 @@ pub fn csv_line(fields: &[String]) -> String {
     String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
 }
 
-/// A number as written in runs.csv (empty for NaN: does not apply).
+/// A number as written in runs.csv (empty for NaN: does not apply; whole
+/// numbers such as step counts without a fraction).
 pub fn number(x: f64, fmt: &mut ryu::Buffer) -> String {
     if x.is_nan() {
         String::new()
+    } else if x.fract() == 0.0 && x.abs() < 1e15 {
+        format!("{}", x as i64)
     } else if x.is_finite() {
         fmt.format(x).to_string()
     } else if x > 0.0 {
