@@ -6,6 +6,7 @@ mod figures;
 mod measure;
 mod physics;
 mod rolling;
+mod study;
 
 use std::path::PathBuf;
 
