@@ -23,3 +23,4 @@ pub mod rolling;
 pub mod run;
 pub mod scenario;
 pub mod solver;
+pub mod study;

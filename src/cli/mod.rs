@@ -1,3 +1,4 @@
 //! Command-line front ends of the library capabilities, one file each.
 
 pub mod rolling;
+pub mod study;

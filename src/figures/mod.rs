@@ -8,6 +8,7 @@
 
 pub mod data;
 pub mod rolling;
+pub mod study;
 
 use std::sync::Once;
 
