@@ -23,6 +23,7 @@ command line calls; errors are :class:`ScenarioError`,
 from ._slushsim import MeasurementError, RunError, ScenarioError, __version__
 from ._scenario import Scenario, Section, reference_scenario, reference_toml
 from ._run import RunResult, run
+from ._study import Study, load_study, run_study, study_template
 from ._measure import (
     Analysis,
     Measurement,
@@ -40,11 +41,15 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Section",
+    "Study",
     "__version__",
     "fit_magic_formula",
+    "load_study",
     "reference_scenario",
     "reference_toml",
     "run",
+    "run_study",
+    "study_template",
     "synthetic_csv",
     "synthetic_measurement",
 ]

@@ -21,6 +21,7 @@ mod measure;
 mod pipeline;
 mod result;
 mod scenario;
+mod study;
 
 pub use errors::{MeasurementError, RunError, ScenarioError};
 
@@ -39,5 +40,9 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(result::run, m)?)?;
     m.add_function(wrap_pyfunction!(measure::fit_magic_formula, m)?)?;
     m.add_function(wrap_pyfunction!(measure::synthetic_measurement, m)?)?;
+    m.add("STUDY_TEMPLATE", slushsim::study::TEMPLATE)?;
+    m.add_class::<study::PyStudy>()?;
+    m.add_function(wrap_pyfunction!(study::run_study, m)?)?;
+    m.add_function(wrap_pyfunction!(study::load_study, m)?)?;
     Ok(())
 }

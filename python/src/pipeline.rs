@@ -35,6 +35,18 @@ impl Failure {
     }
 }
 
+/// An error and its causes, as the command line prints it (`{:#}`).
+pub fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        s.push_str(": ");
+        s.push_str(&c.to_string());
+        cause = c.source();
+    }
+    s
+}
+
 /// A measurement that drives the run, with how it was read.
 #[derive(Debug, Clone)]
 pub struct Drive {

@@ -165,7 +165,6 @@ impl PyRunResult {
         }
         h
     }
-
 }
 
 /// What the figures are drawn from: the time series as timeseries.csv has it
