@@ -13,6 +13,7 @@
 
 pub mod claims;
 pub mod figures;
+pub mod lsq;
 pub mod measure;
 pub mod model;
 pub mod output;

@@ -4,16 +4,15 @@
 //! μ_x(S) = D·sin(C·atan(B·x − E·(B·x − atan(B·x)))) + S_v,   x = S + S_h
 //! ```
 //!
-//! to measured `(S_x, μ_x)` points, by Levenberg–Marquardt with the analytic
-//! Jacobian. Hand-written: four to six parameters and one residual per sample
-//! make the normal equations a 6 × 6 solve; a general optimisation crate would
-//! bring a linear-algebra stack for that. Standard errors come from the
+//! to measured `(S_x, μ_x)` points, by the Levenberg–Marquardt method of
+//! [`crate::lsq`] (shared with the model calibration) with the analytic
+//! Jacobian. Standard errors come from the
 //! covariance `s²·(JᵀJ)⁻¹` at the optimum, `s² = SSR/(n − p)`.
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::solver::linalg::{lu_factor, lu_solve};
+use crate::lsq::{Options, Problem, covariance, minimize};
 
 /// Magic Formula coefficients.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
@@ -109,11 +108,44 @@ pub enum FitError {
     Singular,
 }
 
-fn ssr(mf: &MagicFormula, s: &[f64], mu: &[f64]) -> f64 {
-    s.iter()
-        .zip(mu)
-        .map(|(&a, &m)| (mf.eval(a) - m).powi(2))
-        .sum()
+/// The fit as a least-squares problem: residual `μ_MF(S_k) − μ_k` in the
+/// first `p` parameters (B, C, D, E[, S_h, S_v]), the others zero.
+struct MfProblem<'a> {
+    s: &'a [f64],
+    mu: &'a [f64],
+    p: usize,
+}
+
+impl MfProblem<'_> {
+    fn formula(&self, x: &[f64]) -> MagicFormula {
+        let mut all = [0.0; 6];
+        all[..self.p].copy_from_slice(x);
+        MagicFormula::from_params(all)
+    }
+}
+
+impl Problem for MfProblem<'_> {
+    fn residual_count(&self) -> usize {
+        self.s.len()
+    }
+    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), String> {
+        let mf = self.formula(x);
+        for (k, (&s, &m)) in self.s.iter().zip(self.mu).enumerate() {
+            r[k] = mf.eval(s) - m;
+        }
+        Ok(())
+    }
+    fn jacobian(&self, x: &[f64], _r: &[f64], jac: &mut [f64]) -> Result<(), String> {
+        let mf = self.formula(x);
+        let n = self.s.len();
+        for (k, &s) in self.s.iter().enumerate() {
+            let (_, g) = mf.grad(s);
+            for a in 0..self.p {
+                jac[a * n + k] = g[a];
+            }
+        }
+        Ok(())
+    }
 }
 
 fn initial_guess(s: &[f64], mu: &[f64]) -> MagicFormula {
@@ -154,96 +186,30 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
         });
     }
     let (s, mu): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
-    let mut mf = initial_guess(&s, &mu);
-    let mut cost = ssr(&mf, &s, &mu);
-    let mut lambda = 1e-3;
-    let max_iter = 500;
-    let mut iterations = 0;
-    let mut jtj = vec![0.0; p * p];
-    let mut jtr = vec![0.0; p];
-    let mut converged = false;
-    while iterations < max_iter {
-        iterations += 1;
-        jtj.iter_mut().for_each(|x| *x = 0.0);
-        jtr.iter_mut().for_each(|x| *x = 0.0);
-        for (&si, &mi) in s.iter().zip(&mu) {
-            let (v, g) = mf.grad(si);
-            let r = mi - v;
-            for a in 0..p {
-                jtr[a] += g[a] * r;
-                for b in 0..p {
-                    jtj[a * p + b] += g[a] * g[b];
-                }
-            }
-        }
-        let mut improved = false;
-        for _ in 0..30 {
-            let mut m = jtj.clone();
-            for a in 0..p {
-                m[a * p + a] += lambda * jtj[a * p + a].max(1e-12);
-            }
-            let mut piv = vec![0; p];
-            if lu_factor(&mut m, p, &mut piv).is_err() {
-                lambda *= 10.0;
-                continue;
-            }
-            let mut step = jtr.clone();
-            lu_solve(&m, p, &piv, &mut step);
-            let mut tp = mf.params();
-            for (a, d) in tp.iter_mut().zip(&step) {
-                *a += d;
-            }
-            let trial = MagicFormula::from_params(tp);
-            let c_new = ssr(&trial, &s, &mu);
-            if c_new.is_finite() && c_new < cost {
-                let rel = (cost - c_new) / cost.max(1e-300);
-                mf = trial;
-                cost = c_new;
-                lambda = (lambda / 10.0).max(1e-12);
-                improved = true;
-                if rel < 1e-12 {
-                    converged = true;
-                }
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !improved || converged {
-            converged = true;
-            break;
-        }
+    let problem = MfProblem { s: &s, mu: &mu, p };
+    let x0 = initial_guess(&s, &mu).params();
+    let opts = Options {
+        max_iterations: 500,
+        ftol: 1e-12,
+        xtol: 0.0,
+        ..Options::default()
+    };
+    let m = minimize(&problem, &x0[..p], &opts).map_err(|_| FitError::Singular)?;
+    if !m.stop.converged() {
+        return Err(FitError::NoConvergence(opts.max_iterations));
     }
-    if !converged {
-        return Err(FitError::NoConvergence(max_iter));
-    }
-    // covariance at the optimum
-    jtj.iter_mut().for_each(|x| *x = 0.0);
-    for &si in &s {
-        let (_, g) = mf.grad(si);
-        for a in 0..p {
-            for b in 0..p {
-                jtj[a * p + b] += g[a] * g[b];
-            }
-        }
-    }
-    let n = s.len();
-    let s2 = cost / (n - p) as f64;
-    let mut piv = vec![0; p];
-    let mut lu = jtj.clone();
-    lu_factor(&mut lu, p, &mut piv).map_err(|_| FitError::Singular)?;
+    let cov = covariance(&m.jacobian, &m.residuals, p).ok_or(FitError::Singular)?;
     let mut se = [0.0; 6];
     for a in 0..p {
-        let mut col = vec![0.0; p];
-        col[a] = 1.0;
-        lu_solve(&lu, p, &piv, &mut col);
-        se[a] = (s2 * col[a]).max(0.0).sqrt();
+        se[a] = cov[a * p + a].max(0.0).sqrt();
     }
+    let n = s.len();
     Ok(FitResult {
-        coefficients: mf,
+        coefficients: problem.formula(&m.x),
         standard_errors: MagicFormula::from_params(se),
-        rms: (cost / n as f64).sqrt(),
+        rms: (m.cost / n as f64).sqrt(),
         points: n,
-        iterations,
+        iterations: m.iterations,
         shifts,
     })
 }
