@@ -11,6 +11,7 @@
 // i, j of a tableau); iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod calibrate;
 pub mod claims;
 pub mod figures;
 pub mod lsq;

@@ -9,6 +9,8 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
+mod cli;
+
 use slushsim::figures::{Columns, PlotOptions, Results, render_all};
 use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
 use slushsim::measure::fit::{fit_magic_formula, tir_block};
@@ -58,6 +60,8 @@ enum Command {
     /// Drum-test measurements: analyze, fit a Magic Formula, make a synthetic test.
     #[command(subcommand)]
     Measure(MeasureCommand),
+    /// Fit scenario parameters to a drum test: values, 95 % intervals, correlations, identifiability.
+    Calibrate(cli::calibrate::CalibrateArgs),
 }
 
 #[derive(Subcommand)]
@@ -99,6 +103,12 @@ enum MeasureCommand {
         /// Random seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Make the test by running this scenario (the model itself, with seeded noise on F_x, F_z and the speeds).
+        #[arg(long, value_name = "SCENARIO")]
+        from_model: Option<PathBuf>,
+        /// Sampling rate of --from-model \[Hz\] [default: 1000].
+        #[arg(long, requires = "from_model")]
+        rate: Option<f64>,
     },
 }
 
@@ -610,7 +620,13 @@ fn cmd_measure(c: MeasureCommand) -> Result<()> {
             }
             Ok(())
         }
-        MeasureCommand::Synth { out, seed } => {
+        MeasureCommand::Synth {
+            out,
+            seed,
+            from_model: Some(sc),
+            rate,
+        } => cli::calibrate::synth_from_model(&sc, &out, seed, rate),
+        MeasureCommand::Synth { out, seed, .. } => {
             let s = generate(&SynthOptions {
                 seed,
                 ..SynthOptions::default()
@@ -638,6 +654,7 @@ fn main() -> ExitCode {
         Command::Scenario { out: Some(p) } => write_atomic(&p, REFERENCE_TOML.as_bytes())
             .with_context(|| format!("cannot write {}", p.display())),
         Command::Measure(c) => cmd_measure(c),
+        Command::Calibrate(a) => cli::calibrate::run(a),
         Command::Plot { dir, plot } => load_results(&dir).and_then(|r| {
             let k = write_figures(&dir, &r, &plot.options())?;
             println!(

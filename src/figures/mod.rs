@@ -6,6 +6,7 @@
 //! Long series are decimated for drawing by keeping the minimum and the
 //! maximum of each bucket, so peaks survive.
 
+pub mod calibration;
 pub mod data;
 
 use std::sync::Once;

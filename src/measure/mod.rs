@@ -16,6 +16,7 @@ pub mod csv;
 pub mod filter;
 pub mod fit;
 pub mod synth;
+pub mod twin;
 
 use serde::{Deserialize, Serialize};
 

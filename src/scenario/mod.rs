@@ -36,6 +36,8 @@ pub struct Scenario {
     pub initial: InitialParams,
     /// A measurement that drives the run (replaces the drive signals).
     pub measurement: Option<MeasurementSource>,
+    /// What `slushsim calibrate` fits (ignored by `run`).
+    pub calibration: Option<crate::calibrate::CalibrationOptions>,
 }
 
 /// `[measurement]`: a drum-test CSV whose V_dr(t), V_T(t), F_z(t) and

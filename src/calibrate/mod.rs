@@ -1,0 +1,680 @@
+//! Calibration: the model parameters that make the model reproduce a drum
+//! test, how well the test determines them, and which of them it cannot
+//! tell apart.
+//!
+//! Entry: [`calibrate`] with a scenario (the parameters not fitted and the
+//! model options), a [`Measurement`] that drives the model as `run --drive`
+//! does ([`Scenario::with_measured_drive`]), and [`CalibrationOptions`] (the
+//! free parameters with bounds, start and scale; the compared quantity; the
+//! time window; the number of starts). Result: [`Calibration`].
+//!
+//! - Objective ([`objective`]): weighted least squares of the model's force
+//!   coefficient `F_T/F_n` against the measured `μ_x = F_x/F_z` at every
+//!   sample of the window (MODEL.md sections 7, 10).
+//! - Method: the bounded Levenberg–Marquardt of [`crate::lsq`] in unit-box
+//!   coordinates, with a forward-difference Jacobian whose columns (one
+//!   model run each) run in parallel; several starts, the first at the
+//!   given start values and the others on a seeded Latin hypercube.
+//! - Uncertainty ([`stats`]): linearised standard errors, 95 % intervals,
+//!   correlations and the singular values of the column-normalised
+//!   Jacobian; profile-likelihood intervals on request ([`profile`]).
+
+pub mod objective;
+pub mod profile;
+pub mod report;
+pub mod spec;
+pub mod stats;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::lsq::{self, Stop};
+use crate::measure::{AnalysisError, AnalysisOptions, Measurement, median_step};
+use crate::run::RunOptions;
+use crate::scenario::Scenario;
+use crate::solver::Method;
+use objective::{Counted, Objective};
+pub use spec::{FitParameter, Scale, parse_fit_list};
+
+/// The model quantity compared with the measurement.
+///
+/// Only the continuous contact of the paper exists now; the rolling contact
+/// mode (MODEL.md section 17) will add its mean force coefficient per
+/// passage `μ̄(S_x)`, which is what the drum measures.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Compared {
+    /// The model's `F_T/F_n` at each sample time against the measured
+    /// `μ_x = F_x/F_z` of that sample (default).
+    #[default]
+    ForceCoefficient,
+}
+
+/// Which measured μ_x is the target.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Target {
+    /// The raw samples (default): their noise is independent from sample to
+    /// sample, which the standard errors assume.
+    #[default]
+    Raw,
+    /// The low-pass filtered samples (needs a cut-off): smoother, but the
+    /// filtered noise is correlated, so the intervals come out too narrow.
+    Filtered,
+}
+
+/// Weights of the residuals.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Weighting {
+    /// Every sample alike (default).
+    #[default]
+    Uniform,
+    /// `w_k = F_z,k / mean(F_z)`: μ_x's noise from the F_x channel is
+    /// `σ_Fx/F_z`, so samples at a higher load are more precise.
+    Load,
+}
+
+/// What to fit and how: the `[calibration]` section of a scenario file.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct CalibrationOptions {
+    /// The free parameters (`[[calibration.parameters]]`).
+    pub parameters: Vec<FitParameter>,
+    /// Number of starts: the given start values and `starts − 1` Latin-hypercube points (default: 4).
+    pub starts: usize,
+    /// Seed of the Latin hypercube (default: 1).
+    pub seed: u64,
+    /// Compared time window [t_start, t_end] \[s\] of model time (0 = the first sample) (default: all).
+    pub window: Option<[f64; 2]>,
+    pub compared: Compared,
+    pub target: Target,
+    pub weighting: Weighting,
+    /// Relative tolerance of the model runs inside the fit (default: 1e-7; see docs/decisions.md).
+    pub rtol: f64,
+    /// Absolute tolerance of the model runs inside the fit (default: 1e-9).
+    pub atol: f64,
+    /// Forward-difference step in unit-box coordinates, a fraction of each parameter's range (default: 1e-3).
+    pub fd_step: f64,
+    /// Levenberg–Marquardt iterations per start (default: 50).
+    pub max_iterations: usize,
+    /// Also compute profile-likelihood intervals (default: false).
+    pub profile: bool,
+    /// Warn of a near-singular Jacobian above this condition number (default: 100).
+    pub condition_warning: f64,
+}
+
+impl Default for CalibrationOptions {
+    fn default() -> Self {
+        CalibrationOptions {
+            parameters: Vec::new(),
+            starts: 4,
+            seed: 1,
+            window: None,
+            compared: Compared::ForceCoefficient,
+            target: Target::Raw,
+            weighting: Weighting::Uniform,
+            rtol: 1e-7,
+            atol: 1e-9,
+            fd_step: 1e-3,
+            max_iterations: 50,
+            profile: false,
+            condition_warning: 100.0,
+        }
+    }
+}
+
+/// Why a calibration could not be made.
+#[derive(Debug, Error)]
+pub enum CalibrateError {
+    #[error("--fit `{text}`: {why}")]
+    FitSyntax { text: String, why: String },
+    #[error(
+        "no parameters to fit: give --fit KEY=LOWER:UPPER or [[calibration.parameters]] in the scenario"
+    )]
+    NoParameters,
+    #[error("calibration parameter {key}: {why}")]
+    Parameter { key: String, why: String },
+    #[error("calibration option {key} = {value}: {why}")]
+    Option {
+        key: &'static str,
+        value: String,
+        why: String,
+    },
+    #[error(
+        "measurement too short: {samples} samples to compare{window}, a fit of {parameters} parameters needs at least {need}"
+    )]
+    TooShort {
+        samples: usize,
+        need: usize,
+        parameters: usize,
+        window: String,
+    },
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
+    #[error("no start could be calibrated: {0}")]
+    AllStartsFailed(String),
+}
+
+/// A fitted parameter.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct FittedParameter {
+    pub key: String,
+    pub value: f64,
+    /// Linearised standard error (null when the Jacobian is singular).
+    pub standard_error: f64,
+    /// Linearised 95 % interval.
+    pub ci95: [f64; 2],
+    /// Profile-likelihood 95 % interval (with `profile`).
+    pub profile_ci95: Option<profile::ProfileInterval>,
+    pub lower: f64,
+    pub upper: f64,
+    pub scale: Scale,
+    /// "lower" or "upper" when the value sits at a bound.
+    pub at_bound: Option<String>,
+}
+
+/// One start of the multi-start.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct StartResult {
+    pub start: Vec<f64>,
+    /// Values where it ended (absent if it failed).
+    pub end: Option<Vec<f64>>,
+    /// Residual RMS at the end (unweighted) [-].
+    pub rms: f64,
+    /// Weighted sum of squares at the end.
+    pub cost: f64,
+    pub iterations: usize,
+    /// Model runs of this start.
+    pub evaluations: usize,
+    /// Trial steps rejected because the model run failed there.
+    pub failed_trials: usize,
+    pub stop: Option<Stop>,
+    /// Index into `minima` of the minimum it reached.
+    pub minimum: Option<usize>,
+    pub error: Option<String>,
+}
+
+/// A distinct local minimum reached by one or more starts.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct LocalMinimum {
+    pub values: Vec<f64>,
+    pub rms: f64,
+    pub cost: f64,
+    /// Indices of the starts that ended here.
+    pub starts: Vec<usize>,
+}
+
+/// A warning of the calibration, also printed and in the report.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Warning {
+    pub kind: WarningKind,
+    /// Keys concerned.
+    pub parameters: Vec<String>,
+    pub message: String,
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum WarningKind {
+    AtBound,
+    NearSingular,
+    Insensitive,
+    SeveralMinima,
+    StartFailed,
+    NotConverged,
+    ProfileOpen,
+    ProfileLowerMinimum,
+}
+
+/// The compared samples with the fitted model (for figures).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Series {
+    /// Model time \[s\].
+    pub t: Vec<f64>,
+    /// Measured slip S_x [-].
+    pub slip: Vec<f64>,
+    /// Measured μ_x [-] (the target).
+    pub measured: Vec<f64>,
+    /// The fitted model's F_T/F_n [-].
+    pub fitted: Vec<f64>,
+}
+
+/// The result of [`calibrate`] (`calibration.json`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Calibration {
+    pub measurement: String,
+    pub synthetic: bool,
+    pub compared: Compared,
+    pub target: Target,
+    pub weighting: Weighting,
+    /// Compared window of model time \[s\].
+    pub window: [f64; 2],
+    pub cutoff_hz: Option<f64>,
+    pub samples: usize,
+    pub parameters: Vec<FittedParameter>,
+    pub correlation: Vec<Vec<f64>>,
+    /// Singular values of the column-normalised Jacobian.
+    pub singular_values: Vec<f64>,
+    pub condition_number: f64,
+    /// RMS of F_T/F_n − μ_x over the compared samples [-].
+    pub residual_rms: f64,
+    /// Weighted residual standard deviation sqrt(S/(n − p)) [-].
+    pub residual_sd: f64,
+    /// Iterations of the best start.
+    pub iterations: usize,
+    /// Model runs of the whole calibration (all starts, profiles).
+    pub evaluations: usize,
+    /// Model runs that failed (trial points rejected).
+    pub failed_evaluations: usize,
+    pub wall_s: f64,
+    /// Index of the best start.
+    pub best_start: usize,
+    pub starts: Vec<StartResult>,
+    pub minima: Vec<LocalMinimum>,
+    pub warnings: Vec<Warning>,
+    /// Solver tolerances of the runs inside the fit.
+    pub rtol: f64,
+    pub atol: f64,
+    pub fd_step: f64,
+    #[serde(skip)]
+    pub series: Series,
+    /// The scenario with the fitted values (not driven).
+    #[serde(skip)]
+    pub fitted: Option<Scenario>,
+}
+
+fn check_options(o: &CalibrationOptions) -> Result<(), CalibrateError> {
+    let bad = |key: &'static str, value: String, why: &str| {
+        Err(CalibrateError::Option {
+            key,
+            value,
+            why: why.to_string(),
+        })
+    };
+    if o.starts == 0 {
+        return bad("starts", "0".into(), "must be at least 1");
+    }
+    if !(o.fd_step > 0.0 && o.fd_step <= 0.1) {
+        return bad("fd_step", o.fd_step.to_string(), "must be in (0, 0.1]");
+    }
+    if !(o.rtol > 0.0 && o.rtol < 1.0) {
+        return bad("rtol", o.rtol.to_string(), "must be in (0, 1)");
+    }
+    if !(o.atol > 0.0 && o.atol.is_finite()) {
+        return bad("atol", o.atol.to_string(), "must be a finite number > 0");
+    }
+    if o.max_iterations == 0 {
+        return bad("max_iterations", "0".into(), "must be at least 1");
+    }
+    if let Some([a, b]) = o.window
+        && !(a.is_finite() && b.is_finite() && a >= 0.0 && a < b)
+    {
+        return bad(
+            "window",
+            format!("[{a}, {b}]"),
+            "must be [t_start, t_end] with 0 ≤ t_start < t_end (s of model time)",
+        );
+    }
+    Ok(())
+}
+
+/// Points of a Latin hypercube in `[0, 1]^p`: `k` strata per dimension, one
+/// point in each, the strata of every dimension in a seeded random order.
+pub fn latin_hypercube(k: usize, p: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = crate::measure::synth::Rng(seed);
+    let mut pts = vec![vec![0.0; p]; k];
+    for d in 0..p {
+        let mut perm: Vec<usize> = (0..k).collect();
+        for i in (1..k).rev() {
+            let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+            perm.swap(i, j);
+        }
+        for (i, pt) in pts.iter_mut().enumerate() {
+            pt[d] = (perm[i] as f64 + rng.uniform() * (1.0 - 1e-12)) / k as f64;
+        }
+    }
+    pts
+}
+
+/// The compared samples: model times, target, weights, slip.
+struct Samples {
+    times: Vec<f64>,
+    target: Vec<f64>,
+    weights: Vec<f64>,
+    slip: Vec<f64>,
+    window: [f64; 2],
+}
+
+fn samples(
+    m: &Measurement,
+    an: &crate::measure::Analysis,
+    o: &CalibrationOptions,
+) -> Result<Samples, CalibrateError> {
+    let d = match o.target {
+        Target::Raw => &an.raw,
+        Target::Filtered => an.filtered.as_ref().ok_or_else(|| CalibrateError::Option {
+            key: "target",
+            value: "filtered".into(),
+            why: "needs a low-pass cut-off ([measurement] cutoff_hz or --cutoff)".into(),
+        })?,
+    };
+    let t0 = m.t[0];
+    let t_last = m.t[m.t.len() - 1] - t0;
+    let [a, b] = o.window.unwrap_or([0.0, t_last]);
+    let fz_mean = d.wheel_load.iter().sum::<f64>() / d.wheel_load.len() as f64;
+    let mut s = Samples {
+        times: Vec::new(),
+        target: Vec::new(),
+        weights: Vec::new(),
+        slip: Vec::new(),
+        window: [a, b.min(t_last)],
+    };
+    for k in 0..m.t.len() {
+        let t = m.t[k] - t0;
+        if t < a || t > b {
+            continue;
+        }
+        s.times.push(t);
+        s.target.push(d.force_coefficient[k]);
+        s.slip.push(d.slip[k]);
+        s.weights.push(match o.weighting {
+            Weighting::Uniform => 1.0,
+            Weighting::Load => d.wheel_load[k] / fz_mean,
+        });
+    }
+    let p = o.parameters.len();
+    let need = (10 * p).max(20);
+    if s.times.len() < need {
+        return Err(CalibrateError::TooShort {
+            samples: s.times.len(),
+            need,
+            parameters: p,
+            window: o
+                .window
+                .map(|[a, b]| format!(" in the window [{a}, {b}] s"))
+                .unwrap_or_default(),
+        });
+    }
+    Ok(s)
+}
+
+/// The objective of a calibration of `scenario` on `m`.
+fn objective(
+    scenario: &Scenario,
+    m: &Measurement,
+    o: &CalibrationOptions,
+) -> Result<(Objective, Samples, Option<f64>), CalibrateError> {
+    let cutoff_hz = scenario.measurement.as_ref().and_then(|s| s.cutoff_hz);
+    if m.t.len() < 2 {
+        return Err(CalibrateError::TooShort {
+            samples: m.t.len(),
+            need: (10 * o.parameters.len()).max(20),
+            parameters: o.parameters.len(),
+            window: String::new(),
+        });
+    }
+    let an = m.analyze(&AnalysisOptions {
+        cutoff_hz,
+        contact_area: scenario.sub_block.contact_area,
+        print_area: scenario.sub_block.print_area,
+    })?;
+    let s = samples(m, &an, o)?;
+    let mut base = scenario.with_measured_drive(m, an.filtered.as_ref());
+    if base.solver.method != Method::Rk4 {
+        base.solver.rtol = o.rtol;
+        base.solver.atol = o.atol;
+    }
+    let run_opts = RunOptions {
+        duration: *s.times.last().expect("checked: enough samples"),
+        output_interval: median_step(&m.t),
+    };
+    let obj = Objective {
+        base,
+        params: o.parameters.clone(),
+        times: s.times.clone(),
+        target: s.target.clone(),
+        weights: s.weights.clone(),
+        run_opts,
+        fd_step: o.fd_step,
+        evaluations: AtomicUsize::new(0),
+        failures: AtomicUsize::new(0),
+    };
+    Ok((obj, s, cutoff_hz))
+}
+
+/// Runs one start from unit-box point `z0`.
+fn run_start(
+    obj: &Objective,
+    z0: &[f64],
+    o: &CalibrationOptions,
+) -> (StartResult, Option<lsq::Minimum>) {
+    let counted = Counted {
+        objective: obj,
+        evaluations: AtomicUsize::new(0),
+    };
+    let lo = lsq::Options {
+        max_iterations: o.max_iterations,
+        ftol: 1e-8,
+        xtol: 1e-6,
+        lower: vec![0.0; z0.len()],
+        upper: vec![1.0; z0.len()],
+        ..lsq::Options::default()
+    };
+    let res = lsq::minimize(&counted, z0, &lo);
+    let evaluations = counted.evaluations.load(Ordering::Relaxed);
+    let start = obj.values(z0);
+    match res {
+        Ok(m) => {
+            let n = m.residuals.len();
+            let rms = (m
+                .residuals
+                .iter()
+                .zip(&obj.weights)
+                .map(|(r, w)| (r / w).powi(2))
+                .sum::<f64>()
+                / n as f64)
+                .sqrt();
+            (
+                StartResult {
+                    start,
+                    end: Some(obj.values(&m.x)),
+                    rms,
+                    cost: m.cost,
+                    iterations: m.iterations,
+                    evaluations,
+                    failed_trials: m.failed_trials,
+                    stop: Some(m.stop),
+                    minimum: None,
+                    error: None,
+                },
+                Some(m),
+            )
+        }
+        Err(e) => (
+            StartResult {
+                start,
+                end: None,
+                rms: f64::NAN,
+                cost: f64::NAN,
+                iterations: 0,
+                evaluations,
+                failed_trials: 0,
+                stop: None,
+                minimum: None,
+                error: Some(e.to_string()),
+            },
+            None,
+        ),
+    }
+}
+
+/// Groups the ends of the starts into distinct minima: two ends are the
+/// same minimum when every unit-box coordinate differs by less than 0.01
+/// (1 % of the parameter's range). Sorted by cost, best first.
+fn group_minima(starts: &mut [StartResult], ends_z: &[Option<Vec<f64>>]) -> Vec<LocalMinimum> {
+    let mut order: Vec<usize> = (0..starts.len()).filter(|&i| ends_z[i].is_some()).collect();
+    order.sort_by(|&a, &b| starts[a].cost.total_cmp(&starts[b].cost));
+    let mut minima: Vec<(Vec<f64>, LocalMinimum)> = Vec::new();
+    for i in order {
+        let z = ends_z[i].as_ref().expect("filtered");
+        let found = minima
+            .iter()
+            .position(|(zm, _)| zm.iter().zip(z).all(|(a, b)| (a - b).abs() < 0.01));
+        let k = match found {
+            Some(k) => k,
+            None => {
+                minima.push((
+                    z.clone(),
+                    LocalMinimum {
+                        values: starts[i].end.clone().expect("ended"),
+                        rms: starts[i].rms,
+                        cost: starts[i].cost,
+                        starts: Vec::new(),
+                    },
+                ));
+                minima.len() - 1
+            }
+        };
+        minima[k].1.starts.push(i);
+        starts[i].minimum = Some(k);
+    }
+    minima.into_iter().map(|(_, m)| m).collect()
+}
+
+/// Fits `o.parameters` of `scenario` to the measurement `m`.
+pub fn calibrate(
+    scenario: &Scenario,
+    m: &Measurement,
+    o: &CalibrationOptions,
+) -> Result<Calibration, CalibrateError> {
+    let started = Instant::now();
+    check_options(o)?;
+    spec::validate(&o.parameters, scenario)?;
+    let (obj, s, cutoff_hz) = objective(scenario, m, o)?;
+    let p = o.parameters.len();
+    let mut z0s = vec![
+        o.parameters
+            .iter()
+            .map(|q| q.to_unit(q.start_value()))
+            .collect::<Vec<f64>>(),
+    ];
+    z0s.extend(latin_hypercube(o.starts - 1, p, o.seed));
+    let runs: Vec<(StartResult, Option<lsq::Minimum>)> =
+        z0s.par_iter().map(|z0| run_start(&obj, z0, o)).collect();
+    let (mut starts, mins): (Vec<StartResult>, Vec<Option<lsq::Minimum>>) =
+        runs.into_iter().unzip();
+    let ends_z: Vec<Option<Vec<f64>>> = mins
+        .iter()
+        .map(|m| m.as_ref().map(|m| m.x.clone()))
+        .collect();
+    let minima = group_minima(&mut starts, &ends_z);
+    let Some(best) = minima.first().map(|m| m.starts[0]) else {
+        let msgs: Vec<String> = starts
+            .iter()
+            .enumerate()
+            .map(|(i, s)| format!("start {i}: {}", s.error.as_deref().unwrap_or("?")))
+            .collect();
+        return Err(CalibrateError::AllStartsFailed(msgs.join("; ")));
+    };
+    let bm = mins[best].as_ref().expect("best start ended");
+    let values = obj.values(&bm.x);
+    let unc = stats::uncertainty(&o.parameters, &values, &bm.residuals, &bm.jacobian);
+    let mut parameters: Vec<FittedParameter> = o
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(k, q)| FittedParameter {
+            key: q.key.clone(),
+            value: values[k],
+            standard_error: unc.per_parameter[k].standard_error,
+            ci95: unc.per_parameter[k].ci95,
+            profile_ci95: None,
+            lower: q.lower,
+            upper: q.upper,
+            scale: q.scale,
+            at_bound: if bm.x[k] <= 1e-6 {
+                Some("lower".into())
+            } else if bm.x[k] >= 1.0 - 1e-6 {
+                Some("upper".into())
+            } else {
+                None
+            },
+        })
+        .collect();
+    let mut warnings = warnings::collect(o, &parameters, &starts, &minima, &unc, bm, s.times.len());
+    if o.profile {
+        let prof = profile::profile_all(&obj, bm, &unc, o);
+        for (k, pi) in prof.into_iter().enumerate() {
+            warnings.extend(warnings::profile(&parameters[k], &pi));
+            warnings.extend(warnings::lower_minimum(&parameters[k].key, &pi, bm.cost));
+            parameters[k].profile_ci95 = Some(pi);
+        }
+    }
+    let fitted_mu: Vec<f64> = bm
+        .residuals
+        .iter()
+        .zip(&s.weights)
+        .zip(&s.target)
+        .map(|((r, w), t)| r / w + t)
+        .collect();
+    let rms = starts[best].rms;
+    let fitted = spec::with_params(scenario, &o.parameters, &values).ok();
+    Ok(Calibration {
+        measurement: m.source.clone(),
+        synthetic: m.synthetic,
+        compared: o.compared,
+        target: o.target,
+        weighting: o.weighting,
+        window: s.window,
+        cutoff_hz,
+        samples: s.times.len(),
+        parameters,
+        correlation: unc.correlation.clone(),
+        singular_values: unc.singular_values.clone(),
+        condition_number: unc.condition_number,
+        residual_rms: rms,
+        residual_sd: unc.s,
+        iterations: bm.iterations,
+        evaluations: obj.evaluations.load(Ordering::Relaxed),
+        failed_evaluations: obj.failures.load(Ordering::Relaxed),
+        wall_s: started.elapsed().as_secs_f64(),
+        best_start: best,
+        starts,
+        minima,
+        warnings,
+        rtol: obj.base.solver.rtol,
+        atol: obj.base.solver.atol,
+        fd_step: o.fd_step,
+        series: Series {
+            t: s.times,
+            slip: s.slip,
+            measured: s.target,
+            fitted: fitted_mu,
+        },
+        fitted,
+    })
+}
+
+mod warnings;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn latin_hypercube_has_one_point_per_stratum_and_is_seeded() {
+        let pts = latin_hypercube(5, 3, 7);
+        for d in 0..3 {
+            let mut strata: Vec<usize> = pts.iter().map(|p| (p[d] * 5.0) as usize).collect();
+            strata.sort();
+            assert_eq!(strata, vec![0, 1, 2, 3, 4]);
+        }
+        assert_eq!(pts, latin_hypercube(5, 3, 7));
+        assert_ne!(pts, latin_hypercube(5, 3, 8));
+    }
+}

@@ -1,0 +1,250 @@
+//! Profile-likelihood intervals: for each parameter, the sum of squares
+//! minimised over the other parameters with this one held fixed,
+//!
+//! ```text
+//! D(θ_k) = (S_prof(θ_k) − S_min) / s²,   s² = S_min/(n − p),
+//! ```
+//!
+//! and the 95 % interval is where `D ≤ χ²_1(0.95) = 3.841`. Unlike the
+//! linearised interval it follows the objective where it is not quadratic
+//! (the breakaway instant moves with the friction parameters, so it is
+//! not): the interval can be asymmetric, and it is open (reaches a bound)
+//! where the data do not bound the parameter.
+//!
+//! Each side is walked outward from the optimum in growing steps (1.5
+//! linearised standard errors, then ×1.6) until `D` crosses the threshold;
+//! the crossing is refined by two regula-falsi steps on `√D`, which is
+//! linear in the distance where the objective is quadratic.
+//!
+//! ## References
+//! - Venzon D. J., Moolgavkar S. H. A method for computing
+//!   profile-likelihood-based confidence intervals. Appl. Statist. 37 (1988) 87–94.
+//! - Raue A. et al. Structural and practical identifiability analysis of
+//!   partially observed dynamical models by exploiting the profile
+//!   likelihood. Bioinformatics 25 (2009) 1923–1929.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::CalibrationOptions;
+use super::objective::Objective;
+use super::stats::Uncertainty;
+use crate::lsq::{self, Minimum, Problem};
+
+/// χ²₁ quantile 0.95.
+pub const CHI2_1_95: f64 = 3.841_458_820_694_124;
+
+/// A profile-likelihood interval.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ProfileInterval {
+    pub lower: f64,
+    pub upper: f64,
+    /// The interval reaches the lower bound without crossing the threshold.
+    pub lower_open: bool,
+    pub upper_open: bool,
+    /// Profile points (value, D) in the order computed.
+    pub points: Vec<[f64; 2]>,
+    /// Lowest sum of squares met on the profile (below the optimum's: a better minimum exists).
+    pub lowest_cost: f64,
+    /// Values of all parameters at `lowest_cost`.
+    pub lowest_values: Vec<f64>,
+}
+
+/// Parameter `k` held at `zk`, the others free.
+struct Fixed<'a> {
+    obj: &'a Objective,
+    k: usize,
+    zk: f64,
+}
+
+impl Fixed<'_> {
+    fn full(&self, x: &[f64]) -> Vec<f64> {
+        let mut z = x.to_vec();
+        z.insert(self.k, self.zk);
+        z
+    }
+}
+
+impl Problem for Fixed<'_> {
+    fn residual_count(&self) -> usize {
+        self.obj.residual_count()
+    }
+    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), String> {
+        self.obj.residuals(&self.full(x), r)
+    }
+    fn jacobian(&self, x: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), String> {
+        let z = self.full(x);
+        let n = r.len();
+        let free: Vec<usize> = (0..z.len()).filter(|&j| j != self.k).collect();
+        let cols: Vec<Result<Vec<f64>, String>> = free
+            .par_iter()
+            .map(|&j| self.obj.column(&z, r, j))
+            .collect();
+        for (i, c) in cols.into_iter().enumerate() {
+            jac[i * n..(i + 1) * n].copy_from_slice(&c?);
+        }
+        Ok(())
+    }
+}
+
+/// The profile's sum of squares at `zk`, warm-started from `others`;
+/// returns the cost and the full unit-box point.
+fn profile_point(
+    obj: &Objective,
+    k: usize,
+    zk: f64,
+    others: &[f64],
+    o: &CalibrationOptions,
+) -> Result<(f64, Vec<f64>), String> {
+    let fixed = Fixed { obj, k, zk };
+    if others.is_empty() {
+        let mut r = vec![0.0; obj.residual_count()];
+        fixed.residuals(&[], &mut r)?;
+        return Ok((r.iter().map(|v| v * v).sum(), vec![zk]));
+    }
+    let lo = lsq::Options {
+        max_iterations: o.max_iterations,
+        ftol: 1e-8,
+        xtol: 1e-6,
+        lower: vec![0.0; others.len()],
+        upper: vec![1.0; others.len()],
+        ..lsq::Options::default()
+    };
+    let m = lsq::minimize(&fixed, others, &lo).map_err(|e| e.to_string())?;
+    Ok((m.cost, fixed.full(&m.x)))
+}
+
+/// One side of one parameter's profile.
+struct Side {
+    bound_z: f64,
+    open: bool,
+    points: Vec<[f64; 2]>,
+    lowest: (f64, Vec<f64>),
+}
+
+fn walk(
+    obj: &Objective,
+    best: &Minimum,
+    s2: f64,
+    se_z: f64,
+    k: usize,
+    dir: f64,
+    o: &CalibrationOptions,
+) -> Side {
+    let zh = best.x[k];
+    let mut others: Vec<f64> = best.x.clone();
+    others.remove(k);
+    let mut side = Side {
+        bound_z: zh,
+        open: false,
+        points: Vec::new(),
+        lowest: (best.cost, best.x.clone()),
+    };
+    let value = |z: f64| obj.params[k].from_unit(z);
+    let eval = |dist: f64, others: &[f64], side: &mut Side| -> (f64, Vec<f64>) {
+        let zk = (zh + dir * dist).clamp(0.0, 1.0);
+        match profile_point(obj, k, zk, others, o) {
+            Ok((cost, z)) => {
+                if cost < side.lowest.0 {
+                    side.lowest = (cost, z.clone());
+                }
+                let d = (cost - best.cost) / s2;
+                side.points.push([value(zk), d]);
+                (d, z)
+            }
+            // a model that cannot run there bounds the interval
+            Err(_) => (f64::INFINITY, Vec::new()),
+        }
+    };
+    let (mut prev_dist, mut prev_d) = (0.0, 0.0f64);
+    let mut dist = (1.5 * se_z).clamp(1e-4, 0.3);
+    for _ in 0..14 {
+        let edge = if dir > 0.0 { 1.0 - zh } else { zh };
+        let at_edge = dist >= edge;
+        let dist_here = dist.min(edge);
+        let (d, z) = eval(dist_here, &others, &mut side);
+        if d >= CHI2_1_95 {
+            let (mut a, mut da, mut b, mut db) = (prev_dist, prev_d.max(0.0), dist_here, d);
+            let cross = |a: f64, da: f64, b: f64, db: f64| {
+                if !db.is_finite() {
+                    return 0.5 * (a + b);
+                }
+                let f = (CHI2_1_95.sqrt() - da.sqrt()) / (db.sqrt() - da.sqrt());
+                a + f.clamp(0.0, 1.0) * (b - a)
+            };
+            for _ in 0..2 {
+                let m = cross(a, da, b, db);
+                let (dm, _) = eval(m, &others, &mut side);
+                if dm >= CHI2_1_95 {
+                    (b, db) = (m, dm);
+                } else {
+                    (a, da) = (m, dm.max(0.0));
+                }
+            }
+            side.bound_z = (zh + dir * cross(a, da, b, db)).clamp(0.0, 1.0);
+            return side;
+        }
+        if at_edge {
+            side.bound_z = (zh + dir * dist_here).clamp(0.0, 1.0);
+            side.open = true;
+            return side;
+        }
+        (prev_dist, prev_d) = (dist_here, d);
+        if !z.is_empty() {
+            others = z;
+            others.remove(k);
+        }
+        dist *= 1.6;
+    }
+    side.bound_z = (zh + dir * prev_dist).clamp(0.0, 1.0);
+    side.open = true;
+    side
+}
+
+/// Profile-likelihood intervals of every parameter at the optimum `best`.
+pub(crate) fn profile_all(
+    obj: &Objective,
+    best: &Minimum,
+    unc: &Uncertainty,
+    o: &CalibrationOptions,
+) -> Vec<ProfileInterval> {
+    let p = best.x.len();
+    let s2 = unc.s * unc.s;
+    let se_z: Vec<f64> = (0..p)
+        .map(|k| {
+            let (a, b) = obj.params[k].u_bounds();
+            unc.covariance_u
+                .as_ref()
+                .map(|c| c[k * p + k].sqrt() / (b - a))
+                .filter(|v| v.is_finite())
+                .unwrap_or(0.05)
+        })
+        .collect();
+    let tasks: Vec<(usize, f64)> = (0..p).flat_map(|k| [(k, -1.0), (k, 1.0)]).collect();
+    let sides: Vec<Side> = tasks
+        .par_iter()
+        .map(|&(k, dir)| walk(obj, best, s2, se_z[k], k, dir, o))
+        .collect();
+    (0..p)
+        .map(|k| {
+            let (lo, hi) = (&sides[2 * k], &sides[2 * k + 1]);
+            let lowest = if lo.lowest.0 <= hi.lowest.0 {
+                &lo.lowest
+            } else {
+                &hi.lowest
+            };
+            let mut points = lo.points.clone();
+            points.extend_from_slice(&hi.points);
+            let v = |z: f64| obj.params[k].from_unit(z);
+            ProfileInterval {
+                lower: v(lo.bound_z),
+                upper: v(hi.bound_z),
+                lower_open: lo.open,
+                upper_open: hi.open,
+                points,
+                lowest_cost: lowest.0,
+                lowest_values: obj.values(&lowest.1),
+            }
+        })
+        .collect()
+}

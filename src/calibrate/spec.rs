@@ -1,0 +1,296 @@
+//! What to fit: the free parameters (scenario key, bounds, start, scale) and
+//! the `[calibration]` section of a scenario file. Keys are scenario key
+//! paths ([`crate::scenario::keys`]); a parameter is checked by setting it
+//! through [`Scenario::with_values`] exactly as `--set` would.
+
+use serde::{Deserialize, Serialize};
+
+use super::CalibrateError;
+use crate::scenario::Scenario;
+
+/// How a parameter is searched and sampled between its bounds.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Scale {
+    /// Uniform in the value (default).
+    #[default]
+    Linear,
+    /// Uniform in the logarithm (for a parameter spanning decades; needs lower > 0).
+    Log,
+}
+
+/// One free parameter of a calibration.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FitParameter {
+    /// Scenario key path, e.g. `friction.mu_v0`.
+    pub key: String,
+    /// Lower bound (in the key's unit).
+    pub lower: f64,
+    /// Upper bound (in the key's unit).
+    pub upper: f64,
+    /// Start value of the first start (default: the middle of the bounds, geometric for `log`).
+    #[serde(default)]
+    pub start: Option<f64>,
+    #[serde(default)]
+    pub scale: Scale,
+}
+
+impl FitParameter {
+    /// The bounds in search coordinates `u` (the value, or its logarithm).
+    pub fn u_bounds(&self) -> (f64, f64) {
+        match self.scale {
+            Scale::Linear => (self.lower, self.upper),
+            Scale::Log => (self.lower.ln(), self.upper.ln()),
+        }
+    }
+    /// Value → unit-box coordinate `z ∈ [0, 1]`.
+    pub fn to_unit(&self, value: f64) -> f64 {
+        let (a, b) = self.u_bounds();
+        let u = match self.scale {
+            Scale::Linear => value,
+            Scale::Log => value.ln(),
+        };
+        (u - a) / (b - a)
+    }
+    /// Unit-box coordinate → value.
+    pub fn from_unit(&self, z: f64) -> f64 {
+        let (a, b) = self.u_bounds();
+        let u = a + z * (b - a);
+        match self.scale {
+            Scale::Linear => u,
+            Scale::Log => u.exp(),
+        }
+    }
+    /// The start value (given, or the middle of the bounds).
+    pub fn start_value(&self) -> f64 {
+        self.start.unwrap_or_else(|| self.from_unit(0.5))
+    }
+    /// The last part of the key (`mu_v0` of `friction.mu_v0`).
+    pub fn short_name(&self) -> &str {
+        self.key.rsplit('.').next().unwrap_or(&self.key)
+    }
+}
+
+/// Reads `KEY=LOWER:UPPER[:log|:linear][:START]`, several separated by `,`
+/// (`friction.mu_v0=0.2:0.5,viscosity.mu0=10:1000:log:200`).
+pub fn parse_fit_list(text: &str) -> Result<Vec<FitParameter>, CalibrateError> {
+    text.split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(parse_fit)
+        .collect()
+}
+
+fn parse_fit(text: &str) -> Result<FitParameter, CalibrateError> {
+    let bad = |why: &str| CalibrateError::FitSyntax {
+        text: text.trim().to_string(),
+        why: why.to_string(),
+    };
+    let (key, spec) = text
+        .split_once('=')
+        .ok_or_else(|| bad("expected KEY=LOWER:UPPER[:log][:START]"))?;
+    let parts: Vec<&str> = spec.split(':').map(str::trim).collect();
+    if parts.len() < 2 {
+        return Err(bad("expected two bounds LOWER:UPPER after `=`"));
+    }
+    let num = |s: &str, what: &str| {
+        s.parse::<f64>()
+            .map_err(|_| bad(&format!("the {what} `{s}` is not a number")))
+    };
+    let mut p = FitParameter {
+        key: key.trim().to_string(),
+        lower: num(parts[0], "lower bound")?,
+        upper: num(parts[1], "upper bound")?,
+        start: None,
+        scale: Scale::Linear,
+    };
+    for extra in &parts[2..] {
+        match *extra {
+            "log" => p.scale = Scale::Log,
+            "linear" | "lin" => p.scale = Scale::Linear,
+            s => {
+                if p.start.is_some() {
+                    return Err(bad(&format!(
+                        "`{s}`: after the bounds come at most a scale (log|linear) and a start value"
+                    )));
+                }
+                p.start = Some(num(s, "start value (or scale log|linear)")?);
+            }
+        }
+    }
+    Ok(p)
+}
+
+/// Checks the parameters against the scenario: each key exists and holds a
+/// real number, the bounds are finite and in order (lower > 0 for `log`),
+/// the start is inside them, no key twice, and the scenario builds at the
+/// start values.
+pub fn validate(params: &[FitParameter], scenario: &Scenario) -> Result<(), CalibrateError> {
+    if params.is_empty() {
+        return Err(CalibrateError::NoParameters);
+    }
+    for (i, p) in params.iter().enumerate() {
+        let invalid = |why: String| CalibrateError::Parameter {
+            key: p.key.clone(),
+            why,
+        };
+        if params[..i].iter().any(|q| q.key == p.key) {
+            return Err(invalid("is given twice".into()));
+        }
+        if !(p.lower.is_finite() && p.upper.is_finite()) {
+            return Err(invalid(format!(
+                "bounds {}:{} must be finite numbers",
+                p.lower, p.upper
+            )));
+        }
+        if p.lower >= p.upper {
+            return Err(invalid(format!(
+                "bounds in the wrong order: lower {} must be below upper {}",
+                p.lower, p.upper
+            )));
+        }
+        if p.scale == Scale::Log && p.lower <= 0.0 {
+            return Err(invalid(format!(
+                "log scale needs bounds > 0, got lower {}",
+                p.lower
+            )));
+        }
+        if let Some(s) = p.start
+            && !(s >= p.lower && s <= p.upper)
+        {
+            return Err(invalid(format!(
+                "start {s} is outside the bounds [{}, {}]",
+                p.lower, p.upper
+            )));
+        }
+        match scenario.value_at(&p.key) {
+            Some(toml::Value::Float(_)) => {}
+            Some(toml::Value::Integer(_)) => {
+                return Err(invalid(
+                    "holds an integer; only real-valued parameters can be fitted".into(),
+                ));
+            }
+            Some(v) => {
+                return Err(invalid(format!(
+                    "holds {} `{v}`, not a number; only real-valued parameters can be fitted",
+                    v.type_str()
+                )));
+            }
+            // not present: the parser says whether it is unknown
+            None => {
+                scenario
+                    .with_values(&[(p.key.clone(), toml::Value::Float(p.start_value()))])
+                    .map_err(|e| invalid(format!("is not a scenario key: {e}")))?;
+                return Err(invalid(
+                    "is not set in the scenario (an optional key); set it in the scenario file first"
+                        .into(),
+                ));
+            }
+        }
+    }
+    let start = with_params(scenario, params, &start_values(params))?;
+    start
+        .build("calibration start")
+        .map_err(|e| CalibrateError::Parameter {
+            key: params
+                .iter()
+                .map(|p| p.key.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            why: format!("the scenario is invalid at the start values: {e}"),
+        })?;
+    Ok(())
+}
+
+/// The start values of the first start.
+pub fn start_values(params: &[FitParameter]) -> Vec<f64> {
+    params.iter().map(FitParameter::start_value).collect()
+}
+
+/// The scenario with the parameters set to `values`.
+pub fn with_params(
+    scenario: &Scenario,
+    params: &[FitParameter],
+    values: &[f64],
+) -> Result<Scenario, CalibrateError> {
+    let kv: Vec<(String, toml::Value)> = params
+        .iter()
+        .zip(values)
+        .map(|(p, v)| (p.key.clone(), toml::Value::Float(*v)))
+        .collect();
+    scenario
+        .with_values(&kv)
+        .map_err(|e| CalibrateError::Parameter {
+            key: params
+                .iter()
+                .map(|p| p.key.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            why: e.to_string(),
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fit_list_reads_bounds_scale_and_start() {
+        let v = parse_fit_list("friction.mu_v0=0.2:0.5,viscosity.mu0=10:1000:log:200").unwrap();
+        assert_eq!(v.len(), 2);
+        assert_eq!(
+            (v[0].lower, v[0].upper, v[0].scale),
+            (0.2, 0.5, Scale::Linear)
+        );
+        assert_eq!(v[0].start, None);
+        assert_eq!((v[1].scale, v[1].start), (Scale::Log, Some(200.0)));
+        assert!((v[1].start_value() - 200.0).abs() < 1e-12);
+        assert!((v[1].from_unit(0.5) - 100.0).abs() < 1e-9);
+        assert!((v[1].to_unit(1000.0) - 1.0).abs() < 1e-12);
+        for bad in [
+            "friction.mu_v0",
+            "friction.mu_v0=0.2",
+            "friction.mu_v0=a:0.5",
+            "friction.mu_v0=0.2:0.5:0.3:0.4",
+        ] {
+            assert!(parse_fit_list(bad).is_err(), "{bad} accepted");
+        }
+    }
+
+    fn param(key: &str, lower: f64, upper: f64, start: Option<f64>) -> FitParameter {
+        FitParameter {
+            key: key.into(),
+            lower,
+            upper,
+            start,
+            scale: Scale::Linear,
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_named_with_what_is_wrong() {
+        let sc = Scenario::default();
+        let msg = |p: FitParameter| validate(&[p], &sc).unwrap_err().to_string();
+        let m = msg(param("friction.mu_vv", 0.2, 0.5, None));
+        assert!(m.contains("friction.mu_vv") && m.contains("mu_v0"), "{m}");
+        let m = msg(param("friction.mu_v0", 0.5, 0.2, None));
+        assert!(
+            m.contains("friction.mu_v0") && m.contains("wrong order"),
+            "{m}"
+        );
+        let m = msg(param("friction.mu_v0", 0.2, 0.5, Some(0.7)));
+        assert!(m.contains("start 0.7") && m.contains("outside"), "{m}");
+        let m = msg(param("column.layers", 5.0, 20.0, None));
+        assert!(m.contains("integer"), "{m}");
+        let m = msg(param("layer_damping.reference", 0.0, 1.0, None));
+        assert!(m.contains("not a number"), "{m}");
+        let m = msg(FitParameter {
+            scale: Scale::Log,
+            ..param("friction.gamma_v", 0.0, 2.0, None)
+        });
+        assert!(m.contains("log scale") && m.contains("> 0"), "{m}");
+        let m = msg(param("friction.mu_v0", -0.5, 0.1, Some(-0.2)));
+        assert!(m.contains("friction.mu_v0") && m.contains("invalid"), "{m}");
+        assert!(validate(&[param("friction.mu_v0", 0.2, 0.5, None)], &sc).is_ok());
+    }
+}

@@ -1,0 +1,171 @@
+//! The honest part of a calibration: what the numbers cannot be trusted for.
+
+use super::profile::{CHI2_1_95, ProfileInterval};
+use super::stats::{self, Uncertainty};
+use super::{CalibrationOptions, FittedParameter, LocalMinimum, StartResult, Warning, WarningKind};
+use crate::lsq::{Minimum, Stop};
+
+fn fmt_values(o: &CalibrationOptions, v: &[f64]) -> String {
+    o.parameters
+        .iter()
+        .zip(v)
+        .map(|(p, x)| format!("{} = {:.5}", p.short_name(), x))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Bounds, identifiability, minima and failed starts.
+pub(super) fn collect(
+    o: &CalibrationOptions,
+    fitted: &[FittedParameter],
+    starts: &[StartResult],
+    minima: &[LocalMinimum],
+    unc: &Uncertainty,
+    best: &Minimum,
+    n: usize,
+) -> Vec<Warning> {
+    let mut w = Vec::new();
+    for f in fitted {
+        if let Some(b) = &f.at_bound {
+            w.push(Warning {
+                kind: WarningKind::AtBound,
+                parameters: vec![f.key.clone()],
+                message: format!(
+                    "{} = {} is at its {b} bound: the optimum may lie outside [{}, {}] (widen the bounds); its linearised interval assumes an interior optimum",
+                    f.key, f.value, f.lower, f.upper
+                ),
+            });
+        }
+    }
+    for &k in &unc.insensitive {
+        w.push(Warning {
+            kind: WarningKind::Insensitive,
+            parameters: vec![o.parameters[k].key.clone()],
+            message: format!(
+                "{} has no effect on the compared force coefficient (its Jacobian column is zero): the test does not determine it",
+                o.parameters[k].key
+            ),
+        });
+    }
+    if o.parameters.len() > 1
+        && unc.insensitive.is_empty()
+        && unc.condition_number > o.condition_warning
+    {
+        let values: Vec<f64> = fitted.iter().map(|f| f.value).collect();
+        let u = stats::unidentified(
+            &o.parameters,
+            &values,
+            &best.jacobian,
+            n,
+            &unc.weakest_direction,
+        );
+        let keys: Vec<String> = u
+            .parameters
+            .iter()
+            .map(|&k| o.parameters[k].key.clone())
+            .collect();
+        let corr = if u.parameters.len() == 2 {
+            format!(
+                ", correlation {:.4}",
+                unc.correlation[u.parameters[0]][u.parameters[1]]
+            )
+        } else {
+            String::new()
+        };
+        w.push(Warning {
+            kind: WarningKind::NearSingular,
+            message: format!(
+                "near-singular Jacobian (condition number {:.3e} > {}): the test cannot separate {}{corr}; it determines {}. Their separate values and intervals are not meaningful: fix one of them or add a test that separates them",
+                unc.condition_number,
+                o.condition_warning,
+                keys.join(" and "),
+                u.determined
+            ),
+            parameters: keys,
+        });
+    }
+    if minima.len() > 1 {
+        let list: Vec<String> = minima
+            .iter()
+            .map(|m| {
+                format!(
+                    "RMS {:.6} at {} (starts {:?})",
+                    m.rms,
+                    fmt_values(o, &m.values),
+                    m.starts
+                )
+            })
+            .collect();
+        let p = o.parameters.len();
+        let dof = (n - p) as f64;
+        let s2 = minima[0].cost / dof;
+        let worse = minima[1..]
+            .iter()
+            .filter(|m| (m.cost - minima[0].cost) / s2 > CHI2_1_95 * p as f64)
+            .count();
+        w.push(Warning {
+            kind: WarningKind::SeveralMinima,
+            parameters: o.parameters.iter().map(|p| p.key.clone()).collect(),
+            message: format!(
+                "the starts ended in {} different minima ({} of them significantly worse than the best): {}",
+                minima.len(),
+                worse,
+                list.join("; ")
+            ),
+        });
+    }
+    for (i, s) in starts.iter().enumerate() {
+        if let Some(e) = &s.error {
+            w.push(Warning {
+                kind: WarningKind::StartFailed,
+                parameters: Vec::new(),
+                message: format!("start {i} ({}) failed: {e}", fmt_values(o, &s.start)),
+            });
+        } else if s.stop == Some(Stop::MaxIterations) {
+            w.push(Warning {
+                kind: WarningKind::NotConverged,
+                parameters: Vec::new(),
+                message: format!(
+                    "start {i} did not converge in {} iterations (ended at {})",
+                    o.max_iterations,
+                    fmt_values(o, s.end.as_deref().unwrap_or(&[]))
+                ),
+            });
+        }
+    }
+    w
+}
+
+/// Open profiles and profiles that found a lower minimum.
+pub(super) fn profile(f: &FittedParameter, pi: &ProfileInterval) -> Vec<Warning> {
+    let mut w = Vec::new();
+    for (open, side, bound) in [
+        (pi.lower_open, "lower", f.lower),
+        (pi.upper_open, "upper", f.upper),
+    ] {
+        if open {
+            w.push(Warning {
+                kind: WarningKind::ProfileOpen,
+                parameters: vec![f.key.clone()],
+                message: format!(
+                    "the profile-likelihood interval of {} is open at the {side} side: the data do not exclude values down to {} (the {side} bound {bound} or as far as the profile went)",
+                    f.key,
+                    if side == "lower" { pi.lower } else { pi.upper }
+                ),
+            });
+        }
+    }
+    w
+}
+
+/// A profile that met a lower sum of squares than the optimum.
+pub(super) fn lower_minimum(key: &str, pi: &ProfileInterval, best_cost: f64) -> Option<Warning> {
+    (pi.lowest_cost < best_cost * (1.0 - 1e-9)).then(|| Warning {
+        kind: WarningKind::ProfileLowerMinimum,
+        parameters: vec![key.to_string()],
+        message: format!(
+            "the profile of {key} met a lower sum of squares ({:.6e} < {:.6e}) at {:?}: the reported optimum is not the global one; rerun with more starts",
+            pi.lowest_cost, best_cost, pi.lowest_values
+        ),
+    })
+}

@@ -1,0 +1,354 @@
+//! `slushsim calibrate`: fit scenario parameters to a drum test
+//! ([`slushsim::calibrate`]), and `slushsim measure synth --from-model`
+//! ([`slushsim::measure::twin`]).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+
+use slushsim::calibrate::{
+    Calibration, CalibrationOptions, Target, Weighting, calibrate, parse_fit_list,
+};
+use slushsim::measure::Measurement;
+use slushsim::measure::csv::parse;
+use slushsim::measure::twin::{TwinOptions, from_model};
+use slushsim::output::write_atomic;
+use slushsim::scenario::{MeasurementSource, Scenario};
+
+/// Arguments of `slushsim calibrate`.
+#[derive(clap::Args)]
+pub struct CalibrateArgs {
+    /// Scenario file (TOML): the parameters not fitted, the model options, and optionally [measurement] and [calibration].
+    scenario: Option<PathBuf>,
+    /// Measurement CSV that drives the model and is fitted (instead of [measurement] file = ...).
+    #[arg(long)]
+    drive: Option<PathBuf>,
+    /// Free parameters KEY=LOWER:UPPER[:log][:START], comma-separated or repeated (replace those of [calibration]).
+    #[arg(long, value_name = "KEY=LO:HI[:log][:START]")]
+    fit: Vec<String>,
+    /// Number of starts (the start values, then a seeded Latin hypercube) [default: 4].
+    #[arg(long)]
+    starts: Option<usize>,
+    /// Seed of the Latin hypercube [default: 1].
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Compared window of model time T0:T1 \[s\] (0 = the first sample) [default: all].
+    #[arg(long, value_name = "T0:T1", allow_hyphen_values = true)]
+    window: Option<String>,
+    /// Measured mu_x to fit: raw samples or the low-pass filtered ones [default: raw].
+    #[arg(long, value_parser = ["raw", "filtered"])]
+    target: Option<String>,
+    /// Weights of the residuals [default: uniform].
+    #[arg(long, value_parser = ["uniform", "load"])]
+    weighting: Option<String>,
+    /// Also compute profile-likelihood 95 % intervals.
+    #[arg(long)]
+    profile: bool,
+    /// Relative tolerance of the model runs inside the fit [default: 1e-7].
+    #[arg(long, allow_hyphen_values = true)]
+    rtol: Option<f64>,
+    /// Absolute tolerance of the model runs inside the fit [default: 1e-9].
+    #[arg(long, allow_hyphen_values = true)]
+    atol: Option<f64>,
+    /// Finite-difference step as a fraction of each parameter's range [default: 1e-3].
+    #[arg(long, allow_hyphen_values = true)]
+    fd_step: Option<f64>,
+    /// Levenberg-Marquardt iterations per start [default: 50].
+    #[arg(long)]
+    max_iterations: Option<usize>,
+    /// Map a channel to a column name, CHANNEL=NAME (as in measure analyze).
+    #[arg(long = "column", value_name = "CHANNEL=NAME")]
+    columns: Vec<String>,
+    /// Unit of a channel, CHANNEL=UNIT (as in measure analyze).
+    #[arg(long = "unit", value_name = "CHANNEL=UNIT")]
+    units: Vec<String>,
+    /// Constant dynamic radius \[m\] when the file has no R_dyn column [default: 0.30].
+    #[arg(long, allow_hyphen_values = true)]
+    dynamic_radius: Option<f64>,
+    /// Drum radius \[m\] (sets drive.drum_radius too) [default: the scenario's, 1.9].
+    #[arg(long, allow_hyphen_values = true)]
+    drum_radius: Option<f64>,
+    /// Zero-phase low-pass of the channels that drive the model, cut-off \[Hz\].
+    #[arg(long, allow_hyphen_values = true)]
+    cutoff: Option<f64>,
+    /// Output directory: calibration.json, fitted.toml, figures/, report.html.
+    #[arg(long, default_value = "calibration")]
+    out: PathBuf,
+    /// Do not draw figures (and no report).
+    #[arg(long)]
+    no_figures: bool,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+fn pairs(v: &[String], what: &str) -> Result<Vec<(String, String)>> {
+    v.iter()
+        .map(|p| match p.split_once('=') {
+            Some((k, val)) => Ok((k.trim().to_string(), val.trim().to_string())),
+            None => bail!("--{what} {p}: expected CHANNEL=VALUE"),
+        })
+        .collect()
+}
+
+fn window(text: &str) -> Result<[f64; 2]> {
+    let parse = |s: &str| s.trim().parse::<f64>().ok();
+    match text.split_once(':').map(|(a, b)| (parse(a), parse(b))) {
+        Some((Some(a), Some(b))) => Ok([a, b]),
+        _ => bail!("--window {text}: expected T0:T1 in seconds, e.g. --window 0.5:14"),
+    }
+}
+
+/// The calibration options: the scenario's [calibration], then the command line.
+fn options(a: &CalibrateArgs, sc: &Scenario) -> Result<CalibrationOptions> {
+    let mut o = sc.calibration.clone().unwrap_or_default();
+    if !a.fit.is_empty() {
+        o.parameters = Vec::new();
+        for f in &a.fit {
+            o.parameters.extend(parse_fit_list(f)?);
+        }
+    }
+    if let Some(v) = a.starts {
+        o.starts = v;
+    }
+    if let Some(v) = a.seed {
+        o.seed = v;
+    }
+    if let Some(w) = &a.window {
+        o.window = Some(window(w)?);
+    }
+    if let Some(t) = &a.target {
+        o.target = if t == "filtered" {
+            Target::Filtered
+        } else {
+            Target::Raw
+        };
+    }
+    if let Some(w) = &a.weighting {
+        o.weighting = if w == "load" {
+            Weighting::Load
+        } else {
+            Weighting::Uniform
+        };
+    }
+    o.profile |= a.profile;
+    o.rtol = a.rtol.unwrap_or(o.rtol);
+    o.atol = a.atol.unwrap_or(o.atol);
+    o.fd_step = a.fd_step.unwrap_or(o.fd_step);
+    o.max_iterations = a.max_iterations.unwrap_or(o.max_iterations);
+    Ok(o)
+}
+
+/// The measurement section as used (command line over the scenario), with
+/// the file path resolved (relative to the scenario file).
+fn measurement_source(a: &CalibrateArgs, sc: &Scenario) -> Result<MeasurementSource> {
+    let mut ms = match (&a.drive, &sc.measurement) {
+        (Some(f), Some(ms)) => MeasurementSource {
+            file: f.display().to_string(),
+            ..ms.clone()
+        },
+        (Some(f), None) => MeasurementSource {
+            file: f.display().to_string(),
+            columns: Default::default(),
+            units: Default::default(),
+            dynamic_radius: None,
+            cutoff_hz: None,
+        },
+        (None, Some(ms)) => {
+            let base = a
+                .scenario
+                .as_deref()
+                .and_then(Path::parent)
+                .unwrap_or(Path::new(""));
+            let p = Path::new(&ms.file);
+            MeasurementSource {
+                file: if p.is_absolute() {
+                    ms.file.clone()
+                } else {
+                    base.join(p).display().to_string()
+                },
+                ..ms.clone()
+            }
+        }
+        (None, None) => bail!(
+            "no measurement to fit: give --drive FILE.csv or [measurement] file = ... in the scenario"
+        ),
+    };
+    ms.columns.extend(pairs(&a.columns, "column")?);
+    ms.units.extend(pairs(&a.units, "unit")?);
+    if a.dynamic_radius.is_some() {
+        ms.dynamic_radius = a.dynamic_radius;
+    }
+    if a.cutoff.is_some() {
+        ms.cutoff_hz = a.cutoff;
+    }
+    Ok(ms)
+}
+
+fn read_measurement(ms: &MeasurementSource, drum_radius: f64) -> Result<Measurement> {
+    let text = std::fs::read_to_string(&ms.file)
+        .with_context(|| format!("cannot read measurement file {}", ms.file))?;
+    Ok(parse(&text, &ms.file, &ms.import_options(drum_radius))?)
+}
+
+fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String)> {
+    match path {
+        None => Ok((Scenario::default(), "(built-in reference)".to_string())),
+        Some(p) => {
+            let name = p.display().to_string();
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read scenario file {name}"))?;
+            Ok((Scenario::from_toml(&text, &name)?, name))
+        }
+    }
+}
+
+/// fitted.toml: the scenario with the fitted values, driven by the same measurement (absolute path).
+fn fitted_toml(c: &Calibration, ms: &MeasurementSource, name: &str) -> Result<String> {
+    let mut sc = c.fitted.clone().context("the fitted scenario is missing")?;
+    sc.calibration = None;
+    let file = std::fs::canonicalize(&ms.file).unwrap_or_else(|_| PathBuf::from(&ms.file));
+    sc.measurement = Some(MeasurementSource {
+        file: file.display().to_string(),
+        ..ms.clone()
+    });
+    let mut s = format!(
+        "# slushsim calibrate: {name} fitted to {}{} (residual RMS {:.6}).\n# Run it with: slushsim run fitted.toml --out DIR\n",
+        c.measurement,
+        if c.synthetic { " (SYNTHETIC)" } else { "" },
+        c.residual_rms
+    );
+    for p in &c.parameters {
+        s.push_str(&format!(
+            "# {} = {} (95 % interval {} .. {})\n",
+            p.key, p.value, p.ci95[0], p.ci95[1]
+        ));
+    }
+    s.push('\n');
+    s.push_str(&toml::to_string(&sc)?);
+    Ok(s)
+}
+
+fn print_summary(c: &Calibration, out: &Path, figures: usize) {
+    println!(
+        "slushsim calibrate: {} parameters on {}{}, {} samples of t = {:.3}..{:.3} s",
+        c.parameters.len(),
+        c.measurement,
+        if c.synthetic { " (SYNTHETIC)" } else { "" },
+        c.samples,
+        c.window[0],
+        c.window[1]
+    );
+    for p in &c.parameters {
+        let prof = p.profile_ci95.as_ref().map_or(String::new(), |pi| {
+            format!(
+                ", profile [{:.6}{}, {:.6}{}]",
+                pi.lower,
+                if pi.lower_open { " open" } else { "" },
+                pi.upper,
+                if pi.upper_open { " open" } else { "" }
+            )
+        });
+        println!(
+            "  {:<28} = {:<12.6} ± {:.2e}  95 % [{:.6}, {:.6}]{prof}{}",
+            p.key,
+            p.value,
+            p.standard_error,
+            p.ci95[0],
+            p.ci95[1],
+            p.at_bound
+                .as_ref()
+                .map(|b| format!("  (at {b} bound)"))
+                .unwrap_or_default()
+        );
+    }
+    println!(
+        "  residual RMS {:.6}; condition number {:.3e}; best of {} starts, {} distinct minima; {} iterations",
+        c.residual_rms,
+        c.condition_number,
+        c.starts.len(),
+        c.minima.len(),
+        c.iterations
+    );
+    println!(
+        "  {} model runs ({} failed) in {:.2} s (rtol {:e})",
+        c.evaluations, c.failed_evaluations, c.wall_s, c.rtol
+    );
+    for w in &c.warnings {
+        println!("  warning: {}", w.message);
+    }
+    println!(
+        "  wrote {0}/calibration.json, {0}/fitted.toml{1}",
+        out.display(),
+        if figures > 0 {
+            format!(", {figures} figures (PNG and SVG) and report.html")
+        } else {
+            String::new()
+        }
+    );
+}
+
+/// `slushsim calibrate`.
+pub fn run(a: CalibrateArgs) -> Result<()> {
+    let (mut sc, name) = load_scenario(a.scenario.as_deref())?;
+    if let Some(r) = a.drum_radius {
+        sc.drive.drum_radius = r;
+    }
+    let o = options(&a, &sc)?;
+    let ms = measurement_source(&a, &sc)?;
+    let m = read_measurement(&ms, sc.drive.drum_radius)?;
+    sc.measurement = Some(ms.clone());
+    if a.out.exists() && !a.out.is_dir() {
+        bail!("--out {} exists and is not a directory", a.out.display());
+    }
+    let c = calibrate(&sc, &m, &o)?;
+    // everything is rendered before anything is written
+    let json = serde_json::to_string_pretty(&c)?;
+    let fitted = fitted_toml(&c, &ms, &name)?;
+    let figs = if a.no_figures {
+        Vec::new()
+    } else {
+        slushsim::figures::calibration::render(&c).map_err(anyhow::Error::msg)?
+    };
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create {}", a.out.display()))?;
+    write_atomic(&a.out.join("calibration.json"), json.as_bytes())?;
+    write_atomic(&a.out.join("fitted.toml"), fitted.as_bytes())?;
+    if !figs.is_empty() {
+        let fdir = a.out.join("figures");
+        std::fs::create_dir_all(&fdir)
+            .with_context(|| format!("cannot create {}", fdir.display()))?;
+        for f in &figs {
+            write_atomic(&fdir.join(format!("{}.png", f.name)), &f.png)?;
+            write_atomic(&fdir.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
+        }
+        write_atomic(
+            &a.out.join("report.html"),
+            slushsim::calibrate::report::page(&c, &figs).as_bytes(),
+        )?;
+    }
+    if !a.quiet {
+        print_summary(&c, &a.out, figs.len());
+    }
+    Ok(())
+}
+
+/// `slushsim measure synth --from-model SCENARIO`.
+pub fn synth_from_model(scenario: &Path, out: &Path, seed: u64, rate: Option<f64>) -> Result<()> {
+    let (sc, name) = load_scenario(Some(scenario))?;
+    let o = TwinOptions {
+        seed,
+        rate_hz: rate.unwrap_or(TwinOptions::default().rate_hz),
+        ..TwinOptions::default()
+    };
+    let tw =
+        from_model(&sc, &name, &o).with_context(|| format!("measure synth --from-model {name}"))?;
+    write_atomic(out, tw.csv.as_bytes())
+        .with_context(|| format!("cannot write {}", out.display()))?;
+    println!(
+        "slushsim measure synth: wrote {} (SYNTHETIC, from the model {name}, seed {seed}, {} samples)",
+        out.display(),
+        tw.t.len()
+    );
+    Ok(())
+}

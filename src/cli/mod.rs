@@ -1,0 +1,3 @@
+//! Subcommands of the `slushsim` binary, one file each.
+
+pub mod calibrate;
