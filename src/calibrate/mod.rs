@@ -89,7 +89,8 @@ pub struct CalibrationOptions {
     pub starts: usize,
     /// Seed of the Latin hypercube (default: 1).
     pub seed: u64,
-    /// Compared time window [t_start, t_end] \[s\] of model time (0 = the first sample) (default: all).
+    /// Compared time window [t_start, t_end] \[s\] of model time (0 = the first sample)
+    /// (default: [`SETTLING_TIME`] to the last sample).
     pub window: Option<[f64; 2]>,
     pub compared: Compared,
     pub target: Target,
@@ -227,6 +228,7 @@ pub enum WarningKind {
     SeveralMinima,
     StartFailed,
     NotConverged,
+    Outliers,
     ProfileOpen,
     ProfileLowerMinimum,
 }
@@ -287,6 +289,18 @@ pub struct Calibration {
     #[serde(skip)]
     pub fitted: Option<Scenario>,
 }
+
+/// Model time \[s\] not compared by default at the start of a driven run.
+///
+/// The run starts from the initial state of MODEL.md section 6 (layers at
+/// V_dr(0), sub-block at V_T(0)); with a measured V_T(0) − V_dr(0) of a few
+/// mm/s, noise included, the regularised sign function of the contact
+/// (ε_v = 1 mm/s) starts saturated, and F_T/F_n jumps to ±μ_f for the first
+/// instants (measured on a twin test: a residual of 0.3 at t = 0, where the
+/// noise is 0.003, enough to bias every parameter by several standard
+/// errors). 10 ms is far longer than that transient (the stick eigenvalue
+/// is ≈ −2e7 1/s) and far shorter than a drum test.
+pub const SETTLING_TIME: f64 = 0.01;
 
 fn check_options(o: &CalibrationOptions) -> Result<(), CalibrateError> {
     let bad = |key: &'static str, value: String, why: &str| {
@@ -365,7 +379,9 @@ fn samples(
     };
     let t0 = m.t[0];
     let t_last = m.t[m.t.len() - 1] - t0;
-    let [a, b] = o.window.unwrap_or([0.0, t_last]);
+    let [a, b] = o
+        .window
+        .unwrap_or([SETTLING_TIME.min(0.5 * t_last), t_last]);
     let fz_mean = d.wheel_load.iter().sum::<f64>() / d.wheel_load.len() as f64;
     let mut s = Samples {
         times: Vec::new(),
@@ -546,6 +562,61 @@ fn group_minima(starts: &mut [StartResult], ends_z: &[Option<Vec<f64>>]) -> Vec<
     minima.into_iter().map(|(_, m)| m).collect()
 }
 
+/// The optimum with residuals and Jacobian recomputed at 1/100 of the fit's
+/// tolerances (see docs/decisions.md: at the fit's rtol the forward
+/// differences carry 0.3 % solver noise, which would hide a structurally
+/// singular pair behind a condition number of a few hundred; at rtol/100
+/// the noise is 0.03 %). Falls back to the fit's own where that fails.
+struct Final {
+    x: Vec<f64>,
+    residuals: Vec<f64>,
+    jacobian: Vec<f64>,
+    iterations: usize,
+    /// Model runs of the recomputation.
+    iterations_fine: usize,
+}
+
+fn final_jacobian(obj: &Objective, m: &lsq::Minimum) -> Final {
+    let mut base = obj.base.clone();
+    base.solver.rtol *= 0.01;
+    base.solver.atol *= 0.01;
+    let fine = Objective {
+        base,
+        params: obj.params.clone(),
+        times: obj.times.clone(),
+        target: obj.target.clone(),
+        weights: obj.weights.clone(),
+        run_opts: obj.run_opts.clone(),
+        fd_step: obj.fd_step,
+        evaluations: AtomicUsize::new(0),
+        failures: AtomicUsize::new(0),
+    };
+    let n = m.residuals.len();
+    let mut r = vec![0.0; n];
+    let mut j = vec![0.0; n * m.x.len()];
+    let ok = obj.base.solver.method != Method::Rk4
+        && lsq::Problem::residuals(&fine, &m.x, &mut r).is_ok()
+        && lsq::Problem::jacobian(&fine, &m.x, &r, &mut j).is_ok();
+    let runs = fine.evaluations.load(Ordering::Relaxed);
+    if ok {
+        Final {
+            x: m.x.clone(),
+            residuals: r,
+            jacobian: j,
+            iterations: m.iterations,
+            iterations_fine: runs,
+        }
+    } else {
+        Final {
+            x: m.x.clone(),
+            residuals: m.residuals.clone(),
+            jacobian: m.jacobian.clone(),
+            iterations: m.iterations,
+            iterations_fine: runs,
+        }
+    }
+}
+
 /// Fits `o.parameters` of `scenario` to the measurement `m`.
 pub fn calibrate(
     scenario: &Scenario,
@@ -581,7 +652,8 @@ pub fn calibrate(
             .collect();
         return Err(CalibrateError::AllStartsFailed(msgs.join("; ")));
     };
-    let bm = mins[best].as_ref().expect("best start ended");
+    let coarse = mins[best].as_ref().expect("best start ended");
+    let bm = &final_jacobian(&obj, coarse);
     let values = obj.values(&bm.x);
     let unc = stats::uncertainty(&o.parameters, &values, &bm.residuals, &bm.jacobian);
     let mut parameters: Vec<FittedParameter> = o
@@ -606,12 +678,30 @@ pub fn calibrate(
             },
         })
         .collect();
-    let mut warnings = warnings::collect(o, &parameters, &starts, &minima, &unc, bm, s.times.len());
+    let mut warnings = warnings::collect(
+        o,
+        &parameters,
+        &starts,
+        &minima,
+        &unc,
+        &bm.jacobian,
+        s.times.len(),
+    );
+    warnings.extend(warnings::outliers(
+        &s.times,
+        &bm.residuals,
+        &s.weights,
+        unc.s,
+    ));
     if o.profile {
-        let prof = profile::profile_all(&obj, bm, &unc, o);
+        let prof = profile::profile_all(&obj, coarse, &unc, o);
         for (k, pi) in prof.into_iter().enumerate() {
             warnings.extend(warnings::profile(&parameters[k], &pi));
-            warnings.extend(warnings::lower_minimum(&parameters[k].key, &pi, bm.cost));
+            warnings.extend(warnings::lower_minimum(
+                &parameters[k].key,
+                &pi,
+                coarse.cost,
+            ));
             parameters[k].profile_ci95 = Some(pi);
         }
     }
@@ -640,7 +730,7 @@ pub fn calibrate(
         residual_rms: rms,
         residual_sd: unc.s,
         iterations: bm.iterations,
-        evaluations: obj.evaluations.load(Ordering::Relaxed),
+        evaluations: obj.evaluations.load(Ordering::Relaxed) + bm.iterations_fine,
         failed_evaluations: obj.failures.load(Ordering::Relaxed),
         wall_s: started.elapsed().as_secs_f64(),
         best_start: best,

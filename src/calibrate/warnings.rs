@@ -3,7 +3,7 @@
 use super::profile::{CHI2_1_95, ProfileInterval};
 use super::stats::{self, Uncertainty};
 use super::{CalibrationOptions, FittedParameter, LocalMinimum, StartResult, Warning, WarningKind};
-use crate::lsq::{Minimum, Stop};
+use crate::lsq::Stop;
 
 fn fmt_values(o: &CalibrationOptions, v: &[f64]) -> String {
     o.parameters
@@ -21,7 +21,7 @@ pub(super) fn collect(
     starts: &[StartResult],
     minima: &[LocalMinimum],
     unc: &Uncertainty,
-    best: &Minimum,
+    jacobian: &[f64],
     n: usize,
 ) -> Vec<Warning> {
     let mut w = Vec::new();
@@ -52,13 +52,7 @@ pub(super) fn collect(
         && unc.condition_number > o.condition_warning
     {
         let values: Vec<f64> = fitted.iter().map(|f| f.value).collect();
-        let u = stats::unidentified(
-            &o.parameters,
-            &values,
-            &best.jacobian,
-            n,
-            &unc.weakest_direction,
-        );
+        let u = stats::unidentified(&o.parameters, &values, jacobian, n, &unc.weakest_direction);
         let keys: Vec<String> = u
             .parameters
             .iter()
@@ -103,11 +97,20 @@ pub(super) fn collect(
             .iter()
             .filter(|m| (m.cost - minima[0].cost) / s2 > CHI2_1_95 * p as f64)
             .count();
+        let equal = minima.len() - 1 - worse;
+        let equal_note = if equal > 0 {
+            format!(
+                " {equal} of the others fit as well as the best (ΔS/s² below {:.1}) at other values: the test does not determine these parameters separately;",
+                CHI2_1_95 * p as f64
+            )
+        } else {
+            String::new()
+        };
         w.push(Warning {
             kind: WarningKind::SeveralMinima,
             parameters: o.parameters.iter().map(|p| p.key.clone()).collect(),
             message: format!(
-                "the starts ended in {} different minima ({} of them significantly worse than the best): {}",
+                "the starts ended in {} different minima ({} of them significantly worse than the best);{equal_note} {}",
                 minima.len(),
                 worse,
                 list.join("; ")
@@ -134,6 +137,37 @@ pub(super) fn collect(
         }
     }
     w
+}
+
+/// Samples whose residual exceeds 6 residual standard deviations (a
+/// start-up transient, a spike, or a time the model cannot follow).
+pub(super) fn outliers(
+    times: &[f64],
+    residuals: &[f64],
+    weights: &[f64],
+    s: f64,
+) -> Option<Warning> {
+    let big: Vec<usize> = (0..residuals.len())
+        .filter(|&k| residuals[k].abs() > 6.0 * s)
+        .collect();
+    let first = *big.first()?;
+    let worst = big
+        .iter()
+        .copied()
+        .max_by(|&a, &b| residuals[a].abs().total_cmp(&residuals[b].abs()))
+        .expect("non-empty");
+    Some(Warning {
+        kind: WarningKind::Outliers,
+        parameters: Vec::new(),
+        message: format!(
+            "{} samples have residuals beyond 6 residual standard deviations ({:.2e}), the first at t = {:.4} s, the largest {:.4} at t = {:.4} s: a start-up transient or outliers dominate the sum of squares; exclude them with --window T0:T1",
+            big.len(),
+            6.0 * s,
+            times[first],
+            residuals[worst] / weights[worst],
+            times[worst]
+        ),
+    })
 }
 
 /// Open profiles and profiles that found a lower minimum.

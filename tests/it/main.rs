@@ -1,6 +1,7 @@
 #![allow(clippy::needless_range_loop)]
 //! Integration tests: one binary, a module per feature (STYLE.md).
 
+mod calibrate;
 mod cli;
 mod figures;
 mod measure;
