@@ -19,25 +19,28 @@
 //!   correlations and the singular values of the column-normalised
 //!   Jacobian; profile-likelihood intervals on request ([`profile`]).
 
+mod multistart;
 pub mod objective;
 pub mod profile;
 pub mod report;
+mod setup;
 pub mod spec;
 pub mod stats;
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use rayon::prelude::*;
+
+pub use multistart::latin_hypercube;
+use multistart::{final_jacobian, group_minima, run_start};
 use serde::{Deserialize, Serialize};
+use setup::{check_options, objective};
 use thiserror::Error;
 
 use crate::lsq::{self, Stop};
-use crate::measure::{AnalysisError, AnalysisOptions, Measurement, median_step};
-use crate::run::RunOptions;
+use crate::measure::{AnalysisError, Measurement};
 use crate::scenario::Scenario;
-use crate::solver::Method;
-use objective::{Counted, Objective};
 pub use spec::{FitParameter, Scale, parse_fit_list};
 
 /// The model quantity compared with the measurement.
@@ -101,7 +104,7 @@ pub struct CalibrationOptions {
     pub atol: f64,
     /// Forward-difference step in unit-box coordinates, a fraction of each parameter's range (default: 1e-3).
     pub fd_step: f64,
-    /// Levenberg–Marquardt iterations per start (default: 50).
+    /// Levenberg–Marquardt iterations per start (default: 30).
     pub max_iterations: usize,
     /// Also compute profile-likelihood intervals (default: false).
     pub profile: bool,
@@ -122,7 +125,7 @@ impl Default for CalibrationOptions {
             rtol: 1e-7,
             atol: 1e-9,
             fd_step: 1e-3,
-            max_iterations: 50,
+            max_iterations: 30,
             profile: false,
             condition_warning: 100.0,
         }
@@ -301,321 +304,6 @@ pub struct Calibration {
 /// errors). 10 ms is far longer than that transient (the stick eigenvalue
 /// is ≈ −2e7 1/s) and far shorter than a drum test.
 pub const SETTLING_TIME: f64 = 0.01;
-
-fn check_options(o: &CalibrationOptions) -> Result<(), CalibrateError> {
-    let bad = |key: &'static str, value: String, why: &str| {
-        Err(CalibrateError::Option {
-            key,
-            value,
-            why: why.to_string(),
-        })
-    };
-    if o.starts == 0 {
-        return bad("starts", "0".into(), "must be at least 1");
-    }
-    if !(o.fd_step > 0.0 && o.fd_step <= 0.1) {
-        return bad("fd_step", o.fd_step.to_string(), "must be in (0, 0.1]");
-    }
-    if !(o.rtol > 0.0 && o.rtol < 1.0) {
-        return bad("rtol", o.rtol.to_string(), "must be in (0, 1)");
-    }
-    if !(o.atol > 0.0 && o.atol.is_finite()) {
-        return bad("atol", o.atol.to_string(), "must be a finite number > 0");
-    }
-    if o.max_iterations == 0 {
-        return bad("max_iterations", "0".into(), "must be at least 1");
-    }
-    if let Some([a, b]) = o.window
-        && !(a.is_finite() && b.is_finite() && a >= 0.0 && a < b)
-    {
-        return bad(
-            "window",
-            format!("[{a}, {b}]"),
-            "must be [t_start, t_end] with 0 ≤ t_start < t_end (s of model time)",
-        );
-    }
-    Ok(())
-}
-
-/// Points of a Latin hypercube in `[0, 1]^p`: `k` strata per dimension, one
-/// point in each, the strata of every dimension in a seeded random order.
-pub fn latin_hypercube(k: usize, p: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = crate::measure::synth::Rng(seed);
-    let mut pts = vec![vec![0.0; p]; k];
-    for d in 0..p {
-        let mut perm: Vec<usize> = (0..k).collect();
-        for i in (1..k).rev() {
-            let j = (rng.next_u64() % (i as u64 + 1)) as usize;
-            perm.swap(i, j);
-        }
-        for (i, pt) in pts.iter_mut().enumerate() {
-            pt[d] = (perm[i] as f64 + rng.uniform() * (1.0 - 1e-12)) / k as f64;
-        }
-    }
-    pts
-}
-
-/// The compared samples: model times, target, weights, slip.
-struct Samples {
-    times: Vec<f64>,
-    target: Vec<f64>,
-    weights: Vec<f64>,
-    slip: Vec<f64>,
-    window: [f64; 2],
-}
-
-fn samples(
-    m: &Measurement,
-    an: &crate::measure::Analysis,
-    o: &CalibrationOptions,
-) -> Result<Samples, CalibrateError> {
-    let d = match o.target {
-        Target::Raw => &an.raw,
-        Target::Filtered => an.filtered.as_ref().ok_or_else(|| CalibrateError::Option {
-            key: "target",
-            value: "filtered".into(),
-            why: "needs a low-pass cut-off ([measurement] cutoff_hz or --cutoff)".into(),
-        })?,
-    };
-    let t0 = m.t[0];
-    let t_last = m.t[m.t.len() - 1] - t0;
-    let [a, b] = o
-        .window
-        .unwrap_or([SETTLING_TIME.min(0.5 * t_last), t_last]);
-    let fz_mean = d.wheel_load.iter().sum::<f64>() / d.wheel_load.len() as f64;
-    let mut s = Samples {
-        times: Vec::new(),
-        target: Vec::new(),
-        weights: Vec::new(),
-        slip: Vec::new(),
-        window: [a, b.min(t_last)],
-    };
-    for k in 0..m.t.len() {
-        let t = m.t[k] - t0;
-        if t < a || t > b {
-            continue;
-        }
-        s.times.push(t);
-        s.target.push(d.force_coefficient[k]);
-        s.slip.push(d.slip[k]);
-        s.weights.push(match o.weighting {
-            Weighting::Uniform => 1.0,
-            Weighting::Load => d.wheel_load[k] / fz_mean,
-        });
-    }
-    let p = o.parameters.len();
-    let need = (10 * p).max(20);
-    if s.times.len() < need {
-        return Err(CalibrateError::TooShort {
-            samples: s.times.len(),
-            need,
-            parameters: p,
-            window: o
-                .window
-                .map(|[a, b]| format!(" in the window [{a}, {b}] s"))
-                .unwrap_or_default(),
-        });
-    }
-    Ok(s)
-}
-
-/// The objective of a calibration of `scenario` on `m`.
-fn objective(
-    scenario: &Scenario,
-    m: &Measurement,
-    o: &CalibrationOptions,
-) -> Result<(Objective, Samples, Option<f64>), CalibrateError> {
-    let cutoff_hz = scenario.measurement.as_ref().and_then(|s| s.cutoff_hz);
-    if m.t.len() < 2 {
-        return Err(CalibrateError::TooShort {
-            samples: m.t.len(),
-            need: (10 * o.parameters.len()).max(20),
-            parameters: o.parameters.len(),
-            window: String::new(),
-        });
-    }
-    let an = m.analyze(&AnalysisOptions {
-        cutoff_hz,
-        contact_area: scenario.sub_block.contact_area,
-        print_area: scenario.sub_block.print_area,
-    })?;
-    let s = samples(m, &an, o)?;
-    let mut base = scenario.with_measured_drive(m, an.filtered.as_ref());
-    if base.solver.method != Method::Rk4 {
-        base.solver.rtol = o.rtol;
-        base.solver.atol = o.atol;
-    }
-    let run_opts = RunOptions {
-        duration: *s.times.last().expect("checked: enough samples"),
-        output_interval: median_step(&m.t),
-    };
-    let obj = Objective {
-        base,
-        params: o.parameters.clone(),
-        times: s.times.clone(),
-        target: s.target.clone(),
-        weights: s.weights.clone(),
-        run_opts,
-        fd_step: o.fd_step,
-        evaluations: AtomicUsize::new(0),
-        failures: AtomicUsize::new(0),
-    };
-    Ok((obj, s, cutoff_hz))
-}
-
-/// Runs one start from unit-box point `z0`.
-fn run_start(
-    obj: &Objective,
-    z0: &[f64],
-    o: &CalibrationOptions,
-) -> (StartResult, Option<lsq::Minimum>) {
-    let counted = Counted {
-        objective: obj,
-        evaluations: AtomicUsize::new(0),
-    };
-    let lo = lsq::Options {
-        max_iterations: o.max_iterations,
-        ftol: 1e-8,
-        xtol: 1e-6,
-        lower: vec![0.0; z0.len()],
-        upper: vec![1.0; z0.len()],
-        ..lsq::Options::default()
-    };
-    let res = lsq::minimize(&counted, z0, &lo);
-    let evaluations = counted.evaluations.load(Ordering::Relaxed);
-    let start = obj.values(z0);
-    match res {
-        Ok(m) => {
-            let n = m.residuals.len();
-            let rms = (m
-                .residuals
-                .iter()
-                .zip(&obj.weights)
-                .map(|(r, w)| (r / w).powi(2))
-                .sum::<f64>()
-                / n as f64)
-                .sqrt();
-            (
-                StartResult {
-                    start,
-                    end: Some(obj.values(&m.x)),
-                    rms,
-                    cost: m.cost,
-                    iterations: m.iterations,
-                    evaluations,
-                    failed_trials: m.failed_trials,
-                    stop: Some(m.stop),
-                    minimum: None,
-                    error: None,
-                },
-                Some(m),
-            )
-        }
-        Err(e) => (
-            StartResult {
-                start,
-                end: None,
-                rms: f64::NAN,
-                cost: f64::NAN,
-                iterations: 0,
-                evaluations,
-                failed_trials: 0,
-                stop: None,
-                minimum: None,
-                error: Some(e.to_string()),
-            },
-            None,
-        ),
-    }
-}
-
-/// Groups the ends of the starts into distinct minima: two ends are the
-/// same minimum when every unit-box coordinate differs by less than 0.01
-/// (1 % of the parameter's range). Sorted by cost, best first.
-fn group_minima(starts: &mut [StartResult], ends_z: &[Option<Vec<f64>>]) -> Vec<LocalMinimum> {
-    let mut order: Vec<usize> = (0..starts.len()).filter(|&i| ends_z[i].is_some()).collect();
-    order.sort_by(|&a, &b| starts[a].cost.total_cmp(&starts[b].cost));
-    let mut minima: Vec<(Vec<f64>, LocalMinimum)> = Vec::new();
-    for i in order {
-        let z = ends_z[i].as_ref().expect("filtered");
-        let found = minima
-            .iter()
-            .position(|(zm, _)| zm.iter().zip(z).all(|(a, b)| (a - b).abs() < 0.01));
-        let k = match found {
-            Some(k) => k,
-            None => {
-                minima.push((
-                    z.clone(),
-                    LocalMinimum {
-                        values: starts[i].end.clone().expect("ended"),
-                        rms: starts[i].rms,
-                        cost: starts[i].cost,
-                        starts: Vec::new(),
-                    },
-                ));
-                minima.len() - 1
-            }
-        };
-        minima[k].1.starts.push(i);
-        starts[i].minimum = Some(k);
-    }
-    minima.into_iter().map(|(_, m)| m).collect()
-}
-
-/// The optimum with residuals and Jacobian recomputed at 1/100 of the fit's
-/// tolerances (see docs/decisions.md: at the fit's rtol the forward
-/// differences carry 0.3 % solver noise, which would hide a structurally
-/// singular pair behind a condition number of a few hundred; at rtol/100
-/// the noise is 0.03 %). Falls back to the fit's own where that fails.
-struct Final {
-    x: Vec<f64>,
-    residuals: Vec<f64>,
-    jacobian: Vec<f64>,
-    iterations: usize,
-    /// Model runs of the recomputation.
-    iterations_fine: usize,
-}
-
-fn final_jacobian(obj: &Objective, m: &lsq::Minimum) -> Final {
-    let mut base = obj.base.clone();
-    base.solver.rtol *= 0.01;
-    base.solver.atol *= 0.01;
-    let fine = Objective {
-        base,
-        params: obj.params.clone(),
-        times: obj.times.clone(),
-        target: obj.target.clone(),
-        weights: obj.weights.clone(),
-        run_opts: obj.run_opts.clone(),
-        fd_step: obj.fd_step,
-        evaluations: AtomicUsize::new(0),
-        failures: AtomicUsize::new(0),
-    };
-    let n = m.residuals.len();
-    let mut r = vec![0.0; n];
-    let mut j = vec![0.0; n * m.x.len()];
-    let ok = obj.base.solver.method != Method::Rk4
-        && lsq::Problem::residuals(&fine, &m.x, &mut r).is_ok()
-        && lsq::Problem::jacobian(&fine, &m.x, &r, &mut j).is_ok();
-    let runs = fine.evaluations.load(Ordering::Relaxed);
-    if ok {
-        Final {
-            x: m.x.clone(),
-            residuals: r,
-            jacobian: j,
-            iterations: m.iterations,
-            iterations_fine: runs,
-        }
-    } else {
-        Final {
-            x: m.x.clone(),
-            residuals: m.residuals.clone(),
-            jacobian: m.jacobian.clone(),
-            iterations: m.iterations,
-            iterations_fine: runs,
-        }
-    }
-}
 
 /// Fits `o.parameters` of `scenario` to the measurement `m`.
 pub fn calibrate(

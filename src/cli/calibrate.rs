@@ -53,7 +53,7 @@ pub struct CalibrateArgs {
     /// Finite-difference step as a fraction of each parameter's range [default: 1e-3].
     #[arg(long, allow_hyphen_values = true)]
     fd_step: Option<f64>,
-    /// Levenberg-Marquardt iterations per start [default: 50].
+    /// Levenberg-Marquardt iterations per start [default: 30].
     #[arg(long)]
     max_iterations: Option<usize>,
     /// Map a channel to a column name, CHANNEL=NAME (as in measure analyze).
