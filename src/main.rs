@@ -62,6 +62,8 @@ enum Command {
     Measure(MeasureCommand),
     /// Parameter sweeps and Sobol' sensitivity: run a study file, `study template`, `study merge DIR`.
     Study(cli::study::StudyArgs),
+    /// Fit scenario parameters to a drum test: values, 95 % intervals, correlations, identifiability.
+    Calibrate(cli::calibrate::CalibrateArgs),
 }
 
 #[derive(Subcommand)]
@@ -103,6 +105,12 @@ enum MeasureCommand {
         /// Random seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Make the test by running this scenario (the model itself, with seeded noise on F_x, F_z and the speeds).
+        #[arg(long, value_name = "SCENARIO")]
+        from_model: Option<PathBuf>,
+        /// Sampling rate of --from-model \[Hz\] [default: 1000].
+        #[arg(long, requires = "from_model")]
+        rate: Option<f64>,
     },
 }
 
@@ -642,7 +650,13 @@ fn cmd_measure(c: MeasureCommand) -> Result<()> {
             }
             Ok(())
         }
-        MeasureCommand::Synth { out, seed } => {
+        MeasureCommand::Synth {
+            out,
+            seed,
+            from_model: Some(sc),
+            rate,
+        } => cli::calibrate::synth_from_model(&sc, &out, seed, rate),
+        MeasureCommand::Synth { out, seed, .. } => {
             let s = generate(&SynthOptions {
                 seed,
                 ..SynthOptions::default()
@@ -674,6 +688,7 @@ fn main() -> ExitCode {
         Command::Report { dir, .. } if cli::rolling::is_rolling_dir(&dir) => {
             cli::rolling::report(&dir)
         }
+        Command::Calibrate(a) => cli::calibrate::run(a),
         Command::Plot { dir, plot } => load_results(&dir).and_then(|r| {
             let k = write_figures(&dir, &r, &plot.options())?;
             println!(

@@ -1,4 +1,5 @@
 //! Command-line front ends of the library capabilities, one file each.
 
+pub mod calibrate;
 pub mod rolling;
 pub mod study;

@@ -38,6 +38,8 @@ pub struct Scenario {
     pub measurement: Option<MeasurementSource>,
     /// Contact mode: continuous (the paper) or rolling (MODEL.md section 17).
     pub contact: ContactParams,
+    /// What `slushsim calibrate` fits (ignored by `run`).
+    pub calibration: Option<crate::calibrate::CalibrationOptions>,
 }
 
 /// `[measurement]`: a drum-test CSV whose V_dr(t), V_T(t), F_z(t) and
