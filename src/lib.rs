@@ -12,6 +12,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod claims;
+pub mod convergence;
 pub mod figures;
 pub mod measure;
 pub mod model;

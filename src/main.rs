@@ -7,6 +7,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
+
+mod cli;
 use clap::{Parser, Subcommand};
 
 use slushsim::figures::{Columns, PlotOptions, Results, render_all};
@@ -58,6 +60,8 @@ enum Command {
     /// Drum-test measurements: analyze, fit a Magic Formula, make a synthetic test.
     #[command(subcommand)]
     Measure(MeasureCommand),
+    /// Run a scenario at several layer counts N and report how its results converge (MODEL.md §15).
+    Convergence(cli::convergence::ConvergenceArgs),
 }
 
 #[derive(Subcommand)]
@@ -638,6 +642,7 @@ fn main() -> ExitCode {
         Command::Scenario { out: Some(p) } => write_atomic(&p, REFERENCE_TOML.as_bytes())
             .with_context(|| format!("cannot write {}", p.display())),
         Command::Measure(c) => cmd_measure(c),
+        Command::Convergence(a) => cli::convergence::run(a),
         Command::Plot { dir, plot } => load_results(&dir).and_then(|r| {
             let k = write_figures(&dir, &r, &plot.options())?;
             println!(

@@ -9,6 +9,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::claims::ClaimCheck;
+use crate::model::ThermalCoupling;
+use crate::model::thermal::{Thermal, melt_out_times};
 use crate::run::{Budget, Recorder, RunResult};
 use crate::scenario::Scenario;
 use crate::solver::Stats;
@@ -72,7 +74,26 @@ pub fn csv_header(n: usize) -> Vec<String> {
     h.extend(BUDGET_COLUMNS.map(String::from));
     h.extend((0..n).map(|j| format!("P_{j}")));
     h.push("P_T".to_string());
+    h.extend(melt_header(n));
     h
+}
+
+/// The melting columns (MODEL.md section 16): ice mass fraction `ice_i` [-]
+/// and temperature `T_i` [°C] of every layer, `melted_mass` \[kg\], and
+/// `heat_carried_out` \[J\], the sensible heat the slush that left took along.
+pub fn melt_header(n: usize) -> Vec<String> {
+    let mut h: Vec<String> = (1..=n).map(|i| format!("ice_{i}")).collect();
+    h.extend((1..=n).map(|i| format!("T_{i}")));
+    h.extend(["melted_mass", "heat_carried_out"].map(String::from));
+    h
+}
+
+/// The melting values of sample `k`, in [`melt_header`] order.
+pub fn push_melt_row(row: &mut Vec<f64>, rec: &Recorder, k: usize) {
+    let n = rec.ice.len();
+    row.extend((0..n).map(|i| rec.ice[i][k]));
+    row.extend((0..n).map(|i| rec.temperature[i][k]));
+    row.extend([rec.melted_mass[k], rec.heat_out[k]]);
 }
 
 /// Cumulative budget integrals \[J\] (MODEL.md section 9), in [`crate::model::QuadLayout`]
@@ -127,6 +148,7 @@ pub fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
         row.push(rec.mechanical_energy[k]);
         row.extend((0..n).map(|j| rec.interface_heat[j][k]));
         row.push(rec.contact_heat[k]);
+        push_melt_row(&mut row, rec, k);
         if let Some(m) = measured {
             row.push(m[k]);
         }
@@ -173,6 +195,56 @@ pub struct Summary {
     /// Model against measurement, when a measurement drove the run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub measurement: Option<Comparison>,
+    /// Melting of the slush's ice (MODEL.md section 16); absent in
+    /// summaries written before it existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub melting: Option<MeltSummary>,
+}
+
+/// What the run melted (MODEL.md section 16).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct MeltSummary {
+    /// `thermal.coupling` of the run.
+    pub coupling: ThermalCoupling,
+    /// Initial ice mass fraction φ0 [-].
+    pub ice_fraction_initial: f64,
+    /// Ice in the column at t = 0 \[kg\].
+    pub ice_mass_initial: f64,
+    /// Melt-out time of every layer 1..N \[s\] (the ice fraction reaches
+    /// 1e-6·φ0), `null` where the layer still holds ice at the end.
+    pub melt_out_time: Vec<Option<f64>>,
+    /// Ice melted over the run \[kg\].
+    pub melted_mass: f64,
+    /// Sensible heat carried out by the slush that left the column \[J\].
+    pub heat_carried_out: f64,
+    /// Final temperature of every layer \[°C\].
+    pub final_temperature: Vec<f64>,
+}
+
+impl MeltSummary {
+    /// From the recorded samples of a run of `scenario`.
+    pub fn new(scenario: &Scenario, rec: &Recorder) -> Self {
+        let law = Thermal::new(&scenario.thermal);
+        let last = rec.len().saturating_sub(1);
+        let c = &scenario.column;
+        let m0 = scenario.thermal.ice_fraction
+            * c.density_initial.min(c.density_max)
+            * scenario.sub_block.contact_area
+            * rec.height.first().copied().unwrap_or(c.height_initial);
+        MeltSummary {
+            coupling: scenario.thermal.coupling,
+            ice_fraction_initial: law.phi0,
+            ice_mass_initial: m0,
+            melt_out_time: melt_out_times(&law, &rec.t, &rec.melt_progress),
+            melted_mass: rec.melted_mass.get(last).copied().unwrap_or(0.0),
+            heat_carried_out: rec.heat_out.get(last).copied().unwrap_or(0.0),
+            final_temperature: rec
+                .temperature
+                .iter()
+                .map(|t| t.get(last).copied().unwrap_or(0.0))
+                .collect(),
+        }
+    }
 }
 
 /// Model force coefficient F_T/F_n against the measured μ_x = F_x/F_z.
@@ -238,6 +310,7 @@ impl Summary {
             samples: res.samples,
             claims,
             measurement: None,
+            melting: Some(MeltSummary::new(scenario, rec)),
         }
     }
 }

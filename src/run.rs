@@ -208,6 +208,29 @@ fn net_work(q: &[f64], l: &QuadLayout) -> f64 {
         - q[l.budget(QuadLayout::MASS_CHANGE)]
 }
 
+/// The exact one-way melting (MODEL.md section 16) at the three nodes of a
+/// step `[a, a + h]`: the melt potentials X_i at each node from the
+/// quadratic through the node integrands (as for an output time), then the
+/// ice-exchange and heat-out integrands from them.
+fn exact_thermal_nodes(
+    model: &Model,
+    l: &QuadLayout,
+    quad: &[f64],
+    a: f64,
+    h: f64,
+    g: &mut [Vec<f64>; 3],
+    potential: &mut [f64],
+) {
+    for k in 0..3 {
+        let w = partial_weights(GL_NODES[k]);
+        for (i, x) in potential.iter_mut().enumerate() {
+            let j = l.potential(i);
+            *x = quad[j] + h * (w[0] * g[0][j] + w[1] * g[1][j] + w[2] * g[2][j]);
+        }
+        model.exact_thermal_integrands(a + GL_NODES[k] * h, potential, &mut g[k]);
+    }
+}
+
 /// Runs `model` with `solver` options, delivering samples to `observer`.
 ///
 /// # Example
@@ -244,6 +267,7 @@ pub fn run(
     let mut ys = vec![0.0; y0.len()];
     let mut contact_heat = 0.0;
     let mut next = 0usize;
+    let mut potential = vec![0.0; layout.layers];
 
     let emit = |t: f64,
                 y: &[f64],
@@ -280,6 +304,9 @@ pub fn run(
             model.observe(tk, &ys, &mut obs);
             model.integrands(&ys, &obs, &mut g[k]);
             contact_heat += h * GL_WEIGHTS[k] * obs.contact_heat;
+        }
+        if !model.has_thermal_states() {
+            exact_thermal_nodes(model, &layout, &quad, a, h, &mut g, &mut potential);
         }
         while next < times.len() && times[next] <= b {
             let ts = times[next];
@@ -373,6 +400,16 @@ pub struct Recorder {
     /// Budget integrals \[J\] per sample, in [`QuadLayout`] budget order.
     pub budget: Vec<[f64; 8]>,
     pub mechanical_energy: Vec<f64>,
+    /// Ice mass fraction φ_i of every layer [-] (MODEL.md section 16).
+    pub ice: Vec<Vec<f64>>,
+    /// Temperature T_i of every layer \[°C\].
+    pub temperature: Vec<Vec<f64>>,
+    /// Melt progress ψ_i of every layer [-] (see [`crate::model::thermal`]).
+    pub melt_progress: Vec<Vec<f64>>,
+    /// Ice melted since t = 0 \[kg\].
+    pub melted_mass: Vec<f64>,
+    /// Sensible heat carried out of the column by the slush that left \[J\].
+    pub heat_out: Vec<f64>,
 }
 
 impl Recorder {
@@ -422,6 +459,11 @@ impl Observer for Recorder {
             energy_residual: col(),
             budget: Vec::with_capacity(samples),
             mechanical_energy: col(),
+            ice: (0..n).map(|_| col()).collect(),
+            temperature: (0..n).map(|_| col()).collect(),
+            melt_progress: (0..n).map(|_| col()).collect(),
+            melted_mass: col(),
+            heat_out: col(),
         };
     }
 
@@ -460,6 +502,15 @@ impl Observer for Recorder {
             *slot = s.quad[l.budget(k)];
         }
         self.budget.push(b);
+        let (mut ice, mut temp, mut psi) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let melt = model.thermal_sample(s.t, s.y, s.quad, &mut ice, &mut temp, &mut psi);
+        for i in 0..n {
+            self.ice[i].push(ice[i]);
+            self.temperature[i].push(temp[i]);
+            self.melt_progress[i].push(psi[i]);
+        }
+        self.melted_mass.push(melt.melted_mass);
+        self.heat_out.push(melt.heat_out);
         Ok(())
     }
 }

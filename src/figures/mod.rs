@@ -6,7 +6,9 @@
 //! Long series are decimated for drawing by keeping the minimum and the
 //! maximum of each bucket, so peaks survive.
 
+pub mod convergence;
 pub mod data;
+mod melt;
 
 use std::sync::Once;
 
@@ -264,6 +266,7 @@ enum Kind {
     VelocityProfile,
     HeatPerLayer,
     EnergyBudget,
+    Melt,
 }
 
 impl Kind {
@@ -278,6 +281,7 @@ impl Kind {
             Kind::VelocityProfile => "velocity_profile",
             Kind::HeatPerLayer => "heat_per_layer",
             Kind::EnergyBudget => "energy_budget",
+            Kind::Melt => "melt",
         }
     }
 }
@@ -460,6 +464,7 @@ impl Ctx<'_> {
             }
             Kind::VelocityProfile => self.velocity_profile(root),
             Kind::HeatPerLayer => self.heat_bars(root),
+            Kind::Melt => self.melt(root),
             Kind::EnergyBudget => {
                 let heat: Vec<f64> = (0..t.len())
                     .map(|k| {
@@ -705,6 +710,9 @@ pub fn render_all(r: &Results, o: &PlotOptions) -> Result<Vec<Figure>, String> {
         Kind::HeatPerLayer,
         Kind::EnergyBudget,
     ]);
+    if r.columns.has("ice_1") {
+        kinds.push(Kind::Melt);
+    }
     let mut figs = Vec::new();
     for kind in kinds {
         let mut rgb = vec![0u8; (W * H * 3) as usize];
@@ -752,6 +760,9 @@ fn caption(kind: Kind) -> &'static str {
         Kind::HeatPerLayer => "Cumulative frictional heat of each layer over the run.",
         Kind::EnergyBudget => {
             "Energy budget over time: work put in, frictional heat, damping, stored energy."
+        }
+        Kind::Melt => {
+            "Ice mass fraction of every layer over time (MODEL.md section 16), melt-out instants marked."
         }
     }
 }

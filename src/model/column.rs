@@ -86,6 +86,19 @@ impl Column {
         Ok(c)
     }
 
+    /// Whether the layer mass can never grow: the height never rises
+    /// (`h1 ≤ h0` for the linear and exponential profiles, non-increasing
+    /// samples for a table, which PCHIP keeps monotone) and `κ ≤ 1`, so that
+    /// `ṁ = A/N·ρ ḣ (1 − κ) ≤ 0` (and `ρ̇ = 0` at ρ_max). The exact one-way
+    /// melting solution needs this (MODEL.md section 16).
+    pub fn never_gains_mass(&self) -> bool {
+        let falling = match &self.height {
+            Height::Signal(s) => s.is_non_increasing(),
+            Height::Exponential { h0, h1, .. } => h1 <= h0,
+        };
+        falling && self.kappa <= 1.0
+    }
+
     fn height_at(&self, t: f64) -> (f64, f64) {
         match &self.height {
             Height::Signal(s) => s.eval(t),

@@ -56,6 +56,39 @@ impl Viscous {
     }
 }
 
+impl Viscous {
+    /// [`Viscous::shear`] with the slush part of the viscosity weighted by
+    /// `w` and the rest water: `μ = μ_w + w·(μ0 + a·I^b − μ_w)` (MODEL.md
+    /// section 16, viscosity coupling). Also returns `∂F/∂w` \[N\].
+    #[inline]
+    pub fn shear_weighted(
+        &self,
+        dv: f64,
+        delta: f64,
+        scale: f64,
+        w: f64,
+        mu_w: f64,
+    ) -> (Shear, f64) {
+        let rate = dv / delta;
+        let i = rate.abs() * scale;
+        let ib = if self.b == 0.5 {
+            i.sqrt()
+        } else {
+            i.powf(self.b)
+        };
+        let slush = self.mu0 + self.a * ib;
+        let viscosity = mu_w + w * (slush - mu_w);
+        let shear = Shear {
+            rate,
+            viscosity,
+            force: self.area * viscosity * rate,
+            slope: self.area * (mu_w + w * (self.mu0 - mu_w + (1.0 + self.b) * self.a * ib))
+                / delta,
+        };
+        (shear, self.area * rate * (slush - mu_w))
+    }
+}
+
 /// The regularised friction force `Φ(Δv) = F_n·μ_f(Δv, p)·s(Δv)` and its slope.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Contact {

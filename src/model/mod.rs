@@ -27,14 +27,18 @@
 
 pub mod column;
 pub mod laws;
+mod melting;
 pub mod params;
 pub mod signal;
+pub mod thermal;
 
 pub use params::*;
 pub use signal::{Signal, SignalError};
+pub use thermal::{ThermalCoupling, ThermalParams};
 
 use column::{Column, ColumnState};
 use laws::{Contact, Friction, Shear, Viscous};
+use thermal::Thermal;
 
 /// Tire drive: speed given directly or through slip on the drum speed.
 #[derive(Debug, Clone)]
@@ -71,6 +75,9 @@ pub struct Inputs {
     pub pressure: f64,
     /// Factor turning |γ̇| into the inertial number I.
     pub inertia_scale: f64,
+    /// Damping coefficient of every layer c_i [N·s/m]: `layer_damping.coefficient`
+    /// (paper column) or `c_h·Δh(t)` (consistent column, MODEL.md section 15).
+    pub layer_damping: f64,
     /// Column height, density, masses.
     pub column: ColumnState,
 }
@@ -154,9 +161,24 @@ impl QuadLayout {
     pub fn budget(&self, k: usize) -> usize {
         2 * self.layers + k
     }
+    /// Melt potential X_i = ∫ Q_i/(L_f m_i) dt of layer i (0-based) [-]
+    /// (MODEL.md section 16; see [`thermal`]).
+    pub fn potential(&self, i: usize) -> usize {
+        2 * self.layers + 8 + i
+    }
+    /// Ice carried into the column minus ice carried out,
+    /// `∫ Σ_i (φ0 max(ṁ_i, 0) + φ_i min(ṁ_i, 0)) dt` \[kg\].
+    pub fn ice_exchange(&self) -> usize {
+        3 * self.layers + 8
+    }
+    /// Sensible heat carried out by the slush that leaves,
+    /// `−∫ Σ_i min(ṁ_i, 0) c_w T_i dt` \[J\].
+    pub fn heat_out(&self) -> usize {
+        3 * self.layers + 9
+    }
     /// Length of the quadrature vector.
     pub fn len(&self) -> usize {
-        2 * self.layers + 8
+        3 * self.layers + 10
     }
     pub fn is_empty(&self) -> bool {
         false
@@ -175,6 +197,11 @@ pub struct Model {
     tire: Tire,
     load: Load,
     radius: Signal,
+    thermal: Thermal,
+    /// Whether φ_i and T_i are states of the stiff system (viscosity
+    /// coupling, or a column that can gain mass) rather than the exact
+    /// one-way solution from the melt potentials.
+    thermal_states: bool,
 }
 
 fn compile(spec: &SignalSpec, key: &str, duration: f64) -> Result<Signal, ParamError> {
@@ -283,7 +310,11 @@ impl Model {
             "radius must stay > 0 m",
         )?;
         let v = &params.viscosity;
+        let thermal = Thermal::new(&params.thermal);
+        let thermal_states = thermal.coupled || !column.never_gains_mass();
         Ok(Model {
+            thermal,
+            thermal_states,
             n: params.column.layers,
             viscous: Viscous {
                 mu0: v.mu0,
@@ -311,22 +342,56 @@ impl Model {
         self.n
     }
 
-    /// State dimension N + 2.
+    /// State dimension: N + 2, or 3N + 2 with thermal states.
     pub fn dim(&self) -> usize {
-        self.n + 2
+        self.ivb() + 2
     }
 
     /// Index of the deflection d.
     pub fn id(&self) -> usize {
-        self.n + 1
+        self.ivb() + 1
     }
-    /// Index of v_i (0-based layer i).
+    /// Index of v_i (0-based layer i). With thermal states each layer is the
+    /// block `[T_i, φ_i, v_i]`, so that every coupling stays within three
+    /// places of the diagonal (see [`Model::bandwidth`]).
+    #[inline]
     pub fn iv(&self, i: usize) -> usize {
-        i
+        if self.thermal_states { 3 * i + 2 } else { i }
     }
     /// Index of v_b.
+    #[inline]
     pub fn ivb(&self) -> usize {
-        self.n
+        if self.thermal_states {
+            3 * self.n
+        } else {
+            self.n
+        }
+    }
+    /// Index of the ice fraction φ_i (thermal states only).
+    #[inline]
+    pub fn iphi(&self, i: usize) -> usize {
+        3 * i + 1
+    }
+    /// Index of the temperature T_i (thermal states only).
+    #[inline]
+    pub fn itemp(&self, i: usize) -> usize {
+        3 * i
+    }
+    /// Whether φ_i, T_i are states of the stiff system.
+    pub fn has_thermal_states(&self) -> bool {
+        self.thermal_states
+    }
+    /// The melting law in use.
+    pub fn thermal(&self) -> &Thermal {
+        &self.thermal
+    }
+
+    /// Sub- and super-diagonals of the Jacobian: `(1, 1)` for
+    /// `[v_1..v_N, v_b, d]`; `(3, 3)` for `[T_1, φ_1, v_1, …, v_b, d]`
+    /// (T_i and φ_i see v_{i−1}, v_i and, at the top, v_b; v_i sees
+    /// v_{i±1}, φ_i and φ_{i+1}).
+    pub fn bandwidth(&self) -> (usize, usize) {
+        if self.thermal_states { (3, 3) } else { (1, 1) }
     }
 
     /// Quadrature layout.
@@ -357,7 +422,18 @@ impl Model {
         let column = self.column.at(t);
         let pressure = load / sb.contact_area;
         let v = &self.params.viscosity;
-        let inertia_scale = match v.inertial_number {
+        let consistent = self.params.column.formulation == Formulation::Consistent;
+        let inertial_number = if consistent {
+            InertialNumber::Granular
+        } else {
+            v.inertial_number
+        };
+        let layer_damping = if consistent {
+            self.params.layer_damping.per_height * column.layer_thickness
+        } else {
+            self.params.layer_damping.coefficient
+        };
+        let inertia_scale = match inertial_number {
             InertialNumber::Paper => (column.layer_mass / v.reference_pressure).sqrt(),
             InertialNumber::Granular => {
                 let p = match v.confining_pressure {
@@ -377,6 +453,7 @@ impl Model {
             omega: tire_speed / radius,
             pressure,
             inertia_scale,
+            layer_damping,
             column,
         }
     }
@@ -415,6 +492,12 @@ impl Model {
             .initial
             .sub_block_velocity
             .unwrap_or(inp.tire_speed);
+        if self.thermal_states {
+            for i in 0..self.n {
+                y[self.iphi(i)] = self.thermal.phi0;
+                y[self.itemp(i)] = 0.0;
+            }
+        }
         y
     }
 
@@ -429,33 +512,50 @@ impl Model {
         }
     }
 
+    /// Shear at interface j with velocity jump `dv` across `delta`, and
+    /// `∂F_j/∂φ_j` \[N\] (nonzero only with the viscosity coupling; φ_j is the
+    /// ice fraction of the layer above the interface).
+    #[inline]
+    fn shear(&self, j: usize, dv: f64, delta: f64, y: &[f64], inp: &Inputs) -> (Shear, f64) {
+        if !self.thermal.coupled {
+            return (self.viscous.shear(dv, delta, inp.inertia_scale), 0.0);
+        }
+        let (w, dw) = self.thermal.viscosity_weight(y[self.iphi(j)]);
+        let (s, dfdw) =
+            self.viscous
+                .shear_weighted(dv, delta, inp.inertia_scale, w, self.thermal.mu_w);
+        (s, dfdw * dw)
+    }
+
     /// Right-hand side `dydt = f(t, y)`, in place and allocation-free.
     pub fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let inp = self.inputs(t);
         let n = self.n;
-        let (iv0, ivb, id) = (self.iv(0), self.ivb(), self.id());
+        let (ivb, id) = (self.ivb(), self.id());
         for i in 0..n {
-            dydt[iv0 + i] = 0.0;
+            dydt[self.iv(i)] = 0.0;
         }
         dydt[id] = y[ivb] - inp.tire_speed;
         for j in 0..n {
             let (dv, delta) = self.interface(j, y, &inp);
-            let f = self.viscous.shear(dv, delta, inp.inertia_scale).force;
-            dydt[iv0 + j] -= f;
+            let f = self.shear(j, dv, delta, y, &inp).0.force;
+            dydt[self.iv(j)] -= f;
             if j > 0 {
-                dydt[iv0 + j - 1] += f;
+                dydt[self.iv(j - 1)] += f;
             }
         }
+        let top = self.iv(n - 1);
         let contact = self
             .friction
-            .contact(y[ivb] - y[iv0 + n - 1], inp.load, inp.pressure);
-        dydt[iv0 + n - 1] += contact.force;
-        let c = self.params.layer_damping.coefficient;
+            .contact(y[ivb] - y[top], inp.load, inp.pressure);
+        dydt[top] += contact.force;
+        let c = inp.layer_damping;
         let vref = self.damping_reference(&inp);
         let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
         for i in 0..n {
-            let v = y[iv0 + i];
-            dydt[iv0 + i] = (dydt[iv0 + i] - c * (v - vref) - mdot * v) / m;
+            let k = self.iv(i);
+            let v = y[k];
+            dydt[k] = (dydt[k] - c * (v - vref) - mdot * v) / m;
         }
         let sb = &self.params.sub_block;
         let d = y[id];
@@ -463,6 +563,9 @@ impl Model {
         dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force
             + cf)
             / sb.mass;
+        if self.thermal_states {
+            self.thermal_rhs(y, &inp, dydt);
+        }
     }
 
     /// Analytic Jacobian `∂f/∂y`, row-major `dim × dim`, written in place.
@@ -471,26 +574,36 @@ impl Model {
         let n = self.n;
         let dim = self.dim();
         jac.iter_mut().for_each(|x| *x = 0.0);
-        let (iv0, ivb, id) = (self.iv(0), self.ivb(), self.id());
+        let (ivb, id) = (self.ivb(), self.id());
         let at = |r: usize, c: usize| r * dim + c;
         jac[at(id, ivb)] = 1.0;
         let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
-        let c = self.params.layer_damping.coefficient;
+        let c = inp.layer_damping;
         for j in 0..n {
             let (dv, delta) = self.interface(j, y, &inp);
-            let k = self.viscous.shear(dv, delta, inp.inertia_scale).slope / m;
+            let (s, dfdphi) = self.shear(j, dv, delta, y, &inp);
+            let k = s.slope / m;
             // −F_j on the upper layer j, +F_j on the lower layer j−1
-            jac[at(iv0 + j, iv0 + j)] -= k;
+            let (vj, vl) = (self.iv(j), self.iv(j.saturating_sub(1)));
+            jac[at(vj, vj)] -= k;
             if j > 0 {
-                jac[at(iv0 + j, iv0 + j - 1)] += k;
-                jac[at(iv0 + j - 1, iv0 + j - 1)] -= k;
-                jac[at(iv0 + j - 1, iv0 + j)] += k;
+                jac[at(vj, vl)] += k;
+                jac[at(vl, vl)] -= k;
+                jac[at(vl, vj)] += k;
+            }
+            if self.thermal.coupled {
+                let pj = self.iphi(j);
+                jac[at(vj, pj)] -= dfdphi / m;
+                if j > 0 {
+                    jac[at(vl, pj)] += dfdphi / m;
+                }
             }
         }
         for i in 0..n {
-            jac[at(iv0 + i, iv0 + i)] -= (c + mdot) / m;
+            let k = self.iv(i);
+            jac[at(k, k)] -= (c + mdot) / m;
         }
-        let top = iv0 + n - 1;
+        let top = self.iv(n - 1);
         let slope = self
             .friction
             .contact(y[ivb] - y[top], inp.load, inp.pressure)
@@ -502,6 +615,9 @@ impl Model {
         jac[at(ivb, id)] = (-sb.stiffness + dcf) / sb.mass;
         jac[at(ivb, ivb)] = (-sb.damping - slope) / sb.mass;
         jac[at(ivb, top)] = slope / sb.mass;
+        if self.thermal_states {
+            self.thermal_jacobian(y, &inp, jac);
+        }
     }
 
     /// A fresh observation buffer sized for this model.
@@ -522,27 +638,27 @@ impl Model {
         let mut viscous_heat = 0.0;
         for j in 0..n {
             let (dv, delta) = self.interface(j, y, &inp);
-            let s = self.viscous.shear(dv, delta, inp.inertia_scale);
+            let s = self.shear(j, dv, delta, y, &inp).0;
             obs.shear[j] = s;
             // P_j = F_j·γ̇_j·δ_j = F_j·Δv_j ≥ 0
             obs.interface_heat[j] = s.force * dv;
             obs.heat[j] = obs.interface_heat[j];
             viscous_heat += obs.heat[j];
         }
-        let (iv0, ivb, id) = (self.iv(0), self.ivb(), self.id());
-        let dv_t = y[ivb] - y[iv0 + n - 1];
+        let (ivb, id) = (self.ivb(), self.id());
+        let dv_t = y[ivb] - y[self.iv(n - 1)];
         obs.contact = self.friction.contact(dv_t, inp.load, inp.pressure);
         obs.contact_heat = obs.contact.force * dv_t;
         obs.heat[n - 1] += obs.contact_heat;
         let sb = &self.params.sub_block;
         let (cf, _) = self.centrifugal(&inp, y[id]);
         let rel = y[ivb] - inp.tire_speed;
-        let c = self.params.layer_damping.coefficient;
+        let c = inp.layer_damping;
         let vref = self.damping_reference(&inp);
         let mut layer_damping = 0.0;
         let mut mass_change = 0.0;
         for i in 0..n {
-            let v = y[iv0 + i];
+            let v = y[self.iv(i)];
             layer_damping += c * (v - vref) * v;
             mass_change += 0.5 * inp.column.layer_mass_rate * v * v;
         }
@@ -558,7 +674,9 @@ impl Model {
     }
 
     /// Integrands of the quadrature vector (see [`QuadLayout`]) at state `y`
-    /// with its observation `obs`.
+    /// with its observation `obs`. Without thermal states the ice exchange
+    /// and heat-out entries need the melt potentials at the same time and
+    /// are filled by [`Model::exact_thermal_integrands`].
     pub fn integrands(&self, y: &[f64], obs: &Observation, g: &mut [f64]) {
         let q = self.quad_layout();
         g[..self.n].copy_from_slice(&obs.heat);
@@ -574,6 +692,7 @@ impl Model {
         g[q.budget(QuadLayout::MASS_CHANGE)] = p.mass_change;
         g[q.budget(QuadLayout::GROSS_INPUT)] = p.drum.abs() + p.carcass.abs() + p.centrifugal.abs();
         g[q.budget(QuadLayout::TIRE_POSITION)] = obs.inputs.tire_speed;
+        self.thermal_integrands(y, obs, g);
     }
 
     /// Mechanical energy K + U \[J\] at `(t, y)` (MODEL.md section 9).

@@ -69,12 +69,29 @@ pub enum HeightProfile {
     Table,
 }
 
+/// How the column's damping and inertial number scale with the layer
+/// thickness (MODEL.md section 15).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Formulation {
+    /// The paper: damping `c_i` per layer, inertial number as in
+    /// `viscosity.inertial_number`. Results depend on N.
+    #[default]
+    Paper,
+    /// Mesh-consistent: damping per unit height `c_i = c_h·Δh(t)`
+    /// (`layer_damping.per_height`) and the `granular` inertial number,
+    /// whatever `viscosity.inertial_number` says. Results converge as N grows.
+    Consistent,
+}
+
 /// Slush column: layers, height profile, compaction (MODEL.md section 2).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct ColumnParams {
     /// Number of slush layers N [-] (default: 9, paper).
     pub layers: usize,
+    /// `paper` or `consistent` (MODEL.md section 15; default: `paper`).
+    pub formulation: Formulation,
     /// Initial slush height h0 \[m\] (default: 0.040, paper).
     pub height_initial: f64,
     /// Final slush height h1 \[m\] (default: 0.020, paper).
@@ -109,6 +126,7 @@ impl Default for ColumnParams {
     fn default() -> Self {
         ColumnParams {
             layers: 9,
+            formulation: Formulation::Paper,
             height_initial: 0.040,
             height_final: 0.020,
             height_profile: HeightProfile::Linear,
@@ -197,6 +215,10 @@ pub struct LayerDampingParams {
     pub coefficient: f64,
     /// Reference velocity (default: `ground`).
     pub reference: DampingReference,
+    /// Damping per unit height c_h [N·s/m²] of the `consistent` column,
+    /// `c_i = c_h·Δh(t)` (default: 9.0 = 0.04·9/0.040, the paper's c_i at
+    /// N = 9 and h = h0).
+    pub per_height: f64,
 }
 
 impl Default for LayerDampingParams {
@@ -204,6 +226,7 @@ impl Default for LayerDampingParams {
         LayerDampingParams {
             coefficient: 0.04,
             reference: DampingReference::Ground,
+            per_height: 9.0,
         }
     }
 }
@@ -365,6 +388,7 @@ pub struct ModelParams {
     pub friction: FrictionParams,
     pub drive: DriveParams,
     pub initial: InitialParams,
+    pub thermal: super::thermal::ThermalParams,
 }
 
 /// Range checks, in the order a reader of the file meets the keys.
@@ -465,6 +489,14 @@ impl ModelParams {
             self.layer_damping.coefficient,
             "N·s/m",
         );
+        c.non_negative(
+            "layer_damping.per_height",
+            self.layer_damping.per_height,
+            "N·s/m²",
+        );
+        if let Err(e) = self.thermal.validate() {
+            c.0.push(e);
+        }
 
         let s = &self.sub_block;
         c.positive("sub_block.mass", s.mass, "kg");

@@ -50,6 +50,15 @@ pub enum Signal {
 }
 
 impl Signal {
+    /// Whether the signal never rises (PCHIP keeps monotone samples monotone).
+    pub fn is_non_increasing(&self) -> bool {
+        match self {
+            Signal::Constant(_) => true,
+            Signal::Ramp { from, to, .. } => to <= from,
+            Signal::Table(p) => p.v.windows(2).all(|w| w[1] <= w[0]),
+        }
+    }
+
     /// A ramp, checked.
     pub fn ramp(from: f64, to: f64, t_start: f64, t_end: f64) -> Result<Self, SignalError> {
         for (i, v) in [from, to, t_start, t_end].into_iter().enumerate() {

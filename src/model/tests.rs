@@ -7,7 +7,7 @@ use proptest::prelude::*;
 /// A family of parameter sets covering every option.
 fn variant(k: u8) -> ModelParams {
     let mut p = ModelParams::default();
-    match k % 6 {
+    match k % 8 {
         0 => {}
         1 => {
             p.viscosity.inertial_number = InertialNumber::Granular;
@@ -38,6 +38,23 @@ fn variant(k: u8) -> ModelParams {
                 t_end: Some(10.0),
             });
         }
+        6 => {
+            // melting with the viscosity coupling on the consistent column
+            p.column.formulation = Formulation::Consistent;
+            p.column.layers = 5;
+            p.thermal.coupling = ThermalCoupling::Viscosity;
+            p.thermal.viscosity_exponent = 1.5;
+            p.viscosity.confining_pressure = ConfiningPressure::Contact;
+        }
+        7 => {
+            // a rising column gains mass: one-way melting with thermal states
+            p.column.height_profile = HeightProfile::Table;
+            p.column.height_table = Some(HeightTable {
+                t: vec![0.0, 5.0, 14.0],
+                h: vec![0.02, 0.03, 0.04],
+            });
+            p.column.layers = 4;
+        }
         _ => {
             p.column.height_profile = HeightProfile::Table;
             p.column.height_table = Some(HeightTable {
@@ -67,6 +84,15 @@ fn state(m: &Model, seeds: &[f64]) -> Vec<f64> {
         2.0 * seeds[2]
     };
     y[m.ivb()] = y[m.iv(n - 1)] + dv;
+    if m.has_thermal_states() {
+        let phi0 = m.thermal().phi0;
+        for i in 0..n {
+            // from well above the switch width to a few widths
+            let s = seeds[(i + 2) % seeds.len()];
+            y[m.iphi(i)] = if s > 0.0 { phi0 * s } else { 3e-6 * (1.0 - s) };
+            y[m.itemp(i)] = 20.0 * (1.0 + s);
+        }
+    }
     y
 }
 
@@ -143,6 +169,60 @@ proptest! {
             prop_assert!(*q >= 0.0);
         }
         prop_assert!(obs.contact_heat >= 0.0);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, rng_seed: proptest::test_runner::RngSeed::Fixed(11), ..ProptestConfig::default() })]
+
+    /// The melting states (MODEL.md section 16): their Jacobian rows and the
+    /// viscosity coupling's columns against finite differences, in the band.
+    #[test]
+    fn thermal_jacobian_matches_finite_differences(
+        k in 6u8..8,
+        t in 0.0f64..14.0,
+        seeds in proptest::collection::vec(-1.0f64..1.0, 4),
+    ) {
+        let m = Model::new(variant(k), 14.0).unwrap();
+        prop_assert!(m.has_thermal_states());
+        let y = state(&m, &seeds);
+        let n = m.dim();
+        let mut jac = vec![0.0; n * n];
+        m.jacobian(t, &y, &mut jac);
+        let (kl, ku) = crate::solver::OdeSystem::bandwidth(&m).unwrap();
+        // central differences, Richardson-extrapolated from h and h/2, with
+        // steps that suit each kind of state (φ relative, T and velocities absolute)
+        let phis: Vec<usize> = (0..m.layers()).map(|i| m.iphi(i)).collect();
+        let temps: Vec<usize> = (0..m.layers()).map(|i| m.itemp(i)).collect();
+        let diff = |c: usize, h: f64| {
+            let (mut fp, mut fm, mut yp) = (vec![0.0; n], vec![0.0; n], y.clone());
+            yp[c] = y[c] + h;
+            m.rhs(t, &yp, &mut fp);
+            yp[c] = y[c] - h;
+            m.rhs(t, &yp, &mut fm);
+            fp.iter().zip(&fm).map(|(a, b)| (a - b) / (2.0 * h)).collect::<Vec<f64>>()
+        };
+        for c in 0..n {
+            let h = if phis.contains(&c) {
+                1e-2 * y[c].abs()
+            } else if temps.contains(&c) {
+                1e-3 * y[c].abs().max(1.0)
+            } else {
+                1e-7 * y[c].abs().max(1e-3)
+            };
+            let (d1, d2) = (diff(c, h), diff(c, 0.5 * h));
+            for r in 0..n {
+                let fd = (4.0 * d2[r] - d1[r]) / 3.0;
+                let an = jac[r * n + c];
+                if c + kl < r || r + ku < c {
+                    prop_assert_eq!(an, 0.0, "J[{}][{}] outside the band", r, c);
+                    prop_assert!(fd.abs() < 1e-6, "f[{}] depends on y[{}] outside the band: {}", r, c, fd);
+                }
+                let scale = an.abs().max(fd.abs()).max(1.0);
+                prop_assert!((fd - an).abs() <= 2e-4 * scale,
+                    "variant {} t {} d f[{}]/d y[{}]: analytic {} vs difference {}", k, t, r, c, an, fd);
+            }
+        }
     }
 }
 

@@ -9,7 +9,7 @@ use thiserror::Error;
 
 use crate::model::{
     ColumnParams, DriveParams, FrictionParams, InitialParams, LayerDampingParams, Model,
-    ModelParams, ParamError, SubBlockParams, ViscosityParams,
+    ModelParams, ParamError, SubBlockParams, ThermalParams, ViscosityParams,
 };
 use crate::run::RunOptions;
 
@@ -34,6 +34,8 @@ pub struct Scenario {
     pub friction: FrictionParams,
     pub drive: DriveParams,
     pub initial: InitialParams,
+    /// Melting and liquid water (MODEL.md section 16).
+    pub thermal: ThermalParams,
     /// A measurement that drives the run (replaces the drive signals).
     pub measurement: Option<MeasurementSource>,
 }
@@ -106,6 +108,7 @@ impl Scenario {
             friction: self.friction.clone(),
             drive: self.drive.clone(),
             initial: self.initial.clone(),
+            thermal: self.thermal.clone(),
         }
     }
 
@@ -161,6 +164,8 @@ max_steps = 100000000      # give up after this many steps
 
 [column]
 layers = 9                 # N slush layers (paper)
+formulation = "paper"      # "paper": c_i per layer, inertial number as below; results depend on N
+                           # "consistent": c_i = per_height * dh(t) and the granular inertial number; converges in N
 height_initial = 0.040     # h0 [m] (paper: 40 mm)
 height_final = 0.020       # h1 [m] (paper: 20 mm)
 height_profile = "linear"  # "linear" | "exponential" | "table"
@@ -184,6 +189,7 @@ confining_pressure = "reference"  # granular form: "reference" (p0) | "contact" 
 [layer_damping]
 coefficient = 0.04         # c_i of every layer [N s/m]
 reference = "ground"       # "ground" (v_ref = 0, paper) | "drum" (v_ref = V_dr)
+per_height = 9.0           # c_h [N s/m^2] of the consistent column, c_i = c_h * dh(t) (0.04 * 9 / 0.040)
 
 [sub_block]
 mass = 0.00088             # m_b [kg] (paper: 0.88 g)
@@ -220,6 +226,16 @@ dynamic_radius = { kind = "constant", value = 0.30 }              # R_dyn [m]
 # dynamic_radius = 0.30    # R_dyn [m] if the file has no R_dyn column
 # cutoff_hz = 20.0         # zero-phase low-pass of the channels [Hz]
 
+[thermal]                  # melting of the slush's ice by the frictional heat (MODEL.md section 16)
+ice_fraction = 0.02        # phi0, ice mass fraction of the slush [-] in [0, 1] (110 l water + 22 l snow)
+coupling = "none"          # "none": melting follows, the mechanics are unchanged
+                           # "viscosity": mu -> water's as the ice melts, mu = mu_w + (mu0 + a I^b - mu_w) (phi/phi0)^n
+viscosity_exponent = 1.0   # n_phi of the viscosity coupling [-]
+latent_heat = 333550.0     # L_f [J/kg]
+water_heat_capacity = 4186.0  # c_w [J/(kg K)]
+water_viscosity = 0.00179  # mu_w [Pa s] at 0 deg C
+switch_width = 1e-6        # eps_phi of the switch H = phi/(phi + eps_phi) [-]
+
 [initial]
 # layer_velocity = 13.333  # every layer [m/s] (default: V_dr(0))
 # sub_block_velocity = 13.333  # [m/s] (default: V_T(0))
@@ -242,6 +258,7 @@ mod tests {
         assert_eq!(s.sub_block, d.sub_block);
         assert_eq!(s.friction, d.friction);
         assert_eq!(s.initial, d.initial);
+        assert_eq!(s.thermal, d.thermal);
         let a = s.build("template").unwrap();
         let b = d.build("default").unwrap();
         for t in [0.0, 3.3, 7.0, 13.9, 14.0] {

@@ -68,8 +68,8 @@ impl OdeSystem for crate::model::Model {
         crate::model::Model::jacobian(self, t, y, jac)
     }
     fn bandwidth(&self) -> Option<(usize, usize)> {
-        // state [v_1..v_N, v_b, d]: each body couples to its neighbours only
-        Some((1, 1))
+        // each body couples to its neighbours only (see Model::bandwidth)
+        Some(crate::model::Model::bandwidth(self))
     }
 }
 

@@ -1,0 +1,322 @@
+//! Melting and liquid water (MODEL.md section 16): per-layer ice mass
+//! fraction `φ_i` and temperature `T_i` with latent heat.
+//!
+//! ```text
+//! φ̇_i = −Q_i/(L_f m_i)·H(φ_i) + max(ṁ_i, 0)/m_i·(φ0 − φ_i)
+//! Ṫ_i =  Q_i (1 − H(φ_i))/(m_i c_w) − max(ṁ_i, 0)/m_i·T_i
+//! H(φ) = φ/(φ + ε_φ)
+//! ```
+//!
+//! Slush that leaves the column (`ṁ_i < 0`) leaves at the layer's own
+//! composition and temperature, which changes neither; slush that enters is
+//! fresh (`φ0`, 0 °C). The `−max(ṁ,0)/m·T` term is that mixing for the
+//! temperature, which MODEL.md leaves implicit (docs/decisions.md).
+//!
+//! **Exact one-way solution.** With `ṁ_i ≤ 0` over the whole run the two
+//! equations depend on time only through the *melt potential*
+//! `X_i = ∫ Q_i/(L_f m_i) dt` (a quadrature of the run): `φ̇ = −Ẋ·H(φ)` is
+//! separable, `φ + ε ln(φ/φ0) = φ0 − X`, and since `H dX = −dφ`,
+//! `c_w T = L_f (X − (φ0 − φ))`. So the one-way model (`coupling = "none"`)
+//! adds no state to the stiff system and leaves the mechanics bit for bit as
+//! they were; when the column can gain mass, or with the `viscosity`
+//! coupling, `φ_i` and `T_i` are states of the stiff system instead.
+//!
+//! Viscosity coupling: `μ_j = μ_w + (μ0 + a I_j^b − μ_w)·(φ_j/φ0)^n_φ` with
+//! `φ_j` the ice fraction of the layer above interface j.
+
+use serde::{Deserialize, Serialize};
+
+use super::params::ParamError;
+
+/// Latent heat of fusion of ice L_f [J/kg].
+pub const LATENT_HEAT: f64 = 333.55e3;
+/// A layer has melted out when its ice fraction is below this share of φ0.
+pub const MELT_OUT_SHARE: f64 = 1e-6;
+
+/// Whether melting acts back on the mechanics.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ThermalCoupling {
+    /// One-way: the mechanics of MODEL.md sections 2–7, melting follows.
+    #[default]
+    None,
+    /// The viscosity tends to that of water as the ice melts.
+    Viscosity,
+}
+
+/// `[thermal]`: ice, water and latent heat (MODEL.md section 16).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct ThermalParams {
+    /// Initial (and fresh-slush) ice mass fraction φ0 [-], in [0, 1]
+    /// (default: 0.020 = 2.2 kg ice of 112.2 kg, the paper's mix).
+    pub ice_fraction: f64,
+    /// `none` (default) or `viscosity`.
+    pub coupling: ThermalCoupling,
+    /// Exponent n_φ of the viscosity coupling [-] (default: 1.0, assumed).
+    pub viscosity_exponent: f64,
+    /// Latent heat of fusion L_f [J/kg] (default: 333.55e3).
+    pub latent_heat: f64,
+    /// Specific heat capacity of water c_w [J/(kg·K)] (default: 4186).
+    pub water_heat_capacity: f64,
+    /// Dynamic viscosity of water at 0 °C μ_w [Pa·s] (default: 1.79e-3).
+    pub water_viscosity: f64,
+    /// Width ε_φ of the switch H(φ) = φ/(φ + ε_φ) [-] (default: 1e-6).
+    pub switch_width: f64,
+}
+
+impl Default for ThermalParams {
+    fn default() -> Self {
+        ThermalParams {
+            ice_fraction: 0.020,
+            coupling: ThermalCoupling::None,
+            viscosity_exponent: 1.0,
+            latent_heat: LATENT_HEAT,
+            water_heat_capacity: 4186.0,
+            water_viscosity: 1.79e-3,
+            switch_width: 1e-6,
+        }
+    }
+}
+
+impl ThermalParams {
+    /// Range checks, naming the scenario key.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let phi = self.ice_fraction;
+        if !(phi.is_finite() && (0.0..=1.0).contains(&phi)) {
+            return Err(ParamError::new(
+                "thermal.ice_fraction",
+                phi,
+                "must be an ice mass fraction in [0, 1] (-)",
+            ));
+        }
+        for (key, v, unit) in [
+            ("thermal.viscosity_exponent", self.viscosity_exponent, "-"),
+            ("thermal.latent_heat", self.latent_heat, "J/kg"),
+            (
+                "thermal.water_heat_capacity",
+                self.water_heat_capacity,
+                "J/(kg·K); a heat capacity cannot be negative or zero",
+            ),
+            ("thermal.water_viscosity", self.water_viscosity, "Pa·s"),
+            ("thermal.switch_width", self.switch_width, "-"),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ParamError::new(
+                    key,
+                    v,
+                    format!("must be a finite number > 0 ({unit})"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The compiled thermal law.
+#[derive(Debug, Clone, Copy)]
+pub struct Thermal {
+    /// φ0 [-].
+    pub phi0: f64,
+    /// L_f [J/kg].
+    pub latent: f64,
+    /// c_w [J/(kg·K)].
+    pub cw: f64,
+    /// μ_w [Pa·s].
+    pub mu_w: f64,
+    /// n_φ [-].
+    pub exponent: f64,
+    /// ε_φ [-].
+    pub eps: f64,
+    /// Whether the viscosity depends on φ.
+    pub coupled: bool,
+}
+
+impl Thermal {
+    pub fn new(p: &ThermalParams) -> Self {
+        Thermal {
+            phi0: p.ice_fraction,
+            latent: p.latent_heat,
+            cw: p.water_heat_capacity,
+            mu_w: p.water_viscosity,
+            exponent: p.viscosity_exponent,
+            eps: p.switch_width,
+            coupled: p.coupling == ThermalCoupling::Viscosity,
+        }
+    }
+
+    /// The switch `H(φ) = φ/(φ + ε_φ)` (0 for φ ≤ 0) and `dH/dφ`.
+    #[inline]
+    pub fn switch(&self, phi: f64) -> (f64, f64) {
+        if phi <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let d = phi + self.eps;
+        (phi / d, self.eps / (d * d))
+    }
+
+    /// Weight `(φ/φ0)^n_φ` of the slush part of the viscosity and its
+    /// derivative in φ (the viscosity coupling). Without ice (φ0 = 0) the
+    /// layer is water from the start: weight 0.
+    #[inline]
+    pub fn viscosity_weight(&self, phi: f64) -> (f64, f64) {
+        if self.phi0 <= 0.0 || phi <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let r = phi / self.phi0;
+        if self.exponent == 1.0 {
+            (r, 1.0 / self.phi0)
+        } else {
+            let w = r.powf(self.exponent);
+            (w, self.exponent * w / phi)
+        }
+    }
+
+    /// Ice fraction for melt potential `x = ∫ Q/(L_f m) dt` [-] of the exact
+    /// one-way solution: the root of `φ + ε ln(φ/φ0) = φ0 − x`.
+    ///
+    /// Newton in `u = ln φ`: `G(u) = e^u + ε(u − ln φ0) − (φ0 − x)` is
+    /// increasing and convex, so Newton from a point right of the root
+    /// converges monotonically; `min(ln φ0, ln φ0 + (φ0 − x)/ε)` is one
+    /// (`e^u ≥ 0` and `u ≤ ln φ0` bound the root from above).
+    pub fn ice_from_potential(&self, x: f64) -> f64 {
+        if self.phi0 <= 0.0 {
+            return 0.0;
+        }
+        if x <= 0.0 {
+            return self.phi0;
+        }
+        let c = self.phi0 - x;
+        let l0 = self.phi0.ln();
+        let mut u = l0.min(l0 + c / self.eps);
+        for _ in 0..200 {
+            let e = u.exp();
+            let g = e + self.eps * (u - l0) - c;
+            let du = g / (e + self.eps);
+            u -= du;
+            if du.abs() <= 1e-15 * u.abs().max(1.0) {
+                break;
+            }
+        }
+        u.exp()
+    }
+
+    /// Temperature \[°C\] of the exact one-way solution for potential `x` and
+    /// ice fraction `phi`: `c_w T = L_f (x − (φ0 − φ))`.
+    pub fn temperature_from_potential(&self, x: f64, phi: f64) -> f64 {
+        (self.latent / self.cw * (x - (self.phi0 - phi))).max(0.0)
+    }
+
+    /// The melt progress `ψ = φ + ε ln(φ/φ0)`, which falls at the rate
+    /// `Q/(L_f m)` whatever φ is: smooth in time where φ itself decays
+    /// exponentially, so melt-out instants are interpolated in it.
+    pub fn progress(&self, phi: f64) -> f64 {
+        if self.phi0 <= 0.0 {
+            return 0.0;
+        }
+        let p = phi.max(1e-300);
+        p + self.eps * (p / self.phi0).ln()
+    }
+
+    /// The ice fraction at which a layer counts as melted out [-].
+    pub fn melt_out_fraction(&self) -> f64 {
+        MELT_OUT_SHARE * self.phi0
+    }
+}
+
+/// Melt-out instants \[s\] of every layer from the sampled melt progress
+/// ψ_i ([`Thermal::progress`]; `φ0 − X_i` in the exact one-way solution):
+/// the first sample at or below the progress of
+/// [`Thermal::melt_out_fraction`], the instant interpolated linearly in ψ
+/// between it and the sample before (`None`: the layer still holds ice at
+/// the end, or never had any).
+pub fn melt_out_times(law: &Thermal, t: &[f64], progress: &[Vec<f64>]) -> Vec<Option<f64>> {
+    let target = law.progress(law.melt_out_fraction());
+    progress
+        .iter()
+        .map(|psi| {
+            if law.phi0 <= 0.0 {
+                return None;
+            }
+            let k = psi.iter().position(|&p| p <= target)?;
+            if k == 0 {
+                return Some(t[0]);
+            }
+            let (a, b) = (psi[k - 1], psi[k]);
+            let s = if a > b {
+                ((a - target) / (a - b)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            Some(t[k - 1] + s * (t[k] - t[k - 1]))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn law() -> Thermal {
+        Thermal::new(&ThermalParams::default())
+    }
+
+    #[test]
+    fn exact_solution_solves_the_separable_equation() {
+        let l = law();
+        for x in [0.0, 1e-6, 0.005, 0.0199, 0.02, 0.020_01, 0.021, 0.5, 10.0] {
+            let phi = l.ice_from_potential(x);
+            assert!((0.0..=l.phi0).contains(&phi), "{x}: {phi}");
+            if phi > 1e-280 {
+                let lhs = phi + l.eps * (phi / l.phi0).ln();
+                assert!((lhs - (l.phi0 - x)).abs() < 1e-15, "{x}: {lhs}");
+            }
+        }
+        // dφ/dx = −H(φ): compare a difference quotient
+        for x in [0.01, 0.0199, 0.02, 0.020_005] {
+            let h = 1e-9;
+            let fd = (l.ice_from_potential(x + h) - l.ice_from_potential(x - h)) / (2.0 * h);
+            let phi = l.ice_from_potential(x);
+            assert!((fd + l.switch(phi).0).abs() < 1e-5, "{x}: {fd}");
+        }
+    }
+
+    #[test]
+    fn heat_goes_to_latent_then_sensible() {
+        let l = law();
+        // before melt-out almost nothing warms; afterwards c_w T = L_f (x − φ0)
+        let phi = l.ice_from_potential(0.01);
+        assert!(l.temperature_from_potential(0.01, phi) < 1e-3);
+        let x = 0.03;
+        let t = l.temperature_from_potential(x, l.ice_from_potential(x));
+        assert!((t - l.latent / l.cw * (x - l.phi0)).abs() < 1e-9, "{t}");
+    }
+
+    #[test]
+    fn out_of_range_values_are_named() {
+        let mut p = ThermalParams {
+            ice_fraction: 1.2,
+            ..ThermalParams::default()
+        };
+        assert_eq!(p.validate().unwrap_err().key, "thermal.ice_fraction");
+        p.ice_fraction = -0.1;
+        assert_eq!(p.validate().unwrap_err().key, "thermal.ice_fraction");
+        p.ice_fraction = 0.02;
+        p.water_heat_capacity = -4186.0;
+        let e = p.validate().unwrap_err();
+        assert_eq!(e.key, "thermal.water_heat_capacity");
+        assert!(e.to_string().contains("heat capacity"), "{e}");
+    }
+
+    #[test]
+    fn melt_out_is_interpolated_in_the_progress() {
+        let l = law();
+        // progress falling linearly at rate 1/s: ψ(t) = φ0 − t
+        let t: Vec<f64> = (0..=30).map(|k| k as f64 * 1e-3).collect();
+        let psi: Vec<f64> = t.iter().map(|&s| l.phi0 - s).collect();
+        let m = melt_out_times(&l, &t, &[psi, vec![l.phi0; t.len()]]);
+        let exact = l.phi0 - l.progress(l.melt_out_fraction());
+        assert!((m[0].unwrap() - exact).abs() < 1e-12, "{m:?} {exact}");
+        assert_eq!(m[1], None);
+    }
+}
