@@ -222,6 +222,37 @@ pub struct MeltSummary {
 }
 
 impl MeltSummary {
+    /// One plain sentence: which layers melt out and when, what melted.
+    pub fn describe(&self) -> String {
+        let n = self.melt_out_time.len();
+        let mut out: Vec<(usize, f64)> = self
+            .melt_out_time
+            .iter()
+            .enumerate()
+            .filter_map(|(i, t)| t.map(|t| (i + 1, t)))
+            .collect();
+        out.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let coupling = match self.coupling {
+            ThermalCoupling::None => "one-way, the mechanics unchanged",
+            ThermalCoupling::Viscosity => "viscosity coupled",
+        };
+        let which = if out.is_empty() {
+            format!("no layer of {n} melts out")
+        } else {
+            let list: Vec<String> = out
+                .iter()
+                .map(|(i, t)| format!("layer {i} at {t:.3} s"))
+                .collect();
+            format!("{} of {n} layers melt out: {}", out.len(), list.join(", "))
+        };
+        format!(
+            "Melting ({coupling}): {which}. {:.2} mg of the {:.2} mg of ice melted; {:.3} J of sensible heat left the column with the slush.",
+            self.melted_mass * 1e6,
+            self.ice_mass_initial * 1e6,
+            self.heat_carried_out
+        )
+    }
+
     /// From the recorded samples of a run of `scenario`.
     pub fn new(scenario: &Scenario, rec: &Recorder) -> Self {
         let law = Thermal::new(&scenario.thermal);

@@ -17,6 +17,25 @@ fn row(k: &str, v: String) -> String {
     format!("<tr><th>{}</th><td>{}</td></tr>\n", esc(k), esc(&v))
 }
 
+/// The melting section (MODEL.md section 16): which layers melt out, when.
+fn melting(m: &crate::output::MeltSummary) -> String {
+    let mut h = String::from("<h2>Melting (MODEL.md section 16)</h2>\n");
+    h.push_str(&format!("<p>{}</p>\n", esc(&m.describe())));
+    h.push_str(
+        "<table><tr><th>layer</th><th>melt-out time [s]</th><th>final temperature [°C]</th></tr>\n",
+    );
+    for (i, t) in m.melt_out_time.iter().enumerate() {
+        h.push_str(&format!(
+            "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{:.3}</td></tr>\n",
+            i + 1,
+            t.map_or("keeps ice".to_string(), |t| format!("{t:.3}")),
+            m.final_temperature.get(i).copied().unwrap_or(0.0)
+        ));
+    }
+    h.push_str("</table>\n");
+    h
+}
+
 /// The report as HTML text.
 pub fn html(r: &Results, figures: &[Figure]) -> String {
     let s = &r.summary;
@@ -78,6 +97,10 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
         .collect();
     h.push_str(&row("cumulative heat per layer", heat.join(", ")));
     h.push_str("</table>\n");
+
+    if let Some(m) = &s.melting {
+        h.push_str(&melting(m));
+    }
 
     h.push_str("<h2>Solver</h2>\n<table>\n");
     let st = &s.solver;

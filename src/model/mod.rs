@@ -569,11 +569,18 @@ impl Model {
     }
 
     /// Analytic Jacobian `∂f/∂y`, row-major `dim × dim`, written in place.
+    /// Only the band ([`Model::bandwidth`]) is written; the entries outside
+    /// it are zero and left as the caller's buffer holds them (zeros), so a
+    /// step costs O(N), not O(N²).
     pub fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
         let inp = self.inputs(t);
         let n = self.n;
         let dim = self.dim();
-        jac.iter_mut().for_each(|x| *x = 0.0);
+        let (kl, ku) = self.bandwidth();
+        for r in 0..dim {
+            let row = &mut jac[r * dim..(r + 1) * dim];
+            row[r.saturating_sub(kl)..=(r + ku).min(dim - 1)].fill(0.0);
+        }
         let (ivb, id) = (self.ivb(), self.id());
         let at = |r: usize, c: usize| r * dim + c;
         jac[at(id, ivb)] = 1.0;

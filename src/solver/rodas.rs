@@ -188,13 +188,16 @@ impl Rodas4 {
     fn stages(&mut self, sys: &dyn OdeSystem, h: f64) -> Result<(), SolverError> {
         let n = self.y.len();
         let inv = 1.0 / (GAMMA * h);
-        for (l, j) in self.lu.iter_mut().zip(&self.jac) {
-            *l = -j;
-        }
-        for i in 0..n {
-            self.lu[i * n + i] += inv;
-        }
         let (kl, ku) = self.band;
+        // only the band and the LU's fill (kl + ku super-diagonals) are read,
+        // so only they are set: O(n) per step instead of O(n²)
+        for i in 0..n {
+            let row = i * n;
+            for c in i.saturating_sub(kl)..=(i + kl + ku).min(n - 1) {
+                self.lu[row + c] = -self.jac[row + c];
+            }
+            self.lu[row + i] += inv;
+        }
         lu_factor_banded(&mut self.lu, n, kl, ku, &mut self.piv).map_err(|e| {
             SolverError::Singular {
                 t: self.t,

@@ -12,7 +12,7 @@ fn slushsim() -> Command {
     Command::cargo_bin("slushsim").unwrap()
 }
 
-const FIGURES: [&str; 8] = [
+const FIGURES: [&str; 9] = [
     "fig4_force_coefficient",
     "fig5_sub_block_load",
     "fig6_layer_velocities",
@@ -21,6 +21,7 @@ const FIGURES: [&str; 8] = [
     "velocity_profile",
     "heat_per_layer",
     "energy_budget",
+    "melt",
 ];
 
 /// Decodes a PNG and returns (width, height, distinct colours seen).
@@ -66,7 +67,7 @@ fn run_draws_every_figure_and_plot_and_report_follow() {
         .arg(&out)
         .assert()
         .success()
-        .stdout(predicate::str::contains("drew 8 figures"));
+        .stdout(predicate::str::contains("drew 9 figures"));
     for f in FIGURES {
         check_figure(&out, f);
     }
@@ -153,7 +154,7 @@ fn a_measurement_run_adds_the_mu_slip_figure() {
         .arg(&out)
         .assert()
         .success()
-        .stdout(predicate::str::contains("drew 9 figures"));
+        .stdout(predicate::str::contains("drew 10 figures"));
     check_figure(&out, "fig4b_mu_slip");
     let svg = std::fs::read_to_string(out.join("figures/fig4b_mu_slip.svg")).unwrap();
     assert!(svg.contains("Magic Formula") && svg.contains("B = 14."));
@@ -161,7 +162,7 @@ fn a_measurement_run_adds_the_mu_slip_figure() {
     assert!(svg.contains("measured"));
     slushsim().arg("report").arg(&out).assert().success();
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert_eq!(html.matches("data:image/png;base64,").count(), 9);
+    assert_eq!(html.matches("data:image/png;base64,").count(), 10);
     assert!(html.contains("synthetic"));
 }
 

@@ -2,8 +2,10 @@
 //! Integration tests: one binary, a module per feature (STYLE.md).
 
 mod cli;
+mod convergence;
 mod figures;
 mod measure;
+mod melting;
 mod physics;
 
 use std::path::PathBuf;
