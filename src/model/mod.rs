@@ -17,6 +17,14 @@
 //!   every implicit step would triple its cost for no information. They are
 //!   reported at every sample all the same, and `q_b = d + x_T`.
 //!
+//! With the viscosity coupling of melting, or a column that can gain mass,
+//! the ice fraction φ_i and temperature T_i of every layer join the state as
+//! `[T_1, φ_1, v_1, …, T_N, φ_N, v_N, v_b, d]` (band (3, 3), see
+//! [`thermal`]); otherwise melting is the exact one-way solution from the
+//! melt potentials, a quadrature, and the state above is unchanged.
+//! `column.formulation = "consistent"` (MODEL.md section 15) sets
+//! `c_i = c_h·Δh(t)` and the granular inertial number in [`Model::inputs`].
+//!
 //! Equations of motion (eq. 4, 7, 8, 9, 10 as repaired in MODEL.md section 6):
 //!
 //! ```text
