@@ -156,14 +156,19 @@ fn errors<DB: DrawingBackend>(
         .draw()
         .map_err(err)?;
     if pts.is_empty() {
-        let style = ("sans-serif", 22).into_font().color(&RGBColor(176, 0, 0));
-        return area
-            .draw(&Text::new(
-                "no N → ∞ estimate: the values do not converge",
-                (40, H as i32 / 2),
-                style,
+        let style = ("sans-serif", 20).into_font().color(&RGBColor(176, 0, 0));
+        for (k, line) in ["no N → ∞ estimate:", "the values do not converge"]
+            .iter()
+            .enumerate()
+        {
+            area.draw(&Text::new(
+                *line,
+                (150, H as i32 / 2 + 28 * k as i32),
+                style.clone(),
             ))
-            .map_err(err);
+            .map_err(err)?;
+        }
+        return Ok(());
     }
     let c = COLORS[2];
     chart
