@@ -34,6 +34,10 @@ pub enum ConvergenceError {
     Layers { given: Vec<usize>, problem: String },
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    #[error(
+        "the scenario's [measurement] section cannot drive a convergence study; remove it (the drive signals of [drive] are used)"
+    )]
+    Measurement,
     #[error("the run with N = {layers} layers failed: {source}")]
     Run {
         layers: usize,
@@ -192,6 +196,9 @@ pub fn study(
     layers: &[usize],
 ) -> Result<ConvergenceResult, ConvergenceError> {
     check_layers(layers)?;
+    if scenario.measurement.is_some() {
+        return Err(ConvergenceError::Measurement);
+    }
     let own = scenario.column.layers;
     let mut all: Vec<usize> = layers.to_vec();
     if !all.contains(&own) {
