@@ -15,6 +15,7 @@
 
 pub mod calibrate;
 pub mod claims;
+pub mod convergence;
 pub mod figures;
 pub mod lsq;
 pub mod measure;

@@ -64,6 +64,8 @@ enum Command {
     Study(cli::study::StudyArgs),
     /// Fit scenario parameters to a drum test: values, 95 % intervals, correlations, identifiability.
     Calibrate(cli::calibrate::CalibrateArgs),
+    /// Run a scenario at several layer counts N and report how its results converge (MODEL.md §15).
+    Convergence(cli::convergence::ConvergenceArgs),
 }
 
 #[derive(Subcommand)]
@@ -689,6 +691,7 @@ fn main() -> ExitCode {
             cli::rolling::report(&dir)
         }
         Command::Calibrate(a) => cli::calibrate::run(a),
+        Command::Convergence(a) => cli::convergence::run(a),
         Command::Plot { dir, plot } => load_results(&dir).and_then(|r| {
             let k = write_figures(&dir, &r, &plot.options())?;
             println!(

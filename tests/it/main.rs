@@ -3,8 +3,10 @@
 
 mod calibrate;
 mod cli;
+mod convergence;
 mod figures;
 mod measure;
+mod melting;
 mod physics;
 mod rolling;
 mod study;
