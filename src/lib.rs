@@ -13,8 +13,11 @@
 // i, j of a tableau); iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod calibrate;
 pub mod claims;
+pub mod convergence;
 pub mod figures;
+pub mod lsq;
 pub mod measure;
 pub mod model;
 pub mod output;

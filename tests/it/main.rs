@@ -1,9 +1,12 @@
 #![allow(clippy::needless_range_loop)]
 //! Integration tests: one binary, a module per feature (STYLE.md).
 
+mod calibrate;
 mod cli;
+mod convergence;
 mod figures;
 mod measure;
+mod melting;
 mod physics;
 mod rolling;
 mod study;
