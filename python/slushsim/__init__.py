@@ -24,6 +24,7 @@ from ._slushsim import MeasurementError, RunError, ScenarioError, __version__
 from ._scenario import Scenario, Section, reference_scenario, reference_toml
 from ._run import RunResult, run
 from ._study import Study, load_study, run_study, study_template
+from ._calibrate import Calibration, calibrate
 from ._measure import (
     Analysis,
     Measurement,
@@ -34,6 +35,7 @@ from ._measure import (
 
 __all__ = [
     "Analysis",
+    "Calibration",
     "Measurement",
     "MeasurementError",
     "RunError",
@@ -43,6 +45,7 @@ __all__ = [
     "Section",
     "Study",
     "__version__",
+    "calibrate",
     "fit_magic_formula",
     "load_study",
     "reference_scenario",

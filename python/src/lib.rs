@@ -15,6 +15,7 @@
 
 use pyo3::prelude::*;
 
+mod calibrate;
 mod convert;
 mod errors;
 mod measure;
@@ -44,5 +45,7 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<study::PyStudy>()?;
     m.add_function(wrap_pyfunction!(study::run_study, m)?)?;
     m.add_function(wrap_pyfunction!(study::load_study, m)?)?;
+    m.add_class::<calibrate::PyCalibration>()?;
+    m.add_function(wrap_pyfunction!(calibrate::calibrate_scenario, m)?)?;
     Ok(())
 }
