@@ -4,14 +4,14 @@
 //! `slushsim run --out` writes. The solve runs with the GIL released.
 
 use std::path::PathBuf;
+use std::sync::OnceLock;
 use std::time::Instant;
 
 use numpy::PyArray1;
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use slushsim::figures::{Columns, PlotOptions, Results};
-use slushsim::output::{BUDGET_COLUMNS, csv_header};
-use slushsim::run::Recorder;
+use slushsim::output::csv_header;
 
 use crate::convert::to_py_via_json;
 use crate::measure::PyMeasurement;
@@ -22,6 +22,8 @@ use crate::scenario::PyScenario;
 #[pyclass(name = "_RunResult", module = "slushsim._slushsim", frozen)]
 pub struct PyRunResult {
     out: RunOutput,
+    /// The columns as timeseries.csv holds them (made on first access).
+    columns: OnceLock<Columns>,
     /// Wall time of the library call (measurement analysis, model build,
     /// solve and sampling, claims, summary) \[s\].
     library_wall_s: f64,
@@ -94,6 +96,7 @@ pub fn run(
         .map_err(pipeline::Failure::into_py)?;
     Ok(PyRunResult {
         out,
+        columns: OnceLock::new(),
         library_wall_s,
         library_cpu_s,
         wall_interval,
@@ -114,50 +117,19 @@ pub fn plot_options(
     }
 }
 
-/// Column `name` of timeseries.csv from the recorder, `None` if there is no
-/// such column.
-fn column(rec: &Recorder, mu: Option<&[f64]>, name: &str) -> Option<Vec<f64>> {
-    let per_layer = |prefix: &str, of: &Vec<Vec<f64>>, base: usize| {
-        let i: usize = name.strip_prefix(prefix)?.parse().ok()?;
-        let k = i.checked_sub(base)?;
-        of.get(k).cloned()
-    };
-    let fixed: Option<&Vec<f64>> = match name {
-        "t" => Some(&rec.t),
-        "v_b" => Some(&rec.v_b),
-        "V_T" => Some(&rec.tire_speed),
-        "V_dr" => Some(&rec.drum_speed),
-        "F_n" => Some(&rec.load),
-        "F_T" => Some(&rec.friction_force),
-        "mu_T" => Some(&rec.force_coefficient),
-        "h" => Some(&rec.height),
-        "rho" => Some(&rec.density),
-        "energy_residual" => Some(&rec.energy_residual),
-        "S_x" => Some(&rec.slip),
-        "F_z" => Some(&rec.wheel_load),
-        "q_b" => Some(&rec.q_b),
-        "deflection" => Some(&rec.deflection),
-        "mechanical_energy" => Some(&rec.mechanical_energy),
-        "P_T" => Some(&rec.contact_heat),
-        _ => None,
-    };
-    if let Some(v) = fixed {
-        return Some(v.clone());
-    }
-    if name == "mu_x_measured" {
-        return mu.map(<[f64]>::to_vec);
-    }
-    if let Some(k) = BUDGET_COLUMNS[..7].iter().position(|c| *c == name) {
-        return Some(rec.budget.iter().map(|b| b[k]).collect());
-    }
-    per_layer("v_", &rec.v, 1)
-        .or_else(|| per_layer("q_", &rec.q, 1))
-        .or_else(|| per_layer("Q_", &rec.heat_flow, 1))
-        .or_else(|| per_layer("E_", &rec.heat, 1))
-        .or_else(|| per_layer("P_", &rec.interface_heat, 0))
-}
-
 impl PyRunResult {
+    /// The columns of timeseries.csv, read back from the text the library
+    /// writes (its shortest round-trip decimals read back to the same
+    /// numbers), so every column is exactly the file's, whatever it holds.
+    fn read_columns(&self) -> PyResult<&Columns> {
+        if let Some(c) = self.columns.get() {
+            return Ok(c);
+        }
+        let c = Columns::parse(&pipeline::csv_text(&self.out), "timeseries.csv")
+            .map_err(pyo3::exceptions::PyValueError::new_err)?;
+        Ok(self.columns.get_or_init(|| c))
+    }
+
     fn names(&self) -> Vec<String> {
         let mut h = csv_header(self.out.rec.v.len());
         if self.out.mu_measured.is_some() {
@@ -187,29 +159,27 @@ impl PyRunResult {
 
     /// One column as a new float64 array of shape (samples,).
     fn column<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = column(&self.out.rec, self.out.mu_measured.as_deref(), name)
-            .filter(|_| self.names().iter().any(|n| n == name))
-            .ok_or_else(|| {
-                PyKeyError::new_err(format!(
-                    "no column `{name}` (columns: {})",
-                    self.names().join(", ")
-                ))
-            })?;
-        Ok(PyArray1::from_vec(py, v))
+        let v = self.read_columns()?.get(name).map_err(|_| {
+            PyKeyError::new_err(format!(
+                "no column `{name}` (columns: {})",
+                self.names().join(", ")
+            ))
+        })?;
+        Ok(PyArray1::from_slice(py, v))
     }
 
     /// Every column, one row each: a float64 array of shape (columns,
     /// samples), C-contiguous (its transpose is the table of timeseries.csv).
     fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let names = self.names();
-        let (rec, mu) = (&self.out.rec, self.out.mu_measured.as_deref());
-        let mut flat = Vec::with_capacity(names.len() * rec.len());
+        let t = self.read_columns()?;
+        let mut flat = Vec::with_capacity(names.len() * t.len());
         for n in &names {
-            flat.extend(column(rec, mu, n).unwrap_or_default());
+            flat.extend_from_slice(t.get(n).map_err(PyKeyError::new_err)?);
         }
         PyArray1::from_vec(py, flat)
             .into_any()
-            .call_method1("reshape", ((names.len(), rec.len()),))
+            .call_method1("reshape", ((names.len(), t.len()),))
     }
 
     /// Number of samples (rows of timeseries.csv).
