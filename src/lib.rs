@@ -4,14 +4,15 @@
 //!
 //! Layers, inside out: [`model`] (physics, no I/O) → [`solver`] (integrators)
 //! → [`run`] (driver, observers, budgets) → [`claims`] (the paper's checks);
-//! at the edge [`scenario`] (TOML files) and [`output`] (CSV, JSON, atomic
-//! writes); the `slushsim` binary is the CLI.
+//! at the edge [`scenario`] (TOML files), [`output`] (CSV, JSON, atomic
+//! writes) and [`csvfmt`] (numbers as CSV text, a leaf); the `slushsim` binary is the CLI.
 
 // Index loops mirror the formulas of the numerical kernels (stage sums over
 // i, j of a tableau); iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
 
 pub mod claims;
+pub mod csvfmt;
 pub mod figures;
 pub mod measure;
 pub mod model;

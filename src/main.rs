@@ -177,6 +177,21 @@ struct ImportArgs {
     /// Zero-phase Butterworth low-pass of the channels, cut-off \[Hz\].
     #[arg(long, allow_hyphen_values = true)]
     cutoff: Option<f64>,
+    /// Field delimiter: `,` `;` or `tab` [default: detected from the header row].
+    #[arg(long, value_parser = parse_delimiter)]
+    delimiter: Option<char>,
+    /// Numbers are written with a decimal comma (0,5) [default: detected when the delimiter is not `,`].
+    #[arg(long)]
+    decimal_comma: bool,
+}
+
+fn parse_delimiter(s: &str) -> Result<char, String> {
+    match s {
+        "," | "comma" => Ok(','),
+        ";" | "semicolon" => Ok(';'),
+        "tab" | "\\t" | "\t" => Ok('\t'),
+        _ => Err(format!("`{s}`: the delimiter must be `,`, `;` or `tab`")),
+    }
 }
 
 fn pairs(v: &[String], what: &str) -> Result<std::collections::BTreeMap<String, String>> {
@@ -198,6 +213,8 @@ impl ImportArgs {
             units: pairs(&self.units, "unit")?,
             dynamic_radius: self.dynamic_radius.unwrap_or(d.dynamic_radius),
             drum_radius: self.drum_radius.unwrap_or(d.drum_radius),
+            delimiter: self.delimiter,
+            decimal_comma: self.decimal_comma.then_some(true),
         })
     }
     fn is_set(&self) -> bool {
@@ -205,6 +222,8 @@ impl ImportArgs {
             || !self.units.is_empty()
             || self.dynamic_radius.is_some()
             || self.cutoff.is_some()
+            || self.delimiter.is_some()
+            || self.decimal_comma
     }
 }
 
@@ -212,7 +231,11 @@ fn read_measurement(path: &Path, o: &ImportOptions) -> Result<Measurement> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read measurement file {name}"))?;
-    Ok(parse(&text, &name, o)?)
+    let m = parse(&text, &name, o)?;
+    for w in &m.warnings {
+        eprintln!("slushsim: warning: {name}: {w}");
+    }
+    Ok(m)
 }
 
 #[derive(clap::Args)]
@@ -340,6 +363,8 @@ fn cmd_run(a: RunArgs) -> Result<()> {
             units: Default::default(),
             dynamic_radius: None,
             cutoff_hz: None,
+            delimiter: None,
+            decimal_comma: None,
         });
     }
     if a.import.is_set() {
@@ -357,6 +382,8 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         if a.import.cutoff.is_some() {
             ms.cutoff_hz = a.import.cutoff;
         }
+        ms.delimiter = o.delimiter.or(ms.delimiter);
+        ms.decimal_comma = o.decimal_comma.or(ms.decimal_comma);
     }
     // a measurement replaces the drive signals; the scenario as given is recorded
     let mut measured = None;
@@ -555,6 +582,9 @@ fn cmd_measure(c: MeasureCommand) -> Result<()> {
                     "  warning: gap in the sampling before line {}: {} s -> {} s (not filled in)",
                     g.line, g.from, g.to
                 );
+            }
+            for w in &s.warnings {
+                println!("  warning: {w}");
             }
             println!("  wrote {}/derived.csv and measurement.json", out.display());
             Ok(())

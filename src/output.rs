@@ -36,18 +36,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
-/// Appends one CSV row of numbers, each in the shortest form that reads back
-/// to the same f64 (ryu: several times faster than `core::fmt` on the 770 000
-/// numbers of a reference run).
-pub fn push_csv_row(s: &mut String, row: &[f64], fmt: &mut ryu::Buffer) {
-    for (j, v) in row.iter().enumerate() {
-        if j > 0 {
-            s.push(',');
-        }
-        s.push_str(fmt.format(*v));
-    }
-    s.push('\n');
-}
+pub use crate::csvfmt::push_csv_row;
 
 /// Column names of `timeseries.csv` for N layers, with units (README.md).
 pub fn csv_header(n: usize) -> Vec<String> {

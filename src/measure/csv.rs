@@ -10,11 +10,11 @@
 //! Units: time `s`, `ms`; force `N`, `kN`; angular velocity `rad/s`, `rpm`,
 //! `deg/s`; speed `m/s`, `km/h`; length `m`, `mm`.
 
-use std::collections::BTreeMap;
-
-use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+pub use super::ImportOptions;
+use super::dialect::Dialect;
+use super::plausible::{self, unit_factor};
 use super::{Analysis, Measurement, find_gaps};
 
 /// The channels a file can provide.
@@ -22,52 +22,50 @@ pub const CHANNELS: [&str; 8] = [
     "t", "F_z", "F_x", "omega_T", "V_T", "omega_dr", "V_dr", "R_dyn",
 ];
 
-/// How to read a file.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(default, deny_unknown_fields)]
-pub struct ImportOptions {
-    /// Channel → column name, where it differs from the channel name.
-    pub columns: BTreeMap<String, String>,
-    /// Channel → unit, where it is not SI.
-    pub units: BTreeMap<String, String>,
-    /// R_dyn \[m\] when the file has no R_dyn column (default: 0.30).
-    pub dynamic_radius: f64,
-    /// R_drum \[m\] for ω_dr → V_dr (default: 1.9).
-    pub drum_radius: f64,
-}
-
-impl Default for ImportOptions {
-    fn default() -> Self {
-        ImportOptions {
-            columns: BTreeMap::new(),
-            units: BTreeMap::new(),
-            dynamic_radius: 0.30,
-            drum_radius: 1.9,
-        }
-    }
-}
-
 /// Why a file could not be read; every variant names the file.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ImportError {
     #[error("{file}: the file has no data rows (it is empty, or holds only a header or comments)")]
     Empty { file: String },
     #[error(
-        "{file}: missing column `{column}` for channel {channel} (columns present: {present}); map a column with --column CHANNEL=NAME"
+        "{file}: missing column `{column}` for channel {channel} (columns present: {present}); map a column with --column CHANNEL=NAME{hint}"
     )]
     MissingColumn {
         file: String,
         column: String,
         channel: String,
         present: String,
+        /// Why the header may have been misread (a wrong delimiter), or empty.
+        hint: String,
     },
-    #[error("{file}, line {line}, column `{column}`: `{value}` is not a number")]
+    #[error(
+        "{file}, line {line}: column `{column}` appears twice in the header (columns {first} and {second}); every column name must be unique"
+    )]
+    DuplicateColumn {
+        file: String,
+        line: u64,
+        column: String,
+        /// 1-based positions of the two columns.
+        first: usize,
+        second: usize,
+    },
+    #[error("{file}, line {line}, column `{column}`: `{value}` is not a number{hint}")]
     NotANumber {
         file: String,
         line: u64,
         column: String,
         value: String,
+        /// A decimal comma or point where the other was expected, or empty.
+        hint: String,
     },
+    #[error(
+        "delimiter {delimiter:?} is not allowed; allowed: `,`, `;` or a tab (--delimiter tab, delimiter = \"\\t\")"
+    )]
+    BadDelimiter { delimiter: char },
+    #[error(
+        "{file}: a decimal comma needs a delimiter other than `,` (give --delimiter ';' or --delimiter tab)"
+    )]
+    DecimalCommaWithCommaDelimiter { file: String },
     #[error(
         "{file}, line {line}, column `{column}`: {value} is not finite (NaN or infinite values are not allowed)"
     )]
@@ -111,49 +109,21 @@ pub enum ImportError {
     BadRadius { what: &'static str, value: f64 },
 }
 
-fn unit_factor(channel: &str, unit: Option<&str>) -> Result<f64, ImportError> {
-    let bad = |allowed| ImportError::BadUnit {
-        channel: channel.into(),
-        unit: unit.unwrap_or("").into(),
-        allowed,
-    };
-    let u = match unit {
-        None => return Ok(1.0),
-        Some(u) => u,
-    };
-    match channel {
-        "t" => match u {
-            "s" => Ok(1.0),
-            "ms" => Ok(1e-3),
-            _ => Err(bad("s, ms")),
-        },
-        "F_z" | "F_x" => match u {
-            "N" => Ok(1.0),
-            "kN" => Ok(1e3),
-            _ => Err(bad("N, kN")),
-        },
-        "omega_T" | "omega_dr" => match u {
-            "rad/s" => Ok(1.0),
-            "rpm" => Ok(2.0 * std::f64::consts::PI / 60.0),
-            "deg/s" => Ok(std::f64::consts::PI / 180.0),
-            _ => Err(bad("rad/s, rpm, deg/s")),
-        },
-        "V_T" | "V_dr" => match u {
-            "m/s" => Ok(1.0),
-            "km/h" => Ok(1.0 / 3.6),
-            _ => Err(bad("m/s, km/h")),
-        },
-        "R_dyn" => match u {
-            "m" => Ok(1.0),
-            "mm" => Ok(1e-3),
-            _ => Err(bad("m, mm")),
-        },
-        other => Err(ImportError::UnknownChannel(other.into())),
-    }
+/// Where each channel is in the file, and its factor to SI.
+struct Columns {
+    header: Vec<String>,
+    t: (usize, f64),
+    wheel_load: (usize, f64),
+    longitudinal_force: (usize, f64),
+    /// Tire channel; `true` when it is ω_T (times R_dyn), `false` for V_T.
+    tire: (usize, f64, bool),
+    /// Drum channel; `true` when it is ω_dr (times R_drum), `false` for V_dr.
+    drum: (usize, f64, bool),
+    dynamic_radius: Option<(usize, f64)>,
 }
 
-/// Parses CSV `text` from `file` (named in errors) into a [`Measurement`].
-pub fn parse(text: &str, file: &str, o: &ImportOptions) -> Result<Measurement, ImportError> {
+/// The options make sense on their own (before the file is read).
+fn check_options(o: &ImportOptions) -> Result<(), ImportError> {
     for k in o.columns.keys().chain(o.units.keys()) {
         if !CHANNELS.contains(&k.as_str()) {
             return Err(ImportError::UnknownChannel(k.clone()));
@@ -167,6 +137,210 @@ pub fn parse(text: &str, file: &str, o: &ImportOptions) -> Result<Measurement, I
             return Err(ImportError::BadRadius { what, value: r });
         }
     }
+    Ok(())
+}
+
+/// The header row; a column name that appears twice is an error, since a
+/// channel could then be read from either.
+fn read_header(
+    rdr: &mut ::csv::Reader<&[u8]>,
+    text: &str,
+    file: &str,
+) -> Result<Vec<String>, ImportError> {
+    let rec = rdr.headers().map_err(|e| csv_error(file, e))?;
+    let header: Vec<String> = rec.iter().map(String::from).collect();
+    // the reader's position of the header does not count comment lines
+    let line = text
+        .lines()
+        .position(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map_or(1, |k| k as u64 + 1);
+    for (j, h) in header.iter().enumerate() {
+        if let Some(k) = header[..j].iter().position(|g| g == h && !g.is_empty()) {
+            return Err(ImportError::DuplicateColumn {
+                file: file.into(),
+                line,
+                column: h.clone(),
+                first: k + 1,
+                second: j + 1,
+            });
+        }
+    }
+    Ok(header)
+}
+
+fn csv_error(file: &str, e: ::csv::Error) -> ImportError {
+    ImportError::Csv {
+        file: file.into(),
+        line: e.position().map(|p| p.line()).unwrap_or(0),
+        message: e.to_string(),
+    }
+}
+
+impl Columns {
+    /// Finds every channel in `header`.
+    fn locate(
+        header: Vec<String>,
+        o: &ImportOptions,
+        file: &str,
+        dialect: &Dialect,
+    ) -> Result<Columns, ImportError> {
+        let name = |ch: &str| o.columns.get(ch).cloned().unwrap_or_else(|| ch.to_string());
+        let find = |ch: &str| header.iter().position(|h| *h == name(ch));
+        let unit = |ch: &str| unit_factor(ch, o.units.get(ch).map(String::as_str));
+        let missing = |ch: &str, label: &str| ImportError::MissingColumn {
+            file: file.into(),
+            column: name(ch),
+            channel: label.into(),
+            present: header.join(", "),
+            hint: dialect.header_hint(&header),
+        };
+        let required = |ch: &str| -> Result<(usize, f64), ImportError> {
+            Ok((find(ch).ok_or_else(|| missing(ch, ch))?, unit(ch)?))
+        };
+        // explicitly mapped channels win; otherwise the angular velocity
+        let pick = |omega: &str, speed: &str| -> Result<(usize, f64, bool), ImportError> {
+            let prefer_speed = o.columns.contains_key(speed) && !o.columns.contains_key(omega);
+            match (find(omega), find(speed)) {
+                (Some(i), _) if !prefer_speed => Ok((i, unit(omega)?, true)),
+                (_, Some(i)) => Ok((i, unit(speed)?, false)),
+                (Some(i), None) => Ok((i, unit(omega)?, true)),
+                (None, None) => Err(missing(omega, &format!("{omega} (or {speed})"))),
+            }
+        };
+        Ok(Columns {
+            t: required("t")?,
+            wheel_load: required("F_z")?,
+            longitudinal_force: required("F_x")?,
+            tire: pick("omega_T", "V_T")?,
+            drum: pick("omega_dr", "V_dr")?,
+            dynamic_radius: match find("R_dyn") {
+                Some(i) => Some((i, unit("R_dyn")?)),
+                None => None,
+            },
+            header,
+        })
+    }
+}
+
+/// One data row being read: its fields, the file line, how to read numbers.
+struct Row<'a> {
+    rec: &'a ::csv::StringRecord,
+    line: u64,
+    file: &'a str,
+    header: &'a [String],
+    dialect: &'a Dialect,
+}
+
+impl Row<'_> {
+    /// Field `i` as a finite number in SI units.
+    fn number(&self, (i, factor): (usize, f64)) -> Result<f64, ImportError> {
+        let raw = self.rec.get(i).unwrap_or("");
+        let column = || self.header[i].clone();
+        let v = self
+            .dialect
+            .number(raw)
+            .ok_or_else(|| ImportError::NotANumber {
+                file: self.file.into(),
+                line: self.line,
+                column: column(),
+                value: raw.into(),
+                hint: self.dialect.hint_for(raw),
+            })?;
+        if !v.is_finite() {
+            return Err(ImportError::NotFinite {
+                file: self.file.into(),
+                line: self.line,
+                column: column(),
+                value: v,
+            });
+        }
+        // a finite value in a large unit may still overflow to infinity
+        let v = v * factor;
+        if !v.is_finite() {
+            return Err(ImportError::NotFinite {
+                file: self.file.into(),
+                line: self.line,
+                column: column(),
+                value: v,
+            });
+        }
+        Ok(v)
+    }
+
+    /// Field `i` as a number > 0.
+    fn positive(&self, col: (usize, f64), what: &'static str) -> Result<f64, ImportError> {
+        let v = self.number(col)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(ImportError::NotPositive {
+                file: self.file.into(),
+                line: self.line,
+                column: self.header[col.0].clone(),
+                what,
+                value: v,
+            })
+        }
+    }
+}
+
+impl Measurement {
+    fn empty(source: &str, synthetic: bool) -> Self {
+        Measurement {
+            source: source.into(),
+            synthetic,
+            t: Vec::new(),
+            wheel_load: Vec::new(),
+            longitudinal_force: Vec::new(),
+            tire_speed: Vec::new(),
+            drum_speed: Vec::new(),
+            dynamic_radius: Vec::new(),
+            gaps: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Reads one row into the channels.
+    fn push_row(&mut self, row: &Row, c: &Columns, o: &ImportOptions) -> Result<(), ImportError> {
+        let t = row.number(c.t)?;
+        if let Some(&prev) = self.t.last()
+            && t <= prev
+        {
+            return Err(ImportError::TimeNotIncreasing {
+                file: row.file.into(),
+                line: row.line,
+                t,
+                prev,
+                dup: if t == prev {
+                    " (duplicate time stamp)"
+                } else {
+                    ""
+                },
+            });
+        }
+        let fz = row.positive(c.wheel_load, "the wheel load")?;
+        let fx = row.number(c.longitudinal_force)?;
+        let r = match c.dynamic_radius {
+            Some(col) => row.positive(col, "the dynamic radius")?,
+            None => o.dynamic_radius,
+        };
+        let tire = row.number((c.tire.0, c.tire.1))?;
+        let drum = row.positive((c.drum.0, c.drum.1), "the drum speed")?;
+        self.t.push(t);
+        self.wheel_load.push(fz);
+        self.longitudinal_force.push(fx);
+        self.tire_speed.push(if c.tire.2 { tire * r } else { tire });
+        self.drum_speed
+            .push(if c.drum.2 { drum * o.drum_radius } else { drum });
+        self.dynamic_radius.push(r);
+        Ok(())
+    }
+}
+
+/// Parses CSV `text` from `file` (named in errors) into a [`Measurement`],
+/// with the warnings of [`plausible::check`] in [`Measurement::warnings`].
+pub fn parse(text: &str, file: &str, o: &ImportOptions) -> Result<Measurement, ImportError> {
+    check_options(o)?;
     if text
         .lines()
         .all(|l| l.trim().is_empty() || l.starts_with('#'))
@@ -177,157 +351,40 @@ pub fn parse(text: &str, file: &str, o: &ImportOptions) -> Result<Measurement, I
         .lines()
         .take_while(|l| l.starts_with('#') || l.trim().is_empty())
         .any(|l| l.contains("SYNTHETIC"));
+    let dialect = Dialect::of(text, file, o.delimiter, o.decimal_comma)?;
     let mut rdr = ::csv::ReaderBuilder::new()
         .comment(Some(b'#'))
+        .delimiter(dialect.delimiter as u8)
         .trim(::csv::Trim::All)
         .from_reader(text.as_bytes());
-    let csv_err = |e: ::csv::Error| ImportError::Csv {
-        file: file.into(),
-        line: e.position().map(|p| p.line()).unwrap_or(0),
-        message: e.to_string(),
-    };
-    let header: Vec<String> = rdr
-        .headers()
-        .map_err(csv_err)?
-        .iter()
-        .map(String::from)
-        .collect();
-    let name = |ch: &str| o.columns.get(ch).cloned().unwrap_or_else(|| ch.to_string());
-    let find = |ch: &str| header.iter().position(|h| *h == name(ch));
-    let missing = |ch: &str, label: &str| ImportError::MissingColumn {
-        file: file.into(),
-        column: name(ch),
-        channel: label.into(),
-        present: header.join(", "),
-    };
-    let it = find("t").ok_or_else(|| missing("t", "t"))?;
-    let ifz = find("F_z").ok_or_else(|| missing("F_z", "F_z"))?;
-    let ifx = find("F_x").ok_or_else(|| missing("F_x", "F_x"))?;
-    // explicitly mapped channels win; otherwise the angular velocity
-    let pick = |omega: &str, speed: &str| -> Result<(usize, &'static str), ImportError> {
-        let prefer_speed = o.columns.contains_key(speed) && !o.columns.contains_key(omega);
-        match (find(omega), find(speed)) {
-            (Some(i), _) if !prefer_speed => Ok((i, "omega")),
-            (_, Some(i)) => Ok((i, "speed")),
-            (Some(i), None) => Ok((i, "omega")),
-            (None, None) => Err(missing(omega, &format!("{omega} (or {speed})"))),
-        }
-    };
-    let (itire, tire_kind) = pick("omega_T", "V_T")?;
-    let (idrum, drum_kind) = pick("omega_dr", "V_dr")?;
-    let ir = find("R_dyn");
-    let tire_ch = if tire_kind == "omega" {
-        "omega_T"
-    } else {
-        "V_T"
-    };
-    let drum_ch = if drum_kind == "omega" {
-        "omega_dr"
-    } else {
-        "V_dr"
-    };
-    let f_t = unit_factor("t", o.units.get("t").map(String::as_str))?;
-    let f_fz = unit_factor("F_z", o.units.get("F_z").map(String::as_str))?;
-    let f_fx = unit_factor("F_x", o.units.get("F_x").map(String::as_str))?;
-    let f_tire = unit_factor(tire_ch, o.units.get(tire_ch).map(String::as_str))?;
-    let f_drum = unit_factor(drum_ch, o.units.get(drum_ch).map(String::as_str))?;
-    let f_r = unit_factor("R_dyn", o.units.get("R_dyn").map(String::as_str))?;
-
-    let mut m = Measurement {
-        source: file.into(),
-        synthetic,
-        t: Vec::new(),
-        wheel_load: Vec::new(),
-        longitudinal_force: Vec::new(),
-        tire_speed: Vec::new(),
-        drum_speed: Vec::new(),
-        dynamic_radius: Vec::new(),
-        gaps: Vec::new(),
-    };
+    let header = read_header(&mut rdr, text, file)?;
+    let cols = Columns::locate(header, o, file, &dialect)?;
+    let mut m = Measurement::empty(file, synthetic);
     let mut lines = Vec::new();
     for rec in rdr.records() {
-        let rec = rec.map_err(csv_err)?;
-        let line = rec.position().map(|p| p.line()).unwrap_or(0);
-        let get = |i: usize, factor: f64| -> Result<f64, ImportError> {
-            let raw = rec.get(i).unwrap_or("");
-            let v: f64 = raw.parse().map_err(|_| ImportError::NotANumber {
-                file: file.into(),
-                line,
-                column: header[i].clone(),
-                value: raw.into(),
-            })?;
-            if !v.is_finite() {
-                return Err(ImportError::NotFinite {
-                    file: file.into(),
-                    line,
-                    column: header[i].clone(),
-                    value: v,
-                });
-            }
-            Ok(v * factor)
+        let rec = rec.map_err(|e| csv_error(file, e))?;
+        let row = Row {
+            line: rec.position().map(|p| p.line()).unwrap_or(0),
+            rec: &rec,
+            file,
+            header: &cols.header,
+            dialect: &dialect,
         };
-        let positive = |i: usize, v: f64, what: &'static str| -> Result<f64, ImportError> {
-            if v > 0.0 {
-                Ok(v)
-            } else {
-                Err(ImportError::NotPositive {
-                    file: file.into(),
-                    line,
-                    column: header[i].clone(),
-                    what,
-                    value: v,
-                })
-            }
-        };
-        let t = get(it, f_t)?;
-        if let Some(&prev) = m.t.last()
-            && t <= prev
-        {
-            let dup = if t == prev {
-                " (duplicate time stamp)"
-            } else {
-                ""
-            };
-            return Err(ImportError::TimeNotIncreasing {
-                file: file.into(),
-                line,
-                t,
-                prev,
-                dup,
-            });
-        }
-        let fz = positive(ifz, get(ifz, f_fz)?, "the wheel load")?;
-        let fx = get(ifx, f_fx)?;
-        let r = match ir {
-            Some(i) => positive(i, get(i, f_r)?, "the dynamic radius")?,
-            None => o.dynamic_radius,
-        };
-        let tire = get(itire, f_tire)?;
-        let drum = positive(idrum, get(idrum, f_drum)?, "the drum speed")?;
-        m.t.push(t);
-        m.wheel_load.push(fz);
-        m.longitudinal_force.push(fx);
-        m.tire_speed
-            .push(if tire_kind == "omega" { tire * r } else { tire });
-        m.drum_speed.push(if drum_kind == "omega" {
-            drum * o.drum_radius
-        } else {
-            drum
-        });
-        m.dynamic_radius.push(r);
-        lines.push(line);
-    }
-    if m.t.is_empty() {
-        return Err(ImportError::Empty { file: file.into() });
+        m.push_row(&row, &cols, o)?;
+        lines.push(row.line);
     }
     if m.t.len() < 2 {
-        return Err(ImportError::Csv {
-            file: file.into(),
-            line: lines[0],
-            message: "a time series needs at least 2 samples".into(),
+        return Err(match lines.first() {
+            None => ImportError::Empty { file: file.into() },
+            Some(&line) => ImportError::Csv {
+                file: file.into(),
+                line,
+                message: "a time series needs at least 2 samples".into(),
+            },
         });
     }
     m.gaps = find_gaps(&m.t, &lines);
+    m.warnings = plausible::check(&m, |ch| o.units.get(ch).map(String::as_str));
     Ok(m)
 }
 
@@ -378,7 +435,7 @@ pub fn derived_csv(m: &Measurement, a: &Analysis) -> String {
                 f.sub_block_load[k],
             ]);
         }
-        crate::output::push_csv_row(&mut s, &row, &mut buf);
+        crate::csvfmt::push_csv_row(&mut s, &row, &mut buf);
     }
     s
 }
@@ -507,5 +564,174 @@ mod tests {
         assert_eq!(m.gaps.len(), 1);
         assert_eq!(m.gaps[0].line, 6);
         assert_eq!((m.gaps[0].from, m.gaps[0].to), (0.003, 0.010));
+    }
+
+    #[test]
+    fn a_duplicated_header_is_an_error_naming_both_columns() {
+        let e = err(
+            "# c\nt,F_z,F_x,F_z,omega_T,omega_dr\n0,4000,0,1,44,7\n0.001,4000,0,1,44,7\n",
+            &ImportOptions::default(),
+        );
+        assert!(
+            e.contains("m.csv, line 2")
+                && e.contains("`F_z` appears twice")
+                && e.contains("columns 2 and 4"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn semicolon_and_tab_files_and_decimal_commas_are_detected() {
+        let o = ImportOptions::default();
+        let semi =
+            "t;F_z;F_x;omega_T;omega_dr\n0,000;4000,5;10,25;44,4;7,0\n0,001;4001;-2,5;44,5;7\n";
+        let m = parse(semi, "m.csv", &o).unwrap();
+        assert_eq!(m.t, vec![0.0, 0.001]);
+        assert_eq!(m.wheel_load, vec![4000.5, 4001.0]);
+        assert_eq!(m.longitudinal_force, vec![10.25, -2.5]);
+        let tab = GOOD.replace(',', "\t");
+        let m = parse(&tab, "m.csv", &o).unwrap();
+        assert_eq!(m.t, vec![0.0, 0.001, 0.002]);
+        // a semicolon file with decimal points
+        let m = parse(&GOOD.replace(',', ";"), "m.csv", &o).unwrap();
+        assert_eq!(m.longitudinal_force, vec![0.0, 10.0, 20.0]);
+    }
+
+    #[test]
+    fn delimiter_and_decimal_comma_can_be_given() {
+        let o = ImportOptions {
+            delimiter: Some(';'),
+            decimal_comma: Some(true),
+            ..ImportOptions::default()
+        };
+        let m = parse(
+            "t;F_z;F_x;omega_T;omega_dr\n0;4000;1,5;44;7\n0,5;4000;2;44;7\n",
+            "m.csv",
+            &o,
+        )
+        .unwrap();
+        assert_eq!(m.t, vec![0.0, 0.5]);
+        assert_eq!(m.longitudinal_force, vec![1.5, 2.0]);
+    }
+
+    #[test]
+    fn a_wrong_delimiter_or_decimal_separator_is_named_with_the_option() {
+        // forced to `,` on a semicolon file: one column, and the hint
+        let o = ImportOptions {
+            delimiter: Some(','),
+            ..ImportOptions::default()
+        };
+        let e = err(&GOOD.replace(',', ";"), &o);
+        assert!(
+            e.contains("missing column `t`")
+                && e.contains("split at `,`")
+                && e.contains("--delimiter ';'"),
+            "{e}"
+        );
+        // a decimal comma in a comma file cannot be told from a delimiter:
+        // the row has too many fields; in a file forced to no decimal comma
+        // the value is named with the option
+        let o = ImportOptions {
+            decimal_comma: Some(false),
+            ..ImportOptions::default()
+        };
+        let e = err(
+            "t;F_z;F_x;omega_T;omega_dr\n0;4000;1,5;44;7\n1;4000;2;44;7\n",
+            &o,
+        );
+        assert!(
+            e.contains("`1,5` is not a number") && e.contains("--decimal-comma"),
+            "{e}"
+        );
+        // decimal commas detected, then a decimal point
+        let e = err(
+            "t;F_z;F_x;omega_T;omega_dr\n0;4000;1,5;44;7\n1;4000;2.5;44;7\n",
+            &ImportOptions::default(),
+        );
+        assert!(
+            e.contains("line 3") && e.contains("`2.5`") && e.contains("decimal commas, detected"),
+            "{e}"
+        );
+        let o = ImportOptions {
+            decimal_comma: Some(true),
+            ..ImportOptions::default()
+        };
+        assert!(err(GOOD, &o).contains("needs a delimiter other than `,`"));
+    }
+
+    /// A file of `n` samples `dt` apart with the given wheel load and
+    /// longitudinal force.
+    fn series(n: usize, dt: f64, fz: f64, fx: f64) -> String {
+        let mut s = String::from("t,F_z,F_x,omega_T,omega_dr\n");
+        for k in 0..n {
+            s.push_str(&format!("{},{fz},{fx},44.4,7.0\n", k as f64 * dt));
+        }
+        s
+    }
+
+    #[test]
+    fn a_plausible_file_has_no_warnings() {
+        let m = parse(
+            &series(50, 1e-3, 4000.0, 800.0),
+            "m.csv",
+            &ImportOptions::default(),
+        )
+        .unwrap();
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    }
+
+    #[test]
+    fn implausible_units_are_warned_about_with_the_option_that_fixes_them() {
+        let o = ImportOptions::default();
+        let text = |m: &Measurement| {
+            m.warnings
+                .iter()
+                .map(|w| w.to_string())
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        // time stamps in ms read as s: "1.0 Hz over 1998 s"
+        let m = parse(&series(1999, 1.0, 4000.0, 800.0), "m.csv", &o).unwrap();
+        let w = text(&m);
+        assert!(
+            w.contains("1.000e0 Hz over 1.9980e3 s") && w.contains("--unit t=ms"),
+            "{w}"
+        );
+        // kN read as N
+        let m = parse(&series(50, 1e-3, 4.0, 0.8), "m.csv", &o).unwrap();
+        let w = text(&m);
+        assert!(
+            w.contains("F_z = 4.0000e0 N") && w.contains("--unit F_z=kN"),
+            "{w}"
+        );
+        // F_x in N, F_z in kN (the unit given for F_z only)
+        let mut o2 = ImportOptions::default();
+        o2.units.insert("F_z".into(), "kN".into());
+        let m = parse(&series(50, 1e-3, 4.0, 800.0), "m.csv", &o2).unwrap();
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        let m = parse(&series(50, 1e-3, 4000.0, 800.0), "m.csv", &o2).unwrap();
+        let w = text(&m);
+        assert!(w.contains("drop --unit F_z=kN"), "{w}");
+        // drum speed in rpm read as rad/s: 7 rad/s → 13 m/s, 67 rpm read as rad/s → 127 m/s
+        let m = parse(
+            "t,F_z,F_x,omega_T,omega_dr\n0,4000,0,420,67\n0.001,4000,0,420,67\n",
+            "m.csv",
+            &o,
+        )
+        .unwrap();
+        let w = text(&m);
+        assert!(
+            w.contains("drum speed") && w.contains("--unit omega_dr=rpm"),
+            "{w}"
+        );
+        // R_dyn in mm read as m
+        let m = parse(
+            "t,F_z,F_x,omega_T,omega_dr,R_dyn\n0,4000,0,44,7,300\n0.001,4000,0,44,7,300\n",
+            "m.csv",
+            &o,
+        )
+        .unwrap();
+        let w = text(&m);
+        assert!(w.contains("--unit R_dyn=mm"), "{w}");
     }
 }

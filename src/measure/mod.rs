@@ -13,13 +13,51 @@
 //! Parsing of CSV text lives in [`csv`]; this module only computes.
 
 pub mod csv;
+pub mod dialect;
 pub mod filter;
 pub mod fit;
+pub mod plausible;
 pub mod synth;
+
+use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
 use crate::model::{DriveParams, Signal, SignalSpec};
+
+/// How to read a measurement file ([`csv::parse`]); a scenario's
+/// `[measurement]` section and the command line both fill it in.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct ImportOptions {
+    /// Channel → column name, where it differs from the channel name.
+    pub columns: BTreeMap<String, String>,
+    /// Channel → unit, where it is not SI.
+    pub units: BTreeMap<String, String>,
+    /// R_dyn \[m\] when the file has no R_dyn column (default: 0.30).
+    pub dynamic_radius: f64,
+    /// R_drum \[m\] for ω_dr → V_dr (default: 1.9).
+    pub drum_radius: f64,
+    /// Field delimiter: `,`, `;` or a tab (default: `None`, detected from
+    /// the header row).
+    pub delimiter: Option<char>,
+    /// Whether numbers are written with a decimal comma, `0,5` (default:
+    /// `None`, detected: only possible when the delimiter is not `,`).
+    pub decimal_comma: Option<bool>,
+}
+
+impl Default for ImportOptions {
+    fn default() -> Self {
+        ImportOptions {
+            columns: BTreeMap::new(),
+            units: BTreeMap::new(),
+            dynamic_radius: 0.30,
+            drum_radius: 1.9,
+            delimiter: None,
+            decimal_comma: None,
+        }
+    }
+}
 
 /// Measured channels in SI units, time strictly increasing.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,6 +80,8 @@ pub struct Measurement {
     pub dynamic_radius: Vec<f64>,
     /// Where the sampling has gaps (reported, never filled in).
     pub gaps: Vec<Gap>,
+    /// Channels whose numbers look like a wrong unit ([`plausible::check`]).
+    pub warnings: Vec<plausible::ImportWarning>,
 }
 
 /// A step in time larger than 1.5 × the median step.
@@ -154,6 +194,9 @@ pub struct AnalysisSummary {
     pub drum_speed_mean_m_s: f64,
     pub drum_speed_mean_km_h: f64,
     pub gaps: Vec<Gap>,
+    /// Channels whose numbers look like a wrong unit (the import's warnings).
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 /// A complete analysis.
@@ -236,6 +279,7 @@ impl Measurement {
             drum_speed_mean_m_s: vd,
             drum_speed_mean_km_h: vd * 3.6,
             gaps: self.gaps.clone(),
+            warnings: self.warnings.iter().map(|w| w.to_string()).collect(),
         };
         Ok(Analysis {
             raw,

@@ -101,6 +101,7 @@ pub fn generate(o: &SynthOptions) -> Synthetic {
         drum_speed: Vec::with_capacity(n),
         dynamic_radius: Vec::with_capacity(n),
         gaps: Vec::new(),
+        warnings: Vec::new(),
     };
     let (mut wt, mut wd) = (Vec::with_capacity(n), Vec::with_capacity(n));
     // R_dyn shrinks with load through a 250 kN/m vertical stiffness
@@ -172,7 +173,7 @@ impl Synthetic {
                 self.omega_drum[k],
                 m.dynamic_radius[k],
             ];
-            crate::output::push_csv_row(&mut s, &row, &mut b);
+            crate::csvfmt::push_csv_row(&mut s, &row, &mut b);
         }
         s
     }

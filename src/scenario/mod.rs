@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::measure::ImportOptions;
 use crate::model::{
     ColumnParams, DriveParams, FrictionParams, InitialParams, LayerDampingParams, Model,
     ModelParams, ParamError, SubBlockParams, ViscosityParams,
@@ -58,16 +59,26 @@ pub struct MeasurementSource {
     /// Zero-phase low-pass cut-off \[Hz\] applied to the channels before they drive the model.
     #[serde(default)]
     pub cutoff_hz: Option<f64>,
+    /// Field delimiter `","`, `";"` or `"\t"` (default: detected from the header).
+    #[serde(default)]
+    pub delimiter: Option<char>,
+    /// Numbers written with a decimal comma, `0,5` (default: detected).
+    #[serde(default)]
+    pub decimal_comma: Option<bool>,
 }
 
 impl MeasurementSource {
     /// Import options for this source with the scenario's drum radius.
-    pub fn import_options(&self, drum_radius: f64) -> crate::measure::csv::ImportOptions {
-        crate::measure::csv::ImportOptions {
+    pub fn import_options(&self, drum_radius: f64) -> ImportOptions {
+        ImportOptions {
             columns: self.columns.clone(),
             units: self.units.clone(),
-            dynamic_radius: self.dynamic_radius.unwrap_or(0.30),
+            dynamic_radius: self
+                .dynamic_radius
+                .unwrap_or(ImportOptions::default().dynamic_radius),
             drum_radius,
+            delimiter: self.delimiter,
+            decimal_comma: self.decimal_comma,
         }
     }
 }

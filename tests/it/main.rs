@@ -4,6 +4,7 @@
 mod cli;
 mod figures;
 mod measure;
+mod measure_import;
 mod physics;
 
 use std::path::PathBuf;

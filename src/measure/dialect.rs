@@ -1,0 +1,179 @@
+//! How a measurement file is written: its field delimiter (`,`, `;` or a
+//! tab) and its decimal separator (`0.5` or, on many European test rigs,
+//! `0,5`). Either is given ([`super::ImportOptions`]) or detected: the
+//! delimiter from the header row, the decimal comma from the first data rows.
+
+use super::csv::ImportError;
+
+/// The delimiters a file may use.
+pub const DELIMITERS: [char; 3] = [',', ';', '\t'];
+
+/// How many data rows the decimal-comma detection looks at.
+const SNIFF_ROWS: usize = 20;
+
+/// A file's delimiter and decimal separator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dialect {
+    pub delimiter: char,
+    pub decimal_comma: bool,
+    /// Whether each was detected rather than given (for the error hints).
+    pub delimiter_detected: bool,
+    pub decimal_comma_detected: bool,
+}
+
+/// A delimiter as the user writes it on the command line.
+pub fn delimiter_name(c: char) -> &'static str {
+    match c {
+        ',' => "`,`",
+        ';' => "`;`",
+        '\t' => "tab",
+        _ => "?",
+    }
+}
+
+/// The lines that are neither blank nor `#` comments: the header, then data.
+fn content_lines(text: &str) -> impl Iterator<Item = &str> {
+    text.lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+}
+
+/// The delimiter occurring most often in the header row; `,` if none does
+/// (a one-column file then fails on its missing columns).
+fn detect_delimiter(header: &str) -> char {
+    let mut best = (',', 0);
+    for d in DELIMITERS {
+        let n = header.matches(d).count();
+        if n > best.1 {
+            best = (d, n);
+        }
+    }
+    best.0
+}
+
+/// A decimal comma when some field of the first data rows holds a comma
+/// (possible only when the delimiter is not a comma).
+fn detect_decimal_comma<'a>(rows: impl Iterator<Item = &'a str>, delimiter: char) -> bool {
+    delimiter != ','
+        && rows
+            .take(SNIFF_ROWS)
+            .any(|r| r.split(delimiter).any(|f| f.contains(',')))
+}
+
+impl Dialect {
+    /// The dialect of `text` under options `delimiter` and `decimal_comma`
+    /// (`None`: detect).
+    pub fn of(
+        text: &str,
+        file: &str,
+        delimiter: Option<char>,
+        decimal_comma: Option<bool>,
+    ) -> Result<Dialect, ImportError> {
+        if let Some(d) = delimiter
+            && !DELIMITERS.contains(&d)
+        {
+            return Err(ImportError::BadDelimiter { delimiter: d });
+        }
+        let mut lines = content_lines(text);
+        let header = lines.next().unwrap_or("");
+        let d = delimiter.unwrap_or_else(|| detect_delimiter(header));
+        let comma = decimal_comma.unwrap_or_else(|| detect_decimal_comma(lines, d));
+        if comma && d == ',' {
+            return Err(ImportError::DecimalCommaWithCommaDelimiter { file: file.into() });
+        }
+        Ok(Dialect {
+            delimiter: d,
+            decimal_comma: comma,
+            delimiter_detected: delimiter.is_none(),
+            decimal_comma_detected: decimal_comma.is_none(),
+        })
+    }
+
+    /// Reads one field as a number (`None` if it is not one).
+    pub fn number(&self, raw: &str) -> Option<f64> {
+        if self.decimal_comma {
+            if raw.contains('.') {
+                return None;
+            }
+            raw.replace(',', ".").parse().ok()
+        } else {
+            raw.parse().ok()
+        }
+    }
+
+    /// Why a field that is not a number may have failed, for the message.
+    pub fn hint_for(&self, raw: &str) -> String {
+        if !self.decimal_comma && raw.contains(',') {
+            " (a decimal comma? give --decimal-comma, or decimal_comma = true in [measurement])"
+                .into()
+        } else if self.decimal_comma && raw.contains('.') {
+            format!(
+                " (the file is read with decimal commas{}; give --delimiter and no --decimal-comma for decimal points)",
+                if self.decimal_comma_detected {
+                    ", detected from its first rows"
+                } else {
+                    ""
+                }
+            )
+        } else {
+            String::new()
+        }
+    }
+
+    /// A hint for a header that has none of the expected columns: it may
+    /// be split at the wrong delimiter.
+    pub fn header_hint(&self, header: &[String]) -> String {
+        let other = DELIMITERS
+            .iter()
+            .find(|&&d| d != self.delimiter && header.iter().any(|h| h.contains(d)));
+        match other {
+            Some(&d) => format!(
+                "; the header was split at {}{} but holds {}: give --delimiter {} (or delimiter = \"{}\" in [measurement])",
+                delimiter_name(self.delimiter),
+                if self.delimiter_detected {
+                    " (detected)"
+                } else {
+                    ""
+                },
+                delimiter_name(d),
+                match d {
+                    '\t' => "tab",
+                    ';' => "';'",
+                    _ => ",",
+                },
+                match d {
+                    '\t' => "\\t",
+                    ';' => ";",
+                    _ => ",",
+                },
+            ),
+            None => String::new(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn detects_delimiter_from_the_header_and_decimal_comma_from_the_data() {
+        let d = Dialect::of("# c\nt;F_z;F_x\n0,5;4000;1,5\n", "f", None, None).unwrap();
+        assert_eq!((d.delimiter, d.decimal_comma), (';', true));
+        let d = Dialect::of("t\tF_z\n0.5\t4000\n", "f", None, None).unwrap();
+        assert_eq!((d.delimiter, d.decimal_comma), ('\t', false));
+        let d = Dialect::of("t,F_z\n0.5,4000\n", "f", None, None).unwrap();
+        assert_eq!((d.delimiter, d.decimal_comma), (',', false));
+        assert_eq!(d.number("1.5"), Some(1.5));
+        let d = Dialect::of("t;F_z\n0,5;4000\n", "f", None, None).unwrap();
+        assert_eq!(d.number("-1,25"), Some(-1.25));
+        assert_eq!(d.number("1.25"), None);
+    }
+
+    #[test]
+    fn a_decimal_comma_with_a_comma_delimiter_is_an_error() {
+        let e = Dialect::of("t,F_z\n0,1\n", "f.csv", None, Some(true)).unwrap_err();
+        assert!(e.to_string().contains("f.csv") && e.to_string().contains("--delimiter"));
+        let e = Dialect::of("t,F_z\n", "f.csv", Some('|'), None).unwrap_err();
+        assert!(e.to_string().contains("tab"), "{e}");
+    }
+}

@@ -1,0 +1,173 @@
+//! Measurement files as test rigs write them (issue 7, item 11): `;` and tab
+//! delimiters, decimal commas, a duplicated header, and units that look
+//! wrong, through the command line.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+use crate::{tempdir, write};
+
+fn slushsim() -> Command {
+    Command::cargo_bin("slushsim").unwrap()
+}
+
+/// `n` rows `dt` apart, F_z and F_x as given, written with `delim` and,
+/// with `comma`, decimal commas.
+fn rig_file(n: usize, dt: f64, fz: f64, fx: f64, delim: &str, comma: bool) -> String {
+    let mut s = ["t", "F_z", "F_x", "omega_T", "omega_dr"].join(delim) + "\n";
+    for k in 0..n {
+        let row = [k as f64 * dt, fz, fx * k as f64 / n as f64, 44.9, 7.0]
+            .map(|v| {
+                let v = format!("{v}");
+                if comma { v.replace('.', ",") } else { v }
+            })
+            .join(delim);
+        s.push_str(&row);
+        s.push('\n');
+    }
+    s
+}
+
+#[test]
+fn a_european_semicolon_file_with_decimal_commas_is_read_as_its_decimal_point_twin() {
+    let dir = tempdir();
+    let eu = write(
+        dir.path(),
+        "eu.csv",
+        &rig_file(200, 1e-3, 4000.5, 1200.0, ";", true),
+    );
+    let us = write(
+        dir.path(),
+        "us.csv",
+        &rig_file(200, 1e-3, 4000.5, 1200.0, ",", false),
+    );
+    let run = |f: &std::path::Path, out: &str| {
+        slushsim()
+            .args(["measure", "analyze"])
+            .arg(f)
+            .arg("--out")
+            .arg(dir.path().join(out))
+            .assert()
+            .success()
+            .stdout(predicate::str::contains("warning").not());
+        std::fs::read_to_string(dir.path().join(out).join("derived.csv")).unwrap()
+    };
+    assert_eq!(run(&eu, "eu"), run(&us, "us"));
+    // the same with the dialect given, tab-delimited
+    let tab = write(
+        dir.path(),
+        "tab.csv",
+        &rig_file(200, 1e-3, 4000.5, 1200.0, "\t", true),
+    );
+    slushsim()
+        .args([
+            "measure",
+            "analyze",
+            "--delimiter",
+            "tab",
+            "--decimal-comma",
+        ])
+        .arg(&tab)
+        .arg("--out")
+        .arg(dir.path().join("tab"))
+        .assert()
+        .success();
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("tab/derived.csv")).unwrap(),
+        run(&us, "us")
+    );
+}
+
+#[test]
+fn a_duplicated_header_and_a_wrong_delimiter_are_errors_naming_the_option() {
+    let dir = tempdir();
+    let f = write(
+        dir.path(),
+        "dup.csv",
+        "t,F_z,F_x,omega_T,omega_dr,F_x\n0,4000,0,44,7,1\n0.001,4000,0,44,7,1\n",
+    );
+    let out = dir.path().join("o");
+    slushsim()
+        .args(["measure", "analyze"])
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "dup.csv, line 1: column `F_x` appears twice in the header (columns 3 and 6)",
+        ));
+    assert!(!out.exists());
+    let f = write(
+        dir.path(),
+        "semi.csv",
+        &rig_file(5, 1e-3, 4000.0, 10.0, ";", false),
+    );
+    slushsim()
+        .args(["measure", "fit", "--delimiter", ","])
+        .arg(&f)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--delimiter ';'"));
+    slushsim()
+        .args(["measure", "analyze", "--delimiter", "|"])
+        .arg(&f)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("must be `,`, `;` or `tab`"));
+}
+
+#[test]
+fn implausible_units_are_warned_about_in_the_output_and_measurement_json() {
+    let dir = tempdir();
+    // time stamps in ms read as s: 1999 samples 1 "s" apart
+    let f = write(
+        dir.path(),
+        "ms.csv",
+        &rig_file(1999, 1.0, 4000.0, 1200.0, ",", false),
+    );
+    let out = dir.path().join("o");
+    slushsim()
+        .args(["measure", "analyze"])
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(
+            predicate::str::contains("warning: sampling at 1.000e0 Hz over 1.9980e3 s")
+                .and(predicate::str::contains("--unit t=ms")),
+        );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("measurement.json")).unwrap())
+            .unwrap();
+    let w = j["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].as_str().unwrap().contains("--unit t=ms"));
+    // with the unit given, no warning
+    slushsim()
+        .args(["measure", "analyze", "--unit", "t=ms"])
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("warning").not());
+    // kN read as N, driving a run: the warning reaches stderr
+    let f = write(
+        dir.path(),
+        "kn.csv",
+        &rig_file(11, 1e-3, 4.0, 1.2, ",", false),
+    );
+    slushsim()
+        .args(["run", "--no-figures", "--drive"])
+        .arg(&f)
+        .arg("--out")
+        .arg(dir.path().join("r"))
+        .assert()
+        .stderr(
+            predicate::str::contains("warning: ")
+                .and(predicate::str::contains("kn.csv"))
+                .and(predicate::str::contains("--unit F_z=kN")),
+        );
+}
