@@ -625,6 +625,10 @@ fn cmd_measure(c: MeasureCommand) -> Result<()> {
                 "  RMS residual {:.5} over {} points ({} iterations)",
                 f.rms, f.points, f.iterations
             );
+            for w in &f.warnings {
+                println!("  warning: {w}");
+                eprintln!("slushsim: warning: the fit is not determined: {w}");
+            }
             let fz = an.summary.wheel_load_mean_n;
             let block = tir_block(&f, fz);
             println!();

@@ -97,6 +97,75 @@ pub struct FitResult {
     pub iterations: usize,
     /// Whether the shifts were fitted.
     pub shifts: bool,
+    /// Why the coefficients may not mean what they say ([`check_determined`]).
+    #[serde(default)]
+    pub warnings: Vec<FitWarning>,
+}
+
+/// A fit that converged but that the data do not pin down.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Error)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum FitWarning {
+    #[error(
+        "{name} = {value:.4e} ± {standard_error:.2e}: the standard error exceeds {limit}, so the data do not determine {name}"
+    )]
+    Undetermined {
+        name: String,
+        value: f64,
+        standard_error: f64,
+        /// What the standard error was compared with.
+        limit: String,
+    },
+    #[error(
+        "the fitted curve peaks outside the data: it still rises at S_x = {edge:.4e}, the end of the data (S_x from {s_min:.4e} to {s_max:.4e}); the data never reach the peak, so D and the curve beyond S_x = {edge:.4e} are extrapolated"
+    )]
+    PeakOutsideData { edge: f64, s_min: f64, s_max: f64 },
+}
+
+/// Grid of the peak search over the data's slip range.
+const PEAK_GRID: usize = 1000;
+
+/// The warnings of a fit of `mf` ± `se` to points of slip `s`:
+/// - B, C or D with a standard error larger than its value, or E with one
+///   larger than 1 (E is near 0 on most tires, so its relative error says
+///   nothing, but ±1 spans the range E takes);
+/// - the largest |μ − S_v| of the fitted curve over the data's slip range at
+///   either end of that range: the curve has no peak inside the data.
+pub fn check_determined(mf: &MagicFormula, se: &MagicFormula, s: &[f64]) -> Vec<FitWarning> {
+    let mut w = Vec::new();
+    for (name, v, e, rel) in [
+        ("B", mf.b, se.b, true),
+        ("C", mf.c, se.c, true),
+        ("D", mf.d, se.d, true),
+        ("E", mf.e, se.e, false),
+    ] {
+        let limit = if rel { v.abs() } else { 1.0 };
+        if !(e <= limit) {
+            w.push(FitWarning::Undetermined {
+                name: name.into(),
+                value: v,
+                standard_error: e,
+                limit: if rel { "the value" } else { "1" }.into(),
+            });
+        }
+    }
+    let s_min = s.iter().copied().fold(f64::INFINITY, f64::min);
+    let s_max = s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if s_max > s_min {
+        let at = |k: usize| s_min + (s_max - s_min) * k as f64 / PEAK_GRID as f64;
+        let height = |k: usize| (mf.eval(at(k)) - mf.sv).abs();
+        let peak = (0..=PEAK_GRID)
+            .max_by(|&a, &b| height(a).total_cmp(&height(b)))
+            .unwrap_or(0);
+        if peak == 0 || peak == PEAK_GRID {
+            w.push(FitWarning::PeakOutsideData {
+                edge: at(peak),
+                s_min,
+                s_max,
+            });
+        }
+    }
+    w
 }
 
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -238,9 +307,11 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
         lu_solve(&lu, p, &piv, &mut col);
         se[a] = (s2 * col[a]).max(0.0).sqrt();
     }
+    let standard_errors = MagicFormula::from_params(se);
     Ok(FitResult {
+        warnings: check_determined(&mf, &standard_errors, &s),
         coefficients: mf,
-        standard_errors: MagicFormula::from_params(se),
+        standard_errors,
         rms: (cost / n as f64).sqrt(),
         points: n,
         iterations,
@@ -263,6 +334,9 @@ pub fn tir_block(fit: &FitResult, fz_nominal: f64) -> String {
         "$ FNOMIN = {fz_nominal:.1} N; points = {}, RMS = {:.5}\n",
         fit.points, fit.rms
     ));
+    for w in &fit.warnings {
+        s.push_str(&format!("$ WARNING: {w}\n"));
+    }
     s.push_str("[LONGITUDINAL_COEFFICIENTS]\n");
     let line = |name: &str, v: f64, e: f64, what: &str| {
         format!("{name:<8}= {v:<14.6e} $ {what} (std. error {e:.3e})\n")
@@ -349,6 +423,55 @@ mod tests {
         assert_eq!(
             fit_magic_formula(&[0.1, 0.2], &[0.2, 0.3], false).unwrap_err(),
             FitError::TooFewPoints { need: 6, got: 2 }
+        );
+    }
+
+    #[test]
+    fn a_fit_inside_the_peak_is_determined_and_one_before_it_is_not() {
+        let truth = MagicFormula {
+            b: 14.0,
+            c: 1.65,
+            d: 0.30,
+            e: 0.0,
+            sh: 0.0,
+            sv: 0.0,
+        };
+        // the peak is at S = tan(π/(2C))/B = 0.0998
+        let s: Vec<f64> = (0..300).map(|i| i as f64 * 0.001).collect();
+        let mu: Vec<f64> = s.iter().map(|&x| truth.eval(x)).collect();
+        assert!(
+            fit_magic_formula(&s, &mu, false)
+                .unwrap()
+                .warnings
+                .is_empty()
+        );
+        let w = check_determined(&truth, &MagicFormula::from_params([0.0; 6]), &s[..60]);
+        assert_eq!(
+            w,
+            vec![FitWarning::PeakOutsideData {
+                edge: s[59],
+                s_min: 0.0,
+                s_max: s[59]
+            }]
+        );
+        // braking: the curve still falls at the most negative slip
+        let neg: Vec<f64> = s[..60].iter().map(|x| -x).collect();
+        let w = check_determined(&truth, &MagicFormula::from_params([0.0; 6]), &neg);
+        assert!(matches!(w[..], [FitWarning::PeakOutsideData { edge, .. }] if edge == -s[59]));
+        let se = MagicFormula::from_params([20.0, 0.1, 0.01, 1.5, 0.0, 0.0]);
+        let w = check_determined(&truth, &se, &s);
+        let names: Vec<String> = w
+            .iter()
+            .map(|w| match w {
+                FitWarning::Undetermined { name, .. } => name.clone(),
+                _ => String::new(),
+            })
+            .collect();
+        assert_eq!(names, ["B", "E"]);
+        assert!(
+            w[0].to_string().contains("B = 1.4000e1 ± 2.00e1"),
+            "{}",
+            w[0]
         );
     }
 }

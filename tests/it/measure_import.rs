@@ -171,3 +171,56 @@ fn implausible_units_are_warned_about_in_the_output_and_measurement_json() {
                 .and(predicate::str::contains("--unit F_z=kN")),
         );
 }
+
+#[test]
+fn a_fit_to_data_that_never_reach_the_peak_warns_in_the_output_on_stderr_and_in_fit_json() {
+    let dir = tempdir();
+    // the synthetic test's first 2 s: slip up to 0.043, the peak is at 0.10
+    let text: String = slushsim::measure::synth::generate(&Default::default())
+        .to_csv()
+        .lines()
+        .take(2006)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let f = write(dir.path(), "early.csv", &text);
+    let out = dir.path().join("fit");
+    slushsim()
+        .args(["measure", "fit"])
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(
+            predicate::str::contains("warning: D = ")
+                .and(predicate::str::contains("the data never reach the peak")),
+        )
+        .stderr(predicate::str::contains(
+            "slushsim: warning: the fit is not determined: D = ",
+        ));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    let kinds: Vec<&str> = j["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["kind"].as_str().unwrap())
+        .collect();
+    assert!(
+        kinds.contains(&"undetermined") && kinds.contains(&"peak_outside_data"),
+        "{kinds:?}"
+    );
+    // the whole test reaches the peak: no warning
+    let full = write(
+        dir.path(),
+        "full.csv",
+        &slushsim::measure::synth::generate(&Default::default()).to_csv(),
+    );
+    slushsim()
+        .args(["measure", "fit"])
+        .arg(&full)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("warning").not())
+        .stderr(predicate::str::is_empty());
+}
