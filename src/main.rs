@@ -536,7 +536,10 @@ fn cmd_measure(c: MeasureCommand) -> Result<()> {
                 ("--print-area", print_area),
             ] {
                 if !(v.is_finite() && v > 0.0) {
-                    bail!("{k} {v}: must be a finite number > 0 (m²)");
+                    bail!(
+                        "{k} {}: must be a finite number > 0 (m²)",
+                        slushsim::model::Num(v)
+                    );
                 }
             }
             let m = read_measurement(&file, &import.options()?)?;

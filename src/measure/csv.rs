@@ -16,6 +16,7 @@ pub use super::ImportOptions;
 use super::dialect::Dialect;
 use super::plausible::{self, unit_factor};
 use super::{Analysis, Measurement, find_gaps};
+use crate::model::Num;
 
 /// The channels a file can provide.
 pub const CHANNELS: [&str; 8] = [
@@ -67,7 +68,7 @@ pub enum ImportError {
     )]
     DecimalCommaWithCommaDelimiter { file: String },
     #[error(
-        "{file}, line {line}, column `{column}`: {value} is not finite (NaN or infinite values are not allowed)"
+        "{file}, line {line}, column `{column}`: {} is not finite (NaN or infinite values are not allowed)", Num(*.value)
     )]
     NotFinite {
         file: String,
@@ -75,7 +76,7 @@ pub enum ImportError {
         column: String,
         value: f64,
     },
-    #[error("{file}, line {line}: time {t} s does not increase (previous sample {prev} s){dup}")]
+    #[error("{file}, line {line}: time {} s does not increase (previous sample {} s){dup}", Num(*.t), Num(*.prev))]
     TimeNotIncreasing {
         file: String,
         line: u64,
@@ -83,7 +84,7 @@ pub enum ImportError {
         prev: f64,
         dup: &'static str,
     },
-    #[error("{file}, line {line}, column `{column}`: {what} must be > 0, got {value}")]
+    #[error("{file}, line {line}, column `{column}`: {what} must be > 0, got {}", Num(*.value))]
     NotPositive {
         file: String,
         line: u64,
@@ -105,7 +106,7 @@ pub enum ImportError {
         unit: String,
         allowed: &'static str,
     },
-    #[error("invalid {what} {value}: must be a finite number > 0 (m)")]
+    #[error("invalid {what} {}: must be a finite number > 0 (m)", Num(*.value))]
     BadRadius { what: &'static str, value: f64 },
 }
 

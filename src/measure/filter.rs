@@ -11,7 +11,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum FilterError {
     #[error(
-        "cut-off {cutoff} Hz must be a finite number > 0 and below the Nyquist frequency {nyquist:.3} Hz of the sampling"
+        "cut-off {} Hz must be a finite number > 0 and below the Nyquist frequency {nyquist:.3} Hz of the sampling", crate::model::Num(*.cutoff)
     )]
     BadCutoff { cutoff: f64, nyquist: f64 },
     #[error("filtering needs at least {need} samples, got {got}")]

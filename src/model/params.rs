@@ -22,14 +22,63 @@ pub struct ParamError {
 }
 
 impl ParamError {
-    pub fn new(key: impl Into<String>, value: impl ToString, allowed: impl Into<String>) -> Self {
+    /// `value` is shown as a user wrote it: numbers far from 1 in
+    /// scientific notation ([`Num`]), never as 300 digits.
+    pub fn new(key: impl Into<String>, value: impl ParamValue, allowed: impl Into<String>) -> Self {
         ParamError {
             key: key.into(),
-            value: value.to_string(),
+            value: value.shown(),
             allowed: allowed.into(),
         }
     }
 }
+
+/// A number in a message: as written (`0.001`, `950`) between 1e-4 and 1e6,
+/// in scientific notation (`1e300`, `-2.5e-7`) outside, each in its shortest
+/// form that reads back to the same value. Rust's `{}` would print `1e300`
+/// as 301 digits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        let a = v.abs();
+        if !v.is_finite() || v == 0.0 || (1e-4..1e6).contains(&a) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
+/// What a [`ParamError`] can show as the offending value.
+pub trait ParamValue {
+    fn shown(&self) -> String;
+}
+
+impl ParamValue for f64 {
+    fn shown(&self) -> String {
+        Num(*self).to_string()
+    }
+}
+
+impl ParamValue for &f64 {
+    fn shown(&self) -> String {
+        Num(**self).to_string()
+    }
+}
+
+macro_rules! shown_by_display {
+    ($($t:ty),*) => {$(
+        impl ParamValue for $t {
+            fn shown(&self) -> String {
+                self.to_string()
+            }
+        }
+    )*};
+}
+shown_by_display!(usize, u64, i32, &str, String);
 
 /// A time signal as written in a scenario (compiled into [`super::Signal`]).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -440,15 +489,29 @@ impl ModelParams {
         }
         c.positive("column.density_initial", col.density_initial, "kg/m³");
         c.positive("column.density_max", col.density_max, "kg/m³");
+        // the initial density is the one out of range when the maximum is
+        // the reference value (the usual case: a user raised ρ0); otherwise
+        // the pair is named
         if col.density_max.is_finite() && col.density_max < col.density_initial {
-            c.0.push(ParamError::new(
-                "column.density_max",
-                col.density_max,
-                format!(
-                    "must be >= column.density_initial = {} (kg/m³)",
-                    col.density_initial
-                ),
-            ));
+            c.0.push(if col.density_max == ColumnParams::default().density_max {
+                ParamError::new(
+                    "column.density_initial",
+                    col.density_initial,
+                    format!(
+                        "must be <= column.density_max = {} (kg/m³; raise column.density_max for a denser slush)",
+                        Num(col.density_max)
+                    ),
+                )
+            } else {
+                ParamError::new(
+                    "column.density_max",
+                    col.density_max,
+                    format!(
+                        "must be >= column.density_initial = {} (kg/m³)",
+                        Num(col.density_initial)
+                    ),
+                )
+            });
         }
         c.non_negative("column.compaction_exponent", col.compaction_exponent, "-");
 

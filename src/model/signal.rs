@@ -18,6 +18,8 @@
 
 use thiserror::Error;
 
+use super::params::Num;
+
 /// Why a signal could not be built.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SignalError {
@@ -25,11 +27,11 @@ pub enum SignalError {
     TooFewSamples(usize),
     #[error("table has {t} time values but {v} signal values; they must be equal")]
     LengthMismatch { t: usize, v: usize },
-    #[error("table time must increase strictly, but t[{index}] = {t1} follows t[{prev}] = {t0}", prev = index - 1)]
+    #[error("table time must increase strictly, but t[{index}] = {} follows t[{prev}] = {}", Num(*.t1), Num(*.t0), prev = index - 1)]
     NotIncreasing { index: usize, t0: f64, t1: f64 },
-    #[error("value {value} at index {index} is not a finite number")]
+    #[error("value {} at index {index} is not a finite number", Num(*.value))]
     NotFinite { index: usize, value: f64 },
-    #[error("ramp must end after it starts, got t_start = {t_start} s, t_end = {t_end} s")]
+    #[error("ramp must end after it starts, got t_start = {} s, t_end = {} s", Num(*.t_start), Num(*.t_end))]
     BadRamp { t_start: f64, t_end: f64 },
 }
 

@@ -93,7 +93,7 @@ impl Scenario {
         tree.try_into()
             .map_err(|e: toml::de::Error| ScenarioError::Parse {
                 source_name: format!("key {}", keys.join(", ")),
-                message: e.message().trim_end().to_string(),
+                message: super::plain_words(e.message().trim_end()),
             })
     }
 

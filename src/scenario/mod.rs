@@ -103,7 +103,7 @@ impl Scenario {
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
         toml::from_str(text).map_err(|e| ScenarioError::Parse {
             source_name: source_name.to_string(),
-            message: e.to_string().trim_end().to_string(),
+            message: plain_words(e.to_string().trim_end()),
         })
     }
 
@@ -148,6 +148,51 @@ impl Scenario {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).unwrap_or_default()
     }
+}
+
+/// What a signal is, in the words of a scenario file.
+const SIGNAL_WORDS: &str = "a signal table { kind = \"constant\", value = ... } | { kind = \"ramp\", from = ..., to = ... } | { kind = \"table\", t = [...], values = [...] }";
+
+/// The parser's words for what it expected, in a user's words: serde names
+/// the Rust types (`usize`, `f64`, `struct HeightTable`, `internally tagged
+/// enum SignalSpec`), which mean nothing to someone writing a TOML file.
+pub fn plain_words(message: &str) -> String {
+    let mut m = message
+        .replace(
+            "expected internally tagged enum SignalSpec",
+            &format!("expected {SIGNAL_WORDS}"),
+        )
+        .replace(
+            "expected struct HeightTable",
+            "expected a table { t = [...], h = [...] } (times [s], heights [m])",
+        )
+        .replace("expected usize", "expected a whole number >= 0")
+        .replace("expected u64", "expected a whole number >= 0")
+        .replace("expected u32", "expected a whole number >= 0")
+        .replace("expected f64", "expected a number (e.g. 0.5, 4000 or 1e-3)")
+        .replace("expected a sequence", "expected an array [a, b, ...]")
+        .replace(
+            "expected a map",
+            "expected a table { key = \"value\", ... }",
+        )
+        .replace(
+            "expected a character",
+            "expected one character (\",\", \";\" or \"\\t\")",
+        )
+        .replace("floating point `", "number `");
+    // any other section: `expected struct RunOptions`
+    while let Some(i) = m.find("expected struct ") {
+        let rest = &m[i + "expected struct ".len()..];
+        let end = rest
+            .find(|c: char| !c.is_ascii_alphanumeric() && c != '_')
+            .unwrap_or(rest.len());
+        let tail = rest[end..].to_string();
+        m = format!(
+            "{}expected a table of keys (a [section], or {{ key = value, ... }}){tail}",
+            &m[..i]
+        );
+    }
+    m
 }
 
 /// The reference scenario as a commented file a user can copy and edit.
@@ -275,7 +320,10 @@ mod tests {
         let e = Scenario::from_toml("[column]\nlayers = \"nine\"\n", "x.toml").unwrap_err();
         let m = e.to_string();
         assert!(
-            m.contains("layers") && m.contains("line 2") && m.contains("expected usize"),
+            m.contains("layers")
+                && m.contains("line 2")
+                && m.contains("expected a whole number >= 0")
+                && !m.contains("usize"),
             "{m}"
         );
     }
@@ -306,6 +354,102 @@ mod tests {
         assert!(
             e.contains("sub_block.mass") && e.contains("-0.001") && e.contains("> 0"),
             "{e}"
+        );
+    }
+
+    #[test]
+    fn parse_errors_name_no_rust_types() {
+        for (text, words) in [
+            (
+                "[solver]\nmax_steps = \"x\"\n",
+                "expected a whole number >= 0",
+            ),
+            ("[sub_block]\nmass = \"x\"\n", "expected a number"),
+            (
+                "[drive]\ndrum_speed = 3\n",
+                "expected a signal table { kind = \"constant\"",
+            ),
+            (
+                "[column]\nheight_table = 5\n",
+                "expected a table { t = [...], h = [...] }",
+            ),
+            ("run = 5\n", "expected a table of keys"),
+            (
+                "[drive]\ndrum_speed = { kind = \"table\", t = [0], values = 1 }\n",
+                "expected an array",
+            ),
+            (
+                "[measurement]\nfile = \"a\"\ncolumns = 3\n",
+                "expected a table {",
+            ),
+            (
+                "[measurement]\nfile = \"a\"\ndelimiter = \";;\"\n",
+                "expected one character",
+            ),
+            ("[column]\nlayers = 2.5\n", "number `2.5`"),
+        ] {
+            let m = Scenario::from_toml(text, "x.toml").unwrap_err().to_string();
+            assert!(m.contains(words), "{text}: {m}");
+            for rust in [
+                "usize",
+                "u64",
+                "f64",
+                "struct",
+                "enum",
+                "SignalSpec",
+                "floating point",
+            ] {
+                assert!(!m.contains(rust), "{text}: `{rust}` in {m}");
+            }
+        }
+    }
+
+    #[test]
+    fn huge_and_tiny_numbers_are_shown_in_scientific_notation() {
+        for (text, key, shown) in [
+            (
+                "[column]\ndensity_initial = 1e300\n",
+                "`column.density_initial` = 1e300",
+                "950",
+            ),
+            (
+                "[drive]\ndrum_radius = -1e300\n",
+                "`drive.drum_radius` = -1e300",
+                "> 0",
+            ),
+            (
+                "[run]\noutput_interval = 1e-300\n",
+                "`run.output_interval` = 1e-300",
+                "samples",
+            ),
+            (
+                "[drive]\nslip = { kind = \"ramp\", from = 0, to = 0.3, t_end = -1e300 }\n",
+                "`drive.slip`",
+                "t_end = -1e300 s",
+            ),
+            (
+                "[friction]\nmu_v0 = -2.5e-7\n",
+                "`friction.mu_v0` = -2.5e-7",
+                ">= 0",
+            ),
+            (
+                "[sub_block]\nmass = -0.001\n",
+                "`sub_block.mass` = -0.001",
+                "> 0",
+            ),
+        ] {
+            let s = Scenario::from_toml(text, "x.toml").unwrap();
+            let m = s.build("x.toml").unwrap_err().to_string();
+            assert!(m.contains(key) && m.contains(shown), "{text}: {m}");
+            assert!(m.len() < 200, "{text}: {m}");
+        }
+        // a raised maximum with a higher initial density names the maximum
+        let s = Scenario::from_toml("[column]\ndensity_initial = 1000\ndensity_max = 900\n", "x")
+            .unwrap();
+        let m = s.build("x").unwrap_err().to_string();
+        assert!(
+            m.contains("`column.density_max` = 900") && m.contains("1000"),
+            "{m}"
         );
     }
 }
