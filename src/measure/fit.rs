@@ -140,7 +140,7 @@ pub fn check_determined(mf: &MagicFormula, se: &MagicFormula, s: &[f64]) -> Vec<
         ("E", mf.e, se.e, false),
     ] {
         let limit = if rel { v.abs() } else { 1.0 };
-        if !(e <= limit) {
+        if e.is_nan() || e > limit {
             w.push(FitWarning::Undetermined {
                 name: name.into(),
                 value: v,
