@@ -3,6 +3,7 @@
 
 mod cli;
 mod figures;
+mod fuzz_props;
 mod measure;
 mod measure_import;
 mod physics;
