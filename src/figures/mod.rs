@@ -312,6 +312,62 @@ impl Ctx<'_> {
         self.c.get(name)
     }
 
+    /// Fig. 4b: μ_x against slip with the Magic Formula fit, and the model's
+    /// F_T/F_n. Both are drawn as dots against the measured slip: the slip
+    /// of a measurement is noisy, so a line through the samples in time
+    /// order zigzags back and forth across the figure (and, in the bitmap,
+    /// left long spurious segments). Every dot lies inside the plot area.
+    fn mu_slip<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let s = self.col("S_x")?;
+        let mu = self.col("mu_x_measured")?;
+        let fit = fit_magic_formula(s, mu, false).ok();
+        let step = (s.len() / 2500).max(1);
+        let dots = |label: &str, y: &[f64], color: RGBColor| Line {
+            label: label.into(),
+            points: s
+                .iter()
+                .zip(y)
+                .step_by(step)
+                .map(|(a, b)| (*a, *b))
+                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                .collect(),
+            color,
+            width: 0,
+            markers: false,
+        };
+        let scatter = [
+            dots("μ_x measured", mu, RGBColor(150, 150, 150)),
+            dots("F_T/F_n, model", self.col("mu_T")?, COLORS[0]),
+        ];
+        let mut lines = Vec::new();
+        let title = match &fit {
+            Some(f) => {
+                let m: MagicFormula = f.coefficients;
+                let (lo, hi) = range(scatter[..1].iter(), 0, 0.0);
+                let xs: Vec<f64> = (0..=400)
+                    .map(|k| lo + (hi - lo) * k as f64 / 400.0)
+                    .collect();
+                let ys: Vec<f64> = xs.iter().map(|&x| m.eval(x)).collect();
+                let mut l = Line::new(format!("Magic Formula fit (RMS {:.4})", f.rms), &xs, &ys, 1);
+                l.width = 3;
+                lines.push(l);
+                format!(
+                    "μ_x against slip: B = {:.2}, C = {:.3}, D = {:.3}, E = {:.3}",
+                    m.b, m.c, m.d, m.e
+                )
+            }
+            None => "μ_x against slip (Magic Formula fit failed)".to_string(),
+        };
+        draw_with_scatter(
+            root,
+            &title,
+            "longitudinal slip S_x [-]",
+            "force coefficient [-]",
+            &scatter,
+            &lines,
+        )
+    }
+
     fn draw<DB: DrawingBackend>(&self, kind: Kind, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(err)?;
         let t = self.col("t")?;
@@ -342,54 +398,7 @@ impl Ctx<'_> {
                     &lines,
                 )
             }
-            Kind::MuSlip => {
-                let s = self.col("S_x")?;
-                let mu = self.col("mu_x_measured")?;
-                let fit = fit_magic_formula(s, mu, false).ok();
-                let step = (s.len() / 2500).max(1);
-                // drawn as dots only: no line through the measured points
-                let scatter = Line {
-                    label: "μ_x measured".into(),
-                    points: s
-                        .iter()
-                        .zip(mu)
-                        .step_by(step)
-                        .map(|(a, b)| (*a, *b))
-                        .collect(),
-                    color: RGBColor(150, 150, 150),
-                    width: 0,
-                    markers: false,
-                };
-                let mut lines = Vec::new();
-                let title = match &fit {
-                    Some(f) => {
-                        let m: MagicFormula = f.coefficients;
-                        let (lo, hi) = range(std::iter::once(&scatter), 0, 0.0);
-                        let xs: Vec<f64> = (0..=400)
-                            .map(|k| lo + (hi - lo) * k as f64 / 400.0)
-                            .collect();
-                        let ys: Vec<f64> = xs.iter().map(|&x| m.eval(x)).collect();
-                        let mut l =
-                            Line::new(format!("Magic Formula fit (RMS {:.4})", f.rms), &xs, &ys, 1);
-                        l.width = 3;
-                        lines.push(l);
-                        format!(
-                            "μ_x against slip: B = {:.2}, C = {:.3}, D = {:.3}, E = {:.3}",
-                            m.b, m.c, m.d, m.e
-                        )
-                    }
-                    None => "μ_x against slip (Magic Formula fit failed)".to_string(),
-                };
-                lines.push(Line::new("F_T/F_n, model", s, self.col("mu_T")?, 0));
-                draw_with_scatter(
-                    root,
-                    &title,
-                    "longitudinal slip S_x [-]",
-                    "force coefficient [-]",
-                    &scatter,
-                    &lines,
-                )
-            }
+            Kind::MuSlip => self.mu_slip(root),
             Kind::SubBlockLoad => line_chart(
                 root,
                 "Sub-block load (paper Fig. 5)",
@@ -628,35 +637,34 @@ impl Ctx<'_> {
     }
 }
 
-/// A chart with one scatter series (small dots) and lines.
+/// A chart with scatter series (small dots) and lines, every point clipped
+/// to the plot area.
 fn draw_with_scatter<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     xl: &str,
     yl: &str,
-    scatter: &Line,
+    scatter: &[Line],
     lines: &[Line],
 ) -> DrawResult {
-    let all = || std::iter::once(scatter).chain(lines.iter());
-    let mut chart = axes(
-        area,
-        title,
-        xl,
-        yl,
-        range(all(), 0, 0.0),
-        range(all(), 1, 0.06),
-    )?;
-    let c = scatter.color;
-    chart
-        .draw_series(
-            scatter
-                .points
-                .iter()
-                .map(|&p| Circle::new(p, 2, c.filled())),
-        )
-        .map_err(err)?
-        .label(scatter.label.as_str())
-        .legend(move |(x, y)| Circle::new((x + 14, y), 4, c.filled()));
+    let all = || scatter.iter().chain(lines.iter());
+    let (x0, x1) = range(all(), 0, 0.0);
+    let (y0, y1) = range(all(), 1, 0.06);
+    let mut chart = axes(area, title, xl, yl, (x0, x1), (y0, y1))?;
+    let inside = move |p: &&(f64, f64)| (x0..=x1).contains(&p.0) && (y0..=y1).contains(&p.1);
+    for sc in scatter {
+        let c = sc.color;
+        chart
+            .draw_series(
+                sc.points
+                    .iter()
+                    .filter(inside)
+                    .map(|&p| Circle::new(p, 2, c.filled())),
+            )
+            .map_err(err)?
+            .label(sc.label.as_str())
+            .legend(move |(x, y)| Circle::new((x + 14, y), 4, c.filled()));
+    }
     draw_lines(&mut chart, lines)?;
     draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
@@ -738,7 +746,7 @@ fn caption(kind: Kind) -> &'static str {
             "Force coefficient F_T/F_n over time (paper Fig. 4), with the measured μ_x when a measurement drives the run."
         }
         Kind::MuSlip => {
-            "Measured μ_x against slip with the fitted Magic Formula, and the model's F_T/F_n."
+            "Measured μ_x against slip with the fitted Magic Formula, and the model's F_T/F_n (dots: both against the measured slip)."
         }
         Kind::SubBlockLoad => "Sub-block load F_n = F_z·A/A_print over time (paper Fig. 5).",
         Kind::LayerVelocities => {

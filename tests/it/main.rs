@@ -3,6 +3,7 @@
 
 mod cli;
 mod figures;
+mod figures_mu_slip;
 mod fuzz_props;
 mod measure;
 mod measure_import;
