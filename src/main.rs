@@ -24,7 +24,8 @@ use slushsim::solver::Method;
 #[command(
     name = "slushsim",
     version,
-    about = "Tire tread force transmission through slush: the sub-block – slush layers – drum model"
+    about = "Tire tread force transmission through slush: the sub-block – slush layers – drum model",
+    after_help = "The model, equation by equation with units and options: docs/model.md in the slushsim repository."
 )]
 struct Cli {
     #[command(subcommand)]

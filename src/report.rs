@@ -32,7 +32,7 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
     h.push_str("</style></head><body>\n");
     h.push_str("<h1>slushsim run report</h1>\n");
     h.push_str(&format!(
-        "<p>slushsim {} — sub-block – slush layers – drum model (MODEL.md). Peak force coefficient <b>{:.4}</b> at t = {:.3} s (slip {:.4}).</p>\n",
+        "<p>slushsim {} — sub-block – slush layers – drum model (the equations as coded: docs/model.md in the slushsim repository). Peak force coefficient <b>{:.4}</b> at t = {:.3} s (slip {:.4}).</p>\n",
         esc(&s.slushsim_version),
         s.peak_force_coefficient,
         s.peak_time,
@@ -49,7 +49,7 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
         ));
     }
 
-    h.push_str("<h2>The paper's claims (MODEL.md section 13)</h2>\n<table><tr><th>claim</th><th>statement</th><th>result</th><th>measured</th></tr>\n");
+    h.push_str("<h2>The paper's claims (docs/model.md section 13)</h2>\n<table><tr><th>claim</th><th>statement</th><th>result</th><th>measured</th></tr>\n");
     for c in &s.claims {
         h.push_str(&format!(
             "<tr><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
@@ -110,7 +110,7 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
     ));
     h.push_str("</table>\n");
 
-    h.push_str("<h2>Energy budget (MODEL.md section 9)</h2>\n<table><tr><th>term</th><th>energy [J]</th></tr>\n");
+    h.push_str("<h2>Energy budget (docs/model.md section 9)</h2>\n<table><tr><th>term</th><th>energy [J]</th></tr>\n");
     let terms = [
         ("work of the drum ∫P_drum dt", b.drum_work),
         ("work of the tire carcass ∫P_carcass dt", b.carcass_work),
