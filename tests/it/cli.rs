@@ -146,7 +146,7 @@ fn wrong_type_is_named() {
     rejects(
         "[sub_block]\nmass = \"light\"\n",
         &[],
-        &["mass", "expected f64"],
+        &["mass", "expected a number"],
     );
 }
 
