@@ -26,7 +26,8 @@ use slushsim::solver::Method;
 #[command(
     name = "slushsim",
     version,
-    about = "Tire tread force transmission through slush: the sub-block – slush layers – drum model"
+    about = "Tire tread force transmission through slush: the sub-block – slush layers – drum model",
+    after_help = "The model, equation by equation with units and options: docs/model.md in the slushsim repository."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -191,6 +192,21 @@ struct ImportArgs {
     /// Zero-phase Butterworth low-pass of the channels, cut-off \[Hz\].
     #[arg(long, allow_hyphen_values = true)]
     cutoff: Option<f64>,
+    /// Field delimiter: `,` `;` or `tab` [default: detected from the header row].
+    #[arg(long, value_parser = parse_delimiter)]
+    delimiter: Option<char>,
+    /// Numbers are written with a decimal comma (0,5) [default: detected when the delimiter is not `,`].
+    #[arg(long)]
+    decimal_comma: bool,
+}
+
+fn parse_delimiter(s: &str) -> Result<char, String> {
+    match s {
+        "," | "comma" => Ok(','),
+        ";" | "semicolon" => Ok(';'),
+        "tab" | "\\t" | "\t" => Ok('\t'),
+        _ => Err(format!("`{s}`: the delimiter must be `,`, `;` or `tab`")),
+    }
 }
 
 fn pairs(v: &[String], what: &str) -> Result<std::collections::BTreeMap<String, String>> {
@@ -212,6 +228,8 @@ impl ImportArgs {
             units: pairs(&self.units, "unit")?,
             dynamic_radius: self.dynamic_radius.unwrap_or(d.dynamic_radius),
             drum_radius: self.drum_radius.unwrap_or(d.drum_radius),
+            delimiter: self.delimiter,
+            decimal_comma: self.decimal_comma.then_some(true),
         })
     }
     fn is_set(&self) -> bool {
@@ -219,6 +237,8 @@ impl ImportArgs {
             || !self.units.is_empty()
             || self.dynamic_radius.is_some()
             || self.cutoff.is_some()
+            || self.delimiter.is_some()
+            || self.decimal_comma
     }
 }
 
@@ -226,7 +246,11 @@ fn read_measurement(path: &Path, o: &ImportOptions) -> Result<Measurement> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read measurement file {name}"))?;
-    Ok(parse(&text, &name, o)?)
+    let m = parse(&text, &name, o)?;
+    for w in &m.warnings {
+        eprintln!("slushsim: warning: {name}: {w}");
+    }
+    Ok(m)
 }
 
 #[derive(clap::Args)]
@@ -366,6 +390,8 @@ fn cmd_run(a: RunArgs) -> Result<()> {
             units: Default::default(),
             dynamic_radius: None,
             cutoff_hz: None,
+            delimiter: None,
+            decimal_comma: None,
         });
     }
     if a.import.is_set() {
@@ -383,6 +409,8 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         if a.import.cutoff.is_some() {
             ms.cutoff_hz = a.import.cutoff;
         }
+        ms.delimiter = o.delimiter.or(ms.delimiter);
+        ms.decimal_comma = o.decimal_comma.or(ms.decimal_comma);
     }
     // a measurement replaces the drive signals; the scenario as given is recorded
     let mut measured = None;
@@ -551,7 +579,10 @@ fn cmd_measure(c: MeasureCommand) -> Result<()> {
                 ("--print-area", print_area),
             ] {
                 if !(v.is_finite() && v > 0.0) {
-                    bail!("{k} {v}: must be a finite number > 0 (m²)");
+                    bail!(
+                        "{k} {}: must be a finite number > 0 (m²)",
+                        slushsim::model::Num(v)
+                    );
                 }
             }
             let m = read_measurement(&file, &import.options()?)?;
@@ -598,6 +629,9 @@ fn cmd_measure(c: MeasureCommand) -> Result<()> {
                     g.line, g.from, g.to
                 );
             }
+            for w in &s.warnings {
+                println!("  warning: {w}");
+            }
             println!("  wrote {}/derived.csv and measurement.json", out.display());
             Ok(())
         }
@@ -637,6 +671,10 @@ fn cmd_measure(c: MeasureCommand) -> Result<()> {
                 "  RMS residual {:.5} over {} points ({} iterations)",
                 f.rms, f.points, f.iterations
             );
+            for w in &f.warnings {
+                println!("  warning: {w}");
+                eprintln!("slushsim: warning: the fit is not determined: {w}");
+            }
             let fz = an.summary.wheel_load_mean_n;
             let block = tir_block(&f, fz);
             println!();

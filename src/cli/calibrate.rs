@@ -153,6 +153,8 @@ fn measurement_source(a: &CalibrateArgs, sc: &Scenario) -> Result<MeasurementSou
             units: Default::default(),
             dynamic_radius: None,
             cutoff_hz: None,
+            delimiter: None,
+            decimal_comma: None,
         },
         (None, Some(ms)) => {
             let base = a
