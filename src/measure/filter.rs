@@ -3,8 +3,15 @@
 //! `filtfilt`. The forward–backward pass cancels the phase and squares the
 //! magnitude response: `|H(f)|² = 1/(1 + (f/f_c)⁴)` per pass, so the
 //! combined gain at the cut-off is 1/2 (−6 dB) and the roll-off −80 dB/decade.
-//! Ends are padded by odd reflection (3 × 6 samples as in `filtfilt`'s
-//! default for this order) so that the filter starts and ends without a jump.
+//! Ends are padded by odd reflection so that the filter starts and ends
+//! without a jump: [`DEFAULT_PADDING`] = 18 samples, which is SciPy's
+//! `filtfilt(b, a, x, padlen=18)`. SciPy's own default for a biquad is
+//! `padlen = 3·max(len(a), len(b)) = 9`; [`lowpass_zero_phase_padded`] takes
+//! the padding as an argument (9 reproduces SciPy's default). Both are tested
+//! against SciPy's output (tests/it/scipy.rs, values from
+//! tests/reference/scipy_known.py). Why 18 by default: twice the reflected
+//! length lets the start-up transient of the lower cut-offs decay further
+//! before the data begin.
 
 use thiserror::Error;
 
@@ -53,13 +60,27 @@ fn pass(c: &[f64; 5], x: &[f64]) -> Vec<f64> {
     y
 }
 
-/// Zero-phase Butterworth low-pass of `x` sampled at `fs` \[Hz\], cut-off `cutoff` \[Hz\].
+/// Odd-reflection padding of [`lowpass_zero_phase`] at each end \[samples\].
+pub const DEFAULT_PADDING: usize = 18;
+
+/// Zero-phase Butterworth low-pass of `x` sampled at `fs` \[Hz\], cut-off
+/// `cutoff` \[Hz\], with [`DEFAULT_PADDING`].
 pub fn lowpass_zero_phase(x: &[f64], fs: f64, cutoff: f64) -> Result<Vec<f64>, FilterError> {
+    lowpass_zero_phase_padded(x, fs, cutoff, DEFAULT_PADDING)
+}
+
+/// [`lowpass_zero_phase`] with `pad` samples of odd reflection at each end
+/// (SciPy's `filtfilt(b, a, x, padlen=pad)`; `x` needs more than `pad` samples).
+pub fn lowpass_zero_phase_padded(
+    x: &[f64],
+    fs: f64,
+    cutoff: f64,
+    pad: usize,
+) -> Result<Vec<f64>, FilterError> {
     let nyquist = 0.5 * fs;
     if !(cutoff.is_finite() && cutoff > 0.0 && cutoff < nyquist) {
         return Err(FilterError::BadCutoff { cutoff, nyquist });
     }
-    let pad = 18;
     if x.len() < pad + 1 {
         return Err(FilterError::TooShort {
             need: pad + 1,

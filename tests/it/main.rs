@@ -1,10 +1,14 @@
 #![allow(clippy::needless_range_loop)]
 //! Integration tests: one binary, a module per feature (STYLE.md).
 
+mod claims;
 mod cli;
 mod figures;
+mod known_answers;
 mod measure;
 mod physics;
+mod scipy;
+mod scipy_values;
 
 use std::path::PathBuf;
 
