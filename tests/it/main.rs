@@ -1,12 +1,16 @@
 #![allow(clippy::needless_range_loop)]
 //! Integration tests: one binary, a module per feature (STYLE.md).
 
+mod analytic;
 mod claims;
 mod cli;
 mod figures;
 mod known_answers;
 mod measure;
+mod outputs;
 mod physics;
+mod reference_run;
+mod reference_values;
 mod scipy;
 mod scipy_values;
 
