@@ -21,7 +21,9 @@
 
 use super::{OdeSystem, SolverError, Stats, Stepper};
 
-/// Butcher tableau of classical RK4: `(A, b, c)`.
+/// Butcher tableau of classical RK4: `(A, b, c)`. [`Rk4::step`] evaluates
+/// exactly these stages, so the tableau's identities tested in
+/// `solver::testprobs` are those of the integrator that runs.
 pub const TABLEAU: ([[f64; 4]; 4], [f64; 4], [f64; 4]) = (
     [
         [0.0, 0.0, 0.0, 0.0],
@@ -49,7 +51,8 @@ pub struct Rk4 {
     y_prev: Vec<f64>,
     f: Vec<f64>,
     f_prev: Vec<f64>,
-    k: [Vec<f64>; 3],
+    /// Stage derivatives k_1..k_4 (k_1 = f(t_n, y_n)).
+    k: [Vec<f64>; 4],
     tmp: Vec<f64>,
     /// Largest |y_i| at the start, for the runaway test.
     scale: f64,
@@ -72,7 +75,7 @@ impl Rk4 {
             y_prev: y0.to_vec(),
             f_prev: f.clone(),
             f,
-            k: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             tmp: vec![0.0; n],
             scale,
             good_t: t0,
@@ -140,22 +143,26 @@ impl Stepper for Rk4 {
         }
         self.y_prev.copy_from_slice(&self.y);
         self.f_prev.copy_from_slice(&self.f);
-        let [k2, k3, k4] = &mut self.k;
-        for i in 0..n {
-            self.tmp[i] = self.y_prev[i] + 0.5 * h * self.f_prev[i];
+        let (a, b, c) = TABLEAU;
+        // k_1 = f(t_n, y_n) is the previous step's last evaluation
+        self.k[0].copy_from_slice(&self.f_prev);
+        for st in 1..4 {
+            for i in 0..n {
+                let mut acc = 0.0;
+                for j in 0..st {
+                    if a[st][j] != 0.0 {
+                        acc += a[st][j] * self.k[j][i];
+                    }
+                }
+                self.tmp[i] = self.y_prev[i] + h * acc;
+            }
+            let (_, rest) = self.k.split_at_mut(st);
+            sys.rhs(t + c[st] * h, &self.tmp, &mut rest[0]);
         }
-        sys.rhs(t + 0.5 * h, &self.tmp, k2);
-        for i in 0..n {
-            self.tmp[i] = self.y_prev[i] + 0.5 * h * k2[i];
-        }
-        sys.rhs(t + 0.5 * h, &self.tmp, k3);
-        for i in 0..n {
-            self.tmp[i] = self.y_prev[i] + h * k3[i];
-        }
-        sys.rhs(t + h, &self.tmp, k4);
         let mut sane = true;
         for i in 0..n {
-            let v = self.y_prev[i] + h / 6.0 * (self.f_prev[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            let incr: f64 = (0..4).map(|st| b[st] * self.k[st][i]).sum();
+            let v = self.y_prev[i] + h * incr;
             // a stable run stays within a few times its initial scale plus the
             // drift of the displacements; growth by 1e6 is an instability
             sane &= v.is_finite() && v.abs() < 1e6 * self.scale * (1.0 + t);

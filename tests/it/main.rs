@@ -7,6 +7,7 @@ mod cli;
 mod figures;
 mod known_answers;
 mod measure;
+mod measure_known;
 mod outputs;
 mod physics;
 mod reference_run;
