@@ -276,11 +276,22 @@ fn c4_force_coefficient_must_fall_after_the_peak() {
 }
 
 #[test]
-fn one_sample_is_not_applicable_and_three_layers_are() {
+fn one_sample_is_not_applicable_two_samples_and_three_layers_are() {
     let mut r = base();
     r.t.truncate(1);
     let c = check(&r);
     assert!(c.iter().all(|c| !c.applicable && !c.pass));
+    // two samples (every series cut to the first two): the checks apply
+    let mut r = base();
+    r.t.truncate(2);
+    r.v_b.truncate(2);
+    r.drum_speed.truncate(2);
+    r.force_coefficient.truncate(2);
+    for s in r.v.iter_mut().chain(&mut r.heat).chain(&mut r.heat_flow) {
+        s.truncate(2);
+    }
+    let c = check(&r);
+    assert!(c.iter().all(|c| c.applicable));
     // N = 3 is the smallest applicable column
     let r = base_n(3);
     let c = check(&r);

@@ -124,7 +124,7 @@ fn reference_outputs_hold_the_quantities_their_names_promise() {
 }
 
 /// A polyline of an SVG: stroke colour and points (x, y) in pixels.
-fn polylines(svg: &str) -> Vec<(String, Vec<(f64, f64)>)> {
+fn polylines(svg: &str) -> Lines {
     let mut out = Vec::new();
     for part in svg.split("<polyline").skip(1) {
         let tag = &part[..part.find('>').unwrap()];
@@ -145,8 +145,11 @@ fn polylines(svg: &str) -> Vec<(String, Vec<(f64, f64)>)> {
     out
 }
 
+/// Stroke colour and points of each polyline.
+type Lines = Vec<(String, Vec<(f64, f64)>)>;
+
 /// Data lines (coloured, more than `min` points) and the x extent of the axes.
-fn data_lines(dir: &Path, name: &str, min: usize) -> (Vec<(String, Vec<(f64, f64)>)>, f64, f64) {
+fn data_lines(dir: &Path, name: &str, min: usize) -> (Lines, f64, f64) {
     let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
     let lines = polylines(&svg);
     let axes: Vec<f64> = lines

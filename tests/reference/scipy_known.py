@@ -63,8 +63,6 @@ def filters():
     for fc in (2.5, 20.0):
         b, a = butter(2, fc / (FILTER_FS / 2))
         tag = f"FC{int(fc * 10)}"
-        arr(f"BUTTER_{tag}_B", b)
-        arr(f"BUTTER_{tag}_A", a)
         arr(f"FILTFILT_{tag}_DEFAULT", filtfilt(b, a, x))
         arr(f"FILTFILT_{tag}_PAD18", filtfilt(b, a, x, padlen=18))
         arr(f"FILTFILT_{tag}_PAD60", filtfilt(b, a, x, padlen=60))
