@@ -41,10 +41,12 @@ fn solve(so: &SolverOptions) -> Recorder {
 
 #[test]
 fn reference_run_agrees_with_the_scipy_script_at_six_instants() {
-    // Measured (largest relative difference of v_i and v_b; μ_T; E_i):
+    // Measured (largest relative difference of v_i and v_b; μ_T; E_i; printed
+    // by `cargo test --release --test it reference_run -- --nocapture`):
     // default solver (rodas4, rtol 1e-8, atol 1e-10): 1.3e-8, 1.1e-7, 5.8e-6;
     // rtol 1e-11, atol 1e-13: 4.2e-11, 3.1e-11, 2.1e-9.
     let [v, mu, e] = worst(&solve(&SolverOptions::default()));
+    eprintln!("default solver: v {v:.1e}, mu_T {mu:.1e}, E_i {e:.1e}");
     assert!(
         v < 3e-8 && mu < 3e-7 && e < 1.5e-5,
         "default: {v:e} {mu:e} {e:e}"
@@ -55,6 +57,7 @@ fn reference_run_agrees_with_the_scipy_script_at_six_instants() {
         ..SolverOptions::default()
     };
     let [v, mu, e] = worst(&solve(&tight));
+    eprintln!("rtol 1e-11: v {v:.1e}, mu_T {mu:.1e}, E_i {e:.1e}");
     assert!(
         v < 2e-10 && mu < 2e-10 && e < 1e-8,
         "tight: {v:e} {mu:e} {e:e}"
