@@ -9,9 +9,8 @@
 //! `padlen = 3·max(len(a), len(b)) = 9`; [`lowpass_zero_phase_padded`] takes
 //! the padding as an argument (9 reproduces SciPy's default). Both are tested
 //! against SciPy's output (tests/it/scipy.rs, values from
-//! tests/reference/scipy_known.py). Why 18 by default: twice the reflected
-//! length lets the start-up transient of the lower cut-offs decay further
-//! before the data begin.
+//! tests/reference/scipy_known.py); 18 stays the default so that existing
+//! analyses do not change (docs/decisions.md).
 
 use thiserror::Error;
 
