@@ -22,18 +22,48 @@ fn close(got: &[f64], want: &[f64], tol: f64, what: &str) {
 }
 
 #[test]
-fn pchip_matches_scipy_pchip_interpolator_on_a_non_uniform_table() {
-    let p = Pchip::new(PCHIP_T.to_vec(), PCHIP_V.to_vec()).unwrap();
-    let val: Vec<f64> = PCHIP_X.iter().map(|&x| p.eval(x).0).collect();
-    let der: Vec<f64> = PCHIP_X.iter().map(|&x| p.eval(x).1).collect();
-    let int: Vec<f64> = PCHIP_X.iter().map(|&x| p.integral(x)).collect();
-    close(&val, &PCHIP_VALUE, 1e-13, "value");
-    close(&der, &PCHIP_DERIVATIVE, 1e-12, "derivative");
-    close(&int, &PCHIP_INTEGRAL, 1e-13, "integral");
-    // the same through the drive-signal type
-    let s = Signal::table(PCHIP_T.to_vec(), PCHIP_V.to_vec()).unwrap();
-    let sv: Vec<f64> = PCHIP_X.iter().map(|&x| s.value(x)).collect();
-    close(&sv, &PCHIP_VALUE, 1e-13, "Signal::table value");
+fn pchip_matches_scipy_pchip_interpolator_on_non_uniform_tables() {
+    let cases: [(&[f64], &[f64], &[f64], &[f64], &[f64], &[f64]); 2] = [
+        (
+            &PCHIP_T,
+            &PCHIP_V,
+            &PCHIP_X,
+            &PCHIP_VALUE,
+            &PCHIP_DERIVATIVE,
+            &PCHIP_INTEGRAL,
+        ),
+        (
+            &PCHIP2_T,
+            &PCHIP2_V,
+            &PCHIP2_X,
+            &PCHIP2_VALUE,
+            &PCHIP2_DERIVATIVE,
+            &PCHIP2_INTEGRAL,
+        ),
+    ];
+    for (t, v, x, value, derivative, integral) in cases {
+        let p = Pchip::new(t.to_vec(), v.to_vec()).unwrap();
+        let val: Vec<f64> = x.iter().map(|&x| p.eval(x).0).collect();
+        let der: Vec<f64> = x.iter().map(|&x| p.eval(x).1).collect();
+        let int: Vec<f64> = x.iter().map(|&x| p.integral(x)).collect();
+        close(&val, value, 1e-13, "value");
+        close(&der, derivative, 1e-12, "derivative");
+        close(&int, integral, 1e-13, "integral");
+        // the same through the drive-signal type
+        let s = Signal::table(t.to_vec(), v.to_vec()).unwrap();
+        let sv: Vec<f64> = x.iter().map(|&x| s.value(x)).collect();
+        close(&sv, value, 1e-13, "Signal::table value");
+    }
+}
+
+#[test]
+fn pchip_of_two_samples_is_the_straight_line() {
+    // SciPy: PchipInterpolator([0, 2], [1, 3]) is linear, slope 1
+    let p = Pchip::new(vec![0.0, 2.0], vec![1.0, 3.0]).unwrap();
+    for x in [0.3, 1.0, 1.9] {
+        assert!((p.eval(x).0 - (1.0 + x)).abs() < 1e-15);
+        assert!((p.eval(x).1 - 1.0).abs() < 1e-15);
+    }
 }
 
 fn filter_input() -> Vec<f64> {

@@ -33,18 +33,25 @@ def arr(name, xs):
     print(f"pub const {name}: [f64; {len(xs)}] = [{body}];")
 
 
-def pchip():
-    t = [0.0, 0.4, 1.0, 1.3, 2.5, 3.0, 4.2, 5.0, 5.5]
-    v = [1.0, 1.0, 1.8, 2.6, 2.9, 2.2, 2.2, 0.2, 0.4]
+def pchip_case(tag, t, v):
     p = PchipInterpolator(t, v)
-    x = np.concatenate((np.linspace(0.05, 5.45, 28), t[1:-1]))
-    print("\n// PchipInterpolator(PCHIP_T, PCHIP_V): value, derivative, integrate(0, x)")
-    arr("PCHIP_T", t)
-    arr("PCHIP_V", v)
-    arr("PCHIP_X", x)
-    arr("PCHIP_VALUE", p(x))
-    arr("PCHIP_DERIVATIVE", p.derivative()(x))
-    arr("PCHIP_INTEGRAL", [p.integrate(0.0, xi) for xi in x])
+    x = np.concatenate((np.linspace(t[0] + 0.05, t[-1] - 0.05, 28), t[1:-1]))
+    print(f"\n// PchipInterpolator({tag}_T, {tag}_V): value, derivative, integrate(0, x)")
+    arr(f"{tag}_T", t)
+    arr(f"{tag}_V", v)
+    arr(f"{tag}_X", x)
+    arr(f"{tag}_VALUE", p(x))
+    arr(f"{tag}_DERIVATIVE", p.derivative()(x))
+    arr(f"{tag}_INTEGRAL", [p.integrate(0.0, xi) for xi in x])
+
+
+def pchip():
+    # flat first segment (end slope 0), flat interior segment, extrema, and a
+    # right end slope clipped to 3 times the last secant (1.2)
+    pchip_case("PCHIP", [0.0, 0.4, 1.0, 1.3, 2.5, 3.0, 4.2, 5.0, 5.5],
+               [1.0, 1.0, 1.8, 2.6, 2.9, 2.2, 2.2, 0.2, 0.4])
+    # monotone: both end slopes from the unclipped three-point formula
+    pchip_case("PCHIP2", [0.0, 0.5, 0.7, 2.0, 2.2], [0.0, 1.0, 1.5, 1.7, 3.0])
 
 
 FILTER_N = 80
