@@ -227,6 +227,19 @@ fn mass_change_by_hand() {
     );
 }
 
+#[test]
+fn exponential_height_profile_by_hand() {
+    // h = h1 + (h0 − h1) e^(−t/τ_h), τ_h = 5 s, at t = 5 s:
+    // h = 0.02 + 0.02/e, ḣ = −0.02/5 /e, Δh = h/9, ṁ = ρ A ḣ / 9
+    let mut p = ModelParams::default();
+    p.column.height_profile = HeightProfile::Exponential;
+    let c = model(p).inputs(5.0).column;
+    near(c.height, 0.027357588823428848, 1e-15, "h");
+    near(c.height_rate, -0.0014715177646857694, 1e-14, "ḣ");
+    near(c.layer_thickness, 0.003039732091492094, 1e-15, "Δh");
+    near(c.layer_mass_rate, -1.3897667777587823e-05, 1e-13, "ṁ");
+}
+
 // ---- terms of the right-hand side (MODEL.md §6) ----
 
 fn rhs(m: &Model, t: f64, y: &[f64]) -> Vec<f64> {
