@@ -201,6 +201,34 @@ fn load_scaling_and_tire_speed_by_hand() {
 }
 
 #[test]
+fn initial_state_and_a_direct_tire_speed_by_hand() {
+    let vdr = 48.0 / 3.6;
+    let mut p = ModelParams::default();
+    p.drive.tire_speed = Some(SignalSpec::constant(15.0));
+    let m = model(p.clone());
+    let inp = m.inputs(2.0);
+    assert_eq!(inp.tire_speed, 15.0);
+    near(inp.slip, (15.0 - vdr) / vdr, 1e-14, "S_x = (V_T − V_dr)/V_dr");
+    near(inp.omega, 50.0, 1e-15, "ω_T = 15/0.3");
+    // MODEL.md §6: layers at V_dr(0), the sub-block at V_T(0), no deflection
+    let y = m.initial_state();
+    assert_eq!(y.len(), 11);
+    for i in 0..9 {
+        assert_eq!(y[m.iv(i)], vdr);
+    }
+    assert_eq!((y[m.ivb()], y[m.id()]), (15.0, 0.0));
+    p.initial = InitialParams {
+        layer_velocity: Some(12.0),
+        sub_block_velocity: Some(14.0),
+        deflection: 1e-4,
+    };
+    let m = model(p);
+    let y = m.initial_state();
+    assert!((0..9).all(|i| y[m.iv(i)] == 12.0));
+    assert_eq!((y[m.ivb()], y[m.id()]), (14.0, 1e-4));
+}
+
+#[test]
 fn mass_change_by_hand() {
     // κ = 0: ṁ = ρ A ḣ / N = 850 · 1e-4 · (−0.02/14) / 9
     let m = model(ModelParams::default());
