@@ -208,7 +208,12 @@ fn initial_state_and_a_direct_tire_speed_by_hand() {
     let m = model(p.clone());
     let inp = m.inputs(2.0);
     assert_eq!(inp.tire_speed, 15.0);
-    near(inp.slip, (15.0 - vdr) / vdr, 1e-14, "S_x = (V_T − V_dr)/V_dr");
+    near(
+        inp.slip,
+        (15.0 - vdr) / vdr,
+        1e-14,
+        "S_x = (V_T − V_dr)/V_dr",
+    );
     near(inp.omega, 50.0, 1e-15, "ω_T = 15/0.3");
     // MODEL.md §6: layers at V_dr(0), the sub-block at V_T(0), no deflection
     let y = m.initial_state();

@@ -4,7 +4,7 @@
 //! regenerate); the inputs below repeat the formulas of that script.
 
 use slushsim::measure::filter::{DEFAULT_PADDING, lowpass_zero_phase, lowpass_zero_phase_padded};
-use slushsim::measure::fit::fit_magic_formula;
+use slushsim::measure::fit::{FitError, fit_magic_formula};
 use slushsim::model::Signal;
 use slushsim::model::signal::Pchip;
 
@@ -112,10 +112,15 @@ fn zero_phase_filter_matches_scipy_butter_filtfilt_at_both_cutoffs_and_paddings(
 }
 
 #[test]
-fn filter_needs_more_samples_than_its_padding() {
+fn filter_needs_more_samples_than_its_padding_and_a_cutoff_inside_0_nyquist() {
     let x = filter_input();
     assert!(lowpass_zero_phase_padded(&x[..10], FILTER_FS, 2.5, 9).is_ok());
     assert!(lowpass_zero_phase_padded(&x[..9], FILTER_FS, 2.5, 9).is_err());
+    // 0 < f_c < f_s/2 = 50 Hz, finite
+    for fc in [0.0, 50.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(lowpass_zero_phase(&x, FILTER_FS, fc).is_err(), "f_c = {fc}");
+    }
+    assert!(lowpass_zero_phase(&x, FILTER_FS, 49.9).is_ok());
 }
 
 fn magic(p: &[f64], s: f64) -> f64 {
@@ -184,5 +189,28 @@ fn magic_formula_fit_matches_scipy_least_squares_with_standard_errors() {
         }
         assert!((f.rms - rms).abs() <= 1e-9 * rms, "{} vs {rms}", f.rms);
         assert_eq!(f.points, FIT_N);
+        assert_eq!(f.shifts, shifts);
+        // a non-finite point is left out, the rest gives the same fit
+        let (mut s2, mut mu2) = (s.clone(), mu.clone());
+        s2.push(f64::NAN);
+        mu2.push(0.1);
+        s2.push(0.1);
+        mu2.push(f64::INFINITY);
+        let g = fit_magic_formula(&s2, &mu2, shifts).unwrap();
+        assert_eq!(g.points, FIT_N);
+        assert_eq!(g.coefficients, f.coefficients);
     }
+}
+
+#[test]
+fn the_fit_needs_two_points_more_than_parameters() {
+    let (s, mu) = fit_data(false);
+    let e = fit_magic_formula(&s[..5], &mu[..5], false).unwrap_err();
+    assert_eq!(e, FitError::TooFewPoints { need: 6, got: 5 });
+    assert!(!matches!(
+        fit_magic_formula(&s[..6], &mu[..6], false),
+        Err(FitError::TooFewPoints { .. })
+    ));
+    let e = fit_magic_formula(&s[..7], &mu[..7], true).unwrap_err();
+    assert_eq!(e, FitError::TooFewPoints { need: 8, got: 7 });
 }
