@@ -23,25 +23,26 @@ fn close(got: &[f64], want: &[f64], tol: f64, what: &str) {
 
 #[test]
 fn pchip_matches_scipy_pchip_interpolator_on_non_uniform_tables() {
-    let cases: [(&[f64], &[f64], &[f64], &[f64], &[f64], &[f64]); 2] = [
-        (
+    // (t, v, x, value, derivative, integral)
+    let cases: [[&[f64]; 6]; 2] = [
+        [
             &PCHIP_T,
             &PCHIP_V,
             &PCHIP_X,
             &PCHIP_VALUE,
             &PCHIP_DERIVATIVE,
             &PCHIP_INTEGRAL,
-        ),
-        (
+        ],
+        [
             &PCHIP2_T,
             &PCHIP2_V,
             &PCHIP2_X,
             &PCHIP2_VALUE,
             &PCHIP2_DERIVATIVE,
             &PCHIP2_INTEGRAL,
-        ),
+        ],
     ];
-    for (t, v, x, value, derivative, integral) in cases {
+    for [t, v, x, value, derivative, integral] in cases {
         let p = Pchip::new(t.to_vec(), v.to_vec()).unwrap();
         let val: Vec<f64> = x.iter().map(|&x| p.eval(x).0).collect();
         let der: Vec<f64> = x.iter().map(|&x| p.eval(x).1).collect();
