@@ -149,6 +149,17 @@ fn c2_threshold_is_one_percent_of_the_drum_speed() {
 }
 
 #[test]
+fn c2_at_exactly_one_percent_fails() {
+    // |v_b − v_N| / V_dr = 0.125 / 12.5, which rounds to the same double as 0.01
+    let mut r = base();
+    r.drum_speed[3] = 12.5;
+    r.v[N - 1][3] = 10.0;
+    r.v_b[3] = 10.125;
+    assert_eq!((r.v_b[3] - r.v[N - 1][3]) / r.drum_speed[3], 0.01);
+    assert!(!pass(&r, 2));
+}
+
+#[test]
 fn c2_does_not_look_after_the_peak() {
     // the base slides by 0.1 V_dr from the peak sample on and passes
     let mut r = base();
@@ -250,6 +261,12 @@ fn c4_needs_sliding_after_the_peak_above_one_percent() {
         s.v_b[6] = s.v[top][6] + dv;
         assert_eq!(pass(&s, 4), expect, "dv {dv}");
     }
+    // exactly 0.01 V_dr is not sliding (0.125 / 12.5 = 0.01 in doubles)
+    let mut s = r.clone();
+    s.drum_speed[6] = 12.5;
+    s.v[top][6] = 10.0;
+    s.v_b[6] = 10.125;
+    assert!(!pass(&s, 4));
     // sliding before the peak does not count as breaking away
     let mut s = r.clone();
     s.v_b[2] = s.v[top][2] + 1.0;
