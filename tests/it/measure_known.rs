@@ -3,7 +3,7 @@
 //! Formula at hand-computed points and the `.tir` block's values.
 
 use slushsim::measure::csv::{ImportOptions, parse};
-use slushsim::measure::fit::{FitResult, MagicFormula, tir_block};
+use slushsim::measure::fit::{MagicFormula, fit_magic_formula, tir_block};
 use slushsim::measure::{AnalysisOptions, Measurement};
 use slushsim::model::{DriveParams, Model, ModelParams};
 
@@ -158,27 +158,28 @@ fn magic_formula_at_hand_computed_points() {
 
 #[test]
 fn tir_block_holds_the_fitted_values() {
-    let fit = FitResult {
-        coefficients: MagicFormula {
-            b: 12.5,
-            c: 1.6,
-            d: 0.31,
-            e: -0.25,
-            sh: 0.002,
-            sv: -0.004,
-        },
-        standard_errors: MagicFormula {
-            b: 0.5,
-            c: 0.02,
-            d: 0.003,
-            e: 0.05,
-            sh: 0.001,
-            sv: 0.002,
-        },
-        rms: 0.01,
-        points: 100,
-        iterations: 9,
-        shifts: true,
+    // a real fit result with its numbers replaced by round ones
+    let s: Vec<f64> = (0..40).map(|k| 0.005 * k as f64).collect();
+    let mu: Vec<f64> = s
+        .iter()
+        .map(|&x| 0.3 * (1.6 * (12.0 * x).atan()).sin())
+        .collect();
+    let mut fit = fit_magic_formula(&s, &mu, true).unwrap();
+    fit.coefficients = MagicFormula {
+        b: 12.5,
+        c: 1.6,
+        d: 0.31,
+        e: -0.25,
+        sh: 0.002,
+        sv: -0.004,
+    };
+    fit.standard_errors = MagicFormula {
+        b: 0.5,
+        c: 0.02,
+        d: 0.003,
+        e: 0.05,
+        sh: 0.001,
+        sv: 0.002,
     };
     let tir = tir_block(&fit, 4000.0);
     let value = |key: &str| -> f64 {
