@@ -1,17 +1,26 @@
 #![allow(clippy::needless_range_loop)]
 //! Integration tests: one binary, a module per feature (STYLE.md).
 
+mod analytic;
 mod calibrate;
+mod claims;
 mod cli;
 mod convergence;
 mod figures;
 mod figures_mu_slip;
 mod fuzz_props;
+mod known_answers;
 mod measure;
-mod melting;
 mod measure_import;
+mod measure_known;
+mod melting;
+mod outputs;
 mod physics;
+mod reference_run;
+mod reference_values;
 mod rolling;
+mod scipy;
+mod scipy_values;
 mod study;
 
 use std::path::PathBuf;
