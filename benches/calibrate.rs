@@ -29,6 +29,8 @@ fn driven(mut sc: Scenario) -> Scenario {
         units: Default::default(),
         dynamic_radius: None,
         cutoff_hz: Some(20.0),
+        delimiter: None,
+        decimal_comma: None,
     });
     sc
 }

@@ -6,8 +6,8 @@
 //! → [`run`] (driver, observers, budgets) → [`claims`] (the paper's checks);
 //! [`rolling`] runs the model as a rolling contact, one passage per wheel
 //! revolution, for its μ̄(S_x) curve (MODEL.md section 17);
-//! at the edge [`scenario`] (TOML files) and [`output`] (CSV, JSON, atomic
-//! writes); the `slushsim` binary is the CLI.
+//! at the edge [`scenario`] (TOML files), [`output`] (CSV, JSON, atomic
+//! writes) and [`csvfmt`] (numbers as CSV text, a leaf); the `slushsim` binary is the CLI.
 
 // Index loops mirror the formulas of the numerical kernels (stage sums over
 // i, j of a tableau); iterator chains would hide them.
@@ -16,6 +16,7 @@
 pub mod calibrate;
 pub mod claims;
 pub mod convergence;
+pub mod csvfmt;
 pub mod figures;
 pub mod lsq;
 pub mod measure;

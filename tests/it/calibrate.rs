@@ -51,6 +51,8 @@ fn twin(extra: &str, seed: u64, rate_hz: f64) -> (Scenario, Measurement) {
         units: Default::default(),
         dynamic_radius: None,
         cutoff_hz: Some(20.0),
+        delimiter: None,
+        decimal_comma: None,
     });
     (sc, m)
 }
