@@ -84,13 +84,17 @@ class Measurement:
         units: Optional[Mapping[str, str]] = None,
         dynamic_radius: Optional[float] = None,
         drum_radius: Optional[float] = None,
+        delimiter: Optional[str] = None,
+        decimal_comma: Optional[bool] = None,
     ) -> "Measurement":
         """Reads a drum-test CSV (a path, or CSV text with a newline).
 
         ``columns``: channel -> column name (``{"t": "time_ms", "F_z": "Fz"}``);
         ``units``: channel -> unit (``{"t": "ms", "F_z": "kN", "omega_T": "rpm"}``);
         ``dynamic_radius`` [m] when the file has no R_dyn column (0.30);
-        ``drum_radius`` [m] for omega_dr -> V_dr (1.9).
+        ``drum_radius`` [m] for omega_dr -> V_dr (1.9); ``delimiter`` ``","``,
+        ``";"`` or ``"\\t"`` and ``decimal_comma`` (``0,5``) are detected from
+        the header row unless given.
         """
         if isinstance(source, os.PathLike) or "\n" not in source:
             name = os.fspath(source)
@@ -106,6 +110,8 @@ class Measurement:
                 dict(units) if units else None,
                 dynamic_radius,
                 drum_radius,
+                delimiter,
+                decimal_comma,
             )
         )
 

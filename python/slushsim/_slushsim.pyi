@@ -81,6 +81,8 @@ class _Measurement:
         units: Optional[dict[str, str]] = None,
         dynamic_radius: Optional[float] = None,
         drum_radius: Optional[float] = None,
+        delimiter: Optional[str] = None,
+        decimal_comma: Optional[bool] = None,
     ) -> _Measurement: ...
     @staticmethod
     def from_arrays(

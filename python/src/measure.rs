@@ -49,6 +49,7 @@ fn import_options(
         units: units.unwrap_or_default(),
         dynamic_radius: dynamic_radius.unwrap_or(d.dynamic_radius),
         drum_radius: drum_radius.unwrap_or(d.drum_radius),
+        ..d
     }
 }
 
@@ -82,7 +83,8 @@ impl PyMeasurement {
     /// Parses CSV text (`source_name` names it in messages), with
     /// channel → column name and channel → unit mappings.
     #[staticmethod]
-    #[pyo3(signature = (text, source_name, columns=None, units=None, dynamic_radius=None, drum_radius=None))]
+    #[pyo3(signature = (text, source_name, columns=None, units=None, dynamic_radius=None, drum_radius=None, delimiter=None, decimal_comma=None))]
+    #[allow(clippy::too_many_arguments)]
     fn from_csv(
         text: &str,
         source_name: &str,
@@ -90,8 +92,14 @@ impl PyMeasurement {
         units: Option<BTreeMap<String, String>>,
         dynamic_radius: Option<f64>,
         drum_radius: Option<f64>,
+        delimiter: Option<char>,
+        decimal_comma: Option<bool>,
     ) -> PyResult<Self> {
-        let import = import_options(columns, units, dynamic_radius, drum_radius);
+        let import = ImportOptions {
+            delimiter,
+            decimal_comma,
+            ..import_options(columns, units, dynamic_radius, drum_radius)
+        };
         let inner = parse(text, source_name, &import).map_err(measurement_err)?;
         Ok(PyMeasurement { inner, import })
     }

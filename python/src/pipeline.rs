@@ -98,6 +98,8 @@ pub fn source_of(d: &Drive) -> MeasurementSource {
         units: d.import.units.clone(),
         dynamic_radius: Some(d.import.dynamic_radius),
         cutoff_hz: d.cutoff_hz,
+        delimiter: d.import.delimiter,
+        decimal_comma: d.import.decimal_comma,
     }
 }
 

@@ -101,7 +101,7 @@ def test_reference_toml_is_what_the_cli_prints(slushsim_cli):
     "key, value, words",
     [
         ("friction.mu_v00", 0.3, ["friction.mu_v00", "unknown field `mu_v00`", "mu_v0"]),
-        ("column.layers", "nine", ["column.layers", "expected usize"]),
+        ("column.layers", "nine", ["column.layers", "invalid type", "nine"]),
         ("nosuch.key", 1.0, ["nosuch", "expected one of", "friction"]),
         ("solver.method", "euler", ["solver.method", "euler", "rodas4"]),
         ("friction", 0.3, ["friction", "dict"]),

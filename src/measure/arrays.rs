@@ -196,7 +196,7 @@ impl Measurement {
             drum.clone()
         };
         let index: Vec<u64> = (0..n as u64).collect();
-        Ok(Measurement {
+        let mut m = Measurement {
             source: source_name.to_string(),
             synthetic,
             t: t.clone(),
@@ -206,7 +206,11 @@ impl Measurement {
             drum_speed,
             dynamic_radius: radius,
             gaps: find_gaps(t, &index),
-        })
+            warnings: Vec::new(),
+        };
+        // SI units: the checks of a file whose units are not mapped
+        m.warnings = super::plausible::check(&m, |_| None);
+        Ok(m)
     }
 }
 
