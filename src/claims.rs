@@ -1,11 +1,31 @@
-//! The paper's claims C1–C4 (MODEL.md section 13), checked on a recorded run.
+//! The paper's claims C1–C4 (MODEL.md section 13), checked on the solution
+//! itself: [`ClaimTracker`] receives points of the solution (the run driver
+//! sends the Gauss nodes and the end of every accepted step, and the peak of
+//! the force coefficient located on the step's dense output), never the
+//! output samples, so the verdicts and the peak do not depend on
+//! `run.output_interval`. Its state is bounded (a few numbers per claim),
+//! whatever the length of the run.
 //!
-//! The paper's layers 8 and 4 (of 9) are read for general N as layers N−1 and
-//! ⌊N/2⌋; the checks need N ≥ 3 and report "not applicable" otherwise.
+//! The peak is the extreme of `F_T/F_n` by magnitude, with its sign:
+//! positive in traction (`V_T > V_dr`), negative in braking. The claims are
+//! stated for either direction with `s = sign(peak)`: the paper's traction
+//! run has the top layer faster than the one below it (`v_N > v_{N−1}`); in
+//! braking the sub-block holds the top layer back, so `v_N < v_{N−1}`, and
+//! the velocity profile decreases from the drum to the sub-block. C1 is
+//! checked from 0.5 s on wherever the force has the direction of the peak:
+//! with the paper's ground-referenced layer damping F_T/F_n starts at
+//! +0.12 at zero slip (MODEL.md section 17), so a braking run starts in
+//! traction. C2 and C4 speak of magnitudes and hold as stated. C3 (the heat
+//! grows towards the sub-block) has no mirrored statement: in braking the
+//! layer damping and the sub-block both hold the column back against the
+//! drum, which then shears the bottom layers too, so C3 is "not applicable"
+//! in braking (its numbers are still given). The paper's layers 8 and 4 (of 9) are
+//! read for general N as layers N−1 and ⌊N/2⌋; the checks need N ≥ 3 and
+//! report "not applicable" otherwise.
 
 use serde::{Deserialize, Serialize};
 
-use crate::run::Recorder;
+use crate::model::{Model, Observation};
 
 /// Outcome of one claim.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -49,110 +69,286 @@ fn claim(id: &str, statement: &str, pass: bool, detail: String) -> ClaimCheck {
     }
 }
 
-/// Checks C1–C4 on a run recorded by [`Recorder`].
-pub fn check(rec: &Recorder) -> Vec<ClaimCheck> {
-    let n = rec.v.len();
-    if n < 3 || rec.len() < 2 {
-        return ["C1", "C2", "C3", "C4"]
-            .iter()
-            .map(|id| ClaimCheck {
-                applicable: false,
-                ..claim(
-                    id,
-                    "the paper's claims speak of layers N, N-1 and N/2 of a recorded run",
-                    false,
-                    format!(
-                        "not applicable: {n} layer(s), {} sample(s); the checks need N >= 3",
-                        rec.len()
-                    ),
-                )
-            })
-            .collect();
-    }
-    let p = rec.peak_index();
-    let t_peak = rec.t[p];
-    let top = n - 1;
-    let below = n - 2;
-    let half = n / 2 - 1; // paper's layer 4 of 9, 0-based
+/// Direction of the force at the peak.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// `F_T/F_n > 0` at the peak (driving, `V_T > V_dr`).
+    #[default]
+    Traction,
+    /// `F_T/F_n < 0` at the peak (`V_T < V_dr`).
+    Braking,
+}
 
-    // C1
-    let mut worst_gap = f64::INFINITY;
-    let mut worst_t = f64::NAN;
-    for k in 0..rec.len() {
-        if rec.t[k] >= 0.5 {
-            let gap = rec.v[top][k] - rec.v[below][k];
-            if gap < worst_gap {
-                worst_gap = gap;
-                worst_t = rec.t[k];
+impl Direction {
+    /// +1 in traction, −1 in braking.
+    pub fn sign(self) -> f64 {
+        match self {
+            Direction::Traction => 1.0,
+            Direction::Braking => -1.0,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::Traction => "traction",
+            Direction::Braking => "braking",
+        }
+    }
+}
+
+/// The extreme of the force coefficient over the run, located on the solution.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Default)]
+pub struct Peak {
+    /// Time of the extreme \[s\].
+    pub t: f64,
+    /// F_T/F_n there, with its sign [-].
+    pub force_coefficient: f64,
+    /// Slip S_x there [-].
+    pub slip: f64,
+    /// Sign of the force there.
+    pub direction: Direction,
+}
+
+/// What is kept of the solution at the current peak.
+#[derive(Debug, Clone, Default)]
+struct AtPeak {
+    peak: Peak,
+    /// Layer velocities increase (`.0`) / decrease (`.1`) from 1 to N.
+    increasing: bool,
+    decreasing: bool,
+    /// Q_N, largest Q_i of the other layers, Q_{N−1}, Q_{N/2} \[W\].
+    q_top: f64,
+    q_others_max: f64,
+    q_below: f64,
+    q_half: f64,
+    /// max |v_b − v_N| / V_dr before the peak [-].
+    follow_before: f64,
+}
+
+/// Bounded state of the claims, fed with points of the solution in time order.
+#[derive(Debug, Clone, Default)]
+pub struct ClaimTracker {
+    n: usize,
+    points: u64,
+    at: Option<AtPeak>,
+    /// max |v_b − v_N|/V_dr so far, and since the current peak.
+    follow_so_far: f64,
+    slide_after: f64,
+    /// min of v_N − v_{N−1} over t ≥ 0.5 s where F_T > 0, and max where
+    /// F_T < 0, with their times.
+    gap_min: (f64, f64),
+    gap_max: (f64, f64),
+    /// Last point: time and force coefficient.
+    last: (f64, f64),
+}
+
+/// Force coefficient F_T/F_n of an observation [-].
+pub fn force_coefficient(obs: &Observation) -> f64 {
+    obs.contact.force / obs.inputs.load
+}
+
+impl ClaimTracker {
+    /// A tracker for a model of `layers` layers.
+    pub fn new(layers: usize) -> Self {
+        ClaimTracker {
+            n: layers,
+            gap_min: (f64::INFINITY, f64::NAN),
+            gap_max: (f64::NEG_INFINITY, f64::NAN),
+            ..ClaimTracker::default()
+        }
+    }
+
+    /// |F_T/F_n| of the current peak (0 before the first point).
+    pub fn peak_magnitude(&self) -> f64 {
+        self.at
+            .as_ref()
+            .map_or(0.0, |a| a.peak.force_coefficient.abs())
+    }
+
+    /// The current peak (time 0, value 0 before the first point).
+    pub fn peak(&self) -> Peak {
+        self.at.as_ref().map(|a| a.peak).unwrap_or_default()
+    }
+
+    /// Takes one point `(t, y)` of the solution with its observation.
+    pub fn point(&mut self, model: &Model, t: f64, y: &[f64], obs: &Observation) {
+        let n = self.n;
+        let mu = force_coefficient(obs);
+        let vn = y[model.iv(n - 1)];
+        let follow = (y[model.ivb()] - vn).abs() / obs.inputs.drum_speed;
+        self.points += 1;
+        self.last = (t, mu);
+        if mu.abs() > self.peak_magnitude() || self.at.is_none() {
+            self.at = Some(self.at_peak(model, t, y, obs, mu));
+            self.slide_after = follow;
+        }
+        self.follow_so_far = self.follow_so_far.max(follow);
+        self.slide_after = self.slide_after.max(follow);
+        if n >= 2 && t >= 0.5 {
+            let gap = vn - y[model.iv(n - 2)];
+            if mu > 0.0 && gap < self.gap_min.0 {
+                self.gap_min = (gap, t);
+            }
+            if mu < 0.0 && gap > self.gap_max.0 {
+                self.gap_max = (gap, t);
             }
         }
     }
-    let monotone_at_peak = (1..n).all(|i| rec.v[i][p] > rec.v[i - 1][p]);
-    let c1 = claim(
-        "C1",
-        "from 0.5 s on the top layer moves faster than the layer below (v_N > v_N-1); at the peak force \
-         coefficient the layer velocities increase monotonically from layer 1 to N",
-        worst_gap > 0.0 && monotone_at_peak,
-        format!(
-            "min(v_N - v_N-1) over t >= 0.5 s = {worst_gap:.4e} m/s at t = {worst_t:.3} s; velocities at \
-             peak (t = {t_peak:.3} s) monotone: {monotone_at_peak}"
-        ),
-    );
 
-    // C2
-    let mut worst_ratio: f64 = 0.0;
-    for k in 0..p {
-        worst_ratio = worst_ratio.max((rec.v_b[k] - rec.v[top][k]).abs() / rec.drum_speed[k]);
+    fn at_peak(&self, model: &Model, t: f64, y: &[f64], obs: &Observation, mu: f64) -> AtPeak {
+        let n = self.n;
+        let v = |i: usize| y[model.iv(i)];
+        let top = n - 1;
+        AtPeak {
+            peak: Peak {
+                t,
+                force_coefficient: mu,
+                slip: obs.inputs.slip,
+                direction: if mu < 0.0 {
+                    Direction::Braking
+                } else {
+                    Direction::Traction
+                },
+            },
+            increasing: (1..n).all(|i| v(i) > v(i - 1)),
+            decreasing: (1..n).all(|i| v(i) < v(i - 1)),
+            q_top: obs.heat[top],
+            q_others_max: obs.heat[..top]
+                .iter()
+                .cloned()
+                .fold(f64::NEG_INFINITY, f64::max),
+            q_below: obs.heat[n.saturating_sub(2)],
+            q_half: obs.heat[(n / 2).saturating_sub(1)],
+            follow_before: self.follow_so_far,
+        }
     }
-    let c2 = claim(
-        "C2",
-        "before the peak force coefficient the sub-block follows the top layer: |v_b - v_N| < 0.01 V_dr",
-        worst_ratio < 0.01,
-        format!("max |v_b - v_N| / V_dr before the peak = {worst_ratio:.4e}"),
-    );
 
-    // C3
-    let last = rec.len() - 1;
-    let e: Vec<f64> = (0..n).map(|i| rec.heat[i][last]).collect();
-    let e_monotone = (1..n).all(|i| e[i] > e[i - 1]);
-    let q: Vec<f64> = (0..n).map(|i| rec.heat_flow[i][p]).collect();
-    let q_top_largest = (0..top).all(|i| q[top] > q[i]);
-    let ratio = q[below] / q[half];
-    let c3 = claim(
-        "C3",
-        "cumulative heat E_i increases from layer 1 to N; at the peak Q_N is the largest heat flow and \
-         Q_N-1 > 2 Q_N/2 (paper: Q_8 > 2 Q_4)",
-        e_monotone && q_top_largest && ratio > 2.0,
-        format!(
-            "E_i monotone: {e_monotone} (E_1 = {:.4} J, E_N = {:.4} J); Q_N largest at peak: {q_top_largest} \
-             (Q_N = {:.4} W); Q_{}/Q_{} = {ratio:.3}",
+    /// The peak and the verdicts, with the run's cumulative heat per layer
+    /// E_1..E_N \[J\] (integrated along the steps by the run driver).
+    pub fn finish(&self, heat_per_layer: &[f64]) -> (Peak, Vec<ClaimCheck>) {
+        let n = self.n;
+        let Some(at) = &self.at else {
+            return (Peak::default(), not_applicable(n, 0));
+        };
+        if n < 3 || self.points < 2 {
+            return (at.peak, not_applicable(n, self.points));
+        }
+        let p = at.peak;
+        let braking = p.direction == Direction::Braking;
+        let (t_peak, mu_peak) = (p.t, p.force_coefficient);
+        // C1
+        let (gap, gap_t) = if braking {
+            (-self.gap_max.0, self.gap_max.1)
+        } else {
+            self.gap_min
+        };
+        let monotone = if braking {
+            at.decreasing
+        } else {
+            at.increasing
+        };
+        let (rel, order) = if braking {
+            ("v_N < v_N-1", "decrease")
+        } else {
+            ("v_N > v_N-1", "increase")
+        };
+        let c1 = claim(
+            "C1",
+            &format!(
+                "from 0.5 s on, while the force has the direction of the peak ({}), the top layer is \
+                 dragged along by the sub-block ({rel}); at the peak force coefficient the layer \
+                 velocities {order} monotonically from layer 1 to N",
+                p.direction.name()
+            ),
+            gap > 0.0 && monotone,
+            format!(
+                "min({}) over t >= 0.5 s with F_T/F_n {} 0 = {gap:.4e} m/s at t = {gap_t:.3} s; \
+                 velocities at the peak (t = {t_peak:.3} s) {order} monotonically: {monotone}",
+                if braking {
+                    "v_N-1 - v_N"
+                } else {
+                    "v_N - v_N-1"
+                },
+                if braking { "<" } else { ">" }
+            ),
+        );
+        // C2
+        let c2 = claim(
+            "C2",
+            "before the peak force coefficient the sub-block follows the top layer: |v_b - v_N| < 0.01 V_dr",
+            at.follow_before < 0.01,
+            format!(
+                "max |v_b - v_N| / V_dr before the peak = {:.4e}",
+                at.follow_before
+            ),
+        );
+        // C3
+        let e = heat_per_layer;
+        let e_monotone = (1..n).all(|i| e[i] > e[i - 1]);
+        let q_top_largest = at.q_top > at.q_others_max;
+        let ratio = at.q_below / at.q_half;
+        let numbers = format!(
+            "E_i monotone: {e_monotone} (E_1 = {:.4} J, E_N = {:.4} J); Q_N largest at peak: \
+             {q_top_largest} (Q_N = {:.4} W); Q_{}/Q_{} = {ratio:.3}",
             e[0],
-            e[top],
-            q[top],
-            below + 1,
-            half + 1
-        ),
-    );
+            e[n - 1],
+            at.q_top,
+            n - 1,
+            n / 2
+        );
+        let mut c3 = claim(
+            "C3",
+            "cumulative heat E_i increases from layer 1 to N; at the peak Q_N is the largest heat flow and \
+             Q_N-1 > 2 Q_N/2 (paper: Q_8 > 2 Q_4)",
+            e_monotone && q_top_largest && ratio > 2.0,
+            numbers.clone(),
+        );
+        if braking {
+            // no mirrored statement exists: see the module docs
+            c3.applicable = false;
+            c3.pass = false;
+            c3.detail = format!(
+                "not applicable in braking: the paper's finding is for its acceleration run, where the \
+                 sub-block shears the top of the column; in braking the ground-referenced layer damping and \
+                 the sub-block both hold the column back against the drum, which shears the bottom too. \
+                 {numbers}"
+            );
+        }
+        // C4
+        let (t_end, mu_end) = self.last;
+        let in_range = (0.27..=0.33).contains(&mu_peak.abs());
+        let breaks_away = t_peak < t_end && self.slide_after > 0.01 && mu_end.abs() < mu_peak.abs();
+        let c4 = claim(
+            "C4",
+            "the force coefficient |F_T/F_n| peaks between 0.27 and 0.33 (in traction or braking); past \
+             the peak the sub-block breaks away and slides",
+            in_range && breaks_away,
+            format!(
+                "peak F_T/F_n = {mu_peak:.4} ({}) at t = {t_peak:.3} s; after the peak max |v_b - v_N| / \
+                 V_dr = {:.4}, F_T/F_n at the end = {mu_end:.4}",
+                p.direction.name(),
+                self.slide_after
+            ),
+        );
+        (p, vec![c1, c2, c3, c4])
+    }
+}
 
-    // C4
-    let mu_peak = rec.force_coefficient[p];
-    let slide_after = (p..rec.len())
-        .map(|k| (rec.v_b[k] - rec.v[top][k]).abs() / rec.drum_speed[k])
-        .fold(0.0, f64::max);
-    let mu_end = rec.force_coefficient[last];
-    let in_range = (0.27..=0.33).contains(&mu_peak);
-    let breaks_away = p < last && slide_after > 0.01 && mu_end < mu_peak;
-    let c4 = claim(
-        "C4",
-        "the force coefficient F_T/F_n peaks between 0.27 and 0.33; past the peak the sub-block breaks away \
-         and slides",
-        in_range && breaks_away,
-        format!(
-            "peak F_T/F_n = {mu_peak:.4} at t = {t_peak:.3} s; after the peak max |v_b - v_N| / V_dr = \
-             {slide_after:.4}, F_T/F_n at the end = {mu_end:.4}"
-        ),
-    );
-    vec![c1, c2, c3, c4]
+fn not_applicable(n: usize, points: u64) -> Vec<ClaimCheck> {
+    ["C1", "C2", "C3", "C4"]
+        .iter()
+        .map(|id| ClaimCheck {
+            applicable: false,
+            ..claim(
+                id,
+                "the paper's claims speak of layers N, N-1 and N/2 of a run",
+                false,
+                format!(
+                    "not applicable: {n} layer(s), {points} point(s) of the solution; the checks need N >= 3"
+                ),
+            )
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -170,12 +366,8 @@ mod tests {
 
     #[test]
     fn fewer_than_three_layers_are_not_applicable() {
-        let rec = Recorder {
-            v: vec![vec![1.0, 1.0]; 2],
-            t: vec![0.0, 1.0],
-            ..Recorder::default()
-        };
-        let c = check(&rec);
+        let tr = ClaimTracker::new(2);
+        let (_, c) = tr.finish(&[1.0, 2.0]);
         assert!(c.iter().all(|c| !c.applicable && c.verdict() == "n/a"));
     }
 }

@@ -15,8 +15,9 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::claims::{ClaimCheck, ClaimTracker, Peak, force_coefficient};
 use crate::model::{Model, Observation, ParamError, QuadLayout};
-use crate::solver::{SolverError, SolverOptions, Stats, make_stepper};
+use crate::solver::{SolverError, SolverOptions, Stats, Stepper, make_stepper};
 
 /// Output timing of a run.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -66,17 +67,78 @@ impl RunOptions {
         Ok(())
     }
 
-    /// Output times: `k·Δt_out` up to `t_end`, and `t_end` itself last.
+    /// Number of output samples: `k·Δt_out` up to `t_end`, and `t_end` itself last.
+    pub fn sample_count(&self) -> usize {
+        SampleClock::new(self).count
+    }
+
+    /// Output times (see [`RunOptions::sample_time`]); for long runs prefer
+    /// [`RunOptions::sample_time`], which allocates nothing.
     pub fn sample_times(&self) -> Vec<f64> {
-        let k = (self.duration / self.output_interval * (1.0 + 1e-12)).floor() as u64;
-        let mut ts: Vec<f64> = (0..=k).map(|i| i as f64 * self.output_interval).collect();
-        let last = *ts.last().expect("at least t = 0");
-        if self.duration - last > 1e-9 * self.output_interval {
-            ts.push(self.duration);
-        } else {
-            *ts.last_mut().expect("non-empty") = self.duration;
+        let c = SampleClock::new(self);
+        (0..c.count).map(|k| c.time(k)).collect()
+    }
+
+    /// Time of sample `k` \[s\]: the multiple `k·Δt_out` as the decimal it is
+    /// (`9·0.001` is `0.009`, not `0.009000000000000001`), the last one `t_end`.
+    pub fn sample_time(&self, k: usize) -> f64 {
+        SampleClock::new(self).time(k)
+    }
+}
+
+/// The output times, computed on demand (a run of 5e7 samples keeps no list).
+///
+/// When `Δt_out` is a decimal with `d <= 15` digits after the point, `Δt_out
+/// = m / 10^d` with an integer `m`, and `k·m / 10^d` is one correctly rounded
+/// division: the double nearest to the decimal `k·Δt_out`, so the time
+/// prints as that decimal.
+#[derive(Debug, Clone, Copy)]
+pub struct SampleClock {
+    dt: f64,
+    duration: f64,
+    /// `Δt_out = m / p` with `p = 10^d`, when it is such a decimal.
+    decimal: Option<(u64, f64)>,
+    /// Number of samples.
+    pub count: usize,
+}
+
+impl SampleClock {
+    pub fn new(o: &RunOptions) -> Self {
+        let dt = o.output_interval;
+        let decimal = (0..=15).find_map(|d| {
+            let p = 10f64.powi(d);
+            let m = (dt * p).round();
+            (m >= 1.0 && m < 1e15 && m / p == dt).then_some((m as u64, p))
+        });
+        let k = (o.duration / dt * (1.0 + 1e-12)).floor() as u64;
+        let mut c = SampleClock {
+            dt,
+            duration: o.duration,
+            decimal,
+            count: k as usize + 1,
+        };
+        if o.duration - c.multiple(k) > 1e-9 * dt {
+            c.count += 1;
         }
-        ts
+        c
+    }
+
+    fn multiple(&self, k: u64) -> f64 {
+        match self.decimal {
+            Some((m, p)) if k.checked_mul(m).is_some_and(|x| x < (1u64 << 53)) => {
+                (k * m) as f64 / p
+            }
+            _ => k as f64 * self.dt,
+        }
+    }
+
+    /// Time of sample `k` \[s\].
+    pub fn time(&self, k: usize) -> f64 {
+        if k + 1 >= self.count {
+            self.duration
+        } else {
+            self.multiple(k as u64)
+        }
     }
 }
 
@@ -89,6 +151,21 @@ pub enum RunError {
     Solver(#[from] SolverError),
     #[error("output failed at t = {t:.6} s: {message}")]
     Observer { t: f64, message: String },
+    /// A state or observable became NaN or infinite: the scenario is
+    /// outside what the equations can represent in f64.
+    #[error(
+        "the solution is not finite at t = {t:.6e} s ({quantity} = {value:e}): the scenario is outside \
+         what the model can integrate (look for huge or extreme values in [initial], [viscosity], \
+         [friction] or the drive)"
+    )]
+    NonFinite {
+        t: f64,
+        quantity: String,
+        value: f64,
+    },
+    /// The observer asked to stop (Ctrl-C, SIGTERM).
+    #[error("interrupted at t = {t:.4} s")]
+    Interrupted { t: f64 },
 }
 
 /// Why a run that did not fail stopped.
@@ -125,6 +202,36 @@ pub trait Observer {
     fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), String>;
     /// Called after every accepted step with the time reached \[s\].
     fn on_progress(&mut self, _t: f64, _t_end: f64) {}
+    /// Asked after every accepted step: `true` stops the run with
+    /// [`RunError::Interrupted`] (a Ctrl-C flag, a time limit).
+    fn interrupted(&self) -> bool {
+        false
+    }
+}
+
+/// Several observers in one: each call goes to all of them, in order.
+pub struct Observers<'a>(pub Vec<&'a mut dyn Observer>);
+
+impl Observer for Observers<'_> {
+    fn on_start(&mut self, model: &Model, samples: usize) {
+        for o in &mut self.0 {
+            o.on_start(model, samples);
+        }
+    }
+    fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), String> {
+        for o in &mut self.0 {
+            o.on_sample(model, sample)?;
+        }
+        Ok(())
+    }
+    fn on_progress(&mut self, t: f64, t_end: f64) {
+        for o in &mut self.0 {
+            o.on_progress(t, t_end);
+        }
+    }
+    fn interrupted(&self) -> bool {
+        self.0.iter().any(|o| o.interrupted())
+    }
 }
 
 /// Final energy budget \[J\] (MODEL.md section 9).
@@ -170,6 +277,24 @@ pub struct RunResult {
     /// Cumulative heat per layer E_i \[J\].
     pub heat_per_layer: Vec<f64>,
     pub budget: Budget,
+    /// Extreme of F_T/F_n by magnitude, located on the solution (not the samples).
+    pub peak: Peak,
+    /// The paper's claims C1–C4, checked on the solution.
+    pub claims: Vec<ClaimCheck>,
+    /// What the run doubts about itself (an energy residual far above the
+    /// integration error); empty when all is well.
+    pub warnings: Vec<String>,
+}
+
+/// Largest |relative energy residual| a run may have before it is flagged:
+/// the residual follows the integration error (about `rtol` on the
+/// reference run), so one 100 times the tolerance, or above 1e-3, means
+/// the solution cannot be trusted.
+pub fn residual_limit(solver: &SolverOptions) -> f64 {
+    match solver.method {
+        crate::solver::Method::Rk4 => 1e-3,
+        _ => (100.0 * solver.rtol).max(1e-3),
+    }
 }
 
 /// Gauss–Legendre nodes and weights on [0, 1].
@@ -208,6 +333,18 @@ fn net_work(q: &[f64], l: &QuadLayout) -> f64 {
         - q[l.budget(QuadLayout::MASS_CHANGE)]
 }
 
+/// The first non-finite entry of `v`, named `name[i]`.
+fn check_finite(t: f64, name: &str, v: &[f64]) -> Result<(), RunError> {
+    match v.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(RunError::NonFinite {
+            t,
+            quantity: format!("{name}[{i}]"),
+            value: v[i],
+        }),
+    }
+}
+
 /// Runs `model` with `solver` options, delivering samples to `observer`.
 ///
 /// # Example
@@ -231,109 +368,331 @@ pub fn run(
     solver.validate()?;
     let start = Instant::now();
     let t_end = opts.duration;
-    let times = opts.sample_times();
-    let layout = model.quad_layout();
-    let nq = layout.len();
+    let mut d = Driver::new(model, opts);
     let y0 = model.initial_state();
     let e0 = model.mechanical_energy(0.0, &y0);
+    check_finite(0.0, "initial state y", &y0)?;
+    check_finite(0.0, "mechanical energy K + U", &[e0])?;
+    d.e0 = e0;
     let mut stepper = make_stepper(solver, model, 0.0, &y0);
-    let mut obs = model.new_observation();
-    let mut quad = vec![0.0; nq];
-    let mut quad_s = vec![0.0; nq];
-    let mut g = [vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]];
-    let mut ys = vec![0.0; y0.len()];
-    let mut contact_heat = 0.0;
-    let mut next = 0usize;
+    observer.on_start(model, d.clock.count);
+    d.end.set(model, 0.0, &y0);
+    d.end.check()?;
+    d.tracker.point(model, 0.0, &y0, &d.end.obs);
+    d.emit(0.0, &y0, None, observer)?;
+    while stepper.t() < t_end {
+        stepper.step(model, t_end)?;
+        d.after_step(stepper.as_ref(), observer)?;
+        observer.on_progress(stepper.t(), t_end);
+        if observer.interrupted() {
+            return Err(RunError::Interrupted { t: stepper.t() });
+        }
+    }
+    let mut res = d.finish(stepper.y(), t_end, solver);
+    res.solver = stepper.name().to_string();
+    res.stats = stepper.stats();
+    res.solve_wall_s = start.elapsed().as_secs_f64();
+    Ok(res)
+}
 
-    let emit = |t: f64,
-                y: &[f64],
-                q: &[f64],
-                obs: &mut Observation,
-                observer: &mut dyn Observer|
-     -> Result<(), RunError> {
-        model.observe(t, y, obs);
+/// A point of the solution with its observation.
+struct Node {
+    t: f64,
+    y: Vec<f64>,
+    obs: Observation,
+}
+
+impl Node {
+    fn new(model: &Model) -> Self {
+        Node {
+            t: 0.0,
+            y: vec![0.0; model.dim()],
+            obs: model.new_observation(),
+        }
+    }
+    fn set(&mut self, model: &Model, t: f64, y: &[f64]) {
+        self.t = t;
+        self.y.copy_from_slice(y);
+        model.observe(t, &self.y, &mut self.obs);
+    }
+    fn at_dense(&mut self, model: &Model, st: &dyn Stepper, t: f64) {
+        self.t = t;
+        st.dense(t, &mut self.y);
+        model.observe(t, &self.y, &mut self.obs);
+    }
+    fn magnitude(&self) -> f64 {
+        force_coefficient(&self.obs).abs()
+    }
+    fn check(&self) -> Result<(), RunError> {
+        check_finite(self.t, "state y", &self.y)?;
+        check_finite(self.t, "heat flow Q", &self.obs.heat)?;
+        check_finite(self.t, "F_T/F_n", &[force_coefficient(&self.obs)])
+    }
+}
+
+/// The loop's state between steps: quadratures, sample clock, claim tracker.
+struct Driver<'m> {
+    model: &'m Model,
+    layout: QuadLayout,
+    clock: SampleClock,
+    next: usize,
+    e0: f64,
+    quad: Vec<f64>,
+    quad_s: Vec<f64>,
+    g: [Vec<f64>; 3],
+    nodes: [Node; 3],
+    end: Node,
+    probe: Node,
+    best: Node,
+    sample: Node,
+    contact_heat: f64,
+    tracker: ClaimTracker,
+}
+
+impl<'m> Driver<'m> {
+    fn new(model: &'m Model, opts: &RunOptions) -> Self {
+        let layout = model.quad_layout();
+        let nq = layout.len();
+        Driver {
+            model,
+            layout,
+            clock: SampleClock::new(opts),
+            next: 0,
+            e0: 0.0,
+            quad: vec![0.0; nq],
+            quad_s: vec![0.0; nq],
+            g: [vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]],
+            nodes: [Node::new(model), Node::new(model), Node::new(model)],
+            end: Node::new(model),
+            probe: Node::new(model),
+            best: Node::new(model),
+            sample: Node::new(model),
+            contact_heat: 0.0,
+            tracker: ClaimTracker::new(model.layers()),
+        }
+    }
+
+    /// Hands the sample at `t` to the observer; `y` is the state there and
+    /// `quad` the quadratures (`None`: those of the last step end).
+    fn emit(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        quad: Option<&[f64]>,
+        observer: &mut dyn Observer,
+    ) -> Result<(), RunError> {
+        let model = self.model;
+        let q = quad.unwrap_or(&self.quad);
+        self.sample.set(model, t, y);
         let me = model.mechanical_energy(t, y);
+        let residual = me - self.e0 - net_work(q, &self.layout);
+        check_finite(t, "quadrature (heat, work)", q)?;
+        check_finite(t, "energy residual", &[residual])?;
+        self.sample.check()?;
         let s = Sample {
             t,
             y,
-            obs,
+            obs: &self.sample.obs,
             quad: q,
-            sub_block_position: y[model.id()] + q[layout.budget(QuadLayout::TIRE_POSITION)],
+            sub_block_position: y[model.id()] + q[self.layout.budget(QuadLayout::TIRE_POSITION)],
             mechanical_energy: me,
-            energy_residual: me - e0 - net_work(q, &layout),
+            energy_residual: residual,
         };
         observer
             .on_sample(model, &s)
-            .map_err(|message| RunError::Observer { t, message })
-    };
+            .map_err(|message| RunError::Observer { t, message })?;
+        self.next += 1;
+        Ok(())
+    }
 
-    observer.on_start(model, times.len());
-    emit(0.0, &y0, &quad, &mut obs, observer)?;
-    next += 1;
-    while stepper.t() < t_end {
-        stepper.step(model, t_end)?;
-        let (a, b) = (stepper.t_prev(), stepper.t());
+    /// Quadrature nodes, checks, claims and samples of the step just taken.
+    fn after_step(
+        &mut self,
+        st: &dyn Stepper,
+        observer: &mut dyn Observer,
+    ) -> Result<(), RunError> {
+        let model = self.model;
+        let (a, b) = (st.t_prev(), st.t());
         let h = b - a;
         for k in 0..3 {
-            let tk = a + GL_NODES[k] * h;
-            stepper.dense(tk, &mut ys);
-            model.observe(tk, &ys, &mut obs);
-            model.integrands(&ys, &obs, &mut g[k]);
-            contact_heat += h * GL_WEIGHTS[k] * obs.contact_heat;
+            let node = &mut self.nodes[k];
+            node.at_dense(model, st, a + GL_NODES[k] * h);
+            node.check()?;
+            model.integrands(&node.y, &node.obs, &mut self.g[k]);
+            self.contact_heat += h * GL_WEIGHTS[k] * node.obs.contact_heat;
         }
-        while next < times.len() && times[next] <= b {
-            let ts = times[next];
+        check_finite(b, "quadrature integrand", &self.g[1])?;
+        self.end.set(model, b, st.y());
+        self.end.check()?;
+        self.track(st, a, b);
+        while self.next < self.clock.count && self.clock.time(self.next) <= b {
+            let ts = self.clock.time(self.next);
             let w = partial_weights((ts - a) / h);
-            for i in 0..nq {
-                quad_s[i] = quad[i] + h * (w[0] * g[0][i] + w[1] * g[1][i] + w[2] * g[2][i]);
+            for i in 0..self.quad.len() {
+                self.quad_s[i] = self.quad[i]
+                    + h * (w[0] * self.g[0][i] + w[1] * self.g[1][i] + w[2] * self.g[2][i]);
             }
+            let mut ys = std::mem::take(&mut self.probe.y);
             if ts == b {
-                ys.copy_from_slice(stepper.y());
+                ys.copy_from_slice(st.y());
             } else {
-                stepper.dense(ts, &mut ys);
+                st.dense(ts, &mut ys);
             }
-            emit(ts, &ys, &quad_s, &mut obs, observer)?;
-            next += 1;
+            let qs = std::mem::take(&mut self.quad_s);
+            let r = self.emit(ts, &ys, Some(&qs), observer);
+            self.quad_s = qs;
+            self.probe.y = ys;
+            r?;
         }
-        for i in 0..nq {
-            quad[i] +=
-                h * (GL_WEIGHTS[0] * g[0][i] + GL_WEIGHTS[1] * g[1][i] + GL_WEIGHTS[2] * g[2][i]);
+        for i in 0..self.quad.len() {
+            self.quad[i] += h
+                * (GL_WEIGHTS[0] * self.g[0][i]
+                    + GL_WEIGHTS[1] * self.g[1][i]
+                    + GL_WEIGHTS[2] * self.g[2][i]);
         }
-        observer.on_progress(b, t_end);
+        Ok(())
     }
-    let y_end = stepper.y().to_vec();
-    let l = &layout;
-    let friction_heat: f64 = (0..l.layers).map(|i| quad[l.heat(i)]).sum();
-    let me_change = model.mechanical_energy(t_end, &y_end) - e0;
-    let residual = me_change - net_work(&quad, l);
-    let gross = quad[l.budget(QuadLayout::GROSS_INPUT)];
-    let budget = Budget {
-        drum_work: quad[l.budget(QuadLayout::DRUM)],
-        carcass_work: quad[l.budget(QuadLayout::CARCASS)],
-        centrifugal_work: quad[l.budget(QuadLayout::CENTRIFUGAL)],
-        friction_heat,
-        contact_heat,
-        sub_block_damping: quad[l.budget(QuadLayout::SUB_BLOCK_DAMPING)],
-        layer_damping: quad[l.budget(QuadLayout::LAYER_DAMPING)],
-        mass_change: quad[l.budget(QuadLayout::MASS_CHANGE)],
-        mechanical_energy_change: me_change,
-        gross_input: gross,
-        residual,
-        relative_residual: if gross > 0.0 {
-            residual / gross
-        } else {
-            residual
-        },
-    };
-    Ok(RunResult {
-        stop_reason: StopReason::Finished,
-        solver: stepper.name().to_string(),
-        stats: stepper.stats(),
-        solve_wall_s: start.elapsed().as_secs_f64(),
-        samples: next,
-        heat_per_layer: (0..l.layers).map(|i| quad[l.heat(i)]).collect(),
-        budget,
-    })
+
+    /// Feeds the claim tracker the step's Gauss nodes and end in time order,
+    /// and, where the step holds a new extreme of |F_T/F_n|, that extreme
+    /// located on the dense output (golden section).
+    fn track(&mut self, st: &dyn Stepper, a: f64, b: f64) {
+        let model = self.model;
+        let h = b - a;
+        let old = self.tracker.peak_magnitude();
+        let mags = [
+            self.nodes[0].magnitude(),
+            self.nodes[1].magnitude(),
+            self.nodes[2].magnitude(),
+            self.end.magnitude(),
+        ];
+        let j = (0..4).fold(0, |j, k| if mags[k] > mags[j] { k } else { j });
+        let t_of = |k: usize| if k < 3 { self.nodes[k].t } else { b };
+        let mut bracket = None;
+        if mags[j] > old {
+            bracket = Some(match j {
+                0 => (a, t_of(1)),
+                3 => (t_of(2), b),
+                k => (t_of(k - 1), t_of(k + 1)),
+            });
+            if j == 3 {
+                // rising into the step end: the extreme is the end itself
+                self.probe.at_dense(model, st, b - 1e-6 * h);
+                if self.probe.magnitude() <= mags[3] {
+                    bracket = None;
+                }
+            }
+        } else if self.tracker.peak().t == a {
+            // the extreme was the last step's end: it may lie just after it
+            self.probe.at_dense(model, st, a + 1e-6 * h);
+            if self.probe.magnitude() > old {
+                bracket = Some((a, t_of(0)));
+            }
+        }
+        let mut refined = bracket.map(|(lo, hi)| self.golden(st, lo, hi));
+        for k in 0..3 {
+            if refined.is_some_and(|t| t < self.nodes[k].t) {
+                let p = &self.best;
+                self.tracker.point(model, p.t, &p.y, &p.obs);
+                refined = None;
+            }
+            let n = &self.nodes[k];
+            self.tracker.point(model, n.t, &n.y, &n.obs);
+        }
+        if refined.is_some() {
+            let p = &self.best;
+            self.tracker.point(model, p.t, &p.y, &p.obs);
+        }
+        let e = &self.end;
+        self.tracker.point(model, e.t, &e.y, &e.obs);
+    }
+
+    /// Maximises |F_T/F_n| on `[lo, hi]` of the last step's dense output;
+    /// the result is left in `self.best`, its time returned.
+    fn golden(&mut self, st: &dyn Stepper, mut lo: f64, mut hi: f64) -> f64 {
+        const R: f64 = 0.618_033_988_749_894_8;
+        let model = self.model;
+        let eval = |probe: &mut Node, t: f64| {
+            probe.at_dense(model, st, t);
+            probe.magnitude()
+        };
+        let tol = 1e-12 * hi.abs().max(1.0);
+        let (mut x1, mut x2) = (hi - R * (hi - lo), lo + R * (hi - lo));
+        let mut f1 = eval(&mut self.probe, x1);
+        let mut f2 = eval(&mut self.probe, x2);
+        for _ in 0..100 {
+            if hi - lo <= tol {
+                break;
+            }
+            if f1 > f2 {
+                hi = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = hi - R * (hi - lo);
+                f1 = eval(&mut self.probe, x1);
+            } else {
+                lo = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = lo + R * (hi - lo);
+                f2 = eval(&mut self.probe, x2);
+            }
+        }
+        let t = if f1 > f2 { x1 } else { x2 };
+        self.best.at_dense(model, st, t);
+        t
+    }
+
+    /// Budget, peak, claims and warnings at the end of the run.
+    fn finish(&self, y_end: &[f64], t_end: f64, solver: &SolverOptions) -> RunResult {
+        let l = &self.layout;
+        let quad = &self.quad;
+        let heat: Vec<f64> = (0..l.layers).map(|i| quad[l.heat(i)]).collect();
+        let me_change = self.model.mechanical_energy(t_end, y_end) - self.e0;
+        let residual = me_change - net_work(quad, l);
+        let gross = quad[l.budget(QuadLayout::GROSS_INPUT)];
+        let budget = Budget {
+            drum_work: quad[l.budget(QuadLayout::DRUM)],
+            carcass_work: quad[l.budget(QuadLayout::CARCASS)],
+            centrifugal_work: quad[l.budget(QuadLayout::CENTRIFUGAL)],
+            friction_heat: heat.iter().sum(),
+            contact_heat: self.contact_heat,
+            sub_block_damping: quad[l.budget(QuadLayout::SUB_BLOCK_DAMPING)],
+            layer_damping: quad[l.budget(QuadLayout::LAYER_DAMPING)],
+            mass_change: quad[l.budget(QuadLayout::MASS_CHANGE)],
+            mechanical_energy_change: me_change,
+            gross_input: gross,
+            residual,
+            relative_residual: if gross > 0.0 {
+                residual / gross
+            } else {
+                residual
+            },
+        };
+        let mut warnings = Vec::new();
+        let limit = residual_limit(solver);
+        if budget.relative_residual.abs() > limit {
+            warnings.push(format!(
+                "the energy budget does not close: relative residual {:.3e} of the {:.3e} J exchanged, \
+                 far above the integration error (limit {limit:.0e} for solver.rtol = {:e}); the results \
+                 cannot be trusted: tighten solver.rtol/atol or check the parameters for extreme values",
+                budget.relative_residual, gross, solver.rtol
+            ));
+        }
+        let (peak, claims) = self.tracker.finish(&heat);
+        RunResult {
+            stop_reason: StopReason::Finished,
+            solver: String::new(),
+            stats: Stats::default(),
+            solve_wall_s: 0.0,
+            samples: self.next,
+            heat_per_layer: heat,
+            budget,
+            peak,
+            claims,
+            warnings,
+        }
+    }
 }
 
 /// Column-oriented record of every sample, kept in memory.
@@ -383,11 +742,12 @@ impl Recorder {
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }
-    /// Index of the largest force coefficient.
+    /// Index of the sample with the largest |F_T/F_n| (the run's
+    /// [`RunResult::peak`] is located on the solution, not the samples).
     pub fn peak_index(&self) -> usize {
         let mut best = 0;
         for (i, &m) in self.force_coefficient.iter().enumerate() {
-            if m > self.force_coefficient[best] {
+            if m.abs() > self.force_coefficient[best].abs() {
                 best = i;
             }
         }

@@ -1,7 +1,10 @@
 //! A results directory read back for drawing: the columns of
-//! `timeseries.csv` by name, and `summary.json`.
+//! `timeseries.csv` by name, and `summary.json`; and [`Decimator`], the
+//! bounded copy of a time series kept for drawing while it streams past
+//! (from the run, or from a file too large to hold).
 
 use std::collections::HashMap;
+use std::io::BufRead;
 
 use crate::output::Summary;
 
@@ -13,39 +16,89 @@ pub struct Columns {
 }
 
 impl Columns {
-    /// Parses `timeseries.csv` text (comment lines starting with `#` skipped).
+    /// Parses `timeseries.csv` text (comment lines starting with `#`
+    /// skipped, an empty cell is NaN), keeping every row.
     pub fn parse(text: &str, file: &str) -> Result<Self, String> {
         let mut lines = text
             .lines()
             .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
         let header = lines.next().ok_or_else(|| format!("{file}: empty file"))?;
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-        let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+        let mut rows = Vec::new();
         for (k, line) in lines.enumerate() {
-            let mut n = 0;
-            for (j, cell) in line.split(',').enumerate() {
-                let v: f64 = cell.trim().parse().map_err(|_| {
-                    format!(
-                        "{file}, line {}: `{cell}` in column `{}` is not a number",
-                        k + 2,
-                        names.get(j).map(String::as_str).unwrap_or("?")
-                    )
-                })?;
-                if j < cols.len() {
-                    cols[j].push(v);
-                }
-                n += 1;
-            }
-            if n != names.len() {
-                return Err(format!(
-                    "{file}, line {}: {n} values for {} columns",
-                    k + 2,
-                    names.len()
-                ));
-            }
+            let mut row = vec![0.0; names.len()];
+            parse_row(line, &names, &mut row)
+                .map_err(|m| format!("{file}, line {}: {m}", k + 2))?;
+            rows.push(row);
         }
-        let data = names.iter().cloned().zip(cols).collect();
-        Ok(Columns { names, data })
+        Ok(Columns::from_rows(names, &rows))
+    }
+
+    /// Columns from names and rows (each row one value per name).
+    pub fn from_rows(names: Vec<String>, rows: &[Vec<f64>]) -> Self {
+        let data = names
+            .iter()
+            .enumerate()
+            .map(|(j, n)| (n.clone(), rows.iter().map(|r| r[j]).collect()))
+            .collect();
+        Columns { names, data }
+    }
+
+    /// Reads `timeseries.csv` line by line through a [`Decimator`] (so a
+    /// file of any length takes bounded memory), keeping only the columns
+    /// `wanted` (all when `None`; `t` always), with the bucket extremes of
+    /// the `keys` columns. An empty cell is NaN (a measurement's gap).
+    pub fn read(
+        path: &std::path::Path,
+        wanted: Option<&[String]>,
+        keys: &[&str],
+    ) -> Result<Self, String> {
+        let file = path.display().to_string();
+        let f = std::fs::File::open(path).map_err(|e| format!("cannot read {file}: {e}"))?;
+        let mut lines = std::io::BufReader::new(f).lines().enumerate();
+        let header = loop {
+            match lines.next() {
+                None => return Err(format!("{file}: empty file")),
+                Some((_, l)) => {
+                    let l = l.map_err(|e| format!("cannot read {file}: {e}"))?;
+                    if !l.starts_with('#') && !l.trim().is_empty() {
+                        break l;
+                    }
+                }
+            }
+        };
+        let all: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+        let pick: Vec<usize> = match wanted {
+            None => (0..all.len()).collect(),
+            Some(w) => {
+                let mut p = vec![0];
+                for name in w {
+                    let j = all.iter().position(|n| n == name).ok_or_else(|| {
+                        format!("{file} has no column `{name}`; it has {}", all.join(", "))
+                    })?;
+                    if !p.contains(&j) {
+                        p.push(j);
+                    }
+                }
+                p
+            }
+        };
+        let names: Vec<String> = pick.iter().map(|&j| all[j].clone()).collect();
+        let key_idx: Vec<usize> = keys
+            .iter()
+            .filter_map(|k| names.iter().position(|n| n == k))
+            .collect();
+        let mut dec = Decimator::new(names.len(), key_idx);
+        let mut row = vec![0.0; all.len()];
+        for (k, line) in lines {
+            let line = line.map_err(|e| format!("cannot read {file}: {e}"))?;
+            if line.starts_with('#') || line.trim().is_empty() {
+                continue;
+            }
+            parse_row(&line, &all, &mut row).map_err(|m| format!("{file}, line {}: {m}", k + 1))?;
+            dec.push(pick.iter().map(|&j| row[j]).collect());
+        }
+        Ok(Columns::from_rows(names, &dec.rows()))
     }
 
     /// A column, or an error naming it.
@@ -79,9 +132,190 @@ impl Columns {
     }
 }
 
+fn parse_row(line: &str, names: &[String], row: &mut [f64]) -> Result<(), String> {
+    let mut n = 0;
+    for (j, cell) in line.split(',').enumerate() {
+        let c = cell.trim();
+        let v = if c.is_empty() {
+            f64::NAN
+        } else {
+            c.parse().map_err(|_| {
+                format!(
+                    "`{cell}` in column `{}` is not a number",
+                    names.get(j).map(String::as_str).unwrap_or("?")
+                )
+            })?
+        };
+        if j < row.len() {
+            row[j] = v;
+        }
+        n += 1;
+    }
+    if n != names.len() {
+        return Err(format!("{n} values for {} columns", names.len()));
+    }
+    Ok(())
+}
+
+/// Rows kept of a stream: at most [`Decimator::budget`] buckets of
+/// consecutive rows, each represented by its first row and the rows where
+/// the key columns take their smallest and largest value in it, so peaks
+/// survive. When the buckets are full, neighbours merge and the bucket
+/// length doubles; memory is bounded by the budget whatever the stream's
+/// length. A stream no longer than the budget is kept whole.
+#[derive(Debug, Clone)]
+pub struct Decimator {
+    keys: Vec<usize>,
+    budget: usize,
+    /// Rows per bucket.
+    span: usize,
+    buckets: Vec<Bucket>,
+    last: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Clone)]
+struct Bucket {
+    first: Vec<f64>,
+    /// Per key: the rows of the smallest and the largest value.
+    extremes: Vec<(Vec<f64>, Vec<f64>)>,
+    /// Rows of the stream it stands for.
+    rows: usize,
+}
+
+/// About 4 million numbers (32 MB) of rows per decimated copy.
+const CELLS: usize = 4_000_000;
+
+impl Decimator {
+    /// A decimator for rows of `width` values with the key columns `keys`.
+    pub fn new(width: usize, keys: Vec<usize>) -> Self {
+        let per_bucket = width.max(1) * (1 + 2 * keys.len());
+        Decimator {
+            budget: (CELLS / per_bucket).clamp(64, 16_384),
+            keys,
+            span: 1,
+            buckets: Vec::new(),
+            last: None,
+        }
+    }
+
+    /// Largest number of buckets kept.
+    pub fn budget(&self) -> usize {
+        self.budget
+    }
+
+    /// Takes the next row.
+    pub fn push(&mut self, row: Vec<f64>) {
+        let full = |d: &Self| d.buckets.last().is_none_or(|b| b.rows >= d.span);
+        if full(self) && self.buckets.len() >= self.budget {
+            self.merge();
+        }
+        if full(self) {
+            self.buckets.push(Bucket {
+                first: row.clone(),
+                extremes: Vec::new(),
+                rows: 1,
+            });
+        } else {
+            let b = self.buckets.last_mut().expect("an open bucket");
+            absorb(b, &self.keys, &row);
+            b.rows += 1;
+        }
+        self.last = Some(row);
+    }
+
+    fn merge(&mut self) {
+        let old = std::mem::take(&mut self.buckets);
+        let mut it = old.into_iter();
+        while let Some(mut a) = it.next() {
+            if let Some(b) = it.next() {
+                absorb(&mut a, &self.keys, &b.first);
+                for (lo, hi) in b.extremes {
+                    absorb(&mut a, &self.keys, &lo);
+                    absorb(&mut a, &self.keys, &hi);
+                }
+                a.rows += b.rows;
+            }
+            self.buckets.push(a);
+        }
+        self.span *= 2;
+    }
+
+    /// The kept rows in stream order, the last row of the stream included.
+    pub fn rows(&self) -> Vec<Vec<f64>> {
+        let mut out: Vec<Vec<f64>> = Vec::new();
+        for b in &self.buckets {
+            let mut r: Vec<&Vec<f64>> = vec![&b.first];
+            for (lo, hi) in &b.extremes {
+                r.push(lo);
+                r.push(hi);
+            }
+            r.sort_by(|x, y| x[0].total_cmp(&y[0]));
+            r.dedup_by(|x, y| x[0] == y[0]);
+            out.extend(r.into_iter().cloned());
+        }
+        if let Some(l) = &self.last
+            && out.last().map(|r| r[0]) != Some(l[0])
+        {
+            out.push(l.clone());
+        }
+        out
+    }
+}
+
+/// Keeps `row` in bucket `b` where it is a new extreme of a key column.
+fn absorb(b: &mut Bucket, keys: &[usize], row: &[f64]) {
+    if b.extremes.is_empty() && !keys.is_empty() {
+        b.extremes = keys
+            .iter()
+            .map(|_| (b.first.clone(), b.first.clone()))
+            .collect();
+    }
+    for (e, &k) in b.extremes.iter_mut().zip(keys) {
+        // NaN (a gap) is never an extreme
+        if row[k] < e.0[k] || e.0[k].is_nan() && !row[k].is_nan() {
+            e.0 = row.to_vec();
+        }
+        if row[k] > e.1[k] || e.1[k].is_nan() && !row[k].is_nan() {
+            e.1 = row.to_vec();
+        }
+    }
+}
+
 /// What the figures are drawn from.
 #[derive(Debug, Clone)]
 pub struct Results {
     pub columns: Columns,
     pub summary: Summary,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimator_keeps_short_streams_whole_and_peaks_of_long_ones() {
+        let mut d = Decimator::new(2, vec![1]);
+        for k in 0..100 {
+            d.push(vec![k as f64, 0.0]);
+        }
+        assert_eq!(d.rows().len(), 100);
+        let mut d = Decimator::new(2, vec![1]);
+        let n = 10 * d.budget() + 7;
+        for k in 0..n {
+            let y = if k == 12_345 {
+                9.0
+            } else if k == 54_321 {
+                -4.0
+            } else {
+                0.0
+            };
+            d.push(vec![k as f64, y]);
+        }
+        let r = d.rows();
+        assert!(r.len() <= 3 * d.budget() + 1, "{}", r.len());
+        assert!(r.iter().any(|r| r[1] == 9.0) && r.iter().any(|r| r[1] == -4.0));
+        assert_eq!(r[0][0], 0.0);
+        assert_eq!(r.last().unwrap()[0], (n - 1) as f64);
+        assert!(r.windows(2).all(|w| w[0][0] < w[1][0]));
+    }
 }

@@ -14,7 +14,7 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-pub use data::{Columns, Results};
+pub use data::{Columns, Decimator, Results};
 
 use crate::measure::fit::{MagicFormula, fit_magic_formula};
 
@@ -40,6 +40,23 @@ pub struct PlotOptions {
     pub heat_layers: Option<Vec<usize>>,
     /// Instants of the velocity profile \[s\] (default: 0.1·t_end, the peak, 0.75·t_end, t_end).
     pub instants: Option<Vec<f64>>,
+}
+
+impl PlotOptions {
+    /// Checks the layers against `n` and the instants against the run
+    /// `[0, t_end]` \[s\], before anything is computed.
+    pub fn validate(&self, n: usize, t_end: f64) -> Result<(), String> {
+        layers_or(&self.velocity_layers, vec![n], n, "--layers")?;
+        layers_or(&self.heat_layers, vec![n], n, "--heat-layers")?;
+        for &ti in self.instants.iter().flatten() {
+            if !(ti.is_finite() && (0.0..=t_end).contains(&ti)) {
+                return Err(format!(
+                    "--instants: {ti} s is outside the run (0 to {t_end} s)"
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// One drawn figure.
@@ -110,10 +127,18 @@ struct Line {
 }
 
 impl Line {
+    /// A line through the finite points of `(x, y)` (a NaN, e.g. a gap of
+    /// a measurement, is left out).
     fn new(label: impl Into<String>, x: &[f64], y: &[f64], k: usize) -> Self {
+        let (x, y): (Vec<f64>, Vec<f64>) = x
+            .iter()
+            .zip(y)
+            .filter(|(a, b)| a.is_finite() && b.is_finite())
+            .map(|(a, b)| (*a, *b))
+            .unzip();
         Line {
             label: label.into(),
-            points: decimate(x, y, 3000),
+            points: decimate(&x, &y, 3000),
             color: COLORS[k % COLORS.len()],
             width: 2,
             markers: false,
@@ -289,7 +314,13 @@ fn layers_or(
     n: usize,
     what: &str,
 ) -> Result<Vec<usize>, String> {
-    let l = opt.clone().unwrap_or(default);
+    let mut l = opt.clone().unwrap_or(default);
+    let mut seen = Vec::new();
+    l.retain(|i| {
+        let new = !seen.contains(i);
+        seen.push(*i);
+        new
+    });
     for &i in &l {
         if i == 0 || i > n {
             return Err(format!(
@@ -676,6 +707,54 @@ fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
+/// The figures that apply to these results, in order.
+fn kinds(c: &Columns) -> Vec<Kind> {
+    let mut kinds = vec![Kind::ForceCoefficient];
+    if c.has("mu_x_measured") {
+        kinds.push(Kind::MuSlip);
+    }
+    kinds.extend([
+        Kind::SubBlockLoad,
+        Kind::LayerVelocities,
+        Kind::SubBlockVelocity,
+        Kind::HeatFlow,
+        Kind::VelocityProfile,
+        Kind::HeatPerLayer,
+        Kind::EnergyBudget,
+    ]);
+    kinds
+}
+
+/// Draws with `draw` into a PNG and an SVG of W × H.
+fn render(
+    name: &str,
+    title: &str,
+    draw: impl Fn(&DrawingArea<BitMapBackend, Shift>) -> DrawResult,
+    draw_svg: impl Fn(&DrawingArea<SVGBackend, Shift>) -> DrawResult,
+) -> Result<Figure, String> {
+    let mut rgb = vec![0u8; (W * H * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (W, H)).into_drawing_area();
+        draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    let png = encode_png(&rgb, W, H)?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (W, H)).into_drawing_area();
+        draw_svg(&root)?;
+        root.present().map_err(err)?;
+    }
+    Ok(Figure {
+        name: name.to_string(),
+        title: title.to_string(),
+        width: W,
+        height: H,
+        png,
+        svg,
+    })
+}
+
 /// Draws every figure that applies to these results.
 pub fn render_all(r: &Results, o: &PlotOptions) -> Result<Vec<Figure>, String> {
     register_font();
@@ -692,44 +771,54 @@ pub fn render_all(r: &Results, o: &PlotOptions) -> Result<Vec<Figure>, String> {
         o,
         n,
     };
-    let mut kinds = vec![Kind::ForceCoefficient];
-    if r.columns.has("mu_x_measured") {
-        kinds.push(Kind::MuSlip);
+    kinds(&r.columns)
+        .into_iter()
+        .map(|kind| {
+            render(
+                kind.name(),
+                caption(kind),
+                |root| ctx.draw(kind, root),
+                |root| ctx.draw(kind, root),
+            )
+        })
+        .collect()
+}
+
+/// One figure of `columns` against time for each labelled series (results
+/// directories): the everyday comparison of runs.
+pub fn overlay(series: &[(String, Columns)], columns: &[String]) -> Result<Figure, String> {
+    register_font();
+    if columns.is_empty() {
+        return Err("--columns: name at least one column of timeseries.csv".into());
     }
-    kinds.extend([
-        Kind::SubBlockLoad,
-        Kind::LayerVelocities,
-        Kind::SubBlockVelocity,
-        Kind::HeatFlow,
-        Kind::VelocityProfile,
-        Kind::HeatPerLayer,
-        Kind::EnergyBudget,
-    ]);
-    let mut figs = Vec::new();
-    for kind in kinds {
-        let mut rgb = vec![0u8; (W * H * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut rgb, (W, H)).into_drawing_area();
-            ctx.draw(kind, &root)?;
-            root.present().map_err(err)?;
+    let mut lines = Vec::new();
+    for (label, c) in series {
+        let t = c.get("t")?;
+        for name in columns {
+            let y = c.get(name).map_err(|e| format!("{label}: {e}"))?;
+            let l = if series.len() > 1 {
+                format!("{label}: {name}")
+            } else {
+                name.clone()
+            };
+            lines.push(Line::new(l, t, y, lines.len()));
         }
-        let png = encode_png(&rgb, W, H)?;
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (W, H)).into_drawing_area();
-            ctx.draw(kind, &root)?;
-            root.present().map_err(err)?;
-        }
-        figs.push(Figure {
-            name: kind.name().to_string(),
-            title: caption(kind).to_string(),
-            width: W,
-            height: H,
-            png,
-            svg,
-        });
     }
-    Ok(figs)
+    let title = format!("{} against time", columns.join(", "));
+    let name = format!("columns_{}", columns.join("_"));
+    let ylabel = columns.join(", ");
+    render(
+        &name,
+        &title,
+        |root| {
+            root.fill(&WHITE).map_err(err)?;
+            line_chart(root, &title, "time t [s]", &ylabel, &lines)
+        },
+        |root| {
+            root.fill(&WHITE).map_err(err)?;
+            line_chart(root, &title, "time t [s]", &ylabel, &lines)
+        },
+    )
 }
 
 fn caption(kind: Kind) -> &'static str {

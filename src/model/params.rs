@@ -472,6 +472,17 @@ impl ModelParams {
         c.non_negative("sub_block.damping", s.damping, "N·s/m");
         c.positive("sub_block.contact_area", s.contact_area, "m²");
         c.positive("sub_block.print_area", s.print_area, "m²");
+        if s.contact_area > s.print_area {
+            c.0.push(ParamError::new(
+                "sub_block.contact_area",
+                s.contact_area,
+                format!(
+                    "must be <= sub_block.print_area = {} (m²): the sub-block is part of the tire print, \
+                     and F_n = F_z·A/A_print would exceed the wheel load",
+                    s.print_area
+                ),
+            ));
+        }
 
         let f = &self.friction;
         for (k, x) in [

@@ -14,6 +14,7 @@ use crate::model::{
 use crate::run::RunOptions;
 
 pub mod keys;
+mod resolve;
 use crate::solver::SolverOptions;
 
 /// A complete scenario.
@@ -58,7 +59,14 @@ pub struct MeasurementSource {
     /// Zero-phase low-pass cut-off \[Hz\] applied to the channels before they drive the model.
     #[serde(default)]
     pub cutoff_hz: Option<f64>,
+    /// Start of the comparison with the measured μ_x \[s\] (default: 0.5):
+    /// the start-up before it is left out (see `output::compare`).
+    #[serde(default)]
+    pub compare_from: Option<f64>,
 }
+
+/// Default start of a driven run's comparison with its measurement \[s\].
+pub const DEFAULT_COMPARE_FROM: f64 = 0.5;
 
 impl MeasurementSource {
     /// Import options for this source with the scenario's drum radius.
@@ -219,6 +227,7 @@ dynamic_radius = { kind = "constant", value = 0.30 }              # R_dyn [m]
 # units = { t = "ms", F_z = "kN" }      # channel = unit, where not SI
 # dynamic_radius = 0.30    # R_dyn [m] if the file has no R_dyn column
 # cutoff_hz = 20.0         # zero-phase low-pass of the channels [Hz]
+# compare_from = 0.5       # compare model and measured mu_x from this time on [s] (start-up left out)
 
 [initial]
 # layer_velocity = 13.333  # every layer [m/s] (default: V_dr(0))

@@ -152,11 +152,19 @@ impl SolverOptions {
         pos("solver.dt", self.dt, "s")?;
         pos("solver.initial_step", self.initial_step, "s")?;
         pos("solver.max_step", self.max_step, "s")?;
-        if self.rtol < 1e-14 {
+        if !(1e-14..=1e-2).contains(&self.rtol) {
             return Err(ParamError::new(
                 "solver.rtol",
                 self.rtol,
-                "must be >= 1e-14 (below that rounding error dominates)",
+                "must be from 1e-14 to 1e-2 (below 1e-14 rounding error dominates; above 1e-2 the \
+                 solution has no correct digit left to check)",
+            ));
+        }
+        if !(1e-20..=1e-3).contains(&self.atol) {
+            return Err(ParamError::new(
+                "solver.atol",
+                self.atol,
+                "must be from 1e-20 to 1e-3 (state units m, m/s: the deflection is of order 1e-4 m)",
             ));
         }
         if self.max_steps == 0 {
@@ -226,6 +234,17 @@ pub trait Stepper {
     fn dense(&self, t: f64, out: &mut [f64]);
     /// Work so far.
     fn stats(&self) -> Stats;
+}
+
+/// Working memory of a method for a system of `dim` states \[bytes\]: the
+/// dense Jacobian and its LU factors of `rodas4`; the explicit methods
+/// keep a few state vectors (their stability check builds one Jacobian).
+pub fn working_memory_bytes(method: Method, dim: usize) -> u64 {
+    let matrix = (dim as u64).saturating_mul(dim as u64).saturating_mul(8);
+    match method {
+        Method::Rodas4 => matrix.saturating_mul(2),
+        Method::Dopri5 | Method::Rk4 => matrix,
+    }
 }
 
 /// Builds the stepper of `opts.method` at `(t0, y0)`.

@@ -1,6 +1,5 @@
 //! Known answers and invariants of the whole model (issue 2's verification list).
 
-use slushsim::claims;
 use slushsim::model::*;
 use slushsim::run::{Recorder, RunOptions, RunResult, run};
 use slushsim::solver::{Method, SolverOptions};
@@ -174,16 +173,22 @@ fn energy_residual_tracks_the_integration_error() {
 
 #[test]
 fn paper_claims_c1_to_c4_hold_on_the_reference_run() {
-    let (rec, _) = reference();
-    let checks = claims::check(&rec);
+    let (rec, res) = reference();
+    let checks = &res.claims;
     assert_eq!(checks.len(), 4);
-    for c in &checks {
+    for c in checks {
         assert!(c.pass, "{} failed: {}", c.id, c.detail);
     }
-    let p = rec.peak_index();
-    let mu = rec.force_coefficient[p];
+    let mu = res.peak.force_coefficient;
     assert!((0.27..=0.33).contains(&mu));
-    assert!(rec.t[p] > 1.0 && rec.t[p] < 13.0, "peak at {}", rec.t[p]);
+    assert!(
+        res.peak.t > 1.0 && res.peak.t < 13.0,
+        "peak at {}",
+        res.peak.t
+    );
+    // the peak on the solution is at least the largest sample, and close to it
+    let p = rec.peak_index();
+    assert!(mu >= rec.force_coefficient[p] && mu - rec.force_coefficient[p] < 1e-5);
 }
 
 #[test]
@@ -192,8 +197,8 @@ fn claims_fail_when_the_physics_does_not_show_them() {
     let mut p = ModelParams::default();
     p.friction.mu_v0 = 2.0;
     p.friction.mu_v1 = 2.0;
-    let (rec, _) = solve(p, &RunOptions::default(), &SolverOptions::default());
-    let c4 = &claims::check(&rec)[3];
+    let (_, res) = solve(p, &RunOptions::default(), &SolverOptions::default());
+    let c4 = &res.claims[3];
     assert!(!c4.pass, "{}", c4.detail);
 }
 

@@ -1,0 +1,246 @@
+//! `slushsim measure`: drum-test measurements (analyze, fit, synthesize),
+//! a front over `slushsim::measure`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::Subcommand;
+
+use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
+use slushsim::measure::fit::{fit_magic_formula, tir_block};
+use slushsim::measure::synth::{SynthOptions, generate};
+use slushsim::measure::{AnalysisOptions, Measurement};
+use slushsim::output::write_atomic;
+
+#[derive(Subcommand)]
+pub enum MeasureCommand {
+    /// Derived quantities (V_dr, V_T, S_x, mu_x, F_n) and a summary: DIR/derived.csv, DIR/measurement.json.
+    Analyze {
+        /// Measurement CSV.
+        file: PathBuf,
+        /// Output directory (created if missing).
+        #[arg(long, default_value = "measurement")]
+        out: PathBuf,
+        #[command(flatten)]
+        import: ImportArgs,
+        /// Sub-block contact area A (m²) for F_n.
+        #[arg(long, allow_hyphen_values = true, default_value_t = 1.0e-4)]
+        contact_area: f64,
+        /// Tire print area A_print (m²) for F_n.
+        #[arg(long, allow_hyphen_values = true, default_value_t = 0.0191)]
+        print_area: f64,
+    },
+    /// Least-squares Magic Formula fit of mu_x(S_x); prints B, C, D, E and a [LONGITUDINAL_COEFFICIENTS] block.
+    Fit {
+        /// Measurement CSV.
+        file: PathBuf,
+        #[command(flatten)]
+        import: ImportArgs,
+        /// Also fit the horizontal and vertical shifts S_h, S_v.
+        #[arg(long)]
+        shifts: bool,
+        /// Write the fit as JSON and the .tir block into this directory too.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Write a synthetic reference drum test (paper conditions), seeded and deterministic.
+    Synth {
+        /// Output CSV file (an existing file needs --force).
+        #[arg(long)]
+        out: PathBuf,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Overwrite an existing --out file.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+/// How to read a measurement CSV.
+#[derive(clap::Args, Clone, Default)]
+pub struct ImportArgs {
+    /// Map a channel to a column name, CHANNEL=NAME (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn; default names are the channel names).
+    #[arg(long = "column", value_name = "CHANNEL=NAME")]
+    pub columns: Vec<String>,
+    /// Unit of a channel, CHANNEL=UNIT (t: s|ms; F_z, F_x: N|kN; omega_*: rad/s|rpm|deg/s; V_*: m/s|km/h; R_dyn: m|mm).
+    #[arg(long = "unit", value_name = "CHANNEL=UNIT")]
+    pub units: Vec<String>,
+    /// Constant dynamic radius (m) when the file has no R_dyn column [default: 0.30].
+    #[arg(long, allow_hyphen_values = true)]
+    pub dynamic_radius: Option<f64>,
+    /// Drum radius (m) [default: 1.9].
+    #[arg(long, allow_hyphen_values = true)]
+    pub drum_radius: Option<f64>,
+    /// Zero-phase Butterworth low-pass of the channels, cut-off (Hz).
+    #[arg(long, allow_hyphen_values = true)]
+    pub cutoff: Option<f64>,
+}
+
+fn pairs(v: &[String], what: &str) -> Result<std::collections::BTreeMap<String, String>> {
+    let mut m = std::collections::BTreeMap::new();
+    for p in v {
+        let Some((k, val)) = p.split_once('=') else {
+            bail!("--{what} {p}: expected CHANNEL=VALUE, e.g. --{what} t=time_ms");
+        };
+        m.insert(k.trim().to_string(), val.trim().to_string());
+    }
+    Ok(m)
+}
+
+impl ImportArgs {
+    pub fn options(&self) -> Result<ImportOptions> {
+        let d = ImportOptions::default();
+        Ok(ImportOptions {
+            columns: pairs(&self.columns, "column")?,
+            units: pairs(&self.units, "unit")?,
+            dynamic_radius: self.dynamic_radius.unwrap_or(d.dynamic_radius),
+            drum_radius: self.drum_radius.unwrap_or(d.drum_radius),
+        })
+    }
+    pub fn is_set(&self) -> bool {
+        !self.columns.is_empty()
+            || !self.units.is_empty()
+            || self.dynamic_radius.is_some()
+            || self.drum_radius.is_some()
+            || self.cutoff.is_some()
+    }
+}
+
+pub fn read_measurement(path: &Path, o: &ImportOptions) -> Result<Measurement> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read measurement file {name}"))?;
+    Ok(parse(&text, &name, o)?)
+}
+
+pub fn cmd_measure(c: MeasureCommand) -> Result<()> {
+    match c {
+        MeasureCommand::Analyze {
+            file,
+            out,
+            import,
+            contact_area,
+            print_area,
+        } => {
+            for (k, v) in [
+                ("--contact-area", contact_area),
+                ("--print-area", print_area),
+            ] {
+                if !(v.is_finite() && v > 0.0) {
+                    bail!("{k} {v}: must be a finite number > 0 (m²)");
+                }
+            }
+            let m = read_measurement(&file, &import.options()?)?;
+            let an = m.analyze(&AnalysisOptions {
+                cutoff_hz: import.cutoff,
+                contact_area,
+                print_area,
+            })?;
+            std::fs::create_dir_all(&out)
+                .with_context(|| format!("cannot create {}", out.display()))?;
+            write_atomic(&out.join("derived.csv"), derived_csv(&m, &an).as_bytes())?;
+            let json = serde_json::to_string_pretty(&an.summary)?;
+            write_atomic(&out.join("measurement.json"), json.as_bytes())?;
+            let s = &an.summary;
+            println!(
+                "slushsim measure: {}{}",
+                s.source,
+                if s.synthetic { " (SYNTHETIC)" } else { "" }
+            );
+            println!(
+                "  {} samples over {:.3} s at {:.1} Hz{}",
+                s.samples,
+                s.duration_s,
+                s.sample_rate_hz,
+                s.cutoff_hz
+                    .map(|c| format!(", low-pass {c} Hz"))
+                    .unwrap_or_default()
+            );
+            println!(
+                "  peak mu_x = {:.4} at t = {:.3} s, slip {:.4}",
+                s.peak_force_coefficient, s.peak_time_s, s.peak_slip
+            );
+            println!(
+                "  F_z mean {:.1} N (range {:.1} .. {:.1} N); drum {:.3} m/s = {:.2} km/h",
+                s.wheel_load_mean_n,
+                s.wheel_load_min_n,
+                s.wheel_load_max_n,
+                s.drum_speed_mean_m_s,
+                s.drum_speed_mean_km_h
+            );
+            for g in &s.gaps {
+                println!(
+                    "  warning: gap in the sampling before line {}: {} s -> {} s (not filled in)",
+                    g.line, g.from, g.to
+                );
+            }
+            println!("  wrote {}/derived.csv and measurement.json", out.display());
+            Ok(())
+        }
+        MeasureCommand::Fit {
+            file,
+            import,
+            shifts,
+            out,
+        } => {
+            let m = read_measurement(&file, &import.options()?)?;
+            let an = m.analyze(&AnalysisOptions {
+                cutoff_hz: import.cutoff,
+                ..AnalysisOptions::default()
+            })?;
+            let d = an.filtered.as_ref().unwrap_or(&an.raw);
+            let f = fit_magic_formula(&d.slip, &d.force_coefficient, shifts)?;
+            let c = &f.coefficients;
+            let e = &f.standard_errors;
+            println!(
+                "slushsim measure fit: {}{}",
+                m.source,
+                if m.synthetic { " (SYNTHETIC)" } else { "" }
+            );
+            println!(
+                "  mu_x = D sin(C atan(B S - E (B S - atan(B S)))){}",
+                if shifts { " + S_v, S = S_x + S_h" } else { "" }
+            );
+            println!("  B = {:.6} ± {:.2e}", c.b, e.b);
+            println!("  C = {:.6} ± {:.2e}", c.c, e.c);
+            println!("  D = {:.6} ± {:.2e}", c.d, e.d);
+            println!("  E = {:.6} ± {:.2e}", c.e, e.e);
+            if shifts {
+                println!("  S_h = {:.6} ± {:.2e}", c.sh, e.sh);
+                println!("  S_v = {:.6} ± {:.2e}", c.sv, e.sv);
+            }
+            println!(
+                "  RMS residual {:.5} over {} points ({} iterations)",
+                f.rms, f.points, f.iterations
+            );
+            let fz = an.summary.wheel_load_mean_n;
+            let block = tir_block(&f, fz);
+            println!();
+            print!("{block}");
+            if let Some(dir) = out {
+                std::fs::create_dir_all(&dir)
+                    .with_context(|| format!("cannot create {}", dir.display()))?;
+                write_atomic(
+                    &dir.join("fit.json"),
+                    serde_json::to_string_pretty(&f)?.as_bytes(),
+                )?;
+                write_atomic(&dir.join("longitudinal.tir"), block.as_bytes())?;
+            }
+            Ok(())
+        }
+        MeasureCommand::Synth { out, seed, force } => {
+            let s = generate(&SynthOptions {
+                seed,
+                ..SynthOptions::default()
+            });
+            super::write_new_file(&out, s.to_csv().as_bytes(), force)?;
+            println!(
+                "slushsim measure synth: wrote {} (SYNTHETIC, seed {seed}, {} samples)",
+                out.display(),
+                s.measurement.t.len()
+            );
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,588 @@
+//! `slushsim run`: scenario → checks → run streaming into a temporary
+//! result set → summary and figures → the set moved into place.
+//!
+//! In order: [`Plan::new`] reads the scenario and applies `--set` and the
+//! flags (and, with a measurement, its drive); [`preflight`] checks what
+//! could otherwise only fail after the solve (figure options, the output's
+//! size, the solver's memory, a writable `--out`); [`execute`] runs with the
+//! CSV streamed to disk and a bounded copy kept for the figures;
+//! [`write_set`] adds `summary.json` and the figures; then the set replaces
+//! `--out` as a whole.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+
+use slushsim::figures::render_all;
+use slushsim::measure::{AnalysisOptions, Measurement};
+use slushsim::model::{DriveParams, Model};
+use slushsim::output::resultdir::ResultDir;
+use slushsim::output::stream::{CsvStream, ExtraColumn, FigureData, estimate_csv_bytes};
+use slushsim::output::{ComparisonTracker, MeasuredMu, Summary, csv_header};
+use slushsim::run::{Observer, Observers, RunError, RunOptions, RunResult, Sample, run};
+use slushsim::scenario::keys::parse_assignment;
+use slushsim::scenario::{DEFAULT_COMPARE_FROM, MeasurementSource, Scenario};
+use slushsim::solver::{Method, working_memory_bytes};
+
+use super::measure::{ImportArgs, read_measurement};
+use super::plot::{PlotArgs, write_figures};
+use super::{Interrupted, check_interrupt, num};
+
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML); without it the reference scenario of MODEL.md section 11 runs.
+    scenario: Option<PathBuf>,
+    /// Directory for the results; a run replaces the whole directory (an existing one must hold only an earlier run's results).
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Set a scenario key, SECTION.KEY=VALUE (repeatable; e.g. --set friction.mu_v0=0.35 --set column.layers=18), validated as in a file.
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    set: Vec<String>,
+    /// Override solver.method.
+    #[arg(long, value_parser = ["rodas4", "dopri5", "rk4"])]
+    method: Option<String>,
+    /// Override solver.rtol (from 1e-14 to 1e-2).
+    #[arg(long, allow_hyphen_values = true)]
+    rtol: Option<f64>,
+    /// Override solver.atol (state units m, m/s; from 1e-20 to 1e-3).
+    #[arg(long, allow_hyphen_values = true)]
+    atol: Option<f64>,
+    /// Override solver.dt, the rk4 step (s).
+    #[arg(long, allow_hyphen_values = true)]
+    dt: Option<f64>,
+    /// Override run.duration (s); with a measurement, run only its first DURATION seconds.
+    #[arg(long, allow_hyphen_values = true)]
+    duration: Option<f64>,
+    /// Drive the model with this measurement CSV (as [measurement] file = ... in a scenario).
+    #[arg(long)]
+    drive: Option<PathBuf>,
+    #[command(flatten)]
+    import: ImportArgs,
+    /// With a measurement: compare model and measured mu_x from this time on (s) [default: 0.5].
+    #[arg(long, allow_hyphen_values = true)]
+    compare_from: Option<f64>,
+    /// Refuse runs whose timeseries.csv would exceed this size (GB).
+    #[arg(long, default_value_t = 4.0)]
+    max_output_gb: f64,
+    /// Refuse runs whose solver would need more working memory than this (GB).
+    #[arg(long, default_value_t = 4.0)]
+    max_memory_gb: f64,
+    /// Print nothing but warnings and errors (and no progress bar).
+    #[arg(long, short)]
+    quiet: bool,
+    /// Do not draw DIR/figures.
+    #[arg(long)]
+    no_figures: bool,
+    #[command(flatten)]
+    plot: PlotArgs,
+}
+
+/// A measurement driving the run.
+struct Driven {
+    m: Measurement,
+    mu: MeasuredMu,
+    cutoff_hz: Option<f64>,
+    compare_from: f64,
+}
+
+/// What will run: the scenario as given (recorded) and as run, the model.
+struct Plan {
+    name: String,
+    /// Recorded in summary.json: every parameter as run.
+    recorded: Scenario,
+    run_sc: Scenario,
+    model: Model,
+    driven: Option<Driven>,
+    warnings: Vec<String>,
+}
+
+fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String)> {
+    match path {
+        None => Ok((Scenario::default(), "(built-in reference)".to_string())),
+        Some(p) => {
+            let name = p.display().to_string();
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read scenario file {name}"))?;
+            Ok((Scenario::from_toml(&text, &name)?, name))
+        }
+    }
+}
+
+/// The file's scenario with `--set` and the flags applied, in that order.
+fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
+    let (sc, name) = load_scenario(a.scenario.as_deref())?;
+    let values = a
+        .set
+        .iter()
+        .map(|s| parse_assignment(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut sc = if values.is_empty() {
+        sc
+    } else {
+        sc.with_values(&values)?
+    };
+    if let Some(m) = &a.method {
+        sc.solver.method = match m.as_str() {
+            "rk4" => Method::Rk4,
+            "dopri5" => Method::Dopri5,
+            _ => Method::Rodas4,
+        };
+    }
+    if let Some(v) = a.rtol {
+        sc.solver.rtol = v;
+    }
+    if let Some(v) = a.atol {
+        sc.solver.atol = v;
+    }
+    if let Some(v) = a.dt {
+        sc.solver.dt = v;
+    }
+    if let Some(v) = a.drum_radius() {
+        sc.drive.drum_radius = v;
+    }
+    if let Some(f) = &a.drive {
+        sc.measurement = Some(MeasurementSource {
+            file: f.display().to_string(),
+            columns: Default::default(),
+            units: Default::default(),
+            dynamic_radius: None,
+            cutoff_hz: None,
+            compare_from: None,
+        });
+    }
+    if a.import.is_set() || a.compare_from.is_some() {
+        let Some(ms) = sc.measurement.as_mut() else {
+            bail!(
+                "--column, --unit, --dynamic-radius, --drum-radius, --cutoff and --compare-from need a \
+                 measurement (--drive FILE)"
+            );
+        };
+        let o = a.import.options()?;
+        ms.columns.extend(o.columns);
+        ms.units.extend(o.units);
+        ms.dynamic_radius = a.import.dynamic_radius.or(ms.dynamic_radius);
+        ms.cutoff_hz = a.import.cutoff.or(ms.cutoff_hz);
+        ms.compare_from = a.compare_from.or(ms.compare_from);
+    }
+    Ok((sc, name))
+}
+
+impl RunArgs {
+    fn drum_radius(&self) -> Option<f64> {
+        self.import.drum_radius
+    }
+}
+
+impl Plan {
+    fn new(a: &RunArgs) -> Result<Plan> {
+        let (mut sc, name) = scenario_with_overrides(a)?;
+        if sc.measurement.is_none() {
+            if let Some(v) = a.duration {
+                sc.run.duration = v;
+            }
+            let recorded = sc.resolved(&name)?;
+            let model = recorded.build(&name)?;
+            let warnings = recorded.coverage_warnings();
+            return Ok(Plan {
+                name,
+                run_sc: recorded.clone(),
+                recorded,
+                model,
+                driven: None,
+                warnings,
+            });
+        }
+        Plan::driven(a, sc, name)
+    }
+
+    /// A run driven by the scenario's measurement.
+    fn driven(a: &RunArgs, mut sc: Scenario, name: String) -> Result<Plan> {
+        let ms = sc.measurement.clone().expect("a measurement");
+        let base = a
+            .scenario
+            .as_deref()
+            .and_then(Path::parent)
+            .unwrap_or(Path::new(""));
+        let path = if Path::new(&ms.file).is_absolute() || a.drive.is_some() {
+            PathBuf::from(&ms.file)
+        } else {
+            base.join(&ms.file)
+        };
+        let m = read_measurement(&path, &ms.import_options(sc.drive.drum_radius))?;
+        let an = m
+            .analyze(&AnalysisOptions {
+                cutoff_hz: ms.cutoff_hz,
+                contact_area: sc.sub_block.contact_area,
+                print_area: sc.sub_block.print_area,
+            })
+            .with_context(|| format!("measurement {}", path.display()))?;
+        let mut warnings = Vec::new();
+        let given_drive = DriveParams {
+            drum_radius: DriveParams::default().drum_radius,
+            ..sc.drive.clone()
+        };
+        if given_drive != DriveParams::default() {
+            warnings.push(format!(
+                "the [drive] signals of {name} are not used: the measurement {} drives V_dr, V_T, F_z and R_dyn",
+                path.display()
+            ));
+        }
+        if sc.run.duration != RunOptions::default().duration {
+            warnings.push(format!(
+                "run.duration = {} s of {name} is not used: a driven run lasts as long as its measurement \
+                 (use --duration to run only its first part)",
+                num(sc.run.duration)
+            ));
+        }
+        let mut run_sc = sc.with_measured_drive(&m, an.filtered.as_ref());
+        let measured = run_sc.run.duration;
+        if let Some(d) = a.duration {
+            if !(d <= measured * (1.0 + 1e-12)) {
+                bail!(
+                    "--duration {} s is longer than the measurement {} ({} s); a driven run lasts at most \
+                     as long as its measurement",
+                    num(d),
+                    path.display(),
+                    num(measured)
+                );
+            }
+            run_sc.run.duration = d;
+        }
+        if !m.gaps.is_empty() {
+            let g = &m.gaps[0];
+            warnings.push(format!(
+                "the measurement {} has {} gap(s) in its sampling (first: {} s -> {} s before line {}); the \
+                 drive is interpolated across them, but the comparison leaves them out and mu_x_measured \
+                 is empty there",
+                path.display(),
+                m.gaps.len(),
+                g.from,
+                g.to,
+                g.line
+            ));
+        }
+        let model = run_sc.build(&name)?;
+        sc.run.duration = run_sc.run.duration;
+        let compare_from = ms.compare_from.unwrap_or(DEFAULT_COMPARE_FROM);
+        if !(compare_from.is_finite() && compare_from >= 0.0) {
+            bail!("--compare-from {compare_from}: must be a finite time >= 0 (s)");
+        }
+        let mu = MeasuredMu::new(
+            m.force_coefficient_signal(an.filtered.as_ref()),
+            &m.gaps,
+            m.t[0],
+        );
+        Ok(Plan {
+            name,
+            recorded: sc,
+            run_sc,
+            model,
+            driven: Some(Driven {
+                m,
+                mu,
+                cutoff_hz: ms.cutoff_hz,
+                compare_from,
+            }),
+            warnings,
+        })
+    }
+
+    fn extra(&self) -> Vec<ExtraColumn> {
+        match &self.driven {
+            None => Vec::new(),
+            Some(d) => {
+                let mu = d.mu.clone();
+                vec![ExtraColumn {
+                    name: "mu_x_measured".into(),
+                    value: Box::new(move |t| mu.at(t)),
+                }]
+            }
+        }
+    }
+}
+
+fn gb(bytes: f64) -> String {
+    if bytes >= 1e9 {
+        format!("{:.1} GB", bytes / 1e9)
+    } else {
+        format!("{:.1} MB", bytes / 1e6)
+    }
+}
+
+/// What can only fail after the solve, checked before it.
+fn preflight(a: &RunArgs, p: &Plan) -> Result<ResultDir> {
+    let n = p.model.layers();
+    let ro = &p.run_sc.run;
+    if !a.no_figures {
+        a.plot
+            .options()
+            .validate(n, ro.duration)
+            .map_err(anyhow::Error::msg)?;
+    }
+    let dim = p.model.dim();
+    let mem = working_memory_bytes(p.run_sc.solver.method, dim) as f64;
+    if mem > a.max_memory_gb * 1e9 {
+        bail!(
+            "the {} solver would need about {} of working memory for {} layers ({dim} states: a dense \
+             Jacobian and its LU); the limit is {} (--max-memory-gb): use fewer layers (column.layers) or \
+             raise the limit",
+            p.run_sc.solver.method.name(),
+            gb(mem),
+            n,
+            gb(a.max_memory_gb * 1e9)
+        );
+    }
+    let dir = ResultDir::prepare(&a.out)?;
+    let rows = ro.sample_count();
+    let cols = csv_header(n).len() + usize::from(p.driven.is_some());
+    let est = estimate_csv_bytes(rows, cols) as f64;
+    let limit = a.max_output_gb * 1e9;
+    let free = dir.free_bytes().map(|b| b as f64 * 0.95);
+    let room = free.map_or(limit, |f| f.min(limit));
+    if est > room {
+        let interval = ro.output_interval * est / room;
+        let why = match free {
+            Some(f) if f < limit => {
+                format!("the {} free on the disk of {}", gb(f), a.out.display())
+            }
+            _ => format!("the limit of {} (--max-output-gb)", gb(limit)),
+        };
+        bail!(
+            "timeseries.csv would be about {} ({rows} rows of {cols} columns: run.duration {} s every \
+             run.output_interval {} s), more than {why}; choose run.output_interval >= {} s or a shorter \
+             run.duration (e.g. --set run.output_interval={}), or raise --max-output-gb",
+            gb(est),
+            num(ro.duration),
+            num(ro.output_interval),
+            num(interval),
+            num(interval)
+        );
+    }
+    Ok(dir)
+}
+
+/// Shows a progress bar on a terminal for runs that take more than a
+/// moment, and stops the run on Ctrl-C / SIGTERM.
+struct Progress {
+    show: bool,
+    started: Instant,
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress {
+    fn finish(&mut self) {
+        if let Some(b) = self.bar.take() {
+            b.finish_and_clear();
+        }
+    }
+}
+
+impl Observer for Progress {
+    fn on_sample(&mut self, _model: &Model, _sample: &Sample) -> Result<(), String> {
+        Ok(())
+    }
+    fn on_progress(&mut self, t: f64, t_end: f64) {
+        if !self.show {
+            return;
+        }
+        if self.bar.is_none() && self.started.elapsed().as_secs_f64() > 0.5 {
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(1000),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "  {bar:40} {percent:>3}%  {msg}  elapsed {elapsed}, remaining ~{eta}",
+                )
+                .expect("valid template"),
+            );
+            self.bar = Some(b);
+        }
+        if let Some(b) = &self.bar {
+            b.set_position((1000.0 * t / t_end) as u64);
+            b.set_message(format!("t = {t:.4} of {t_end} s"));
+        }
+    }
+    fn interrupted(&self) -> bool {
+        super::interrupted()
+    }
+}
+
+/// What the run produced besides the files.
+struct Outcome {
+    res: RunResult,
+    figures: Option<FigureData>,
+    comparison: Option<ComparisonTracker>,
+    csv_bytes: u64,
+}
+
+/// The run, with the CSV streamed into the temporary set.
+fn execute(a: &RunArgs, p: &Plan, dir: &ResultDir) -> Result<Outcome> {
+    let n = p.model.layers();
+    let path = dir.path().join("timeseries.csv");
+    let mut csv = CsvStream::create(&path, n, p.extra())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    let mut figures = (!a.no_figures).then(|| FigureData::new(n, p.extra()));
+    let mut comparison = p
+        .driven
+        .as_ref()
+        .map(|d| ComparisonTracker::new(d.mu.clone(), d.compare_from));
+    let mut progress = Progress {
+        show: !a.quiet && std::io::stderr().is_terminal(),
+        started: Instant::now(),
+        bar: None,
+    };
+    let res = {
+        let mut list: Vec<&mut dyn Observer> = vec![&mut csv, &mut progress];
+        if let Some(f) = figures.as_mut() {
+            list.push(f);
+        }
+        if let Some(c) = comparison.as_mut() {
+            list.push(c);
+        }
+        run(
+            &p.model,
+            &p.run_sc.run,
+            &p.run_sc.solver,
+            &mut Observers(list),
+        )
+    };
+    progress.finish();
+    let res = match res {
+        Err(RunError::Interrupted { t }) => {
+            return Err(Interrupted(format!(" at t = {t:.4} s")).into());
+        }
+        r => r.with_context(|| format!("run of {} failed; no results were written", p.name))?,
+    };
+    let csv_bytes = csv
+        .finish()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(Outcome {
+        res,
+        figures,
+        comparison,
+        csv_bytes,
+    })
+}
+
+/// `summary.json` and the figures, into the temporary set.
+fn write_set(
+    p: &Plan,
+    dir: &ResultDir,
+    o: &Outcome,
+    plot: &PlotArgs,
+) -> Result<(Summary, Option<usize>)> {
+    let mut summary = Summary::new(&p.recorded, &o.res);
+    summary.warnings.extend(p.warnings.iter().cloned());
+    if let (Some(d), Some(c)) = (&p.driven, &o.comparison) {
+        summary.measurement = Some(c.finish(&d.m.source, d.m.synthetic, d.cutoff_hz, &d.m.gaps));
+    }
+    std::fs::write(dir.path().join("summary.json"), summary.to_json())
+        .context("cannot write summary.json")?;
+    if let Some(f) = &o.figures {
+        check_interrupt(" before the figures")?;
+        let r = slushsim::figures::Results {
+            columns: f.columns(),
+            summary: summary.clone(),
+        };
+        let figs = render_all(&r, &plot.options()).map_err(anyhow::Error::msg)?;
+        check_interrupt(" while drawing the figures")?;
+        let k = write_figures(dir.path(), &figs)?;
+        return Ok((summary, Some(k)));
+    }
+    Ok((summary, None))
+}
+
+pub fn cmd_run(a: RunArgs) -> Result<()> {
+    let plan = Plan::new(&a)?;
+    let dir = preflight(&a, &plan)?;
+    super::catch_interrupts();
+    let out = execute(&a, &plan, &dir)?;
+    let (summary, figures) = write_set(&plan, &dir, &out, &a.plot)?;
+    check_interrupt(" before the results were moved into place")?;
+    dir.commit()?;
+    for w in &summary.warnings {
+        eprintln!("slushsim: warning: {w}");
+    }
+    if !a.quiet {
+        print_summary(&a, &plan, &out, &summary, figures);
+    }
+    Ok(())
+}
+
+fn print_summary(a: &RunArgs, p: &Plan, o: &Outcome, s: &Summary, figures: Option<usize>) {
+    let res = &o.res;
+    let b = &s.energy_budget;
+    match &p.driven {
+        Some(d) => println!(
+            "slushsim: {}, driven by {}{}",
+            p.name,
+            d.m.source,
+            if d.m.synthetic { " (SYNTHETIC)" } else { "" }
+        ),
+        None => println!("slushsim: {}", p.name),
+    }
+    println!(
+        "  solver {}: {} steps ({} rejected), {} rhs, {} Jacobian evaluations, {:.4} s",
+        res.solver,
+        res.stats.steps,
+        res.stats.rejected_steps,
+        res.stats.rhs_evals,
+        res.stats.jacobian_evals,
+        res.solve_wall_s
+    );
+    println!(
+        "  peak F_T/F_n = {:.4} ({}) at t = {:.3} s (slip {:.4})",
+        s.peak_force_coefficient,
+        s.peak_direction.name(),
+        s.peak_time,
+        s.peak_slip
+    );
+    let e = &s.heat_per_layer;
+    let layers = if e.len() == 1 {
+        format!("layer 1: {:.3} J", e[0])
+    } else {
+        format!(
+            "layer 1: {:.3} J, layer {}: {:.3} J",
+            e[0],
+            e.len(),
+            e[e.len() - 1]
+        )
+    };
+    println!("  frictional heat {:.3} J ({layers})", b.friction_heat);
+    println!(
+        "  energy budget residual {:.3e} J, {:.3e} of the {:.3} J exchanged",
+        b.residual, b.relative_residual, b.gross_input
+    );
+    for c in &s.claims {
+        println!("  {} {}: {}", c.id, c.verdict(), c.detail);
+    }
+    if let Some(c) = &s.measurement {
+        println!(
+            "  against the measurement{}, from t = {} s on ({} samples compared, {} left out): \
+             RMS(F_T/F_n - mu_x) = {:.4}, max |difference| = {:.4} at t = {:.3} s, measured peak mu_x = {:.4}",
+            if c.synthetic { " (synthetic)" } else { "" },
+            c.compare_from,
+            c.compared_samples,
+            c.excluded_samples,
+            c.rms_difference,
+            c.max_abs_difference,
+            c.max_abs_difference_time,
+            c.measured_peak
+        );
+    }
+    println!(
+        "  wrote {}/timeseries.csv ({} rows, {}) and summary.json",
+        a.out.display(),
+        res.samples,
+        gb(o.csv_bytes as f64)
+    );
+    if let Some(k) = figures {
+        println!(
+            "  drew {k} figures into {}/figures (PNG and SVG)",
+            a.out.display()
+        );
+    }
+}

@@ -1,0 +1,153 @@
+//! The columns of `timeseries.csv`: the one table that says what a row
+//! holds, in which order, with which unit (README.md lists the same).
+//! The CSV writer, the figures' decimated copy and any other per-sample
+//! output take their columns from [`timeseries_columns`]; a new quantity is
+//! one [`Quantity`] variant, its arm in [`Quantity::value`] and its place in
+//! [`timeseries_columns`].
+
+use crate::claims::force_coefficient;
+use crate::model::{Model, QuadLayout};
+use crate::run::Sample;
+
+/// What a column holds; `usize` is a 0-based layer or interface index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    Time,
+    LayerVelocity(usize),
+    SubBlockVelocity,
+    TireSpeed,
+    DrumSpeed,
+    SubBlockLoad,
+    FrictionForce,
+    ForceCoefficient,
+    HeatFlow(usize),
+    Heat(usize),
+    Height,
+    Density,
+    EnergyResidual,
+    Slip,
+    WheelLoad,
+    SubBlockPosition,
+    Deflection,
+    LayerPosition(usize),
+    /// Budget integral `k` in [`QuadLayout`] budget order (0..7).
+    Budget(usize),
+    MechanicalEnergy,
+    InterfaceHeat(usize),
+    ContactHeat,
+}
+
+/// One column: header name, unit, quantity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    pub name: String,
+    pub unit: &'static str,
+    pub quantity: Quantity,
+}
+
+impl Quantity {
+    /// The value of this quantity in a sample.
+    #[inline]
+    pub fn value(self, model: &Model, s: &Sample) -> f64 {
+        let l = QuadLayout {
+            layers: model.layers(),
+        };
+        let inp = &s.obs.inputs;
+        match self {
+            Quantity::Time => s.t,
+            Quantity::LayerVelocity(i) => s.y[model.iv(i)],
+            Quantity::SubBlockVelocity => s.y[model.ivb()],
+            Quantity::TireSpeed => inp.tire_speed,
+            Quantity::DrumSpeed => inp.drum_speed,
+            Quantity::SubBlockLoad => inp.load,
+            Quantity::FrictionForce => s.obs.contact.force,
+            Quantity::ForceCoefficient => force_coefficient(s.obs),
+            Quantity::HeatFlow(i) => s.obs.heat[i],
+            Quantity::Heat(i) => s.quad[l.heat(i)],
+            Quantity::Height => inp.column.height,
+            Quantity::Density => inp.column.density,
+            Quantity::EnergyResidual => s.energy_residual,
+            Quantity::Slip => inp.slip,
+            Quantity::WheelLoad => inp.wheel_load,
+            Quantity::SubBlockPosition => s.sub_block_position,
+            Quantity::Deflection => s.y[model.id()],
+            Quantity::LayerPosition(i) => s.quad[l.position(i)],
+            Quantity::Budget(k) => s.quad[l.budget(k)],
+            Quantity::MechanicalEnergy => s.mechanical_energy,
+            Quantity::InterfaceHeat(j) => s.obs.interface_heat[j],
+            Quantity::ContactHeat => s.obs.contact_heat,
+        }
+    }
+}
+
+/// Cumulative budget integrals \[J\] (MODEL.md section 9), in [`QuadLayout`]
+/// budget order, then the mechanical energy K + U \[J\].
+pub const BUDGET_COLUMNS: [&str; 8] = [
+    "W_drum",
+    "W_carcass",
+    "W_centrifugal",
+    "W_sub_block_damping",
+    "W_layer_damping",
+    "W_mass_change",
+    "W_gross",
+    "mechanical_energy",
+];
+
+/// The columns of `timeseries.csv` for `n` layers, in file order.
+pub fn timeseries_columns(n: usize) -> Vec<Column> {
+    use Quantity::*;
+    let mut c = Vec::with_capacity(6 * n + 30);
+    let mut one = |name: &str, unit: &'static str, quantity: Quantity| {
+        c.push(Column {
+            name: name.to_string(),
+            unit,
+            quantity,
+        })
+    };
+    one("t", "s", Time);
+    (0..n).for_each(|i| one(&format!("v_{}", i + 1), "m/s", LayerVelocity(i)));
+    one("v_b", "m/s", SubBlockVelocity);
+    one("V_T", "m/s", TireSpeed);
+    one("V_dr", "m/s", DrumSpeed);
+    one("F_n", "N", SubBlockLoad);
+    one("F_T", "N", FrictionForce);
+    one("mu_T", "-", ForceCoefficient);
+    (0..n).for_each(|i| one(&format!("Q_{}", i + 1), "W", HeatFlow(i)));
+    (0..n).for_each(|i| one(&format!("E_{}", i + 1), "J", Heat(i)));
+    one("h", "m", Height);
+    one("rho", "kg/m³", Density);
+    one("energy_residual", "J", EnergyResidual);
+    one("S_x", "-", Slip);
+    one("F_z", "N", WheelLoad);
+    one("q_b", "m", SubBlockPosition);
+    one("deflection", "m", Deflection);
+    (0..n).for_each(|i| one(&format!("q_{}", i + 1), "m", LayerPosition(i)));
+    for (k, name) in BUDGET_COLUMNS[..7].iter().enumerate() {
+        one(name, "J", Budget(k));
+    }
+    one(BUDGET_COLUMNS[7], "J", MechanicalEnergy);
+    (0..n).for_each(|j| one(&format!("P_{j}"), "W", InterfaceHeat(j)));
+    one("P_T", "W", ContactHeat);
+    c
+}
+
+/// Column names of `timeseries.csv` for `n` layers.
+pub fn csv_header(n: usize) -> Vec<String> {
+    timeseries_columns(n).into_iter().map(|c| c.name).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_start_with_time() {
+        let c = csv_header(9);
+        assert_eq!(c[0], "t");
+        assert_eq!(c.len(), 5 * 9 + 23);
+        let mut s = c.clone();
+        s.sort();
+        s.dedup();
+        assert_eq!(s.len(), c.len());
+    }
+}
