@@ -247,6 +247,11 @@ impl ClaimTracker {
         } else {
             at.increasing
         };
+        let gap_text = if gap.is_finite() {
+            format!("{gap:.4e} m/s at t = {gap_t:.3} s")
+        } else {
+            "none (no point of the run there)".to_string()
+        };
         let (rel, order) = if braking {
             ("v_N < v_N-1", "decrease")
         } else {
@@ -262,7 +267,7 @@ impl ClaimTracker {
             ),
             gap > 0.0 && monotone,
             format!(
-                "min({}) over t >= 0.5 s with F_T/F_n {} 0 = {gap:.4e} m/s at t = {gap_t:.3} s; \
+                "min({}) over t >= 0.5 s with F_T/F_n {} 0 = {gap_text}; \
                  velocities at the peak (t = {t_peak:.3} s) {order} monotonically: {monotone}",
                 if braking {
                     "v_N-1 - v_N"

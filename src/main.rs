@@ -22,7 +22,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario (default: the built-in reference) and write timeseries.csv, summary.json and the figures.
-    Run(cli::run::RunArgs),
+    Run(Box<cli::run::RunArgs>),
     /// Print the reference scenario as a commented TOML file to copy and edit.
     Scenario(cli::scenario::ScenarioArgs),
     /// Redraw the figures of a results directory into DIR/figures, or draw chosen columns of one or more runs.
@@ -37,7 +37,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let r = match cli.command {
-        Command::Run(a) => cli::run::cmd_run(a),
+        Command::Run(a) => cli::run::cmd_run(*a),
         Command::Scenario(a) => cli::scenario::cmd_scenario(a),
         Command::Plot(a) => cli::plot::cmd_plot(a),
         Command::Report(a) => cli::plot::cmd_report(a),

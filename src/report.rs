@@ -32,12 +32,16 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
     h.push_str("</style></head><body>\n");
     h.push_str("<h1>slushsim run report</h1>\n");
     h.push_str(&format!(
-        "<p>slushsim {} — sub-block – slush layers – drum model (MODEL.md). Peak force coefficient <b>{:.4}</b> at t = {:.3} s (slip {:.4}).</p>\n",
+        "<p>slushsim {} — sub-block – slush layers – drum model (MODEL.md). Peak force coefficient <b>{:.4}</b> ({}) at t = {:.3} s (slip {:.4}).</p>\n",
         esc(&s.slushsim_version),
         s.peak_force_coefficient,
+        s.peak_direction.name(),
         s.peak_time,
         s.peak_slip
     ));
+    for w in &s.warnings {
+        h.push_str(&format!("<p class=\"fail\">Warning: {}</p>\n", esc(w)));
+    }
     if let Some(m) = &s.measurement {
         h.push_str(&format!(
             "<p>Driven by the measurement <code>{}</code>{}: RMS(F_T/F_n − μ_x) = {:.4}, largest |difference| = {:.4}, measured peak μ_x = {:.4}.</p>\n",
@@ -64,8 +68,12 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
 
     h.push_str("<h2>Summary</h2>\n<table>\n");
     h.push_str(&row(
-        "peak F_T/F_n [-]",
-        format!("{:.6}", s.peak_force_coefficient),
+        "peak F_T/F_n [-] (extreme by magnitude)",
+        format!(
+            "{:.6} ({})",
+            s.peak_force_coefficient,
+            s.peak_direction.name()
+        ),
     ));
     h.push_str(&row("time of the peak [s]", format!("{:.4}", s.peak_time)));
     h.push_str(&row("slip at the peak [-]", format!("{:.5}", s.peak_slip)));

@@ -108,7 +108,7 @@ impl SampleClock {
         let decimal = (0..=15).find_map(|d| {
             let p = 10f64.powi(d);
             let m = (dt * p).round();
-            (m >= 1.0 && m < 1e15 && m / p == dt).then_some((m as u64, p))
+            ((1.0..1e15).contains(&m) && m / p == dt).then_some((m as u64, p))
         });
         let k = (o.duration / dt * (1.0 + 1e-12)).floor() as u64;
         let mut c = SampleClock {

@@ -239,7 +239,7 @@ impl Plan {
         let mut run_sc = sc.with_measured_drive(&m, an.filtered.as_ref());
         let measured = run_sc.run.duration;
         if let Some(d) = a.duration {
-            if !(d <= measured * (1.0 + 1e-12)) {
+            if d.is_nan() || d > measured * (1.0 + 1e-12) {
                 bail!(
                     "--duration {} s is longer than the measurement {} ({} s); a driven run lasts at most \
                      as long as its measurement",
@@ -303,6 +303,13 @@ impl Plan {
     }
 }
 
+/// `x` rounded up to two significant digits.
+fn round_up(x: f64) -> f64 {
+    let p = 10f64.powf(x.log10().floor() - 1.0);
+    let r = (x / p).ceil() * p;
+    format!("{r:.12e}").parse().unwrap_or(r)
+}
+
 fn gb(bytes: f64) -> String {
     if bytes >= 1e9 {
         format!("{:.1} GB", bytes / 1e9)
@@ -342,7 +349,7 @@ fn preflight(a: &RunArgs, p: &Plan) -> Result<ResultDir> {
     let free = dir.free_bytes().map(|b| b as f64 * 0.95);
     let room = free.map_or(limit, |f| f.min(limit));
     if est > room {
-        let interval = ro.output_interval * est / room;
+        let interval = round_up(ro.output_interval * est / room);
         let why = match free {
             Some(f) if f < limit => {
                 format!("the {} free on the disk of {}", gb(f), a.out.display())
@@ -496,9 +503,9 @@ fn write_set(
 }
 
 pub fn cmd_run(a: RunArgs) -> Result<()> {
+    super::catch_interrupts();
     let plan = Plan::new(&a)?;
     let dir = preflight(&a, &plan)?;
-    super::catch_interrupts();
     let out = execute(&a, &plan, &dir)?;
     let (summary, figures) = write_set(&plan, &dir, &out, &a.plot)?;
     check_interrupt(" before the results were moved into place")?;

@@ -88,7 +88,10 @@ impl Signal {
                 t_start,
                 t_end,
             } => {
-                if t <= *t_start {
+                // the derivative from the right at the corners: the run
+                // integrates forward, and a stiff integrator's ∂f/∂t at
+                // t = t_start must see the ramp it is about to step into
+                if t < *t_start {
                     (*from, 0.0)
                 } else if t >= *t_end {
                     (*to, 0.0)

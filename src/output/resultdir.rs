@@ -34,6 +34,8 @@ pub enum OutputError {
          whole output directory, so choose a new or empty directory, or an earlier run's directory"
     )]
     Foreign { dir: PathBuf, names: String },
+    #[error("--out {dir} cannot be created: {file} is a file, not a directory")]
+    BelowFile { dir: PathBuf, file: PathBuf },
     #[error("cannot create the output directory next to {dir}: {error}")]
     Create { dir: PathBuf, error: io::Error },
     #[error("cannot move the results into {dir}: {error}")]
@@ -97,6 +99,12 @@ impl ResultDir {
             }
         }
         let parent = parent_of(target);
+        if let Some(file) = parent.ancestors().find(|a| a.is_file()) {
+            return Err(OutputError::BelowFile {
+                dir: target.to_path_buf(),
+                file: file.to_path_buf(),
+            });
+        }
         let create = |error| OutputError::Create {
             dir: target.to_path_buf(),
             error,

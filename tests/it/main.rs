@@ -3,6 +3,8 @@
 
 mod cli;
 mod figures;
+mod hardening;
+mod interrupt;
 mod measure;
 mod physics;
 

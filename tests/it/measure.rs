@@ -274,8 +274,11 @@ fn a_run_driven_by_a_constant_measurement_equals_the_constant_drive() {
     assert_eq!(ra.len(), rb.len());
     for (x, y) in ra.iter().zip(&rb) {
         for j in 0..ha.len() {
+            // F_T = F_n μ tanh(Δv/ε_v) magnifies Δv by F_n μ/ε_v ≈ 6e3 N·s/m: an
+            // integration difference of 1e-11 m/s (rtol 1e-12 of 13 m/s) is 6e-8 N
+            let tol = if ha[j] == "F_T" { 1e-7 } else { 1e-8 };
             assert!(
-                (x[j] - y[j]).abs() <= 1e-8 * x[j].abs().max(1.0),
+                (x[j] - y[j]).abs() <= tol * x[j].abs().max(1.0),
                 "{}: {} vs {}",
                 ha[j],
                 x[j],
