@@ -101,7 +101,7 @@ impl Observer for CsvStream {
 
 /// Estimated size of a time series of `rows` rows and `columns` columns
 /// \[bytes\]: 21 bytes a number (shortest round-trip form of a double, up to
-/// 17 digits with sign, point and exponent, measured 19.6 on the reference
+/// 17 digits with sign, point and exponent; measured 18.7 on the reference
 /// run, and the comma).
 pub fn estimate_csv_bytes(rows: usize, columns: usize) -> u64 {
     (rows as u64)
