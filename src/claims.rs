@@ -26,6 +26,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Model, Observation};
+use crate::run::Recorder;
 
 /// Outcome of one claim.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -142,6 +143,57 @@ pub struct ClaimTracker {
     last: (f64, f64),
 }
 
+/// One point of a run as the claims need it.
+#[derive(Debug, Clone, Copy)]
+pub struct PointValues<'a> {
+    /// Time \[s\].
+    pub t: f64,
+    /// Layer velocities v_1..v_N \[m/s\].
+    pub v: &'a [f64],
+    /// Sub-block velocity \[m/s\].
+    pub v_b: f64,
+    /// Drum speed V_dr \[m/s\].
+    pub drum_speed: f64,
+    /// F_T/F_n [-].
+    pub force_coefficient: f64,
+    /// Slip S_x [-].
+    pub slip: f64,
+    /// Heat flow Q_1..Q_N \[W\].
+    pub heat_flow: &'a [f64],
+}
+
+/// C1–C4 on recorded samples, for when only samples are at hand; a run's
+/// own [`crate::run::RunResult::claims`] are taken from the solution and do
+/// not depend on the output interval.
+pub fn check(rec: &Recorder) -> Vec<ClaimCheck> {
+    let n = rec.v.len();
+    let mut tr = ClaimTracker::new(n);
+    if n == 0 {
+        return not_applicable(0, 0);
+    }
+    let (mut v, mut q) = (vec![0.0; n], vec![0.0; n]);
+    for k in 0..rec.len() {
+        for i in 0..n {
+            v[i] = rec.v[i][k];
+            q[i] = rec.heat_flow[i][k];
+        }
+        tr.push(&PointValues {
+            t: rec.t[k],
+            v: &v,
+            v_b: rec.v_b[k],
+            drum_speed: rec.drum_speed[k],
+            force_coefficient: rec.force_coefficient[k],
+            slip: rec.slip[k],
+            heat_flow: &q,
+        });
+    }
+    let last = rec.len().saturating_sub(1);
+    let e: Vec<f64> = (0..n)
+        .map(|i| rec.heat[i].get(last).copied().unwrap_or(0.0))
+        .collect();
+    tr.finish(&e).1
+}
+
 /// Force coefficient F_T/F_n of an observation [-].
 pub fn force_coefficient(obs: &Observation) -> f64 {
     obs.contact.force / obs.inputs.load
@@ -172,20 +224,34 @@ impl ClaimTracker {
 
     /// Takes one point `(t, y)` of the solution with its observation.
     pub fn point(&mut self, model: &Model, t: f64, y: &[f64], obs: &Observation) {
+        let iv = model.iv(0);
+        self.push(&PointValues {
+            t,
+            v: &y[iv..iv + self.n],
+            v_b: y[model.ivb()],
+            drum_speed: obs.inputs.drum_speed,
+            force_coefficient: force_coefficient(obs),
+            slip: obs.inputs.slip,
+            heat_flow: &obs.heat,
+        });
+    }
+
+    /// Takes one point given by its values.
+    pub fn push(&mut self, p: &PointValues) {
         let n = self.n;
-        let mu = force_coefficient(obs);
-        let vn = y[model.iv(n - 1)];
-        let follow = (y[model.ivb()] - vn).abs() / obs.inputs.drum_speed;
+        let (t, mu) = (p.t, p.force_coefficient);
+        let vn = p.v[n - 1];
+        let follow = (p.v_b - vn).abs() / p.drum_speed;
         self.points += 1;
         self.last = (t, mu);
         if mu.abs() > self.peak_magnitude() || self.at.is_none() {
-            self.at = Some(self.at_peak(model, t, y, obs, mu));
+            self.at = Some(self.at_peak(p));
             self.slide_after = follow;
         }
         self.follow_so_far = self.follow_so_far.max(follow);
         self.slide_after = self.slide_after.max(follow);
         if n >= 2 && t >= 0.5 {
-            let gap = vn - y[model.iv(n - 2)];
+            let gap = vn - p.v[n - 2];
             if mu > 0.0 && gap < self.gap_min.0 {
                 self.gap_min = (gap, t);
             }
@@ -195,30 +261,28 @@ impl ClaimTracker {
         }
     }
 
-    fn at_peak(&self, model: &Model, t: f64, y: &[f64], obs: &Observation, mu: f64) -> AtPeak {
+    fn at_peak(&self, p: &PointValues) -> AtPeak {
         let n = self.n;
-        let v = |i: usize| y[model.iv(i)];
+        let (v, q) = (p.v, p.heat_flow);
         let top = n - 1;
+        let mu = p.force_coefficient;
         AtPeak {
             peak: Peak {
-                t,
+                t: p.t,
                 force_coefficient: mu,
-                slip: obs.inputs.slip,
+                slip: p.slip,
                 direction: if mu < 0.0 {
                     Direction::Braking
                 } else {
                     Direction::Traction
                 },
             },
-            increasing: (1..n).all(|i| v(i) > v(i - 1)),
-            decreasing: (1..n).all(|i| v(i) < v(i - 1)),
-            q_top: obs.heat[top],
-            q_others_max: obs.heat[..top]
-                .iter()
-                .cloned()
-                .fold(f64::NEG_INFINITY, f64::max),
-            q_below: obs.heat[n.saturating_sub(2)],
-            q_half: obs.heat[(n / 2).saturating_sub(1)],
+            increasing: (1..n).all(|i| v[i] > v[i - 1]),
+            decreasing: (1..n).all(|i| v[i] < v[i - 1]),
+            q_top: q[top],
+            q_others_max: q[..top].iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            q_below: q[n.saturating_sub(2)],
+            q_half: q[(n / 2).saturating_sub(1)],
             follow_before: self.follow_so_far,
         }
     }
@@ -374,5 +438,17 @@ mod tests {
         let tr = ClaimTracker::new(2);
         let (_, c) = tr.finish(&[1.0, 2.0]);
         assert!(c.iter().all(|c| !c.applicable && c.verdict() == "n/a"));
+        let rec = Recorder {
+            v: vec![vec![1.0, 1.0]; 2],
+            t: vec![0.0, 1.0],
+            v_b: vec![1.0; 2],
+            drum_speed: vec![1.0; 2],
+            force_coefficient: vec![0.1; 2],
+            slip: vec![0.0; 2],
+            heat_flow: vec![vec![0.0; 2]; 2],
+            heat: vec![vec![0.0; 2]; 2],
+            ..Recorder::default()
+        };
+        assert!(check(&rec).iter().all(|c| !c.applicable));
     }
 }

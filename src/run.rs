@@ -522,9 +522,16 @@ impl<'m> Driver<'m> {
             self.contact_heat += h * GL_WEIGHTS[k] * node.obs.contact_heat;
         }
         check_finite(b, "quadrature integrand", &self.g[1])?;
-        self.end.set(model, b, st.y());
-        self.end.check()?;
         self.track(st, a, b);
+        if b >= self.clock.duration {
+            // the run's last point (C4 compares the end with the peak)
+            self.end.set(model, b, st.y());
+            self.end.check()?;
+            let e = &self.end;
+            self.tracker.point(model, e.t, &e.y, &e.obs);
+        } else {
+            check_finite(b, "state y", st.y())?;
+        }
         while self.next < self.clock.count && self.clock.time(self.next) <= b {
             let ts = self.clock.time(self.next);
             let w = partial_weights((ts - a) / h);
@@ -553,43 +560,29 @@ impl<'m> Driver<'m> {
         Ok(())
     }
 
-    /// Feeds the claim tracker the step's Gauss nodes and end in time order,
-    /// and, where the step holds a new extreme of |F_T/F_n|, that extreme
-    /// located on the dense output (golden section).
+    /// Feeds the claim tracker the step's Gauss nodes in time order, and,
+    /// where the step holds a new extreme of |F_T/F_n|, that extreme located
+    /// on the dense output (golden section on the bracket of the best node).
+    /// Steps across which |F_T/F_n| varies by less than 1e-9 (the explicit
+    /// methods' ≈ 1e-7 s steps) are not refined: the nodes are then as good.
     fn track(&mut self, st: &dyn Stepper, a: f64, b: f64) {
         let model = self.model;
-        let h = b - a;
-        let old = self.tracker.peak_magnitude();
         let mags = [
             self.nodes[0].magnitude(),
             self.nodes[1].magnitude(),
             self.nodes[2].magnitude(),
-            self.end.magnitude(),
         ];
-        let j = (0..4).fold(0, |j, k| if mags[k] > mags[j] { k } else { j });
-        let t_of = |k: usize| if k < 3 { self.nodes[k].t } else { b };
-        let mut bracket = None;
-        if mags[j] > old {
-            bracket = Some(match j {
-                0 => (a, t_of(1)),
-                3 => (t_of(2), b),
-                k => (t_of(k - 1), t_of(k + 1)),
-            });
-            if j == 3 {
-                // rising into the step end: the extreme is the end itself
-                self.probe.at_dense(model, st, b - 1e-6 * h);
-                if self.probe.magnitude() <= mags[3] {
-                    bracket = None;
-                }
-            }
-        } else if self.tracker.peak().t == a {
-            // the extreme was the last step's end: it may lie just after it
-            self.probe.at_dense(model, st, a + 1e-6 * h);
-            if self.probe.magnitude() > old {
-                bracket = Some((a, t_of(0)));
-            }
+        let j = (0..3).fold(0, |j, k| if mags[k] > mags[j] { k } else { j });
+        let spread = mags[j] - mags.iter().cloned().fold(f64::INFINITY, f64::min);
+        let mut refined = None;
+        if mags[j] > self.tracker.peak_magnitude() && spread > 1e-9 {
+            let (lo, hi) = match j {
+                0 => (a, self.nodes[1].t),
+                1 => (self.nodes[0].t, self.nodes[2].t),
+                _ => (self.nodes[1].t, b),
+            };
+            refined = Some(self.golden(st, lo, hi));
         }
-        let mut refined = bracket.map(|(lo, hi)| self.golden(st, lo, hi));
         for k in 0..3 {
             if refined.is_some_and(|t| t < self.nodes[k].t) {
                 let p = &self.best;
@@ -603,8 +596,6 @@ impl<'m> Driver<'m> {
             let p = &self.best;
             self.tracker.point(model, p.t, &p.y, &p.obs);
         }
-        let e = &self.end;
-        self.tracker.point(model, e.t, &e.y, &e.obs);
     }
 
     /// Maximises |F_T/F_n| on `[lo, hi]` of the last step's dense output;
@@ -616,7 +607,8 @@ impl<'m> Driver<'m> {
             probe.at_dense(model, st, t);
             probe.magnitude()
         };
-        let tol = 1e-12 * hi.abs().max(1.0);
+        // 1e-6 of the bracket places the extreme far inside the tolerance
+        let tol = (1e-6 * (hi - lo)).max(1e-14 * hi.abs());
         let (mut x1, mut x2) = (hi - R * (hi - lo), lo + R * (hi - lo));
         let mut f1 = eval(&mut self.probe, x1);
         let mut f2 = eval(&mut self.probe, x2);
