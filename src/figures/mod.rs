@@ -374,8 +374,15 @@ impl Ctx<'_> {
                 )
             }
             Kind::MuSlip => {
-                let s = self.col("S_x")?;
-                let mu = self.col("mu_x_measured")?;
+                // a gap of the measurement is NaN: not data
+                let (s, mu): (Vec<f64>, Vec<f64>) = self
+                    .col("S_x")?
+                    .iter()
+                    .zip(self.col("mu_x_measured")?)
+                    .filter(|(a, b)| a.is_finite() && b.is_finite())
+                    .map(|(a, b)| (*a, *b))
+                    .unzip();
+                let (s, mu) = (&s[..], &mu[..]);
                 let fit = fit_magic_formula(s, mu, false).ok();
                 let step = (s.len() / 2500).max(1);
                 // drawn as dots only: no line through the measured points
@@ -411,7 +418,12 @@ impl Ctx<'_> {
                     }
                     None => "μ_x against slip (Magic Formula fit failed)".to_string(),
                 };
-                lines.push(Line::new("F_T/F_n, model", s, self.col("mu_T")?, 0));
+                lines.push(Line::new(
+                    "F_T/F_n, model",
+                    self.col("S_x")?,
+                    self.col("mu_T")?,
+                    0,
+                ));
                 draw_with_scatter(
                     root,
                     &title,
