@@ -15,6 +15,7 @@ use crate::model::{
 use crate::run::RunOptions;
 
 pub mod keys;
+mod resolve;
 use crate::solver::SolverOptions;
 
 /// A complete scenario.
@@ -71,7 +72,14 @@ pub struct MeasurementSource {
     /// Numbers written with a decimal comma, `0,5` (default: detected).
     #[serde(default)]
     pub decimal_comma: Option<bool>,
+    /// Start of the comparison with the measured μ_x \[s\] (default: 0.5):
+    /// the start-up before it is left out (see `output::compare`).
+    #[serde(default)]
+    pub compare_from: Option<f64>,
 }
+
+/// Default start of a driven run's comparison with its measurement \[s\].
+pub const DEFAULT_COMPARE_FROM: f64 = 0.5;
 
 impl MeasurementSource {
     /// Import options for this source with the scenario's drum radius.
@@ -286,6 +294,7 @@ dynamic_radius = { kind = "constant", value = 0.30 }              # R_dyn [m]
 # units = { t = "ms", F_z = "kN" }      # channel = unit, where not SI
 # dynamic_radius = 0.30    # R_dyn [m] if the file has no R_dyn column
 # cutoff_hz = 20.0         # zero-phase low-pass of the channels [Hz]
+# compare_from = 0.5       # compare model and measured mu_x from this time on [s] (start-up left out)
 
 [contact]                  # MODEL.md section 17
 mode = "continuous"        # "continuous" (the paper) | "rolling" (one passage per wheel revolution)
@@ -293,6 +302,7 @@ mode = "continuous"        # "continuous" (the paper) | "rolling" (one passage p
 pressure_distribution = "parabolic"  # "parabolic" (1.5 (1 - xi^2)) | "uniform"
 every = 1                  # simulate only every k-th passage
 passage_samples = 201      # samples of a recorded passage's passage_K.csv
+
 [thermal]                  # melting of the slush's ice by the frictional heat (MODEL.md section 16)
 ice_fraction = 0.02        # phi0, ice mass fraction of the slush [-] in [0, 1] (110 l water + 22 l snow)
 coupling = "none"          # "none": melting follows, the mechanics are unchanged

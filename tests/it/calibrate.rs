@@ -53,6 +53,7 @@ fn twin(extra: &str, seed: u64, rate_hz: f64) -> (Scenario, Measurement) {
         cutoff_hz: Some(20.0),
         delimiter: None,
         decimal_comma: None,
+        compare_from: None,
     });
     (sc, m)
 }

@@ -58,8 +58,8 @@ fn heat_identity_holds_at_every_sample_of_the_reference() {
 #[test]
 fn melt_out_matches_a_hand_calculation_from_the_heat_of_the_run() {
     let p = ModelParams::default();
-    let (_, rec, _) = solve(p.clone(), 1e-3);
-    let summary = MeltSummary::new(&scenario_of(&p), &rec);
+    let (_, rec, res) = solve(p.clone(), 1e-3);
+    let summary = MeltSummary::new(&scenario_of(&p), &res);
     let law = Thermal::new(&p.thermal);
     let n = rec.v.len();
     let (a, phi0, eps) = (p.sub_block.contact_area, law.phi0, law.eps);
@@ -136,7 +136,7 @@ fn viscosity_coupling_closes_energy_and_melted_layers_are_water() {
     );
     let e = identity_error(&p, &top.rec);
     assert!(e < 1e-6, "relative error of the heat identity {e:.3e}");
-    let s = MeltSummary::new(&scenario_of(&p), &top.rec);
+    let s = MeltSummary::new(&scenario_of(&p), &res);
     assert!(s.melt_out_time[8].is_some(), "{s:?}");
     // the top layer is water: the viscosity above its lower face is μ_w
     let mu_w = p.thermal.water_viscosity;
