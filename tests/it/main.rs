@@ -1,7 +1,9 @@
 #![allow(clippy::needless_range_loop)]
 //! Integration tests: one binary, a module per feature (STYLE.md).
 
+mod analytic;
 mod calibrate;
+mod claims;
 mod cli;
 mod convergence;
 mod figures;
@@ -9,11 +11,18 @@ mod figures_mu_slip;
 mod fuzz_props;
 mod hardening;
 mod interrupt;
+mod known_answers;
 mod measure;
 mod measure_import;
+mod measure_known;
 mod melting;
+mod outputs;
 mod physics;
+mod reference_run;
+mod reference_values;
 mod rolling;
+mod scipy;
+mod scipy_values;
 mod study;
 
 use std::path::PathBuf;
