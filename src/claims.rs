@@ -183,7 +183,8 @@ pub fn check(rec: &Recorder) -> Vec<ClaimCheck> {
             v_b: rec.v_b[k],
             drum_speed: rec.drum_speed[k],
             force_coefficient: rec.force_coefficient[k],
-            slip: rec.slip[k],
+            // hand-built recorders may leave the slip out: it only labels the peak
+            slip: rec.slip.get(k).copied().unwrap_or(0.0),
             heat_flow: &q,
         });
     }

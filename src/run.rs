@@ -613,8 +613,7 @@ impl<'m> Driver<'m> {
         check_finite(t, "energy residual", &[residual])?;
         self.sample.check()?;
         let m = &mut self.melt;
-        let totals =
-            model.thermal_sample(t, y, q, &mut m.ice, &mut m.temperature, &mut m.progress);
+        let totals = model.thermal_sample(t, y, q, &mut m.ice, &mut m.temperature, &mut m.progress);
         m.melted_mass = totals.melted_mass;
         m.heat_out = totals.heat_out;
         self.melt_out.push(t, &m.progress);

@@ -200,7 +200,12 @@ impl Plan {
             if let Some(v) = a.duration {
                 sc.run.duration = v;
             }
-            let recorded = sc.resolved(&name)?;
+            let mut recorded = sc.resolved(&name)?;
+            if sc.contact.mode == slushsim::model::ContactMode::Rolling {
+                // every passage starts from the entry state of MODEL.md §17:
+                // `[initial]` stays as given (rolling refuses a set one)
+                recorded.initial = sc.initial.clone();
+            }
             let model = recorded.build(&name)?;
             let warnings = recorded.coverage_warnings();
             return Ok(Plan {

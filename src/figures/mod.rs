@@ -7,11 +7,11 @@
 //! maximum of each bucket, so peaks survive.
 
 pub mod calibration;
+pub mod convergence;
 pub mod data;
+mod melt;
 pub mod rolling;
 pub mod study;
-pub mod convergence;
-mod melt;
 
 use std::sync::Once;
 

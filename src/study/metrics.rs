@@ -1,5 +1,7 @@
-//! Per-run scalar metrics of a study: the one place they are computed (a
-//! change of how peaks are found, e.g. from the dense output, goes here).
+//! Per-run scalar metrics of a study: the one place they are computed. The
+//! peak is the run's own (the extreme of |F_T/F_n| with its sign, located on
+//! the solution's dense output, not on the samples), so a study's peaks do
+//! not depend on its output interval.
 //! The run keeps no time series: [`MetricsObserver`] holds a handful of
 //! numbers, so a study's memory does not grow with the output interval.
 //!
@@ -35,12 +37,9 @@ pub fn metric_names(layers: usize) -> Vec<(String, &'static str)> {
     m
 }
 
-/// Running maximum of F_T/F_n and the last value, from the output samples.
+/// The last F_T/F_n of the output samples (the run itself finds the peak).
 #[derive(Debug, Clone)]
 pub struct MetricsObserver {
-    peak: f64,
-    peak_time: f64,
-    peak_slip: f64,
     last: f64,
     /// Also record everything (for runs whose outputs are kept).
     pub recorder: Option<Recorder>,
@@ -49,9 +48,6 @@ pub struct MetricsObserver {
 impl MetricsObserver {
     pub fn new(record: bool) -> Self {
         MetricsObserver {
-            peak: f64::NEG_INFINITY,
-            peak_time: f64::NAN,
-            peak_slip: f64::NAN,
             last: f64::NAN,
             recorder: record.then(Recorder::default),
         }
@@ -65,15 +61,7 @@ impl Observer for MetricsObserver {
         }
     }
     fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), String> {
-        let inp = &s.obs.inputs;
-        let mu = s.obs.contact.force / inp.load;
-        // first largest sample, as Recorder::peak_index
-        if mu > self.peak {
-            self.peak = mu;
-            self.peak_time = s.t;
-            self.peak_slip = inp.slip;
-        }
-        self.last = mu;
+        self.last = s.obs.contact.force / s.obs.inputs.load;
         match &mut self.recorder {
             Some(r) => r.on_sample(model, s),
             None => Ok(()),
@@ -106,9 +94,9 @@ pub fn metrics(
     let res = run(model, &scenario.run, &scenario.solver, &mut obs)?;
     let b = &res.budget;
     let mut v = vec![
-        obs.peak,
-        obs.peak_time,
-        obs.peak_slip,
+        res.peak.force_coefficient,
+        res.peak.t,
+        res.peak.slip,
         obs.last,
         b.friction_heat,
         b.contact_heat,
@@ -145,9 +133,13 @@ mod tests {
         let rec = m.recorder.as_ref().unwrap();
         let p = rec.peak_index();
         let get = |n: &str| m.values[names.iter().position(|x| x.0 == n).unwrap()];
-        assert_eq!(get("peak_force_coefficient"), rec.force_coefficient[p]);
-        assert_eq!(get("peak_time"), rec.t[p]);
-        assert_eq!(get("peak_slip"), rec.slip[p]);
+        // the run's peak, located on the dense output: at least the largest
+        // sample, within one output interval of it
+        assert_eq!(get("peak_force_coefficient"), m.result.peak.force_coefficient);
+        assert_eq!(get("peak_time"), m.result.peak.t);
+        assert_eq!(get("peak_slip"), m.result.peak.slip);
+        assert!(get("peak_force_coefficient").abs() >= rec.force_coefficient[p].abs());
+        assert!((get("peak_time") - rec.t[p]).abs() <= 0.01);
         assert_eq!(
             get("final_force_coefficient"),
             *rec.force_coefficient.last().unwrap()

@@ -253,9 +253,9 @@ fn a_run_too_large_for_the_limit_is_refused_before_it_starts() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains(
-            "timeseries.csv would be about 71.4 GB",
+            "timeseries.csv would be about 92.4 GB",
         ))
-        .stderr(predicate::str::contains("run.output_interval >= 0.36 s"))
+        .stderr(predicate::str::contains("run.output_interval >= 0.47 s"))
         .stderr(predicate::str::contains("--max-output-gb"));
     assert_eq!(names(dir.path()), Vec::<String>::new());
 }

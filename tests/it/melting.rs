@@ -180,6 +180,8 @@ fn a_column_that_gains_mass_takes_in_fresh_ice_and_keeps_the_identity() {
 #[test]
 fn paper_default_is_unchanged() {
     // the reference run as before melting and the consistent column existed
+    // (pinned after the ramp-corner fix of issue 7, which changed the step
+    // sequence from 465/27/3391 and the results within the tolerance)
     let (_, rec, res) = solve(ModelParams::default(), 1e-3);
     assert_eq!(
         (
@@ -187,12 +189,12 @@ fn paper_default_is_unchanged() {
             res.stats.rejected_steps,
             res.stats.rhs_evals
         ),
-        (465, 27, 3391)
+        (471, 35, 3473)
     );
-    assert_eq!(res.budget.friction_heat, 108.75377224539014);
-    assert_eq!(res.heat_per_layer[8], 75.37598662588677);
+    assert_eq!(res.budget.friction_heat, 108.75377224016424);
+    assert_eq!(res.heat_per_layer[8], 75.37598661682627);
     let k = rec.peak_index();
-    assert_eq!(rec.force_coefficient[k], 0.2977932884238138);
+    assert_eq!(rec.force_coefficient[k], 0.297793289068543);
 }
 
 #[test]

@@ -110,9 +110,12 @@ fn reference_outputs_hold_the_quantities_their_names_promise() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let peak = REFERENCE.iter().find(|r| r[0] == 6.792).unwrap();
-    assert_eq!(s["peak_time"].as_f64().unwrap(), 6.792);
+    // the peak is located on the dense output, within one output interval
+    // of the largest sample (6.792 s)
+    let peak_time = s["peak_time"].as_f64().unwrap();
+    assert!((peak_time - 6.792).abs() < 1e-3, "{peak_time}");
     assert!(rel(s["peak_force_coefficient"].as_f64().unwrap(), peak[N + 2]) < 3e-7);
-    assert!(rel(s["peak_slip"].as_f64().unwrap(), 0.3 * 6.792 / 14.0) < 1e-12);
+    assert!(rel(s["peak_slip"].as_f64().unwrap(), 0.3 * peak_time / 14.0) < 1e-12);
     let end = &REFERENCE[REFERENCE.len() - 1];
     for i in 0..N {
         let e = s["heat_per_layer"][i].as_f64().unwrap();
