@@ -135,7 +135,10 @@ mod tests {
         let get = |n: &str| m.values[names.iter().position(|x| x.0 == n).unwrap()];
         // the run's peak, located on the dense output: at least the largest
         // sample, within one output interval of it
-        assert_eq!(get("peak_force_coefficient"), m.result.peak.force_coefficient);
+        assert_eq!(
+            get("peak_force_coefficient"),
+            m.result.peak.force_coefficient
+        );
         assert_eq!(get("peak_time"), m.result.peak.t);
         assert_eq!(get("peak_slip"), m.result.peak.slip);
         assert!(get("peak_force_coefficient").abs() >= rec.force_coefficient[p].abs());
