@@ -31,6 +31,7 @@ fn driven(mut sc: Scenario) -> Scenario {
         cutoff_hz: Some(20.0),
         delimiter: None,
         decimal_comma: None,
+        compare_from: None,
     });
     sc
 }

@@ -155,6 +155,7 @@ fn measurement_source(a: &CalibrateArgs, sc: &Scenario) -> Result<MeasurementSou
             cutoff_hz: None,
             delimiter: None,
             decimal_comma: None,
+            compare_from: None,
         },
         (None, Some(ms)) => {
             let base = a
@@ -336,7 +337,13 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
 }
 
 /// `slushsim measure synth --from-model SCENARIO`.
-pub fn synth_from_model(scenario: &Path, out: &Path, seed: u64, rate: Option<f64>) -> Result<()> {
+pub fn synth_from_model(
+    scenario: &Path,
+    out: &Path,
+    seed: u64,
+    rate: Option<f64>,
+    force: bool,
+) -> Result<()> {
     let (sc, name) = load_scenario(Some(scenario))?;
     let o = TwinOptions {
         seed,
@@ -345,8 +352,7 @@ pub fn synth_from_model(scenario: &Path, out: &Path, seed: u64, rate: Option<f64
     };
     let tw =
         from_model(&sc, &name, &o).with_context(|| format!("measure synth --from-model {name}"))?;
-    write_atomic(out, tw.csv.as_bytes())
-        .with_context(|| format!("cannot write {}", out.display()))?;
+    super::write_new_file(out, tw.csv.as_bytes(), force)?;
     println!(
         "slushsim measure synth: wrote {} (SYNTHETIC, from the model {name}, seed {seed}, {} samples)",
         out.display(),

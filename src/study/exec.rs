@@ -203,6 +203,8 @@ fn run_kind(e: &RunError) -> &'static str {
         RunError::Param(_) => "invalid",
         RunError::Solver(_) => "solver",
         RunError::Observer { .. } => "output",
+        RunError::NonFinite { .. } => "non-finite",
+        RunError::Interrupted { .. } => "interrupted",
     }
 }
 
@@ -264,9 +266,12 @@ fn keep_outputs(
     res: &crate::run::RunResult,
 ) -> Result<(), String> {
     let dir = out.join("runs").join(i.to_string());
-    let claims = crate::claims::check(rec);
-    let summary = crate::output::Summary::new(sc, rec, res, claims);
+    let summary = crate::output::Summary::new(sc, res);
     let csv = crate::output::timeseries_csv(rec, None);
-    crate::output::write_results(&dir, &csv, &summary)
-        .map_err(|e| format!("cannot write {}: {e}", dir.display()))
+    let write = || -> std::io::Result<()> {
+        std::fs::create_dir_all(&dir)?;
+        crate::output::write_atomic(&dir.join("timeseries.csv"), csv.as_bytes())?;
+        crate::output::write_atomic(&dir.join("summary.json"), summary.to_json().as_bytes())
+    };
+    write().map_err(|e| format!("cannot write {}: {e}", dir.display()))
 }

@@ -9,6 +9,8 @@ mod convergence;
 mod figures;
 mod figures_mu_slip;
 mod fuzz_props;
+mod hardening;
+mod interrupt;
 mod known_answers;
 mod measure;
 mod measure_import;

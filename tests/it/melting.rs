@@ -58,8 +58,8 @@ fn heat_identity_holds_at_every_sample_of_the_reference() {
 #[test]
 fn melt_out_matches_a_hand_calculation_from_the_heat_of_the_run() {
     let p = ModelParams::default();
-    let (_, rec, _) = solve(p.clone(), 1e-3);
-    let summary = MeltSummary::new(&scenario_of(&p), &rec);
+    let (_, rec, res) = solve(p.clone(), 1e-3);
+    let summary = MeltSummary::new(&scenario_of(&p), &res);
     let law = Thermal::new(&p.thermal);
     let n = rec.v.len();
     let (a, phi0, eps) = (p.sub_block.contact_area, law.phi0, law.eps);
@@ -136,7 +136,7 @@ fn viscosity_coupling_closes_energy_and_melted_layers_are_water() {
     );
     let e = identity_error(&p, &top.rec);
     assert!(e < 1e-6, "relative error of the heat identity {e:.3e}");
-    let s = MeltSummary::new(&scenario_of(&p), &top.rec);
+    let s = MeltSummary::new(&scenario_of(&p), &res);
     assert!(s.melt_out_time[8].is_some(), "{s:?}");
     // the top layer is water: the viscosity above its lower face is μ_w
     let mu_w = p.thermal.water_viscosity;
@@ -180,6 +180,8 @@ fn a_column_that_gains_mass_takes_in_fresh_ice_and_keeps_the_identity() {
 #[test]
 fn paper_default_is_unchanged() {
     // the reference run as before melting and the consistent column existed
+    // (pinned after the ramp-corner fix of issue 7, which changed the step
+    // sequence from 465/27/3391 and the results within the tolerance)
     let (_, rec, res) = solve(ModelParams::default(), 1e-3);
     assert_eq!(
         (
@@ -187,12 +189,12 @@ fn paper_default_is_unchanged() {
             res.stats.rejected_steps,
             res.stats.rhs_evals
         ),
-        (465, 27, 3391)
+        (471, 35, 3473)
     );
-    assert_eq!(res.budget.friction_heat, 108.75377224539014);
-    assert_eq!(res.heat_per_layer[8], 75.37598662588677);
+    assert_eq!(res.budget.friction_heat, 108.75377224016424);
+    assert_eq!(res.heat_per_layer[8], 75.37598661682627);
     let k = rec.peak_index();
-    assert_eq!(rec.force_coefficient[k], 0.2977932884238138);
+    assert_eq!(rec.force_coefficient[k], 0.297793289068543);
 }
 
 #[test]
