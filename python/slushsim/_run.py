@@ -172,6 +172,7 @@ def run(
     dt: Optional[float] = None,
     drive: Union["Measurement", PathLike, None] = None,
     cutoff_hz: Optional[float] = None,
+    compare_from: Optional[float] = None,
 ) -> RunResult:
     """Runs a scenario (default: the reference) and returns its result.
 
@@ -179,7 +180,9 @@ def run(
     do (``--method rodas4|dopri5|rk4``, ``--rtol``, ``--atol``, ``--dt``,
     ``--duration``; ``output_interval`` is ``run.output_interval``).
     ``drive`` is a :class:`Measurement`, or a CSV path as ``--drive FILE``;
-    ``cutoff_hz`` low-passes its channels first. The solve releases the GIL,
+    ``cutoff_hz`` low-passes its channels first, ``compare_from`` [s] starts
+    the model-measurement comparison (``--compare-from``, default 0.5 s); a
+    driven run lasts as long as its measurement, or ``duration``. The solve releases the GIL,
     so runs in several threads go in parallel.
 
     Raises :class:`ScenarioError` for a bad scenario or override,
@@ -192,7 +195,6 @@ def run(
     overrides = {
         "solver.method": method,
         "run.output_interval": output_interval,
-        "run.duration": duration,
         "solver.rtol": rtol,
         "solver.atol": atol,
         "solver.dt": dt,
@@ -203,19 +205,23 @@ def run(
     measurement = None
     if isinstance(drive, Measurement):
         measurement = drive._inner
-    elif drive is not None:
-        # as `slushsim run --drive FILE`: the path as given
-        sc["measurement"] = {"file": os.fspath(drive)}
-        if cutoff_hz is not None:
-            sc["measurement.cutoff_hz"] = cutoff_hz
-        sc.base_dir = None
-    elif cutoff_hz is not None:
-        if sc.get("measurement") is None:
-            raise _slushsim.ScenarioError(
-                "cutoff_hz needs a measurement (drive=..., or [measurement] in the scenario)"
-            )
-        sc["measurement.cutoff_hz"] = cutoff_hz
-    inner = _slushsim.run(sc._inner, sc.name, sc.base_dir, measurement, cutoff_hz)
+    else:
+        if drive is not None:
+            # as `slushsim run --drive FILE`: the path as given
+            sc["measurement"] = {"file": os.fspath(drive)}
+            sc.base_dir = None
+        if cutoff_hz is not None or compare_from is not None:
+            if sc.get("measurement") is None:
+                raise _slushsim.ScenarioError(
+                    "cutoff_hz and compare_from need a measurement (drive=..., or [measurement] in the scenario)"
+                )
+            if cutoff_hz is not None:
+                sc["measurement.cutoff_hz"] = cutoff_hz
+            if compare_from is not None:
+                sc["measurement.compare_from"] = compare_from
+    inner = _slushsim.run(
+        sc._inner, sc.name, sc.base_dir, measurement, cutoff_hz, compare_from, duration
+    )
     return RunResult(inner)
 
 

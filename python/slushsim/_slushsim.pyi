@@ -123,6 +123,8 @@ def run(
     base_dir: Optional[str] = None,
     drive: Optional[_Measurement] = None,
     cutoff_hz: Optional[float] = None,
+    compare_from: Optional[float] = None,
+    duration: Optional[float] = None,
 ) -> _RunResult: ...
 def fit_magic_formula(
     slip: npt.NDArray[np.float64], mu: npt.NDArray[np.float64], shifts: bool = False, fz_nominal: float = 4000.0

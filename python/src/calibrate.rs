@@ -89,6 +89,7 @@ pub fn calibrate_scenario(
                         units: import.units.clone(),
                         dynamic_radius: Some(import.dynamic_radius),
                         cutoff_hz,
+                        compare_from: None,
                         delimiter: import.delimiter,
                         decimal_comma: import.decimal_comma,
                     },

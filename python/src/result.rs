@@ -4,14 +4,12 @@
 //! `slushsim run --out` writes. The solve runs with the GIL released.
 
 use std::path::PathBuf;
-use std::sync::OnceLock;
 use std::time::Instant;
 
 use numpy::PyArray1;
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
-use slushsim::figures::{Columns, PlotOptions, Results};
-use slushsim::output::csv_header;
+use slushsim::figures::PlotOptions;
 
 use crate::convert::to_py_via_json;
 use crate::measure::PyMeasurement;
@@ -22,8 +20,6 @@ use crate::scenario::PyScenario;
 #[pyclass(name = "_RunResult", module = "slushsim._slushsim", frozen)]
 pub struct PyRunResult {
     out: RunOutput,
-    /// The columns as timeseries.csv holds them (made on first access).
-    columns: OnceLock<Columns>,
     /// Wall time of the library call (measurement analysis, model build,
     /// solve and sampling, claims, summary) \[s\].
     library_wall_s: f64,
@@ -57,10 +53,12 @@ fn unix_now() -> f64 {
         .map_or(0.0, |d| d.as_secs_f64())
 }
 
-/// Runs `scenario` (named `name` in messages). A `[measurement]` file is
-/// read relative to `base_dir`; `drive` (a measurement) replaces it.
+/// Runs `scenario` (named `name` in messages), as `slushsim run` does: a
+/// `[measurement]` file is read relative to `base_dir`; `drive` (a
+/// measurement) replaces it; `duration` is `--duration`.
 #[pyfunction]
-#[pyo3(signature = (scenario, name, base_dir=None, drive=None, cutoff_hz=None))]
+#[pyo3(signature = (scenario, name, base_dir=None, drive=None, cutoff_hz=None, compare_from=None, duration=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
     scenario: &PyScenario,
@@ -68,27 +66,23 @@ pub fn run(
     base_dir: Option<PathBuf>,
     drive: Option<&PyMeasurement>,
     cutoff_hz: Option<f64>,
+    compare_from: Option<f64>,
+    duration: Option<f64>,
 ) -> PyResult<PyRunResult> {
-    let mut sc = scenario.inner.clone();
+    let sc = scenario.inner.clone();
     let given = drive.map(|m| Drive {
         measurement: m.inner.clone(),
         import: m.import.clone(),
         cutoff_hz,
+        compare_from,
     });
-    if let Some(d) = &given {
-        sc.measurement = Some(pipeline::source_of(d));
-    }
-    let sc = &sc;
+    let base = base_dir.unwrap_or_default();
     let (out, library_wall_s, library_cpu_s, wall_interval) = py
         .detach(|| {
             let wall_start = unix_now();
             let cpu_start = thread_cpu_s();
             let start = Instant::now();
-            let drive = match given {
-                Some(d) => Some(d),
-                None => pipeline::read_source(sc, base_dir.as_deref())?,
-            };
-            let out = pipeline::execute(sc, name, drive.as_ref())?;
+            let out = pipeline::execute(sc, name, &base, given, duration)?;
             let took = start.elapsed().as_secs_f64();
             let cpu = thread_cpu_s() - cpu_start;
             Ok((out, took, cpu, (wall_start, unix_now())))
@@ -96,7 +90,6 @@ pub fn run(
         .map_err(pipeline::Failure::into_py)?;
     Ok(PyRunResult {
         out,
-        columns: OnceLock::new(),
         library_wall_s,
         library_cpu_s,
         wall_interval,
@@ -117,52 +110,22 @@ pub fn plot_options(
     }
 }
 
-impl PyRunResult {
-    /// The columns of timeseries.csv, read back from the text the library
-    /// writes (its shortest round-trip decimals read back to the same
-    /// numbers), so every column is exactly the file's, whatever it holds.
-    fn read_columns(&self) -> PyResult<&Columns> {
-        if let Some(c) = self.columns.get() {
-            return Ok(c);
-        }
-        let c = Columns::parse(&pipeline::csv_text(&self.out), "timeseries.csv")
-            .map_err(pyo3::exceptions::PyValueError::new_err)?;
-        Ok(self.columns.get_or_init(|| c))
-    }
-
-    fn names(&self) -> Vec<String> {
-        let mut h = csv_header(self.out.rec.v.len());
-        if self.out.mu_measured.is_some() {
-            h.push("mu_x_measured".to_string());
-        }
-        h
-    }
-}
-
-/// What the figures are drawn from: the time series as timeseries.csv has it
-/// and the summary (as `slushsim plot` reads them back).
-fn results_of(out: &RunOutput) -> Result<Results, pipeline::Failure> {
-    let csv = pipeline::csv_text(out);
-    Ok(Results {
-        columns: Columns::parse(&csv, "timeseries.csv").map_err(pipeline::Failure::Io)?,
-        summary: out.summary.clone(),
-    })
-}
-
 #[pymethods]
 impl PyRunResult {
     /// Column names, in the order of timeseries.csv.
     #[getter]
     fn columns(&self) -> Vec<String> {
-        self.names()
+        self.out.table.names.clone()
     }
 
-    /// One column as a new float64 array of shape (samples,).
+    /// One column as a new float64 array of shape (samples,) (NaN where an
+    /// extra column's cell of timeseries.csv is empty).
     fn column<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = self.read_columns()?.get(name).map_err(|_| {
+        let t = &self.out.table;
+        let v = t.get(name).ok_or_else(|| {
             PyKeyError::new_err(format!(
                 "no column `{name}` (columns: {})",
-                self.names().join(", ")
+                t.names.join(", ")
             ))
         })?;
         Ok(PyArray1::from_slice(py, v))
@@ -171,20 +134,16 @@ impl PyRunResult {
     /// Every column, one row each: a float64 array of shape (columns,
     /// samples), C-contiguous (its transpose is the table of timeseries.csv).
     fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let names = self.names();
-        let t = self.read_columns()?;
-        let mut flat = Vec::with_capacity(names.len() * t.len());
-        for n in &names {
-            flat.extend_from_slice(t.get(n).map_err(PyKeyError::new_err)?);
-        }
+        let t = &self.out.table;
+        let flat: Vec<f64> = t.columns.concat();
         PyArray1::from_vec(py, flat)
             .into_any()
-            .call_method1("reshape", ((names.len(), t.len()),))
+            .call_method1("reshape", ((t.columns.len(), t.len()),))
     }
 
     /// Number of samples (rows of timeseries.csv).
     fn __len__(&self) -> usize {
-        self.out.rec.len()
+        self.out.table.len()
     }
 
     /// summary.json as a dict.
@@ -228,7 +187,7 @@ impl PyRunResult {
 
     /// timeseries.csv as text.
     fn to_csv(&self, py: Python<'_>) -> String {
-        py.detach(|| pipeline::csv_text(&self.out))
+        py.detach(|| self.out.table.to_csv())
     }
 
     /// Writes what `slushsim run --out DIR` writes (timeseries.csv,
@@ -260,7 +219,7 @@ impl PyRunResult {
         instants: Option<Vec<f64>>,
     ) -> PyResult<usize> {
         let o = plot_options(layers, heat_layers, instants);
-        py.detach(|| pipeline::draw(&results_of(&self.out)?, &dir, &o))
+        py.detach(|| pipeline::draw(&self.out, &dir, &o))
             .map_err(pipeline::Failure::into_py)
     }
 }

@@ -67,11 +67,4 @@ pub fn write_new_file(path: &Path, bytes: &[u8], force: bool) -> Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// A number for a message: plain when of ordinary size, scientific otherwise.
-pub fn num(x: f64) -> String {
-    if x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-3) {
-        format!("{x:.3e}")
-    } else {
-        format!("{x}")
-    }
-}
+pub use slushsim::plan::num;

@@ -76,13 +76,8 @@ pub fn load_results(dir: &Path) -> Result<Results> {
 
 /// Writes the figures of `r` into `dir/figures` (each file atomically).
 pub fn write_figures(dir: &Path, figs: &[Figure]) -> Result<usize> {
-    let fdir = dir.join("figures");
-    std::fs::create_dir_all(&fdir).with_context(|| format!("cannot create {}", fdir.display()))?;
-    for f in figs {
-        write_atomic(&fdir.join(format!("{}.png", f.name)), &f.png)?;
-        write_atomic(&fdir.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
-    }
-    Ok(figs.len())
+    slushsim::output::write_figures(dir, figs)
+        .with_context(|| format!("cannot write the figures into {}", dir.display()))
 }
 
 pub fn cmd_plot(a: PlotCmd) -> Result<()> {

@@ -10,6 +10,7 @@ pub mod compare;
 pub mod melt;
 pub mod resultdir;
 pub mod stream;
+pub mod table;
 
 use std::fs;
 use std::io::Write;
@@ -47,6 +48,20 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
+}
+
+/// Writes the figures into `dir/figures` (created if missing), each as
+/// `NAME.png` and `NAME.svg`, each file atomically; returns how many figures.
+pub fn write_figures(dir: &Path, figs: &[crate::figures::Figure]) -> std::io::Result<usize> {
+    let fdir = dir.join("figures");
+    fs::create_dir_all(&fdir).map_err(|e| {
+        std::io::Error::new(e.kind(), format!("cannot create {}: {e}", fdir.display()))
+    })?;
+    for f in figs {
+        write_atomic(&fdir.join(format!("{}.png", f.name)), &f.png)?;
+        write_atomic(&fdir.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
+    }
+    Ok(figs.len())
 }
 
 /// Appends one CSV row of numbers, each in the shortest form that reads back

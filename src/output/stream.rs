@@ -124,12 +124,29 @@ impl FigureData {
         let columns = timeseries_columns(layers);
         let mut names: Vec<String> = columns.iter().map(|c| c.name.clone()).collect();
         names.extend(extra.iter().map(|c| c.name.clone()));
+        FigureData {
+            columns,
+            extra,
+            ..FigureData::with_names(names)
+        }
+    }
+
+    /// A copy fed with whole rows ([`FigureData::push_row`]) of the columns
+    /// `names`, rather than by observing a run.
+    pub fn with_names(names: Vec<String>) -> Self {
         let key = names.iter().position(|n| n == "mu_T").into_iter().collect();
         FigureData {
             dec: Some(Decimator::new(names.len(), key)),
-            columns,
-            extra,
+            columns: Vec::new(),
+            extra: Vec::new(),
             names,
+        }
+    }
+
+    /// Adds one row (a value for every column, NaN where unknown).
+    pub fn push_row(&mut self, row: Vec<f64>) {
+        if let Some(d) = &mut self.dec {
+            d.push(row);
         }
     }
 
@@ -152,9 +169,7 @@ impl Observer for FigureData {
                 .iter()
                 .map(|c| (c.value)(s.t).unwrap_or(f64::NAN)),
         );
-        if let Some(d) = &mut self.dec {
-            d.push(row);
-        }
+        self.push_row(row);
         Ok(())
     }
 }

@@ -1,0 +1,257 @@
+//! A run as `slushsim run` makes it, for the Python package (the command
+//! line's `src/cli/run.rs` holds the same steps; it is to call this module): the scenario resolved and built, or, with a
+//! measurement, the measurement read and analysed and its channels made the
+//! drive signals ([`Plan`]); the observers a run needs besides the front
+//! end's own (the measured μ_x column, the comparison); and the summary
+//! ([`Plan::summary`]). Where the results go (a streamed file, memory) and
+//! how progress shows stay with the front end.
+
+use std::path::{Path, PathBuf};
+
+use thiserror::Error;
+
+use crate::measure::csv::{ImportError, ImportOptions, parse};
+use crate::measure::{AnalysisError, AnalysisOptions, Measurement};
+use crate::model::{DriveParams, Model};
+use crate::output::stream::ExtraColumn;
+use crate::output::{ComparisonTracker, MeasuredMu, Summary};
+use crate::run::{RunOptions, RunResult};
+use crate::scenario::{DEFAULT_COMPARE_FROM, Scenario, ScenarioError};
+
+/// Why a run cannot be planned; each message names the file, key or value.
+#[derive(Debug, Error)]
+pub enum PlanError {
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    #[error("cannot read measurement file {file}: {error}")]
+    Read { file: String, error: std::io::Error },
+    #[error(transparent)]
+    Import(#[from] ImportError),
+    #[error("measurement {file}: {error}")]
+    Analysis { file: String, error: AnalysisError },
+    #[error(
+        "--duration {duration} s is longer than the measurement {file} ({measured} s); a driven run lasts at most as long as its measurement"
+    )]
+    TooLong {
+        duration: String,
+        file: String,
+        measured: String,
+    },
+    #[error("--compare-from {0}: must be a finite time >= 0 (s)")]
+    CompareFrom(f64),
+}
+
+/// Reads a drum-test CSV file (named by its path in messages).
+pub fn read_measurement(path: &Path, o: &ImportOptions) -> Result<Measurement, PlanError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|error| PlanError::Read {
+        file: name.clone(),
+        error,
+    })?;
+    Ok(parse(&text, &name, o)?)
+}
+
+/// A measurement driving the run.
+pub struct Driven {
+    pub m: Measurement,
+    /// Measured μ_x(t) (filtered when a cut-off is set), time from the file's start.
+    pub mu_signal: crate::model::Signal,
+    pub mu: MeasuredMu,
+    pub cutoff_hz: Option<f64>,
+    pub compare_from: f64,
+}
+
+/// What will run: the scenario as given (recorded in the summary) and as
+/// run, the model, the measurement that drives it, and warnings.
+pub struct Plan {
+    pub name: String,
+    /// Recorded in summary.json: every parameter as run.
+    pub recorded: Scenario,
+    pub run_sc: Scenario,
+    pub model: Model,
+    pub driven: Option<Driven>,
+    pub warnings: Vec<String>,
+}
+
+/// A number for a message: plain when of ordinary size, scientific otherwise.
+pub fn num(x: f64) -> String {
+    if x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-3) {
+        format!("{x:.3e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+impl Plan {
+    /// Plans `sc` (named `name` in messages). A `[measurement]` file is read
+    /// relative to `base` (the scenario file's directory) unless absolute
+    /// or `file_as_given` (a measurement named on the command line).
+    /// `duration` \[s\] overrides `run.duration`; with a measurement it runs
+    /// only the measurement's first `duration` seconds.
+    pub fn new(
+        mut sc: Scenario,
+        name: String,
+        base: &Path,
+        file_as_given: bool,
+        duration: Option<f64>,
+    ) -> Result<Plan, PlanError> {
+        let Some(ms) = sc.measurement.clone() else {
+            if let Some(v) = duration {
+                sc.run.duration = v;
+            }
+            let mut recorded = sc.resolved(&name)?;
+            if sc.contact.mode == crate::model::ContactMode::Rolling {
+                // every passage starts from the entry state of MODEL.md §17:
+                // `[initial]` stays as given (rolling refuses a set one)
+                recorded.initial = sc.initial.clone();
+            }
+            let model = recorded.build(&name)?;
+            let warnings = recorded.coverage_warnings();
+            return Ok(Plan {
+                name,
+                run_sc: recorded.clone(),
+                recorded,
+                model,
+                driven: None,
+                warnings,
+            });
+        };
+        let path = if Path::new(&ms.file).is_absolute() || file_as_given {
+            PathBuf::from(&ms.file)
+        } else {
+            base.join(&ms.file)
+        };
+        let m = read_measurement(&path, &ms.import_options(sc.drive.drum_radius))?;
+        Plan::driven(sc, name, m, duration)
+    }
+
+    /// Plans `sc` driven by the measurement `m` (read as `sc.measurement`
+    /// says; its cut-off and comparison start apply).
+    pub fn driven(
+        mut sc: Scenario,
+        name: String,
+        m: Measurement,
+        duration: Option<f64>,
+    ) -> Result<Plan, PlanError> {
+        let ms = sc
+            .measurement
+            .get_or_insert_with(|| crate::scenario::MeasurementSource {
+                file: m.source.clone(),
+                columns: Default::default(),
+                units: Default::default(),
+                dynamic_radius: None,
+                cutoff_hz: None,
+                compare_from: None,
+                delimiter: None,
+                decimal_comma: None,
+            })
+            .clone();
+        let file = m.source.clone();
+        let an = m
+            .analyze(&AnalysisOptions {
+                cutoff_hz: ms.cutoff_hz,
+                contact_area: sc.sub_block.contact_area,
+                print_area: sc.sub_block.print_area,
+            })
+            .map_err(|error| PlanError::Analysis {
+                file: file.clone(),
+                error,
+            })?;
+        let mut warnings = Vec::new();
+        let given_drive = DriveParams {
+            drum_radius: DriveParams::default().drum_radius,
+            ..sc.drive.clone()
+        };
+        if given_drive != DriveParams::default() {
+            warnings.push(format!(
+                "the [drive] signals of {name} are not used: the measurement {file} drives V_dr, V_T, F_z and R_dyn"
+            ));
+        }
+        if sc.run.duration != RunOptions::default().duration {
+            warnings.push(format!(
+                "run.duration = {} s of {name} is not used: a driven run lasts as long as its measurement \
+                 (use --duration to run only its first part)",
+                num(sc.run.duration)
+            ));
+        }
+        let mut run_sc = sc.with_measured_drive(&m, an.filtered.as_ref());
+        let measured = run_sc.run.duration;
+        if let Some(d) = duration {
+            if d.is_nan() || d > measured * (1.0 + 1e-12) {
+                return Err(PlanError::TooLong {
+                    duration: num(d),
+                    file,
+                    measured: num(measured),
+                });
+            }
+            run_sc.run.duration = d;
+        }
+        if !m.gaps.is_empty() {
+            let g = &m.gaps[0];
+            warnings.push(format!(
+                "the measurement {file} has {} gap(s) in its sampling (first: {} s -> {} s before line {}); the \
+                 drive is interpolated across them, but the comparison leaves them out and mu_x_measured \
+                 is empty there",
+                m.gaps.len(),
+                g.from,
+                g.to,
+                g.line
+            ));
+        }
+        let model = run_sc.build(&name)?;
+        sc.run.duration = run_sc.run.duration;
+        let compare_from = ms.compare_from.unwrap_or(DEFAULT_COMPARE_FROM);
+        if !(compare_from.is_finite() && compare_from >= 0.0) {
+            return Err(PlanError::CompareFrom(compare_from));
+        }
+        let mu_signal = m.force_coefficient_signal(an.filtered.as_ref());
+        let mu = MeasuredMu::new(mu_signal.clone(), &m.gaps, m.t[0]);
+        Ok(Plan {
+            name,
+            recorded: sc,
+            run_sc,
+            model,
+            driven: Some(Driven {
+                m,
+                mu_signal,
+                mu,
+                cutoff_hz: ms.cutoff_hz,
+                compare_from,
+            }),
+            warnings,
+        })
+    }
+
+    /// The columns after those of the model: `mu_x_measured` of a driven run.
+    pub fn extra(&self) -> Vec<ExtraColumn> {
+        match &self.driven {
+            None => Vec::new(),
+            Some(d) => {
+                let mu = d.mu.clone();
+                vec![ExtraColumn {
+                    name: "mu_x_measured".into(),
+                    value: Box::new(move |t| mu.at(t)),
+                }]
+            }
+        }
+    }
+
+    /// The observer of the model-measurement comparison of a driven run.
+    pub fn comparison(&self) -> Option<ComparisonTracker> {
+        self.driven
+            .as_ref()
+            .map(|d| ComparisonTracker::new(d.mu.clone(), d.compare_from))
+    }
+
+    /// summary.json of the finished run, with the plan's warnings and the
+    /// comparison (the tracker of [`Plan::comparison`] after the run).
+    pub fn summary(&self, res: &RunResult, comparison: Option<&ComparisonTracker>) -> Summary {
+        let mut summary = Summary::new(&self.recorded, res);
+        summary.warnings.extend(self.warnings.iter().cloned());
+        if let (Some(d), Some(c)) = (&self.driven, comparison) {
+            summary.measurement =
+                Some(c.finish(&d.m.source, d.m.synthetic, d.cutoff_hz, &d.m.gaps));
+        }
+        summary
+    }
+}
