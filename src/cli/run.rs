@@ -1,7 +1,7 @@
 //! `slushsim run`: scenario → checks → run streaming into a temporary
 //! result set → summary and figures → the set moved into place.
 //!
-//! In order: [`Plan::new`] reads the scenario and applies `--set` and the
+//! In order: [`plan`] reads the scenario, applies `--set` and the
 //! flags (and, with a measurement, its drive); [`preflight`] checks what
 //! could otherwise only fail after the solve (figure options, the output's
 //! size, the solver's memory, a writable `--out`); [`execute`] runs with the
@@ -16,17 +16,17 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 
 use slushsim::figures::render_all;
-use slushsim::measure::{AnalysisOptions, Measurement};
-use slushsim::model::{DriveParams, Model};
+use slushsim::model::Model;
 use slushsim::output::resultdir::ResultDir;
-use slushsim::output::stream::{CsvStream, ExtraColumn, FigureData, estimate_csv_bytes};
-use slushsim::output::{ComparisonTracker, MeasuredMu, Summary, csv_header};
-use slushsim::run::{Observer, Observers, RunError, RunOptions, RunResult, Sample, run};
+use slushsim::output::stream::{CsvStream, FigureData, estimate_csv_bytes};
+use slushsim::output::{ComparisonTracker, Summary, csv_header};
+use slushsim::plan::Plan;
+use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
 use slushsim::scenario::keys::parse_assignment;
-use slushsim::scenario::{DEFAULT_COMPARE_FROM, MeasurementSource, Scenario};
+use slushsim::scenario::{MeasurementSource, Scenario};
 use slushsim::solver::{Method, working_memory_bytes};
 
-use super::measure::{ImportArgs, read_measurement};
+use super::measure::ImportArgs;
 use super::plot::{PlotArgs, write_figures};
 use super::{Interrupted, check_interrupt, num};
 
@@ -83,27 +83,6 @@ pub struct RunArgs {
     /// Rolling contact: passages (revolution indices) to write as passage_K.csv [default: first, nearest the mu_bar peak, last].
     #[arg(long, value_delimiter = ',')]
     passages: Option<Vec<usize>>,
-}
-
-/// A measurement driving the run.
-struct Driven {
-    m: Measurement,
-    /// Measured μ_x(t) (filtered when a cut-off is set), time from the file's start.
-    mu_signal: slushsim::model::Signal,
-    mu: MeasuredMu,
-    cutoff_hz: Option<f64>,
-    compare_from: f64,
-}
-
-/// What will run: the scenario as given (recorded) and as run, the model.
-struct Plan {
-    name: String,
-    /// Recorded in summary.json: every parameter as run.
-    recorded: Scenario,
-    run_sc: Scenario,
-    model: Model,
-    driven: Option<Driven>,
-    warnings: Vec<String>,
 }
 
 fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String)> {
@@ -193,135 +172,22 @@ impl RunArgs {
     }
 }
 
-impl Plan {
-    fn new(a: &RunArgs) -> Result<Plan> {
-        let (mut sc, name) = scenario_with_overrides(a)?;
-        if sc.measurement.is_none() {
-            if let Some(v) = a.duration {
-                sc.run.duration = v;
-            }
-            let mut recorded = sc.resolved(&name)?;
-            if sc.contact.mode == slushsim::model::ContactMode::Rolling {
-                // every passage starts from the entry state of MODEL.md §17:
-                // `[initial]` stays as given (rolling refuses a set one)
-                recorded.initial = sc.initial.clone();
-            }
-            let model = recorded.build(&name)?;
-            let warnings = recorded.coverage_warnings();
-            return Ok(Plan {
-                name,
-                run_sc: recorded.clone(),
-                recorded,
-                model,
-                driven: None,
-                warnings,
-            });
-        }
-        Plan::driven(a, sc, name)
-    }
-
-    /// A run driven by the scenario's measurement.
-    fn driven(a: &RunArgs, mut sc: Scenario, name: String) -> Result<Plan> {
-        let ms = sc.measurement.clone().expect("a measurement");
-        let base = a
-            .scenario
-            .as_deref()
-            .and_then(Path::parent)
-            .unwrap_or(Path::new(""));
-        let path = if Path::new(&ms.file).is_absolute() || a.drive.is_some() {
-            PathBuf::from(&ms.file)
-        } else {
-            base.join(&ms.file)
-        };
-        let m = read_measurement(&path, &ms.import_options(sc.drive.drum_radius))?;
-        let an = m
-            .analyze(&AnalysisOptions {
-                cutoff_hz: ms.cutoff_hz,
-                contact_area: sc.sub_block.contact_area,
-                print_area: sc.sub_block.print_area,
-            })
-            .with_context(|| format!("measurement {}", path.display()))?;
-        let mut warnings = Vec::new();
-        let given_drive = DriveParams {
-            drum_radius: DriveParams::default().drum_radius,
-            ..sc.drive.clone()
-        };
-        if given_drive != DriveParams::default() {
-            warnings.push(format!(
-                "the [drive] signals of {name} are not used: the measurement {} drives V_dr, V_T, F_z and R_dyn",
-                path.display()
-            ));
-        }
-        if sc.run.duration != RunOptions::default().duration {
-            warnings.push(format!(
-                "run.duration = {} s of {name} is not used: a driven run lasts as long as its measurement \
-                 (use --duration to run only its first part)",
-                num(sc.run.duration)
-            ));
-        }
-        let mut run_sc = sc.with_measured_drive(&m, an.filtered.as_ref());
-        let measured = run_sc.run.duration;
-        if let Some(d) = a.duration {
-            if d.is_nan() || d > measured * (1.0 + 1e-12) {
-                bail!(
-                    "--duration {} s is longer than the measurement {} ({} s); a driven run lasts at most \
-                     as long as its measurement",
-                    num(d),
-                    path.display(),
-                    num(measured)
-                );
-            }
-            run_sc.run.duration = d;
-        }
-        if !m.gaps.is_empty() {
-            let g = &m.gaps[0];
-            warnings.push(format!(
-                "the measurement {} has {} gap(s) in its sampling (first: {} s -> {} s before line {}); the \
-                 drive is interpolated across them, but the comparison leaves them out and mu_x_measured \
-                 is empty there",
-                path.display(),
-                m.gaps.len(),
-                g.from,
-                g.to,
-                g.line
-            ));
-        }
-        let model = run_sc.build(&name)?;
-        sc.run.duration = run_sc.run.duration;
-        let compare_from = ms.compare_from.unwrap_or(DEFAULT_COMPARE_FROM);
-        if !(compare_from.is_finite() && compare_from >= 0.0) {
-            bail!("--compare-from {compare_from}: must be a finite time >= 0 (s)");
-        }
-        let mu_signal = m.force_coefficient_signal(an.filtered.as_ref());
-        let mu = MeasuredMu::new(mu_signal.clone(), &m.gaps, m.t[0]);
-        Ok(Plan {
-            name,
-            recorded: sc,
-            run_sc,
-            model,
-            driven: Some(Driven {
-                m,
-                mu_signal,
-                mu,
-                cutoff_hz: ms.cutoff_hz,
-                compare_from,
-            }),
-            warnings,
-        })
-    }
-
-    fn extra(&self) -> Vec<ExtraColumn> {
-        match &self.driven {
-            None => Vec::new(),
-            Some(d) => {
-                let mu = d.mu.clone();
-                vec![ExtraColumn {
-                    name: "mu_x_measured".into(),
-                    value: Box::new(move |t| mu.at(t)),
-                }]
-            }
+/// The run's plan: the CLI's scenario (file, `--set`, flags) planned by the
+/// library ([`Plan::new`], the same steps the Python package takes).
+fn plan(a: &RunArgs) -> Result<Plan> {
+    let (sc, name) = scenario_with_overrides(a)?;
+    let base = a
+        .scenario
+        .as_deref()
+        .and_then(Path::parent)
+        .unwrap_or(Path::new(""));
+    let plan = Plan::new(sc, name, base, a.drive.is_some(), a.duration)?;
+    if let Some(d) = &plan.driven {
+        for w in &d.m.warnings {
+            eprintln!("slushsim: warning: {}: {w}", d.m.source);
         }
     }
+    Ok(plan)
 }
 
 /// `x` rounded up to two significant digits.
@@ -525,7 +391,7 @@ fn write_set(
 
 pub fn cmd_run(a: RunArgs) -> Result<()> {
     super::catch_interrupts();
-    let plan = Plan::new(&a)?;
+    let plan = plan(&a)?;
     if plan.run_sc.contact.mode == slushsim::model::ContactMode::Rolling {
         return super::rolling::run(super::rolling::RollingRun {
             name: &plan.name,
