@@ -151,123 +151,13 @@ pub fn cmd_measure(c: MeasureCommand) -> Result<()> {
             import,
             contact_area,
             print_area,
-        } => {
-            for (k, v) in [
-                ("--contact-area", contact_area),
-                ("--print-area", print_area),
-            ] {
-                if !(v.is_finite() && v > 0.0) {
-                    bail!(
-                        "{k} {}: must be a finite number > 0 (m²)",
-                        slushsim::model::Num(v)
-                    );
-                }
-            }
-            let m = read_measurement(&file, &import.options()?)?;
-            let an = m.analyze(&AnalysisOptions {
-                cutoff_hz: import.cutoff,
-                contact_area,
-                print_area,
-            })?;
-            std::fs::create_dir_all(&out)
-                .with_context(|| format!("cannot create {}", out.display()))?;
-            write_atomic(&out.join("derived.csv"), derived_csv(&m, &an).as_bytes())?;
-            let json = serde_json::to_string_pretty(&an.summary)?;
-            write_atomic(&out.join("measurement.json"), json.as_bytes())?;
-            let s = &an.summary;
-            println!(
-                "slushsim measure: {}{}",
-                s.source,
-                if s.synthetic { " (SYNTHETIC)" } else { "" }
-            );
-            println!(
-                "  {} samples over {:.3} s at {:.1} Hz{}",
-                s.samples,
-                s.duration_s,
-                s.sample_rate_hz,
-                s.cutoff_hz
-                    .map(|c| format!(", low-pass {c} Hz"))
-                    .unwrap_or_default()
-            );
-            println!(
-                "  peak mu_x = {:.4} at t = {:.3} s, slip {:.4}",
-                s.peak_force_coefficient, s.peak_time_s, s.peak_slip
-            );
-            println!(
-                "  F_z mean {:.1} N (range {:.1} .. {:.1} N); drum {:.3} m/s = {:.2} km/h",
-                s.wheel_load_mean_n,
-                s.wheel_load_min_n,
-                s.wheel_load_max_n,
-                s.drum_speed_mean_m_s,
-                s.drum_speed_mean_km_h
-            );
-            for g in &s.gaps {
-                println!(
-                    "  warning: gap in the sampling before line {}: {} s -> {} s (not filled in)",
-                    g.line, g.from, g.to
-                );
-            }
-            for w in &s.warnings {
-                println!("  warning: {w}");
-            }
-            println!("  wrote {}/derived.csv and measurement.json", out.display());
-            Ok(())
-        }
+        } => analyze(&file, &out, &import, contact_area, print_area),
         MeasureCommand::Fit {
             file,
             import,
             shifts,
             out,
-        } => {
-            let m = read_measurement(&file, &import.options()?)?;
-            let an = m.analyze(&AnalysisOptions {
-                cutoff_hz: import.cutoff,
-                ..AnalysisOptions::default()
-            })?;
-            let d = an.filtered.as_ref().unwrap_or(&an.raw);
-            let f = fit_magic_formula(&d.slip, &d.force_coefficient, shifts)?;
-            let c = &f.coefficients;
-            let e = &f.standard_errors;
-            println!(
-                "slushsim measure fit: {}{}",
-                m.source,
-                if m.synthetic { " (SYNTHETIC)" } else { "" }
-            );
-            println!(
-                "  mu_x = D sin(C atan(B S - E (B S - atan(B S)))){}",
-                if shifts { " + S_v, S = S_x + S_h" } else { "" }
-            );
-            println!("  B = {:.6} ± {:.2e}", c.b, e.b);
-            println!("  C = {:.6} ± {:.2e}", c.c, e.c);
-            println!("  D = {:.6} ± {:.2e}", c.d, e.d);
-            println!("  E = {:.6} ± {:.2e}", c.e, e.e);
-            if shifts {
-                println!("  S_h = {:.6} ± {:.2e}", c.sh, e.sh);
-                println!("  S_v = {:.6} ± {:.2e}", c.sv, e.sv);
-            }
-            println!(
-                "  RMS residual {:.5} over {} points ({} iterations)",
-                f.rms, f.points, f.iterations
-            );
-            for w in &f.warnings {
-                println!("  warning: {w}");
-                eprintln!("slushsim: warning: the fit is not determined: {w}");
-            }
-            let fz = an.summary.wheel_load_mean_n;
-            let block = tir_block(&f, fz);
-            println!();
-            print!("{block}");
-            if let Some(dir) = out {
-                std::fs::create_dir_all(&dir)
-                    .with_context(|| format!("cannot create {}", dir.display()))?;
-                write_atomic(
-                    &dir.join("fit.json"),
-                    serde_json::to_string_pretty(&f)?.as_bytes(),
-                )?;
-                write_atomic(&dir.join("longitudinal.tir"), block.as_bytes())?;
-            }
-            Ok(())
-        }
+        } => fit(&file, &import, shifts, out.as_deref()),
         MeasureCommand::Synth {
             out,
             seed,
@@ -291,4 +181,124 @@ pub fn cmd_measure(c: MeasureCommand) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// `measure analyze`: derived quantities and a summary into `out`.
+fn analyze(
+    file: &Path,
+    out: &Path,
+    import: &ImportArgs,
+    contact_area: f64,
+    print_area: f64,
+) -> Result<()> {
+    for (k, v) in [
+        ("--contact-area", contact_area),
+        ("--print-area", print_area),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!(
+                "{k} {}: must be a finite number > 0 (m²)",
+                slushsim::model::Num(v)
+            );
+        }
+    }
+    let m = read_measurement(file, &import.options()?)?;
+    let an = m.analyze(&AnalysisOptions {
+        cutoff_hz: import.cutoff,
+        contact_area,
+        print_area,
+    })?;
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    write_atomic(&out.join("derived.csv"), derived_csv(&m, &an).as_bytes())?;
+    let json = serde_json::to_string_pretty(&an.summary)?;
+    write_atomic(&out.join("measurement.json"), json.as_bytes())?;
+    let s = &an.summary;
+    println!(
+        "slushsim measure: {}{}",
+        s.source,
+        if s.synthetic { " (SYNTHETIC)" } else { "" }
+    );
+    println!(
+        "  {} samples over {:.3} s at {:.1} Hz{}",
+        s.samples,
+        s.duration_s,
+        s.sample_rate_hz,
+        s.cutoff_hz
+            .map(|c| format!(", low-pass {c} Hz"))
+            .unwrap_or_default()
+    );
+    println!(
+        "  peak mu_x = {:.4} at t = {:.3} s, slip {:.4}",
+        s.peak_force_coefficient, s.peak_time_s, s.peak_slip
+    );
+    println!(
+        "  F_z mean {:.1} N (range {:.1} .. {:.1} N); drum {:.3} m/s = {:.2} km/h",
+        s.wheel_load_mean_n,
+        s.wheel_load_min_n,
+        s.wheel_load_max_n,
+        s.drum_speed_mean_m_s,
+        s.drum_speed_mean_km_h
+    );
+    for g in &s.gaps {
+        println!(
+            "  warning: gap in the sampling before line {}: {} s -> {} s (not filled in)",
+            g.line, g.from, g.to
+        );
+    }
+    for w in &s.warnings {
+        println!("  warning: {w}");
+    }
+    println!("  wrote {}/derived.csv and measurement.json", out.display());
+    Ok(())
+}
+
+/// `measure fit`: the Magic Formula fit of μ_x(S_x), printed and optionally written.
+fn fit(file: &Path, import: &ImportArgs, shifts: bool, out: Option<&Path>) -> Result<()> {
+    let m = read_measurement(file, &import.options()?)?;
+    let an = m.analyze(&AnalysisOptions {
+        cutoff_hz: import.cutoff,
+        ..AnalysisOptions::default()
+    })?;
+    let d = an.filtered.as_ref().unwrap_or(&an.raw);
+    let f = fit_magic_formula(&d.slip, &d.force_coefficient, shifts)?;
+    let c = &f.coefficients;
+    let e = &f.standard_errors;
+    println!(
+        "slushsim measure fit: {}{}",
+        m.source,
+        if m.synthetic { " (SYNTHETIC)" } else { "" }
+    );
+    println!(
+        "  mu_x = D sin(C atan(B S - E (B S - atan(B S)))){}",
+        if shifts { " + S_v, S = S_x + S_h" } else { "" }
+    );
+    println!("  B = {:.6} ± {:.2e}", c.b, e.b);
+    println!("  C = {:.6} ± {:.2e}", c.c, e.c);
+    println!("  D = {:.6} ± {:.2e}", c.d, e.d);
+    println!("  E = {:.6} ± {:.2e}", c.e, e.e);
+    if shifts {
+        println!("  S_h = {:.6} ± {:.2e}", c.sh, e.sh);
+        println!("  S_v = {:.6} ± {:.2e}", c.sv, e.sv);
+    }
+    println!(
+        "  RMS residual {:.5} over {} points ({} iterations)",
+        f.rms, f.points, f.iterations
+    );
+    for w in &f.warnings {
+        println!("  warning: {w}");
+        eprintln!("slushsim: warning: the fit is not determined: {w}");
+    }
+    let fz = an.summary.wheel_load_mean_n;
+    let block = tir_block(&f, fz);
+    println!();
+    print!("{block}");
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        write_atomic(
+            &dir.join("fit.json"),
+            serde_json::to_string_pretty(&f)?.as_bytes(),
+        )?;
+        write_atomic(&dir.join("longitudinal.tir"), block.as_bytes())?;
+    }
+    Ok(())
 }
