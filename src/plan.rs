@@ -4,19 +4,23 @@
 //! drive signals ([`Plan`]); the observers a run needs besides the front
 //! end's own (the measured μ_x column, the comparison); and the summary
 //! ([`Plan::summary`]). Where the results go (a streamed file, memory) and
-//! how progress shows stay with the front end.
+//! how progress shows stay with the front end. Also the measurement sources
+//! as the fronts name them ([`file_source`], [`source_of`],
+//! [`resolved_source`]) and the inputs of a calibration as `slushsim
+//! calibrate` assembles them ([`CalibrationInput`]).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use thiserror::Error;
 
+use crate::calibrate::CalibrationOptions;
 use crate::measure::csv::{ImportError, ImportOptions, parse};
 use crate::measure::{AnalysisError, AnalysisOptions, Measurement};
 use crate::model::{DriveParams, Model};
 use crate::output::stream::ExtraColumn;
 use crate::output::{ComparisonTracker, MeasuredMu, Summary};
 use crate::run::{RunOptions, RunResult};
-use crate::scenario::{DEFAULT_COMPARE_FROM, Scenario, ScenarioError};
+use crate::scenario::{DEFAULT_COMPARE_FROM, MeasurementSource, Scenario, ScenarioError};
 
 /// Why a run cannot be planned; each message names the file, key or value.
 #[derive(Debug, Error)]
@@ -39,6 +43,12 @@ pub enum PlanError {
     },
     #[error("--compare-from {0}: must be a finite time >= 0 (s)")]
     CompareFrom(f64),
+    #[error(
+        "no measurement to fit: give a measurement file (--drive FILE.csv, or drive= in Python) or [measurement] file = ... in the scenario"
+    )]
+    NoMeasurement,
+    #[error(transparent)]
+    Calibration(#[from] crate::calibrate::CalibrateError),
 }
 
 /// Reads a drum-test CSV file (named by its path in messages).
@@ -49,6 +59,114 @@ pub fn read_measurement(path: &Path, o: &ImportOptions) -> Result<Measurement, P
         error,
     })?;
     Ok(parse(&text, &name, o)?)
+}
+
+/// A measurement source with a bare file name and every other setting at
+/// its default (a measurement named on the command line).
+pub fn file_source(file: &str) -> MeasurementSource {
+    MeasurementSource {
+        file: file.to_string(),
+        columns: Default::default(),
+        units: Default::default(),
+        dynamic_radius: None,
+        cutoff_hz: None,
+        compare_from: None,
+        delimiter: None,
+        decimal_comma: None,
+    }
+}
+
+/// How a measurement given as an object (read with `import`) is recorded
+/// in a scenario's `[measurement]`, as a file's section records it.
+pub fn source_of(
+    m: &Measurement,
+    import: &ImportOptions,
+    cutoff_hz: Option<f64>,
+    compare_from: Option<f64>,
+) -> MeasurementSource {
+    MeasurementSource {
+        file: m.source.clone(),
+        columns: import.columns.clone(),
+        units: import.units.clone(),
+        dynamic_radius: Some(import.dynamic_radius),
+        cutoff_hz,
+        compare_from,
+        delimiter: import.delimiter,
+        decimal_comma: import.decimal_comma,
+    }
+}
+
+/// `ms` with its file resolved: relative to `base` (the scenario file's
+/// directory) unless absolute or `file_as_given` (named on the command line).
+pub fn resolved_source(
+    ms: &MeasurementSource,
+    base: &Path,
+    file_as_given: bool,
+) -> MeasurementSource {
+    let p = Path::new(&ms.file);
+    MeasurementSource {
+        file: if p.is_absolute() || file_as_given {
+            ms.file.clone()
+        } else {
+            base.join(p).display().to_string()
+        },
+        ..ms.clone()
+    }
+}
+
+/// What a calibration fits, as `slushsim calibrate` assembles it: the
+/// scenario (its `[measurement]` the one fitted, file resolved), the
+/// measurement and the options.
+pub struct CalibrationInput {
+    pub scenario: Scenario,
+    pub measurement: Measurement,
+    pub options: CalibrationOptions,
+}
+
+impl CalibrationInput {
+    /// The measurement `given` (an object and how it is recorded) or, without
+    /// one, the scenario's `[measurement]` read (its file resolved as
+    /// [`resolved_source`] says); the options of the scenario's
+    /// `[calibration]`, whose parameters `fit` (`--fit` texts) replaces when
+    /// not empty.
+    pub fn new(
+        mut scenario: Scenario,
+        base: &Path,
+        file_as_given: bool,
+        given: Option<(Measurement, MeasurementSource)>,
+        fit: &[String],
+    ) -> Result<Self, PlanError> {
+        let mut options = scenario.calibration.clone().unwrap_or_default();
+        if !fit.is_empty() {
+            options.parameters = Vec::new();
+            for text in fit {
+                options
+                    .parameters
+                    .extend(crate::calibrate::parse_fit_list(text)?);
+            }
+        }
+        let (ms, measurement) = match given {
+            Some((m, ms)) => (ms, m),
+            None => {
+                let ms = scenario
+                    .measurement
+                    .as_ref()
+                    .ok_or(PlanError::NoMeasurement)?;
+                let ms = resolved_source(ms, base, file_as_given);
+                let m = read_measurement(
+                    Path::new(&ms.file),
+                    &ms.import_options(scenario.drive.drum_radius),
+                )?;
+                (ms, m)
+            }
+        };
+        scenario.measurement = Some(ms);
+        Ok(CalibrationInput {
+            scenario,
+            measurement,
+            options,
+        })
+    }
 }
 
 /// A measurement driving the run.
@@ -116,12 +234,11 @@ impl Plan {
                 warnings,
             });
         };
-        let path = if Path::new(&ms.file).is_absolute() || file_as_given {
-            PathBuf::from(&ms.file)
-        } else {
-            base.join(&ms.file)
-        };
-        let m = read_measurement(&path, &ms.import_options(sc.drive.drum_radius))?;
+        let ms = resolved_source(&ms, base, file_as_given);
+        let m = read_measurement(
+            Path::new(&ms.file),
+            &ms.import_options(sc.drive.drum_radius),
+        )?;
         Plan::driven(sc, name, m, duration)
     }
 
@@ -135,16 +252,7 @@ impl Plan {
     ) -> Result<Plan, PlanError> {
         let ms = sc
             .measurement
-            .get_or_insert_with(|| crate::scenario::MeasurementSource {
-                file: m.source.clone(),
-                columns: Default::default(),
-                units: Default::default(),
-                dynamic_radius: None,
-                cutoff_hz: None,
-                compare_from: None,
-                delimiter: None,
-                decimal_comma: None,
-            })
+            .get_or_insert_with(|| file_source(&m.source))
             .clone();
         let file = m.source.clone();
         let an = m

@@ -3,57 +3,29 @@
 //! multi-start, intervals, correlations), with the options of the
 //! scenario's `[calibration]` section (set from Python by key path) and the
 //! free parameters as `--fit KEY=LO:HI[:log][:START]` texts
-//! ([`slushsim::calibrate::parse_fit_list`]).
+//! ([`slushsim::calibrate::parse_fit_list`]), assembled by the library's
+//! [`slushsim::plan::CalibrationInput`] and written by
+//! [`slushsim::output::calibration::write_calibration`], as the command
+//! line assembles and writes them.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use slushsim::calibrate::{Calibration, calibrate, parse_fit_list};
-use slushsim::measure::Measurement;
-use slushsim::measure::csv::parse;
-use slushsim::output::write_atomic;
-use slushsim::scenario::{MeasurementSource, Scenario};
+use slushsim::calibrate::{Calibration, calibrate};
+use slushsim::output::calibration::write_calibration;
+use slushsim::plan::{CalibrationInput, source_of};
 
 use crate::convert::to_py_via_json;
 use crate::measure::PyMeasurement;
-use crate::pipeline::{Failure, chain};
+use crate::pipeline::{Failure, chain, plan_failure};
 use crate::scenario::PyScenario;
 
 /// A finished calibration.
 #[pyclass(name = "_Calibration", module = "slushsim._slushsim", frozen)]
 pub struct PyCalibration {
     c: Calibration,
-}
-
-/// The measurement the scenario's `[measurement]` names, its file relative
-/// to `base` (the scenario file's directory), as `slushsim calibrate` reads it.
-fn scenario_measurement(
-    sc: &Scenario,
-    base: &Path,
-) -> Result<(MeasurementSource, Measurement), Failure> {
-    let Some(ms) = &sc.measurement else {
-        return Err(Failure::Scenario(
-            "no measurement to fit: give drive=... or [measurement] file = ... in the scenario"
-                .into(),
-        ));
-    };
-    let p = Path::new(&ms.file);
-    let ms = MeasurementSource {
-        file: if p.is_absolute() {
-            ms.file.clone()
-        } else {
-            base.join(p).display().to_string()
-        },
-        ..ms.clone()
-    };
-    let text = std::fs::read_to_string(&ms.file).map_err(|e| {
-        Failure::Measurement(format!("cannot read measurement file {}: {e}", ms.file))
-    })?;
-    let m = parse(&text, &ms.file, &ms.import_options(sc.drive.drum_radius))
-        .map_err(|e| Failure::Measurement(e.to_string()))?;
-    Ok((ms, m))
 }
 
 /// Calibrates `scenario` against `drive` or the scenario's measurement;
@@ -68,37 +40,19 @@ pub fn calibrate_scenario(
     fit: Option<Vec<String>>,
     cutoff_hz: Option<f64>,
 ) -> PyResult<PyCalibration> {
-    let mut sc = scenario.inner.clone();
-    let given = drive.map(|m| (m.inner.clone(), m.import.clone()));
+    let sc = scenario.inner.clone();
+    let given = drive.map(|m| {
+        let ms = source_of(&m.inner, &m.import, cutoff_hz, None);
+        (m.inner.clone(), ms)
+    });
     let base = base_dir.unwrap_or_default();
+    let fit = fit.unwrap_or_default();
     let c = py
         .detach(|| -> Result<Calibration, Failure> {
-            let mut o = sc.calibration.clone().unwrap_or_default();
-            if let Some(f) = &fit {
-                o.parameters = Vec::new();
-                for text in f {
-                    o.parameters
-                        .extend(parse_fit_list(text).map_err(|e| Failure::Scenario(chain(&e)))?);
-                }
-            }
-            let (ms, m) = match given {
-                Some((m, import)) => (
-                    MeasurementSource {
-                        file: m.source.clone(),
-                        columns: import.columns.clone(),
-                        units: import.units.clone(),
-                        dynamic_radius: Some(import.dynamic_radius),
-                        cutoff_hz,
-                        compare_from: None,
-                        delimiter: import.delimiter,
-                        decimal_comma: import.decimal_comma,
-                    },
-                    m,
-                ),
-                None => scenario_measurement(&sc, &base)?,
-            };
-            sc.measurement = Some(ms);
-            calibrate(&sc, &m, &o).map_err(|e| Failure::Scenario(chain(&e)))
+            let input =
+                CalibrationInput::new(sc, &base, false, given, &fit).map_err(plan_failure)?;
+            calibrate(&input.scenario, &input.measurement, &input.options)
+                .map_err(|e| Failure::Scenario(chain(&e)))
         })
         .map_err(Failure::into_py)?;
     Ok(PyCalibration { c })
@@ -152,30 +106,7 @@ impl PyCalibration {
     /// report.html into `dir`, as `slushsim calibrate --out dir`.
     #[pyo3(signature = (dir, figures=true))]
     fn save(&self, py: Python<'_>, dir: PathBuf, figures: bool) -> PyResult<()> {
-        py.detach(|| -> Result<(), Failure> {
-            let json =
-                serde_json::to_string_pretty(&self.c).map_err(|e| Failure::Io(e.to_string()))?;
-            let figs = if figures {
-                slushsim::figures::calibration::render(&self.c).map_err(Failure::Io)?
-            } else {
-                Vec::new()
-            };
-            let io = |e: std::io::Error| Failure::Io(format!("{}: {e}", dir.display()));
-            std::fs::create_dir_all(&dir).map_err(io)?;
-            write_atomic(&dir.join("calibration.json"), json.as_bytes()).map_err(io)?;
-            if !figs.is_empty() {
-                let fdir = dir.join("figures");
-                std::fs::create_dir_all(&fdir).map_err(io)?;
-                for f in &figs {
-                    write_atomic(&fdir.join(format!("{}.png", f.name)), &f.png).map_err(io)?;
-                    write_atomic(&fdir.join(format!("{}.svg", f.name)), f.svg.as_bytes())
-                        .map_err(io)?;
-                }
-                let page = slushsim::calibrate::report::page(&self.c, &figs);
-                write_atomic(&dir.join("report.html"), page.as_bytes()).map_err(io)?;
-            }
-            Ok(())
-        })
-        .map_err(Failure::into_py)
+        py.detach(|| write_calibration(&dir, &self.c, None, figures).map(|_| ()))
+            .map_err(|e| Failure::Io(chain(&e)).into_py())
     }
 }

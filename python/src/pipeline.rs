@@ -15,9 +15,9 @@ use slushsim::measure::csv::ImportOptions;
 use slushsim::output::resultdir::ResultDir;
 use slushsim::output::table::{Table, TableRecorder};
 use slushsim::output::{Summary, write_figures};
-use slushsim::plan::{Plan, PlanError};
+use slushsim::plan::{Plan, PlanError, source_of};
 use slushsim::run::{Observer, Observers, RunResult, run};
-use slushsim::scenario::{MeasurementSource, Scenario};
+use slushsim::scenario::Scenario;
 
 /// A library error by kind, carried out of the GIL-free section.
 #[derive(Debug)]
@@ -52,11 +52,13 @@ pub fn chain(e: &dyn Error) -> String {
     s
 }
 
-fn plan_failure(e: PlanError) -> Failure {
+pub fn plan_failure(e: PlanError) -> Failure {
     match e {
-        PlanError::Scenario(_) | PlanError::TooLong { .. } | PlanError::CompareFrom(_) => {
-            Failure::Scenario(chain(&e))
-        }
+        PlanError::Scenario(_)
+        | PlanError::TooLong { .. }
+        | PlanError::CompareFrom(_)
+        | PlanError::NoMeasurement
+        | PlanError::Calibration(_) => Failure::Scenario(chain(&e)),
         _ => Failure::Measurement(chain(&e)),
     }
 }
@@ -69,21 +71,6 @@ pub struct Drive {
     pub cutoff_hz: Option<f64>,
     /// Start of the comparison \[s\] (default 0.5 s).
     pub compare_from: Option<f64>,
-}
-
-/// How a measurement given as an object is recorded in the summary's
-/// scenario (as `[measurement]` of a file records it).
-pub fn source_of(d: &Drive) -> MeasurementSource {
-    MeasurementSource {
-        file: d.measurement.source.clone(),
-        columns: d.import.columns.clone(),
-        units: d.import.units.clone(),
-        dynamic_radius: Some(d.import.dynamic_radius),
-        cutoff_hz: d.cutoff_hz,
-        compare_from: d.compare_from,
-        delimiter: d.import.delimiter,
-        decimal_comma: d.import.decimal_comma,
-    }
 }
 
 /// Everything one run produced, kept in memory.
@@ -109,7 +96,12 @@ pub fn execute(
     let plan = match drive {
         None => Plan::new(sc, name.to_string(), base, false, duration),
         Some(d) => {
-            sc.measurement = Some(source_of(&d));
+            sc.measurement = Some(source_of(
+                &d.measurement,
+                &d.import,
+                d.cutoff_hz,
+                d.compare_from,
+            ));
             Plan::driven(sc, name.to_string(), d.measurement, duration)
         }
     }

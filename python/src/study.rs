@@ -1,17 +1,15 @@
-//! Studies, as `slushsim study PLAN --out DIR`: the plan read by
-//! [`slushsim::study::parse_study`] (from a file, TOML text or a dict),
-//! laid out by [`slushsim::study::Plan::new`], run by
-//! [`slushsim::study::execute`] (in parallel, restartable), finished by
-//! [`slushsim::study::finish_if_complete`] and drawn by
-//! [`slushsim::figures::study::render`]; the result read back with
+//! Studies, as `slushsim study PLAN --out DIR`, through the library's
+//! [`slushsim::study::front`] (the steps the command line takes): the plan
+//! from TOML text or a dict ([`slushsim::study::plan_from_text`]), run,
+//! resumed and finished by [`slushsim::study::run`], drawn by
+//! [`slushsim::study::draw_figures`]; the result read back with
 //! [`slushsim::study::load`].
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
-use slushsim::output::write_atomic;
 use slushsim::study::{self, ExecOptions, Quiet, StudyData};
 
 use crate::convert::{py_to_toml, to_py_via_json};
@@ -27,25 +25,9 @@ pub struct PyStudy {
 fn study_failure(e: study::StudyError) -> Failure {
     match e {
         study::StudyError::Plan { .. } => Failure::Scenario(chain(&e)),
-        study::StudyError::Io { .. } => Failure::Io(chain(&e)),
+        study::StudyError::Io { .. } | study::StudyError::Figures { .. } => Failure::Io(chain(&e)),
         _ => Failure::Run(chain(&e)),
     }
-}
-
-/// Draws the study's figures into `dir/figures`, as `slushsim study` does.
-fn draw(dir: &Path, d: &StudyData) -> Result<usize, Failure> {
-    let figs = slushsim::figures::study::render(d).map_err(Failure::Io)?;
-    let fdir = dir.join("figures");
-    std::fs::create_dir_all(&fdir)
-        .map_err(|e| Failure::Io(format!("cannot create {}: {e}", fdir.display())))?;
-    for f in &figs {
-        for (ext, bytes) in [("png", f.png.as_slice()), ("svg", f.svg.as_bytes())] {
-            let p = fdir.join(format!("{}.{ext}", f.name));
-            write_atomic(&p, bytes)
-                .map_err(|e| Failure::Io(format!("cannot write {}: {e}", p.display())))?;
-        }
-    }
-    Ok(figs.len())
 }
 
 /// Runs a study: `plan` is TOML text or a dict of the study file's tables,
@@ -70,36 +52,20 @@ pub fn run_study(
         }
     };
     let data = py
-        .detach(|| -> Result<StudyData, Failure> {
-            let file = study::parse_study(&text, source_name, &base_dir).map_err(study_failure)?;
-            let plan = study::Plan::new(&file).map_err(study_failure)?;
-            if out.exists() && !out.is_dir() {
-                return Err(Failure::Io(format!(
-                    "--out {} exists and is not a directory",
-                    out.display()
-                )));
-            }
+        .detach(|| -> Result<StudyData, study::StudyError> {
+            let plan = study::plan_from_text(&text, source_name, &base_dir)?;
             let opts = ExecOptions {
                 shard: None,
                 threads,
             };
-            let o = study::execute(&plan, &out, &opts, &Quiet).map_err(study_failure)?;
-            if study::finish_if_complete(&plan, &out, &o)
-                .map_err(study_failure)?
-                .is_none()
-            {
-                return Err(Failure::Run(format!(
-                    "{} is not complete; run the same study again",
-                    o.rows_file.display()
-                )));
-            }
-            let d = study::load(&out).map_err(study_failure)?;
+            study::run(&plan, &out, &opts, &Quiet)?;
             if figures {
-                draw(&out, &d)?;
+                Ok(study::draw_figures(&out)?.0)
+            } else {
+                study::load(&out)
             }
-            Ok(d)
         })
-        .map_err(Failure::into_py)?;
+        .map_err(|e| study_failure(e).into_py())?;
     Ok(PyStudy { data, dir: out })
 }
 

@@ -6,13 +6,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 
-use slushsim::calibrate::{
-    Calibration, CalibrationOptions, Target, Weighting, calibrate, parse_fit_list,
-};
-use slushsim::measure::Measurement;
-use slushsim::measure::csv::parse;
+use slushsim::calibrate::{Calibration, CalibrationOptions, Target, Weighting, calibrate};
 use slushsim::measure::twin::{TwinOptions, from_model};
-use slushsim::output::write_atomic;
+use slushsim::output::calibration::write_calibration;
+use slushsim::plan::{CalibrationInput, file_source};
 use slushsim::scenario::{MeasurementSource, Scenario};
 
 /// Arguments of `slushsim calibrate`.
@@ -99,15 +96,9 @@ fn window(text: &str) -> Result<[f64; 2]> {
     }
 }
 
-/// The calibration options: the scenario's [calibration], then the command line.
-fn options(a: &CalibrateArgs, sc: &Scenario) -> Result<CalibrationOptions> {
-    let mut o = sc.calibration.clone().unwrap_or_default();
-    if !a.fit.is_empty() {
-        o.parameters = Vec::new();
-        for f in &a.fit {
-            o.parameters.extend(parse_fit_list(f)?);
-        }
-    }
+/// The command line's calibration options over `o` (the scenario's
+/// [calibration], its parameters already replaced by `--fit`).
+fn options(a: &CalibrateArgs, mut o: CalibrationOptions) -> Result<CalibrationOptions> {
     if let Some(v) = a.starts {
         o.starts = v;
     }
@@ -139,43 +130,19 @@ fn options(a: &CalibrateArgs, sc: &Scenario) -> Result<CalibrationOptions> {
     Ok(o)
 }
 
-/// The measurement section as used (command line over the scenario), with
-/// the file path resolved (relative to the scenario file).
-fn measurement_source(a: &CalibrateArgs, sc: &Scenario) -> Result<MeasurementSource> {
-    let mut ms = match (&a.drive, &sc.measurement) {
-        (Some(f), Some(ms)) => MeasurementSource {
-            file: f.display().to_string(),
-            ..ms.clone()
-        },
-        (Some(f), None) => MeasurementSource {
-            file: f.display().to_string(),
-            columns: Default::default(),
-            units: Default::default(),
-            dynamic_radius: None,
-            cutoff_hz: None,
-            delimiter: None,
-            decimal_comma: None,
-            compare_from: None,
-        },
-        (None, Some(ms)) => {
-            let base = a
-                .scenario
-                .as_deref()
-                .and_then(Path::parent)
-                .unwrap_or(Path::new(""));
-            let p = Path::new(&ms.file);
-            MeasurementSource {
-                file: if p.is_absolute() {
-                    ms.file.clone()
-                } else {
-                    base.join(p).display().to_string()
-                },
-                ..ms.clone()
-            }
-        }
-        (None, None) => bail!(
-            "no measurement to fit: give --drive FILE.csv or [measurement] file = ... in the scenario"
-        ),
+/// The scenario's [measurement] with the command line's settings over it
+/// (`--drive` names the file as given; the library resolves a scenario's
+/// file relative to the scenario file and reads it).
+fn with_measurement_args(a: &CalibrateArgs, sc: &mut Scenario) -> Result<()> {
+    if let Some(f) = &a.drive {
+        let file = f.display().to_string();
+        sc.measurement = Some(match sc.measurement.take() {
+            Some(ms) => MeasurementSource { file, ..ms },
+            None => file_source(&file),
+        });
+    }
+    let Some(ms) = sc.measurement.as_mut() else {
+        return Ok(());
     };
     ms.columns.extend(pairs(&a.columns, "column")?);
     ms.units.extend(pairs(&a.units, "unit")?);
@@ -185,13 +152,7 @@ fn measurement_source(a: &CalibrateArgs, sc: &Scenario) -> Result<MeasurementSou
     if a.cutoff.is_some() {
         ms.cutoff_hz = a.cutoff;
     }
-    Ok(ms)
-}
-
-fn read_measurement(ms: &MeasurementSource, drum_radius: f64) -> Result<Measurement> {
-    let text = std::fs::read_to_string(&ms.file)
-        .with_context(|| format!("cannot read measurement file {}", ms.file))?;
-    Ok(parse(&text, &ms.file, &ms.import_options(drum_radius))?)
+    Ok(())
 }
 
 fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String)> {
@@ -233,7 +194,7 @@ fn fitted_toml(c: &Calibration, ms: &MeasurementSource, name: &str) -> Result<St
 }
 
 fn print_summary(c: &Calibration, out: &Path, figures: usize) {
-    println!(
+    outln!(
         "slushsim calibrate: {} parameters on {}{}, {} samples of t = {:.3}..{:.3} s",
         c.parameters.len(),
         c.measurement,
@@ -252,7 +213,7 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
                 if pi.upper_open { " open" } else { "" }
             )
         });
-        println!(
+        outln!(
             "  {:<28} = {:<12.6} ± {:.2e}  95 % [{:.6}, {:.6}]{prof}{}",
             p.key,
             p.value,
@@ -265,7 +226,7 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
                 .unwrap_or_default()
         );
     }
-    println!(
+    outln!(
         "  residual RMS {:.6}; condition number {:.3e}; best of {} starts, {} distinct minima; {} iterations",
         c.residual_rms,
         c.condition_number,
@@ -273,14 +234,17 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
         c.minima.len(),
         c.iterations
     );
-    println!(
+    outln!(
         "  {} model runs ({} failed) in {:.2} s (rtol {:e})",
-        c.evaluations, c.failed_evaluations, c.wall_s, c.rtol
+        c.evaluations,
+        c.failed_evaluations,
+        c.wall_s,
+        c.rtol
     );
     for w in &c.warnings {
-        println!("  warning: {}", w.message);
+        outln!("  warning: {}", w.message);
     }
-    println!(
+    outln!(
         "  wrote {0}/calibration.json, {0}/fitted.toml{1}",
         out.display(),
         if figures > 0 {
@@ -297,41 +261,24 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
     if let Some(r) = a.drum_radius {
         sc.drive.drum_radius = r;
     }
-    let o = options(&a, &sc)?;
-    let ms = measurement_source(&a, &sc)?;
-    let m = read_measurement(&ms, sc.drive.drum_radius)?;
-    sc.measurement = Some(ms.clone());
+    with_measurement_args(&a, &mut sc)?;
+    let base = a
+        .scenario
+        .as_deref()
+        .and_then(Path::parent)
+        .unwrap_or(Path::new(""));
+    let input = CalibrationInput::new(sc, base, a.drive.is_some(), None, &a.fit)?;
+    let o = options(&a, input.options)?;
+    let (sc, m) = (input.scenario, input.measurement);
+    let ms = sc.measurement.clone().context("the measurement is set")?;
     if a.out.exists() && !a.out.is_dir() {
         bail!("--out {} exists and is not a directory", a.out.display());
     }
     let c = calibrate(&sc, &m, &o)?;
-    // everything is rendered before anything is written
-    let json = serde_json::to_string_pretty(&c)?;
     let fitted = fitted_toml(&c, &ms, &name)?;
-    let figs = if a.no_figures {
-        Vec::new()
-    } else {
-        slushsim::figures::calibration::render(&c).map_err(anyhow::Error::msg)?
-    };
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create {}", a.out.display()))?;
-    write_atomic(&a.out.join("calibration.json"), json.as_bytes())?;
-    write_atomic(&a.out.join("fitted.toml"), fitted.as_bytes())?;
-    if !figs.is_empty() {
-        let fdir = a.out.join("figures");
-        std::fs::create_dir_all(&fdir)
-            .with_context(|| format!("cannot create {}", fdir.display()))?;
-        for f in &figs {
-            write_atomic(&fdir.join(format!("{}.png", f.name)), &f.png)?;
-            write_atomic(&fdir.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
-        }
-        write_atomic(
-            &a.out.join("report.html"),
-            slushsim::calibrate::report::page(&c, &figs).as_bytes(),
-        )?;
-    }
+    let figures = write_calibration(&a.out, &c, Some(&fitted), !a.no_figures)?;
     if !a.quiet {
-        print_summary(&c, &a.out, figs.len());
+        print_summary(&c, &a.out, figures);
     }
     Ok(())
 }
@@ -353,7 +300,7 @@ pub fn synth_from_model(
     let tw =
         from_model(&sc, &name, &o).with_context(|| format!("measure synth --from-model {name}"))?;
     super::write_new_file(out, tw.csv.as_bytes(), force)?;
-    println!(
+    outln!(
         "slushsim measure synth: wrote {} (SYNTHETIC, from the model {name}, seed {seed}, {} samples)",
         out.display(),
         tw.t.len()

@@ -11,8 +11,7 @@ use clap::{Args, Subcommand};
 
 use slushsim::output::write_atomic;
 use slushsim::study::{
-    self, ExecOptions, Progress, Shard, StudyData, StudyInfo, TEMPLATE, finish_if_complete,
-    shard_from_env,
+    self, ExecOptions, Finished, Progress, Shard, StudyInfo, TEMPLATE, shard_from_env,
 };
 
 #[derive(Args)]
@@ -99,7 +98,7 @@ impl Progress for Bar {
 pub fn cmd(a: StudyArgs) -> Result<()> {
     match a.command {
         Some(StudyCommand::Template { out: None }) => {
-            print!("{TEMPLATE}");
+            out!("{TEMPLATE}");
             Ok(())
         }
         Some(StudyCommand::Template { out: Some(p) }) => write_atomic(&p, TEMPLATE.as_bytes())
@@ -111,9 +110,10 @@ pub fn cmd(a: StudyArgs) -> Result<()> {
         }) => {
             let m = study::merge(&dir)?;
             if !quiet {
-                println!(
+                outln!(
                     "slushsim study merge: {} shards, {} design points",
-                    m.shards, m.info.points
+                    m.shards,
+                    m.info.points
                 );
                 print_info(&dir, &m.info);
             }
@@ -133,9 +133,6 @@ fn run(a: StudyArgs) -> Result<()> {
         Some(s) => Some(Shard::parse(s)?),
         None => shard_from_env(|k| std::env::var(k).ok(), a.shard_count)?,
     };
-    if a.out.exists() && !a.out.is_dir() {
-        anyhow::bail!("--out {} exists and is not a directory", a.out.display());
-    }
     let show = !a.quiet && std::io::stderr().is_terminal();
     let bar = Bar {
         bar: show.then(|| {
@@ -157,27 +154,25 @@ fn run(a: StudyArgs) -> Result<()> {
         shard,
         threads: a.threads,
     };
-    let o = study::execute(&plan, &a.out, &opts, &bar);
+    let r = study::run(&plan, &a.out, &opts, &bar);
     if let Some(b) = &bar.bar {
         b.finish_and_clear();
     }
-    let o = o?;
+    let r = r?;
     if !a.quiet {
-        print_run(&path, shard, plan.len(), &o);
+        print_run(&path, shard, plan.len(), r.outcome());
     }
-    if let Some(s) = shard {
-        study::write_shard_info(&a.out, s, &o)?;
-        if !a.quiet {
-            println!(
-                "  wrote {}; when every shard is done: slushsim study merge {}",
-                o.rows_file.display(),
-                a.out.display()
-            );
+    match r {
+        Finished::Shard(o) => {
+            if !a.quiet {
+                outln!(
+                    "  wrote {}; when every shard is done: slushsim study merge {}",
+                    o.rows_file.display(),
+                    a.out.display()
+                );
+            }
         }
-        return Ok(());
-    }
-    match finish_if_complete(&plan, &a.out, &o)? {
-        Some(info) => {
+        Finished::Complete { info, .. } => {
             if !a.quiet {
                 print_info(&a.out, &info);
             }
@@ -185,10 +180,6 @@ fn run(a: StudyArgs) -> Result<()> {
                 draw(&a.out, a.quiet)?;
             }
         }
-        None => anyhow::bail!(
-            "{} is not complete; run the same command again",
-            o.rows_file.display()
-        ),
     }
     Ok(())
 }
@@ -196,7 +187,7 @@ fn run(a: StudyArgs) -> Result<()> {
 /// What a run did: points, resumed rows, runs, failures.
 fn print_run(path: &Path, shard: Option<Shard>, total: usize, o: &study::ExecOutcome) {
     let what = shard.map_or_else(String::new, |s| format!(" shard {}/{}", s.k, s.n));
-    println!(
+    outln!(
         "slushsim study{what}: {} ({} design points{})",
         path.display(),
         o.points,
@@ -207,7 +198,7 @@ fn print_run(path: &Path, shard: Option<Shard>, total: usize, o: &study::ExecOut
         }
     );
     if o.already_done > 0 || o.dropped_bytes > 0 {
-        println!(
+        outln!(
             "  resumed: {} already done{}",
             o.already_done,
             if o.dropped_bytes > 0 {
@@ -220,7 +211,7 @@ fn print_run(path: &Path, shard: Option<Shard>, total: usize, o: &study::ExecOut
             }
         );
     }
-    println!(
+    outln!(
         "  ran {} in {:.2} s ({:.1} runs/s), {} failed in all",
         o.ran,
         o.wall_s,
@@ -230,7 +221,7 @@ fn print_run(path: &Path, shard: Option<Shard>, total: usize, o: &study::ExecOut
 }
 
 fn print_info(dir: &Path, i: &StudyInfo) {
-    println!(
+    outln!(
         "  {} ok, {} failed; wrote {}/runs.csv and study.json{}",
         i.ok,
         i.failed,
@@ -242,32 +233,19 @@ fn print_info(dir: &Path, i: &StudyInfo) {
         }
     );
     for f in i.failures.iter().take(5) {
-        println!("  run {} {}: {}", f.index, f.status, f.error);
+        outln!("  run {} {}: {}", f.index, f.status, f.error);
     }
     if i.failures.len() > 5 {
-        println!("  … {} more failures in runs.csv", i.failures.len() - 5);
+        outln!("  … {} more failures in runs.csv", i.failures.len() - 5);
     }
-}
-
-fn figures(dir: &Path) -> Result<(StudyData, Vec<slushsim::figures::Figure>)> {
-    let d = study::load(dir)?;
-    let figs = slushsim::figures::study::render(&d).map_err(anyhow::Error::msg)?;
-    Ok((d, figs))
 }
 
 fn draw(dir: &Path, quiet: bool) -> Result<()> {
-    let (_, figs) = figures(dir)?;
-    let fdir = dir.join("figures");
-    std::fs::create_dir_all(&fdir).with_context(|| format!("cannot create {}", fdir.display()))?;
-    for f in &figs {
-        write_atomic(&fdir.join(format!("{}.png", f.name)), &f.png)?;
-        write_atomic(&fdir.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
-    }
+    let (_, k) = study::draw_figures(dir)?;
     if !quiet {
-        println!(
-            "  drew {} figures into {} (PNG and SVG)",
-            figs.len(),
-            fdir.display()
+        outln!(
+            "  drew {k} figures into {} (PNG and SVG)",
+            dir.join("figures").display()
         );
     }
     Ok(())
@@ -275,10 +253,7 @@ fn draw(dir: &Path, quiet: bool) -> Result<()> {
 
 /// `slushsim report DIR` on a study directory.
 pub fn report(dir: &Path) -> Result<()> {
-    let (d, figs) = figures(dir)?;
-    let path = dir.join("report.html");
-    write_atomic(&path, slushsim::study::report::html(&d, &figs).as_bytes())
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    println!("slushsim report: wrote {} (study)", path.display());
+    let path = study::write_report(dir)?;
+    outln!("slushsim report: wrote {} (study)", path.display());
     Ok(())
 }

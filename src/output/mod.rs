@@ -5,6 +5,7 @@
 //! run never leaves a half-written or mixed result set; single files are
 //! written atomically ([`write_atomic`]).
 
+pub mod calibration;
 pub mod columns;
 pub mod compare;
 pub mod melt;

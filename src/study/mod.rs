@@ -6,7 +6,8 @@
 //! them in parallel, appending one row per point to `runs.csv` (or to a
 //! shard's file) so an interrupted study resumes where it stopped;
 //! [`finish`] and [`merge`] write the sorted `runs.csv`, `study.json` and,
-//! for a Sobol' design, the indices of [`sensitivity`].
+//! for a Sobol' design, the indices of [`sensitivity`]; [`front`] chains
+//! these steps as the command line and the Python package take them.
 //!
 //! Layout of a study directory:
 //! - `plan.json`: the plan as run (every point), the restart check
@@ -18,6 +19,7 @@
 pub mod analysis;
 pub mod design;
 pub mod exec;
+pub mod front;
 pub mod metrics;
 pub mod params;
 pub mod plan;
@@ -33,6 +35,7 @@ pub use analysis::{
 };
 pub use design::{Keep, Plan, Saltelli};
 pub use exec::{ExecOptions, ExecOutcome, Progress, Quiet, Shard, execute};
+pub use front::{Finished, draw_figures, plan_from_text, run, write_report};
 pub use metrics::{metric_names, metrics};
 pub use plan::{TEMPLATE, parse_study, read_study_file};
 
@@ -76,6 +79,10 @@ pub enum StudyError {
     },
     #[error("{dir}: {message}")]
     NotAStudy { dir: String, message: String },
+    #[error("{file} is not complete; run the same study again (it resumes where it stopped)")]
+    Incomplete { file: String },
+    #[error("cannot draw the study's figures: {message}")]
+    Figures { message: String },
 }
 
 /// Reads, checks and lays out a study file.

@@ -1,0 +1,104 @@
+//! A study as `slushsim study` runs it, the steps every front takes (the
+//! command line's `src/cli/study.rs` and the Python package): the plan from
+//! a file or text ([`plan_from_text`]), the output directory checked, the
+//! points run, a shard's counts written or the study finished ([`run`]),
+//! and the figures drawn into `DIR/figures` ([`draw_figures`]). How
+//! progress shows and what is printed stay with the front end.
+
+use std::path::Path;
+
+use super::{
+    ExecOptions, ExecOutcome, Plan, Progress, StudyData, StudyError, StudyInfo, execute,
+    finish_if_complete, load, parse_study, write_shard_info,
+};
+use crate::figures::Figure;
+
+/// Reads, checks and lays out study text (`name` names it in messages;
+/// its relative paths, the base scenario, start at `base`).
+pub fn plan_from_text(text: &str, name: &str, base: &Path) -> Result<Plan, StudyError> {
+    Plan::new(&parse_study(text, name, base)?)
+}
+
+/// How a [`run`] ended.
+#[derive(Debug, Clone)]
+pub enum Finished {
+    /// One shard ran; its rows and `shards/K-of-N.json` are written, the
+    /// study is finished by `study merge` once every shard is done.
+    Shard(ExecOutcome),
+    /// Every point is done: runs.csv sorted, study.json (and the
+    /// sensitivity indices) written.
+    Complete {
+        outcome: ExecOutcome,
+        info: StudyInfo,
+    },
+}
+
+impl Finished {
+    /// What the invocation ran.
+    pub fn outcome(&self) -> &ExecOutcome {
+        match self {
+            Finished::Shard(o) | Finished::Complete { outcome: o, .. } => o,
+        }
+    }
+}
+
+/// Runs the points of `plan` not yet done into `out` (created if missing;
+/// an interrupted study resumes), then writes the shard's counts or, with
+/// every point done, finishes the study. A single-process run that ends
+/// with points missing is [`StudyError::Incomplete`].
+pub fn run(
+    plan: &Plan,
+    out: &Path,
+    opts: &ExecOptions,
+    progress: &dyn Progress,
+) -> Result<Finished, StudyError> {
+    if out.exists() && !out.is_dir() {
+        return Err(StudyError::Io {
+            path: out.display().to_string(),
+            message: "--out exists and is not a directory; choose a directory name".into(),
+        });
+    }
+    let outcome = execute(plan, out, opts, progress)?;
+    if let Some(s) = opts.shard {
+        write_shard_info(out, s, &outcome)?;
+        return Ok(Finished::Shard(outcome));
+    }
+    match finish_if_complete(plan, out, &outcome)? {
+        Some(info) => Ok(Finished::Complete { outcome, info }),
+        None => Err(StudyError::Incomplete {
+            file: outcome.rows_file.display().to_string(),
+        }),
+    }
+}
+
+/// The figures of a finished study directory, rendered (not written).
+pub fn figures(d: &StudyData) -> Result<Vec<Figure>, StudyError> {
+    crate::figures::study::render(d).map_err(|message| StudyError::Figures { message })
+}
+
+/// Reads the finished study in `dir` and draws its figures into
+/// `dir/figures` (PNG and SVG); returns the study and how many figures.
+pub fn draw_figures(dir: &Path) -> Result<(StudyData, usize), StudyError> {
+    let d = load(dir)?;
+    let figs = figures(&d)?;
+    let n = crate::output::write_figures(dir, &figs).map_err(|e| StudyError::Io {
+        path: dir.join("figures").display().to_string(),
+        message: e.to_string(),
+    })?;
+    Ok((d, n))
+}
+
+/// Writes `dir/report.html` of the finished study in `dir` (its figures
+/// embedded); returns the page's path.
+pub fn write_report(dir: &Path) -> Result<std::path::PathBuf, StudyError> {
+    let d = load(dir)?;
+    let figs = figures(&d)?;
+    let path = dir.join("report.html");
+    crate::output::write_atomic(&path, super::report::html(&d, &figs).as_bytes()).map_err(|e| {
+        StudyError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
+    })?;
+    Ok(path)
+}
