@@ -82,7 +82,7 @@ pub fn run(a: ConvergenceArgs) -> Result<()> {
     };
     if !a.quiet {
         print_table(&name, &r);
-        println!(
+        outln!(
             "  wrote {0}/convergence.json, {0}/convergence.csv{1}",
             a.out.display(),
             if figures > 0 {
@@ -100,7 +100,7 @@ fn print_table(name: &str, r: &ConvergenceResult) {
         slushsim::model::Formulation::Paper => "paper",
         slushsim::model::Formulation::Consistent => "consistent",
     };
-    println!("slushsim convergence: {name}, column.formulation = \"{f}\"");
+    outln!("slushsim convergence: {name}, column.formulation = \"{f}\"");
     let mut head = format!("  {:<26}", "metric [unit]");
     for l in &r.levels {
         head.push_str(&format!(" {:>12}", format!("N={}", l.layers)));
@@ -111,7 +111,7 @@ fn print_table(name: &str, r: &ConvergenceResult) {
         "N->inf",
         format!("error N={}", r.own_layers)
     ));
-    println!("{head}");
+    outln!("{head}");
     let num = |x: f64| {
         if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) {
             format!("{x:.4e}")
@@ -131,13 +131,13 @@ fn print_table(name: &str, r: &ConvergenceResult) {
             opt(m.richardson),
             opt(m.own_error)
         ));
-        println!("{row}");
+        outln!("{row}");
     }
     let walls: Vec<String> = r
         .levels
         .iter()
         .map(|l| format!("N={}: {} steps, {:.3} s", l.layers, l.steps, l.solve_wall_s))
         .collect();
-    println!("  runs: {}", walls.join("; "));
-    println!("  {}", r.verdict);
+    outln!("  runs: {}", walls.join("; "));
+    outln!("  {}", r.verdict);
 }

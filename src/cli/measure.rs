@@ -173,7 +173,7 @@ pub fn cmd_measure(c: MeasureCommand) -> Result<()> {
                 ..SynthOptions::default()
             });
             super::write_new_file(&out, s.to_csv().as_bytes(), force)?;
-            println!(
+            outln!(
                 "slushsim measure synth: wrote {} (SYNTHETIC, seed {seed}, {} samples)",
                 out.display(),
                 s.measurement.t.len()
@@ -213,12 +213,12 @@ fn analyze(
     let json = serde_json::to_string_pretty(&an.summary)?;
     write_atomic(&out.join("measurement.json"), json.as_bytes())?;
     let s = &an.summary;
-    println!(
+    outln!(
         "slushsim measure: {}{}",
         s.source,
         if s.synthetic { " (SYNTHETIC)" } else { "" }
     );
-    println!(
+    outln!(
         "  {} samples over {:.3} s at {:.1} Hz{}",
         s.samples,
         s.duration_s,
@@ -227,11 +227,13 @@ fn analyze(
             .map(|c| format!(", low-pass {c} Hz"))
             .unwrap_or_default()
     );
-    println!(
+    outln!(
         "  peak mu_x = {:.4} at t = {:.3} s, slip {:.4}",
-        s.peak_force_coefficient, s.peak_time_s, s.peak_slip
+        s.peak_force_coefficient,
+        s.peak_time_s,
+        s.peak_slip
     );
-    println!(
+    outln!(
         "  F_z mean {:.1} N (range {:.1} .. {:.1} N); drum {:.3} m/s = {:.2} km/h",
         s.wheel_load_mean_n,
         s.wheel_load_min_n,
@@ -240,15 +242,17 @@ fn analyze(
         s.drum_speed_mean_km_h
     );
     for g in &s.gaps {
-        println!(
+        outln!(
             "  warning: gap in the sampling before line {}: {} s -> {} s (not filled in)",
-            g.line, g.from, g.to
+            g.line,
+            g.from,
+            g.to
         );
     }
     for w in &s.warnings {
-        println!("  warning: {w}");
+        outln!("  warning: {w}");
     }
-    println!("  wrote {}/derived.csv and measurement.json", out.display());
+    outln!("  wrote {}/derived.csv and measurement.json", out.display());
     Ok(())
 }
 
@@ -263,35 +267,37 @@ fn fit(file: &Path, import: &ImportArgs, shifts: bool, out: Option<&Path>) -> Re
     let f = fit_magic_formula(&d.slip, &d.force_coefficient, shifts)?;
     let c = &f.coefficients;
     let e = &f.standard_errors;
-    println!(
+    outln!(
         "slushsim measure fit: {}{}",
         m.source,
         if m.synthetic { " (SYNTHETIC)" } else { "" }
     );
-    println!(
+    outln!(
         "  mu_x = D sin(C atan(B S - E (B S - atan(B S)))){}",
         if shifts { " + S_v, S = S_x + S_h" } else { "" }
     );
-    println!("  B = {:.6} ± {:.2e}", c.b, e.b);
-    println!("  C = {:.6} ± {:.2e}", c.c, e.c);
-    println!("  D = {:.6} ± {:.2e}", c.d, e.d);
-    println!("  E = {:.6} ± {:.2e}", c.e, e.e);
+    outln!("  B = {:.6} ± {:.2e}", c.b, e.b);
+    outln!("  C = {:.6} ± {:.2e}", c.c, e.c);
+    outln!("  D = {:.6} ± {:.2e}", c.d, e.d);
+    outln!("  E = {:.6} ± {:.2e}", c.e, e.e);
     if shifts {
-        println!("  S_h = {:.6} ± {:.2e}", c.sh, e.sh);
-        println!("  S_v = {:.6} ± {:.2e}", c.sv, e.sv);
+        outln!("  S_h = {:.6} ± {:.2e}", c.sh, e.sh);
+        outln!("  S_v = {:.6} ± {:.2e}", c.sv, e.sv);
     }
-    println!(
+    outln!(
         "  RMS residual {:.5} over {} points ({} iterations)",
-        f.rms, f.points, f.iterations
+        f.rms,
+        f.points,
+        f.iterations
     );
     for w in &f.warnings {
-        println!("  warning: {w}");
+        outln!("  warning: {w}");
         eprintln!("slushsim: warning: the fit is not determined: {w}");
     }
     let fz = an.summary.wheel_load_mean_n;
     let block = tir_block(&f, fz);
-    println!();
-    print!("{block}");
+    outln!();
+    out!("{block}");
     if let Some(dir) = out {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         write_atomic(

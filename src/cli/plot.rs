@@ -93,7 +93,7 @@ pub fn cmd_plot(a: PlotCmd) -> Result<()> {
         let figs = render_all(&r, &a.plot.options()).map_err(anyhow::Error::msg)?;
         let k = write_figures(dir, &figs)?;
         if !a.quiet {
-            println!(
+            outln!(
                 "slushsim plot: drew {k} figures into {}/figures (PNG and SVG)",
                 dir.display()
             );
@@ -130,7 +130,7 @@ pub fn cmd_plot(a: PlotCmd) -> Result<()> {
         }
     };
     if !a.quiet {
-        println!("slushsim plot: drew {} into {written}", cols.join(", "));
+        outln!("slushsim plot: drew {} into {written}", cols.join(", "));
     }
     Ok(())
 }
@@ -148,7 +148,7 @@ pub fn cmd_report(a: ReportCmd) -> Result<()> {
     write_atomic(&path, slushsim::report::html(&r, &figs).as_bytes())
         .with_context(|| format!("cannot write {}", path.display()))?;
     if !a.quiet {
-        println!("slushsim report: wrote {}", path.display());
+        outln!("slushsim report: wrote {}", path.display());
     }
     Ok(())
 }

@@ -17,6 +17,8 @@ use slushsim::rolling::output::{RollingMeasurement, RollingSummary, passage_csv,
 use slushsim::rolling::{RollingResult, record_passage, rolling};
 use slushsim::scenario::Scenario;
 
+use super::{OutDir, check_interrupt};
+
 /// Everything `run` has prepared for a rolling run.
 pub struct RollingRun<'a> {
     /// Name of the scenario for messages.
@@ -91,9 +93,13 @@ fn compare(
 }
 
 /// Runs the rolling contact and writes passages.csv, passage_K.csv,
-/// summary.json, mu_bar.tir and the figures.
+/// summary.json, mu_bar.tir and the figures: into a temporary result set
+/// moved into place when complete ([`OutDir`], as `run --out`), so a failed
+/// or interrupted rolling run leaves `--out` as it was, and a new one
+/// replaces the whole set.
 pub fn run(a: RollingRun) -> Result<()> {
     let sc = a.run_scenario;
+    let dir = OutDir::prepare(a.out)?;
     let r = rolling(a.model, &sc.contact, &sc.solver, sc.run.duration)
         .with_context(|| format!("rolling run of {} failed; no results were written", a.name))?;
     let picks = chosen(&r, a.passages, sc.contact.every)?;
@@ -137,13 +143,9 @@ pub fn run(a: RollingRun) -> Result<()> {
     }
     let table = passages_csv(&r, measured_mu.as_deref());
     let json = serde_json::to_string_pretty(&summary)?;
-    if a.out.exists() && !a.out.is_dir() {
-        bail!("--out {} exists and is not a directory", a.out.display());
-    }
-    std::fs::create_dir_all(a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
     let write = |name: &str, bytes: &[u8]| {
-        let p = a.out.join(name);
-        write_atomic(&p, bytes).with_context(|| format!("cannot write {}", p.display()))
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).with_context(|| format!("cannot write {name}"))
     };
     write("passages.csv", table.as_bytes())?;
     for (k, text) in &series {
@@ -156,25 +158,39 @@ pub fn run(a: RollingRun) -> Result<()> {
     let figures = if a.no_figures {
         None
     } else {
-        let data = RollingData {
-            summary: summary.clone(),
-            passages: Columns::parse(&table, "passages.csv").map_err(anyhow::Error::msg)?,
-            series: series
-                .iter()
-                .map(|(k, t)| {
-                    Ok((
-                        *k,
-                        Columns::parse(t, "passage.csv").map_err(anyhow::Error::msg)?,
-                    ))
-                })
-                .collect::<Result<_>>()?,
-        };
-        Some(write_figures(a.out, &data)?)
+        check_interrupt(" before the figures")?;
+        Some(write_figures(
+            dir.path(),
+            &rolling_data(&summary, &table, &series)?,
+        )?)
     };
+    check_interrupt(" before the results were moved into place")?;
+    dir.commit()?;
     if !a.quiet {
         print_summary(&a, &r, &summary, &picks, figures);
     }
     Ok(())
+}
+
+/// The figures' data, from the files' text as `plot` reads them back.
+fn rolling_data(
+    summary: &RollingSummary,
+    table: &str,
+    series: &[(usize, String)],
+) -> Result<RollingData> {
+    Ok(RollingData {
+        summary: summary.clone(),
+        passages: Columns::parse(table, "passages.csv").map_err(anyhow::Error::msg)?,
+        series: series
+            .iter()
+            .map(|(k, t)| {
+                Ok((
+                    *k,
+                    Columns::parse(t, "passage.csv").map_err(anyhow::Error::msg)?,
+                ))
+            })
+            .collect::<Result<_>>()?,
+    })
 }
 
 fn print_summary(
@@ -185,16 +201,16 @@ fn print_summary(
     figures: Option<usize>,
 ) {
     match a.measured {
-        Some((m, _)) => println!(
+        Some((m, _)) => outln!(
             "slushsim: {}, rolling contact, driven by {}{}",
             a.name,
             m.source,
             if m.synthetic { " (SYNTHETIC)" } else { "" }
         ),
-        None => println!("slushsim: {}, rolling contact", a.name),
+        None => outln!("slushsim: {}, rolling contact", a.name),
     }
     let st = &r.stats;
-    println!(
+    outln!(
         "  {} passages of {} revolutions (contact length {:.4} m); solver {}: {} steps ({} rejected), {} rhs, {} Jacobian evaluations, {:.4} s",
         r.passages.len(),
         r.revolutions,
@@ -206,12 +222,14 @@ fn print_summary(
         st.jacobian_evals,
         r.solve_wall_s
     );
-    println!(
+    outln!(
         "  peak mu_bar = {:.4} at S_x = {:.4} (passage {})",
-        s.mu_bar_peak, s.mu_bar_peak_slip, s.mu_bar_peak_index
+        s.mu_bar_peak,
+        s.mu_bar_peak_slip,
+        s.mu_bar_peak_index
     );
     if let (Some(k), Some(z)) = (s.slip_stiffness, s.mu_bar_at_zero_slip) {
-        println!(
+        outln!(
             "  slip stiffness near zero slip {k:.4}, mu_bar at S_x = 0: {z:.4}{}",
             if z.abs() > 0.01 {
                 " (offset of the ground-referenced layer damping)"
@@ -223,18 +241,24 @@ fn print_summary(
     match &s.magic_formula {
         Some(f) => {
             let c = &f.coefficients;
-            println!(
+            outln!(
                 "  Magic Formula fit of mu_bar: B = {:.3}, C = {:.3}, D = {:.4}, E = {:.3}, S_h = {:.5}, S_v = {:.4} (RMS {:.5})",
-                c.b, c.c, c.d, c.e, c.sh, c.sv, f.rms
+                c.b,
+                c.c,
+                c.d,
+                c.e,
+                c.sh,
+                c.sv,
+                f.rms
             );
         }
-        None => println!(
+        None => outln!(
             "  Magic Formula fit of mu_bar failed: {}",
             s.magic_formula_error.as_deref().unwrap_or("")
         ),
     }
     if let Some(m) = &s.measurement {
-        println!(
+        outln!(
             "  against the measurement{}: RMS(mu_bar - mu_x) = {:.4}; peaks: model {:.4} at S_x = {:.4}, measured fit {:.4} at S_x = {:.4} (difference {:+.4})",
             if m.synthetic { " (synthetic)" } else { "" },
             m.rms_difference,
@@ -245,12 +269,12 @@ fn print_summary(
             m.peak_difference
         );
     }
-    println!(
+    outln!(
         "  energy budget: largest relative residual of a passage {:.3e}",
         s.max_relative_residual
     );
     let names: Vec<String> = picks.iter().map(|k| format!("passage_{k}.csv")).collect();
-    println!(
+    outln!(
         "  wrote {}/passages.csv, {}, summary.json{}",
         a.out.display(),
         names.join(", "),
@@ -261,7 +285,7 @@ fn print_summary(
         }
     );
     if let Some(k) = figures {
-        println!(
+        outln!(
             "  drew {k} figures into {}/figures (PNG and SVG)",
             a.out.display()
         );
@@ -315,7 +339,7 @@ fn load(dir: &Path) -> Result<RollingData> {
 /// `slushsim plot DIR` of a rolling run.
 pub fn plot(dir: &Path) -> Result<()> {
     let k = write_figures(dir, &load(dir)?)?;
-    println!(
+    outln!(
         "slushsim plot: drew {k} figures into {}/figures (PNG and SVG)",
         dir.display()
     );
@@ -331,6 +355,6 @@ pub fn report(dir: &Path) -> Result<()> {
     let path = dir.join("report.html");
     write_atomic(&path, html.as_bytes())
         .with_context(|| format!("cannot write {}", path.display()))?;
-    println!("slushsim report: wrote {}", path.display());
+    outln!("slushsim report: wrote {}", path.display());
     Ok(())
 }

@@ -17,7 +17,6 @@ use anyhow::{Context, Result, bail};
 
 use slushsim::figures::render_all;
 use slushsim::model::Model;
-use slushsim::output::resultdir::ResultDir;
 use slushsim::output::stream::{CsvStream, FigureData, estimate_csv_bytes};
 use slushsim::output::{ComparisonTracker, Summary, csv_header};
 use slushsim::plan::Plan;
@@ -28,7 +27,7 @@ use slushsim::solver::{Method, working_memory_bytes};
 
 use super::measure::ImportArgs;
 use super::plot::{PlotArgs, write_figures};
-use super::{Interrupted, check_interrupt, num};
+use super::{Interrupted, OutDir, check_interrupt, num};
 
 #[derive(clap::Args)]
 pub struct RunArgs {
@@ -206,7 +205,7 @@ fn gb(bytes: f64) -> String {
 }
 
 /// What can only fail after the solve, checked before it.
-fn preflight(a: &RunArgs, p: &Plan) -> Result<ResultDir> {
+fn preflight(a: &RunArgs, p: &Plan) -> Result<OutDir> {
     let n = p.model.layers();
     let ro = &p.run_sc.run;
     if !a.no_figures {
@@ -228,7 +227,7 @@ fn preflight(a: &RunArgs, p: &Plan) -> Result<ResultDir> {
             gb(a.max_memory_gb * 1e9)
         );
     }
-    let dir = ResultDir::prepare(&a.out)?;
+    let dir = OutDir::prepare(&a.out)?;
     let rows = ro.sample_count();
     let cols = csv_header(n).len() + usize::from(p.driven.is_some());
     let est = estimate_csv_bytes(rows, cols) as f64;
@@ -313,16 +312,13 @@ struct Outcome {
 }
 
 /// The run, with the CSV streamed into the temporary set.
-fn execute(a: &RunArgs, p: &Plan, dir: &ResultDir) -> Result<Outcome> {
+fn execute(a: &RunArgs, p: &Plan, dir: &OutDir) -> Result<Outcome> {
     let n = p.model.layers();
     let path = dir.path().join("timeseries.csv");
     let mut csv = CsvStream::create(&path, n, p.extra())
         .with_context(|| format!("cannot write {}", path.display()))?;
     let mut figures = (!a.no_figures).then(|| FigureData::new(n, p.extra()));
-    let mut comparison = p
-        .driven
-        .as_ref()
-        .map(|d| ComparisonTracker::new(d.mu.clone(), d.compare_from));
+    let mut comparison = p.comparison();
     let mut progress = Progress {
         show: !a.quiet && std::io::stderr().is_terminal(),
         started: Instant::now(),
@@ -364,15 +360,11 @@ fn execute(a: &RunArgs, p: &Plan, dir: &ResultDir) -> Result<Outcome> {
 /// `summary.json` and the figures, into the temporary set.
 fn write_set(
     p: &Plan,
-    dir: &ResultDir,
+    dir: &OutDir,
     o: &Outcome,
     plot: &PlotArgs,
 ) -> Result<(Summary, Option<usize>)> {
-    let mut summary = Summary::new(&p.recorded, &o.res);
-    summary.warnings.extend(p.warnings.iter().cloned());
-    if let (Some(d), Some(c)) = (&p.driven, &o.comparison) {
-        summary.measurement = Some(c.finish(&d.m.source, d.m.synthetic, d.cutoff_hz, &d.m.gaps));
-    }
+    let summary = p.summary(&o.res, o.comparison.as_ref());
     std::fs::write(dir.path().join("summary.json"), summary.to_json())
         .context("cannot write summary.json")?;
     if let Some(f) = &o.figures {
@@ -426,15 +418,15 @@ fn print_summary(a: &RunArgs, p: &Plan, o: &Outcome, s: &Summary, figures: Optio
     let res = &o.res;
     let b = &s.energy_budget;
     match &p.driven {
-        Some(d) => println!(
+        Some(d) => outln!(
             "slushsim: {}, driven by {}{}",
             p.name,
             d.m.source,
             if d.m.synthetic { " (SYNTHETIC)" } else { "" }
         ),
-        None => println!("slushsim: {}", p.name),
+        None => outln!("slushsim: {}", p.name),
     }
-    println!(
+    outln!(
         "  solver {}: {} steps ({} rejected), {} rhs, {} Jacobian evaluations, {:.4} s",
         res.solver,
         res.stats.steps,
@@ -443,7 +435,7 @@ fn print_summary(a: &RunArgs, p: &Plan, o: &Outcome, s: &Summary, figures: Optio
         res.stats.jacobian_evals,
         res.solve_wall_s
     );
-    println!(
+    outln!(
         "  peak F_T/F_n = {:.4} ({}) at t = {:.3} s (slip {:.4})",
         s.peak_force_coefficient,
         s.peak_direction.name(),
@@ -461,16 +453,18 @@ fn print_summary(a: &RunArgs, p: &Plan, o: &Outcome, s: &Summary, figures: Optio
             e[e.len() - 1]
         )
     };
-    println!("  frictional heat {:.3} J ({layers})", b.friction_heat);
-    println!(
+    outln!("  frictional heat {:.3} J ({layers})", b.friction_heat);
+    outln!(
         "  energy budget residual {:.3e} J, {:.3e} of the {:.3} J exchanged",
-        b.residual, b.relative_residual, b.gross_input
+        b.residual,
+        b.relative_residual,
+        b.gross_input
     );
     for c in &s.claims {
-        println!("  {} {}: {}", c.id, c.verdict(), c.detail);
+        outln!("  {} {}: {}", c.id, c.verdict(), c.detail);
     }
     if let Some(c) = &s.measurement {
-        println!(
+        outln!(
             "  against the measurement{}, from t = {} s on ({} samples compared, {} left out): \
              RMS(F_T/F_n - mu_x) = {:.4}, max |difference| = {:.4} at t = {:.3} s, measured peak mu_x = {:.4}",
             if c.synthetic { " (synthetic)" } else { "" },
@@ -483,14 +477,14 @@ fn print_summary(a: &RunArgs, p: &Plan, o: &Outcome, s: &Summary, figures: Optio
             c.measured_peak
         );
     }
-    println!(
+    outln!(
         "  wrote {}/timeseries.csv ({} rows, {}) and summary.json",
         a.out.display(),
         res.samples,
         gb(o.csv_bytes as f64)
     );
     if let Some(k) = figures {
-        println!(
+        outln!(
             "  drew {k} figures into {}/figures (PNG and SVG)",
             a.out.display()
         );

@@ -18,7 +18,7 @@ pub struct ScenarioArgs {
 pub fn cmd_scenario(a: ScenarioArgs) -> Result<()> {
     match a.out {
         None => {
-            print!("{REFERENCE_TOML}");
+            out!("{REFERENCE_TOML}");
             Ok(())
         }
         Some(p) => super::write_new_file(&p, REFERENCE_TOML.as_bytes(), a.force),

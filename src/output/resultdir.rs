@@ -15,14 +15,26 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
-/// Names a result set may hold.
-pub const RESULT_FILES: [&str; 5] = [
+/// Names a result set may hold (and a rolling run's `passage_K.csv`, see
+/// [`is_result_file`]).
+pub const RESULT_FILES: [&str; 6] = [
     "timeseries.csv",
     "summary.json",
     "figures",
     "report.html",
     "passages.csv",
+    "mu_bar.tir",
 ];
+
+/// Whether `name` is one of a result set's files: [`RESULT_FILES`], or a
+/// rolling run's within-passage series `passage_K.csv` (K a passage index).
+pub fn is_result_file(name: &str) -> bool {
+    RESULT_FILES.contains(&name)
+        || name
+            .strip_prefix("passage_")
+            .and_then(|r| r.strip_suffix(".csv"))
+            .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+}
 
 /// Why a result set cannot be written.
 #[derive(Debug, Error)]
@@ -54,7 +66,7 @@ pub fn is_result_set(dir: &Path) -> io::Result<Result<(), Vec<String>>> {
     let mut foreign = Vec::new();
     for e in fs::read_dir(dir)? {
         let name = e?.file_name().to_string_lossy().into_owned();
-        if !RESULT_FILES.contains(&name.as_str()) {
+        if !is_result_file(&name) {
             foreign.push(name);
         }
     }
@@ -226,5 +238,25 @@ mod tests {
         drop(ResultDir::prepare(&other).unwrap());
         assert!(!other.exists());
         assert_eq!(fs::read_dir(base.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_rolling_runs_files_belong_to_a_result_set_and_lookalikes_do_not() {
+        for ok in [
+            "passage_0.csv",
+            "passage_98.csv",
+            "mu_bar.tir",
+            "passages.csv",
+        ] {
+            assert!(is_result_file(ok), "{ok}");
+        }
+        for no in [
+            "passage_.csv",
+            "passage_x.csv",
+            "passage_1.csv.bak",
+            "notes.txt",
+        ] {
+            assert!(!is_result_file(no), "{no}");
+        }
     }
 }

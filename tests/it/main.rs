@@ -18,6 +18,7 @@ mod measure_known;
 mod melting;
 mod outputs;
 mod physics;
+mod pipes;
 mod reference_run;
 mod reference_values;
 mod rolling;

@@ -175,3 +175,63 @@ fn bad_rolling_input_is_named() {
         &["--passages needs rolling contact"],
     );
 }
+
+fn names(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Rolling output goes through the all-or-nothing result set of `run --out`:
+/// a new run replaces the whole set (no passage_K.csv of an earlier run
+/// survives), a run failing after the solve leaves the set as it was, and
+/// no temporary directory is left either way.
+#[test]
+fn a_rolling_run_replaces_its_whole_set_or_leaves_it_as_it_was() {
+    let dir = tempdir();
+    let sc = write(dir.path(), "r.toml", SHORT);
+    let out = dir.path().join("res");
+    let run = |passages: &str| {
+        let mut c = slushsim();
+        c.arg("run").arg(&sc).arg("--out").arg(&out).args([
+            "--no-figures",
+            "-q",
+            "--passages",
+            passages,
+        ]);
+        c
+    };
+    run("0,5").assert().success();
+    assert!(names(&out).contains(&"passage_5.csv".to_string()));
+    run("1").assert().success();
+    let second = names(&out);
+    assert_eq!(
+        second,
+        [
+            "mu_bar.tir",
+            "passage_1.csv",
+            "passages.csv",
+            "summary.json"
+        ]
+    );
+    let summary = std::fs::read(out.join("summary.json")).unwrap();
+    // fails after the solve (no passage 99): the set stays as it was
+    let a = run("99").assert().code(2);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(err.contains("--passages 99"), "{err}");
+    assert_eq!(names(&out), second);
+    assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), summary);
+    assert_eq!(
+        names(dir.path()),
+        ["r.toml", "res"],
+        "a temporary directory was left behind"
+    );
+    // a directory holding anything else is refused before the solve
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let a = run("1").assert().code(2);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(err.contains("notes.txt"), "{err}");
+}
