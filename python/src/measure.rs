@@ -15,7 +15,7 @@ use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
 use slushsim::measure::fit::{self, FitResult, tir_block};
 use slushsim::measure::synth::{SynthOptions, generate};
 use slushsim::measure::{Analysis, AnalysisOptions, Derived, Measurement};
-use slushsim::output::write_atomic;
+use slushsim::output::measurement::{fit_measured, write_analysis, write_fit};
 
 use crate::convert::to_py_via_json;
 use crate::errors::measurement_err;
@@ -210,32 +210,18 @@ impl PyMeasurement {
         out: Option<PathBuf>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let m = &self.inner;
-        let (f, fz) = py
-            .detach(|| -> Result<(FitResult, f64), String> {
-                let an = m
-                    .analyze(&AnalysisOptions {
-                        cutoff_hz,
-                        ..AnalysisOptions::default()
-                    })
-                    .map_err(|e| e.to_string())?;
-                let d = an.filtered.as_ref().unwrap_or(&an.raw);
-                let f = fit::fit_magic_formula(&d.slip, &d.force_coefficient, shifts)
-                    .map_err(|e| e.to_string())?;
-                Ok((f, an.summary.wheel_load_mean_n))
-            })
+        let o = AnalysisOptions {
+            cutoff_hz,
+            ..AnalysisOptions::default()
+        };
+        let mf = py
+            .detach(|| fit_measured(m, &o, shifts))
             .map_err(measurement_err)?;
         if let Some(dir) = out {
-            let io = |e: std::io::Error| {
-                pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", dir.display()))
-            };
-            std::fs::create_dir_all(&dir).map_err(io)?;
-            let json = serde_json::to_string_pretty(&f)
-                .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
-            write_atomic(&dir.join("fit.json"), json.as_bytes()).map_err(io)?;
-            write_atomic(&dir.join("longitudinal.tir"), tir_block(&f, fz).as_bytes())
-                .map_err(io)?;
+            py.detach(|| write_fit(&dir, &mf))
+                .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))?;
         }
-        fit_dict(py, &f, fz)
+        fit_dict(py, &mf.fit, mf.fz_nominal)
     }
 }
 
@@ -269,15 +255,9 @@ impl PyAnalysis {
     }
 
     /// Writes `dir/derived.csv` and `dir/measurement.json`, as `slushsim measure analyze --out dir`.
-    fn save(&self, dir: PathBuf) -> PyResult<()> {
-        let io = |e: std::io::Error| {
-            pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", dir.display()))
-        };
-        std::fs::create_dir_all(&dir).map_err(io)?;
-        write_atomic(&dir.join("derived.csv"), self.to_csv().as_bytes()).map_err(io)?;
-        let json = serde_json::to_string_pretty(&self.a.summary)
-            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
-        write_atomic(&dir.join("measurement.json"), json.as_bytes()).map_err(io)
+    fn save(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
+        py.detach(|| write_analysis(&dir, &self.m, &self.a))
+            .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
     }
 }
 

@@ -6,11 +6,10 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::Subcommand;
 
-use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
-use slushsim::measure::fit::{fit_magic_formula, tir_block};
+use slushsim::measure::csv::{ImportOptions, parse};
 use slushsim::measure::synth::{SynthOptions, generate};
 use slushsim::measure::{AnalysisOptions, Measurement};
-use slushsim::output::write_atomic;
+use slushsim::output::measurement::{fit_measured, write_analysis, write_fit};
 
 #[derive(Subcommand)]
 pub enum MeasureCommand {
@@ -208,10 +207,7 @@ fn analyze(
         contact_area,
         print_area,
     })?;
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    write_atomic(&out.join("derived.csv"), derived_csv(&m, &an).as_bytes())?;
-    let json = serde_json::to_string_pretty(&an.summary)?;
-    write_atomic(&out.join("measurement.json"), json.as_bytes())?;
+    write_analysis(out, &m, &an)?;
     let s = &an.summary;
     outln!(
         "slushsim measure: {}{}",
@@ -259,12 +255,15 @@ fn analyze(
 /// `measure fit`: the Magic Formula fit of μ_x(S_x), printed and optionally written.
 fn fit(file: &Path, import: &ImportArgs, shifts: bool, out: Option<&Path>) -> Result<()> {
     let m = read_measurement(file, &import.options()?)?;
-    let an = m.analyze(&AnalysisOptions {
-        cutoff_hz: import.cutoff,
-        ..AnalysisOptions::default()
-    })?;
-    let d = an.filtered.as_ref().unwrap_or(&an.raw);
-    let f = fit_magic_formula(&d.slip, &d.force_coefficient, shifts)?;
+    let mf = fit_measured(
+        &m,
+        &AnalysisOptions {
+            cutoff_hz: import.cutoff,
+            ..AnalysisOptions::default()
+        },
+        shifts,
+    )?;
+    let f = &mf.fit;
     let c = &f.coefficients;
     let e = &f.standard_errors;
     outln!(
@@ -294,17 +293,10 @@ fn fit(file: &Path, import: &ImportArgs, shifts: bool, out: Option<&Path>) -> Re
         outln!("  warning: {w}");
         eprintln!("slushsim: warning: the fit is not determined: {w}");
     }
-    let fz = an.summary.wheel_load_mean_n;
-    let block = tir_block(&f, fz);
     outln!();
-    out!("{block}");
+    out!("{}", mf.tir());
     if let Some(dir) = out {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        write_atomic(
-            &dir.join("fit.json"),
-            serde_json::to_string_pretty(&f)?.as_bytes(),
-        )?;
-        write_atomic(&dir.join("longitudinal.tir"), block.as_bytes())?;
+        write_fit(dir, &mf)?;
     }
     Ok(())
 }

@@ -8,9 +8,10 @@ use anyhow::{Context, Result, bail};
 
 use slushsim::figures::Columns;
 use slushsim::figures::rolling::{RollingData, render_rolling};
-use slushsim::measure::fit::{fit_magic_formula, tir_block};
+use slushsim::measure::fit::tir_block;
 use slushsim::measure::{AnalysisOptions, Measurement};
 use slushsim::model::{Model, Signal};
+use slushsim::output::measurement::fit_measured;
 use slushsim::output::write_atomic;
 use slushsim::rolling::curve::{self, MeasuredComparison};
 use slushsim::rolling::output::{RollingMeasurement, RollingSummary, passage_csv, passages_csv};
@@ -81,15 +82,13 @@ fn compare(
     m: &Measurement,
     mu: &Signal,
 ) -> Result<MeasuredComparison> {
-    let an = m.analyze(&AnalysisOptions {
+    let o = AnalysisOptions {
         cutoff_hz: sc.measurement.as_ref().and_then(|s| s.cutoff_hz),
         contact_area: sc.sub_block.contact_area,
         print_area: sc.sub_block.print_area,
-    })?;
-    let d = an.filtered.as_ref().unwrap_or(&an.raw);
-    let fit = fit_magic_formula(&d.slip, &d.force_coefficient, false)
-        .with_context(|| format!("Magic Formula fit of the measurement {}", m.source))?;
-    Ok(MeasuredComparison::new(r, mu, fit.coefficients))
+    };
+    let f = fit_measured(m, &o, false)?;
+    Ok(MeasuredComparison::new(r, mu, f.fit.coefficients))
 }
 
 /// Runs the rolling contact and writes passages.csv, passage_K.csv,

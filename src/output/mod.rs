@@ -8,6 +8,7 @@
 pub mod calibration;
 pub mod columns;
 pub mod compare;
+pub mod measurement;
 pub mod melt;
 pub mod resultdir;
 pub mod stream;
