@@ -2,28 +2,20 @@
 //! no external resource) with the scenario, the summary, solver statistics,
 //! the energy budget and the check of the paper's claims C1–C4.
 
-use base64::Engine as _;
+pub mod markup;
 
 use crate::figures::{Figure, Results};
-
-pub(crate) fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-fn row(k: &str, v: String) -> String {
-    format!("<tr><th>{}</th><td>{}</td></tr>\n", esc(k), esc(&v))
-}
+use markup::{esc, row};
 
 /// The melting section (MODEL.md section 16): which layers melt out, when.
 fn melting(m: &crate::output::MeltSummary) -> String {
     let mut h = String::from("<h2>Melting (MODEL.md section 16)</h2>\n");
     h.push_str(&format!("<p>{}</p>\n", esc(&m.describe())));
-    h.push_str(
-        "<table><tr><th>layer</th><th>melt-out time [s]</th><th>final temperature [°C]</th></tr>\n",
-    );
+    h.push_str(&markup::table_head(&[
+        "layer",
+        "melt-out time [s]",
+        "final temperature [°C]",
+    ]));
     for (i, t) in m.melt_out_time.iter().enumerate() {
         h.push_str(&format!(
             "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{:.3}</td></tr>\n",
@@ -40,16 +32,7 @@ fn melting(m: &crate::output::MeltSummary) -> String {
 pub fn html(r: &Results, figures: &[Figure]) -> String {
     let s = &r.summary;
     let b = &s.energy_budget;
-    let mut h = String::new();
-    h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>slushsim run report</title>\n<style>\n");
-    h.push_str(
-        "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1250px;margin:2em auto;padding:0 1em;color:#222}\n\
-         table{border-collapse:collapse;margin:0.5em 0 1.5em}th,td{border:1px solid #bbb;padding:0.3em 0.7em;text-align:left;vertical-align:top}\n\
-         th{background:#f2f2f2}td.num{text-align:right;font-family:monospace}.pass{color:#176b1d;font-weight:bold}.fail{color:#b00;font-weight:bold}.na{color:#777}\n\
-         figure{margin:1.5em 0}img{max-width:100%;border:1px solid #ddd}figcaption{color:#555}pre{background:#f7f7f7;padding:1em;overflow:auto;font-size:90%}\n",
-    );
-    h.push_str("</style></head><body>\n");
-    h.push_str("<h1>slushsim run report</h1>\n");
+    let mut h = markup::head("slushsim run report");
     h.push_str(&format!(
         "<p>slushsim {} — sub-block – slush layers – drum model (the equations as coded: docs/model.md in the slushsim repository). Peak force coefficient <b>{:.4}</b> ({}) at t = {:.3} s (slip {:.4}).</p>
 ",
@@ -73,7 +56,13 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
         ));
     }
 
-    h.push_str("<h2>The paper's claims (docs/model.md section 13)</h2>\n<table><tr><th>claim</th><th>statement</th><th>result</th><th>measured</th></tr>\n");
+    h.push_str("<h2>The paper's claims (docs/model.md section 13)</h2>\n");
+    h.push_str(&markup::table_head(&[
+        "claim",
+        "statement",
+        "result",
+        "measured",
+    ]));
     for c in &s.claims {
         h.push_str(&format!(
             "<tr><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
@@ -142,7 +131,8 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
     ));
     h.push_str("</table>\n");
 
-    h.push_str("<h2>Energy budget (docs/model.md section 9)</h2>\n<table><tr><th>term</th><th>energy [J]</th></tr>\n");
+    h.push_str("<h2>Energy budget (docs/model.md section 9)</h2>\n");
+    h.push_str(&markup::table_head(&["term", "energy [J]"]));
     let terms = [
         ("work of the drum ∫P_drum dt", b.drum_work),
         ("work of the tire carcass ∫P_carcass dt", b.carcass_work),
@@ -169,22 +159,9 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
     ));
 
     h.push_str("<h2>Figures</h2>\n");
-    let b64 = base64::engine::general_purpose::STANDARD;
-    for f in figures {
-        h.push_str(&format!(
-            "<figure id=\"{}\"><img alt=\"{}\" width=\"{}\" height=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{}</figcaption></figure>\n",
-            esc(&f.name),
-            esc(&f.title),
-            f.width,
-            f.height,
-            b64.encode(&f.png),
-            esc(&f.title)
-        ));
-    }
+    h.push_str(&markup::figures(figures));
 
-    h.push_str("<h2>Scenario as run</h2>\n<pre>");
-    h.push_str(&esc(&toml::to_string(&s.scenario).unwrap_or_default()));
-    h.push_str("</pre>\n</body></html>\n");
+    h.push_str(&markup::scenario_and_end("Scenario as run", &s.scenario));
     h
 }
 
@@ -197,14 +174,7 @@ pub fn rolling_html(
     tir: Option<&str>,
     figures: &[Figure],
 ) -> String {
-    let mut h = String::new();
-    h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>slushsim rolling-contact report</title>\n<style>\n");
-    h.push_str(
-        "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1250px;margin:2em auto;padding:0 1em;color:#222}\n\
-         table{border-collapse:collapse;margin:0.5em 0 1.5em}th,td{border:1px solid #bbb;padding:0.3em 0.7em;text-align:left;vertical-align:top}\n\
-         th{background:#f2f2f2}figure{margin:1.5em 0}img{max-width:100%;border:1px solid #ddd}figcaption{color:#555}pre{background:#f7f7f7;padding:1em;overflow:auto;font-size:90%}\n",
-    );
-    h.push_str("</style></head><body>\n<h1>slushsim rolling-contact report</h1>\n");
+    let mut h = markup::head("slushsim rolling-contact report");
     h.push_str(&format!(
         "<p>slushsim {} — rolling contact (MODEL.md section 17): {} passages of {} revolutions, contact length {:.4} m. Peak mean force coefficient <b>μ̄ = {:.4}</b> at S_x = {:.4} (passage {}).</p>\n",
         esc(&s.slushsim_version),
@@ -304,15 +274,7 @@ pub fn rolling_html(
         format!("{:.3e}", s.max_relative_residual),
     ));
     h.push_str("</table>\n<h2>Figures</h2>\n");
-    let b64 = base64::engine::general_purpose::STANDARD;
-    for f in figures {
-        h.push_str(&format!(
-            "<figure id=\"{}\"><img alt=\"{}\" width=\"{}\" height=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{}</figcaption></figure>\n",
-            esc(&f.name), esc(&f.title), f.width, f.height, b64.encode(&f.png), esc(&f.title)
-        ));
-    }
-    h.push_str("<h2>Scenario as run</h2>\n<pre>");
-    h.push_str(&esc(&toml::to_string(&s.scenario).unwrap_or_default()));
-    h.push_str("</pre>\n</body></html>\n");
+    h.push_str(&markup::figures(figures));
+    h.push_str(&markup::scenario_and_end("Scenario as run", &s.scenario));
     h
 }

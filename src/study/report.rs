@@ -2,12 +2,10 @@
 //! base64 PNG) with the design, the parameters, the counts and timings, the
 //! Sobol' indices, the figures, the failures and the base scenario.
 
-use base64::Engine as _;
-
 use super::StudyData;
 use super::params::Domain;
 use crate::figures::Figure;
-use crate::report::esc;
+use crate::report::markup::{self, esc};
 
 fn domain_text(d: &Domain) -> String {
     match d {
@@ -58,15 +56,7 @@ fn num(x: f64) -> String {
 pub fn html(d: &StudyData, figures: &[Figure]) -> String {
     let i = &d.info;
     let p = &i.plan;
-    let mut h = String::new();
-    h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>slushsim study report</title>\n<style>\n");
-    h.push_str(
-        "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1250px;margin:2em auto;padding:0 1em;color:#222}\n\
-         table{border-collapse:collapse;margin:0.5em 0 1.5em}th,td{border:1px solid #bbb;padding:0.3em 0.7em;text-align:left;vertical-align:top}\n\
-         th{background:#f2f2f2}td.num{text-align:right;font-family:monospace}\n\
-         figure{margin:1.5em 0}img{max-width:100%;border:1px solid #ddd}figcaption{color:#555}pre{background:#f7f7f7;padding:1em;overflow:auto;font-size:90%}\n",
-    );
-    h.push_str("</style></head><body>\n<h1>slushsim study report</h1>\n");
+    let mut h = markup::head("slushsim study report");
     h.push_str(&format!(
         "<p>slushsim {}, study <code>{}</code>: {} design, {} runs, <b>{} ok, {} failed</b>{}. Wall time {:.2} s; the runs took {:.2} s in all, {:.4} s each on average.</p>\n",
         esc(&i.slushsim_version),
@@ -80,7 +70,8 @@ pub fn html(d: &StudyData, figures: &[Figure]) -> String {
         i.run_wall_total_s,
         i.run_wall_mean_s
     ));
-    h.push_str("<h2>Parameters</h2>\n<table><tr><th>key</th><th>domain</th></tr>\n");
+    h.push_str("<h2>Parameters</h2>\n");
+    h.push_str(&markup::table_head(&["key", "domain"]));
     for q in &p.parameters {
         h.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td></tr>\n",
@@ -91,11 +82,19 @@ pub fn html(d: &StudyData, figures: &[Figure]) -> String {
     h.push_str("</table>\n");
     if let Some(s) = &d.sensitivity {
         h.push_str(&format!(
-            "<h2>Sobol' indices</h2>\n<p>{} base samples, {} bootstrap resamples, {:.0} % percentile intervals. First order: Saltelli (2010); total: Jansen (1999).</p>\n<table><tr><th>metric</th><th>parameter</th><th>S1</th><th>interval</th><th>ST</th><th>interval</th></tr>\n",
+            "<h2>Sobol' indices</h2>\n<p>{} base samples, {} bootstrap resamples, {:.0} % percentile intervals. First order: Saltelli (2010); total: Jansen (1999).</p>\n",
             s.base_samples,
             s.bootstrap,
             100.0 * s.confidence
         ));
+        h.push_str(&markup::table_head(&[
+            "metric",
+            "parameter",
+            "S1",
+            "interval",
+            "ST",
+            "interval",
+        ]));
         for m in &s.metrics {
             for (j, key) in s.parameters.iter().enumerate() {
                 let (f, t) = (m.indices.first[j], m.indices.total[j]);
@@ -115,23 +114,12 @@ pub fn html(d: &StudyData, figures: &[Figure]) -> String {
         h.push_str("</table>\n");
     }
     h.push_str("<h2>Figures</h2>\n");
-    let b64 = base64::engine::general_purpose::STANDARD;
-    for f in figures {
-        h.push_str(&format!(
-            "<figure id=\"{}\"><img alt=\"{}\" width=\"{}\" height=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{}</figcaption></figure>\n",
-            esc(&f.name),
-            esc(&f.title),
-            f.width,
-            f.height,
-            b64.encode(&f.png),
-            esc(&f.title)
-        ));
-    }
+    h.push_str(&markup::figures(figures));
     h.push_str(&format!("<h2>Failures ({})</h2>\n", i.failed));
     if i.failures.is_empty() {
         h.push_str("<p>None.</p>\n");
     } else {
-        h.push_str("<table><tr><th>index</th><th>status</th><th>error</th></tr>\n");
+        h.push_str(&markup::table_head(&["index", "status", "error"]));
         for f in i.failures.iter().take(500) {
             h.push_str(&format!(
                 "<tr><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
@@ -145,8 +133,6 @@ pub fn html(d: &StudyData, figures: &[Figure]) -> String {
             h.push_str("<p>… the rest are in runs.csv and study.json.</p>\n");
         }
     }
-    h.push_str("<h2>Base scenario</h2>\n<pre>");
-    h.push_str(&esc(&toml::to_string(&p.base).unwrap_or_default()));
-    h.push_str("</pre>\n</body></html>\n");
+    h.push_str(&markup::scenario_and_end("Base scenario", &p.base));
     h
 }
