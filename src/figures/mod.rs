@@ -413,145 +413,164 @@ impl Ctx<'_> {
         )
     }
 
+    /// Draws the figure `kind` into `root`: one method per figure.
     fn draw<DB: DrawingBackend>(&self, kind: Kind, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(err)?;
-        let t = self.col("t")?;
-        let n = self.n;
         match kind {
-            Kind::ForceCoefficient => {
-                let mut lines = vec![Line::new(
-                    "F_T/F_n, model (sub-block)",
-                    t,
-                    self.col("mu_T")?,
-                    0,
-                )];
-                if self.c.has("mu_x_measured") {
-                    let mut l = Line::new(
-                        "μ_x = F_x/F_z, measured (tire)",
-                        t,
-                        self.col("mu_x_measured")?,
-                        1,
-                    );
-                    l.width = 1;
-                    lines.push(l);
-                }
-                line_chart(
-                    root,
-                    "Force coefficient (paper Fig. 4)",
-                    "time t [s]",
-                    "force coefficient [-]",
-                    &lines,
-                )
-            }
+            Kind::ForceCoefficient => self.force_coefficient(root),
             Kind::MuSlip => self.mu_slip(root),
             Kind::SubBlockLoad => line_chart(
                 root,
                 "Sub-block load (paper Fig. 5)",
                 "time t [s]",
                 "sub-block load F_n [N]",
-                &[Line::new("F_n", t, self.col("F_n")?, 0)],
+                &[Line::new("F_n", self.col("t")?, self.col("F_n")?, 0)],
             ),
-            Kind::LayerVelocities => {
-                let ls = layers_or(
-                    &self.o.velocity_layers,
-                    vec![n.saturating_sub(1).max(1), n],
-                    n,
-                    "velocity layers",
-                )?;
-                let mut lines = self.layer_lines(&ls, "v")?;
-                let mut d = Line::new("drum V_dr", t, self.col("V_dr")?, 5);
-                d.width = 1;
-                let mut tt = Line::new("tire V_T", t, self.col("V_T")?, 3);
-                tt.width = 1;
-                lines.push(d);
-                lines.push(tt);
-                line_chart(
-                    root,
-                    "Slush layer velocities (paper Fig. 6)",
-                    "time t [s]",
-                    "velocity [m/s]",
-                    &lines,
-                )
-            }
-            Kind::SubBlockVelocity => {
-                let (upper, lower) = root.split_vertically(H as i32 * 3 / 5);
-                let vb = self.col("v_b")?;
-                let vn = self.col(&format!("v_{n}"))?;
-                line_chart(
-                    &upper,
-                    "Sub-block and top-layer velocity (paper Fig. 7)",
-                    "time t [s]",
-                    "velocity [m/s]",
-                    &[
-                        Line::new("sub-block v_b", t, vb, 1),
-                        Line::new(format!("top layer v_{n}"), t, vn, 0),
-                    ],
-                )?;
-                let diff: Vec<f64> = vb.iter().zip(vn).map(|(a, b)| a - b).collect();
-                line_chart(
-                    &lower,
-                    "Slip velocity of the contact",
-                    "time t [s]",
-                    &format!("v_b − v_{n} [m/s]"),
-                    &[Line::new(format!("v_b − v_{n}"), t, &diff, 2)],
-                )
-            }
-            Kind::HeatFlow => {
-                let ls = layers_or(
-                    &self.o.heat_layers,
-                    vec![n.saturating_sub(1).max(1), (n / 2).max(1)],
-                    n,
-                    "heat layers",
-                )?;
-                let lines = self.layer_lines(&ls, "Q")?;
-                line_chart(
-                    root,
-                    "Heat flow of slush layers (paper Figs. 8–9)",
-                    "time t [s]",
-                    "heat flow Q [W]",
-                    &lines,
-                )
-            }
+            Kind::LayerVelocities => self.layer_velocities(root),
+            Kind::SubBlockVelocity => self.sub_block_velocity(root),
+            Kind::HeatFlow => self.heat_flow(root),
             Kind::VelocityProfile => self.velocity_profile(root),
             Kind::HeatPerLayer => self.heat_bars(root),
             Kind::Melt => self.melt(root),
-            Kind::EnergyBudget => {
-                let heat: Vec<f64> = (0..t.len())
-                    .map(|k| {
-                        (1..=n)
-                            .map(|i| self.c.get(&format!("E_{i}")).map(|e| e[k]).unwrap_or(0.0))
-                            .sum()
-                    })
-                    .collect();
-                let me = self.col("mechanical_energy")?;
-                let stored: Vec<f64> = me.iter().map(|e| e - me[0]).collect();
-                let damp: Vec<f64> = self
-                    .col("W_layer_damping")?
-                    .iter()
-                    .zip(self.col("W_sub_block_damping")?)
-                    .map(|(a, b)| a + b)
-                    .collect();
-                let lines = vec![
-                    Line::new(
-                        "input: carcass (spring + damper)",
-                        t,
-                        self.col("W_carcass")?,
-                        0,
-                    ),
-                    Line::new("input: drum", t, self.col("W_drum")?, 3),
-                    Line::new("frictional heat Σ E_i", t, &heat, 1),
-                    Line::new("damping (layers + sub-block)", t, &damp, 4),
-                    Line::new("stored: Δ(K + U)", t, &stored, 2),
-                ];
-                line_chart(
-                    root,
-                    "Energy budget (cumulative)",
-                    "time t [s]",
-                    "energy [J]",
-                    &lines,
-                )
-            }
+            Kind::EnergyBudget => self.energy_budget(root),
         }
+    }
+
+    /// Fig. 4: F_T/F_n of the model over time, with the measured μ_x of a driven run.
+    fn force_coefficient<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let t = self.col("t")?;
+        let mut lines = vec![Line::new(
+            "F_T/F_n, model (sub-block)",
+            t,
+            self.col("mu_T")?,
+            0,
+        )];
+        if self.c.has("mu_x_measured") {
+            let mut l = Line::new(
+                "μ_x = F_x/F_z, measured (tire)",
+                t,
+                self.col("mu_x_measured")?,
+                1,
+            );
+            l.width = 1;
+            lines.push(l);
+        }
+        line_chart(
+            root,
+            "Force coefficient (paper Fig. 4)",
+            "time t [s]",
+            "force coefficient [-]",
+            &lines,
+        )
+    }
+
+    /// Fig. 6: the chosen layers' velocities with the drum and tire speeds.
+    fn layer_velocities<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let (t, n) = (self.col("t")?, self.n);
+        let ls = layers_or(
+            &self.o.velocity_layers,
+            vec![n.saturating_sub(1).max(1), n],
+            n,
+            "velocity layers",
+        )?;
+        let mut lines = self.layer_lines(&ls, "v")?;
+        let mut d = Line::new("drum V_dr", t, self.col("V_dr")?, 5);
+        d.width = 1;
+        let mut tt = Line::new("tire V_T", t, self.col("V_T")?, 3);
+        tt.width = 1;
+        lines.push(d);
+        lines.push(tt);
+        line_chart(
+            root,
+            "Slush layer velocities (paper Fig. 6)",
+            "time t [s]",
+            "velocity [m/s]",
+            &lines,
+        )
+    }
+
+    /// Fig. 7: sub-block and top-layer velocity above, their difference below.
+    fn sub_block_velocity<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let (t, n) = (self.col("t")?, self.n);
+        let (upper, lower) = root.split_vertically(H as i32 * 3 / 5);
+        let vb = self.col("v_b")?;
+        let vn = self.col(&format!("v_{n}"))?;
+        line_chart(
+            &upper,
+            "Sub-block and top-layer velocity (paper Fig. 7)",
+            "time t [s]",
+            "velocity [m/s]",
+            &[
+                Line::new("sub-block v_b", t, vb, 1),
+                Line::new(format!("top layer v_{n}"), t, vn, 0),
+            ],
+        )?;
+        let diff: Vec<f64> = vb.iter().zip(vn).map(|(a, b)| a - b).collect();
+        line_chart(
+            &lower,
+            "Slip velocity of the contact",
+            "time t [s]",
+            &format!("v_b − v_{n} [m/s]"),
+            &[Line::new(format!("v_b − v_{n}"), t, &diff, 2)],
+        )
+    }
+
+    /// Figs. 8–9: the heat flow of the chosen layers.
+    fn heat_flow<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let n = self.n;
+        let ls = layers_or(
+            &self.o.heat_layers,
+            vec![n.saturating_sub(1).max(1), (n / 2).max(1)],
+            n,
+            "heat layers",
+        )?;
+        let lines = self.layer_lines(&ls, "Q")?;
+        line_chart(
+            root,
+            "Heat flow of slush layers (paper Figs. 8–9)",
+            "time t [s]",
+            "heat flow Q [W]",
+            &lines,
+        )
+    }
+
+    /// The cumulative energy budget: inputs, heat, damping and stored energy.
+    fn energy_budget<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let (t, n) = (self.col("t")?, self.n);
+        let heat: Vec<f64> = (0..t.len())
+            .map(|k| {
+                (1..=n)
+                    .map(|i| self.c.get(&format!("E_{i}")).map(|e| e[k]).unwrap_or(0.0))
+                    .sum()
+            })
+            .collect();
+        let me = self.col("mechanical_energy")?;
+        let stored: Vec<f64> = me.iter().map(|e| e - me[0]).collect();
+        let damp: Vec<f64> = self
+            .col("W_layer_damping")?
+            .iter()
+            .zip(self.col("W_sub_block_damping")?)
+            .map(|(a, b)| a + b)
+            .collect();
+        let lines = vec![
+            Line::new(
+                "input: carcass (spring + damper)",
+                t,
+                self.col("W_carcass")?,
+                0,
+            ),
+            Line::new("input: drum", t, self.col("W_drum")?, 3),
+            Line::new("frictional heat Σ E_i", t, &heat, 1),
+            Line::new("damping (layers + sub-block)", t, &damp, 4),
+            Line::new("stored: Δ(K + U)", t, &stored, 2),
+        ];
+        line_chart(
+            root,
+            "Energy budget (cumulative)",
+            "time t [s]",
+            "energy [J]",
+            &lines,
+        )
     }
 
     /// One line per layer of the column `SYM_i` against time.
