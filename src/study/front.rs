@@ -29,7 +29,8 @@ pub enum Finished {
     /// sensitivity indices) written.
     Complete {
         outcome: ExecOutcome,
-        info: StudyInfo,
+        /// study.json (boxed: it holds the whole plan).
+        info: Box<StudyInfo>,
     },
 }
 
@@ -64,7 +65,10 @@ pub fn run(
         return Ok(Finished::Shard(outcome));
     }
     match finish_if_complete(plan, out, &outcome)? {
-        Some(info) => Ok(Finished::Complete { outcome, info }),
+        Some(info) => Ok(Finished::Complete {
+            outcome,
+            info: Box::new(info),
+        }),
         None => Err(StudyError::Incomplete {
             file: outcome.rows_file.display().to_string(),
         }),
