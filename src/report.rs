@@ -5,6 +5,7 @@
 pub mod markup;
 
 use crate::figures::{Figure, Results};
+use crate::output::Summary;
 use markup::{esc, row};
 
 /// The melting section (MODEL.md section 16): which layers melt out, when.
@@ -31,7 +32,6 @@ fn melting(m: &crate::output::MeltSummary) -> String {
 /// The report as HTML text.
 pub fn html(r: &Results, figures: &[Figure]) -> String {
     let s = &r.summary;
-    let b = &s.energy_budget;
     let mut h = markup::head("slushsim run report");
     h.push_str(&format!(
         "<p>slushsim {} — sub-block – slush layers – drum model (the equations as coded: docs/model.md in the slushsim repository). Peak force coefficient <b>{:.4}</b> ({}) at t = {:.3} s (slip {:.4}).</p>
@@ -55,7 +55,22 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
             m.measured_peak
         ));
     }
+    h.push_str(&claims(s));
+    h.push_str(&summary_table(s));
+    if let Some(m) = &s.melting {
+        h.push_str(&melting(m));
+    }
+    h.push_str(&solver_table(s));
+    h.push_str(&energy_table(&s.energy_budget));
+    h.push_str("<h2>Figures</h2>\n");
+    h.push_str(&markup::figures(figures));
+    h.push_str(&markup::scenario_and_end("Scenario as run", &s.scenario));
+    h
+}
 
+/// The paper's claims C1–C4 with their verdicts.
+fn claims(s: &Summary) -> String {
+    let mut h = String::new();
     h.push_str("<h2>The paper's claims (docs/model.md section 13)</h2>\n");
     h.push_str(&markup::table_head(&[
         "claim",
@@ -74,7 +89,12 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
         ));
     }
     h.push_str("</table>\n");
+    h
+}
 
+/// Peak, samples and the heat per layer.
+fn summary_table(s: &Summary) -> String {
+    let mut h = String::new();
     h.push_str("<h2>Summary</h2>\n<table>\n");
     h.push_str(&row(
         "peak F_T/F_n [-] (extreme by magnitude)",
@@ -95,11 +115,12 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
         .collect();
     h.push_str(&row("cumulative heat per layer", heat.join(", ")));
     h.push_str("</table>\n");
+    h
+}
 
-    if let Some(m) = &s.melting {
-        h.push_str(&melting(m));
-    }
-
+/// The solver and its work.
+fn solver_table(s: &Summary) -> String {
+    let mut h = String::new();
     h.push_str("<h2>Solver</h2>\n<table>\n");
     let st = &s.solver;
     h.push_str(&row("method", st.name.clone()));
@@ -130,7 +151,12 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
         format!("{:.4}", s.solve_wall_s),
     ));
     h.push_str("</table>\n");
+    h
+}
 
+/// The energy budget, term by term, and its relative residual.
+fn energy_table(b: &crate::run::Budget) -> String {
+    let mut h = String::new();
     h.push_str("<h2>Energy budget (docs/model.md section 9)</h2>\n");
     h.push_str(&markup::table_head(&["term", "energy [J]"]));
     let terms = [
@@ -157,11 +183,6 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
         "<tr><th>relative residual</th><td class=\"num\">{:.3e}</td></tr>\n</table>\n",
         b.relative_residual
     ));
-
-    h.push_str("<h2>Figures</h2>\n");
-    h.push_str(&markup::figures(figures));
-
-    h.push_str(&markup::scenario_and_end("Scenario as run", &s.scenario));
     h
 }
 
@@ -206,35 +227,7 @@ pub fn rolling_html(
         ));
     }
     if let Some(m) = &s.measurement {
-        h.push_str(&format!(
-            "<h2>Against the measurement</h2>\n<p>Driven by <code>{}</code>{}.</p>\n<table>\n",
-            esc(&m.file),
-            if m.synthetic {
-                " (<b>synthetic</b>, not a measurement)"
-            } else {
-                ""
-            }
-        ));
-        h.push_str(&row(
-            "RMS(μ̄ − μ_x) over the passages [-]",
-            format!("{:.5}", m.rms_difference),
-        ));
-        h.push_str(&row(
-            "measured peak (Magic Formula fit) [-]",
-            format!(
-                "{:.5} at S_x = {:.4}",
-                m.measured_peak, m.measured_peak_slip
-            ),
-        ));
-        h.push_str(&row(
-            "model peak − measured peak [-]",
-            format!("{:+.5}", m.peak_difference),
-        ));
-        h.push_str(&row(
-            "slip of the peaks, model − measured [-]",
-            format!("{:+.5}", m.peak_slip_difference),
-        ));
-        h.push_str("</table>\n");
+        h.push_str(&rolling_measurement(m));
     }
     h.push_str("<h2>Magic Formula fit of the model's μ̄(S_x)</h2>\n");
     match (&s.magic_formula, tir) {
@@ -276,5 +269,40 @@ pub fn rolling_html(
     h.push_str("</table>\n<h2>Figures</h2>\n");
     h.push_str(&markup::figures(figures));
     h.push_str(&markup::scenario_and_end("Scenario as run", &s.scenario));
+    h
+}
+
+/// A driven rolling run: μ̄(S_x) against the measured μ_x(S_x).
+fn rolling_measurement(m: &crate::rolling::output::RollingMeasurement) -> String {
+    let mut h = String::new();
+    h.push_str(&format!(
+        "<h2>Against the measurement</h2>\n<p>Driven by <code>{}</code>{}.</p>\n<table>\n",
+        esc(&m.file),
+        if m.synthetic {
+            " (<b>synthetic</b>, not a measurement)"
+        } else {
+            ""
+        }
+    ));
+    h.push_str(&row(
+        "RMS(μ̄ − μ_x) over the passages [-]",
+        format!("{:.5}", m.rms_difference),
+    ));
+    h.push_str(&row(
+        "measured peak (Magic Formula fit) [-]",
+        format!(
+            "{:.5} at S_x = {:.4}",
+            m.measured_peak, m.measured_peak_slip
+        ),
+    ));
+    h.push_str(&row(
+        "model peak − measured peak [-]",
+        format!("{:+.5}", m.peak_difference),
+    ));
+    h.push_str(&row(
+        "slip of the peaks, model − measured [-]",
+        format!("{:+.5}", m.peak_slip_difference),
+    ));
+    h.push_str("</table>\n");
     h
 }
