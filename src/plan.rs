@@ -363,3 +363,73 @@ impl Plan {
         summary
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measure::synth::{SynthOptions, generate};
+
+    #[test]
+    fn a_measurement_file_is_resolved_against_the_scenario_directory_unless_given() {
+        let rel = file_source("tests/m.csv");
+        let base = Path::new("/data/scenarios");
+        assert_eq!(
+            resolved_source(&rel, base, false).file,
+            Path::new("/data/scenarios/tests/m.csv")
+                .display()
+                .to_string()
+        );
+        assert_eq!(resolved_source(&rel, base, true).file, "tests/m.csv");
+        let abs = file_source("/elsewhere/m.csv");
+        assert_eq!(resolved_source(&abs, base, false).file, "/elsewhere/m.csv");
+    }
+
+    #[test]
+    fn a_calibration_reads_the_scenarios_measurement_and_fit_replaces_its_parameters() {
+        // no measurement anywhere: the error says where one goes
+        let e = CalibrationInput::new(Scenario::default(), Path::new(""), false, None, &[])
+            .err()
+            .expect("no measurement is an error")
+            .to_string();
+        assert!(
+            e.contains("no measurement to fit") && e.contains("[measurement]"),
+            "{e}"
+        );
+        // the scenario's [measurement], relative to the scenario's directory
+        let dir = tempfile::tempdir().unwrap();
+        let s = generate(&SynthOptions::default());
+        std::fs::write(dir.path().join("test.csv"), s.to_csv()).unwrap();
+        let mut sc = Scenario::default();
+        sc.measurement = Some(file_source("test.csv"));
+        let fit = ["friction.mu_v0=0.2:0.5, viscosity.mu0=50:500:log".to_string()];
+        let input = CalibrationInput::new(sc.clone(), dir.path(), false, None, &fit).unwrap();
+        assert_eq!(input.measurement.t.len(), s.measurement.t.len());
+        let ms = input.scenario.measurement.as_ref().unwrap();
+        assert_eq!(ms.file, dir.path().join("test.csv").display().to_string());
+        let keys: Vec<&str> = input
+            .options
+            .parameters
+            .iter()
+            .map(|p| p.key.as_str())
+            .collect();
+        assert_eq!(keys, ["friction.mu_v0", "viscosity.mu0"]);
+        // a file that is not there names itself
+        let e = CalibrationInput::new(sc, Path::new("/nonexistent"), false, None, &[])
+            .err()
+            .expect("a missing file is an error")
+            .to_string();
+        assert!(e.contains("/nonexistent/test.csv"), "{e}");
+        // a bad --fit text is the calibration's own error
+        let e = CalibrationInput::new(
+            Scenario::default(),
+            Path::new(""),
+            false,
+            Some((s.measurement.clone(), file_source("x"))),
+            &["friction.mu_v0=0.5".to_string()],
+        )
+        .err()
+        .expect("a bad fit text is an error")
+        .to_string();
+        assert!(e.contains("--fit"), "{e}");
+    }
+}

@@ -106,3 +106,43 @@ pub fn write_report(dir: &Path) -> Result<std::path::PathBuf, StudyError> {
     })?;
     Ok(path)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::Quiet;
+
+    const STUDY: &str = "[run]\nduration = 0.05\noutput_interval = 0.01\n[design]\nkind = \"grid\"\n\
+                         [[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.34]\n";
+
+    #[test]
+    fn a_study_from_text_runs_finishes_and_refuses_a_file_as_its_directory() {
+        let dir = tempfile::tempdir().unwrap();
+        let plan = plan_from_text(STUDY, "inline", dir.path()).unwrap();
+        let file = dir.path().join("f");
+        std::fs::write(&file, "x").unwrap();
+        let e = run(&plan, &file, &ExecOptions::default(), &Quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--out exists and is not a directory"), "{e}");
+        let out = dir.path().join("s");
+        match run(&plan, &out, &ExecOptions::default(), &Quiet).unwrap() {
+            Finished::Complete { outcome, info } => {
+                assert_eq!((outcome.ran, info.ok, info.failed), (2, 2, 0));
+            }
+            Finished::Shard(_) => panic!("no shard was asked for"),
+        }
+        // the same study again resumes: nothing left to run
+        let again = run(&plan, &out, &ExecOptions::default(), &Quiet).unwrap();
+        assert_eq!(again.outcome().ran, 0);
+        assert_eq!(again.outcome().already_done, 2);
+        let e = plan_from_text(
+            "[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"friction.mu_v9\"\nvalues = [1]\n",
+            "inline",
+            dir.path(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("inline") && e.contains("mu_v9"), "{e}");
+    }
+}
