@@ -399,8 +399,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let s = generate(&SynthOptions::default());
         std::fs::write(dir.path().join("test.csv"), s.to_csv()).unwrap();
-        let mut sc = Scenario::default();
-        sc.measurement = Some(file_source("test.csv"));
+        let sc = Scenario {
+            measurement: Some(file_source("test.csv")),
+            ..Scenario::default()
+        };
         let fit = ["friction.mu_v0=0.2:0.5, viscosity.mu0=50:500:log".to_string()];
         let input = CalibrationInput::new(sc.clone(), dir.path(), false, None, &fit).unwrap();
         assert_eq!(input.measurement.t.len(), s.measurement.t.len());
