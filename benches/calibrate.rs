@@ -9,9 +9,11 @@
 //!
 //! `SLUSHSIM_BENCH_COVERAGE=N cargo bench --bench calibrate` also runs the
 //! coverage study: N noise seeds of a 3 s twin (1 kHz), 3 parameters (μ_v0,
-//! γ_v, μ0) from a start away from the truth, with profile intervals; it
-//! prints how often the linearised and the profile 95 % intervals contain
-//! the truth (minutes).
+//! γ_v, μ0) from a start away from the truth, with bootstrap intervals
+//! (`SLUSHSIM_BENCH_BOOTSTRAP=B` replicates, default 20) and, with
+//! `SLUSHSIM_BENCH_PROFILE=1`, profile intervals; it prints how often each
+//! kind of 95 % interval contains the truth (tens of minutes).
+//! `SLUSHSIM_BENCH_ONLY_COVERAGE=1` skips the 4-parameter timings.
 
 use std::time::Instant;
 
@@ -100,7 +102,12 @@ fn four_parameters() {
     );
 }
 
-fn coverage(seeds: u64) {
+/// Whether `truth` lies in `ci`.
+fn inside(ci: [f64; 2], truth: f64) -> bool {
+    ci[0] <= truth && truth <= ci[1]
+}
+
+fn coverage(seeds: u64, replicates: usize, with_profile: bool) {
     let sc = Scenario::from_toml(
         "[run]\nduration = 3.0\n[drive]\nslip = { kind = \"ramp\", from = 0.0, to = 0.3, t_start = 0.0, t_end = 3.0 }\n",
         "short",
@@ -113,10 +120,13 @@ fn coverage(seeds: u64) {
         )
         .unwrap(),
         starts: 1,
-        profile: true,
+        profile: with_profile,
+        bootstrap: replicates,
         ..CalibrationOptions::default()
     };
-    let (mut lin, mut prof, mut total) = ([0usize; 3], [0usize; 3], 0);
+    let (mut lin, mut prof, mut boot, mut total) = ([0usize; 3], [0usize; 3], [0usize; 3], 0);
+    let mut pct = [0usize; 3];
+    let mut z2 = [0.0; 3];
     let t0 = Instant::now();
     for seed in 1..=seeds {
         let tw = from_model(
@@ -129,6 +139,8 @@ fn coverage(seeds: u64) {
         )
         .unwrap();
         let m = parse(&tw.csv, "twin.csv", &ImportOptions::default()).unwrap();
+        // each twin its own bootstrap noise stream (as independent calibrations)
+        let o = CalibrationOptions { seed, ..o.clone() };
         let c = match calibrate(&driven(sc.clone()), &m, &o) {
             Ok(c) => c,
             Err(e) => {
@@ -139,41 +151,76 @@ fn coverage(seeds: u64) {
         total += 1;
         let mut line = format!("seed {seed}:");
         for (k, p) in c.parameters.iter().enumerate() {
-            let inside_l = p.ci95[0] <= truth[k] && truth[k] <= p.ci95[1];
-            let pi = p.profile_ci95.as_ref().expect("profile requested");
-            let inside_p = pi.lower <= truth[k] && truth[k] <= pi.upper;
-            lin[k] += inside_l as usize;
-            prof[k] += inside_p as usize;
+            let in_l = inside(p.ci95, truth[k]);
+            lin[k] += in_l as usize;
+            // z-score of the linearised interval (in u = value or logarithm)
+            let u = |v: f64| if k == 0 { v } else { v.ln() };
+            let half = (u(p.ci95[1]) - u(p.ci95[0])) / 2.0 / 1.96;
+            z2[k] += ((u(p.value) - u(truth[k])) / half).powi(2);
             line.push_str(&format!(
-                " {} {:.5} lin {} prof {}",
+                " {} {:.5} lin {}",
                 p.key.rsplit('.').next().unwrap(),
                 p.value,
-                if inside_l { "in" } else { "OUT" },
-                if inside_p { "in" } else { "OUT" }
+                if in_l { "in" } else { "OUT" },
             ));
+            if let Some(pi) = &p.profile_ci95 {
+                let i = inside([pi.lower, pi.upper], truth[k]);
+                prof[k] += i as usize;
+                line.push_str(if i { " prof in" } else { " prof OUT" });
+            }
+            if let Some(b) = &p.bootstrap_ci95 {
+                let i = inside(b.ci95, truth[k]);
+                boot[k] += i as usize;
+                let ip = inside(b.percentile_ci95, truth[k]);
+                pct[k] += ip as usize;
+                line.push_str(&format!(
+                    " boot {} (x{:.2}) pct {}",
+                    if i { "in" } else { "OUT" },
+                    (b.ci95[1] - b.ci95[0]) / (p.ci95[1] - p.ci95[0]),
+                    if ip { "in" } else { "OUT" },
+                ));
+            }
         }
         println!("{line}");
     }
+    let n = total.max(1) as f64;
     println!(
-        "coverage over {total} seeds ({:.0} s): linearised {:?}, profile {:?} of {total} (mu_v0, gamma_v, mu0)",
+        "coverage over {total} seeds ({:.0} s, {replicates} bootstrap replicates each): linearised {:?}, profile {:?}, bootstrap {:?}, bootstrap percentiles {:?} of {total} (mu_v0, gamma_v, mu0)",
         t0.elapsed().as_secs_f64(),
         lin,
-        prof
+        prof,
+        boot,
+        pct
     );
-    let all = |c: [usize; 3]| c.iter().sum::<usize>() as f64 / (3 * total.max(1)) as f64;
     println!(
-        "  overall: linearised {:.1} %, profile {:.1} %",
+        "  sd of (estimate - truth)/linearised se: mu_v0 {:.2}, gamma_v {:.2}, mu0 {:.2}",
+        (z2[0] / n).sqrt(),
+        (z2[1] / n).sqrt(),
+        (z2[2] / n).sqrt()
+    );
+    let all = |c: [usize; 3]| c.iter().sum::<usize>() as f64 / (3.0 * n);
+    println!(
+        "  overall: linearised {:.1} %, profile {:.1} %, bootstrap {:.1} %, bootstrap percentiles {:.1} %",
         100.0 * all(lin),
-        100.0 * all(prof)
+        100.0 * all(prof),
+        100.0 * all(boot),
+        100.0 * all(pct)
     );
 }
 
 fn main() {
-    four_parameters();
+    if std::env::var("SLUSHSIM_BENCH_ONLY_COVERAGE").is_err() {
+        four_parameters();
+    }
     if let Some(n) = std::env::var("SLUSHSIM_BENCH_COVERAGE")
         .ok()
         .and_then(|v| v.parse().ok())
     {
-        coverage(n);
+        let replicates = std::env::var("SLUSHSIM_BENCH_BOOTSTRAP")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(20);
+        let with_profile = std::env::var("SLUSHSIM_BENCH_PROFILE").is_ok_and(|v| v == "1");
+        coverage(n, replicates, with_profile);
     }
 }

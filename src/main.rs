@@ -36,7 +36,7 @@ enum Command {
     /// Parameter sweeps and Sobol' sensitivity: run a study file, `study template`, `study merge DIR`.
     Study(cli::study::StudyArgs),
     /// Fit scenario parameters to a drum test: values, 95 % intervals, correlations, identifiability.
-    Calibrate(cli::calibrate::CalibrateArgs),
+    Calibrate(Box<cli::calibrate::CalibrateArgs>),
     /// Run a scenario at several layer counts N and report how its results converge (MODEL.md §15).
     Convergence(cli::convergence::ConvergenceArgs),
 }
@@ -50,7 +50,7 @@ fn main() -> ExitCode {
         Command::Report(a) => cli::plot::cmd_report(a),
         Command::Measure(c) => cli::measure::cmd_measure(c),
         Command::Study(a) => cli::study::cmd(a),
-        Command::Calibrate(a) => cli::calibrate::run(a),
+        Command::Calibrate(a) => cli::calibrate::run(*a),
         Command::Convergence(a) => cli::convergence::run(a),
     };
     match r {

@@ -60,6 +60,10 @@ class Calibration:
         inner = self._inner.fitted
         return None if inner is None else Scenario._wrap(inner, "(fitted)", None)
 
+    def fitted_toml(self, name: str = "scenario") -> str:
+        """fitted.toml as ``slushsim calibrate`` writes it: the fitted scenario, ready for ``slushsim run``."""
+        return self._inner.fitted_toml(name)
+
     def save(self, dir: PathLike, *, figures: bool = True) -> None:
         """Writes calibration.json and (``figures``) the figures and report.html into ``dir``."""
         self._inner.save(os.fspath(dir), figures)

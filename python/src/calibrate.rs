@@ -148,6 +148,15 @@ impl PyCalibration {
         })
     }
 
+    /// fitted.toml as `slushsim calibrate` writes it (the library's
+    /// [`Calibration::fitted_toml`]), headed with the scenario `name`.
+    #[pyo3(signature = (name="scenario"))]
+    fn fitted_toml(&self, name: &str) -> PyResult<String> {
+        self.c
+            .fitted_toml(name)
+            .map_err(|e| Failure::Scenario(chain(&e)).into_py())
+    }
+
     /// Writes calibration.json and, with `figures`, the figures and
     /// report.html into `dir`, as `slushsim calibrate --out dir`.
     #[pyo3(signature = (dir, figures=true))]

@@ -42,6 +42,8 @@ def test_calibration_equals_slushsim_calibrate_and_finds_the_truth(tmp_path: Pat
     assert p["ci95"][0] < p["value"] < p["ci95"][1]
     assert c.correlation.shape == (1, 1) and c.correlation[0, 0] == pytest.approx(1.0)
     assert c.fitted["friction.mu_v0"] == p["value"]
+    # fitted.toml from the library function the command line uses
+    assert slushsim.Scenario.from_toml(c.fitted_toml())["friction.mu_v0"] == p["value"]
     s = c.series
     assert s["t"].shape == s["measured"].shape == s["fitted"].shape
     c.save(tmp_path / "py")

@@ -19,6 +19,7 @@
 //!   correlations and the singular values of the column-normalised
 //!   Jacobian; profile-likelihood intervals on request ([`profile`]).
 
+pub mod bootstrap;
 mod multistart;
 pub mod objective;
 pub mod profile;
@@ -43,11 +44,8 @@ use crate::measure::{AnalysisError, Measurement};
 use crate::scenario::Scenario;
 pub use spec::{FitParameter, Scale, parse_fit_list};
 
-/// The model quantity compared with the measurement.
-///
-/// Only the continuous contact of the paper exists now; the rolling contact
-/// mode (MODEL.md section 17) will add its mean force coefficient per
-/// passage `μ̄(S_x)`, which is what the drum measures.
+/// The model quantity compared with the measurement (default: by the
+/// scenario's `contact.mode`, see [`CalibrationOptions::compared_for`]).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Compared {
@@ -55,6 +53,11 @@ pub enum Compared {
     /// `μ_x = F_x/F_z` of that sample (default).
     #[default]
     ForceCoefficient,
+    /// The rolling contact's mean force coefficient per passage `μ̄_k`
+    /// (MODEL.md section 17, [`crate::rolling`]) against the mean of the
+    /// measured μ_x over that passage's contact time `[t_k, t_k + t_c]`:
+    /// what a drum measures, the tire's force coefficient over slip.
+    MuBar,
 }
 
 /// Which measured μ_x is the target.
@@ -95,7 +98,9 @@ pub struct CalibrationOptions {
     /// Compared time window [t_start, t_end] \[s\] of model time (0 = the first sample)
     /// (default: [`SETTLING_TIME`] to the last sample).
     pub window: Option<[f64; 2]>,
-    pub compared: Compared,
+    /// The compared quantity (default: `mu_bar` when `contact.mode = "rolling"`,
+    /// else `force_coefficient`).
+    pub compared: Option<Compared>,
     pub target: Target,
     pub weighting: Weighting,
     /// Relative tolerance of the model runs inside the fit (default: 1e-7; see docs/decisions.md).
@@ -108,6 +113,9 @@ pub struct CalibrationOptions {
     pub max_iterations: usize,
     /// Also compute profile-likelihood intervals (default: false).
     pub profile: bool,
+    /// Replicates of the parametric bootstrap over noise (default: 0, none;
+    /// 200 for intervals that cover, see [`bootstrap`]).
+    pub bootstrap: usize,
     /// Warn of a near-singular Jacobian above this condition number (default: 100).
     pub condition_warning: f64,
 }
@@ -119,7 +127,7 @@ impl Default for CalibrationOptions {
             starts: 4,
             seed: 1,
             window: None,
-            compared: Compared::ForceCoefficient,
+            compared: None,
             target: Target::Raw,
             weighting: Weighting::Uniform,
             rtol: 1e-7,
@@ -127,6 +135,7 @@ impl Default for CalibrationOptions {
             fd_step: 1e-3,
             max_iterations: 30,
             profile: false,
+            bootstrap: 0,
             condition_warning: 100.0,
         }
     }
@@ -162,6 +171,10 @@ pub enum CalibrateError {
     Analysis(#[from] AnalysisError),
     #[error("no start could be calibrated: {0}")]
     AllStartsFailed(String),
+    #[error("{0}")]
+    Compared(String),
+    #[error("the fitted scenario cannot be written: {0}")]
+    Fitted(String),
 }
 
 /// A fitted parameter.
@@ -175,6 +188,8 @@ pub struct FittedParameter {
     pub ci95: [f64; 2],
     /// Profile-likelihood 95 % interval (with `profile`).
     pub profile_ci95: Option<profile::ProfileInterval>,
+    /// Parametric-bootstrap 95 % interval (with `bootstrap` > 0).
+    pub bootstrap_ci95: Option<bootstrap::BootstrapInterval>,
     pub lower: f64,
     pub upper: f64,
     pub scale: Scale,
@@ -234,6 +249,9 @@ pub enum WarningKind {
     Outliers,
     ProfileOpen,
     ProfileLowerMinimum,
+    /// The bootstrap interval is much wider than the linearised one, or
+    /// replicates failed.
+    Bootstrap,
 }
 
 /// The compared samples with the fitted model (for figures).
@@ -286,11 +304,79 @@ pub struct Calibration {
     pub rtol: f64,
     pub atol: f64,
     pub fd_step: f64,
+    /// Bootstrap replicates asked for (0: none).
+    pub bootstrap_replicates: usize,
+    /// Bootstrap replicates whose refit failed or did not converge (left out).
+    pub bootstrap_failed: usize,
+    /// Noise levels estimated from the measurement (with the bootstrap).
+    pub noise: Option<bootstrap::NoiseLevels>,
     #[serde(skip)]
     pub series: Series,
     /// The scenario with the fitted values (not driven).
     #[serde(skip)]
     pub fitted: Option<Scenario>,
+}
+
+impl CalibrationOptions {
+    /// The compared quantity for `scenario`: the option, or by its contact
+    /// mode (the rolling contact's μ̄ per passage, else F_T/F_n).
+    pub fn compared_for(&self, scenario: &Scenario) -> Compared {
+        self.compared.unwrap_or(match scenario.contact.mode {
+            crate::model::ContactMode::Rolling => Compared::MuBar,
+            crate::model::ContactMode::Continuous => Compared::ForceCoefficient,
+        })
+    }
+}
+
+impl Calibration {
+    /// The scenario with the fitted values, ready for `slushsim run`:
+    /// without its `[calibration]` section, driven by the same measurement
+    /// (its `[measurement] file` made absolute, so the scenario runs from
+    /// any directory).
+    pub fn fitted_scenario(&self) -> Result<Scenario, CalibrateError> {
+        let mut sc = self.fitted.clone().ok_or_else(|| {
+            CalibrateError::Fitted("the scenario is invalid at the fitted values".into())
+        })?;
+        sc.calibration = None;
+        if let Some(ms) = sc.measurement.as_mut() {
+            let p = std::path::Path::new(&ms.file);
+            if let Ok(abs) = std::fs::canonicalize(p) {
+                ms.file = abs.display().to_string();
+            }
+        }
+        Ok(sc)
+    }
+
+    /// `fitted.toml`: [`Self::fitted_scenario`] as TOML, headed by comments
+    /// naming the scenario `name`, the measurement, the residual RMS and
+    /// every fitted value with its 95 % interval.
+    pub fn fitted_toml(&self, name: &str) -> Result<String, CalibrateError> {
+        let sc = self.fitted_scenario()?;
+        let mut s = format!(
+            "# slushsim calibrate: {name} fitted to {}{} (residual RMS {:.6}).\n# Run it with: slushsim run fitted.toml --out DIR\n",
+            self.measurement,
+            if self.synthetic { " (SYNTHETIC)" } else { "" },
+            self.residual_rms
+        );
+        for p in &self.parameters {
+            let (lo, hi) = match &p.bootstrap_ci95 {
+                Some(b) => (b.ci95[0], b.ci95[1]),
+                None => (p.ci95[0], p.ci95[1]),
+            };
+            let kind = if p.bootstrap_ci95.is_some() {
+                "bootstrap"
+            } else {
+                "linearised"
+            };
+            s.push_str(&format!(
+                "# {} = {} (95 % interval {lo} .. {hi}, {kind})\n",
+                p.key, p.value
+            ));
+        }
+        s.push('\n');
+        s.push_str(&toml::to_string(&sc).map_err(|e| CalibrateError::Fitted(e.to_string()))?);
+        Ok(s)
+    }
 }
 
 /// Model time \[s\] not compared by default at the start of a driven run.
@@ -314,85 +400,34 @@ pub fn calibrate(
     let started = Instant::now();
     check_options(o)?;
     spec::validate(&o.parameters, scenario)?;
-    let (obj, s, cutoff_hz) = objective(scenario, m, o)?;
-    let p = o.parameters.len();
-    let mut z0s = vec![
-        o.parameters
-            .iter()
-            .map(|q| q.to_unit(q.start_value()))
-            .collect::<Vec<f64>>(),
-    ];
-    z0s.extend(latin_hypercube(o.starts - 1, p, o.seed));
-    let runs: Vec<(StartResult, Option<lsq::Minimum>)> =
-        z0s.par_iter().map(|z0| run_start(&obj, z0, o)).collect();
-    let (mut starts, mins): (Vec<StartResult>, Vec<Option<lsq::Minimum>>) =
-        runs.into_iter().unzip();
+    let setup = objective(scenario, m, o)?;
+    let obj = &setup.obj;
+    let (mut starts, mins) = multistart(obj, o);
     let ends_z: Vec<Option<Vec<f64>>> = mins
         .iter()
         .map(|m| m.as_ref().map(|m| m.x.clone()))
         .collect();
     let minima = group_minima(&mut starts, &ends_z);
     let Some(best) = minima.first().map(|m| m.starts[0]) else {
-        let msgs: Vec<String> = starts
-            .iter()
-            .enumerate()
-            .map(|(i, s)| format!("start {i}: {}", s.error.as_deref().unwrap_or("?")))
-            .collect();
-        return Err(CalibrateError::AllStartsFailed(msgs.join("; ")));
+        return Err(all_failed(&starts));
     };
     let coarse = mins[best].as_ref().expect("best start ended");
-    let bm = &final_jacobian(&obj, coarse);
+    let bm = final_jacobian(obj, coarse);
     let values = obj.values(&bm.x);
     let unc = stats::uncertainty(&o.parameters, &values, &bm.residuals, &bm.jacobian);
-    let mut parameters: Vec<FittedParameter> = o
-        .parameters
-        .iter()
-        .enumerate()
-        .map(|(k, q)| FittedParameter {
-            key: q.key.clone(),
-            value: values[k],
-            standard_error: unc.per_parameter[k].standard_error,
-            ci95: unc.per_parameter[k].ci95,
-            profile_ci95: None,
-            lower: q.lower,
-            upper: q.upper,
-            scale: q.scale,
-            at_bound: if bm.x[k] <= 1e-6 {
-                Some("lower".into())
-            } else if bm.x[k] >= 1.0 - 1e-6 {
-                Some("upper".into())
-            } else {
-                None
-            },
-        })
-        .collect();
-    let mut warnings = warnings::collect(
-        o,
-        &parameters,
-        &starts,
-        &minima,
-        &unc,
-        &bm.jacobian,
-        s.times.len(),
-    );
+    let mut parameters = fitted_parameters(o, &values, &unc, &bm.x);
+    let n = setup.samples.times.len();
+    let mut warnings = warnings::collect(o, &parameters, &starts, &minima, &unc, &bm.jacobian, n);
     warnings.extend(warnings::outliers(
-        &s.times,
+        &setup.samples.times,
         &bm.residuals,
-        &s.weights,
+        &setup.samples.weights,
         unc.s,
     ));
     if o.profile {
-        let prof = profile::profile_all(&obj, coarse, &unc, o);
-        for (k, pi) in prof.into_iter().enumerate() {
-            warnings.extend(warnings::profile(&parameters[k], &pi));
-            warnings.extend(warnings::lower_minimum(
-                &parameters[k].key,
-                &pi,
-                coarse.cost,
-            ));
-            parameters[k].profile_ci95 = Some(pi);
-        }
+        add_profiles(obj, coarse, &unc, o, &mut parameters, &mut warnings);
     }
+    let s = &setup.samples;
     let fitted_mu: Vec<f64> = bm
         .residuals
         .iter()
@@ -400,17 +435,33 @@ pub fn calibrate(
         .zip(&s.target)
         .map(|((r, w), t)| r / w + t)
         .collect();
+    let boot = (o.bootstrap > 0).then(|| {
+        let t = stats::t_quantile_975((n - o.parameters.len()) as f64);
+        let f = bootstrap::Fitted {
+            z: &bm.x,
+            mu: &fitted_mu,
+            parameters: &parameters,
+            t,
+        };
+        bootstrap::bootstrap(scenario, m, o, &setup, &f)
+    });
+    if let Some(b) = &boot {
+        for (p, bi) in parameters.iter_mut().zip(&b.intervals) {
+            p.bootstrap_ci95 = Some(bi.clone());
+        }
+        warnings.extend(warnings::bootstrap(&parameters, b.failed, o.bootstrap));
+    }
     let rms = starts[best].rms;
     let fitted = spec::with_params(scenario, &o.parameters, &values).ok();
     Ok(Calibration {
         measurement: m.source.clone(),
         synthetic: m.synthetic,
-        compared: o.compared,
+        compared: obj.compared,
         target: o.target,
         weighting: o.weighting,
         window: s.window,
-        cutoff_hz,
-        samples: s.times.len(),
+        cutoff_hz: setup.cutoff_hz,
+        samples: n,
         parameters,
         correlation: unc.correlation.clone(),
         singular_values: unc.singular_values.clone(),
@@ -418,7 +469,9 @@ pub fn calibrate(
         residual_rms: rms,
         residual_sd: unc.s,
         iterations: bm.iterations,
-        evaluations: obj.evaluations.load(Ordering::Relaxed) + bm.iterations_fine,
+        evaluations: obj.evaluations.load(Ordering::Relaxed)
+            + bm.iterations_fine
+            + boot.as_ref().map_or(0, |b| b.evaluations),
         failed_evaluations: obj.failures.load(Ordering::Relaxed),
         wall_s: started.elapsed().as_secs_f64(),
         best_start: best,
@@ -428,14 +481,96 @@ pub fn calibrate(
         rtol: obj.base.solver.rtol,
         atol: obj.base.solver.atol,
         fd_step: o.fd_step,
+        bootstrap_replicates: o.bootstrap,
+        bootstrap_failed: boot.as_ref().map_or(0, |b| b.failed),
+        noise: boot.as_ref().map(|b| b.noise),
         series: Series {
-            t: s.times,
-            slip: s.slip,
-            measured: s.target,
+            t: s.times.clone(),
+            slip: s.slip.clone(),
+            measured: s.target.clone(),
             fitted: fitted_mu,
         },
         fitted,
     })
+}
+
+/// Every start, in parallel: the given start values, then `starts − 1`
+/// Latin-hypercube points.
+fn multistart(
+    obj: &objective::Objective,
+    o: &CalibrationOptions,
+) -> (Vec<StartResult>, Vec<Option<lsq::Minimum>>) {
+    let p = o.parameters.len();
+    let mut z0s = vec![
+        o.parameters
+            .iter()
+            .map(|q| q.to_unit(q.start_value()))
+            .collect::<Vec<f64>>(),
+    ];
+    z0s.extend(latin_hypercube(o.starts - 1, p, o.seed));
+    z0s.par_iter().map(|z0| run_start(obj, z0, o)).unzip()
+}
+
+fn all_failed(starts: &[StartResult]) -> CalibrateError {
+    let msgs: Vec<String> = starts
+        .iter()
+        .enumerate()
+        .map(|(i, s)| format!("start {i}: {}", s.error.as_deref().unwrap_or("?")))
+        .collect();
+    CalibrateError::AllStartsFailed(msgs.join("; "))
+}
+
+/// The fitted parameters with their linearised uncertainty (`z`: the
+/// optimum in unit-box coordinates).
+fn fitted_parameters(
+    o: &CalibrationOptions,
+    values: &[f64],
+    unc: &stats::Uncertainty,
+    z: &[f64],
+) -> Vec<FittedParameter> {
+    o.parameters
+        .iter()
+        .enumerate()
+        .map(|(k, q)| FittedParameter {
+            key: q.key.clone(),
+            value: values[k],
+            standard_error: unc.per_parameter[k].standard_error,
+            ci95: unc.per_parameter[k].ci95,
+            profile_ci95: None,
+            bootstrap_ci95: None,
+            lower: q.lower,
+            upper: q.upper,
+            scale: q.scale,
+            at_bound: if z[k] <= 1e-6 {
+                Some("lower".into())
+            } else if z[k] >= 1.0 - 1e-6 {
+                Some("upper".into())
+            } else {
+                None
+            },
+        })
+        .collect()
+}
+
+/// Profile-likelihood intervals of every parameter, with their warnings.
+fn add_profiles(
+    obj: &objective::Objective,
+    coarse: &lsq::Minimum,
+    unc: &stats::Uncertainty,
+    o: &CalibrationOptions,
+    parameters: &mut [FittedParameter],
+    warnings: &mut Vec<Warning>,
+) {
+    let prof = profile::profile_all(obj, coarse, unc, o);
+    for (k, pi) in prof.into_iter().enumerate() {
+        warnings.extend(warnings::profile(&parameters[k], &pi));
+        warnings.extend(warnings::lower_minimum(
+            &parameters[k].key,
+            &pi,
+            coarse.cost,
+        ));
+        parameters[k].profile_ci95 = Some(pi);
+    }
 }
 
 mod warnings;

@@ -144,20 +144,7 @@ pub(super) struct Final {
 }
 
 pub(super) fn final_jacobian(obj: &Objective, m: &lsq::Minimum) -> Final {
-    let mut base = obj.base.clone();
-    base.solver.rtol *= 0.01;
-    base.solver.atol *= 0.01;
-    let fine = Objective {
-        base,
-        params: obj.params.clone(),
-        times: obj.times.clone(),
-        target: obj.target.clone(),
-        weights: obj.weights.clone(),
-        run_opts: obj.run_opts.clone(),
-        fd_step: obj.fd_step,
-        evaluations: AtomicUsize::new(0),
-        failures: AtomicUsize::new(0),
-    };
+    let fine = obj.with_tolerances(obj.base.solver.rtol * 0.01, obj.base.solver.atol * 0.01);
     let n = m.residuals.len();
     let mut r = vec![0.0; n];
     let mut j = vec![0.0; n * m.x.len()];

@@ -17,9 +17,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
+use super::Compared;
 use super::spec::{FitParameter, with_params};
 use crate::lsq::Problem;
 use crate::model::Model;
+use crate::rolling::{RollingResult, rolling};
 use crate::run::{Observer, RunOptions, Sample, run};
 use crate::scenario::Scenario;
 
@@ -47,6 +49,25 @@ impl Observer for ForceCoefficientObserver {
     }
 }
 
+/// μ̄ of the passages with revolution indices `indices` (an error if one
+/// is missing: the fitted parameters changed the schedule).
+pub(crate) fn mu_bar_of(r: &RollingResult, indices: &[usize]) -> Result<Vec<f64>, String> {
+    indices
+        .iter()
+        .map(|&i| {
+            let mu = r
+                .position(i)
+                .map(|k| r.passages[k].mu_bar)
+                .ok_or_else(|| format!("passage {i} is not in the rolling run"))?;
+            if mu.is_finite() {
+                Ok(mu)
+            } else {
+                Err(format!("mu_bar of passage {i} is not finite"))
+            }
+        })
+        .collect()
+}
+
 /// Linear interpolation of `(t, y)` (t increasing) at `at` (increasing).
 pub(crate) fn interpolate(t: &[f64], y: &[f64], at: &[f64]) -> Vec<f64> {
     let mut j = 0;
@@ -70,7 +91,11 @@ pub(crate) struct Objective {
     /// Scenario driven by the measurement, solver tolerances of the fit.
     pub base: Scenario,
     pub params: Vec<FitParameter>,
-    /// Model times of the compared samples \[s\].
+    /// The compared model quantity.
+    pub compared: Compared,
+    /// Revolution indices of the compared passages (with [`Compared::MuBar`]).
+    pub passages: Vec<usize>,
+    /// Model times of the compared samples \[s\] (passage midpoints with [`Compared::MuBar`]).
     pub times: Vec<f64>,
     /// Measured force coefficient at them [-].
     pub target: Vec<f64>,
@@ -109,9 +134,38 @@ impl Objective {
     fn run_at(&self, theta: &[f64]) -> Result<Vec<f64>, String> {
         let sc = with_params(&self.base, &self.params, theta).map_err(|e| e.to_string())?;
         let model = sc.build("calibration").map_err(|e| e.to_string())?;
-        let mut obs = ForceCoefficientObserver::default();
-        run(&model, &self.run_opts, &sc.solver, &mut obs).map_err(|e| e.to_string())?;
-        Ok(interpolate(&obs.t, &obs.mu, &self.times))
+        match self.compared {
+            Compared::ForceCoefficient => {
+                let mut obs = ForceCoefficientObserver::default();
+                run(&model, &self.run_opts, &sc.solver, &mut obs).map_err(|e| e.to_string())?;
+                Ok(interpolate(&obs.t, &obs.mu, &self.times))
+            }
+            Compared::MuBar => {
+                let r = rolling(&model, &sc.contact, &sc.solver, self.run_opts.duration)
+                    .map_err(|e| e.to_string())?;
+                mu_bar_of(&r, &self.passages)
+            }
+        }
+    }
+
+    /// A copy with other solver tolerances (counters reset).
+    pub(crate) fn with_tolerances(&self, rtol: f64, atol: f64) -> Objective {
+        let mut base = self.base.clone();
+        base.solver.rtol = rtol;
+        base.solver.atol = atol;
+        Objective {
+            base,
+            params: self.params.clone(),
+            compared: self.compared,
+            passages: self.passages.clone(),
+            times: self.times.clone(),
+            target: self.target.clone(),
+            weights: self.weights.clone(),
+            run_opts: self.run_opts.clone(),
+            fd_step: self.fd_step,
+            evaluations: AtomicUsize::new(0),
+            failures: AtomicUsize::new(0),
+        }
     }
 
     fn residuals_of(&self, mu: &[f64], r: &mut [f64]) {

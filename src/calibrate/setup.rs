@@ -4,8 +4,10 @@
 use std::sync::atomic::AtomicUsize;
 
 use super::objective::Objective;
-use super::{CalibrateError, CalibrationOptions, SETTLING_TIME, Target, Weighting};
-use crate::measure::{AnalysisOptions, Measurement, median_step};
+use super::spec::{start_values, with_params};
+use super::{CalibrateError, CalibrationOptions, Compared, SETTLING_TIME, Target, Weighting};
+use crate::measure::{Analysis, AnalysisOptions, Derived, Measurement, median_step};
+use crate::rolling::{Passage, rolling};
 use crate::run::RunOptions;
 use crate::scenario::Scenario;
 use crate::solver::Method;
@@ -52,47 +54,124 @@ pub(super) struct Samples {
     pub weights: Vec<f64>,
     pub slip: Vec<f64>,
     pub window: [f64; 2],
+    /// Index of each compared sample in the measurement (empty with `Compared::MuBar`).
+    pub indices: Vec<usize>,
 }
 
-fn samples(
-    m: &Measurement,
-    an: &crate::measure::Analysis,
+impl Samples {
+    fn empty(window: [f64; 2]) -> Samples {
+        Samples {
+            times: Vec::new(),
+            target: Vec::new(),
+            weights: Vec::new(),
+            slip: Vec::new(),
+            window,
+            indices: Vec::new(),
+        }
+    }
+}
+
+/// The objective of a calibration and what it was made from.
+pub(super) struct Setup {
+    pub obj: Objective,
+    pub samples: Samples,
+    pub cutoff_hz: Option<f64>,
+    pub analysis: Analysis,
+}
+
+/// The measured series compared (raw or filtered).
+fn target_series<'a>(
+    an: &'a Analysis,
     o: &CalibrationOptions,
-) -> Result<Samples, CalibrateError> {
-    let d = match o.target {
-        Target::Raw => &an.raw,
+) -> Result<&'a Derived, CalibrateError> {
+    match o.target {
+        Target::Raw => Ok(&an.raw),
         Target::Filtered => an.filtered.as_ref().ok_or_else(|| CalibrateError::Option {
             key: "target",
             value: "filtered".into(),
             why: "needs a low-pass cut-off ([measurement] cutoff_hz or --cutoff)".into(),
-        })?,
+        }),
+    }
+}
+
+/// The compared window [a, b] of model time \[s\].
+fn window(m: &Measurement, o: &CalibrationOptions, compared: Compared) -> [f64; 2] {
+    let t_last = m.t[m.t.len() - 1] - m.t[0];
+    let settle = match compared {
+        Compared::ForceCoefficient => SETTLING_TIME.min(0.5 * t_last),
+        // every passage starts from the entry state: no start-up to leave out
+        Compared::MuBar => 0.0,
     };
-    let t0 = m.t[0];
-    let t_last = m.t[m.t.len() - 1] - t0;
-    let [a, b] = o
-        .window
-        .unwrap_or([SETTLING_TIME.min(0.5 * t_last), t_last]);
+    let [a, b] = o.window.unwrap_or([settle, t_last]);
+    [a, b.min(t_last)]
+}
+
+/// Every measured sample in the window (`Compared::ForceCoefficient`).
+fn sample_points(m: &Measurement, d: &Derived, w: [f64; 2], weighting: Weighting) -> Samples {
     let fz_mean = d.wheel_load.iter().sum::<f64>() / d.wheel_load.len() as f64;
-    let mut s = Samples {
-        times: Vec::new(),
-        target: Vec::new(),
-        weights: Vec::new(),
-        slip: Vec::new(),
-        window: [a, b.min(t_last)],
-    };
+    let mut s = Samples::empty(w);
     for k in 0..m.t.len() {
-        let t = m.t[k] - t0;
-        if t < a || t > b {
+        let t = m.t[k] - m.t[0];
+        if t < w[0] || t > w[1] {
             continue;
         }
         s.times.push(t);
+        s.indices.push(k);
         s.target.push(d.force_coefficient[k]);
         s.slip.push(d.slip[k]);
-        s.weights.push(match o.weighting {
+        s.weights.push(match weighting {
             Weighting::Uniform => 1.0,
             Weighting::Load => d.wheel_load[k] / fz_mean,
         });
     }
+    s
+}
+
+/// One point per passage inside the window (`Compared::MuBar`): the mean of
+/// the measured samples over the passage's contact time [t_k, t_k + t_c]
+/// (the nearest sample when none falls inside), at its midpoint.
+fn passage_points(
+    m: &Measurement,
+    d: &Derived,
+    w: [f64; 2],
+    weighting: Weighting,
+    passages: &[Passage],
+) -> (Samples, Vec<usize>) {
+    let fz_mean = d.wheel_load.iter().sum::<f64>() / d.wheel_load.len() as f64;
+    let t: Vec<f64> = m.t.iter().map(|x| x - m.t[0]).collect();
+    let mut s = Samples::empty(w);
+    let mut revs = Vec::new();
+    for p in passages {
+        let (t0, t1) = (p.start, p.start + p.duration);
+        if t0 < w[0] || t1 > w[1] * (1.0 + 1e-12) {
+            continue;
+        }
+        let mut ks: Vec<usize> = (t.partition_point(|&x| x < t0)..t.len())
+            .take_while(|&k| t[k] <= t1)
+            .collect();
+        if ks.is_empty() {
+            let mid = 0.5 * (t0 + t1);
+            let k = t.partition_point(|&x| x < mid).min(t.len() - 1);
+            ks.push(if k > 0 && mid - t[k - 1] < t[k] - mid {
+                k - 1
+            } else {
+                k
+            });
+        }
+        let mean = |x: &[f64]| ks.iter().map(|&k| x[k]).sum::<f64>() / ks.len() as f64;
+        s.times.push(0.5 * (t0 + t1));
+        s.target.push(mean(&d.force_coefficient));
+        s.slip.push(mean(&d.slip));
+        s.weights.push(match weighting {
+            Weighting::Uniform => 1.0,
+            Weighting::Load => mean(&d.wheel_load) / fz_mean,
+        });
+        revs.push(p.index);
+    }
+    (s, revs)
+}
+
+fn check_count(s: &Samples, o: &CalibrationOptions) -> Result<(), CalibrateError> {
     let p = o.parameters.len();
     let need = (10 * p).max(20);
     if s.times.len() < need {
@@ -106,7 +185,28 @@ fn samples(
                 .unwrap_or_default(),
         });
     }
-    Ok(s)
+    Ok(())
+}
+
+/// The passages of the rolling run at the start values (their schedule
+/// follows the drive, not the fitted parameters).
+fn start_passages(
+    base: &Scenario,
+    o: &CalibrationOptions,
+    duration: f64,
+) -> Result<Vec<Passage>, CalibrateError> {
+    let sc = with_params(base, &o.parameters, &start_values(&o.parameters))?;
+    let failed = |e: String| {
+        CalibrateError::Compared(format!(
+            "compared = \"mu_bar\": the rolling run at the start values failed: {e}"
+        ))
+    };
+    let model = sc
+        .build("calibration start")
+        .map_err(|e| failed(e.to_string()))?;
+    let r =
+        rolling(&model, &sc.contact, &sc.solver, duration).map_err(|e| failed(e.to_string()))?;
+    Ok(r.passages)
 }
 
 /// The objective of a calibration of `scenario` on `m`.
@@ -114,7 +214,7 @@ pub(super) fn objective(
     scenario: &Scenario,
     m: &Measurement,
     o: &CalibrationOptions,
-) -> Result<(Objective, Samples, Option<f64>), CalibrateError> {
+) -> Result<Setup, CalibrateError> {
     let cutoff_hz = scenario.measurement.as_ref().and_then(|s| s.cutoff_hz);
     if m.t.len() < 2 {
         return Err(CalibrateError::TooShort {
@@ -129,19 +229,42 @@ pub(super) fn objective(
         contact_area: scenario.sub_block.contact_area,
         print_area: scenario.sub_block.print_area,
     })?;
-    let s = samples(m, &an, o)?;
+    let compared = o.compared_for(scenario);
+    let d = target_series(&an, o)?;
+    let w = window(m, o, compared);
     let mut base = scenario.with_measured_drive(m, an.filtered.as_ref());
     if base.solver.method != Method::Rk4 {
         base.solver.rtol = o.rtol;
         base.solver.atol = o.atol;
     }
+    let (s, passages, duration) = match compared {
+        Compared::ForceCoefficient => {
+            let s = sample_points(m, d, w, o.weighting);
+            check_count(&s, o)?;
+            let end = *s.times.last().expect("checked: enough samples");
+            (s, Vec::new(), end)
+        }
+        Compared::MuBar => {
+            let all = start_passages(&base, o, w[1])?;
+            let (s, revs) = passage_points(m, d, w, o.weighting, &all);
+            check_count(&s, o)?;
+            let end = all
+                .iter()
+                .filter(|p| revs.contains(&p.index))
+                .map(|p| p.start + p.duration)
+                .fold(0.0, f64::max);
+            (s, revs, end)
+        }
+    };
     let run_opts = RunOptions {
-        duration: *s.times.last().expect("checked: enough samples"),
+        duration,
         output_interval: median_step(&m.t),
     };
     let obj = Objective {
         base,
         params: o.parameters.clone(),
+        compared,
+        passages,
         times: s.times.clone(),
         target: s.target.clone(),
         weights: s.weights.clone(),
@@ -150,5 +273,10 @@ pub(super) fn objective(
         evaluations: AtomicUsize::new(0),
         failures: AtomicUsize::new(0),
     };
-    Ok((obj, s, cutoff_hz))
+    Ok(Setup {
+        obj,
+        samples: s,
+        cutoff_hz,
+        analysis: an,
+    })
 }

@@ -24,99 +24,134 @@ pub(super) fn collect(
     jacobian: &[f64],
     n: usize,
 ) -> Vec<Warning> {
-    let mut w = Vec::new();
-    for f in fitted {
-        if let Some(b) = &f.at_bound {
-            w.push(Warning {
+    let mut w = at_bound(fitted);
+    w.extend(insensitive(o, unc));
+    w.extend(near_singular(o, fitted, unc, jacobian, n));
+    w.extend(several_minima(o, minima, n));
+    w.extend(start_failures(o, starts));
+    w
+}
+
+fn at_bound(fitted: &[FittedParameter]) -> Vec<Warning> {
+    fitted
+        .iter()
+        .filter_map(|f| {
+            let b = f.at_bound.as_ref()?;
+            Some(Warning {
                 kind: WarningKind::AtBound,
                 parameters: vec![f.key.clone()],
                 message: format!(
                     "{} = {} is at its {b} bound: the optimum may lie outside [{}, {}] (widen the bounds); its linearised interval assumes an interior optimum",
                     f.key, f.value, f.lower, f.upper
                 ),
-            });
-        }
-    }
-    for &k in &unc.insensitive {
-        w.push(Warning {
+            })
+        })
+        .collect()
+}
+
+fn insensitive(o: &CalibrationOptions, unc: &Uncertainty) -> Vec<Warning> {
+    unc.insensitive
+        .iter()
+        .map(|&k| Warning {
             kind: WarningKind::Insensitive,
             parameters: vec![o.parameters[k].key.clone()],
             message: format!(
                 "{} has no effect on the compared force coefficient (its Jacobian column is zero): the test does not determine it",
                 o.parameters[k].key
             ),
-        });
-    }
-    if o.parameters.len() > 1
-        && unc.insensitive.is_empty()
-        && unc.condition_number > o.condition_warning
+        })
+        .collect()
+}
+
+/// A condition number above `condition_warning`: the parameters of the
+/// weakest direction and the combination that is determined.
+fn near_singular(
+    o: &CalibrationOptions,
+    fitted: &[FittedParameter],
+    unc: &Uncertainty,
+    jacobian: &[f64],
+    n: usize,
+) -> Option<Warning> {
+    if o.parameters.len() < 2
+        || !unc.insensitive.is_empty()
+        || unc.condition_number <= o.condition_warning
     {
-        let values: Vec<f64> = fitted.iter().map(|f| f.value).collect();
-        let u = stats::unidentified(&o.parameters, &values, jacobian, n, &unc.weakest_direction);
-        let keys: Vec<String> = u
-            .parameters
-            .iter()
-            .map(|&k| o.parameters[k].key.clone())
-            .collect();
-        let corr = if u.parameters.len() == 2 {
-            format!(
-                ", correlation {:.4}",
-                unc.correlation[u.parameters[0]][u.parameters[1]]
-            )
-        } else {
-            String::new()
-        };
-        w.push(Warning {
-            kind: WarningKind::NearSingular,
-            message: format!(
-                "near-singular Jacobian (condition number {:.3e} > {}): the test cannot separate {}{corr}; it determines {}. Their separate values and intervals are not meaningful: fix one of them or add a test that separates them",
-                unc.condition_number,
-                o.condition_warning,
-                keys.join(" and "),
-                u.determined
-            ),
-            parameters: keys,
-        });
+        return None;
     }
-    if minima.len() > 1 {
-        let list: Vec<String> = minima
-            .iter()
-            .map(|m| {
-                format!(
-                    "RMS {:.6} at {} (starts {:?})",
-                    m.rms,
-                    fmt_values(o, &m.values),
-                    m.starts
-                )
-            })
-            .collect();
-        let p = o.parameters.len();
-        let dof = (n - p) as f64;
-        let s2 = minima[0].cost / dof;
-        let worse = minima[1..]
-            .iter()
-            .filter(|m| (m.cost - minima[0].cost) / s2 > CHI2_1_95 * p as f64)
-            .count();
-        let equal = minima.len() - 1 - worse;
-        let equal_note = if equal > 0 {
-            format!(
-                " {equal} of the others fit as well as the best (ΔS/s² below {:.1}) at other values: the test does not determine these parameters separately;",
-                CHI2_1_95 * p as f64
-            )
-        } else {
-            String::new()
-        };
-        w.push(Warning {
-            kind: WarningKind::SeveralMinima,
-            parameters: o.parameters.iter().map(|p| p.key.clone()).collect(),
-            message: format!(
-                "the starts ended in {} different minima ({} of them significantly worse than the best);{equal_note} {}",
-                minima.len(),
-                worse,
-                list.join("; ")
-            ),
-        });
+    let values: Vec<f64> = fitted.iter().map(|f| f.value).collect();
+    let u = stats::unidentified(&o.parameters, &values, jacobian, n, &unc.weakest_direction);
+    let keys: Vec<String> = u
+        .parameters
+        .iter()
+        .map(|&k| o.parameters[k].key.clone())
+        .collect();
+    let corr = if u.parameters.len() == 2 {
+        format!(
+            ", correlation {:.4}",
+            unc.correlation[u.parameters[0]][u.parameters[1]]
+        )
+    } else {
+        String::new()
+    };
+    Some(Warning {
+        kind: WarningKind::NearSingular,
+        message: format!(
+            "near-singular Jacobian (condition number {:.3e} > {}): the test cannot separate {}{corr}; it determines {}. Their separate values and intervals are not meaningful: fix one of them or add a test that separates them",
+            unc.condition_number,
+            o.condition_warning,
+            keys.join(" and "),
+            u.determined
+        ),
+        parameters: keys,
+    })
+}
+
+/// Starts that ended in different minima, and how many of those are
+/// significantly worse than the best (ΔS/s² above χ²₁(0.95)·p).
+fn several_minima(o: &CalibrationOptions, minima: &[LocalMinimum], n: usize) -> Option<Warning> {
+    if minima.len() < 2 {
+        return None;
     }
+    let list: Vec<String> = minima
+        .iter()
+        .map(|m| {
+            format!(
+                "RMS {:.6} at {} (starts {:?})",
+                m.rms,
+                fmt_values(o, &m.values),
+                m.starts
+            )
+        })
+        .collect();
+    let p = o.parameters.len();
+    let s2 = minima[0].cost / (n - p) as f64;
+    let worse = minima[1..]
+        .iter()
+        .filter(|m| (m.cost - minima[0].cost) / s2 > CHI2_1_95 * p as f64)
+        .count();
+    let equal = minima.len() - 1 - worse;
+    let equal_note = if equal > 0 {
+        format!(
+            " {equal} of the others fit as well as the best (ΔS/s² below {:.1}) at other values: the test does not determine these parameters separately;",
+            CHI2_1_95 * p as f64
+        )
+    } else {
+        String::new()
+    };
+    Some(Warning {
+        kind: WarningKind::SeveralMinima,
+        parameters: o.parameters.iter().map(|p| p.key.clone()).collect(),
+        message: format!(
+            "the starts ended in {} different minima ({} of them significantly worse than the best);{equal_note} {}",
+            minima.len(),
+            worse,
+            list.join("; ")
+        ),
+    })
+}
+
+fn start_failures(o: &CalibrationOptions, starts: &[StartResult]) -> Vec<Warning> {
+    let mut w = Vec::new();
     for (i, s) in starts.iter().enumerate() {
         if let Some(e) = &s.error {
             w.push(Warning {
@@ -202,4 +237,34 @@ pub(super) fn lower_minimum(key: &str, pi: &ProfileInterval, best_cost: f64) -> 
             pi.lowest_cost, best_cost, pi.lowest_values
         ),
     })
+}
+
+/// Bootstrap intervals much wider than the linearised ones (the linearised
+/// interval would mislead), and replicates that failed.
+pub(super) fn bootstrap(fitted: &[FittedParameter], failed: usize, asked: usize) -> Vec<Warning> {
+    let mut w = Vec::new();
+    for f in fitted {
+        let Some(b) = &f.bootstrap_ci95 else { continue };
+        let ratio = (b.ci95[1] - b.ci95[0]) / (f.ci95[1] - f.ci95[0]);
+        if ratio > 1.5 {
+            w.push(Warning {
+                kind: WarningKind::Bootstrap,
+                parameters: vec![f.key.clone()],
+                message: format!(
+                    "the bootstrap 95 % interval of {} [{:.6}, {:.6}] is {ratio:.1} times as wide as the linearised one: noise in the drive channels or a rough objective; trust the bootstrap interval",
+                    f.key, b.ci95[0], b.ci95[1]
+                ),
+            });
+        }
+    }
+    if failed > 0 {
+        w.push(Warning {
+            kind: WarningKind::Bootstrap,
+            parameters: Vec::new(),
+            message: format!(
+                "{failed} of {asked} bootstrap replicates failed or did not converge and were left out"
+            ),
+        });
+    }
+    w
 }

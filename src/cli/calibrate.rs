@@ -7,13 +7,15 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 
 use slushsim::calibrate::{
-    Calibration, CalibrationOptions, Target, Weighting, calibrate, parse_fit_list,
+    Calibration, CalibrationOptions, Compared, Target, Weighting, calibrate, parse_fit_list,
 };
 use slushsim::measure::Measurement;
 use slushsim::measure::csv::parse;
 use slushsim::measure::twin::{TwinOptions, from_model};
 use slushsim::output::write_atomic;
 use slushsim::scenario::{MeasurementSource, Scenario};
+
+use super::measure::ImportArgs;
 
 /// Arguments of `slushsim calibrate`.
 #[derive(clap::Args)]
@@ -35,6 +37,9 @@ pub struct CalibrateArgs {
     /// Compared window of model time T0:T1 \[s\] (0 = the first sample) [default: all].
     #[arg(long, value_name = "T0:T1", allow_hyphen_values = true)]
     window: Option<String>,
+    /// Compared model quantity: F_T/F_n at every sample, or the rolling contact's mean force coefficient per passage [default: mu_bar with contact.mode = "rolling", else force_coefficient].
+    #[arg(long, value_parser = ["force_coefficient", "mu_bar"])]
+    compare: Option<String>,
     /// Measured mu_x to fit: raw samples or the low-pass filtered ones [default: raw].
     #[arg(long, value_parser = ["raw", "filtered"])]
     target: Option<String>,
@@ -44,6 +49,9 @@ pub struct CalibrateArgs {
     /// Also compute profile-likelihood 95 % intervals.
     #[arg(long)]
     profile: bool,
+    /// Parametric-bootstrap 95 % intervals from N refits to re-synthesised noise (200 gives intervals that cover) [default: 0, none].
+    #[arg(long, value_name = "N")]
+    bootstrap: Option<usize>,
     /// Relative tolerance of the model runs inside the fit [default: 1e-7].
     #[arg(long, allow_hyphen_values = true)]
     rtol: Option<f64>,
@@ -56,21 +64,9 @@ pub struct CalibrateArgs {
     /// Levenberg-Marquardt iterations per start [default: 30].
     #[arg(long)]
     max_iterations: Option<usize>,
-    /// Map a channel to a column name, CHANNEL=NAME (as in measure analyze).
-    #[arg(long = "column", value_name = "CHANNEL=NAME")]
-    columns: Vec<String>,
-    /// Unit of a channel, CHANNEL=UNIT (as in measure analyze).
-    #[arg(long = "unit", value_name = "CHANNEL=UNIT")]
-    units: Vec<String>,
-    /// Constant dynamic radius \[m\] when the file has no R_dyn column [default: 0.30].
-    #[arg(long, allow_hyphen_values = true)]
-    dynamic_radius: Option<f64>,
-    /// Drum radius \[m\] (sets drive.drum_radius too) [default: the scenario's, 1.9].
-    #[arg(long, allow_hyphen_values = true)]
-    drum_radius: Option<f64>,
-    /// Zero-phase low-pass of the channels that drive the model, cut-off \[Hz\].
-    #[arg(long, allow_hyphen_values = true)]
-    cutoff: Option<f64>,
+    /// How to read the measurement CSV and filter its drive channels (as in measure analyze).
+    #[command(flatten)]
+    import: ImportArgs,
     /// Output directory: calibration.json, fitted.toml, figures/, report.html.
     #[arg(long, default_value = "calibration")]
     out: PathBuf,
@@ -80,15 +76,6 @@ pub struct CalibrateArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     quiet: bool,
-}
-
-fn pairs(v: &[String], what: &str) -> Result<Vec<(String, String)>> {
-    v.iter()
-        .map(|p| match p.split_once('=') {
-            Some((k, val)) => Ok((k.trim().to_string(), val.trim().to_string())),
-            None => bail!("--{what} {p}: expected CHANNEL=VALUE"),
-        })
-        .collect()
 }
 
 fn window(text: &str) -> Result<[f64; 2]> {
@@ -117,6 +104,13 @@ fn options(a: &CalibrateArgs, sc: &Scenario) -> Result<CalibrationOptions> {
     if let Some(w) = &a.window {
         o.window = Some(window(w)?);
     }
+    if let Some(c) = &a.compare {
+        o.compared = Some(if c == "mu_bar" {
+            Compared::MuBar
+        } else {
+            Compared::ForceCoefficient
+        });
+    }
     if let Some(t) = &a.target {
         o.target = if t == "filtered" {
             Target::Filtered
@@ -132,6 +126,7 @@ fn options(a: &CalibrateArgs, sc: &Scenario) -> Result<CalibrationOptions> {
         };
     }
     o.profile |= a.profile;
+    o.bootstrap = a.bootstrap.unwrap_or(o.bootstrap);
     o.rtol = a.rtol.unwrap_or(o.rtol);
     o.atol = a.atol.unwrap_or(o.atol);
     o.fd_step = a.fd_step.unwrap_or(o.fd_step);
@@ -177,14 +172,7 @@ fn measurement_source(a: &CalibrateArgs, sc: &Scenario) -> Result<MeasurementSou
             "no measurement to fit: give --drive FILE.csv or [measurement] file = ... in the scenario"
         ),
     };
-    ms.columns.extend(pairs(&a.columns, "column")?);
-    ms.units.extend(pairs(&a.units, "unit")?);
-    if a.dynamic_radius.is_some() {
-        ms.dynamic_radius = a.dynamic_radius;
-    }
-    if a.cutoff.is_some() {
-        ms.cutoff_hz = a.cutoff;
-    }
+    a.import.apply_to(&mut ms)?;
     Ok(ms)
 }
 
@@ -206,39 +194,17 @@ fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String)> {
     }
 }
 
-/// fitted.toml: the scenario with the fitted values, driven by the same measurement (absolute path).
-fn fitted_toml(c: &Calibration, ms: &MeasurementSource, name: &str) -> Result<String> {
-    let mut sc = c.fitted.clone().context("the fitted scenario is missing")?;
-    sc.calibration = None;
-    let file = std::fs::canonicalize(&ms.file).unwrap_or_else(|_| PathBuf::from(&ms.file));
-    sc.measurement = Some(MeasurementSource {
-        file: file.display().to_string(),
-        ..ms.clone()
-    });
-    let mut s = format!(
-        "# slushsim calibrate: {name} fitted to {}{} (residual RMS {:.6}).\n# Run it with: slushsim run fitted.toml --out DIR\n",
-        c.measurement,
-        if c.synthetic { " (SYNTHETIC)" } else { "" },
-        c.residual_rms
-    );
-    for p in &c.parameters {
-        s.push_str(&format!(
-            "# {} = {} (95 % interval {} .. {})\n",
-            p.key, p.value, p.ci95[0], p.ci95[1]
-        ));
-    }
-    s.push('\n');
-    s.push_str(&toml::to_string(&sc)?);
-    Ok(s)
-}
-
 fn print_summary(c: &Calibration, out: &Path, figures: usize) {
     println!(
-        "slushsim calibrate: {} parameters on {}{}, {} samples of t = {:.3}..{:.3} s",
+        "slushsim calibrate: {} parameters on {}{}, {} {} of t = {:.3}..{:.3} s",
         c.parameters.len(),
         c.measurement,
         if c.synthetic { " (SYNTHETIC)" } else { "" },
         c.samples,
+        match c.compared {
+            Compared::ForceCoefficient => "samples (F_T/F_n against mu_x)",
+            Compared::MuBar => "passages (mu_bar against the mean mu_x over each contact time)",
+        },
         c.window[0],
         c.window[1]
     );
@@ -252,8 +218,11 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
                 if pi.upper_open { " open" } else { "" }
             )
         });
+        let boot = p.bootstrap_ci95.as_ref().map_or(String::new(), |b| {
+            format!(", bootstrap [{:.6}, {:.6}]", b.ci95[0], b.ci95[1])
+        });
         println!(
-            "  {:<28} = {:<12.6} ± {:.2e}  95 % [{:.6}, {:.6}]{prof}{}",
+            "  {:<28} = {:<12.6} ± {:.2e}  95 % [{:.6}, {:.6}]{prof}{boot}{}",
             p.key,
             p.value,
             p.standard_error,
@@ -294,7 +263,7 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
 /// `slushsim calibrate`.
 pub fn run(a: CalibrateArgs) -> Result<()> {
     let (mut sc, name) = load_scenario(a.scenario.as_deref())?;
-    if let Some(r) = a.drum_radius {
+    if let Some(r) = a.import.drum_radius {
         sc.drive.drum_radius = r;
     }
     let o = options(&a, &sc)?;
@@ -307,7 +276,7 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
     let c = calibrate(&sc, &m, &o)?;
     // everything is rendered before anything is written
     let json = serde_json::to_string_pretty(&c)?;
-    let fitted = fitted_toml(&c, &ms, &name)?;
+    let fitted = c.fitted_toml(&name)?;
     let figs = if a.no_figures {
         Vec::new()
     } else {

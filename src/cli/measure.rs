@@ -11,6 +11,7 @@ use slushsim::measure::fit::{fit_magic_formula, tir_block};
 use slushsim::measure::synth::{SynthOptions, generate};
 use slushsim::measure::{AnalysisOptions, Measurement};
 use slushsim::output::write_atomic;
+use slushsim::scenario::MeasurementSource;
 
 #[derive(Subcommand)]
 pub enum MeasureCommand {
@@ -120,6 +121,18 @@ impl ImportArgs {
             delimiter: self.delimiter,
             decimal_comma: self.decimal_comma.then_some(true),
         })
+    }
+    /// Sets the options given on the command line in a scenario's
+    /// `[measurement]` section (the others stay as the scenario has them).
+    pub fn apply_to(&self, ms: &mut MeasurementSource) -> Result<()> {
+        let o = self.options()?;
+        ms.columns.extend(o.columns);
+        ms.units.extend(o.units);
+        ms.dynamic_radius = self.dynamic_radius.or(ms.dynamic_radius);
+        ms.cutoff_hz = self.cutoff.or(ms.cutoff_hz);
+        ms.delimiter = o.delimiter.or(ms.delimiter);
+        ms.decimal_comma = o.decimal_comma.or(ms.decimal_comma);
+        Ok(())
     }
     pub fn is_set(&self) -> bool {
         !self.columns.is_empty()

@@ -16,9 +16,14 @@
 //! [`super::synth`], and the same SplitMix64/Box–Muller generator). The file
 //! says in its header that it is synthetic, and lists the parameters it was
 //! made with.
+//!
+//! With `contact.mode = "rolling"` the rolling contact is run instead and
+//! F_x = μ̄(t)·F_z, μ̄(t) the passages' mean force coefficient interpolated
+//! between passage midpoints (what a drum measures of a rolling tire).
 
 use super::synth::Rng;
-use crate::model::Model;
+use crate::model::{ContactMode, Model};
+use crate::rolling::{RollingError, rolling};
 use crate::run::{Observer, RunError, Sample, run};
 use crate::scenario::{Scenario, ScenarioError};
 
@@ -50,6 +55,8 @@ pub enum TwinError {
     Scenario(#[from] ScenarioError),
     #[error("the model run failed: {0}")]
     Run(#[from] RunError),
+    #[error("the rolling run failed: {0}")]
+    Rolling(#[from] RollingError),
     #[error("rate {0} Hz: must be a finite number > 0 giving at least 2 samples")]
     Rate(f64),
     #[error("noise {0:?}: every standard deviation must be finite and ≥ 0")]
@@ -83,6 +90,46 @@ impl Observer for Channels {
     }
 }
 
+/// The channels of a rolling run (MODEL.md section 17): the drive inputs
+/// at every sample, and μ_x(t) the passages' μ̄_k interpolated linearly
+/// between the passage midpoints `t_k + t_c/2` (constant before the first
+/// and after the last): the tire's force coefficient is the passage mean
+/// at the slip of the moment.
+fn rolling_channels(model: &Model, sc: &Scenario, rate_hz: f64) -> Result<Channels, TwinError> {
+    let r = rolling(model, &sc.contact, &sc.solver, sc.run.duration)?;
+    let mids: Vec<f64> = r
+        .passages
+        .iter()
+        .map(|p| p.start + 0.5 * p.duration)
+        .collect();
+    let mus: Vec<f64> = r.passages.iter().map(|p| p.mu_bar).collect();
+    let n = (sc.run.duration * rate_hz + 1e-9).floor() as usize + 1;
+    let mut ch = Channels {
+        drum_radius: model.params().drive.drum_radius,
+        ..Channels::default()
+    };
+    for k in 0..n {
+        let t = k as f64 / rate_hz;
+        let inp = model.inputs(t);
+        let j = mids.partition_point(|&m| m < t);
+        let mu = if j == 0 {
+            mus[0]
+        } else if j == mids.len() {
+            mus[j - 1]
+        } else {
+            let w = (t - mids[j - 1]) / (mids[j] - mids[j - 1]);
+            mus[j - 1] + w * (mus[j] - mus[j - 1])
+        };
+        ch.t.push(t);
+        ch.fz.push(inp.wheel_load);
+        ch.mu.push(mu);
+        ch.omega_t.push(inp.omega);
+        ch.omega_dr.push(inp.drum_speed / ch.drum_radius);
+        ch.r_dyn.push(inp.radius);
+    }
+    Ok(ch)
+}
+
 /// The noise-free truth of a twin: the model's force coefficient.
 pub struct Twin {
     /// The CSV text (SYNTHETIC header, columns t, F_z, F_x, omega_T, omega_dr, R_dyn).
@@ -103,8 +150,14 @@ pub fn from_model(scenario: &Scenario, name: &str, o: &TwinOptions) -> Result<Tw
     let mut sc = scenario.clone();
     sc.run.output_interval = 1.0 / o.rate_hz;
     let model = sc.build(name)?;
-    let mut ch = Channels::default();
-    run(&model, &sc.run, &sc.solver, &mut ch)?;
+    let ch = match sc.contact.mode {
+        ContactMode::Continuous => {
+            let mut ch = Channels::default();
+            run(&model, &sc.run, &sc.solver, &mut ch)?;
+            ch
+        }
+        ContactMode::Rolling => rolling_channels(&model, &sc, o.rate_hz)?,
+    };
     let mut rng = Rng(o.seed);
     let mut csv = header(&sc, name, o);
     csv.push_str("t,F_z,F_x,omega_T,omega_dr,R_dyn\n");

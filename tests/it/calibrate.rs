@@ -10,7 +10,7 @@ use assert_cmd::Command;
 use predicates::prelude::*;
 
 use slushsim::calibrate::{
-    CalibrationOptions, FitParameter, Scale, WarningKind, calibrate, parse_fit_list,
+    CalibrationOptions, Compared, FitParameter, Scale, WarningKind, calibrate, parse_fit_list,
 };
 use slushsim::measure::Measurement;
 use slushsim::measure::csv::{ImportOptions, parse};
@@ -299,6 +299,101 @@ fn command_line_writes_json_fitted_scenario_figures_and_report() {
         summary.contains("\"measurement\""),
         "not driven by the measurement"
     );
+    // ... and runs the fitted values
+    let j: serde_json::Value = serde_json::from_str(&summary).unwrap();
+    let cal: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        j["scenario"]["friction"]["mu_v0"],
+        cal["parameters"][0]["value"]
+    );
+    assert_ne!(j["scenario"]["friction"]["mu_v0"], 0.3);
+}
+
+#[test]
+fn the_fitted_scenario_has_the_fitted_values_no_calibration_and_an_absolute_measurement() {
+    let (mut sc, m) = twin("", 1, 500.0);
+    sc.calibration = Some(options("friction.mu_v0=0.2:0.5:0.3", 1));
+    let o = options(
+        "friction.mu_v0=0.2:0.5:0.3,viscosity.mu0=50:1000:log:250",
+        1,
+    );
+    let c = calibrate(&sc, &m, &o).unwrap();
+    let text = c.fitted_toml("twin.toml").unwrap();
+    assert!(text.starts_with("# slushsim calibrate: twin.toml fitted to twin.csv"));
+    assert!(text.contains("# friction.mu_v0 = ") && text.contains("95 % interval"));
+    let back = Scenario::from_toml(&text, "fitted.toml").unwrap();
+    assert_eq!(back.friction.mu_v0, c.parameters[0].value);
+    assert_eq!(back.viscosity.mu0, c.parameters[1].value);
+    assert_eq!(back.friction.gamma_v, sc.friction.gamma_v);
+    assert!(back.calibration.is_none());
+    assert_eq!(back.measurement.unwrap().cutoff_hz, Some(20.0));
+}
+
+#[test]
+fn command_line_reads_a_semicolon_decimal_comma_measurement_with_the_flags_of_measure_analyze() {
+    let d = tempdir();
+    let sc = write(d.path(), "twin.toml", SHORT);
+    let csv = d.path().join("twin.csv");
+    slushsim()
+        .args(["measure", "synth", "--from-model"])
+        .arg(&sc)
+        .args(["--rate", "200", "--out"])
+        .arg(&csv)
+        .assert()
+        .success();
+    // the same test written as a German spreadsheet would: `;` and `0,5`
+    let text: String = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            if l.starts_with('#') {
+                format!("{l}\n")
+            } else {
+                format!("{}\n", l.replace(',', ";").replace('.', ","))
+            }
+        })
+        .collect();
+    let german = write(d.path(), "twin-de.csv", &text);
+    let fit = |file: &std::path::Path, flags: &[&str], out: &str| {
+        let out = d.path().join(out);
+        slushsim()
+            .arg("calibrate")
+            .arg(&sc)
+            .arg("--drive")
+            .arg(file)
+            .args(flags)
+            .args([
+                "--cutoff",
+                "20",
+                "--fit",
+                "friction.mu_v0=0.2:0.5:0.3",
+                "--starts",
+                "1",
+            ])
+            .args(["--no-figures", "-q", "--out"])
+            .arg(&out)
+            .assert()
+            .success();
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap())
+                .unwrap();
+        j["parameters"][0]["value"].as_f64().unwrap()
+    };
+    let plain = fit(&csv, &[], "plain");
+    let de = fit(&german, &["--delimiter", ";", "--decimal-comma"], "de");
+    assert_eq!(plain, de);
+    // the flags are those of measure analyze: a wrong delimiter is refused by name
+    slushsim()
+        .arg("calibrate")
+        .arg(&sc)
+        .arg("--drive")
+        .arg(&german)
+        .args(["--delimiter", "|", "--fit", "friction.mu_v0=0.2:0.5"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("the delimiter must be"));
 }
 
 #[test]
@@ -404,4 +499,102 @@ fn the_calibration_section_of_a_scenario_file_is_used() {
     assert_eq!(j["window"][0], 0.05);
     let v = j["parameters"][0]["value"].as_f64().unwrap();
     assert!((v - 0.32).abs() < 0.003, "{v}");
+}
+
+/// A 4 s rolling test (slip 0 → 0.3, ≈ 28 passages) and its twin.
+fn rolling_twin(seed: u64) -> (Scenario, Measurement) {
+    let text = "[run]\nduration = 4.0\n[drive]\nslip = { kind = \"ramp\", from = 0.0, to = 0.3, t_start = 0.0, t_end = 4.0 }\n[contact]\nmode = \"rolling\"\n";
+    let mut sc = Scenario::from_toml(text, "rolling.toml").unwrap();
+    let tw = from_model(
+        &sc,
+        "rolling.toml",
+        &TwinOptions {
+            seed,
+            ..TwinOptions::default()
+        },
+    )
+    .unwrap();
+    let m = parse(&tw.csv, "rolling.csv", &ImportOptions::default()).unwrap();
+    sc.measurement = Some(MeasurementSource {
+        file: "rolling.csv".into(),
+        columns: Default::default(),
+        units: Default::default(),
+        dynamic_radius: None,
+        cutoff_hz: Some(20.0),
+        delimiter: None,
+        decimal_comma: None,
+        compare_from: None,
+    });
+    (sc, m)
+}
+
+#[test]
+fn a_rolling_twin_compared_by_mu_bar_per_passage_recovers_the_friction_level() {
+    let (sc, m) = rolling_twin(1);
+    let o = options("friction.mu_v0=0.2:0.5:0.27", 1);
+    let c = calibrate(&sc, &m, &o).unwrap();
+    // the contact mode chooses the compared quantity: one point per passage
+    assert_eq!(c.compared, Compared::MuBar);
+    let r = slushsim::rolling::from_scenario(&sc, "rolling.toml").unwrap();
+    assert_eq!(c.samples, r.passages.len());
+    assert!(c.starts[0].stop.unwrap().converged(), "{:?}", c.starts[0]);
+    assert_covers(&c, &[0.32]);
+    assert!(
+        (c.parameters[0].value - 0.32).abs() < 0.005,
+        "{:?}",
+        c.parameters[0]
+    );
+    // the target is the mean of ≈ 9 samples per passage: its noise is a third of μ_x's
+    assert!(c.residual_rms < 0.0015, "{}", c.residual_rms);
+    // the same data compared sample by sample with the continuous model does
+    // not fit: the rolling curve is not the continuous run's F_T/F_n
+    let mut o = options("friction.mu_v0=0.2:0.5:0.27", 1);
+    o.compared = Some(Compared::ForceCoefficient);
+    let cont = calibrate(&sc, &m, &o).unwrap();
+    assert_eq!(cont.compared, Compared::ForceCoefficient);
+    assert!(
+        cont.residual_rms > 5.0 * c.residual_rms,
+        "{} vs {}",
+        cont.residual_rms,
+        c.residual_rms
+    );
+}
+
+#[test]
+fn the_bootstrap_estimates_the_noise_widens_the_intervals_and_holds_the_truth() {
+    let (sc, m) = twin("", 1, 1000.0);
+    let mut o = options(
+        "friction.mu_v0=0.2:0.5:0.27,friction.gamma_v=0.1:2:log:0.3,viscosity.mu0=50:1000:log:400",
+        1,
+    );
+    o.bootstrap = 6;
+    let c = calibrate(&sc, &m, &o).unwrap();
+    // the noise of the twin: F_z 25 N, F_x 8 N, V_T 0.02·0.3 m/s, V_dr 0.005·1.9 m/s
+    let n = c.noise.unwrap();
+    for (got, want) in [
+        (n.wheel_load, 25.0),
+        (n.longitudinal_force, 8.0),
+        (n.tire_speed, 0.006),
+        (n.drum_speed, 0.0095),
+    ] {
+        assert!((got / want - 1.0).abs() < 0.1, "noise {got} for {want}");
+    }
+    assert_eq!((c.bootstrap_replicates, c.bootstrap_failed), (6, 0));
+    for (p, t) in c.parameters.iter().zip([0.32, 0.5, 200.0]) {
+        let b = p.bootstrap_ci95.as_ref().unwrap();
+        assert_eq!(b.replicates, 6);
+        // never narrower than the linearised interval
+        assert!(b.ci95[0] <= p.ci95[0] * (1.0 + 1e-12) && b.ci95[1] >= p.ci95[1] * (1.0 - 1e-12));
+        assert!(
+            b.ci95[0] <= t && t <= b.ci95[1],
+            "{}: {t} outside {b:?}",
+            p.key
+        );
+        assert!(b.standard_error > 0.0);
+    }
+    // drive noise spreads μ_v0 beyond its linearised interval (docs/decisions.md)
+    assert!(c.parameters[0].bootstrap_ci95.as_ref().unwrap().widened);
+    // seeded: the same replicates again
+    let again = calibrate(&sc, &m, &o).unwrap();
+    assert_eq!(again.parameters, c.parameters);
 }

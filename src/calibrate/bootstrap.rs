@@ -1,0 +1,306 @@
+//! Parametric bootstrap over noise: 95 % intervals that include what the
+//! linearised ones leave out.
+//!
+//! The model is driven by the *measured* speeds and load, so the noise of
+//! those channels enters the model's input as well as the compared output
+//! (errors in variables), and the objective is rough where the breakaway
+//! instant moves with the friction parameters. The linearised interval
+//! `s²(JᵀJ)⁻¹` sees neither. Measured on the 3 s twin (docs/decisions.md):
+//! the z-scores `(θ̂ − θ)/se` of μ_v0 had a standard deviation of 1.45
+//! instead of 1 with all channels noisy, 1.14 with noise on F_x only.
+//!
+//! Each replicate `b` re-synthesises the measurement from the fitted model
+//! and the smooth drive, with fresh noise of the measurement's own levels:
+//!
+//! ```text
+//! F_z* = F̃_z + σ_z ε     F_x* = μ̂(t)·F̃_z + σ_x ε     V_T* = Ṽ_T + σ_T ε     V_dr* = Ṽ_dr + σ_dr ε
+//! ```
+//!
+//! (`~`: the low-pass filtered channels, or the raw ones without a
+//! cut-off; `μ̂`: the fitted model's force coefficient at the compared
+//! samples, the measured μ_x elsewhere; `σ`: [`noise_sd`] of each raw
+//! channel), then analyses, drives and refits it exactly as the measurement
+//! (one start, at the fitted values). The interval is the 2.5 % and 97.5 %
+//! percentiles of the refitted values (Efron & Tibshirani 1993, ch. 13).
+//! Replicates are seeded (`seed`, index) and run in parallel (rayon), so
+//! the result does not depend on the thread count.
+//!
+//! ## References
+//! - Efron B., Tibshirani R. J. An Introduction to the Bootstrap. Chapman &
+//!   Hall, 1993.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::sync::atomic::Ordering;
+
+use super::multistart::run_start;
+use super::objective::interpolate;
+use super::setup::{Setup, objective};
+use super::spec::Scale;
+use super::{CalibrationOptions, Compared, FittedParameter, Target};
+use crate::measure::Measurement;
+use crate::measure::synth::Rng;
+use crate::scenario::Scenario;
+
+/// Standard deviations of the measurement's noise, as estimated (and used
+/// by the bootstrap).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct NoiseLevels {
+    /// F_z \[N\].
+    pub wheel_load: f64,
+    /// F_x \[N\].
+    pub longitudinal_force: f64,
+    /// V_T [m/s].
+    pub tire_speed: f64,
+    /// V_dr [m/s].
+    pub drum_speed: f64,
+}
+
+/// The bootstrap interval of one parameter.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct BootstrapInterval {
+    /// 95 % interval `û ± t·max(se_lin, se_boot)` (u: the value or its
+    /// logarithm): the linearised interval, widened where the bootstrap
+    /// spread is larger.
+    pub ci95: [f64; 2],
+    /// The 2.5 % and 97.5 % percentiles of the refitted values (too narrow
+    /// for fewer than ≈ 200 replicates; for information).
+    pub percentile_ci95: [f64; 2],
+    /// Standard deviation of the refitted values (of the logarithm, times
+    /// the value, for `log` parameters) [unit of the parameter].
+    pub standard_error: f64,
+    /// Whether the bootstrap spread exceeds the linearised standard error
+    /// (the interval is then wider than the linearised one).
+    pub widened: bool,
+    /// Replicates that were refitted.
+    pub replicates: usize,
+}
+
+/// What the bootstrap gives.
+pub(super) struct Bootstrap {
+    pub intervals: Vec<BootstrapInterval>,
+    pub noise: NoiseLevels,
+    /// Replicates whose refit failed (left out).
+    pub failed: usize,
+    /// Model runs of all replicates.
+    pub evaluations: usize,
+}
+
+/// Standard deviation of white noise on a smooth signal, from the second
+/// differences `d_k = x_{k+1} − 2x_k + x_{k−1}` (variance 6σ² for white
+/// noise; a linear trend drops out): `σ = 1.4826·MAD(d)/√6`. The median
+/// absolute deviation ignores the few differences across a jump (the
+/// breakaway).
+pub fn noise_sd(x: &[f64]) -> f64 {
+    if x.len() < 3 {
+        return 0.0;
+    }
+    let mut d: Vec<f64> = x.windows(3).map(|w| w[2] - 2.0 * w[1] + w[0]).collect();
+    let med = median(&mut d);
+    let mut dev: Vec<f64> = d.iter().map(|v| (v - med).abs()).collect();
+    1.4826 * median(&mut dev) / 6f64.sqrt()
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// The `q`-quantile of sorted `v` (linear between order statistics).
+fn quantile(v: &[f64], q: f64) -> f64 {
+    let h = q * (v.len() - 1) as f64;
+    let (i, f) = (h.floor() as usize, h - h.floor());
+    if i + 1 < v.len() {
+        v[i] + f * (v[i + 1] - v[i])
+    } else {
+        v[i]
+    }
+}
+
+/// One replicate measurement: the smooth channels of `setup` with the
+/// fitted force coefficient `mu_fit` and fresh noise.
+fn replicate(
+    m: &Measurement,
+    setup: &Setup,
+    mu_fit: &[f64],
+    noise: &NoiseLevels,
+    seed: u64,
+) -> Measurement {
+    let d = setup
+        .analysis
+        .filtered
+        .as_ref()
+        .unwrap_or(&setup.analysis.raw);
+    let mu = fitted_at_samples(m, setup, mu_fit);
+    let mut rng = Rng(seed);
+    let mut r = m.clone();
+    for k in 0..m.t.len() {
+        r.longitudinal_force[k] = mu[k] * d.wheel_load[k] + noise.longitudinal_force * rng.normal();
+        r.wheel_load[k] = d.wheel_load[k] + noise.wheel_load * rng.normal();
+        r.tire_speed[k] = d.tire_speed[k] + noise.tire_speed * rng.normal();
+        r.drum_speed[k] = d.drum_speed[k] + noise.drum_speed * rng.normal();
+    }
+    r
+}
+
+/// The fitted model's force coefficient at every measured sample: at the
+/// compared samples, or (μ̄ per passage) interpolated linearly between the
+/// passage midpoints; the measured μ_x elsewhere.
+fn fitted_at_samples(m: &Measurement, setup: &Setup, mu_fit: &[f64]) -> Vec<f64> {
+    let mut mu: Vec<f64> = setup.analysis.raw.force_coefficient.clone();
+    match setup.obj.compared {
+        Compared::ForceCoefficient => {
+            for (j, &k) in setup.samples.indices.iter().enumerate() {
+                mu[k] = mu_fit[j];
+            }
+        }
+        Compared::MuBar => {
+            let mids = &setup.samples.times;
+            let (first, last) = (mids[0], mids[mids.len() - 1]);
+            let t: Vec<f64> = m.t.iter().map(|x| x - m.t[0]).collect();
+            let inside: Vec<usize> = (0..t.len())
+                .filter(|&k| t[k] >= first && t[k] <= last)
+                .collect();
+            let at: Vec<f64> = inside.iter().map(|&k| t[k]).collect();
+            for (k, v) in inside.into_iter().zip(interpolate(mids, mu_fit, &at)) {
+                mu[k] = v;
+            }
+        }
+    }
+    mu
+}
+
+/// The interval of parameter `f` from its refitted values `values`.
+fn interval(f: &FittedParameter, values: &[f64], t: f64) -> BootstrapInterval {
+    let log = f.scale == Scale::Log;
+    let to_u = |v: f64| if log { v.ln() } else { v };
+    let from_u = |u: f64| if log { u.exp() } else { u };
+    let mut u: Vec<f64> = values.iter().map(|&v| to_u(v)).collect();
+    u.sort_by(f64::total_cmp);
+    if u.len() < 2 {
+        return BootstrapInterval {
+            ci95: f.ci95,
+            percentile_ci95: [f64::NAN, f64::NAN],
+            standard_error: f64::NAN,
+            widened: false,
+            replicates: u.len(),
+        };
+    }
+    let mean = u.iter().sum::<f64>() / u.len() as f64;
+    let sd = (u.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (u.len() - 1) as f64).sqrt();
+    let u_hat = to_u(f.value);
+    let se_lin = (to_u(f.ci95[1]) - to_u(f.ci95[0])) / (2.0 * t);
+    // a singular Jacobian leaves no linearised interval: the bootstrap alone
+    let se = if se_lin.is_finite() {
+        se_lin.max(sd)
+    } else {
+        sd
+    };
+    BootstrapInterval {
+        ci95: [from_u(u_hat - t * se), from_u(u_hat + t * se)],
+        percentile_ci95: [from_u(quantile(&u, 0.025)), from_u(quantile(&u, 0.975))],
+        standard_error: if log { sd * f.value } else { sd },
+        widened: sd > se_lin,
+        replicates: u.len(),
+    }
+}
+
+/// The seed of replicate `b` (SplitMix64 streams far apart).
+fn replicate_seed(seed: u64, b: usize) -> u64 {
+    seed.wrapping_mul(0xD1B5_4A32_D192_ED03)
+        .wrapping_add((b as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+}
+
+/// The fit the bootstrap starts from.
+pub(super) struct Fitted<'a> {
+    /// The optimum in unit-box coordinates.
+    pub z: &'a [f64],
+    /// The fitted model at the compared samples.
+    pub mu: &'a [f64],
+    /// The values with their linearised intervals.
+    pub parameters: &'a [FittedParameter],
+    /// The Student quantile of those intervals.
+    pub t: f64,
+}
+
+/// Runs `o.bootstrap` replicates around the fit `f`.
+pub(super) fn bootstrap(
+    scenario: &Scenario,
+    m: &Measurement,
+    o: &CalibrationOptions,
+    setup: &Setup,
+    f: &Fitted,
+) -> Bootstrap {
+    let (z_hat, mu_fit, fitted, t) = (f.z, f.mu, f.parameters, f.t);
+    let noise = NoiseLevels {
+        wheel_load: noise_sd(&m.wheel_load),
+        longitudinal_force: noise_sd(&m.longitudinal_force),
+        tire_speed: noise_sd(&m.tire_speed),
+        drum_speed: noise_sd(&m.drum_speed),
+    };
+    let refit = CalibrationOptions {
+        target: if setup.analysis.filtered.is_some() {
+            o.target
+        } else {
+            Target::Raw
+        },
+        ..o.clone()
+    };
+    let fits: Vec<(Option<Vec<f64>>, usize)> = (0..o.bootstrap)
+        .into_par_iter()
+        .map(|b| {
+            let mb = replicate(m, setup, mu_fit, &noise, replicate_seed(o.seed, b));
+            let Ok(s) = objective(scenario, &mb, &refit) else {
+                return (None, 0);
+            };
+            let (res, min) = run_start(&s.obj, z_hat, &refit);
+            let runs = s.obj.evaluations.load(Ordering::Relaxed);
+            let ok = res.stop.is_some_and(|st| st.converged());
+            (min.filter(|_| ok).map(|mm| s.obj.values(&mm.x)), runs)
+        })
+        .collect();
+    let evaluations = fits.iter().map(|f| f.1).sum();
+    let good: Vec<&Vec<f64>> = fits.iter().filter_map(|f| f.0.as_ref()).collect();
+    let intervals = fitted
+        .iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let u: Vec<f64> = good.iter().map(|v| v[k]).collect();
+            interval(f, &u, t)
+        })
+        .collect();
+    Bootstrap {
+        intervals,
+        noise,
+        failed: o.bootstrap - good.len(),
+        evaluations,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_level_of_white_noise_on_a_ramp_with_a_jump() {
+        let mut rng = Rng(3);
+        let x: Vec<f64> = (0..20_000)
+            .map(|k| 0.01 * k as f64 + if k > 9000 { 50.0 } else { 0.0 } + 2.0 * rng.normal())
+            .collect();
+        let s = noise_sd(&x);
+        assert!((s - 2.0).abs() < 0.05, "{s}");
+    }
+
+    #[test]
+    fn quantiles_interpolate_between_order_statistics() {
+        let v = [0.0, 1.0, 2.0, 3.0, 4.0];
+        assert_eq!(quantile(&v, 0.5), 2.0);
+        assert_eq!(quantile(&v, 0.125), 0.5);
+        assert_eq!(quantile(&v, 1.0), 4.0);
+    }
+}
