@@ -23,7 +23,7 @@ fn num(v: f64) -> String {
 }
 
 fn parameters_table(c: &Calibration, h: &mut String) {
-    h.push_str("<table><tr><th>parameter</th><th>fitted</th><th>std. error</th><th>95 % interval (linearised)</th><th>95 % interval (profile)</th><th>bounds</th><th>note</th></tr>\n");
+    h.push_str("<table><tr><th>parameter</th><th>fitted</th><th>std. error</th><th>95 % interval (linearised)</th><th>95 % interval (profile)</th><th>95 % interval (bootstrap)</th><th>bounds</th><th>note</th></tr>\n");
     for p in &c.parameters {
         let prof = p.profile_ci95.as_ref().map_or("–".to_string(), |pi| {
             format!(
@@ -34,14 +34,23 @@ fn parameters_table(c: &Calibration, h: &mut String) {
                 if pi.upper_open { " (open)" } else { "" }
             )
         });
+        let boot = p.bootstrap_ci95.as_ref().map_or("–".to_string(), |b| {
+            format!(
+                "[{}, {}] ({} replicates)",
+                num(b.ci95[0]),
+                num(b.ci95[1]),
+                b.replicates
+            )
+        });
         h.push_str(&format!(
-            "<tr><td><code>{}</code></td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">[{}, {}]</td><td class=\"num\">{}</td><td>[{}, {}] {:?}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">[{}, {}]</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>[{}, {}] {:?}</td><td>{}</td></tr>\n",
             esc(&p.key),
             num(p.value),
             num(p.standard_error),
             num(p.ci95[0]),
             num(p.ci95[1]),
             esc(&prof),
+            esc(&boot),
             p.lower,
             p.upper,
             p.scale,
@@ -80,11 +89,19 @@ pub fn section(c: &Calibration, figures: &[Figure]) -> String {
     let mut h = String::new();
     h.push_str("<h2>Calibration</h2>\n");
     h.push_str(&format!(
-        "<p>Fitted to <code>{}</code>{}: the model's F_T/F_n against the {} μ_x = F_x/F_z at {} samples of t = {:.3} … {:.3} s ({:?} weights{}). Residual RMS <b>{:.5}</b>; condition number of the column-normalised Jacobian {:.3e}; {} model runs ({} failed) in {:.2} s.</p>\n",
+        "<p>Fitted to <code>{}</code>{}: {} against the {} μ_x = F_x/F_z at {} {} of t = {:.3} … {:.3} s ({:?} weights{}). Residual RMS <b>{:.5}</b>; condition number of the column-normalised Jacobian {:.3e}; {} model runs ({} failed) in {:.2} s.</p>\n",
         esc(&c.measurement),
         if c.synthetic { " (<b>synthetic</b>, not a measurement)" } else { "" },
+        match c.compared {
+            super::Compared::ForceCoefficient => "the model's F_T/F_n",
+            super::Compared::MuBar => "the rolling contact's mean force coefficient μ̄ of each passage",
+        },
         match c.target { super::Target::Raw => "raw", super::Target::Filtered => "low-pass filtered" },
         c.samples,
+        match c.compared {
+            super::Compared::ForceCoefficient => "samples",
+            super::Compared::MuBar => "passages (μ_x averaged over each contact time)",
+        },
         c.window[0],
         c.window[1],
         c.weighting,

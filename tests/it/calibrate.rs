@@ -598,3 +598,37 @@ fn the_bootstrap_estimates_the_noise_widens_the_intervals_and_holds_the_truth() 
     let again = calibrate(&sc, &m, &o).unwrap();
     assert_eq!(again.parameters, c.parameters);
 }
+
+#[test]
+fn the_compared_quantity_follows_the_contact_mode_unless_given() {
+    let mut sc = Scenario::default();
+    let o = CalibrationOptions::default();
+    assert_eq!(o.compared_for(&sc), Compared::ForceCoefficient);
+    sc.contact.mode = slushsim::model::ContactMode::Rolling;
+    assert_eq!(o.compared_for(&sc), Compared::MuBar);
+    let text = "[calibration]\ncompared = \"force_coefficient\"\nbootstrap = 20\n[contact]\nmode = \"rolling\"\n";
+    let sc = Scenario::from_toml(text, "c.toml").unwrap();
+    let o = sc.calibration.clone().unwrap();
+    assert_eq!(o.bootstrap, 20);
+    assert_eq!(o.compared_for(&sc), Compared::ForceCoefficient);
+    let e = Scenario::from_toml("[calibration]\ncompared = \"mu\"\n", "c.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("mu_bar") && e.contains("force_coefficient"),
+        "{e}"
+    );
+    slushsim()
+        .args([
+            "calibrate",
+            "--compare",
+            "mu",
+            "--drive",
+            "x.csv",
+            "--fit",
+            "friction.mu_v0=0.2:0.5",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("mu_bar"));
+}
