@@ -185,10 +185,14 @@ fn coverage(seeds: u64, replicates: usize, with_profile: bool) {
     }
     let n = total.max(1) as f64;
     println!(
-        "coverage over {total} seeds ({:.0} s, {replicates} bootstrap replicates each): linearised {:?}, profile {:?}, bootstrap {:?}, bootstrap percentiles {:?} of {total} (mu_v0, gamma_v, mu0)",
+        "coverage over {total} seeds ({:.0} s, {replicates} bootstrap replicates each): linearised {:?}, profile {}, bootstrap {:?}, bootstrap percentiles {:?} of {total} (mu_v0, gamma_v, mu0)",
         t0.elapsed().as_secs_f64(),
         lin,
-        prof,
+        if with_profile {
+            format!("{prof:?}")
+        } else {
+            "(not run)".to_string()
+        },
         boot,
         pct
     );
@@ -200,9 +204,13 @@ fn coverage(seeds: u64, replicates: usize, with_profile: bool) {
     );
     let all = |c: [usize; 3]| c.iter().sum::<usize>() as f64 / (3.0 * n);
     println!(
-        "  overall: linearised {:.1} %, profile {:.1} %, bootstrap {:.1} %, bootstrap percentiles {:.1} %",
+        "  overall: linearised {:.1} %, profile {}, bootstrap {:.1} %, bootstrap percentiles {:.1} %",
         100.0 * all(lin),
-        100.0 * all(prof),
+        if with_profile {
+            format!("{:.1} %", 100.0 * all(prof))
+        } else {
+            "(not run)".to_string()
+        },
         100.0 * all(boot),
         100.0 * all(pct)
     );

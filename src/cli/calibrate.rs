@@ -49,7 +49,7 @@ pub struct CalibrateArgs {
     /// Also compute profile-likelihood 95 % intervals.
     #[arg(long)]
     profile: bool,
-    /// Parametric-bootstrap 95 % intervals from N refits to re-synthesised noise (200 gives intervals that cover) [default: 0, none].
+    /// Parametric-bootstrap 95 % intervals from N refits to re-synthesised noise (20 covered the truth in 96.7 % of twin fits; see the README) [default: 0, none].
     #[arg(long, value_name = "N")]
     bootstrap: Option<usize>,
     /// Relative tolerance of the model runs inside the fit [default: 1e-7].
@@ -246,6 +246,17 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
         "  {} model runs ({} failed) in {:.2} s (rtol {:e})",
         c.evaluations, c.failed_evaluations, c.wall_s, c.rtol
     );
+    if let Some(n) = &c.noise {
+        println!(
+            "  bootstrap: {} replicates ({} failed), noise estimated from the measurement: F_z {:.3} N, F_x {:.3} N, V_T {:.2e} m/s, V_dr {:.2e} m/s",
+            c.bootstrap_replicates,
+            c.bootstrap_failed,
+            n.wheel_load,
+            n.longitudinal_force,
+            n.tire_speed,
+            n.drum_speed
+        );
+    }
     for w in &c.warnings {
         println!("  warning: {}", w.message);
     }
