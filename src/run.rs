@@ -399,9 +399,10 @@ const GL_NODES: [f64; 3] = [
 const GL_WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
 
 /// `∫₀^σ L_k(s) ds` of the Lagrange basis through the Gauss nodes.
-fn partial_weights(sigma: f64) -> [f64; 3] {
+const fn partial_weights(sigma: f64) -> [f64; 3] {
     let mut w = [0.0; 3];
-    for k in 0..3 {
+    let mut k = 0;
+    while k < 3 {
         let (a, b) = match k {
             0 => (GL_NODES[1], GL_NODES[2]),
             1 => (GL_NODES[0], GL_NODES[2]),
@@ -411,6 +412,7 @@ fn partial_weights(sigma: f64) -> [f64; 3] {
         // (s − a)(s − b) = s² − (a + b) s + ab
         let s = sigma;
         w[k] = (s * s * s / 3.0 - (a + b) * s * s / 2.0 + a * b * s) / den;
+        k += 1;
     }
     w
 }
@@ -434,19 +436,34 @@ fn exact_thermal_nodes(
     model: &Model,
     l: &QuadLayout,
     quad: &[f64],
-    a: f64,
     h: f64,
+    mass_rate: [f64; 3],
     g: &mut [Vec<f64>; 3],
     potential: &mut [f64],
 ) {
     for k in 0..3 {
-        let w = partial_weights(GL_NODES[k]);
-        for (i, x) in potential.iter_mut().enumerate() {
-            let j = l.potential(i);
-            *x = quad[j] + h * (w[0] * g[0][j] + w[1] * g[1][j] + w[2] * g[2][j]);
+        if mass_rate[k] != 0.0 {
+            let w = NODE_WEIGHTS[k];
+            for (i, x) in potential.iter_mut().enumerate() {
+                let j = l.potential(i);
+                *x = quad[j] + h * (w[0] * g[0][j] + w[1] * g[1][j] + w[2] * g[2][j]);
+            }
         }
-        model.exact_thermal_integrands(a + GL_NODES[k] * h, potential, &mut g[k]);
+        model.exact_thermal_integrands(mass_rate[k], potential, &mut g[k]);
     }
+}
+
+/// [`partial_weights`] at the three nodes themselves.
+const NODE_WEIGHTS: [[f64; 3]; 3] = node_weights();
+
+const fn node_weights() -> [[f64; 3]; 3] {
+    let mut out = [[0.0; 3]; 3];
+    let mut k = 0;
+    while k < 3 {
+        out[k] = partial_weights(GL_NODES[k]);
+        k += 1;
+    }
+    out
 }
 
 /// The first non-finite entry of `v`, named `name[i]`.
@@ -607,13 +624,15 @@ impl<'m> Driver<'m> {
         let model = self.model;
         let q = quad.unwrap_or(&self.quad);
         self.sample.set(model, t, y);
-        let me = model.mechanical_energy(t, y);
+        let me = model.mechanical_energy_with(self.sample.obs.inputs.column.layer_mass, y);
         let residual = me - self.e0 - net_work(q, &self.layout);
         check_finite(t, "quadrature (heat, work)", q)?;
         check_finite(t, "energy residual", &[residual])?;
         self.sample.check()?;
         let m = &mut self.melt;
-        let totals = model.thermal_sample(t, y, q, &mut m.ice, &mut m.temperature, &mut m.progress);
+        let mass = self.sample.obs.inputs.column.layer_mass;
+        let totals =
+            model.thermal_sample(mass, y, q, &mut m.ice, &mut m.temperature, &mut m.progress);
         m.melted_mass = totals.melted_mass;
         m.heat_out = totals.heat_out;
         self.melt_out.push(t, &m.progress);
@@ -652,7 +671,19 @@ impl<'m> Driver<'m> {
         }
         if !model.has_thermal_states() {
             let l = &self.layout;
-            exact_thermal_nodes(model, l, &self.quad, a, h, &mut self.g, &mut self.potential);
+            let rate = self
+                .nodes
+                .each_ref()
+                .map(|n| n.obs.inputs.column.layer_mass_rate);
+            exact_thermal_nodes(
+                model,
+                l,
+                &self.quad,
+                h,
+                rate,
+                &mut self.g,
+                &mut self.potential,
+            );
         }
         check_finite(b, "quadrature integrand", &self.g[1])?;
         self.track(st, a, b);
@@ -698,6 +729,15 @@ impl<'m> Driver<'m> {
     /// on the dense output (golden section on the bracket of the best node).
     /// Steps across which |F_T/F_n| varies by less than 1e-9 (the explicit
     /// methods' ≈ 1e-7 s steps) are not refined: the nodes are then as good.
+    ///
+    /// While |F_T/F_n| still rises at the step end (the best node is the
+    /// last and `b` is above it, rising over the last 1e-3 of the bracket),
+    /// the extreme of the bracket is the end itself: the tracker gets the
+    /// point `b` instead of a golden section that would converge to it. On
+    /// a force coefficient that rises for half the run this is most steps.
+    /// The golden section evaluates only the force coefficient
+    /// ([`Model::force_coefficient_at`]), the full observation is taken at
+    /// the point it finds.
     fn track(&mut self, st: &dyn Stepper, a: f64, b: f64) {
         let model = self.model;
         let mags = [
@@ -714,7 +754,17 @@ impl<'m> Driver<'m> {
                 1 => (self.nodes[0].t, self.nodes[2].t),
                 _ => (self.nodes[1].t, b),
             };
-            refined = Some(self.golden(st, lo, hi));
+            let rising_at_end = j == 2 && {
+                let f_end = model.force_coefficient_at(b, st.y()).abs();
+                let back = b - 1e-3 * (b - self.nodes[2].t);
+                f_end >= mags[2] && f_end >= self.magnitude_on_dense(st, back)
+            };
+            if rising_at_end {
+                self.best.set(model, b, st.y());
+                refined = Some(b);
+            } else {
+                refined = Some(self.golden(st, lo, hi));
+            }
         }
         for k in 0..3 {
             if refined.is_some_and(|t| t < self.nodes[k].t) {
@@ -731,20 +781,22 @@ impl<'m> Driver<'m> {
         }
     }
 
+    /// |F_T/F_n| at `t` on the last step's dense output.
+    fn magnitude_on_dense(&mut self, st: &dyn Stepper, t: f64) -> f64 {
+        st.dense(t, &mut self.probe.y);
+        self.model.force_coefficient_at(t, &self.probe.y).abs()
+    }
+
     /// Maximises |F_T/F_n| on `[lo, hi]` of the last step's dense output;
     /// the result is left in `self.best`, its time returned.
     fn golden(&mut self, st: &dyn Stepper, mut lo: f64, mut hi: f64) -> f64 {
         const R: f64 = 0.618_033_988_749_894_8;
         let model = self.model;
-        let eval = |probe: &mut Node, t: f64| {
-            probe.at_dense(model, st, t);
-            probe.magnitude()
-        };
         // 1e-6 of the bracket places the extreme far inside the tolerance
         let tol = (1e-6 * (hi - lo)).max(1e-14 * hi.abs());
         let (mut x1, mut x2) = (hi - R * (hi - lo), lo + R * (hi - lo));
-        let mut f1 = eval(&mut self.probe, x1);
-        let mut f2 = eval(&mut self.probe, x2);
+        let mut f1 = self.magnitude_on_dense(st, x1);
+        let mut f2 = self.magnitude_on_dense(st, x2);
         for _ in 0..100 {
             if hi - lo <= tol {
                 break;
@@ -754,13 +806,13 @@ impl<'m> Driver<'m> {
                 x2 = x1;
                 f2 = f1;
                 x1 = hi - R * (hi - lo);
-                f1 = eval(&mut self.probe, x1);
+                f1 = self.magnitude_on_dense(st, x1);
             } else {
                 lo = x1;
                 x1 = x2;
                 f1 = f2;
                 x2 = lo + R * (hi - lo);
-                f2 = eval(&mut self.probe, x2);
+                f2 = self.magnitude_on_dense(st, x2);
             }
         }
         let t = if f1 > f2 { x1 } else { x2 };

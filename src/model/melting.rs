@@ -129,28 +129,32 @@ impl Model {
         g[l.heat_out()] = -mdot.min(0.0) * th.cw * temp;
     }
 
-    /// Ice exchange and heat-out integrands at time `t` \[s\] of the exact
-    /// one-way solution, from the melt potentials X_i at `t` (no thermal
-    /// states; the run driver interpolates X_i to the quadrature nodes).
-    pub fn exact_thermal_integrands(&self, t: f64, potential: &[f64], g: &mut [f64]) {
+    /// Ice exchange and heat-out integrands of the exact one-way solution,
+    /// from the melt potentials X_i at a time where the layer mass changes at
+    /// `layer_mass_rate` ṁ_i \[kg/s\] (no thermal states; the run driver
+    /// interpolates X_i to the quadrature nodes). Both vanish where ṁ_i = 0,
+    /// and the ice fractions are then not needed.
+    pub fn exact_thermal_integrands(&self, layer_mass_rate: f64, potential: &[f64], g: &mut [f64]) {
         let l = self.quad_layout();
         let th = &self.thermal;
         let (mut phi, mut temp) = (0.0, 0.0);
-        for &x in potential {
-            let p = th.ice_from_potential(x);
-            phi += p;
-            temp += th.temperature_from_potential(x, p);
+        if layer_mass_rate != 0.0 {
+            for &x in potential {
+                let (p, excess) = th.ice_and_excess(x);
+                phi += p;
+                temp += th.temperature_from_excess(excess);
+            }
         }
-        let mdot = self.column.at(t).layer_mass_rate;
-        self.exchange_integrands(mdot, phi, temp, g, &l);
+        self.exchange_integrands(layer_mass_rate, phi, temp, g, &l);
     }
 
     /// Ice fraction `ice[i]` [-], temperature `temp[i]` \[°C\] and melt
-    /// progress `progress[i]` [-] of every layer at a sample `(t, y, quad)`,
-    /// with the melted mass and the heat carried out.
+    /// progress `progress[i]` [-] of every layer at a sample `(y, quad)`
+    /// where the layer mass is `layer_mass` m_i \[kg\], with the melted mass
+    /// and the heat carried out.
     pub fn thermal_sample(
         &self,
-        t: f64,
+        layer_mass: f64,
         y: &[f64],
         quad: &[f64],
         ice: &mut [f64],
@@ -166,16 +170,16 @@ impl Model {
                 progress[i] = th.progress(ice[i]);
             } else {
                 let x = quad[l.potential(i)];
-                ice[i] = th.ice_from_potential(x);
-                temp[i] = th.temperature_from_potential(x, ice[i]);
+                let (p, excess) = th.ice_and_excess(x);
+                ice[i] = p;
+                temp[i] = th.temperature_from_excess(excess);
                 progress[i] = th.phi0 - x;
             }
         }
-        let m0 = self.column.at(0.0).layer_mass;
-        let m = self.column.at(t).layer_mass;
-        let ice_now: f64 = ice.iter().sum::<f64>() * m;
+        let ice_now: f64 = ice.iter().sum::<f64>() * layer_mass;
         MeltTotals {
-            melted_mass: self.n as f64 * m0 * th.phi0 - ice_now + quad[l.ice_exchange()],
+            melted_mass: self.n as f64 * self.layer_mass0 * th.phi0 - ice_now
+                + quad[l.ice_exchange()],
             heat_out: quad[l.heat_out()],
         }
     }

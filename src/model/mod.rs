@@ -214,6 +214,9 @@ pub struct Model {
     /// coupling, or a column that can gain mass) rather than the exact
     /// one-way solution from the melt potentials.
     thermal_states: bool,
+    /// Layer mass of the profile at t = 0 m_i(0) \[kg\] (the melted mass
+    /// counts from it).
+    layer_mass0: f64,
 }
 
 fn compile(spec: &SignalSpec, key: &str, duration: f64) -> Result<Signal, ParamError> {
@@ -324,9 +327,11 @@ impl Model {
         let v = &params.viscosity;
         let thermal = Thermal::new(&params.thermal);
         let thermal_states = thermal.coupled || !column.never_gains_mass();
+        let layer_mass0 = column.at(0.0).layer_mass;
         Ok(Model {
             thermal,
             thermal_states,
+            layer_mass0,
             n: params.column.layers,
             viscous: Viscous {
                 mu0: v.mu0,
@@ -433,14 +438,10 @@ impl Model {
         }
     }
 
-    /// Drive and column at time `t` \[s\].
+    /// Sub-block load F_n \[N\] (shaped by the passage window, if any) and
+    /// wheel load F_z \[N\] at time `t` \[s\].
     #[inline]
-    pub fn inputs(&self, t: f64) -> Inputs {
-        let drum_speed = self.drum.value(t);
-        let tire_speed = match &self.tire {
-            Tire::Speed(s) => s.value(t),
-            Tire::Slip(s) => drum_speed * (1.0 + s.value(t)),
-        };
+    fn loads(&self, t: f64) -> (f64, f64) {
         let sb = &self.params.sub_block;
         let (load, wheel_load) = match &self.load {
             Load::Wheel(s) => {
@@ -456,6 +457,31 @@ impl Model {
             Some(w) => load * w.load_factor(t),
             None => load,
         };
+        (load, wheel_load)
+    }
+
+    /// The force coefficient F_T/F_n [-] at `(t, y)`, as
+    /// [`crate::claims::force_coefficient`] of [`Model::observe`] gives it
+    /// (the same operations, so the same bits), without the rest of the
+    /// observation: the drive's load and the contact law only.
+    #[inline]
+    pub fn force_coefficient_at(&self, t: f64, y: &[f64]) -> f64 {
+        let (load, _) = self.loads(t);
+        let pressure = load / self.params.sub_block.contact_area;
+        let dv = y[self.ivb()] - y[self.iv(self.n - 1)];
+        self.friction.contact(dv, load, pressure).force / load
+    }
+
+    /// Drive and column at time `t` \[s\].
+    #[inline]
+    pub fn inputs(&self, t: f64) -> Inputs {
+        let drum_speed = self.drum.value(t);
+        let tire_speed = match &self.tire {
+            Tire::Speed(s) => s.value(t),
+            Tire::Slip(s) => drum_speed * (1.0 + s.value(t)),
+        };
+        let sb = &self.params.sub_block;
+        let (load, wheel_load) = self.loads(t);
         let radius = self.radius.value(t);
         let column = self.column_at(t);
         let pressure = load / sb.contact_area;
@@ -742,7 +768,13 @@ impl Model {
 
     /// Mechanical energy K + U \[J\] at `(t, y)` (MODEL.md section 9).
     pub fn mechanical_energy(&self, t: f64, y: &[f64]) -> f64 {
-        let m = self.column_at(t).layer_mass;
+        self.mechanical_energy_with(self.column_at(t).layer_mass, y)
+    }
+
+    /// [`Model::mechanical_energy`] with the layer mass m_i \[kg\] at the
+    /// time of `y` given (`inputs(t).column.layer_mass`, when at hand).
+    pub fn mechanical_energy_with(&self, layer_mass: f64, y: &[f64]) -> f64 {
+        let m = layer_mass;
         let sb = &self.params.sub_block;
         let mut k = 0.0;
         for i in 0..self.n {

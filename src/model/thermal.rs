@@ -173,38 +173,88 @@ impl Thermal {
     }
 
     /// Ice fraction for melt potential `x = ∫ Q/(L_f m) dt` [-] of the exact
-    /// one-way solution: the root of `φ + ε ln(φ/φ0) = φ0 − x`.
-    ///
-    /// Newton in `u = ln φ`: `G(u) = e^u + ε(u − ln φ0) − (φ0 − x)` is
-    /// increasing and convex, so Newton from a point right of the root
-    /// converges monotonically; `min(ln φ0, ln φ0 + (φ0 − x)/ε)` is one
-    /// (`e^u ≥ 0` and `u ≤ ln φ0` bound the root from above).
+    /// one-way solution: the root of `φ + ε ln(φ/φ0) = φ0 − x`
+    /// (see [`Thermal::ice_and_excess`]).
     pub fn ice_from_potential(&self, x: f64) -> f64 {
+        self.ice_and_excess(x).0
+    }
+
+    /// The ice fraction `φ` of [`Thermal::ice_from_potential`] and the
+    /// excess `x − (φ0 − φ)` [-] of the potential over the latent heat taken
+    /// (`c_w T = L_f·excess`, see [`Thermal::temperature_from_potential`]).
+    ///
+    /// With `c = φ0 − x`, three regimes (the run evaluates this for every
+    /// layer at every quadrature node and sample, so the cheap ones matter):
+    ///
+    /// - `c ≥ 100 ε` (ice left, the switch `H` ≈ 1): `φ = c + δ`,
+    ///   `δ = ε ln(φ0/φ)`; Newton in `φ` on `G(φ) = φ − c + ε ln(φ/φ0)`,
+    ///   concave and increasing, from `φ_1 = c + ε ln(φ0/c)`, which lies right
+    ///   of the root (`φ > c`), to `|Δφ| ≤ 1e-9 φ` (the step after that is
+    ///   below 1e-18 φ: quadratic convergence with `|G''/2G'| ≤ ε/2φ²`). Two
+    ///   logarithms in the usual case, and the excess `δ` comes without the
+    ///   cancellation of `x − (φ0 − φ)`.
+    /// - `c < −800 ε` (melted out): `φ = φ0 e^{(c − φ)/ε}` underflows to 0.
+    /// - otherwise Newton in `u = ln φ`: `G(u) = e^u + ε(u − ln φ0) − c` is
+    ///   increasing and convex, so Newton from a point right of the root
+    ///   converges monotonically; `min(ln φ0, ln φ0 + c/ε)` is one (`e^u ≥ 0`
+    ///   and `u ≤ ln φ0` bound the root from above).
+    pub fn ice_and_excess(&self, x: f64) -> (f64, f64) {
         if self.phi0 <= 0.0 {
-            return 0.0;
+            return (0.0, x);
         }
         if x <= 0.0 {
-            return self.phi0;
+            return (self.phi0, x);
         }
         let c = self.phi0 - x;
+        let eps = self.eps;
+        if c >= 100.0 * eps {
+            // δ_1 = ε ln(φ0/c) ≥ 0; G(φ_1) = ε ln(φ_1/c) = ε ln(1 + δ_1/c).
+            // Logarithms of ratios near 1 through ln_1p of the difference
+            // (φ/φ0 − 1 = (δ − x)/φ0), which x gives exactly: at small x the
+            // excess δ ≈ ε x/φ0 keeps its digits (a temperature of 1e-10 °C
+            // has all of them, where x − (φ0 − φ) kept none).
+            let mut delta = -eps * (-x / self.phi0).ln_1p();
+            let mut g = eps * (delta / c).ln_1p();
+            for _ in 0..50 {
+                let phi = c + delta;
+                let step = g / (1.0 + eps / phi);
+                delta -= step;
+                if step.abs() <= 1e-9 * phi {
+                    break;
+                }
+                g = delta + eps * ((delta - x) / self.phi0).ln_1p();
+            }
+            return (c + delta, delta);
+        }
+        if c < -800.0 * eps {
+            return (0.0, x - self.phi0);
+        }
         let l0 = self.phi0.ln();
-        let mut u = l0.min(l0 + c / self.eps);
+        let mut u = l0.min(l0 + c / eps);
         for _ in 0..200 {
             let e = u.exp();
-            let g = e + self.eps * (u - l0) - c;
-            let du = g / (e + self.eps);
+            let g = e + eps * (u - l0) - c;
+            let du = g / (e + eps);
             u -= du;
             if du.abs() <= 1e-15 * u.abs().max(1.0) {
                 break;
             }
         }
-        u.exp()
+        let phi = u.exp();
+        (phi, x - (self.phi0 - phi))
     }
 
     /// Temperature \[°C\] of the exact one-way solution for potential `x` and
     /// ice fraction `phi`: `c_w T = L_f (x − (φ0 − φ))`.
     pub fn temperature_from_potential(&self, x: f64, phi: f64) -> f64 {
-        (self.latent / self.cw * (x - (self.phi0 - phi))).max(0.0)
+        self.temperature_from_excess(x - (self.phi0 - phi))
+    }
+
+    /// Temperature \[°C\] for the excess of [`Thermal::ice_and_excess`]:
+    /// `T = L_f·excess / c_w`, never below 0 °C.
+    #[inline]
+    pub fn temperature_from_excess(&self, excess: f64) -> f64 {
+        (self.latent / self.cw * excess).max(0.0)
     }
 
     /// The melt progress `ψ = φ + ε ln(φ/φ0)`, which falls at the rate
@@ -279,6 +329,49 @@ mod tests {
             let phi = l.ice_from_potential(x);
             assert!((fd + l.switch(phi).0).abs() < 1e-5, "{x}: {fd}");
         }
+    }
+
+    #[test]
+    fn excess_keeps_its_digits_at_small_potentials() {
+        let l = law();
+        // φ = φ0 − x + δ, δ = −ε ln(φ/φ0) = −ε ln(1 − (x − δ)/φ0):
+        // δ = ε x/(φ0 + ε) + ε x²/(2 φ0²) to a relative 1e-11 for x <= 1e-9
+        for x in [1e-14, 1e-12, 1e-10, 1e-9] {
+            let (phi, excess) = l.ice_and_excess(x);
+            let series = l.eps * x / (l.phi0 + l.eps) + l.eps * x * x / (2.0 * l.phi0 * l.phi0);
+            assert!(
+                (excess - series).abs() <= 1e-11 * series,
+                "{x}: {excess} vs {series}"
+            );
+            assert!((phi - (l.phi0 - x + series)).abs() <= 1e-16, "{x}: {phi}");
+            let t = l.temperature_from_excess(excess);
+            assert!(
+                (t - l.latent / l.cw * series).abs() <= 1e-11 * t,
+                "{x}: {t}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_three_regimes_of_the_root_meet() {
+        let l = law();
+        // c = φ0 − x at the switch to the φ-space Newton (100 ε) and to
+        // "melted out" (−800 ε): the neighbours on either side agree
+        for c in [100.0 * l.eps, -800.0 * l.eps] {
+            let x = l.phi0 - c;
+            let (below, above) = (x * (1.0 - 1e-13), x * (1.0 + 1e-13));
+            let (pa, ea) = l.ice_and_excess(below);
+            let (pb, eb) = l.ice_and_excess(above);
+            assert!(
+                (pa - pb).abs() <= 1e-9 * pa.max(1e-300) || pa.max(pb) < 1e-300,
+                "{c}: {pa} {pb}"
+            );
+            assert!((ea - eb).abs() <= 1e-9 * ea.abs(), "{c}: {ea} {eb}");
+        }
+        // melted out: nothing left, the potential above φ0 is all sensible heat
+        let (p, e) = l.ice_and_excess(0.5);
+        assert_eq!(p, 0.0);
+        assert!((e - (0.5 - l.phi0)).abs() < 1e-16);
     }
 
     #[test]

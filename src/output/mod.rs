@@ -89,7 +89,7 @@ pub fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
         s.push_str(",mu_x_measured");
     }
     s.push('\n');
-    let mut fmt = ryu::Buffer::new();
+    let mut fmt = crate::csvfmt::Numbers::new();
     let mut row: Vec<f64> = Vec::with_capacity(cols.len() + 1);
     for k in 0..rec.len() {
         row.clear();
@@ -97,7 +97,13 @@ pub fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
         if let Some(m) = measured {
             row.push(m[k]);
         }
-        push_csv_row(&mut s, &row, &mut fmt);
+        for (j, v) in row.iter().enumerate() {
+            if j > 0 {
+                s.push(',');
+            }
+            s.push_str(fmt.format(*v));
+        }
+        s.push('\n');
     }
     s
 }

@@ -28,7 +28,7 @@ pub struct CsvStream {
     columns: Vec<Column>,
     extra: Vec<ExtraColumn>,
     line: String,
-    fmt: ryu::Buffer,
+    fmt: crate::csvfmt::Numbers,
     rows: usize,
     bytes: u64,
 }
@@ -43,7 +43,7 @@ impl CsvStream {
             columns: timeseries_columns(layers),
             extra,
             line: String::new(),
-            fmt: ryu::Buffer::new(),
+            fmt: crate::csvfmt::Numbers::new(),
             rows: 0,
             bytes: 0,
         };

@@ -45,7 +45,7 @@ impl Table {
         let mut s = String::with_capacity(self.len() * self.columns.len() * 20);
         s.push_str(&self.names.join(","));
         s.push('\n');
-        let mut fmt = ryu::Buffer::new();
+        let mut fmt = crate::csvfmt::Numbers::new();
         for k in 0..self.len() {
             for (j, c) in self.columns.iter().enumerate() {
                 if j > 0 {

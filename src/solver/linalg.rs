@@ -38,6 +38,9 @@ pub fn lu_factor_banded(
     ku: usize,
     piv: &mut [usize],
 ) -> Result<(), Singular> {
+    if kl == 1 && ku == 1 {
+        return tri_factor(a, n, piv);
+    }
     for k in 0..n {
         let last_row = (k + kl).min(n - 1);
         let last_col = (k + kl + ku).min(n - 1);
@@ -83,6 +86,9 @@ pub fn lu_factor_banded(
 
 /// Solves with the factors of [`lu_factor_banded`] (same `kl`, `ku`).
 pub fn lu_solve_banded(lu: &[f64], n: usize, kl: usize, ku: usize, piv: &[usize], b: &mut [f64]) {
+    if kl == 1 && ku == 1 {
+        return tri_solve(lu, n, piv, b);
+    }
     // apply the interchanges and L together, in elimination order, as LAPACK's
     // gbtrs does: each step touches only the kl rows below the pivot
     for k in 0..n {
@@ -103,6 +109,73 @@ pub fn lu_solve_banded(lu: &[f64], n: usize, kl: usize, ku: usize, piv: &[usize]
         let (head, tail) = b.split_at_mut(i + 1);
         let s = head[i] - row.iter().zip(tail.iter()).map(|(u, x)| u * x).sum::<f64>();
         head[i] = s * lu[i * n + i];
+    }
+}
+
+/// [`lu_factor_banded`] for `kl = ku = 1` (the model without thermal
+/// states): the same operations in the same order, written out for one row
+/// below the pivot and two super-diagonals of fill, so the per-step factor
+/// of the implicit method costs no loop bookkeeping. Results are bit for
+/// bit those of the general band code.
+fn tri_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> Result<(), Singular> {
+    assert!(a.len() >= n * n && piv.len() >= n);
+    for k in 0..n {
+        let d = k * n + k;
+        let mut p = k;
+        let mut max = a[d].abs();
+        if k + 1 < n && a[d + n].abs() > max {
+            max = a[d + n].abs();
+            p = k + 1;
+        }
+        if max == 0.0 || !max.is_finite() {
+            return Err(Singular { column: k });
+        }
+        piv[k] = p;
+        let width = (n - k).min(3);
+        if p != k {
+            for j in 0..width {
+                a.swap(d + j, d + n + j);
+            }
+        }
+        let inv = 1.0 / a[d];
+        a[d] = inv;
+        if k + 1 < n {
+            let l = a[d + n] * inv;
+            a[d + n] = l;
+            if l != 0.0 {
+                for j in 1..width {
+                    a[d + n + j] -= l * a[d + j];
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// [`lu_solve_banded`] for the factors of [`tri_factor`], operation for
+/// operation.
+fn tri_solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+    assert!(lu.len() >= n * n && piv.len() >= n && b.len() >= n);
+    for k in 0..n {
+        let p = piv[k];
+        if p != k {
+            b.swap(k, p);
+        }
+        let bk = b[k];
+        if bk != 0.0 && k + 1 < n {
+            b[k + 1] -= lu[(k + 1) * n + k] * bk;
+        }
+    }
+    for i in (0..n).rev() {
+        let d = i * n + i;
+        let s = if i + 2 < n {
+            b[i] - (lu[d + 1] * b[i + 1] + lu[d + 2] * b[i + 2])
+        } else if i + 1 < n {
+            b[i] - lu[d + 1] * b[i + 1]
+        } else {
+            b[i]
+        };
+        b[i] = s * lu[d];
     }
 }
 
@@ -205,6 +278,45 @@ mod tests {
         for i in 0..n {
             assert!((d[i] - x[i]).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn tridiagonal_path_gives_the_bits_of_the_general_band_code() {
+        // kl = ku = 1 takes tri_factor/tri_solve; the dense code (kl = ku =
+        // n − 1) does the same operations plus exact ones on zeros
+        for n in [1, 2, 3, 11, 12] {
+            let mut a = vec![0.0; n * n];
+            for i in 0..n {
+                a[i * n + i] = if i % 3 == 1 {
+                    1e-4
+                } else {
+                    -3.0 - 0.37 * i as f64
+                };
+                if i > 0 {
+                    a[i * n + i - 1] = 2.1 + (i as f64).cos();
+                }
+                if i + 1 < n {
+                    a[i * n + i + 1] = 0.9 - 0.31 * i as f64;
+                }
+            }
+            let b: Vec<f64> = (0..n).map(|i| (1.3 * i as f64).sin() - 0.2).collect();
+            let (mut tri, mut dense) = (a.clone(), a.clone());
+            let (mut pt, mut pd) = (vec![0; n], vec![0; n]);
+            lu_factor_banded(&mut tri, n, 1, 1, &mut pt).unwrap();
+            lu_factor(&mut dense, n, &mut pd).unwrap();
+            assert_eq!(pt, pd, "n = {n}");
+            let (mut st, mut sd) = (b.clone(), b.clone());
+            lu_solve_banded(&tri, n, 1, 1, &pt, &mut st);
+            lu_solve(&dense, n, &pd, &mut sd);
+            for i in 0..n {
+                assert_eq!(st[i].to_bits(), sd[i].to_bits(), "n = {n}, x[{i}]");
+            }
+        }
+        let mut z = vec![0.0; 4];
+        assert_eq!(
+            lu_factor_banded(&mut z, 2, 1, 1, &mut [0; 2]),
+            Err(Singular { column: 0 })
+        );
     }
 
     #[test]

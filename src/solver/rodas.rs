@@ -205,34 +205,42 @@ impl Rodas4 {
             }
         })?;
         self.stats.lu_decompositions += 1;
+        // the sums below run over j inside each component i, in the order
+        // of the formulas (stage by stage over whole vectors: no index
+        // bookkeeping in the inner loop, the same operations)
         for s in 0..6 {
             // stage argument and right-hand side
             if s == 0 {
                 self.fx.copy_from_slice(&self.f0);
             } else {
-                for i in 0..n {
-                    let mut a = self.y[i];
-                    for j in 0..s {
-                        a += A[s][j] * self.k[j][i];
+                self.arg.copy_from_slice(&self.y);
+                for j in 0..s {
+                    let c = A[s][j];
+                    for (a, k) in self.arg.iter_mut().zip(&self.k[j]) {
+                        *a += c * k;
                     }
-                    self.arg[i] = a;
                 }
                 sys.rhs(self.t + C[s] * h, &self.arg, &mut self.fx);
                 self.stats.rhs_evals += 1;
             }
             let (done, rest) = self.k.split_at_mut(s);
             let ks = &mut rest[0];
-            for i in 0..n {
-                let mut coup = 0.0;
-                for j in 0..s {
-                    coup += CC[s][j] * done[j][i];
+            // ks holds Σ_j c_sj k_j first, then the stage's right-hand side
+            ks.fill(0.0);
+            for (j, kj) in done.iter().enumerate() {
+                let c = CC[s][j];
+                for (x, k) in ks.iter_mut().zip(kj) {
+                    *x += c * k;
                 }
-                ks[i] = self.fx[i] + h * D[s] * self.ft[i] + coup / h;
+            }
+            let hd = h * D[s];
+            for ((x, f), ft) in ks.iter_mut().zip(&self.fx).zip(&self.ft) {
+                *x = f + hd * ft + *x / h;
             }
             lu_solve_banded(&self.lu, n, kl, ku, &self.piv, ks);
         }
-        for i in 0..n {
-            self.arg[i] += self.k[5][i];
+        for (a, k) in self.arg.iter_mut().zip(&self.k[5]) {
+            *a += k;
         }
         Ok(())
     }
@@ -301,15 +309,15 @@ impl Stepper for Rodas4 {
                 self.err_old = err.max(1e-2);
                 self.rejected_last = false;
                 // dense output before the state moves on
-                for i in 0..n {
-                    let mut c2 = 0.0;
-                    let mut c3 = 0.0;
-                    for j in 0..5 {
-                        c2 += D2[j] * self.k[j][i];
-                        c3 += D3[j] * self.k[j][i];
+                let [c2, c3] = &mut self.cont;
+                c2.fill(0.0);
+                c3.fill(0.0);
+                for j in 0..5 {
+                    let (a, b) = (D2[j], D3[j]);
+                    for ((x2, x3), k) in c2.iter_mut().zip(c3.iter_mut()).zip(&self.k[j]) {
+                        *x2 += a * k;
+                        *x3 += b * k;
                     }
-                    self.cont[0][i] = c2;
-                    self.cont[1][i] = c3;
                 }
                 self.y_prev.copy_from_slice(&self.y);
                 self.y.copy_from_slice(&self.arg);
@@ -337,9 +345,15 @@ impl Stepper for Rodas4 {
         }
         let s = (t - self.t_prev) / h;
         let s1 = 1.0 - s;
-        for i in 0..out.len() {
-            out[i] = self.y_prev[i] * s1
-                + s * (self.y[i] + s1 * (self.cont[0][i] + s * self.cont[1][i]));
+        let [c2, c3] = &self.cont;
+        for ((((o, yp), y), c2), c3) in out
+            .iter_mut()
+            .zip(&self.y_prev)
+            .zip(&self.y)
+            .zip(c2)
+            .zip(c3)
+        {
+            *o = yp * s1 + s * (y + s1 * (c2 + s * c3));
         }
     }
 }
