@@ -57,6 +57,21 @@ impl Viscous {
 }
 
 impl Viscous {
+    /// The force of [`Viscous::shear`] alone \[N\] (the same operations, so
+    /// the same bits), for the right-hand side, which needs no slope.
+    #[inline]
+    pub fn force(&self, dv: f64, delta: f64, scale: f64) -> f64 {
+        let rate = dv / delta;
+        let i = rate.abs() * scale;
+        let ib = if self.b == 0.5 {
+            i.sqrt()
+        } else {
+            i.powf(self.b)
+        };
+        let viscosity = self.mu0 + self.a * ib;
+        self.area * viscosity * rate
+    }
+
     /// [`Viscous::shear`] with the slush part of the viscosity weighted by
     /// `w` and the rest water: `μ = μ_w + w·(μ0 + a·I^b − μ_w)` (MODEL.md
     /// section 16, viscosity coupling). Also returns `∂F/∂w` \[N\].

@@ -594,6 +594,9 @@ impl Model {
     /// Right-hand side `dydt = f(t, y)`, in place and allocation-free.
     pub fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let inp = self.inputs(t);
+        if !self.thermal_states {
+            return self.rhs_mechanical(&inp, y, dydt);
+        }
         let n = self.n;
         let (ivb, id) = (self.ivb(), self.id());
         for i in 0..n {
@@ -630,6 +633,53 @@ impl Model {
         if self.thermal_states {
             self.thermal_rhs(y, &inp, dydt);
         }
+    }
+
+    /// [`Model::rhs`] of the state `[v_1..v_N, v_b, d]` (no thermal
+    /// states): the same operations in the same order, in one pass over the
+    /// interfaces, each layer finished as soon as the force above it is known.
+    fn rhs_mechanical(&self, inp: &Inputs, y: &[f64], dydt: &mut [f64]) {
+        let n = self.n;
+        let (ivb, id) = (n, n + 1);
+        let (y, dydt) = (&y[..n + 2], &mut dydt[..n + 2]);
+        let dh = inp.column.layer_thickness;
+        let scale = inp.inertia_scale;
+        let c = inp.layer_damping;
+        let vref = self.damping_reference(inp);
+        let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
+        let finish = |sum: f64, v: f64| (sum - c * (v - vref) - mdot * v) / m;
+        // Σ of the forces on layer j − 1 so far: −F_{j−1} (+ F_j below)
+        let mut below = 0.0;
+        for j in 0..n {
+            let (dv, delta) = if j == 0 {
+                (y[0] - inp.drum_speed, 0.5 * dh)
+            } else {
+                (y[j] - y[j - 1], dh)
+            };
+            let f = self.viscous.force(dv, delta, scale);
+            if j > 0 {
+                dydt[j - 1] = finish(below + f, y[j - 1]);
+            }
+            below = 0.0 - f;
+        }
+        let top = n - 1;
+        let contact = self
+            .friction
+            .contact(y[ivb] - y[top], inp.load, inp.pressure);
+        dydt[top] = finish(below + contact.force, y[top]);
+        dydt[id] = y[ivb] - inp.tire_speed;
+        let sb = &self.params.sub_block;
+        let d = y[id];
+        let (cf, _) = self.centrifugal(inp, d);
+        dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force
+            + cf)
+            / sb.mass;
+    }
+
+    /// Contact pressure p = F_n/A \[Pa\] at `t` \[s\], as [`Model::inputs`] gives it.
+    #[inline]
+    pub fn contact_pressure(&self, t: f64) -> f64 {
+        self.loads(t).0 / self.params.sub_block.contact_area
     }
 
     /// Analytic Jacobian `∂f/∂y`, row-major `dim × dim`, written in place.

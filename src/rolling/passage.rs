@@ -111,10 +111,10 @@ struct Point {
 }
 
 fn point(model: &Model, friction: &Friction, t: f64, y: &[f64]) -> Point {
-    let inp = model.inputs(t);
+    let pressure = model.contact_pressure(t);
     let dv = y[model.ivb()] - y[model.iv(model.layers() - 1)];
     Point {
-        coefficient: friction.coefficient(dv, inp.pressure) * friction.sign(dv).0,
+        coefficient: friction.coefficient(dv, pressure) * friction.sign(dv).0,
         slip_velocity: dv,
     }
 }
@@ -193,6 +193,9 @@ pub(crate) fn simulate(
     let first = point(model, &friction, t0, &y0);
     let mut peak = first.coefficient;
     let mut sliding_time = 0.0;
+    // |Δv| − threshold at the start of the next step: the end of the last
+    // (the dense output at a step's start is the state the last one ended in)
+    let mut g_start = first.slip_velocity.abs() - SLIDING_THRESHOLD;
     while stepper.t() < t1 {
         stepper.step(model, t1)?;
         let (a, b) = (stepper.t_prev(), stepper.t());
@@ -210,9 +213,10 @@ pub(crate) fn simulate(
             load_impulse += wk * obs.inputs.load;
             contact_heat += wk * obs.contact_heat;
         }
-        let (p, s) = step_extremes(model, &friction, &*stepper, a, b, &mut ys);
+        let (p, s, g_end) = step_extremes(model, &friction, &*stepper, (a, b), g_start, &mut ys);
         peak = peak.max(p);
         sliding_time += s;
+        g_start = g_end;
         while sampler.next < times.len() && times[sampler.next] <= b {
             let ts = times[sampler.next];
             if ts == b {
@@ -242,15 +246,16 @@ pub(crate) fn simulate(
 
 /// Peak `F_T/F_n` and time with `|Δv| > threshold` on the step `[a, b]`,
 /// from [`SUB_POINTS`] points of the dense output (the step start is counted
-/// by the previous step or the entry point).
+/// by the previous step or the entry point, and `g_a`, its `|Δv| −
+/// threshold`, comes from there), and `|Δv| − threshold` at `b`.
 fn step_extremes(
     model: &Model,
     friction: &Friction,
     stepper: &dyn crate::solver::Stepper,
-    a: f64,
-    b: f64,
+    (a, b): (f64, f64),
+    g_a: f64,
     ys: &mut [f64],
-) -> (f64, f64) {
+) -> (f64, f64, f64) {
     let excess = |t: f64, ys: &mut [f64]| -> (f64, f64) {
         stepper.dense(t, ys);
         let p = point(model, friction, t, ys);
@@ -259,7 +264,7 @@ fn step_extremes(
     let m = SUB_POINTS - 1;
     let mut peak = f64::NEG_INFINITY;
     let mut sliding = 0.0;
-    let (_, mut g_prev) = excess(a, ys);
+    let mut g_prev = g_a;
     let mut t_prev = a;
     for j in 1..=m {
         let t = if j == m {
@@ -280,7 +285,7 @@ fn step_extremes(
         t_prev = t;
         g_prev = g;
     }
-    (peak, sliding)
+    (peak, sliding, g_prev)
 }
 
 /// `(F_T/F_n, |Δv| − threshold)` at a time, evaluated on the dense output.

@@ -155,27 +155,38 @@ fn tri_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> Result<(), Singular
 /// [`lu_solve_banded`] for the factors of [`tri_factor`], operation for
 /// operation.
 fn tri_solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
-    assert!(lu.len() >= n * n && piv.len() >= n && b.len() >= n);
-    for k in 0..n {
-        let p = piv[k];
-        if p != k {
-            b.swap(k, p);
+    if n == 0 {
+        return;
+    }
+    let (lu, piv, b) = (&lu[..n * n], &piv[..n], &mut b[..n]);
+    // the last pivot is its own row (none below it)
+    for k in 0..n - 1 {
+        if piv[k] != k {
+            b.swap(k, k + 1);
         }
         let bk = b[k];
-        if bk != 0.0 && k + 1 < n {
+        if bk != 0.0 {
             b[k + 1] -= lu[(k + 1) * n + k] * bk;
         }
     }
-    for i in (0..n).rev() {
-        let d = i * n + i;
-        let s = if i + 2 < n {
-            b[i] - (lu[d + 1] * b[i + 1] + lu[d + 2] * b[i + 2])
-        } else if i + 1 < n {
-            b[i] - lu[d + 1] * b[i + 1]
-        } else {
-            b[i]
-        };
-        b[i] = s * lu[d];
+    // back substitution with x_{i+1}, x_{i+2} carried along
+    let last = (n - 1) * (n + 1);
+    let mut x1 = b[n - 1] * lu[last];
+    b[n - 1] = x1;
+    if n == 1 {
+        return;
+    }
+    let d = last - n - 1;
+    let mut x2 = x1;
+    x1 = (b[n - 2] - lu[d + 1] * x2) * lu[d];
+    b[n - 2] = x1;
+    for i in (0..n - 2).rev() {
+        let d = i * (n + 1);
+        let row = &lu[d..d + 3];
+        let x = (b[i] - (row[1] * x1 + row[2] * x2)) * row[0];
+        b[i] = x;
+        x2 = x1;
+        x1 = x;
     }
 }
 
