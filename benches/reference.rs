@@ -11,6 +11,12 @@
 //! alone). The explicit methods are bounded by the contact's stability limit
 //! (≈ 1.2e-7 s) and run the first 0.5 s; `SLUSHSIM_BENCH_FULL=1` runs them
 //! over the full 14 s too (minutes).
+//!
+//! `SLUSHSIM_BENCH_ONCE=1` runs each rodas4 row once and nothing else, for
+//! instruction counts that do not depend on the machine's load:
+//! `SLUSHSIM_BENCH_ONCE=1 valgrind --tool=callgrind target/release/deps/reference-*`
+//! (the three rows together; `SLUSHSIM_BENCH_ONCE=solve` or `=output` runs
+//! only the solve-only or only the 1 ms-output row).
 
 use std::time::Instant;
 
@@ -93,8 +99,35 @@ fn row(
     );
 }
 
+/// `SLUSHSIM_BENCH_ONCE`: each rodas4 row once (`1`), or only the solve
+/// (`solve`) or only the 1 ms output (`output`).
+fn once_only(which: &str) {
+    let ro = |interval| RunOptions {
+        duration: 14.0,
+        output_interval: interval,
+    };
+    let model = Model::new(ModelParams::default(), 14.0).expect("reference is valid");
+    let so = SolverOptions::default();
+    for (name, interval) in [("output", 1e-3), ("solve", 14.0)] {
+        if which == "1" || which == name {
+            let mut rec = Recorder::default();
+            let t0 = Instant::now();
+            let res = run(&model, &ro(interval), &so, &mut rec).expect("reference runs");
+            println!(
+                "rodas4, 14 s, {name}: {:.3} ms, {} samples, {} steps",
+                t0.elapsed().as_secs_f64() * 1e3,
+                res.samples,
+                res.stats.steps
+            );
+        }
+    }
+}
+
 fn main() {
     // `cargo bench` passes --bench; nothing else is parsed
+    if let Ok(which) = std::env::var("SLUSHSIM_BENCH_ONCE") {
+        return once_only(&which);
+    }
     let full = std::env::var("SLUSHSIM_BENCH_FULL").is_ok_and(|v| v == "1");
     println!(
         "{:<34} {:>10} {:>10} {:>9} {:>8} {:>10} {:>8} {:>10}",

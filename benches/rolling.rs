@@ -8,6 +8,10 @@
 //! passages, the best CPU time of the process over the run (steadier than
 //! wall time on a shared machine), and the largest |μ̄| difference of any
 //! passage from a tight-tolerance (rtol 1e-11) run.
+//!
+//! `SLUSHSIM_BENCH_ONCE=1` runs the default tolerance once and nothing else,
+//! for instruction counts that do not depend on the machine's load
+//! (`SLUSHSIM_BENCH_ONCE=1 valgrind --tool=callgrind target/release/deps/rolling-*`).
 
 use std::time::Instant;
 
@@ -41,6 +45,18 @@ fn once(rtol: f64, atol: f64) -> (RollingResult, f64, f64) {
 }
 
 fn main() {
+    if std::env::var("SLUSHSIM_BENCH_ONCE").is_ok() {
+        let d = SolverOptions::default();
+        let (r, t, _) = once(d.rtol, d.atol);
+        println!(
+            "rolling reference, rtol {:e}: {:.2} ms, {} passages, {} steps",
+            d.rtol,
+            t * 1e3,
+            r.passages.len(),
+            r.stats.steps
+        );
+        return;
+    }
     let (reference, _, _) = once(1e-11, 1e-13);
     println!(
         "reference in rolling mode: {} passages; tight (rtol 1e-11) peak mu_bar = {:.6} at S_x = {:.4}",

@@ -214,7 +214,16 @@ impl Thermal {
             // excess δ ≈ ε x/φ0 keeps its digits (a temperature of 1e-10 °C
             // has all of them, where x − (φ0 − φ) kept none).
             let mut delta = -eps * (-x / self.phi0).ln_1p();
-            let mut g = eps * (delta / c).ln_1p();
+            // u = δ_1/c = (ε/c) ln(φ0/c): the Newton step is ≈ ε u, a share
+            // ε/c < 4e-4 of δ while u < 1e-3, so ln(1 + u) to a relative
+            // 2e-13 (four terms, error u⁴/5) gives δ and φ to the last bit
+            let u = delta / c;
+            let mut g = eps
+                * if u < 1e-3 {
+                    u * (1.0 - u * (0.5 - u * (1.0 / 3.0 - 0.25 * u)))
+                } else {
+                    u.ln_1p()
+                };
             for _ in 0..50 {
                 let phi = c + delta;
                 let step = g / (1.0 + eps / phi);
