@@ -214,6 +214,9 @@ pub struct Model {
     /// coupling, or a column that can gain mass) rather than the exact
     /// one-way solution from the melt potentials.
     thermal_states: bool,
+    /// Layer mass of the profile at t = 0 m_i(0) \[kg\] (the melted mass
+    /// counts from it).
+    layer_mass0: f64,
 }
 
 fn compile(spec: &SignalSpec, key: &str, duration: f64) -> Result<Signal, ParamError> {
@@ -324,9 +327,11 @@ impl Model {
         let v = &params.viscosity;
         let thermal = Thermal::new(&params.thermal);
         let thermal_states = thermal.coupled || !column.never_gains_mass();
+        let layer_mass0 = column.at(0.0).layer_mass;
         Ok(Model {
             thermal,
             thermal_states,
+            layer_mass0,
             n: params.column.layers,
             viscous: Viscous {
                 mu0: v.mu0,
@@ -433,14 +438,10 @@ impl Model {
         }
     }
 
-    /// Drive and column at time `t` \[s\].
+    /// Sub-block load F_n \[N\] (shaped by the passage window, if any) and
+    /// wheel load F_z \[N\] at time `t` \[s\].
     #[inline]
-    pub fn inputs(&self, t: f64) -> Inputs {
-        let drum_speed = self.drum.value(t);
-        let tire_speed = match &self.tire {
-            Tire::Speed(s) => s.value(t),
-            Tire::Slip(s) => drum_speed * (1.0 + s.value(t)),
-        };
+    fn loads(&self, t: f64) -> (f64, f64) {
         let sb = &self.params.sub_block;
         let (load, wheel_load) = match &self.load {
             Load::Wheel(s) => {
@@ -456,6 +457,31 @@ impl Model {
             Some(w) => load * w.load_factor(t),
             None => load,
         };
+        (load, wheel_load)
+    }
+
+    /// The force coefficient F_T/F_n [-] at `(t, y)`, as
+    /// [`crate::claims::force_coefficient`] of [`Model::observe`] gives it
+    /// (the same operations, so the same bits), without the rest of the
+    /// observation: the drive's load and the contact law only.
+    #[inline]
+    pub fn force_coefficient_at(&self, t: f64, y: &[f64]) -> f64 {
+        let (load, _) = self.loads(t);
+        let pressure = load / self.params.sub_block.contact_area;
+        let dv = y[self.ivb()] - y[self.iv(self.n - 1)];
+        self.friction.contact(dv, load, pressure).force / load
+    }
+
+    /// Drive and column at time `t` \[s\].
+    #[inline]
+    pub fn inputs(&self, t: f64) -> Inputs {
+        let drum_speed = self.drum.value(t);
+        let tire_speed = match &self.tire {
+            Tire::Speed(s) => s.value(t),
+            Tire::Slip(s) => drum_speed * (1.0 + s.value(t)),
+        };
+        let sb = &self.params.sub_block;
+        let (load, wheel_load) = self.loads(t);
         let radius = self.radius.value(t);
         let column = self.column_at(t);
         let pressure = load / sb.contact_area;
@@ -568,6 +594,9 @@ impl Model {
     /// Right-hand side `dydt = f(t, y)`, in place and allocation-free.
     pub fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let inp = self.inputs(t);
+        if !self.thermal_states {
+            return self.rhs_mechanical(&inp, y, dydt);
+        }
         let n = self.n;
         let (ivb, id) = (self.ivb(), self.id());
         for i in 0..n {
@@ -604,6 +633,53 @@ impl Model {
         if self.thermal_states {
             self.thermal_rhs(y, &inp, dydt);
         }
+    }
+
+    /// [`Model::rhs`] of the state `[v_1..v_N, v_b, d]` (no thermal
+    /// states): the same operations in the same order, in one pass over the
+    /// interfaces, each layer finished as soon as the force above it is known.
+    fn rhs_mechanical(&self, inp: &Inputs, y: &[f64], dydt: &mut [f64]) {
+        let n = self.n;
+        let (ivb, id) = (n, n + 1);
+        let (y, dydt) = (&y[..n + 2], &mut dydt[..n + 2]);
+        let dh = inp.column.layer_thickness;
+        let scale = inp.inertia_scale;
+        let c = inp.layer_damping;
+        let vref = self.damping_reference(inp);
+        let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
+        let finish = |sum: f64, v: f64| (sum - c * (v - vref) - mdot * v) / m;
+        // Σ of the forces on layer j − 1 so far: −F_{j−1} (+ F_j below)
+        let mut below = 0.0;
+        for j in 0..n {
+            let (dv, delta) = if j == 0 {
+                (y[0] - inp.drum_speed, 0.5 * dh)
+            } else {
+                (y[j] - y[j - 1], dh)
+            };
+            let f = self.viscous.force(dv, delta, scale);
+            if j > 0 {
+                dydt[j - 1] = finish(below + f, y[j - 1]);
+            }
+            below = 0.0 - f;
+        }
+        let top = n - 1;
+        let contact = self
+            .friction
+            .contact(y[ivb] - y[top], inp.load, inp.pressure);
+        dydt[top] = finish(below + contact.force, y[top]);
+        dydt[id] = y[ivb] - inp.tire_speed;
+        let sb = &self.params.sub_block;
+        let d = y[id];
+        let (cf, _) = self.centrifugal(inp, d);
+        dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force
+            + cf)
+            / sb.mass;
+    }
+
+    /// Contact pressure p = F_n/A \[Pa\] at `t` \[s\], as [`Model::inputs`] gives it.
+    #[inline]
+    pub fn contact_pressure(&self, t: f64) -> f64 {
+        self.loads(t).0 / self.params.sub_block.contact_area
     }
 
     /// Analytic Jacobian `∂f/∂y`, row-major `dim × dim`, written in place.
@@ -742,7 +818,13 @@ impl Model {
 
     /// Mechanical energy K + U \[J\] at `(t, y)` (MODEL.md section 9).
     pub fn mechanical_energy(&self, t: f64, y: &[f64]) -> f64 {
-        let m = self.column_at(t).layer_mass;
+        self.mechanical_energy_with(self.column_at(t).layer_mass, y)
+    }
+
+    /// [`Model::mechanical_energy`] with the layer mass m_i \[kg\] at the
+    /// time of `y` given (`inputs(t).column.layer_mass`, when at hand).
+    pub fn mechanical_energy_with(&self, layer_mass: f64, y: &[f64]) -> f64 {
+        let m = layer_mass;
         let sb = &self.params.sub_block;
         let mut k = 0.0;
         for i in 0..self.n {
