@@ -87,8 +87,19 @@ fn compare(
         contact_area: sc.sub_block.contact_area,
         print_area: sc.sub_block.print_area,
     };
-    let f = fit_measured(m, &o, false)?;
-    Ok(MeasuredComparison::new(r, mu, f.fit.coefficients))
+    // A measurement whose Magic Formula fit fails (e.g. a short drum test
+    // whose slip range cannot fix the curve's shape) still compares sample
+    // by sample: the fit is only the curve drawn through it.
+    let fit = match fit_measured(m, &o, false) {
+        Ok(f) => Some(f.fit.coefficients),
+        Err(e) => {
+            eprintln!(
+                "warning: {e}; the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve"
+            );
+            None
+        }
+    };
+    Ok(MeasuredComparison::new(r, mu, fit))
 }
 
 /// Runs the rolling contact and writes passages.csv, passage_K.csv,

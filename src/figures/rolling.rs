@@ -106,10 +106,12 @@ impl RollingData {
         );
         match (&sm.measurement, self.passages.has("mu_x_measured")) {
             (Some(m), true) => {
-                let (x, y) = curve(&m.measured_fit, lo, hi);
-                let mut l = Line::new("Magic Formula fit of the measured μ_x", &x, &y, 1);
-                l.width = 3;
-                lines.push(l);
+                if let Some(fit) = &m.measured_fit {
+                    let (x, y) = curve(fit, lo, hi);
+                    let mut l = Line::new("Magic Formula fit of the measured μ_x", &x, &y, 1);
+                    l.width = 3;
+                    lines.push(l);
+                }
                 let mut scatter = Line::new(
                     format!(
                         "μ_x measured{} at the passages",

@@ -102,7 +102,8 @@ pub struct MeasuredComparison {
     pub measured: Vec<f64>,
     /// RMS of μ̄_k − μ_x(t_k) over the passages [-].
     pub rms_difference: f64,
-    /// Peak of the measured Magic Formula fit over the passages' slip range [-].
+    /// Peak of the measured Magic Formula fit over the passages' slip range
+    /// or, without a fit, the largest measured μ_x at the passages [-].
     pub measured_peak: f64,
     /// Its slip [-].
     pub measured_peak_slip: f64,
@@ -110,14 +111,16 @@ pub struct MeasuredComparison {
     pub peak_difference: f64,
     /// Slip of the model's peak − slip of the measured peak [-].
     pub peak_slip_difference: f64,
-    /// The measurement's Magic Formula fit (over all its samples).
-    pub measured_fit: MagicFormula,
+    /// The measurement's Magic Formula fit (over all its samples); `None`
+    /// where that fit did not converge (e.g. a slip range too narrow to fix
+    /// the curve's shape): the comparison then stands on the samples alone.
+    pub measured_fit: Option<MagicFormula>,
 }
 
 impl MeasuredComparison {
     /// Compares the passages with the measured `μ_x(t)` (a signal of model
-    /// time) and the Magic Formula fit of the measurement.
-    pub fn new(result: &RollingResult, mu_x: &Signal, measured_fit: MagicFormula) -> Self {
+    /// time) and the Magic Formula fit of the measurement, if there is one.
+    pub fn new(result: &RollingResult, mu_x: &Signal, measured_fit: Option<MagicFormula>) -> Self {
         let measured: Vec<f64> = result
             .passages
             .iter()
@@ -139,12 +142,24 @@ impl MeasuredComparison {
                 (a.min(p.slip), b.max(p.slip))
             });
         let (mut peak, mut peak_slip) = (f64::NEG_INFINITY, lo);
-        for i in 0..=2000 {
-            let s = lo + (hi - lo) * i as f64 / 2000.0;
-            let v = measured_fit.eval(s);
-            if v > peak {
-                peak = v;
-                peak_slip = s;
+        match &measured_fit {
+            Some(fit) => {
+                for i in 0..=2000 {
+                    let s = lo + (hi - lo) * i as f64 / 2000.0;
+                    let v = fit.eval(s);
+                    if v > peak {
+                        peak = v;
+                        peak_slip = s;
+                    }
+                }
+            }
+            None => {
+                for (p, &m) in result.passages.iter().zip(&measured) {
+                    if m > peak {
+                        peak = m;
+                        peak_slip = p.slip;
+                    }
+                }
             }
         }
         MeasuredComparison {

@@ -137,8 +137,9 @@ pub struct RollingMeasurement {
     /// Model peak − measured peak [-].
     pub peak_difference: f64,
     pub peak_slip_difference: f64,
-    /// The measurement's fit (B, C, D, E, S_h, S_v).
-    pub measured_fit: crate::measure::fit::MagicFormula,
+    /// The measurement's fit (B, C, D, E, S_h, S_v); null where it did not
+    /// converge (the peak is then the largest measured μ_x at the passages).
+    pub measured_fit: Option<crate::measure::fit::MagicFormula>,
 }
 
 impl RollingMeasurement {
