@@ -96,6 +96,47 @@ fn state(m: &Model, seeds: &[f64]) -> Vec<f64> {
     y
 }
 
+/// Central difference `(f(y + h e_c) − f(y − h e_c)) / 2h` of the rhs.
+fn central_difference(m: &Model, t: f64, y: &[f64], c: usize, h: f64) -> Vec<f64> {
+    let n = m.dim();
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    let mut yp = y.to_vec();
+    yp[c] = y[c] + h;
+    m.rhs(t, &yp, &mut fp);
+    yp[c] = y[c] - h;
+    m.rhs(t, &yp, &mut fm);
+    (0..n).map(|r| (fp[r] - fm[r]) / (2.0 * h)).collect()
+}
+
+/// Where the rhs is not twice differentiable, as (state column, distance in
+/// that column to the kink): each interface's shear at zero velocity jump, the
+/// contact at zero slip and, for the linear sign law, at |Δv| = ε_v.
+fn kinks(m: &Model, t: f64, y: &[f64]) -> Vec<(usize, f64)> {
+    let mut out = Vec::new();
+    let drum = m.inputs(t).drum_speed;
+    for j in 0..m.layers() {
+        let (lower, dv) = if j == 0 {
+            (None, y[m.iv(0)] - drum)
+        } else {
+            (Some(m.iv(j - 1)), y[m.iv(j)] - y[m.iv(j - 1)])
+        };
+        out.push((m.iv(j), dv.abs()));
+        if let Some(l) = lower {
+            out.push((l, dv.abs()));
+        }
+    }
+    let top = m.iv(m.layers() - 1);
+    let slip = y[m.ivb()] - y[top];
+    let f = &m.params().friction;
+    let mut dist = slip.abs();
+    if f.sign == SignLaw::Linear {
+        dist = dist.min((slip.abs() - f.epsilon_v).abs());
+    }
+    out.push((top, dist));
+    out.push((m.ivb(), dist));
+    out
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 300, rng_seed: proptest::test_runner::RngSeed::Fixed(7), ..ProptestConfig::default() })]
 
@@ -119,26 +160,39 @@ proptest! {
                 }
             }
         }
-        let mut fp = vec![0.0; n];
-        let mut fm = vec![0.0; n];
-        let mut yp = y.clone();
+        let kinks = kinks(&m, t, &y);
+        let eps_v = m.params().friction.epsilon_v;
+        let mut skipped = 0;
         for c in 0..n {
-            let h = 1e-7 * y[c].abs().max(1e-3);
-            // the |Δv| kink and the linear-sign clamp are not differentiable:
-            // central differences straddling them are skipped
-            yp.copy_from_slice(&y);
-            yp[c] = y[c] + h;
-            m.rhs(t, &yp, &mut fp);
-            yp[c] = y[c] - h;
-            m.rhs(t, &yp, &mut fm);
+            // The step is chosen from the scale of the state and, for a
+            // velocity, from the regularisation width ε_v (the rhs curves on
+            // that scale): h ≤ ε_v/1000. Richardson's extrapolation of the
+            // central differences at h and h/2 cancels the O(h²) term, so the
+            // comparison can be tight (1e-6) without rounding dominating.
+            let is_velocity = c != m.id() && (c == m.ivb() || (0..m.layers()).any(|i| m.iv(i) == c));
+            let mut h = 1e-7 * y[c].abs().max(1e-3);
+            if is_velocity {
+                h = h.min(1e-3 * eps_v);
+            }
+            // a kink of the rhs (|γ̇|^b at zero shear, |Δv| at zero slip, the
+            // linear sign's clamp at |Δv| = ε_v) within reach of the stencil
+            // makes the difference quotient meaningless: that column is skipped
+            if kinks.iter().any(|&(col, dist)| col == c && dist < 2.0 * h) {
+                skipped += 1;
+                continue;
+            }
+            let d1 = central_difference(&m, t, &y, c, h);
+            let d2 = central_difference(&m, t, &y, c, 0.5 * h);
             for r in 0..n {
-                let fd = (fp[r] - fm[r]) / (2.0 * h);
+                let fd = (4.0 * d2[r] - d1[r]) / 3.0;
                 let an = jac[r * n + c];
                 let scale = an.abs().max(fd.abs()).max(1.0);
-                prop_assert!((fd - an).abs() <= 1e-4 * scale,
+                prop_assert!((fd - an).abs() <= 1e-6 * scale,
                     "variant {} t {} d f[{}]/d y[{}]: analytic {} vs difference {}", k, t, r, c, an, fd);
             }
         }
+        // kinks are measure-zero: a skip is rare, never the whole state
+        prop_assert!(skipped <= 1, "{} columns skipped", skipped);
     }
 
     #[test]
