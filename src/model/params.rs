@@ -641,6 +641,126 @@ mod tests {
         assert!(e.to_string().contains("> 0"), "{e}");
     }
 
+    /// Every range of `validate` at its edge: a `> 0` key rejects 0, a
+    /// `>= 0` key accepts 0 and rejects −1, both reject NaN and ±∞, and the
+    /// error names the key.
+    #[test]
+    fn every_range_is_checked_at_its_edge_and_names_its_key() {
+        type Set = fn(&mut ModelParams, f64);
+        let positive: &[(&str, Set)] = &[
+            ("column.height_initial", |p, x| p.column.height_initial = x),
+            ("column.height_final", |p, x| p.column.height_final = x),
+            ("column.height_time_constant", |p, x| {
+                p.column.height_time_constant = x
+            }),
+            ("column.density_initial", |p, x| {
+                p.column.density_initial = x
+            }),
+            ("viscosity.mu0", |p, x| p.viscosity.mu0 = x),
+            ("viscosity.b", |p, x| p.viscosity.b = x),
+            ("viscosity.reference_pressure", |p, x| {
+                p.viscosity.reference_pressure = x
+            }),
+            ("viscosity.grain_diameter", |p, x| {
+                p.viscosity.grain_diameter = x
+            }),
+            ("viscosity.grain_density", |p, x| {
+                p.viscosity.grain_density = x
+            }),
+            ("sub_block.mass", |p, x| p.sub_block.mass = x),
+            ("sub_block.stiffness", |p, x| p.sub_block.stiffness = x),
+            ("sub_block.contact_area", |p, x| {
+                p.sub_block.contact_area = x
+            }),
+            ("friction.epsilon_v", |p, x| p.friction.epsilon_v = x),
+            ("drive.drum_radius", |p, x| p.drive.drum_radius = x),
+        ];
+        let non_negative: &[(&str, Set)] = &[
+            ("column.compaction_exponent", |p, x| {
+                p.column.compaction_exponent = x
+            }),
+            ("viscosity.a", |p, x| p.viscosity.a = x),
+            ("layer_damping.coefficient", |p, x| {
+                p.layer_damping.coefficient = x
+            }),
+            ("layer_damping.per_height", |p, x| {
+                p.layer_damping.per_height = x
+            }),
+            ("sub_block.damping", |p, x| p.sub_block.damping = x),
+            ("friction.mu_v0", |p, x| p.friction.mu_v0 = x),
+            ("friction.mu_v1", |p, x| p.friction.mu_v1 = x),
+            ("friction.mu_p0", |p, x| p.friction.mu_p0 = x),
+            ("friction.mu_p1", |p, x| p.friction.mu_p1 = x),
+            ("friction.gamma_v", |p, x| p.friction.gamma_v = x),
+            ("friction.gamma_p", |p, x| p.friction.gamma_p = x),
+        ];
+        let with = |set: Set, x: f64| {
+            let mut p = ModelParams::default();
+            set(&mut p, x);
+            p.validate()
+        };
+        for &(key, set) in positive {
+            for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let e = with(set, bad).unwrap_err();
+                assert_eq!(e.key, key, "{key} = {bad}");
+                assert!(e.to_string().contains("> 0"), "{e}");
+            }
+        }
+        for &(key, set) in non_negative {
+            with(set, 0.0).unwrap_or_else(|e| panic!("{key} = 0 rejected: {e}"));
+            for bad in [-1.0, -1e-300, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let e = with(set, bad).unwrap_err();
+                assert_eq!(e.key, key, "{key} = {bad}");
+                assert!(e.to_string().contains(">= 0"), "{e}");
+            }
+        }
+        // the initial values need only be finite: negative ones are fine
+        type SetInitial = fn(&mut ModelParams, f64);
+        let finite: &[(&str, SetInitial)] = &[
+            ("initial.layer_velocity", |p, x| {
+                p.initial.layer_velocity = Some(x)
+            }),
+            ("initial.sub_block_velocity", |p, x| {
+                p.initial.sub_block_velocity = Some(x)
+            }),
+            ("initial.deflection", |p, x| p.initial.deflection = x),
+        ];
+        for &(key, set) in finite {
+            with(set, -1e-4).unwrap_or_else(|e| panic!("{key} = -1e-4 rejected: {e}"));
+            for bad in [f64::NAN, f64::INFINITY] {
+                assert_eq!(with(set, bad).unwrap_err().key, key, "{key} = {bad}");
+            }
+        }
+    }
+
+    #[test]
+    fn layer_count_and_area_and_density_pairs_are_checked() {
+        let mut p = ModelParams::default();
+        for (layers, ok) in [(0, false), (1, true), (10_000, true), (10_001, false)] {
+            p.column.layers = layers;
+            assert_eq!(p.validate().is_ok(), ok, "layers = {layers}");
+            if !ok {
+                assert_eq!(p.validate().unwrap_err().key, "column.layers");
+            }
+        }
+        // the contact area may equal the print area, not exceed it
+        let mut p = ModelParams::default();
+        p.sub_block.contact_area = p.sub_block.print_area;
+        p.validate().unwrap();
+        p.sub_block.contact_area = p.sub_block.print_area * 1.001;
+        assert_eq!(p.validate().unwrap_err().key, "sub_block.contact_area");
+        // a density above the reference maximum names the initial density;
+        // a lowered maximum names the maximum; equal is fine
+        let mut p = ModelParams::default();
+        p.column.density_initial = p.column.density_max;
+        p.validate().unwrap();
+        p.column.density_initial = p.column.density_max * 1.01;
+        assert_eq!(p.validate().unwrap_err().key, "column.density_initial");
+        let mut p = ModelParams::default();
+        p.column.density_max = p.column.density_initial * 0.99;
+        assert_eq!(p.validate().unwrap_err().key, "column.density_max");
+    }
+
     #[test]
     fn b_must_be_positive_and_nan_is_rejected() {
         let mut p = ModelParams::default();
