@@ -197,3 +197,144 @@ pub fn check<'a>(m: &Measurement, unit: impl Fn(&str) -> Option<&'a str>) -> Vec
     w.extend(dynamic_radius(m, unit("R_dyn")));
     w
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A plausible drum test: 100 Hz over 1 s, F_z = 4 kN, F_x = 0.4 F_z,
+    /// V_dr = 13 m/s, slip 0.1, R_dyn = 0.3 m.
+    fn plausible() -> Measurement {
+        let n = 101;
+        Measurement {
+            source: "test".into(),
+            synthetic: true,
+            t: (0..n).map(|i| i as f64 * 0.01).collect(),
+            wheel_load: vec![4000.0; n],
+            longitudinal_force: vec![1600.0; n],
+            tire_speed: vec![14.3; n],
+            drum_speed: vec![13.0; n],
+            dynamic_radius: vec![0.3; n],
+            gaps: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+
+    fn kinds(m: &Measurement) -> Vec<String> {
+        check(m, |_| None)
+            .iter()
+            .map(|w| {
+                serde_json::to_value(w).unwrap()["kind"]
+                    .as_str()
+                    .unwrap()
+                    .to_string()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_plausible_test_has_no_warning() {
+        assert!(kinds(&plausible()).is_empty(), "{:?}", kinds(&plausible()));
+    }
+
+    #[test]
+    fn each_threshold_is_inclusive_and_one_step_beyond_warns() {
+        // drum speed: the mean at exactly 100 m/s is plausible, above is not
+        let mut m = plausible();
+        m.drum_speed = vec![MAX_DRUM_SPEED_M_S; 101];
+        m.tire_speed = vec![MAX_DRUM_SPEED_M_S * 1.1; 101];
+        assert!(kinds(&m).is_empty(), "{:?}", kinds(&m));
+        m.drum_speed[0] = MAX_DRUM_SPEED_M_S * 1.01;
+        assert_eq!(kinds(&m), ["drum_speed"]);
+        // force ratio: |F_x/F_z| = 3 is plausible, above is not
+        let mut m = plausible();
+        m.longitudinal_force = vec![3.0 * 4000.0; 101];
+        assert!(kinds(&m).is_empty(), "{:?}", kinds(&m));
+        m.longitudinal_force[50] = -3.01 * 4000.0;
+        assert_eq!(kinds(&m), ["force_ratio"]);
+    }
+
+    #[test]
+    fn the_median_slip_is_the_middle_sample_not_the_mean() {
+        // 51 of 101 samples at |S| = 1.5, the rest at 0.1: the median is 1.5
+        let mut m = plausible();
+        for i in 0..51 {
+            m.tire_speed[i] = 13.0 * (1.0 - 1.5);
+        }
+        assert_eq!(kinds(&m), ["slip"]);
+        let w = check(&m, |_| None);
+        assert_eq!(
+            w[0],
+            ImportWarning::Slip {
+                median: (13.0 * (1.0 - 1.5) - 13.0f64).abs() / 13.0
+            }
+        );
+        // 50 of them: the median is 0.1 (a mean would be 0.8, also plausible;
+        // a few huge ones do not move the median either)
+        let mut m = plausible();
+        for i in 0..50 {
+            m.tire_speed[i] = 13.0 * 1e3;
+        }
+        assert!(kinds(&m).is_empty(), "{:?}", kinds(&m));
+        assert_eq!(median_abs([3.0, -1.0, 2.0].into_iter()), 2.0);
+        assert_eq!(median_abs([-4.0, 1.0, 3.0, 2.0].into_iter()), 3.0);
+        assert_eq!(median_abs(std::iter::empty()), 0.0);
+    }
+
+    #[test]
+    fn sample_rate_load_and_radius_ranges_hold_at_their_edges() {
+        // 10.1 Hz (just above the slowest plausible) and 5 Hz
+        let mut m = plausible();
+        m.t = (0..101).map(|i| i as f64 * 0.099).collect();
+        assert!(kinds(&m).is_empty(), "{:?}", kinds(&m));
+        m.t = (0..101).map(|i| i as f64 * 0.2).collect();
+        assert_eq!(kinds(&m), ["sample_rate"]);
+        // wheel load at 100 N is plausible, just below is not
+        let mut m = plausible();
+        m.wheel_load = vec![100.0; 101];
+        m.longitudinal_force = vec![40.0; 101];
+        assert!(kinds(&m).is_empty(), "{:?}", kinds(&m));
+        m.wheel_load = vec![99.0; 101];
+        assert_eq!(kinds(&m), ["wheel_load"]);
+        // R_dyn from 0.1 m to 2 m
+        let mut m = plausible();
+        m.dynamic_radius = vec![2.0; 101];
+        assert!(kinds(&m).is_empty(), "{:?}", kinds(&m));
+        m.dynamic_radius = vec![2.01; 101];
+        assert_eq!(kinds(&m), ["dynamic_radius"]);
+        m.dynamic_radius = vec![0.099; 101];
+        assert_eq!(kinds(&m), ["dynamic_radius"]);
+    }
+
+    #[test]
+    fn hints_name_the_unit_that_fixes_the_file() {
+        let hint = |w: &ImportWarning| w.to_string();
+        // kN read as N: a mean of 4 N; told kN and still huge: drop it
+        let mut m = plausible();
+        m.wheel_load = vec![4.0; 101];
+        m.longitudinal_force = vec![1.6; 101];
+        assert!(hint(&check(&m, |_| None)[0]).contains("give --unit F_z=kN"));
+        m.wheel_load = vec![4e6; 101];
+        m.longitudinal_force = vec![1.6e6; 101];
+        let w = check(&m, |c| (c == "F_z").then_some("kN"));
+        assert!(
+            hint(&w[0]).contains("drop --unit F_z=kN"),
+            "{}",
+            hint(&w[0])
+        );
+        // ms read as s: a step of 10 s
+        let mut m = plausible();
+        m.t = (0..101).map(|i| i as f64 * 10.0).collect();
+        assert!(hint(&check(&m, |_| None)[0]).contains("give --unit t=ms"));
+        let w = check(&m, |c| (c == "t").then_some("ms"));
+        assert!(
+            hint(&w[0]).contains("check the unit of t"),
+            "{}",
+            hint(&w[0])
+        );
+        // mm read as m
+        let mut m = plausible();
+        m.dynamic_radius = vec![300.0; 101];
+        assert!(hint(&check(&m, |_| None)[0]).contains("give --unit R_dyn=mm"));
+    }
+}

@@ -312,3 +312,24 @@ fn invalid_drive_is_rejected_with_its_key() {
     assert_eq!(e.key, "drive.slip");
     assert!(e.allowed.contains("2 time values but 1"), "{e}");
 }
+
+/// The solvers keep one Jacobian buffer for a whole run: a second call on
+/// the buffer of the first, at another time and state, must give exactly
+/// what a fresh zeroed buffer gives (the band is overwritten, not
+/// accumulated into).
+#[test]
+fn jacobian_into_a_used_buffer_equals_a_fresh_one() {
+    for k in 0..8 {
+        let m = Model::new(variant(k), 14.0).unwrap();
+        let n = m.dim();
+        let y1 = state(&m, &[0.3, 0.7, -0.4, 0.9]);
+        let y2 = state(&m, &[-0.6, 0.2, 0.8, -0.1]);
+        let mut used = vec![0.0; n * n];
+        m.jacobian(1.0, &y1, &mut used);
+        m.jacobian(7.5, &y2, &mut used);
+        let mut fresh = vec![0.0; n * n];
+        m.jacobian(7.5, &y2, &mut fresh);
+        assert_eq!(used, fresh, "variant {k}");
+        assert!(fresh.iter().any(|&x| x != 0.0));
+    }
+}
