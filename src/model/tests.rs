@@ -333,3 +333,33 @@ fn jacobian_into_a_used_buffer_equals_a_fresh_one() {
         assert!(fresh.iter().any(|&x| x != 0.0));
     }
 }
+
+/// `Model::spectral_radius` (the explicit step limit's input) is the
+/// dominant |λ| of the Jacobian: within the bounds every eigenvalue obeys,
+/// |tr J|/n ≤ ρ ≤ max_i Σ_j |J_ij| (Gershgorin), and equal to the solver
+/// trait's estimate, which the RK4 stability check uses.
+#[test]
+fn spectral_radius_lies_within_the_trace_and_gershgorin_bounds() {
+    for k in 0..8 {
+        let m = Model::new(variant(k), 14.0).unwrap();
+        let n = m.dim();
+        let y = state(&m, &[0.3, 0.7, -0.4, 0.9]);
+        let mut j = vec![0.0; n * n];
+        m.jacobian(2.0, &y, &mut j);
+        let trace: f64 = (0..n).map(|i| j[i * n + i]).sum();
+        let gersh = (0..n)
+            .map(|r| (0..n).map(|c| j[r * n + c].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let rho = m.spectral_radius(2.0, &y);
+        assert!(
+            rho >= trace.abs() / n as f64 * (1.0 - 1e-9),
+            "variant {k}: {rho} < |tr J|/n"
+        );
+        assert!(
+            rho <= gersh * (1.0 + 1e-12),
+            "variant {k}: {rho} > Gershgorin {gersh}"
+        );
+        let by_trait = crate::solver::OdeSystem::spectral_radius(&m, 2.0, &y);
+        assert_eq!(rho, by_trait, "variant {k}");
+    }
+}
