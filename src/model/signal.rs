@@ -355,6 +355,30 @@ mod tests {
         assert!((s.integral(16.0) - 2.7).abs() < 1e-12);
     }
 
+    /// A ramp that starts late: from 1 at t = 2 s to 3 at t = 6 s (slope
+    /// 0.5 /s); the integral by hand is 1·2 + (1 + 2)/2·2 = 5 to t = 4 and
+    /// 2 + (1 + 3)/2·4 + 3·2 = 16 to t = 8.
+    #[test]
+    fn a_ramp_that_starts_late_by_hand() {
+        let s = Signal::ramp(1.0, 3.0, 2.0, 6.0).unwrap();
+        assert_eq!(s.eval(1.0), (1.0, 0.0));
+        // the derivative from the right at the corners
+        assert_eq!(s.eval(2.0), (1.0, 0.5));
+        assert_eq!(s.eval(4.0), (2.0, 0.5));
+        assert_eq!(s.eval(6.0), (3.0, 0.0));
+        assert_eq!(s.eval(7.0), (3.0, 0.0));
+        assert_eq!(s.integral(1.5), 1.5);
+        assert!((s.integral(4.0) - 5.0).abs() < 1e-12, "{}", s.integral(4.0));
+        assert!((s.integral(6.0) - 10.0).abs() < 1e-12, "{}", s.integral(6.0));
+        assert!((s.integral(8.0) - 16.0).abs() < 1e-12, "{}", s.integral(8.0));
+        assert_eq!(s.range(0.0, 4.0), (1.0, 2.0));
+        assert_eq!(s.range(5.0, 9.0), (2.5, 3.0));
+        // a falling one
+        let s = Signal::ramp(3.0, 1.0, 2.0, 6.0).unwrap();
+        assert_eq!(s.eval(4.0), (2.0, -0.5));
+        assert_eq!(s.range(0.0, 9.0), (1.0, 3.0));
+    }
+
     #[test]
     fn pchip_reproduces_linear_data_and_integrates_exactly() {
         let t = vec![0.0, 1.0, 2.5, 4.0];
