@@ -369,8 +369,16 @@ mod tests {
         assert_eq!(s.eval(7.0), (3.0, 0.0));
         assert_eq!(s.integral(1.5), 1.5);
         assert!((s.integral(4.0) - 5.0).abs() < 1e-12, "{}", s.integral(4.0));
-        assert!((s.integral(6.0) - 10.0).abs() < 1e-12, "{}", s.integral(6.0));
-        assert!((s.integral(8.0) - 16.0).abs() < 1e-12, "{}", s.integral(8.0));
+        assert!(
+            (s.integral(6.0) - 10.0).abs() < 1e-12,
+            "{}",
+            s.integral(6.0)
+        );
+        assert!(
+            (s.integral(8.0) - 16.0).abs() < 1e-12,
+            "{}",
+            s.integral(8.0)
+        );
         assert_eq!(s.range(0.0, 4.0), (1.0, 2.0));
         assert_eq!(s.range(5.0, 9.0), (2.5, 3.0));
         // a falling one

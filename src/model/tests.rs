@@ -363,3 +363,23 @@ fn spectral_radius_lies_within_the_trace_and_gershgorin_bounds() {
         assert_eq!(rho, by_trait, "variant {k}");
     }
 }
+
+/// The quadrature layout has no gap and no overlap: heat, positions, the 8
+/// budget integrals, melt potentials, ice exchange and heat out are the
+/// indices 0..len, each once.
+#[test]
+fn quadrature_layout_covers_its_length_exactly_once() {
+    for layers in [1, 2, 9, 40] {
+        let q = QuadLayout { layers };
+        let mut seen: Vec<usize> = Vec::new();
+        for i in 0..layers {
+            seen.extend([q.heat(i), q.position(i), q.potential(i)]);
+        }
+        seen.extend((0..8).map(|k| q.budget(k)));
+        seen.extend([q.ice_exchange(), q.heat_out()]);
+        seen.sort_unstable();
+        assert_eq!(seen, (0..q.len()).collect::<Vec<_>>(), "layers = {layers}");
+        assert_eq!(q.budget(QuadLayout::TIRE_POSITION), 2 * layers + 7);
+        assert!(!q.is_empty());
+    }
+}
