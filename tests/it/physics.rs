@@ -226,11 +226,12 @@ fn default_solver_meets_1e_6_relative_accuracy_in_layer_velocities() {
 #[test]
 fn the_three_integrators_agree_on_the_reference_scenario() {
     // RK4 at a stable step (1e-7 s, limit ≈ 1.18e-7 s) and DOPRI5 are bounded by
-    // the contact's stability limit, so they run the first 0.5 s of the
-    // reference scenario (initial transient and stick); rodas4 runs the same
-    // window. The whole 14 s comparison is in the benchmark (README).
+    // the contact's stability limit, so they run the first 0.15 s of the
+    // reference scenario (the initial transient and stick; 0.15 s keeps the
+    // test a few seconds long); rodas4 runs the same window. The first 0.5 s and the whole
+    // 14 s comparison are in the benchmark (README).
     let ro = RunOptions {
-        duration: 0.5,
+        duration: 0.15,
         output_interval: 1e-3,
     };
     let run_with = |method| {
