@@ -1,29 +1,22 @@
 #![allow(clippy::needless_range_loop)]
-//! Integration tests: one binary, a module per feature (STYLE.md).
+//! The command line's integration tests (they run the `slushsim` binary):
+//! one binary, a module per feature (STYLE.md).
 
-mod analytic;
 mod calibrate;
-mod claims;
 mod cli;
 mod convergence;
 mod figures;
 mod figures_mu_slip;
-mod fuzz_props;
 mod hardening;
 mod interrupt;
-mod known_answers;
 mod measure;
 mod measure_import;
-mod measure_known;
 mod melting;
 mod outputs;
-mod physics;
 mod pipes;
-mod reference_run;
+#[path = "../../../slushsim/tests/it/reference_values.rs"]
 mod reference_values;
 mod rolling;
-mod scipy;
-mod scipy_values;
 mod study;
 
 use std::path::PathBuf;

@@ -8,7 +8,7 @@
 //! `filtfilt(b, a, x, padlen=18)`. SciPy's own default for a biquad is
 //! `padlen = 3·max(len(a), len(b)) = 9`; [`lowpass_zero_phase_padded`] takes
 //! the padding as an argument (9 reproduces SciPy's default). Both are tested
-//! against SciPy's output (tests/it/scipy.rs, values from
+//! against SciPy's output (crates/slushsim/tests/it/scipy.rs, values from
 //! tests/reference/scipy_known.py); 18 stays the default so that existing
 //! analyses do not change (docs/decisions.md).
 

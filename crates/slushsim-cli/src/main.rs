@@ -1,5 +1,5 @@
 //! The `slushsim` command line: parse (clap) and dispatch to the
-//! subcommands in `src/cli/`. Errors become one message on stderr and exit
+//! subcommands in `crates/slushsim-cli/src/cli/`. Errors become one message on stderr and exit
 //! code 2; an interrupted run exits with 130.
 
 mod cli;

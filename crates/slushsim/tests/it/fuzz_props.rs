@@ -4,7 +4,7 @@
 //! same harnesses is `fuzz/` (README.md, "Fuzzing"); this one runs a few
 //! hundred cases in the default suite.
 
-#[path = "../../fuzz/src/cases.rs"]
+#[path = "../../../../fuzz/src/cases.rs"]
 mod cases;
 
 use proptest::prelude::*;
@@ -193,7 +193,7 @@ fn the_harness_runs_the_reference_scenario_capped() {
 /// Every seed of the fuzz corpus goes through the harness without a panic.
 #[test]
 fn the_fuzz_seed_corpus_passes_the_harness() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus");
     let mut n = 0;
     for (dir, f) in [
         ("scenario", cases::scenario_bytes as fn(&[u8])),

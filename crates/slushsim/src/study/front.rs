@@ -1,5 +1,5 @@
 //! A study as `slushsim study` runs it, the steps every front takes (the
-//! command line's `src/cli/study.rs` and the Python package): the plan from
+//! command line's `crates/slushsim-cli/src/cli/study.rs` and the Python package): the plan from
 //! a file or text ([`plan_from_text`]), the output directory checked, the
 //! points run, a shard's counts written or the study finished ([`run`]),
 //! and the figures drawn into `DIR/figures` ([`draw_figures`]). How

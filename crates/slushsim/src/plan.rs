@@ -1,5 +1,5 @@
 //! A run as `slushsim run` makes it, for the Python package (the command
-//! line's `src/cli/run.rs` holds the same steps; it is to call this module): the scenario resolved and built, or, with a
+//! line's `crates/slushsim-cli/src/cli/run.rs` holds the same steps; it is to call this module): the scenario resolved and built, or, with a
 //! measurement, the measurement read and analysed and its channels made the
 //! drive signals ([`Plan`]); the observers a run needs besides the front
 //! end's own (the measured μ_x column, the comparison); and the summary

@@ -23,7 +23,7 @@ pub use data::{Columns, Decimator, Results};
 
 use crate::measure::fit::{MagicFormula, fit_magic_formula};
 
-/// DejaVu Sans (see assets/fonts/DejaVu-LICENSE.txt).
+/// DejaVu Sans (see crates/slushsim/assets/fonts/DejaVu-LICENSE.txt).
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
