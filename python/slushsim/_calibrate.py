@@ -64,9 +64,11 @@ class Calibration:
         """fitted.toml as ``slushsim calibrate`` writes it: the fitted scenario, ready for ``slushsim run``."""
         return self._inner.fitted_toml(name)
 
-    def save(self, dir: PathLike, *, figures: bool = True) -> None:
-        """Writes calibration.json and (``figures``) the figures and report.html into ``dir``."""
-        self._inner.save(os.fspath(dir), figures)
+    def save(self, dir: PathLike, *, figures: bool = True, name: str = "scenario") -> None:
+        """Writes calibration.json, fitted.toml (headed with the scenario ``name``)
+        and (``figures``) the figures and report.html into ``dir``, as
+        ``slushsim calibrate --out dir`` does."""
+        self._inner.save(os.fspath(dir), figures, name)
 
     def __repr__(self) -> str:
         v = ", ".join(f"{k} = {x:.6g}" for k, x in self.values.items())

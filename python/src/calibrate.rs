@@ -111,11 +111,14 @@ impl PyCalibration {
             .map_err(|e| Failure::Scenario(chain(&e)).into_py())
     }
 
-    /// Writes calibration.json and, with `figures`, the figures and
-    /// report.html into `dir`, as `slushsim calibrate --out dir`.
-    #[pyo3(signature = (dir, figures=true))]
-    fn save(&self, py: Python<'_>, dir: PathBuf, figures: bool) -> PyResult<()> {
-        py.detach(|| write_calibration(&dir, &self.c, None, figures).map(|_| ()))
+    /// Writes calibration.json, fitted.toml (headed with the scenario
+    /// `name`; left out where the fitted values make no valid scenario)
+    /// and, with `figures`, the figures and report.html into `dir`, as
+    /// `slushsim calibrate --out dir`.
+    #[pyo3(signature = (dir, figures=true, name="scenario"))]
+    fn save(&self, py: Python<'_>, dir: PathBuf, figures: bool, name: &str) -> PyResult<()> {
+        let fitted = self.c.fitted_toml(name).ok();
+        py.detach(|| write_calibration(&dir, &self.c, fitted.as_deref(), figures).map(|_| ()))
             .map_err(|e| Failure::Io(chain(&e)).into_py())
     }
 }

@@ -48,6 +48,9 @@ def test_calibration_equals_slushsim_calibrate_and_finds_the_truth(tmp_path: Pat
     assert s["t"].shape == s["measured"].shape == s["fitted"].shape
     c.save(tmp_path / "py")
     assert (tmp_path / "py" / "report.html").exists()
+    saved = (tmp_path / "py" / "fitted.toml").read_text()
+    assert saved == c.fitted_toml()
+    assert slushsim.Scenario.from_toml(saved)["friction.mu_v0"] == p["value"]
     cli_figs = sorted(p.name for p in (tmp_path / "cli" / "figures").iterdir())
     assert sorted(p.name for p in (tmp_path / "py" / "figures").iterdir()) == cli_figs
     # the same with a Measurement object and the dict form of fit
