@@ -208,6 +208,31 @@ mod tests {
     use crate::measure::csv::{ImportOptions, parse};
 
     #[test]
+    fn the_rolling_twin_carries_the_drum_speed_and_the_passage_means() {
+        let mut sc = Scenario::default();
+        sc.contact.mode = ContactMode::Rolling;
+        sc.run.duration = 0.3;
+        let o = TwinOptions {
+            rate_hz: 500.0,
+            noise: [0.0; 4],
+            ..TwinOptions::default()
+        };
+        let tw = from_model(&sc, "reference", &o).unwrap();
+        let m = parse(&tw.csv, "twin.csv", &ImportOptions::default()).unwrap();
+        assert_eq!(m.t.len(), 151);
+        // ω_dr = V_dr/R_drum written, read back as the drum speed 48 km/h
+        for k in [0, 75, 150] {
+            assert!((m.drum_speed[k] - 48.0 / 3.6).abs() < 1e-9, "{k}");
+        }
+        // μ_x between the passage means, which are finite and below μ_f(0)
+        assert!(
+            tw.force_coefficient
+                .iter()
+                .all(|mu| mu.is_finite() && mu.abs() < 0.6)
+        );
+    }
+
+    #[test]
     fn the_twin_reads_back_as_a_synthetic_measurement_of_the_run() {
         let mut sc = Scenario::default();
         sc.run.duration = 0.2;

@@ -411,6 +411,80 @@ mod tests {
     }
 
     #[test]
+    fn ice_fraction_matches_an_independent_bisection() {
+        // the root of f(φ) = φ + ε ln(φ/φ0) − (φ0 − x), increasing in φ,
+        // by plain bisection in u = ln φ over [ln 1e-300, ln φ0] (no Newton,
+        // no regimes): independent of `ice_and_excess`
+        let l = law();
+        let root = |x: f64| {
+            let f = |u: f64| u.exp() + l.eps * (u - l.phi0.ln()) - (l.phi0 - x);
+            let (mut lo, mut hi) = ((1e-300f64).ln(), l.phi0.ln());
+            if f(lo) >= 0.0 {
+                return 0.0; // below the smallest normal number: melted out
+            }
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if f(mid) < 0.0 { lo = mid } else { hi = mid }
+            }
+            (0.5 * (lo + hi)).exp()
+        };
+        assert_eq!(l.ice_from_potential(0.0), l.phi0);
+        // c = φ0 − x across the regimes: far from melt-out, near 100 ε and
+        // 10 ε (the two Newton forms), at melt-out, past it
+        for x in [
+            1e-6,
+            0.005,
+            0.0199,
+            0.02 - 150e-6,
+            0.02 - 10e-6,
+            0.02,
+            0.020_3,
+            0.021,
+        ] {
+            let (want, got) = (root(x), l.ice_from_potential(x));
+            assert!(
+                (got - want).abs() <= 1e-12 * want + 1e-300,
+                "x = {x}: {got} vs bisection {want}"
+            );
+            if x < 0.02 {
+                assert!(got > 0.0, "x = {x}: ice remains before melt-out");
+            }
+        }
+    }
+
+    #[test]
+    fn zero_is_out_of_range_for_every_positive_parameter() {
+        let keys = [
+            "thermal.viscosity_exponent",
+            "thermal.latent_heat",
+            "thermal.water_heat_capacity",
+            "thermal.water_viscosity",
+            "thermal.switch_width",
+        ];
+        for key in keys {
+            let mut p = ThermalParams::default();
+            match key {
+                "thermal.viscosity_exponent" => p.viscosity_exponent = 0.0,
+                "thermal.latent_heat" => p.latent_heat = 0.0,
+                "thermal.water_heat_capacity" => p.water_heat_capacity = 0.0,
+                "thermal.water_viscosity" => p.water_viscosity = 0.0,
+                _ => p.switch_width = 0.0,
+            }
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.key, key);
+            assert!(e.to_string().contains("> 0"), "{e}");
+        }
+        // the edges of the ice fraction are valid
+        for phi in [0.0, 1.0] {
+            let p = ThermalParams {
+                ice_fraction: phi,
+                ..ThermalParams::default()
+            };
+            assert!(p.validate().is_ok(), "{phi}");
+        }
+    }
+
+    #[test]
     fn melt_out_is_interpolated_in_the_progress() {
         let l = law();
         // progress falling linearly at rate 1/s: ψ(t) = φ0 − t
