@@ -474,9 +474,24 @@ impl Check {
 }
 
 impl ModelParams {
-    /// Checks every range; returns the first problem found.
+    /// Checks every range; returns the first problem found (in the order
+    /// column, viscosity and damping, sub-block, friction, drive and
+    /// initial state).
     pub fn validate(&self) -> Result<(), ParamError> {
         let mut c = Check(Vec::new());
+        self.check_column(&mut c);
+        self.check_viscosity_and_damping(&mut c);
+        self.check_sub_block(&mut c);
+        self.check_friction(&mut c);
+        self.check_drive_and_initial(&mut c);
+        match c.0.into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Layer count, heights, height table, densities, compaction.
+    fn check_column(&self, c: &mut Check) {
         let col = &self.column;
         if !(1..=10_000).contains(&col.layers) {
             c.0.push(ParamError::new(
@@ -538,7 +553,10 @@ impl ModelParams {
             });
         }
         c.non_negative("column.compaction_exponent", col.compaction_exponent, "-");
+    }
 
+    /// The viscosity law, the layer damping and the thermal section.
+    fn check_viscosity_and_damping(&self, c: &mut Check) {
         let v = &self.viscosity;
         c.positive("viscosity.mu0", v.mu0, "Pa·s");
         c.non_negative("viscosity.a", v.a, "Pa·s per unit of I^b");
@@ -560,7 +578,10 @@ impl ModelParams {
         if let Err(e) = self.thermal.validate() {
             c.0.push(e);
         }
+    }
 
+    /// Mass, spring, damper and the areas (contact within print).
+    fn check_sub_block(&self, c: &mut Check) {
         let s = &self.sub_block;
         c.positive("sub_block.mass", s.mass, "kg");
         c.positive("sub_block.stiffness", s.stiffness, "N/m");
@@ -578,7 +599,10 @@ impl ModelParams {
                 ),
             ));
         }
+    }
 
+    /// The friction law's coefficients.
+    fn check_friction(&self, c: &mut Check) {
         let f = &self.friction;
         for (k, x) in [
             ("friction.mu_v0", f.mu_v0),
@@ -591,7 +615,10 @@ impl ModelParams {
         c.non_negative("friction.gamma_v", f.gamma_v, "s/m");
         c.non_negative("friction.gamma_p", f.gamma_p, "1/Pa");
         c.positive("friction.epsilon_v", f.epsilon_v, "m/s");
+    }
 
+    /// Drum radius, exclusive drive signals, the initial state.
+    fn check_drive_and_initial(&self, c: &mut Check) {
         let d = &self.drive;
         c.positive("drive.drum_radius", d.drum_radius, "m");
         if d.slip.is_some() && d.tire_speed.is_some() {
@@ -616,10 +643,6 @@ impl ModelParams {
             c.finite("initial.sub_block_velocity", x, "m/s");
         }
         c.finite("initial.deflection", i.deflection, "m");
-        match c.0.into_iter().next() {
-            Some(e) => Err(e),
-            None => Ok(()),
-        }
     }
 }
 
