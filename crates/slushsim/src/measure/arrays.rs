@@ -91,22 +91,7 @@ impl Measurement {
         synthetic: bool,
     ) -> Result<Measurement, ArrayError> {
         let src = || source_name.to_string();
-        for k in channels.series.keys() {
-            if !super::csv::CHANNELS.contains(&k.as_str()) {
-                return Err(ArrayError::UnknownChannel {
-                    source_name: src(),
-                    channel: k.clone(),
-                });
-            }
-        }
-        for (what, r) in [
-            ("dynamic radius", dynamic_radius),
-            ("drum radius", drum_radius),
-        ] {
-            if !(r.is_finite() && r > 0.0) {
-                return Err(ArrayError::BadRadius { what, value: r });
-            }
-        }
+        check_names_and_radii(source_name, channels, dynamic_radius, drum_radius)?;
         let get = |ch: &'static str| channels.series.get(ch);
         let need = |ch: &'static str| {
             get(ch).ok_or(ArrayError::Missing {
@@ -143,32 +128,7 @@ impl Measurement {
                 got: n,
             });
         }
-        for (ch, v) in &channels.series {
-            if v.len() != n {
-                return Err(ArrayError::Length {
-                    source_name: src(),
-                    channel: ch.clone(),
-                    got: v.len(),
-                    expected: n,
-                });
-            }
-            if let Some(index) = v.iter().position(|x| !x.is_finite()) {
-                return Err(ArrayError::NotFinite {
-                    source_name: src(),
-                    index,
-                    channel: ch.clone(),
-                    value: v[index],
-                });
-            }
-        }
-        if let Some(k) = (1..n).find(|&k| t[k] <= t[k - 1]) {
-            return Err(ArrayError::TimeNotIncreasing {
-                source_name: src(),
-                index: k,
-                t: t[k],
-                prev: t[k - 1],
-            });
-        }
+        check_samples(source_name, channels, t)?;
         let radius = match get("R_dyn") {
             Some(r) => r.clone(),
             None => vec![dynamic_radius; n],
@@ -212,6 +172,65 @@ impl Measurement {
         m.warnings = super::plausible::check(&m, |_| None);
         Ok(m)
     }
+}
+
+/// Every channel name known, both radii finite and > 0.
+fn check_names_and_radii(
+    source_name: &str,
+    channels: &Channels,
+    dynamic_radius: f64,
+    drum_radius: f64,
+) -> Result<(), ArrayError> {
+    for k in channels.series.keys() {
+        if !super::csv::CHANNELS.contains(&k.as_str()) {
+            return Err(ArrayError::UnknownChannel {
+                source_name: source_name.to_string(),
+                channel: k.clone(),
+            });
+        }
+    }
+    for (what, r) in [
+        ("dynamic radius", dynamic_radius),
+        ("drum radius", drum_radius),
+    ] {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(ArrayError::BadRadius { what, value: r });
+        }
+    }
+    Ok(())
+}
+
+/// Every channel as long as `t` and finite; `t` increasing.
+fn check_samples(source_name: &str, channels: &Channels, t: &[f64]) -> Result<(), ArrayError> {
+    let src = || source_name.to_string();
+    let n = t.len();
+    for (ch, v) in &channels.series {
+        if v.len() != n {
+            return Err(ArrayError::Length {
+                source_name: src(),
+                channel: ch.clone(),
+                got: v.len(),
+                expected: n,
+            });
+        }
+        if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+            return Err(ArrayError::NotFinite {
+                source_name: src(),
+                index,
+                channel: ch.clone(),
+                value: v[index],
+            });
+        }
+    }
+    if let Some(k) = (1..n).find(|&k| t[k] <= t[k - 1]) {
+        return Err(ArrayError::TimeNotIncreasing {
+            source_name: src(),
+            index: k,
+            t: t[k],
+            prev: t[k - 1],
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
