@@ -94,7 +94,7 @@ fn compare(
         Ok(f) => Some(f.fit.coefficients),
         Err(e) => {
             eprintln!(
-                "warning: {e}; the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve"
+                "slushsim: warning: {e}; the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve"
             );
             None
         }
