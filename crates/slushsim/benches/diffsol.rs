@@ -33,8 +33,8 @@ fn main() {
     let ts: Vec<f64> = (0..=14_000).map(|k| k as f64 * 1e-3).collect();
     let ro = RunOptions::default();
     let tight = SolverOptions {
-        rtol: 1e-12,
-        atol: 1e-14,
+        rtol: Some(1e-12),
+        atol: Some(1e-14),
         ..SolverOptions::default()
     };
     let mut reference = Recorder::default();

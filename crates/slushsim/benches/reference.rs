@@ -46,8 +46,8 @@ fn reference(duration: f64) -> Recorder {
         output_interval: 1e-3,
     };
     let so = SolverOptions {
-        rtol: 1e-12,
-        atol: 1e-14,
+        rtol: Some(1e-12),
+        atol: Some(1e-14),
         ..SolverOptions::default()
     };
     let model = Model::new(ModelParams::default(), 14.0).expect("valid");

@@ -2,14 +2,15 @@
 //! ≈ 114 passages of ≈ 9 ms over the 14 s slip ramp, each integrated with
 //! rodas4 from the entry state.
 //!
-//! `cargo bench --bench rolling` prints, for the default tolerances and two
-//! looser ones, the solve wall time (best and median of repeated runs), the
+//! `cargo bench --bench rolling` prints, for the continuous run's default
+//! tolerances (rtol 1e-8, atol 1e-10), rolling mode's default (1e-7, 1e-9)
+//! and a looser pair (1e-6, 1e-8), the solve wall time (best and median of repeated runs), the
 //! steps, rejected steps and right-hand-side evaluations summed over the
 //! passages, the best CPU time of the process over the run (steadier than
 //! wall time on a shared machine), and the largest |μ̄| difference of any
 //! passage from a tight-tolerance (rtol 1e-11) run.
 //!
-//! `SLUSHSIM_BENCH_ONCE=1` runs the default tolerance once and nothing else,
+//! `SLUSHSIM_BENCH_ONCE=1` runs rolling mode's default tolerance once and nothing else,
 //! for instruction counts that do not depend on the machine's load
 //! (`SLUSHSIM_BENCH_ONCE=1 valgrind --tool=callgrind target/release/deps/rolling-*`).
 
@@ -28,7 +29,8 @@ fn cpu_time() -> f64 {
         .map_or(0.0, |ns| ns * 1e-9)
 }
 
-fn once(rtol: f64, atol: f64) -> (RollingResult, f64, f64) {
+/// One rolling reference run; `None` tolerances: rolling mode's defaults.
+fn once(rtol: Option<f64>, atol: Option<f64>) -> (RollingResult, f64, f64) {
     let model = Model::new(ModelParams::default(), 14.0).expect("reference is valid");
     let contact = ContactParams {
         mode: ContactMode::Rolling,
@@ -46,18 +48,17 @@ fn once(rtol: f64, atol: f64) -> (RollingResult, f64, f64) {
 
 fn main() {
     if std::env::var("SLUSHSIM_BENCH_ONCE").is_ok() {
-        let d = SolverOptions::default();
-        let (r, t, _) = once(d.rtol, d.atol);
+        let (r, t, _) = once(None, None);
         println!(
-            "rolling reference, rtol {:e}: {:.2} ms, {} passages, {} steps",
-            d.rtol,
+            "rolling reference, rtol {:e} (the default): {:.2} ms, {} passages, {} steps",
+            slushsim::rolling::ROLLING_RTOL,
             t * 1e3,
             r.passages.len(),
             r.stats.steps
         );
         return;
     }
-    let (reference, _, _) = once(1e-11, 1e-13);
+    let (reference, _, _) = once(Some(1e-11), Some(1e-13));
     println!(
         "reference in rolling mode: {} passages; tight (rtol 1e-11) peak mu_bar = {:.6} at S_x = {:.4}",
         reference.passages.len(),
@@ -68,12 +69,13 @@ fn main() {
         "{:>8} {:>8} {:>10} {:>10} {:>10} {:>8} {:>8} {:>10} {:>12}",
         "rtol", "atol", "best ms", "median ms", "cpu ms", "steps", "rejected", "rhs", "max |dmu|"
     );
+    // 1e-7/1e-9 is rolling mode's default (rolling::ROLLING_RTOL/ATOL)
     for (rtol, atol) in [(1e-8, 1e-10), (1e-7, 1e-9), (1e-6, 1e-8)] {
         let mut times = Vec::new();
         let mut cpu = Vec::new();
         let mut last = None;
         for _ in 0..15 {
-            let (r, t, c) = once(rtol, atol);
+            let (r, t, c) = once(Some(rtol), Some(atol));
             times.push(t);
             cpu.push(c);
             last = Some(r);

@@ -386,7 +386,7 @@ pub struct RunResult {
 pub fn residual_limit(solver: &SolverOptions) -> f64 {
     match solver.method {
         crate::solver::Method::Rk4 => 1e-3,
-        _ => (100.0 * solver.rtol).max(1e-3),
+        _ => (100.0 * solver.rtol()).max(1e-3),
     }
 }
 
@@ -853,7 +853,7 @@ impl<'m> Driver<'m> {
                 "the energy budget does not close: relative residual {:.3e} of the {:.3e} J exchanged, \
                  far above the integration error (limit {limit:.0e} for solver.rtol = {:e}); the results \
                  cannot be trusted: tighten solver.rtol/atol or check the parameters for extreme values",
-                budget.relative_residual, gross, solver.rtol
+                budget.relative_residual, gross, solver.rtol()
             ));
         }
         let (peak, claims) = self.tracker.finish(&heat);

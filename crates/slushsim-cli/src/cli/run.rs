@@ -42,10 +42,10 @@ pub struct RunArgs {
     /// Override solver.method.
     #[arg(long, value_parser = ["rodas4", "dopri5", "rk4"])]
     method: Option<String>,
-    /// Override solver.rtol (from 1e-14 to 1e-2).
+    /// Override solver.rtol (from 1e-14 to 1e-2; default 1e-8, rolling contact 1e-7).
     #[arg(long, allow_hyphen_values = true)]
     rtol: Option<f64>,
-    /// Override solver.atol (state units m, m/s; from 1e-20 to 1e-3).
+    /// Override solver.atol (state units m, m/s; from 1e-20 to 1e-3; default 1e-10, rolling contact 1e-9).
     #[arg(long, allow_hyphen_values = true)]
     atol: Option<f64>,
     /// Override solver.dt, the rk4 step (s).
@@ -117,10 +117,10 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
         };
     }
     if let Some(v) = a.rtol {
-        sc.solver.rtol = v;
+        sc.solver.rtol = Some(v);
     }
     if let Some(v) = a.atol {
-        sc.solver.atol = v;
+        sc.solver.atol = Some(v);
     }
     if let Some(v) = a.dt {
         sc.solver.dt = v;

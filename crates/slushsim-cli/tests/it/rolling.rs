@@ -57,6 +57,12 @@ fn rolling_run_writes_passages_summary_figures_and_a_report() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["mode"], "rolling");
     assert_eq!(s["recorded_passages"], serde_json::json!([0, 5]));
+    // no [solver] tolerances in the file: rolling mode's defaults, recorded
+    // as run in the solver's record and in the scenario's
+    assert_eq!(s["solver"]["rtol"], 1e-7);
+    assert_eq!(s["solver"]["atol"], 1e-9);
+    assert_eq!(s["scenario"]["solver"]["rtol"], 1e-7);
+    assert_eq!(s["scenario"]["solver"]["atol"], 1e-9);
     assert!(s["max_relative_residual"].as_f64().unwrap() < 1e-6);
     let zero = s["mu_bar_at_zero_slip"].as_f64().unwrap();
     assert!(zero > 0.09 && zero < 0.13, "{zero}");

@@ -144,7 +144,7 @@ pub(super) struct Final {
 }
 
 pub(super) fn final_jacobian(obj: &Objective, m: &lsq::Minimum) -> Final {
-    let fine = obj.with_tolerances(obj.base.solver.rtol * 0.01, obj.base.solver.atol * 0.01);
+    let fine = obj.with_tolerances(obj.base.solver.rtol() * 0.01, obj.base.solver.atol() * 0.01);
     let n = m.residuals.len();
     let mut r = vec![0.0; n];
     let mut j = vec![0.0; n * m.x.len()];

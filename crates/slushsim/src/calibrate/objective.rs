@@ -151,8 +151,7 @@ impl Objective {
     /// A copy with other solver tolerances (counters reset).
     pub(crate) fn with_tolerances(&self, rtol: f64, atol: f64) -> Objective {
         let mut base = self.base.clone();
-        base.solver.rtol = rtol;
-        base.solver.atol = atol;
+        base.solver = base.solver.with_tolerances(rtol, atol);
         Objective {
             base,
             params: self.params.clone(),

@@ -234,8 +234,7 @@ pub(super) fn objective(
     let w = window(m, o, compared);
     let mut base = scenario.with_measured_drive(m, an.filtered.as_ref());
     if base.solver.method != Method::Rk4 {
-        base.solver.rtol = o.rtol;
-        base.solver.atol = o.atol;
+        base.solver = base.solver.with_tolerances(o.rtol, o.atol);
     }
     let (s, passages, duration) = match compared {
         Compared::ForceCoefficient => {

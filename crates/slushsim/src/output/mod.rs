@@ -213,8 +213,8 @@ impl Summary {
             energy_budget: res.budget,
             solver: SolverSummary {
                 name: res.solver.clone(),
-                rtol: scenario.solver.rtol,
-                atol: scenario.solver.atol,
+                rtol: scenario.solver.rtol(),
+                atol: scenario.solver.atol(),
                 dt: rk4.then_some(scenario.solver.dt),
                 stats: res.stats,
             },

@@ -223,6 +223,22 @@ fn validate(model: &Model, contact: &ContactParams) -> Result<(), ParamError> {
     Ok(())
 }
 
+/// Relative tolerance of a rolling run when `solver.rtol` is unset [-]: ten
+/// times the continuous run's [`crate::solver::DEFAULT_RTOL`]. A passage is a
+/// ringing transient (√(k_e/m_b) ≈ 4.6 krad/s) whose cost is its steps; at
+/// 1e-7/1e-9 the reference's 114 passages take half the steps of 1e-8/1e-10
+/// with every μ̄ within 1.5e-5 of an rtol 1e-11 run (docs/decisions.md,
+/// "Rolling contact", `cargo bench --bench rolling`).
+pub const ROLLING_RTOL: f64 = 1e-7;
+/// Absolute tolerance of a rolling run when `solver.atol` is unset [m, m/s].
+pub const ROLLING_ATOL: f64 = 1e-9;
+
+/// The solver options a rolling run integrates with: `solver`, with the
+/// tolerances it leaves unset at [`ROLLING_RTOL`] and [`ROLLING_ATOL`].
+pub fn solver_options(solver: &SolverOptions) -> SolverOptions {
+    solver.with_default_tolerances(ROLLING_RTOL, ROLLING_ATOL)
+}
+
 /// Runs one passage of `base` in `window`; with `samples`, records its time series.
 pub fn simulate_passage(
     base: &Model,

@@ -210,8 +210,8 @@ impl RollingSummary {
             max_relative_residual: r.max_relative_residual(),
             solver: RollingSolver {
                 name: solver_name.into(),
-                rtol: sc.solver.rtol,
-                atol: sc.solver.atol,
+                rtol: crate::rolling::solver_options(&sc.solver).rtol(),
+                atol: crate::rolling::solver_options(&sc.solver).atol(),
                 stats: r.stats,
             },
             solve_wall_s: r.solve_wall_s,

@@ -161,6 +161,7 @@ pub(crate) fn simulate(
     let nq = layout.len();
     let y0 = entry_state(model, t0);
     let e0 = model.mechanical_energy(t0, &y0);
+    let solver = &super::solver_options(solver);
     let mut stepper = make_stepper(solver, model, t0, &y0);
     let mut obs = model.new_observation();
     let mut g = vec![0.0; nq];

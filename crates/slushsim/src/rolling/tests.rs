@@ -150,7 +150,9 @@ fn sliding_passage_reproduces_the_analytic_spring_damper_response() {
     let (m, c, k) = (p.sub_block.mass, p.sub_block.damping, p.sub_block.stiffness);
     let model = Model::new(p, 0.01).unwrap();
     let cp = contact(PressureDistribution::Parabolic);
-    let solver = SolverOptions::default();
+    // tighter than rolling mode's default rtol 1e-7, so that the 1e-6
+    // agreement below checks the equations, not the tolerance
+    let solver = SolverOptions::default().with_tolerances(1e-9, 1e-12);
     let r = rolling(&model, &cp, &solver, 0.01).unwrap();
     let ps = &r.passages[0];
     assert!((ps.mu_bar - mu).abs() < 1e-12, "{}", ps.mu_bar);
@@ -315,11 +317,39 @@ fn drum_referenced_passages_close_the_budget_to_the_integration_error_of_k() {
     for p in &r.passages {
         // kinetic energy the column carries in: ½ ρ A h V_dr²
         let k = 0.5 * 850.0 * 1e-4 * p.height * p.drum_speed.powi(2);
+        // the residual follows the integration error, ≈ rtol·K (at rolling
+        // mode's default rtol 1e-7 the largest is 1.05e-7·K)
         assert!(
-            p.energy_residual.abs() < 1e-7 * k,
+            p.energy_residual.abs() < 10.0 * crate::rolling::ROLLING_RTOL * k,
             "passage {}: {} J of {k} J",
             p.index,
             p.energy_residual
         );
     }
+}
+
+#[test]
+fn unset_tolerances_take_rolling_modes_defaults_and_set_ones_are_kept() {
+    let model = Model::new(ModelParams::default(), 1.0).unwrap();
+    let c = contact(PressureDistribution::Parabolic);
+    let run = |s: &SolverOptions| rolling(&model, &c, s, 1.0).unwrap();
+    let unset = run(&SolverOptions::default());
+    let rolling_default = run(&SolverOptions::default().with_tolerances(1e-7, 1e-9));
+    let continuous_default = run(&SolverOptions::default().with_tolerances(1e-8, 1e-10));
+    assert_eq!(unset.stats, rolling_default.stats);
+    for (a, b) in unset.passages.iter().zip(&rolling_default.passages) {
+        assert_eq!(a.mu_bar, b.mu_bar);
+    }
+    // the set tolerance is the one integrated with: about twice the steps
+    let ratio = continuous_default.stats.steps as f64 / unset.stats.steps as f64;
+    assert!(ratio > 1.5 && ratio < 3.0, "{ratio}");
+    // and a set rtol with the atol left unset takes rolling mode's atol
+    let half = SolverOptions {
+        rtol: Some(1e-8),
+        ..SolverOptions::default()
+    };
+    assert_eq!(
+        super::solver_options(&half),
+        SolverOptions::default().with_tolerances(1e-8, 1e-9)
+    );
 }

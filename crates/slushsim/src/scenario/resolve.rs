@@ -1,7 +1,8 @@
 //! The scenario as run: every default that depends on the run made
 //! explicit, so that `summary.json`'s record re-runs identically.
 
-use crate::model::{HeightProfile, SignalSpec};
+use crate::model::{ContactMode, HeightProfile, SignalSpec};
+use crate::solver::{DEFAULT_ATOL, DEFAULT_RTOL};
 
 use super::{Scenario, ScenarioError};
 
@@ -18,7 +19,9 @@ impl Scenario {
     /// A copy with every implicit value made explicit: the slip ramp and
     /// the wheel load of the reference when no tire speed or load is given,
     /// ramps' `t_end` (the run duration), the span of a linear height
-    /// change, and the initial velocities (V_dr(0) and V_T(0)). Validates
+    /// change, the initial velocities (V_dr(0) and V_T(0)) and the solver
+    /// tolerances of the contact mode (rolling: [`crate::rolling::ROLLING_RTOL`]
+    /// and [`crate::rolling::ROLLING_ATOL`] unless set). Validates
     /// as [`Scenario::build`] does.
     ///
     /// # Example
@@ -61,6 +64,10 @@ impl Scenario {
         {
             s.column.height_change_time = Some(t);
         }
+        s.solver = match s.contact.mode {
+            ContactMode::Continuous => s.solver.with_default_tolerances(DEFAULT_RTOL, DEFAULT_ATOL),
+            ContactMode::Rolling => crate::rolling::solver_options(&s.solver),
+        };
         let y0 = model.initial_state();
         s.initial.layer_velocity = Some(y0[model.iv(0)]);
         s.initial.sub_block_velocity = Some(y0[model.ivb()]);
@@ -147,7 +154,23 @@ mod tests {
         for t in [0.0, 3.3, 14.0] {
             assert_eq!(a.inputs(t), b.inputs(t));
         }
+        assert_eq!((r.solver.rtol, r.solver.atol), (Some(1e-8), Some(1e-10)));
         // resolving twice changes nothing
         assert_eq!(r.resolved("r").unwrap(), r);
+    }
+
+    #[test]
+    fn the_tolerances_left_unset_resolve_to_the_contact_modes_defaults() {
+        let mut s = Scenario::default();
+        s.contact.mode = ContactMode::Rolling;
+        let r = s.resolved("rolling").unwrap();
+        assert_eq!((r.solver.rtol, r.solver.atol), (Some(1e-7), Some(1e-9)));
+        // one set is kept, the other takes the mode's default
+        s.solver.rtol = Some(3e-9);
+        let r = s.resolved("rolling").unwrap();
+        assert_eq!((r.solver.rtol, r.solver.atol), (Some(3e-9), Some(1e-9)));
+        s.contact.mode = ContactMode::Continuous;
+        let r = s.resolved("continuous").unwrap();
+        assert_eq!((r.solver.rtol, r.solver.atol), (Some(3e-9), Some(1e-10)));
     }
 }

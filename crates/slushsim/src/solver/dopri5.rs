@@ -97,8 +97,8 @@ impl Dopri5 {
         let mut k = [z(), z(), z(), z(), z(), z(), z()];
         sys.rhs(t0, y0, &mut k[0]);
         Dopri5 {
-            rtol: opts.rtol,
-            atol: opts.atol,
+            rtol: opts.rtol(),
+            atol: opts.atol(),
             h: opts.initial_step,
             h_max: opts.max_step,
             max_steps: opts.max_steps,

@@ -101,12 +101,20 @@ impl Method {
 pub struct SolverOptions {
     /// Integrator (default: `rodas4`).
     pub method: Method,
-    /// Relative tolerance of the adaptive methods [-] (default: 1e-8; with
-    /// `atol` 1e-10 this gives < 1e-6 relative error in the layer velocities
-    /// of the reference run, measured against rtol 1e-12).
-    pub rtol: f64,
-    /// Absolute tolerance of the adaptive methods, in state units [m, m/s] (default: 1e-10).
-    pub atol: f64,
+    /// Relative tolerance of the adaptive methods [-]. Unset: the contact
+    /// mode's default, [`DEFAULT_RTOL`] (1e-8; with atol 1e-10 this gives
+    /// < 1e-6 relative error in the layer velocities of the reference run,
+    /// measured against rtol 1e-12) for the continuous run, and
+    /// `rolling::ROLLING_RTOL` (1e-7) for rolling passages
+    /// (docs/decisions.md, "Rolling contact"). Read it with
+    /// [`SolverOptions::rtol`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of the adaptive methods, in state units [m, m/s].
+    /// Unset: [`DEFAULT_ATOL`] (1e-10) continuous, `rolling::ROLLING_ATOL`
+    /// (1e-9) rolling. Read it with [`SolverOptions::atol`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
     /// Fixed step of `rk4` \[s\] (default: 1e-7, inside the reference run's
     /// stability limit of ≈ 1.2e-7 s; the paper's 1e-5 is unstable).
     pub dt: f64,
@@ -122,8 +130,8 @@ impl Default for SolverOptions {
     fn default() -> Self {
         SolverOptions {
             method: Method::Rodas4,
-            rtol: 1e-8,
-            atol: 1e-10,
+            rtol: None,
+            atol: None,
             dt: 1e-7,
             initial_step: 1e-6,
             max_step: 0.1,
@@ -132,7 +140,42 @@ impl Default for SolverOptions {
     }
 }
 
+/// Relative tolerance of a continuous run when `solver.rtol` is unset [-].
+pub const DEFAULT_RTOL: f64 = 1e-8;
+/// Absolute tolerance of a continuous run when `solver.atol` is unset [m, m/s].
+pub const DEFAULT_ATOL: f64 = 1e-10;
+
 impl SolverOptions {
+    /// The relative tolerance in effect [-]: the one set, or [`DEFAULT_RTOL`].
+    /// (A rolling run fills in its own default first: `rolling::solver_options`.)
+    pub fn rtol(&self) -> f64 {
+        self.rtol.unwrap_or(DEFAULT_RTOL)
+    }
+
+    /// The absolute tolerance in effect [m, m/s]: the one set, or [`DEFAULT_ATOL`].
+    pub fn atol(&self) -> f64 {
+        self.atol.unwrap_or(DEFAULT_ATOL)
+    }
+
+    /// A copy with the tolerances left unset given the values `rtol` [-]
+    /// and `atol` [m, m/s]; the ones set are kept.
+    pub fn with_default_tolerances(&self, rtol: f64, atol: f64) -> SolverOptions {
+        SolverOptions {
+            rtol: Some(self.rtol.unwrap_or(rtol)),
+            atol: Some(self.atol.unwrap_or(atol)),
+            ..self.clone()
+        }
+    }
+
+    /// A copy with both tolerances set to `rtol` [-] and `atol` [m, m/s].
+    pub fn with_tolerances(&self, rtol: f64, atol: f64) -> SolverOptions {
+        SolverOptions {
+            rtol: Some(rtol),
+            atol: Some(atol),
+            ..self.clone()
+        }
+    }
+
     /// Range checks, naming the scenario key.
     pub fn validate(&self) -> Result<(), crate::model::ParamError> {
         use crate::model::ParamError;
@@ -147,23 +190,23 @@ impl SolverOptions {
                 ))
             }
         };
-        pos("solver.rtol", self.rtol, "-")?;
-        pos("solver.atol", self.atol, "state units")?;
+        pos("solver.rtol", self.rtol(), "-")?;
+        pos("solver.atol", self.atol(), "state units")?;
         pos("solver.dt", self.dt, "s")?;
         pos("solver.initial_step", self.initial_step, "s")?;
         pos("solver.max_step", self.max_step, "s")?;
-        if !(1e-14..=1e-2).contains(&self.rtol) {
+        if !(1e-14..=1e-2).contains(&self.rtol()) {
             return Err(ParamError::new(
                 "solver.rtol",
-                self.rtol,
+                self.rtol(),
                 "must be from 1e-14 to 1e-2 (below 1e-14 rounding error dominates; above 1e-2 the \
                  solution has no correct digit left to check)",
             ));
         }
-        if !(1e-20..=1e-3).contains(&self.atol) {
+        if !(1e-20..=1e-3).contains(&self.atol()) {
             return Err(ParamError::new(
                 "solver.atol",
-                self.atol,
+                self.atol(),
                 "must be from 1e-20 to 1e-3 (state units m, m/s: the deflection is of order 1e-4 m)",
             ));
         }

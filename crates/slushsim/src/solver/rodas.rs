@@ -152,8 +152,8 @@ impl Rodas4 {
         let mut f0 = z();
         sys.rhs(t0, y0, &mut f0);
         Rodas4 {
-            rtol: opts.rtol,
-            atol: opts.atol,
+            rtol: opts.rtol(),
+            atol: opts.atol(),
             h: opts.initial_step,
             h_max: opts.max_step,
             max_steps: opts.max_steps,

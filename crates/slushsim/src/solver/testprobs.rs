@@ -50,8 +50,8 @@ fn integrate(st: &mut dyn Stepper, sys: &dyn OdeSystem, t_end: f64) -> Result<()
 fn opts(method: Method, rtol: f64) -> SolverOptions {
     SolverOptions {
         method,
-        rtol,
-        atol: rtol * 1e-3,
+        rtol: Some(rtol),
+        atol: Some(rtol * 1e-3),
         max_step: 1.0,
         ..SolverOptions::default()
     }
@@ -118,8 +118,8 @@ fn rodas_r(z: f64) -> f64 {
     }
     let lin = Lin(z);
     let o = SolverOptions {
-        rtol: 1e300,
-        atol: 1e300,
+        rtol: Some(1e300),
+        atol: Some(1e300),
         initial_step: 1.0,
         max_step: 1.0,
         ..SolverOptions::default()

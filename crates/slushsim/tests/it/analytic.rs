@@ -18,8 +18,8 @@ fn solve(p: ModelParams, ro: &RunOptions, so: &SolverOptions) -> Recorder {
 
 fn tight() -> SolverOptions {
     SolverOptions {
-        rtol: 1e-10,
-        atol: 1e-14,
+        rtol: Some(1e-10),
+        atol: Some(1e-14),
         ..SolverOptions::default()
     }
 }

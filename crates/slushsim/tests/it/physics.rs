@@ -90,8 +90,8 @@ fn sub_block_alone_is_the_analytic_damped_oscillator() {
     };
     // tolerances well below the 1e-6 asserted (the deflection is only ~1e-5 m)
     let tight = SolverOptions {
-        rtol: 1e-10,
-        atol: 1e-14,
+        rtol: Some(1e-10),
+        atol: Some(1e-14),
         ..SolverOptions::default()
     };
     let (rec, _) = solve(p.clone(), &ro, &tight);
@@ -162,8 +162,8 @@ fn energy_residual_tracks_the_integration_error() {
     // the residual is a measure of integration error, not a number that is
     // small by construction: a loose tolerance must show a larger one
     let loose = SolverOptions {
-        rtol: 1e-4,
-        atol: 1e-6,
+        rtol: Some(1e-4),
+        atol: Some(1e-6),
         ..SolverOptions::default()
     };
     let (_, a) = solve(ModelParams::default(), &RunOptions::default(), &loose);
@@ -208,8 +208,8 @@ fn claims_fail_when_the_physics_does_not_show_them() {
 #[test]
 fn default_solver_meets_1e_6_relative_accuracy_in_layer_velocities() {
     let tight = SolverOptions {
-        rtol: 1e-12,
-        atol: 1e-14,
+        rtol: Some(1e-12),
+        atol: Some(1e-14),
         ..SolverOptions::default()
     };
     let (r, _) = solve(ModelParams::default(), &RunOptions::default(), &tight);

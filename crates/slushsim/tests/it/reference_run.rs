@@ -52,8 +52,8 @@ fn reference_run_agrees_with_the_scipy_script_at_six_instants() {
         "default: {v:e} {mu:e} {e:e}"
     );
     let tight = SolverOptions {
-        rtol: 1e-11,
-        atol: 1e-13,
+        rtol: Some(1e-11),
+        atol: Some(1e-13),
         ..SolverOptions::default()
     };
     let [v, mu, e] = worst(&solve(&tight));
