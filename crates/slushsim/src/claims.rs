@@ -452,4 +452,51 @@ mod tests {
         };
         assert!(check(&rec).iter().all(|c| !c.applicable));
     }
+
+    fn point<'a>(t: f64, mu: f64, v: &'a [f64], q: &'a [f64]) -> PointValues<'a> {
+        PointValues {
+            t,
+            v,
+            v_b: 10.0,
+            drum_speed: 10.0,
+            force_coefficient: mu,
+            slip: t / 100.0,
+            heat_flow: q,
+        }
+    }
+
+    #[test]
+    fn the_peak_is_the_first_point_of_largest_magnitude_with_its_sign() {
+        let (v, q) = ([9.0, 9.5, 10.0], [0.0, 1.0, 2.0]);
+        let mut tr = ClaimTracker::new(3);
+        assert_eq!(tr.peak(), Peak::default());
+        assert_eq!(tr.peak_magnitude(), 0.0);
+        for (t, mu) in [
+            (1.0, 0.1),
+            (2.0, -0.25),
+            (3.0, 0.2),
+            (4.0, 0.25),
+            (5.0, -0.05),
+        ] {
+            tr.push(&point(t, mu, &v, &q));
+        }
+        // |−0.25| at t = 2 s is reached again at t = 4 s with the other sign:
+        // the first one stays the peak
+        let p = tr.peak();
+        assert_eq!((p.t, p.force_coefficient, p.slip), (2.0, -0.25, 0.02));
+        assert_eq!(p.direction, Direction::Braking);
+        assert_eq!(p.direction.sign(), -1.0);
+        assert_eq!(tr.peak_magnitude(), 0.25);
+        assert_eq!(tr.finish(&[0.0; 3]).0, p);
+        tr.push(&point(6.0, 0.3, &v, &q));
+        assert_eq!(tr.peak().direction, Direction::Traction);
+        assert_eq!(tr.peak().direction.sign(), 1.0);
+        assert_eq!(tr.peak().t, 6.0);
+        // no force at all: the peak is the first point, labelled traction
+        let mut tr = ClaimTracker::new(3);
+        tr.push(&point(1.0, 0.0, &v, &q));
+        tr.push(&point(2.0, -0.0, &v, &q));
+        assert_eq!(tr.peak().t, 1.0);
+        assert_eq!(tr.peak().direction, Direction::Traction);
+    }
 }

@@ -441,4 +441,18 @@ mod tests {
             w[0]
         );
     }
+
+    /// A step μ = 0.3·sign(S) has its optimum at B → ∞: the fit must give
+    /// up after its 500 iterations with that number in the error rather than
+    /// return coefficients (or stop at the minimiser's default of 200).
+    #[test]
+    fn a_fit_whose_optimum_is_at_infinity_stops_after_500_iterations() {
+        let s: Vec<f64> = (0..40).map(|i| -0.3 + 0.6 * i as f64 / 39.0).collect();
+        let mu: Vec<f64> = s.iter().map(|x| 0.3 * x.signum()).collect();
+        for shifts in [false, true] {
+            let e = fit_magic_formula(&s, &mu, shifts).unwrap_err();
+            assert!(matches!(e, FitError::NoConvergence(500)), "{e}");
+            assert!(e.to_string().contains("500 iterations"), "{e}");
+        }
+    }
 }

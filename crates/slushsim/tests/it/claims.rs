@@ -314,3 +314,103 @@ fn one_sample_is_not_applicable_two_samples_and_three_layers_are() {
     let c = check(&r);
     assert!(c.iter().all(|c| c.applicable));
 }
+
+// ---- C1 in braking (F_T/F_n < 0 at the peak): the mirrored statement ----
+
+/// The base recorder mirrored into braking: layer i at V_dr − 0.1 (i + 1)
+/// (decreasing, top gap v_N−1 − v_N = 0.1 m/s), the force coefficient and
+/// the sub-block's lead negated. It passes C1, C2 and C4; C3 is not
+/// applicable in braking.
+fn braking() -> Recorder {
+    let mut r = base();
+    let len = T.len();
+    for i in 0..N {
+        r.v[i] = vec![10.0 - 0.1 * (i as f64 + 1.0); len];
+    }
+    r.v_b = (0..len)
+        .map(|k| r.v[N - 1][k] - if k < PEAK { 0.05 } else { 1.0 })
+        .collect();
+    for f in &mut r.force_coefficient {
+        *f = -*f;
+    }
+    r
+}
+
+fn braking_verdicts(rec: &Recorder) -> [bool; 4] {
+    let c = check(rec);
+    assert!(c[0].statement.contains("(braking)"), "{}", c[0].statement);
+    assert!(!c[2].applicable, "C3 in braking");
+    [c[0].pass, c[1].pass, c[2].pass, c[3].pass]
+}
+
+#[test]
+fn c1_in_braking_needs_the_top_layer_strictly_behind_the_one_below() {
+    assert_eq!(braking_verdicts(&braking()), [true, true, false, true]);
+    let top = N - 1;
+    for (gap, expect) in [(1e-9, true), (0.0, false), (-1e-9, false)] {
+        // gap = v_N−1 − v_N at t = 0.5 s exactly, the other samples keep 0.1
+        let mut r = braking();
+        r.v[top][2] = r.v[top - 1][2] - gap;
+        assert_eq!(braking_verdicts(&r)[0], expect, "gap {gap} at t = 0.5 s");
+    }
+}
+
+#[test]
+fn c1_in_braking_counts_only_the_points_where_the_force_brakes() {
+    let top = N - 1;
+    // at t = 1 s the force drives (or is zero) and the top layer leads: not
+    // a braking point, so it does not count
+    for mu in [0.05, 0.0] {
+        let mut r = braking();
+        r.force_coefficient[3] = mu;
+        r.v[top][3] = r.v[top - 1][3] + 0.05;
+        assert!(braking_verdicts(&r)[0], "mu {mu} at t = 1 s");
+        // the same gap where the force brakes fails
+        r.force_coefficient[3] = -0.05;
+        assert!(!braking_verdicts(&r)[0]);
+    }
+}
+
+#[test]
+fn c1_in_braking_needs_a_strictly_decreasing_profile_at_the_peak() {
+    for i in [1, 4] {
+        let mut r = braking();
+        r.v[i][PEAK] = r.v[i - 1][PEAK];
+        assert!(
+            !braking_verdicts(&r)[0],
+            "tie between layers {i} and {}",
+            i + 1
+        );
+        r.v[i][PEAK] = r.v[i - 1][PEAK] - 1e-9;
+        assert!(
+            braking_verdicts(&r)[0],
+            "layer {} just below layer {i}",
+            i + 1
+        );
+    }
+}
+
+#[test]
+fn c1_in_traction_a_point_of_zero_force_does_not_count() {
+    let mut r = base();
+    r.force_coefficient[3] = 0.0; // t = 1 s
+    r.v[N - 1][3] = r.v[N - 2][3] - 0.05;
+    assert!(pass(&r, 1));
+    r.force_coefficient[3] = 1e-9;
+    assert!(!pass(&r, 1));
+}
+
+#[test]
+fn c1_names_the_first_time_of_the_smallest_top_gap() {
+    // every sample from 0.5 s on has the same top gap, 0.1 m/s: the detail
+    // gives the first of them, in traction and in braking
+    for (r, gap) in [(base(), "v_N - v_N-1"), (braking(), "v_N-1 - v_N")] {
+        let d = &check(&r)[0].detail;
+        assert!(d.contains(gap), "{d}");
+        assert!(d.contains("m/s at t = 0.500 s"), "{d}");
+    }
+    // a smaller gap later is named with its time
+    let mut r = base();
+    r.v[N - 1][6] = r.v[N - 2][6] + 0.01;
+    assert!(check(&r)[0].detail.contains("at t = 4.000 s"));
+}
