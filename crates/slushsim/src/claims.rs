@@ -298,10 +298,20 @@ impl ClaimTracker {
         if n < 3 || self.points < 2 {
             return (at.peak, not_applicable(n, self.points));
         }
+        let checks = vec![
+            self.c1(at),
+            c2(at),
+            self.c3(at, heat_per_layer),
+            self.c4(at),
+        ];
+        (at.peak, checks)
+    }
+
+    /// C1: from 0.5 s on the top layer is dragged along (its gap to layer
+    /// N−1 has the sign of the force), and the profile is monotone at the peak.
+    fn c1(&self, at: &AtPeak) -> ClaimCheck {
         let p = at.peak;
         let braking = p.direction == Direction::Braking;
-        let (t_peak, mu_peak) = (p.t, p.force_coefficient);
-        // C1
         let (gap, gap_t) = if braking {
             (-self.gap_max.0, self.gap_max.1)
         } else {
@@ -322,7 +332,7 @@ impl ClaimTracker {
         } else {
             ("v_N > v_N-1", "increase")
         };
-        let c1 = claim(
+        claim(
             "C1",
             &format!(
                 "from 0.5 s on, while the force has the direction of the peak ({}), the top layer is \
@@ -333,26 +343,22 @@ impl ClaimTracker {
             gap > 0.0 && monotone,
             format!(
                 "min({}) over t >= 0.5 s with F_T/F_n {} 0 = {gap_text}; \
-                 velocities at the peak (t = {t_peak:.3} s) {order} monotonically: {monotone}",
+                 velocities at the peak (t = {:.3} s) {order} monotonically: {monotone}",
                 if braking {
                     "v_N-1 - v_N"
                 } else {
                     "v_N - v_N-1"
                 },
-                if braking { "<" } else { ">" }
+                if braking { "<" } else { ">" },
+                p.t
             ),
-        );
-        // C2
-        let c2 = claim(
-            "C2",
-            "before the peak force coefficient the sub-block follows the top layer: |v_b - v_N| < 0.01 V_dr",
-            at.follow_before < 0.01,
-            format!(
-                "max |v_b - v_N| / V_dr before the peak = {:.4e}",
-                at.follow_before
-            ),
-        );
-        // C3
+        )
+    }
+
+    /// C3: cumulative heat increasing with the layer, Q_N the largest at the
+    /// peak and Q_N−1 > 2 Q_N/2 (not applicable in braking).
+    fn c3(&self, at: &AtPeak, heat_per_layer: &[f64]) -> ClaimCheck {
+        let n = self.n;
         let e = heat_per_layer;
         let e_monotone = (1..n).all(|i| e[i] > e[i - 1]);
         let q_top_largest = at.q_top > at.q_others_max;
@@ -373,7 +379,7 @@ impl ClaimTracker {
             e_monotone && q_top_largest && ratio > 2.0,
             numbers.clone(),
         );
-        if braking {
+        if at.peak.direction == Direction::Braking {
             // no mirrored statement exists: see the module docs
             c3.applicable = false;
             c3.pass = false;
@@ -384,11 +390,18 @@ impl ClaimTracker {
                  {numbers}"
             );
         }
-        // C4
+        c3
+    }
+
+    /// C4: |F_T/F_n| peaks in [0.27, 0.33], and after the peak the
+    /// sub-block breaks away (slides) and the coefficient falls.
+    fn c4(&self, at: &AtPeak) -> ClaimCheck {
+        let p = at.peak;
+        let (t_peak, mu_peak) = (p.t, p.force_coefficient);
         let (t_end, mu_end) = self.last;
         let in_range = (0.27..=0.33).contains(&mu_peak.abs());
         let breaks_away = t_peak < t_end && self.slide_after > 0.01 && mu_end.abs() < mu_peak.abs();
-        let c4 = claim(
+        claim(
             "C4",
             "the force coefficient |F_T/F_n| peaks between 0.27 and 0.33 (in traction or braking); past \
              the peak the sub-block breaks away and slides",
@@ -399,9 +412,21 @@ impl ClaimTracker {
                 p.direction.name(),
                 self.slide_after
             ),
-        );
-        (p, vec![c1, c2, c3, c4])
+        )
     }
+}
+
+/// C2: before the peak the sub-block follows the top layer within 1 % of V_dr.
+fn c2(at: &AtPeak) -> ClaimCheck {
+    claim(
+        "C2",
+        "before the peak force coefficient the sub-block follows the top layer: |v_b - v_N| < 0.01 V_dr",
+        at.follow_before < 0.01,
+        format!(
+            "max |v_b - v_N| / V_dr before the peak = {:.4e}",
+            at.follow_before
+        ),
+    )
 }
 
 fn not_applicable(n: usize, points: u64) -> Vec<ClaimCheck> {
