@@ -206,6 +206,9 @@ pub fn rolling_html(
         s.mu_bar_peak_slip,
         s.mu_bar_peak_index
     ));
+    for w in &s.warnings {
+        h.push_str(&format!("<p class=\"fail\">Warning: {}</p>\n", esc(w)));
+    }
     let opt = |v: Option<f64>| v.map_or("n/a".to_string(), |x| format!("{x:.5}"));
     h.push_str("<h2>μ̄(S_x)</h2>\n<table>\n");
     h.push_str(&row("peak μ̄ [-]", format!("{:.6}", s.mu_bar_peak)));

@@ -36,6 +36,8 @@ pub struct RollingRun<'a> {
     pub passages: Option<&'a [usize]>,
     pub quiet: bool,
     pub no_figures: bool,
+    /// The plan's warnings (e.g. a table that does not cover the run).
+    pub warnings: &'a [String],
 }
 
 /// First, nearest the μ̄ peak, last (the default `--passages`).
@@ -75,13 +77,13 @@ fn chosen(r: &RollingResult, asked: Option<&[usize]>, every: usize) -> Result<Ve
 }
 
 /// The measured comparison: the measurement's own Magic Formula fit and μ_x
-/// at the passages.
+/// at the passages; and the warning when that fit fails.
 fn compare(
     sc: &Scenario,
     r: &RollingResult,
     m: &Measurement,
     mu: &Signal,
-) -> Result<MeasuredComparison> {
+) -> Result<(MeasuredComparison, Option<String>)> {
     let o = AnalysisOptions {
         cutoff_hz: sc.measurement.as_ref().and_then(|s| s.cutoff_hz),
         contact_area: sc.sub_block.contact_area,
@@ -90,16 +92,16 @@ fn compare(
     // A measurement whose Magic Formula fit fails (e.g. a short drum test
     // whose slip range cannot fix the curve's shape) still compares sample
     // by sample: the fit is only the curve drawn through it.
-    let fit = match fit_measured(m, &o, false) {
-        Ok(f) => Some(f.fit.coefficients),
-        Err(e) => {
-            eprintln!(
-                "slushsim: warning: {e}; the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve"
-            );
-            None
-        }
+    let (fit, warning) = match fit_measured(m, &o, false) {
+        Ok(f) => (Some(f.fit.coefficients), None),
+        Err(e) => (
+            None,
+            Some(format!(
+                "{e}; the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve"
+            )),
+        ),
     };
-    Ok(MeasuredComparison::new(r, mu, fit))
+    Ok((MeasuredComparison::new(r, mu, fit), warning))
 }
 
 /// Runs the rolling contact and writes passages.csv, passage_K.csv,
@@ -128,6 +130,7 @@ pub fn run(a: RollingRun) -> Result<()> {
     let mut summary = RollingSummary::new(a.scenario, &r, sc.solver.method.name());
     summary.scenario.run.duration = sc.run.duration;
     summary.recorded_passages = picks.clone();
+    summary.warnings.extend(a.warnings.iter().cloned());
     let mean_fz = r.passages.iter().map(|p| p.mean_load).sum::<f64>() / r.passages.len() as f64
         * sc.sub_block.print_area
         / sc.sub_block.contact_area;
@@ -147,7 +150,8 @@ pub fn run(a: RollingRun) -> Result<()> {
     };
     let mut measured_mu = None;
     if let Some((m, mu)) = a.measured {
-        let c = compare(sc, &r, m, mu)?;
+        let (c, warning) = compare(sc, &r, m, mu)?;
+        summary.warnings.extend(warning);
         summary.measurement = Some(RollingMeasurement::new(&m.source, m.synthetic, &c));
         measured_mu = Some(c.measured);
     }
@@ -176,6 +180,9 @@ pub fn run(a: RollingRun) -> Result<()> {
     };
     check_interrupt(" before the results were moved into place")?;
     dir.commit()?;
+    for w in &summary.warnings {
+        eprintln!("slushsim: warning: {w}");
+    }
     if !a.quiet {
         print_summary(&a, &r, &summary, &picks, figures);
     }

@@ -395,6 +395,7 @@ pub fn cmd_run(a: RunArgs) -> Result<()> {
             passages: a.passages.as_deref(),
             quiet: a.quiet,
             no_figures: a.no_figures,
+            warnings: &plan.warnings,
         });
     }
     if a.passages.is_some() {

@@ -241,3 +241,78 @@ fn a_rolling_run_replaces_its_whole_set_or_leaves_it_as_it_was() {
     let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
     assert!(err.contains("notes.txt"), "{err}");
 }
+
+#[test]
+fn a_rolling_runs_warnings_are_printed_and_recorded() {
+    let dir = tempdir();
+    let text = format!(
+        "{SHORT}[drive]\nwheel_load = {{ kind = \"table\", t = [0.0, 1.0], values = [4000.0, 4100.0] }}\n"
+    );
+    let sc = write(dir.path(), "w.toml", &text);
+    let out = dir.path().join("res");
+    slushsim()
+        .arg("run")
+        .arg(&sc)
+        .arg("--out")
+        .arg(&out)
+        .arg("--no-figures")
+        .assert()
+        .success()
+        .stderr(predicate::str::contains(
+            "slushsim: warning: the table drive.wheel_load covers only t = 0 .. 1 s",
+        ));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let w = s["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].as_str().unwrap().contains("drive.wheel_load"));
+    slushsim().arg("report").arg(&out).assert().success();
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("Warning: the table drive.wheel_load"));
+}
+
+#[test]
+fn a_measurement_without_a_magic_formula_fit_is_compared_by_passage_with_a_warning() {
+    // a drum test at one slip: its Magic Formula cannot be fitted
+    let dir = tempdir();
+    let sc = write(
+        dir.path(),
+        "c.toml",
+        "[run]\nduration = 1.5\n[drive]\nslip = { kind = \"constant\", value = 0.1 }\n",
+    );
+    let csv = dir.path().join("c.csv");
+    slushsim()
+        .args(["measure", "synth", "--from-model"])
+        .arg(&sc)
+        .arg("--out")
+        .arg(&csv)
+        .assert()
+        .success();
+    let out = dir.path().join("res");
+    slushsim()
+        .args(["run", "--contact", "rolling", "--no-figures", "--drive"])
+        .arg(&csv)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stderr(predicate::str::contains(
+            "the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve",
+        ));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        s["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("Magic Formula fit of the measurement")
+    );
+    let m = &s["measurement"];
+    assert!(m["measured_fit"].is_null());
+    // the measured peak is the largest measured mu_x at the passages, at S_x = 0.1
+    assert!(
+        (m["measured_peak_slip"].as_f64().unwrap() - 0.1).abs() < 1e-3,
+        "{m}"
+    );
+    assert!(m["rms_difference"].as_f64().unwrap() > 0.0);
+}

@@ -190,6 +190,11 @@ pub struct RollingSummary {
     pub magic_formula_error: Option<String>,
     /// The comparison with a measurement that drove the run.
     pub measurement: Option<RollingMeasurement>,
+    /// Everything the run warned about: a passage whose energy budget does
+    /// not close, tables that do not cover the run, a measurement without a
+    /// Magic Formula fit (absent in summaries written before it existed).
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 impl RollingSummary {
@@ -219,6 +224,38 @@ impl RollingSummary {
             magic_formula: None,
             magic_formula_error: None,
             measurement: None,
+            warnings: residual_warnings(r, &crate::rolling::solver_options(&sc.solver)),
         }
     }
+}
+
+/// The passages whose energy budget does not close to the integration
+/// error (the continuous run's limit, [`crate::run::residual_limit`]).
+pub(crate) fn residual_warnings(
+    r: &RollingResult,
+    solver: &crate::solver::SolverOptions,
+) -> Vec<String> {
+    let limit = crate::run::residual_limit(solver);
+    let bad: Vec<&crate::rolling::Passage> = r
+        .passages
+        .iter()
+        .filter(|p| !(p.relative_residual.abs() <= limit))
+        .collect();
+    let Some(worst) = bad.iter().copied().max_by(|a, b| {
+        a.relative_residual
+            .abs()
+            .total_cmp(&b.relative_residual.abs())
+    }) else {
+        return Vec::new();
+    };
+    vec![format!(
+        "the energy budget does not close in {} of {} passages: largest relative residual {:.3e} \
+         (passage {}), far above the integration error (limit {limit:.0e} for solver.rtol = {:e}); \
+         those passages cannot be trusted: tighten solver.rtol/atol or check the parameters for extreme values",
+        bad.len(),
+        r.passages.len(),
+        worst.relative_residual,
+        worst.index,
+        solver.rtol()
+    )]
 }

@@ -353,3 +353,29 @@ fn unset_tolerances_take_rolling_modes_defaults_and_set_ones_are_kept() {
         SolverOptions::default().with_tolerances(1e-8, 1e-9)
     );
 }
+
+#[test]
+fn a_passage_whose_budget_does_not_close_is_a_warning_of_the_summary() {
+    let model = Model::new(ModelParams::default(), 1.0).unwrap();
+    let c = contact(PressureDistribution::Parabolic);
+    let mut r = rolling(&model, &c, &SolverOptions::default(), 1.0).unwrap();
+    let solver = super::solver_options(&SolverOptions::default());
+    assert!(super::output::residual_warnings(&r, &solver).is_empty());
+    // the limit is max(1e-3, 100·rtol) = 1e-3: just above it in two passages
+    r.passages[2].relative_residual = -2e-3;
+    r.passages[5].relative_residual = 1.1e-3;
+    let w = super::output::residual_warnings(&r, &solver);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("in 2 of 8 passages")
+            && w[0].contains("-2.000e-3 (passage 2)")
+            && w[0].contains("limit 1e-3"),
+        "{}",
+        w[0]
+    );
+    r.passages[2].relative_residual = f64::NAN;
+    assert!(super::output::residual_warnings(&r, &solver)[0].contains("NaN (passage 2)"));
+    r.passages[2].relative_residual = 1e-3;
+    r.passages[5].relative_residual = 0.0;
+    assert!(super::output::residual_warnings(&r, &solver).is_empty());
+}
