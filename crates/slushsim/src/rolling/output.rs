@@ -239,7 +239,7 @@ pub(crate) fn residual_warnings(
     let bad: Vec<&crate::rolling::Passage> = r
         .passages
         .iter()
-        .filter(|p| !(p.relative_residual.abs() <= limit))
+        .filter(|p| p.relative_residual.is_nan() || p.relative_residual.abs() > limit)
         .collect();
     let Some(worst) = bad.iter().copied().max_by(|a, b| {
         a.relative_residual
