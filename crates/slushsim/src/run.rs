@@ -117,7 +117,11 @@ impl SampleClock {
             decimal,
             count: k as usize + 1,
         };
-        if o.duration - c.multiple(k) > 1e-9 * dt {
+        // t_end is a sample of its own unless it is (to rounding) the last
+        // multiple; the rounding is relative to the interval, or to t_end when
+        // the interval is longer than the run (then k = 0 and t_end is the
+        // second sample)
+        if o.duration - c.multiple(k) > 1e-9 * dt.min(o.duration) {
             c.count += 1;
         }
         c
@@ -1061,5 +1065,15 @@ mod tests {
         let ts = o.sample_times();
         assert_eq!(ts.len(), 12);
         assert_eq!(*ts.last().unwrap(), 0.0105);
+        // an interval as long as the run, longer, or absurdly long: the first
+        // and the last sample (found by the scenario fuzz property with
+        // output_interval = 1e300, which gave t = 0 alone)
+        for dt in [14.0, 20.0, 1e300] {
+            let o = RunOptions {
+                duration: 14.0,
+                output_interval: dt,
+            };
+            assert_eq!(o.sample_times(), [0.0, 14.0], "output_interval {dt}");
+        }
     }
 }
