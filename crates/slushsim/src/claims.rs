@@ -463,7 +463,14 @@ mod tests {
     fn fewer_than_three_layers_are_not_applicable() {
         let tr = ClaimTracker::new(2);
         let (_, c) = tr.finish(&[1.0, 2.0]);
+        let ids: Vec<&str> = c.iter().map(|c| c.id.as_str()).collect();
+        assert_eq!(ids, ["C1", "C2", "C3", "C4"]);
         assert!(c.iter().all(|c| !c.applicable && c.verdict() == "n/a"));
+        assert!(
+            c[0].detail.contains("2 layer(s), 0 point(s)"),
+            "{}",
+            c[0].detail
+        );
         let rec = Recorder {
             v: vec![vec![1.0, 1.0]; 2],
             t: vec![0.0, 1.0],
@@ -475,7 +482,14 @@ mod tests {
             heat: vec![vec![0.0; 2]; 2],
             ..Recorder::default()
         };
-        assert!(check(&rec).iter().all(|c| !c.applicable));
+        let c = check(&rec);
+        assert_eq!(c.len(), 4);
+        assert!(c.iter().all(|c| !c.applicable));
+        assert!(
+            c[3].detail.contains("2 layer(s), 2 point(s)"),
+            "{}",
+            c[3].detail
+        );
     }
 
     fn point<'a>(t: f64, mu: f64, v: &'a [f64], q: &'a [f64]) -> PointValues<'a> {

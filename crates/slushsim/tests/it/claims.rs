@@ -297,6 +297,7 @@ fn one_sample_is_not_applicable_two_samples_and_three_layers_are() {
     let mut r = base();
     r.t.truncate(1);
     let c = check(&r);
+    assert_eq!(c.len(), 4);
     assert!(c.iter().all(|c| !c.applicable && !c.pass));
     // two samples (every series cut to the first two): the checks apply
     let mut r = base();
