@@ -332,6 +332,18 @@ mod tests {
             "{}",
             hint(&w[0])
         );
+        // s read as ms: a step of 1e-7 s (10 MHz); without a ms unit there
+        // is none to drop
+        let mut m = plausible();
+        m.t = (0..101).map(|i| i as f64 * 1e-7).collect();
+        let w = check(&m, |c| (c == "t").then_some("ms"));
+        assert!(hint(&w[0]).contains("drop --unit t=ms"), "{}", hint(&w[0]));
+        let w = check(&m, |_| None);
+        assert!(
+            hint(&w[0]).contains("check the unit of t"),
+            "{}",
+            hint(&w[0])
+        );
         // mm read as m
         let mut m = plausible();
         m.dynamic_radius = vec![300.0; 101];

@@ -183,6 +183,17 @@ impl Synthetic {
 mod tests {
     use super::*;
 
+    /// SplitMix64 from seed 0 gives the published reference sequence
+    /// (Vigna's splitmix64.c: e220a8397b1dcdaf 6e789e6aa1b965f4
+    /// 06c45d188009454f, which a three-line Python loop mod 2^64 also prints).
+    #[test]
+    fn the_generator_is_splitmix64() {
+        let mut r = Rng(0);
+        assert_eq!(r.next_u64(), 0xE220_A839_7B1D_CDAF);
+        assert_eq!(r.next_u64(), 0x6E78_9E6A_A1B9_65F4);
+        assert_eq!(r.next_u64(), 0x06C4_5D18_8009_454F);
+    }
+
     #[test]
     fn deterministic_for_a_seed_and_different_across_seeds() {
         let a = generate(&SynthOptions::default()).to_csv();

@@ -230,6 +230,27 @@ mod tests {
                 .iter()
                 .all(|mu| mu.is_finite() && mu.abs() < 0.6)
         );
+        // μ_x is μ̄_k at passage k's midpoint t_k + t_c/2, linear between the
+        // midpoints and held outside them: 3 passages (t_k = 0, 0.14, 0.28 s)
+        let model = sc.build("reference").unwrap();
+        let r = crate::rolling::rolling(&model, &sc.contact, &sc.solver, 0.3).unwrap();
+        let p = &r.passages;
+        assert_eq!(p.len(), 3);
+        let mid = |k: usize| p[k].start + p[k].duration / 2.0;
+        assert!((mid(1) - 0.14).abs() < 0.01 && p[0].mu_bar != p[1].mu_bar);
+        let at = |t: f64| tw.force_coefficient[(t * 500.0).round() as usize];
+        assert_eq!(at(0.0), p[0].mu_bar);
+        assert_eq!(at(0.3), p[2].mu_bar);
+        let w = (0.07 - mid(0)) / (mid(1) - mid(0));
+        let expect = p[0].mu_bar + w * (p[1].mu_bar - p[0].mu_bar);
+        assert!(
+            (at(0.07) - expect).abs() < 1e-12,
+            "{} vs {expect}",
+            at(0.07)
+        );
+        let w = (0.2 - mid(1)) / (mid(2) - mid(1));
+        let expect = p[1].mu_bar + w * (p[2].mu_bar - p[1].mu_bar);
+        assert!((at(0.2) - expect).abs() < 1e-12, "{} vs {expect}", at(0.2));
     }
 
     #[test]
