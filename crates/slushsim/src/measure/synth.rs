@@ -194,6 +194,44 @@ mod tests {
         assert_eq!(r.next_u64(), 0x06C4_5D18_8009_454F);
     }
 
+    /// Without noise, by hand: at 1 kHz the wheel's phase after sample k is
+    /// φ_k = Σ_{j≤k} V_T(t_j)/(0.30 m)/1000 with V_T = V_dr (1 + S(t_j)) (the
+    /// rate of a 0.30 m wheel, so once per revolution plus its second harmonic), and
+    /// F_z = W (1 + 0.012 sin φ + 0.004 sin(2φ + 0.7)), R_dyn = 0.30 −
+    /// (F_z − W)/250 kN/m, F_x = μ_MF(S) F_z.
+    #[test]
+    fn the_noise_free_test_by_hand() {
+        let o = SynthOptions {
+            noise: [0.0; 4],
+            duration: 0.01,
+            ..SynthOptions::default()
+        };
+        let m = generate(&o).measurement;
+        assert_eq!(m.t.len(), 11);
+        let (vdr, w) = (48.0 / 3.6, 4000.0);
+        let mut phase = 0.0;
+        for k in 0..m.t.len() {
+            let t = k as f64 * 1e-3;
+            // the slip ramp reaches final_slip 0.30 at the end, t = 0.01 s
+            let slip = 0.30 * t / 0.01;
+            phase += vdr * (1.0 + slip) / 0.30 / 1000.0;
+            let fz = w * (1.0 + 0.012 * phase.sin() + 0.004 * (2.0 * phase + 0.7).sin());
+            assert!((m.wheel_load[k] - fz).abs() < 1e-9, "F_z at sample {k}");
+            let r = 0.30 - (fz - w) / 250e3;
+            assert!(
+                (m.dynamic_radius[k] - r).abs() < 1e-15,
+                "R_dyn at sample {k}"
+            );
+            let mu = o.truth.eval(slip);
+            assert!(
+                (m.longitudinal_force[k] - mu * fz).abs() < 1e-9,
+                "F_x at sample {k}"
+            );
+            assert!((m.tire_speed[k] - vdr * (1.0 + slip)).abs() < 1e-12);
+            assert!((m.drum_speed[k] - vdr).abs() < 1e-12);
+        }
+    }
+
     #[test]
     fn deterministic_for_a_seed_and_different_across_seeds() {
         let a = generate(&SynthOptions::default()).to_csv();

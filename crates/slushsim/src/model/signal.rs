@@ -355,6 +355,32 @@ mod tests {
         assert!((s.integral(16.0) - 2.7).abs() < 1e-12);
     }
 
+    /// A table of v = t at t = 1, 2, 4 s: PCHIP reproduces a line (every
+    /// secant and end slope is 1), so by hand ∫₀ᵗ is 1·1 (the first value
+    /// held before the table) + (t² − 1)/2 inside it, and past its end
+    /// 8.5 + 4 (t − 4) (the last value held).
+    #[test]
+    fn a_table_integral_by_hand_before_inside_at_and_past_its_ends() {
+        let s = Signal::table(vec![1.0, 2.0, 4.0], vec![1.0, 2.0, 4.0]).unwrap();
+        for (t, expect) in [
+            (0.5, 0.5),
+            (1.0, 1.0),
+            (1.5, 1.625),
+            (2.0, 2.5),
+            (3.0, 5.0),
+            (4.0, 8.5),
+            (5.0, 12.5),
+        ] {
+            assert!(
+                (s.integral(t) - expect).abs() < 1e-12,
+                "t = {t}: {} vs {expect}",
+                s.integral(t)
+            );
+            let v = t.clamp(1.0, 4.0);
+            assert!((s.value(t) - v).abs() < 1e-12, "value at {t}");
+        }
+    }
+
     /// A ramp that starts late: from 1 at t = 2 s to 3 at t = 6 s (slope
     /// 0.5 /s); the integral by hand is 1·2 + (1 + 2)/2·2 = 5 to t = 4 and
     /// 2 + (1 + 3)/2·4 + 3·2 = 16 to t = 8.
