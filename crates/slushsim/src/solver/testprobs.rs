@@ -269,3 +269,92 @@ fn rk4_detects_a_runaway_solution() {
     assert!(st.y()[0].is_finite());
     assert!(st.t() < 1.0);
 }
+
+#[test]
+fn rk4_takes_a_linear_drift_for_a_drift_not_a_runaway() {
+    // y' = 1e6 from y = 0 (initial scale 1): y = 1e6 t, like a displacement
+    // state that drifts with a speed. The runaway bound 1e6·scale·(1 + t)
+    // grows with t for that reason: the drift reaches 1e7 at t = 10 s and
+    // stays below it, and RK4 integrates the line exactly.
+    struct Drift;
+    impl OdeSystem for Drift {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, _y: &[f64], f: &mut [f64]) {
+            f[0] = 1e6;
+        }
+        fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
+            j[0] = 0.0;
+        }
+    }
+    let mut st = Rk4::new(&Drift, 0.0, &[0.0], 0.01);
+    integrate(&mut st, &Drift, 10.0).unwrap();
+    assert!((st.y()[0] - 1e7).abs() < 1e-3, "{}", st.y()[0]);
+}
+
+/// A stiff chain y1' = −y1, y_{i+1}' = L (y_i − y_{i+1}) + y_{i+2}, L = 1e4:
+/// smooth, so RODAS takes steps with γ h L > 1, and the partial pivoting of
+/// `I − γ h J` then swaps rows (|−γ h L| > 1 + γ h on the diagonal), which
+/// moves the super-diagonal entries into the LU's fill.
+struct Chain {
+    banded: bool,
+}
+
+impl OdeSystem for Chain {
+    fn dim(&self) -> usize {
+        5
+    }
+    fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
+        f[0] = -y[0];
+        for i in 1..5 {
+            f[i] = 1e4 * (y[i - 1] - y[i]) + if i < 4 { y[i + 1] } else { 0.0 };
+        }
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
+        j.fill(0.0);
+        j[0] = -1.0;
+        for i in 1..5 {
+            j[i * 5 + i - 1] = 1e4;
+            j[i * 5 + i] = -1e4;
+            if i < 4 {
+                j[i * 5 + i + 1] = 1.0;
+            }
+        }
+    }
+    fn bandwidth(&self) -> Option<(usize, usize)> {
+        self.banded.then_some((1, 1))
+    }
+}
+
+#[test]
+fn banded_rodas_equals_dense_rodas_on_a_system_that_pivots() {
+    let o = opts(Method::Rodas4, 1e-8);
+    let run = |banded: bool| {
+        let sys = Chain { banded };
+        let mut st = Rodas4::new(&sys, 0.0, &[1.0, 0.0, 0.0, 0.0, 0.0], &o);
+        integrate(&mut st, &sys, 2.0).unwrap();
+        (st.y().to_vec(), st.stats(), st.t())
+    };
+    let ((band, sb, t), (dense, sd, _)) = (run(true), run(false));
+    // the same steps, and the same states to rounding: the band's fill
+    // entries are reset every step, as the dense matrix is
+    assert_eq!(sb.steps, sd.steps);
+    assert!(sb.steps > 10, "{sb:?}");
+    for (a, b) in band.iter().zip(&dense) {
+        assert!((a - b).abs() < 1e-13, "{a} vs {b}");
+    }
+    // and y1 is e^{-t} (at the last step's end, t >= 2 s), which the fast
+    // lags follow to within their 1e-4 coupling
+    let exact = (-t).exp();
+    assert!(
+        (band[0] - exact).abs() < 1e-8 * exact,
+        "{} vs {exact}",
+        band[0]
+    );
+    assert!(
+        (band[4] - exact).abs() < 1e-2 * exact,
+        "{} vs {exact}",
+        band[4]
+    );
+}
