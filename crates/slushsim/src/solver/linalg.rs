@@ -252,6 +252,64 @@ mod tests {
         );
     }
 
+    /// Every band shape, with rows that pivot, against the dense LU; NaN
+    /// outside the band and its fill (the storage there is neither read
+    /// nor written, as the docs say), so reading one entry too many, or
+    /// missing one of the kl + ku fill diagonals, shows.
+    #[test]
+    fn banded_lu_reads_only_its_band_and_fill_for_every_shape() {
+        let n = 9;
+        for (kl, ku) in [
+            (0, 1),
+            (1, 0),
+            (1, 2),
+            (2, 1),
+            (2, 2),
+            (3, 1),
+            (1, 3),
+            (2, 4),
+        ] {
+            let mut a0 = vec![0.0; n * n];
+            for i in 0..n {
+                for j in i.saturating_sub(kl)..=(i + ku).min(n - 1) {
+                    // sub-diagonals larger than the diagonal: partial pivoting swaps
+                    let h = ((i * 7 + j * 3) % 11) as f64 - 5.0;
+                    a0[i * n + j] = if j == i { 2.0 + 0.1 * h } else { h + 0.3 };
+                }
+            }
+            let x: Vec<f64> = (0..n).map(|i| 1.0 + 0.25 * i as f64).collect();
+            let b: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|j| a0[i * n + j] * x[j]).sum())
+                .collect();
+            let mut band = a0.clone();
+            for i in 0..n {
+                for j in 0..n {
+                    if j + kl < i || j > i + kl + ku {
+                        band[i * n + j] = f64::NAN;
+                    }
+                }
+            }
+            let mut piv = vec![0; n];
+            lu_factor_banded(&mut band, n, kl, ku, &mut piv).unwrap();
+            let mut sb = b.clone();
+            lu_solve_banded(&band, n, kl, ku, &piv, &mut sb);
+            let mut dense = a0.clone();
+            let mut pd = vec![0; n];
+            lu_factor(&mut dense, n, &mut pd).unwrap();
+            let mut sd = b.clone();
+            lu_solve(&dense, n, &pd, &mut sd);
+            for i in 0..n {
+                assert!(
+                    (sb[i] - x[i]).abs() < 1e-9 && (sd[i] - x[i]).abs() < 1e-9,
+                    "kl {kl}, ku {ku}, x_{i}: band {} dense {} exact {}",
+                    sb[i],
+                    sd[i],
+                    x[i]
+                );
+            }
+        }
+    }
+
     #[test]
     fn banded_lu_matches_dense_on_a_tridiagonal_system_that_needs_pivoting() {
         // tridiagonal with small diagonal entries: partial pivoting swaps rows

@@ -272,25 +272,27 @@ fn rk4_detects_a_runaway_solution() {
 
 #[test]
 fn rk4_takes_a_linear_drift_for_a_drift_not_a_runaway() {
-    // y' = 1e6 from y = 0 (initial scale 1): y = 1e6 t, like a displacement
-    // state that drifts with a speed. The runaway bound 1e6·scale·(1 + t)
-    // grows with t for that reason: the drift reaches 1e7 at t = 10 s and
-    // stays below it, and RK4 integrates the line exactly.
+    // y' = 1e8 from y = 1e3 (initial scale 1e3): y = 1e3 + 1e8 t, like a
+    // displacement state that drifts with a speed. The runaway bound
+    // 1e6·scale·(1 + t) grows with t for that reason: the drift reaches
+    // 1e9 + 1e3 at t = 10 s, below 1.1e10, and RK4 integrates the line
+    // exactly (a bound of 1e6 + scale, or without the growth in t, would
+    // take it for an instability).
     struct Drift;
     impl OdeSystem for Drift {
         fn dim(&self) -> usize {
             1
         }
         fn rhs(&self, _t: f64, _y: &[f64], f: &mut [f64]) {
-            f[0] = 1e6;
+            f[0] = 1e8;
         }
         fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
             j[0] = 0.0;
         }
     }
-    let mut st = Rk4::new(&Drift, 0.0, &[0.0], 0.01);
+    let mut st = Rk4::new(&Drift, 0.0, &[1e3], 0.01);
     integrate(&mut st, &Drift, 10.0).unwrap();
-    assert!((st.y()[0] - 1e7).abs() < 1e-3, "{}", st.y()[0]);
+    assert!((st.y()[0] - (1e9 + 1e3)).abs() < 1e-3, "{}", st.y()[0]);
 }
 
 /// A stiff chain y1' = −y1, y_{i+1}' = L (y_i − y_{i+1}) + y_{i+2}, L = 1e4:
