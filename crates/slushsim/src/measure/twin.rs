@@ -208,6 +208,22 @@ mod tests {
     use crate::measure::csv::{ImportOptions, parse};
 
     #[test]
+    fn a_rate_that_gives_less_than_one_sample_interval_is_refused() {
+        let mut sc = Scenario::default();
+        sc.run.duration = 0.01;
+        let o = |rate_hz: f64| TwinOptions {
+            rate_hz,
+            ..TwinOptions::default()
+        };
+        // 0.01 s at 10 Hz is a tenth of a sample interval; at 100 Hz one
+        assert!(matches!(
+            from_model(&sc, "r", &o(10.0)),
+            Err(TwinError::Rate(_))
+        ));
+        assert!(from_model(&sc, "r", &o(100.0)).is_ok());
+    }
+
+    #[test]
     fn the_rolling_twin_carries_the_drum_speed_and_the_passage_means() {
         let mut sc = Scenario::default();
         sc.contact.mode = ContactMode::Rolling;

@@ -145,6 +145,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_contact_length_must_be_positive() {
+        let c = |l: f64| ContactParams {
+            length: Some(l),
+            ..ContactParams::default()
+        };
+        assert!(c(0.1).validate().is_ok());
+        assert!(c(1e-9).validate().is_ok());
+        for l in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+            let e = c(l).validate().unwrap_err().to_string();
+            assert!(
+                e.contains("contact.length") && e.contains("> 0"),
+                "{l}: {e}"
+            );
+        }
+    }
+
+    #[test]
     fn parabolic_factor_has_mean_one_and_vanishes_at_the_ends() {
         let w = PassageWindow {
             start: 2.0,
