@@ -44,8 +44,7 @@ fn reference_run_writes_csv_and_summary() {
         rows.iter()
             .all(|r| r.len() == header.len() && r.iter().all(|x| x.is_finite()))
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = crate::summary(&out);
     let peak = summary["peak_force_coefficient"].as_f64().unwrap();
     assert!((0.27..0.33).contains(&peak));
     assert_eq!(summary["solver"]["name"], "rodas4");

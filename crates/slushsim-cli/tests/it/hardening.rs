@@ -7,20 +7,15 @@ use std::path::Path;
 
 use assert_cmd::Command;
 use predicates::prelude::*;
-use serde_json::Value;
 
 use slushsim::model::{Model, ModelParams};
 use slushsim::run::{Recorder, RunOptions, run};
 use slushsim::solver::SolverOptions;
 
-use crate::{tempdir, write};
+use crate::{summary, tempdir, write};
 
 fn slushsim() -> Command {
     Command::cargo_bin("slushsim").unwrap()
-}
-
-fn summary(dir: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
 fn names(dir: &Path) -> Vec<String> {

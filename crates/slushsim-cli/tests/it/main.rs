@@ -29,6 +29,11 @@ pub fn tempdir() -> tempfile::TempDir {
         .unwrap()
 }
 
+/// `dir/summary.json`, parsed.
+pub fn summary(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
 /// Writes `text` to `dir/name` and returns the path.
 pub fn write(dir: &std::path::Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);

@@ -287,8 +287,7 @@ fn a_run_driven_by_a_constant_measurement_equals_the_constant_drive() {
         }
         assert_eq!(*y.last().unwrap(), 0.0);
     }
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(b.join("summary.json")).unwrap()).unwrap();
+    let s = crate::summary(&b);
     assert!(s["measurement"]["rms_difference"].as_f64().unwrap() > 0.0);
 }
 
@@ -318,8 +317,7 @@ fn a_scenario_can_name_its_measurement_relative_to_itself() {
         .stdout(predicate::str::contains(
             "against the measurement (synthetic)",
         ));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = crate::summary(&out);
     assert_eq!(s["measurement"]["synthetic"], true);
     assert_eq!(s["scenario"]["measurement"]["file"], "syn.csv");
     assert_eq!(s["samples"], 14001);

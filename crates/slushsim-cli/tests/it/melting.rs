@@ -208,8 +208,7 @@ fn summary_and_report_say_which_layers_melt_out_and_when() {
         .arg(&out)
         .assert()
         .success();
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let json = crate::summary(&out);
     let times = json["melting"]["melt_out_time"].as_array().unwrap();
     assert_eq!(times.len(), 9);
     assert!(times[0].is_null() && times[8].as_f64().unwrap() > 3.0);

@@ -107,8 +107,7 @@ fn reference_outputs_hold_the_quantities_their_names_promise() {
     }
 
     // summary.json
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = crate::summary(&out);
     let peak = REFERENCE.iter().find(|r| r[0] == 6.792).unwrap();
     // the peak is located on the dense output, within one output interval
     // of the largest sample (6.792 s)

@@ -53,8 +53,7 @@ fn rolling_run_writes_passages_summary_figures_and_a_report() {
     assert_eq!(p5.lines().count(), 1 + 201);
     assert!(p5.starts_with("t,tau,F_n,F_T,mu_T,dv,v_1,"));
     assert!(!out.join("passage_12.csv").exists() && !out.join("timeseries.csv").exists());
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = crate::summary(&out);
     assert_eq!(s["mode"], "rolling");
     assert_eq!(s["recorded_passages"], serde_json::json!([0, 5]));
     // no [solver] tolerances in the file: rolling mode's defaults, recorded
@@ -105,8 +104,7 @@ fn driven_rolling_run_compares_with_the_measured_mu_x() {
         .stdout(predicate::str::contains(
             "against the measurement (synthetic): RMS(mu_bar - mu_x)",
         ));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = crate::summary(&out);
     let c = &s["measurement"];
     // the synthetic test's Magic Formula peaks at 0.30 near S_x = 0.10
     assert!(
@@ -261,8 +259,7 @@ fn a_rolling_runs_warnings_are_printed_and_recorded() {
         .stderr(predicate::str::contains(
             "slushsim: warning: the table drive.wheel_load covers only t = 0 .. 1 s",
         ));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = crate::summary(&out);
     let w = s["warnings"].as_array().unwrap();
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(w[0].as_str().unwrap().contains("drive.wheel_load"));
@@ -299,8 +296,7 @@ fn a_measurement_without_a_magic_formula_fit_is_compared_by_passage_with_a_warni
         .stderr(predicate::str::contains(
             "the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve",
         ));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = crate::summary(&out);
     assert!(
         s["warnings"][0]
             .as_str()
