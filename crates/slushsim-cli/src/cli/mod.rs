@@ -169,6 +169,13 @@ impl Drop for OutDir {
     }
 }
 
+/// Prints a run's warnings on stderr, each as `slushsim: warning: …`.
+pub fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("slushsim: warning: {w}");
+    }
+}
+
 /// Whether an interrupt arrived.
 pub fn interrupted() -> bool {
     INTERRUPTED.load(Ordering::SeqCst)

@@ -180,9 +180,7 @@ pub fn run(a: RollingRun) -> Result<()> {
     };
     check_interrupt(" before the results were moved into place")?;
     dir.commit()?;
-    for w in &summary.warnings {
-        eprintln!("slushsim: warning: {w}");
-    }
+    super::print_warnings(&summary.warnings);
     if !a.quiet {
         print_summary(&a, &r, &summary, &picks, figures);
     }

@@ -406,9 +406,7 @@ pub fn cmd_run(a: RunArgs) -> Result<()> {
     let (summary, figures) = write_set(&plan, &dir, &out, &a.plot)?;
     check_interrupt(" before the results were moved into place")?;
     dir.commit()?;
-    for w in &summary.warnings {
-        eprintln!("slushsim: warning: {w}");
-    }
+    super::print_warnings(&summary.warnings);
     if !a.quiet {
         print_summary(&a, &plan, &out, &summary, figures);
     }

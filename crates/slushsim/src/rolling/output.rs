@@ -200,6 +200,7 @@ pub struct RollingSummary {
 impl RollingSummary {
     pub fn new(sc: &Scenario, r: &RollingResult, solver_name: &str) -> Self {
         let c = &r.curve;
+        let solver = crate::rolling::solver_options(&sc.solver);
         RollingSummary {
             mode: "rolling".into(),
             slushsim_version: env!("CARGO_PKG_VERSION").into(),
@@ -215,8 +216,8 @@ impl RollingSummary {
             max_relative_residual: r.max_relative_residual(),
             solver: RollingSolver {
                 name: solver_name.into(),
-                rtol: crate::rolling::solver_options(&sc.solver).rtol(),
-                atol: crate::rolling::solver_options(&sc.solver).atol(),
+                rtol: solver.rtol(),
+                atol: solver.atol(),
                 stats: r.stats,
             },
             solve_wall_s: r.solve_wall_s,
@@ -224,7 +225,7 @@ impl RollingSummary {
             magic_formula: None,
             magic_formula_error: None,
             measurement: None,
-            warnings: residual_warnings(r, &crate::rolling::solver_options(&sc.solver)),
+            warnings: residual_warnings(r, &solver),
         }
     }
 }
