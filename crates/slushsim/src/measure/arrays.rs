@@ -287,9 +287,9 @@ mod tests {
             e.contains("sample 1") && e.contains("F_x") && e.contains("NaN"),
             "{e}"
         );
-        let e = err(&|p| p[0].1[2] = 0.1);
+        let e = err(&|p| p[0].1[2] = 0.05);
         assert!(
-            e.contains("sample 2") && e.contains("does not increase"),
+            e.contains("sample 2: time 0.05 s does not increase (previous sample 0.1 s)"),
             "{e}"
         );
         let e = err(&|p| p[1].1[0] = -1.0);

@@ -451,6 +451,51 @@ mod tests {
         parse(text, "m.csv", o).unwrap_err().to_string()
     }
 
+    /// The options are checked on their own, before the file: a channel
+    /// name that is not one of the eight, as a column or a unit key, and a
+    /// radius that is not a finite positive length, each named.
+    #[test]
+    fn bad_options_are_named_before_the_file_is_read() {
+        for (table, key) in [("columns", "Fz"), ("units", "omega"), ("columns", "")] {
+            let mut o = ImportOptions::default();
+            match table {
+                "columns" => o.columns.insert(key.into(), "F_z".into()),
+                _ => o.units.insert(key.into(), "N".into()),
+            };
+            let e = err(GOOD, &o);
+            assert!(
+                e.contains(&format!("unknown channel `{key}`")) && e.contains("omega_T, V_T"),
+                "{table}.{key}: {e}"
+            );
+        }
+        for r in [0.0, -0.3, f64::NAN, f64::INFINITY, -0.0] {
+            let o = ImportOptions {
+                dynamic_radius: r,
+                ..ImportOptions::default()
+            };
+            let e = err(GOOD, &o);
+            assert!(
+                e.contains("invalid dynamic radius") && e.contains("finite number > 0 (m)"),
+                "R_dyn = {r}: {e}"
+            );
+            let o = ImportOptions {
+                drum_radius: r,
+                ..ImportOptions::default()
+            };
+            let e = err(GOOD, &o);
+            assert!(
+                e.contains("invalid drum radius") && e.contains("finite number > 0 (m)"),
+                "R_drum = {r}: {e}"
+            );
+        }
+        // the smallest positive radius is valid
+        let o = ImportOptions {
+            drum_radius: f64::MIN_POSITIVE,
+            ..ImportOptions::default()
+        };
+        assert!(parse(GOOD, "m.csv", &o).is_ok());
+    }
+
     #[test]
     fn reads_default_columns_and_derives_speeds() {
         let m = parse(GOOD, "m.csv", &ImportOptions::default()).unwrap();

@@ -383,3 +383,39 @@ fn quadrature_layout_covers_its_length_exactly_once() {
         assert!(!q.is_empty());
     }
 }
+
+/// The two shortcuts that skip the full observation give what it gives, to
+/// the bit, in every option family: `Model::force_coefficient_at` (the
+/// F_T/F_n the dense-output peak search and the C4 end value use) and
+/// `Model::contact_pressure` (the p of a rolling passage). By hand on the
+/// reference: p = F_n/A = 20.942 408 N / 1e-4 m² = 209 424.08 Pa, which the
+/// default friction law's pressure factor reads (μ_p1 + (μ_p0 − μ_p1)·e^(−γ_p p)).
+#[test]
+fn force_coefficient_and_pressure_shortcuts_equal_the_observation() {
+    for k in 0..8 {
+        let m = Model::new(variant(k), 14.0).unwrap();
+        let mut obs = m.new_observation();
+        for (t, seeds) in [
+            (0.0, [0.3, 0.7, -0.4, 0.9]),
+            (3.7, [-0.6, 0.2, 0.8, -0.1]),
+            (11.2, [0.5, 0.9, 1.0, 0.2]),
+        ] {
+            let y = state(&m, &seeds);
+            m.observe(t, &y, &mut obs);
+            let mu = crate::claims::force_coefficient(&obs);
+            assert_eq!(
+                m.force_coefficient_at(t, &y).to_bits(),
+                mu.to_bits(),
+                "variant {k} at t = {t}"
+            );
+            assert_eq!(
+                m.contact_pressure(t).to_bits(),
+                obs.inputs.pressure.to_bits(),
+                "variant {k} at t = {t}"
+            );
+        }
+    }
+    let m = Model::new(ModelParams::default(), 14.0).unwrap();
+    let p = m.contact_pressure(0.0);
+    assert!((p - 209_424.083_769_633_5).abs() < 1e-6, "{p}");
+}
