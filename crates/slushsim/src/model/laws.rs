@@ -227,6 +227,49 @@ mod tests {
         }
     }
 
+    /// The viscosity coupling of melting (MODEL.md section 16) by hand, at a
+    /// water viscosity large enough (50 Pa·s against μ0 = 200 Pa·s) that
+    /// every term shows: γ̇ = 0.3/0.004 = 75 1/s, I = 75·6e-5 = 4.5e-3,
+    /// μ_slush = 200 + 5000·√I = 535.410 197 Pa·s,
+    /// μ = 50 + 0.25·(535.410 197 − 50) = 171.352 549 Pa·s,
+    /// F = 1e-4·171.352 549·75 = 1.285 144 12 N, ∂F/∂w = 1e-4·75·485.410 197
+    /// = 3.640 576 47 N, ∂F/∂Δv = 1e-4·(50 + 0.25·(150 + 1.5·5000·√I))/0.004
+    /// = 5.331 970 59 N·s/m. At w = 1 it is the slush law (both forms of the
+    /// exponent), at w = 0 water alone.
+    #[test]
+    fn weighted_viscosity_by_hand() {
+        let close = |got: f64, want: f64, what: &str| {
+            assert!(
+                (got - want).abs() <= 1e-12 * want.abs(),
+                "{what}: {got} vs {want}"
+            );
+        };
+        let law = Viscous {
+            mu0: 200.0,
+            a: 5000.0,
+            b: 0.5,
+            area: 1e-4,
+        };
+        let (s, dfdw) = law.shear_weighted(0.3, 0.004, 6e-5, 0.25, 50.0);
+        close(s.rate, 75.0, "rate");
+        close(s.viscosity, 171.352_549_156_242_1, "viscosity");
+        close(s.force, 1.285_144_118_671_815_8, "force");
+        close(dfdw, 3.640_576_474_687_263_5, "dF/dw");
+        close(s.slope, 5.331_970_593_359_08, "dF/ddv");
+        for b in [0.5, 1.3] {
+            let law = Viscous { b, ..law };
+            let (one, _) = law.shear_weighted(0.3, 0.004, 6e-5, 1.0, 50.0);
+            let plain = law.shear(0.3, 0.004, 6e-5);
+            close(one.viscosity, plain.viscosity, "w = 1 viscosity");
+            close(one.force, plain.force, "w = 1 force");
+            close(one.slope, plain.slope, "w = 1 slope");
+            let (zero, _) = law.shear_weighted(-0.3, 0.004, 6e-5, 0.0, 50.0);
+            close(zero.viscosity, 50.0, "w = 0 viscosity");
+            close(zero.force, -1e-4 * 50.0 * 75.0, "w = 0 force");
+            close(zero.slope, 1e-4 * 50.0 / 0.004, "w = 0 slope");
+        }
+    }
+
     #[test]
     fn friction_peaks_at_static_value_and_decays_with_slip() {
         let f = Friction::new(&FrictionParams::default());
