@@ -198,6 +198,24 @@ fn adaptive_error_scales_with_tolerance() {
     }
 }
 
+/// Every stepper evaluates its stages at the right times: on the
+/// non-autonomous, non-stiff Prothero–Robinson problem (λ = −2, exact
+/// y = cos t) a stage at a wrong time (e.g. t + c_s + h for t + c_s·h)
+/// gives an error of order one, the right ones an error of order the
+/// tolerance (RK4: C·dt⁴ at dt = 1e-3).
+#[test]
+fn every_stepper_is_accurate_on_a_non_autonomous_problem() {
+    let sys = Prothero { lambda: -2.0 };
+    for m in [Method::Dopri5, Method::Rodas4, Method::Rk4] {
+        let mut o = opts(m, 1e-9);
+        o.dt = 1e-3;
+        let mut st = make_stepper(&o, &sys, 0.0, &[1.0]);
+        integrate(st.as_mut(), &sys, 5.0).unwrap();
+        let err = (st.y()[0] - 5.0f64.cos()).abs();
+        assert!(err < 1e-8, "{m:?}: error {err:.3e} at t = 5");
+    }
+}
+
 #[test]
 fn rodas_is_accurate_and_cheap_on_a_very_stiff_problem() {
     let sys = Prothero { lambda: -1e8 };

@@ -24,7 +24,7 @@ fn close(got: &[f64], want: &[f64], tol: f64, what: &str) {
 #[test]
 fn pchip_matches_scipy_pchip_interpolator_on_non_uniform_tables() {
     // (t, v, x, value, derivative, integral)
-    let cases: [[&[f64]; 6]; 2] = [
+    let cases: [[&[f64]; 6]; 3] = [
         [
             &PCHIP_T,
             &PCHIP_V,
@@ -40,6 +40,14 @@ fn pchip_matches_scipy_pchip_interpolator_on_non_uniform_tables() {
             &PCHIP2_VALUE,
             &PCHIP2_DERIVATIVE,
             &PCHIP2_INTEGRAL,
+        ],
+        [
+            &PCHIP3_T,
+            &PCHIP3_V,
+            &PCHIP3_X,
+            &PCHIP3_VALUE,
+            &PCHIP3_DERIVATIVE,
+            &PCHIP3_INTEGRAL,
         ],
     ];
     for [t, v, x, value, derivative, integral] in cases {
