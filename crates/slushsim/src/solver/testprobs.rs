@@ -216,6 +216,38 @@ fn every_stepper_is_accurate_on_a_non_autonomous_problem() {
     }
 }
 
+/// A step that ends within rounding of `t_end` is the last one, stretched
+/// to land on `t_end` exactly: ten steps of 0.1 sum to 0.9999999999999999,
+/// and without the 1e-12·h allowance an eleventh step of 1.1e-16 would be
+/// refused as too small. (y' = 0: the error is zero, so every step is the
+/// maximum step.)
+#[test]
+fn the_adaptive_steppers_land_on_t_end_despite_rounding() {
+    struct Still;
+    impl OdeSystem for Still {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, _y: &[f64], f: &mut [f64]) {
+            f[0] = 0.0;
+        }
+        fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
+            j[0] = 0.0;
+        }
+    }
+    assert!((0..9).fold(0.0, |t: f64, _| t + 0.1) + 0.1 < 1.0);
+    for m in [Method::Dopri5, Method::Rodas4] {
+        let mut o = opts(m, 1e-8);
+        o.initial_step = 0.1;
+        o.max_step = 0.1;
+        let mut st = make_stepper(&o, &Still, 0.0, &[2.0]);
+        integrate(st.as_mut(), &Still, 1.0).unwrap();
+        assert_eq!(st.t(), 1.0, "{m:?}");
+        assert_eq!(st.stats().steps, 10, "{m:?}: {:?}", st.stats());
+        assert_eq!(st.y()[0], 2.0, "{m:?}");
+    }
+}
+
 #[test]
 fn rodas_is_accurate_and_cheap_on_a_very_stiff_problem() {
     let sys = Prothero { lambda: -1e8 };
