@@ -223,6 +223,36 @@ mod tests {
         assert!(from_model(&sc, "r", &o(100.0)).is_ok());
     }
 
+    /// Each noise level must be a finite standard deviation ≥ 0: a negative,
+    /// NaN or infinite one in any channel is refused before the run and
+    /// named; zero (no noise) is valid.
+    #[test]
+    fn a_negative_or_non_finite_noise_level_is_refused() {
+        let mut sc = Scenario::default();
+        sc.run.duration = 0.01;
+        for k in 0..4 {
+            for bad in [-1e-3, -f64::MIN_POSITIVE, f64::NAN, f64::INFINITY] {
+                let mut o = TwinOptions {
+                    rate_hz: 100.0,
+                    ..TwinOptions::default()
+                };
+                o.noise[k] = bad;
+                match from_model(&sc, "r", &o) {
+                    Err(e @ TwinError::Noise(_)) => {
+                        assert!(e.to_string().contains("finite and ≥ 0"), "{e}")
+                    }
+                    other => panic!("noise[{k}] = {bad}: {:?}", other.map(|t| t.t.len())),
+                }
+            }
+        }
+        let o = TwinOptions {
+            rate_hz: 100.0,
+            noise: [0.0; 4],
+            ..TwinOptions::default()
+        };
+        assert!(from_model(&sc, "r", &o).is_ok());
+    }
+
     #[test]
     fn the_rolling_twin_carries_the_drum_speed_and_the_passage_means() {
         let mut sc = Scenario::default();
