@@ -344,6 +344,7 @@ fn end_slope(h0: f64, h1: f64, del0: f64, del1: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::params::{ModelParams, SignalSpec};
 
     #[test]
     fn ramp_value_derivative_integral() {
@@ -411,6 +412,35 @@ mod tests {
         let s = Signal::ramp(3.0, 1.0, 2.0, 6.0).unwrap();
         assert_eq!(s.eval(4.0), (2.0, -0.5));
         assert_eq!(s.range(0.0, 9.0), (1.0, 3.0));
+    }
+
+    /// A table's range over a window counts the interpolant at the window's
+    /// ends and the samples strictly inside it, not the samples outside: on
+    /// [0.5, 2.5] of v = (−3, 2, 5, 1, −4) at t = 0..4 the top is the sample
+    /// 5 at t = 2 and the bottom the interpolant at an end, far above −4.
+    /// So a drum speed table that ends at 0 after the run is valid for the run.
+    #[test]
+    fn a_table_range_counts_only_the_samples_inside_the_window() {
+        let s = Signal::table(
+            vec![0.0, 1.0, 2.0, 3.0, 4.0],
+            vec![-3.0, 2.0, 5.0, 1.0, -4.0],
+        )
+        .unwrap();
+        let (lo, hi) = s.range(0.5, 2.5);
+        assert_eq!(hi, 5.0);
+        assert_eq!(lo, s.value(0.5).min(s.value(2.5)), "{lo}");
+        assert!(lo > -3.0, "{lo}");
+        // window ends on samples: those count through the interpolant
+        assert_eq!(s.range(1.0, 3.0), (1.0, 5.0));
+        assert_eq!(s.range(0.0, 4.0), (-4.0, 5.0));
+        let mut p = ModelParams::default();
+        p.drive.drum_speed = SignalSpec::Table {
+            t: vec![0.0, 14.0, 20.0],
+            values: vec![13.0, 13.5, 0.0],
+        };
+        assert!(crate::model::Model::new(p.clone(), 14.0).is_ok());
+        let e = crate::model::Model::new(p, 20.0).unwrap_err();
+        assert_eq!(e.key, "drive.drum_speed");
     }
 
     #[test]
