@@ -410,3 +410,35 @@ fn banded_rodas_equals_dense_rodas_on_a_system_that_pivots() {
         band[4]
     );
 }
+
+/// Every step size and tolerance must be a finite number > 0, and each
+/// bad value is named by its key with that rule (for the tolerances before
+/// the range check: a negative rtol is not "outside 1e-14..1e-2" but not a
+/// tolerance at all).
+#[test]
+fn every_step_and_tolerance_key_must_be_finite_and_positive() {
+    type Set = fn(&mut SolverOptions, f64);
+    let keys: [(&str, Set); 5] = [
+        ("solver.rtol", |o, v| o.rtol = Some(v)),
+        ("solver.atol", |o, v| o.atol = Some(v)),
+        ("solver.dt", |o, v| o.dt = v),
+        ("solver.initial_step", |o, v| o.initial_step = v),
+        ("solver.max_step", |o, v| o.max_step = v),
+    ];
+    for (key, set) in keys {
+        for bad in [0.0, -0.0, -1e-3, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut o = SolverOptions::default();
+            set(&mut o, bad);
+            let e = o.validate().unwrap_err();
+            assert_eq!(e.key, key, "{key} = {bad}");
+            assert!(
+                e.allowed.contains("must be a finite number > 0"),
+                "{key} = {bad}: {e}"
+            );
+        }
+        let mut o = SolverOptions::default();
+        set(&mut o, 1e-4);
+        assert!(o.validate().is_ok(), "{key} = 1e-4");
+    }
+    assert!(SolverOptions::default().validate().is_ok());
+}
