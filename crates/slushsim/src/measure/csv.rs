@@ -468,25 +468,21 @@ mod tests {
                 "{table}.{key}: {e}"
             );
         }
-        for r in [0.0, -0.3, f64::NAN, f64::INFINITY, -0.0] {
-            let o = ImportOptions {
-                dynamic_radius: r,
-                ..ImportOptions::default()
-            };
-            let e = err(GOOD, &o);
-            assert!(
-                e.contains("invalid dynamic radius") && e.contains("finite number > 0 (m)"),
-                "R_dyn = {r}: {e}"
-            );
-            let o = ImportOptions {
-                drum_radius: r,
-                ..ImportOptions::default()
-            };
-            let e = err(GOOD, &o);
-            assert!(
-                e.contains("invalid drum radius") && e.contains("finite number > 0 (m)"),
-                "R_drum = {r}: {e}"
-            );
+        type Set = fn(&mut ImportOptions, f64);
+        let radii: [(&str, Set); 2] = [
+            ("dynamic radius", |o, r| o.dynamic_radius = r),
+            ("drum radius", |o, r| o.drum_radius = r),
+        ];
+        for (what, set) in radii {
+            for r in [0.0, -0.3, f64::NAN, f64::INFINITY, -0.0] {
+                let mut o = ImportOptions::default();
+                set(&mut o, r);
+                let e = err(GOOD, &o);
+                assert!(
+                    e.contains(&format!("invalid {what}")) && e.contains("finite number > 0 (m)"),
+                    "{what} = {r}: {e}"
+                );
+            }
         }
         // the smallest positive radius is valid
         let o = ImportOptions {

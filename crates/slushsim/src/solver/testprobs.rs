@@ -40,6 +40,21 @@ impl OdeSystem for Prothero {
     }
 }
 
+/// y' = c: y = y0 + c·t, integrated exactly by every stepper.
+struct Constant(f64);
+
+impl OdeSystem for Constant {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, _y: &[f64], f: &mut [f64]) {
+        f[0] = self.0;
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
+        j[0] = 0.0;
+    }
+}
+
 fn integrate(st: &mut dyn Stepper, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError> {
     while st.t() < t_end {
         st.step(sys, t_end)?;
@@ -223,25 +238,13 @@ fn every_stepper_is_accurate_on_a_non_autonomous_problem() {
 /// maximum step.)
 #[test]
 fn the_adaptive_steppers_land_on_t_end_despite_rounding() {
-    struct Still;
-    impl OdeSystem for Still {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn rhs(&self, _t: f64, _y: &[f64], f: &mut [f64]) {
-            f[0] = 0.0;
-        }
-        fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
-            j[0] = 0.0;
-        }
-    }
     assert!((0..9).fold(0.0, |t: f64, _| t + 0.1) + 0.1 < 1.0);
     for m in [Method::Dopri5, Method::Rodas4] {
         let mut o = opts(m, 1e-8);
         o.initial_step = 0.1;
         o.max_step = 0.1;
-        let mut st = make_stepper(&o, &Still, 0.0, &[2.0]);
-        integrate(st.as_mut(), &Still, 1.0).unwrap();
+        let mut st = make_stepper(&o, &Constant(0.0), 0.0, &[2.0]);
+        integrate(st.as_mut(), &Constant(0.0), 1.0).unwrap();
         assert_eq!(st.t(), 1.0, "{m:?}");
         assert_eq!(st.stats().steps, 10, "{m:?}: {:?}", st.stats());
         assert_eq!(st.y()[0], 2.0, "{m:?}");
@@ -328,20 +331,8 @@ fn rk4_takes_a_linear_drift_for_a_drift_not_a_runaway() {
     // 1e9 + 1e3 at t = 10 s, below 1.1e10, and RK4 integrates the line
     // exactly (a bound of 1e6 + scale, or without the growth in t, would
     // take it for an instability).
-    struct Drift;
-    impl OdeSystem for Drift {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn rhs(&self, _t: f64, _y: &[f64], f: &mut [f64]) {
-            f[0] = 1e8;
-        }
-        fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
-            j[0] = 0.0;
-        }
-    }
-    let mut st = Rk4::new(&Drift, 0.0, &[1e3], 0.01);
-    integrate(&mut st, &Drift, 10.0).unwrap();
+    let mut st = Rk4::new(&Constant(1e8), 0.0, &[1e3], 0.01);
+    integrate(&mut st, &Constant(1e8), 10.0).unwrap();
     assert!((st.y()[0] - (1e9 + 1e3)).abs() < 1e-3, "{}", st.y()[0]);
 }
 
