@@ -304,5 +304,19 @@ mod tests {
             p.remove(1);
         });
         assert!(e.contains("missing channel F_z"), "{e}");
+        // both radii finite and > 0, each named; the smallest positive is valid
+        let c = channels(&base());
+        for r in [0.0, -0.0, -0.3, f64::NAN, f64::INFINITY] {
+            for (what, radii) in [("dynamic radius", (r, 1.9)), ("drum radius", (0.3, r))] {
+                let e = Measurement::from_arrays("arrays", &c, radii.0, radii.1, false)
+                    .unwrap_err()
+                    .to_string();
+                assert!(
+                    e.contains(&format!("invalid {what}")) && e.contains("finite number > 0 (m)"),
+                    "{what} = {r}: {e}"
+                );
+            }
+        }
+        assert!(Measurement::from_arrays("arrays", &c, 0.3, f64::MIN_POSITIVE, false).is_ok());
     }
 }
