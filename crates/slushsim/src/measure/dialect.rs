@@ -155,6 +155,28 @@ impl Dialect {
 mod tests {
     use super::*;
 
+    /// The hint for a field that is not a number names the decimal comma
+    /// only when it is the likely cause: a comma read with decimal points,
+    /// or a point read with decimal commas; other junk gets no hint.
+    #[test]
+    fn a_bad_field_hint_names_the_decimal_separator_only_when_it_fits() {
+        let points = Dialect {
+            delimiter: ';',
+            decimal_comma: false,
+            delimiter_detected: false,
+            decimal_comma_detected: false,
+        };
+        let commas = Dialect {
+            decimal_comma: true,
+            ..points
+        };
+        assert!(points.hint_for("1,5").contains("a decimal comma?"));
+        assert_eq!(points.hint_for("n/a"), "");
+        assert!(commas.hint_for("1.5").contains("read with decimal commas"));
+        assert_eq!(commas.hint_for("1,5,2"), "");
+        assert_eq!(commas.hint_for("n/a"), "");
+    }
+
     #[test]
     fn detects_delimiter_from_the_header_and_decimal_comma_from_the_data() {
         let d = Dialect::of("# c\nt;F_z;F_x\n0,5;4000;1,5\n", "f", None, None).unwrap();

@@ -192,6 +192,14 @@ mod tests {
         assert_eq!(r.next_u64(), 0xE220_A839_7B1D_CDAF);
         assert_eq!(r.next_u64(), 0x6E78_9E6A_A1B9_65F4);
         assert_eq!(r.next_u64(), 0x06C4_5D18_8009_454F);
+        // uniform in (0, 1]: (top 53 bits + 1)/2^53, so 0 never comes out
+        // (the normals take its logarithm)
+        let mut r = Rng(0);
+        assert_eq!(
+            r.uniform(),
+            ((0xE220_A839_7B1D_CDAFu64 >> 11) + 1) as f64 / 2f64.powi(53)
+        );
+        assert_eq!(r.uniform(), 0.431_527_997_048_510_1);
     }
 
     /// Without noise, by hand: at 1 kHz the wheel's phase after sample k is
