@@ -349,4 +349,43 @@ mod tests {
         m.dynamic_radius = vec![300.0; 101];
         assert!(hint(&check(&m, |_| None)[0]).contains("give --unit R_dyn=mm"));
     }
+
+    /// Every unit the import accepts, with its factor to SI by hand: the SI
+    /// unit itself, spelt out in a file's units, is accepted with factor 1.
+    /// A bad unit names the ones that would be valid for that channel.
+    #[test]
+    fn every_accepted_unit_has_its_factor_by_hand() {
+        use std::f64::consts::PI;
+        let table: &[(&[&str], &[(&str, f64)])] = &[
+            (&["t"], &[("s", 1.0), ("ms", 1e-3)]),
+            (&["F_z", "F_x"], &[("N", 1.0), ("kN", 1e3)]),
+            (
+                &["omega_T", "omega_dr"],
+                // 1 rpm = 2π rad / 60 s; 1 deg/s = π/180 rad/s
+                &[("rad/s", 1.0), ("rpm", PI / 30.0), ("deg/s", PI / 180.0)],
+            ),
+            (&["V_T", "V_dr"], &[("m/s", 1.0), ("km/h", 1.0 / 3.6)]),
+            (&["R_dyn"], &[("m", 1.0), ("mm", 1e-3)]),
+        ];
+        for (channels, units) in table {
+            for ch in *channels {
+                assert_eq!(unit_factor(ch, None).unwrap(), 1.0, "{ch} default");
+                for (u, f) in *units {
+                    let got =
+                        unit_factor(ch, Some(u)).unwrap_or_else(|e| panic!("{ch} [{u}]: {e}"));
+                    assert!((got - f).abs() <= 1e-15 * f, "{ch} [{u}]: {got} != {f}");
+                }
+                let allowed: Vec<&str> = units.iter().map(|(u, _)| *u).collect();
+                let e = unit_factor(ch, Some("furlong")).unwrap_err().to_string();
+                assert!(
+                    e.contains(ch) && e.contains("furlong") && e.contains(&allowed.join(", ")),
+                    "{e}"
+                );
+            }
+        }
+        assert!(matches!(
+            unit_factor("F_y", Some("N")),
+            Err(ImportError::UnknownChannel(c)) if c == "F_y"
+        ));
+    }
 }
