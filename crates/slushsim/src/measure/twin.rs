@@ -343,4 +343,47 @@ mod tests {
             .csv
         );
     }
+
+    /// The noise is the seeded generator's normals, drawn row by row in the
+    /// order F_x, F_z, ω_T, ω_dr and added with the documented standard
+    /// deviations: (noisy − clean)/σ gives back the draws of `Rng(seed)`.
+    #[test]
+    fn the_noise_is_the_seeded_normals_added_in_channel_order() {
+        let mut sc = Scenario::default();
+        sc.run.duration = 0.05;
+        let clean = TwinOptions {
+            rate_hz: 200.0,
+            noise: [0.0; 4],
+            seed: 7,
+        };
+        let noisy = TwinOptions {
+            noise: [25.0, 8.0, 0.02, 0.005],
+            ..clean.clone()
+        };
+        let rows = |o: &TwinOptions| -> Vec<Vec<f64>> {
+            let csv = from_model(&sc, "reference", o).unwrap().csv;
+            csv.lines()
+                .filter(|l| !l.starts_with('#'))
+                .skip(1)
+                .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+                .collect()
+        };
+        let (a, b) = (rows(&clean), rows(&noisy));
+        assert_eq!(a.len(), 11);
+        let mut rng = Rng(7);
+        // columns t, F_z, F_x, omega_T, omega_dr, R_dyn; draw order F_x, F_z, ω_T, ω_dr
+        let (col, sigma) = ([2, 1, 3, 4], [8.0, 25.0, 0.02, 0.005]);
+        for (ra, rb) in a.iter().zip(&b) {
+            assert_eq!((ra[0], ra[5]), (rb[0], rb[5]), "t and R_dyn carry no noise");
+            for (c, s) in col.iter().zip(sigma) {
+                let z = rng.normal();
+                let got = (rb[*c] - ra[*c]) / s;
+                assert!(
+                    (got - z).abs() < 1e-9,
+                    "t = {}, column {c}: {got} != {z}",
+                    ra[0]
+                );
+            }
+        }
+    }
 }
