@@ -92,7 +92,8 @@ pub struct FitResult {
     pub rms: f64,
     /// Number of points fitted.
     pub points: usize,
-    /// Levenberg–Marquardt iterations.
+    /// Levenberg–Marquardt iterations (with `shifts`: of the minimisations
+    /// that converged, see [`fit_magic_formula`]).
     pub iterations: usize,
     /// Whether the shifts were fitted.
     pub shifts: bool,
@@ -217,14 +218,23 @@ impl Problem for MfProblem<'_> {
     }
 }
 
+/// First guess of the fit: the peak is the sample of largest |μ| (of equal
+/// ones, the one of smallest |S|: a saturated plateau peaks where it
+/// starts), B puts the E = 0 curve's peak at that slip, and D is signed so
+/// that `D·sin(C·atan(B·S_peak))` has the sign of μ_peak. The Magic Formula
+/// is odd in S with B > 0, so a braking test (S < 0, μ < 0) starts from the
+/// same D > 0 as a driving one; with D = μ_peak it started from the mirror
+/// image of its data and stopped in a local minimum (rms 0.007 on clean
+/// points).
 fn initial_guess(s: &[f64], mu: &[f64]) -> MagicFormula {
-    let (mut ip, mut dmax) = (0, 0.0f64);
-    for (i, m) in mu.iter().enumerate() {
-        if m.abs() > dmax.abs() {
-            dmax = *m;
+    let mut ip = 0;
+    for i in 1..mu.len() {
+        let (a, b) = (mu[i].abs(), mu[ip].abs());
+        if a > b || (a == b && s[i].abs() < s[ip].abs()) {
             ip = i;
         }
     }
+    let dmax = if s[ip] < 0.0 { -mu[ip] } else { mu[ip] };
     let s_peak = s[ip].abs().max(1e-3);
     let c = 1.6;
     // peak of sin(C atan(Bx)) at Bx = tan(π/(2C)) when E = 0
@@ -239,7 +249,30 @@ fn initial_guess(s: &[f64], mu: &[f64]) -> MagicFormula {
     }
 }
 
+/// Levenberg–Marquardt iterations a fit may take before it gives up.
+const MAX_ITERATIONS: usize = 500;
+
+/// One Levenberg–Marquardt minimisation of `problem` from `x0`.
+fn lm(problem: &MfProblem<'_>, x0: &[f64]) -> Result<crate::lsq::Minimum, FitError> {
+    let opts = Options {
+        max_iterations: MAX_ITERATIONS,
+        ftol: 1e-12,
+        xtol: 0.0,
+        ..Options::default()
+    };
+    let m = minimize(problem, &x0[..problem.p], &opts).map_err(|_| FitError::Singular)?;
+    if !m.stop.converged() {
+        return Err(FitError::NoConvergence(MAX_ITERATIONS));
+    }
+    Ok(m)
+}
+
 /// Fits the Magic Formula to `(s, mu)`; with `shifts` also S_h and S_v.
+///
+/// Non-finite points are left out. Without shifts: one Levenberg–Marquardt
+/// run from the first guess. With shifts: one from the first guess, one
+/// from the optimum of the fit without shifts, and the lower minimum is
+/// kept (either may fail if the other converges).
 pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResult, FitError> {
     let pts: Vec<(f64, f64)> = s
         .iter()
@@ -257,16 +290,33 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
     let (s, mu): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
     let problem = MfProblem { s: &s, mu: &mu, p };
     let x0 = initial_guess(&s, &mu).params();
-    let opts = Options {
-        max_iterations: 500,
-        ftol: 1e-12,
-        xtol: 0.0,
-        ..Options::default()
+    let (m, iterations) = if shifts {
+        // The shifted fit has local minima the plain one does not: on clean
+        // one-sided points without shifts it stopped at rms 0.0066 from the
+        // first guess. It is also started from the plain fit's optimum
+        // (S_h = S_v = 0), and the lower of the two minima is kept.
+        let from_guess = lm(&problem, &x0);
+        let plain = lm(&MfProblem { p: 4, ..problem }, &x0[..4]);
+        let from_plain = match &plain {
+            Ok(q) => lm(&problem, &[q.x[0], q.x[1], q.x[2], q.x[3], 0.0, 0.0]),
+            Err(e) => Err(e.clone()),
+        };
+        let spent = [&from_guess, &plain, &from_plain]
+            .iter()
+            .filter_map(|r| r.as_ref().ok())
+            .map(|m| m.iterations)
+            .sum::<usize>();
+        let best = match (from_guess, from_plain) {
+            (Ok(a), Ok(b)) => Ok(if b.cost < a.cost { b } else { a }),
+            (Ok(a), Err(_)) | (Err(_), Ok(a)) => Ok(a),
+            (Err(e), Err(_)) => Err(e),
+        };
+        (best?, spent)
+    } else {
+        let m = lm(&problem, &x0[..p])?;
+        let it = m.iterations;
+        (m, it)
     };
-    let m = minimize(&problem, &x0[..p], &opts).map_err(|_| FitError::Singular)?;
-    if !m.stop.converged() {
-        return Err(FitError::NoConvergence(opts.max_iterations));
-    }
     let cov = covariance(&m.jacobian, &m.residuals, p).ok_or(FitError::Singular)?;
     let mut se = [0.0; 6];
     for a in 0..p {
@@ -281,7 +331,7 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
         standard_errors,
         rms: (m.cost / n as f64).sqrt(),
         points: n,
-        iterations: m.iterations,
+        iterations,
         shifts,
     })
 }
@@ -453,6 +503,77 @@ mod tests {
             let e = fit_magic_formula(&s, &mu, shifts).unwrap_err();
             assert!(matches!(e, FitError::NoConvergence(500)), "{e}");
             assert!(e.to_string().contains("500 iterations"), "{e}");
+        }
+    }
+
+    /// Clean points of one curve (B = 10, C = 1.9, D = 1, E = 0.97) give back
+    /// its coefficients whichever way the slip runs: driving, braking in
+    /// either order, or both, with and without the shifts. Braking failed
+    /// without shifts when the first guess took D = μ_peak < 0 (rms 0.007),
+    /// and every one-sided set failed with shifts from the first guess alone
+    /// (rms 0.0066): both stopped in local minima.
+    #[test]
+    fn clean_points_give_back_their_curve_for_driving_braking_and_both() {
+        let truth = MagicFormula {
+            b: 10.0,
+            c: 1.9,
+            d: 1.0,
+            e: 0.97,
+            sh: 0.0,
+            sv: 0.0,
+        };
+        let step = |i: i32| i as f64 * 0.01;
+        let sets: [(&str, Vec<f64>); 4] = [
+            ("driving", (0..=50).map(step).collect()),
+            ("braking", (-50..=0).map(step).collect()),
+            ("braking, descending", (0..=50).map(|i| -step(i)).collect()),
+            ("both", (-50..=50).map(step).collect()),
+        ];
+        for (name, s) in &sets {
+            let mu: Vec<f64> = s.iter().map(|&x| truth.eval(x)).collect();
+            for shifts in [false, true] {
+                let f = fit_magic_formula(s, &mu, shifts).unwrap();
+                let (c, t) = (f.coefficients.params(), truth.params());
+                for k in 0..6 {
+                    assert!(
+                        (c[k] - t[k]).abs() < 1e-6,
+                        "{name}, shifts {shifts}: parameter {k}: {c:?}, rms {}",
+                        f.rms
+                    );
+                }
+                assert!(f.rms < 1e-9, "{name}, shifts {shifts}: rms {}", f.rms);
+            }
+        }
+    }
+
+    /// The first guess: the peak at the largest |μ|, of equal ones the one of
+    /// smallest |S| (a plateau's onset), B = tan(π/(2C))/|S_peak| with
+    /// C = 1.6, and D > 0 for braking (S < 0, μ < 0) as for driving.
+    #[test]
+    fn the_first_guess_peaks_at_a_plateau_onset_with_d_signed_by_the_slip() {
+        let s: Vec<f64> = (0..=20).map(|i| i as f64 * 0.01).collect();
+        // rises to 0.5 at S = 0.08 and stays there
+        let mu: Vec<f64> = s.iter().map(|&x| (6.25 * x).min(0.5)).collect();
+        let b = (std::f64::consts::PI / 3.2).tan() / 0.08;
+        for sign in [1.0, -1.0] {
+            for reversed in [false, true] {
+                let (mut ss, mut mm): (Vec<f64>, Vec<f64>) = (
+                    s.iter().map(|x| sign * x).collect(),
+                    mu.iter().map(|m| sign * m).collect(),
+                );
+                if reversed {
+                    ss.reverse();
+                    mm.reverse();
+                }
+                let g = initial_guess(&ss, &mm);
+                let what = format!("sign {sign}, reversed {reversed}: {g:?}");
+                assert!((g.b - b).abs() < 1e-12 * b, "{what}");
+                assert_eq!(
+                    (g.c, g.d, g.e, g.sh, g.sv),
+                    (1.6, 0.5, 0.0, 0.0, 0.0),
+                    "{what}"
+                );
+            }
         }
     }
 }
