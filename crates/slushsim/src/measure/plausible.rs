@@ -356,7 +356,9 @@ mod tests {
     #[test]
     fn every_accepted_unit_has_its_factor_by_hand() {
         use std::f64::consts::PI;
-        let table: &[(&[&str], &[(&str, f64)])] = &[
+        // (channels, [(unit, factor to SI)])
+        type Units = &'static [(&'static str, f64)];
+        let table: &[(&[&str], Units)] = &[
             (&["t"], &[("s", 1.0), ("ms", 1e-3)]),
             (&["F_z", "F_x"], &[("N", 1.0), ("kN", 1e3)]),
             (
