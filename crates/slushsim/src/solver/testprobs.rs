@@ -283,6 +283,47 @@ fn dense_output_is_accurate_inside_steps() {
     }
 }
 
+/// The dense output's local order, measured over one step of h = 0.1 and
+/// 0.05 from the same state (the oscillator, at mid-step): an interpolant
+/// of order q has an error O(h^(q+1)) there. Dopri5's continuous extension
+/// is of order 4 (Hairer, Nørsett & Wanner I, II.6), measured 6.0 at the
+/// midpoint (5 in general; with its correction term's sign flipped it
+/// measured 4.0); Rodas4's is of order 3 (measured 3.92), RK4's cubic
+/// Hermite of order 3 (measured 4.00). The tolerance-driven test above
+/// cannot see this: at rtol 1e-9 the steps are too short.
+#[test]
+fn dense_output_has_its_local_order_within_one_step() {
+    let sys = Oscillator { w: 1.0 };
+    for (m, order) in [
+        (Method::Dopri5, 5.0),
+        (Method::Rodas4, 4.0),
+        (Method::Rk4, 4.0),
+    ] {
+        let err = |h: f64| {
+            let o = SolverOptions {
+                method: m,
+                rtol: Some(1.0),
+                atol: Some(1.0),
+                dt: h,
+                initial_step: h,
+                max_step: h,
+                ..SolverOptions::default()
+            };
+            let mut st = make_stepper(&o, &sys, 0.0, &[1.0, 0.0]);
+            st.step(&sys, 10.0).unwrap();
+            assert_eq!((st.t_prev(), st.t()), (0.0, h), "{m:?}: one step of {h}");
+            let mut out = [0.0; 2];
+            st.dense(0.5 * h, &mut out);
+            (out[0] - (0.5 * h).cos()).abs()
+        };
+        let measured = (err(0.1) / err(0.05)).log2();
+        assert!(
+            measured > order - 0.2,
+            "{m:?}: dense output of local order {measured}, not {order}"
+        );
+    }
+}
+
 #[test]
 fn rk4_refuses_a_step_beyond_its_stability_limit() {
     let sys = Prothero { lambda: -1e6 };
