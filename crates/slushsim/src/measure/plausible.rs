@@ -322,6 +322,18 @@ mod tests {
             "{}",
             hint(&w[0])
         );
+        // told kN and still tiny (40 N), or huge without a unit: neither
+        // giving nor dropping kN brings it into range
+        for (load, unit) in [(40.0, Some("kN")), (4e6, None)] {
+            m.wheel_load = vec![load; 101];
+            m.longitudinal_force = vec![0.4 * load; 101];
+            let w = check(&m, |c| if c == "F_z" { unit } else { None });
+            assert!(
+                hint(&w[0]).contains("check the unit of F_z"),
+                "{load} N, {unit:?}: {}",
+                hint(&w[0])
+            );
+        }
         // ms read as s: a step of 10 s
         let mut m = plausible();
         m.t = (0..101).map(|i| i as f64 * 10.0).collect();
