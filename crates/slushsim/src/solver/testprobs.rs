@@ -324,6 +324,74 @@ fn dense_output_has_its_local_order_within_one_step() {
     }
 }
 
+/// Counts the calls a stepper makes of the system it integrates.
+struct Counting<'a> {
+    inner: &'a dyn OdeSystem,
+    rhs: std::cell::Cell<u64>,
+    jacobian: std::cell::Cell<u64>,
+}
+
+impl OdeSystem for Counting<'_> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn rhs(&self, t: f64, y: &[f64], f: &mut [f64]) {
+        self.rhs.set(self.rhs.get() + 1);
+        self.inner.rhs(t, y, f);
+    }
+    fn jacobian(&self, t: f64, y: &[f64], j: &mut [f64]) {
+        self.jacobian.set(self.jacobian.get() + 1);
+        self.inner.jacobian(t, y, j);
+    }
+    // the stability check's radius is not counted as a Jacobian evaluation
+    fn spectral_radius(&self, t: f64, y: &[f64]) -> f64 {
+        self.inner.spectral_radius(t, y)
+    }
+}
+
+/// The statistics a run reports (summary.json, the CLI's solver line) are
+/// the calls the stepper made: counted by a wrapper around the system, and
+/// per step as each method spends them (RK4 4 stages; Dopri5 6 new stages
+/// per attempt, the 7th is the next step's first; Rodas4 one Jacobian, one
+/// ∂f/∂t difference and one LU per step, 5 stages per attempt and f at the
+/// accepted end). A rejection is provoked by a first step far too long.
+#[test]
+fn the_reported_statistics_are_the_calls_made() {
+    let inner = Prothero { lambda: -50.0 };
+    for m in [Method::Rk4, Method::Dopri5, Method::Rodas4] {
+        let sys = Counting {
+            inner: &inner,
+            rhs: 0.into(),
+            jacobian: 0.into(),
+        };
+        let mut o = opts(m, 1e-6);
+        o.dt = 1e-3;
+        o.initial_step = 0.5;
+        let mut st = make_stepper(&o, &sys, 0.0, &[1.0]);
+        integrate(st.as_mut(), &sys, 2.0).unwrap();
+        let s = st.stats();
+        assert_eq!(s.rhs_evals, sys.rhs.get(), "{m:?}: {s:?}");
+        assert_eq!(s.jacobian_evals, sys.jacobian.get(), "{m:?}: {s:?}");
+        let attempts = s.steps + s.rejected_steps;
+        let (rhs, jac, lu) = match m {
+            Method::Rk4 => (1 + 4 * s.steps, 0, 0),
+            Method::Dopri5 => (1 + 6 * attempts, 0, 0),
+            Method::Rodas4 => (1 + 2 * s.steps + 5 * attempts, s.steps, attempts),
+        };
+        assert_eq!(
+            (s.rhs_evals, s.jacobian_evals, s.lu_decompositions),
+            (rhs, jac, lu),
+            "{m:?}: {s:?}"
+        );
+        if m == Method::Rk4 {
+            // fixed steps of 1e-3 s over 2 s
+            assert_eq!(s.steps, 2000);
+        } else {
+            assert!(s.rejected_steps > 0, "{m:?}: no rejection to count: {s:?}");
+        }
+    }
+}
+
 #[test]
 fn rk4_refuses_a_step_beyond_its_stability_limit() {
     let sys = Prothero { lambda: -1e6 };
