@@ -183,7 +183,8 @@ pub struct AnalysisSummary {
     pub sample_rate_hz: f64,
     /// Cut-off of the zero-phase filter \[Hz\], if used; the peak is then taken from the filtered series.
     pub cutoff_hz: Option<f64>,
-    /// Largest μ_x [-].
+    /// Largest |μ_x| [-], with its sign (negative for a braking test); of
+    /// equal ones, the first sample's.
     pub peak_force_coefficient: f64,
     /// Slip at the peak [-].
     pub peak_slip: f64,
@@ -248,9 +249,11 @@ impl Measurement {
             }
         };
         let src = filtered.as_ref().unwrap_or(&raw);
+        // the peak is the largest |μ_x|, with its sign (a braking test's
+        // μ_x < 0), at the first of equal samples
         let mut p = 0;
         for (k, m) in src.force_coefficient.iter().enumerate() {
-            if *m > src.force_coefficient[p] {
+            if m.abs() > src.force_coefficient[p].abs() {
                 p = k;
             }
         }

@@ -107,6 +107,28 @@ fn derived_quantities_of_the_unit_file_by_hand() {
     near(s.sample_rate_hz, 10.0, 1e-12, "sampling rate");
 }
 
+/// The summary's peak is the largest |μ_x| with its sign, as the model's
+/// (summary.json `peak_force_coefficient`): a braking test's is its most
+/// negative μ_x, not the largest signed value near zero. Of equal samples
+/// (a plateau, or a force logged in whole newtons) it is the first.
+#[test]
+fn the_peak_of_a_braking_test_is_its_largest_magnitude_at_its_first_sample() {
+    for (sign, v_t) in [(1.0, 14.0), (-1.0, 12.0)] {
+        let mut csv = String::from("t,F_z,F_x,V_T,V_dr\n");
+        for (k, fx) in [400.0, 1200.0, 1200.0, 800.0].iter().enumerate() {
+            let v = v_t + 0.1 * sign * k as f64;
+            csv += &format!("{},4000,{},{v},13\n", 0.1 * k as f64, sign * fx);
+        }
+        let m = parse(&csv, "peak.csv", &ImportOptions::default()).unwrap();
+        let s = m.analyze(&AnalysisOptions::default()).unwrap().summary;
+        let what = format!("sign {sign}");
+        near(s.peak_force_coefficient, sign * 0.3, 1e-15, &what);
+        near(s.peak_time_s, 0.1, 1e-15, &what);
+        // S_x = (V_T − V_dr)/V_dr at the second sample
+        near(s.peak_slip, (v_t + 0.1 * sign - 13.0) / 13.0, 1e-13, &what);
+    }
+}
+
 #[test]
 fn the_drive_starts_at_the_first_sample_of_a_file_that_does_not_start_at_zero() {
     let m = units_file();
