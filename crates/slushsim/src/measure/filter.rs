@@ -163,4 +163,31 @@ mod tests {
             Err(FilterError::TooShort { .. })
         ));
     }
+
+    /// The reflection needs `pad` samples after the first: a signal of
+    /// exactly `pad` samples (or none) is refused with the number needed, one
+    /// of `pad + 1` is filtered (a constant passes unchanged).
+    #[test]
+    fn a_signal_needs_one_sample_more_than_its_padding() {
+        for pad in [1, 9, 18, 60] {
+            for n in [0, pad - 1, pad] {
+                match lowpass_zero_phase_padded(&vec![1.0; n], 100.0, 5.0, pad) {
+                    Err(FilterError::TooShort { need, got }) => {
+                        assert_eq!((need, got), (pad + 1, n))
+                    }
+                    other => panic!("pad {pad}, {n} samples: {other:?}"),
+                }
+            }
+            let y = lowpass_zero_phase_padded(&vec![2.0; pad + 1], 100.0, 5.0, pad).unwrap();
+            assert_eq!(y.len(), pad + 1);
+            assert!(
+                y.iter().all(|v| (v - 2.0).abs() < 1e-12),
+                "pad {pad}: {y:?}"
+            );
+        }
+        let e = lowpass_zero_phase(&[0.0; 18], 100.0, 5.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("19") && e.contains("18"), "{e}");
+    }
 }
