@@ -198,4 +198,37 @@ mod tests {
         let e = Dialect::of("t,F_z\n", "f.csv", Some('|'), None).unwrap_err();
         assert!(e.to_string().contains("tab"), "{e}");
     }
+
+    /// A header with none of the expected columns gets a delimiter hint only
+    /// when one of its names holds another delimiter, and the hint names
+    /// that one; a header that is merely wrong gets none.
+    #[test]
+    fn the_header_hint_names_a_delimiter_the_header_holds_and_only_then() {
+        let comma = Dialect {
+            delimiter: ',',
+            decimal_comma: false,
+            delimiter_detected: true,
+            decimal_comma_detected: false,
+        };
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(comma.header_hint(&names(&["time", "force"])), "");
+        let h = comma.header_hint(&names(&["t;F_z;F_x"]));
+        assert!(
+            h.contains("split at `,` (detected) but holds `;`") && h.contains("--delimiter ';'"),
+            "{h}"
+        );
+        let h = comma.header_hint(&names(&["t\tF_z"]));
+        assert!(h.contains("--delimiter tab"), "{h}");
+        let semicolon = Dialect {
+            delimiter: ';',
+            delimiter_detected: false,
+            ..comma
+        };
+        assert_eq!(semicolon.header_hint(&names(&["t F_z"])), "");
+        let h = semicolon.header_hint(&names(&["t,F_z"]));
+        assert!(
+            h.contains("--delimiter ,") && !h.contains("detected"),
+            "{h}"
+        );
+    }
 }
