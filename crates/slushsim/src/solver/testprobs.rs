@@ -392,6 +392,28 @@ fn the_reported_statistics_are_the_calls_made() {
     }
 }
 
+/// RK4's fixed step lands on t_end: a last sliver below 1e-9·dt is merged
+/// into the step before it, one of 1e-9·dt or more is a step of its own.
+/// With dt = 0.25 s and t_end = 1 s + 1e-9·dt the fourth step ends exactly
+/// 1e-9·dt short (t_end − 1e-9·dt rounds to 1 exactly).
+#[test]
+fn rk4_merges_a_last_sliver_only_below_1e_9_of_its_step() {
+    let sys = Constant(2.0);
+    let dt = 0.25;
+    for (t_end, steps) in [
+        (1.0 + 0.4e-9 * dt, 4),
+        (1.0 + 1e-9 * dt, 5),
+        (1.0 + 4e-9 * dt, 5),
+        (1.0, 4),
+    ] {
+        let mut st = Rk4::new(&sys, 0.0, &[0.0], dt);
+        integrate(&mut st, &sys, t_end).unwrap();
+        assert_eq!(st.t(), t_end, "t_end {t_end}");
+        assert_eq!(st.stats().steps, steps, "t_end {t_end}");
+        assert!((st.y()[0] - 2.0 * t_end).abs() < 1e-14, "t_end {t_end}");
+    }
+}
+
 #[test]
 fn rk4_refuses_a_step_beyond_its_stability_limit() {
     let sys = Prothero { lambda: -1e6 };
