@@ -255,6 +255,35 @@ fn a_run_too_large_for_the_limit_is_refused_before_it_starts() {
     assert_eq!(names(dir.path()), Vec::<String>::new());
 }
 
+/// `--max-memory-gb`: 100 layers (102 states) need 2·8·102² B = 0.17 MB
+/// for rodas4's dense Jacobian and LU; with a limit of 0.1 MB the run is
+/// refused before anything is written, naming the need, the limit and the
+/// two ways out.
+#[test]
+fn a_run_whose_solver_needs_more_memory_than_the_limit_is_refused() {
+    let dir = tempdir();
+    let out = dir.path().join("o");
+    slushsim()
+        .args([
+            "run",
+            "--set",
+            "column.layers=100",
+            "--max-memory-gb",
+            "1e-4",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "the rodas4 solver would need about 0.2 MB of working memory for 100 layers (102 states",
+        ))
+        .stderr(predicate::str::contains(
+            "the limit is 0.1 MB (--max-memory-gb): use fewer layers (column.layers) or raise the limit",
+        ));
+    assert_eq!(names(dir.path()), Vec::<String>::new());
+}
+
 #[test]
 fn a_new_run_replaces_the_whole_result_set() {
     let dir = tempdir();

@@ -414,6 +414,23 @@ fn rk4_merges_a_last_sliver_only_below_1e_9_of_its_step() {
     }
 }
 
+/// The working memory the CLI's `--max-memory-gb` guard compares, by hand:
+/// Rodas4 holds a dense n × n Jacobian and its LU (2·8·n² bytes), the
+/// explicit methods one Jacobian for their stability check (8·n²); a layer
+/// count whose n² overflows saturates instead of wrapping to a small need.
+#[test]
+fn working_memory_by_hand() {
+    // 100 layers: 102 states
+    assert_eq!(working_memory_bytes(Method::Rodas4, 102), 166_464);
+    assert_eq!(working_memory_bytes(Method::Dopri5, 102), 83_232);
+    assert_eq!(working_memory_bytes(Method::Rk4, 102), 83_232);
+    assert_eq!(working_memory_bytes(Method::Rodas4, 0), 0);
+    let huge = 1usize << 40;
+    for m in [Method::Rodas4, Method::Dopri5, Method::Rk4] {
+        assert_eq!(working_memory_bytes(m, huge), u64::MAX, "{m:?}");
+    }
+}
+
 #[test]
 fn rk4_refuses_a_step_beyond_its_stability_limit() {
     let sys = Prothero { lambda: -1e6 };
