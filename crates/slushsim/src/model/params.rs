@@ -650,6 +650,29 @@ impl ModelParams {
 mod tests {
     use super::*;
 
+    /// A number in a message: as written between 1e-4 and 1e6, zero as 0,
+    /// non-finite values as Rust names them, scientific notation outside.
+    #[test]
+    fn numbers_in_messages_by_hand() {
+        for (v, shown) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (f64::NAN, "NaN"),
+            (f64::INFINITY, "inf"),
+            (f64::NEG_INFINITY, "-inf"),
+            (1e-4, "0.0001"),
+            (0.001, "0.001"),
+            (950.0, "950"),
+            (999_999.5, "999999.5"),
+            (1e6, "1e6"),
+            (1e300, "1e300"),
+            (9.9e-5, "9.9e-5"),
+            (-2.5e-7, "-2.5e-7"),
+        ] {
+            assert_eq!(Num(v).to_string(), shown, "{v:?}");
+        }
+    }
+
     #[test]
     fn reference_parameters_are_valid() {
         ModelParams::default().validate().unwrap();

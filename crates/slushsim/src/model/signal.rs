@@ -346,6 +346,19 @@ mod tests {
     use super::*;
     use crate::model::params::{ModelParams, SignalSpec};
 
+    /// A constant's value, zero derivative, range and integral c·t by hand
+    /// (13.333 m/s held for 14 s: the drum's 48 km/h travel 186.667 m).
+    #[test]
+    fn constant_value_derivative_range_integral() {
+        let v = 48.0 / 3.6;
+        let s = Signal::Constant(v);
+        assert_eq!(s.eval(3.0), (v, 0.0));
+        assert_eq!(s.range(0.0, 14.0), (v, v));
+        assert!((s.integral(14.0) - 186.666_666_666_666_66).abs() < 1e-12);
+        assert_eq!(s.integral(0.0), 0.0);
+        assert_eq!(Signal::Constant(0.0).integral(5.0), 0.0);
+    }
+
     #[test]
     fn ramp_value_derivative_integral() {
         let s = Signal::ramp(0.0, 0.3, 0.0, 14.0).unwrap();
