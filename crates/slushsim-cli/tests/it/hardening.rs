@@ -231,28 +231,37 @@ fn the_scenario_in_the_summary_is_resolved_and_reruns_identically() {
     assert_eq!(summary(&b)["scenario"], json["scenario"]);
 }
 
+/// `slushsim run ARGS --out DIR` exits 2 before writing anything (the
+/// temporary directory stays empty), its message holding each of `says`.
+fn refused_before_it_starts(args: &[&str], says: &[&str]) {
+    let dir = tempdir();
+    let mut cmd = slushsim();
+    cmd.arg("run")
+        .args(args)
+        .arg("--out")
+        .arg(dir.path().join("o"));
+    let mut a = cmd.assert().code(2);
+    for s in says {
+        a = a.stderr(predicate::str::contains(*s));
+    }
+    assert_eq!(names(dir.path()), Vec::<String>::new());
+}
+
 #[test]
 fn a_run_too_large_for_the_limit_is_refused_before_it_starts() {
-    let dir = tempdir();
-    let out = dir.path().join("o");
-    slushsim()
-        .args([
-            "run",
+    refused_before_it_starts(
+        &[
             "--set",
             "run.duration=1e6",
             "--set",
             "run.output_interval=0.02",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains(
+        ],
+        &[
             "timeseries.csv would be about 92.4 GB",
-        ))
-        .stderr(predicate::str::contains("run.output_interval >= 0.47 s"))
-        .stderr(predicate::str::contains("--max-output-gb"));
-    assert_eq!(names(dir.path()), Vec::<String>::new());
+            "run.output_interval >= 0.47 s",
+            "--max-output-gb",
+        ],
+    );
 }
 
 /// `--max-memory-gb`: 100 layers (102 states) need 2·8·102² B = 0.17 MB
@@ -261,27 +270,13 @@ fn a_run_too_large_for_the_limit_is_refused_before_it_starts() {
 /// two ways out.
 #[test]
 fn a_run_whose_solver_needs_more_memory_than_the_limit_is_refused() {
-    let dir = tempdir();
-    let out = dir.path().join("o");
-    slushsim()
-        .args([
-            "run",
-            "--set",
-            "column.layers=100",
-            "--max-memory-gb",
-            "1e-4",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains(
+    refused_before_it_starts(
+        &["--set", "column.layers=100", "--max-memory-gb", "1e-4"],
+        &[
             "the rodas4 solver would need about 0.2 MB of working memory for 100 layers (102 states",
-        ))
-        .stderr(predicate::str::contains(
             "the limit is 0.1 MB (--max-memory-gb): use fewer layers (column.layers) or raise the limit",
-        ));
-    assert_eq!(names(dir.path()), Vec::<String>::new());
+        ],
+    );
 }
 
 #[test]
