@@ -16,7 +16,9 @@ pub const STIFFNESS_SLIP_WINDOW: f64 = 0.02;
 /// Peak and small-slip behaviour of `μ̄(S_x)`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct CurveSummary {
-    /// Largest μ̄ over the passages [-].
+    /// Peak of μ̄ over the passages [-]: the μ̄ of largest magnitude, with
+    /// its sign (negative for a braking ramp), at the first of equal
+    /// magnitudes; as a sliding run's `peak_force_coefficient`.
     pub peak_mu_bar: f64,
     /// Slip of that passage [-].
     pub peak_slip: f64,
@@ -38,7 +40,7 @@ impl CurveSummary {
     pub fn new(passages: &[Passage]) -> Self {
         let mut best = 0;
         for (i, p) in passages.iter().enumerate() {
-            if p.mu_bar > passages[best].mu_bar {
+            if p.mu_bar.abs() > passages[best].mu_bar.abs() {
                 best = i;
             }
         }
@@ -103,7 +105,8 @@ pub struct MeasuredComparison {
     /// RMS of μ̄_k − μ_x(t_k) over the passages [-].
     pub rms_difference: f64,
     /// Peak of the measured Magic Formula fit over the passages' slip range
-    /// or, without a fit, the largest measured μ_x at the passages [-].
+    /// or, without a fit, of the measured μ_x at the passages [-]: the value
+    /// of largest magnitude with its sign, as [`CurveSummary::peak_mu_bar`].
     pub measured_peak: f64,
     /// Its slip [-].
     pub measured_peak_slip: f64,
@@ -141,13 +144,16 @@ impl MeasuredComparison {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
                 (a.min(p.slip), b.max(p.slip))
             });
-        let (mut peak, mut peak_slip) = (f64::NEG_INFINITY, lo);
+        // the peak by magnitude with its sign, as the model's (braking: < 0),
+        // the first of equal magnitudes; NaN without passages
+        let (mut peak, mut peak_slip) = (f64::NAN, lo);
+        let larger = |v: f64, peak: f64| peak.is_nan() || v.abs() > peak.abs();
         match &measured_fit {
             Some(fit) => {
                 for i in 0..=2000 {
                     let s = lo + (hi - lo) * i as f64 / 2000.0;
                     let v = fit.eval(s);
-                    if v > peak {
+                    if larger(v, peak) {
                         peak = v;
                         peak_slip = s;
                     }
@@ -155,7 +161,7 @@ impl MeasuredComparison {
             }
             None => {
                 for (p, &m) in result.passages.iter().zip(&measured) {
-                    if m > peak {
+                    if larger(m, peak) {
                         peak = m;
                         peak_slip = p.slip;
                     }
@@ -185,5 +191,85 @@ mod tests {
         let (a, b) = least_squares_line(&x, &y).unwrap();
         assert!((a - 0.1).abs() < 1e-14 && (b - 0.5).abs() < 1e-12);
         assert!(least_squares_line(&[0.01, 0.01], &[1.0, 2.0]).is_none());
+    }
+
+    fn passage(index: usize, slip: f64, mu_bar: f64) -> Passage {
+        Passage {
+            index,
+            start: index as f64,
+            duration: 0.01,
+            slip,
+            drum_speed: 10.0,
+            tire_speed: 10.0 * (1.0 + slip),
+            mean_load: 100.0,
+            height: 0.04,
+            mu_bar,
+            peak_coefficient: mu_bar,
+            sliding_fraction: 0.0,
+            heat_per_layer: vec![],
+            contact_heat: 0.0,
+            energy_residual: 0.0,
+            relative_residual: 0.0,
+            stats: Default::default(),
+        }
+    }
+
+    /// A braking ramp (S_x < 0, μ̄ < 0) peaks at its μ̄ of largest magnitude,
+    /// negative, as a sliding run's `peak_force_coefficient`; the mirrored
+    /// driving ramp at the same |μ̄| with a + sign; of two equal magnitudes the
+    /// first passage counts. The same rule for the measured peak, with and
+    /// without a fit.
+    #[test]
+    fn the_peak_of_a_braking_ramp_is_its_largest_magnitude_with_its_sign() {
+        // (slip, μ̄): a rise to |μ̄| = 0.3 at |S| = 0.1, a fall, and the same
+        // magnitude again later
+        let curve = [(0.0, 0.0), (0.05, 0.2), (0.1, 0.3), (0.2, 0.25), (0.3, 0.3)];
+        for sign in [1.0, -1.0] {
+            let passages: Vec<Passage> = curve
+                .iter()
+                .enumerate()
+                .map(|(k, &(s, m))| passage(k, sign * s, sign * m))
+                .collect();
+            let c = CurveSummary::new(&passages);
+            assert_eq!(
+                (c.peak_mu_bar, c.peak_slip, c.peak_index),
+                (sign * 0.3, sign * 0.1, 2),
+                "sign {sign}"
+            );
+            let result = RollingResult {
+                passages: passages.clone(),
+                revolutions: passages.len(),
+                contact_length: 0.1,
+                stats: Default::default(),
+                solve_wall_s: 0.0,
+                curve: c.clone(),
+            };
+            // measured μ_x at the passage starts t = 0, 1, …: 0.9·the model's
+            let t: Vec<f64> = (0..passages.len()).map(|k| k as f64).collect();
+            let mu: Vec<f64> = curve.iter().map(|&(_, m)| 0.9 * sign * m).collect();
+            let measured = Signal::table(t, mu).unwrap();
+            let cmp = MeasuredComparison::new(&result, &measured, None);
+            assert!((cmp.measured_peak - sign * 0.27).abs() < 1e-12, "{cmp:?}");
+            assert_eq!(cmp.measured_peak_slip, sign * 0.1, "sign {sign}");
+            assert!((cmp.peak_difference - sign * 0.03).abs() < 1e-12);
+            // a fit odd in S: its peak over the passages' slip range, signed
+            let fit = MagicFormula {
+                b: 10.0,
+                c: 1.6,
+                d: 0.3,
+                e: 0.0,
+                sh: 0.0,
+                sv: 0.0,
+            };
+            let cmp = MeasuredComparison::new(&result, &measured, Some(fit));
+            // D = 0.3 reached where B·S = tan(π/(2C)), S = 0.1497 (inside the
+            // grid of 2001 slips over the 0.3 wide range)
+            let s_peak = (std::f64::consts::PI / 3.2).tan() / 10.0;
+            assert!((cmp.measured_peak - sign * 0.3).abs() < 1e-6, "{cmp:?}");
+            assert!(
+                (cmp.measured_peak_slip - sign * s_peak).abs() < 2e-4,
+                "{cmp:?}"
+            );
+        }
     }
 }
