@@ -23,7 +23,7 @@ use slushsim::plan::Plan;
 use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
 use slushsim::scenario::keys::parse_assignment;
 use slushsim::scenario::{MeasurementSource, Scenario};
-use slushsim::solver::{Method, working_memory_bytes};
+use slushsim::solver::{Method, working_memory_bytes, working_memory_parts};
 
 use super::measure::ImportArgs;
 use super::plot::{PlotArgs, write_figures};
@@ -196,11 +196,15 @@ fn round_up(x: f64) -> f64 {
     format!("{r:.12e}").parse().unwrap_or(r)
 }
 
+/// A size in bytes for messages: GB, MB or kB with one decimal (so that a
+/// need and a limit below 1 MB do not both print as 0.1 MB).
 fn gb(bytes: f64) -> String {
     if bytes >= 1e9 {
         format!("{:.1} GB", bytes / 1e9)
-    } else {
+    } else if bytes >= 1e6 {
         format!("{:.1} MB", bytes / 1e6)
+    } else {
+        format!("{:.1} kB", bytes / 1e3)
     }
 }
 
@@ -218,12 +222,12 @@ fn preflight(a: &RunArgs, p: &Plan) -> Result<OutDir> {
     let mem = working_memory_bytes(p.run_sc.solver.method, dim) as f64;
     if mem > a.max_memory_gb * 1e9 {
         bail!(
-            "the {} solver would need about {} of working memory for {} layers ({dim} states: a dense \
-             Jacobian and its LU); the limit is {} (--max-memory-gb): use fewer layers (column.layers) or \
-             raise the limit",
+            "the {} solver would need about {} of working memory for {} layers ({dim} states: {}); \
+             the limit is {} (--max-memory-gb): use fewer layers (column.layers) or raise the limit",
             p.run_sc.solver.method.name(),
             gb(mem),
             n,
+            working_memory_parts(p.run_sc.solver.method),
             gb(a.max_memory_gb * 1e9)
         );
     }

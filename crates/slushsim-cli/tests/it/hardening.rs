@@ -264,17 +264,34 @@ fn a_run_too_large_for_the_limit_is_refused_before_it_starts() {
     );
 }
 
-/// `--max-memory-gb`: 100 layers (102 states) need 2·8·102² B = 0.17 MB
-/// for rodas4's dense Jacobian and LU; with a limit of 0.1 MB the run is
-/// refused before anything is written, naming the need, the limit and the
-/// two ways out.
+/// `--max-memory-gb`: 100 layers (102 states) need 2·8·102² B = 166.5 kB
+/// for rodas4's dense Jacobian and LU; with a limit of 100 kB the run is
+/// refused before anything is written, naming the need, what it holds, the
+/// limit and the two ways out; dopri5 holds one Jacobian, 8·102² B =
+/// 83.2 kB, refused at 50 kB.
 #[test]
 fn a_run_whose_solver_needs_more_memory_than_the_limit_is_refused() {
     refused_before_it_starts(
         &["--set", "column.layers=100", "--max-memory-gb", "1e-4"],
         &[
-            "the rodas4 solver would need about 0.2 MB of working memory for 100 layers (102 states",
-            "the limit is 0.1 MB (--max-memory-gb): use fewer layers (column.layers) or raise the limit",
+            "the rodas4 solver would need about 166.5 kB of working memory for 100 layers (102 states: \
+             a dense Jacobian and its LU)",
+            "the limit is 100.0 kB (--max-memory-gb): use fewer layers (column.layers) or raise the limit",
+        ],
+    );
+    refused_before_it_starts(
+        &[
+            "--set",
+            "column.layers=100",
+            "--set",
+            "solver.method=\"dopri5\"",
+            "--max-memory-gb",
+            "5e-5",
+        ],
+        &[
+            "the dopri5 solver would need about 83.2 kB of working memory for 100 layers (102 \
+             states: the one dense Jacobian of its stability check)",
+            "the limit is 50.0 kB (--max-memory-gb)",
         ],
     );
 }

@@ -290,6 +290,14 @@ pub fn working_memory_bytes(method: Method, dim: usize) -> u64 {
     }
 }
 
+/// What [`working_memory_bytes`] counts for `method`, for messages.
+pub fn working_memory_parts(method: Method) -> &'static str {
+    match method {
+        Method::Rodas4 => "a dense Jacobian and its LU",
+        Method::Dopri5 | Method::Rk4 => "the one dense Jacobian of its stability check",
+    }
+}
+
 /// Builds the stepper of `opts.method` at `(t0, y0)`.
 pub fn make_stepper(
     opts: &SolverOptions,

@@ -429,6 +429,16 @@ fn working_memory_by_hand() {
     for m in [Method::Rodas4, Method::Dopri5, Method::Rk4] {
         assert_eq!(working_memory_bytes(m, huge), u64::MAX, "{m:?}");
     }
+    assert_eq!(
+        working_memory_parts(Method::Rodas4),
+        "a dense Jacobian and its LU"
+    );
+    for m in [Method::Dopri5, Method::Rk4] {
+        assert_eq!(
+            working_memory_parts(m),
+            "the one dense Jacobian of its stability check"
+        );
+    }
 }
 
 #[test]
