@@ -181,21 +181,14 @@ fn check_names_and_radii(
     dynamic_radius: f64,
     drum_radius: f64,
 ) -> Result<(), ArrayError> {
-    for k in channels.series.keys() {
-        if !super::csv::CHANNELS.contains(&k.as_str()) {
-            return Err(ArrayError::UnknownChannel {
-                source_name: source_name.to_string(),
-                channel: k.clone(),
-            });
-        }
+    if let Some(k) = super::csv::unknown_channel(channels.series.keys()) {
+        return Err(ArrayError::UnknownChannel {
+            source_name: source_name.to_string(),
+            channel: k.clone(),
+        });
     }
-    for (what, r) in [
-        ("dynamic radius", dynamic_radius),
-        ("drum radius", drum_radius),
-    ] {
-        if !(r.is_finite() && r > 0.0) {
-            return Err(ArrayError::BadRadius { what, value: r });
-        }
+    if let Some((what, value)) = super::csv::bad_radius(dynamic_radius, drum_radius) {
+        return Err(ArrayError::BadRadius { what, value });
     }
     Ok(())
 }

@@ -125,20 +125,31 @@ struct Columns {
 
 /// The options make sense on their own (before the file is read).
 fn check_options(o: &ImportOptions) -> Result<(), ImportError> {
-    for k in o.columns.keys().chain(o.units.keys()) {
-        if !CHANNELS.contains(&k.as_str()) {
-            return Err(ImportError::UnknownChannel(k.clone()));
-        }
+    if let Some(k) = unknown_channel(o.columns.keys().chain(o.units.keys())) {
+        return Err(ImportError::UnknownChannel(k.clone()));
     }
-    for (what, r) in [
-        ("dynamic radius", o.dynamic_radius),
-        ("drum radius", o.drum_radius),
-    ] {
-        if !(r.is_finite() && r > 0.0) {
-            return Err(ImportError::BadRadius { what, value: r });
-        }
+    if let Some((what, value)) = bad_radius(o.dynamic_radius, o.drum_radius) {
+        return Err(ImportError::BadRadius { what, value });
     }
     Ok(())
+}
+
+/// The first name that is not one of [`CHANNELS`] (the file import's and
+/// the arrays' check).
+pub(super) fn unknown_channel<'a>(
+    mut names: impl Iterator<Item = &'a String>,
+) -> Option<&'a String> {
+    names.find(|k| !CHANNELS.contains(&k.as_str()))
+}
+
+/// The first radius \[m\] that is not finite and > 0, with its name.
+pub(super) fn bad_radius(dynamic_radius: f64, drum_radius: f64) -> Option<(&'static str, f64)> {
+    [
+        ("dynamic radius", dynamic_radius),
+        ("drum radius", drum_radius),
+    ]
+    .into_iter()
+    .find(|&(_, r)| !(r.is_finite() && r > 0.0))
 }
 
 /// The header row; a column name that appears twice is an error, since a
