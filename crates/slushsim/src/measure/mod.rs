@@ -344,3 +344,34 @@ impl Measurement {
         Signal::table(t, mu).expect("validated on import")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A gap is a step *larger* than 1.5 × the median step, by hand: with a
+    /// median of 1 s (exact in binary), a step of exactly 1.5 s is none, one
+    /// a float above it is one, named by the file line of the sample after
+    /// it; the median of an even count of steps is the upper middle one.
+    #[test]
+    fn a_gap_is_a_step_larger_than_one_and_a_half_median_steps() {
+        let lines = [10, 11, 12, 13, 14, 15];
+        let t = [0.0, 1.0, 2.0, 3.5, 4.5, 5.5];
+        assert_eq!(median_step(&t), 1.0);
+        assert!(find_gaps(&t, &lines).is_empty());
+        let past = 3.5_f64.next_up();
+        let t = [0.0, 1.0, 2.0, past, past + 1.0, past + 2.0];
+        assert_eq!(
+            find_gaps(&t, &lines),
+            vec![Gap {
+                line: 13,
+                from: 2.0,
+                to: past
+            }]
+        );
+        // steps 1, 1, 3, 1: sorted 1, 1, 1, 3, the middle at index 2
+        assert_eq!(median_step(&[0.0, 1.0, 2.0, 5.0, 6.0]), 1.0);
+        assert_eq!(median_step(&[0.0, 2.0, 3.0, 7.0]), 2.0);
+        assert!(median_step(&[1.0]).is_nan());
+    }
+}
