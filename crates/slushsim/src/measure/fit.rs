@@ -225,7 +225,7 @@ impl Problem for MfProblem<'_> {
 /// is odd in S with B > 0, so a braking test (S < 0, μ < 0) starts from the
 /// same D > 0 as a driving one; with D = μ_peak it started from the mirror
 /// image of its data and stopped in a local minimum (rms 0.007 on clean
-/// points).
+/// points). A peak at S = 0 counts as the driving side (D = μ_peak).
 fn initial_guess(s: &[f64], mu: &[f64]) -> MagicFormula {
     let mut ip = 0;
     for i in 1..mu.len() {
@@ -574,6 +574,15 @@ mod tests {
                     "{what}"
                 );
             }
+        }
+        // a peak at S = 0 (an offset that only S_v can fit) counts as the
+        // driving side: D = μ_peak with either sign, B from |S| floored at
+        // 1e-3
+        for d in [0.2, -0.2] {
+            let g = initial_guess(&[0.0, 0.01, 0.02], &[d, 0.5 * d, 0.25 * d]);
+            assert_eq!(g.d, d, "{g:?}");
+            let b = (std::f64::consts::PI / 3.2).tan() / 1e-3;
+            assert!((g.b - b).abs() < 1e-12 * b, "{g:?}");
         }
     }
 }
