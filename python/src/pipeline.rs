@@ -106,6 +106,16 @@ pub fn execute(
         }
     }
     .map_err(plan_failure)?;
+    if plan.run_sc.contact.mode == slushsim::model::ContactMode::Rolling {
+        // the continuous run below would ignore the mode and return the
+        // wrong contact's results
+        return Err(Failure::Scenario(format!(
+            "{}: contact.mode = \"rolling\": run() runs the continuous contact (the paper's); \
+             the package has no rolling entry point yet: run the scenario with `slushsim run` \
+             (its passages.csv and summary.json), or set contact.mode = \"continuous\"",
+            plan.name
+        )));
+    }
     let mut table = TableRecorder::new(plan.model.layers(), plan.extra());
     let mut comparison = plan.comparison();
     let res = {

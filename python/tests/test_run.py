@@ -159,6 +159,19 @@ def test_bad_overrides_raise_scenario_error():
         slushsim.run({"run": {"duration": 1.0}})  # type: ignore[arg-type]
 
 
+def test_a_rolling_scenario_is_refused_not_run_as_the_continuous_contact():
+    # run() integrates the continuous contact: a rolling scenario gave that
+    # contact's results before; now a ScenarioError names the mode and the way
+    sc = slushsim.Scenario()
+    sc["contact.mode"] = "rolling"
+    sc["run.duration"] = 0.5
+    with pytest.raises(ScenarioError, match='contact.mode = "rolling": run\\(\\) runs the continuous') as e:
+        slushsim.run(sc)
+    assert "slushsim run" in str(e.value)
+    sc["contact.mode"] = "continuous"
+    assert slushsim.run(sc).summary["peak_force_coefficient"] != 0.0
+
+
 def test_save_into_a_file_is_an_os_error_and_writes_nothing(tmp_path: Path):
     r = slushsim.run(duration=0.01)
     f = tmp_path / "afile"

@@ -38,6 +38,10 @@ pub enum ConvergenceError {
         "the scenario's [measurement] section cannot drive a convergence study; remove it (the drive signals of [drive] are used)"
     )]
     Measurement,
+    #[error(
+        "contact.mode = \"rolling\": a convergence study runs the continuous contact (the paper's); remove the key (default \"continuous\"), or compare rolling runs of `slushsim run --set column.layers=N`"
+    )]
+    Rolling,
     #[error("the run with N = {layers} layers failed: {source}")]
     Run {
         layers: usize,
@@ -198,6 +202,9 @@ pub fn study(
     check_layers(layers)?;
     if scenario.measurement.is_some() {
         return Err(ConvergenceError::Measurement);
+    }
+    if scenario.contact.mode == crate::model::ContactMode::Rolling {
+        return Err(ConvergenceError::Rolling);
     }
     let own = scenario.column.layers;
     let mut all: Vec<usize> = layers.to_vec();
@@ -479,6 +486,22 @@ mod tests {
             assert!(e.contains("layer"), "{e}");
         }
         assert!(check_layers(&[9, 18, 36]).is_ok());
+    }
+
+    /// A convergence study runs the continuous contact: a rolling scenario
+    /// is refused by name before any run.
+    #[test]
+    fn a_rolling_scenario_is_refused_before_any_run() {
+        let mut sc = Scenario::default();
+        sc.contact.mode = crate::model::ContactMode::Rolling;
+        let e = study(&sc, "s.toml", &[9, 18, 36]).unwrap_err();
+        assert!(matches!(e, ConvergenceError::Rolling), "{e}");
+        assert!(
+            e.to_string().starts_with(
+                "contact.mode = \"rolling\": a convergence study runs the continuous contact"
+            ),
+            "{e}"
+        );
     }
 
     #[test]

@@ -296,6 +296,42 @@ fn a_run_whose_solver_needs_more_memory_than_the_limit_is_refused() {
     );
 }
 
+/// A study and a convergence study run the continuous contact: a rolling
+/// scenario is refused (exit 2, the mode named, nothing written) instead of
+/// being run as the continuous contact, as both did before.
+#[test]
+fn a_study_or_convergence_study_of_rolling_contact_is_refused() {
+    let dir = tempdir();
+    let study = write(
+        dir.path(),
+        "s.toml",
+        "[contact]\nmode = \"rolling\"\n[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.35]\n",
+    );
+    let scenario = write(dir.path(), "r.toml", "[contact]\nmode = \"rolling\"\n");
+    let out = dir.path().join("o");
+    slushsim()
+        .arg("study")
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "contact.mode: \"rolling\": a study runs the continuous contact",
+        ));
+    slushsim()
+        .arg("convergence")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "contact.mode = \"rolling\": a convergence study runs the continuous contact",
+        ));
+    assert_eq!(names(dir.path()), vec!["r.toml", "s.toml"]);
+}
+
 #[test]
 fn a_new_run_replaces_the_whole_result_set() {
     let dir = tempdir();

@@ -141,6 +141,17 @@ fn bad(f: &StudyFile, key: &str, message: impl Into<String>) -> StudyError {
 impl Plan {
     /// Checks a study file and lays out its design.
     pub fn new(f: &StudyFile) -> Result<Plan, StudyError> {
+        // a study's runs and metrics are those of the continuous contact;
+        // running them instead of the rolling passages asked for would
+        // report the wrong mode's numbers
+        if f.base.contact.mode == crate::model::ContactMode::Rolling {
+            return Err(bad(
+                f,
+                "contact.mode",
+                "\"rolling\": a study runs the continuous contact (the paper's) and reports its metrics; \
+                 run a rolling scenario with `slushsim run`, or remove the key (default \"continuous\")",
+            ));
+        }
         let kind = f.design.kind;
         let (parameters, points, saltelli) = if kind == DesignKind::List {
             if !f.parameters.is_empty() {
@@ -551,6 +562,35 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("friction.nosuch"), "{e}");
+    }
+
+    /// A study runs the continuous contact; a rolling base scenario is
+    /// refused by name, not run as the continuous contact.
+    #[test]
+    fn a_rolling_base_scenario_is_refused_by_name() {
+        let grid = "[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.35]\n";
+        let e = study(
+            &format!("[contact]\nmode = \"rolling\"\n{grid}"),
+            std::path::Path::new(""),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.starts_with(
+                "study s.toml: contact.mode: \"rolling\": a study runs the continuous contact"
+            ),
+            "{e}"
+        );
+        assert!(
+            e.contains("run a rolling scenario with `slushsim run`"),
+            "{e}"
+        );
+        let p = study(
+            &format!("[contact]\nmode = \"continuous\"\n{grid}"),
+            std::path::Path::new(""),
+        )
+        .unwrap();
+        assert_eq!(p.len(), 2);
     }
 
     #[test]
