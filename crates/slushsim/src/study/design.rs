@@ -182,6 +182,14 @@ impl Plan {
             let (pts, salt) = sampled_points(f, &ps)?;
             (ps, pts, salt)
         };
+        if parameters.iter().any(|p| p.key == "contact.mode") {
+            return Err(bad(
+                f,
+                "parameter contact.mode",
+                "a study runs the continuous contact (the paper's) in every variant; \
+                 contact.mode cannot be a study parameter",
+            ));
+        }
         let keep = match &f.keep {
             None => Keep::None,
             Some(KeepSpec::Words(w)) if w.iter().all(|w| w == "timeseries") && !w.is_empty() => {
@@ -567,7 +575,7 @@ mod tests {
     /// A study runs the continuous contact; a rolling base scenario is
     /// refused by name, not run as the continuous contact.
     #[test]
-    fn a_rolling_base_scenario_is_refused_by_name() {
+    fn rolling_contact_is_refused_in_the_base_and_as_a_parameter() {
         let grid = "[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.35]\n";
         let e = study(
             &format!("[contact]\nmode = \"rolling\"\n{grid}"),
@@ -591,6 +599,25 @@ mod tests {
         )
         .unwrap();
         assert_eq!(p.len(), 2);
+        // nor can a variant switch it on, in a list or a grid
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("p.csv"),
+            "contact.mode\nrolling\ncontinuous\n",
+        )
+        .unwrap();
+        for text in [
+            "[design]\nkind = \"list\"\nfile = \"p.csv\"\n",
+            "[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"contact.mode\"\nvalues = [\"rolling\", \"continuous\"]\n",
+        ] {
+            let e = study(text, dir.path()).unwrap_err().to_string();
+            assert!(
+                e.starts_with(
+                    "study s.toml: parameter contact.mode: a study runs the continuous contact"
+                ),
+                "{text}: {e}"
+            );
+        }
     }
 
     #[test]
