@@ -245,11 +245,6 @@ impl Pchip {
         Ok(p)
     }
 
-    /// Time samples \[s\].
-    pub fn times(&self) -> &[f64] {
-        &self.t
-    }
-
     /// Value at `t`.
     pub fn value(&self, t: f64) -> f64 {
         self.eval(t).0
