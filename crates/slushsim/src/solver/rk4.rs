@@ -105,8 +105,8 @@ impl Rk4 {
     }
 }
 
-const RUNAWAY: &str = "the solution ran away to non-finite or huge values";
-const OVER_LIMIT: &str = "the step exceeds the linear stability limit at this state";
+pub(super) const RUNAWAY: &str = "the solution ran away to non-finite or huge values";
+pub(super) const OVER_LIMIT: &str = "the step exceeds the linear stability limit at this state";
 
 impl Stepper for Rk4 {
     fn name(&self) -> &'static str {

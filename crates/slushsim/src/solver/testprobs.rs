@@ -479,6 +479,45 @@ fn rk4_detects_a_runaway_solution() {
     assert!(matches!(e, SolverError::Diverged { .. }), "{e}");
     assert!(st.y()[0].is_finite());
     assert!(st.t() < 1.0);
+    // the time named is the start of the bad step, where the state reported
+    // is, not the last stability check (up to CHECK_EVERY steps back)
+    let SolverError::Diverged { t, cause, .. } = e else {
+        unreachable!()
+    };
+    assert_eq!(cause, rk4::RUNAWAY);
+    assert_eq!(t, st.t());
+    assert!(st.stats().steps % rk4::CHECK_EVERY != 0, "{:?}", st.stats());
+}
+
+/// A step that crosses the stability limit later in the run: y' = −k(t)·y
+/// with k = 1e6·t s⁻², dt = 1e-5 s, limit 2.785/k. The checks every 256
+/// steps (2.56e-3 s) find it at the first check with k·dt > 2.785, and the
+/// time named is that check's, the stepper's current time.
+#[test]
+fn rk4_names_the_check_that_finds_the_step_beyond_its_limit() {
+    struct Stiffening;
+    impl OdeSystem for Stiffening {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, t: f64, y: &[f64], f: &mut [f64]) {
+            f[0] = -1e6 * t * y[0];
+        }
+        fn jacobian(&self, t: f64, _y: &[f64], j: &mut [f64]) {
+            j[0] = -1e6 * t;
+        }
+    }
+    let mut st = Rk4::new(&Stiffening, 0.0, &[1.0], 1e-5);
+    let e = integrate(&mut st, &Stiffening, 1.0).unwrap_err();
+    let SolverError::Diverged { t, cause, .. } = e else {
+        panic!("expected divergence, got {e:?}")
+    };
+    assert_eq!(cause, rk4::OVER_LIMIT);
+    assert_eq!(t, st.t());
+    assert_eq!(st.stats().steps, 109 * rk4::CHECK_EVERY);
+    // 109·256 steps of 1e-5 s: t = 0.27904 s, k·dt = 2.7904 > 2.785 while
+    // the check before, at 0.27648 s, had 2.7648
+    assert!((t - 0.27904).abs() < 1e-12, "{t}");
 }
 
 #[test]
