@@ -333,7 +333,9 @@ struct Peaks {
     /// (t, F_T/F_n) of the last two samples.
     prev: [(f64, f64); 2],
     count: usize,
-    /// Largest sample with its neighbours before and after.
+    /// Sample of largest |F_T/F_n| (the first of equal ones) with its
+    /// neighbours before and after: the peak by magnitude with its sign,
+    /// as the run's own (a braking run's peak is < 0).
     best: [(f64, f64); 3],
     need_next: bool,
     last_mu: f64,
@@ -356,7 +358,7 @@ impl Peaks {
             self.best[2] = cur;
             self.need_next = false;
         }
-        if self.count == 0 || mu > self.best[1].1 {
+        if self.count == 0 || mu.abs() > self.best[1].1.abs() {
             let before = if self.count == 0 { cur } else { self.prev[1] };
             self.best = [before, cur, cur];
             self.need_next = true;
@@ -366,10 +368,19 @@ impl Peaks {
         self.last_mu = mu;
     }
 
-    /// Peak time and value refined by the parabola through the largest
-    /// sample and its neighbours (the sample itself at an end of the run).
+    /// Peak time and value refined by the parabola through the sample of
+    /// largest magnitude and its neighbours (the sample itself at an end of
+    /// the run); a negative peak is refined as the minimum it is.
     fn refined(&self) -> (f64, f64) {
-        let [(t0, y0), (t1, y1), (t2, y2)] = self.best;
+        let sign = if self.best[1].1 < 0.0 { -1.0 } else { 1.0 };
+        let [(t0, y0), (t1, y1), (t2, y2)] = self.best.map(|(t, y)| (t, sign * y));
+        let (t, y) = Self::vertex([(t0, y0), (t1, y1), (t2, y2)]);
+        (t, sign * y)
+    }
+
+    /// The maximum of the parabola through three samples of equal spacing,
+    /// or the middle one where they are unequal or do not bend down.
+    fn vertex([(t0, y0), (t1, y1), (t2, y2)]: [(f64, f64); 3]) -> (f64, f64) {
         let (ha, hb) = (t1 - t0, t2 - t1);
         let curv = (y2 - y1) / hb.max(f64::MIN_POSITIVE) - (y1 - y0) / ha.max(f64::MIN_POSITIVE);
         if ha <= 0.0 || hb <= 0.0 || (ha - hb).abs() > 1e-9 * ha || curv >= 0.0 {
@@ -504,15 +515,26 @@ mod tests {
         );
     }
 
+    /// The peak is the sample of largest magnitude with its sign, refined as
+    /// a minimum when negative: a braking run's μ = −0.3 + (t − 0.237)²
+    /// peaks at −0.3, not at its value nearest zero; its mirror at +0.3.
+    /// Of two samples of equal magnitude the first counts.
     #[test]
-    fn parabola_refines_the_peak_between_samples() {
-        let mut p = Peaks::default();
-        // y = −(t − 0.237)², sampled every 0.1
-        for k in 0..6 {
-            let t = k as f64 * 0.1;
-            p.push(t, -(t - 0.237f64).powi(2));
+    fn parabola_refines_the_peak_of_largest_magnitude_with_its_sign() {
+        for sign in [1.0, -1.0] {
+            let mut p = Peaks::default();
+            for k in 0..6 {
+                let t = k as f64 * 0.1;
+                p.push(t, sign * (0.3 - (t - 0.237f64).powi(2)));
+            }
+            let (t, y) = p.refined();
+            assert!((t - 0.237).abs() < 1e-12, "sign {sign}: {t}");
+            assert!((y - sign * 0.3).abs() < 1e-12, "sign {sign}: {y}");
         }
-        let (t, y) = p.refined();
-        assert!((t - 0.237).abs() < 1e-12 && y.abs() < 1e-12, "{t} {y}");
+        let mut p = Peaks::default();
+        for (t, mu) in [(0.0, 0.1), (0.1, -0.2), (0.2, 0.2), (0.3, 0.0)] {
+            p.push(t, mu);
+        }
+        assert_eq!(p.best[1], (0.1, -0.2));
     }
 }
