@@ -218,7 +218,21 @@ mod tests {
             "{h}"
         );
         let h = comma.header_hint(&names(&["t\tF_z"]));
-        assert!(h.contains("--delimiter tab"), "{h}");
+        assert_eq!(
+            h,
+            "; the header was split at `,` (detected) but holds tab: give --delimiter tab \
+             (or delimiter = \"\\t\" in [measurement])"
+        );
+        let tab = Dialect {
+            delimiter: '\t',
+            ..comma
+        };
+        let h = tab.header_hint(&names(&["t;F_z"]));
+        assert!(
+            h.starts_with("; the header was split at tab (detected) but holds `;`"),
+            "{h}"
+        );
+        assert_eq!(delimiter_name('|'), "?");
         let semicolon = Dialect {
             delimiter: ';',
             delimiter_detected: false,
