@@ -475,6 +475,14 @@ mod tests {
         let neg: Vec<f64> = s[..60].iter().map(|x| -x).collect();
         let w = check_determined(&truth, &MagicFormula::from_params([0.0; 6]), &neg);
         assert!(matches!(w[..], [FitWarning::PeakOutsideData { edge, .. }] if edge == -s[59]));
+        // the peak is the curve's height above its vertical shift: with
+        // S_v = −0.5 the curve's largest |μ| is at S = 0 (μ = −0.5), yet its
+        // peak (μ = −0.2 at S = 0.0998) is inside the data
+        let shifted = MagicFormula { sv: -0.5, ..truth };
+        let zero = MagicFormula::from_params([0.0; 6]);
+        assert_eq!(check_determined(&shifted, &zero, &s), vec![]);
+        let w = check_determined(&shifted, &zero, &s[..60]);
+        assert!(matches!(w[..], [FitWarning::PeakOutsideData { edge, .. }] if edge == s[59]));
         let se = MagicFormula::from_params([20.0, 0.1, 0.01, 1.5, 0.0, 0.0]);
         let w = check_determined(&truth, &se, &s);
         let names: Vec<String> = w

@@ -313,12 +313,26 @@ mod tests {
         let m = parse(&tw.csv, "twin.csv", &ImportOptions::default()).unwrap();
         assert!(m.synthetic);
         assert_eq!(m.t.len(), 101);
-        // without noise μ_x = F_x/F_z is the model's F_T/F_n, V_dr the drum speed
+        // without noise μ_x = F_x/F_z is the model's F_T/F_n, V_dr the drum
+        // speed: against the run's own samples (a Recorder of the same run)
+        let mut rec = crate::run::Recorder::default();
+        let mut run_sc = sc.clone();
+        run_sc.run.output_interval = 1.0 / o.rate_hz;
+        let model = run_sc.build("reference").unwrap();
+        run(&model, &run_sc.run, &run_sc.solver, &mut rec).unwrap();
+        assert_eq!(rec.t.len(), 101);
         for k in [0, 50, 100] {
             let mu = m.longitudinal_force[k] / m.wheel_load[k];
             assert!((mu - tw.force_coefficient[k]).abs() < 1e-12);
+            let own = rec.friction_force[k] / rec.load[k];
+            assert!((tw.force_coefficient[k] - own).abs() < 1e-12, "k {k}");
             assert!((m.drum_speed[k] - 48.0 / 3.6).abs() < 1e-9);
         }
+        assert!(
+            tw.force_coefficient[100] > 0.1,
+            "{:?}",
+            tw.force_coefficient
+        );
         let noisy = from_model(
             &sc,
             "reference",
