@@ -308,27 +308,27 @@ fn a_study_or_convergence_study_of_rolling_contact_is_refused() {
         "[contact]\nmode = \"rolling\"\n[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.35]\n",
     );
     let scenario = write(dir.path(), "r.toml", "[contact]\nmode = \"rolling\"\n");
-    let out = dir.path().join("o");
-    slushsim()
-        .arg("study")
-        .arg(&study)
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains(
+    for (command, file, says) in [
+        (
+            "study",
+            &study,
             "contact.mode: \"rolling\": a study runs the continuous contact",
-        ));
-    slushsim()
-        .arg("convergence")
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains(
+        ),
+        (
+            "convergence",
+            &scenario,
             "contact.mode = \"rolling\": a convergence study runs the continuous contact",
-        ));
+        ),
+    ] {
+        slushsim()
+            .arg(command)
+            .arg(file)
+            .arg("--out")
+            .arg(dir.path().join("o"))
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(says));
+    }
     assert_eq!(names(dir.path()), vec!["r.toml", "s.toml"]);
 }
 
