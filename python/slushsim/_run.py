@@ -185,6 +185,10 @@ def run(
     driven run lasts as long as its measurement, or ``duration``. The solve releases the GIL,
     so runs in several threads go in parallel.
 
+    Runs the continuous contact (the paper's): a scenario with
+    ``contact.mode = "rolling"`` raises :class:`ScenarioError` (the package
+    has no rolling entry point yet; ``slushsim run`` runs it).
+
     Raises :class:`ScenarioError` for a bad scenario or override,
     :class:`MeasurementError` for a bad measurement, :class:`RunError` when
     the integration fails (e.g. an unstable RK4 step).
