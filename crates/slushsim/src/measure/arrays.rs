@@ -297,6 +297,15 @@ mod tests {
             p.remove(1);
         });
         assert!(e.contains("missing channel F_z"), "{e}");
+        // neither speed nor angular speed: each wheel named with both ways
+        let e = err(&|p| {
+            p.remove(3);
+        });
+        assert_eq!(e, "arrays: missing channel omega_T (or V_T)");
+        let e = err(&|p| {
+            p.remove(4);
+        });
+        assert_eq!(e, "arrays: missing channel omega_dr (or V_dr)");
         // both radii finite and > 0, each named; the smallest positive is valid
         let c = channels(&base());
         for r in [0.0, -0.0, -0.3, f64::NAN, f64::INFINITY] {

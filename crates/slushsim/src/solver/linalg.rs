@@ -298,6 +298,9 @@ mod tests {
             lu_factor(&mut dense, n, &mut pd).unwrap();
             let mut sd = b.clone();
             lu_solve(&dense, n, &pd, &mut sd);
+            // the same partial pivoting: below the band a column holds zeros,
+            // which never win, so the band's rows k..k+kl give the dense pivot
+            assert_eq!(piv, pd, "kl {kl}, ku {ku}: pivots");
             for i in 0..n {
                 assert!(
                     (sb[i] - x[i]).abs() < 1e-9 && (sd[i] - x[i]).abs() < 1e-9,

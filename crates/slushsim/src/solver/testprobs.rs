@@ -630,3 +630,19 @@ fn every_step_and_tolerance_key_must_be_finite_and_positive() {
     }
     assert!(SolverOptions::default().validate().is_ok());
 }
+
+/// Each stepper calls itself by the name the user writes for its method
+/// (`solver.method`), the name messages and statistics carry.
+#[test]
+fn every_stepper_is_named_as_its_method() {
+    let sys = Constant(1.0);
+    for (m, name) in [
+        (Method::Rk4, "rk4"),
+        (Method::Dopri5, "dopri5"),
+        (Method::Rodas4, "rodas4"),
+    ] {
+        assert_eq!(m.name(), name);
+        let st = make_stepper(&opts(m, 1e-6), &sys, 0.0, &[0.0]);
+        assert_eq!(st.name(), name);
+    }
+}
