@@ -297,6 +297,13 @@ mod tests {
             p.remove(1);
         });
         assert!(e.contains("missing channel F_z"), "{e}");
+        // at least two samples: one is refused by name, two are a series
+        let e = err(&|p| p.iter_mut().for_each(|(_, v)| v.truncate(1)));
+        assert_eq!(e, "arrays: a time series needs at least 2 samples, got 1");
+        let mut two = base();
+        two.iter_mut().for_each(|(_, v)| v.truncate(2));
+        let m = Measurement::from_arrays("arrays", &channels(&two), 0.3, 1.9, false).unwrap();
+        assert_eq!(m.t, vec![0.0, 0.1]);
         // neither speed nor angular speed: each wheel named with both ways
         let e = err(&|p| {
             p.remove(3);
