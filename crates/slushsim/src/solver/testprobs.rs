@@ -486,7 +486,11 @@ fn rk4_detects_a_runaway_solution() {
     };
     assert_eq!(cause, rk4::RUNAWAY);
     assert_eq!(t, st.t());
-    assert!(st.stats().steps % rk4::CHECK_EVERY != 0, "{:?}", st.stats());
+    assert!(
+        !st.stats().steps.is_multiple_of(rk4::CHECK_EVERY),
+        "{:?}",
+        st.stats()
+    );
 }
 
 /// A step that crosses the stability limit later in the run: y' = −k(t)·y
