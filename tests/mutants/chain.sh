@@ -1,0 +1,26 @@
+#!/bin/bash
+# Runs shards K/N of the mutants not yet tested, one after another, in place
+# in WORKTREE (a git worktree nothing else builds in), niced; each shard's
+# output folder OUT-sK is seeded with TESTED (tests/mutants/tested.sh) as
+# previously_caught.txt, which `--iterate` drops before it shards. Every
+# shard of one seed is a disjoint round-robin sample of the untested rest;
+# a stopped shard is best started again in a fresh folder with the same seed
+# (a second `--iterate` over its own folder would shard a shorter list).
+# usage: tests/mutants/chain.sh WORKTREE TESTED N OUT K...
+set -uo pipefail
+wt=$1; tested=$2; n=$3; prefix=$4; shift 4
+cd "$wt" || exit 1
+first=1
+for k in "$@"; do
+  out=$prefix-s$k
+  mkdir -p "$out/mutants.out"
+  cp "$tested" "$out/mutants.out/previously_caught.txt"
+  extra=()
+  if [ $first = 0 ]; then extra=(--baseline skip); fi
+  nice -n 19 cargo mutants --in-place --timeout 240 "${extra[@]}" --iterate \
+    --shard "$k/$n" --sharding round-robin --output "$out" > "$out.log" 2>&1
+  tail -1 "$out.log"
+  # a mutant that fails a property test appends its case: revert it
+  git -C "$wt" checkout -- crates/slushsim/tests/proptest-regressions 2>/dev/null
+  first=0
+done
