@@ -373,8 +373,7 @@ impl Peaks {
     /// the run); a negative peak is refined as the minimum it is.
     fn refined(&self) -> (f64, f64) {
         let sign = if self.best[1].1 < 0.0 { -1.0 } else { 1.0 };
-        let [(t0, y0), (t1, y1), (t2, y2)] = self.best.map(|(t, y)| (t, sign * y));
-        let (t, y) = Self::vertex([(t0, y0), (t1, y1), (t2, y2)]);
+        let (t, y) = Self::vertex(self.best.map(|(t, y)| (t, sign * y)));
         (t, sign * y)
     }
 
