@@ -22,6 +22,7 @@ pub mod lsq;
 pub mod measure;
 pub mod model;
 pub mod output;
+pub mod peak;
 pub mod plan;
 pub mod report;
 pub mod rolling;

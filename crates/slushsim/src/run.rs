@@ -940,13 +940,7 @@ impl Recorder {
     /// Index of the sample with the largest |F_T/F_n| (the run's
     /// [`RunResult::peak`] is located on the solution, not the samples).
     pub fn peak_index(&self) -> usize {
-        let mut best = 0;
-        for (i, &m) in self.force_coefficient.iter().enumerate() {
-            if m.abs() > self.force_coefficient[best].abs() {
-                best = i;
-            }
-        }
-        best
+        crate::peak::index(self.force_coefficient.iter().copied()).unwrap_or(0)
     }
 }
 

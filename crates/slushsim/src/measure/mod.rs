@@ -251,12 +251,7 @@ impl Measurement {
         let src = filtered.as_ref().unwrap_or(&raw);
         // the peak is the largest |μ_x|, with its sign (a braking test's
         // μ_x < 0), at the first of equal samples
-        let mut p = 0;
-        for (k, m) in src.force_coefficient.iter().enumerate() {
-            if m.abs() > src.force_coefficient[p].abs() {
-                p = k;
-            }
-        }
+        let p = crate::peak::index(src.force_coefficient.iter().copied()).unwrap_or(0);
         let n = self.t.len();
         let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
         let vd = mean(&self.drum_speed);

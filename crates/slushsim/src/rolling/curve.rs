@@ -38,16 +38,11 @@ pub struct CurveSummary {
 impl CurveSummary {
     /// From the passages (in any order).
     pub fn new(passages: &[Passage]) -> Self {
-        let mut best = 0;
-        for (i, p) in passages.iter().enumerate() {
-            if p.mu_bar.abs() > passages[best].mu_bar.abs() {
-                best = i;
-            }
-        }
-        let (peak_mu_bar, peak_slip, peak_index) = passages
-            .get(best)
-            .map(|p| (p.mu_bar, p.slip, p.index))
-            .unwrap_or((f64::NAN, f64::NAN, 0));
+        let (peak_mu_bar, peak_slip, peak_index) =
+            crate::peak::index(passages.iter().map(|p| p.mu_bar))
+                .map(|k| &passages[k])
+                .map(|p| (p.mu_bar, p.slip, p.index))
+                .unwrap_or((f64::NAN, f64::NAN, 0));
         let mut near: Vec<&Passage> = passages
             .iter()
             .filter(|p| p.slip.abs() <= STIFFNESS_SLIP_WINDOW)
@@ -145,29 +140,18 @@ impl MeasuredComparison {
                 (a.min(p.slip), b.max(p.slip))
             });
         // the peak by magnitude with its sign, as the model's (braking: < 0),
-        // the first of equal magnitudes; NaN without passages
-        let (mut peak, mut peak_slip) = (f64::NAN, lo);
-        let larger = |v: f64, peak: f64| peak.is_nan() || v.abs() > peak.abs();
-        match &measured_fit {
+        // the first of equal magnitudes (crate::peak); NaN without passages
+        let (peak, peak_slip) = match &measured_fit {
             Some(fit) => {
-                for i in 0..=2000 {
-                    let s = lo + (hi - lo) * i as f64 / 2000.0;
-                    let v = fit.eval(s);
-                    if larger(v, peak) {
-                        peak = v;
-                        peak_slip = s;
-                    }
-                }
+                let slips: Vec<f64> = (0..=2000)
+                    .map(|i| lo + (hi - lo) * i as f64 / 2000.0)
+                    .collect();
+                let k = crate::peak::index(slips.iter().map(|&s| fit.eval(s))).unwrap_or(0);
+                (fit.eval(slips[k]), slips[k])
             }
-            None => {
-                for (p, &m) in result.passages.iter().zip(&measured) {
-                    if larger(m, peak) {
-                        peak = m;
-                        peak_slip = p.slip;
-                    }
-                }
-            }
-        }
+            None => crate::peak::index(measured.iter().copied())
+                .map_or((f64::NAN, lo), |k| (measured[k], result.passages[k].slip)),
+        };
         MeasuredComparison {
             measured,
             rms_difference: rms,
