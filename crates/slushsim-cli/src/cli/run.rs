@@ -198,7 +198,7 @@ fn round_up(x: f64) -> f64 {
 
 /// A size in bytes for messages: GB, MB or kB with one decimal (so that a
 /// need and a limit below 1 MB do not both print as 0.1 MB).
-fn gb(bytes: f64) -> String {
+fn size_text(bytes: f64) -> String {
     if bytes >= 1e9 {
         format!("{:.1} GB", bytes / 1e9)
     } else if bytes >= 1e6 {
@@ -225,10 +225,10 @@ fn preflight(a: &RunArgs, p: &Plan) -> Result<OutDir> {
             "the {} solver would need about {} of working memory for {} layers ({dim} states: {}); \
              the limit is {} (--max-memory-gb): use fewer layers (column.layers) or raise the limit",
             p.run_sc.solver.method.name(),
-            gb(mem),
+            size_text(mem),
             n,
             working_memory_parts(p.run_sc.solver.method),
-            gb(a.max_memory_gb * 1e9)
+            size_text(a.max_memory_gb * 1e9)
         );
     }
     let dir = OutDir::prepare(&a.out)?;
@@ -242,15 +242,19 @@ fn preflight(a: &RunArgs, p: &Plan) -> Result<OutDir> {
         let interval = round_up(ro.output_interval * est / room);
         let why = match free {
             Some(f) if f < limit => {
-                format!("the {} free on the disk of {}", gb(f), a.out.display())
+                format!(
+                    "the {} free on the disk of {}",
+                    size_text(f),
+                    a.out.display()
+                )
             }
-            _ => format!("the limit of {} (--max-output-gb)", gb(limit)),
+            _ => format!("the limit of {} (--max-output-gb)", size_text(limit)),
         };
         bail!(
             "timeseries.csv would be about {} ({rows} rows of {cols} columns: run.duration {} s every \
              run.output_interval {} s), more than {why}; choose run.output_interval >= {} s or a shorter \
              run.duration (e.g. --set run.output_interval={}), or raise --max-output-gb",
-            gb(est),
+            size_text(est),
             num(ro.duration),
             num(ro.output_interval),
             num(interval),
@@ -484,7 +488,7 @@ fn print_summary(a: &RunArgs, p: &Plan, o: &Outcome, s: &Summary, figures: Optio
         "  wrote {}/timeseries.csv ({} rows, {}) and summary.json",
         a.out.display(),
         res.samples,
-        gb(o.csv_bytes as f64)
+        size_text(o.csv_bytes as f64)
     );
     if let Some(k) = figures {
         outln!(
