@@ -8,6 +8,10 @@
 # (a second `--iterate` over its own folder would shard a shorter list).
 # usage: tests/mutants/chain.sh WORKTREE TESTED N OUT K...
 set -uo pipefail
+if [ $# -lt 5 ] || [ ! -f "$2" ]; then
+  echo "usage: $0 WORKTREE TESTED N OUT K... (TESTED: a file from tests/mutants/tested.sh)" >&2
+  exit 2
+fi
 wt=$1; tested=$2; n=$3; prefix=$4; shift 4
 cd "$wt" || exit 1
 first=1
