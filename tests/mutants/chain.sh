@@ -6,7 +6,10 @@
 # shard of one seed is a disjoint round-robin sample of the untested rest;
 # a stopped shard is best started again in a fresh folder with the same seed
 # (a second `--iterate` over its own folder would shard a shorter list).
-# usage: tests/mutants/chain.sh WORKTREE TESTED N OUT K...
+# With MUTANTS_CONFIG=tests/mutants/tier1.toml (a path inside the worktree)
+# the shards run the first tier (unit tests only); their survivors then go
+# to tests/mutants/tier2.sh.
+# usage: [MUTANTS_CONFIG=FILE] tests/mutants/chain.sh WORKTREE TESTED N OUT K...
 set -uo pipefail
 if [ $# -lt 5 ] || [ ! -f "$2" ]; then
   echo "usage: $0 WORKTREE TESTED N OUT K... (TESTED: a file from tests/mutants/tested.sh)" >&2
@@ -20,7 +23,8 @@ for k in "$@"; do
   mkdir -p "$out/mutants.out"
   cp "$tested" "$out/mutants.out/previously_caught.txt"
   extra=()
-  if [ $first = 0 ]; then extra=(--baseline skip); fi
+  if [ -n "${MUTANTS_CONFIG:-}" ]; then extra=(--config "$MUTANTS_CONFIG"); fi
+  if [ $first = 0 ]; then extra+=(--baseline skip); fi
   nice -n 19 cargo mutants --in-place --timeout 240 "${extra[@]}" --iterate \
     --shard "$k/$n" --sharding round-robin --output "$out" > "$out.log" 2>&1
   tail -1 "$out.log"
