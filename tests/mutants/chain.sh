@@ -9,7 +9,9 @@
 # With MUTANTS_CONFIG=tests/mutants/tier1.toml (a path inside the worktree)
 # the shards run the first tier (unit tests only); their survivors then go
 # to tests/mutants/tier2.sh.
-# usage: [MUTANTS_CONFIG=FILE] tests/mutants/chain.sh WORKTREE TESTED N OUT K...
+# MUTANTS_TIMEOUT (s, default 240) bounds each mutant's tests; the first
+# tier's unit tests take 0.3 s unmutated, so 30 s there is ample.
+# usage: [MUTANTS_CONFIG=FILE] [MUTANTS_TIMEOUT=S] tests/mutants/chain.sh WORKTREE TESTED N OUT K...
 set -uo pipefail
 if [ $# -lt 5 ] || [ ! -f "$2" ]; then
   echo "usage: $0 WORKTREE TESTED N OUT K... (TESTED: a file from tests/mutants/tested.sh)" >&2
@@ -25,7 +27,7 @@ for k in "$@"; do
   extra=()
   if [ -n "${MUTANTS_CONFIG:-}" ]; then extra=(--config "$MUTANTS_CONFIG"); fi
   if [ $first = 0 ]; then extra+=(--baseline skip); fi
-  nice -n 19 cargo mutants --in-place --timeout 240 "${extra[@]}" --iterate \
+  nice -n 19 cargo mutants --in-place --timeout "${MUTANTS_TIMEOUT:-240}" "${extra[@]}" --iterate \
     --shard "$k/$n" --sharding round-robin --output "$out" > "$out.log" 2>&1
   tail -1 "$out.log"
   # a mutant that fails a property test appends its case: revert it
