@@ -10,7 +10,7 @@
 # the shards run the first tier (unit tests only); their survivors then go
 # to tests/mutants/tier2.sh.
 # MUTANTS_TIMEOUT (s, default 240) bounds each mutant's tests; the first
-# tier's unit tests take 0.3 s unmutated, so 30 s there is ample.
+# tier's unit tests take 0.3 s unmutated, so 15 s there is ample.
 # usage: [MUTANTS_CONFIG=FILE] [MUTANTS_TIMEOUT=S] tests/mutants/chain.sh WORKTREE TESTED N OUT K...
 set -uo pipefail
 if [ $# -lt 5 ] || [ ! -f "$2" ]; then
