@@ -1,7 +1,7 @@
 #!/bin/bash
 # Runs shards K/N of the mutants not yet tested, one after another, in place
 # in WORKTREE (a git worktree nothing else builds in), niced; each shard's
-# output folder OUT-sK is seeded with TESTED (tests/mutants/tested.sh) as
+# output folder OUT-sK is seeded with TESTED (tests/mutants/tested.py) as
 # previously_caught.txt, which `--iterate` drops before it shards. Every
 # shard of one seed is a disjoint round-robin sample of the untested rest;
 # a stopped shard is best started again in a fresh folder with the same seed
@@ -14,7 +14,7 @@
 # usage: [MUTANTS_CONFIG=FILE] [MUTANTS_TIMEOUT=S] tests/mutants/chain.sh WORKTREE TESTED N OUT K...
 set -uo pipefail
 if [ $# -lt 5 ] || [ ! -f "$2" ]; then
-  echo "usage: $0 WORKTREE TESTED N OUT K... (TESTED: a file from tests/mutants/tested.sh)" >&2
+  echo "usage: $0 WORKTREE TESTED N OUT K... (TESTED: a file from tests/mutants/tested.py)" >&2
   exit 2
 fi
 wt=$1; tested=$2; n=$3; prefix=$4; shift 4
