@@ -29,7 +29,20 @@ for k in "$@"; do
   if [ $first = 0 ]; then extra+=(--baseline skip); fi
   nice -n 19 cargo mutants --in-place --timeout "${MUTANTS_TIMEOUT:-240}" "${extra[@]}" --iterate \
     --shard "$k/$n" --sharding round-robin --output "$out" > "$out.log" 2>&1
+  rc=$?
   tail -1 "$out.log"
+  if [ $rc = 4 ]; then
+    # cargo-mutants' exit code for a baseline that fails: no later shard
+    # may skip its baseline
+    echo "$0: shard $k: the unmutated tree failed (see $out/mutants.out/log/baseline.log); stopped" >&2
+    exit 1
+  fi
+  if grep -qs "undefined hidden symbol" "$out"/mutants.out/log/*.log; then
+    # the incremental-cache trap: tests/mutants/tested.py leaves such
+    # unviable mutants out of the seed; a fresh cache for the next shard
+    echo "$0: shard $k: incremental-cache trap; deleting $wt/target/*/incremental" >&2
+    rm -rf "$wt"/target/*/incremental
+  fi
   # a mutant that fails a property test appends its case: revert it
   git -C "$wt" checkout -- crates/slushsim/tests/proptest-regressions 2>/dev/null
   first=0
