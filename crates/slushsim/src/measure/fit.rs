@@ -55,8 +55,9 @@ impl MagicFormula {
         self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
     }
 
-    /// Value and gradient in (B, C, D, E, S_h, S_v).
-    fn grad(&self, s: f64) -> (f64, [f64; 6]) {
+    /// Gradient of μ_x at slip `s` in (B, C, D, E, S_h, S_v) (the value is
+    /// [`eval`](Self::eval)'s: the residuals use that one).
+    fn grad(&self, s: f64) -> [f64; 6] {
         let x = s + self.sh;
         let bx = self.b * x;
         let at = bx.atan();
@@ -64,21 +65,17 @@ impl MagicFormula {
         let ap = phi.atan();
         let arg = self.c * ap;
         let (sn, cs) = arg.sin_cos();
-        let val = self.d * sn + self.sv;
         let dphi_dbx = 1.0 - self.e * (1.0 - 1.0 / (1.0 + bx * bx));
         let dap = 1.0 / (1.0 + phi * phi);
         let common = self.d * cs * self.c * dap * dphi_dbx;
-        (
-            val,
-            [
-                common * x,
-                self.d * cs * ap,
-                sn,
-                self.d * cs * self.c * dap * (-(bx - at)),
-                common * self.b,
-                1.0,
-            ],
-        )
+        [
+            common * x,
+            self.d * cs * ap,
+            sn,
+            self.d * cs * self.c * dap * (-(bx - at)),
+            common * self.b,
+            1.0,
+        ]
     }
 }
 
@@ -209,7 +206,7 @@ impl Problem for MfProblem<'_> {
         let mf = self.formula(x);
         let n = self.s.len();
         for (k, &s) in self.s.iter().enumerate() {
-            let (_, g) = mf.grad(s);
+            let g = mf.grad(s);
             for a in 0..self.p {
                 jac[a * n + k] = g[a];
             }
@@ -392,7 +389,7 @@ mod tests {
             sv: 0.005,
         };
         for s in [0.02, 0.1, 0.27] {
-            let (_, g) = mf.grad(s);
+            let g = mf.grad(s);
             let h = 1e-7;
             let mut params = mf.params();
             for k in 0..6 {
