@@ -512,6 +512,26 @@ mod tests {
         assert!(!m.synthetic && m.gaps.is_empty());
     }
 
+    /// A file with both a tire speed and an angular velocity: the angular
+    /// velocity, unless only the speed is mapped (a mapped channel wins);
+    /// with both mapped, the angular velocity again. Here ω_T·R_dyn =
+    /// 44.4·0.30 = 13.32 m/s and V_T = 13.0 m/s.
+    #[test]
+    fn a_mapped_speed_wins_over_an_angular_velocity_unless_both_are_mapped() {
+        let text = "t,F_z,F_x,omega_T,V_T,omega_dr\n0,4000,0,44.4,13.0,7.0\n0.001,4001,10,44.4,13.0,7.0\n";
+        let map = |keys: &[&str]| {
+            let mut o = ImportOptions::default();
+            for k in keys {
+                o.columns.insert((*k).into(), (*k).into());
+            }
+            parse(text, "m.csv", &o).unwrap().tire_speed[0]
+        };
+        assert!((map(&[]) - 13.32).abs() < 1e-12, "{}", map(&[]));
+        assert_eq!(map(&["V_T"]), 13.0);
+        assert!((map(&["omega_T"]) - 13.32).abs() < 1e-12);
+        assert!((map(&["V_T", "omega_T"]) - 13.32).abs() < 1e-12);
+    }
+
     #[test]
     fn maps_columns_and_converts_units() {
         let text = "# bench export\ntime_ms;Fz;Fx;n_T;v_drum\n0;4.0;0.1;424.0;48.0\n1;4.0;0.2;425.0;48.0\n";
