@@ -262,6 +262,44 @@ fn rodas_is_accurate_and_cheap_on_a_very_stiff_problem() {
     assert!(st.stats().steps < 2000, "{:?}", st.stats());
 }
 
+/// y' = A y with a stiff, full coupling of y_0 and y_2 across the band:
+/// A = [[−1000, 0, 999], [0, −1, 0], [999, 0, −1000]], eigenvalues −1
+/// (twice) and −1999; from y(0) = (1, 1, 0) the exact solution is
+/// y_0 = (e^{−t} + e^{−1999 t})/2, y_1 = e^{−t}, y_2 = (e^{−t} − e^{−1999 t})/2.
+/// It declares no band, so the implicit solver must factorise it dense.
+struct Coupled;
+
+impl OdeSystem for Coupled {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
+        f[0] = -1000.0 * y[0] + 999.0 * y[2];
+        f[1] = -y[1];
+        f[2] = 999.0 * y[0] - 1000.0 * y[2];
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
+        j.copy_from_slice(&[-1000.0, 0.0, 999.0, 0.0, -1.0, 0.0, 999.0, 0.0, -1000.0]);
+    }
+}
+
+/// A system with no band (the trait's default) is factorised dense: on
+/// [`Coupled`] Rodas4 meets the tolerance in few steps, which it could not
+/// with the corner entries dropped from its Newton matrix.
+#[test]
+fn rodas_factorises_a_system_without_a_band_dense() {
+    assert_eq!(Coupled.bandwidth(), None);
+    let o = opts(Method::Rodas4, 1e-8);
+    let mut st = Rodas4::new(&Coupled, 0.0, &[1.0, 1.0, 0.0], &o);
+    integrate(&mut st, &Coupled, 2.0).unwrap();
+    let (slow, fast) = ((-2.0f64).exp(), (-3998.0f64).exp());
+    let exact = [(slow + fast) / 2.0, slow, (slow - fast) / 2.0];
+    for (i, (y, e)) in st.y().iter().zip(exact).enumerate() {
+        assert!((y - e).abs() < 1e-7, "y_{i} = {y}, exact {e}");
+    }
+    assert!(st.stats().steps < 300, "{:?}", st.stats());
+}
+
 #[test]
 fn dense_output_is_accurate_inside_steps() {
     let sys = Oscillator { w: 1.0 };
