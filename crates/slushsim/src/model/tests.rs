@@ -47,7 +47,10 @@ fn variant(k: u8) -> ModelParams {
             p.viscosity.confining_pressure = ConfiningPressure::Contact;
         }
         7 => {
-            // a rising column gains mass: one-way melting with thermal states
+            // a rising column gains mass: one-way melting with thermal states,
+            // and the layer damping against the drum (the rhs with thermal
+            // states applies it apart from the rhs without)
+            p.layer_damping.reference = DampingReference::Drum;
             p.column.height_profile = HeightProfile::Table;
             p.column.height_table = Some(HeightTable {
                 t: vec![0.0, 5.0, 14.0],
@@ -197,7 +200,7 @@ proptest! {
 
     #[test]
     fn power_balance_holds_at_every_state(
-        k in 0u8..6,
+        k in 0u8..8,
         t in 0.0f64..14.0,
         seeds in proptest::collection::vec(-1.0f64..1.0, 4),
     ) {
