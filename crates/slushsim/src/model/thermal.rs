@@ -410,6 +410,31 @@ mod tests {
         assert!(e.to_string().contains("heat capacity"), "{e}");
     }
 
+    /// The excess δ = φ − (φ0 − x) away from melt-out (c = φ0 − x ≥ 100 ε,
+    /// the Newton form in δ) against plain fixed-point iteration of
+    /// δ = −ε ln(1 + (δ − x)/φ0), a contraction by ε/φ < 4e-4 (no Newton, no
+    /// series): to a relative 1e-12 over x from 1e-12 to 0.019 (the excess
+    /// sets the temperature, c_w T = L_f δ; an inexact first Newton residual
+    /// was off by 1.5e-9 here).
+    #[test]
+    fn excess_matches_an_independent_fixed_point_iteration() {
+        let l = law();
+        let mut x = 1e-12;
+        while x < 0.019 {
+            let mut want = 0.0;
+            for _ in 0..100 {
+                want = -l.eps * ((want - x) / l.phi0).ln_1p();
+            }
+            let (phi, got) = l.ice_and_excess(x);
+            assert!(
+                (got - want).abs() <= 1e-12 * want,
+                "x = {x:e}: excess {got:e} vs fixed point {want:e}"
+            );
+            assert!((phi - (l.phi0 - x + want)).abs() <= 1e-15, "x = {x:e}: φ = {phi}");
+            x *= 1.05;
+        }
+    }
+
     #[test]
     fn ice_fraction_matches_an_independent_bisection() {
         // the root of f(φ) = φ + ε ln(φ/φ0) − (φ0 − x), increasing in φ,
