@@ -690,6 +690,25 @@ mod tests {
     /// Every range of `validate` at its edge: a `> 0` key rejects 0, a
     /// `>= 0` key accepts 0 and rejects −1, both reject NaN and ±∞, and the
     /// error names the key.
+    /// A constant drive signal that is not finite is refused with its key
+    /// and its value as given.
+    #[test]
+    fn a_constant_signal_that_is_not_finite_shows_its_value() {
+        for (v, shown) in [(f64::INFINITY, "inf"), (f64::NEG_INFINITY, "-inf"), (f64::NAN, "NaN")] {
+            let mut p = ModelParams::default();
+            p.drive.tire_speed = Some(SignalSpec::Constant { value: v });
+            p.drive.slip = None;
+            let Err(e) = crate::model::Model::new(p, 14.0) else {
+                panic!("{v} accepted")
+            };
+            let e = e.to_string();
+            assert!(
+                e.contains("`drive.tire_speed.value` =") && e.contains(shown) && e.contains("finite"),
+                "{v}: {e}"
+            );
+        }
+    }
+
     #[test]
     fn every_range_is_checked_at_its_edge_and_names_its_key() {
         type Set = fn(&mut ModelParams, f64);

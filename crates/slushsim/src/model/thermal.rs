@@ -416,6 +416,25 @@ mod tests {
     /// series): to a relative 1e-12 over x from 1e-12 to 0.019 (the excess
     /// sets the temperature, c_w T = L_f δ; an inexact first Newton residual
     /// was off by 1.5e-9 here).
+    /// The viscosity weight (φ/φ0)^n_φ and its derivative n_φ (φ/φ0)^n_φ/φ
+    /// by hand, at φ = φ0/4: n_φ = 1 gives (1/4, 1/φ0), n_φ = 1.5 gives
+    /// (1/8, 1.5 · (1/8)/φ), n_φ = 2 gives (1/16, 2 · (1/16)/φ); no ice, 0.
+    #[test]
+    fn viscosity_weight_by_hand() {
+        for (n, w, dw_times_phi) in [(1.0, 0.25, 0.25), (1.5, 0.125, 0.1875), (2.0, 0.0625, 0.125)] {
+            let l = Thermal::new(&ThermalParams {
+                viscosity_exponent: n,
+                ..ThermalParams::default()
+            });
+            let phi = 0.25 * l.phi0;
+            let (got_w, got_dw) = l.viscosity_weight(phi);
+            assert!((got_w - w).abs() <= 1e-15, "n = {n}: weight {got_w} vs {w}");
+            let want_dw = dw_times_phi / phi;
+            assert!((got_dw - want_dw).abs() <= 1e-13 * want_dw, "n = {n}: {got_dw} vs {want_dw}");
+            assert_eq!(l.viscosity_weight(0.0), (0.0, 0.0));
+        }
+    }
+
     #[test]
     fn excess_matches_an_independent_fixed_point_iteration() {
         let l = law();
