@@ -384,6 +384,15 @@ mod tests {
                 assert_eq!(st[i].to_bits(), sd[i].to_bits(), "n = {n}, x[{i}]");
             }
         }
+        // a tie |a_10| = |a_00|, and |a_21| = |U_11| after the first step:
+        // the first of equal candidates is the pivot, as in the dense code
+        let a = [2.0, 1.0, 0.0, -2.0, 3.0, 1.0, 0.0, 4.0, 6.0];
+        let (mut tri, mut dense) = (a.to_vec(), a.to_vec());
+        let (mut pt, mut pd) = (vec![9; 3], vec![9; 3]);
+        lu_factor_banded(&mut tri, 3, 1, 1, &mut pt).unwrap();
+        lu_factor(&mut dense, 3, &mut pd).unwrap();
+        assert_eq!(pt, [0, 1, 2]);
+        assert_eq!(pt, pd);
         let mut z = vec![0.0; 4];
         assert_eq!(
             lu_factor_banded(&mut z, 2, 1, 1, &mut [0; 2]),
