@@ -413,9 +413,10 @@ mod tests {
     /// The excess δ = φ − (φ0 − x) away from melt-out (c = φ0 − x ≥ 100 ε,
     /// the Newton form in δ) against plain fixed-point iteration of
     /// δ = −ε ln(1 + (δ − x)/φ0), a contraction by ε/φ < 4e-4 (no Newton, no
-    /// series): to a relative 1e-12 over x from 1e-12 to 0.019 (the excess
-    /// sets the temperature, c_w T = L_f δ; an inexact first Newton residual
-    /// was off by 1.5e-9 here).
+    /// series): to a relative 1e-12 over x from 1e-12 to φ0 − 100 ε (the
+    /// excess sets the temperature, c_w T = L_f δ; an inexact first Newton
+    /// residual was off by 1.5e-9 here, a Newton slope at c − δ for c + δ by
+    /// 4.6e-12 near the edge).
     /// The viscosity weight (φ/φ0)^n_φ and its derivative n_φ (φ/φ0)^n_φ/φ
     /// by hand, at φ = φ0/4: n_φ = 1 gives (1/4, 1/φ0), n_φ = 1.5 gives
     /// (1/8, 1.5 · (1/8)/φ), n_φ = 2 gives (1/16, 2 · (1/16)/φ); no ice, 0.
@@ -438,8 +439,15 @@ mod tests {
     #[test]
     fn excess_matches_an_independent_fixed_point_iteration() {
         let l = law();
-        let mut x = 1e-12;
-        while x < 0.019 {
+        // geometric from 1e-12 to 0.019, then linear up to the form's edge
+        // c = 100 ε
+        let edge = l.phi0 - 100.0 * l.eps;
+        let mut xs = vec![1e-12];
+        while xs[xs.len() - 1] < 0.019 {
+            xs.push(1.05 * xs[xs.len() - 1]);
+        }
+        xs.extend((0..=200).map(|k| 0.019 + (edge - 0.019) * k as f64 / 200.0));
+        for x in xs {
             let mut want = 0.0;
             for _ in 0..100 {
                 want = -l.eps * ((want - x) / l.phi0).ln_1p();
@@ -450,7 +458,6 @@ mod tests {
                 "x = {x:e}: excess {got:e} vs fixed point {want:e}"
             );
             assert!((phi - (l.phi0 - x + want)).abs() <= 1e-15, "x = {x:e}: φ = {phi}");
-            x *= 1.05;
         }
     }
 
