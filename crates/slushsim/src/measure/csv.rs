@@ -518,7 +518,8 @@ mod tests {
     /// 44.4·0.30 = 13.32 m/s and V_T = 13.0 m/s.
     #[test]
     fn a_mapped_speed_wins_over_an_angular_velocity_unless_both_are_mapped() {
-        let text = "t,F_z,F_x,omega_T,V_T,omega_dr\n0,4000,0,44.4,13.0,7.0\n0.001,4001,10,44.4,13.0,7.0\n";
+        let text =
+            "t,F_z,F_x,omega_T,V_T,omega_dr\n0,4000,0,44.4,13.0,7.0\n0.001,4001,10,44.4,13.0,7.0\n";
         let map = |keys: &[&str]| {
             let mut o = ImportOptions::default();
             for k in keys {

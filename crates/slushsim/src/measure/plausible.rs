@@ -362,10 +362,18 @@ mod tests {
         assert!(hint(&check(&m, |_| None)[0]).contains("give --unit R_dyn=mm"));
         // already in mm and still too large, or too small: no mm to give
         let w = check(&m, |c| (c == "R_dyn").then_some("mm"));
-        assert!(hint(&w[0]).contains("check the unit of R_dyn"), "{}", hint(&w[0]));
+        assert!(
+            hint(&w[0]).contains("check the unit of R_dyn"),
+            "{}",
+            hint(&w[0])
+        );
         m.dynamic_radius = vec![0.03; 101];
         let w = check(&m, |_| None);
-        assert!(hint(&w[0]).contains("check the unit of R_dyn"), "{}", hint(&w[0]));
+        assert!(
+            hint(&w[0]).contains("check the unit of R_dyn"),
+            "{}",
+            hint(&w[0])
+        );
     }
 
     /// Every unit the import accepts, with its factor to SI by hand: the SI

@@ -694,7 +694,11 @@ mod tests {
     /// and its value as given.
     #[test]
     fn a_constant_signal_that_is_not_finite_shows_its_value() {
-        for (v, shown) in [(f64::INFINITY, "inf"), (f64::NEG_INFINITY, "-inf"), (f64::NAN, "NaN")] {
+        for (v, shown) in [
+            (f64::INFINITY, "inf"),
+            (f64::NEG_INFINITY, "-inf"),
+            (f64::NAN, "NaN"),
+        ] {
             let mut p = ModelParams::default();
             p.drive.tire_speed = Some(SignalSpec::Constant { value: v });
             p.drive.slip = None;
@@ -703,7 +707,9 @@ mod tests {
             };
             let e = e.to_string();
             assert!(
-                e.contains("`drive.tire_speed.value` =") && e.contains(shown) && e.contains("finite"),
+                e.contains("`drive.tire_speed.value` =")
+                    && e.contains(shown)
+                    && e.contains("finite"),
                 "{v}: {e}"
             );
         }

@@ -422,7 +422,11 @@ mod tests {
     /// (1/8, 1.5 · (1/8)/φ), n_φ = 2 gives (1/16, 2 · (1/16)/φ); no ice, 0.
     #[test]
     fn viscosity_weight_by_hand() {
-        for (n, w, dw_times_phi) in [(1.0, 0.25, 0.25), (1.5, 0.125, 0.1875), (2.0, 0.0625, 0.125)] {
+        for (n, w, dw_times_phi) in [
+            (1.0, 0.25, 0.25),
+            (1.5, 0.125, 0.1875),
+            (2.0, 0.0625, 0.125),
+        ] {
             let l = Thermal::new(&ThermalParams {
                 viscosity_exponent: n,
                 ..ThermalParams::default()
@@ -431,7 +435,10 @@ mod tests {
             let (got_w, got_dw) = l.viscosity_weight(phi);
             assert!((got_w - w).abs() <= 1e-15, "n = {n}: weight {got_w} vs {w}");
             let want_dw = dw_times_phi / phi;
-            assert!((got_dw - want_dw).abs() <= 1e-13 * want_dw, "n = {n}: {got_dw} vs {want_dw}");
+            assert!(
+                (got_dw - want_dw).abs() <= 1e-13 * want_dw,
+                "n = {n}: {got_dw} vs {want_dw}"
+            );
             assert_eq!(l.viscosity_weight(0.0), (0.0, 0.0));
         }
     }
@@ -457,7 +464,10 @@ mod tests {
                 (got - want).abs() <= 1e-12 * want,
                 "x = {x:e}: excess {got:e} vs fixed point {want:e}"
             );
-            assert!((phi - (l.phi0 - x + want)).abs() <= 1e-15, "x = {x:e}: φ = {phi}");
+            assert!(
+                (phi - (l.phi0 - x + want)).abs() <= 1e-15,
+                "x = {x:e}: φ = {phi}"
+            );
         }
     }
 
