@@ -410,13 +410,6 @@ mod tests {
         assert!(e.to_string().contains("heat capacity"), "{e}");
     }
 
-    /// The excess δ = φ − (φ0 − x) away from melt-out (c = φ0 − x ≥ 100 ε,
-    /// the Newton form in δ) against plain fixed-point iteration of
-    /// δ = −ε ln(1 + (δ − x)/φ0), a contraction by ε/φ < 4e-4 (no Newton, no
-    /// series): to a relative 1e-12 over x from 1e-12 to φ0 − 100 ε (the
-    /// excess sets the temperature, c_w T = L_f δ; an inexact first Newton
-    /// residual was off by 1.5e-9 here, a Newton slope at c − δ for c + δ by
-    /// 4.6e-12 near the edge).
     /// The viscosity weight (φ/φ0)^n_φ and its derivative n_φ (φ/φ0)^n_φ/φ
     /// by hand, at φ = φ0/4: n_φ = 1 gives (1/4, 1/φ0), n_φ = 1.5 gives
     /// (1/8, 1.5 · (1/8)/φ), n_φ = 2 gives (1/16, 2 · (1/16)/φ); no ice, 0.
@@ -443,6 +436,13 @@ mod tests {
         }
     }
 
+    /// The excess δ = φ − (φ0 − x) away from melt-out (c = φ0 − x ≥ 100 ε,
+    /// the Newton form in δ) against plain fixed-point iteration of
+    /// δ = −ε ln(1 + (δ − x)/φ0), a contraction by ε/φ < 4e-4 (no Newton, no
+    /// series): to a relative 1e-12 over x from 1e-12 to φ0 − 100 ε (the
+    /// excess sets the temperature, c_w T = L_f δ; an inexact first Newton
+    /// residual was off by 1.5e-9 here, a Newton slope at c − δ for c + δ by
+    /// 4.6e-12 near the edge).
     #[test]
     fn excess_matches_an_independent_fixed_point_iteration() {
         let l = law();
