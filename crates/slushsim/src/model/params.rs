@@ -701,7 +701,6 @@ mod tests {
         ] {
             let mut p = ModelParams::default();
             p.drive.tire_speed = Some(SignalSpec::Constant { value: v });
-            p.drive.slip = None;
             let Err(e) = crate::model::Model::new(p, 14.0) else {
                 panic!("{v} accepted")
             };

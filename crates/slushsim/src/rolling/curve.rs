@@ -143,11 +143,13 @@ impl MeasuredComparison {
         // the first of equal magnitudes (crate::peak); NaN without passages
         let (peak, peak_slip) = match &measured_fit {
             Some(fit) => {
-                let slips: Vec<f64> = (0..=2000)
+                // (slip, fitted μ̄) on 2001 slips across the passages' range
+                let curve: Vec<(f64, f64)> = (0..=2000)
                     .map(|i| lo + (hi - lo) * i as f64 / 2000.0)
+                    .map(|s| (s, fit.eval(s)))
                     .collect();
-                let k = crate::peak::index(slips.iter().map(|&s| fit.eval(s))).unwrap_or(0);
-                (fit.eval(slips[k]), slips[k])
+                let k = crate::peak::index(curve.iter().map(|c| c.1)).unwrap_or(0);
+                (curve[k].1, curve[k].0)
             }
             None => crate::peak::index(measured.iter().copied())
                 .map_or((f64::NAN, lo), |k| (measured[k], result.passages[k].slip)),
