@@ -37,8 +37,9 @@ fn content_lines(text: &str) -> impl Iterator<Item = &str> {
         .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
 }
 
-/// The delimiter occurring most often in the header row; `,` if none does
-/// (a one-column file then fails on its missing columns).
+/// The delimiter occurring most often in the header row, the first of
+/// [`DELIMITERS`] on a tie; `,` if none occurs (a one-column file then fails
+/// on its missing columns).
 fn detect_delimiter(header: &str) -> char {
     let mut best = (',', 0);
     for d in DELIMITERS {
@@ -189,6 +190,18 @@ mod tests {
         let d = Dialect::of("t;F_z\n0,5;4000\n", "f", None, None).unwrap();
         assert_eq!(d.number("-1,25"), Some(-1.25));
         assert_eq!(d.number("1.25"), None);
+    }
+
+    #[test]
+    fn a_header_without_a_delimiter_reads_as_commas_and_a_tie_goes_to_the_first() {
+        assert_eq!(detect_delimiter("time"), ',');
+        assert_eq!(detect_delimiter(""), ',');
+        // one `;` and one tab: `;` comes first in DELIMITERS
+        assert_eq!(detect_delimiter("t;F_z\tF_x"), ';');
+        assert_eq!(detect_delimiter("t\tF_z;F_x"), ';');
+        assert_eq!(detect_delimiter("t,F_z;F_x\tR"), ',');
+        // more tabs than commas
+        assert_eq!(detect_delimiter("t\tF_z\tF,x"), '\t');
     }
 
     #[test]

@@ -252,6 +252,13 @@ mod tests {
         assert!(kinds(&m).is_empty(), "{:?}", kinds(&m));
         m.longitudinal_force[50] = -3.01 * 4000.0;
         assert_eq!(kinds(&m), ["force_ratio"]);
+        // median slip: exactly 1 ((26 − 13)/13, exact in binary) is
+        // plausible, above is not
+        let mut m = plausible();
+        m.tire_speed = vec![2.0 * 13.0; 101];
+        assert!(kinds(&m).is_empty(), "{:?}", kinds(&m));
+        m.tire_speed = vec![2.01 * 13.0; 101];
+        assert_eq!(kinds(&m), ["slip"]);
     }
 
     #[test]
@@ -289,6 +296,21 @@ mod tests {
         assert!(kinds(&m).is_empty(), "{:?}", kinds(&m));
         m.t = (0..101).map(|i| i as f64 * 0.2).collect();
         assert_eq!(kinds(&m), ["sample_rate"]);
+        // the warning gives the file's span, also when it does not start at 0
+        m.t = (0..101).map(|i| 1000.0 + i as f64 * 0.2).collect();
+        match &check(&m, |_| None)[..] {
+            [
+                ImportWarning::SampleRate {
+                    rate_hz,
+                    duration_s,
+                    ..
+                },
+            ] => {
+                assert!((rate_hz - 5.0).abs() < 1e-9, "{rate_hz}");
+                assert!((duration_s - 20.0).abs() < 1e-9, "{duration_s}");
+            }
+            w => panic!("{w:?}"),
+        }
         // wheel load at 100 N is plausible, just below is not
         let mut m = plausible();
         m.wheel_load = vec![100.0; 101];

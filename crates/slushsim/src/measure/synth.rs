@@ -9,8 +9,8 @@
 //! Box–Muller, written out here so the sequence never changes with a crate
 //! version), and every file written from it says that it is synthetic.
 
+use super::Measurement;
 use super::fit::MagicFormula;
-use super::{Measurement, find_gaps};
 
 /// The generator's settings and ground truth.
 #[derive(Debug, Clone, PartialEq)]
@@ -128,8 +128,8 @@ pub fn generate(o: &SynthOptions) -> Synthetic {
         wt.push(omega_t);
         wd.push(omega_d);
     }
-    let lines: Vec<u64> = (0..n as u64).map(|k| k + 2).collect();
-    m.gaps = find_gaps(&m.t, &lines);
+    // t_k = k / rate: evenly spaced, so `m.gaps` stays empty (a gap is a
+    // step over 1.5 times the median one, measure::find_gaps)
     Synthetic {
         measurement: m,
         omega_tire: wt,

@@ -169,6 +169,28 @@ mod tests {
         }
     }
 
+    /// A slush already at ρ_max when it starts to compact: ρ_0 (h_0/h)^κ
+    /// equals ρ_max exactly at t = 0 and exceeds it after, so ρ stays at
+    /// ρ_max and its rate is 0 from the start (the column's mass is squeezed
+    /// out at ρ_max A ḣ / N).
+    #[test]
+    fn a_column_starting_at_rho_max_has_no_density_rate() {
+        let p = ColumnParams {
+            compaction_exponent: 0.5,
+            density_initial: 950.0,
+            density_max: 950.0,
+            ..ColumnParams::default()
+        };
+        let c = Column::new(&p, 1e-4, 14.0).unwrap();
+        for t in [0.0, 0.5, 13.0] {
+            let s = c.at(t);
+            assert!(s.height_rate < 0.0, "the default column compacts");
+            assert_eq!((s.density, s.density_rate), (950.0, 0.0), "t = {t}");
+            let n = p.layers as f64;
+            assert_eq!(s.layer_mass_rate, 950.0 * s.height_rate * 1e-4 / n);
+        }
+    }
+
     #[test]
     fn kappa_one_keeps_mass_until_rho_max() {
         let c = column(1.0, HeightProfile::Linear);

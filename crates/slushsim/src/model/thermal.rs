@@ -436,32 +436,49 @@ mod tests {
         }
     }
 
-    /// The excess δ = φ − (φ0 − x) away from melt-out (c = φ0 − x ≥ 100 ε,
-    /// the Newton form in δ) against plain fixed-point iteration of
+    /// The excess δ = φ − (φ0 − x) against plain fixed-point iteration of
     /// δ = −ε ln(1 + (δ − x)/φ0), a contraction by ε/φ < 4e-4 (no Newton, no
-    /// series): to a relative 1e-12 over x from 1e-12 to φ0 − 100 ε (the
-    /// excess sets the temperature, c_w T = L_f δ; an inexact first Newton
-    /// residual was off by 1.5e-9 here, a Newton slope at c − δ for c + δ by
-    /// 4.6e-12 near the edge).
+    /// series), over x from 1e-16 to φ0 − 100 ε (the excess sets the
+    /// temperature, c_w T = L_f δ). The tolerances are relative, per regime
+    /// of c = φ0 − x, from errors measured against a 40-digit mpmath solution
+    /// over these 876 points (code / fixed point): c ≥ 1000 ε 5.4e-16 /
+    /// 3.9e-16, so 2e-15; 100 ε ≤ c < 1000 ε 2.2e-15 / 2.7e-15, so 8e-15;
+    /// c < 100 ε (the last point, where c rounds below 100 ε: the u = ln φ
+    /// form, whose x − (φ0 − φ) loses the digits of x's last place) 3.1e-13,
+    /// so 1e-12. Each ln(1 + u) series term of the first Newton residual
+    /// shows: with a wrong u² or u³ coefficient the excess is off by 1e-14 to
+    /// 4e-14 at c ≈ 8000 ε (the Newton loop then stops one step earlier or
+    /// later), with a wrong first term by 3.4e-13 at x = 1e-14; an inexact
+    /// first residual was off by 1.5e-9, a Newton slope at c − δ for c + δ by
+    /// 4.6e-12 near the edge.
     #[test]
     fn excess_matches_an_independent_fixed_point_iteration() {
         let l = law();
-        // geometric from 1e-12 to 0.019, then linear up to the form's edge
+        // geometric from 1e-16 to 0.019, then linear up to the form's edge
         // c = 100 ε
         let edge = l.phi0 - 100.0 * l.eps;
-        let mut xs = vec![1e-12];
+        let mut xs = vec![1e-16];
         while xs[xs.len() - 1] < 0.019 {
             xs.push(1.05 * xs[xs.len() - 1]);
         }
         xs.extend((0..=200).map(|k| 0.019 + (edge - 0.019) * k as f64 / 200.0));
+        assert_eq!(xs.len(), 876);
         for x in xs {
             let mut want = 0.0;
             for _ in 0..100 {
                 want = -l.eps * ((want - x) / l.phi0).ln_1p();
             }
+            let c = l.phi0 - x;
+            let tol = if c >= 1000.0 * l.eps {
+                2e-15
+            } else if c >= 100.0 * l.eps {
+                8e-15
+            } else {
+                1e-12
+            };
             let (phi, got) = l.ice_and_excess(x);
             assert!(
-                (got - want).abs() <= 1e-12 * want,
+                (got - want).abs() <= tol * want,
                 "x = {x:e}: excess {got:e} vs fixed point {want:e}"
             );
             assert!(

@@ -400,6 +400,32 @@ mod tests {
         );
     }
 
+    /// The general band code (here the dense one, kl = ku = n − 1, which
+    /// does not take the tridiagonal path) refuses a zero or a non-finite
+    /// pivot column and names it.
+    #[test]
+    fn general_band_lu_names_the_singular_column() {
+        // rows 1 and 2 of column 1 are exactly 0 after the first step (pivot 4)
+        let mut a = vec![1.0, 2.0, 3.0, 2.0, 4.0, 1.0, 4.0, 8.0, 5.0];
+        assert_eq!(
+            lu_factor(&mut a, 3, &mut [0; 3]),
+            Err(Singular { column: 1 })
+        );
+        let mut a = vec![0.0; 9];
+        assert_eq!(
+            lu_factor(&mut a, 3, &mut [0; 3]),
+            Err(Singular { column: 0 })
+        );
+        for bad in [f64::NAN, f64::INFINITY] {
+            let mut a = vec![bad, 1.0, 0.0, 1.0, 2.0, 1.0, 0.0, 1.0, 2.0];
+            assert_eq!(
+                lu_factor_banded(&mut a, 3, 2, 1, &mut [0; 3]),
+                Err(Singular { column: 0 }),
+                "{bad}"
+            );
+        }
+    }
+
     #[test]
     fn spectral_radius_of_a_diagonal_matrix() {
         let a = vec![-3.0, 0.0, 0.0, 0.0, -1e7, 0.0, 0.0, 0.0, 2.0];
