@@ -441,8 +441,9 @@ mod tests {
     /// series), over x from 1e-16 to φ0 − 100 ε (the excess sets the
     /// temperature, c_w T = L_f δ). The tolerances are relative, per regime
     /// of c = φ0 − x, from errors measured against a 40-digit mpmath solution
-    /// over these 876 points (code / fixed point): c ≥ 1000 ε 5.4e-16 /
-    /// 3.9e-16, so 2e-15; 100 ε ≤ c < 1000 ε 2.2e-15 / 2.7e-15, so 8e-15;
+    /// over these 876 points (code / fixed point; tests/mutants/
+    /// thermal_excess.py): c ≥ 1000 ε 5.4e-16 / 3.9e-16, so 2e-15;
+    /// 100 ε ≤ c < 1000 ε 2.6e-15 / 3.5e-15, so 8e-15;
     /// c < 100 ε (the last point, where c rounds below 100 ε: the u = ln φ
     /// form, whose x − (φ0 − φ) loses the digits of x's last place) 3.1e-13,
     /// so 1e-12. Each ln(1 + u) series term of the first Newton residual
