@@ -7,7 +7,9 @@ rest (README.md, "Mutation testing").
 An unviable mutant whose build log shows the incremental-cache trap (the
 linker's "undefined hidden symbol": a stale incremental cache, not the
 mutant) is left out, so that a later run tests it again. Such a folder's
-worktree needs its `target/<profile>/incremental` deleted.
+worktree needs its `target/<profile>/incremental` deleted. A second-tier
+folder (it holds tier1-survivors.txt, tests/mutants/tier2.sh) adds only its
+outcomes: its seed is the complement of the mutants it ran.
 
 usage: tests/mutants/tested.py /tmp/mut-*/mutants.out* > tested.txt
 """
@@ -22,7 +24,10 @@ def names(folder):
     """The tested names of one `mutants.out` folder."""
     out = set()
     seed = os.path.join(folder, "previously_caught.txt")
-    if os.path.exists(seed):
+    # a second-tier folder (tests/mutants/tier2.sh) is seeded with every
+    # mutant but the first tier's survivors: not a list of tested ones
+    second_tier = os.path.exists(os.path.join(folder, "..", "tier1-survivors.txt"))
+    if os.path.exists(seed) and not second_tier:
         out.update(l for l in open(seed).read().split("\n") if l)
     path = os.path.join(folder, "outcomes.json")
     if os.path.exists(path):

@@ -4,7 +4,9 @@
 # only) missed, in place in WORKTREE, with .cargo/mutants.toml (the unit,
 # integration and command-line tests), niced, into OUT. It seeds OUT with
 # every other mutant of `cargo mutants --list` as previously_caught.txt, so
-# that `--iterate` runs exactly the first tier's survivors.
+# that `--iterate` runs exactly the first tier's survivors, and keeps their
+# list as OUT/tier1-survivors.txt: tests/mutants/tested.py then knows the
+# seed for what it is (not a list of tested mutants) and leaves it out.
 # usage: tests/mutants/tier2.sh WORKTREE OUT TIER1_OUTPUT_FOLDER...
 set -uo pipefail
 if [ $# -lt 3 ]; then
@@ -24,7 +26,7 @@ for d in "$@"; do
 done | sort -u > "$missed"
 echo "$(wc -l < "$missed") first-tier survivors"
 cargo mutants --list | sort -u | comm -23 - "$missed" > "$out/mutants.out/previously_caught.txt"
-rm -f "$missed"
+mv "$missed" "$out/tier1-survivors.txt"
 nice -n 19 cargo mutants --in-place --timeout 240 --iterate --output "$out" > "$out.log" 2>&1
 tail -1 "$out.log"
 git -C "$wt" checkout -- crates/slushsim/tests/proptest-regressions 2>/dev/null
