@@ -613,6 +613,9 @@ mod tests {
         assert!(e.contains("duplicate time stamp"), "{e}");
         let e = err("", &o);
         assert!(e.contains("m.csv"), "{e}");
+        // only comments and blank lines (one of spaces): no data rows either
+        let e = err("# SYNTHETIC\n\n# t,F_z,F_x,omega_T,omega_dr\n   \n", &o);
+        assert!(e.contains("no data rows"), "{e}");
         let e = err("t,F_z,F_x,omega_T,omega_dr\n", &o);
         assert!(e.contains("no data rows"), "{e}");
         let e = err(
