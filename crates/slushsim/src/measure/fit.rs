@@ -127,7 +127,9 @@ const PEAK_GRID: usize = 1000;
 ///   larger than 1 (E is near 0 on most tires, so its relative error says
 ///   nothing, but ±1 spans the range E takes);
 /// - the largest |μ − S_v| of the fitted curve over the data's slip range at
-///   either end of that range: the curve has no peak inside the data.
+///   either end of that range: the curve has no peak inside the data (not
+///   for data at one slip only, which span no range to rise in: their
+///   standard errors tell).
 pub fn check_determined(mf: &MagicFormula, se: &MagicFormula, s: &[f64]) -> Vec<FitWarning> {
     let mut w = Vec::new();
     for (name, v, e, rel) in [
@@ -480,6 +482,8 @@ mod tests {
         assert_eq!(check_determined(&shifted, &zero, &s), vec![]);
         let w = check_determined(&shifted, &zero, &s[..60]);
         assert!(matches!(w[..], [FitWarning::PeakOutsideData { edge, .. }] if edge == s[59]));
+        // data at one slip: no range for the curve to rise in
+        assert_eq!(check_determined(&truth, &zero, &[0.1; 8]), vec![]);
         let se = MagicFormula::from_params([20.0, 0.1, 0.01, 1.5, 0.0, 0.0]);
         let w = check_determined(&truth, &se, &s);
         let names: Vec<String> = w
