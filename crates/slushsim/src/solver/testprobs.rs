@@ -497,6 +497,40 @@ fn rk4_refuses_a_step_beyond_its_stability_limit() {
     assert!((st.y()[0] - 1e-3f64.cos()).abs() < 1e-9);
 }
 
+/// At exactly the limit, h·ρ = 2.785…, the step does not exceed it and is
+/// taken (|R(−2.785293563)| = 1 − 6.1e-10 for R(z) = 1 + z + z²/2 + z³/6 +
+/// z⁴/24); one ulp of ρ above, it is refused. dt = 0.5 s and ρ = 2·2.785…
+/// make h·ρ exact in binary.
+#[test]
+fn rk4_takes_a_step_at_its_stability_limit_and_refuses_one_beyond() {
+    struct Edge(f64);
+    impl OdeSystem for Edge {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
+            f[0] = -self.0 * y[0];
+        }
+        fn jacobian(&self, _t: f64, _y: &[f64], j: &mut [f64]) {
+            j[0] = -self.0;
+        }
+        fn spectral_radius(&self, _t: f64, _y: &[f64]) -> f64 {
+            self.0
+        }
+    }
+    let at = Edge(2.0 * rk4::STABILITY_INTERVAL);
+    let mut st = Rk4::new(&at, 0.0, &[1.0], 0.5);
+    integrate(&mut st, &at, 4.0).unwrap();
+    let r: f64 = 1.0 - 6.110357e-10;
+    assert!((st.y()[0] - r.powi(8)).abs() < 1e-12, "{}", st.y()[0]);
+    let beyond = Edge((2.0 * rk4::STABILITY_INTERVAL).next_up());
+    let mut st = Rk4::new(&beyond, 0.0, &[1.0], 0.5);
+    match st.step(&beyond, 4.0) {
+        Err(SolverError::Diverged { cause, .. }) => assert_eq!(cause, rk4::OVER_LIMIT),
+        other => panic!("expected a refused step, got {other:?}"),
+    }
+}
+
 #[test]
 fn rk4_detects_a_runaway_solution() {
     // y' = y² blows up at t = 1; no NaN is ever returned as a state
