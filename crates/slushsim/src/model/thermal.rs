@@ -181,7 +181,7 @@ impl Thermal {
 
     /// The ice fraction `φ` of [`Thermal::ice_from_potential`] and the
     /// excess `x − (φ0 − φ)` [-] of the potential over the latent heat taken
-    /// (`c_w T = L_f·excess`, see [`Thermal::temperature_from_potential`]).
+    /// (`c_w T = L_f·excess`, see [`Thermal::temperature_from_excess`]).
     ///
     /// With `c = φ0 − x`, three regimes (the run evaluates this for every
     /// layer at every quadrature node and sample, so the cheap ones matter):
@@ -251,12 +251,6 @@ impl Thermal {
         }
         let phi = u.exp();
         (phi, x - (self.phi0 - phi))
-    }
-
-    /// Temperature \[°C\] of the exact one-way solution for potential `x` and
-    /// ice fraction `phi`: `c_w T = L_f (x − (φ0 − φ))`.
-    pub fn temperature_from_potential(&self, x: f64, phi: f64) -> f64 {
-        self.temperature_from_excess(x - (self.phi0 - phi))
     }
 
     /// Temperature \[°C\] for the excess of [`Thermal::ice_and_excess`]:
@@ -387,10 +381,13 @@ mod tests {
     fn heat_goes_to_latent_then_sensible() {
         let l = law();
         // before melt-out almost nothing warms; afterwards c_w T = L_f (x − φ0)
-        let phi = l.ice_from_potential(0.01);
-        assert!(l.temperature_from_potential(0.01, phi) < 1e-3);
+        let temperature = |x: f64| l.temperature_from_excess(l.ice_and_excess(x).1);
+        // at x = 0.01, φ = 0.01 + δ with δ = ε ln(φ0/φ) = 1e-6·(ln 2 − 6.93e-5)
+        // = 6.93078e-7, so T = (333 550/4186) K·δ = 5.5226e-5 °C
+        let t = temperature(0.01);
+        assert!((t - 5.5226e-5).abs() < 1e-9, "{t}");
         let x = 0.03;
-        let t = l.temperature_from_potential(x, l.ice_from_potential(x));
+        let t = temperature(x);
         assert!((t - l.latent / l.cw * (x - l.phi0)).abs() < 1e-9, "{t}");
     }
 
