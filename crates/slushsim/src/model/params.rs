@@ -831,6 +831,29 @@ mod tests {
         assert_eq!(p.validate().unwrap_err().key, "column.density_max");
     }
 
+    /// `height_profile = "table"`: the table must be there, and each height
+    /// finite and > 0, named by its index.
+    #[test]
+    fn a_height_table_names_its_first_bad_height() {
+        let mut p = ModelParams::default();
+        p.column.height_profile = HeightProfile::Table;
+        assert_eq!(p.validate().unwrap_err().key, "column.height_table");
+        let table = |h1: f64| {
+            Some(HeightTable {
+                t: vec![0.0, 7.0, 14.0],
+                h: vec![0.04, h1, 0.03],
+            })
+        };
+        p.column.height_table = table(0.035);
+        p.validate().unwrap();
+        for bad in [0.0, -0.01, f64::INFINITY, f64::NAN] {
+            p.column.height_table = table(bad);
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.key, "column.height_table.h[1]", "{bad}");
+            assert!(e.to_string().contains("finite height > 0"), "{e}");
+        }
+    }
+
     #[test]
     fn b_must_be_positive_and_nan_is_rejected() {
         let mut p = ModelParams::default();
