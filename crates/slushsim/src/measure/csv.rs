@@ -628,6 +628,22 @@ mod tests {
             &o,
         );
         assert!(e.contains("wheel load must be > 0"), "{e}");
+        // zero is not > 0 either: a wheel load, a drum speed, a radius
+        for (row, what) in [
+            ("0.001,0,0,44,7", "wheel load must be > 0, got 0"),
+            ("0.001,4000,0,44,0", "drum speed must be > 0, got 0"),
+        ] {
+            let e = err(
+                &format!("t,F_z,F_x,omega_T,omega_dr\n0,4000,0,44,7\n{row}\n"),
+                &o,
+            );
+            assert!(e.contains("line 3") && e.contains(what), "{e}");
+        }
+        let e = err(
+            "t,F_z,F_x,omega_T,omega_dr,R_dyn\n0,4000,0,44,7,0\n0.001,4000,0,44,7,0.3\n",
+            &o,
+        );
+        assert!(e.contains("dynamic radius must be > 0, got 0"), "{e}");
     }
 
     #[test]
