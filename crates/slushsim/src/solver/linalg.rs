@@ -432,4 +432,20 @@ mod tests {
         let r = spectral_radius(&a, 3);
         assert!((r - 1e7).abs() < 1e-3 * 1e7, "{r}");
     }
+
+    /// The power iteration's stop is relative (a change ≤ 1e-6 of the
+    /// estimate), so the estimate scales with the matrix: bit for bit for a
+    /// power of 2. Eigenvalues 1, −0.95, 0.5 converge slowly (the ratio 0.95);
+    /// the estimate is then 8.4e-6 low (86 iterations, measured).
+    #[test]
+    fn spectral_radius_scales_with_the_matrix() {
+        let a = [1.0, 0.0, 0.0, 0.0, -0.95, 0.0, 0.0, 0.0, 0.5];
+        let r = spectral_radius(&a, 3);
+        assert!(r <= 1.0 && 1.0 - r < 2e-5, "{r}");
+        for k in [-30, -10, 10, 30] {
+            let s = 2f64.powi(k);
+            let scaled: Vec<f64> = a.iter().map(|v| v * s).collect();
+            assert_eq!(spectral_radius(&scaled, 3), r * s, "2^{k}");
+        }
+    }
 }
