@@ -118,6 +118,23 @@ fn energy_budget_closes_on_the_reference_run() {
     let b = res.budget;
     assert!(b.relative_residual.abs() < 1e-6, "{b:?}");
     assert!(b.gross_input > 100.0);
+    // the gross input is ∫ (|P_drum| + |P_carcass| + |P_cf|) dt: over each
+    // sample interval the sum of the three works' magnitudes where no power
+    // changes sign inside it, more where one does. Summed over the run the
+    // excess is 5.1e-6 J (measured); the centrifugal work, −0.12 J, counted
+    // with its sign instead of its magnitude would make it −0.25 J
+    let slack: f64 = rec
+        .budget
+        .windows(2)
+        .map(|w| {
+            let d = |k: usize| w[1][k] - w[0][k];
+            d(QuadLayout::GROSS_INPUT)
+                - d(QuadLayout::DRUM).abs()
+                - d(QuadLayout::CARCASS).abs()
+                - d(QuadLayout::CENTRIFUGAL).abs()
+        })
+        .sum();
+    assert!(slack.abs() < 1e-4, "{slack} J");
     // the per-sample residual stays at that level along the run
     let worst = rec
         .energy_residual
