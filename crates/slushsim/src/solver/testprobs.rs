@@ -722,3 +722,39 @@ fn every_stepper_is_named_as_its_method() {
         assert_eq!(st.name(), name);
     }
 }
+
+/// A solution that blows up, y' = y², y(0) = 1/100: y = 1/(100 − t) runs to
+/// infinity at t = 100 s. Both adaptive steppers shrink the step towards it
+/// and stop with `StepTooSmall` once h ≤ 1e-14·|t| (a floor relative to t:
+/// at t ≈ 100 a fixed 1e-14 would sit near t's own rounding, 1.4e-14), at
+/// the first step below it, so h > 1e-14·t/10 (a step shrinks by a factor
+/// of at most 6). Measured: t = 100.000000004 s (the numerical solution
+/// lags the true one) and h = 9.92e-13 s for both.
+#[test]
+fn adaptive_steppers_stop_on_a_step_too_small_relative_to_t() {
+    struct Blow;
+    impl OdeSystem for Blow {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
+            f[0] = y[0] * y[0];
+        }
+        fn jacobian(&self, _t: f64, y: &[f64], j: &mut [f64]) {
+            j[0] = 2.0 * y[0];
+        }
+    }
+    let o = SolverOptions::default();
+    for m in [Method::Rodas4, Method::Dopri5] {
+        let e = match m {
+            Method::Rodas4 => integrate(&mut Rodas4::new(&Blow, 0.0, &[0.01], &o), &Blow, 200.0),
+            _ => integrate(&mut Dopri5::new(&Blow, 0.0, &[0.01], &o), &Blow, 200.0),
+        }
+        .unwrap_err();
+        let SolverError::StepTooSmall { t, h } = e else {
+            panic!("{m:?}: expected StepTooSmall, got {e:?}")
+        };
+        assert!((t - 100.0).abs() < 1e-3, "{m:?}: t = {t}");
+        assert!(h <= 1e-14 * t && h > 1e-15 * t, "{m:?}: h = {h:e}");
+    }
+}
