@@ -596,6 +596,30 @@ fn rk4_names_the_check_that_finds_the_step_beyond_its_limit() {
     assert!((t - 0.27904).abs() < 1e-12, "{t}");
 }
 
+/// The runaway bound is strict: a state of 1e6 times the initial scale
+/// (here 1, for y0 = 1, at the first step's start t = 0) is a runaway, one
+/// of 1e6 − 1 is not. y' = c over one step of 1 s gives y = 1 + c (for
+/// c = 1e6 − 1 exactly 1e6 after the weights' rounding, 1/6 + 1/3 + 1/3 +
+/// 1/6 of c).
+#[test]
+fn rk4_runaway_bound_is_1e6_times_the_initial_scale() {
+    for (c, runaway) in [(1e6 - 2.0, false), (1e6 - 1.0, true)] {
+        let mut st = Rk4::new(&Constant(c), 0.0, &[1.0], 1.0);
+        match st.step(&Constant(c), 1.0) {
+            Ok(()) => {
+                assert!(!runaway, "y = {}", st.y()[0]);
+                assert!((st.y()[0] - (1e6 - 1.0)).abs() < 1e-6, "{}", st.y()[0]);
+            }
+            Err(SolverError::Diverged { cause, .. }) => {
+                assert!(runaway, "c = {c}");
+                assert_eq!(cause, rk4::RUNAWAY);
+                assert_eq!(st.y()[0], 1.0, "the state before the bad step");
+            }
+            Err(e) => panic!("{e}"),
+        }
+    }
+}
+
 #[test]
 fn rk4_takes_a_linear_drift_for_a_drift_not_a_runaway() {
     // y' = 1e8 from y = 1e3 (initial scale 1e3): y = 1e3 + 1e8 t, like a
