@@ -441,7 +441,9 @@ mod tests {
     fn spectral_radius_scales_with_the_matrix() {
         let a = [1.0, 0.0, 0.0, 0.0, -0.95, 0.0, 0.0, 0.0, 0.5];
         let r = spectral_radius(&a, 3);
-        assert!(r <= 1.0 && 1.0 - r < 2e-5, "{r}");
+        // stopped at the first change ≤ 1e-6, not run on to rounding (200
+        // iterations would bring it within 1e-9)
+        assert!(r <= 1.0 && 1.0 - r < 2e-5 && 1.0 - r > 1e-6, "{r}");
         for k in [-30, -10, 10, 30] {
             let s = 2f64.powi(k);
             let scaled: Vec<f64> = a.iter().map(|v| v * s).collect();
