@@ -44,6 +44,6 @@ for k in "$@"; do
     rm -rf "$wt"/target/*/incremental
   fi
   # a mutant that fails a property test appends its case: revert it
-  git -C "$wt" checkout -- crates/slushsim/tests/proptest-regressions 2>/dev/null
+  git -C "$wt" checkout -- crates/slushsim/tests/proptest-regressions crates/slushsim/proptest-regressions 2>/dev/null
   first=0
 done

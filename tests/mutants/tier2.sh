@@ -29,4 +29,4 @@ cargo mutants --list | sort -u | comm -23 - "$missed" > "$out/mutants.out/previo
 mv "$missed" "$out/tier1-survivors.txt"
 nice -n 19 cargo mutants --in-place --timeout 240 --iterate --output "$out" > "$out.log" 2>&1
 tail -1 "$out.log"
-git -C "$wt" checkout -- crates/slushsim/tests/proptest-regressions 2>/dev/null
+git -C "$wt" checkout -- crates/slushsim/tests/proptest-regressions crates/slushsim/proptest-regressions 2>/dev/null
