@@ -531,21 +531,24 @@ fn rk4_takes_a_step_at_its_stability_limit_and_refuses_one_beyond() {
     }
 }
 
+/// y' = y²: from y(0) = y0 > 0 it blows up at t = 1/y0.
+struct Blow;
+
+impl OdeSystem for Blow {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
+        f[0] = y[0] * y[0];
+    }
+    fn jacobian(&self, _t: f64, y: &[f64], j: &mut [f64]) {
+        j[0] = 2.0 * y[0];
+    }
+}
+
 #[test]
 fn rk4_detects_a_runaway_solution() {
     // y' = y² blows up at t = 1; no NaN is ever returned as a state
-    struct Blow;
-    impl OdeSystem for Blow {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
-            f[0] = y[0] * y[0];
-        }
-        fn jacobian(&self, _t: f64, y: &[f64], j: &mut [f64]) {
-            j[0] = 2.0 * y[0];
-        }
-    }
     let mut st = Rk4::new(&Blow, 0.0, &[1.0], 1e-4);
     let e = integrate(&mut st, &Blow, 2.0).unwrap_err();
     assert!(matches!(e, SolverError::Diverged { .. }), "{e}");
@@ -756,18 +759,6 @@ fn every_stepper_is_named_as_its_method() {
 /// lags the true one) and h = 9.92e-13 s for both.
 #[test]
 fn adaptive_steppers_stop_on_a_step_too_small_relative_to_t() {
-    struct Blow;
-    impl OdeSystem for Blow {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn rhs(&self, _t: f64, y: &[f64], f: &mut [f64]) {
-            f[0] = y[0] * y[0];
-        }
-        fn jacobian(&self, _t: f64, y: &[f64], j: &mut [f64]) {
-            j[0] = 2.0 * y[0];
-        }
-    }
     let o = SolverOptions::default();
     for m in [Method::Rodas4, Method::Dopri5] {
         let e = match m {
