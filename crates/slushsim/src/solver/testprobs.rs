@@ -759,13 +759,13 @@ fn every_stepper_is_named_as_its_method() {
 /// lags the true one) and h = 9.92e-13 s for both.
 #[test]
 fn adaptive_steppers_stop_on_a_step_too_small_relative_to_t() {
-    let o = SolverOptions::default();
     for m in [Method::Rodas4, Method::Dopri5] {
-        let e = match m {
-            Method::Rodas4 => integrate(&mut Rodas4::new(&Blow, 0.0, &[0.01], &o), &Blow, 200.0),
-            _ => integrate(&mut Dopri5::new(&Blow, 0.0, &[0.01], &o), &Blow, 200.0),
-        }
-        .unwrap_err();
+        let o = SolverOptions {
+            method: m,
+            ..SolverOptions::default()
+        };
+        let mut st = make_stepper(&o, &Blow, 0.0, &[0.01]);
+        let e = integrate(st.as_mut(), &Blow, 200.0).unwrap_err();
         let SolverError::StepTooSmall { t, h } = e else {
             panic!("{m:?}: expected StepTooSmall, got {e:?}")
         };
