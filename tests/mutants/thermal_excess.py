@@ -103,14 +103,17 @@ def test_points():
     return xs + [0.019 + (edge - 0.019) * k / 200.0 for k in range(201)]
 
 
-def tolerance(x):
-    c = PHI0 - x
-    return 2e-15 if c >= 1000 * EPS else (8e-15 if c >= 100 * EPS else 1e-12)
-
-
 def regime(x):
     c = PHI0 - x
     return "c >= 1000 eps" if c >= 1000 * EPS else ("c >= 100 eps" if c >= 100 * EPS else "c < 100 eps")
+
+
+# the test's relative tolerance in each regime
+TOLERANCE = {"c >= 1000 eps": 2e-15, "c >= 100 eps": 8e-15, "c < 100 eps": 1e-12}
+
+
+def tolerance(x):
+    return TOLERANCE[regime(x)]
 
 
 def main():
