@@ -434,6 +434,35 @@ mod tests {
         assert!(f.rms < 1e-9);
     }
 
+    /// Slip stepped by 0.1 puts a stiff curve's peak (B·C·D = 19.8, peak
+    /// near S = 0.03) between the first two samples. The first guess is
+    /// then far from it, and the fit needs 328 iterations to reach the
+    /// exact coefficients (its neighbours, B, C ± 2 % and E ± 0.05, 301 to
+    /// 346). Above the default 200, this test guards MAX_ITERATIONS.
+    #[test]
+    fn a_peak_between_the_first_two_slip_steps_is_found_within_the_iteration_limit() {
+        let truth = MagicFormula {
+            b: 40.0,
+            c: 1.65,
+            d: 0.30,
+            e: -2.0,
+            sh: 0.0,
+            sv: 0.0,
+        };
+        let s: Vec<f64> = (0..=10).map(|i| i as f64 * 0.1).collect();
+        let mu: Vec<f64> = s.iter().map(|&x| truth.eval(x)).collect();
+        let f = fit_magic_formula(&s, &mu, false).unwrap();
+        for (got, want) in f.coefficients.params().iter().zip(truth.params()) {
+            assert!((got - want).abs() < 1e-10 * want.abs().max(1.0), "{f:?}");
+        }
+        assert!(f.warnings.is_empty(), "{:?}", f.warnings);
+        assert!(
+            f.iterations > Options::default().max_iterations,
+            "the fit took {} iterations, no more than the default limit: these data no longer guard MAX_ITERATIONS",
+            f.iterations
+        );
+    }
+
     #[test]
     fn too_few_points_is_an_error() {
         assert_eq!(
