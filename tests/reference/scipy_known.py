@@ -10,7 +10,8 @@ hand-written numerics of slushsim:
   with SciPy's default padding (padlen = 3*max(len(a), len(b)) = 9), 18 samples
   (slushsim's default) and a long padding of 60 (src/measure/filter.rs);
 - `scipy.optimize.least_squares` fits of the Magic Formula (with the E term;
-  without and with the shifts) to a fixed data set, with standard errors from
+  without and with the shifts) to a fixed data set, the lowest minimum over a
+  grid of starts, with standard errors from
   s^2 (J^T J)^-1, s^2 = SSR/(n - p) (src/measure/fit.rs).
 
 Regenerate (needs `pip install numpy scipy`, not needed by the tests):
@@ -97,17 +98,29 @@ def fit_data(shifts):
     return s, mf(truth, s) + noise
 
 
+# Starts of the fit: the data have local minima (without shifts one at rms
+# 0.0024317 next to the lowest, 0.0024285), so the reference is the lowest
+# minimum over this grid, a property of the data, not of one start.
+FIT_STARTS = [[b, c, 0.3, e] for b in (5.0, 10.0, 15.0, 20.0)
+              for c in (1.2, 1.6, 2.0) for e in (0.0, -1.0, 0.5)]
+
+
 def fit(shifts):
     s, mu = fit_data(shifts)
-    x0 = [10.0, 1.5, 0.3, 0.0] + ([0.0, 0.0] if shifts else [])
-    r = least_squares(lambda p: mf(p, s) - mu, x0, method="lm", jac="3-point",
-                      xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100000)
-    n, p = len(s), len(x0)
+    runs = []
+    for x0 in FIT_STARTS:
+        x0 = x0 + ([0.0, 0.0] if shifts else [])
+        r = least_squares(lambda p: mf(p, s) - mu, x0, method="lm", jac="3-point",
+                          xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100000)
+        if r.status > 0:
+            runs.append(r)
+    r = min(runs, key=lambda r: float(np.sum(r.fun ** 2)))
+    n, p = len(s), len(r.x)
     ssr = float(np.sum(r.fun ** 2))
     cov = np.linalg.inv(r.jac.T @ r.jac) * ssr / (n - p)
     tag = "SHIFTS" if shifts else "PLAIN"
     print(f"\n// least_squares(method='lm') fit, {'B, C, D, E, S_h, S_v' if shifts else 'B, C, D, E'};"
-          f" status {r.status}, nfev {r.nfev}")
+          f" the lowest of {len(FIT_STARTS)} starts; status {r.status}, nfev {r.nfev}")
     arr(f"FIT_{tag}_X", r.x)
     arr(f"FIT_{tag}_SE", np.sqrt(np.diag(cov)))
     print(f"pub const FIT_{tag}_RMS: f64 = {math.sqrt(ssr / n)!r};")

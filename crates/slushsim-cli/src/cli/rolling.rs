@@ -89,17 +89,23 @@ fn compare(
         contact_area: sc.sub_block.contact_area,
         print_area: sc.sub_block.print_area,
     };
-    // A measurement whose Magic Formula fit fails (e.g. a short drum test
-    // whose slip range cannot fix the curve's shape) still compares sample
-    // by sample: the fit is only the curve drawn through it.
+    // A measurement whose Magic Formula fit fails, or does not determine
+    // its coefficients (e.g. a short drum test whose slip range cannot fix
+    // the curve's shape), still compares sample by sample: the fit is only
+    // the curve drawn through it, and its peak would be the curve's guess.
+    let without = "the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve";
     let (fit, warning) = match fit_measured(m, &o, false) {
-        Ok(f) => (Some(f.fit.coefficients), None),
-        Err(e) => (
-            None,
-            Some(format!(
-                "{e}; the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve"
-            )),
-        ),
+        Ok(f) => match f.fit.undetermined() {
+            None => (Some(f.fit.coefficients), None),
+            Some(w) => (
+                None,
+                Some(format!(
+                    "Magic Formula fit of the measurement {}: {w}; {without}",
+                    m.source
+                )),
+            ),
+        },
+        Err(e) => (None, Some(format!("{e}; {without}"))),
     };
     Ok((MeasuredComparison::new(r, mu, fit), warning))
 }

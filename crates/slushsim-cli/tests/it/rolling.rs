@@ -270,7 +270,7 @@ fn a_rolling_runs_warnings_are_printed_and_recorded() {
 
 #[test]
 fn a_measurement_without_a_magic_formula_fit_is_compared_by_passage_with_a_warning() {
-    // a drum test at one slip: its Magic Formula cannot be fitted
+    // a drum test at one slip: its Magic Formula is not determined
     let dir = tempdir();
     let sc = write(
         dir.path(),
@@ -297,12 +297,10 @@ fn a_measurement_without_a_magic_formula_fit_is_compared_by_passage_with_a_warni
             "the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve",
         ));
     let s = crate::summary(&out);
-    assert!(
-        s["warnings"][0]
-            .as_str()
-            .unwrap()
-            .contains("Magic Formula fit of the measurement")
-    );
+    let w = s["warnings"][0].as_str().unwrap();
+    assert!(w.contains("Magic Formula fit of the measurement"), "{w}");
+    // the fit converges (from one of its six starts) but fixes nothing
+    assert!(w.contains("so the data do not determine B"), "{w}");
     let m = &s["measurement"];
     assert!(m["measured_fit"].is_null());
     // the measured peak is the largest measured mu_x at the passages, at S_x = 0.1

@@ -12,7 +12,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::lsq::{Options, Problem, covariance, minimize};
+use crate::lsq::{Minimum, Options, Problem, covariance, minimize};
 
 /// Magic Formula coefficients.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
@@ -89,14 +89,25 @@ pub struct FitResult {
     pub rms: f64,
     /// Number of points fitted.
     pub points: usize,
-    /// Levenberg–Marquardt iterations (with `shifts`: of the minimisations
-    /// that converged, see [`fit_magic_formula`]).
+    /// Levenberg–Marquardt iterations of the run that reached this optimum
+    /// from its start (see [`fit_magic_formula`]).
     pub iterations: usize,
     /// Whether the shifts were fitted.
     pub shifts: bool,
     /// Why the coefficients may not mean what they say ([`check_determined`]).
     #[serde(default)]
     pub warnings: Vec<FitWarning>,
+}
+
+impl FitResult {
+    /// The first warning that a coefficient is not determined, if any: the
+    /// curve then fits the data but its shape need not mean anything (e.g.
+    /// data at one slip, which any B, C and E pass through).
+    pub fn undetermined(&self) -> Option<&FitWarning> {
+        self.warnings
+            .iter()
+            .find(|w| matches!(w, FitWarning::Undetermined { .. }))
+    }
 }
 
 /// A fit that converged but that the data do not pin down.
@@ -217,15 +228,33 @@ impl Problem for MfProblem<'_> {
     }
 }
 
-/// First guess of the fit: the peak is the sample of largest |μ| (of equal
-/// ones, the one of smallest |S|: a saturated plateau peaks where it
-/// starts), B puts the E = 0 curve's peak at that slip, and D is signed so
-/// that `D·sin(C·atan(B·S_peak))` has the sign of μ_peak. The Magic Formula
-/// is odd in S with B > 0, so a braking test (S < 0, μ < 0) starts from the
-/// same D > 0 as a driving one; with D = μ_peak it started from the mirror
-/// image of its data and stopped in a local minimum (rms 0.007 on clean
-/// points). A peak at S = 0 counts as the driving side (D = μ_peak).
-fn initial_guess(s: &[f64], mu: &[f64]) -> MagicFormula {
+/// Shape factor C and curvature E of the fit's starts, the first the
+/// classic C = 1.6, E = 0. From that one alone, 4.7 % of 20 000 clean and
+/// noisy synthetic curves of tires (B 5–30, C 1.3–2.0, D 0.1–1,
+/// E −2–0.5, slip 0 to 0.15–0.5, 20–200 points) ended above the true
+/// curve's residual: 0.5 % without converging, 4.2 % in a local minimum
+/// (C too large, E near or above 1), with no warning. From all six, 0.03 %
+/// did (the probe: docs/decisions.md, "Six starts for the fit without
+/// shifts").
+const STARTS: [(f64, f64); 6] = [
+    (1.6, 0.0),
+    (1.2, 0.0),
+    (2.0, 0.0),
+    (1.2, -1.0),
+    (1.6, -1.0),
+    (2.0, -1.0),
+];
+
+/// The fit's starts, one for each of [`STARTS`]: the peak is the sample of
+/// largest |μ| (of equal ones, the one of smallest |S|: a saturated plateau
+/// peaks where it starts), B puts the E = 0 curve's peak at that slip, and
+/// D is signed so that `D·sin(C·atan(B·S_peak))` has the sign of μ_peak.
+/// The Magic Formula is odd in S with B > 0, so a braking test (S < 0,
+/// μ < 0) starts from the same D > 0 as a driving one; with D = μ_peak it
+/// started from the mirror image of its data and stopped in a local minimum
+/// (rms 0.007 on clean points). A peak at S = 0 counts as the driving side
+/// (D = μ_peak).
+fn initial_guesses(s: &[f64], mu: &[f64]) -> [MagicFormula; STARTS.len()] {
     let mut ip = 0;
     for i in 1..mu.len() {
         let (a, b) = (mu[i].abs(), mu[ip].abs());
@@ -233,26 +262,40 @@ fn initial_guess(s: &[f64], mu: &[f64]) -> MagicFormula {
             ip = i;
         }
     }
-    let dmax = if s[ip] < 0.0 { -mu[ip] } else { mu[ip] };
+    let d = if s[ip] < 0.0 { -mu[ip] } else { mu[ip] };
     let s_peak = s[ip].abs().max(1e-3);
-    let c = 1.6;
-    // peak of sin(C atan(Bx)) at Bx = tan(π/(2C)) when E = 0
-    let b = (std::f64::consts::PI / (2.0 * c)).tan() / s_peak;
-    MagicFormula {
-        b,
+    STARTS.map(|(c, e)| MagicFormula {
+        // peak of sin(C atan(Bx)) at Bx = tan(π/(2C)) when E = 0
+        b: (std::f64::consts::PI / (2.0 * c)).tan() / s_peak,
         c,
-        d: dmax,
-        e: 0.0,
+        d,
+        e,
         sh: 0.0,
         sv: 0.0,
+    })
+}
+
+/// The lowest of the minima that converged (of equal ones the first), or,
+/// when none did, the first error.
+fn lowest(runs: impl IntoIterator<Item = Result<Minimum, FitError>>) -> Result<Minimum, FitError> {
+    let mut best: Option<Result<Minimum, FitError>> = None;
+    for r in runs {
+        best = Some(match (best, r) {
+            (None, r) => r,
+            (Some(Ok(a)), Ok(b)) => Ok(if b.cost < a.cost { b } else { a }),
+            (Some(Ok(a)), Err(_)) => Ok(a),
+            (Some(Err(_)), Ok(b)) => Ok(b),
+            (Some(Err(e)), Err(_)) => Err(e),
+        });
     }
+    best.expect("at least one start")
 }
 
 /// Levenberg–Marquardt iterations a fit may take before it gives up.
 const MAX_ITERATIONS: usize = 500;
 
 /// One Levenberg–Marquardt minimisation of `problem` from `x0`.
-fn lm(problem: &MfProblem<'_>, x0: &[f64]) -> Result<crate::lsq::Minimum, FitError> {
+fn lm(problem: &MfProblem<'_>, x0: &[f64]) -> Result<Minimum, FitError> {
     let opts = Options {
         max_iterations: MAX_ITERATIONS,
         ftol: 1e-12,
@@ -269,9 +312,10 @@ fn lm(problem: &MfProblem<'_>, x0: &[f64]) -> Result<crate::lsq::Minimum, FitErr
 /// Fits the Magic Formula to `(s, mu)`; with `shifts` also S_h and S_v.
 ///
 /// Non-finite points are left out. Without shifts: one Levenberg–Marquardt
-/// run from the first guess. With shifts: one from the first guess, one
-/// from the optimum of the fit without shifts, and the lower minimum is
-/// kept (either may fail if the other converges).
+/// run from each of the starts of [`STARTS`], and the lowest minimum is
+/// kept. With shifts: one from the first start and one from that optimum
+/// without shifts (S_h = S_v = 0), and the lower is kept. A run that does
+/// not converge is passed over if another one does.
 pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResult, FitError> {
     let pts: Vec<(f64, f64)> = s
         .iter()
@@ -288,34 +332,21 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
     }
     let (s, mu): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
     let problem = MfProblem { s: &s, mu: &mu, p };
-    let x0 = initial_guess(&s, &mu).params();
-    let (m, iterations) = if shifts {
+    let starts = initial_guesses(&s, &mu);
+    let plain_problem = MfProblem { p: 4, ..problem };
+    let plain = lowest(starts.iter().map(|g| lm(&plain_problem, &g.params()[..4])));
+    let m = if shifts {
         // The shifted fit has local minima the plain one does not: on clean
         // one-sided points without shifts it stopped at rms 0.0066 from the
         // first guess. It is also started from the plain fit's optimum
         // (S_h = S_v = 0), and the lower of the two minima is kept.
-        let from_guess = lm(&problem, &x0);
-        let plain = lm(&MfProblem { p: 4, ..problem }, &x0[..4]);
-        let from_plain = match &plain {
-            Ok(q) => lm(&problem, &[q.x[0], q.x[1], q.x[2], q.x[3], 0.0, 0.0]),
-            Err(e) => Err(e.clone()),
-        };
-        let spent = [&from_guess, &plain, &from_plain]
-            .iter()
-            .filter_map(|r| r.as_ref().ok())
-            .map(|m| m.iterations)
-            .sum::<usize>();
-        let best = match (from_guess, from_plain) {
-            (Ok(a), Ok(b)) => Ok(if b.cost < a.cost { b } else { a }),
-            (Ok(a), Err(_)) | (Err(_), Ok(a)) => Ok(a),
-            (Err(e), Err(_)) => Err(e),
-        };
-        (best?, spent)
+        let from_plain =
+            plain.and_then(|q| lm(&problem, &[q.x[0], q.x[1], q.x[2], q.x[3], 0.0, 0.0]));
+        lowest([lm(&problem, &starts[0].params()), from_plain])?
     } else {
-        let m = lm(&problem, &x0[..p])?;
-        let it = m.iterations;
-        (m, it)
+        plain?
     };
+    let iterations = m.iterations;
     let cov = covariance(&m.jacobian, &m.residuals, p).ok_or(FitError::Singular)?;
     let mut se = [0.0; 6];
     for a in 0..p {
@@ -435,10 +466,11 @@ mod tests {
     }
 
     /// Slip stepped by 0.1 puts a stiff curve's peak (B·C·D = 19.8, peak
-    /// near S = 0.03) between the first two samples. The first guess is
-    /// then far from it, and the fit needs 328 iterations to reach the
-    /// exact coefficients (its neighbours, B, C ± 2 % and E ± 0.05, 301 to
-    /// 346). Above the default 200, this test guards MAX_ITERATIONS.
+    /// near S = 0.03) between the first two samples. Every start is then
+    /// far from it: the six runs take 245 to 329 iterations to reach the
+    /// exact coefficients, and the one kept takes 329 (from the first start
+    /// alone, the neighbours B, C ± 2 % and E ± 0.05 took 301 to 346).
+    /// Above the default 200, this test guards MAX_ITERATIONS.
     #[test]
     fn a_peak_between_the_first_two_slip_steps_is_found_within_the_iteration_limit() {
         let truth = MagicFormula {
@@ -460,6 +492,77 @@ mod tests {
             f.iterations > Options::default().max_iterations,
             "the fit took {} iterations, no more than the default limit: these data no longer guard MAX_ITERATIONS",
             f.iterations
+        );
+    }
+
+    /// An ordinary curve (B = 10, C = 1.4, D = 0.3, E = 0.2, clean points
+    /// at S = 0, 0.01, …, 0.4): from the first start alone the fit stopped
+    /// at rms 8.3e-4 in a local minimum, with no warning. Of 192 such round
+    /// curves (B 8–25, C 1.3–1.6, E −0.5–0.4), 72 did; all six starts
+    /// together find every one.
+    #[test]
+    fn an_ordinary_curve_whose_first_start_stops_in_a_local_minimum_is_found_from_another() {
+        let truth = MagicFormula {
+            b: 10.0,
+            c: 1.4,
+            d: 0.3,
+            e: 0.2,
+            sh: 0.0,
+            sv: 0.0,
+        };
+        let s: Vec<f64> = (0..=40).map(|i| i as f64 * 0.01).collect();
+        let mu: Vec<f64> = s.iter().map(|&x| truth.eval(x)).collect();
+        let problem = MfProblem {
+            s: &s,
+            mu: &mu,
+            p: 4,
+        };
+        let first = lm(&problem, &initial_guesses(&s, &mu)[0].params()[..4]).unwrap();
+        let first_rms = (first.cost / s.len() as f64).sqrt();
+        assert!(first_rms > 8e-4, "the first start alone: rms {first_rms}");
+        for shifts in [false, true] {
+            let f = fit_magic_formula(&s, &mu, shifts).unwrap();
+            for (got, want) in f.coefficients.params().iter().zip(truth.params()) {
+                assert!((got - want).abs() < 1e-9, "shifts {shifts}: {f:?}");
+            }
+            assert!(f.rms < 1e-12, "shifts {shifts}: {f:?}");
+        }
+    }
+
+    /// Of the runs, the lowest converged minimum (the first of equal ones);
+    /// a run that did not converge only counts when none did, and then the
+    /// first error is the fit's.
+    #[test]
+    fn the_lowest_converged_minimum_is_kept_and_failures_only_count_alone() {
+        let run = |cost: f64, iterations: usize| -> Result<Minimum, FitError> {
+            Ok(Minimum {
+                x: vec![cost],
+                cost,
+                residuals: vec![],
+                jacobian: vec![],
+                iterations,
+                rejected_trials: 0,
+                failed_trials: 0,
+                stop: crate::lsq::Stop::SmallCostChange,
+            })
+        };
+        let failed = || Err(FitError::NoConvergence(MAX_ITERATIONS));
+        let kept =
+            |runs: Vec<Result<Minimum, FitError>>| lowest(runs).map(|m| (m.cost, m.iterations));
+        assert_eq!(
+            kept(vec![run(2.0, 1), run(1.0, 2), run(3.0, 3)]),
+            Ok((1.0, 2))
+        );
+        assert_eq!(kept(vec![run(1.0, 1), run(1.0, 2)]), Ok((1.0, 1)));
+        assert_eq!(kept(vec![failed(), run(5.0, 4), failed()]), Ok((5.0, 4)));
+        assert_eq!(kept(vec![run(5.0, 4), failed()]), Ok((5.0, 4)));
+        assert_eq!(
+            kept(vec![Err(FitError::Singular), failed()]),
+            Err(FitError::Singular)
+        );
+        assert_eq!(
+            kept(vec![failed(), Err(FitError::Singular)]),
+            Err(FitError::NoConvergence(MAX_ITERATIONS))
         );
     }
 
@@ -528,6 +631,14 @@ mod tests {
             "{}",
             w[0]
         );
+        // undetermined() names the first coefficient not determined, and
+        // not a peak outside the data, which leaves the curve right there
+        let mut f = fit_magic_formula(&s, &mu, false).unwrap();
+        assert_eq!(f.undetermined(), None);
+        f.warnings = check_determined(&truth, &zero, &s[..60]);
+        assert_eq!(f.undetermined(), None);
+        f.warnings.extend(w.clone());
+        assert_eq!(f.undetermined(), Some(&w[0]));
     }
 
     /// A step μ = 0.3·sign(S) has its optimum at B → ∞: the fit must give
@@ -584,15 +695,38 @@ mod tests {
         }
     }
 
-    /// The first guess: the peak at the largest |μ|, of equal ones the one of
-    /// smallest |S| (a plateau's onset), B = tan(π/(2C))/|S_peak| with
-    /// C = 1.6, and D > 0 for braking (S < 0, μ < 0) as for driving.
+    /// The starts: the peak at the largest |μ|, of equal ones the one of
+    /// smallest |S| (a plateau's onset), B = tan(π/(2C))/|S_peak| for each C,
+    /// and D > 0 for braking (S < 0, μ < 0) as for driving.
     #[test]
-    fn the_first_guess_peaks_at_a_plateau_onset_with_d_signed_by_the_slip() {
+    fn the_starts_peak_at_a_plateau_onset_with_d_signed_by_the_slip() {
         let s: Vec<f64> = (0..=20).map(|i| i as f64 * 0.01).collect();
         // rises to 0.5 at S = 0.08 and stays there
         let mu: Vec<f64> = s.iter().map(|&x| (6.25 * x).min(0.5)).collect();
-        let b = (std::f64::consts::PI / 3.2).tan() / 0.08;
+        // tan(π/(2C)) / 0.08 by hand: C = 1.6, 1.2, 2.0
+        let by_c = [
+            (1.6, 1.496_605_762_665_489 / 0.08),
+            (1.2, 3.732_050_807_568_877 / 0.08),
+            (2.0, 1.0 / 0.08),
+        ];
+        let all = initial_guesses(&s, &mu);
+        for (g, (c, e)) in all.iter().zip(STARTS) {
+            let b = by_c.iter().find(|x| x.0 == c).unwrap().1;
+            assert!((g.b - b).abs() < 1e-12 * b, "{g:?}");
+            assert_eq!((g.c, g.d, g.e), (c, 0.5, e), "{g:?}");
+        }
+        assert_eq!(
+            STARTS,
+            [
+                (1.6, 0.0),
+                (1.2, 0.0),
+                (2.0, 0.0),
+                (1.2, -1.0),
+                (1.6, -1.0),
+                (2.0, -1.0)
+            ]
+        );
+        let b = by_c[0].1;
         for sign in [1.0, -1.0] {
             for reversed in [false, true] {
                 let (mut ss, mut mm): (Vec<f64>, Vec<f64>) = (
@@ -603,7 +737,7 @@ mod tests {
                     ss.reverse();
                     mm.reverse();
                 }
-                let g = initial_guess(&ss, &mm);
+                let g = initial_guesses(&ss, &mm)[0];
                 let what = format!("sign {sign}, reversed {reversed}: {g:?}");
                 assert!((g.b - b).abs() < 1e-12 * b, "{what}");
                 assert_eq!(
@@ -617,7 +751,7 @@ mod tests {
         // driving side: D = μ_peak with either sign, B from |S| floored at
         // 1e-3
         for d in [0.2, -0.2] {
-            let g = initial_guess(&[0.0, 0.01, 0.02], &[d, 0.5 * d, 0.25 * d]);
+            let g = initial_guesses(&[0.0, 0.01, 0.02], &[d, 0.5 * d, 0.25 * d])[0];
             assert_eq!(g.d, d, "{g:?}");
             let b = (std::f64::consts::PI / 3.2).tan() / 1e-3;
             assert!((g.b - b).abs() < 1e-12 * b, "{g:?}");

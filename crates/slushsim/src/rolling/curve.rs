@@ -110,8 +110,9 @@ pub struct MeasuredComparison {
     /// Slip of the model's peak − slip of the measured peak [-].
     pub peak_slip_difference: f64,
     /// The measurement's Magic Formula fit (over all its samples); `None`
-    /// where that fit did not converge (e.g. a slip range too narrow to fix
-    /// the curve's shape): the comparison then stands on the samples alone.
+    /// where that fit did not converge or does not determine its
+    /// coefficients (e.g. a slip range too narrow to fix the curve's shape):
+    /// the comparison then stands on the samples alone.
     pub measured_fit: Option<MagicFormula>,
 }
 

@@ -138,7 +138,8 @@ pub struct RollingMeasurement {
     pub peak_difference: f64,
     pub peak_slip_difference: f64,
     /// The measurement's fit (B, C, D, E, S_h, S_v); null where it did not
-    /// converge (the peak is then the largest measured μ_x at the passages).
+    /// converge or does not determine its coefficients (the peak is then the
+    /// largest measured μ_x at the passages).
     pub measured_fit: Option<crate::measure::fit::MagicFormula>,
 }
 
