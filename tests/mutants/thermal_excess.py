@@ -136,8 +136,9 @@ def main():
     want = {x: fixed_point(x) for x in xs}
     print("mutant: points of the test it fails (worst |error|/tolerance); sweep points it changes")
     for m in [None] + mutants:
-        worst = max(abs(ice_and_excess(x, m)[1] - want[x]) / (tolerance(x) * want[x]) for x in xs)
-        fails = sum(abs(ice_and_excess(x, m)[1] - want[x]) > tolerance(x) * want[x] for x in xs)
+        # each point's error as a fraction of the test's tolerance there
+        ratios = [abs(ice_and_excess(x, m)[1] - want[x]) / (tolerance(x) * want[x]) for x in xs]
+        worst, fails = max(ratios), sum(r > 1.0 for r in ratios)
         changed, moved = 0, 0.0
         for x in sweep:
             a, b = ice_and_excess(x), ice_and_excess(x, m)
