@@ -49,6 +49,11 @@ pub enum PlanError {
     NoMeasurement,
     #[error(transparent)]
     Calibration(#[from] crate::calibrate::CalibrateError),
+    #[error("measurement {file}: {error}")]
+    Condition {
+        file: String,
+        error: crate::measure::condition::ConditionError,
+    },
 }
 
 /// Reads a drum-test CSV file (named by its path in messages).
@@ -73,6 +78,7 @@ pub fn file_source(file: &str) -> MeasurementSource {
         compare_from: None,
         delimiter: None,
         decimal_comma: None,
+        conditioning: None,
     }
 }
 
@@ -93,6 +99,7 @@ pub fn source_of(
         compare_from,
         delimiter: import.delimiter,
         decimal_comma: import.decimal_comma,
+        conditioning: None,
     }
 }
 
@@ -177,6 +184,8 @@ pub struct Driven {
     pub mu: MeasuredMu,
     pub cutoff_hz: Option<f64>,
     pub compare_from: f64,
+    /// What the conditioning did to each drive channel.
+    pub drive: crate::measure::condition::DriveReport,
 }
 
 /// What will run: the scenario as given (recorded in the summary) and as
@@ -282,7 +291,12 @@ impl Plan {
                 num(sc.run.duration)
             ));
         }
-        let mut run_sc = sc.with_measured_drive(&m, an.filtered.as_ref());
+        let (mut run_sc, drive_report) =
+            sc.with_measured_drive(&m, an.filtered.as_ref())
+                .map_err(|error| PlanError::Condition {
+                    file: file.clone(),
+                    error,
+                })?;
         let measured = run_sc.run.duration;
         if let Some(d) = duration {
             if d.is_nan() || d > measured * (1.0 + 1e-12) {
@@ -325,6 +339,7 @@ impl Plan {
                 mu,
                 cutoff_hz: ms.cutoff_hz,
                 compare_from,
+                drive: drive_report,
             }),
             warnings,
         })

@@ -60,6 +60,9 @@ pub enum MeasureCommand {
         /// Sampling rate of --from-model (Hz) [default: 1000].
         #[arg(long, requires = "from_model")]
         rate: Option<f64>,
+        /// Noise standard deviations of --from-model, F_z (N), F_x (N), omega_T (rad/s), omega_dr (rad/s) [default: 25,8,0.02,0.005].
+        #[arg(long, requires = "from_model", value_name = "FZ,FX,WT,WD", allow_hyphen_values = true)]
+        noise: Option<String>,
     },
 }
 
@@ -87,6 +90,28 @@ pub struct ImportArgs {
     /// Numbers are written with a decimal comma (0,5) [default: detected when the delimiter is not `,`].
     #[arg(long)]
     pub decimal_comma: bool,
+}
+
+/// How a measurement drives the model (`run --drive`, `calibrate`).
+#[derive(clap::Args, Default)]
+pub struct DriveArgs {
+    /// How the measured drive channels (V_dr, V_T, F_z, R_dyn) become the model's drive: a GCV smoothing spline of each channel, or the samples as they are (PCHIP between them; the low-pass filtered ones with --cutoff) [default: spline].
+    #[arg(long, value_parser = ["spline", "raw"])]
+    pub conditioning: Option<String>,
+}
+
+impl DriveArgs {
+    /// The choice into a scenario's `[measurement]`.
+    pub fn apply(&self, ms: &mut slushsim::scenario::MeasurementSource) {
+        use slushsim::measure::condition::Conditioning;
+        if let Some(c) = &self.conditioning {
+            ms.conditioning = Some(if c == "raw" {
+                Conditioning::Raw
+            } else {
+                Conditioning::Spline
+            });
+        }
+    }
 }
 
 fn parse_delimiter(s: &str) -> Result<char, String> {
@@ -176,7 +201,8 @@ pub fn cmd_measure(c: MeasureCommand) -> Result<()> {
             force,
             from_model: Some(sc),
             rate,
-        } => super::calibrate::synth_from_model(&sc, &out, seed, rate, force),
+            noise,
+        } => super::calibrate::synth_from_model(&sc, &out, seed, rate, noise.as_deref(), force),
         MeasureCommand::Synth {
             out, seed, force, ..
         } => {

@@ -22,10 +22,10 @@ use slushsim::output::{ComparisonTracker, Summary, csv_header};
 use slushsim::plan::Plan;
 use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
 use slushsim::scenario::keys::parse_assignment;
-use slushsim::scenario::{MeasurementSource, Scenario};
+use slushsim::scenario::Scenario;
 use slushsim::solver::{Method, working_memory_bytes, working_memory_parts};
 
-use super::measure::ImportArgs;
+use super::measure::{DriveArgs, ImportArgs};
 use super::plot::{PlotArgs, write_figures};
 use super::{Interrupted, OutDir, check_interrupt, num};
 
@@ -59,6 +59,8 @@ pub struct RunArgs {
     drive: Option<PathBuf>,
     #[command(flatten)]
     import: ImportArgs,
+    #[command(flatten)]
+    conditioning: DriveArgs,
     /// With a measurement: compare model and measured mu_x from this time on (s) [default: 0.5].
     #[arg(long, allow_hyphen_values = true)]
     compare_from: Option<f64>,
@@ -135,22 +137,13 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
         };
     }
     if let Some(f) = &a.drive {
-        sc.measurement = Some(MeasurementSource {
-            file: f.display().to_string(),
-            columns: Default::default(),
-            units: Default::default(),
-            dynamic_radius: None,
-            cutoff_hz: None,
-            compare_from: None,
-            delimiter: None,
-            decimal_comma: None,
-        });
+        sc.measurement = Some(slushsim::plan::file_source(&f.display().to_string()));
     }
-    if a.import.is_set() || a.compare_from.is_some() {
+    if a.import.is_set() || a.compare_from.is_some() || a.conditioning.conditioning.is_some() {
         let Some(ms) = sc.measurement.as_mut() else {
             bail!(
-                "--column, --unit, --dynamic-radius, --drum-radius, --cutoff and --compare-from need a \
-                 measurement (--drive FILE)"
+                "--column, --unit, --dynamic-radius, --drum-radius, --cutoff, --conditioning and \
+                 --compare-from need a measurement (--drive FILE)"
             );
         };
         let o = a.import.options()?;
@@ -161,6 +154,7 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
         ms.compare_from = a.compare_from.or(ms.compare_from);
         ms.delimiter = o.delimiter.or(ms.delimiter);
         ms.decimal_comma = o.decimal_comma.or(ms.decimal_comma);
+        a.conditioning.apply(ms);
     }
     Ok((sc, name))
 }

@@ -13,11 +13,14 @@
 //! Parsing of CSV text lives in [`csv`]; this module only computes.
 
 pub mod arrays;
+pub mod condition;
 pub mod csv;
 pub mod dialect;
 pub mod filter;
 pub mod fit;
+pub mod noise;
 pub mod plausible;
+pub mod smooth;
 pub mod synth;
 pub mod twin;
 
@@ -25,7 +28,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{DriveParams, Signal, SignalSpec};
+use crate::model::Signal;
 
 /// How to read a measurement file ([`csv::parse`]); a scenario's
 /// `[measurement]` section and the command line both fill it in.
@@ -286,41 +289,6 @@ impl Measurement {
             filtered,
             summary,
         })
-    }
-
-    /// Drive signals for the model: tables of V_dr, V_T, F_z and R_dyn with time
-    /// shifted so that the first sample is t = 0, and the run duration \[s\].
-    ///
-    /// With `filtered`, the channels of that analysis are used.
-    pub fn drive(&self, base: &DriveParams, filtered: Option<&Derived>) -> (DriveParams, f64) {
-        let t0 = self.t[0];
-        let t: Vec<f64> = self.t.iter().map(|x| x - t0).collect();
-        let (vd, vt, fz) = match filtered {
-            Some(d) => (
-                d.drum_speed.clone(),
-                d.tire_speed.clone(),
-                d.wheel_load.clone(),
-            ),
-            None => (
-                self.drum_speed.clone(),
-                self.tire_speed.clone(),
-                self.wheel_load.clone(),
-            ),
-        };
-        let table = |v: Vec<f64>| SignalSpec::Table {
-            t: t.clone(),
-            values: v,
-        };
-        let d = DriveParams {
-            drum_speed: table(vd),
-            slip: None,
-            tire_speed: Some(table(vt)),
-            wheel_load: Some(table(fz)),
-            sub_block_load: None,
-            dynamic_radius: table(self.dynamic_radius.clone()),
-            drum_radius: base.drum_radius,
-        };
-        (d, t[t.len() - 1])
     }
 
     /// Measured μ_x as a signal of model time (first sample at t = 0).

@@ -240,6 +240,13 @@ fn compile(spec: &SignalSpec, key: &str, duration: f64) -> Result<Signal, ParamE
             t_end,
         } => Signal::ramp(*from, *to, *t_start, t_end.unwrap_or(duration)).map_err(wrap),
         SignalSpec::Table { t, values } => Signal::table(t.clone(), values.clone()).map_err(wrap),
+        SignalSpec::Spline {
+            t,
+            values,
+            curvatures,
+        } => signal::KnotSpline::new(t.clone(), values.clone(), curvatures.clone())
+            .map(Signal::Spline)
+            .map_err(wrap),
     }
 }
 
@@ -470,6 +477,25 @@ impl Model {
         let pressure = load / self.params.sub_block.contact_area;
         let dv = y[self.ivb()] - y[self.iv(self.n - 1)];
         self.friction.contact(dv, load, pressure).force / load
+    }
+
+    /// Times inside `(t0, t1)` where a drive signal (drum speed, tire speed
+    /// or slip, load, dynamic radius) is not C² ([`Signal::breakpoints`]):
+    /// sorted, without duplicates. The integrators end steps there.
+    pub fn drive_breakpoints(&self, t0: f64, t1: f64) -> Vec<f64> {
+        let tire = match &self.tire {
+            Tire::Speed(s) | Tire::Slip(s) => s,
+        };
+        let load = match &self.load {
+            Load::Wheel(s) | Load::SubBlock(s) => s,
+        };
+        let mut b: Vec<f64> = [&self.drum, tire, load, &self.radius]
+            .iter()
+            .flat_map(|s| s.breakpoints(t0, t1))
+            .collect();
+        b.sort_by(f64::total_cmp);
+        b.dedup();
+        b
     }
 
     /// Drive and column at time `t` \[s\].

@@ -98,6 +98,15 @@ pub enum SignalSpec {
     },
     /// Samples `(t[k], values[k])`, monotone cubic (PCHIP) in between.
     Table { t: Vec<f64>, values: Vec<f64> },
+    /// A C² cubic spline by its knots `t` \[s\], its `values` and its second
+    /// derivatives `curvatures` [unit/s²] there (what the conditioning of a
+    /// measured drive makes of a channel, docs/model.md; the end values are
+    /// held outside).
+    Spline {
+        t: Vec<f64>,
+        values: Vec<f64>,
+        curvatures: Vec<f64>,
+    },
 }
 
 impl SignalSpec {

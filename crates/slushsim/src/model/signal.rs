@@ -49,6 +49,9 @@ pub enum Signal {
     },
     /// Monotone cubic Hermite interpolation of samples.
     Table(Pchip),
+    /// A C² cubic spline given by its knots (a conditioned measurement
+    /// channel, [`crate::measure::smooth`]).
+    Spline(KnotSpline),
 }
 
 impl Signal {
@@ -58,6 +61,7 @@ impl Signal {
             Signal::Constant(_) => true,
             Signal::Ramp { from, to, .. } => to <= from,
             Signal::Table(p) => p.v.windows(2).all(|w| w[1] <= w[0]),
+            Signal::Spline(s) => s.slope_range().1 <= 0.0,
         }
     }
 
@@ -112,6 +116,7 @@ impl Signal {
                 }
             }
             Signal::Table(p) => p.eval(t),
+            Signal::Spline(s) => s.eval(t),
         }
     }
 
@@ -127,10 +132,11 @@ impl Signal {
                 let b = self.value(t1);
                 (a.min(b), a.max(b))
             }
-            Signal::Table(p) => {
-                let mut lo = p.value(t0).min(p.value(t1));
-                let mut hi = p.value(t0).max(p.value(t1));
-                for (&ti, &vi) in p.t.iter().zip(&p.v) {
+            Signal::Table(Pchip { t, v, .. }) => {
+                let value = |x| self.value(x);
+                let mut lo = value(t0).min(value(t1));
+                let mut hi = value(t0).max(value(t1));
+                for (&ti, &vi) in t.iter().zip(v) {
                     if ti > t0 && ti < t1 {
                         lo = lo.min(vi);
                         hi = hi.max(vi);
@@ -138,6 +144,21 @@ impl Signal {
                 }
                 (lo, hi)
             }
+            Signal::Spline(s) => s.range(t0, t1),
+        }
+    }
+
+    /// Times inside `(t0, t1)` where the signal's first or second
+    /// derivative jumps (a ramp's corners, the samples of a PCHIP table,
+    /// which is only C¹), sorted; none for a constant or a C² spline. A run
+    /// ends its steps there instead of stepping across them, where the
+    /// error control would reject the steps that do.
+    pub fn breakpoints(&self, t0: f64, t1: f64) -> Vec<f64> {
+        let inside = |v: &[f64]| v.iter().copied().filter(|&x| x > t0 && x < t1).collect();
+        match self {
+            Signal::Constant(_) | Signal::Spline(_) => Vec::new(),
+            Signal::Ramp { t_start, t_end, .. } => inside(&[*t_start, *t_end]),
+            Signal::Table(p) => inside(&p.t),
         }
     }
 
@@ -166,7 +187,225 @@ impl Signal {
                 }
             }
             Signal::Table(p) => p.integral(t),
+            Signal::Spline(s) => s.integral(t),
         }
+    }
+}
+
+/// A C² cubic spline in the knot form: values and second derivatives at
+/// the knots (`SignalSpec::Spline`; a conditioned measurement channel of
+/// [`crate::measure::smooth`]). On `[t_k, t_{k+1}]`, with `h = t_{k+1} − t_k`,
+/// `a = (t_{k+1} − t)/h`, `b = 1 − a`:
+///
+/// ```text
+/// s(t) = a y_k + b y_{k+1} + [(a³ − a) M_k + (b³ − b) M_{k+1}] h²/6
+/// ```
+///
+/// (the form of a natural spline's construction, de Boor 1978, ch. IV;
+/// any C² cubic spline is one). Outside the knots the end values are held.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KnotSpline {
+    /// Knot times \[s\], strictly increasing.
+    pub t: Vec<f64>,
+    /// Values at the knots [unit of the signal].
+    pub values: Vec<f64>,
+    /// Second derivatives at the knots [unit/s²].
+    pub curvatures: Vec<f64>,
+    /// `∫_{t_0}^{t_k}` of the spline, for the exact integral.
+    cum: Vec<f64>,
+}
+
+impl KnotSpline {
+    /// A checked spline: at least 2 knots, `t` strictly increasing, every
+    /// number finite, three arrays of one length.
+    pub fn new(t: Vec<f64>, values: Vec<f64>, curvatures: Vec<f64>) -> Result<Self, SignalError> {
+        for other in [values.len(), curvatures.len()] {
+            if other != t.len() {
+                return Err(SignalError::LengthMismatch {
+                    t: t.len(),
+                    v: other,
+                });
+            }
+        }
+        if t.len() < 2 {
+            return Err(SignalError::TooFewSamples(t.len()));
+        }
+        for (i, ((&ti, &vi), &mi)) in t.iter().zip(&values).zip(&curvatures).enumerate() {
+            for v in [ti, vi, mi] {
+                if !v.is_finite() {
+                    return Err(SignalError::NotFinite { index: i, value: v });
+                }
+            }
+            if i > 0 && ti <= t[i - 1] {
+                return Err(SignalError::NotIncreasing {
+                    index: i,
+                    t0: t[i - 1],
+                    t1: ti,
+                });
+            }
+        }
+        Ok(Self::from_parts(t, values, curvatures))
+    }
+
+    /// A spline of parts already checked (a smoothing fit's own).
+    pub(crate) fn from_parts(t: Vec<f64>, values: Vec<f64>, curvatures: Vec<f64>) -> Self {
+        let n = t.len();
+        let mut s = KnotSpline {
+            t,
+            values,
+            curvatures,
+            cum: vec![0.0; n],
+        };
+        for k in 1..n {
+            s.cum[k] = s.cum[k - 1] + s.segment_integral(k - 1, s.t[k]);
+        }
+        s
+    }
+
+    /// Index k with `t_k <= x < t_{k+1}` (clamped to the last interval).
+    fn segment(&self, x: f64) -> usize {
+        let n = self.t.len();
+        self.t.partition_point(|&a| a <= x).clamp(1, n - 1) - 1
+    }
+
+    /// `(y_k, y_{k+1}, M_k, M_{k+1}, h)` of segment k.
+    fn parts(&self, k: usize) -> (f64, f64, f64, f64, f64) {
+        (
+            self.values[k],
+            self.values[k + 1],
+            self.curvatures[k],
+            self.curvatures[k + 1],
+            self.t[k + 1] - self.t[k],
+        )
+    }
+
+    /// Value and first derivative at `x`; the end values are held outside
+    /// (from the last knot on, and before the first; at the first knot the
+    /// derivative from the right, since a run integrates forward from it).
+    pub fn eval(&self, x: f64) -> (f64, f64) {
+        let n = self.t.len();
+        if x.is_nan() {
+            return (f64::NAN, f64::NAN);
+        }
+        if x < self.t[0] {
+            return (self.values[0], 0.0);
+        }
+        if x >= self.t[n - 1] {
+            return (self.values[n - 1], 0.0);
+        }
+        let k = self.segment(x);
+        let (y0, y1, m0, m1, h) = self.parts(k);
+        let a = (self.t[k + 1] - x) / h;
+        let b = 1.0 - a;
+        let v = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+        let dv = (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0
+            + (3.0 * b * b - 1.0) / 6.0 * h * m1;
+        (v, dv)
+    }
+
+    /// `∫` of segment k from its start to `x`.
+    fn segment_integral(&self, k: usize, x: f64) -> f64 {
+        let (y0, y1, m0, m1, h) = self.parts(k);
+        let b = ((x - self.t[k]) / h).clamp(0.0, 1.0);
+        // with a = 1 − b and dt = h db: ∫ a = b − b²/2, ∫ b = b²/2,
+        // ∫ (a³ − a) = (1 − (1−b)⁴)/4 − (b − b²/2), ∫ (b³ − b) = b⁴/4 − b²/2
+        let ia = b - 0.5 * b * b;
+        let ib = 0.5 * b * b;
+        let ia3 = 0.25 * (1.0 - (1.0 - b).powi(4)) - ia;
+        let ib3 = 0.25 * b.powi(4) - ib;
+        h * (ia * y0 + ib * y1 + (ia3 * m0 + ib3 * m1) * h * h / 6.0)
+    }
+
+    /// `∫₀ˣ` of the spline, the end values held outside the knots.
+    pub fn integral(&self, x: f64) -> f64 {
+        let n = self.t.len();
+        let t0 = self.t[0];
+        if x <= t0 {
+            return self.values[0] * x;
+        }
+        let rest = if x >= self.t[n - 1] {
+            self.cum[n - 1] + self.values[n - 1] * (x - self.t[n - 1])
+        } else {
+            let k = self.segment(x);
+            self.cum[k] + self.segment_integral(k, x)
+        };
+        self.values[0] * t0 + rest
+    }
+
+    /// Smallest and largest value on `[t0, t1]`: the values at the window's
+    /// ends, at the knots inside and at the stationary points of each
+    /// segment (a cubic's derivative is a quadratic: its roots exactly).
+    pub fn range(&self, t0: f64, t1: f64) -> (f64, f64) {
+        let mut lo = self.eval(t0).0.min(self.eval(t1).0);
+        let mut hi = self.eval(t0).0.max(self.eval(t1).0);
+        let mut see = |x: f64| {
+            if x > t0 && x < t1 {
+                let v = self.eval(x).0;
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        };
+        for k in 0..self.t.len() - 1 {
+            see(self.t[k]);
+            for b in self.stationary(k) {
+                see(self.t[k] + b * (self.t[k + 1] - self.t[k]));
+            }
+        }
+        see(self.t[self.t.len() - 1]);
+        (lo, hi)
+    }
+
+    /// Where in segment k (as b ∈ (0, 1)) the derivative vanishes.
+    fn stationary(&self, k: usize) -> Vec<f64> {
+        let (y0, y1, m0, m1, h) = self.parts(k);
+        // ds/dt with a = 1 − b: (y1 − y0)/h − (3(1−b)² − 1) h m0/6 + (3b² − 1) h m1/6
+        // = c2 b² + c1 b + c0
+        let c2 = 0.5 * h * (m1 - m0);
+        let c1 = h * m0;
+        let c0 = (y1 - y0) / h - h * m0 / 3.0 - h * m1 / 6.0;
+        let mut r = Vec::new();
+        if c2.abs() < 1e-300 {
+            if c1.abs() > 1e-300 {
+                r.push(-c0 / c1);
+            }
+        } else {
+            let disc = c1 * c1 - 4.0 * c2 * c0;
+            if disc >= 0.0 {
+                let q = -0.5 * (c1 + c1.signum() * disc.sqrt());
+                if q != 0.0 {
+                    r.push(q / c2);
+                    r.push(c0 / q);
+                } else {
+                    r.push(0.0);
+                }
+            }
+        }
+        r.retain(|b| *b > 0.0 && *b < 1.0);
+        r
+    }
+
+    /// Smallest and largest slope over the knots' span [unit/s].
+    pub fn slope_range(&self) -> (f64, f64) {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for k in 0..self.t.len() - 1 {
+            let (y0, y1, m0, m1, h) = self.parts(k);
+            let secant = (y1 - y0) / h;
+            // the slope is a quadratic in b: its ends and its vertex
+            let mut cands = vec![secant - h * m0 / 3.0 - h * m1 / 6.0, secant + h * m0 / 6.0 + h * m1 / 3.0];
+            if m1 != m0 {
+                let b = -m0 / (m1 - m0);
+                if b > 0.0 && b < 1.0 {
+                    let x = self.t[k] + b * h;
+                    cands.push(self.eval(x).1);
+                }
+            }
+            for c in cands {
+                lo = lo.min(c);
+                hi = hi.max(c);
+            }
+        }
+        (lo, hi)
     }
 }
 
@@ -181,39 +420,39 @@ pub struct Pchip {
     cum: Vec<f64>,
 }
 
+/// Checks samples `(t_k, v_k)`: equal lengths, at least 2, finite, `t`
+/// strictly increasing.
+fn check_samples(t: &[f64], v: &[f64]) -> Result<(), SignalError> {
+    if t.len() != v.len() {
+        return Err(SignalError::LengthMismatch {
+            t: t.len(),
+            v: v.len(),
+        });
+    }
+    if t.len() < 2 {
+        return Err(SignalError::TooFewSamples(t.len()));
+    }
+    for (i, (&ti, &vi)) in t.iter().zip(v).enumerate() {
+        for value in [ti, vi] {
+            if !value.is_finite() {
+                return Err(SignalError::NotFinite { index: i, value });
+            }
+        }
+        if i > 0 && ti <= t[i - 1] {
+            return Err(SignalError::NotIncreasing {
+                index: i,
+                t0: t[i - 1],
+                t1: ti,
+            });
+        }
+    }
+    Ok(())
+}
+
 impl Pchip {
     /// Builds the interpolant; `t` must increase strictly and all values be finite.
     pub fn new(t: Vec<f64>, v: Vec<f64>) -> Result<Self, SignalError> {
-        if t.len() != v.len() {
-            return Err(SignalError::LengthMismatch {
-                t: t.len(),
-                v: v.len(),
-            });
-        }
-        if t.len() < 2 {
-            return Err(SignalError::TooFewSamples(t.len()));
-        }
-        for (i, (&ti, &vi)) in t.iter().zip(&v).enumerate() {
-            if !ti.is_finite() {
-                return Err(SignalError::NotFinite {
-                    index: i,
-                    value: ti,
-                });
-            }
-            if !vi.is_finite() {
-                return Err(SignalError::NotFinite {
-                    index: i,
-                    value: vi,
-                });
-            }
-            if i > 0 && ti <= t[i - 1] {
-                return Err(SignalError::NotIncreasing {
-                    index: i,
-                    t0: t[i - 1],
-                    t1: ti,
-                });
-            }
-        }
+        check_samples(&t, &v)?;
         let n = t.len();
         let h: Vec<f64> = (0..n - 1).map(|k| t[k + 1] - t[k]).collect();
         let delta: Vec<f64> = (0..n - 1).map(|k| (v[k + 1] - v[k]) / h[k]).collect();

@@ -76,6 +76,11 @@ pub struct MeasurementSource {
     /// the start-up before it is left out (see `output::compare`).
     #[serde(default)]
     pub compare_from: Option<f64>,
+    /// How the drive channels become drive signals: `spline` (default: a
+    /// GCV smoothing spline of each channel) or `raw` (the samples, PCHIP
+    /// between them; the filtered ones with `cutoff_hz`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub conditioning: Option<crate::measure::condition::Conditioning>,
 }
 
 /// Default start of a driven run's comparison with its measurement \[s\].
@@ -147,17 +152,26 @@ impl Scenario {
         Model::new(self.model_params(), self.run.duration).map_err(invalid)
     }
 
-    /// A copy whose drive signals and duration come from a measurement.
+    /// A copy whose drive signals and duration come from a measurement,
+    /// conditioned as its `[measurement] conditioning` says (default: the
+    /// spline), with the report of what was done to each channel.
     pub fn with_measured_drive(
         &self,
         m: &crate::measure::Measurement,
         filtered: Option<&crate::measure::Derived>,
-    ) -> Scenario {
-        let (drive, duration) = m.drive(&self.drive, filtered);
+    ) -> Result<(Scenario, crate::measure::condition::DriveReport), crate::measure::condition::ConditionError>
+    {
+        let how = self
+            .measurement
+            .as_ref()
+            .and_then(|ms| ms.conditioning)
+            .unwrap_or_default();
+        let cutoff = self.measurement.as_ref().and_then(|ms| ms.cutoff_hz);
+        let c = m.conditioned_drive(&self.drive, how, filtered.zip(cutoff))?;
         let mut s = self.clone();
-        s.drive = drive;
-        s.run.duration = duration;
-        s
+        s.drive = c.drive;
+        s.run.duration = c.duration;
+        Ok((s, c.report))
     }
 
     /// The scenario as TOML (for summary.json's record of what was run).

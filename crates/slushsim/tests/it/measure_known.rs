@@ -5,6 +5,7 @@
 use slushsim::measure::csv::{ImportOptions, parse};
 use slushsim::measure::fit::{MagicFormula, fit_magic_formula, tir_block};
 use slushsim::measure::{AnalysisOptions, Measurement};
+use slushsim::measure::condition::Conditioning;
 use slushsim::model::{DriveParams, Model, ModelParams};
 
 fn near(got: f64, want: f64, rel: f64, what: &str) {
@@ -132,7 +133,11 @@ fn the_peak_of_a_braking_test_is_its_largest_magnitude_at_its_first_sample() {
 #[test]
 fn the_drive_starts_at_the_first_sample_of_a_file_that_does_not_start_at_zero() {
     let m = units_file();
-    let (drive, duration) = m.drive(&DriveParams::default(), None);
+    // the raw drive: the samples themselves at model time
+    let c = m
+        .conditioned_drive(&DriveParams::default(), Conditioning::Raw, None)
+        .unwrap();
+    let (drive, duration) = (c.drive, c.duration);
     near(duration, 0.3, 1e-14, "run duration");
     let p = ModelParams {
         drive,
