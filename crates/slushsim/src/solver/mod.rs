@@ -259,6 +259,10 @@ pub enum SolverError {
     },
     #[error("the iteration matrix is singular at t = {t:.6e} s (column {column})")]
     Singular { t: f64, column: usize },
+    #[error(
+        "a step of {h:.3e} s from t = {t:.6e} s, replayed from another run's step sequence, gave a non-finite state"
+    )]
+    ReplayFailed { t: f64, h: f64 },
 }
 
 /// One-step integrator with dense output.
@@ -273,6 +277,16 @@ pub trait Stepper {
     fn y(&self) -> &[f64];
     /// Takes one accepted step, never past `t_end`.
     fn step(&mut self, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError>;
+    /// Takes one step to exactly `t_next`, without error control: a replay
+    /// of another run's accepted steps, so that runs at nearby parameters
+    /// share one discretisation and their difference is smooth in the
+    /// parameters (the calibration's Jacobian). The default takes one
+    /// ordinary step towards `t_next`, which may end before it (the
+    /// explicit methods, whose runs do not need a replay): call it until
+    /// `t()` reaches `t_next`.
+    fn step_exact(&mut self, sys: &dyn OdeSystem, t_next: f64) -> Result<(), SolverError> {
+        self.step(sys, t_next)
+    }
     /// State at `t ∈ [t_prev, t]` from the last step's interpolant.
     fn dense(&self, t: f64, out: &mut [f64]);
     /// Work so far.

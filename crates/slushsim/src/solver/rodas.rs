@@ -246,6 +246,43 @@ impl Rodas4 {
     }
 }
 
+impl Rodas4 {
+    /// The Jacobian and `∂f/∂t` (a forward difference) at the step start.
+    fn prepare(&mut self, sys: &dyn OdeSystem) {
+        let n = self.y.len();
+        sys.jacobian(self.t, &self.y, &mut self.jac);
+        self.stats.jacobian_evals += 1;
+        let dt = 1e-7 * self.t.abs().max(1e-2);
+        sys.rhs(self.t + dt, &self.y, &mut self.ft);
+        self.stats.rhs_evals += 1;
+        for i in 0..n {
+            self.ft[i] = (self.ft[i] - self.f0[i]) / dt;
+        }
+    }
+
+    /// Moves the state to the stage result in `arg` at `t_new`, with the
+    /// dense output of the step.
+    fn accept(&mut self, sys: &dyn OdeSystem, t_new: f64) {
+        let [c2, c3] = &mut self.cont;
+        c2.fill(0.0);
+        c3.fill(0.0);
+        for j in 0..5 {
+            let (a, b) = (D2[j], D3[j]);
+            for ((x2, x3), k) in c2.iter_mut().zip(c3.iter_mut()).zip(&self.k[j]) {
+                *x2 += a * k;
+                *x3 += b * k;
+            }
+        }
+        self.y_prev.copy_from_slice(&self.y);
+        self.y.copy_from_slice(&self.arg);
+        self.t_prev = self.t;
+        self.t = t_new;
+        sys.rhs(self.t, &self.y, &mut self.f0);
+        self.stats.rhs_evals += 1;
+        self.stats.steps += 1;
+    }
+}
+
 impl Stepper for Rodas4 {
     fn name(&self) -> &'static str {
         "rodas4"
@@ -264,16 +301,7 @@ impl Stepper for Rodas4 {
     }
 
     fn step(&mut self, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError> {
-        let n = self.y.len();
-        sys.jacobian(self.t, &self.y, &mut self.jac);
-        self.stats.jacobian_evals += 1;
-        // ∂f/∂t by a forward difference
-        let dt = 1e-7 * self.t.abs().max(1e-2);
-        sys.rhs(self.t + dt, &self.y, &mut self.ft);
-        self.stats.rhs_evals += 1;
-        for i in 0..n {
-            self.ft[i] = (self.ft[i] - self.f0[i]) / dt;
-        }
+        self.prepare(sys);
         loop {
             if self.stats.steps + self.stats.rejected_steps >= self.max_steps {
                 return Err(SolverError::TooManySteps {
@@ -308,24 +336,7 @@ impl Stepper for Rodas4 {
                 self.h_old = h;
                 self.err_old = err.max(1e-2);
                 self.rejected_last = false;
-                // dense output before the state moves on
-                let [c2, c3] = &mut self.cont;
-                c2.fill(0.0);
-                c3.fill(0.0);
-                for j in 0..5 {
-                    let (a, b) = (D2[j], D3[j]);
-                    for ((x2, x3), k) in c2.iter_mut().zip(c3.iter_mut()).zip(&self.k[j]) {
-                        *x2 += a * k;
-                        *x3 += b * k;
-                    }
-                }
-                self.y_prev.copy_from_slice(&self.y);
-                self.y.copy_from_slice(&self.arg);
-                self.t_prev = self.t;
-                self.t = if last { t_end } else { self.t + h };
-                sys.rhs(self.t, &self.y, &mut self.f0);
-                self.stats.rhs_evals += 1;
-                self.stats.steps += 1;
+                self.accept(sys, if last { t_end } else { self.t + h });
                 if !last {
                     self.h = h_new;
                 }
@@ -335,6 +346,20 @@ impl Stepper for Rodas4 {
             self.rejected_last = true;
             self.h = h / fac;
         }
+    }
+
+    fn step_exact(&mut self, sys: &dyn OdeSystem, t_next: f64) -> Result<(), SolverError> {
+        let h = t_next - self.t;
+        if h <= 1e-14 * self.t.abs().max(1.0) {
+            return Err(SolverError::StepTooSmall { t: self.t, h });
+        }
+        self.prepare(sys);
+        self.stages(sys, h)?;
+        if !self.arg.iter().all(|v| v.is_finite()) {
+            return Err(SolverError::ReplayFailed { t: self.t, h });
+        }
+        self.accept(sys, t_next);
+        Ok(())
     }
 
     fn dense(&self, t: f64, out: &mut [f64]) {
