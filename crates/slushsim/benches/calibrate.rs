@@ -1,42 +1,36 @@
-//! Benchmark of `slushsim calibrate` (issue 9).
+//! Benchmark of `slushsim calibrate` on the 14 s, 1 kHz twin of issue 24:
+//! the reference scenario with `friction.mu_v0 = 0.35`, `friction.gamma_v =
+//! 0.8`, made by `measure synth --from-model` (noise on F_z, F_x and both
+//! speeds, as the command adds it), calibrated with the default options.
 //!
-//! `cargo bench --bench calibrate` calibrates 4 parameters (μ_v0, μ_v1, γ_v,
-//! μ0) on the 14 s synthetic drum test of `measure synth` (1 kHz, seed 1,
-//! drive channels low-passed at 20 Hz), 4 starts, and prints the model
-//! runs, wall time and CPU time, then the same on a 14 s twin made by the
-//! model (`measure synth --from-model` of the reference scenario), whose
-//! truth is known.
+//! `cargo bench --bench calibrate` times the two configurations of the
+//! issue on the seed-3 twin and prints runs, wall and CPU time and the
+//! result:
 //!
-//! `SLUSHSIM_BENCH_COVERAGE=N cargo bench --bench calibrate` also runs the
-//! coverage study: N noise seeds of a 3 s twin (1 kHz), 3 parameters (μ_v0,
-//! γ_v, μ0) from a start away from the truth, with bootstrap intervals
-//! (`SLUSHSIM_BENCH_BOOTSTRAP=B` replicates, default 20) and, with
-//! `SLUSHSIM_BENCH_PROFILE=1`, profile intervals; it prints how often each
-//! kind of 95 % interval contains the truth (tens of minutes).
-//! `SLUSHSIM_BENCH_ONLY_COVERAGE=1` skips the 4-parameter timings.
+//! - 2 parameters: `friction.mu_v0=0.25:0.45,friction.gamma_v=0.1:2.0`;
+//! - 4 parameters: `friction.mu_v0=0.2:0.5,friction.mu_v1=0.05:0.4,
+//!   friction.gamma_v=0.1:3:log,viscosity.mu0=20:2000:log`.
+//!
+//! `SLUSHSIM_BENCH_COVERAGE=N cargo bench --bench calibrate` runs the
+//! coverage study instead: N twins (noise seeds 101, 102, …) per
+//! configuration, and prints for every parameter how often the default 95 %
+//! interval contains the truth, the mean error (the bias) and its standard
+//! deviation, and the mean |error|/se (about 0.8 for a right se).
+//! `SLUSHSIM_BENCH_CONFIG=2` or `=4` runs one configuration only.
 
 use std::time::Instant;
 
 use slushsim::calibrate::{Calibration, CalibrationOptions, calibrate, parse_fit_list};
 use slushsim::measure::Measurement;
 use slushsim::measure::csv::{ImportOptions, parse};
-use slushsim::measure::synth::{SynthOptions, generate};
 use slushsim::measure::twin::{TwinOptions, from_model};
-use slushsim::scenario::{MeasurementSource, Scenario};
+use slushsim::plan::file_source;
+use slushsim::scenario::Scenario;
 
-fn driven(mut sc: Scenario) -> Scenario {
-    sc.measurement = Some(MeasurementSource {
-        file: "bench.csv".into(),
-        columns: Default::default(),
-        units: Default::default(),
-        dynamic_radius: None,
-        cutoff_hz: Some(20.0),
-        delimiter: None,
-        decimal_comma: None,
-        compare_from: None,
-    });
-    sc
-}
+const TWO: &str = "friction.mu_v0=0.25:0.45,friction.gamma_v=0.1:2.0";
+const TWO_TRUTH: [f64; 2] = [0.35, 0.8];
+const FOUR: &str = "friction.mu_v0=0.2:0.5,friction.mu_v1=0.05:0.4,friction.gamma_v=0.1:3:log,viscosity.mu0=20:2000:log";
+const FOUR_TRUTH: [f64; 4] = [0.35, 0.2, 0.8, 200.0];
 
 fn cpu_seconds() -> f64 {
     // utime + stime of this process from /proc (Linux); NaN elsewhere
@@ -51,14 +45,44 @@ fn cpu_seconds() -> f64 {
         .unwrap_or(f64::NAN)
 }
 
+/// The truth scenario and its twin of noise seed `seed`, as the issue's
+/// `measure synth --from-model truth.toml --seed SEED` makes it.
+fn twin(seed: u64) -> (Scenario, Measurement) {
+    let mut sc = Scenario::default();
+    sc.friction.mu_v0 = 0.35;
+    sc.friction.gamma_v = 0.8;
+    let tw = from_model(
+        &sc,
+        "truth.toml",
+        &TwinOptions {
+            seed,
+            ..TwinOptions::default()
+        },
+    )
+    .expect("the twin runs");
+    let m = parse(&tw.csv, "twin.csv", &ImportOptions::default()).expect("the twin reads");
+    // the calibrated scenario: the reference, driven by the twin
+    let mut base = Scenario::default();
+    base.measurement = Some(file_source("twin.csv"));
+    (base, m)
+}
+
+fn options(fit: &str) -> CalibrationOptions {
+    CalibrationOptions {
+        parameters: parse_fit_list(fit).expect("valid fit list"),
+        ..CalibrationOptions::default()
+    }
+}
+
 fn report(what: &str, c: &Calibration, wall: f64, cpu: f64) {
     println!(
-        "{what}: {} model runs ({} failed), wall {wall:.2} s, CPU {cpu:.2} s, {} threads; RMS {:.5}, {} minima",
+        "{what}: {} model runs ({} failed), wall {wall:.2} s, CPU {cpu:.2} s, {} threads; residual {:.2} x noise, {} minima, {} warnings",
         c.evaluations,
         c.failed_evaluations,
         rayon::current_num_threads(),
-        c.residual_rms,
-        c.minima.len()
+        c.residual_to_noise,
+        c.minima.len(),
+        c.warnings.len()
     );
     for p in &c.parameters {
         println!(
@@ -71,164 +95,94 @@ fn report(what: &str, c: &Calibration, wall: f64, cpu: f64) {
     }
 }
 
-fn timed(sc: &Scenario, m: &Measurement, o: &CalibrationOptions, what: &str) {
+fn timed(fit: &str, what: &str) {
+    let (sc, m) = twin(3);
+    let o = options(fit);
     let (t0, c0) = (Instant::now(), cpu_seconds());
-    let c = calibrate(sc, m, o).expect("calibration runs");
+    let c = calibrate(&sc, &m, &o).expect("calibration runs");
     report(what, &c, t0.elapsed().as_secs_f64(), cpu_seconds() - c0);
 }
 
-const FOUR: &str = "friction.mu_v0=0.2:0.5,friction.mu_v1=0.05:0.4,friction.gamma_v=0.1:3:log,viscosity.mu0=20:2000:log";
-
-fn four_parameters() {
-    let o = CalibrationOptions {
-        parameters: parse_fit_list(FOUR).unwrap(),
-        ..CalibrationOptions::default()
-    };
-    let synth = generate(&SynthOptions::default()).to_csv();
-    let m = parse(&synth, "synth.csv", &ImportOptions::default()).unwrap();
-    timed(
-        &driven(Scenario::default()),
-        &m,
-        &o,
-        "4 parameters, measure synth (14 s, 1 kHz)",
-    );
-    let tw = from_model(&Scenario::default(), "reference", &TwinOptions::default()).unwrap();
-    let m = parse(&tw.csv, "twin.csv", &ImportOptions::default()).unwrap();
-    timed(
-        &driven(Scenario::default()),
-        &m,
-        &o,
-        "4 parameters, twin of the reference (14 s, 1 kHz; truth 0.32, 0.20, 0.5, 200)",
-    );
-}
-
-/// Whether `truth` lies in `ci`.
-fn inside(ci: [f64; 2], truth: f64) -> bool {
-    ci[0] <= truth && truth <= ci[1]
-}
-
-fn coverage(seeds: u64, replicates: usize, with_profile: bool) {
-    let sc = Scenario::from_toml(
-        "[run]\nduration = 3.0\n[drive]\nslip = { kind = \"ramp\", from = 0.0, to = 0.3, t_start = 0.0, t_end = 3.0 }\n",
-        "short",
-    )
-    .unwrap();
-    let truth = [0.32, 0.5, 200.0];
-    let o = CalibrationOptions {
-        parameters: parse_fit_list(
-            "friction.mu_v0=0.2:0.5:0.27,friction.gamma_v=0.1:2:log:0.3,viscosity.mu0=50:1000:log:400",
-        )
-        .unwrap(),
-        starts: 1,
-        profile: with_profile,
-        bootstrap: replicates,
-        ..CalibrationOptions::default()
-    };
-    let (mut lin, mut prof, mut boot, mut total) = ([0usize; 3], [0usize; 3], [0usize; 3], 0);
-    let mut pct = [0usize; 3];
-    let mut z2 = [0.0; 3];
-    let t0 = Instant::now();
-    for seed in 1..=seeds {
-        let tw = from_model(
-            &sc,
-            "short",
-            &TwinOptions {
-                seed,
-                ..TwinOptions::default()
-            },
-        )
-        .unwrap();
-        let m = parse(&tw.csv, "twin.csv", &ImportOptions::default()).unwrap();
-        // each twin its own bootstrap noise stream (as independent calibrations)
-        let o = CalibrationOptions { seed, ..o.clone() };
-        let c = match calibrate(&driven(sc.clone()), &m, &o) {
+fn coverage(fit: &str, truth: &[f64], seeds: u64, what: &str) {
+    let o = options(fit);
+    let p = truth.len();
+    let mut covered = vec![0usize; p];
+    let mut err = vec![Vec::new(); p];
+    let mut z = vec![Vec::new(); p];
+    let (t0, c0) = (Instant::now(), cpu_seconds());
+    let mut done = 0usize;
+    for seed in 101..101 + seeds {
+        let (sc, m) = twin(seed);
+        let c = match calibrate(&sc, &m, &o) {
             Ok(c) => c,
             Err(e) => {
-                println!("seed {seed}: {e}");
+                println!("  seed {seed}: failed: {e}");
                 continue;
             }
         };
-        total += 1;
-        let mut line = format!("seed {seed}:");
-        for (k, p) in c.parameters.iter().enumerate() {
-            let in_l = inside(p.ci95, truth[k]);
-            lin[k] += in_l as usize;
-            // z-score of the linearised interval (in u = value or logarithm)
-            let u = |v: f64| if k == 0 { v } else { v.ln() };
-            let half = (u(p.ci95[1]) - u(p.ci95[0])) / 2.0 / 1.96;
-            z2[k] += ((u(p.value) - u(truth[k])) / half).powi(2);
+        done += 1;
+        let mut line = format!("  seed {seed}:");
+        for (k, q) in c.parameters.iter().enumerate() {
+            let inside = q.ci95[0] <= truth[k] && truth[k] <= q.ci95[1];
+            covered[k] += inside as usize;
+            err[k].push(q.value - truth[k]);
+            z[k].push(((q.value - truth[k]) / q.standard_error).abs());
             line.push_str(&format!(
-                " {} {:.5} lin {}",
-                p.key.rsplit('.').next().unwrap(),
-                p.value,
-                if in_l { "in" } else { "OUT" },
+                " {} {:.5} [{:.5}, {:.5}]{}",
+                q.key.rsplit('.').next().unwrap_or(&q.key),
+                q.value,
+                q.ci95[0],
+                q.ci95[1],
+                if inside { "" } else { " MISS" }
             ));
-            if let Some(pi) = &p.profile_ci95 {
-                let i = inside([pi.lower, pi.upper], truth[k]);
-                prof[k] += i as usize;
-                line.push_str(if i { " prof in" } else { " prof OUT" });
-            }
-            if let Some(b) = &p.bootstrap_ci95 {
-                let i = inside(b.ci95, truth[k]);
-                boot[k] += i as usize;
-                let ip = inside(b.percentile_ci95, truth[k]);
-                pct[k] += ip as usize;
-                line.push_str(&format!(
-                    " boot {} (x{:.2}) pct {}",
-                    if i { "in" } else { "OUT" },
-                    (b.ci95[1] - b.ci95[0]) / (p.ci95[1] - p.ci95[0]),
-                    if ip { "in" } else { "OUT" },
-                ));
-            }
         }
-        println!("{line}");
+        println!("{line}; {:.1} s, {} runs", c.wall_s, c.evaluations);
     }
-    let n = total.max(1) as f64;
+    let wall = t0.elapsed().as_secs_f64();
     println!(
-        "coverage over {total} seeds ({:.0} s, {replicates} bootstrap replicates each): linearised {:?}, profile {}, bootstrap {:?}, bootstrap percentiles {:?} of {total} (mu_v0, gamma_v, mu0)",
-        t0.elapsed().as_secs_f64(),
-        lin,
-        if with_profile {
-            format!("{prof:?}")
-        } else {
-            "(not run)".to_string()
-        },
-        boot,
-        pct
+        "{what}: {done} twins in {wall:.1} s wall, {:.1} s CPU ({:.1} s a calibration)",
+        cpu_seconds() - c0,
+        wall / done.max(1) as f64
     );
-    println!(
-        "  sd of (estimate - truth)/linearised se: mu_v0 {:.2}, gamma_v {:.2}, mu0 {:.2}",
-        (z2[0] / n).sqrt(),
-        (z2[1] / n).sqrt(),
-        (z2[2] / n).sqrt()
-    );
-    let all = |c: [usize; 3]| c.iter().sum::<usize>() as f64 / (3.0 * n);
-    println!(
-        "  overall: linearised {:.1} %, profile {}, bootstrap {:.1} %, bootstrap percentiles {:.1} %",
-        100.0 * all(lin),
-        if with_profile {
-            format!("{:.1} %", 100.0 * all(prof))
-        } else {
-            "(not run)".to_string()
-        },
-        100.0 * all(boot),
-        100.0 * all(pct)
-    );
+    let keys = parse_fit_list(fit).expect("valid");
+    for k in 0..p {
+        let n = err[k].len().max(1) as f64;
+        let mean = err[k].iter().sum::<f64>() / n;
+        let sd = (err[k].iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
+        let mz = z[k].iter().sum::<f64>() / n;
+        println!(
+            "  {:<24} truth {:<8} covered {}/{done} ({:.0} %), bias {mean:+.3e} (sd of the errors {sd:.3e}), mean |error|/se {mz:.2}",
+            keys[k].key,
+            truth[k],
+            covered[k],
+            100.0 * covered[k] as f64 / done.max(1) as f64
+        );
+    }
 }
 
 fn main() {
-    if std::env::var("SLUSHSIM_BENCH_ONLY_COVERAGE").is_err() {
-        four_parameters();
-    }
-    if let Some(n) = std::env::var("SLUSHSIM_BENCH_COVERAGE")
+    let config = std::env::var("SLUSHSIM_BENCH_CONFIG").ok();
+    let run2 = config.as_deref() != Some("4");
+    let run4 = config.as_deref() != Some("2");
+    match std::env::var("SLUSHSIM_BENCH_COVERAGE")
         .ok()
-        .and_then(|v| v.parse().ok())
+        .and_then(|s| s.parse::<u64>().ok())
     {
-        let replicates = std::env::var("SLUSHSIM_BENCH_BOOTSTRAP")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(20);
-        let with_profile = std::env::var("SLUSHSIM_BENCH_PROFILE").is_ok_and(|v| v == "1");
-        coverage(n, replicates, with_profile);
+        Some(n) => {
+            if run2 {
+                coverage(TWO, &TWO_TRUTH, n, "coverage, 2 parameters");
+            }
+            if run4 {
+                coverage(FOUR, &FOUR_TRUTH, n, "coverage, 4 parameters");
+            }
+        }
+        None => {
+            if run2 {
+                timed(TWO, "2 parameters, seed-3 twin");
+            }
+            if run4 {
+                timed(FOUR, "4 parameters, seed-3 twin");
+            }
+        }
     }
 }

@@ -39,6 +39,15 @@ pub struct CalibrateArgs {
     /// Compared model quantity: F_T/F_n at every sample, or the rolling contact's mean force coefficient per passage [default: mu_bar with contact.mode = "rolling", else force_coefficient].
     #[arg(long, value_parser = ["force_coefficient", "mu_bar"])]
     compare: Option<String>,
+    /// Compared bandwidth (Hz): model and measured mu_x compared after the same zero-phase low-pass, or `none` to compare sample by sample [default: 20].
+    #[arg(long, value_name = "HZ|none")]
+    bandwidth: Option<String>,
+    /// Points of the global phase (a Latin hypercube over the bounds) [default: max(16, 8 per parameter)].
+    #[arg(long)]
+    design: Option<usize>,
+    /// Draws of the drive's conditioning error (weights and intervals; 0: the drive taken as exact) [default: 16].
+    #[arg(long)]
+    drive_draws: Option<usize>,
     /// Measured mu_x to fit: raw samples or the low-pass filtered ones [default: raw].
     #[arg(long, value_parser = ["raw", "filtered"])]
     target: Option<String>,
@@ -60,6 +69,9 @@ pub struct CalibrateArgs {
     /// Finite-difference step as a fraction of each parameter's range [default: 1e-3].
     #[arg(long, allow_hyphen_values = true)]
     fd_step: Option<f64>,
+    /// How the final refinement's Jacobian is differenced: central differences of adaptive runs, forward ones, or forward ones replaying the nominal run's steps [default: central].
+    #[arg(long, value_parser = ["central", "forward", "replay"])]
+    jacobian: Option<String>,
     /// Levenberg-Marquardt iterations per start [default: 30].
     #[arg(long)]
     max_iterations: Option<usize>,
@@ -90,6 +102,21 @@ fn window(text: &str) -> Result<[f64; 2]> {
 fn options(a: &CalibrateArgs, mut o: CalibrationOptions) -> Result<CalibrationOptions> {
     if let Some(v) = a.starts {
         o.starts = v;
+    }
+    if let Some(v) = a.design {
+        o.design = v;
+    }
+    if let Some(v) = a.drive_draws {
+        o.drive_draws = v;
+    }
+    if let Some(b) = &a.bandwidth {
+        o.bandwidth_hz = if b == "none" {
+            None
+        } else {
+            Some(b.parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0).ok_or_else(|| {
+                anyhow::anyhow!("--bandwidth {b}: expected a cut-off in Hz > 0 (e.g. 20) or `none`")
+            })?)
+        };
     }
     if let Some(v) = a.seed {
         o.seed = v;
@@ -123,6 +150,14 @@ fn options(a: &CalibrateArgs, mut o: CalibrationOptions) -> Result<CalibrationOp
     o.rtol = a.rtol.unwrap_or(o.rtol);
     o.atol = a.atol.unwrap_or(o.atol);
     o.fd_step = a.fd_step.unwrap_or(o.fd_step);
+    if let Some(j) = &a.jacobian {
+        use slushsim::calibrate::objective::JacobianKind;
+        o.jacobian = match j.as_str() {
+            "replay" => JacobianKind::Replay,
+            "forward" => JacobianKind::Forward,
+            _ => JacobianKind::Central,
+        };
+    }
     o.max_iterations = a.max_iterations.unwrap_or(o.max_iterations);
     Ok(o)
 }
@@ -184,26 +219,89 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
         let boot = p.bootstrap_ci95.as_ref().map_or(String::new(), |b| {
             format!(", bootstrap [{:.6}, {:.6}]", b.ci95[0], b.ci95[1])
         });
+        let mut notes = Vec::new();
+        if let Some(b) = &p.at_bound {
+            notes.push(format!("at {b} bound"));
+        }
+        if let Some(cl) = &p.clipped {
+            notes.push(format!("interval cut at the {cl} bound"));
+        }
+        if !p.determined {
+            notes.push("NOT DETERMINED".to_string());
+        }
         outln!(
-            "  {:<28} = {:<12.6} ± {:.2e}  95 % [{:.6}, {:.6}]{prof}{boot}{}",
+            "  {:<28} = {:<12.6} ± {:.2e} (noise {:.1e}, drive {:.1e})  95 % [{:.6}, {:.6}]{prof}{boot}{}",
             p.key,
             p.value,
             p.standard_error,
+            p.standard_error_noise,
+            p.standard_error_drive,
             p.ci95[0],
             p.ci95[1],
-            p.at_bound
-                .as_ref()
-                .map(|b| format!("  (at {b} bound)"))
-                .unwrap_or_default()
+            if notes.is_empty() {
+                String::new()
+            } else {
+                format!("  ({})", notes.join(", "))
+            }
         );
     }
+    let compared = match c.bandwidth_hz {
+        Some(f) => format!("compared below {f} Hz ({} residuals)", c.compared_residuals),
+        None => "compared sample by sample".to_string(),
+    };
     outln!(
-        "  residual RMS {:.6}; condition number {:.3e}; best of {} starts, {} distinct minima; {} iterations",
+        "  residual RMS {:.6} sample by sample; {compared}: {:.2} times the noise of the data ({:.2e} in mu_x); condition number {:.3e}",
         c.residual_rms,
-        c.condition_number,
+        c.residual_to_noise,
+        c.noise_sd,
+        c.condition_number
+    );
+    let worse = c.minima.len().saturating_sub(1);
+    outln!(
+        "  global phase {} points, {} local refinements: {} minimum{}{}; {} iterations at the best",
+        c.design.len(),
         c.starts.len(),
         c.minima.len(),
+        if c.minima.len() == 1 { "" } else { "s" },
+        if worse > 0 {
+            format!(
+                " (the best, and {worse} worse by Δχ² ≥ {:.0})",
+                c.minima[1..]
+                    .iter()
+                    .map(|m| m.delta_chi2)
+                    .fold(f64::INFINITY, f64::min)
+            )
+        } else {
+            String::new()
+        },
         c.iterations
+    );
+    let channels: Vec<String> = c
+        .drive
+        .channels
+        .iter()
+        .filter_map(|ch| {
+            ch.degrees_of_freedom
+                .map(|d| format!("{} {:.1}", ch.channel, d))
+        })
+        .collect();
+    let dw = &c.drive_weights;
+    outln!(
+        "  drive: {}{}{}",
+        c.drive.conditioning.name(),
+        if channels.is_empty() {
+            String::new()
+        } else {
+            format!(" (degrees of freedom {})", channels.join(", "))
+        },
+        match dw.span {
+            Some([a, b]) if dw.draws > 0 => format!(
+                "; its uncertainty ({} draws) halves the weight of {} compared residuals in t = {a:.3}..{b:.3} s",
+                dw.draws, dw.downweighted
+            ),
+            _ if dw.draws > 0 => format!("; its uncertainty ({} draws) moves no compared residual by more than the noise", dw.draws),
+            _ => "; taken as exact (no drive draws)".to_string(),
+        }
     );
     outln!(
         "  {} model runs ({} failed) in {:.2} s (rtol {:e})",
@@ -270,14 +368,26 @@ pub fn synth_from_model(
     out: &Path,
     seed: u64,
     rate: Option<f64>,
+    noise: Option<&str>,
     force: bool,
 ) -> Result<()> {
     let (sc, name) = load_scenario(Some(scenario))?;
-    let o = TwinOptions {
+    let mut o = TwinOptions {
         seed,
         rate_hz: rate.unwrap_or(TwinOptions::default().rate_hz),
         ..TwinOptions::default()
     };
+    if let Some(text) = noise {
+        let v: Vec<f64> = text
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| anyhow::anyhow!("--noise {text}: expected four numbers FZ,FX,WT,WD, e.g. --noise 25,8,0.02,0.005"))?;
+        let [fz, fx, wt, wd] = v[..] else {
+            bail!("--noise {text}: expected four numbers FZ,FX,WT,WD (N, N, rad/s, rad/s), got {}", v.len());
+        };
+        o.noise = [fz, fx, wt, wd];
+    }
     let tw =
         from_model(&sc, &name, &o).with_context(|| format!("measure synth --from-model {name}"))?;
     super::write_new_file(out, tw.csv.as_bytes(), force)?;

@@ -54,6 +54,7 @@ fn twin(extra: &str, seed: u64, rate_hz: f64) -> (Scenario, Measurement) {
         delimiter: None,
         decimal_comma: None,
         compare_from: None,
+        conditioning: None,
     });
     (sc, m)
 }
@@ -524,6 +525,7 @@ fn rolling_twin(seed: u64) -> (Scenario, Measurement) {
         delimiter: None,
         decimal_comma: None,
         compare_from: None,
+        conditioning: None,
     });
     (sc, m)
 }

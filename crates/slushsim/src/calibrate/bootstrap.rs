@@ -1,27 +1,25 @@
-//! Parametric bootstrap over noise: 95 % intervals that include what the
-//! linearised ones leave out.
-//!
-//! The model is driven by the *measured* speeds and load, so the noise of
-//! those channels enters the model's input as well as the compared output
-//! (errors in variables), and the objective is rough where the breakaway
-//! instant moves with the friction parameters. The linearised interval
-//! `s²(JᵀJ)⁻¹` sees neither. Measured on the 3 s twin (docs/decisions.md):
-//! the z-scores `(θ̂ − θ)/se` of μ_v0 had a standard deviation of 1.45
-//! instead of 1 with all channels noisy, 1.14 with noise on F_x only.
+//! Parametric bootstrap that refits: 95 % intervals that include what the
+//! linearisation leaves out (the objective's curvature where the
+//! breakaway moves with the parameters), at the price of a refit per
+//! replicate. The default intervals already count the drive's
+//! uncertainty to first order ([`super::drive_error`]); this is the check
+//! of them, on request.
 //!
 //! Each replicate `b` re-synthesises the measurement from the fitted model
-//! and the smooth drive, with fresh noise of the measurement's own levels:
+//! and the conditioned drive, with fresh noise of the measurement's own
+//! levels:
 //!
 //! ```text
 //! F_z* = F̃_z + σ_z ε     F_x* = μ̂(t)·F̃_z + σ_x ε     V_T* = Ṽ_T + σ_T ε     V_dr* = Ṽ_dr + σ_dr ε
 //! ```
 //!
-//! (`~`: the low-pass filtered channels, or the raw ones without a
-//! cut-off; `μ̂`: the fitted model's force coefficient at the compared
-//! samples, the measured μ_x elsewhere; `σ`: [`noise_sd`] of each raw
-//! channel), then analyses, drives and refits it exactly as the measurement
-//! (one start, at the fitted values). The interval is the 2.5 % and 97.5 %
-//! percentiles of the refitted values (Efron & Tibshirani 1993, ch. 13).
+//! (`~`: the drive the model ran with, at the sample times; `μ̂`: the
+//! fitted model's force coefficient at the compared samples, the measured
+//! μ_x elsewhere; `σ`: [`noise_sd`] of each raw channel), then conditions,
+//! drives and refits it exactly as the measurement (one start, at the
+//! fitted values, with the fit's weights). The interval is
+//! `û ± t·max(se, se_boot)`; the 2.5 % and 97.5 % percentiles of the
+//! refitted values are reported beside it (Efron & Tibshirani 1993, ch. 13).
 //! Replicates are seeded (`seed`, index) and run in parallel (rayon), so
 //! the result does not depend on the thread count.
 //!
@@ -86,30 +84,7 @@ pub(super) struct Bootstrap {
     pub evaluations: usize,
 }
 
-/// Standard deviation of white noise on a smooth signal, from the second
-/// differences `d_k = x_{k+1} − 2x_k + x_{k−1}` (variance 6σ² for white
-/// noise; a linear trend drops out): `σ = 1.4826·MAD(d)/√6`. The median
-/// absolute deviation ignores the few differences across a jump (the
-/// breakaway).
-pub fn noise_sd(x: &[f64]) -> f64 {
-    if x.len() < 3 {
-        return 0.0;
-    }
-    let mut d: Vec<f64> = x.windows(3).map(|w| w[2] - 2.0 * w[1] + w[0]).collect();
-    let med = median(&mut d);
-    let mut dev: Vec<f64> = d.iter().map(|v| (v - med).abs()).collect();
-    1.4826 * median(&mut dev) / 6f64.sqrt()
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+pub use crate::measure::noise::noise_sd;
 
 /// The `q`-quantile of sorted `v` (linear between order statistics).
 fn quantile(v: &[f64], q: f64) -> f64 {
@@ -122,28 +97,48 @@ fn quantile(v: &[f64], q: f64) -> f64 {
     }
 }
 
-/// One replicate measurement: the smooth channels of `setup` with the
-/// fitted force coefficient `mu_fit` and fresh noise.
+/// The drive the model ran with, at the measurement's sample times:
+/// wheel load, tire speed, drum speed.
+struct Smooth {
+    fz: Vec<f64>,
+    vt: Vec<f64>,
+    vd: Vec<f64>,
+}
+
+fn smooth_channels(m: &Measurement, setup: &Setup) -> Option<Smooth> {
+    let model = setup.obj.base.build("bootstrap").ok()?;
+    let mut s = Smooth {
+        fz: Vec::with_capacity(m.t.len()),
+        vt: Vec::with_capacity(m.t.len()),
+        vd: Vec::with_capacity(m.t.len()),
+    };
+    for &t in &m.t {
+        let inp = model.inputs(t - m.t[0]);
+        s.fz.push(inp.wheel_load);
+        s.vt.push(inp.tire_speed);
+        s.vd.push(inp.drum_speed);
+    }
+    Some(s)
+}
+
+/// One replicate measurement: the smooth channels with the fitted force
+/// coefficient `mu_fit` and fresh noise.
 fn replicate(
     m: &Measurement,
     setup: &Setup,
+    smooth: &Smooth,
     mu_fit: &[f64],
     noise: &NoiseLevels,
     seed: u64,
 ) -> Measurement {
-    let d = setup
-        .analysis
-        .filtered
-        .as_ref()
-        .unwrap_or(&setup.analysis.raw);
     let mu = fitted_at_samples(m, setup, mu_fit);
     let mut rng = Rng(seed);
     let mut r = m.clone();
     for k in 0..m.t.len() {
-        r.longitudinal_force[k] = mu[k] * d.wheel_load[k] + noise.longitudinal_force * rng.normal();
-        r.wheel_load[k] = d.wheel_load[k] + noise.wheel_load * rng.normal();
-        r.tire_speed[k] = d.tire_speed[k] + noise.tire_speed * rng.normal();
-        r.drum_speed[k] = d.drum_speed[k] + noise.drum_speed * rng.normal();
+        r.longitudinal_force[k] = mu[k] * smooth.fz[k] + noise.longitudinal_force * rng.normal();
+        r.wheel_load[k] = smooth.fz[k] + noise.wheel_load * rng.normal();
+        r.tire_speed[k] = smooth.vt[k] + noise.tire_speed * rng.normal();
+        r.drum_speed[k] = smooth.vd[k] + noise.drum_speed * rng.normal();
     }
     r
 }
@@ -175,8 +170,9 @@ fn fitted_at_samples(m: &Measurement, setup: &Setup, mu_fit: &[f64]) -> Vec<f64>
     mu
 }
 
-/// The interval of parameter `f` from its refitted values `values`.
-fn interval(f: &FittedParameter, values: &[f64], t: f64) -> BootstrapInterval {
+/// The interval of parameter `f` (standard error `se_lin` of u, Student
+/// quantile `t`) from its refitted values `values`.
+fn interval(f: &FittedParameter, se_lin: f64, values: &[f64], t: f64) -> BootstrapInterval {
     let log = f.scale == Scale::Log;
     let to_u = |v: f64| if log { v.ln() } else { v };
     let from_u = |u: f64| if log { u.exp() } else { u };
@@ -194,7 +190,6 @@ fn interval(f: &FittedParameter, values: &[f64], t: f64) -> BootstrapInterval {
     let mean = u.iter().sum::<f64>() / u.len() as f64;
     let sd = (u.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (u.len() - 1) as f64).sqrt();
     let u_hat = to_u(f.value);
-    let se_lin = (to_u(f.ci95[1]) - to_u(f.ci95[0])) / (2.0 * t);
     // a singular Jacobian leaves no linearised interval: the bootstrap alone
     let se = if se_lin.is_finite() {
         se_lin.max(sd)
@@ -222,10 +217,14 @@ pub(super) struct Fitted<'a> {
     pub z: &'a [f64],
     /// The fitted model at the compared samples.
     pub mu: &'a [f64],
-    /// The values with their linearised intervals.
+    /// The values with their default intervals.
     pub parameters: &'a [FittedParameter],
-    /// The Student quantile of those intervals.
-    pub t: f64,
+    /// The standard errors of the search coordinates u.
+    pub se_u: &'a [f64],
+    /// The degrees of freedom of each interval.
+    pub dof: &'a [f64],
+    /// The fit's weights.
+    pub weights: &'a [f64],
 }
 
 /// Runs `o.bootstrap` replicates around the fit `f`.
@@ -236,7 +235,7 @@ pub(super) fn bootstrap(
     setup: &Setup,
     f: &Fitted,
 ) -> Bootstrap {
-    let (z_hat, mu_fit, fitted, t) = (f.z, f.mu, f.parameters, f.t);
+    let (z_hat, mu_fit, fitted, se_u, dof) = (f.z, f.mu, f.parameters, f.se_u, f.dof);
     let noise = NoiseLevels {
         wheel_load: noise_sd(&m.wheel_load),
         longitudinal_force: noise_sd(&m.longitudinal_force),
@@ -251,17 +250,30 @@ pub(super) fn bootstrap(
         },
         ..o.clone()
     };
+    let Some(smooth) = smooth_channels(m, setup) else {
+        return Bootstrap {
+            intervals: fitted
+                .iter()
+                .zip(se_u)
+                .map(|(p, &se)| interval(p, se, &[], 2.0))
+                .collect(),
+            noise,
+            failed: o.bootstrap,
+            evaluations: 0,
+        };
+    };
     let fits: Vec<(Option<Vec<f64>>, usize)> = (0..o.bootstrap)
         .into_par_iter()
         .map(|b| {
-            let mb = replicate(m, setup, mu_fit, &noise, replicate_seed(o.seed, b));
+            let mb = replicate(m, setup, &smooth, mu_fit, &noise, replicate_seed(o.seed, b));
             let Ok(s) = objective(scenario, &mb, &refit) else {
                 return (None, 0);
             };
-            let (res, min) = run_start(&s.obj, z_hat, &refit);
-            let runs = s.obj.evaluations.load(Ordering::Relaxed);
+            let obj = s.obj.with_weights(f.weights.to_vec());
+            let (res, min) = run_start(&obj, z_hat, &refit, 0.1);
+            let runs = obj.evaluations.load(Ordering::Relaxed);
             let ok = res.stop.is_some_and(|st| st.converged());
-            (min.filter(|_| ok).map(|mm| s.obj.values(&mm.x)), runs)
+            (min.filter(|_| ok).map(|mm| obj.values(&mm.x)), runs)
         })
         .collect();
     let evaluations = fits.iter().map(|f| f.1).sum();
@@ -271,7 +283,8 @@ pub(super) fn bootstrap(
         .enumerate()
         .map(|(k, f)| {
             let u: Vec<f64> = good.iter().map(|v| v[k]).collect();
-            interval(f, &u, t)
+            let t = super::stats::t_quantile_975(dof[k]);
+            interval(f, se_u[k], &u, t)
         })
         .collect();
     Bootstrap {

@@ -4,392 +4,83 @@
 //!
 //! Entry: [`calibrate`] with a scenario (the parameters not fitted and the
 //! model options), a [`Measurement`] that drives the model as `run --drive`
-//! does ([`Scenario::with_measured_drive`]), and [`CalibrationOptions`] (the
-//! free parameters with bounds, start and scale; the compared quantity; the
-//! time window; the number of starts). Result: [`Calibration`].
+//! does (its drive channels conditioned, [`crate::measure::condition`]),
+//! and [`CalibrationOptions`] (the free parameters with bounds, start and
+//! scale; the compared quantity; the time window; the phases' sizes).
+//! Result: [`Calibration`].
 //!
 //! - Objective ([`objective`]): weighted least squares of the model's force
 //!   coefficient `F_T/F_n` against the measured `μ_x = F_x/F_z` at every
-//!   sample of the window (MODEL.md sections 7, 10).
-//! - Method: the bounded Levenberg–Marquardt of [`crate::lsq`] in unit-box
-//!   coordinates, with a forward-difference Jacobian whose columns (one
-//!   model run each) run in parallel; several starts, the first at the
-//!   given start values and the others on a seeded Latin hypercube.
-//! - Uncertainty ([`stats`]): linearised standard errors, 95 % intervals,
-//!   correlations and the singular values of the column-normalised
-//!   Jacobian; profile-likelihood intervals on request ([`profile`]).
+//!   sample of the window (docs/model.md §7, §10), each run a lean
+//!   [`crate::trace`] integration.
+//! - Global phase ([`global`]): the objective on a seeded Latin hypercube
+//!   over the bounds, in parallel.
+//! - Drive uncertainty ([`drive_error`]): draws of the conditioned drive's
+//!   error, run at the best point, weight the samples by how much the
+//!   drive's uncertainty moves the model there.
+//! - Local phase ([`multistart`]): the bounded Levenberg–Marquardt of
+//!   [`crate::lsq`] in unit-box coordinates from the best distinct design
+//!   points, with forward differences that replay the nominal run's steps;
+//!   then the weights once more at the best end, and a final refinement.
+//! - Uncertainty ([`stats`]): standard errors and 95 % intervals from the
+//!   measurement noise and the drive's uncertainty together, correlations,
+//!   the singular values of the column-normalised Jacobian; the profile
+//!   likelihood ([`profile`]) and a refitting bootstrap ([`bootstrap`]) on
+//!   request; and the warnings that say when not to trust a number
+//!   ([`warnings`]).
 
 pub mod bootstrap;
+mod compare;
+mod drive_error;
+mod error;
+mod global;
 mod multistart;
 pub mod objective;
+mod options;
 pub mod profile;
 pub mod report;
+mod result;
 mod setup;
 pub mod spec;
 pub mod stats;
+mod warnings;
 
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use rayon::prelude::*;
 
+pub use error::CalibrateError;
 pub use multistart::latin_hypercube;
-use multistart::{final_jacobian, group_minima, run_start};
-use serde::{Deserialize, Serialize};
-use setup::{check_options, objective};
-use thiserror::Error;
-
-use crate::lsq::{self, Stop};
-use crate::measure::{AnalysisError, Measurement};
-use crate::scenario::Scenario;
+pub use options::{CalibrationOptions, Compared, Target, Weighting};
+pub use result::{
+    Calibration, DesignPoint, DriveWeights, FittedParameter, LocalMinimum, Series, StartResult,
+    Warning, WarningKind,
+};
 pub use spec::{FitParameter, Scale, parse_fit_list};
 
-/// The model quantity compared with the measurement (default: by the
-/// scenario's `contact.mode`, see [`CalibrationOptions::compared_for`]).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Compared {
-    /// The model's `F_T/F_n` at each sample time against the measured
-    /// `μ_x = F_x/F_z` of that sample (default).
-    #[default]
-    ForceCoefficient,
-    /// The rolling contact's mean force coefficient per passage `μ̄_k`
-    /// (MODEL.md section 17, [`crate::rolling`]) against the mean of the
-    /// measured μ_x over that passage's contact time `[t_k, t_k + t_c]`:
-    /// what a drum measures, the tire's force coefficient over slip.
-    MuBar,
-}
+use multistart::{group_minima, run_start};
+use objective::Objective;
+use setup::{Setup, check_options, objective};
 
-/// Which measured μ_x is the target.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Target {
-    /// The raw samples (default): their noise is independent from sample to
-    /// sample, which the standard errors assume.
-    #[default]
-    Raw,
-    /// The low-pass filtered samples (needs a cut-off): smoother, but the
-    /// filtered noise is correlated, so the intervals come out too narrow.
-    Filtered,
-}
-
-/// Weights of the residuals.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Weighting {
-    /// Every sample alike (default).
-    #[default]
-    Uniform,
-    /// `w_k = F_z,k / mean(F_z)`: μ_x's noise from the F_x channel is
-    /// `σ_Fx/F_z`, so samples at a higher load are more precise.
-    Load,
-}
-
-/// What to fit and how: the `[calibration]` section of a scenario file.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(default, deny_unknown_fields)]
-pub struct CalibrationOptions {
-    /// The free parameters (`[[calibration.parameters]]`).
-    pub parameters: Vec<FitParameter>,
-    /// Number of starts: the given start values and `starts − 1` Latin-hypercube points (default: 4).
-    pub starts: usize,
-    /// Seed of the Latin hypercube (default: 1).
-    pub seed: u64,
-    /// Compared time window [t_start, t_end] \[s\] of model time (0 = the first sample)
-    /// (default: [`SETTLING_TIME`] to the last sample).
-    pub window: Option<[f64; 2]>,
-    /// The compared quantity (default: `mu_bar` when `contact.mode = "rolling"`,
-    /// else `force_coefficient`).
-    pub compared: Option<Compared>,
-    pub target: Target,
-    pub weighting: Weighting,
-    /// Relative tolerance of the model runs inside the fit (default: 1e-7; see docs/decisions.md).
-    pub rtol: f64,
-    /// Absolute tolerance of the model runs inside the fit (default: 1e-9).
-    pub atol: f64,
-    /// Forward-difference step in unit-box coordinates, a fraction of each parameter's range (default: 1e-3).
-    pub fd_step: f64,
-    /// Levenberg–Marquardt iterations per start (default: 30).
-    pub max_iterations: usize,
-    /// Also compute profile-likelihood intervals (default: false).
-    pub profile: bool,
-    /// Replicates of the parametric bootstrap over noise (default: 0, none;
-    /// 20 covered the truth in 96.7 % of twin fits, see [`bootstrap`] and the README).
-    pub bootstrap: usize,
-    /// Warn of a near-singular Jacobian above this condition number (default: 100).
-    pub condition_warning: f64,
-}
-
-impl Default for CalibrationOptions {
-    fn default() -> Self {
-        CalibrationOptions {
-            parameters: Vec::new(),
-            starts: 4,
-            seed: 1,
-            window: None,
-            compared: None,
-            target: Target::Raw,
-            weighting: Weighting::Uniform,
-            rtol: 1e-7,
-            atol: 1e-9,
-            fd_step: 1e-3,
-            max_iterations: 30,
-            profile: false,
-            bootstrap: 0,
-            condition_warning: 100.0,
-        }
-    }
-}
-
-/// Why a calibration could not be made.
-#[derive(Debug, Error)]
-pub enum CalibrateError {
-    #[error("--fit `{text}`: {why}")]
-    FitSyntax { text: String, why: String },
-    #[error(
-        "no parameters to fit: give --fit KEY=LOWER:UPPER or [[calibration.parameters]] in the scenario"
-    )]
-    NoParameters,
-    #[error("calibration parameter {key}: {why}")]
-    Parameter { key: String, why: String },
-    #[error("calibration option {key} = {value}: {why}")]
-    Option {
-        key: &'static str,
-        value: String,
-        why: String,
-    },
-    #[error(
-        "measurement too short: {samples} samples to compare{window}, a fit of {parameters} parameters needs at least {need}"
-    )]
-    TooShort {
-        samples: usize,
-        need: usize,
-        parameters: usize,
-        window: String,
-    },
-    #[error(transparent)]
-    Analysis(#[from] AnalysisError),
-    #[error("no start could be calibrated: {0}")]
-    AllStartsFailed(String),
-    #[error("{0}")]
-    Compared(String),
-    #[error("the fitted scenario cannot be written: {0}")]
-    Fitted(String),
-}
-
-/// A fitted parameter.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct FittedParameter {
-    pub key: String,
-    pub value: f64,
-    /// Linearised standard error (null when the Jacobian is singular).
-    pub standard_error: f64,
-    /// Linearised 95 % interval.
-    pub ci95: [f64; 2],
-    /// Profile-likelihood 95 % interval (with `profile`).
-    pub profile_ci95: Option<profile::ProfileInterval>,
-    /// Parametric-bootstrap 95 % interval (with `bootstrap` > 0).
-    pub bootstrap_ci95: Option<bootstrap::BootstrapInterval>,
-    pub lower: f64,
-    pub upper: f64,
-    pub scale: Scale,
-    /// "lower" or "upper" when the value sits at a bound.
-    pub at_bound: Option<String>,
-}
-
-/// One start of the multi-start.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct StartResult {
-    pub start: Vec<f64>,
-    /// Values where it ended (absent if it failed).
-    pub end: Option<Vec<f64>>,
-    /// Residual RMS at the end (unweighted) [-].
-    pub rms: f64,
-    /// Weighted sum of squares at the end.
-    pub cost: f64,
-    pub iterations: usize,
-    /// Model runs of this start.
-    pub evaluations: usize,
-    /// Trial steps rejected because the model run failed there.
-    pub failed_trials: usize,
-    pub stop: Option<Stop>,
-    /// Index into `minima` of the minimum it reached.
-    pub minimum: Option<usize>,
-    pub error: Option<String>,
-}
-
-/// A distinct local minimum reached by one or more starts.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct LocalMinimum {
-    pub values: Vec<f64>,
-    pub rms: f64,
-    pub cost: f64,
-    /// Indices of the starts that ended here.
-    pub starts: Vec<usize>,
-}
-
-/// A warning of the calibration, also printed and in the report.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct Warning {
-    pub kind: WarningKind,
-    /// Keys concerned.
-    pub parameters: Vec<String>,
-    pub message: String,
-}
-
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum WarningKind {
-    AtBound,
-    NearSingular,
-    Insensitive,
-    SeveralMinima,
-    StartFailed,
-    NotConverged,
-    Outliers,
-    ProfileOpen,
-    ProfileLowerMinimum,
-    /// The bootstrap interval is much wider than the linearised one, or
-    /// replicates failed.
-    Bootstrap,
-}
-
-/// The compared samples with the fitted model (for figures).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Series {
-    /// Model time \[s\].
-    pub t: Vec<f64>,
-    /// Measured slip S_x [-].
-    pub slip: Vec<f64>,
-    /// Measured μ_x [-] (the target).
-    pub measured: Vec<f64>,
-    /// The fitted model's F_T/F_n [-].
-    pub fitted: Vec<f64>,
-}
-
-/// The result of [`calibrate`] (`calibration.json`).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Calibration {
-    pub measurement: String,
-    pub synthetic: bool,
-    pub compared: Compared,
-    pub target: Target,
-    pub weighting: Weighting,
-    /// Compared window of model time \[s\].
-    pub window: [f64; 2],
-    pub cutoff_hz: Option<f64>,
-    pub samples: usize,
-    pub parameters: Vec<FittedParameter>,
-    pub correlation: Vec<Vec<f64>>,
-    /// Singular values of the column-normalised Jacobian.
-    pub singular_values: Vec<f64>,
-    pub condition_number: f64,
-    /// RMS of F_T/F_n − μ_x over the compared samples [-].
-    pub residual_rms: f64,
-    /// Weighted residual standard deviation sqrt(S/(n − p)) [-].
-    pub residual_sd: f64,
-    /// Iterations of the best start.
-    pub iterations: usize,
-    /// Model runs of the whole calibration (all starts, profiles).
-    pub evaluations: usize,
-    /// Model runs that failed (trial points rejected).
-    pub failed_evaluations: usize,
-    pub wall_s: f64,
-    /// Index of the best start.
-    pub best_start: usize,
-    pub starts: Vec<StartResult>,
-    pub minima: Vec<LocalMinimum>,
-    pub warnings: Vec<Warning>,
-    /// Solver tolerances of the runs inside the fit.
-    pub rtol: f64,
-    pub atol: f64,
-    pub fd_step: f64,
-    /// Bootstrap replicates asked for (0: none).
-    pub bootstrap_replicates: usize,
-    /// Bootstrap replicates whose refit failed or did not converge (left out).
-    pub bootstrap_failed: usize,
-    /// Noise levels estimated from the measurement (with the bootstrap).
-    pub noise: Option<bootstrap::NoiseLevels>,
-    #[serde(skip)]
-    pub series: Series,
-    /// The scenario with the fitted values (not driven).
-    #[serde(skip)]
-    pub fitted: Option<Scenario>,
-}
-
-impl CalibrationOptions {
-    /// The compared quantity for `scenario`: the option, or by its contact
-    /// mode (the rolling contact's μ̄ per passage, else F_T/F_n).
-    pub fn compared_for(&self, scenario: &Scenario) -> Compared {
-        self.compared.unwrap_or(match scenario.contact.mode {
-            crate::model::ContactMode::Rolling => Compared::MuBar,
-            crate::model::ContactMode::Continuous => Compared::ForceCoefficient,
-        })
-    }
-}
-
-impl Calibration {
-    /// The scenario with the fitted values, ready for `slushsim run`:
-    /// without its `[calibration]` section, driven by the same measurement
-    /// (its `[measurement] file` made absolute, so the scenario runs from
-    /// any directory).
-    pub fn fitted_scenario(&self) -> Result<Scenario, CalibrateError> {
-        let mut sc = self.fitted.clone().ok_or_else(|| {
-            CalibrateError::Fitted("the scenario is invalid at the fitted values".into())
-        })?;
-        sc.calibration = None;
-        if let Some(ms) = sc.measurement.as_mut() {
-            let p = std::path::Path::new(&ms.file);
-            if let Ok(abs) = std::fs::canonicalize(p) {
-                ms.file = abs.display().to_string();
-            }
-        }
-        Ok(sc)
-    }
-
-    /// `fitted.toml`: [`Self::fitted_scenario`] as TOML, headed by comments
-    /// naming the scenario `name`, the measurement, the residual RMS and
-    /// every fitted value with its 95 % interval.
-    pub fn fitted_toml(&self, name: &str) -> Result<String, CalibrateError> {
-        let sc = self.fitted_scenario()?;
-        let mut s = format!(
-            "# slushsim calibrate: {name} fitted to {}{} (residual RMS {:.6}).\n# Run it with: slushsim run fitted.toml --out DIR\n",
-            self.measurement,
-            if self.synthetic { " (SYNTHETIC)" } else { "" },
-            self.residual_rms
-        );
-        for p in &self.parameters {
-            let (lo, hi) = match &p.bootstrap_ci95 {
-                Some(b) => (b.ci95[0], b.ci95[1]),
-                None => (p.ci95[0], p.ci95[1]),
-            };
-            let kind = if p.bootstrap_ci95.is_some() {
-                "bootstrap"
-            } else {
-                "linearised"
-            };
-            s.push_str(&format!(
-                "# {} = {} (95 % interval {lo} .. {hi}, {kind})\n",
-                p.key, p.value
-            ));
-        }
-        s.push('\n');
-        s.push_str(&toml::to_string(&sc).map_err(|e| CalibrateError::Fitted(e.to_string()))?);
-        Ok(s)
-    }
-}
+use crate::lsq::{self, Problem};
+use crate::measure::Measurement;
+use crate::scenario::Scenario;
 
 /// Model time \[s\] not compared by default at the start of a driven run.
 ///
-/// The run starts from the initial state of MODEL.md section 6 (layers at
+/// The run starts from the initial state of docs/model.md §6 (layers at
 /// V_dr(0), sub-block at V_T(0)); with a measured V_T(0) − V_dr(0) of a few
-/// mm/s, noise included, the regularised sign function of the contact
-/// (ε_v = 1 mm/s) starts saturated, and F_T/F_n jumps to ±μ_f for the first
-/// instants (measured on a twin test: a residual of 0.3 at t = 0, where the
-/// noise is 0.003, enough to bias every parameter by several standard
-/// errors). 10 ms is far longer than that transient (the stick eigenvalue
-/// is ≈ −2e7 1/s) and far shorter than a drum test.
+/// mm/s the regularised sign function of the contact (ε_v = 1 mm/s)
+/// starts saturated, and F_T/F_n jumps to ±μ_f for the first instants
+/// (measured on a twin test: a residual of 0.3 at t = 0, where the noise is
+/// 0.003). 10 ms is far longer than that transient (the stick eigenvalue
+/// is ≈ −2e7 1/s) and far shorter than a drum test. The same default
+/// start applies to `run --drive`'s comparison.
 pub const SETTLING_TIME: f64 = 0.01;
+
+/// A local refinement's outcome: the start's report and the minimum.
+type Local = (StartResult, Option<lsq::Minimum>);
 
 /// Fits `o.parameters` of `scenario` to the measurement `m`.
 pub fn calibrate(
@@ -401,52 +92,75 @@ pub fn calibrate(
     check_options(o)?;
     spec::validate(&o.parameters, scenario)?;
     let setup = objective(scenario, m, o)?;
-    let obj = &setup.obj;
-    let (mut starts, mins) = multistart(obj, o);
-    let ends_z: Vec<Option<Vec<f64>>> = mins
-        .iter()
-        .map(|m| m.as_ref().map(|m| m.x.clone()))
-        .collect();
-    let minima = group_minima(&mut starts, &ends_z);
-    let Some(best) = minima.first().map(|m| m.starts[0]) else {
-        return Err(all_failed(&starts));
-    };
-    let coarse = mins[best].as_ref().expect("best start ended");
-    let bm = final_jacobian(obj, coarse);
-    let values = obj.values(&bm.x);
-    let unc = stats::uncertainty(&o.parameters, &values, &bm.residuals, &bm.jacobian);
-    let mut parameters = fitted_parameters(o, &values, &unc, &bm.x);
-    let n = setup.samples.times.len();
-    let mut warnings = warnings::collect(o, &parameters, &starts, &minima, &unc, &bm.jacobian, n);
-    warnings.extend(warnings::outliers(
-        &setup.samples.times,
-        &bm.residuals,
-        &setup.samples.weights,
-        unc.s,
-    ));
-    if o.profile {
-        add_profiles(obj, coarse, &unc, o, &mut parameters, &mut warnings);
+    let base = &setup.obj;
+    let design = global::evaluate(base, o);
+    let starts_z = global::starts(&design, o.starts);
+    if starts_z.is_empty() {
+        return Err(CalibrateError::AllStartsFailed(format!(
+            "the model failed at every one of the {} points of the global phase",
+            design.len()
+        )));
     }
-    let s = &setup.samples;
-    let fitted_mu: Vec<f64> = bm
-        .residuals
-        .iter()
-        .zip(&s.weights)
-        .zip(&s.target)
-        .map(|((r, w), t)| r / w + t)
+    // a first local phase from the best distinct design points (forward
+    // differences, the sample weights), then the drive's uncertainty at
+    // its best end and the final refinement with those weights (central
+    // differences)
+    let mut obj1 = base.with_weights(base.weights.clone());
+    obj1.jacobian = objective::JacobianKind::Forward;
+    let local1: Vec<Local> = starts_z
+        .par_iter()
+        .map(|z0| run_start(&obj1, z0, o, 5.0))
         .collect();
+    let best1 = best_end(&local1).ok_or_else(|| all_failed(&local1))?;
+    let (obj, effect, drive_weights) = weighted(&setup, m, o, &best1, 1)?;
+    let (mut starts, ends) = rescored(&obj, local1, run_start(&obj, &best1, o, 0.1));
+    let n = setup.samples.times.len();
+    let minima = group_minima(&mut starts, &ends, n);
+    let Some(best) = minima.first().map(|m| m.starts[0]) else {
+        return Err(all_failed_starts(&starts));
+    };
+    let opt = ends[best].as_ref().expect("the best start ended");
+    let fin = final_point(&obj, opt)?;
+    let values = obj.values(&fin.x);
+    let unc = uncertainty(&obj, &setup, &effect, &fin, o, &values);
+    let mut parameters = fitted_parameters(o, &values, &unc, &fin.x);
+    let fitted_mu = obj.model_mu(&values).map_err(|e| {
+        CalibrateError::AllStartsFailed(format!("the model fails at the optimum: {e}"))
+    })?;
+    let rms = obj.rms_of(&fitted_mu);
+    let noise_sd = setup.samples.noise_raw;
+    let ctx = warnings::Context {
+        o,
+        samples: &setup.samples,
+        weights: &obj.weights,
+        residuals: &fin.residuals,
+        jacobian: &fin.jacobian,
+        unc: &unc,
+        noise_sd: setup.samples.noise,
+        drive_variance: &effect.variance,
+        independent_every: obj.comparison.as_ref().map_or(1, |c| c.independent_every),
+    };
+    let residual_to_noise = warnings::residual_to_noise(&ctx);
+    warnings::fail_loudly(&ctx, m)?;
+    let mut warns = warnings::measurement(m);
+    warns.extend(warnings::collect(&ctx, &parameters, &starts, &minima));
+    if o.profile {
+        add_profiles(&obj, opt, &unc, o, &mut parameters, &mut warns);
+    }
     let boot = (o.bootstrap > 0).then(|| {
         let f = bootstrap::Fitted {
-            z: &bm.x,
+            z: &fin.x,
             mu: &fitted_mu,
             parameters: &parameters,
-            t: stats::t_quantile_975((n - o.parameters.len()) as f64),
+            se_u: &unc.se_u,
+            dof: &unc.dof,
+            weights: &obj.weights,
         };
         let b = bootstrap::bootstrap(scenario, m, o, &setup, &f);
-        add_bootstrap(&b, o, &mut parameters, &mut warnings);
+        add_bootstrap(&b, o, &mut parameters, &mut warns);
         b
     });
-    let rms = starts[best].rms;
+    let s = &setup.samples;
     let fitted = spec::with_params(scenario, &o.parameters, &values).ok();
     Ok(Calibration {
         measurement: m.source.clone(),
@@ -456,23 +170,33 @@ pub fn calibrate(
         weighting: o.weighting,
         window: s.window,
         cutoff_hz: setup.cutoff_hz,
+        drive: setup.drive.clone(),
         samples: n,
         parameters,
         correlation: unc.correlation.clone(),
         singular_values: unc.singular_values.clone(),
         condition_number: unc.condition_number,
         residual_rms: rms,
+        bandwidth_hz: obj.comparison.as_ref().map(|c| c.cutoff_hz),
+        compared_residuals: obj.weights.len(),
         residual_sd: unc.s,
-        iterations: bm.iterations,
-        evaluations: obj.evaluations.load(Ordering::Relaxed)
-            + bm.iterations_fine
+        noise_sd,
+        residual_to_noise,
+        drive_weights,
+        iterations: starts[best].iterations,
+        evaluations: base.evaluations.load(Ordering::Relaxed)
+            + obj1.evaluations.load(Ordering::Relaxed)
+            + obj.evaluations.load(Ordering::Relaxed)
             + boot.as_ref().map_or(0, |b| b.evaluations),
-        failed_evaluations: obj.failures.load(Ordering::Relaxed),
+        failed_evaluations: base.failures.load(Ordering::Relaxed)
+            + obj1.failures.load(Ordering::Relaxed)
+            + obj.failures.load(Ordering::Relaxed),
         wall_s: started.elapsed().as_secs_f64(),
+        design: global::report(base, &design),
         best_start: best,
         starts,
         minima,
-        warnings,
+        warnings: warns,
         rtol: obj.base.solver.rtol(),
         atol: obj.base.solver.atol(),
         fd_step: o.fd_step,
@@ -484,39 +208,215 @@ pub fn calibrate(
             slip: s.slip.clone(),
             measured: s.target.clone(),
             fitted: fitted_mu,
+            weights: expand(&obj, &obj.weights),
         },
         fitted,
     })
 }
 
-/// Every start, in parallel: the given start values, then `starts − 1`
-/// Latin-hypercube points.
-fn multistart(
-    obj: &objective::Objective,
+/// The objective weighted by the drive's uncertainty at unit-box point
+/// `z` (stage `stage` of the seeds), the draws' effect and its summary;
+/// with `drive_draws = 0` the sample weights alone.
+fn weighted(
+    setup: &Setup,
+    m: &Measurement,
     o: &CalibrationOptions,
-) -> (Vec<StartResult>, Vec<Option<lsq::Minimum>>) {
-    let p = o.parameters.len();
-    let mut z0s = vec![
-        o.parameters
-            .iter()
-            .map(|q| q.to_unit(q.start_value()))
-            .collect::<Vec<f64>>(),
-    ];
-    z0s.extend(latin_hypercube(o.starts - 1, p, o.seed));
-    z0s.par_iter().map(|z0| run_start(obj, z0, o)).unzip()
+    z: &[f64],
+    stage: u64,
+) -> Result<(Objective, drive_error::DriveEffect, DriveWeights), CalibrateError> {
+    let base = &setup.obj;
+    let n = base.weights.len();
+    let none = drive_error::DriveEffect {
+        deviations: Vec::new(),
+        failed: 0,
+        variance: vec![0.0; n],
+    };
+    if o.drive_draws == 0 {
+        let w = base.weights.clone();
+        return Ok((base.with_weights(w), none, DriveWeights::default()));
+    }
+    let seed = o.seed.wrapping_add(stage.wrapping_mul(0x51_7CC1_B727_220A));
+    let effect = drive_error::drive_effect(base, m, &setup.drive, z, o.drive_draws, seed)
+        .unwrap_or(drive_error::DriveEffect {
+            failed: o.drive_draws,
+            ..none
+        });
+    let (w, summary) = drive_error::weights(
+        &base.weights,
+        &effect,
+        setup.samples.noise,
+        &setup.samples.compared_times,
+        o.drive_draws,
+    );
+    Ok((base.with_weights(w), effect, summary))
 }
 
-fn all_failed(starts: &[StartResult]) -> CalibrateError {
+/// Per-residual values `v` at every compared time (each sample gets the
+/// value of the nearest compared residual at or before it).
+fn expand(obj: &Objective, v: &[f64]) -> Vec<f64> {
+    match &obj.comparison {
+        None => v.to_vec(),
+        Some(c) => (0..obj.times.len())
+            .map(|k| v[c.kept.partition_point(|&j| j <= k).saturating_sub(1)])
+            .collect(),
+    }
+}
+
+/// The unit-box end of the lowest-cost local refinement.
+fn best_end(local: &[Local]) -> Option<Vec<f64>> {
+    local
+        .iter()
+        .filter_map(|(s, m)| m.as_ref().map(|m| (s.cost, m)))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, m)| m.x.clone())
+}
+
+/// The first phase's ends rescored under the final weights (one model run
+/// each), then the final refinement, which starts at a converged end and
+/// so is not "stalled" when it does not move.
+fn rescored(
+    obj: &Objective,
+    first: Vec<Local>,
+    mut last: Local,
+) -> (Vec<StartResult>, Vec<Option<lsq::Minimum>>) {
+    let mut starts = Vec::new();
+    let mut ends = Vec::new();
+    for (mut s, m) in first {
+        let m = m.map(|mut m| {
+            m.residuals = reweight(obj, &m);
+            m.cost = m.residuals.iter().map(|r| r * r).sum();
+            s.cost = m.cost;
+            s.rms = (m.cost / m.residuals.len().max(1) as f64).sqrt();
+            m
+        });
+        starts.push(s);
+        ends.push(m);
+    }
+    last.0.stalled = false;
+    starts.push(last.0);
+    ends.push(last.1);
+    (starts, ends)
+}
+
+/// The residuals of minimum `m` under `obj`'s weights (a model run).
+fn reweight(obj: &Objective, m: &lsq::Minimum) -> Vec<f64> {
+    let mut r = vec![0.0; m.residuals.len()];
+    if obj.residuals(&m.x, &mut r).is_err() {
+        return m.residuals.clone();
+    }
+    r
+}
+
+/// The optimum with its residuals and Jacobian under the final objective.
+fn final_point(obj: &Objective, m: &lsq::Minimum) -> Result<lsq::Minimum, CalibrateError> {
+    let mut f = m.clone();
+    let n = f.residuals.len();
+    let p = f.x.len();
+    let mut r = vec![0.0; n];
+    let mut j = vec![0.0; n * p];
+    if obj.residuals(&f.x, &mut r).is_ok() && obj.jacobian(&f.x, &r, &mut j).is_ok() {
+        f.cost = r.iter().map(|v| v * v).sum();
+        f.residuals = r;
+        f.jacobian = j;
+    }
+    Ok(f)
+}
+
+/// The uncertainty of the optimum: the measurement noise (independent, or
+/// correlated by the compared bandwidth's filter) and the drive's draws.
+fn uncertainty(
+    obj: &Objective,
+    setup: &Setup,
+    effect: &drive_error::DriveEffect,
+    fin: &lsq::Minimum,
+    o: &CalibrationOptions,
+    values: &[f64],
+) -> stats::Uncertainty {
+    if effect.deviations.is_empty() && obj.comparison.is_none() {
+        return stats::uncertainty(&o.parameters, values, &fin.residuals, &fin.jacobian);
+    }
+    let n = fin.residuals.len();
+    let p = fin.x.len();
+    let ju = stats::jacobian_u(&fin.jacobian, n, &o.parameters);
+    let base = &setup.samples.compared_weights;
+    let mut gram = vec![0.0; p * p];
+    let energy = match &obj.comparison {
+        // M = GᵀG, G = Fᵀ Dᵀ (w ∘ J): Cov(r) = σ² W D F Fᵀ Dᵀ W for raw
+        // noise of variance σ² (the filter's correlation)
+        Some(c) => {
+            let nt = obj.times.len();
+            let g: Vec<Vec<f64>> = (0..p)
+                .map(|i| {
+                    let col: Vec<f64> = (0..n).map(|k| ju[i * n + k] * obj.weights[k]).collect();
+                    c.back(&col, nt)
+                })
+                .collect();
+            for i in 0..p {
+                for j in 0..p {
+                    gram[i * p + j] = g[i].iter().zip(&g[j]).map(|(a, b)| a * b).sum();
+                }
+            }
+            c.energy
+        }
+        // M = Σ_k (w_k/b_k)² J_k J_kᵀ: Var(r_k) = w_k² σ²/b_k²
+        None => {
+            for i in 0..p {
+                for j in 0..p {
+                    gram[i * p + j] = (0..n)
+                        .map(|k| ju[i * n + k] * ju[j * n + k] * (obj.weights[k] / base[k]).powi(2))
+                        .sum();
+                }
+            }
+            1.0
+        }
+    };
+    let devs: Vec<Vec<f64>> = effect
+        .deviations
+        .iter()
+        .map(|d| d.iter().zip(&obj.weights).map(|(x, w)| x * w).collect())
+        .collect();
+    // the noise of the residuals, not below the noise estimated from the data
+    let s_noise = drive_error::residual_noise(
+        &fin.residuals,
+        &obj.weights,
+        base,
+        &effect.variance,
+        p,
+    )
+    .max(setup.samples.noise);
+    let dt = stats::DriveTerms {
+        noise_gram: gram,
+        deviations: &devs,
+        noise_variance: s_noise.powi(2) / energy,
+    };
+    stats::uncertainty_with(&o.parameters, values, &fin.residuals, &fin.jacobian, Some(&dt))
+}
+
+fn all_failed(local: &[Local]) -> CalibrateError {
+    let starts: Vec<StartResult> = local.iter().map(|(s, _)| s.clone()).collect();
+    all_failed_starts(&starts)
+}
+
+fn all_failed_starts(starts: &[StartResult]) -> CalibrateError {
     let msgs: Vec<String> = starts
         .iter()
         .enumerate()
-        .map(|(i, s)| format!("start {i}: {}", s.error.as_deref().unwrap_or("?")))
+        .map(|(i, s)| {
+            format!(
+                "start {i}: {}",
+                s.error.as_deref().unwrap_or(if s.stalled {
+                    "stalled at its start point"
+                } else {
+                    "?"
+                })
+            )
+        })
         .collect();
     CalibrateError::AllStartsFailed(msgs.join("; "))
 }
 
-/// The fitted parameters with their linearised uncertainty (`z`: the
-/// optimum in unit-box coordinates).
+/// The fitted parameters with their uncertainty (`z`: the optimum in
+/// unit-box coordinates); intervals cut at the bounds.
 fn fitted_parameters(
     o: &CalibrationOptions,
     values: &[f64],
@@ -526,23 +426,40 @@ fn fitted_parameters(
     o.parameters
         .iter()
         .enumerate()
-        .map(|(k, q)| FittedParameter {
-            key: q.key.clone(),
-            value: values[k],
-            standard_error: unc.per_parameter[k].standard_error,
-            ci95: unc.per_parameter[k].ci95,
-            profile_ci95: None,
-            bootstrap_ci95: None,
-            lower: q.lower,
-            upper: q.upper,
-            scale: q.scale,
-            at_bound: if z[k] <= 1e-6 {
-                Some("lower".into())
-            } else if z[k] >= 1.0 - 1e-6 {
-                Some("upper".into())
-            } else {
-                None
-            },
+        .map(|(k, q)| {
+            let l = &unc.per_parameter[k];
+            let [a, b] = l.ci95;
+            let clipped = match (a < q.lower, b > q.upper) {
+                (true, true) => Some("both".to_string()),
+                (true, false) => Some("lower".to_string()),
+                (false, true) => Some("upper".to_string()),
+                (false, false) => None,
+            };
+            let ci95 = [a.max(q.lower), b.min(q.upper)];
+            let determined = l.standard_error.is_finite()
+                && (ci95[1] - ci95[0]) < 0.5 * (q.upper - q.lower);
+            FittedParameter {
+                key: q.key.clone(),
+                value: values[k],
+                standard_error: l.standard_error,
+                standard_error_noise: l.noise,
+                standard_error_drive: l.drive,
+                ci95,
+                clipped,
+                determined,
+                profile_ci95: None,
+                bootstrap_ci95: None,
+                lower: q.lower,
+                upper: q.upper,
+                scale: q.scale,
+                at_bound: if z[k] <= 1e-6 {
+                    Some("lower".into())
+                } else if z[k] >= 1.0 - 1e-6 {
+                    Some("upper".into())
+                } else {
+                    None
+                },
+            }
         })
         .collect()
 }
@@ -562,7 +479,7 @@ fn add_bootstrap(
 
 /// Profile-likelihood intervals of every parameter, with their warnings.
 fn add_profiles(
-    obj: &objective::Objective,
+    obj: &Objective,
     coarse: &lsq::Minimum,
     unc: &stats::Uncertainty,
     o: &CalibrationOptions,
@@ -580,8 +497,6 @@ fn add_profiles(
         parameters[k].profile_ci95 = Some(pi);
     }
 }
-
-mod warnings;
 
 #[cfg(test)]
 mod tests {

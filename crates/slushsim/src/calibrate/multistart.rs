@@ -1,13 +1,12 @@
-//! The multi-start: Latin-hypercube start points, one bounded
-//! Levenberg–Marquardt run per start, the grouping of their ends into
-//! distinct minima, and the statistics Jacobian at the best.
+//! The local phase: one bounded Levenberg–Marquardt run per start, and the
+//! grouping of their ends into distinct minima, in units of each end's own
+//! uncertainty.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::objective::{Counted, Objective};
 use super::{CalibrationOptions, LocalMinimum, StartResult};
 use crate::lsq;
-use crate::solver::Method;
 
 /// Points of a Latin hypercube in `[0, 1]^p`: `k` strata per dimension, one
 /// point in each, the strata of every dimension in a seeded random order.
@@ -28,18 +27,26 @@ pub fn latin_hypercube(k: usize, p: usize, seed: u64) -> Vec<Vec<f64>> {
 }
 
 /// Runs one start from unit-box point `z0`.
+///
+/// It stops when an accepted step lowers the sum of squares by less than
+/// `chi2` times its expected value per residual (`ftol = chi2/n`, so
+/// `ΔS < chi2·σ²` for `S ≈ nσ²`): a change of the objective below the
+/// noise's resolution (χ² changes of 0.1 move a parameter by a third of a
+/// standard error at most), not a change of the model's rounding.
 pub(super) fn run_start(
     obj: &Objective,
     z0: &[f64],
     o: &CalibrationOptions,
+    chi2: f64,
 ) -> (StartResult, Option<lsq::Minimum>) {
     let counted = Counted {
         objective: obj,
         evaluations: AtomicUsize::new(0),
     };
+    let n = obj.weights.len().max(1) as f64;
     let lo = lsq::Options {
         max_iterations: o.max_iterations,
-        ftol: 1e-8,
+        ftol: (chi2 / n).min(1e-3),
         xtol: 1e-6,
         lower: vec![0.0; z0.len()],
         upper: vec![1.0; z0.len()],
@@ -50,15 +57,7 @@ pub(super) fn run_start(
     let start = obj.values(z0);
     match res {
         Ok(m) => {
-            let n = m.residuals.len();
-            let rms = (m
-                .residuals
-                .iter()
-                .zip(&obj.weights)
-                .map(|(r, w)| (r / w).powi(2))
-                .sum::<f64>()
-                / n as f64)
-                .sqrt();
+            let rms = (m.cost / m.residuals.len().max(1) as f64).sqrt();
             (
                 StartResult {
                     start,
@@ -70,6 +69,7 @@ pub(super) fn run_start(
                     failed_trials: m.failed_trials,
                     stop: Some(m.stop),
                     minimum: None,
+                    stalled: m.x == z0,
                     error: None,
                 },
                 Some(m),
@@ -86,6 +86,7 @@ pub(super) fn run_start(
                 failed_trials: 0,
                 stop: None,
                 minimum: None,
+                stalled: false,
                 error: Some(e.to_string()),
             },
             None,
@@ -93,31 +94,65 @@ pub(super) fn run_start(
     }
 }
 
-/// Groups the ends of the starts into distinct minima: two ends are the
-/// same minimum when every unit-box coordinate differs by less than 0.01
-/// (1 % of the parameter's range). Sorted by cost, best first.
+/// Standard errors in unit-box coordinates of an end, `s²(JᵀJ)⁻¹` with
+/// `s² = S/(n − p)` (NaN where JᵀJ is singular).
+pub(super) fn unit_errors(m: &lsq::Minimum) -> Vec<f64> {
+    let p = m.x.len();
+    match lsq::covariance(&m.jacobian, &m.residuals, p) {
+        Some(c) => (0..p).map(|k| c[k * p + k].max(0.0).sqrt()).collect(),
+        None => vec![f64::NAN; p],
+    }
+}
+
+/// Groups the ends of the starts into distinct minima, best (lowest cost)
+/// first. Two ends are one minimum when every coordinate differs by less
+/// than 3 standard errors of either end ([`unit_errors`]; at least 1e-6 of
+/// the range): where the data cannot tell them apart. Their costs may
+/// still differ by a few χ² units where the objective is rough (a
+/// stick–slip transient): the position decides, not the cost. Each
+/// minimum's `delta_chi2` says how much worse than the best it fits. A
+/// stalled start (it stopped where it started) is no minimum.
 pub(super) fn group_minima(
     starts: &mut [StartResult],
-    ends_z: &[Option<Vec<f64>>],
+    ends: &[Option<lsq::Minimum>],
+    n: usize,
 ) -> Vec<LocalMinimum> {
-    let mut order: Vec<usize> = (0..starts.len()).filter(|&i| ends_z[i].is_some()).collect();
+    let mut order: Vec<usize> = (0..starts.len())
+        .filter(|&i| ends[i].is_some() && !starts[i].stalled)
+        .collect();
     order.sort_by(|&a, &b| starts[a].cost.total_cmp(&starts[b].cost));
-    let mut minima: Vec<(Vec<f64>, LocalMinimum)> = Vec::new();
+    let Some(&first) = order.first() else {
+        return Vec::new();
+    };
+    let p = ends[first].as_ref().map_or(1, |m| m.x.len());
+    let s2 = starts[first].cost / n.saturating_sub(p).max(1) as f64;
+    let errors: Vec<Option<Vec<f64>>> = ends
+        .iter()
+        .map(|e| e.as_ref().map(unit_errors))
+        .collect();
+    let mut minima: Vec<(usize, LocalMinimum)> = Vec::new();
     for i in order {
-        let z = ends_z[i].as_ref().expect("filtered");
-        let found = minima
-            .iter()
-            .position(|(zm, _)| zm.iter().zip(z).all(|(a, b)| (a - b).abs() < 0.01));
+        let z = &ends[i].as_ref().expect("filtered").x;
+        let se_i = errors[i].as_ref().expect("filtered");
+        let found = minima.iter().position(|(j, _)| {
+            let zj = &ends[*j].as_ref().expect("representative").x;
+            let se_j = errors[*j].as_ref().expect("representative");
+            (0..z.len()).all(|k| {
+                let tol = 3.0 * se_i[k].max(se_j[k]).max(1e-6);
+                !tol.is_nan() && (z[k] - zj[k]).abs() <= tol
+            })
+        });
         let k = match found {
             Some(k) => k,
             None => {
                 minima.push((
-                    z.clone(),
+                    i,
                     LocalMinimum {
                         values: starts[i].end.clone().expect("ended"),
                         rms: starts[i].rms,
                         cost: starts[i].cost,
                         starts: Vec::new(),
+                        delta_chi2: (starts[i].cost - starts[first].cost) / s2,
                     },
                 ));
                 minima.len() - 1
@@ -127,46 +162,4 @@ pub(super) fn group_minima(
         starts[i].minimum = Some(k);
     }
     minima.into_iter().map(|(_, m)| m).collect()
-}
-
-/// The optimum with residuals and Jacobian recomputed at 1/100 of the fit's
-/// tolerances (see docs/decisions.md: at the fit's rtol the forward
-/// differences carry 0.3 % solver noise, which would hide a structurally
-/// singular pair behind a condition number of a few hundred; at rtol/100
-/// the noise is 0.03 %). Falls back to the fit's own where that fails.
-pub(super) struct Final {
-    pub x: Vec<f64>,
-    pub residuals: Vec<f64>,
-    pub jacobian: Vec<f64>,
-    pub iterations: usize,
-    /// Model runs of the recomputation.
-    pub iterations_fine: usize,
-}
-
-pub(super) fn final_jacobian(obj: &Objective, m: &lsq::Minimum) -> Final {
-    let fine = obj.with_tolerances(obj.base.solver.rtol() * 0.01, obj.base.solver.atol() * 0.01);
-    let n = m.residuals.len();
-    let mut r = vec![0.0; n];
-    let mut j = vec![0.0; n * m.x.len()];
-    let ok = obj.base.solver.method != Method::Rk4
-        && lsq::Problem::residuals(&fine, &m.x, &mut r).is_ok()
-        && lsq::Problem::jacobian(&fine, &m.x, &r, &mut j).is_ok();
-    let runs = fine.evaluations.load(Ordering::Relaxed);
-    if ok {
-        Final {
-            x: m.x.clone(),
-            residuals: r,
-            jacobian: j,
-            iterations: m.iterations,
-            iterations_fine: runs,
-        }
-    } else {
-        Final {
-            x: m.x.clone(),
-            residuals: m.residuals.clone(),
-            jacobian: m.jacobian.clone(),
-            iterations: m.iterations,
-            iterations_fine: runs,
-        }
-    }
 }

@@ -8,46 +8,33 @@
 //! ```
 //!
 //! over the samples `t_k` inside the window; `μ_model` is the model's
-//! `F_T/F_n` (transmitted contact force over sub-block load) with the drive
-//! signals of the measurement ([`crate::scenario::Scenario::with_measured_drive`]).
-//! The unknowns of the least-squares problem are the unit-box coordinates
-//! `z ∈ [0, 1]^p` of [`super::spec::FitParameter::to_unit`].
+//! `F_T/F_n` (transmitted contact force over sub-block load) with the
+//! conditioned drive of the measurement
+//! ([`crate::scenario::Scenario::with_measured_drive`]), computed by the lean
+//! [`crate::trace`] integration. The weights `w_k` are the sample weights
+//! (uniform, or by load) times the drive-uncertainty weights of
+//! [`super::drive_error`]. The unknowns of the least-squares problem are
+//! the unit-box coordinates `z ∈ [0, 1]^p` of
+//! [`super::spec::FitParameter::to_unit`].
+//!
+//! The Jacobian's runs replay the step sequence of the run at `z`
+//! ([`crate::trace::Steps::Replay`]): the forward difference is then the
+//! derivative of one discretisation, free of the step-size jitter of two
+//! adaptive runs (docs/decisions.md, "Calibration").
 
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 
 use super::Compared;
+use super::compare::Comparison;
 use super::spec::{FitParameter, with_params};
 use crate::lsq::Problem;
-use crate::model::Model;
+use crate::model::DriveParams;
 use crate::rolling::{RollingResult, rolling};
-use crate::run::{Observer, RunOptions, Sample, run};
 use crate::scenario::Scenario;
-
-/// Keeps only the force coefficient at the output times (no other
-/// observable is stored: this is the fit's inner loop).
-#[derive(Default)]
-pub(crate) struct ForceCoefficientObserver {
-    pub t: Vec<f64>,
-    pub mu: Vec<f64>,
-}
-
-impl Observer for ForceCoefficientObserver {
-    fn on_start(&mut self, _model: &Model, samples: usize) {
-        self.t = Vec::with_capacity(samples);
-        self.mu = Vec::with_capacity(samples);
-    }
-    fn on_sample(&mut self, _model: &Model, s: &Sample) -> Result<(), String> {
-        let mu = s.obs.contact.force / s.obs.inputs.load;
-        if !mu.is_finite() {
-            return Err(format!("F_T/F_n is not finite at t = {}", s.t));
-        }
-        self.t.push(s.t);
-        self.mu.push(mu);
-        Ok(())
-    }
-}
+use crate::trace::{Steps, force_coefficient};
 
 /// μ̄ of the passages with revolution indices `indices` (an error if one
 /// is missing: the fitted parameters changed the schedule).
@@ -86,6 +73,14 @@ pub(crate) fn interpolate(t: &[f64], y: &[f64], at: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The model's compared quantity at the compared times, with the step
+/// sequence that produced it (empty for the rolling contact, which is not
+/// replayed).
+pub(crate) struct Evaluation {
+    pub mu: Vec<f64>,
+    pub steps: Arc<Vec<f64>>,
+}
+
 /// The residual function of a calibration.
 pub(crate) struct Objective {
     /// Scenario driven by the measurement, solver tolerances of the fit.
@@ -99,19 +94,72 @@ pub(crate) struct Objective {
     pub times: Vec<f64>,
     /// Measured force coefficient at them [-].
     pub target: Vec<f64>,
-    /// Weights w_k.
+    /// The compared bandwidth (`None`: every sample compared as it is).
+    pub comparison: Option<Comparison>,
+    /// Weights w_k of the compared residuals: the sample weights times the
+    /// drive-uncertainty weights.
     pub weights: Vec<f64>,
-    /// Duration and output grid of each model run.
-    pub run_opts: RunOptions,
     /// Finite-difference step in unit-box coordinates.
     pub fd_step: f64,
+    /// How the Jacobian is differenced.
+    pub jacobian: JacobianKind,
     /// Model runs made (all starts).
     pub evaluations: AtomicUsize,
     /// Model runs that failed.
     pub failures: AtomicUsize,
+    /// The step sequences of the last runs, by `z` (for the Jacobian's replay).
+    steps: Mutex<Vec<(Vec<f64>, Arc<Vec<f64>>)>>,
 }
 
+/// How the Jacobian's columns are differenced.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JacobianKind {
+    /// Central differences of adaptive runs (default): robust where the
+    /// objective is rough on the scale of the step (a stick–slip transient).
+    #[default]
+    Central,
+    /// Forward differences of adaptive runs: half the runs of `central`,
+    /// a secant of the step's length (the global phase's local search).
+    Forward,
+    /// Forward differences that replay the nominal run's steps: smooth in
+    /// the parameters and half the runs, for objectives that are smooth.
+    Replay,
+}
+
+/// How many step sequences [`Objective`] remembers.
+const STEP_CACHE: usize = 64;
+
 impl Objective {
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        base: Scenario,
+        params: Vec<FitParameter>,
+        compared: Compared,
+        passages: Vec<usize>,
+        times: Vec<f64>,
+        target: Vec<f64>,
+        comparison: Option<Comparison>,
+        weights: Vec<f64>,
+        fd_step: f64,
+    ) -> Self {
+        Objective {
+            base,
+            params,
+            compared,
+            passages,
+            times,
+            target,
+            comparison,
+            weights,
+            fd_step,
+            jacobian: JacobianKind::default(),
+            evaluations: AtomicUsize::new(0),
+            failures: AtomicUsize::new(0),
+            steps: Mutex::new(Vec::new()),
+        }
+    }
+
     /// Parameter values of unit-box coordinates `z`.
     pub fn values(&self, z: &[f64]) -> Vec<f64> {
         self.params
@@ -121,101 +169,257 @@ impl Objective {
             .collect()
     }
 
-    /// The model's force coefficient at the compared times, for values `theta`.
-    pub fn model_mu(&self, theta: &[f64]) -> Result<Vec<f64>, String> {
+    /// The model's compared quantity at values `theta`, with the drive
+    /// `drive` instead of the measurement's when given, replaying `steps`
+    /// when given.
+    pub fn evaluate(
+        &self,
+        theta: &[f64],
+        drive: Option<&DriveParams>,
+        steps: Option<&[f64]>,
+    ) -> Result<Evaluation, String> {
         self.evaluations.fetch_add(1, Ordering::Relaxed);
-        let r = self.run_at(theta);
+        let r = self.run_at(theta, drive, steps);
         if r.is_err() {
             self.failures.fetch_add(1, Ordering::Relaxed);
         }
         r
     }
 
-    fn run_at(&self, theta: &[f64]) -> Result<Vec<f64>, String> {
-        let sc = with_params(&self.base, &self.params, theta).map_err(|e| e.to_string())?;
+    /// The model's compared quantity at values `theta` (adaptive steps).
+    pub fn model_mu(&self, theta: &[f64]) -> Result<Vec<f64>, String> {
+        self.evaluate(theta, None, None).map(|e| e.mu)
+    }
+
+    fn run_at(
+        &self,
+        theta: &[f64],
+        drive: Option<&DriveParams>,
+        steps: Option<&[f64]>,
+    ) -> Result<Evaluation, String> {
+        let mut sc = with_params(&self.base, &self.params, theta).map_err(|e| e.to_string())?;
+        if let Some(d) = drive {
+            sc.drive = d.clone();
+        }
         let model = sc.build("calibration").map_err(|e| e.to_string())?;
         match self.compared {
             Compared::ForceCoefficient => {
-                let mut obs = ForceCoefficientObserver::default();
-                run(&model, &self.run_opts, &sc.solver, &mut obs).map_err(|e| e.to_string())?;
-                Ok(interpolate(&obs.t, &obs.mu, &self.times))
+                let how = steps.map_or(Steps::Adaptive, Steps::Replay);
+                let tr = force_coefficient(&model, &sc.solver, &self.times, how)
+                    .map_err(|e| e.to_string())?;
+                Ok(Evaluation {
+                    mu: tr.values,
+                    steps: Arc::new(tr.steps),
+                })
             }
             Compared::MuBar => {
-                let r = rolling(&model, &sc.contact, &sc.solver, self.run_opts.duration)
+                let r = rolling(&model, &sc.contact, &sc.solver, self.run_duration())
                     .map_err(|e| e.to_string())?;
-                mu_bar_of(&r, &self.passages)
+                Ok(Evaluation {
+                    mu: mu_bar_of(&r, &self.passages)?,
+                    steps: Arc::new(Vec::new()),
+                })
             }
         }
+    }
+
+    /// Model time a run must cover \[s\]: the last compared sample, or the
+    /// end of the last compared passage.
+    fn run_duration(&self) -> f64 {
+        self.base.run.duration
+    }
+
+    /// A copy with another base scenario and weights (counters reset).
+    fn copy_with(&self, base: Scenario, weights: Vec<f64>) -> Objective {
+        let mut o = Objective::new(
+            base,
+            self.params.clone(),
+            self.compared,
+            self.passages.clone(),
+            self.times.clone(),
+            self.target.clone(),
+            self.comparison.clone(),
+            weights,
+            self.fd_step,
+        );
+        o.jacobian = self.jacobian;
+        o
     }
 
     /// A copy with other solver tolerances (counters reset).
     pub(crate) fn with_tolerances(&self, rtol: f64, atol: f64) -> Objective {
         let mut base = self.base.clone();
         base.solver = base.solver.with_tolerances(rtol, atol);
-        Objective {
-            base,
-            params: self.params.clone(),
-            compared: self.compared,
-            passages: self.passages.clone(),
-            times: self.times.clone(),
-            target: self.target.clone(),
-            weights: self.weights.clone(),
-            run_opts: self.run_opts.clone(),
-            fd_step: self.fd_step,
-            evaluations: AtomicUsize::new(0),
-            failures: AtomicUsize::new(0),
+        self.copy_with(base, self.weights.clone())
+    }
+
+    /// A copy with other weights (counters reset).
+    pub(crate) fn with_weights(&self, weights: Vec<f64>) -> Objective {
+        self.copy_with(self.base.clone(), weights)
+    }
+
+    /// `x` at every compared sample through the compared bandwidth
+    /// (`D F x`), or as it is.
+    pub(crate) fn project(&self, x: &[f64]) -> Vec<f64> {
+        match &self.comparison {
+            Some(c) => c.project(x),
+            None => x.to_vec(),
         }
     }
 
-    fn residuals_of(&self, mu: &[f64], r: &mut [f64]) {
-        for k in 0..r.len() {
-            r[k] = self.weights[k] * (mu[k] - self.target[k]);
+    /// Residuals `w ∘ D F (μ − target)` of model values `mu` at every
+    /// compared time.
+    pub(crate) fn residuals_of(&self, mu: &[f64], r: &mut [f64]) {
+        let d: Vec<f64> = mu.iter().zip(&self.target).map(|(a, b)| a - b).collect();
+        for (k, (x, w)) in self.project(&d).into_iter().zip(&self.weights).enumerate() {
+            r[k] = w * x;
         }
     }
 
-    /// One Jacobian column by a forward difference (backward at the upper
-    /// bound, or where the forward run fails).
-    pub(crate) fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, String> {
+    fn remember(&self, z: &[f64], steps: Arc<Vec<f64>>) {
+        if steps.is_empty() {
+            return;
+        }
+        let mut c = self.steps.lock().expect("not poisoned");
+        c.retain(|(zz, _)| zz.as_slice() != z);
+        c.push((z.to_vec(), steps));
+        if c.len() > STEP_CACHE {
+            c.remove(0);
+        }
+    }
+
+    /// The step sequence of a run at `z`: remembered, or by a new run.
+    fn steps_at(&self, z: &[f64]) -> Result<Arc<Vec<f64>>, String> {
+        let found = self
+            .steps
+            .lock()
+            .expect("not poisoned")
+            .iter()
+            .rev()
+            .find(|(zz, _)| zz.as_slice() == z)
+            .map(|(_, s)| s.clone());
+        match found {
+            Some(s) => Ok(s),
+            None => {
+                let e = self.evaluate(&self.values(z), None, None)?;
+                self.remember(z, e.steps.clone());
+                Ok(e.steps)
+            }
+        }
+    }
+
+    /// The residuals at `z` with coordinate `k` moved by `step`, or `None`
+    /// outside the box; replaying `steps` when not empty.
+    fn shifted(
+        &self,
+        z: &[f64],
+        k: usize,
+        step: f64,
+        steps: &[f64],
+    ) -> Option<Result<Vec<f64>, String>> {
+        let mut zt = z.to_vec();
+        zt[k] += step;
+        if !(0.0..=1.0).contains(&zt[k]) {
+            return None;
+        }
+        let replay = (!steps.is_empty()).then_some(steps);
+        Some(self.evaluate(&self.values(&zt), None, replay).map(|e| {
+            let mut rt = vec![0.0; self.weights.len()];
+            self.residuals_of(&e.mu, &mut rt);
+            rt
+        }))
+    }
+
+    /// One Jacobian column: with [`JacobianKind::Central`] the central
+    /// difference of two adaptive runs at `z ± h` (one-sided at a bound),
+    /// with [`JacobianKind::Replay`] a forward difference (backward at the
+    /// upper bound, or where the forward run fails) replaying `steps`.
+    pub(crate) fn column_with(
+        &self,
+        z: &[f64],
+        r: &[f64],
+        k: usize,
+        steps: &[f64],
+    ) -> Result<Vec<f64>, String> {
         let h = self.fd_step;
+        let fails = |e: String| {
+            format!(
+                "the model fails on both sides of {} = {}: {e}",
+                self.params[k].key,
+                self.params[k].from_unit(z[k])
+            )
+        };
+        if self.jacobian == JacobianKind::Central {
+            let up = self.shifted(z, k, h, &[]);
+            let down = self.shifted(z, k, -h, &[]);
+            return match (up, down) {
+                (Some(Ok(a)), Some(Ok(b))) => {
+                    Ok(a.iter().zip(&b).map(|(x, y)| (x - y) / (2.0 * h)).collect())
+                }
+                (Some(Ok(a)), _) => Ok(a.iter().zip(r).map(|(x, y)| (x - y) / h).collect()),
+                (_, Some(Ok(b))) => Ok(r.iter().zip(&b).map(|(x, y)| (x - y) / h).collect()),
+                (Some(Err(e)), _) | (_, Some(Err(e))) => Err(fails(e)),
+                (None, None) => Err(fails("the difference step leaves the bounds".into())),
+            };
+        }
         let first = if z[k] + h <= 1.0 { h } else { -h };
         let mut last_err = String::new();
+        let steps = if self.jacobian == JacobianKind::Forward {
+            &[]
+        } else {
+            steps
+        };
         for step in [first, -first] {
-            let mut zt = z.to_vec();
-            zt[k] += step;
-            if !(0.0..=1.0).contains(&zt[k]) {
-                continue;
-            }
-            match self.model_mu(&self.values(&zt)) {
-                Ok(mu) => {
-                    let mut rt = vec![0.0; r.len()];
-                    self.residuals_of(&mu, &mut rt);
-                    return Ok(rt.iter().zip(r).map(|(a, b)| (a - b) / step).collect());
-                }
-                Err(e) => last_err = e,
+            match self.shifted(z, k, step, steps) {
+                Some(Ok(rt)) => return Ok(rt.iter().zip(r).map(|(a, b)| (a - b) / step).collect()),
+                Some(Err(e)) => last_err = e,
+                None => {}
             }
         }
-        Err(format!(
-            "the model fails on both sides of {} = {}: {last_err}",
-            self.params[k].key,
-            self.params[k].from_unit(z[k])
-        ))
+        Err(fails(last_err))
+    }
+
+    /// One Jacobian column at `z` (see [`Objective::column_with`]).
+    pub(crate) fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, String> {
+        let steps = match self.jacobian {
+            JacobianKind::Replay => self.steps_at(z)?,
+            JacobianKind::Central | JacobianKind::Forward => Arc::new(Vec::new()),
+        };
+        self.column_with(z, r, k, &steps)
+    }
+
+    /// RMS of `F_T/F_n − μ_x` over every compared time, sample by sample
+    /// (not filtered, not weighted) [-].
+    pub(crate) fn rms_of(&self, mu: &[f64]) -> f64 {
+        let n = mu.len().max(1);
+        (mu.iter()
+            .zip(&self.target)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            / n as f64)
+            .sqrt()
     }
 }
 
 impl Problem for Objective {
     fn residual_count(&self) -> usize {
-        self.times.len()
+        self.weights.len()
     }
     fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), String> {
-        let mu = self.model_mu(&self.values(z))?;
-        self.residuals_of(&mu, r);
+        let e = self.evaluate(&self.values(z), None, None)?;
+        self.remember(z, e.steps.clone());
+        self.residuals_of(&e.mu, r);
         Ok(())
     }
     fn jacobian(&self, z: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), String> {
         let n = r.len();
+        let steps = match self.jacobian {
+            JacobianKind::Replay => self.steps_at(z)?,
+            JacobianKind::Central | JacobianKind::Forward => Arc::new(Vec::new()),
+        };
         let cols: Vec<Result<Vec<f64>, String>> = (0..z.len())
             .into_par_iter()
-            .map(|k| self.column(z, r, k))
+            .map(|k| self.column_with(z, r, k, &steps))
             .collect();
         for (k, c) in cols.into_iter().enumerate() {
             jac[k * n..(k + 1) * n].copy_from_slice(&c?);

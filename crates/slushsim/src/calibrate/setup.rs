@@ -1,14 +1,13 @@
 //! From a scenario, a measurement and the options to the objective: the
 //! compared samples (window, target, weights) and the driven scenario.
 
-use std::sync::atomic::AtomicUsize;
-
+use super::compare::Comparison;
 use super::objective::Objective;
 use super::spec::{start_values, with_params};
 use super::{CalibrateError, CalibrationOptions, Compared, SETTLING_TIME, Target, Weighting};
-use crate::measure::{Analysis, AnalysisOptions, Derived, Measurement, median_step};
+use crate::measure::noise::noise_sd;
+use crate::measure::{Analysis, AnalysisOptions, Derived, Measurement};
 use crate::rolling::{Passage, rolling};
-use crate::run::RunOptions;
 use crate::scenario::Scenario;
 use crate::solver::Method;
 
@@ -56,6 +55,17 @@ pub(super) struct Samples {
     pub window: [f64; 2],
     /// Index of each compared sample in the measurement (empty with `Compared::MuBar`).
     pub indices: Vec<usize>,
+    /// Noise standard deviation of the measured μ_x from its second
+    /// differences ([`noise_sd`]), divided by the square root of the
+    /// samples a passage averages with `Compared::MuBar` [-].
+    pub noise_raw: f64,
+    /// Noise standard deviation of a compared residual [-]: `noise_raw`,
+    /// times √energy of the compared bandwidth's filter.
+    pub noise: f64,
+    /// The sample weights of the compared residuals.
+    pub compared_weights: Vec<f64>,
+    /// Model times of the compared residuals \[s\].
+    pub compared_times: Vec<f64>,
 }
 
 impl Samples {
@@ -67,6 +77,10 @@ impl Samples {
             slip: Vec::new(),
             window,
             indices: Vec::new(),
+            noise_raw: f64::NAN,
+            noise: f64::NAN,
+            compared_weights: Vec::new(),
+            compared_times: Vec::new(),
         }
     }
 }
@@ -77,6 +91,8 @@ pub(super) struct Setup {
     pub samples: Samples,
     pub cutoff_hz: Option<f64>,
     pub analysis: Analysis,
+    /// What the conditioning did to each drive channel.
+    pub drive: crate::measure::condition::DriveReport,
 }
 
 /// The measured series compared (raw or filtered).
@@ -124,7 +140,24 @@ fn sample_points(m: &Measurement, d: &Derived, w: [f64; 2], weighting: Weighting
             Weighting::Load => d.wheel_load[k] / fz_mean,
         });
     }
+    s.noise_raw = noise_sd(&d.force_coefficient);
     s
+}
+
+/// The compared residuals' times, sample weights and noise level.
+fn compared_samples(s: &mut Samples, c: Option<&Comparison>) {
+    match c {
+        Some(c) => {
+            s.compared_times = c.kept.iter().map(|&k| s.times[k]).collect();
+            s.compared_weights = c.kept.iter().map(|&k| s.weights[k]).collect();
+            s.noise = s.noise_raw * c.energy.sqrt();
+        }
+        None => {
+            s.compared_times = s.times.clone();
+            s.compared_weights = s.weights.clone();
+            s.noise = s.noise_raw;
+        }
+    }
 }
 
 /// One point per passage inside the window (`Compared::MuBar`): the mean of
@@ -141,6 +174,7 @@ fn passage_points(
     let t: Vec<f64> = m.t.iter().map(|x| x - m.t[0]).collect();
     let mut s = Samples::empty(w);
     let mut revs = Vec::new();
+    let mut per_passage = Vec::new();
     for p in passages {
         let (t0, t1) = (p.start, p.start + p.duration);
         if t0 < w[0] || t1 > w[1] * (1.0 + 1e-12) {
@@ -167,16 +201,19 @@ fn passage_points(
             Weighting::Load => mean(&d.wheel_load) / fz_mean,
         });
         revs.push(p.index);
+        per_passage.push(ks.len() as f64);
     }
+    let mean_count = per_passage.iter().sum::<f64>() / per_passage.len().max(1) as f64;
+    s.noise_raw = noise_sd(&d.force_coefficient) / mean_count.max(1.0).sqrt();
     (s, revs)
 }
 
 fn check_count(s: &Samples, o: &CalibrationOptions) -> Result<(), CalibrateError> {
     let p = o.parameters.len();
     let need = (10 * p).max(20);
-    if s.times.len() < need {
+    if s.compared_times.len() < need {
         return Err(CalibrateError::TooShort {
-            samples: s.times.len(),
+            samples: s.compared_times.len(),
             need,
             parameters: p,
             window: o
@@ -232,50 +269,53 @@ pub(super) fn objective(
     let compared = o.compared_for(scenario);
     let d = target_series(&an, o)?;
     let w = window(m, o, compared);
-    let mut base = scenario.with_measured_drive(m, an.filtered.as_ref());
+    let (mut base, drive) = scenario.with_measured_drive(m, an.filtered.as_ref())?;
     if base.solver.method != Method::Rk4 {
         base.solver = base.solver.with_tolerances(o.rtol, o.atol);
     }
-    let (s, passages, duration) = match compared {
+    let (s, passages, duration, comparison) = match compared {
         Compared::ForceCoefficient => {
-            let s = sample_points(m, d, w, o.weighting);
+            let mut s = sample_points(m, d, w, o.weighting);
+            let fs = 1.0 / crate::measure::median_step(&m.t);
+            let comparison = o
+                .bandwidth_hz
+                .and_then(|fc| Comparison::new(s.times.len(), fs, fc));
+            compared_samples(&mut s, comparison.as_ref());
             check_count(&s, o)?;
             let end = *s.times.last().expect("checked: enough samples");
-            (s, Vec::new(), end)
+            (s, Vec::new(), end, comparison)
         }
         Compared::MuBar => {
             let all = start_passages(&base, o, w[1])?;
-            let (s, revs) = passage_points(m, d, w, o.weighting, &all);
+            let (mut s, revs) = passage_points(m, d, w, o.weighting, &all);
+            compared_samples(&mut s, None);
             check_count(&s, o)?;
             let end = all
                 .iter()
                 .filter(|p| revs.contains(&p.index))
                 .map(|p| p.start + p.duration)
                 .fold(0.0, f64::max);
-            (s, revs, end)
+            (s, revs, end, None)
         }
     };
-    let run_opts = RunOptions {
-        duration,
-        output_interval: median_step(&m.t),
-    };
-    let obj = Objective {
+    base.run.duration = duration;
+    let mut obj = Objective::new(
         base,
-        params: o.parameters.clone(),
+        o.parameters.clone(),
         compared,
         passages,
-        times: s.times.clone(),
-        target: s.target.clone(),
-        weights: s.weights.clone(),
-        run_opts,
-        fd_step: o.fd_step,
-        evaluations: AtomicUsize::new(0),
-        failures: AtomicUsize::new(0),
-    };
+        s.times.clone(),
+        s.target.clone(),
+        comparison,
+        s.compared_weights.clone(),
+        o.fd_step,
+    );
+    obj.jacobian = o.jacobian;
     Ok(Setup {
         obj,
         samples: s,
         cutoff_hz,
         analysis: an,
+        drive,
     })
 }

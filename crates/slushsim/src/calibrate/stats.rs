@@ -33,19 +33,62 @@ pub fn t_quantile_975(df: f64) -> f64 {
         + (3.0 * z7 + 19.0 * z5 + 17.0 * z3 - 15.0 * z) / (384.0 * df.powi(3))
 }
 
+/// The 0.95 quantile of χ² with `df` degrees of freedom: tabulated for
+/// df = 1..10 (to 6 digits), the Wilson–Hilferty cube-root approximation
+/// above (within 0.1 % for df > 10).
+pub fn chi2_quantile_95(df: f64) -> f64 {
+    const TABLE: [f64; 10] = [
+        3.841_459, 5.991_465, 7.814_728, 9.487_729, 11.070_498, 12.591_587, 14.067_140,
+        15.507_313, 16.918_978, 18.307_038,
+    ];
+    let k = df.round();
+    if (df - k).abs() < 1e-12 && (1.0..=10.0).contains(&k) {
+        return TABLE[k as usize - 1];
+    }
+    let z = 1.644_853_626_951_472_2;
+    let c = 2.0 / (9.0 * df);
+    df * (1.0 - c + z * c.sqrt()).powi(3)
+}
+
 /// Linearised uncertainty of one parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Linearised {
     /// Standard error in the value's unit (NaN when the Jacobian is singular).
     pub standard_error: f64,
+    /// The measurement noise's part of it.
+    pub noise: f64,
+    /// The drive's part of it (0 without drive terms).
+    pub drive: f64,
+    /// Degrees of freedom of the t quantile (Satterthwaite's, with drive terms).
+    pub dof: f64,
     /// 95 % interval [lower, upper].
     pub ci95: [f64; 2],
+}
+
+/// The drive's uncertainty and the noise's correlation in the
+/// linearisation (see [`super::drive_error`], [`super::compare`]): with
+/// them the covariance of `u` is `σ² A⁻¹ M A⁻¹ + (1/R) Σ_r Δu_r Δu_rᵀ`,
+/// `A = JᵀJ`, `Δu_r = A⁻¹ Jᵀ e_r`, J the Jacobian of the residuals in u.
+pub struct DriveTerms<'a> {
+    /// `M` (p × p, row-major, in u): `Jᵀ Cov(noise) J / σ²`, e.g.
+    /// `Σ_k d_k J_k J_kᵀ` for independent noise whose share of sample k's
+    /// variance is d_k.
+    pub noise_gram: Vec<f64>,
+    /// `e_r`: each draw's deviations, in the residuals' units and weights.
+    pub deviations: &'a [Vec<f64>],
+    /// The noise variance σ² that scales `M`.
+    pub noise_variance: f64,
 }
 
 /// Everything the linearisation gives.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Uncertainty {
     pub per_parameter: Vec<Linearised>,
+    /// Standard error of each search coordinate u (the value, or its
+    /// logarithm) (NaN where singular).
+    pub se_u: Vec<f64>,
+    /// Degrees of freedom of each parameter's interval.
+    pub dof: Vec<f64>,
     /// Correlation matrix (NaN where singular).
     pub correlation: Vec<Vec<f64>>,
     /// Covariance of u (row-major), if JᵀJ is regular.
@@ -73,12 +116,91 @@ pub fn jacobian_u(jac_z: &[f64], n: usize, params: &[FitParameter]) -> Vec<f64> 
 }
 
 /// Linearised uncertainty at the optimum `values` with residuals `r` and
-/// the Jacobian `jac_z` in unit-box coordinates.
+/// the Jacobian `jac_z` in unit-box coordinates: `s²(JᵀJ)⁻¹`.
 pub fn uncertainty(
     params: &[FitParameter],
     values: &[f64],
     r: &[f64],
     jac_z: &[f64],
+) -> Uncertainty {
+    uncertainty_with(params, values, r, jac_z, None)
+}
+
+/// `A⁻¹ M A⁻¹` for p × p row-major matrices.
+fn sandwich(inv: &[f64], m: &[f64], p: usize) -> Vec<f64> {
+    let mut t = vec![0.0; p * p];
+    for i in 0..p {
+        for j in 0..p {
+            t[i * p + j] = (0..p).map(|k| inv[i * p + k] * m[k * p + j]).sum();
+        }
+    }
+    let mut out = vec![0.0; p * p];
+    for i in 0..p {
+        for j in 0..p {
+            out[i * p + j] = (0..p).map(|k| t[i * p + k] * inv[k * p + j]).sum();
+        }
+    }
+    out
+}
+
+/// The covariance of `u` and the degrees of freedom of each variance:
+/// `s²(JᵀJ)⁻¹` with n − p, or with drive terms their two parts and
+/// Satterthwaite's degrees of freedom.
+fn covariance_u(
+    ju: &[f64],
+    a: &[f64],
+    r: &[f64],
+    p: usize,
+    drive: Option<&DriveTerms>,
+) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let n = r.len();
+    let dof = (n - p) as f64;
+    let inv = inverse(a, p)?;
+    let Some(dt) = drive else {
+        let s2 = r.iter().map(|v| v * v).sum::<f64>() / dof;
+        let cov: Vec<f64> = inv.iter().map(|v| v * s2).collect();
+        return Some((cov, vec![0.0; p * p], vec![dof; p]));
+    };
+    let noise: Vec<f64> = sandwich(&inv, &dt.noise_gram, p)
+        .into_iter()
+        .map(|v| v * dt.noise_variance)
+        .collect();
+    let mut drive_cov = vec![0.0; p * p];
+    let draws = dt.deviations.len();
+    for e in dt.deviations {
+        let g: Vec<f64> = (0..p)
+            .map(|i| (0..n).map(|k| ju[i * n + k] * e[k]).sum())
+            .collect();
+        let du: Vec<f64> = (0..p)
+            .map(|i| (0..p).map(|j| inv[i * p + j] * g[j]).sum())
+            .collect();
+        for i in 0..p {
+            for j in 0..p {
+                drive_cov[i * p + j] += du[i] * du[j] / draws as f64;
+            }
+        }
+    }
+    let df_drive = (draws as f64 - 1.0).max(1.0);
+    let dofs = (0..p)
+        .map(|k| {
+            let (ve, vd) = (noise[k * p + k], drive_cov[k * p + k]);
+            if vd <= 0.0 {
+                dof
+            } else {
+                (ve + vd).powi(2) / (ve * ve / dof + vd * vd / df_drive)
+            }
+        })
+        .collect();
+    Some((noise, drive_cov, dofs))
+}
+
+/// [`uncertainty`] with the drive's terms (see [`DriveTerms`]).
+pub fn uncertainty_with(
+    params: &[FitParameter],
+    values: &[f64],
+    r: &[f64],
+    jac_z: &[f64],
+    drive: Option<&DriveTerms>,
 ) -> Uncertainty {
     let p = params.len();
     let n = r.len();
@@ -86,21 +208,40 @@ pub fn uncertainty(
     let (a, _) = normal_equations(&ju, r, p);
     let dof = (n - p) as f64;
     let s2 = r.iter().map(|v| v * v).sum::<f64>() / dof;
-    let cov = inverse(&a, p)
-        .map(|inv| inv.into_iter().map(|v| v * s2).collect::<Vec<f64>>())
-        .filter(|c| (0..p).all(|k| c[k * p + k] > 0.0));
-    let tq = t_quantile_975(dof);
+    let parts = covariance_u(&ju, &a, r, p, drive).filter(|(c, d, _)| {
+        (0..p).all(|k| c[k * p + k] + d[k * p + k] > 0.0)
+    });
+    let cov = parts
+        .as_ref()
+        .map(|(c, d, _)| c.iter().zip(d).map(|(x, y)| x + y).collect::<Vec<f64>>());
+    let mut se_us = vec![f64::NAN; p];
+    let mut dof_out = vec![dof; p];
     let per_parameter = (0..p)
         .map(|k| {
-            let se_u = cov.as_ref().map_or(f64::NAN, |c| c[k * p + k].sqrt());
+            let (se_u, se_noise, se_drive, df) = match &parts {
+                Some((c, d, dofs)) => {
+                    let (ve, vd) = (c[k * p + k], d[k * p + k]);
+                    ((ve + vd).sqrt(), ve.sqrt(), vd.sqrt(), dofs[k])
+                }
+                None => (f64::NAN, f64::NAN, f64::NAN, dof),
+            };
+            se_us[k] = se_u;
+            dof_out[k] = df;
+            let tq = t_quantile_975(df);
             let v = values[k];
             match params[k].scale {
                 Scale::Linear => Linearised {
                     standard_error: se_u,
+                    noise: se_noise,
+                    drive: se_drive,
+                    dof: df,
                     ci95: [v - tq * se_u, v + tq * se_u],
                 },
                 Scale::Log => Linearised {
                     standard_error: v * se_u,
+                    noise: v * se_noise,
+                    drive: v * se_drive,
+                    dof: df,
                     ci95: [v * (-tq * se_u).exp(), v * (tq * se_u).exp()],
                 },
             }
@@ -142,6 +283,8 @@ pub fn uncertainty(
     };
     Uncertainty {
         per_parameter,
+        se_u: se_us,
+        dof: dof_out,
         correlation,
         covariance_u: cov,
         s: s2.sqrt(),

@@ -1,9 +1,54 @@
 //! The honest part of a calibration: what the numbers cannot be trusted for.
+//!
+//! - the fit: a residual well above the noise estimated from the data
+//!   (a warning from 1.5 times, an error from 100 times: then the model
+//!   does not describe the measurement, typically a wrong unit), residuals
+//!   with structure (too few runs of one sign for independent noise, or a
+//!   window of large residuals), outliers;
+//! - the parameters: at a bound, not determined within the bounds, without
+//!   effect, or not separable (a near-singular Jacobian);
+//! - the search: another minimum that fits as well (the ones the global
+//!   phase shows to be significantly worse are reported, not warned of),
+//!   starts that failed or did not converge;
+//! - the input: the measurement's own warnings (gaps, suspected units).
 
-use super::profile::{CHI2_1_95, ProfileInterval};
+use super::drive_error::residual_noise;
+use super::profile::ProfileInterval;
+use super::setup::Samples;
 use super::stats::{self, Uncertainty};
-use super::{CalibrationOptions, FittedParameter, LocalMinimum, StartResult, Warning, WarningKind};
+use super::{CalibrateError, CalibrationOptions, FittedParameter, LocalMinimum, StartResult};
+use super::{Warning, WarningKind};
 use crate::lsq::Stop;
+use crate::measure::Measurement;
+
+/// Residual-to-noise ratio above which a fit is warned of.
+pub const POOR_FIT_RATIO: f64 = 1.5;
+/// Residual-to-noise ratio above which a fit is an error.
+pub const FAILED_FIT_RATIO: f64 = 100.0;
+/// The smallest noise level [-] the ratio is taken against: noise-free
+/// (synthetic) data are fitted to the integration's accuracy, ≈ 1e-6 in
+/// F_T/F_n at the calibration's tolerance, not to zero.
+pub const NOISE_FLOOR: f64 = 1e-5;
+
+/// What the warnings look at.
+pub(super) struct Context<'a> {
+    pub o: &'a CalibrationOptions,
+    pub samples: &'a Samples,
+    /// Final weights w_k.
+    pub weights: &'a [f64],
+    /// Weighted residuals at the optimum.
+    pub residuals: &'a [f64],
+    /// Unit-box Jacobian at the optimum (column-major).
+    pub jacobian: &'a [f64],
+    pub unc: &'a Uncertainty,
+    /// Noise of a compared residual estimated from the data [-].
+    pub noise_sd: f64,
+    /// σ_d,k² of the drive draws (zeros without draws).
+    pub drive_variance: &'a [f64],
+    /// Every how many residuals the noise is nearly independent (1 without
+    /// a compared bandwidth).
+    pub independent_every: usize,
+}
 
 fn fmt_values(o: &CalibrationOptions, v: &[f64]) -> String {
     o.parameters
@@ -14,22 +59,223 @@ fn fmt_values(o: &CalibrationOptions, v: &[f64]) -> String {
         .join(", ")
 }
 
-/// Bounds, identifiability, minima and failed starts.
+/// The measurement noise left in the residuals over the noise estimated
+/// from the data [-] (1 when the model fits to the noise).
+pub(super) fn residual_to_noise(c: &Context) -> f64 {
+    let s = residual_noise(
+        c.residuals,
+        c.weights,
+        &c.samples.compared_weights,
+        c.drive_variance,
+        c.o.parameters.len(),
+    );
+    s / c.noise_sd.max(NOISE_FLOOR)
+}
+
+/// An error for a fit hundreds of times the noise: no number of it means
+/// anything, and the usual cause is the input (a unit).
+pub(super) fn fail_loudly(c: &Context, m: &Measurement) -> Result<(), CalibrateError> {
+    let ratio = residual_to_noise(c);
+    if ratio <= FAILED_FIT_RATIO || !ratio.is_finite() {
+        return Ok(());
+    }
+    let hint = if m.warnings.is_empty() {
+        "; check the measurement's units and columns".to_string()
+    } else {
+        format!(
+            "; the measurement itself warns: {}",
+            m.warnings
+                .iter()
+                .map(|w| w.to_string())
+                .collect::<Vec<_>>()
+                .join("; ")
+        )
+    };
+    Err(CalibrateError::FitFailed {
+        residual: ratio * c.noise_sd.max(NOISE_FLOOR),
+        noise: c.noise_sd,
+        ratio,
+        hint,
+    })
+}
+
+/// The measurement's own warnings: gaps and suspected units.
+pub(super) fn measurement(m: &Measurement) -> Vec<Warning> {
+    let mut w: Vec<Warning> = m
+        .warnings
+        .iter()
+        .map(|x| Warning {
+            kind: WarningKind::Measurement,
+            parameters: Vec::new(),
+            message: format!("the measurement {}: {x}", m.source),
+        })
+        .collect();
+    if let Some(g) = m.gaps.first() {
+        w.push(Warning {
+            kind: WarningKind::Measurement,
+            parameters: Vec::new(),
+            message: format!(
+                "the measurement {} has {} gap(s) in its sampling (first: {} s -> {} s before line {}); the drive is bridged across them and no sample there is compared",
+                m.source,
+                m.gaps.len(),
+                g.from,
+                g.to,
+                g.line
+            ),
+        });
+    }
+    w
+}
+
+/// Every warning of the fit, its parameters and its search.
 pub(super) fn collect(
-    o: &CalibrationOptions,
+    c: &Context,
     fitted: &[FittedParameter],
     starts: &[StartResult],
     minima: &[LocalMinimum],
-    unc: &Uncertainty,
-    jacobian: &[f64],
-    n: usize,
 ) -> Vec<Warning> {
-    let mut w = at_bound(fitted);
-    w.extend(insensitive(o, unc));
-    w.extend(near_singular(o, fitted, unc, jacobian, n));
-    w.extend(several_minima(o, minima, n));
-    w.extend(start_failures(o, starts));
+    let n = c.residuals.len();
+    let mut w = poor_fit(c).into_iter().collect::<Vec<_>>();
+    w.extend(structure(c));
+    w.extend(outliers(c));
+    w.extend(at_bound(fitted));
+    w.extend(not_determined(fitted));
+    w.extend(insensitive(c.o, c.unc));
+    w.extend(near_singular(c.o, fitted, c.unc, c.jacobian, n));
+    w.extend(several_minima(c.o, minima));
+    w.extend(start_failures(c.o, starts));
     w
+}
+
+fn poor_fit(c: &Context) -> Option<Warning> {
+    let ratio = residual_to_noise(c);
+    (ratio > POOR_FIT_RATIO).then(|| Warning {
+        kind: WarningKind::PoorFit,
+        parameters: Vec::new(),
+        message: format!(
+            "the residual ({:.3e}) is {ratio:.1} times the noise of the measured mu_x ({:.3e}, estimated from its second differences): the model does not reproduce this test to its noise, so the intervals (widened by the residual) describe the misfit's parameters, not the truth; look at the residual figure for where it misfits",
+            ratio * c.noise_sd.max(NOISE_FLOOR),
+            c.noise_sd
+        ),
+    })
+}
+
+/// Wald–Wolfowitz runs of the residuals' signs, over the samples that keep
+/// at least half their weight: `(runs, expected, z)`.
+pub fn runs_test(residuals: &[f64]) -> Option<(usize, f64, f64)> {
+    let signs: Vec<bool> = residuals.iter().filter(|r| **r != 0.0).map(|r| *r > 0.0).collect();
+    let n = signs.len();
+    let pos = signs.iter().filter(|s| **s).count() as f64;
+    let neg = n as f64 - pos;
+    if n < 20 || pos == 0.0 || neg == 0.0 {
+        return None;
+    }
+    let runs = 1 + signs.windows(2).filter(|w| w[0] != w[1]).count();
+    let nn = n as f64;
+    let mean = 2.0 * pos * neg / nn + 1.0;
+    let var = (mean - 1.0) * (mean - 2.0) / (nn - 1.0);
+    Some((runs, mean, (runs as f64 - mean) / var.sqrt()))
+}
+
+/// The largest mean square of the weighted residuals over windows of
+/// `len` samples, in units of σ²: `(ratio, first sample, last sample)`.
+fn worst_window(r: &[f64], s2: f64, len: usize) -> Option<(f64, usize, usize)> {
+    if r.len() < len || s2 <= 0.0 {
+        return None;
+    }
+    let mut acc: f64 = r[..len].iter().map(|v| v * v).sum();
+    let mut best = (acc, 0);
+    for k in len..r.len() {
+        acc += r[k] * r[k] - r[k - len] * r[k - len];
+        if acc > best.0 {
+            best = (acc, k + 1 - len);
+        }
+    }
+    Some((best.0 / len as f64 / s2, best.1, best.1 + len - 1))
+}
+
+/// Runs of one sign (a systematic misfit) and a window of large residuals
+/// (a spike: a breakaway the model misses).
+fn structure(c: &Context) -> Vec<Warning> {
+    let mut w = Vec::new();
+    let every = c.independent_every.max(1);
+    let kept: Vec<f64> = c
+        .residuals
+        .iter()
+        .zip(c.weights)
+        .zip(&c.samples.compared_weights)
+        .step_by(every)
+        .filter(|((_, w), b)| **w >= 0.5 * **b)
+        .map(|((r, _), _)| *r)
+        .collect();
+    if let Some((runs, mean, z)) = runs_test(&kept)
+        && z < -4.0
+    {
+        w.push(Warning {
+            kind: WarningKind::ResidualStructure,
+            parameters: Vec::new(),
+            message: format!(
+                "the residuals change sign {runs} times where independent noise would give {mean:.0} (z = {z:.1}): they follow a systematic misfit, not noise, and the intervals assume noise"
+            ),
+        });
+    }
+    let s2 = c.noise_sd.powi(2);
+    let len = (50 * every).min(c.residuals.len());
+    // 50 nearly independent residuals a window: χ²_50/50 exceeds
+    // 1 + 4.5·√(2/50) with probability ≈ 1e-5, a Bonferroni bound of
+    // ≈ 0.3 % over 300 windows (more windows raise the limit a little)
+    let windows = (c.residuals.len() / len.max(1)).max(1) as f64;
+    let limit = 1.0 + (4.5 + 0.5 * windows.log10()) * (2.0 / 50.0f64).sqrt();
+    if let Some((ratio, a, b)) = worst_window(c.residuals, s2, len)
+        && ratio > limit
+    {
+        let t = &c.samples.compared_times;
+        w.push(Warning {
+            kind: WarningKind::ResidualStructure,
+            parameters: Vec::new(),
+            message: format!(
+                "the residuals of t = {:.3}..{:.3} s have {ratio:.1} times the noise variance (independent noise stays below {limit:.2} in any such window): the model misses something there",
+                t[a], t[b]
+            ),
+        });
+    }
+    w
+}
+
+/// Samples beyond 6 σ. The advice names the start-up only where they lie
+/// in it; elsewhere they are often the samples that determine the
+/// parameters (the breakaway), which a window must not cut out.
+fn outliers(c: &Context) -> Option<Warning> {
+    let s = c.noise_sd;
+    let big: Vec<usize> = (0..c.residuals.len())
+        .filter(|&k| c.residuals[k].abs() > 6.0 * s)
+        .collect();
+    let first = *big.first()?;
+    let worst = big
+        .iter()
+        .copied()
+        .max_by(|&a, &b| c.residuals[a].abs().total_cmp(&c.residuals[b].abs()))
+        .expect("non-empty");
+    let t = &c.samples.compared_times;
+    let last = *big.last().expect("non-empty");
+    let advice = if t[last] < 0.5 {
+        "they lie in the first 0.5 s: a start-up transient the model does not share; a window that starts after it (window = [0.5, ...]) leaves it out"
+    } else {
+        "do not cut them out with a window unless they are a defect of the measurement: where the model is most sensitive (the breakaway) the samples determine the parameters"
+    };
+    Some(Warning {
+        kind: WarningKind::Outliers,
+        parameters: Vec::new(),
+        message: format!(
+            "{} samples have weighted residuals beyond 6 times the noise ({:.2e}), in t = {:.4}..{:.4} s, the largest {:.4} at t = {:.4} s; {advice}",
+            big.len(),
+            6.0 * s,
+            t[first],
+            t[last],
+            c.residuals[worst] / c.weights[worst],
+            t[worst]
+        ),
+    })
 }
 
 fn at_bound(fitted: &[FittedParameter]) -> Vec<Warning> {
@@ -41,10 +287,32 @@ fn at_bound(fitted: &[FittedParameter]) -> Vec<Warning> {
                 kind: WarningKind::AtBound,
                 parameters: vec![f.key.clone()],
                 message: format!(
-                    "{} = {} is at its {b} bound: the optimum may lie outside [{}, {}] (widen the bounds); its linearised interval assumes an interior optimum",
+                    "{} = {} is at its {b} bound: the optimum may lie outside [{}, {}] (widen the bounds); its interval assumes an interior optimum",
                     f.key, f.value, f.lower, f.upper
                 ),
             })
+        })
+        .collect()
+}
+
+fn not_determined(fitted: &[FittedParameter]) -> Vec<Warning> {
+    fitted
+        .iter()
+        .filter(|f| !f.determined)
+        .map(|f| Warning {
+            kind: WarningKind::NotDetermined,
+            parameters: vec![f.key.clone()],
+            message: format!(
+                "{} is not determined by this test: its 95 % interval {} (cut at the bounds [{}, {}]); fix it at a known value or add a test that determines it",
+                f.key,
+                if f.standard_error.is_finite() {
+                    format!("[{}, {}] spans more than half the bounds", f.ci95[0], f.ci95[1])
+                } else {
+                    "is unbounded (singular Jacobian)".to_string()
+                },
+                f.lower,
+                f.upper
+            ),
         })
         .collect()
 }
@@ -106,14 +374,22 @@ fn near_singular(
     })
 }
 
-/// Starts that ended in different minima, and how many of those are
-/// significantly worse than the best (ΔS/s² above χ²₁(0.95)·p).
-fn several_minima(o: &CalibrationOptions, minima: &[LocalMinimum], n: usize) -> Option<Warning> {
-    if minima.len() < 2 {
+/// Another minimum that fits as well as the best (ΔS/s² below χ²_p(0.95))
+/// at other values: the test does not single out the optimum. Minima
+/// significantly worse are reported in `minima`, not warned of.
+fn several_minima(o: &CalibrationOptions, minima: &[LocalMinimum]) -> Option<Warning> {
+    let p = o.parameters.len() as f64;
+    let threshold = stats::chi2_quantile_95(p);
+    let equal: Vec<&LocalMinimum> = minima
+        .iter()
+        .skip(1)
+        .filter(|m| m.delta_chi2 <= threshold)
+        .collect();
+    if equal.is_empty() {
         return None;
     }
-    let list: Vec<String> = minima
-        .iter()
+    let list: Vec<String> = std::iter::once(&minima[0])
+        .chain(equal.iter().copied())
         .map(|m| {
             format!(
                 "RMS {:.6} at {} (starts {:?})",
@@ -123,28 +399,13 @@ fn several_minima(o: &CalibrationOptions, minima: &[LocalMinimum], n: usize) -> 
             )
         })
         .collect();
-    let p = o.parameters.len();
-    let s2 = minima[0].cost / (n - p) as f64;
-    let worse = minima[1..]
-        .iter()
-        .filter(|m| (m.cost - minima[0].cost) / s2 > CHI2_1_95 * p as f64)
-        .count();
-    let equal = minima.len() - 1 - worse;
-    let equal_note = if equal > 0 {
-        format!(
-            " {equal} of the others fit as well as the best (ΔS/s² below {:.1}) at other values: the test does not determine these parameters separately;",
-            CHI2_1_95 * p as f64
-        )
-    } else {
-        String::new()
-    };
     Some(Warning {
         kind: WarningKind::SeveralMinima,
         parameters: o.parameters.iter().map(|p| p.key.clone()).collect(),
         message: format!(
-            "the starts ended in {} different minima ({} of them significantly worse than the best);{equal_note} {}",
-            minima.len(),
-            worse,
+            "{} other minimum/minima fit as well as the best (ΔS/s² below χ²_{}(0.95) = {threshold:.2}) at other values: the test does not determine these parameters uniquely; {}",
+            equal.len(),
+            o.parameters.len(),
             list.join("; ")
         ),
     })
@@ -172,37 +433,6 @@ fn start_failures(o: &CalibrationOptions, starts: &[StartResult]) -> Vec<Warning
         }
     }
     w
-}
-
-/// Samples whose residual exceeds 6 residual standard deviations (a
-/// start-up transient, a spike, or a time the model cannot follow).
-pub(super) fn outliers(
-    times: &[f64],
-    residuals: &[f64],
-    weights: &[f64],
-    s: f64,
-) -> Option<Warning> {
-    let big: Vec<usize> = (0..residuals.len())
-        .filter(|&k| residuals[k].abs() > 6.0 * s)
-        .collect();
-    let first = *big.first()?;
-    let worst = big
-        .iter()
-        .copied()
-        .max_by(|&a, &b| residuals[a].abs().total_cmp(&residuals[b].abs()))
-        .expect("non-empty");
-    Some(Warning {
-        kind: WarningKind::Outliers,
-        parameters: Vec::new(),
-        message: format!(
-            "{} samples have residuals beyond 6 residual standard deviations ({:.2e}), the first at t = {:.4} s, the largest {:.4} at t = {:.4} s: a start-up transient or outliers dominate the sum of squares; exclude them with --window T0:T1",
-            big.len(),
-            6.0 * s,
-            times[first],
-            residuals[worst] / weights[worst],
-            times[worst]
-        ),
-    })
 }
 
 /// Open profiles and profiles that found a lower minimum.
@@ -233,13 +463,13 @@ pub(super) fn lower_minimum(key: &str, pi: &ProfileInterval, best_cost: f64) -> 
         kind: WarningKind::ProfileLowerMinimum,
         parameters: vec![key.to_string()],
         message: format!(
-            "the profile of {key} met a lower sum of squares ({:.6e} < {:.6e}) at {:?}: the reported optimum is not the global one; rerun with more starts",
+            "the profile of {key} met a lower sum of squares ({:.6e} < {:.6e}) at {:?}: the reported optimum is not the global one; rerun with a larger design",
             pi.lowest_cost, best_cost, pi.lowest_values
         ),
     })
 }
 
-/// Bootstrap intervals much wider than the linearised ones (the linearised
+/// Bootstrap intervals much wider than the default ones (the default
 /// interval would mislead), and replicates that failed.
 pub(super) fn bootstrap(fitted: &[FittedParameter], failed: usize, asked: usize) -> Vec<Warning> {
     let mut w = Vec::new();
@@ -251,7 +481,7 @@ pub(super) fn bootstrap(fitted: &[FittedParameter], failed: usize, asked: usize)
                 kind: WarningKind::Bootstrap,
                 parameters: vec![f.key.clone()],
                 message: format!(
-                    "the bootstrap 95 % interval of {} [{:.6}, {:.6}] is {ratio:.1} times as wide as the linearised one: noise in the drive channels or a rough objective; trust the bootstrap interval",
+                    "the bootstrap 95 % interval of {} [{:.6}, {:.6}] is {ratio:.1} times as wide as the default one: a rough objective; trust the bootstrap interval",
                     f.key, b.ci95[0], b.ci95[1]
                 ),
             });
@@ -267,4 +497,35 @@ pub(super) fn bootstrap(fitted: &[FittedParameter], failed: usize, asked: usize)
         });
     }
     w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Alternating signs: n runs; one sign change: 2 runs, a large negative z.
+    #[test]
+    fn the_runs_test_counts_sign_changes() {
+        let alt: Vec<f64> = (0..40).map(|k| if k % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        let (runs, mean, z) = runs_test(&alt).unwrap();
+        assert_eq!(runs, 40);
+        assert!((mean - 21.0).abs() < 1e-12);
+        assert!(z > 5.0);
+        let step: Vec<f64> = (0..40).map(|k| if k < 20 { 1.0 } else { -1.0 }).collect();
+        let (runs, _, z) = runs_test(&step).unwrap();
+        assert_eq!(runs, 2);
+        assert!(z < -5.0, "{z}");
+        assert!(runs_test(&[1.0; 40]).is_none());
+    }
+
+    #[test]
+    fn the_worst_window_is_found() {
+        let mut r = vec![0.1; 200];
+        for v in &mut r[120..130] {
+            *v = 1.0;
+        }
+        let (ratio, a, b) = worst_window(&r, 0.01, 10).unwrap();
+        assert_eq!((a, b), (120, 129));
+        assert!((ratio - 100.0).abs() < 1e-9);
+    }
 }

@@ -27,6 +27,11 @@ use crate::rolling::{RollingError, rolling};
 use crate::run::{Observer, RunError, Sample, run};
 use crate::scenario::{Scenario, ScenarioError};
 
+/// Relative tolerance of a continuous twin's run when `solver.rtol` is unset [-].
+pub const TWIN_RTOL: f64 = 1e-10;
+/// Absolute tolerance of a continuous twin's run when `solver.atol` is unset [m, m/s].
+pub const TWIN_ATOL: f64 = 1e-12;
+
 /// Settings of [`from_model`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwinOptions {
@@ -149,6 +154,13 @@ pub fn from_model(scenario: &Scenario, name: &str, o: &TwinOptions) -> Result<Tw
     }
     let mut sc = scenario.clone();
     sc.run.output_interval = 1.0 / o.rate_hz;
+    // the twin is the truth: integrated 100 times tighter than a run's
+    // default, so that its own integration error (at the stick–slip of a
+    // breakaway 8e-3 in F_T/F_n at rtol 1e-8, 1e-4 at 1e-10) is not part
+    // of the data a calibration is checked against
+    if sc.contact.mode == ContactMode::Continuous {
+        sc.solver = sc.solver.with_default_tolerances(TWIN_RTOL, TWIN_ATOL);
+    }
     let model = sc.build(name)?;
     let ch = match sc.contact.mode {
         ContactMode::Continuous => {

@@ -1,0 +1,211 @@
+//! What to fit and how: the `[calibration]` section of a scenario file, with
+//! every default in one place ([`CalibrationOptions::default`]; the command
+//! line's and the Python package's help text are generated from it, see
+//! [`CalibrationOptions::defaults_text`]).
+
+use serde::{Deserialize, Serialize};
+
+use super::spec::FitParameter;
+use crate::scenario::Scenario;
+
+/// The model quantity compared with the measurement (default: by the
+/// scenario's `contact.mode`, see [`CalibrationOptions::compared_for`]).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Compared {
+    /// The model's `F_T/F_n` at each sample time against the measured
+    /// `μ_x = F_x/F_z` of that sample (default).
+    #[default]
+    ForceCoefficient,
+    /// The rolling contact's mean force coefficient per passage `μ̄_k`
+    /// (docs/model.md §17, [`crate::rolling`]) against the mean of the
+    /// measured μ_x over that passage's contact time `[t_k, t_k + t_c]`:
+    /// what a drum measures, the tire's force coefficient over slip.
+    MuBar,
+}
+
+/// Which measured μ_x is the target.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Target {
+    /// The raw samples (default): their noise is independent from sample to
+    /// sample, which the standard errors assume.
+    #[default]
+    Raw,
+    /// The low-pass filtered samples (needs a cut-off): smoother, but the
+    /// filtered noise is correlated, so the intervals come out too narrow.
+    Filtered,
+}
+
+/// Weights of the residuals (before the drive-uncertainty weights).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Weighting {
+    /// Every sample alike (default).
+    #[default]
+    Uniform,
+    /// `w_k = F_z,k / mean(F_z)`: μ_x's noise from the F_x channel is
+    /// `σ_Fx/F_z`, so samples at a higher load are more precise.
+    Load,
+}
+
+/// The default compared bandwidth \[Hz\] ([`CalibrationOptions::bandwidth_hz`]).
+pub const DEFAULT_BANDWIDTH_HZ: f64 = 20.0;
+
+/// `bandwidth_hz` in a file: a number, or `"none"` for no filter.
+mod bandwidth {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(x) => s.serialize_f64(*x),
+            None => s.serialize_str("none"),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum V {
+            N(f64),
+            S(String),
+        }
+        match V::deserialize(d)? {
+            V::N(x) => Ok(Some(x)),
+            V::S(s) if s == "none" => Ok(None),
+            V::S(s) => Err(serde::de::Error::custom(format!(
+                "bandwidth_hz = \"{s}\": expected a cut-off in Hz (e.g. 20) or \"none\""
+            ))),
+        }
+    }
+}
+
+/// What to fit and how: the `[calibration]` section of a scenario file.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct CalibrationOptions {
+    /// The free parameters (`[[calibration.parameters]]`).
+    pub parameters: Vec<FitParameter>,
+    /// Points of the global phase: a seeded Latin hypercube over the bounds
+    /// with the start values as its first point, one model run each
+    /// (default: 0, meaning max(16, 8·p) for p parameters).
+    pub design: usize,
+    /// Local Levenberg–Marquardt refinements, from the best distinct points
+    /// of the global phase (default: 2).
+    pub starts: usize,
+    /// Seed of the Latin hypercube and of the drive draws (default: 1).
+    pub seed: u64,
+    /// Draws of the drive's conditioning error, run at the fit to weight
+    /// the samples by how much the drive's uncertainty moves them and to
+    /// add it to the intervals (errors in variables; default: 12; 0: the
+    /// drive is taken as exact, and the intervals are the plain
+    /// linearised ones).
+    pub drive_draws: usize,
+    /// Compared time window [t_start, t_end] \[s\] of model time (0 = the first sample)
+    /// (default: [`super::SETTLING_TIME`] to the last sample).
+    pub window: Option<[f64; 2]>,
+    /// The compared quantity (default: `mu_bar` when `contact.mode = "rolling"`,
+    /// else `force_coefficient`).
+    pub compared: Option<Compared>,
+    /// The compared bandwidth \[Hz\]: model and measured μ_x are compared
+    /// after the same zero-phase low-pass at this cut-off (default: 20;
+    /// `None`, `bandwidth_hz = "none"` in a file: sample by sample; see
+    /// [`super::compare`]). Not used with `compared = "mu_bar"`.
+    #[serde(with = "bandwidth")]
+    pub bandwidth_hz: Option<f64>,
+    /// The measured μ_x compared: `raw` (default) or `filtered`.
+    pub target: Target,
+    /// Sample weights: `uniform` (default) or `load`.
+    pub weighting: Weighting,
+    /// Relative tolerance of the model runs inside the fit (default: 1e-8;
+    /// docs/decisions.md, "Calibration").
+    pub rtol: f64,
+    /// Absolute tolerance of the model runs inside the fit (default: 1e-10).
+    pub atol: f64,
+    /// Difference step in unit-box coordinates, a fraction of each
+    /// parameter's range (default: 1e-2: a secant over the roughness a
+    /// stick–slip transient gives the objective, docs/decisions.md).
+    pub fd_step: f64,
+    /// How the Jacobian is differenced: `central` (default) or `replay`.
+    pub jacobian: super::objective::JacobianKind,
+    /// Levenberg–Marquardt iterations per start (default: 30).
+    pub max_iterations: usize,
+    /// Also compute profile-likelihood intervals (default: false).
+    pub profile: bool,
+    /// Replicates of the parametric bootstrap that refits re-synthesised
+    /// tests (default: 0, none; the default intervals already count the
+    /// drive's uncertainty, see [`super::drive_error`]).
+    pub bootstrap: usize,
+    /// Warn of a near-singular Jacobian above this condition number (default: 100).
+    pub condition_warning: f64,
+}
+
+impl Default for CalibrationOptions {
+    fn default() -> Self {
+        CalibrationOptions {
+            parameters: Vec::new(),
+            design: 0,
+            starts: 2,
+            seed: 1,
+            drive_draws: 12,
+            window: None,
+            compared: None,
+            bandwidth_hz: Some(DEFAULT_BANDWIDTH_HZ),
+            target: Target::Raw,
+            weighting: Weighting::Uniform,
+            rtol: 1e-8,
+            atol: 1e-10,
+            fd_step: 1e-2,
+            jacobian: super::objective::JacobianKind::Central,
+            max_iterations: 30,
+            profile: false,
+            bootstrap: 0,
+            condition_warning: 100.0,
+        }
+    }
+}
+
+impl CalibrationOptions {
+    /// The compared quantity for `scenario`: the option, or by its contact
+    /// mode (the rolling contact's μ̄ per passage, else F_T/F_n).
+    pub fn compared_for(&self, scenario: &Scenario) -> Compared {
+        self.compared.unwrap_or(match scenario.contact.mode {
+            crate::model::ContactMode::Rolling => Compared::MuBar,
+            crate::model::ContactMode::Continuous => Compared::ForceCoefficient,
+        })
+    }
+
+    /// Points of the global phase for `p` parameters.
+    pub fn design_points(&self) -> usize {
+        if self.design > 0 {
+            self.design
+        } else {
+            (8 * self.parameters.len()).max(16)
+        }
+    }
+
+    /// The defaults, `key = value` per line, for help texts (written from
+    /// [`Default`], so that no help text can disagree with the code).
+    pub fn defaults_text() -> String {
+        let d = CalibrationOptions::default();
+        [
+            "design = 0 (max(16, 8·p) points)".to_string(),
+            format!("starts = {}", d.starts),
+            format!("seed = {}", d.seed),
+            format!("drive_draws = {}", d.drive_draws),
+            "window = [0.01 s, the last sample]".to_string(),
+            "compared = force_coefficient (mu_bar with contact.mode = \"rolling\")".to_string(),
+            format!("bandwidth_hz = {DEFAULT_BANDWIDTH_HZ} (\"none\": sample by sample)"),
+            "target = raw".to_string(),
+            "weighting = uniform".to_string(),
+            format!("rtol = {:e}", d.rtol),
+            format!("atol = {:e}", d.atol),
+            format!("fd_step = {:e}", d.fd_step),
+            format!("max_iterations = {}", d.max_iterations),
+            format!("profile = {}", d.profile),
+            format!("bootstrap = {}", d.bootstrap),
+            format!("condition_warning = {}", d.condition_warning),
+        ]
+        .join("\n")
+    }
+}
