@@ -55,6 +55,11 @@ fn main() -> ExitCode {
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if cli::study::is_interrupted(&e) => {
+            // what was kept and how to resume, from the study's error
+            eprintln!("slushsim: {e:#}");
+            ExitCode::from(130)
+        }
         Err(e) if e.downcast_ref::<cli::Interrupted>().is_some() => {
             eprintln!("slushsim: {e:#}; nothing was written, the output directory is as it was");
             ExitCode::from(130)

@@ -3,6 +3,8 @@
 //! ([`slushsim::measure::twin`]).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, bail};
 
@@ -255,9 +257,29 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
     if a.out.exists() && !a.out.is_dir() {
         bail!("--out {} exists and is not a directory", a.out.display());
     }
+    let started = std::time::Instant::now();
+    let (out, written) = (a.out.display().to_string(), Arc::new(AtomicBool::new(false)));
+    let done = written.clone();
+    let resume = std::env::args().collect::<Vec<_>>().join(" ");
+    super::exit_on_interrupt(move || {
+        if done.load(Ordering::SeqCst) {
+            format!("calibrate interrupted; its results were written to {out} first")
+        } else {
+            format!(
+                "calibrate interrupted after {:.1} s of fitting; nothing was written, {out} is as it was; a calibration does not resume part-way: run `{resume}` again to start it over",
+                started.elapsed().as_secs_f64()
+            )
+        }
+    });
     let c = calibrate(&sc, &m, &o)?;
     let fitted = c.fitted_toml(&name)?;
-    let figures = write_calibration(&a.out, &c, Some(&fitted), !a.no_figures)?;
+    let figures = {
+        // an interrupt waits until every file is in place
+        let _held = super::hold_interrupts();
+        let n = write_calibration(&a.out, &c, Some(&fitted), !a.no_figures)?;
+        written.store(true, Ordering::SeqCst);
+        n
+    };
     if !a.quiet {
         print_summary(&c, &a.out, figures);
     }

@@ -106,6 +106,23 @@ pub fn catch_interrupts() {
     });
 }
 
+/// Work the library cannot stop part-way (a calibration): the first
+/// Ctrl-C / SIGTERM ends the process with 130 after printing `message()`
+/// (what was kept, how to start again); it waits for the files being
+/// written under [`hold_interrupts`] first, so that none is cut short.
+pub fn exit_on_interrupt(message: impl Fn() -> String + Send + 'static) {
+    let _ = ctrlc::set_handler(move || {
+        let _held = partial();
+        let _ = writeln!(std::io::stderr(), "slushsim: {}", message());
+        std::process::exit(130);
+    });
+}
+
+/// Holds an interrupt of [`exit_on_interrupt`] back while the guard lives.
+pub fn hold_interrupts() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    partial()
+}
+
 /// Removes `d` and what is in it, retrying while the run may still be
 /// creating files in it.
 fn remove_dir(d: &Path) {

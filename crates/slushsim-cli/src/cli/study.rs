@@ -10,9 +10,7 @@ use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 
 use slushsim::output::write_atomic;
-use slushsim::study::{
-    self, ExecOptions, Finished, Progress, Shard, StudyInfo, TEMPLATE, shard_from_env,
-};
+use slushsim::study::{self, Finished, Progress, Shard, StudyInfo, TEMPLATE, shard_from_env};
 
 #[derive(Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
@@ -79,6 +77,9 @@ impl Progress for Bar {
             b.reset_eta();
             b.set_message(format!("{failed} failed"));
         }
+    }
+    fn cancelled(&self) -> bool {
+        super::interrupted()
     }
     fn run_done(&self, ok: bool) {
         let f = if ok {
@@ -150,17 +151,19 @@ fn run(a: StudyArgs) -> Result<()> {
         }),
         failed: AtomicUsize::new(0),
     };
-    let opts = ExecOptions {
-        shard,
-        threads: a.threads,
-    };
-    let r = study::run(&plan, &a.out, &opts, &bar);
+    super::catch_interrupts();
+    let mut w = study::open(&plan, &a.out, shard)?;
+    if !a.quiet {
+        // on a terminal or not: a log shows what started
+        print_start(&path, &a.out, shard, plan.len(), &w.outcome());
+    }
+    let r = study::run_local(&mut w, a.threads, &bar).and_then(|()| study::complete(&w));
     if let Some(b) = &bar.bar {
         b.finish_and_clear();
     }
     let r = r?;
     if !a.quiet {
-        print_run(&path, shard, plan.len(), r.outcome());
+        print_ran(r.outcome());
     }
     match r {
         Finished::Shard(o) => {
@@ -184,19 +187,35 @@ fn run(a: StudyArgs) -> Result<()> {
     Ok(())
 }
 
-/// What a run did: points, resumed rows, runs, failures.
-fn print_run(path: &Path, shard: Option<Shard>, total: usize, o: &study::ExecOutcome) {
+/// Whether `e` is an interrupted study (exit code 130, its message says
+/// what was kept).
+pub fn is_interrupted(e: &anyhow::Error) -> bool {
+    matches!(
+        e.downcast_ref::<study::StudyError>(),
+        Some(study::StudyError::Interrupted { .. })
+    )
+}
+
+/// What starts: the plan, its points, the rows resumed, a stale lock replaced.
+fn print_start(path: &Path, out: &Path, shard: Option<Shard>, total: usize, o: &study::ExecOutcome) {
     let what = shard.map_or_else(String::new, |s| format!(" shard {}/{}", s.k, s.n));
     outln!(
-        "slushsim study{what}: {} ({} design points{})",
+        "slushsim study{what}: {} ({} design points{}) into {}",
         path.display(),
         o.points,
         if shard.is_some() {
             format!(" of {}", total)
         } else {
             String::new()
-        }
+        },
+        out.display()
     );
+    if let Some(h) = &o.recovered_lock {
+        outln!(
+            "  removed the stale lock of {}, which no longer runs",
+            h.describe()
+        );
+    }
     if o.already_done > 0 || o.dropped_bytes > 0 {
         outln!(
             "  resumed: {} already done{}",
@@ -211,6 +230,10 @@ fn print_run(path: &Path, shard: Option<Shard>, total: usize, o: &study::ExecOut
             }
         );
     }
+}
+
+/// What the invocation ran.
+fn print_ran(o: &study::ExecOutcome) {
     outln!(
         "  ran {} in {:.2} s ({:.1} runs/s), {} failed in all",
         o.ran,

@@ -369,8 +369,15 @@ fn missing_listing(missing: &[usize], n: usize) -> String {
 pub fn merge(dir: &Path) -> Result<MergeOutcome, StudyError> {
     let start = std::time::Instant::now();
     let plan = read_plan(dir)?;
+    // no study writes runs.csv while the merge rewrites it
+    let _lock = super::lock::WriterLock::acquire(&dir.join("runs.csv"))?;
     let d = dir.display().to_string();
     let (n, files) = shard_files(dir)?;
+    // a shard still being written is refused with its writer named
+    let _shard_locks = files
+        .iter()
+        .map(|p| super::lock::WriterLock::acquire(p))
+        .collect::<Result<Vec<_>, _>>()?;
     let head = header(&plan);
     let mut all: Vec<Row> = Vec::new();
     let mut owner: BTreeMap<usize, String> = BTreeMap::new();

@@ -13,7 +13,8 @@ use rayon::prelude::*;
 use super::StudyError;
 use super::design::Plan;
 use super::metrics::{RunMetrics, metric_names, metrics};
-use super::table::{RowFile, csv_line, header, number, value_text};
+use super::lock::{Holder, WriterLock};
+use super::table::{RowFile, csv_line, header, number, parse_rows, value_text};
 use crate::run::RunError;
 use crate::scenario::{Scenario, ScenarioError};
 
@@ -61,6 +62,12 @@ pub trait Progress: Sync {
     fn start(&self, _total: usize, _done: usize, _failed: usize) {}
     /// After each run.
     fn run_done(&self, _ok: bool) {}
+    /// Asked before each run: `true` stops the study (Ctrl-C); the runs
+    /// under way finish and are kept, and [`execute`] ends with
+    /// [`StudyError::Interrupted`].
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// No progress reports.
@@ -93,6 +100,9 @@ pub struct ExecOutcome {
     pub dropped_bytes: usize,
     /// Wall time of this invocation \[s\].
     pub wall_s: f64,
+    /// The stale lock of a process that no longer runs, which this
+    /// invocation replaced ([`super::lock`]).
+    pub recovered_lock: Option<Holder>,
 }
 
 fn io(path: &Path, e: impl std::fmt::Display) -> StudyError {
@@ -120,6 +130,163 @@ pub fn claim_dir(plan: &Plan, out: &Path) -> Result<(), StudyError> {
     crate::output::write_atomic(&path, json.as_bytes()).map_err(|e| io(&path, e))
 }
 
+/// The rows file of `shard` in `out`: `runs.csv` or `shards/K-of-N.csv`.
+pub fn rows_path(out: &Path, shard: Option<Shard>) -> PathBuf {
+    match shard {
+        None => out.join("runs.csv"),
+        Some(s) => out.join("shards").join(s.file_name()),
+    }
+}
+
+/// The one writer of a study's rows file, the seam between the points and
+/// whatever runs them: [`execute`] runs them on local threads, the Python
+/// package on any executor (a Dask cluster), which sends each finished
+/// row back to [`StudyWriter::record`]. Holds the rows file's
+/// [`WriterLock`] until dropped, so no second process writes the file.
+pub struct StudyWriter {
+    plan: Plan,
+    out: PathBuf,
+    shard: Option<Shard>,
+    file: RowFile,
+    lock: WriterLock,
+    mine: usize,
+    already: usize,
+    ran: usize,
+    failures: usize,
+    started: Instant,
+}
+
+impl StudyWriter {
+    /// Claims `out` for `plan` (plan.json), takes the rows file's lock and
+    /// opens it (an interrupted study's rows are kept, an incomplete last
+    /// line dropped).
+    pub fn open(plan: &Plan, out: &Path, shard: Option<Shard>) -> Result<StudyWriter, StudyError> {
+        let started = Instant::now();
+        claim_dir(plan, out)?;
+        let path = rows_path(out, shard);
+        if let Some(d) = path.parent() {
+            std::fs::create_dir_all(d).map_err(|e| io(d, e))?;
+        }
+        let lock = WriterLock::acquire(&path)?;
+        let head = header(plan);
+        let file = RowFile::open(&path, &head)?;
+        let mine = (0..plan.len())
+            .filter(|&i| shard.is_none_or(|s| s.contains(i)))
+            .count();
+        let status_col = head.len() - 2;
+        let failures = file
+            .done
+            .values()
+            .filter(|r| r.fields[status_col] != "ok")
+            .count();
+        Ok(StudyWriter {
+            plan: plan.clone(),
+            out: out.to_path_buf(),
+            shard,
+            already: file.done.len(),
+            file,
+            lock,
+            mine,
+            ran: 0,
+            failures,
+            started,
+        })
+    }
+
+    /// The shard written (None: every point, into runs.csv).
+    pub fn shard(&self) -> Option<Shard> {
+        self.shard
+    }
+
+    /// The plan being run.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The study directory.
+    pub fn out(&self) -> &Path {
+        &self.out
+    }
+
+    /// The design points of this shard not in the rows file yet, in order.
+    pub fn todo(&self) -> Vec<usize> {
+        (0..self.plan.len())
+            .filter(|&i| self.shard.is_none_or(|s| s.contains(i)))
+            .filter(|i| !self.file.done.contains_key(i))
+            .collect()
+    }
+
+    /// Design points of this shard done so far (all invocations).
+    pub fn done(&self) -> usize {
+        self.file.done.len()
+    }
+
+    /// Appends the row `line` of point `index` (as [`run_point`] made it).
+    /// A point already in the file is not written again (a batch that an
+    /// executor ran twice after losing a worker): `Ok(false)`. A line that
+    /// is not a row of this study, or of another point, is an error.
+    pub fn record(&mut self, index: usize, line: &str) -> Result<bool, StudyError> {
+        let head = header(&self.plan);
+        let name = self.file.path.display().to_string();
+        let mut text = csv_line(&head);
+        text.push_str(line);
+        let rows = parse_rows(&text, &head, &name)?;
+        let [row] = rows.as_slice() else {
+            return Err(StudyError::Corrupt {
+                file: name,
+                line: 0,
+                message: format!("a result for point {index} is not one row"),
+            });
+        };
+        if row.index != index
+            || index >= self.plan.len()
+            || self.shard.is_some_and(|s| !s.contains(index))
+            || !line.ends_with('\n')
+        {
+            return Err(StudyError::Corrupt {
+                file: name,
+                line: 0,
+                message: format!(
+                    "a result for point {index} is not a row of that point of this shard"
+                ),
+            });
+        }
+        if self.file.done.contains_key(&index) {
+            return Ok(false);
+        }
+        self.file.append(line)?;
+        if row.fields[head.len() - 2] != "ok" {
+            self.failures += 1;
+        }
+        self.file.done.insert(index, row.clone());
+        self.ran += 1;
+        Ok(true)
+    }
+
+    /// What this invocation did so far.
+    pub fn outcome(&self) -> ExecOutcome {
+        ExecOutcome {
+            rows_file: self.file.path.clone(),
+            points: self.mine,
+            already_done: self.already,
+            ran: self.ran,
+            failures: self.failures,
+            dropped_bytes: self.file.dropped,
+            wall_s: self.started.elapsed().as_secs_f64(),
+            recovered_lock: self.lock.recovered.clone(),
+        }
+    }
+
+    /// [`StudyError::Interrupted`] with this writer's counts.
+    pub fn interrupted(&self) -> StudyError {
+        StudyError::Interrupted {
+            file: self.file.path.display().to_string(),
+            done: self.done(),
+            points: self.mine,
+        }
+    }
+}
+
 /// Runs the points of `opts.shard` not yet in its rows file, in parallel.
 pub fn execute(
     plan: &Plan,
@@ -127,70 +294,61 @@ pub fn execute(
     opts: &ExecOptions,
     progress: &dyn Progress,
 ) -> Result<ExecOutcome, StudyError> {
-    let start = Instant::now();
-    claim_dir(plan, out)?;
-    let rows_path = match opts.shard {
-        None => out.join("runs.csv"),
-        Some(s) => {
-            let d = out.join("shards");
-            std::fs::create_dir_all(&d).map_err(|e| io(&d, e))?;
-            d.join(s.file_name())
-        }
-    };
-    let head = header(plan);
-    let file = RowFile::open(&rows_path, &head)?;
-    let mine: Vec<usize> = (0..plan.len())
-        .filter(|&i| opts.shard.is_none_or(|s| s.contains(i)))
-        .collect();
-    let todo: Vec<usize> = mine
-        .iter()
-        .copied()
-        .filter(|i| !file.done.contains_key(i))
-        .collect();
-    let status_col = head.len() - 2;
-    let failed_before = file
-        .done
-        .values()
-        .filter(|r| r.fields[status_col] != "ok")
-        .count();
-    let (already, dropped) = (mine.len() - todo.len(), file.dropped);
-    progress.start(mine.len(), already, failed_before);
-    let file = Mutex::new(file);
-    let failed_now = Mutex::new(0usize);
+    let mut w = StudyWriter::open(plan, out, opts.shard)?;
+    run_local(&mut w, opts.threads, progress)?;
+    Ok(w.outcome())
+}
+
+/// Runs what `w` has to do on `threads` local threads (default one per
+/// core), each row recorded the moment it finishes.
+pub fn run_local(
+    w: &mut StudyWriter,
+    threads: Option<usize>,
+    progress: &dyn Progress,
+) -> Result<(), StudyError> {
+    let todo = w.todo();
+    let already = w.done();
+    progress.start(w.mine, already, w.failures);
+    let plan = w.plan.clone();
+    let out = w.out.clone();
+    let writer = Mutex::new(w);
+    let stopped = std::sync::atomic::AtomicBool::new(false);
     let work = || {
         todo.par_iter()
             .try_for_each(|&i| -> Result<(), StudyError> {
-                let (line, ok) = run_point(plan, i, out);
-                file.lock()
-                    .map_err(|_| io(&rows_path, "a worker panicked while writing"))?
-                    .append(&line)?;
-                if !ok {
-                    *failed_now.lock().unwrap_or_else(|e| e.into_inner()) += 1;
+                if progress.cancelled() {
+                    stopped.store(true, std::sync::atomic::Ordering::Relaxed);
+                    // the counts are taken once the runs under way are in
+                    return Err(StudyError::Interrupted {
+                        file: String::new(),
+                        done: 0,
+                        points: 0,
+                    });
                 }
+                let (line, ok) = run_point(&plan, i, &out);
+                writer
+                    .lock()
+                    .map_err(|_| io(&out, "a worker panicked while writing"))?
+                    .record(i, &line)?;
                 progress.run_done(ok);
                 Ok(())
             })
     };
-    match opts.threads {
-        None => work()?,
+    let r = match threads {
+        None => work(),
         Some(t) => rayon::ThreadPoolBuilder::new()
             .num_threads(t)
             .build()
             .map_err(|e| StudyError::Shard {
                 message: format!("cannot start {t} threads: {e}"),
             })?
-            .install(work)?,
+            .install(work),
+    };
+    let w = writer.into_inner().unwrap_or_else(|e| e.into_inner());
+    if stopped.load(std::sync::atomic::Ordering::Relaxed) {
+        return Err(w.interrupted());
     }
-    let failed_now = failed_now.into_inner().unwrap_or_else(|e| e.into_inner());
-    Ok(ExecOutcome {
-        rows_file: rows_path,
-        points: mine.len(),
-        already_done: already,
-        ran: todo.len(),
-        failures: failed_before + failed_now,
-        dropped_bytes: dropped,
-        wall_s: start.elapsed().as_secs_f64(),
-    })
+    r
 }
 
 /// The kind of a run's error, for the status column.
@@ -274,4 +432,78 @@ fn keep_outputs(
         crate::output::write_atomic(&dir.join("summary.json"), summary.to_json().as_bytes())
     };
     write().map_err(|e| format!("cannot write {}: {e}", dir.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::plan_from_text;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    const STUDY: &str = "[run]\nduration = 0.02\noutput_interval = 0.01\n[design]\nkind = \"grid\"\n\
+                         [[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.32, 0.34, 0.36]\n";
+
+    #[test]
+    fn the_writer_records_each_point_once_and_refuses_rows_of_other_points() {
+        let dir = tempfile::tempdir().unwrap();
+        let plan = plan_from_text(STUDY, "inline", dir.path()).unwrap();
+        let out = dir.path().join("s");
+        let mut w = StudyWriter::open(&plan, &out, Some(Shard::new(1, 2).unwrap())).unwrap();
+        assert_eq!(w.todo(), vec![1, 3]);
+        // a second writer of the same rows file is refused while this one lives
+        let e = StudyWriter::open(&plan, &out, Some(Shard::new(1, 2).unwrap()))
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("1-of-2.csv is being written by another process"), "{e}");
+        // another shard of the same study is not
+        drop(StudyWriter::open(&plan, &out, Some(Shard::new(0, 2).unwrap())).unwrap());
+        let (line, ok) = run_point(&plan, 1, &out);
+        assert!(ok);
+        assert!(w.record(1, &line).unwrap());
+        // the same point again (a batch run twice): not written again
+        assert!(!w.record(1, &line).unwrap());
+        assert!(w.record(3, &line).is_err(), "a row of point 1 as point 3");
+        let (line0, _) = run_point(&plan, 0, &out);
+        assert!(w.record(0, &line0).is_err(), "point 0 is not in shard 1/2");
+        assert!(w.record(3, "3,0.36,1\n").is_err(), "not a row of this plan");
+        assert_eq!((w.todo(), w.outcome().ran), (vec![3], 1));
+        let text = std::fs::read_to_string(out.join("shards/1-of-2.csv")).unwrap();
+        assert_eq!(text.lines().count(), 2, "{text}");
+        drop(w);
+        assert!(!out.join("shards/1-of-2.csv.lock").exists());
+    }
+
+    struct StopAfter(usize, AtomicUsize);
+    impl Progress for StopAfter {
+        fn run_done(&self, _ok: bool) {
+            self.1.fetch_add(1, Ordering::SeqCst);
+        }
+        fn cancelled(&self) -> bool {
+            self.1.load(Ordering::SeqCst) >= self.0
+        }
+    }
+
+    #[test]
+    fn a_cancelled_study_keeps_its_rows_and_says_so_then_resumes() {
+        let dir = tempfile::tempdir().unwrap();
+        let plan = plan_from_text(STUDY, "inline", dir.path()).unwrap();
+        let out = dir.path().join("s");
+        let opts = ExecOptions {
+            shard: None,
+            threads: Some(1),
+        };
+        let e = execute(&plan, &out, &opts, &StopAfter(2, AtomicUsize::new(0))).unwrap_err();
+        match &e {
+            StudyError::Interrupted { done, points, file } => {
+                assert_eq!((*done, *points), (2, 4));
+                assert!(file.ends_with("runs.csv"));
+            }
+            other => panic!("{other}"),
+        }
+        assert!(e.to_string().contains("2 of 4 design points are done"), "{e}");
+        assert!(!out.join("runs.csv.lock").exists());
+        let o = execute(&plan, &out, &opts, &Quiet).unwrap();
+        assert_eq!((o.already_done, o.ran), (2, 2));
+    }
 }

@@ -7,8 +7,9 @@
 
 use std::path::Path;
 
+use super::exec::{StudyWriter, run_local};
 use super::{
-    ExecOptions, ExecOutcome, Plan, Progress, StudyData, StudyError, StudyInfo, execute,
+    ExecOptions, ExecOutcome, Plan, Progress, Shard, StudyData, StudyError, StudyInfo,
     finish_if_complete, load, parse_study, write_shard_info,
 };
 use crate::figures::Figure;
@@ -43,28 +44,31 @@ impl Finished {
     }
 }
 
-/// Runs the points of `plan` not yet done into `out` (created if missing;
-/// an interrupted study resumes), then writes the shard's counts or, with
-/// every point done, finishes the study. A single-process run that ends
-/// with points missing is [`StudyError::Incomplete`].
-pub fn run(
-    plan: &Plan,
-    out: &Path,
-    opts: &ExecOptions,
-    progress: &dyn Progress,
-) -> Result<Finished, StudyError> {
+/// The writer of `plan`'s rows in `out` (created if missing; an
+/// interrupted study resumes): the directory checked, claimed and locked
+/// ([`StudyWriter::open`]). Run its points with [`super::exec::run_local`]
+/// or any executor, then [`complete`].
+pub fn open(plan: &Plan, out: &Path, shard: Option<Shard>) -> Result<StudyWriter, StudyError> {
     if out.exists() && !out.is_dir() {
         return Err(StudyError::Io {
             path: out.display().to_string(),
             message: "--out exists and is not a directory; choose a directory name".into(),
         });
     }
-    let outcome = execute(plan, out, opts, progress)?;
-    if let Some(s) = opts.shard {
-        write_shard_info(out, s, &outcome)?;
+    StudyWriter::open(plan, out, shard)
+}
+
+/// After the points of `w` ran: writes the shard's counts or, with every
+/// point done, finishes the study, still holding the lock. A
+/// single-process run that ends with points missing is
+/// [`StudyError::Incomplete`].
+pub fn complete(w: &StudyWriter) -> Result<Finished, StudyError> {
+    let outcome = w.outcome();
+    if let Some(s) = w.shard() {
+        write_shard_info(w.out(), s, &outcome)?;
         return Ok(Finished::Shard(outcome));
     }
-    match finish_if_complete(plan, out, &outcome)? {
+    match finish_if_complete(w.plan(), w.out(), &outcome)? {
         Some(info) => Ok(Finished::Complete {
             outcome,
             info: Box::new(info),
@@ -73,6 +77,19 @@ pub fn run(
             file: outcome.rows_file.display().to_string(),
         }),
     }
+}
+
+/// Runs the points of `plan` not yet done into `out` on local threads
+/// ([`open`], [`super::exec::run_local`], [`complete`]).
+pub fn run(
+    plan: &Plan,
+    out: &Path,
+    opts: &ExecOptions,
+    progress: &dyn Progress,
+) -> Result<Finished, StudyError> {
+    let mut w = open(plan, out, opts.shard)?;
+    run_local(&mut w, opts.threads, progress)?;
+    complete(&w)
 }
 
 /// The figures of a finished study directory, rendered (not written).

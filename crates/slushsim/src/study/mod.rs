@@ -12,6 +12,7 @@
 //! Layout of a study directory:
 //! - `plan.json`: the plan as run (every point), the restart check
 //! - `runs.csv`: one row per point, sorted by index when complete
+//! - `runs.csv.lock`, `shards/K-of-N.csv.lock`: the writer of each rows file ([`lock`])
 //! - `shards/K-of-N.csv`, `shards/K-of-N.json`: a shard's rows and counts
 //! - `study.json`, `sensitivity.csv`, `sensitivity.json`, `figures/`, `report.html`
 //! - `runs/<index>/`: kept full outputs (`keep`)
@@ -20,6 +21,7 @@ pub mod analysis;
 pub mod design;
 pub mod exec;
 pub mod front;
+pub mod lock;
 pub mod metrics;
 pub mod params;
 pub mod plan;
@@ -34,8 +36,11 @@ pub use analysis::{
     write_shard_info,
 };
 pub use design::{Keep, Plan, Saltelli};
-pub use exec::{ExecOptions, ExecOutcome, Progress, Quiet, Shard, execute};
-pub use front::{Finished, draw_figures, plan_from_text, run, write_report};
+pub use lock::{Holder, WriterLock};
+pub use exec::{
+    ExecOptions, ExecOutcome, Progress, Quiet, Shard, StudyWriter, execute, run_local, run_point,
+};
+pub use front::{Finished, complete, draw_figures, open, plan_from_text, run, write_report};
 pub use metrics::{metric_names, metrics};
 pub use plan::{TEMPLATE, parse_study, read_study_file};
 
@@ -81,6 +86,20 @@ pub enum StudyError {
     NotAStudy { dir: String, message: String },
     #[error("{file} is not complete; run the same study again (it resumes where it stopped)")]
     Incomplete { file: String },
+    #[error("{file} is being written by another process: {holder}; {rule}")]
+    Locked {
+        file: String,
+        holder: String,
+        rule: String,
+    },
+    #[error(
+        "interrupted: {done} of {points} design points are done and kept in {file}; run the same study again to resume from there"
+    )]
+    Interrupted {
+        file: String,
+        done: usize,
+        points: usize,
+    },
     #[error("cannot draw the study's figures: {message}")]
     Figures { message: String },
 }
