@@ -258,7 +258,10 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
         bail!("--out {} exists and is not a directory", a.out.display());
     }
     let started = std::time::Instant::now();
-    let (out, written) = (a.out.display().to_string(), Arc::new(AtomicBool::new(false)));
+    let (out, written) = (
+        a.out.display().to_string(),
+        Arc::new(AtomicBool::new(false)),
+    );
     let done = written.clone();
     let resume = std::env::args().collect::<Vec<_>>().join(" ");
     super::exit_on_interrupt(move || {

@@ -197,7 +197,13 @@ pub fn is_interrupted(e: &anyhow::Error) -> bool {
 }
 
 /// What starts: the plan, its points, the rows resumed, a stale lock replaced.
-fn print_start(path: &Path, out: &Path, shard: Option<Shard>, total: usize, o: &study::ExecOutcome) {
+fn print_start(
+    path: &Path,
+    out: &Path,
+    shard: Option<Shard>,
+    total: usize,
+    o: &study::ExecOutcome,
+) {
     let what = shard.map_or_else(String::new, |s| format!(" shard {}/{}", s.k, s.n));
     outln!(
         "slushsim study{what}: {} ({} design points{}) into {}",

@@ -77,3 +77,62 @@ fn sigint_leaves_the_output_directory_as_it_was() {
 fn sigterm_leaves_the_output_directory_as_it_was() {
     interrupt_with(libc::SIGTERM);
 }
+
+#[test]
+fn an_interrupted_calibration_says_nothing_was_written_and_how_to_start_again() {
+    let dir = tempdir();
+    let bin = env!("CARGO_BIN_EXE_slushsim");
+    let sc = dir.path().join("twin.toml");
+    std::fs::write(
+        &sc,
+        "[run]\nduration = 3.0\n[drive]\nslip = { kind = \"ramp\", from = 0.0, to = 0.3, t_start = 0.0, t_end = 3.0 }\n",
+    )
+    .unwrap();
+    let csv = dir.path().join("twin.csv");
+    let ok = Command::new(bin)
+        .args(["measure", "synth", "--from-model"])
+        .arg(&sc)
+        .args(["--rate", "200", "--out"])
+        .arg(&csv)
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let out = dir.path().join("cal");
+    // 40 starts of two parameters: far longer than the wait below
+    let mut child = Command::new(bin)
+        .arg("calibrate")
+        .arg(&sc)
+        .arg("--drive")
+        .arg(&csv)
+        .args([
+            "--fit",
+            "friction.mu_v0=0.2:0.5,viscosity.mu0=50:500:log",
+            "--starts",
+            "40",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    // SAFETY: a signal to our own child
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) },
+        0
+    );
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+    assert_eq!(status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("calibrate interrupted after")
+            && err.contains("nothing was written")
+            && err.contains("does not resume part-way: run `")
+            && err.contains("--starts 40"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing was written");
+}

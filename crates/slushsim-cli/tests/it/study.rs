@@ -199,8 +199,12 @@ high = 0.06
         );
         std::thread::sleep(Duration::from_millis(2));
     };
+    let pid = child.id();
     child.kill().unwrap(); // SIGKILL: no chance to clean up
     child.wait().unwrap();
+    // the killed writer's lock is still there, naming it
+    let lock = std::fs::read_to_string(out.join("runs.csv.lock")).unwrap();
+    assert!(lock.contains(&format!("\"pid\":{pid}")), "{lock}");
     let before = std::fs::read_to_string(&runs).unwrap();
     let done = before.lines().count() - 1;
     assert!(
@@ -227,7 +231,11 @@ high = 0.06
         .stdout(predicate::str::contains(
             "dropped an incomplete last line (8 bytes)",
         ))
-        .stdout(predicate::str::contains(format!("ran {}", 400 - done)));
+        .stdout(predicate::str::contains(format!("ran {}", 400 - done)))
+        .stdout(predicate::str::contains(format!(
+            "removed the stale lock of pid {pid} on host "
+        )));
+    assert!(!out.join("runs.csv.lock").exists());
     let after = rows_without_wall(&out);
     let idx: Vec<usize> = after
         .lines()
@@ -433,4 +441,110 @@ fn the_template_is_a_valid_study() {
     let plan = slushsim::study::Plan::new(&plan).unwrap();
     assert_eq!(plan.len(), 64 * 6);
     assert_eq!(plan.parameters.len(), 4);
+}
+
+/// A study of 400 runs of 2 s on one thread (several seconds), started in
+/// the background; returns the child once it has written rows.
+fn start_long_study(plan: &Path, out: &Path, stdout: Stdio) -> std::process::Child {
+    let bin = assert_cmd::cargo::cargo_bin("slushsim");
+    let child = std::process::Command::new(&bin)
+        .arg("study")
+        .arg(plan)
+        .args(["--threads", "1", "--no-figures", "--out"])
+        .arg(out)
+        .stdout(stdout)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while std::fs::read_to_string(out.join("runs.csv")).map_or(0, |t| t.lines().count()) < 5 {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the study never wrote rows"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child
+}
+
+const LONG: &str = r#"
+[run]
+duration = 2.0
+output_interval = 0.02
+[design]
+kind = "lhs"
+n = 400
+seed = 9
+[[parameter]]
+key = "column.height_initial"
+distribution = "uniform"
+low = 0.02
+high = 0.06
+"#;
+
+#[test]
+fn a_second_writer_of_the_same_directory_is_refused_with_the_holder_named() {
+    let dir = tempdir();
+    let plan = write(dir.path(), "plan.toml", LONG);
+    let out = dir.path().join("out");
+    let mut first = start_long_study(&plan, &out, Stdio::null());
+    let pid = first.id();
+    slushsim()
+        .arg("study")
+        .arg(&plan)
+        .args(["--no-figures", "--out"])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "runs.csv is being written by another process",
+        ))
+        .stderr(predicate::str::contains(format!("pid {pid} on host ")))
+        .stderr(predicate::str::contains("started 20"))
+        .stderr(predicate::str::contains("still running"));
+    first.kill().unwrap();
+    first.wait().unwrap();
+}
+
+#[test]
+fn an_interrupted_study_without_a_terminal_says_what_it_kept_and_resumes() {
+    let dir = tempdir();
+    let plan = write(dir.path(), "plan.toml", LONG);
+    let out = dir.path().join("out");
+    let mut child = start_long_study(&plan, &out, Stdio::piped());
+    // SAFETY: a signal to our own child
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) },
+        0
+    );
+    let status = child.wait().unwrap();
+    let (mut o, mut e) = (String::new(), String::new());
+    std::io::Read::read_to_string(child.stdout.as_mut().unwrap(), &mut o).unwrap();
+    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut e).unwrap();
+    assert_eq!(status.code(), Some(130), "{e}");
+    // the start line, though standard output is no terminal
+    assert!(o.starts_with("slushsim study: "), "{o}");
+    assert!(o.contains("(400 design points) into"), "{o}");
+    let kept = std::fs::read_to_string(out.join("runs.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert!(
+        e.contains(&format!(
+            "interrupted: {kept} of 400 design points are done and kept in"
+        )) && e.contains("runs.csv; run the same study again to resume"),
+        "{e}"
+    );
+    assert!(!out.join("runs.csv.lock").exists(), "the lock is released");
+    slushsim()
+        .arg("study")
+        .arg(&plan)
+        .args(["--no-figures", "--out"])
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains(format!(
+            "resumed: {kept} already done"
+        )));
 }

@@ -12,8 +12,8 @@ use rayon::prelude::*;
 
 use super::StudyError;
 use super::design::Plan;
-use super::metrics::{RunMetrics, metric_names, metrics};
 use super::lock::{Holder, WriterLock};
+use super::metrics::{RunMetrics, metric_names, metrics};
 use super::table::{RowFile, csv_line, header, number, parse_rows, value_text};
 use crate::run::RunError;
 use crate::scenario::{Scenario, ScenarioError};
@@ -455,7 +455,10 @@ mod tests {
             .err()
             .unwrap()
             .to_string();
-        assert!(e.contains("1-of-2.csv is being written by another process"), "{e}");
+        assert!(
+            e.contains("1-of-2.csv is being written by another process"),
+            "{e}"
+        );
         // another shard of the same study is not
         drop(StudyWriter::open(&plan, &out, Some(Shard::new(0, 2).unwrap())).unwrap());
         let (line, ok) = run_point(&plan, 1, &out);
@@ -501,7 +504,10 @@ mod tests {
             }
             other => panic!("{other}"),
         }
-        assert!(e.to_string().contains("2 of 4 design points are done"), "{e}");
+        assert!(
+            e.to_string().contains("2 of 4 design points are done"),
+            "{e}"
+        );
         assert!(!out.join("runs.csv.lock").exists());
         let o = execute(&plan, &out, &opts, &Quiet).unwrap();
         assert_eq!((o.already_done, o.ran), (2, 2));

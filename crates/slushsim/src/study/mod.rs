@@ -36,11 +36,11 @@ pub use analysis::{
     write_shard_info,
 };
 pub use design::{Keep, Plan, Saltelli};
-pub use lock::{Holder, WriterLock};
 pub use exec::{
     ExecOptions, ExecOutcome, Progress, Quiet, Shard, StudyWriter, execute, run_local, run_point,
 };
 pub use front::{Finished, complete, draw_figures, open, plan_from_text, run, write_report};
+pub use lock::{Holder, WriterLock};
 pub use metrics::{metric_names, metrics};
 pub use plan::{TEMPLATE, parse_study, read_study_file};
 
