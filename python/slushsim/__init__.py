@@ -23,7 +23,7 @@ command line calls; errors are :class:`ScenarioError`,
 from ._slushsim import MeasurementError, RunError, ScenarioError, __version__
 from ._scenario import Scenario, Section, reference_scenario, reference_toml
 from ._run import RunResult, run
-from ._study import Study, load_study, run_study, study_template
+from ._study import Study, load_study, run_batch, run_study, study, study_template
 from ._calibrate import Calibration, calibrate
 from ._measure import (
     Analysis,
@@ -51,7 +51,9 @@ __all__ = [
     "reference_scenario",
     "reference_toml",
     "run",
+    "run_batch",
     "run_study",
+    "study",
     "study_template",
     "synthetic_csv",
     "synthetic_measurement",

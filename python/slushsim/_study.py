@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
 from . import _slushsim
 from ._scenario import _is_path
+from ._slushsim import RunError
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
@@ -70,30 +71,165 @@ class Study:
         return f"<slushsim.Study {self.dir}: {i['points']} points, {i['ok']} ok, {i['failed']} failed>"
 
 
+def _plan_source(plan: Union[Mapping[str, Any], PathLike]) -> tuple:
+    """(name in messages, base directory of relative paths, text or dict)."""
+    if isinstance(plan, Mapping):
+        return "(dict)", ".", dict(plan)
+    if _is_path(plan):
+        path = os.fspath(plan)
+        with open(path, encoding="utf-8") as f:
+            body = f.read()
+        return path, os.path.dirname(path) or ".", body
+    return "(text)", ".", plan
+
+
 def run_study(
     plan: Union[Mapping[str, Any], PathLike],
     out: PathLike = "study",
     *,
     threads: Optional[int] = None,
     figures: bool = True,
+    executor: Any = None,
+    batch_size: Optional[int] = None,
 ) -> Study:
     """Runs a study as ``slushsim study PLAN --out OUT`` and returns it.
 
     ``plan`` is a study file (a path), its TOML text, or a dict of its
-    tables (``slushsim study template`` prints a commented example). The runs
-    go in parallel (``threads``, default one per core) with the GIL
-    released; an interrupted study resumes from ``OUT/runs.csv``.
+    tables (``slushsim study template`` prints a commented example).
+
+    Where the runs go:
+
+    - ``executor=None`` (default): on this machine's cores (``threads``,
+      default one per core), the GIL released.
+    - any :class:`concurrent.futures.Executor` (a ``ProcessPoolExecutor``,
+      ``ThreadPoolExecutor``, a Dask ``client.get_executor()``), or a Dask
+      ``distributed.Client`` itself: the design points are sent in batches
+      of ``batch_size`` (default: about four batches per worker, at most 64
+      points) to :func:`run_batch`, which a worker process runs through the
+      library; each batch's rows are appended to ``OUT/runs.csv`` the
+      moment it comes back, by this process alone (the study directory's
+      lock). A batch whose worker died is sent again (Dask does this
+      itself); a point that comes back twice is written once.
+
+    The rows do not depend on where they ran (only ``wall_s`` is measured).
+    An interrupted study (Ctrl-C: KeyboardInterrupt, whose message says how
+    many points are kept) resumes from ``OUT/runs.csv`` when called again
+    with the same plan and ``out``. A second writer of the same directory
+    (another process, or another call still open here) is refused with a
+    :class:`RunError` naming the holder (host, pid, start time).
     """
-    if isinstance(plan, Mapping):
-        source, base, body = "(dict)", ".", dict(plan)
-    elif _is_path(plan):
-        path = os.fspath(plan)
-        with open(path, encoding="utf-8") as f:
-            body = f.read()
-        source, base = path, os.path.dirname(path) or "."
-    else:
-        source, base, body = "(text)", ".", plan
-    return Study(_slushsim.run_study(body, source, base, os.fspath(out), threads, figures))
+    source, base, body = _plan_source(plan)
+    out = os.fspath(out)
+    if executor is None:
+        return Study(_slushsim.run_study(body, source, base, out, threads, figures))
+    return _run_on_executor(body, source, base, out, executor, batch_size, figures)
+
+
+#: Plans parsed in this (worker) process, by key: a worker runs many
+#: batches of one study and parses its plan once.
+_PLANS: dict = {}
+
+
+def run_batch(key: str, plan_json: str, out: str, indices: Sequence[int]) -> list:
+    """Runs design points ``indices`` of a study plan (plan.json's text,
+    cached in this process under ``key``) and returns their rows as
+    ``(index, line, ok)``. The function an executor's workers run: it is
+    importable (``slushsim.run_batch``), so it pickles by name, and the
+    worker process only needs slushsim installed.
+    """
+    p = _PLANS.get(key)
+    if p is None:
+        if len(_PLANS) > 8:
+            _PLANS.clear()
+        p = _PLANS[key] = _slushsim._Plan.from_json(plan_json)
+    return p.run_points(out, list(indices))
+
+
+def _as_executor(executor: Any) -> Any:
+    """A Dask Client's concurrent.futures view; any other executor as given."""
+    if not hasattr(executor, "submit") or type(executor).__name__ == "Client":
+        get = getattr(executor, "get_executor", None)
+        if get is None:
+            raise TypeError(
+                f"executor={executor!r}: expected a concurrent.futures.Executor "
+                "or a dask.distributed.Client"
+            )
+        return get()
+    return executor
+
+
+def _workers(executor: Any, dask_client: Any) -> int:
+    """How many tasks the executor runs at once (a guess where it cannot say)."""
+    if dask_client is not None:
+        try:
+            ws = dask_client.scheduler_info()["workers"].values()
+            return max(1, sum(int(w.get("nthreads", 1)) for w in ws))
+        except Exception:  # pragma: no cover - an old or odd Dask
+            return 4
+    n = getattr(executor, "_max_workers", None)
+    return int(n) if isinstance(n, int) and n > 0 else os.cpu_count() or 4
+
+
+def _run_on_executor(body, source, base, out, executor, batch_size, figures) -> Study:
+    import concurrent.futures as cf
+    import hashlib
+
+    dask_client = executor if type(executor).__name__ == "Client" else None
+    ex = _as_executor(executor)
+    if batch_size is not None and batch_size < 1:
+        raise ValueError(f"batch_size = {batch_size}: needs at least 1 point a batch")
+    w = _slushsim.open_study(body, source, base, out)
+    try:
+        todo = w.todo()
+        plan_json = w.plan_json()
+        key = hashlib.sha256(plan_json.encode()).hexdigest()[:16]
+        workers = _workers(ex, dask_client)
+        if batch_size is None:
+            batch_size = max(1, min(64, -(-len(todo) // (4 * workers))))
+        batches = [todo[i : i + batch_size] for i in range(0, len(todo), batch_size)]
+        pending: dict = {}
+        tries: dict = {}
+        queue = list(reversed(batches))
+        in_flight = max(2, 2 * workers)
+
+        def submit(batch: list) -> None:
+            f = ex.submit(run_batch, key, plan_json, out, batch)
+            pending[f] = batch
+
+        try:
+            while queue or pending:
+                while queue and len(pending) < in_flight:
+                    submit(queue.pop())
+                done, _ = cf.wait(list(pending), timeout=0.5, return_when=cf.FIRST_COMPLETED)
+                for f in done:
+                    batch = pending.pop(f)
+                    try:
+                        rows = f.result()
+                    except Exception as e:
+                        # a lost worker or a broken pool: the batch again,
+                        # three times at most
+                        n = tries[batch[0]] = tries.get(batch[0], 0) + 1
+                        if n > 3:
+                            raise RunError(
+                                f"study {source}: the batch of points {batch[0]}..{batch[-1]} "
+                                f"failed {n} times on the executor ({type(e).__name__}: {e}); "
+                                f"{w.done()} of {w.points()} points are kept in "
+                                f"{os.path.join(out, 'runs.csv')}; run the study again to resume"
+                            ) from e
+                        queue.append(batch)
+                        continue
+                    w.record(rows)
+        except KeyboardInterrupt:
+            for f in pending:
+                f.cancel()
+            raise KeyboardInterrupt(w.interrupted_message()) from None
+        return Study(w.complete(figures))
+    finally:
+        w.close()
+
+
+#: ``slushsim.study(...)`` is :func:`run_study`.
+study = run_study
 
 
 def load_study(dir: PathLike) -> Study:
@@ -106,4 +242,4 @@ def study_template() -> str:
     return _slushsim.STUDY_TEMPLATE
 
 
-__all__ = ["Study", "load_study", "run_study", "study_template"]
+__all__ = ["Study", "load_study", "run_batch", "run_study", "study", "study_template"]

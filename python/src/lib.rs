@@ -45,6 +45,9 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<study::PyStudy>()?;
     m.add_function(wrap_pyfunction!(study::run_study, m)?)?;
     m.add_function(wrap_pyfunction!(study::load_study, m)?)?;
+    m.add_class::<study::PyPlan>()?;
+    m.add_class::<study::PyStudyWriter>()?;
+    m.add_function(wrap_pyfunction!(study::open_study, m)?)?;
     m.add_class::<calibrate::PyCalibration>()?;
     m.add_function(wrap_pyfunction!(calibrate::calibrate_scenario, m)?)?;
     Ok(())
