@@ -3,10 +3,12 @@
 Reading and writing go through the library's key paths
 (``section.key`` and ``drive.slip.to``), so a key set from Python is checked
 exactly as the same key in a scenario file or a ``--set`` on the command
-line: an unknown key or a wrong type raises :class:`ScenarioError` at once,
-naming the key; a value out of range raises it when the scenario is
-validated or run (as ``slushsim run`` does), naming the key, the value and
-what is allowed.
+line. One rule for every bad value: it raises :class:`ScenarioError` at
+assignment, with the command line's message, and the scenario keeps its
+old value. An unknown key or a wrong type, and a value out of range (a
+negative mass, a density above the maximum) alike: an assignment may not
+make a valid scenario invalid, nor give a key just set a bad value. Keys
+that depend on each other are set in one call, ``scenario.set({...})``.
 """
 
 from __future__ import annotations
@@ -140,8 +142,27 @@ class Scenario(MutableMapping):
         self._inner.validate(self.name)
 
     def set(self, values: Mapping[str, Any]) -> None:
-        """Sets several keys by path at once (``{"friction.mu_v0": 0.35, ...}``)."""
-        self._inner = self._inner.with_values(list(values.items()))
+        """Sets several keys by path at once (``{"friction.mu_v0": 0.35, ...}``),
+        checked together: the way to set keys that depend on each other
+        (``column.height_profile`` and ``column.height_table``). ``None``
+        unsets an optional key."""
+        inner = self._inner
+        pairs = []
+        for k, v in values.items():
+            if v is None:
+                if inner.is_set(k):
+                    inner = inner.without(k)
+            else:
+                pairs.append((k, v.to_dict() if isinstance(v, Section) else v))
+        if pairs:
+            inner = inner.with_values(pairs)
+        inner.check_assignment(self._inner, list(values), self.name)
+        self._inner = inner
+
+    def is_set(self, key: str) -> bool:
+        """Whether ``key`` is set (``solver.rtol`` left unset reads as the
+        tolerance in force for the contact mode, but is not set)."""
+        return self._inner.is_set(key)
 
     def __getitem__(self, key: str) -> Any:
         v = self._inner.get(key)
@@ -154,7 +175,7 @@ class Scenario(MutableMapping):
     def __setitem__(self, key: str, value: Any) -> None:
         if value is None:
             # None unsets an optional key (as leaving it out of a file does).
-            if self._inner.get(key) is not None:
+            if self._inner.is_set(key):
                 del self[key]
             return
         if "." not in key:
@@ -164,12 +185,12 @@ class Scenario(MutableMapping):
                 )
             self.set({f"{key}.{k}": v for k, v in value.items()})
             return
-        if isinstance(value, Section):
-            value = value.to_dict()
-        self._inner = self._inner.with_values([(key, value)])
+        self.set({key: value})
 
     def __delitem__(self, key: str) -> None:
-        self._inner = self._inner.without(key)
+        inner = self._inner.without(key)
+        inner.check_assignment(self._inner, [key], self.name)
+        self._inner = inner
 
     def __iter__(self) -> Iterator[str]:
         return iter(self.to_dict())

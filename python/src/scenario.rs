@@ -9,6 +9,21 @@ use pyo3::types::PyList;
 use slushsim::scenario::{REFERENCE_TOML, Scenario};
 
 use crate::convert::{py_to_toml, toml_to_py};
+
+/// The tolerance in force at `path` (`solver.rtol`, `solver.atol`) when the
+/// scenario leaves it unset: the contact mode's default.
+fn in_force(sc: &Scenario, path: &str) -> Option<f64> {
+    let solver = if sc.contact.mode == slushsim::model::ContactMode::Rolling {
+        slushsim::rolling::solver_options(&sc.solver)
+    } else {
+        sc.solver.clone()
+    };
+    match path {
+        "solver.rtol" => Some(solver.rtol()),
+        "solver.atol" => Some(solver.atol()),
+        _ => None,
+    }
+}
 use crate::errors::{ScenarioError, scenario_err};
 
 /// A scenario (every parameter of the model, the run and the solver).
@@ -47,12 +62,58 @@ impl PyScenario {
         REFERENCE_TOML
     }
 
-    /// The value at a key path (`None` if the key is absent or unset).
+    /// The value at a key path (`None` if the key is absent or unset);
+    /// `solver.rtol` and `solver.atol` left unset read as the value in
+    /// force, which depends on `contact.mode` (docs/model.md §13).
     fn get<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
         match self.inner.value_at(path) {
-            None => Ok(None),
+            None => match in_force(&self.inner, path) {
+                Some(x) => Ok(Some(x.into_pyobject(py)?.into_any())),
+                None => Ok(None),
+            },
             Some(v) => toml_to_py(py, &v).map(Some),
         }
+    }
+
+    /// Whether the key at `path` is set (a tolerance left unset reads as
+    /// its value in force but is not set).
+    fn is_set(&self, path: &str) -> bool {
+        self.inner.value_at(path).is_some()
+    }
+
+    /// The one rule for a value from Python: an assignment (this scenario,
+    /// made from `previous` by setting `paths`) is checked at once, as a
+    /// file is checked when it runs. It is refused with the command line's
+    /// message when it makes a valid scenario invalid, or when the error
+    /// names one of the keys just set. Keys that depend on each other
+    /// (`column.height_profile = "table"` and `column.height_table`) are
+    /// set together with `Scenario.set`.
+    fn check_assignment(
+        &self,
+        previous: &PyScenario,
+        paths: Vec<String>,
+        source_name: &str,
+    ) -> PyResult<()> {
+        let Err(e) = self.inner.build(source_name) else {
+            return Ok(());
+        };
+        let key = match &e {
+            slushsim::scenario::ScenarioError::Invalid { error, .. } => error.key.clone(),
+            _ => String::new(),
+        };
+        let names_set = paths.iter().any(|p| {
+            key == *p || key.starts_with(&format!("{p}.")) || p.starts_with(&format!("{key}."))
+        });
+        if names_set {
+            return Err(scenario_err(e));
+        }
+        if previous.inner.build(source_name).is_ok() {
+            return Err(ScenarioError::new_err(format!(
+                "{e} (after setting {}; set keys that depend on each other in one call: scenario.set({{...}}))",
+                paths.join(", ")
+            )));
+        }
+        Ok(())
     }
 
     /// A copy with the `(path, value)` pairs set, validated as in a file.

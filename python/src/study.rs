@@ -94,9 +94,7 @@ pub fn interruptible<T: Send>(
 
 /// A Ctrl-C that stopped a study, as KeyboardInterrupt with what was kept.
 fn interrupted_err(e: &study::StudyError) -> PyErr {
-    PyKeyboardInterrupt::new_err(format!(
-        "{e} (call run_study with the same plan and out)"
-    ))
+    PyKeyboardInterrupt::new_err(format!("{e} (call run_study with the same plan and out)"))
 }
 
 /// Runs a study: `plan` is TOML text or a dict of the study file's tables,
@@ -279,7 +277,10 @@ impl PyStudyWriter {
     /// its figures drawn if `figures`.
     #[pyo3(signature = (figures=true))]
     fn complete(&mut self, py: Python<'_>, figures: bool) -> PyResult<PyStudy> {
-        let w = self.w.take().ok_or_else(|| PyValueError::new_err("this study writer is closed"))?;
+        let w = self
+            .w
+            .take()
+            .ok_or_else(|| PyValueError::new_err("this study writer is closed"))?;
         let out = w.out().to_path_buf();
         let data = py
             .detach(|| -> Result<StudyData, study::StudyError> {

@@ -4,18 +4,16 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 
 use slushsim::figures::Columns;
 use slushsim::figures::rolling::{RollingData, render_rolling};
-use slushsim::measure::fit::tir_block;
-use slushsim::measure::{AnalysisOptions, Measurement};
+use slushsim::measure::Measurement;
 use slushsim::model::{Model, Signal};
-use slushsim::output::measurement::fit_measured;
 use slushsim::output::write_atomic;
-use slushsim::rolling::curve::{self, MeasuredComparison};
-use slushsim::rolling::output::{RollingMeasurement, RollingSummary, passage_csv, passages_csv};
-use slushsim::rolling::{RollingResult, record_passage, rolling};
+use slushsim::rolling::RollingResult;
+use slushsim::rolling::output::RollingSummary;
+use slushsim::rolling::set::{RollingInputs, RollingSet};
 use slushsim::scenario::Scenario;
 
 use super::{OutDir, check_interrupt};
@@ -40,178 +38,43 @@ pub struct RollingRun<'a> {
     pub warnings: &'a [String],
 }
 
-/// First, nearest the μ̄ peak, last (the default `--passages`).
-fn default_passages(r: &RollingResult) -> Vec<usize> {
-    let mut v = vec![
-        r.passages[0].index,
-        r.curve.peak_index,
-        r.passages[r.passages.len() - 1].index,
-    ];
-    v.dedup();
-    v.sort_unstable();
-    v.dedup();
-    v
-}
-
-fn chosen(r: &RollingResult, asked: Option<&[usize]>, every: usize) -> Result<Vec<usize>> {
-    let Some(asked) = asked else {
-        return Ok(default_passages(r));
-    };
-    let last = r.passages[r.passages.len() - 1].index;
-    for &k in asked {
-        if r.position(k).is_none() {
-            bail!(
-                "--passages {k}: no such passage; the run simulated passages 0 to {last}{}",
-                if every > 1 {
-                    format!(" in steps of contact.every = {every}")
-                } else {
-                    String::new()
-                }
-            );
-        }
-    }
-    let mut v = asked.to_vec();
-    v.sort_unstable();
-    v.dedup();
-    Ok(v)
-}
-
-/// The measured comparison: the measurement's own Magic Formula fit and μ_x
-/// at the passages; and the warning when that fit fails.
-fn compare(
-    sc: &Scenario,
-    r: &RollingResult,
-    m: &Measurement,
-    mu: &Signal,
-) -> Result<(MeasuredComparison, Option<String>)> {
-    let o = AnalysisOptions {
-        cutoff_hz: sc.measurement.as_ref().and_then(|s| s.cutoff_hz),
-        contact_area: sc.sub_block.contact_area,
-        print_area: sc.sub_block.print_area,
-    };
-    // A measurement whose Magic Formula fit fails, or does not determine
-    // its coefficients (e.g. a short drum test whose slip range cannot fix
-    // the curve's shape), still compares sample by sample: the fit is only
-    // the curve drawn through it, and its peak would be the curve's guess.
-    let without = "the rolling comparison uses the measured mu_x at the passages without a Magic Formula curve";
-    let (fit, warning) = match fit_measured(m, &o, false) {
-        Ok(f) => match f.fit.undetermined() {
-            None => (Some(f.fit.coefficients), None),
-            Some(w) => (
-                None,
-                Some(format!(
-                    "Magic Formula fit of the measurement {}: {w}; {without}",
-                    m.source
-                )),
-            ),
-        },
-        Err(e) => (None, Some(format!("{e}; {without}"))),
-    };
-    Ok((MeasuredComparison::new(r, mu, fit), warning))
-}
-
 /// Runs the rolling contact and writes passages.csv, passage_K.csv,
-/// summary.json, mu_bar.tir and the figures: into a temporary result set
-/// moved into place when complete ([`OutDir`], as `run --out`), so a failed
-/// or interrupted rolling run leaves `--out` as it was, and a new one
-/// replaces the whole set.
+/// summary.json, mu_bar.tir and the figures ([`RollingSet`]): into a
+/// temporary result set moved into place when complete ([`OutDir`], as
+/// `run --out`), so a failed or interrupted rolling run leaves `--out` as
+/// it was, and a new one replaces the whole set.
 pub fn run(a: RollingRun) -> Result<()> {
-    let sc = a.run_scenario;
     let dir = OutDir::prepare(a.out)?;
-    let r = rolling(a.model, &sc.contact, &sc.solver, sc.run.duration)
-        .with_context(|| format!("rolling run of {} failed; no results were written", a.name))?;
-    let picks = chosen(&r, a.passages, sc.contact.every)?;
-    let mut series = Vec::new();
-    for &k in &picks {
-        let p = &r.passages[r.position(k).expect("checked")];
-        let s = record_passage(
-            a.model,
-            &sc.contact,
-            &sc.solver,
-            p,
-            sc.contact.passage_samples,
-        )?;
-        series.push((k, passage_csv(&s, p.start)));
-    }
-    let mut summary = RollingSummary::new(a.scenario, &r, sc.solver.method.name());
-    summary.scenario.run.duration = sc.run.duration;
-    summary.recorded_passages = picks.clone();
-    summary.warnings.extend(a.warnings.iter().cloned());
-    let mean_fz = r.passages.iter().map(|p| p.mean_load).sum::<f64>() / r.passages.len() as f64
-        * sc.sub_block.print_area
-        / sc.sub_block.contact_area;
-    let tir = match curve::fit(&r, true) {
-        Ok(f) => {
-            let t = tir_block(&f, mean_fz).replace(
-                "fitted by slushsim measure fit",
-                "fitted by slushsim to the model's rolling-contact mu_bar(S_x)",
-            );
-            summary.magic_formula = Some(f);
-            Some(t)
-        }
-        Err(e) => {
-            summary.magic_formula_error = Some(e.to_string());
-            None
-        }
-    };
-    let mut measured_mu = None;
-    if let Some((m, mu)) = a.measured {
-        let (c, warning) = compare(sc, &r, m, mu)?;
-        summary.warnings.extend(warning);
-        summary.measurement = Some(RollingMeasurement::new(&m.source, m.synthetic, &c));
-        measured_mu = Some(c.measured);
-    }
-    let table = passages_csv(&r, measured_mu.as_deref());
-    let json = serde_json::to_string_pretty(&summary)?;
-    let write = |name: &str, bytes: &[u8]| {
-        let p = dir.path().join(name);
-        std::fs::write(&p, bytes).with_context(|| format!("cannot write {name}"))
-    };
-    write("passages.csv", table.as_bytes())?;
-    for (k, text) in &series {
-        write(&format!("passage_{k}.csv"), text.as_bytes())?;
-    }
-    if let Some(t) = &tir {
-        write("mu_bar.tir", t.as_bytes())?;
-    }
-    write("summary.json", json.as_bytes())?;
+    let set = RollingSet::new(&RollingInputs {
+        name: a.name,
+        scenario: a.scenario,
+        run_scenario: a.run_scenario,
+        model: a.model,
+        measured: a.measured,
+        passages: a.passages,
+        warnings: a.warnings,
+    })?;
+    set.write_files(dir.path())
+        .with_context(|| format!("cannot write into {}", dir.path().display()))?;
     let figures = if a.no_figures {
         None
     } else {
         check_interrupt(" before the figures")?;
-        Some(write_figures(
-            dir.path(),
-            &rolling_data(&summary, &table, &series)?,
-        )?)
+        Some(write_figures(dir.path(), &set.figure_data()?)?)
     };
     check_interrupt(" before the results were moved into place")?;
     dir.commit()?;
-    super::print_warnings(&summary.warnings);
+    super::print_warnings(&set.summary.warnings);
     if !a.quiet {
-        print_summary(&a, &r, &summary, &picks, figures);
+        print_summary(
+            &a,
+            &set.result,
+            &set.summary,
+            &set.summary.recorded_passages,
+            figures,
+        );
     }
     Ok(())
-}
-
-/// The figures' data, from the files' text as `plot` reads them back.
-fn rolling_data(
-    summary: &RollingSummary,
-    table: &str,
-    series: &[(usize, String)],
-) -> Result<RollingData> {
-    Ok(RollingData {
-        summary: summary.clone(),
-        passages: Columns::parse(table, "passages.csv").map_err(anyhow::Error::msg)?,
-        series: series
-            .iter()
-            .map(|(k, t)| {
-                Ok((
-                    *k,
-                    Columns::parse(t, "passage.csv").map_err(anyhow::Error::msg)?,
-                ))
-            })
-            .collect::<Result<_>>()?,
-    })
 }
 
 fn print_summary(

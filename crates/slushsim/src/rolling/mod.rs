@@ -25,6 +25,7 @@
 pub mod curve;
 pub mod output;
 pub mod passage;
+pub mod set;
 
 use std::time::Instant;
 
