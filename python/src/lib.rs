@@ -16,11 +16,13 @@
 use pyo3::prelude::*;
 
 mod calibrate;
+mod convergence;
 mod convert;
 mod errors;
 mod measure;
 mod pipeline;
 mod result;
+mod rolling;
 mod scenario;
 mod study;
 
@@ -48,6 +50,10 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<study::PyPlan>()?;
     m.add_class::<study::PyStudyWriter>()?;
     m.add_function(wrap_pyfunction!(study::open_study, m)?)?;
+    m.add_class::<rolling::PyRolling>()?;
+    m.add_function(wrap_pyfunction!(rolling::rolling_run, m)?)?;
+    m.add_class::<convergence::PyConvergence>()?;
+    m.add_function(wrap_pyfunction!(convergence::convergence_study, m)?)?;
     m.add_class::<calibrate::PyCalibration>()?;
     m.add_function(wrap_pyfunction!(calibrate::calibrate_scenario, m)?)?;
     Ok(())

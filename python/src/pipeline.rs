@@ -87,13 +87,35 @@ pub struct RunOutput {
 /// a `[measurement]` file relative to `base`, or the measurement `drive`;
 /// `duration` as `--duration`.
 pub fn execute(
-    mut sc: Scenario,
+    sc: Scenario,
     name: &str,
     base: &Path,
     drive: Option<Drive>,
     duration: Option<f64>,
 ) -> Result<RunOutput, Failure> {
-    let plan = match drive {
+    let plan = plan(sc, name, base, drive, duration)?;
+    if plan.run_sc.contact.mode == slushsim::model::ContactMode::Rolling {
+        // the continuous run below would ignore the mode and return the
+        // wrong contact's results
+        return Err(Failure::Scenario(format!(
+            "{}: contact.mode = \"rolling\": run() runs the continuous contact (the paper's); \
+             slushsim.rolling() runs the rolling contact (its passages and mu_bar(S_x)), \
+             or set contact.mode = \"continuous\"",
+            plan.name
+        )));
+    }
+    continuous(plan)
+}
+
+/// The plan of `slushsim run` for `sc` (see [`execute`]).
+pub fn plan(
+    mut sc: Scenario,
+    name: &str,
+    base: &Path,
+    drive: Option<Drive>,
+    duration: Option<f64>,
+) -> Result<Plan, Failure> {
+    match drive {
         None => Plan::new(sc, name.to_string(), base, false, duration),
         Some(d) => {
             sc.measurement = Some(source_of(
@@ -105,17 +127,11 @@ pub fn execute(
             Plan::driven(sc, name.to_string(), d.measurement, duration)
         }
     }
-    .map_err(plan_failure)?;
-    if plan.run_sc.contact.mode == slushsim::model::ContactMode::Rolling {
-        // the continuous run below would ignore the mode and return the
-        // wrong contact's results
-        return Err(Failure::Scenario(format!(
-            "{}: contact.mode = \"rolling\": run() runs the continuous contact (the paper's); \
-             the package has no rolling entry point yet: run the scenario with `slushsim run` \
-             (its passages.csv and summary.json), or set contact.mode = \"continuous\"",
-            plan.name
-        )));
-    }
+    .map_err(plan_failure)
+}
+
+/// The continuous run of `plan`, recorded whole.
+fn continuous(plan: Plan) -> Result<RunOutput, Failure> {
     let mut table = TableRecorder::new(plan.model.layers(), plan.extra());
     let mut comparison = plan.comparison();
     let res = {

@@ -465,6 +465,48 @@ pub fn to_csv(r: &ConvergenceResult) -> String {
     s
 }
 
+/// Why [`write`] failed.
+#[derive(Debug, Error)]
+pub enum WriteError {
+    #[error("cannot write {path}: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("cannot draw the figures: {0}")]
+    Figures(String),
+}
+
+/// Writes `dir/convergence.json`, `dir/convergence.csv` and, with
+/// `figures`, `dir/figures/*.png|svg` (what `slushsim convergence --out dir`
+/// writes, each file atomically); returns how many figures.
+pub fn write(
+    dir: &std::path::Path,
+    r: &ConvergenceResult,
+    figures: bool,
+) -> Result<usize, WriteError> {
+    let io = |p: &std::path::Path| {
+        let path = p.display().to_string();
+        move |source| WriteError::Io { path, source }
+    };
+    let figs = if figures {
+        crate::figures::convergence::render(r).map_err(WriteError::Figures)?
+    } else {
+        Vec::new()
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let json = serde_json::to_string_pretty(r).unwrap_or_default();
+    let p = dir.join("convergence.json");
+    crate::output::write_atomic(&p, json.as_bytes()).map_err(io(&p))?;
+    let p = dir.join("convergence.csv");
+    crate::output::write_atomic(&p, to_csv(r).as_bytes()).map_err(io(&p))?;
+    if figures {
+        crate::output::write_figures(dir, &figs).map_err(io(&dir.join("figures")))?;
+    }
+    Ok(figs.len())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

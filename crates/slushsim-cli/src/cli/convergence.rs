@@ -5,9 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 
-use slushsim::convergence::{ConvergenceResult, study, to_csv};
-use slushsim::figures::convergence::render;
-use slushsim::output::write_atomic;
+use slushsim::convergence::{ConvergenceResult, study};
 use slushsim::scenario::Scenario;
 use slushsim::scenario::keys::parse_assignment;
 
@@ -60,26 +58,7 @@ pub fn run(a: ConvergenceArgs) -> Result<()> {
     }
     let r = study(&sc, &name, &a.layers)
         .with_context(|| format!("convergence study of {name} failed; nothing was written"))?;
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create {}", a.out.display()))?;
-    write_atomic(
-        &a.out.join("convergence.json"),
-        serde_json::to_string_pretty(&r)?.as_bytes(),
-    )?;
-    write_atomic(&a.out.join("convergence.csv"), to_csv(&r).as_bytes())?;
-    let figures = if a.no_figures {
-        0
-    } else {
-        let figs = render(&r).map_err(anyhow::Error::msg)?;
-        let dir = a.out.join("figures");
-        std::fs::create_dir_all(&dir)
-            .with_context(|| format!("cannot create {}", dir.display()))?;
-        for f in &figs {
-            write_atomic(&dir.join(format!("{}.png", f.name)), &f.png)?;
-            write_atomic(&dir.join(format!("{}.svg", f.name)), f.svg.as_bytes())?;
-        }
-        figs.len()
-    };
+    let figures = slushsim::convergence::write(&a.out, &r, !a.no_figures)?;
     if !a.quiet {
         print_table(&name, &r);
         outln!(
