@@ -14,6 +14,11 @@ Quick start::
     r.claims                                  # the paper's claims C1-C4
     r.save("results")                         # what `slushsim run --out results` writes
 
+Also :func:`rolling` (the rolling contact and mu_bar(S_x)),
+:func:`convergence` (the layer-count study), :func:`run_study` (on local
+cores or any executor, e.g. a Dask cluster) and :func:`calibrate`.
+Warnings about a result are :class:`SlushsimWarning` subclasses.
+
 Every computation is the Rust library's, the same functions the ``slushsim``
 command line calls; errors are :class:`ScenarioError`,
 :class:`MeasurementError` (both ``ValueError``) and :class:`RunError` (a
@@ -25,6 +30,9 @@ from ._scenario import Scenario, Section, reference_scenario, reference_toml
 from ._run import RunResult, run
 from ._study import Study, load_study, run_batch, run_study, study, study_template
 from ._calibrate import Calibration, calibrate
+from ._convergence import Convergence, convergence
+from ._rolling import RollingResult, rolling
+from ._warnings import CalibrationWarning, RunWarning, SlushsimWarning
 from ._measure import (
     Analysis,
     Measurement,
@@ -36,6 +44,13 @@ from ._measure import (
 __all__ = [
     "Analysis",
     "Calibration",
+    "CalibrationWarning",
+    "Convergence",
+    "RollingResult",
+    "RunWarning",
+    "SlushsimWarning",
+    "convergence",
+    "rolling",
     "Measurement",
     "MeasurementError",
     "RunError",

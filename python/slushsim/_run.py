@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
-from . import _slushsim
+from . import _html, _slushsim, _warnings
 from ._scenario import Scenario
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -31,6 +31,8 @@ class RunResult:
 
     def __init__(self, inner: Any) -> None:
         self._inner = inner
+        #: The run's warnings (summary.json's), also raised as RunWarning.
+        self.warnings = _warnings.emit(_warnings.RunWarning, inner.summary.get("warnings", []))
 
     @property
     def columns(self) -> list:
@@ -149,6 +151,19 @@ class RunResult:
             os.fspath(dir), _opt_list(layers), _opt_list(heat_layers), _opt_list(instants)
         )
 
+    def _repr_html_(self) -> str:
+        s = self.summary
+        rows = [
+            ("samples", len(self)),
+            ("peak F_T/F_n", s["peak_force_coefficient"]),
+            ("at t [s]", s["peak_time"]),
+            ("claims C1-C4", "all applicable pass" if self.passed else "not all pass"),
+            ("solve wall time [s]", s.get("solve_wall_s")),
+        ]
+        figs = {n: (t, png) for n, t, png in self._inner.figure_pngs()}
+        title, png = figs.get("fig4_force_coefficient", ("", None))
+        return _html.page("slushsim run", rows, png, title, self.warnings)
+
     def __repr__(self) -> str:
         s = self.summary
         return (
@@ -186,8 +201,9 @@ def run(
     so runs in several threads go in parallel.
 
     Runs the continuous contact (the paper's): a scenario with
-    ``contact.mode = "rolling"`` raises :class:`ScenarioError` (the package
-    has no rolling entry point yet; ``slushsim run`` runs it).
+    ``contact.mode = "rolling"`` raises :class:`ScenarioError`;
+    :func:`slushsim.rolling` runs the rolling contact. The run's warnings
+    are raised as :class:`RunWarning` and kept on ``result.warnings``.
 
     Raises :class:`ScenarioError` for a bad scenario or override,
     :class:`MeasurementError` for a bad measurement, :class:`RunError` when

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
-from . import _slushsim
+from . import _html, _slushsim
 from ._scenario import _is_path
 from ._slushsim import RunError
 
@@ -65,6 +65,28 @@ class Study:
         import pandas as pd
 
         return pd.read_csv(os.path.join(self.dir, "runs.csv"), comment="#")
+
+    def _repr_html_(self) -> str:
+        i = self.info
+        rows = [
+            ("design", f"{i['design']}, {i['points']} points"),
+            ("parameters", ", ".join(i["parameters"])),
+            ("ok / failed", f"{i['ok']} / {i['failed']}"),
+            ("wall time [s]", i["wall_s"]),
+            ("mean run wall time [s]", i["run_wall_mean_s"]),
+        ]
+        fig = os.path.join(self.dir, "figures")
+        png = None
+        if os.path.isdir(fig):
+            names = sorted(n for n in os.listdir(fig) if n.endswith(".png"))
+            # the peak force coefficient's indices (Sobol'), else its scatter
+            prefer = ["sobol_peak_force_coefficient.png", "scatter_peak_force_coefficient.png"]
+            main = [n for n in prefer if n in names] or names
+            if main:
+                with open(os.path.join(fig, main[0]), "rb") as f:
+                    png = f.read()
+        fails = [f"run {f['index']} {f['status']}: {f['error']}" for f in i["failures"][:5]]
+        return _html.page(f"slushsim study {self.dir}", rows, png, "", fails)
 
     def __repr__(self) -> str:
         i = self.info

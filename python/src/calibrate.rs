@@ -11,6 +11,7 @@
 use std::path::PathBuf;
 
 use numpy::PyArray1;
+use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slushsim::calibrate::{Calibration, calibrate};
@@ -47,19 +48,67 @@ pub fn calibrate_scenario(
     });
     let base = base_dir.unwrap_or_default();
     let fit = fit.unwrap_or_default();
-    let c = py
-        .detach(|| -> Result<Calibration, Failure> {
+    // The library's calibration cannot be stopped part-way: it runs on a
+    // thread of its own while this thread looks for Ctrl-C every 0.1 s
+    // (Python handles signals on its main thread only), so an interrupt
+    // returns at once; the abandoned fit ends on its own, its result dropped.
+    let started = std::time::Instant::now();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let r = (|| -> Result<Calibration, Failure> {
             let input =
                 CalibrationInput::new(sc, &base, false, given, &fit).map_err(plan_failure)?;
             calibrate(&input.scenario, &input.measurement, &input.options)
                 .map_err(|e| Failure::Scenario(chain(&e)))
-        })
-        .map_err(Failure::into_py)?;
+        })();
+        let _ = tx.send(r);
+    });
+    let rx = std::sync::Mutex::new(rx);
+    let c = loop {
+        let got = py.detach(|| {
+            rx.lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .recv_timeout(std::time::Duration::from_millis(100))
+        });
+        match got {
+            Ok(r) => break r.map_err(Failure::into_py)?,
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                if let Err(e) = py.check_signals() {
+                    if !e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                        return Err(e);
+                    }
+                    return Err(PyKeyboardInterrupt::new_err(format!(
+                        "calibrate interrupted after {:.1} s of fitting; nothing was kept: a calibration does not resume part-way, call calibrate again to start it over (the library cannot stop a fit under way: it finishes in a background thread and its result is dropped)",
+                        started.elapsed().as_secs_f64()
+                    )));
+                }
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                    "internal error (please report): the calibration's thread ended without a result",
+                ));
+            }
+        }
+    };
     Ok(PyCalibration { c })
 }
 
 #[pymethods]
 impl PyCalibration {
+    /// The figures (name, title, PNG bytes), as `slushsim calibrate` draws them.
+    fn figure_pngs<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Vec<(String, String, Bound<'py, pyo3::types::PyBytes>)>> {
+        let figs = py
+            .detach(|| slushsim::figures::calibration::render(&self.c))
+            .map_err(|e| Failure::Io(e.to_string()).into_py())?;
+        Ok(figs
+            .into_iter()
+            .map(|f| (f.name, f.title, pyo3::types::PyBytes::new(py, &f.png)))
+            .collect())
+    }
+
     /// calibration.json as a dict.
     #[getter]
     fn result<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {

@@ -44,6 +44,13 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(measure::fit_magic_formula, m)?)?;
     m.add_function(wrap_pyfunction!(measure::synthetic_measurement, m)?)?;
     m.add("STUDY_TEMPLATE", slushsim::study::TEMPLATE)?;
+    // the calibration's options and their defaults, from the library's
+    // `Default` (calibrate.__doc__ is made from it, so it cannot drift)
+    m.add(
+        "CALIBRATION_DEFAULTS",
+        serde_json::to_string(&slushsim::calibrate::CalibrationOptions::default())
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?,
+    )?;
     m.add_class::<study::PyStudy>()?;
     m.add_function(wrap_pyfunction!(study::run_study, m)?)?;
     m.add_function(wrap_pyfunction!(study::load_study, m)?)?;

@@ -207,6 +207,22 @@ impl PyRunResult {
             .map_err(pipeline::Failure::into_py)
     }
 
+    /// The figures of this run in memory (default plot options): (name,
+    /// title, PNG bytes), as `slushsim run` draws them.
+    fn figure_pngs<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Vec<(String, String, Bound<'py, pyo3::types::PyBytes>)>> {
+        let o = plot_options(None, None, None);
+        let figs = py
+            .detach(|| pipeline::figures_of(&self.out, &o))
+            .map_err(pipeline::Failure::into_py)?;
+        Ok(figs
+            .into_iter()
+            .map(|f| (f.name, f.title, pyo3::types::PyBytes::new(py, &f.png)))
+            .collect())
+    }
+
     /// Draws the figures of this run into `dir/figures` (PNG and SVG), as
     /// `slushsim run` and `slushsim plot` do; returns how many.
     #[pyo3(signature = (dir, layers=None, heat_layers=None, instants=None))]
