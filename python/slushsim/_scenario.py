@@ -57,6 +57,11 @@ class Section(MutableMapping):
     def __iter__(self) -> Iterator[str]:
         return iter(self._table())
 
+    def __contains__(self, key: object) -> bool:
+        """Whether ``key`` is set in this table (a tolerance left unset reads
+        as its value in force, but is not in the table)."""
+        return key in self._table()
+
     def __len__(self) -> int:
         return len(self._table())
 

@@ -167,7 +167,7 @@ def test_a_rolling_scenario_is_refused_not_run_as_the_continuous_contact():
     sc["run.duration"] = 0.5
     with pytest.raises(ScenarioError, match='contact.mode = "rolling": run\\(\\) runs the continuous') as e:
         slushsim.run(sc)
-    assert "slushsim run" in str(e.value)
+    assert "slushsim.rolling() runs the rolling contact" in str(e.value)
     sc["contact.mode"] = "continuous"
     assert slushsim.run(sc).summary["peak_force_coefficient"] != 0.0
 

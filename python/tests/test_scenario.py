@@ -142,28 +142,76 @@ def test_file_errors_are_the_cli_messages(tmp_path: Path, slushsim_cli, toml_tex
     assert not (tmp_path / "out").exists()
 
 
-@pytest.mark.parametrize(
-    "key, value",
-    [
-        ("sub_block.mass", -0.001),
-        ("run.duration", math.nan),
-        ("column.layers", 0),
-        ("solver.rtol", -1.0),
-        ("run.output_interval", 1e-12),
-        ("friction.epsilon_v", 0.0),
-    ],
-)
-def test_range_errors_are_the_cli_messages(tmp_path: Path, slushsim_cli, key, value):
+RANGE_ERRORS = [
+    ("sub_block.mass", -0.001, "-0.001"),
+    ("run.duration", math.nan, "nan"),
+    ("column.layers", 0, "0"),
+    ("solver.rtol", -1.0, "-1.0"),
+    ("run.output_interval", 1e-12, "1e-12"),
+    ("friction.epsilon_v", 0.0, "0.0"),
+]
+
+
+@pytest.mark.parametrize("key, value, text", RANGE_ERRORS)
+def test_range_errors_raise_at_assignment_with_the_cli_message(tmp_path: Path, slushsim_cli, key, value, text):
+    # one rule: a value out of range raises at assignment, as a typo does
     sc = slushsim.reference_scenario()
-    sc[key] = value  # accepted as in a file; the range is checked when it runs
+    with pytest.raises(ScenarioError) as e:
+        sc[key] = value
+    assert sc == slushsim.reference_scenario()  # the old value is kept
+    section, name = key.split(".")
     p = tmp_path / "bad.toml"
-    p.write_text(sc.to_toml())
+    p.write_text(f"[{section}]\n{name} = {text}\n")
     cli_message = slushsim_cli.error("run", p, "--out", tmp_path / "out", "--no-figures")
+    # the same message but for the scenario's name
+    assert str(e.value).split(": ", 1)[1] == cli_message.split(": ", 1)[1]
+    assert key in str(e.value)
+    # a file read as it is (no assignment) raises when it is validated or run
     from_file = Scenario.from_toml(p)
     with pytest.raises(ScenarioError) as e:
         from_file.validate()
     assert str(e.value) == cli_message
-    assert key in str(e.value)
     with pytest.raises(ScenarioError) as e:
         slushsim.run(from_file)
     assert str(e.value) == cli_message
+
+
+def test_keys_that_depend_on_each_other_are_set_together():
+    sc = slushsim.reference_scenario()
+    with pytest.raises(ScenarioError) as e:
+        sc["column.height_profile"] = "table"  # needs column.height_table
+    assert "column.height_table" in str(e.value) and "scenario.set({...})" in str(e.value)
+    assert sc["column.height_profile"] == "linear"
+    sc.set({"column.height_profile": "table", "column.height_table": {"t": [0.0, 14.0], "h": [0.04, 0.02]}})
+    assert sc["column.height_profile"] == "table"
+    sc.validate()
+    # density_initial above density_max: raised at assignment, set both together
+    with pytest.raises(ScenarioError, match="column.density_initial"):
+        sc["column.density_initial"] = 1000.0
+    sc.set({"column.density_max": 1100.0, "column.density_initial": 1000.0})
+    sc.validate()
+
+
+def test_solver_tolerances_read_as_the_value_in_force_when_unset(slushsim_cli, tmp_path):
+    sc = slushsim.reference_scenario()
+    assert not sc.is_set("solver.rtol") and "rtol" not in sc["solver"]
+    # the continuous contact's defaults, as the resolved record has them
+    assert (sc["solver"]["rtol"], sc["solver.atol"]) == (1e-8, 1e-10)
+    sc["contact.mode"] = "rolling"
+    assert (sc["solver.rtol"], sc["solver.atol"]) == (1e-7, 1e-9)
+    sc["solver.rtol"] = 3e-9
+    assert sc.is_set("solver.rtol") and sc["solver.rtol"] == 3e-9
+    # unset again: the mode's default holds, in the file too
+    sc["solver.rtol"] = None
+    assert not sc.is_set("solver.rtol") and sc["solver.rtol"] == 1e-7
+    assert "rtol" not in Scenario.from_toml(sc.to_toml()).to_dict()["solver"]
+    # and in the run's record: what the command line records for the same file
+    p = tmp_path / "r.toml"
+    p.write_text('[contact]\nmode = "rolling"\n[run]\nduration = 1.0\n')
+    slushsim_cli("run", p, "--no-figures", "-q", "--out", tmp_path / "cli")
+    import json
+
+    cli = json.loads((tmp_path / "cli" / "summary.json").read_text())["scenario"]["solver"]
+    r = slushsim.rolling(Scenario.from_toml(p))
+    assert r.summary["scenario"]["solver"]["rtol"] == cli["rtol"] == 1e-7
+    assert r.summary["scenario"]["solver"]["atol"] == cli["atol"] == 1e-9
