@@ -1,8 +1,22 @@
+# WHAT WAS AND WAS NOT RUN. This file has never been applied to a
+# Kubernetes cluster: no cluster is reachable from the machines slushsim is
+# developed and tested on, so neither the Job, the volume, the downward-API
+# variable below nor the merge Job has run anywhere. What has run is what
+# the pods run: `slushsim study --shard-count 4` with JOB_COMPLETION_INDEX
+# set by hand to 0..3 into one directory, then `slushsim study merge`, whose
+# rows equal a single-process study (crates/slushsim-cli/tests/it/study.rs,
+# rows_do_not_depend_on_threads_or_shards, in CI), and the shards' lock
+# (crates/slushsim/src/study/lock.rs). Treat the YAML as a starting point.
+#
 # A slushsim study as a Kubernetes Indexed Job: `completions` pods, each
 # with its JOB_COMPLETION_INDEX (0..completions-1), run one shard each into
 # a shared volume; `--shard-count` must equal `completions`. The volume
 # needs ReadWriteMany (NFS, CephFS, …): every pod writes its own
-# shards/K-of-N.csv, so there is no locking. A pod that is restarted
+# shards/K-of-N.csv under its own lock (shards/K-of-N.csv.lock). A pod
+# replaced on another node would find its predecessor's lock held by
+# "another host"; SLUSHSIM_LOCK_HOST (the completion index, below) makes
+# the shard, not the pod, the host of the lock, so the replacement
+# recovers it. A pod that is restarted
 # (backoffLimitPerIndex) resumes its shard. When the Job has completed:
 #
 #   kubectl apply -f study.yaml -l step=shards
@@ -69,6 +83,12 @@ spec:
           image: slushsim:latest
           command: ["slushsim", "study", "/plan/plan.toml", "--out", "/data/study",
                     "--shard-count", "4", "--threads", "1"]
+          env:
+            # the lock's host is the shard (its completion index), not the pod
+            - name: SLUSHSIM_LOCK_HOST
+              valueFrom:
+                fieldRef:
+                  fieldPath: metadata.annotations['batch.kubernetes.io/job-completion-index']
           resources:
             requests:
               cpu: "1"

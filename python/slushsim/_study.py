@@ -212,10 +212,14 @@ def _run_on_executor(body, source, base, out, executor, batch_size, figures) -> 
         pending: dict = {}
         tries: dict = {}
         queue = list(reversed(batches))
-        in_flight = max(2, 2 * workers)
+        in_flight = max(4, 4 * workers)
+        # Dask: the plan goes to every worker once, not with every batch
+        plan_arg: Any = plan_json
+        if dask_client is not None and batches:
+            plan_arg = dask_client.scatter(plan_json, broadcast=True, hash=False)
 
         def submit(batch: list) -> None:
-            f = ex.submit(run_batch, key, plan_json, out, batch)
+            f = ex.submit(run_batch, key, plan_arg, out, batch)
             pending[f] = batch
 
         try:

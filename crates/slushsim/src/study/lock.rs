@@ -20,7 +20,11 @@
 //! one before removing it. A holder on *another* host is never judged from
 //! here: no host can tell whether a process on another host still runs.
 //! The message says so and names the file to remove once that process is
-//! known to be gone (after a node failure, for example).
+//! known to be gone (after a node failure, for example). A writer whose
+//! host name changes on restart (a replaced Kubernetes pod) names a stable
+//! host in `SLUSHSIM_LOCK_HOST` (the shard's index): its replacement then
+//! finds the old lock on "its" host, with a pid that does not run there
+//! (another boot id, or another process start), and recovers it.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -108,8 +112,16 @@ impl Holder {
     }
 }
 
-/// The host name (`gethostname`; `HOSTNAME` where that fails).
+/// The host name of the staleness rule: `SLUSHSIM_LOCK_HOST` when set (a
+/// stable name for a writer whose host changes when it is restarted, e.g.
+/// a Kubernetes pod of an Indexed Job replaced on another node: its shard
+/// index), else `gethostname` (`HOSTNAME` where that fails).
 pub fn host_name() -> String {
+    if let Ok(h) = std::env::var("SLUSHSIM_LOCK_HOST")
+        && !h.trim().is_empty()
+    {
+        return h.trim().to_string();
+    }
     #[cfg(unix)]
     {
         let mut buf = [0u8; 256];
