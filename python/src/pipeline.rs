@@ -167,7 +167,10 @@ fn io(e: impl Error) -> Failure {
 }
 
 /// Draws the figures of `out`, as `slushsim run` draws them.
-pub fn figures_of(out: &RunOutput, o: &PlotOptions) -> Result<Vec<slushsim::figures::Figure>, Failure> {
+pub fn figures_of(
+    out: &RunOutput,
+    o: &PlotOptions,
+) -> Result<Vec<slushsim::figures::Figure>, Failure> {
     o.validate(out.res.heat_per_layer.len(), out.duration)
         .map_err(Failure::Scenario)?;
     let r = Results {

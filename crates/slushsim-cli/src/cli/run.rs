@@ -42,12 +42,12 @@ pub struct RunArgs {
     /// Override solver.method.
     #[arg(long, value_parser = ["rodas4", "dopri5", "rk4"])]
     method: Option<String>,
-    /// Override solver.rtol (from 1e-14 to 1e-2; default 1e-8, rolling contact 1e-7).
-    #[arg(long, allow_hyphen_values = true)]
-    rtol: Option<f64>,
-    /// Override solver.atol (state units m, m/s; from 1e-20 to 1e-3; default 1e-10, rolling contact 1e-9).
-    #[arg(long, allow_hyphen_values = true)]
-    atol: Option<f64>,
+    /// Override solver.rtol (from 1e-14 to 1e-2), or `default` to unset it: the contact mode's default (1e-8, rolling contact 1e-7).
+    #[arg(long, allow_hyphen_values = true, value_parser = tolerance)]
+    rtol: Option<Tolerance>,
+    /// Override solver.atol (state units m, m/s; from 1e-20 to 1e-3), or `default` to unset it (1e-10, rolling contact 1e-9).
+    #[arg(long, allow_hyphen_values = true, value_parser = tolerance)]
+    atol: Option<Tolerance>,
     /// Override solver.dt, the rk4 step (s).
     #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
@@ -117,10 +117,10 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
         };
     }
     if let Some(v) = a.rtol {
-        sc.solver.rtol = Some(v);
+        sc.solver.rtol = v.value();
     }
     if let Some(v) = a.atol {
-        sc.solver.atol = Some(v);
+        sc.solver.atol = v.value();
     }
     if let Some(v) = a.dt {
         sc.solver.dt = v;
@@ -387,6 +387,31 @@ fn write_set(
         return Ok((summary, Some(k)));
     }
     Ok((summary, None))
+}
+
+/// `--rtol` / `--atol`: a number, or `default` (unset: the contact mode's default).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tolerance {
+    Default,
+    Value(f64),
+}
+
+impl Tolerance {
+    fn value(self) -> Option<f64> {
+        match self {
+            Tolerance::Default => None,
+            Tolerance::Value(v) => Some(v),
+        }
+    }
+}
+
+fn tolerance(s: &str) -> std::result::Result<Tolerance, String> {
+    if s.trim() == "default" {
+        return Ok(Tolerance::Default);
+    }
+    s.trim().parse().map(Tolerance::Value).map_err(|_| {
+        format!("`{s}` is not a number or `default` (the contact mode's default tolerance)")
+    })
 }
 
 pub fn cmd_run(a: RunArgs) -> Result<()> {

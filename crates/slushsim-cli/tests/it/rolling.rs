@@ -310,3 +310,43 @@ fn a_measurement_without_a_magic_formula_fit_is_compared_by_passage_with_a_warni
     );
     assert!(m["rms_difference"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn rtol_default_unsets_a_files_tolerance_and_the_record_holds_the_modes_default() {
+    let dir = tempdir();
+    let sc = write(
+        dir.path(),
+        "r.toml",
+        &format!("{SHORT}[solver]\nrtol = 1e-9\natol = 1e-11\n"),
+    );
+    let solver = |extra: &[&str], out: &str| {
+        let o = dir.path().join(out);
+        slushsim()
+            .arg("run")
+            .arg(&sc)
+            .args(["--no-figures", "-q", "--out"])
+            .arg(&o)
+            .args(extra)
+            .assert()
+            .success();
+        crate::summary(&o)["scenario"]["solver"].clone()
+    };
+    let set = solver(&[], "set");
+    assert_eq!(
+        (set["rtol"].as_f64(), set["atol"].as_f64()),
+        (Some(1e-9), Some(1e-11))
+    );
+    // `default` unsets them: the rolling contact's own defaults are recorded
+    let unset = solver(&["--rtol", "default", "--atol", "default"], "unset");
+    assert_eq!(
+        (unset["rtol"].as_f64(), unset["atol"].as_f64()),
+        (Some(1e-7), Some(1e-9))
+    );
+    slushsim()
+        .args(["run", "--rtol", "tight"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "`tight` is not a number or `default`",
+        ));
+}
