@@ -30,3 +30,4 @@ pub mod run;
 pub mod scenario;
 pub mod solver;
 pub mod study;
+pub mod tire;

@@ -11,6 +11,8 @@ mod reference_run;
 mod reference_values;
 mod scipy;
 mod scipy_values;
+mod mf61_reference;
+mod tire;
 
 use std::path::PathBuf;
 
