@@ -160,30 +160,42 @@ fn lm_options(lower: Vec<f64>, upper: Vec<f64>) -> Options {
     }
 }
 
-/// The minimum of `problem` from each of `starts`: the lowest that
-/// converged, or the lowest of all with a warning.
+/// Iterations each start runs before the best of them is carried on [-].
+pub const RACE_ITERATIONS: usize = 40;
+
+/// The minimum of `problem` from the best of `starts`: each start runs
+/// [`RACE_ITERATIONS`] iterations, the lowest is carried on to
+/// convergence (a start far from the optimum otherwise spends up to
+/// [`MAX_ITERATIONS`] in a valley: the aligning group of the round-trip
+/// test took 2008 iterations from three starts, 4–5 s). Returns the
+/// minimum and whether it converged.
 fn best_of(
     problem: &GroupProblem<'_>,
     starts: &[Vec<f64>],
     iterations: &mut usize,
 ) -> Option<(crate::lsq::Minimum, bool)> {
-    let opts = lm_options(problem.lower.clone(), problem.upper.clone());
-    let mut best: Option<(crate::lsq::Minimum, bool)> = None;
+    let mut opts = lm_options(problem.lower.clone(), problem.upper.clone());
+    opts.max_iterations = if starts.len() > 1 { RACE_ITERATIONS } else { MAX_ITERATIONS };
+    let mut best: Option<crate::lsq::Minimum> = None;
     for s in starts {
         let Ok(m) = minimize(problem, s, &opts) else {
             continue;
         };
         *iterations += m.iterations;
-        let conv = m.stop.converged();
-        let better = match &best {
-            None => true,
-            Some((b, bconv)) => (conv && !bconv) || (conv == *bconv && m.cost < b.cost),
-        };
-        if better {
-            best = Some((m, conv));
+        if best.as_ref().is_none_or(|b| m.cost < b.cost) {
+            best = Some(m);
         }
     }
-    best
+    let mut m = best?;
+    if starts.len() > 1 && !m.stop.converged() {
+        opts.max_iterations = MAX_ITERATIONS;
+        if let Ok(c) = minimize(problem, &m.x, &opts) {
+            *iterations += c.iterations;
+            m = c;
+        }
+    }
+    let converged = m.stop.converged();
+    Some((m, converged))
 }
 
 /// Fits `spec` on top of `base` (whose other coefficients stay) and writes
