@@ -59,7 +59,8 @@ class Analysis:
         return pd.DataFrame(cols)
 
     def save(self, dir: PathLike) -> None:
-        """Writes ``DIR/derived.csv`` and ``DIR/measurement.json`` (as ``--out DIR``)."""
+        """Writes ``DIR/derived.csv``, ``DIR/measurement.json`` (with the Magic
+        Formula fit) and ``DIR/longitudinal.tir`` (as ``--out DIR``)."""
         self._inner.save(os.fspath(dir))
 
 
@@ -209,7 +210,7 @@ class Measurement:
 
         Returns fit.json as a dict (``coefficients`` B, C, D, E, sh, sv,
         ``standard_errors``, ``rms``, ``points``, ``iterations``, ``shifts``)
-        plus ``tir``, the ``[LONGITUDINAL_COEFFICIENTS]`` block; with ``out``,
+        plus ``tir``, the complete MF 6.1 ``.tir`` file; with ``out``,
         writes ``out/fit.json`` and ``out/longitudinal.tir`` too.
         """
         return self._inner.fit(cutoff_hz, shifts, None if out is None else os.fspath(out))

@@ -12,10 +12,13 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slushsim::measure::arrays::Channels;
 use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
-use slushsim::measure::fit::{self, FitResult, tir_block};
+use slushsim::measure::fit::{self, FitResult, tir_file};
+use slushsim::tire::measured::PlainNominal;
 use slushsim::measure::synth::{SynthOptions, generate};
 use slushsim::measure::{Analysis, AnalysisOptions, Derived, Measurement};
-use slushsim::output::measurement::{fit_measured, write_analysis, write_fit};
+use slushsim::output::measurement::{
+    AnalysisRecord, fit_analysis, fit_measured, write_analysis, write_fit,
+};
 
 use crate::convert::to_py_via_json;
 use crate::errors::measurement_err;
@@ -35,6 +38,8 @@ pub struct PyMeasurement {
 pub struct PyAnalysis {
     m: Measurement,
     a: Analysis,
+    /// The Magic Formula fit of `measurement.json`, or why there is none.
+    fit: Result<FitResult, String>,
 }
 
 fn import_options(
@@ -72,9 +77,9 @@ fn derived_dict<'py>(
     Ok(out)
 }
 
-fn fit_dict<'py>(py: Python<'py>, f: &FitResult, fz_nominal: f64) -> PyResult<Bound<'py, PyAny>> {
+fn fit_dict<'py>(py: Python<'py>, f: &FitResult, tir: String) -> PyResult<Bound<'py, PyAny>> {
     let d = to_py_via_json(py, f)?;
-    d.set_item("tir", tir_block(f, fz_nominal))?;
+    d.set_item("tir", tir)?;
     Ok(d)
 }
 
@@ -191,15 +196,20 @@ impl PyMeasurement {
         let a = py
             .detach(|| self.inner.analyze(&o))
             .map_err(measurement_err)?;
+        let fit = py
+            .detach(|| fit_analysis(&self.inner, &a))
+            .map(|f| f.fit)
+            .map_err(|e| e.to_string());
         Ok(PyAnalysis {
             m: self.inner.clone(),
             a,
+            fit,
         })
     }
 
     /// Least-squares Magic Formula fit of μ_x(S_x), as `slushsim measure
     /// fit`: on the filtered series with `cutoff_hz`; with `shifts` also S_h,
-    /// S_v. Returns fit.json as a dict plus `tir` (the .tir block); with
+    /// S_v. Returns fit.json as a dict plus `tir` (the MF 6.1 .tir file); with
     /// `out`, writes `out/fit.json` and `out/longitudinal.tir` too.
     #[pyo3(signature = (cutoff_hz=None, shifts=false, out=None))]
     fn fit<'py>(
@@ -221,16 +231,21 @@ impl PyMeasurement {
             py.detach(|| write_fit(&dir, &mf))
                 .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))?;
         }
-        fit_dict(py, &mf.fit, mf.fz_nominal)
+        fit_dict(py, &mf.fit, mf.tir())
     }
 }
 
 #[pymethods]
 impl PyAnalysis {
-    /// measurement.json as a dict.
+    /// measurement.json as a dict (the summary with the Magic Formula fit).
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_py_via_json(py, &self.a.summary)
+        let record = AnalysisRecord {
+            summary: &self.a.summary,
+            magic_formula: self.fit.as_ref().ok(),
+            magic_formula_error: self.fit.as_ref().err().cloned(),
+        };
+        to_py_via_json(py, &record)
     }
 
     /// Derived series of the raw channels: t, F_z, F_x, R_dyn, V_dr, V_T, S_x, mu_x, F_n.
@@ -254,9 +269,12 @@ impl PyAnalysis {
         derived_csv(&self.m, &self.a)
     }
 
-    /// Writes `dir/derived.csv` and `dir/measurement.json`, as `slushsim measure analyze --out dir`.
+    /// Writes `dir/derived.csv`, `dir/measurement.json` (with the Magic
+    /// Formula fit) and `dir/longitudinal.tir`, as `slushsim measure analyze
+    /// --out dir`.
     fn save(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
         py.detach(|| write_analysis(&dir, &self.m, &self.a))
+            .map(|_| ())
             .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
     }
 }
@@ -283,7 +301,12 @@ pub fn fit_magic_formula<'py>(
     let f = py
         .detach(|| fit::fit_magic_formula(&s, &m, shifts))
         .map_err(measurement_err)?;
-    fit_dict(py, &f, fz_nominal)
+    let nominal = PlainNominal::at_load(
+        fz_nominal,
+        &s,
+        "source: slip and mu arrays given to slushsim.fit_magic_formula",
+    );
+    fit_dict(py, &f, tir_file(&f, &nominal))
 }
 
 /// The synthetic reference drum test (`slushsim measure synth`): its CSV

@@ -117,9 +117,10 @@ def test_analyze_equals_measure_analyze(tmp_path: Path, slushsim_cli, synth: Pat
     slushsim_cli("measure", "analyze", synth, "--out", tmp_path / "cli", "--cutoff", "20")
     an = Measurement.from_csv(synth).analyze(cutoff_hz=20.0)
     an.save(tmp_path / "py")
-    for f in ["derived.csv", "measurement.json"]:
+    for f in ["derived.csv", "measurement.json", "longitudinal.tir"]:
         assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
     assert an.summary == json.loads((tmp_path / "cli" / "measurement.json").read_text())
+    assert an.summary["magic_formula"]["warnings"] == []
     assert an.summary["peak_force_coefficient"] == pytest.approx(0.30, abs=0.01)
     assert set(an.raw) == {"t", "F_z", "F_x", "R_dyn", "V_dr", "V_T", "S_x", "mu_x", "F_n"}
     assert an.filtered is not None and an.filtered["mu_x"].shape == (14001,)

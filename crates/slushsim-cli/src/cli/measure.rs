@@ -14,7 +14,7 @@ use slushsim::scenario::MeasurementSource;
 
 #[derive(Subcommand)]
 pub enum MeasureCommand {
-    /// Derived quantities (V_dr, V_T, S_x, mu_x, F_n) and a summary: DIR/derived.csv, DIR/measurement.json.
+    /// Derived quantities (V_dr, V_T, S_x, mu_x, F_n), a summary with the Magic Formula fit of mu_x(S_x): DIR/derived.csv, DIR/measurement.json, DIR/longitudinal.tir.
     Analyze {
         /// Measurement CSV.
         file: PathBuf,
@@ -30,7 +30,7 @@ pub enum MeasureCommand {
         #[arg(long, allow_hyphen_values = true, default_value_t = 0.0191)]
         print_area: f64,
     },
-    /// Least-squares Magic Formula fit of mu_x(S_x); prints B, C, D, E and a [LONGITUDINAL_COEFFICIENTS] block.
+    /// Least-squares Magic Formula fit of mu_x(S_x); prints B, C, D, E and the MF 6.1 tire property file (.tir).
     Fit {
         /// Measurement CSV.
         file: PathBuf,
@@ -39,7 +39,7 @@ pub enum MeasureCommand {
         /// Also fit the horizontal and vertical shifts S_h, S_v.
         #[arg(long)]
         shifts: bool,
-        /// Write the fit as JSON and the .tir block into this directory too.
+        /// Write the fit as JSON and the .tir file into this directory too.
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -220,7 +220,7 @@ fn analyze(
         contact_area,
         print_area,
     })?;
-    write_analysis(out, &m, &an)?;
+    let fit = write_analysis(out, &m, &an)?;
     let s = &an.summary;
     outln!(
         "slushsim measure: {}{}",
@@ -261,8 +261,54 @@ fn analyze(
     for w in &s.warnings {
         outln!("  warning: {w}");
     }
-    outln!("  wrote {}/derived.csv and measurement.json", out.display());
+    match &fit {
+        Ok(f) => {
+            let (c, r) = (&f.fit.coefficients, &f.fit);
+            outln!(
+                "  Magic Formula fit: B = {:.4}, C = {:.4}, D = {:.4}, E = {:.4}; RMS residual {:.5} ({:.1} x the noise {:.2e})",
+                c.b,
+                c.c,
+                c.d,
+                c.e,
+                r.rms,
+                r.rms / r.noise,
+                r.noise
+            );
+            print_fit_warnings(&f.fit);
+            outln!(
+                "  wrote {}/derived.csv, measurement.json and longitudinal.tir{}",
+                out.display(),
+                if f.fit.warnings.is_empty() {
+                    ""
+                } else {
+                    " (marked DO NOT USE AS IS)"
+                }
+            );
+        }
+        Err(e) => {
+            outln!("  warning: no Magic Formula fit: {e}");
+            eprintln!("slushsim: warning: no Magic Formula fit: {e}");
+            outln!("  wrote {}/derived.csv and measurement.json", out.display());
+        }
+    }
     Ok(())
+}
+
+/// The fit's warnings on standard output and standard error: that the
+/// coefficients are not determined, or that the curve does not represent
+/// the data.
+fn print_fit_warnings(f: &slushsim::measure::fit::FitResult) {
+    use slushsim::measure::fit::FitWarning;
+    for w in &f.warnings {
+        outln!("  warning: {w}");
+        let what = match w {
+            FitWarning::Undetermined { .. } | FitWarning::PeakOutsideData { .. } => {
+                "the fit is not determined"
+            }
+            _ => "the fit does not represent the data",
+        };
+        eprintln!("slushsim: warning: {what}: {w}");
+    }
 }
 
 /// `measure fit`: the Magic Formula fit of μ_x(S_x), printed and optionally written.
@@ -297,15 +343,13 @@ fn fit(file: &Path, import: &ImportArgs, shifts: bool, out: Option<&Path>) -> Re
         outln!("  S_v = {:.6} ± {:.2e}", c.sv, e.sv);
     }
     outln!(
-        "  RMS residual {:.5} over {} points ({} iterations)",
+        "  RMS residual {:.5} over {} points ({} iterations); noise of the data {:.2e}",
         f.rms,
         f.points,
-        f.iterations
+        f.iterations,
+        f.noise
     );
-    for w in &f.warnings {
-        outln!("  warning: {w}");
-        eprintln!("slushsim: warning: the fit is not determined: {w}");
-    }
+    print_fit_warnings(f);
     outln!();
     out!("{}", mf.tir());
     if let Some(dir) = out {

@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 
 use slushsim::figures::Columns;
 use slushsim::figures::rolling::{RollingData, render_rolling};
-use slushsim::measure::fit::tir_block;
+use slushsim::measure::fit::tir_file;
 use slushsim::measure::{AnalysisOptions, Measurement};
 use slushsim::model::{Model, Signal};
 use slushsim::output::measurement::fit_measured;
@@ -142,10 +142,32 @@ pub fn run(a: RollingRun) -> Result<()> {
         / sc.sub_block.contact_area;
     let tir = match curve::fit(&r, true) {
         Ok(f) => {
-            let t = tir_block(&f, mean_fz).replace(
-                "fitted by slushsim measure fit",
-                "fitted by slushsim to the model's rolling-contact mu_bar(S_x)",
-            );
+            let n = r.passages.len() as f64;
+            let radius = r
+                .passages
+                .iter()
+                .map(|p| a.model.inputs(p.start).radius)
+                .sum::<f64>()
+                / n;
+            let speed = r.passages.iter().map(|p| p.drum_speed).sum::<f64>() / n;
+            let slips: Vec<f64> = r.passages.iter().map(|p| p.slip).collect();
+            let nominal = slushsim::tire::measured::PlainNominal {
+                fnomin: mean_fz,
+                unloaded_radius: radius,
+                longvl: speed,
+                kappa_range: slushsim::tire::measured::slip_range(&slips),
+                source: vec![
+                    format!(
+                        "source: the model's rolling-contact mu_bar(S_x) of the scenario {} ({} passages, solver {}), fitted by slushsim",
+                        a.name,
+                        r.passages.len(),
+                        sc.solver.method.name()
+                    ),
+                    "FNOMIN: the mean wheel load F_n A_print/A; UNLOADED_RADIUS: the mean dynamic radius; LONGVL: the mean drum speed".into(),
+                    "forces: F_x = mu_bar F_z (the block stands for the patch, MODEL.md section 19)".into(),
+                ],
+            };
+            let t = tir_file(&f, &nominal);
             summary.magic_formula = Some(f);
             Some(t)
         }

@@ -94,9 +94,28 @@ pub struct FitResult {
     pub iterations: usize,
     /// Whether the shifts were fitted.
     pub shifts: bool,
-    /// Why the coefficients may not mean what they say ([`check_determined`]).
+    /// Why the coefficients may not mean what they say ([`check_determined`])
+    /// and why the curve may not represent the data ([`check_quality`]).
     #[serde(default)]
     pub warnings: Vec<FitWarning>,
+    /// The noise standard deviation of the points about the curve [-]
+    /// ([`residual_noise`]; NaN with fewer than 3 points).
+    #[serde(default)]
+    pub noise: f64,
+}
+
+impl FitResult {
+    /// Whether a warning says the curve does not represent the data (poor
+    /// fit, structured residuals, a missed peak, a cusp): the `.tir` is
+    /// then marked `DO NOT USE AS IS`.
+    pub fn poor(&self) -> bool {
+        self.warnings.iter().any(|w| {
+            !matches!(
+                w,
+                FitWarning::Undetermined { .. } | FitWarning::PeakOutsideData { .. }
+            )
+        })
+    }
 }
 
 impl FitResult {
@@ -128,6 +147,33 @@ pub enum FitWarning {
         "the fitted curve peaks outside the data: it still rises at S_x = {edge:.4e}, the end of the data (S_x from {s_min:.4e} to {s_max:.4e}); the data never reach the peak, so D and the curve beyond S_x = {edge:.4e} are extrapolated"
     )]
     PeakOutsideData { edge: f64, s_min: f64, s_max: f64 },
+    #[error(
+        "poor fit: the RMS residual {rms:.4} is {ratio:.1} times the noise of the data ({noise:.2e}, from the residuals' differences in slip order); the Magic Formula does not represent these data"
+    )]
+    PoorFit { rms: f64, noise: f64, ratio: f64 },
+    #[error(
+        "the residuals have structure: ordered by slip their signs form {runs} runs where noise would give {expected:.0} ± {sd:.0} (z = {z:.1}); the curve misses the data systematically"
+    )]
+    StructuredResiduals {
+        runs: usize,
+        expected: f64,
+        sd: f64,
+        z: f64,
+    },
+    #[error(
+        "the fit misses the peak: the data peak at {data_peak:.4} (mean of {window} points at S_x = {slip:.4}), the curve there at {fit_peak:.4} (difference {difference:+.4})"
+    )]
+    PeakMissed {
+        data_peak: f64,
+        fit_peak: f64,
+        difference: f64,
+        slip: f64,
+        window: usize,
+    },
+    #[error(
+        "E = {e:.4} > 1: the curve has a cusp (beyond B·x = {turn:.3} its argument turns back); MF 6.1 tools limit E to 1 (Pacejka eq. 4.E14), so the .tir gives another curve there"
+    )]
+    CuspE { e: f64, turn: f64 },
 }
 
 /// Grid of the peak search over the data's slip range.
@@ -176,6 +222,131 @@ pub fn check_determined(mf: &MagicFormula, se: &MagicFormula, s: &[f64]) -> Vec<
         }
     }
     w
+}
+
+/// A misfit smaller than this fraction of the data's peak |μ| is not
+/// warned about, however significant (docs/decisions.md, "No silent poor
+/// fit"): noise-free data (a model's μ̄(S_x)) make any misfit significant.
+pub const MISFIT_FLOOR: f64 = 0.02;
+
+/// A residual RMS above this many noise standard deviations is a poor fit.
+pub const POOR_FIT_RATIO: f64 = 2.0;
+
+/// A runs test below this z says the residuals have structure.
+pub const RUNS_Z: f64 = -4.0;
+
+/// The noise standard deviation of points about a smooth curve, from
+/// residuals `r` in slip order: `1.4826·MAD(Δr)/√2` (a smooth misfit
+/// hardly changes from one point to the next, so the differences carry the
+/// noise alone; the MAD ignores the few large ones of a kink).
+pub fn residual_noise(r_in_slip_order: &[f64]) -> f64 {
+    if r_in_slip_order.len() < 3 {
+        return f64::NAN;
+    }
+    let mut d: Vec<f64> = r_in_slip_order.windows(2).map(|w| w[1] - w[0]).collect();
+    let med = median(&mut d);
+    let mut dev: Vec<f64> = d.iter().map(|v| (v - med).abs()).collect();
+    1.4826 * median(&mut dev) / std::f64::consts::SQRT_2
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// The Wald–Wolfowitz runs of the residuals' signs: (runs, expected, sd)
+/// (zero residuals count as positive).
+fn runs(r: &[f64]) -> (usize, f64, f64) {
+    let pos = r.iter().filter(|v| **v >= 0.0).count() as f64;
+    let neg = r.len() as f64 - pos;
+    let n = pos + neg;
+    let runs = 1 + r.windows(2).filter(|w| (w[0] >= 0.0) != (w[1] >= 0.0)).count();
+    let e = 2.0 * pos * neg / n + 1.0;
+    let var = (e - 1.0) * (e - 2.0) / (n - 1.0);
+    (runs, e, var.max(0.0).sqrt())
+}
+
+/// The quality of a fit of `mf` to `(s, mu)` (any order):
+/// - [`FitWarning::PoorFit`]: RMS above [`POOR_FIT_RATIO`] × the noise
+///   ([`residual_noise`]);
+/// - [`FitWarning::StructuredResiduals`]: a runs test on the residual
+///   signs in slip order with z < [`RUNS_Z`];
+/// - [`FitWarning::PeakMissed`]: at the data's peak (the largest |running
+///   mean| of `n/50` points in slip order, 1–201) the curve's mean over the
+///   same points differs from the data's by more than 2 noise standard
+///   deviations;
+///
+/// each only when the misfit also exceeds [`MISFIT_FLOOR`] × the data's
+/// peak |μ|; and [`FitWarning::CuspE`] for E > 1.
+pub fn check_quality(mf: &MagicFormula, s: &[f64], mu: &[f64]) -> (Vec<FitWarning>, f64) {
+    let mut w = Vec::new();
+    let mut order: Vec<usize> = (0..s.len()).collect();
+    order.sort_by(|&a, &b| s[a].total_cmp(&s[b]));
+    let r: Vec<f64> = order.iter().map(|&k| mu[k] - mf.eval(s[k])).collect();
+    let noise = residual_noise(&r);
+    let n = r.len();
+    let rms = (r.iter().map(|v| v * v).sum::<f64>() / n.max(1) as f64).sqrt();
+    let window = (n / 50).clamp(1, 201);
+    let sorted_mu: Vec<f64> = order.iter().map(|&k| mu[k]).collect();
+    let means: Vec<f64> = sorted_mu
+        .windows(window)
+        .map(|v| v.iter().sum::<f64>() / window as f64)
+        .collect();
+    let scale = sorted_mu.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let floor = MISFIT_FLOOR * scale;
+    if n >= 8 && rms > floor {
+        if rms > POOR_FIT_RATIO * noise {
+            w.push(FitWarning::PoorFit {
+                rms,
+                noise,
+                ratio: rms / noise,
+            });
+        }
+        let (k, e, sd) = runs(&r);
+        let z = (k as f64 - e) / sd;
+        if sd > 0.0 && z < RUNS_Z {
+            w.push(FitWarning::StructuredResiduals {
+                runs: k,
+                expected: e,
+                sd,
+                z,
+            });
+        }
+    }
+    if let Some(p) = crate::peak::index(means.iter().copied()) {
+        // the curve over the same points: the misfit at the data's peak
+        let data_peak = means[p];
+        let fit_peak = order[p..p + window]
+            .iter()
+            .map(|&k| mf.eval(s[k]))
+            .sum::<f64>()
+            / window as f64;
+        let slip = s[order[p + window / 2]];
+        let difference = fit_peak - data_peak;
+        if n >= 8 && difference.abs() > floor.max(2.0 * noise) {
+            w.push(FitWarning::PeakMissed {
+                data_peak,
+                fit_peak,
+                difference,
+                slip,
+                window,
+            });
+        }
+    }
+    if mf.e > 1.0 {
+        // d/d(Bx) of Bx − E(Bx − atan Bx) = 1 − E + E/(1 + (Bx)²) is 0 at
+        // (Bx)² = 1/(E − 1)
+        w.push(FitWarning::CuspE {
+            e: mf.e,
+            turn: (1.0 / (mf.e - 1.0)).sqrt(),
+        });
+    }
+    (w, noise)
 }
 
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -355,8 +526,12 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
     let n = s.len();
     let coefficients = problem.formula(&m.x);
     let standard_errors = MagicFormula::from_params(se);
+    let mut warnings = check_determined(&coefficients, &standard_errors, &s);
+    let (quality, noise) = check_quality(&coefficients, &s, &mu);
+    warnings.extend(quality);
     Ok(FitResult {
-        warnings: check_determined(&coefficients, &standard_errors, &s),
+        warnings,
+        noise,
         coefficients,
         standard_errors,
         rms: (m.cost / n as f64).sqrt(),
@@ -366,45 +541,12 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
     })
 }
 
-/// The fit as a `[LONGITUDINAL_COEFFICIENTS]` block of a Magic Formula
-/// tire property file (pure longitudinal slip, nominal load: every load,
-/// camber and pressure dependence coefficient is 0, so
-/// `C_x = PCX1`, `D_x/F_z = PDX1`, `E_x = PEX1`, `K_x/F_z = PKX1 = B·C·D`,
-/// `S_Hx = PHX1`, `S_Vx/F_z = PVX1`).
-pub fn tir_block(fit: &FitResult, fz_nominal: f64) -> String {
-    let m = &fit.coefficients;
-    let se = &fit.standard_errors;
-    let mut s = String::new();
-    s.push_str("$---------------------------------------------------longitudinal\n");
-    s.push_str("$ fitted by slushsim measure fit: pure longitudinal slip at nominal load\n");
-    s.push_str(&format!(
-        "$ FNOMIN = {fz_nominal:.1} N; points = {}, RMS = {:.5}\n",
-        fit.points, fit.rms
-    ));
-    for w in &fit.warnings {
-        s.push_str(&format!("$ WARNING: {w}\n"));
-    }
-    s.push_str("[LONGITUDINAL_COEFFICIENTS]\n");
-    let line = |name: &str, v: f64, e: f64, what: &str| {
-        format!("{name:<8}= {v:<14.6e} $ {what} (std. error {e:.3e})\n")
-    };
-    s.push_str(&line("PCX1", m.c, se.c, "shape factor C"));
-    s.push_str(&line("PDX1", m.d, se.d, "peak friction D = mu_x,max"));
-    s.push_str("PDX2    = 0.0            $ variation of friction with load\n");
-    s.push_str(&line("PEX1", m.e, se.e, "curvature factor E"));
-    s.push_str("PEX2    = 0.0            $ variation of curvature with load\n");
-    let k = m.b * m.c * m.d;
-    let ke = k * ((se.b / m.b).powi(2) + (se.c / m.c).powi(2) + (se.d / m.d).powi(2)).sqrt();
-    s.push_str(&line("PKX1", k, ke, "slip stiffness K_x/F_z = B*C*D"));
-    s.push_str("PKX2    = 0.0            $ variation of slip stiffness with load\n");
-    s.push_str("PKX3    = 0.0            $ exponent of slip stiffness with load\n");
-    s.push_str(&line("PHX1", m.sh, se.sh, "horizontal shift S_h"));
-    s.push_str(&line("PVX1", m.sv, se.sv, "vertical shift S_v/F_z"));
-    s.push_str(&format!(
-        "$ B (stiffness factor) = {:.6e} (std. error {:.3e})\n",
-        m.b, se.b
-    ));
-    s
+/// The fit as a complete MF 6.1 property file (docs/model.md §19,
+/// [`crate::tire::measured`]): the pure longitudinal coefficients at the
+/// nominal load, every other coefficient neutral and listed as such, the
+/// fit's warnings marking it `DO NOT USE AS IS`.
+pub fn tir_file(fit: &FitResult, nominal: &crate::tire::measured::PlainNominal) -> String {
+    crate::tire::write_tir(&crate::tire::measured::plain_tire_file(fit, nominal))
 }
 
 #[cfg(test)]
@@ -756,5 +898,151 @@ mod tests {
             let b = (std::f64::consts::PI / 3.2).tan() / 1e-3;
             assert!((g.b - b).abs() < 1e-12 * b, "{g:?}");
         }
+    }
+
+    /// Gaussian noise of standard deviation `sd`, seeded (SplitMix64 and
+    /// Box–Muller).
+    fn noise(n: usize, sd: f64, seed: u64) -> Vec<f64> {
+        let mut x = seed;
+        let mut u = || {
+            x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = x;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|_| {
+                let (a, b) = (u().max(1e-300), u());
+                sd * (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+            })
+            .collect()
+    }
+
+    fn quality_kinds(w: &[FitWarning]) -> Vec<&'static str> {
+        w.iter()
+            .filter_map(|w| match w {
+                FitWarning::PoorFit { .. } => Some("poor"),
+                FitWarning::StructuredResiduals { .. } => Some("runs"),
+                FitWarning::PeakMissed { .. } => Some("peak"),
+                FitWarning::CuspE { .. } => Some("cusp"),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// A Magic Formula curve with noise 0.002 (the drum test's F_x noise
+    /// over F_z): the fit's residual is the noise, the noise estimate finds
+    /// it, and no quality warning is given.
+    #[test]
+    fn a_clean_fit_of_noisy_magic_formula_points_gives_no_quality_warning() {
+        let truth = MagicFormula {
+            b: 14.0,
+            c: 1.65,
+            d: 0.30,
+            e: 0.0,
+            sh: 0.0,
+            sv: 0.0,
+        };
+        let s: Vec<f64> = (0..3000).map(|i| i as f64 * 1e-4).collect();
+        let e = noise(s.len(), 0.002, 7);
+        let mu: Vec<f64> = s.iter().zip(&e).map(|(&x, n)| truth.eval(x) + n).collect();
+        let f = fit_magic_formula(&s, &mu, false).unwrap();
+        assert!(quality_kinds(&f.warnings).is_empty(), "{:?}", f.warnings);
+        assert!((f.noise - 0.002).abs() < 1e-4, "noise {}", f.noise);
+        assert!((f.rms / f.noise - 1.0).abs() < 0.05, "{} {}", f.rms, f.noise);
+    }
+
+    /// A breakaway peak the formula cannot follow (μ rises to 0.33 at
+    /// S = 0.15, then falls within ΔS ≈ 0.02 to a plateau of 0.26, as the
+    /// model's sliding run of issue 24 does) with the same noise: a poor fit, runs
+    /// in the residuals and a missed peak are all said.
+    #[test]
+    fn a_fit_of_data_it_cannot_represent_says_so() {
+        let s: Vec<f64> = (0..3000).map(|i| i as f64 * 1e-4).collect();
+        let e = noise(s.len(), 0.002, 3);
+        let mu: Vec<f64> = s
+            .iter()
+            .zip(&e)
+            .map(|(&x, n)| {
+                n + if x < 0.15 {
+                    0.33 * (x / 0.15).powf(0.7)
+                } else {
+                    0.26 + 0.07 * (-(x - 0.15) / 0.02).exp()
+                }
+            })
+            .collect();
+        let f = fit_magic_formula(&s, &mu, false).unwrap();
+        assert_eq!(quality_kinds(&f.warnings), ["poor", "runs", "peak"], "{:?}", f.warnings);
+        let peak = f
+            .warnings
+            .iter()
+            .find_map(|w| match w {
+                FitWarning::PeakMissed { difference, data_peak, .. } => Some((*difference, *data_peak)),
+                _ => None,
+            })
+            .unwrap();
+        assert!(peak.0 < -0.02 && (peak.1 - 0.33).abs() < 0.01, "{peak:?}");
+        let text = f.warnings[0].to_string();
+        assert!(text.starts_with("poor fit: the RMS residual"), "{text}");
+        assert!(f.poor());
+        // below 2 % of the peak a misfit is not warned about: the same
+        // shape scaled to a misfit of a few 1e-4 and no noise
+        let small: Vec<f64> = s
+            .iter()
+            .map(|&x| 0.3 * (1.6 * (12.0 * x).atan()).sin() + 0.002 * (20.0 * x).sin())
+            .collect();
+        let g = fit_magic_formula(&s, &small, false).unwrap();
+        assert!(g.rms < 0.002 && quality_kinds(&g.warnings).is_empty(), "{g:?}");
+    }
+
+    /// A fitted E > 1 (clean points of a curve with E = 1.3) is warned
+    /// about: the argument of the sine turns back at B·x = 1/√(E − 1).
+    #[test]
+    fn a_fitted_e_above_one_is_a_cusp_warning() {
+        let truth = MagicFormula {
+            b: 10.0,
+            c: 1.5,
+            d: 0.3,
+            e: 1.3,
+            sh: 0.0,
+            sv: 0.0,
+        };
+        let s: Vec<f64> = (0..=50).map(|i| i as f64 * 0.01).collect();
+        let mu: Vec<f64> = s.iter().map(|&x| truth.eval(x)).collect();
+        let f = fit_magic_formula(&s, &mu, false).unwrap();
+        assert!((f.coefficients.e - 1.3).abs() < 1e-6, "{f:?}");
+        let w = f
+            .warnings
+            .iter()
+            .find(|w| matches!(w, FitWarning::CuspE { .. }))
+            .unwrap();
+        assert_eq!(
+            *w,
+            FitWarning::CuspE {
+                e: f.coefficients.e,
+                turn: (1.0 / (f.coefficients.e - 1.0)).sqrt()
+            }
+        );
+        assert!(w.to_string().starts_with("E = 1.3000 > 1: the curve has a cusp"), "{w}");
+    }
+
+    /// The noise estimate of white noise about a smooth misfit: the
+    /// differences remove the misfit.
+    #[test]
+    fn residual_noise_ignores_a_smooth_misfit() {
+        let e = noise(5000, 0.01, 11);
+        let r: Vec<f64> = e
+            .iter()
+            .enumerate()
+            .map(|(k, n)| n + 0.05 * (k as f64 / 800.0).sin())
+            .collect();
+        let sd = residual_noise(&r);
+        assert!((sd - 0.01).abs() < 5e-4, "{sd}");
+        assert!(residual_noise(&[1.0, 2.0]).is_nan());
+        // runs: + + − − + has 3 runs, expected 2·3·2/5 + 1 = 3.4
+        let (k, e, _) = runs(&[1.0, 1.0, -1.0, -1.0, 1.0]);
+        assert_eq!(k, 3);
+        assert!((e - 3.4).abs() < 1e-12);
     }
 }

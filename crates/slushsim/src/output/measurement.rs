@@ -10,8 +10,9 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 use crate::measure::csv::derived_csv;
-use crate::measure::fit::{FitError, FitResult, fit_magic_formula, tir_block};
-use crate::measure::{Analysis, AnalysisError, AnalysisOptions, Measurement};
+use crate::measure::fit::{FitError, FitResult, fit_magic_formula, tir_file};
+use crate::measure::{Analysis, AnalysisError, AnalysisOptions, AnalysisSummary, Measurement};
+use crate::tire::measured::{PlainNominal, slip_range};
 
 /// Why a measurement's fit or files could not be made.
 #[derive(Debug, Error)]
@@ -33,14 +34,39 @@ pub enum MeasurementOutputError {
 #[derive(Debug, Clone)]
 pub struct MeasuredFit {
     pub fit: FitResult,
-    /// Mean wheel load of the measurement \[N\]: `FNOMIN` of the `.tir` block.
+    /// Mean wheel load of the measurement \[N\]: `FNOMIN` of the `.tir` file.
     pub fz_nominal: f64,
+    /// What the `.tir` file is nominal at (FNOMIN, mean R_dyn, mean drum
+    /// speed, the slip range) and its source.
+    pub nominal: PlainNominal,
 }
 
 impl MeasuredFit {
-    /// The `[LONGITUDINAL_COEFFICIENTS]` block of the fit.
+    /// The fit as a complete MF 6.1 property file.
     pub fn tir(&self) -> String {
-        tir_block(&self.fit, self.fz_nominal)
+        tir_file(&self.fit, &self.nominal)
+    }
+}
+
+/// What the `.tir` file of a fit of `m` is nominal at: the mean load,
+/// dynamic radius and drum speed, and the slip range of `slip`.
+fn nominal_of(m: &Measurement, s: &AnalysisSummary, slip: &[f64], filtered: bool) -> PlainNominal {
+    let r = m.dynamic_radius.iter().sum::<f64>() / m.dynamic_radius.len().max(1) as f64;
+    PlainNominal {
+        fnomin: s.wheel_load_mean_n,
+        unloaded_radius: r,
+        longvl: s.drum_speed_mean_m_s,
+        kappa_range: slip_range(slip),
+        source: vec![
+            format!(
+                "source: the measurement {}{} (mu_x(S_x) of {} samples{}), fitted by slushsim measure",
+                m.source,
+                if m.synthetic { ", SYNTHETIC" } else { "" },
+                s.samples,
+                if filtered { ", low-passed" } else { "" }
+            ),
+            "FNOMIN, UNLOADED_RADIUS (the dynamic radius) and LONGVL (the drum speed): the measurement's means".into(),
+        ],
     }
 }
 
@@ -63,6 +89,36 @@ pub fn fit_measured(
     Ok(MeasuredFit {
         fit,
         fz_nominal: an.summary.wheel_load_mean_n,
+        nominal: nominal_of(m, &an.summary, &d.slip, an.filtered.is_some()),
+    })
+}
+
+/// `measurement.json`: the analysis summary and the Magic Formula fit of
+/// μ_x(S_x) that `measure analyze` makes (as `measure fit` without shifts),
+/// or why there is none.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct AnalysisRecord<'a> {
+    #[serde(flatten)]
+    pub summary: &'a AnalysisSummary,
+    pub magic_formula: Option<&'a FitResult>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub magic_formula_error: Option<String>,
+}
+
+/// The Magic Formula fit of an analysis `an` of `m` (as [`fit_measured`]
+/// without shifts, on the series `an` low-passed, if it did).
+pub fn fit_analysis(m: &Measurement, an: &Analysis) -> Result<MeasuredFit, MeasurementOutputError> {
+    let d = an.filtered.as_ref().unwrap_or(&an.raw);
+    let fit = fit_magic_formula(&d.slip, &d.force_coefficient, false).map_err(|error| {
+        MeasurementOutputError::Fit {
+            file: m.source.clone(),
+            error,
+        }
+    })?;
+    Ok(MeasuredFit {
+        fit,
+        fz_nominal: an.summary.wheel_load_mean_n,
+        nominal: nominal_of(m, &an.summary, &d.slip, an.filtered.is_some()),
     })
 }
 
@@ -76,18 +132,31 @@ fn write(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), MeasurementOutputEr
     super::write_atomic(&p, bytes).map_err(io(&p))
 }
 
-/// `dir/derived.csv` and `dir/measurement.json` of an analysis of `m`.
+/// `dir/derived.csv`, `dir/measurement.json` (the summary with the Magic
+/// Formula fit of μ_x(S_x) and its warnings, or the fit's error) and, when
+/// the fit was made, `dir/longitudinal.tir` of an analysis of `m`; returns
+/// the fit or why there is none (not an error of the analysis).
 pub fn write_analysis(
     dir: &Path,
     m: &Measurement,
     an: &Analysis,
-) -> Result<(), MeasurementOutputError> {
-    let json = serde_json::to_string_pretty(&an.summary)?;
+) -> Result<Result<MeasuredFit, String>, MeasurementOutputError> {
+    let fit = fit_analysis(m, an).map_err(|e| e.to_string());
+    let record = AnalysisRecord {
+        summary: &an.summary,
+        magic_formula: fit.as_ref().ok().map(|f| &f.fit),
+        magic_formula_error: fit.as_ref().err().cloned(),
+    };
+    let json = serde_json::to_string_pretty(&record)?;
     write(dir, "derived.csv", derived_csv(m, an).as_bytes())?;
-    write(dir, "measurement.json", json.as_bytes())
+    if let Ok(f) = &fit {
+        write(dir, "longitudinal.tir", f.tir().as_bytes())?;
+    }
+    write(dir, "measurement.json", json.as_bytes())?;
+    Ok(fit)
 }
 
-/// `dir/fit.json` and `dir/longitudinal.tir` of a fit.
+/// `dir/fit.json` and `dir/longitudinal.tir` (the complete MF 6.1 file) of a fit.
 pub fn write_fit(dir: &Path, f: &MeasuredFit) -> Result<(), MeasurementOutputError> {
     let json = serde_json::to_string_pretty(&f.fit)?;
     write(dir, "fit.json", json.as_bytes())?;

@@ -92,6 +92,10 @@ pub struct Header {
     /// Why the file should not be used as is; non-empty marks the file
     /// `DO NOT USE AS IS`.
     pub warnings: Vec<String>,
+    /// Cautions that do not make the file unusable within the data's range
+    /// (a coefficient the data do not pin down, a peak outside the data).
+    #[serde(default)]
+    pub cautions: Vec<String>,
 }
 
 /// A tire property file: the tire, the data's range and the header.
@@ -229,8 +233,14 @@ pub fn write_tir(f: &TireFile) -> String {
             );
         }
     }
+    for c in &h.cautions {
+        let _ = writeln!(s, "$ caution: {c}");
+    }
     if h.warnings.is_empty() {
-        let _ = writeln!(s, "$ no warning: the fit follows its data within their noise.");
+        let _ = writeln!(
+            s,
+            "$ no warning: the fit follows its data within their noise (or 2 % of the peak)."
+        );
     } else {
         let _ = writeln!(s, "$ {DO_NOT_USE}:");
         for w in &h.warnings {

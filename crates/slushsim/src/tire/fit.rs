@@ -108,6 +108,7 @@ impl Mf61Fit {
                 not_determined: self.not_determined.clone(),
                 residuals: self.residuals.clone(),
                 warnings: self.warnings.clone(),
+                cautions: Vec::new(),
             },
         }
     }

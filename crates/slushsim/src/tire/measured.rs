@@ -13,7 +13,12 @@ use std::collections::BTreeMap;
 
 use super::coefficients::{Coefficients, Mf61, Section};
 use super::file::{Channel, Header, Ranges, Residual, TireFile};
-use crate::measure::fit::FitResult;
+use crate::measure::fit::{FitResult, FitWarning};
+
+/// The reference scenario's dynamic radius \[m\] and drum speed [m/s]
+/// (MODEL.md section 11: 0.30 m, 48 km/h): a plain file's radius and speed
+/// when its data do not give them.
+pub const REFERENCE_RADIUS_SPEED: (f64, f64) = (0.30, 48.0 / 3.6);
 
 /// Where a plain fit's file is nominal.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,8 +37,40 @@ pub struct PlainNominal {
     pub source: Vec<String>,
 }
 
+impl PlainNominal {
+    /// At load `fnomin` \[N\] over the slip range of `slip`, with the
+    /// reference radius and speed ([`REFERENCE_RADIUS_SPEED`]), the source
+    /// `source` and a line saying that radius and speed were not given.
+    pub fn at_load(fnomin: f64, slip: &[f64], source: &str) -> Self {
+        let (r, v) = REFERENCE_RADIUS_SPEED;
+        PlainNominal {
+            fnomin,
+            unloaded_radius: r,
+            longvl: v,
+            kappa_range: slip_range(slip),
+            source: vec![
+                source.to_string(),
+                format!(
+                    "UNLOADED_RADIUS and LONGVL not given: the reference scenario's {r} m and {v:.4} m/s"
+                ),
+            ],
+        }
+    }
+}
+
+/// The (smallest, largest) finite slip of `slip`, (0, 0) without one.
+pub fn slip_range(slip: &[f64]) -> (f64, f64) {
+    let (lo, hi) = slip
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    if lo <= hi { (lo, hi) } else { (0.0, 0.0) }
+}
+
 /// The file of `fit` at `nominal`: fitted PCX1, PDX1, PEX1, PKX1 (and
-/// PHX1, PVX1 with shifts); the fit's warnings mark it `DO NOT USE AS IS`.
+/// PHX1, PVX1 with shifts); the fit's quality warnings (a poor fit,
+/// structured residuals, a missed peak, E > 1) mark it `DO NOT USE AS IS`,
+/// its other warnings are cautions.
 pub fn plain_tire_file(fit: &FitResult, nominal: &PlainNominal) -> TireFile {
     let m = &fit.coefficients;
     let se = &fit.standard_errors;
@@ -72,13 +109,14 @@ pub fn plain_tire_file(fit: &FitResult, nominal: &PlainNominal) -> TireFile {
         };
         not_determined.insert(i.name.to_string(), why.to_string());
     }
-    let mut warnings: Vec<String> = fit.warnings.iter().map(|w| w.to_string()).collect();
-    if m.e > 1.0 {
-        warnings.push(format!(
-            "PEX1 = E = {:.4} > 1: MF 6.1 tools limit E_x to 1 (Pacejka eq. 4.E14), so their curve differs from this fit's beyond the peak",
-            m.e
-        ));
-    }
+    // the quality warnings make the file unusable; the others (a
+    // coefficient not pinned down, a peak outside the data) are cautions
+    let (poor, other): (Vec<_>, Vec<_>) = fit.warnings.iter().partition(|w| {
+        !matches!(
+            w,
+            FitWarning::Undetermined { .. } | FitWarning::PeakOutsideData { .. }
+        )
+    });
     TireFile {
         tire,
         ranges: Ranges {
@@ -97,7 +135,8 @@ pub fn plain_tire_file(fit: &FitResult, nominal: &PlainNominal) -> TireFile {
                 rms: fit.rms * nominal.fnomin,
                 rms_normalised: fit.rms,
             }],
-            warnings,
+            warnings: poor.iter().map(|w| w.to_string()).collect(),
+            cautions: other.iter().map(|w| w.to_string()).collect(),
         },
     }
 }

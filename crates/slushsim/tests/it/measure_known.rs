@@ -3,7 +3,9 @@
 //! Formula at hand-computed points and the `.tir` block's values.
 
 use slushsim::measure::csv::{ImportOptions, parse};
-use slushsim::measure::fit::{MagicFormula, fit_magic_formula, tir_block};
+use slushsim::measure::fit::{MagicFormula, fit_magic_formula, tir_file};
+use slushsim::tire::measured::PlainNominal;
+use slushsim::tire::read_tir;
 use slushsim::measure::{AnalysisOptions, Measurement};
 use slushsim::model::{DriveParams, Model, ModelParams};
 
@@ -178,8 +180,11 @@ fn magic_formula_at_hand_computed_points() {
     }
 }
 
+/// The MF 6.1 file of a plain fit holds its values at the nominal load
+/// (PCX1 = C, PDX1 = D, PEX1 = E, PKX1 = B·C·D, PHX1 = S_h, PVX1 = S_v),
+/// every other coefficient neutral, read back by the file reader.
 #[test]
-fn tir_block_holds_the_fitted_values() {
+fn the_tir_file_holds_the_fitted_values() {
     // a real fit result with its numbers replaced by round ones
     let s: Vec<f64> = (0..40).map(|k| 0.005 * k as f64).collect();
     let mu: Vec<f64> = s
@@ -203,36 +208,31 @@ fn tir_block_holds_the_fitted_values() {
         sh: 0.001,
         sv: 0.002,
     };
-    let tir = tir_block(&fit, 4000.0);
-    let value = |key: &str| -> f64 {
-        let line = tir
-            .lines()
-            .find(|l| l.split('=').next().unwrap().trim() == key)
-            .unwrap_or_else(|| panic!("no {key} in\n{tir}"));
-        line.split('=')
-            .nth(1)
-            .unwrap()
-            .split('$')
-            .next()
-            .unwrap()
-            .trim()
-            .parse()
-            .unwrap()
-    };
-    near(value("PCX1"), 1.6, 1e-6, "PCX1 = C");
-    near(value("PDX1"), 0.31, 1e-6, "PDX1 = D");
-    near(value("PEX1"), -0.25, 1e-6, "PEX1 = E");
+    let nominal = PlainNominal::at_load(4000.0, &s, "test");
+    let tir = tir_file(&fit, &nominal);
+    let t = read_tir(&tir, "fit.tir").unwrap().tire;
+    let c = &t.coefficients;
+    near(c.PCX1, 1.6, 1e-15, "PCX1 = C");
+    near(c.PDX1, 0.31, 1e-15, "PDX1 = D");
+    near(c.PEX1, -0.25, 1e-15, "PEX1 = E");
     // K_x/F_z = B·C·D = 12.5 · 1.6 · 0.31 = 6.2
-    near(value("PKX1"), 6.2, 1e-6, "PKX1 = B·C·D");
-    near(value("PHX1"), 0.002, 1e-6, "PHX1 = S_h");
-    near(value("PVX1"), -0.004, 1e-6, "PVX1 = S_v");
-    for key in ["PDX2", "PEX2", "PKX2", "PKX3"] {
-        assert_eq!(value(key), 0.0, "{key}");
+    near(c.PKX1, 6.2, 1e-14, "PKX1 = B·C·D");
+    near(c.PHX1, 0.002, 1e-15, "PHX1 = S_h");
+    near(c.PVX1, -0.004, 1e-15, "PVX1 = S_v");
+    for key in ["PDX2", "PEX2", "PKX2", "PKX3", "PDY1", "PKY1", "RBX1", "QDZ1"] {
+        assert_eq!(c.get(key), Some(0.0), "{key}");
     }
+    assert_eq!(t.fnomin, 4000.0);
+    assert_eq!((t.unloaded_radius, t.longvl), (0.30, 48.0 / 3.6));
     assert!(tir.contains("[LONGITUDINAL_COEFFICIENTS]"));
-    assert!(tir.contains("FNOMIN = 4000.0 N"));
+    assert!(tir.contains("FITTYP                   = 61"));
+    // the curve of the file is the fit's at the nominal load: B_x = K/(C D)
+    // up to ε/(C D F_z)
+    for &x in &[0.02, 0.1, 0.25] {
+        let f = slushsim::tire::evaluate(&t, x, 0.0, 4000.0).unwrap();
+        near(f.fx / 4000.0, fit.coefficients.eval(x), 1e-9, "F_x/F_z");
+    }
     // the standard error of PKX1 by error propagation:
     // 6.2 · sqrt((0.5/12.5)² + (0.02/1.6)² + (0.003/0.31)²) = 0.26667
-    let pkx1 = tir.lines().find(|l| l.starts_with("PKX1")).unwrap();
-    assert!(pkx1.contains("std. error 2.667e-1"), "{pkx1}");
+    assert!(tir.contains("PKX1(±2.67e-1)"), "{tir}");
 }
