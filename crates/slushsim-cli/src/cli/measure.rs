@@ -274,7 +274,7 @@ fn analyze(
                 r.rms / r.noise,
                 r.noise
             );
-            print_fit_warnings(&f.fit);
+            print_fit_warnings(&f.fit, "warning (Magic Formula fit)");
             outln!(
                 "  wrote {}/derived.csv, measurement.json and longitudinal.tir{}",
                 out.display(),
@@ -286,7 +286,7 @@ fn analyze(
             );
         }
         Err(e) => {
-            outln!("  warning: no Magic Formula fit: {e}");
+            outln!("  warning (Magic Formula fit): no fit: {e}");
             eprintln!("slushsim: warning: no Magic Formula fit: {e}");
             outln!("  wrote {}/derived.csv and measurement.json", out.display());
         }
@@ -297,10 +297,10 @@ fn analyze(
 /// The fit's warnings on standard output and standard error: that the
 /// coefficients are not determined, or that the curve does not represent
 /// the data.
-fn print_fit_warnings(f: &slushsim::measure::fit::FitResult) {
+fn print_fit_warnings(f: &slushsim::measure::fit::FitResult, lead: &str) {
     use slushsim::measure::fit::FitWarning;
     for w in &f.warnings {
-        outln!("  warning: {w}");
+        outln!("  {lead}: {w}");
         let what = match w {
             FitWarning::Undetermined { .. } | FitWarning::PeakOutsideData { .. } => {
                 "the fit is not determined"
@@ -349,7 +349,7 @@ fn fit(file: &Path, import: &ImportArgs, shifts: bool, out: Option<&Path>) -> Re
         f.iterations,
         f.noise
     );
-    print_fit_warnings(f);
+    print_fit_warnings(f, "warning");
     outln!();
     out!("{}", mf.tir());
     if let Some(dir) = out {

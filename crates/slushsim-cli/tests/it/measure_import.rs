@@ -13,6 +13,16 @@ fn slushsim() -> Command {
 
 /// `n` rows `dt` apart, F_z and F_x as given, written with `delim` and,
 /// with `comma`, decimal commas.
+/// Stdout without a warning other than the Magic Formula fit's that
+/// `measure analyze` makes (these rig files hold one slip, which no curve
+/// fits).
+fn no_import_warning() -> impl predicates::Predicate<str> {
+    predicate::function(|out: &str| {
+        out.lines()
+            .all(|l| !l.contains("warning") || l.contains("warning (Magic Formula fit)"))
+    })
+}
+
 fn rig_file(n: usize, dt: f64, fz: f64, fx: f64, delim: &str, comma: bool) -> String {
     let mut s = ["t", "F_z", "F_x", "omega_T", "omega_dr"].join(delim) + "\n";
     for k in 0..n {
@@ -49,7 +59,7 @@ fn a_european_semicolon_file_with_decimal_commas_is_read_as_its_decimal_point_tw
             .arg(dir.path().join(out))
             .assert()
             .success()
-            .stdout(predicate::str::contains("warning").not());
+            .stdout(no_import_warning());
         std::fs::read_to_string(dir.path().join(out).join("derived.csv")).unwrap()
     };
     assert_eq!(run(&eu, "eu"), run(&us, "us"));
@@ -152,7 +162,7 @@ fn implausible_units_are_warned_about_in_the_output_and_measurement_json() {
         .arg(&out)
         .assert()
         .success()
-        .stdout(predicate::str::contains("warning").not());
+        .stdout(no_import_warning());
     // kN read as N, driving a run: the warning reaches stderr
     let f = write(
         dir.path(),

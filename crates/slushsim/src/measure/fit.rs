@@ -282,7 +282,8 @@ fn runs(r: &[f64]) -> (usize, f64, f64) {
 ///   deviations;
 ///
 /// each only when the misfit also exceeds [`MISFIT_FLOOR`] × the data's
-/// peak |μ|; and [`FitWarning::CuspE`] for E > 1.
+/// peak |μ| and the data span a slip range; and [`FitWarning::CuspE`] for
+/// E > 1. Returns the warnings and the noise.
 pub fn check_quality(mf: &MagicFormula, s: &[f64], mu: &[f64]) -> (Vec<FitWarning>, f64) {
     let mut w = Vec::new();
     let mut order: Vec<usize> = (0..s.len()).collect();
@@ -299,7 +300,10 @@ pub fn check_quality(mf: &MagicFormula, s: &[f64], mu: &[f64]) -> (Vec<FitWarnin
         .collect();
     let scale = sorted_mu.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let floor = MISFIT_FLOOR * scale;
-    if n >= 8 && rms > floor {
+    // data at one slip test no shape: their standard errors tell
+    // (check_determined)
+    let spread = n > 0 && s[order[n - 1]] > s[order[0]];
+    if spread && n >= 8 && rms > floor {
         if rms > POOR_FIT_RATIO * noise {
             w.push(FitWarning::PoorFit {
                 rms,
@@ -318,7 +322,7 @@ pub fn check_quality(mf: &MagicFormula, s: &[f64], mu: &[f64]) -> (Vec<FitWarnin
             });
         }
     }
-    if let Some(p) = crate::peak::index(means.iter().copied()) {
+    if let Some(p) = crate::peak::index(means.iter().copied()).filter(|_| spread) {
         // the curve over the same points: the misfit at the data's peak
         let data_peak = means[p];
         let fit_peak = order[p..p + window]

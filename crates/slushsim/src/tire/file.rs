@@ -239,7 +239,7 @@ pub fn write_tir(f: &TireFile) -> String {
     if h.warnings.is_empty() {
         let _ = writeln!(
             s,
-            "$ no warning: the fit follows its data within their noise (or 2 % of the peak)."
+            "$ quality: the fit follows its data within their noise (or 2 % of the peak)."
         );
     } else {
         let _ = writeln!(s, "$ {DO_NOT_USE}:");
