@@ -209,6 +209,17 @@ pub fn run(a: RollingRun) -> Result<()> {
     check_interrupt(" before the results were moved into place")?;
     dir.commit()?;
     super::print_warnings(&summary.warnings);
+    // the fit's quality (a poor fit, structured residuals, a missed peak,
+    // E > 1) marks mu_bar.tir: say so (summary.json has them in magic_formula)
+    if let Some(f) = summary.magic_formula.as_ref().filter(|f| f.poor()) {
+        let lines: Vec<String> = f
+            .warnings
+            .iter()
+            .map(|w| format!("the Magic Formula fit of mu_bar(S_x): {w}"))
+            .chain(["mu_bar.tir is marked DO NOT USE AS IS".to_string()])
+            .collect();
+        super::print_warnings(&lines);
+    }
     if !a.quiet {
         print_summary(&a, &r, &summary, &picks, figures);
     }
