@@ -13,12 +13,12 @@ use pyo3::types::PyDict;
 use slushsim::measure::arrays::Channels;
 use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
 use slushsim::measure::fit::{self, FitResult, tir_file};
-use slushsim::tire::measured::PlainNominal;
 use slushsim::measure::synth::{SynthOptions, generate};
 use slushsim::measure::{Analysis, AnalysisOptions, Derived, Measurement};
 use slushsim::output::measurement::{
     AnalysisRecord, fit_analysis, fit_measured, write_analysis, write_fit,
 };
+use slushsim::tire::measured::PlainNominal;
 
 use crate::convert::to_py_via_json;
 use crate::errors::measurement_err;

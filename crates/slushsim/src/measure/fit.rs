@@ -265,7 +265,10 @@ fn runs(r: &[f64]) -> (usize, f64, f64) {
     let pos = r.iter().filter(|v| **v >= 0.0).count() as f64;
     let neg = r.len() as f64 - pos;
     let n = pos + neg;
-    let runs = 1 + r.windows(2).filter(|w| (w[0] >= 0.0) != (w[1] >= 0.0)).count();
+    let runs = 1 + r
+        .windows(2)
+        .filter(|w| (w[0] >= 0.0) != (w[1] >= 0.0))
+        .count();
     let e = 2.0 * pos * neg / n + 1.0;
     let var = (e - 1.0) * (e - 2.0) / (n - 1.0);
     (runs, e, var.max(0.0).sqrt())
@@ -954,7 +957,12 @@ mod tests {
         let f = fit_magic_formula(&s, &mu, false).unwrap();
         assert!(quality_kinds(&f.warnings).is_empty(), "{:?}", f.warnings);
         assert!((f.noise - 0.002).abs() < 1e-4, "noise {}", f.noise);
-        assert!((f.rms / f.noise - 1.0).abs() < 0.05, "{} {}", f.rms, f.noise);
+        assert!(
+            (f.rms / f.noise - 1.0).abs() < 0.05,
+            "{} {}",
+            f.rms,
+            f.noise
+        );
     }
 
     /// A breakaway peak the formula cannot follow (μ rises to 0.33 at
@@ -977,12 +985,21 @@ mod tests {
             })
             .collect();
         let f = fit_magic_formula(&s, &mu, false).unwrap();
-        assert_eq!(quality_kinds(&f.warnings), ["poor", "runs", "peak"], "{:?}", f.warnings);
+        assert_eq!(
+            quality_kinds(&f.warnings),
+            ["poor", "runs", "peak"],
+            "{:?}",
+            f.warnings
+        );
         let peak = f
             .warnings
             .iter()
             .find_map(|w| match w {
-                FitWarning::PeakMissed { difference, data_peak, .. } => Some((*difference, *data_peak)),
+                FitWarning::PeakMissed {
+                    difference,
+                    data_peak,
+                    ..
+                } => Some((*difference, *data_peak)),
                 _ => None,
             })
             .unwrap();
@@ -997,7 +1014,10 @@ mod tests {
             .map(|&x| 0.3 * (1.6 * (12.0 * x).atan()).sin() + 0.002 * (20.0 * x).sin())
             .collect();
         let g = fit_magic_formula(&s, &small, false).unwrap();
-        assert!(g.rms < 0.002 && quality_kinds(&g.warnings).is_empty(), "{g:?}");
+        assert!(
+            g.rms < 0.002 && quality_kinds(&g.warnings).is_empty(),
+            "{g:?}"
+        );
     }
 
     /// A fitted E > 1 (clean points of a curve with E = 1.3) is warned
@@ -1028,7 +1048,11 @@ mod tests {
                 turn: (1.0 / (f.coefficients.e - 1.0)).sqrt()
             }
         );
-        assert!(w.to_string().starts_with("E = 1.3000 > 1: the curve has a cusp"), "{w}");
+        assert!(
+            w.to_string()
+                .starts_with("E = 1.3000 > 1: the curve has a cusp"),
+            "{w}"
+        );
     }
 
     /// The noise estimate of white noise about a smooth misfit: the

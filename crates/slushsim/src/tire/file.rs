@@ -206,11 +206,7 @@ pub fn write_tir(f: &TireFile) -> String {
         by_reason.entry(why).or_default().push(i.name.to_string());
     }
     for (why, names) in &by_reason {
-        wrapped(
-            &mut s,
-            &format!("neutral, not determined ({why}):"),
-            names,
-        );
+        wrapped(&mut s, &format!("neutral, not determined ({why}):"), names);
     }
     let _ = writeln!(
         s,
@@ -257,7 +253,12 @@ pub fn write_tir(f: &TireFile) -> String {
     rule(&mut s, "model");
     s.push_str("[MODEL]\n");
     kv(&mut s, "FITTYP", "61", "Magic Formula 6.1");
-    kv(&mut s, "TYRESIDE", "'LEFT'", "coefficients as fitted, not mirrored");
+    kv(
+        &mut s,
+        "TYRESIDE",
+        "'LEFT'",
+        "coefficients as fitted, not mirrored",
+    );
     kv(&mut s, "LONGVL", &num(t.longvl), "reference speed [m/s]");
     rule(&mut s, "dimensions");
     s.push_str("[DIMENSION]\n");
@@ -269,25 +270,65 @@ pub fn write_tir(f: &TireFile) -> String {
     );
     rule(&mut s, "operating conditions");
     s.push_str("[OPERATING_CONDITIONS]\n");
-    kv(&mut s, "INFLPRES", &num(t.inflpres), "inflation pressure [Pa]");
+    kv(
+        &mut s,
+        "INFLPRES",
+        &num(t.inflpres),
+        "inflation pressure [Pa]",
+    );
     kv(&mut s, "NOMPRES", &num(t.nompres), "nominal pressure [Pa]");
     rule(&mut s, "vertical");
     s.push_str("[VERTICAL]\n");
-    kv(&mut s, "FNOMIN", &num(t.fnomin), "nominal wheel load F_z0 [N]");
+    kv(
+        &mut s,
+        "FNOMIN",
+        &num(t.fnomin),
+        "nominal wheel load F_z0 [N]",
+    );
     let r = &f.ranges;
     rule(&mut s, "ranges of the data");
     s.push_str("[LONG_SLIP_RANGE]\n");
-    kv(&mut s, "KPUMIN", &num(r.kappa.0), "smallest kappa of the data [-]");
-    kv(&mut s, "KPUMAX", &num(r.kappa.1), "largest kappa of the data [-]");
+    kv(
+        &mut s,
+        "KPUMIN",
+        &num(r.kappa.0),
+        "smallest kappa of the data [-]",
+    );
+    kv(
+        &mut s,
+        "KPUMAX",
+        &num(r.kappa.1),
+        "largest kappa of the data [-]",
+    );
     s.push_str("[SLIP_ANGLE_RANGE]\n");
-    kv(&mut s, "ALPMIN", &num(r.alpha.0), "smallest alpha of the data [rad]");
-    kv(&mut s, "ALPMAX", &num(r.alpha.1), "largest alpha of the data [rad]");
+    kv(
+        &mut s,
+        "ALPMIN",
+        &num(r.alpha.0),
+        "smallest alpha of the data [rad]",
+    );
+    kv(
+        &mut s,
+        "ALPMAX",
+        &num(r.alpha.1),
+        "largest alpha of the data [rad]",
+    );
     s.push_str("[INCLINATION_ANGLE_RANGE]\n");
     kv(&mut s, "CAMMIN", "0", "camber is zero [rad]");
     kv(&mut s, "CAMMAX", "0", "camber is zero [rad]");
     s.push_str("[VERTICAL_FORCE_RANGE]\n");
-    kv(&mut s, "FZMIN", &num(r.fz.0), "smallest load of the data [N]");
-    kv(&mut s, "FZMAX", &num(r.fz.1), "largest load of the data [N]");
+    kv(
+        &mut s,
+        "FZMIN",
+        &num(r.fz.0),
+        "smallest load of the data [N]",
+    );
+    kv(
+        &mut s,
+        "FZMAX",
+        &num(r.fz.1),
+        "largest load of the data [N]",
+    );
     let c = &t.coefficients;
     for sec in Section::ALL {
         rule(&mut s, &sec.name().to_lowercase());
@@ -356,7 +397,10 @@ fn parse_value(v: &str) -> Option<(Value, String)> {
     if let Some(q) = v.chars().next().filter(|c| *c == '\'' || *c == '"') {
         let rest = &v[1..];
         let end = rest.find(q)?;
-        return Some((Value::Text(rest[..end].to_string()), v[..end + 2].to_string()));
+        return Some((
+            Value::Text(rest[..end].to_string()),
+            v[..end + 2].to_string(),
+        ));
     }
     // a number, up to a trailing comment
     let end = v.find(['$', '!']).unwrap_or(v.len());
@@ -396,9 +440,7 @@ pub fn read_tir(text: &str, file: &str) -> Result<ReadTire, TirError> {
             section = Some(rest[..end].trim().to_uppercase());
             continue;
         }
-        let strict = section
-            .as_deref()
-            .is_some_and(|s| STRICT.contains(&s));
+        let strict = section.as_deref().is_some_and(|s| STRICT.contains(&s));
         let Some((key, value)) = l.split_once('=') else {
             if strict || section.is_none() {
                 return Err(syntax(line, format!("expected KEY = value, got: {l}")));
@@ -476,7 +518,7 @@ pub fn read_tir(text: &str, file: &str) -> Result<ReadTire, TirError> {
     if fittyp.value != Value::Number(61.0) {
         let what = match fittyp.value {
             Value::Number(v) if v == 6.0 || v == 21.0 => " (MF 5.2)",
-            Value::Number(v) if v == 62.0 => " (MF 6.2)",
+            Value::Number(62.0) => " (MF 6.2)",
             _ => "",
         };
         return Err(TirError::NotMf61 {

@@ -200,7 +200,6 @@ fn nearest_load<'a>(pts: &[&'a TirePoint], fz0: f64) -> Vec<&'a TirePoint> {
         .collect()
 }
 
-
 /// The least-squares polynomial of degree `deg` (≤ 2) through `(x, y)`:
 /// three coefficients from the constant up, those above `deg` zero (and
 /// those above the number of points less one).
@@ -218,7 +217,11 @@ fn polyfit(x: &[f64], y: &[f64], deg: usize) -> Vec<f64> {
         }
     }
     let mut out = crate::lsq::inverse(&a, m)
-        .map(|inv| (0..m).map(|i| (0..m).map(|j| inv[i * m + j] * b[j]).sum()).collect())
+        .map(|inv| {
+            (0..m)
+                .map(|i| (0..m).map(|j| inv[i * m + j] * b[j]).sum())
+                .collect()
+        })
         .unwrap_or_else(|| vec![y.iter().sum::<f64>() / y.len().max(1) as f64]);
     out.resize(3, 0.0);
     out
@@ -258,7 +261,11 @@ fn exp_linear(d: &[f64], k: &[f64], with_c: bool) -> (f64, f64, f64) {
     let mut best = (f64::INFINITY, 0.0, 0.0, 0.0);
     let n = if with_c { 1200 } else { 0 };
     for i in 0..=n {
-        let c = if with_c { -3.0 + 6.0 * i as f64 / n as f64 } else { 0.0 };
+        let c = if with_c {
+            -3.0 + 6.0 * i as f64 / n as f64
+        } else {
+            0.0
+        };
         let y: Vec<f64> = d.iter().zip(k).map(|(d, k)| k / (c * d).exp()).collect();
         let p = polyfit(d, &y, 1);
         let ss: f64 = d
@@ -280,9 +287,17 @@ fn kya_curve(fz: &[f64], k: &[f64], fz0: f64, with2: bool, with4: bool) -> (f64,
     let n2 = if with2 { 120 } else { 0 };
     let n4 = if with4 { 60 } else { 0 };
     for i in 0..=n2 {
-        let p2 = if with2 { 0.1 * 100f64.powf(i as f64 / n2 as f64) } else { 1.0 };
+        let p2 = if with2 {
+            0.1 * 100f64.powf(i as f64 / n2 as f64)
+        } else {
+            1.0
+        };
         for j in 0..=n4 {
-            let p4 = if with4 { 0.6 + 3.0 * j as f64 / n4 as f64 } else { 2.0 };
+            let p4 = if with4 {
+                0.6 + 3.0 * j as f64 / n4 as f64
+            } else {
+                2.0
+            };
             let s: Vec<f64> = fz
                 .iter()
                 .map(|f| fz0 * (p4 * (f / (p2 * fz0)).atan()).sin())
@@ -439,11 +454,12 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
         warnings.extend(g.warnings);
         iterations += g.iterations;
     };
-    let group_why = |names: &[(&str, f64, f64)], reason: &str, why: &mut BTreeMap<String, String>| {
-        for p in names {
-            why.insert(p.0.into(), reason.into());
-        }
-    };
+    let group_why =
+        |names: &[(&str, f64, f64)], reason: &str, why: &mut BTreeMap<String, String>| {
+            for p in names {
+                why.insert(p.0.into(), reason.into());
+            }
+        };
 
     // --- pure longitudinal
     let long_ix = idx(&|p| p.alpha.abs() <= ZERO && p.fx.is_some());
@@ -468,21 +484,35 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
             &mut why,
         );
         let near = nearest_load(&pts, o.fnomin);
-        let y: Vec<f64> = near.iter().map(|p| p.fx.expect("selected") / p.fz).collect();
+        let y: Vec<f64> = near
+            .iter()
+            .map(|p| p.fx.expect("selected") / p.fz)
+            .collect();
         let mut starts = Vec::new();
         // from the plain fits of each load: C at the nominal load, the
         // load curves of D, E, K/F_z and the shifts through their values
-        let pl = per_load(&pts, o.fnomin, |p| p.kappa, |p| p.fx.expect("selected") / p.fz);
+        let pl = per_load(
+            &pts,
+            o.fnomin,
+            |p| p.kappa,
+            |p| p.fx.expect("selected") / p.fz,
+        );
         if !pl.is_empty() {
             let d: Vec<f64> = pl.iter().map(|q| q.1).collect();
             let col = |k: usize| -> Vec<f64> { pl.iter().map(|q| q.2[k]).collect() };
-            let deg = |a: &str, b: &str| usize::from(active(&params, a)) + usize::from(active(&params, b));
+            let deg = |a: &str, b: &str| {
+                usize::from(active(&params, a)) + usize::from(active(&params, b))
+            };
             let nominal = pl
                 .iter()
                 .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
                 .expect("not empty");
             let dd = polyfit(&d, &col(2), deg("PDX2", ""));
-            let ee = polyfit(&d, &col(3).iter().map(|e| e.min(0.99)).collect::<Vec<_>>(), deg("PEX2", "PEX3"));
+            let ee = polyfit(
+                &d,
+                &col(3).iter().map(|e| e.min(0.99)).collect::<Vec<_>>(),
+                deg("PEX2", "PEX3"),
+            );
             let sh = polyfit(&d, &col(4), deg("PHX2", ""));
             let sv = polyfit(&d, &col(5), deg("PVX2", ""));
             let k: Vec<f64> = pl.iter().map(|q| q.2[0] * q.2[1] * q.2[2]).collect();
@@ -510,7 +540,12 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
         }
         let peak = y.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(0.05);
         for (c, e) in [(1.6, 0.0), (1.3, -1.0)] {
-            let m = BTreeMap::from([("PCX1", c), ("PDX1", peak), ("PEX1", e), ("PKX1", 20.0 * peak)]);
+            let m = BTreeMap::from([
+                ("PCX1", c),
+                ("PDX1", peak),
+                ("PEX1", e),
+                ("PKX1", 20.0 * peak),
+            ]);
             starts.push(start_of(&params, &m));
         }
         let g = fit_group(
@@ -545,11 +580,19 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
             &mut why,
         );
         let near = nearest_load(&lat_pts, o.fnomin);
-        let y: Vec<f64> = near.iter().map(|p| -p.fy.expect("selected") / p.fz).collect();
+        let y: Vec<f64> = near
+            .iter()
+            .map(|p| -p.fy.expect("selected") / p.fz)
+            .collect();
         let mut starts = Vec::new();
         // the plain fit of −F_y/F_z over α* = tan α at each load gives
         // B' = −B_y > 0 and S_v' = −S_Vy/F_z
-        let pl = per_load(&lat_pts, o.fnomin, |p| p.alpha.tan(), |p| -p.fy.expect("selected") / p.fz);
+        let pl = per_load(
+            &lat_pts,
+            o.fnomin,
+            |p| p.alpha.tan(),
+            |p| -p.fy.expect("selected") / p.fz,
+        );
         if !pl.is_empty() {
             let d: Vec<f64> = pl.iter().map(|q| q.1).collect();
             let col = |k: usize| -> Vec<f64> { pl.iter().map(|q| q.2[k]).collect() };
@@ -559,7 +602,11 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
                 .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
                 .expect("not empty");
             let dd = polyfit(&d, &col(2), deg("PDY2"));
-            let ee = polyfit(&d, &col(3).iter().map(|e| e.min(0.99)).collect::<Vec<_>>(), deg("PEY2"));
+            let ee = polyfit(
+                &d,
+                &col(3).iter().map(|e| e.min(0.99)).collect::<Vec<_>>(),
+                deg("PEY2"),
+            );
             let sh = polyfit(&d, &col(4), deg("PHY2"));
             let sv = polyfit(&d, &col(5), deg("PVY2"));
             let fz: Vec<f64> = pl.iter().map(|q| q.0).collect();
@@ -610,7 +657,11 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
         );
         absorb(g, &mut fitted, &mut why, &mut warnings);
     } else {
-        group_why(&LAT, "no pure lateral points (kappa = 0, alpha != 0, F_y)", &mut why);
+        group_why(
+            &LAT,
+            "no pure lateral points (kappa = 0, alpha != 0, F_y)",
+            &mut why,
+        );
     }
     let mz_ix = idx(&|p| p.kappa.abs() <= ZERO && p.mz.is_some());
     let mz_pts = sel(&mz_ix);
@@ -696,12 +747,24 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
         );
         absorb(g, &mut fitted, &mut why, &mut warnings);
     } else {
-        group_why(&COMB_X, "no combined-slip points (kappa != 0 and alpha != 0, F_x)", &mut why);
+        group_why(
+            &COMB_X,
+            "no combined-slip points (kappa != 0 and alpha != 0, F_x)",
+            &mut why,
+        );
     }
     let cy_ix = idx(&|p| comb(p) && p.fy.is_some());
     if lat_ok && cy_ix.len() >= 6 {
         let pts = sel(&cy_ix);
-        let params = candidates(&COMB_Y, loads(&pts).len(), &["RVY2"], &[], &[], true, &mut why);
+        let params = candidates(
+            &COMB_Y,
+            loads(&pts).len(),
+            &["RVY2"],
+            &[],
+            &[],
+            true,
+            &mut why,
+        );
         let mut starts = Vec::new();
         for (b, v6) in [(5.0, 5.0), (12.0, -5.0), (12.0, 5.0)] {
             let m = BTreeMap::from([
@@ -729,7 +792,11 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
         );
         absorb(g, &mut fitted, &mut why, &mut warnings);
     } else {
-        group_why(&COMB_Y, "no combined-slip points (kappa != 0 and alpha != 0, F_y)", &mut why);
+        group_why(
+            &COMB_Y,
+            "no combined-slip points (kappa != 0 and alpha != 0, F_y)",
+            &mut why,
+        );
     }
     for k in fitted.keys() {
         why.remove(k);
@@ -744,7 +811,9 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
         points
             .iter()
             .map(f)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
     };
     let ranges = Ranges {
         kappa: range(&|p| p.kappa),
@@ -789,7 +858,11 @@ pub fn residuals(tire: &Mf61, points: &[TirePoint]) -> Vec<Residual> {
                 n += 1;
             }
             let rms = (ss / n as f64).sqrt();
-            let scale = if ch == Channel::Mz { fz * tire.unloaded_radius } else { fz };
+            let scale = if ch == Channel::Mz {
+                fz * tire.unloaded_radius
+            } else {
+                fz
+            };
             out.push(Residual {
                 channel: ch,
                 fz,

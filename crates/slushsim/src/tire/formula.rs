@@ -97,8 +97,8 @@ impl Mf61 {
         let shx = c.PHX1 + c.PHX2 * dfz; // (4.E17)
         let svx = fz * (c.PVX1 + c.PVX2 * dfz); // (4.E18)
         let kappa_x = kappa + shx; // (4.E10)
-        let ex = ((c.PEX1 + c.PEX2 * dfz + c.PEX3 * dfz * dfz) * (1.0 - c.PEX4 * sgn(kappa_x)))
-            .min(1.0); // (4.E14)
+        let ex =
+            ((c.PEX1 + c.PEX2 * dfz + c.PEX3 * dfz * dfz) * (1.0 - c.PEX4 * sgn(kappa_x))).min(1.0); // (4.E14)
         let fx0 = sine_form(bx, cx, dx, ex, kappa_x) + svx; // (4.E9)
 
         // --- pure lateral slip (4.E19–4.E30), γ = 0

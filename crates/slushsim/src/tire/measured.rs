@@ -63,7 +63,9 @@ pub fn slip_range(slip: &[f64]) -> (f64, f64) {
     let (lo, hi) = slip
         .iter()
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     if lo <= hi { (lo, hi) } else { (0.0, 0.0) }
 }
 

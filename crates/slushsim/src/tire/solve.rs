@@ -105,7 +105,11 @@ impl GroupProblem<'_> {
         for (k, &i) in self.members.iter().enumerate() {
             let p = &self.points[i];
             let f = t.forces_unchecked(p.kappa, p.alpha, p.fz);
-            let scale = if self.channel == Channel::Mz { p.fz * r0 } else { p.fz };
+            let scale = if self.channel == Channel::Mz {
+                p.fz * r0
+            } else {
+                p.fz
+            };
             r[k] = (channel_value(&f, self.channel) - data_value(p, self.channel)) / scale;
         }
     }
@@ -175,7 +179,11 @@ fn best_of(
     iterations: &mut usize,
 ) -> Option<(crate::lsq::Minimum, bool)> {
     let mut opts = lm_options(problem.lower.clone(), problem.upper.clone());
-    opts.max_iterations = if starts.len() > 1 { RACE_ITERATIONS } else { MAX_ITERATIONS };
+    opts.max_iterations = if starts.len() > 1 {
+        RACE_ITERATIONS
+    } else {
+        MAX_ITERATIONS
+    };
     let mut best: Option<crate::lsq::Minimum> = None;
     for s in starts {
         let Ok(m) = minimize(problem, s, &opts) else {
@@ -236,7 +244,13 @@ pub fn fit_group(base: &mut Mf61, spec: GroupSpec<'_>) -> GroupFit {
         let mut drop: Option<(usize, String)> = None;
         let core = |a: usize| spec.core.contains(&params[a].0);
         let norms: Vec<f64> = (0..p)
-            .map(|a| m.jacobian[a * n..(a + 1) * n].iter().map(|v| v * v).sum::<f64>().sqrt())
+            .map(|a| {
+                m.jacobian[a * n..(a + 1) * n]
+                    .iter()
+                    .map(|v| v * v)
+                    .sum::<f64>()
+                    .sqrt()
+            })
             .collect();
         if let Some(a) = (0..p).find(|&a| norms[a] == 0.0 && !core(a)) {
             drop = Some((a, "no effect on the points".into()));
@@ -260,7 +274,9 @@ pub fn fit_group(base: &mut Mf61, spec: GroupSpec<'_>) -> GroupFit {
                 {
                     drop = Some((
                         a,
-                        format!("a singular direction of the Jacobian (relative singular value {rel:.1e})"),
+                        format!(
+                            "a singular direction of the Jacobian (relative singular value {rel:.1e})"
+                        ),
                     ));
                 } else {
                     out.warnings.push(format!(
@@ -312,7 +328,7 @@ pub fn fit_group(base: &mut Mf61, spec: GroupSpec<'_>) -> GroupFit {
                         .as_ref()
                         .map(|c| c[a * p + a].max(0.0).sqrt())
                         .unwrap_or(f64::NAN);
-                    if core(a) && !(se <= (m.x[a]).abs()) {
+                    if core(a) && (se.is_nan() || se > m.x[a].abs()) {
                         out.warnings.push(format!(
                             "{}: {name} = {:.4e} ± {se:.2e} is not determined by the points",
                             spec.name, m.x[a]

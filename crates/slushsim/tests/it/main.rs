@@ -6,12 +6,12 @@ mod claims;
 mod fuzz_props;
 mod known_answers;
 mod measure_known;
+mod mf61_reference;
 mod physics;
 mod reference_run;
 mod reference_values;
 mod scipy;
 mod scipy_values;
-mod mf61_reference;
 mod tire;
 
 use std::path::PathBuf;

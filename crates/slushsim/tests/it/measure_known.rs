@@ -4,10 +4,10 @@
 
 use slushsim::measure::csv::{ImportOptions, parse};
 use slushsim::measure::fit::{MagicFormula, fit_magic_formula, tir_file};
-use slushsim::tire::measured::PlainNominal;
-use slushsim::tire::read_tir;
 use slushsim::measure::{AnalysisOptions, Measurement};
 use slushsim::model::{DriveParams, Model, ModelParams};
+use slushsim::tire::measured::PlainNominal;
+use slushsim::tire::read_tir;
 
 fn near(got: f64, want: f64, rel: f64, what: &str) {
     assert!(
@@ -219,7 +219,9 @@ fn the_tir_file_holds_the_fitted_values() {
     near(c.PKX1, 6.2, 1e-14, "PKX1 = B·C·D");
     near(c.PHX1, 0.002, 1e-15, "PHX1 = S_h");
     near(c.PVX1, -0.004, 1e-15, "PVX1 = S_v");
-    for key in ["PDX2", "PEX2", "PKX2", "PKX3", "PDY1", "PKY1", "RBX1", "QDZ1"] {
+    for key in [
+        "PDX2", "PEX2", "PKX2", "PKX3", "PDY1", "PKY1", "RBX1", "QDZ1",
+    ] {
         assert_eq!(c.get(key), Some(0.0), "{key}");
     }
     assert_eq!(t.fnomin, 4000.0);

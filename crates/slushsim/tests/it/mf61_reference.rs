@@ -81,12 +81,19 @@ impl RefTire {
             * (1.0 + q("PPY1") * dpi)
             * (q("PKY4") * (fz / (q("PKY2") * fz0 * (1.0 + q("PPY2") * dpi))).atan()).sin();
         let b_y = kya / (c_y * d_y + eps * sign(d_y));
-        let e_y = f64::min((q("PEY1") + q("PEY2") * dfz) * (1.0 - q("PEY3") * sign(ay)), 1.0);
+        let e_y = f64::min(
+            (q("PEY1") + q("PEY2") * dfz) * (1.0 - q("PEY3") * sign(ay)),
+            1.0,
+        );
         let fy0 = mf_sin(b_y, c_y, d_y, e_y, ay) + svy;
 
         // combined slip, 4.E50–4.E67
         let bxa = q("RBX1") * (q("RBX2") * kappa).atan().cos();
-        let (cxa, exa, shxa) = (q("RCX1"), f64::min(q("REX1") + q("REX2") * dfz, 1.0), q("RHX1"));
+        let (cxa, exa, shxa) = (
+            q("RCX1"),
+            f64::min(q("REX1") + q("REX2") * dfz, 1.0),
+            q("RHX1"),
+        );
         let gxa = mf_cos(bxa, cxa, exa, a + shxa) / mf_cos(bxa, cxa, exa, shxa);
         let fx = gxa * fx0;
         let byk = q("RBY1") * (q("RBY2") * (a - q("RBY3"))).atan().cos();

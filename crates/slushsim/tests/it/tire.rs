@@ -176,7 +176,10 @@ fn pure_slip_signs_follow_iso() {
     let b = evaluate(&t, -0.1, 0.0, 4000.0).unwrap();
     assert!(b.fx < 0.0);
     let l = evaluate(&t, 0.0, 0.05, 4000.0).unwrap();
-    assert!(l.fy < 0.0 && l.fy == l.fy0 && l.mz > 0.0 && l.kya < 0.0, "{l:?}");
+    assert!(
+        l.fy < 0.0 && l.fy == l.fy0 && l.mz > 0.0 && l.kya < 0.0,
+        "{l:?}"
+    );
     // at the nominal load, K_xk = PKX1 F_z (eq. 4.E15)
     assert!((f.kxk - 22.0 * 4000.0).abs() < 1e-9);
 }
@@ -253,7 +256,12 @@ fn a_fit_to_the_points_of_known_coefficients_gives_them_back() {
     for n in never {
         assert!(f.not_determined.contains_key(n), "{n}");
     }
-    assert_eq!(f.fitted.len(), 14 + 13 + 12 + 5 + 11, "{:?}", f.not_determined);
+    assert_eq!(
+        f.fitted.len(),
+        14 + 13 + 12 + 5 + 11,
+        "{:?}",
+        f.not_determined
+    );
     for r in &f.residuals {
         assert!(r.rms_normalised < 1e-9, "{r:?}");
     }
@@ -276,7 +284,10 @@ fn one_load_without_slip_angle_leaves_the_load_and_lateral_terms_neutral() {
         assert_eq!(f.not_determined[n], "one load: no load dependence", "{n}");
         assert_eq!(f.tire.coefficients.get(n), Some(0.0));
     }
-    assert_eq!(f.not_determined["PEX4"], "slip of one sign only: no asymmetry");
+    assert_eq!(
+        f.not_determined["PEX4"],
+        "slip of one sign only: no asymmetry"
+    );
     assert!(f.not_determined["PKY1"].contains("no pure lateral points"));
     assert!(f.not_determined["RBX1"].contains("no combined-slip points"));
     // the curve at the nominal load is the truth's: κ ≥ 0 with E = PEX1(1 − PEX4)
@@ -286,7 +297,10 @@ fn one_load_without_slip_angle_leaves_the_load_and_lateral_terms_neutral() {
     }
     let text = write_tir(&f.tire_file(vec!["test".into()]));
     assert!(text.contains("PDX2                     = 0   "), "{text}");
-    assert!(text.contains("not determined (one load: no load dependence): PDX2"), "{text}");
+    assert!(
+        text.contains("not determined (one load: no load dependence): PDX2"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -309,8 +323,9 @@ fn bad_points_are_refused_with_what_is_valid() {
     );
     let e = fit_mf61(&[p(4000.0, 61f64.to_radians())], &o).unwrap_err();
     assert!(
-        e.to_string()
-            .starts_with("point 0: alpha = 1.064650843716541: must be a finite slip angle within ±60°"),
+        e.to_string().starts_with(
+            "point 0: alpha = 1.064650843716541: must be a finite slip angle within ±60°"
+        ),
         "{e}"
     );
     let e = fit_mf61(&[p(4000.0, 0.0)], &FitOptions::new(-1.0, 0.31, 13.3)).unwrap_err();
@@ -352,14 +367,42 @@ fn a_third_party_mf61_file_is_read() {
 #[test]
 fn files_that_are_not_mf61_are_refused_naming_the_line() {
     let cases: [(&str, &str, &str); 8] = [
-        ("FITTYP                   = 61", "FITTYP = 62", "line 21: not an MF 6.1 tire property file: FITTYP = 62 (MF 6.2)"),
-        ("FITTYP                   = 61", "FITTYP = 6", "FITTYP = 6 (MF 5.2)"),
+        (
+            "FITTYP                   = 61",
+            "FITTYP = 62",
+            "line 21: not an MF 6.1 tire property file: FITTYP = 62 (MF 6.2)",
+        ),
+        (
+            "FITTYP                   = 61",
+            "FITTYP = 6",
+            "FITTYP = 6 (MF 5.2)",
+        ),
         ("FITTYP                   = 61", "", "no FITTYP in [MODEL]"),
-        ("PCX1                     = 1.579", "", "missing PCX1 in [LONGITUDINAL_COEFFICIENTS]"),
-        ("LENGTH                   = 'meter'", "LENGTH = 'mm'", "LENGTH = 'mm': only SI units are read (meter)"),
-        ("LMUX                     = 1", "LMUX = 0.9", "LMUX = 0.9: scaling factors other than 1 are not supported"),
-        ("PDX1                     = 1.0", "PDX1 = one", "PDX1 = one: not a number or a quoted string"),
-        ("FNOMIN                   = 4000", "FNOMIN = -4000", "FNOMIN = -4000: must be > 0"),
+        (
+            "PCX1                     = 1.579",
+            "",
+            "missing PCX1 in [LONGITUDINAL_COEFFICIENTS]",
+        ),
+        (
+            "LENGTH                   = 'meter'",
+            "LENGTH = 'mm'",
+            "LENGTH = 'mm': only SI units are read (meter)",
+        ),
+        (
+            "LMUX                     = 1",
+            "LMUX = 0.9",
+            "LMUX = 0.9: scaling factors other than 1 are not supported",
+        ),
+        (
+            "PDX1                     = 1.0",
+            "PDX1 = one",
+            "PDX1 = one: not a number or a quoted string",
+        ),
+        (
+            "FNOMIN                   = 4000",
+            "FNOMIN = -4000",
+            "FNOMIN = -4000: must be > 0",
+        ),
     ];
     for (from, to, want) in cases {
         assert!(THIRD_PARTY.contains(from), "{from}");
@@ -370,7 +413,14 @@ fn files_that_are_not_mf61_are_refused_naming_the_line() {
     }
     let e = read_tir("PCX1 = 1\n", "x.tir").unwrap_err().to_string();
     assert_eq!(e, "x.tir, line 1: PCX1 before the first [SECTION]");
-    let twice = THIRD_PARTY.replacen("PCX1                     = 1.579", "PCX1 = 1.579\npcx1 = 1.6", 1);
+    let twice = THIRD_PARTY.replacen(
+        "PCX1                     = 1.579",
+        "PCX1 = 1.579\npcx1 = 1.6",
+        1,
+    );
     let e = read_tir(&twice, "tp.tir").unwrap_err().to_string();
-    assert!(e.contains("PCX1 given twice in [LONGITUDINAL_COEFFICIENTS]"), "{e}");
+    assert!(
+        e.contains("PCX1 given twice in [LONGITUDINAL_COEFFICIENTS]"),
+        "{e}"
+    );
 }
