@@ -234,3 +234,70 @@ fn a_fit_to_data_that_never_reach_the_peak_warns_in_the_output_on_stderr_and_in_
         .stdout(predicate::str::contains("warning").not())
         .stderr(predicate::str::is_empty());
 }
+
+/// A drum test whose μ_x has a breakaway the Magic Formula cannot follow
+/// (a rise to 0.33 at S_x = 0.15, a fall within ΔS ≈ 0.02 to 0.26, and
+/// ±0.002 of deterministic scatter): `measure analyze` says the fit is poor,
+/// records it in measurement.json and marks longitudinal.tir; the same file
+/// read back is an MF 6.1 file with the fitted PDX1.
+#[test]
+fn a_poor_magic_formula_fit_is_warned_about_recorded_and_marks_the_tir_file() {
+    let dir = tempdir();
+    let mut s = String::from("t,F_z,F_x,omega_T,omega_dr\n");
+    let n = 3000;
+    for k in 0..n {
+        let slip = 0.3 * k as f64 / n as f64;
+        let mu = if slip < 0.15 {
+            0.33 * (slip / 0.15).powf(0.7)
+        } else {
+            0.26 + 0.07 * (-(slip - 0.15) / 0.02).exp()
+        };
+        // scatter: a hash of k in [-1, 1]
+        let h = ((k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 11) as f64 / (1u64 << 53) as f64;
+        let fx = 4000.0 * (mu + 0.004 * (h - 0.5));
+        let v_dr = 13.3;
+        s.push_str(&format!(
+            "{},{},{},{},{}\n",
+            k as f64 * 1e-3,
+            4000.0,
+            fx,
+            v_dr * (1.0 + slip) / 0.30,
+            v_dr / 1.9
+        ));
+    }
+    let f = write(dir.path(), "poor.csv", &s);
+    let out = dir.path().join("o");
+    slushsim()
+        .args(["measure", "analyze"])
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(
+            predicate::str::contains("warning (Magic Formula fit): poor fit")
+                .and(predicate::str::contains("the residuals have structure"))
+                .and(predicate::str::contains("the fit misses the peak"))
+                .and(predicate::str::contains("(marked DO NOT USE AS IS)")),
+        )
+        .stderr(predicate::str::contains(
+            "slushsim: warning: the fit does not represent the data: poor fit",
+        ));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("measurement.json")).unwrap())
+            .unwrap();
+    let kinds: Vec<&str> = j["magic_formula"]["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["poor_fit", "structured_residuals", "peak_missed"]);
+    let tir = std::fs::read_to_string(out.join("longitudinal.tir")).unwrap();
+    assert!(tir.starts_with("$ *** DO NOT USE AS IS"), "{tir}");
+    let t = slushsim::tire::read_tir(&tir, "longitudinal.tir").unwrap();
+    assert!(t.do_not_use);
+    let d = j["magic_formula"]["coefficients"]["d"].as_f64().unwrap();
+    assert_eq!(t.tire.coefficients.PDX1, d);
+    assert_eq!(t.tire.fnomin, 4000.0);
+}
