@@ -92,8 +92,8 @@ pub enum TireTestError {
 
 impl TireTestSpec {
     /// Checks the matrix: at least one load and one slip, loads finite and
-    /// > 0, slips finite and > −1 (a rolling tire), a tolerance > 0, at
-    /// least 2 passages.
+    /// positive, slips finite and above −1 (a rolling tire), a positive
+    /// tolerance, at least 2 passages.
     pub fn validate(&self) -> Result<(), TireTestError> {
         let bad = |key, value: String, valid| Err(TireTestError::Spec { key, value, valid });
         if self.loads.is_empty() || self.kappa.is_empty() {
