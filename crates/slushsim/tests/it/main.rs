@@ -6,11 +6,13 @@ mod claims;
 mod fuzz_props;
 mod known_answers;
 mod measure_known;
+mod mf61_reference;
 mod physics;
 mod reference_run;
 mod reference_values;
 mod scipy;
 mod scipy_values;
+mod tire;
 
 use std::path::PathBuf;
 
