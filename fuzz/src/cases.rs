@@ -110,8 +110,10 @@ pub fn measurement_text(text: &str, o: &ImportOptions) -> Result<usize, String> 
         let d = an.filtered.as_ref().unwrap_or(&an.raw);
         let _ = fit_magic_formula(&d.slip, &d.force_coefficient, false);
         let _ = slushsim::measure::csv::derived_csv(&m, &an);
-        let sc = Scenario::default().with_measured_drive(&m, an.filtered.as_ref());
-        let _ = sc.build("fuzz.csv");
+        // conditioning a measurement is a typed error or a drive, never a panic
+        if let Ok((sc, _)) = Scenario::default().with_measured_drive(&m, an.filtered.as_ref()) {
+            let _ = sc.build("fuzz.csv");
+        }
         let _ = m.force_coefficient_signal(an.filtered.as_ref());
     }
     Ok(n)

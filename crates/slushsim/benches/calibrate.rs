@@ -51,14 +51,18 @@ fn twin(seed: u64) -> (Scenario, Measurement) {
     let mut sc = Scenario::default();
     sc.friction.mu_v0 = 0.35;
     sc.friction.gamma_v = 0.8;
-    let tw = from_model(
-        &sc,
-        "truth.toml",
-        &TwinOptions {
-            seed,
-            ..TwinOptions::default()
-        },
-    )
+    let mut to = TwinOptions {
+        seed,
+        ..TwinOptions::default()
+    };
+    // SLUSHSIM_BENCH_NOISE=FZ,FX,WT,WD: other noise levels (diagnosis)
+    if let Ok(v) = std::env::var("SLUSHSIM_BENCH_NOISE") {
+        let x: Vec<f64> = v.split(',').filter_map(|s| s.parse().ok()).collect();
+        if let [a, b, c, d] = x[..] {
+            to.noise = [a, b, c, d];
+        }
+    }
+    let tw = from_model(&sc, "truth.toml", &to)
     .expect("the twin runs");
     let m = parse(&tw.csv, "twin.csv", &ImportOptions::default()).expect("the twin reads");
     // the calibrated scenario: the reference, driven by the twin
@@ -68,10 +72,19 @@ fn twin(seed: u64) -> (Scenario, Measurement) {
 }
 
 fn options(fit: &str) -> CalibrationOptions {
-    CalibrationOptions {
+    let mut o = CalibrationOptions {
         parameters: parse_fit_list(fit).expect("valid fit list"),
         ..CalibrationOptions::default()
+    };
+    // SLUSHSIM_BENCH_RTOL: another tolerance of the fit's runs (diagnosis)
+    if let Some(r) = std::env::var("SLUSHSIM_BENCH_RTOL")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+    {
+        o.rtol = r;
+        o.atol = r * 1e-2;
     }
+    o
 }
 
 fn report(what: &str, c: &Calibration, wall: f64, cpu: f64) {

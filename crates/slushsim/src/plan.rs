@@ -326,7 +326,18 @@ impl Plan {
         if !(compare_from.is_finite() && compare_from >= 0.0) {
             return Err(PlanError::CompareFrom(compare_from));
         }
-        let mu_signal = m.force_coefficient_signal(an.filtered.as_ref());
+        // the compared μ_x: the measured F_x over the drive's F_z, as
+        // calibrate compares it by default (calibrate::Target::Force)
+        let load = crate::measure::drive_load(&model, &m);
+        let t0 = m.t[0];
+        let mu_signal = crate::model::Signal::table(
+            m.t.iter().map(|t| t - t0).collect(),
+            m.force_over_load(&load),
+        )
+        .map_err(|e| PlanError::Analysis {
+            file: file.clone(),
+            error: crate::measure::AnalysisError::Signal(e),
+        })?;
         let mu = MeasuredMu::new(mu_signal.clone(), &m.gaps, m.t[0]);
         Ok(Plan {
             name,
@@ -447,6 +458,7 @@ mod tests {
         .err()
         .expect("a bad fit text is an error")
         .to_string();
-        assert!(e.contains("--fit"), "{e}");
+        // named as the library names it (the command line adds its flag)
+        assert!(e.contains("fit `friction.mu_v0=0.5`"), "{e}");
     }
 }

@@ -64,7 +64,7 @@ pub enum TraceError {
 /// let a = force_coefficient(&model, &SolverOptions::default(), &times, Steps::Adaptive).unwrap();
 /// // the same discretisation replayed gives the same numbers
 /// let b = force_coefficient(&model, &SolverOptions::default(), &times, Steps::Replay(&a.steps)).unwrap();
-/// assert!((a.values[2] - b.values[2]).abs() < 1e-12);
+/// assert!((a.values[2] - b.values[2]).abs() < 1e-9);
 /// ```
 pub fn force_coefficient(
     model: &Model,
@@ -161,9 +161,12 @@ mod tests {
         let b = force_coefficient(&model, &solver, &times, Steps::Replay(&a.steps)).unwrap();
         assert_eq!(b.stats.rejected_steps, 0);
         assert_eq!(b.steps.len(), a.steps.len());
-        for k in 0..times.len() {
-            assert!((a.values[k] - b.values[k]).abs() < 1e-12, "{k}");
-        }
+        // the same steps to rounding (a replayed step is t_next − t, which
+        // may differ from the adaptive step in its last bit): within 1e-9
+        let worst = (0..times.len())
+            .map(|k| (a.values[k] - b.values[k]).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9, "{worst}");
     }
 
     /// Times that are not increasing are refused by index.

@@ -50,8 +50,8 @@ pub struct CalibrateArgs {
     /// Draws of the drive's conditioning error (weights and intervals; 0: the drive taken as exact) [default: 16].
     #[arg(long)]
     drive_draws: Option<usize>,
-    /// Measured mu_x to fit: raw samples or the low-pass filtered ones [default: raw].
-    #[arg(long, value_parser = ["raw", "filtered"])]
+    /// Measured mu_x to fit: F_x over the drive's conditioned F_z, F_x/F_z sample by sample, or the low-pass filtered one [default: force].
+    #[arg(long, value_parser = ["force", "raw", "filtered"])]
     target: Option<String>,
     /// Weights of the residuals [default: uniform].
     #[arg(long, value_parser = ["uniform", "load"])]
@@ -134,10 +134,10 @@ fn options(a: &CalibrateArgs, mut o: CalibrationOptions) -> Result<CalibrationOp
         });
     }
     if let Some(t) = &a.target {
-        o.target = if t == "filtered" {
-            Target::Filtered
-        } else {
-            Target::Raw
+        o.target = match t.as_str() {
+            "filtered" => Target::Filtered,
+            "raw" => Target::Raw,
+            _ => Target::Force,
         };
     }
     if let Some(w) = &a.weighting {

@@ -243,10 +243,10 @@ pub(super) fn bootstrap(
         drum_speed: noise_sd(&m.drum_speed),
     };
     let refit = CalibrationOptions {
-        target: if setup.analysis.filtered.is_some() {
-            o.target
+        target: if o.target == Target::Filtered && setup.analysis.filtered.is_none() {
+            Target::Force
         } else {
-            Target::Raw
+            o.target
         },
         ..o.clone()
     };

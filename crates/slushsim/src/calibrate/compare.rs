@@ -26,9 +26,9 @@
 //! and the parameters' covariance is the sandwich
 //! `σ² A⁻¹ Gᵀ G A⁻¹`, `G = Fᵀ Dᵀ (w ∘ J)`, with `Fᵀ = F` (filtfilt's
 //! interior operator is symmetric Toeplitz; its ends differ over the
-//! padding, 18 samples).
+//! padding, which the compared residuals leave out).
 
-use crate::measure::filter::lowpass_zero_phase;
+use crate::measure::filter::lowpass_zero_phase_padded;
 
 /// The comparison operator `D F` of a calibration.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,6 +44,10 @@ pub(crate) struct Comparison {
     /// Every how many compared residuals the filtered noise is nearly
     /// independent (autocorrelation below 0.05), for the runs test.
     pub independent_every: usize,
+    /// Odd-reflection padding of the filter at each end \[samples\]: four
+    /// periods of the cut-off, so that the filter's start-up has died out
+    /// before the first compared residual.
+    pub pad: usize,
 }
 
 impl Comparison {
@@ -55,19 +59,23 @@ impl Comparison {
             return None;
         }
         let step = ((fs / (5.0 * cutoff_hz)).floor() as usize).max(1);
-        // the ends are left out over one period of the cut-off, where the
-        // padding's reflection makes the filtered noise larger (measured:
-        // 6 times the variance over the last 0.5 s at 20 Hz without this)
-        let edge = (fs / cutoff_hz).ceil() as usize;
+        // the ends are left out over two periods of the cut-off: the
+        // padding's odd reflection offsets the signal by twice its end value,
+        // which the filter spreads into the data over a few time constants
+        // 1/(2π f_c) (measured: 6 times the noise variance over the last
+        // 0.5 s at 20 Hz without this; 2.6e-3 of a unit sine's amplitude one
+        // period from the end, 1e-4 at two)
+        let edge = (2.0 * fs / cutoff_hz).ceil() as usize;
         if n < 4 * edge + 20 * step {
             return None;
         }
         let kept: Vec<usize> = (edge..n - edge).step_by(step).collect();
+        let pad = (2 * edge).min(n - 1);
         // the interior impulse response, from an impulse far from both ends
         let len = 4001.min(n.max(401));
         let mut e = vec![0.0; len];
         e[len / 2] = 1.0;
-        let h = lowpass_zero_phase(&e, fs, cutoff_hz).ok()?;
+        let h = lowpass_zero_phase_padded(&e, fs, cutoff_hz, pad.min(len - 1)).ok()?;
         let energy: f64 = h.iter().map(|v| v * v).sum();
         let autocorr = |lag: usize| -> f64 {
             h.iter().zip(&h[lag.min(h.len())..]).map(|(a, b)| a * b).sum::<f64>() / energy
@@ -81,12 +89,13 @@ impl Comparison {
             kept,
             energy,
             independent_every,
+            pad,
         })
     }
 
     /// `D F x` for `x` of the window's length.
     pub fn project(&self, x: &[f64]) -> Vec<f64> {
-        match lowpass_zero_phase(x, self.fs, self.cutoff_hz) {
+        match lowpass_zero_phase_padded(x, self.fs, self.cutoff_hz, self.pad) {
             Ok(f) => self.kept.iter().map(|&k| f[k]).collect(),
             Err(_) => self.kept.iter().map(|&k| x[k]).collect(),
         }
@@ -99,7 +108,7 @@ impl Comparison {
         for (j, &k) in self.kept.iter().enumerate() {
             u[k] = r[j];
         }
-        lowpass_zero_phase(&u, self.fs, self.cutoff_hz).unwrap_or(u)
+        lowpass_zero_phase_padded(&u, self.fs, self.cutoff_hz, self.pad).unwrap_or(u)
     }
 }
 
@@ -116,7 +125,7 @@ mod tests {
         let fs = 1000.0;
         let c = Comparison::new(200_000, fs, 20.0).unwrap();
         assert_eq!(c.kept[1] - c.kept[0], 10);
-        assert_eq!(c.kept[0], 50);
+        assert_eq!(c.kept[0], 100);
         let mut rng = Rng(9);
         let e: Vec<f64> = (0..200_000).map(|_| rng.normal()).collect();
         let f = c.project(&e);
@@ -126,7 +135,9 @@ mod tests {
         let osc: Vec<f64> = (0..2000)
             .map(|k| (2.0 * std::f64::consts::PI * 170.0 * k as f64 / fs).sin())
             .collect();
-        assert!(small.project(&osc).iter().all(|v| v.abs() < 1e-3));
+        let pr = small.project(&osc);
+        let (k, worst) = pr.iter().enumerate().fold((0, 0.0f64), |a, (k, v)| if v.abs() > a.1 { (k, v.abs()) } else { a });
+        assert!(worst < 1e-3, "170 Hz left at {worst} at {k} of {} (sample {})", pr.len(), small.kept[k]);
         let slow: Vec<f64> = (0..2000)
             .map(|k| (2.0 * std::f64::consts::PI * 2.0 * k as f64 / fs).sin())
             .collect();

@@ -162,6 +162,7 @@ pub fn calibrate(
     });
     let s = &setup.samples;
     let fitted = spec::with_params(scenario, &o.parameters, &values).ok();
+    let fitted_mu_for_series = fitted_mu.clone();
     Ok(Calibration {
         measurement: m.source.clone(),
         synthetic: m.synthetic,
@@ -209,6 +210,10 @@ pub fn calibrate(
             measured: s.target.clone(),
             fitted: fitted_mu,
             weights: expand(&obj, &obj.weights),
+            compared_t: s.compared_times.clone(),
+            compared_fitted: obj.project(&fitted_mu_for_series),
+            compared_measured: obj.project(&obj.target),
+            compared_weights: obj.weights.clone(),
         },
         fitted,
     })

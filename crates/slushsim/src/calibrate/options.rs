@@ -28,9 +28,17 @@ pub enum Compared {
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Target {
-    /// The raw samples (default): their noise is independent from sample to
-    /// sample, which the standard errors assume.
+    /// The measured F_x of every sample over the wheel load of the drive
+    /// the model runs with, `F_x,k / F̂_z(t_k)` (default): the model's
+    /// force against the measured force, in μ units. The ratio of two
+    /// noisy channels `F_x,k/F_z,k` is biased, `E[1/F_z] > 1/E[F_z]` (by
+    /// `σ_z²/F_z²` relatively: 3.9e-5 for 25 N on 4000 N, which moved γ_v
+    /// by one standard error on the 14 s twin, docs/decisions.md), and
+    /// noisier by the load channel's noise.
     #[default]
+    Force,
+    /// The raw samples `F_x,k/F_z,k`: their noise is independent from
+    /// sample to sample, which the standard errors assume.
     Raw,
     /// The low-pass filtered samples (needs a cut-off): smoother, but the
     /// filtered noise is correlated, so the intervals come out too narrow.
@@ -113,7 +121,8 @@ pub struct CalibrationOptions {
     /// [`super::compare`]). Not used with `compared = "mu_bar"`.
     #[serde(with = "bandwidth")]
     pub bandwidth_hz: Option<f64>,
-    /// The measured μ_x compared: `raw` (default) or `filtered`.
+    /// The measured μ_x compared: `force` (default: F_x over the drive's
+    /// F_z), `raw` (F_x/F_z sample by sample) or `filtered`.
     pub target: Target,
     /// Sample weights: `uniform` (default) or `load`.
     pub weighting: Weighting,
@@ -151,7 +160,7 @@ impl Default for CalibrationOptions {
             window: None,
             compared: None,
             bandwidth_hz: Some(DEFAULT_BANDWIDTH_HZ),
-            target: Target::Raw,
+            target: Target::Force,
             weighting: Weighting::Uniform,
             rtol: 1e-8,
             atol: 1e-10,
@@ -196,7 +205,7 @@ impl CalibrationOptions {
             "window = [0.01 s, the last sample]".to_string(),
             "compared = force_coefficient (mu_bar with contact.mode = \"rolling\")".to_string(),
             format!("bandwidth_hz = {DEFAULT_BANDWIDTH_HZ} (\"none\": sample by sample)"),
-            "target = raw".to_string(),
+            "target = force (F_x over the drive's F_z)".to_string(),
             "weighting = uniform".to_string(),
             format!("rtol = {:e}", d.rtol),
             format!("atol = {:e}", d.atol),

@@ -96,7 +96,11 @@ pub fn section(c: &Calibration, figures: &[Figure]) -> String {
             super::Compared::ForceCoefficient => "the model's F_T/F_n",
             super::Compared::MuBar => "the rolling contact's mean force coefficient μ̄ of each passage",
         },
-        match c.target { super::Target::Raw => "raw", super::Target::Filtered => "low-pass filtered" },
+        match c.target {
+            super::Target::Force => "measured (F_x over the drive's conditioned F_z)",
+            super::Target::Raw => "raw",
+            super::Target::Filtered => "low-pass filtered",
+        },
         c.samples,
         match c.compared {
             super::Compared::ForceCoefficient => "samples",

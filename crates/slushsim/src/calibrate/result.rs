@@ -158,6 +158,14 @@ pub struct Series {
     pub fitted: Vec<f64>,
     /// The weight of every sample [-].
     pub weights: Vec<f64>,
+    /// Model times of the compared residuals \[s\].
+    pub compared_t: Vec<f64>,
+    /// The fitted model and the measurement through the compared bandwidth
+    /// at those times [-] (the samples themselves without one).
+    pub compared_fitted: Vec<f64>,
+    pub compared_measured: Vec<f64>,
+    /// The weights of the compared residuals [-].
+    pub compared_weights: Vec<f64>,
 }
 
 /// The result of [`super::calibrate`] (`calibration.json`).

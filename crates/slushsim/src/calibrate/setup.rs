@@ -95,18 +95,28 @@ pub(super) struct Setup {
     pub drive: crate::measure::condition::DriveReport,
 }
 
-/// The measured series compared (raw or filtered).
-fn target_series<'a>(
-    an: &'a Analysis,
+/// The measured series compared: raw or filtered, or with
+/// [`Target::Force`] the raw series with μ_x = F_x/F̂_z, F̂_z the wheel load
+/// of the drive the model runs with (`base`).
+fn target_series(
+    an: &Analysis,
+    m: &Measurement,
+    base: &Scenario,
     o: &CalibrationOptions,
-) -> Result<&'a Derived, CalibrateError> {
+) -> Result<Derived, CalibrateError> {
     match o.target {
-        Target::Raw => Ok(&an.raw),
-        Target::Filtered => an.filtered.as_ref().ok_or_else(|| CalibrateError::Option {
+        Target::Raw => Ok(an.raw.clone()),
+        Target::Filtered => an.filtered.clone().ok_or_else(|| CalibrateError::Option {
             key: "target",
             value: "filtered".into(),
-            why: "needs a low-pass cut-off ([measurement] cutoff_hz or --cutoff)".into(),
+            why: "needs a low-pass cut-off ([measurement] cutoff_hz)".into(),
         }),
+        Target::Force => {
+            let model = base.build("calibration").map_err(|e| CalibrateError::Compared(e.to_string()))?;
+            let mut d = an.raw.clone();
+            d.force_coefficient = m.force_over_load(&crate::measure::drive_load(&model, m));
+            Ok(d)
+        }
     }
 }
 
@@ -267,9 +277,9 @@ pub(super) fn objective(
         print_area: scenario.sub_block.print_area,
     })?;
     let compared = o.compared_for(scenario);
-    let d = target_series(&an, o)?;
     let w = window(m, o, compared);
     let (mut base, drive) = scenario.with_measured_drive(m, an.filtered.as_ref())?;
+    let d = &target_series(&an, m, &base, o)?;
     if base.solver.method != Method::Rk4 {
         base.solver = base.solver.with_tolerances(o.rtol, o.atol);
     }

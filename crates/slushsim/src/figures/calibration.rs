@@ -31,11 +31,11 @@ impl Kind {
     fn caption(self) -> &'static str {
         match self {
             Kind::Time => {
-                "Measured μ_x (dots) and the fitted model's F_T/F_n over time, compared samples only."
+                "Measured μ_x (dots) and the fitted model over time, and both through the compared bandwidth (lines): what the fit compares."
             }
-            Kind::Slip => "Measured μ_x and the fitted model's F_T/F_n against the measured slip.",
+            Kind::Slip => "Measured μ_x and the fitted model against the measured slip.",
             Kind::Residuals => {
-                "Residuals F_T/F_n − μ_x of the fit over time; structure in them is model error, not noise."
+                "The compared residuals (the fitted model minus the measurement through the compared bandwidth) and their weights over time; structure in them is model error, not noise."
             }
             Kind::Correlation => {
                 "Correlation matrix of the fitted parameters (linearised); ±1 means the test cannot separate the pair."
@@ -186,22 +186,41 @@ fn draw<DB: DrawingBackend>(
     root.fill(&WHITE).map_err(err)?;
     let s = &c.series;
     let grey = RGBColor(160, 160, 160);
+    // what the model's quantity is called: F_T/F_n of the continuous
+    // contact, μ̄ of the rolling contact's passages
+    let model_q = match c.compared {
+        crate::calibrate::Compared::ForceCoefficient => "F_T/F_n",
+        crate::calibrate::Compared::MuBar => "μ̄",
+    };
+    let band = c
+        .bandwidth_hz
+        .map_or(String::new(), |f| format!(" below {f} Hz"));
     match kind {
         Kind::Time => {
             let mut fit = Line::new(
-                format!("F_T/F_n, fitted model (RMS {:.4})", c.residual_rms),
-                &s.t,
-                &s.fitted,
+                format!("{model_q}, fitted model{band}"),
+                &s.compared_t,
+                &s.compared_fitted,
                 0,
             );
             fit.width = 3;
+            let mut meas = Line::new(
+                format!("μ_x measured{band}"),
+                &s.compared_t,
+                &s.compared_measured,
+                1,
+            );
+            meas.width = 1;
             scatter_chart(
                 root,
-                "Calibration: force coefficient over time",
+                &format!(
+                    "Calibration: force coefficient over time (residual {:.2} × noise)",
+                    c.residual_to_noise
+                ),
                 "time t [s]",
                 "force coefficient [-]",
                 &[dots("μ_x measured", &s.t, &s.measured, grey)],
-                &[fit],
+                &[meas, fit],
             )
         }
         Kind::Slip => scatter_chart(
@@ -211,25 +230,39 @@ fn draw<DB: DrawingBackend>(
             "force coefficient [-]",
             &[
                 dots("μ_x measured", &s.slip, &s.measured, grey),
-                dots("F_T/F_n, fitted model", &s.slip, &s.fitted, COLORS[0]),
+                dots(&format!("{model_q}, fitted model"), &s.slip, &s.fitted, COLORS[0]),
             ],
             &[],
         ),
         Kind::Residuals => {
             let r: Vec<f64> = s
-                .fitted
+                .compared_fitted
                 .iter()
-                .zip(&s.measured)
+                .zip(&s.compared_measured)
                 .map(|(a, b)| a - b)
                 .collect();
-            let zero = Line::new("0", &[s.t[0], s.t[s.t.len() - 1]], &[0.0, 0.0], 5);
+            let t = &s.compared_t;
+            let zero = Line::new("0", &[t[0], t[t.len() - 1]], &[0.0, 0.0], 5);
+            // the weights, scaled onto the residuals' axis: 1 at 3 noise levels
+            let scale = 3.0 * c.noise_sd.max(1e-12);
+            let w: Vec<f64> = s.compared_weights.iter().map(|w| w * scale).collect();
+            let mut wl = Line::new(
+                format!("weight (1 at {scale:.1e}): less where the drive's uncertainty moves the model"),
+                t,
+                &w,
+                2,
+            );
+            wl.width = 1;
             scatter_chart(
                 root,
-                &format!("Residuals (RMS {:.4})", c.residual_rms),
+                &format!(
+                    "Compared residuals{band} ({:.2} × the noise)",
+                    c.residual_to_noise
+                ),
                 "time t [s]",
-                "F_T/F_n − μ_x [-]",
-                &[dots("residual", &s.t, &r, COLORS[1])],
-                &[zero],
+                &format!("{model_q} − μ_x [-]"),
+                &[dots("residual", t, &r, COLORS[1])],
+                &[zero, wl],
             )
         }
         Kind::Correlation => heat_map(root, c),

@@ -221,6 +221,8 @@ pub enum AnalysisError {
         channel: &'static str,
         error: filter::FilterError,
     },
+    #[error("the measured mu_x as a signal: {0}")]
+    Signal(crate::model::SignalError),
 }
 
 impl Measurement {
@@ -291,6 +293,16 @@ impl Measurement {
         })
     }
 
+    /// `F_x,k / load_k` at every sample: the measured force over a load
+    /// (the drive's conditioned F_z, [`drive_load`]) [-].
+    pub fn force_over_load(&self, load: &[f64]) -> Vec<f64> {
+        self.longitudinal_force
+            .iter()
+            .zip(load)
+            .map(|(f, l)| f / l)
+            .collect()
+    }
+
     /// Measured μ_x as a signal of model time (first sample at t = 0).
     pub fn force_coefficient_signal(&self, filtered: Option<&Derived>) -> Signal {
         let t0 = self.t[0];
@@ -306,6 +318,14 @@ impl Measurement {
         };
         Signal::table(t, mu).expect("validated on import")
     }
+}
+
+/// The wheel load the model `model` runs with at every sample time of `m`
+/// (model time from the first sample) \[N\].
+pub fn drive_load(model: &crate::model::Model, m: &Measurement) -> Vec<f64> {
+    m.t.iter()
+        .map(|t| model.inputs(t - m.t[0]).wheel_load)
+        .collect()
 }
 
 #[cfg(test)]

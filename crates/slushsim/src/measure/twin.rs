@@ -330,6 +330,8 @@ mod tests {
         let mut rec = crate::run::Recorder::default();
         let mut run_sc = sc.clone();
         run_sc.run.output_interval = 1.0 / o.rate_hz;
+        // the twin's own tolerance, 100 times tighter than a run's default
+        run_sc.solver = run_sc.solver.with_default_tolerances(TWIN_RTOL, TWIN_ATOL);
         let model = run_sc.build("reference").unwrap();
         run(&model, &run_sc.run, &run_sc.solver, &mut rec).unwrap();
         assert_eq!(rec.t.len(), 101);

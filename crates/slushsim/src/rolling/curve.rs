@@ -8,7 +8,6 @@ use serde::{Deserialize, Serialize};
 
 use super::{Passage, RollingResult};
 use crate::measure::fit::{FitError, FitResult, MagicFormula, fit_magic_formula};
-use crate::model::Signal;
 
 /// Slip range from zero over which the slip stiffness is fitted [-].
 pub const STIFFNESS_SLIP_WINDOW: f64 = 0.02;
@@ -92,16 +91,22 @@ pub fn fit(result: &RollingResult, shifts: bool) -> Result<FitResult, FitError> 
     fit_magic_formula(&s, &mu, shifts)
 }
 
-/// `μ̄(S_x)` of the model against a measured `μ_x(S_x)`.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+/// The rolling contact against a measurement: each passage's μ̄ against
+/// the measured μ_x averaged over that passage's contact time
+/// `[t_k, t_k + t_c]` (the nearest sample where none falls inside), as a
+/// drum measures a rolling tire and as `calibrate --compare mu_bar` fits
+/// it. The measured peak is the data's (of those means), not a curve's.
+#[derive(Debug, Clone, PartialEq)]
 pub struct MeasuredComparison {
-    /// Measured μ_x at each passage's start, in passage order [-].
+    /// Measured μ_x averaged over each passage's contact time, in passage order [-].
     pub measured: Vec<f64>,
-    /// RMS of μ̄_k − μ_x(t_k) over the passages [-].
+    /// RMS of μ̄_k − (measured mean)_k over the passages [-].
     pub rms_difference: f64,
-    /// Peak of the measured Magic Formula fit over the passages' slip range
-    /// or, without a fit, of the measured μ_x at the passages [-]: the value
-    /// of largest magnitude with its sign, as [`CurveSummary::peak_mu_bar`].
+    /// Noise of a passage's measured mean: the noise of μ_x from its second
+    /// differences over the square root of the samples a passage averages [-].
+    pub noise: f64,
+    /// Peak of the measured passage means: the value of largest magnitude
+    /// with its sign, as [`CurveSummary::peak_mu_bar`] [-].
     pub measured_peak: f64,
     /// Its slip [-].
     pub measured_peak_slip: f64,
@@ -109,21 +114,41 @@ pub struct MeasuredComparison {
     pub peak_difference: f64,
     /// Slip of the model's peak − slip of the measured peak [-].
     pub peak_slip_difference: f64,
-    /// The measurement's Magic Formula fit (over all its samples); `None`
-    /// where that fit did not converge or does not determine its
-    /// coefficients (e.g. a slip range too narrow to fix the curve's shape):
-    /// the comparison then stands on the samples alone.
+    /// The measurement's Magic Formula fit (over all its samples), drawn as
+    /// a curve through the data; `None` where that fit did not converge or
+    /// does not determine its coefficients.
     pub measured_fit: Option<MagicFormula>,
 }
 
 impl MeasuredComparison {
-    /// Compares the passages with the measured `μ_x(t)` (a signal of model
-    /// time) and the Magic Formula fit of the measurement, if there is one.
-    pub fn new(result: &RollingResult, mu_x: &Signal, measured_fit: Option<MagicFormula>) -> Self {
+    /// Compares the passages with the measured μ_x at the sample times `t`
+    /// (model time) and values `mu_x`, and keeps the measurement's Magic
+    /// Formula fit for the figure, if there is one.
+    pub fn new(
+        result: &RollingResult,
+        t: &[f64],
+        mu_x: &[f64],
+        measured_fit: Option<MagicFormula>,
+    ) -> Self {
+        let mut counts = Vec::with_capacity(result.passages.len());
         let measured: Vec<f64> = result
             .passages
             .iter()
-            .map(|p| mu_x.value(p.start))
+            .map(|p| {
+                let (a, b) = (p.start, p.start + p.duration);
+                let from = t.partition_point(|&x| x < a);
+                let to = t.partition_point(|&x| x <= b);
+                if to > from {
+                    counts.push((to - from) as f64);
+                    mu_x[from..to].iter().sum::<f64>() / (to - from) as f64
+                } else {
+                    counts.push(1.0);
+                    let mid = 0.5 * (a + b);
+                    let k = t.partition_point(|&x| x < mid).min(t.len() - 1);
+                    let k = if k > 0 && mid - t[k - 1] < t[k] - mid { k - 1 } else { k };
+                    mu_x[k]
+                }
+            })
             .collect();
         let n = measured.len().max(1) as f64;
         let rms = (result
@@ -134,30 +159,21 @@ impl MeasuredComparison {
             .sum::<f64>()
             / n)
             .sqrt();
-        let (lo, hi) = result
+        let mean_count = counts.iter().sum::<f64>() / n;
+        let noise = crate::measure::noise::noise_sd(mu_x) / mean_count.max(1.0).sqrt();
+        let lo = result
             .passages
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-                (a.min(p.slip), b.max(p.slip))
-            });
+            .map(|p| p.slip)
+            .fold(f64::INFINITY, f64::min);
         // the peak by magnitude with its sign, as the model's (braking: < 0),
         // the first of equal magnitudes (crate::peak); NaN without passages
-        let (peak, peak_slip) = match &measured_fit {
-            Some(fit) => {
-                // (slip, fitted μ̄) on 2001 slips across the passages' range
-                let curve: Vec<(f64, f64)> = (0..=2000)
-                    .map(|i| lo + (hi - lo) * i as f64 / 2000.0)
-                    .map(|s| (s, fit.eval(s)))
-                    .collect();
-                let k = crate::peak::index(curve.iter().map(|c| c.1)).unwrap_or(0);
-                (curve[k].1, curve[k].0)
-            }
-            None => crate::peak::index(measured.iter().copied())
-                .map_or((f64::NAN, lo), |k| (measured[k], result.passages[k].slip)),
-        };
+        let (peak, peak_slip) = crate::peak::index(measured.iter().copied())
+            .map_or((f64::NAN, lo), |k| (measured[k], result.passages[k].slip));
         MeasuredComparison {
             measured,
             rms_difference: rms,
+            noise,
             measured_peak: peak,
             measured_peak_slip: peak_slip,
             peak_difference: result.curve.peak_mu_bar - peak,
@@ -165,11 +181,60 @@ impl MeasuredComparison {
             measured_fit,
         }
     }
+
+    /// A warning when the model's μ̄ differs from the measured means by
+    /// more than 3 times their noise (RMS), or its peak by more than 3
+    /// times it.
+    pub fn warning(&self) -> Option<String> {
+        let ratio = self.rms_difference / self.noise.max(1e-5);
+        (ratio > 3.0).then(|| {
+            format!(
+                "the model's mu_bar differs from the measured mu_x (averaged over each passage's contact time) by RMS {:.4}, {ratio:.0} times the noise of those means ({:.1e}); its peak {:+.4} from the measured {:.4}: the model does not reproduce this test",
+                self.rms_difference, self.noise, self.peak_difference, self.measured_peak
+            )
+        })
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A passage's measured value is the mean of the samples inside its
+    /// contact time [t_k, t_k + t_c], by hand: samples 0.10, 0.20, 0.30 at
+    /// 0, 0.004, 0.008 s inside the first passage (0 to 0.01 s) give 0.2;
+    /// a passage with no sample inside takes the nearest one; RMS, noise
+    /// and the warning follow.
+    #[test]
+    fn a_passage_is_compared_with_the_mean_of_its_samples() {
+        let passages = vec![passage(0, 0.0, 0.2), passage(1, 0.1, 0.5)];
+        let result = RollingResult {
+            passages: passages.clone(),
+            revolutions: 2,
+            contact_length: 0.1,
+            stats: Default::default(),
+            solve_wall_s: 0.0,
+            curve: CurveSummary::new(&passages),
+        };
+        let t = [0.0, 0.004, 0.008, 0.5, 1.3];
+        let mu = [0.1, 0.2, 0.3, 0.9, 0.3];
+        let c = MeasuredComparison::new(&result, &t, &mu, None);
+        assert!((c.measured[0] - 0.2).abs() < 1e-15);
+        // passage 1 is 1.0 to 1.01 s: no sample inside, the nearest is 1.3
+        assert_eq!(c.measured[1], 0.3);
+        assert!((c.rms_difference - 0.02f64.sqrt()).abs() < 1e-12);
+        // the warning from 3 times the noise of a passage mean on
+        let quiet = MeasuredComparison {
+            noise: 0.05,
+            ..c.clone()
+        };
+        assert!(quiet.warning().is_none(), "{quiet:?}");
+        let noisy = MeasuredComparison {
+            noise: 0.04,
+            ..c.clone()
+        };
+        assert!(noisy.warning().unwrap().contains("4 times the noise"), "{:?}", noisy.warning());
+    }
 
     #[test]
     fn line_through_exact_points() {
@@ -234,12 +299,12 @@ mod tests {
             // measured μ_x at the passage starts t = 0, 1, …: 0.9·the model's
             let t: Vec<f64> = (0..passages.len()).map(|k| k as f64).collect();
             let mu: Vec<f64> = curve.iter().map(|&(_, m)| 0.9 * sign * m).collect();
-            let measured = Signal::table(t, mu).unwrap();
-            let cmp = MeasuredComparison::new(&result, &measured, None);
+            let cmp = MeasuredComparison::new(&result, &t, &mu, None);
             assert!((cmp.measured_peak - sign * 0.27).abs() < 1e-12, "{cmp:?}");
             assert_eq!(cmp.measured_peak_slip, sign * 0.1, "sign {sign}");
             assert!((cmp.peak_difference - sign * 0.03).abs() < 1e-12);
-            // a fit odd in S: its peak over the passages' slip range, signed
+            // a Magic Formula fit is drawn, not compared: the measured peak
+            // stays the data's (a poor fit's peak would misreport it)
             let fit = MagicFormula {
                 b: 10.0,
                 c: 1.6,
@@ -248,15 +313,9 @@ mod tests {
                 sh: 0.0,
                 sv: 0.0,
             };
-            let cmp = MeasuredComparison::new(&result, &measured, Some(fit));
-            // D = 0.3 reached where B·S = tan(π/(2C)), S = 0.1497 (inside the
-            // grid of 2001 slips over the 0.3 wide range)
-            let s_peak = (std::f64::consts::PI / 3.2).tan() / 10.0;
-            assert!((cmp.measured_peak - sign * 0.3).abs() < 1e-6, "{cmp:?}");
-            assert!(
-                (cmp.measured_peak_slip - sign * s_peak).abs() < 2e-4,
-                "{cmp:?}"
-            );
+            let with_fit = MeasuredComparison::new(&result, &t, &mu, Some(fit));
+            assert_eq!(with_fit.measured_peak, cmp.measured_peak);
+            assert_eq!(with_fit.measured_fit, Some(fit));
         }
     }
 }

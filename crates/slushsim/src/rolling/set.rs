@@ -110,14 +110,15 @@ fn chosen(
     Ok(v)
 }
 
-/// The measured comparison: the measurement's own Magic Formula fit and μ_x
-/// at the passages; and the warning when that fit fails.
+/// The measured comparison: μ_x averaged over each passage (the data), the
+/// measurement's own Magic Formula fit for the figure; and the warnings
+/// when that fit fails or the model does not reproduce the data.
 fn compare(
     sc: &Scenario,
     r: &RollingResult,
     m: &Measurement,
     mu: &Signal,
-) -> (MeasuredComparison, Option<String>) {
+) -> (MeasuredComparison, Vec<String>) {
     let o = AnalysisOptions {
         cutoff_hz: sc.measurement.as_ref().and_then(|s| s.cutoff_hz),
         contact_area: sc.sub_block.contact_area,
@@ -141,7 +142,11 @@ fn compare(
         },
         Err(e) => (None, Some(format!("{e}; {without}"))),
     };
-    (MeasuredComparison::new(r, mu, fit), warning)
+    let t: Vec<f64> = m.t.iter().map(|x| x - m.t[0]).collect();
+    let mu_x: Vec<f64> = t.iter().map(|&x| mu.value(x)).collect();
+    let c = MeasuredComparison::new(r, &t, &mu_x, fit);
+    let warnings = warning.into_iter().chain(c.warning()).collect();
+    (c, warnings)
 }
 
 impl RollingSet {

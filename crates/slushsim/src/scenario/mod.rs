@@ -75,8 +75,9 @@ pub struct MeasurementSource {
     /// Numbers written with a decimal comma, `0,5` (default: detected).
     #[serde(default)]
     pub decimal_comma: Option<bool>,
-    /// Start of the comparison with the measured μ_x \[s\] (default: 0.5):
-    /// the start-up before it is left out (see `output::compare`).
+    /// Start of the comparison with the measured μ_x \[s\] (default: 0.01,
+    /// as a calibration's window): the start-up before it is left out (see
+    /// `output::compare`).
     #[serde(default)]
     pub compare_from: Option<f64>,
     /// How the drive channels become drive signals: `spline` (default: a
@@ -87,7 +88,9 @@ pub struct MeasurementSource {
 }
 
 /// Default start of a driven run's comparison with its measurement \[s\].
-pub const DEFAULT_COMPARE_FROM: f64 = 0.5;
+/// The same start as a calibration's window (`calibrate::SETTLING_TIME`):
+/// one default everywhere a model is compared with a measurement.
+pub const DEFAULT_COMPARE_FROM: f64 = 0.01;
 
 impl MeasurementSource {
     /// Import options for this source with the scenario's drum radius.
@@ -311,7 +314,7 @@ dynamic_radius = { kind = "constant", value = 0.30 }              # R_dyn [m]
 # units = { t = "ms", F_z = "kN" }      # channel = unit, where not SI
 # dynamic_radius = 0.30    # R_dyn [m] if the file has no R_dyn column
 # cutoff_hz = 20.0         # zero-phase low-pass of the channels [Hz]
-# compare_from = 0.5       # compare model and measured mu_x from this time on [s] (start-up left out)
+# compare_from = 0.01      # compare model and measured mu_x (F_x over the drive's F_z) from this time on [s] (start-up left out)
 
 [contact]                  # MODEL.md section 17
 mode = "continuous"        # "continuous" (the paper) | "rolling" (one passage per wheel revolution)
