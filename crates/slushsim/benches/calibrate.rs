@@ -62,12 +62,13 @@ fn twin(seed: u64) -> (Scenario, Measurement) {
             to.noise = [a, b, c, d];
         }
     }
-    let tw = from_model(&sc, "truth.toml", &to)
-    .expect("the twin runs");
+    let tw = from_model(&sc, "truth.toml", &to).expect("the twin runs");
     let m = parse(&tw.csv, "twin.csv", &ImportOptions::default()).expect("the twin reads");
     // the calibrated scenario: the reference, driven by the twin
-    let mut base = Scenario::default();
-    base.measurement = Some(file_source("twin.csv"));
+    let base = Scenario {
+        measurement: Some(file_source("twin.csv")),
+        ..Scenario::default()
+    };
     (base, m)
 }
 
@@ -161,7 +162,8 @@ fn coverage(fit: &str, truth: &[f64], seeds: u64, what: &str) {
     for k in 0..p {
         let n = err[k].len().max(1) as f64;
         let mean = err[k].iter().sum::<f64>() / n;
-        let sd = (err[k].iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
+        let sd =
+            (err[k].iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
         let mz = z[k].iter().sum::<f64>() / n;
         println!(
             "  {:<24} truth {:<8} covered {}/{done} ({:.0} %), bias {mean:+.3e} (sd of the errors {sd:.3e}), mean |error|/se {mz:.2}",

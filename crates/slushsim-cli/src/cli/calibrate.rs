@@ -59,13 +59,13 @@ pub struct CalibrateArgs {
     /// Also compute profile-likelihood 95 % intervals.
     #[arg(long)]
     profile: bool,
-    /// Parametric-bootstrap 95 % intervals from N refits to re-synthesised noise (20 covered the truth in 96.7 % of twin fits; see the README) [default: 0, none].
+    /// Parametric-bootstrap 95 % intervals from N refits to re-synthesised noise [default: 0, none].
     #[arg(long, value_name = "N")]
     bootstrap: Option<usize>,
-    /// Relative tolerance of the model runs inside the fit [default: 1e-7].
+    /// Relative tolerance of the model runs inside the fit [default: 1e-9].
     #[arg(long, allow_hyphen_values = true)]
     rtol: Option<f64>,
-    /// Absolute tolerance of the model runs inside the fit [default: 1e-9].
+    /// Absolute tolerance of the model runs inside the fit [default: 1e-11].
     #[arg(long, allow_hyphen_values = true)]
     atol: Option<f64>,
     /// Finite-difference step as a fraction of each parameter's range [default: 1e-3].
@@ -115,9 +115,16 @@ fn options(a: &CalibrateArgs, mut o: CalibrationOptions) -> Result<CalibrationOp
         o.bandwidth_hz = if b == "none" {
             None
         } else {
-            Some(b.parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0).ok_or_else(|| {
-                anyhow::anyhow!("--bandwidth {b}: expected a cut-off in Hz > 0 (e.g. 20) or `none`")
-            })?)
+            Some(
+                b.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite() && *v > 0.0)
+                    .ok_or_else(|| {
+                        anyhow::anyhow!(
+                            "--bandwidth {b}: expected a cut-off in Hz > 0 (e.g. 20) or `none`"
+                        )
+                    })?,
+            )
         };
     }
     if let Some(v) = a.seed {
@@ -301,7 +308,10 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
                 "; its uncertainty ({} draws) halves the weight of {} compared residuals in t = {a:.3}..{b:.3} s",
                 dw.draws, dw.downweighted
             ),
-            _ if dw.draws > 0 => format!("; its uncertainty ({} draws) moves no compared residual by more than the noise", dw.draws),
+            _ if dw.draws > 0 => format!(
+                "; its uncertainty ({} draws) moves no compared residual by more than the noise",
+                dw.draws
+            ),
             _ => "; taken as exact (no drive draws)".to_string(),
         }
     );
@@ -409,7 +419,10 @@ pub fn synth_from_model(
             .collect::<Result<_, _>>()
             .map_err(|_| anyhow::anyhow!("--noise {text}: expected four numbers FZ,FX,WT,WD, e.g. --noise 25,8,0.02,0.005"))?;
         let [fz, fx, wt, wd] = v[..] else {
-            bail!("--noise {text}: expected four numbers FZ,FX,WT,WD (N, N, rad/s, rad/s), got {}", v.len());
+            bail!(
+                "--noise {text}: expected four numbers FZ,FX,WT,WD (N, N, rad/s, rad/s), got {}",
+                v.len()
+            );
         };
         o.noise = [fz, fx, wt, wd];
     }

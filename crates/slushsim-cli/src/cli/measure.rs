@@ -61,7 +61,12 @@ pub enum MeasureCommand {
         #[arg(long, requires = "from_model")]
         rate: Option<f64>,
         /// Noise standard deviations of --from-model, F_z (N), F_x (N), omega_T (rad/s), omega_dr (rad/s) [default: 25,8,0.02,0.005].
-        #[arg(long, requires = "from_model", value_name = "FZ,FX,WT,WD", allow_hyphen_values = true)]
+        #[arg(
+            long,
+            requires = "from_model",
+            value_name = "FZ,FX,WT,WD",
+            allow_hyphen_values = true
+        )]
         noise: Option<String>,
     },
 }

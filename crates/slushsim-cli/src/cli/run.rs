@@ -21,8 +21,8 @@ use slushsim::output::stream::{CsvStream, FigureData, estimate_csv_bytes};
 use slushsim::output::{ComparisonTracker, Summary, csv_header};
 use slushsim::plan::Plan;
 use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
-use slushsim::scenario::keys::parse_assignment;
 use slushsim::scenario::Scenario;
+use slushsim::scenario::keys::parse_assignment;
 use slushsim::solver::{Method, working_memory_bytes, working_memory_parts};
 
 use super::measure::{DriveArgs, ImportArgs};

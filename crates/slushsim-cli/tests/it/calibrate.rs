@@ -149,9 +149,11 @@ fn a_model_that_fails_at_trial_points_rejects_those_steps_and_still_converges() 
     let (sc, m) = twin("[friction]\nmu_v1 = 0.02\n", 1, 500.0);
     let o = options("friction.mu_v1=-0.3:0.4:0.35", 1);
     let c = calibrate(&sc, &m, &o).unwrap();
-    assert!(c.starts[0].failed_trials > 0, "{:?}", c.starts[0]);
+    // the global phase meets μ_v1 < 0 (its points there fail, reported
+    // without a residual) and the refinements reject such steps
     assert!(c.failed_evaluations > 0);
-    assert!(c.starts[0].stop.unwrap().converged());
+    assert!(c.design.iter().any(|d| d.rms.is_nan()), "{:?}", c.design);
+    assert!(c.starts[c.best_start].stop.unwrap().converged());
     assert!(
         (c.parameters[0].value - 0.02).abs() < 0.002,
         "{:?}",
@@ -164,18 +166,27 @@ fn several_starts_each_reported_and_grouped_into_minima() {
     let (sc, m) = twin("", 3, 500.0);
     let o = options("friction.mu_v0=0.2:0.5,viscosity.mu0=50:1000:log", 3);
     let c = calibrate(&sc, &m, &o).unwrap();
-    assert_eq!(c.starts.len(), 3);
+    // 3 refinements from the global phase, then the final one from the best
+    assert_eq!(c.starts.len(), 4);
     let grouped: usize = c.minima.iter().map(|m| m.starts.len()).sum();
-    assert_eq!(grouped, 3);
+    let stalled = c.starts.iter().filter(|s| s.stalled).count();
+    assert_eq!(grouped + stalled, 4);
     assert_eq!(c.minima[0].starts[0], c.best_start);
     assert!(c.minima.windows(2).all(|w| w[0].cost <= w[1].cost));
-    if c.minima.len() > 1 {
-        assert!(
-            c.warnings
-                .iter()
-                .any(|w| w.kind == WarningKind::SeveralMinima)
-        );
-    }
+    // another minimum is warned of only where it fits as well as the best
+    let equal = c
+        .minima
+        .iter()
+        .skip(1)
+        .any(|m| m.delta_chi2 <= slushsim::calibrate::stats::chi2_quantile_95(2.0));
+    assert_eq!(
+        equal,
+        c.warnings
+            .iter()
+            .any(|w| w.kind == WarningKind::SeveralMinima),
+        "{:?}",
+        c.minima
+    );
     let json = serde_json::to_value(&c).unwrap();
     for key in [
         "parameters",
@@ -496,7 +507,8 @@ fn the_calibration_section_of_a_scenario_file_is_used() {
         serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap())
             .unwrap();
     assert_eq!(j["parameters"][0]["key"], "friction.mu_v0");
-    assert_eq!(j["starts"].as_array().unwrap().len(), 1);
+    // the one refinement from the global phase and the final one
+    assert_eq!(j["starts"].as_array().unwrap().len(), 2);
     assert_eq!(j["window"][0], 0.05);
     let v = j["parameters"][0]["value"].as_f64().unwrap();
     assert!((v - 0.32).abs() < 0.003, "{v}");

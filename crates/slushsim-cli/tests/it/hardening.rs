@@ -623,12 +623,13 @@ fn driven_runs_never_compare_across_gaps_and_say_what_they_ignore() {
     let s = summary(&out);
     let c = &s["measurement"];
     assert_eq!(c["gaps"].as_array().unwrap().len(), 1);
-    assert_eq!(c["compare_from"], 0.5);
-    // 2001 samples: 500 of the start-up and 299 inside the gap left out
-    assert_eq!(c["excluded_samples"], 500 + 299);
-    assert_eq!(c["compared_samples"], 2001 - 799);
+    // the start of a calibration's window, one default everywhere
+    assert_eq!(c["compare_from"], 0.01);
+    // 2001 samples: 10 of the start-up and 299 inside the gap left out
+    assert_eq!(c["excluded_samples"], 10 + 299);
+    assert_eq!(c["compared_samples"], 2001 - 309);
     let t = c["max_abs_difference_time"].as_f64().unwrap();
-    assert!(t >= 0.5 && !(t > 1.0 && t < 1.3), "{t}");
+    assert!(t >= 0.01 && !(t > 1.0 && t < 1.3), "{t}");
     assert!(s["warnings"][0].as_str().unwrap().contains("gap"));
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let row = csv.lines().find(|l| l.starts_with("1.15,")).unwrap();

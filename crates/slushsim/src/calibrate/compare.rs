@@ -78,7 +78,11 @@ impl Comparison {
         let h = lowpass_zero_phase_padded(&e, fs, cutoff_hz, pad.min(len - 1)).ok()?;
         let energy: f64 = h.iter().map(|v| v * v).sum();
         let autocorr = |lag: usize| -> f64 {
-            h.iter().zip(&h[lag.min(h.len())..]).map(|(a, b)| a * b).sum::<f64>() / energy
+            h.iter()
+                .zip(&h[lag.min(h.len())..])
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                / energy
         };
         let independent_every = (1..=50)
             .find(|&j| autocorr(j * step).abs() < 0.05)
@@ -136,8 +140,17 @@ mod tests {
             .map(|k| (2.0 * std::f64::consts::PI * 170.0 * k as f64 / fs).sin())
             .collect();
         let pr = small.project(&osc);
-        let (k, worst) = pr.iter().enumerate().fold((0, 0.0f64), |a, (k, v)| if v.abs() > a.1 { (k, v.abs()) } else { a });
-        assert!(worst < 1e-3, "170 Hz left at {worst} at {k} of {} (sample {})", pr.len(), small.kept[k]);
+        let (k, worst) =
+            pr.iter().enumerate().fold(
+                (0, 0.0f64),
+                |a, (k, v)| if v.abs() > a.1 { (k, v.abs()) } else { a },
+            );
+        assert!(
+            worst < 1e-3,
+            "170 Hz left at {worst} at {k} of {} (sample {})",
+            pr.len(),
+            small.kept[k]
+        );
         let slow: Vec<f64> = (0..2000)
             .map(|k| (2.0 * std::f64::consts::PI * 2.0 * k as f64 / fs).sin())
             .collect();

@@ -156,7 +156,13 @@ mod tests {
             failed: 1,
             variance: vec![0.0, 9e-6, 0.0, 1e-6],
         };
-        let (w, s) = weights(&[1.0, 1.0, 2.0, 1.0], &effect, 1e-3, &[0.0, 0.1, 0.2, 0.3], 8);
+        let (w, s) = weights(
+            &[1.0, 1.0, 2.0, 1.0],
+            &effect,
+            1e-3,
+            &[0.0, 0.1, 0.2, 0.3],
+            8,
+        );
         assert_eq!(w[0], 1.0);
         assert!((w[1] - 1.0 / 10f64.sqrt()).abs() < 1e-12);
         assert_eq!(w[2], 2.0);

@@ -145,7 +145,16 @@ pub fn calibrate(
     let mut warns = warnings::measurement(m);
     warns.extend(warnings::collect(&ctx, &parameters, &starts, &minima));
     if o.profile {
-        add_profiles(&obj, opt, &unc, o, &mut parameters, &mut warns);
+        let naive = stats::uncertainty(&o.parameters, &values, &fin.residuals, &fin.jacobian);
+        add_profiles(
+            &obj,
+            &fin,
+            &unc,
+            &naive.se_u,
+            o,
+            &mut parameters,
+            &mut warns,
+        );
     }
     let boot = (o.bootstrap > 0).then(|| {
         let f = bootstrap::Fitted {
@@ -381,20 +390,21 @@ fn uncertainty(
         .map(|d| d.iter().zip(&obj.weights).map(|(x, w)| x * w).collect())
         .collect();
     // the noise of the residuals, not below the noise estimated from the data
-    let s_noise = drive_error::residual_noise(
-        &fin.residuals,
-        &obj.weights,
-        base,
-        &effect.variance,
-        p,
-    )
-    .max(setup.samples.noise);
+    let s_noise =
+        drive_error::residual_noise(&fin.residuals, &obj.weights, base, &effect.variance, p)
+            .max(setup.samples.noise);
     let dt = stats::DriveTerms {
         noise_gram: gram,
         deviations: &devs,
         noise_variance: s_noise.powi(2) / energy,
     };
-    stats::uncertainty_with(&o.parameters, values, &fin.residuals, &fin.jacobian, Some(&dt))
+    stats::uncertainty_with(
+        &o.parameters,
+        values,
+        &fin.residuals,
+        &fin.jacobian,
+        Some(&dt),
+    )
 }
 
 fn all_failed(local: &[Local]) -> CalibrateError {
@@ -441,8 +451,8 @@ fn fitted_parameters(
                 (false, false) => None,
             };
             let ci95 = [a.max(q.lower), b.min(q.upper)];
-            let determined = l.standard_error.is_finite()
-                && (ci95[1] - ci95[0]) < 0.5 * (q.upper - q.lower);
+            let determined =
+                l.standard_error.is_finite() && (ci95[1] - ci95[0]) < 0.5 * (q.upper - q.lower);
             FittedParameter {
                 key: q.key.clone(),
                 value: values[k],
@@ -487,11 +497,12 @@ fn add_profiles(
     obj: &Objective,
     coarse: &lsq::Minimum,
     unc: &stats::Uncertainty,
+    naive_se_u: &[f64],
     o: &CalibrationOptions,
     parameters: &mut [FittedParameter],
     warnings: &mut Vec<Warning>,
 ) {
-    let prof = profile::profile_all(obj, coarse, unc, o);
+    let prof = profile::profile_all(obj, coarse, unc, naive_se_u, o);
     for (k, pi) in prof.into_iter().enumerate() {
         warnings.extend(warnings::profile(&parameters[k], &pi));
         warnings.extend(warnings::lower_minimum(
@@ -517,5 +528,48 @@ mod tests {
         }
         assert_eq!(pts, latin_hypercube(5, 3, 7));
         assert_ne!(pts, latin_hypercube(5, 3, 8));
+    }
+
+    /// The solver tolerance of the calibration's runs (rtol 1e-9, atol 1e-11)
+    /// is tight enough: 100x tighter moves the compared RMS at the truth of a
+    /// twin by less than 1 % (the error of the model runs is well below the
+    /// data's noise, so it cannot move the optimum by a standard error).
+    /// Measured: 1e-8 moved it by 4.9 % (docs/decisions.md, "Calibration").
+    #[test]
+    fn the_calibration_tolerance_leaves_the_compared_rms_within_one_percent() {
+        let mut truth = Scenario::default();
+        truth.friction.mu_v0 = 0.35;
+        truth.friction.gamma_v = 0.8;
+        let twin = crate::measure::twin::from_model(
+            &truth,
+            "tolerance test",
+            &crate::measure::twin::TwinOptions {
+                seed: 3,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let m = crate::measure::csv::parse(&twin.csv, "twin.csv", &Default::default()).unwrap();
+        let o = CalibrationOptions {
+            parameters: spec::parse_fit_list("friction.mu_v0=0.25:0.45,friction.gamma_v=0.1:2.0")
+                .unwrap(),
+            ..Default::default()
+        };
+        let setup = setup::objective(&Scenario::default(), &m, &o).unwrap();
+        let theta = [0.35, 0.8];
+        let rms = setup.obj.rms_of(&setup.obj.model_mu(&theta).unwrap());
+        let tight = setup.obj.with_tolerances(o.rtol / 100.0, o.atol / 100.0);
+        let rms_tight = tight.rms_of(&tight.model_mu(&theta).unwrap());
+        let change = (rms - rms_tight).abs() / rms_tight;
+        println!(
+            "compared RMS at the truth: {rms:.6e} (rtol {}), {rms_tight:.6e} (rtol {}): change {:.3} %",
+            o.rtol,
+            o.rtol / 100.0,
+            100.0 * change
+        );
+        assert!(
+            change < 0.01,
+            "RMS {rms} vs {rms_tight} with 100x tighter tolerances"
+        );
     }
 }

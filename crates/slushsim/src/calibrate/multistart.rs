@@ -126,10 +126,7 @@ pub(super) fn group_minima(
     };
     let p = ends[first].as_ref().map_or(1, |m| m.x.len());
     let s2 = starts[first].cost / n.saturating_sub(p).max(1) as f64;
-    let errors: Vec<Option<Vec<f64>>> = ends
-        .iter()
-        .map(|e| e.as_ref().map(unit_errors))
-        .collect();
+    let errors: Vec<Option<Vec<f64>>> = ends.iter().map(|e| e.as_ref().map(unit_errors)).collect();
     let mut minima: Vec<(usize, LocalMinimum)> = Vec::new();
     for i in order {
         let z = &ends[i].as_ref().expect("filtered").x;

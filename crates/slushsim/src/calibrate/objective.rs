@@ -108,8 +108,11 @@ pub(crate) struct Objective {
     /// Model runs that failed.
     pub failures: AtomicUsize,
     /// The step sequences of the last runs, by `z` (for the Jacobian's replay).
-    steps: Mutex<Vec<(Vec<f64>, Arc<Vec<f64>>)>>,
+    steps: Mutex<Vec<StepRecord>>,
 }
+
+/// A run's unit-box point `z` and its accepted step times \[s\].
+type StepRecord = (Vec<f64>, Arc<Vec<f64>>);
 
 /// How the Jacobian's columns are differenced.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -247,6 +250,7 @@ impl Objective {
     }
 
     /// A copy with other solver tolerances (counters reset).
+    #[cfg(test)]
     pub(crate) fn with_tolerances(&self, rtol: f64, atol: f64) -> Objective {
         let mut base = self.base.clone();
         base.solver = base.solver.with_tolerances(rtol, atol);

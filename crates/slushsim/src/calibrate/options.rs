@@ -126,10 +126,10 @@ pub struct CalibrationOptions {
     pub target: Target,
     /// Sample weights: `uniform` (default) or `load`.
     pub weighting: Weighting,
-    /// Relative tolerance of the model runs inside the fit (default: 1e-8;
+    /// Relative tolerance of the model runs inside the fit (default: 1e-9;
     /// docs/decisions.md, "Calibration").
     pub rtol: f64,
-    /// Absolute tolerance of the model runs inside the fit (default: 1e-10).
+    /// Absolute tolerance of the model runs inside the fit (default: 1e-11).
     pub atol: f64,
     /// Difference step in unit-box coordinates, a fraction of each
     /// parameter's range (default: 1e-2: a secant over the roughness a
@@ -162,8 +162,8 @@ impl Default for CalibrationOptions {
             bandwidth_hz: Some(DEFAULT_BANDWIDTH_HZ),
             target: Target::Force,
             weighting: Weighting::Uniform,
-            rtol: 1e-8,
-            atol: 1e-10,
+            rtol: 1e-9,
+            atol: 1e-11,
             fd_step: 1e-2,
             jacobian: super::objective::JacobianKind::Central,
             max_iterations: 30,

@@ -202,14 +202,29 @@ fn walk(
 }
 
 /// Profile-likelihood intervals of every parameter at the optimum `best`.
+///
+/// `naive_se_u`: the standard errors of the search coordinates as
+/// `s²(JᵀJ)⁻¹` gives them, for independent residuals. Where the residuals
+/// are correlated (the compared bandwidth's filter) or the drive adds its
+/// uncertainty, `unc.se_u` is larger; the threshold on `ΔS/s²` is then
+/// scaled by `(se_u/naive_se_u)²` for that parameter, so that where the
+/// objective is quadratic the profile interval is the default one, and
+/// where it is not it keeps the objective's shape.
 pub(crate) fn profile_all(
     obj: &Objective,
     best: &Minimum,
     unc: &Uncertainty,
+    naive_se_u: &[f64],
     o: &CalibrationOptions,
 ) -> Vec<ProfileInterval> {
     let p = best.x.len();
     let s2 = unc.s * unc.s;
+    let inflation: Vec<f64> = (0..p)
+        .map(|k| {
+            let r = (unc.se_u[k] / naive_se_u[k]).powi(2);
+            if r.is_finite() && r > 0.0 { r } else { 1.0 }
+        })
+        .collect();
     let se_z: Vec<f64> = (0..p)
         .map(|k| {
             let (a, b) = obj.params[k].u_bounds();
@@ -223,7 +238,7 @@ pub(crate) fn profile_all(
     let tasks: Vec<(usize, f64)> = (0..p).flat_map(|k| [(k, -1.0), (k, 1.0)]).collect();
     let sides: Vec<Side> = tasks
         .par_iter()
-        .map(|&(k, dir)| walk(obj, best, s2, se_z[k], k, dir, o))
+        .map(|&(k, dir)| walk(obj, best, s2 * inflation[k], se_z[k], k, dir, o))
         .collect();
     (0..p)
         .map(|k| {

@@ -112,7 +112,9 @@ fn target_series(
             why: "needs a low-pass cut-off ([measurement] cutoff_hz)".into(),
         }),
         Target::Force => {
-            let model = base.build("calibration").map_err(|e| CalibrateError::Compared(e.to_string()))?;
+            let model = base
+                .build("calibration")
+                .map_err(|e| CalibrateError::Compared(e.to_string()))?;
             let mut d = an.raw.clone();
             d.force_coefficient = m.force_over_load(&crate::measure::drive_load(&model, m));
             Ok(d)
@@ -263,10 +265,11 @@ pub(super) fn objective(
     o: &CalibrationOptions,
 ) -> Result<Setup, CalibrateError> {
     let cutoff_hz = scenario.measurement.as_ref().and_then(|s| s.cutoff_hz);
-    if m.t.len() < 2 {
+    let need = (10 * o.parameters.len()).max(20);
+    if m.t.len() < need {
         return Err(CalibrateError::TooShort {
             samples: m.t.len(),
-            need: (10 * o.parameters.len()).max(20),
+            need,
             parameters: o.parameters.len(),
             window: String::new(),
         });

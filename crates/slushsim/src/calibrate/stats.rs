@@ -38,8 +38,8 @@ pub fn t_quantile_975(df: f64) -> f64 {
 /// above (within 0.1 % for df > 10).
 pub fn chi2_quantile_95(df: f64) -> f64 {
     const TABLE: [f64; 10] = [
-        3.841_459, 5.991_465, 7.814_728, 9.487_729, 11.070_498, 12.591_587, 14.067_140,
-        15.507_313, 16.918_978, 18.307_038,
+        3.841_459, 5.991_465, 7.814_728, 9.487_729, 11.070_498, 12.591_587, 14.067_140, 15.507_313,
+        16.918_978, 18.307_038,
     ];
     let k = df.round();
     if (df - k).abs() < 1e-12 && (1.0..=10.0).contains(&k) {
@@ -208,9 +208,8 @@ pub fn uncertainty_with(
     let (a, _) = normal_equations(&ju, r, p);
     let dof = (n - p) as f64;
     let s2 = r.iter().map(|v| v * v).sum::<f64>() / dof;
-    let parts = covariance_u(&ju, &a, r, p, drive).filter(|(c, d, _)| {
-        (0..p).all(|k| c[k * p + k] + d[k * p + k] > 0.0)
-    });
+    let parts = covariance_u(&ju, &a, r, p, drive)
+        .filter(|(c, d, _)| (0..p).all(|k| c[k * p + k] + d[k * p + k] > 0.0));
     let cov = parts
         .as_ref()
         .map(|(c, d, _)| c.iter().zip(d).map(|(x, y)| x + y).collect::<Vec<f64>>());

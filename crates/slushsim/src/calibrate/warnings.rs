@@ -163,7 +163,11 @@ fn poor_fit(c: &Context) -> Option<Warning> {
 /// Wald–Wolfowitz runs of the residuals' signs, over the samples that keep
 /// at least half their weight: `(runs, expected, z)`.
 pub fn runs_test(residuals: &[f64]) -> Option<(usize, f64, f64)> {
-    let signs: Vec<bool> = residuals.iter().filter(|r| **r != 0.0).map(|r| *r > 0.0).collect();
+    let signs: Vec<bool> = residuals
+        .iter()
+        .filter(|r| **r != 0.0)
+        .map(|r| *r > 0.0)
+        .collect();
     let n = signs.len();
     let pos = signs.iter().filter(|s| **s).count() as f64;
     let neg = n as f64 - pos;
@@ -506,7 +510,9 @@ mod tests {
     /// Alternating signs: n runs; one sign change: 2 runs, a large negative z.
     #[test]
     fn the_runs_test_counts_sign_changes() {
-        let alt: Vec<f64> = (0..40).map(|k| if k % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        let alt: Vec<f64> = (0..40)
+            .map(|k| if k % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
         let (runs, mean, z) = runs_test(&alt).unwrap();
         assert_eq!(runs, 40);
         assert!((mean - 21.0).abs() < 1e-12);

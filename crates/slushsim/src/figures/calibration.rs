@@ -230,7 +230,12 @@ fn draw<DB: DrawingBackend>(
             "force coefficient [-]",
             &[
                 dots("μ_x measured", &s.slip, &s.measured, grey),
-                dots(&format!("{model_q}, fitted model"), &s.slip, &s.fitted, COLORS[0]),
+                dots(
+                    &format!("{model_q}, fitted model"),
+                    &s.slip,
+                    &s.fitted,
+                    COLORS[0],
+                ),
             ],
             &[],
         ),
@@ -247,7 +252,9 @@ fn draw<DB: DrawingBackend>(
             let scale = 3.0 * c.noise_sd.max(1e-12);
             let w: Vec<f64> = s.compared_weights.iter().map(|w| w * scale).collect();
             let mut wl = Line::new(
-                format!("weight (1 at {scale:.1e}): less where the drive's uncertainty moves the model"),
+                format!(
+                    "weight (1 at {scale:.1e}): less where the drive's uncertainty moves the model"
+                ),
                 t,
                 &w,
                 2,

@@ -135,6 +135,9 @@ pub struct ConditionError {
     pub error: SmoothError,
 }
 
+/// A drive channel: its name, raw samples and (for `raw`) filtered samples.
+type Channel<'a> = (&'static str, &'a [f64], Option<&'a [f64]>);
+
 impl Measurement {
     /// The drive signals of this measurement (time shifted so that the
     /// first sample is t = 0), conditioned as `how` says; `filtered` (the
@@ -153,7 +156,7 @@ impl Measurement {
         let t0 = self.t[0];
         let t: Vec<f64> = self.t.iter().map(|x| x - t0).collect();
         let duration = t[t.len() - 1];
-        let channels: [(&'static str, &[f64], Option<&[f64]>); 4] = [
+        let channels: [Channel; 4] = [
             (
                 "V_dr",
                 &self.drum_speed,
@@ -175,8 +178,12 @@ impl Measurement {
         let mut reports = Vec::with_capacity(4);
         for (name, raw, filt) in channels {
             let (spec, report) = match how {
-                Conditioning::Spline => spline_channel(name, &t, raw)
-                    .map_err(|error| ConditionError { channel: name, error })?,
+                Conditioning::Spline => {
+                    spline_channel(name, &t, raw).map_err(|error| ConditionError {
+                        channel: name,
+                        error,
+                    })?
+                }
                 Conditioning::Raw => {
                     let values = filt.unwrap_or(raw).to_vec();
                     let report = ChannelReport {
@@ -331,7 +338,10 @@ mod tests {
             t: t.clone(),
             wheel_load: t.iter().map(|_| 4000.0 + 25.0 * rng.normal()).collect(),
             longitudinal_force: vec![0.0; n],
-            tire_speed: t.iter().map(|x| 13.3 + 0.1 * x + 0.006 * rng.normal()).collect(),
+            tire_speed: t
+                .iter()
+                .map(|x| 13.3 + 0.1 * x + 0.006 * rng.normal())
+                .collect(),
             drum_speed: truth.iter().map(|v| v + 0.0095 * rng.normal()).collect(),
             dynamic_radius: vec![0.3; n],
             gaps: Vec::new(),
@@ -362,7 +372,12 @@ mod tests {
         }
         let rms = (se / truth.len() as f64).sqrt();
         assert!(rms < 0.3 * 0.0095, "V_dr rms error {rms}");
-        let names: Vec<&str> = c.report.channels.iter().map(|r| r.channel.as_str()).collect();
+        let names: Vec<&str> = c
+            .report
+            .channels
+            .iter()
+            .map(|r| r.channel.as_str())
+            .collect();
         assert_eq!(names, ["V_dr", "V_T", "F_z", "R_dyn"]);
         let vdr = &c.report.channels[0];
         assert_eq!(vdr.method, "spline");
@@ -370,7 +385,10 @@ mod tests {
         assert!((vdr.residual_sd.unwrap() / 0.0095 - 1.0).abs() < 0.1);
         // the tire speed is a line in noise: straight, 2 degrees of freedom
         let vt = &c.report.channels[1];
-        assert!(vt.straight && vt.degrees_of_freedom.unwrap() < 2.5, "{vt:?}");
+        assert!(
+            vt.straight && vt.degrees_of_freedom.unwrap() < 2.5,
+            "{vt:?}"
+        );
         assert_eq!(c.report.channels[3].method, "constant");
         let raw = m
             .conditioned_drive(&DriveParams::default(), Conditioning::Raw, None)

@@ -415,10 +415,7 @@ fn check(t: &[f64], y: &[f64]) -> Result<(), SmoothError> {
     for (k, (&tk, &yk)) in t.iter().zip(y).enumerate() {
         for v in [tk, yk] {
             if !v.is_finite() {
-                return Err(SmoothError::NotFinite {
-                    index: k,
-                    value: v,
-                });
+                return Err(SmoothError::NotFinite { index: k, value: v });
             }
         }
         if k > 0 && tk <= t[k - 1] {
@@ -539,7 +536,11 @@ fn knot_form(des: &Design, coef: &[f64], t0: f64, span: f64) -> KnotSpline {
         // d²/dt² = d²/du² / span²
         curvatures.push((0..4).map(|a| b2[a] * coef[f + a]).sum::<f64>() / (span * span));
     }
-    KnotSpline::from_parts(inner.iter().map(|u| t0 + u * span).collect(), values, curvatures)
+    KnotSpline::from_parts(
+        inner.iter().map(|u| t0 + u * span).collect(),
+        values,
+        curvatures,
+    )
 }
 
 #[cfg(test)]
@@ -552,7 +553,7 @@ mod tests {
     #[test]
     fn the_basis_is_a_partition_of_unity() {
         let u: Vec<f64> = (0..11).map(|k| (k as f64 / 10.0).powi(2)).collect();
-        let des = Design::new(&u, &vec![0.0; 11], 100);
+        let des = Design::new(&u, &[0.0; 11], 100);
         for x in [0.0, 0.003, 0.2, 0.5, 0.77, 0.999, 1.0] {
             let i = interval(&des.knots, x);
             for (deriv, expect) in [(0, 1.0), (1, 0.0), (2, 0.0)] {
@@ -610,7 +611,12 @@ mod tests {
         for i in 0..m {
             for dd in 0..=BW.min(m - 1 - i) {
                 let e = inv[i * m + i + dd];
-                assert!((z[i][dd] - e).abs() < 1e-12, "({i},{}) {} vs {e}", i + dd, z[i][dd]);
+                assert!(
+                    (z[i][dd] - e).abs() < 1e-12,
+                    "({i},{}) {} vs {e}",
+                    i + dd,
+                    z[i][dd]
+                );
             }
         }
         let mut b: Vec<f64> = (0..m).map(|k| k as f64 - 3.0).collect();
@@ -650,7 +656,11 @@ mod tests {
         assert!((sp.values[0] - f(1.0)).abs() < 1e-12);
         assert_eq!(sp.eval(3.0), (sp.values[sp.values.len() - 1], 0.0));
         let past = f(1.0) + int(2.95) - int(1.0) + f(2.95) * 0.55;
-        assert!((sp.integral(3.5) - past).abs() < 1e-9, "{} vs {past}", sp.integral(3.5));
+        assert!(
+            (sp.integral(3.5) - past).abs() < 1e-9,
+            "{} vs {past}",
+            sp.integral(3.5)
+        );
     }
 
     /// A straight line under white noise comes back as the line (λ at the
@@ -665,11 +675,19 @@ mod tests {
         let y: Vec<f64> = t.iter().map(|&x| truth(x) + 0.01 * rng.normal()).collect();
         let s = smoothing_spline(&t, &y, &SmoothOptions::default()).unwrap();
         assert!(s.edf < 2.5, "edf {}", s.edf);
-        let err = (t.iter().zip(&s.fitted).map(|(&x, f)| (f - truth(x)).powi(2)).sum::<f64>()
+        let err = (t
+            .iter()
+            .zip(&s.fitted)
+            .map(|(&x, f)| (f - truth(x)).powi(2))
+            .sum::<f64>()
             / n as f64)
             .sqrt();
         assert!(err < 0.03 * 0.01 * 10.0, "rms error {err}");
-        assert!((s.residual_sd / 0.01 - 1.0).abs() < 0.05, "{}", s.residual_sd);
+        assert!(
+            (s.residual_sd / 0.01 - 1.0).abs() < 0.05,
+            "{}",
+            s.residual_sd
+        );
         assert!((s.noise_sd / 0.01 - 1.0).abs() < 0.1, "{}", s.noise_sd);
     }
 
@@ -684,7 +702,11 @@ mod tests {
         let truth = |x: f64| (2.0 * std::f64::consts::PI * x).sin();
         let y: Vec<f64> = t.iter().map(|&x| truth(x) + sigma * rng.normal()).collect();
         let s = smoothing_spline(&t, &y, &SmoothOptions::default()).unwrap();
-        let err = (t.iter().zip(&s.fitted).map(|(&x, f)| (f - truth(x)).powi(2)).sum::<f64>()
+        let err = (t
+            .iter()
+            .zip(&s.fitted)
+            .map(|(&x, f)| (f - truth(x)).powi(2))
+            .sum::<f64>()
             / n as f64)
             .sqrt();
         assert!(err < 0.3 * sigma, "rms error {err} vs σ {sigma}");
@@ -715,6 +737,8 @@ mod tests {
     /// the GCV choice of λ agrees within 5 % (both search a flat minimum
     /// numerically) and the spline within 2e-4 (a twentieth of the noise).
     #[test]
+    // SciPy's printed values, as printed (tests/reference/smoothing_spline_scipy.py)
+    #[allow(clippy::excessive_precision, clippy::type_complexity)]
     fn agrees_with_scipy_make_smoothing_spline() {
         let cases: [(usize, f64, [(f64, f64, f64); 5]); 2] = [
             (
@@ -757,7 +781,11 @@ mod tests {
                 }
             }
             let g = smoothing_spline(&t, &y, &SmoothOptions::default()).unwrap();
-            assert!((g.lambda / lam - 1.0).abs() < 0.05, "n = {n}: λ {} vs {lam}", g.lambda);
+            assert!(
+                (g.lambda / lam - 1.0).abs() < 0.05,
+                "n = {n}: λ {} vs {lam}",
+                g.lambda
+            );
             for (x, v, _) in points {
                 let gv = g.spline.eval(x).0;
                 assert!((gv - v).abs() < 2e-4, "n = {n}, x = {x}: {gv} vs {v}");

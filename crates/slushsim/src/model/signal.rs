@@ -298,8 +298,8 @@ impl KnotSpline {
         let a = (self.t[k + 1] - x) / h;
         let b = 1.0 - a;
         let v = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-        let dv = (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0
-            + (3.0 * b * b - 1.0) / 6.0 * h * m1;
+        let dv =
+            (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0 + (3.0 * b * b - 1.0) / 6.0 * h * m1;
         (v, dv)
     }
 
@@ -392,7 +392,10 @@ impl KnotSpline {
             let (y0, y1, m0, m1, h) = self.parts(k);
             let secant = (y1 - y0) / h;
             // the slope is a quadratic in b: its ends and its vertex
-            let mut cands = vec![secant - h * m0 / 3.0 - h * m1 / 6.0, secant + h * m0 / 6.0 + h * m1 / 3.0];
+            let mut cands = vec![
+                secant - h * m0 / 3.0 - h * m1 / 6.0,
+                secant + h * m0 / 6.0 + h * m1 / 3.0,
+            ];
             if m1 != m0 {
                 let b = -m0 / (m1 - m0);
                 if b > 0.0 && b < 1.0 {

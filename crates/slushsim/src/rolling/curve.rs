@@ -145,7 +145,11 @@ impl MeasuredComparison {
                     counts.push(1.0);
                     let mid = 0.5 * (a + b);
                     let k = t.partition_point(|&x| x < mid).min(t.len() - 1);
-                    let k = if k > 0 && mid - t[k - 1] < t[k] - mid { k - 1 } else { k };
+                    let k = if k > 0 && mid - t[k - 1] < t[k] - mid {
+                        k - 1
+                    } else {
+                        k
+                    };
                     mu_x[k]
                 }
             })
@@ -233,7 +237,11 @@ mod tests {
             noise: 0.04,
             ..c.clone()
         };
-        assert!(noisy.warning().unwrap().contains("4 times the noise"), "{:?}", noisy.warning());
+        assert!(
+            noisy.warning().unwrap().contains("4 times the noise"),
+            "{:?}",
+            noisy.warning()
+        );
     }
 
     #[test]

@@ -165,8 +165,10 @@ impl Scenario {
         &self,
         m: &crate::measure::Measurement,
         filtered: Option<&crate::measure::Derived>,
-    ) -> Result<(Scenario, crate::measure::condition::DriveReport), crate::measure::condition::ConditionError>
-    {
+    ) -> Result<
+        (Scenario, crate::measure::condition::DriveReport),
+        crate::measure::condition::ConditionError,
+    > {
         let how = self
             .measurement
             .as_ref()

@@ -2,10 +2,10 @@
 //! drive's time origin for a file that does not start at t = 0, the Magic
 //! Formula at hand-computed points and the `.tir` block's values.
 
+use slushsim::measure::condition::Conditioning;
 use slushsim::measure::csv::{ImportOptions, parse};
 use slushsim::measure::fit::{MagicFormula, fit_magic_formula, tir_file};
 use slushsim::measure::{AnalysisOptions, Measurement};
-use slushsim::measure::condition::Conditioning;
 use slushsim::model::{DriveParams, Model, ModelParams};
 use slushsim::tire::measured::PlainNominal;
 use slushsim::tire::read_tir;
