@@ -383,8 +383,9 @@ impl Plan {
         let mut summary = Summary::new(&self.recorded, res);
         summary.warnings.extend(self.warnings.iter().cloned());
         if let (Some(d), Some(c)) = (&self.driven, comparison) {
-            summary.measurement =
-                Some(c.finish(&d.m.source, d.m.synthetic, d.cutoff_hz, &d.m.gaps));
+            let mut cmp = c.finish(&d.m.source, d.m.synthetic, d.cutoff_hz, &d.m.gaps);
+            cmp.drive = Some(d.drive.clone());
+            summary.measurement = Some(cmp);
         }
         summary
     }

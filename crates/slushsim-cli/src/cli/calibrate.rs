@@ -18,37 +18,44 @@ use slushsim::scenario::{MeasurementSource, Scenario};
 
 use super::measure::ImportArgs;
 
+/// The library's defaults, written once ([`CalibrationOptions::default`]).
+static D: std::sync::LazyLock<CalibrationOptions> =
+    std::sync::LazyLock::new(CalibrationOptions::default);
+
+/// A flag's help with the library's default value.
+fn with_default(text: &str, value: impl std::fmt::Display) -> String {
+    format!("{text} [default: {value}]")
+}
+
 /// Arguments of `slushsim calibrate`.
 #[derive(clap::Args)]
 pub struct CalibrateArgs {
     /// Scenario file (TOML): the parameters not fitted, the model options, and optionally [measurement] and [calibration].
     scenario: Option<PathBuf>,
+    /// Set a scenario key, SECTION.KEY=VALUE (repeatable; as in run), before --fit and the measurement apply.
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    set: Vec<String>,
     /// Measurement CSV that drives the model and is fitted (instead of [measurement] file = ...).
     #[arg(long)]
     drive: Option<PathBuf>,
     /// Free parameters KEY=LOWER:UPPER[:log][:START], comma-separated or repeated (replace those of [calibration]).
     #[arg(long, value_name = "KEY=LO:HI[:log][:START]")]
     fit: Vec<String>,
-    /// Number of starts (the start values, then a seeded Latin hypercube) [default: 4].
-    #[arg(long)]
+    #[arg(long, help = with_default("Local refinements from the best distinct points of the global phase", D.starts))]
     starts: Option<usize>,
-    /// Seed of the Latin hypercube [default: 1].
-    #[arg(long)]
+    #[arg(long, help = with_default("Seed of the global phase's Latin hypercube and the drive draws", D.seed))]
     seed: Option<u64>,
-    /// Compared window of model time T0:T1 \[s\] (0 = the first sample) [default: all].
+    /// Compared window of model time T0:T1 in seconds (0 = the first sample) [default: all].
     #[arg(long, value_name = "T0:T1", allow_hyphen_values = true)]
     window: Option<String>,
     /// Compared model quantity: F_T/F_n at every sample, or the rolling contact's mean force coefficient per passage [default: mu_bar with contact.mode = "rolling", else force_coefficient].
     #[arg(long, value_parser = ["force_coefficient", "mu_bar"])]
     compare: Option<String>,
-    /// Compared bandwidth (Hz): model and measured mu_x compared after the same zero-phase low-pass, or `none` to compare sample by sample [default: 20].
-    #[arg(long, value_name = "HZ|none")]
+    #[arg(long, value_name = "HZ|none", help = with_default("Compared bandwidth (Hz): model and measured mu_x compared after the same zero-phase low-pass, or `none` to compare sample by sample", slushsim::calibrate::DEFAULT_BANDWIDTH_HZ))]
     bandwidth: Option<String>,
-    /// Points of the global phase (a Latin hypercube over the bounds) [default: max(16, 8 per parameter)].
-    #[arg(long)]
+    #[arg(long, help = with_default("Points of the global phase (a Latin hypercube over the bounds, the start values first; 0: max(16, 8 per parameter))", D.design))]
     design: Option<usize>,
-    /// Draws of the drive's conditioning error (weights and intervals; 0: the drive taken as exact) [default: 16].
-    #[arg(long)]
+    #[arg(long, help = with_default("Draws of the drive's conditioning error (weights and intervals; 0: the drive taken as exact)", D.drive_draws))]
     drive_draws: Option<usize>,
     /// Measured mu_x to fit: F_x over the drive's conditioned F_z, F_x/F_z sample by sample, or the low-pass filtered one [default: force].
     #[arg(long, value_parser = ["force", "raw", "filtered"])]
@@ -59,23 +66,18 @@ pub struct CalibrateArgs {
     /// Also compute profile-likelihood 95 % intervals.
     #[arg(long)]
     profile: bool,
-    /// Parametric-bootstrap 95 % intervals from N refits to re-synthesised noise [default: 0, none].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", help = with_default("Parametric-bootstrap 95 % intervals from N refits to re-synthesised noise and drive (0: none)", D.bootstrap))]
     bootstrap: Option<usize>,
-    /// Relative tolerance of the model runs inside the fit [default: 1e-9].
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, help = with_default("Relative tolerance of the model runs inside the fit", format!("{:e}", D.rtol)))]
     rtol: Option<f64>,
-    /// Absolute tolerance of the model runs inside the fit [default: 1e-11].
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, help = with_default("Absolute tolerance of the model runs inside the fit (m, m/s)", format!("{:e}", D.atol)))]
     atol: Option<f64>,
-    /// Finite-difference step as a fraction of each parameter's range [default: 1e-3].
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, help = with_default("Finite-difference step as a fraction of each parameter's range", format!("{:e}", D.fd_step)))]
     fd_step: Option<f64>,
     /// How the final refinement's Jacobian is differenced: central differences of adaptive runs, forward ones, or forward ones replaying the nominal run's steps [default: central].
     #[arg(long, value_parser = ["central", "forward", "replay"])]
     jacobian: Option<String>,
-    /// Levenberg-Marquardt iterations per start [default: 30].
-    #[arg(long)]
+    #[arg(long, help = with_default("Levenberg-Marquardt iterations per refinement", D.max_iterations))]
     max_iterations: Option<usize>,
     /// How to read the measurement CSV and filter its drive channels (as in measure analyze).
     #[command(flatten)]
@@ -187,18 +189,6 @@ fn with_measurement_args(a: &CalibrateArgs, sc: &mut Scenario) -> Result<()> {
     };
     a.import.apply_to(ms)?;
     Ok(())
-}
-
-fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String)> {
-    match path {
-        None => Ok((Scenario::default(), "(built-in reference)".to_string())),
-        Some(p) => {
-            let name = p.display().to_string();
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read scenario file {name}"))?;
-            Ok((Scenario::from_toml(&text, &name)?, name))
-        }
-    }
 }
 
 fn print_summary(c: &Calibration, out: &Path, figures: usize) {
@@ -349,7 +339,7 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
 
 /// `slushsim calibrate`.
 pub fn run(a: CalibrateArgs) -> Result<()> {
-    let (mut sc, name) = load_scenario(a.scenario.as_deref())?;
+    let (mut sc, name) = super::load_scenario(a.scenario.as_deref(), &a.set)?;
     if let Some(r) = a.import.drum_radius {
         sc.drive.drum_radius = r;
     }
@@ -406,7 +396,7 @@ pub fn synth_from_model(
     noise: Option<&str>,
     force: bool,
 ) -> Result<()> {
-    let (sc, name) = load_scenario(Some(scenario))?;
+    let (sc, name) = super::load_scenario(Some(scenario), &[])?;
     let mut o = TwinOptions {
         seed,
         rate_hz: rate.unwrap_or(TwinOptions::default().rate_hz),

@@ -223,3 +223,31 @@ pub fn write_new_file(path: &Path, bytes: &[u8], force: bool) -> Result<()> {
 }
 
 pub use slushsim::plan::num;
+
+/// The scenario of `path` (the built-in reference without one) with the
+/// `--set SECTION.KEY=VALUE` assignments applied and validated as in a file;
+/// the name is the file's path as given.
+pub fn load_scenario(
+    path: Option<&Path>,
+    set: &[String],
+) -> Result<(slushsim::scenario::Scenario, String)> {
+    use slushsim::scenario::Scenario;
+    let (sc, name) = match path {
+        None => (Scenario::default(), "(built-in reference)".to_string()),
+        Some(p) => {
+            let name = p.display().to_string();
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read scenario file {name}"))?;
+            (Scenario::from_toml(&text, &name)?, name)
+        }
+    };
+    let values = set
+        .iter()
+        .map(|s| slushsim::scenario::keys::parse_assignment(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    if values.is_empty() {
+        Ok((sc, name))
+    } else {
+        Ok((sc.with_values(&values)?, name))
+    }
+}

@@ -22,7 +22,6 @@ use slushsim::output::{ComparisonTracker, Summary, csv_header};
 use slushsim::plan::Plan;
 use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
 use slushsim::scenario::Scenario;
-use slushsim::scenario::keys::parse_assignment;
 use slushsim::solver::{Method, working_memory_bytes, working_memory_parts};
 
 use super::measure::{DriveArgs, ImportArgs};
@@ -86,31 +85,9 @@ pub struct RunArgs {
     passages: Option<Vec<usize>>,
 }
 
-fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String)> {
-    match path {
-        None => Ok((Scenario::default(), "(built-in reference)".to_string())),
-        Some(p) => {
-            let name = p.display().to_string();
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read scenario file {name}"))?;
-            Ok((Scenario::from_toml(&text, &name)?, name))
-        }
-    }
-}
-
 /// The file's scenario with `--set` and the flags applied, in that order.
 fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
-    let (sc, name) = load_scenario(a.scenario.as_deref())?;
-    let values = a
-        .set
-        .iter()
-        .map(|s| parse_assignment(s))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut sc = if values.is_empty() {
-        sc
-    } else {
-        sc.with_values(&values)?
-    };
+    let (mut sc, name) = super::load_scenario(a.scenario.as_deref(), &a.set)?;
     if let Some(m) = &a.method {
         sc.solver.method = match m.as_str() {
             "rk4" => Method::Rk4,

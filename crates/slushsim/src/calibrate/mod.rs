@@ -52,7 +52,7 @@ use rayon::prelude::*;
 
 pub use error::CalibrateError;
 pub use multistart::latin_hypercube;
-pub use options::{CalibrationOptions, Compared, Target, Weighting};
+pub use options::{CalibrationOptions, Compared, DEFAULT_BANDWIDTH_HZ, Target, Weighting};
 pub use result::{
     Calibration, DesignPoint, DriveWeights, FittedParameter, LocalMinimum, Series, StartResult,
     Warning, WarningKind,

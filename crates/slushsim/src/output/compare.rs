@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::claims::force_coefficient;
 use crate::measure::Gap;
+use crate::measure::condition::DriveReport;
 use crate::model::{Model, Signal};
 use crate::run::{Observer, Sample};
 
@@ -42,6 +43,13 @@ pub struct Comparison {
     /// Gaps of the measurement (file time), never compared.
     #[serde(default)]
     pub gaps: Vec<Gap>,
+    /// The compared μ_x: F_x over the conditioned drive's F_z (docs/guide/calibration.md).
+    #[serde(default)]
+    pub target: String,
+    /// What the conditioning did to the drive channels (absent in summaries
+    /// written before conditioning existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drive: Option<DriveReport>,
 }
 
 /// The measured μ_x as a function of model time, unknown inside gaps.
@@ -116,6 +124,8 @@ impl ComparisonTracker {
             compared_samples: self.compared,
             excluded_samples: self.excluded,
             gaps: gaps.to_vec(),
+            target: "F_x over the conditioned drive's F_z".to_string(),
+            drive: None,
         }
     }
 }
