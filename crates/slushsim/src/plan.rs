@@ -266,10 +266,16 @@ impl Plan {
                 error,
             })?;
         let mut warnings = Vec::new();
-        let given_drive = DriveParams {
+        let mut given_drive = DriveParams {
             drum_radius: DriveParams::default().drum_radius,
             ..sc.drive.clone()
         };
+        if m.slip_angle.is_none() {
+            // a measurement without a slip angle keeps the scenario's
+            // (docs/decisions.md, "Planar model")
+            given_drive.slip_angle = None;
+            given_drive.planar = false;
+        }
         if given_drive != DriveParams::default() {
             warnings.push(format!(
                 "the [drive] signals of {name} are not used: the measurement {file} drives V_dr, V_T, F_z and R_dyn"

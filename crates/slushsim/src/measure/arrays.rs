@@ -24,7 +24,7 @@ pub struct Channels {
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ArrayError {
     #[error(
-        "{source_name}: unknown channel `{channel}` (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn)"
+        "{source_name}: unknown channel `{channel}` (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn, alpha, F_y)"
     )]
     UnknownChannel {
         source_name: String,
@@ -165,6 +165,8 @@ impl Measurement {
             tire_speed,
             drum_speed,
             dynamic_radius: radius,
+            slip_angle: get("alpha").cloned(),
+            lateral_force: get("F_y").cloned(),
             gaps: find_gaps(t, &index),
             warnings: Vec::new(),
         };

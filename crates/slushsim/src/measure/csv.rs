@@ -4,11 +4,12 @@
 //! Channels and their default column names: `t` \[s\], `F_z` \[N\], `F_x` \[N\],
 //! `omega_T` [rad/s] (or `V_T` [m/s]), `omega_dr` [rad/s] (or `V_dr` [m/s]),
 //! `R_dyn` \[m\] (optional: a constant radius is used when the column is
-//! absent). Lines starting with `#` are comments; a comment containing
+//! absent), `alpha` [deg] and `F_y` \[N\] (optional: slip angle and lateral
+//! force of a cornering test, ISO 8855). Lines starting with `#` are comments; a comment containing
 //! `SYNTHETIC` marks the file as synthetic.
 //!
 //! Units: time `s`, `ms`; force `N`, `kN`; angular velocity `rad/s`, `rpm`,
-//! `deg/s`; speed `m/s`, `km/h`; length `m`, `mm`.
+//! `deg/s`; speed `m/s`, `km/h`; length `m`, `mm`; angle `deg`, `rad`.
 
 use thiserror::Error;
 
@@ -19,8 +20,8 @@ use super::{Analysis, Measurement, find_gaps};
 use crate::model::Num;
 
 /// The channels a file can provide.
-pub const CHANNELS: [&str; 8] = [
-    "t", "F_z", "F_x", "omega_T", "V_T", "omega_dr", "V_dr", "R_dyn",
+pub const CHANNELS: [&str; 10] = [
+    "t", "F_z", "F_x", "omega_T", "V_T", "omega_dr", "V_dr", "R_dyn", "alpha", "F_y",
 ];
 
 /// Why a file could not be read; every variant names the file.
@@ -98,7 +99,9 @@ pub enum ImportError {
         line: u64,
         message: String,
     },
-    #[error("unknown channel `{0}` (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn)")]
+    #[error(
+        "unknown channel `{0}` (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn, alpha, F_y)"
+    )]
     UnknownChannel(String),
     #[error("unit `{unit}` is not allowed for channel {channel}; allowed: {allowed}")]
     BadUnit {
@@ -121,6 +124,9 @@ struct Columns {
     /// Drum channel; `true` when it is ω_dr (times R_drum), `false` for V_dr.
     drum: (usize, f64, bool),
     dynamic_radius: Option<(usize, f64)>,
+    /// Optional slip angle [deg] and lateral force \[N\] (docs/model.md §18).
+    slip_angle: Option<(usize, f64)>,
+    lateral_force: Option<(usize, f64)>,
 }
 
 /// The options make sense on their own (before the file is read).
@@ -229,6 +235,14 @@ impl Columns {
                 Some(i) => Some((i, unit("R_dyn")?)),
                 None => None,
             },
+            slip_angle: match find("alpha") {
+                Some(i) => Some((i, unit("alpha")?)),
+                None => None,
+            },
+            lateral_force: match find("F_y") {
+                Some(i) => Some((i, unit("F_y")?)),
+                None => None,
+            },
             header,
         })
     }
@@ -307,6 +321,8 @@ impl Measurement {
             tire_speed: Vec::new(),
             drum_speed: Vec::new(),
             dynamic_radius: Vec::new(),
+            slip_angle: None,
+            lateral_force: None,
             gaps: Vec::new(),
             warnings: Vec::new(),
         }
@@ -345,6 +361,25 @@ impl Measurement {
         self.drum_speed
             .push(if c.drum.2 { drum * o.drum_radius } else { drum });
         self.dynamic_radius.push(r);
+        if let Some(col) = c.slip_angle {
+            let a = row.number(col)?;
+            if !(a.abs() < 90.0) {
+                return Err(ImportError::Csv {
+                    file: row.file.into(),
+                    line: row.line,
+                    message: format!(
+                        "column `{}`: slip angle {} deg must lie within -90 .. 90 deg",
+                        row.header[col.0],
+                        Num(a)
+                    ),
+                });
+            }
+            self.slip_angle.get_or_insert_with(Vec::new).push(a);
+        }
+        if let Some(col) = c.lateral_force {
+            let f = row.number(col)?;
+            self.lateral_force.get_or_insert_with(Vec::new).push(f);
+        }
         Ok(())
     }
 }

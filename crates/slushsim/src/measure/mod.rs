@@ -80,6 +80,11 @@ pub struct Measurement {
     pub drum_speed: Vec<f64>,
     /// Dynamic radius R_dyn \[m\].
     pub dynamic_radius: Vec<f64>,
+    /// Slip angle α [deg] (ISO 8855), when the file has the channel
+    /// (docs/model.md §18): it then drives the planar model.
+    pub slip_angle: Option<Vec<f64>>,
+    /// Lateral force F_y \[N\] (ISO 8855), when the file has the channel.
+    pub lateral_force: Option<Vec<f64>>,
     /// Where the sampling has gaps (reported, never filled in).
     pub gaps: Vec<Gap>,
     /// Channels whose numbers look like a wrong unit ([`plausible::check`]).
@@ -319,6 +324,13 @@ impl Measurement {
             sub_block_load: None,
             dynamic_radius: table(self.dynamic_radius.clone()),
             drum_radius: base.drum_radius,
+            // a measured slip angle drives the planar model; without one
+            // the scenario's slip angle (if any) stays (docs/decisions.md, "Planar model")
+            slip_angle: match &self.slip_angle {
+                Some(a) => Some(table(a.clone())),
+                None => base.slip_angle.clone(),
+            },
+            planar: base.planar,
         };
         (d, t[t.len() - 1])
     }

@@ -30,7 +30,7 @@ pub fn unit_factor(channel: &str, unit: Option<&str>) -> Result<f64, ImportError
             "ms" => Ok(1e-3),
             _ => Err(bad("s, ms")),
         },
-        "F_z" | "F_x" => match u {
+        "F_z" | "F_x" | "F_y" => match u {
             "N" => Ok(1.0),
             "kN" => Ok(1e3),
             _ => Err(bad("N, kN")),
@@ -50,6 +50,12 @@ pub fn unit_factor(channel: &str, unit: Option<&str>) -> Result<f64, ImportError
             "m" => Ok(1.0),
             "mm" => Ok(1e-3),
             _ => Err(bad("m, mm")),
+        },
+        // the slip angle is kept in degrees, the unit of drive.slip_angle
+        "alpha" => match u {
+            "deg" => Ok(1.0),
+            "rad" => Ok(180.0 / std::f64::consts::PI),
+            _ => Err(bad("deg, rad")),
         },
         other => Err(ImportError::UnknownChannel(other.into())),
     }
@@ -215,6 +221,8 @@ mod tests {
             tire_speed: vec![14.3; n],
             drum_speed: vec![13.0; n],
             dynamic_radius: vec![0.3; n],
+            slip_angle: None,
+            lateral_force: None,
             gaps: Vec::new(),
             warnings: Vec::new(),
         }
@@ -408,7 +416,7 @@ mod tests {
         type Units = &'static [(&'static str, f64)];
         let table: &[(&[&str], Units)] = &[
             (&["t"], &[("s", 1.0), ("ms", 1e-3)]),
-            (&["F_z", "F_x"], &[("N", 1.0), ("kN", 1e3)]),
+            (&["F_z", "F_x", "F_y"], &[("N", 1.0), ("kN", 1e3)]),
             (
                 &["omega_T", "omega_dr"],
                 // 1 rpm = 2π rad / 60 s; 1 deg/s = π/180 rad/s
@@ -416,6 +424,8 @@ mod tests {
             ),
             (&["V_T", "V_dr"], &[("m/s", 1.0), ("km/h", 1.0 / 3.6)]),
             (&["R_dyn"], &[("m", 1.0), ("mm", 1e-3)]),
+            // the slip angle stays in degrees (drive.slip_angle's unit)
+            (&["alpha"], &[("deg", 1.0), ("rad", 180.0 / PI)]),
         ];
         for (channels, units) in table {
             for ch in *channels {
@@ -434,8 +444,8 @@ mod tests {
             }
         }
         assert!(matches!(
-            unit_factor("F_y", Some("N")),
-            Err(ImportError::UnknownChannel(c)) if c == "F_y"
+            unit_factor("F_q", Some("N")),
+            Err(ImportError::UnknownChannel(c)) if c == "F_q"
         ));
     }
 }

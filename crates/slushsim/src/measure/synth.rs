@@ -100,6 +100,8 @@ pub fn generate(o: &SynthOptions) -> Synthetic {
         tire_speed: Vec::with_capacity(n),
         drum_speed: Vec::with_capacity(n),
         dynamic_radius: Vec::with_capacity(n),
+        slip_angle: None,
+        lateral_force: None,
         gaps: Vec::new(),
         warnings: Vec::new(),
     };

@@ -196,6 +196,191 @@ impl Friction {
     }
 }
 
+/// `|(x, y)|`, exactly `|x|` when `y = 0` (and `|y|` when `x = 0`), so
+/// that the planar model with every y component zero computes the 1D
+/// model's numbers to the bit (docs/model.md §18).
+#[inline]
+pub fn norm2(x: f64, y: f64) -> f64 {
+    if y == 0.0 {
+        x.abs()
+    } else if x == 0.0 {
+        y.abs()
+    } else {
+        (x * x + y * y).sqrt()
+    }
+}
+
+/// The unit vector of `(x, y)`; `(1, 0)` for the zero vector (any direction
+/// serves there: the laws below are isotropic at zero relative velocity).
+#[inline]
+fn direction(x: f64, y: f64) -> [f64; 2] {
+    let u = norm2(x, y);
+    if u > 0.0 { [x / u, y / u] } else { [1.0, 0.0] }
+}
+
+/// The symmetric 2×2 derivative `along·n nᵀ + across·(I − n nᵀ)` of an
+/// isotropic vector law `F = φ(|Δv|) Δv/|Δv|` as `[xx, xy, yy]`: `along`
+/// is `dφ/d|Δv|` (the 1D slope), `across` is `φ/|Δv|`. With `n = (±1, 0)`
+/// the xx entry is `along` to the bit.
+#[inline]
+pub fn isotropic_block(along: f64, across: f64, n: [f64; 2]) -> [f64; 3] {
+    let [x, y] = n;
+    [
+        along * x * x + across * y * y,
+        (along - across) * x * y,
+        along * y * y + across * x * x,
+    ]
+}
+
+/// What one interface transmits in the planar model (docs/model.md §18):
+/// the force `F = A μ(I) γ̇` along the shear-rate vector, `I` from `|γ̇|`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PlanarShear {
+    /// Shear-rate vector γ̇ = Δv/δ [1/s].
+    pub rate: [f64; 2],
+    /// Viscosity μ [Pa·s].
+    pub viscosity: f64,
+    /// Force vector F = A μ γ̇ \[N\] (acts −F on the upper body, +F on the lower).
+    pub force: [f64; 2],
+    /// `∂|F|/∂|Δv|` along the relative velocity (the 1D slope) [N·s/m].
+    pub along: f64,
+    /// `|F|/|Δv| = A μ/δ` across it [N·s/m].
+    pub across: f64,
+    /// Unit vector of Δv [-].
+    pub dir: [f64; 2],
+}
+
+impl PlanarShear {
+    /// `∂F/∂Δv` as `[xx, xy, yy]` [N·s/m].
+    #[inline]
+    pub fn block(&self) -> [f64; 3] {
+        isotropic_block(self.along, self.across, self.dir)
+    }
+}
+
+impl Viscous {
+    /// [`Viscous::shear`] for the velocity jump vector `(dvx, dvy)` [m/s]:
+    /// the same operations on the x component when `dvy = 0`.
+    #[inline]
+    pub fn shear_planar(&self, dvx: f64, dvy: f64, delta: f64, scale: f64) -> PlanarShear {
+        let (rx, ry) = (dvx / delta, dvy / delta);
+        let i = norm2(rx, ry) * scale;
+        let ib = if self.b == 0.5 {
+            i.sqrt()
+        } else {
+            i.powf(self.b)
+        };
+        let viscosity = self.mu0 + self.a * ib;
+        let av = self.area * viscosity;
+        PlanarShear {
+            rate: [rx, ry],
+            viscosity,
+            force: [av * rx, av * ry],
+            along: self.area * (self.mu0 + (1.0 + self.b) * self.a * ib) / delta,
+            across: av / delta,
+            dir: direction(dvx, dvy),
+        }
+    }
+
+    /// [`Viscous::shear_weighted`] for a velocity jump vector; also returns
+    /// `∂F/∂w` \[N\] (a vector along γ̇).
+    #[inline]
+    pub fn shear_planar_weighted(
+        &self,
+        dvx: f64,
+        dvy: f64,
+        delta: f64,
+        scale: f64,
+        w: f64,
+        mu_w: f64,
+    ) -> (PlanarShear, [f64; 2]) {
+        let (rx, ry) = (dvx / delta, dvy / delta);
+        let i = norm2(rx, ry) * scale;
+        let ib = if self.b == 0.5 {
+            i.sqrt()
+        } else {
+            i.powf(self.b)
+        };
+        let slush = self.mu0 + self.a * ib;
+        let viscosity = mu_w + w * (slush - mu_w);
+        let av = self.area * viscosity;
+        let shear = PlanarShear {
+            rate: [rx, ry],
+            viscosity,
+            force: [av * rx, av * ry],
+            along: self.area * (mu_w + w * (self.mu0 - mu_w + (1.0 + self.b) * self.a * ib))
+                / delta,
+            across: av / delta,
+            dir: direction(dvx, dvy),
+        };
+        let dfdw = [
+            self.area * rx * (slush - mu_w),
+            self.area * ry * (slush - mu_w),
+        ];
+        (shear, dfdw)
+    }
+}
+
+/// The isotropic friction of the planar model (docs/model.md §18):
+/// `F_T = F_n μ_f(|Δv|, p) s(|Δv|) Δv/|Δv|`, `s(u)/u` continued by its limit
+/// at `u = 0`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PlanarContact {
+    /// F_n μ_f \[N\].
+    pub magnitude: f64,
+    /// Transmitted force vector \[N\]: acts +F on layer N, −F on the sub-block.
+    pub force: [f64; 2],
+    /// Slip speed |Δv| [m/s].
+    pub speed: f64,
+    /// `d(F_n μ_f s)/d|Δv|` (the 1D slope at |Δv|) [N·s/m].
+    pub along: f64,
+    /// `F_n μ_f s(|Δv|)/|Δv|` [N·s/m] (its limit at |Δv| = 0).
+    pub across: f64,
+    /// Unit vector of Δv [-].
+    pub dir: [f64; 2],
+}
+
+impl PlanarContact {
+    /// `∂F/∂Δv` as `[xx, xy, yy]` [N·s/m].
+    #[inline]
+    pub fn block(&self) -> [f64; 3] {
+        isotropic_block(self.along, self.across, self.dir)
+    }
+}
+
+impl Friction {
+    /// The contact force for the slip velocity vector `(dvx, dvy)` [m/s]:
+    /// [`Friction::contact`] at `|Δv|`, turned into the direction of Δv.
+    /// With `dvy = 0` the x component is [`Friction::contact`]'s force to
+    /// the bit (the law is odd in Δv: `s(−u) = −s(u)`).
+    #[inline]
+    pub fn contact_planar(&self, dvx: f64, dvy: f64, f_n: f64, pressure: f64) -> PlanarContact {
+        let u = norm2(dvx, dvy);
+        let c = self.contact(u, f_n, pressure);
+        if u > 0.0 {
+            let dir = [dvx / u, dvy / u];
+            PlanarContact {
+                magnitude: c.magnitude,
+                force: [c.force * dir[0], c.force * dir[1]],
+                speed: u,
+                along: c.slope,
+                across: c.force / u,
+                dir,
+            }
+        } else {
+            // s(u)/u → s'(0) and dΦ/du → F_n μ_f(0) s'(0): the two coincide
+            PlanarContact {
+                magnitude: c.magnitude,
+                force: [0.0, 0.0],
+                speed: 0.0,
+                along: c.slope,
+                across: c.slope,
+                dir: [1.0, 0.0],
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -316,5 +501,81 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The planar laws reduce to the 1D laws on the x axis to the bit, are
+    /// isotropic (a rotated Δv gives the rotated force), and their 2×2
+    /// derivative blocks match central differences.
+    #[test]
+    fn planar_laws_are_the_1d_laws_turned_and_their_blocks_match_differences() {
+        let law = Viscous {
+            mu0: 200.0,
+            a: 5000.0,
+            b: 0.5,
+            area: 1e-4,
+        };
+        let f = Friction::new(&FrictionParams::default());
+        for dv in [-2.0, -3e-4, 0.0, 4e-4, 0.3] {
+            let s1 = law.shear(dv, 0.004, 6e-5);
+            let s2 = law.shear_planar(dv, 0.0, 0.004, 6e-5);
+            assert_eq!(s2.force[0].to_bits(), s1.force.to_bits(), "{dv}");
+            assert_eq!(s2.force[1], 0.0);
+            assert_eq!(s2.block()[0].to_bits(), s1.slope.to_bits(), "{dv}");
+            let c1 = f.contact(dv, 21.0, 2e5);
+            let c2 = f.contact_planar(dv, 0.0, 21.0, 2e5);
+            assert_eq!(c2.force[0], c1.force, "{dv}");
+            assert_eq!(c2.block()[0].to_bits(), c1.slope.to_bits(), "{dv}");
+        }
+        // isotropy: Δv turned by θ gives F turned by θ, the same magnitude
+        let th: f64 = 0.7;
+        let (c, s) = (th.cos(), th.sin());
+        for dv in [-0.8, 2e-4, 1.5] {
+            let a = f.contact_planar(dv, 0.0, 21.0, 2e5);
+            let b = f.contact_planar(dv * c, dv * s, 21.0, 2e5);
+            assert!((b.force[0] - a.force[0] * c).abs() < 1e-14 * a.magnitude);
+            assert!((b.force[1] - a.force[0] * s).abs() < 1e-14 * a.magnitude);
+            let a = law.shear_planar(dv, 0.0, 0.004, 6e-5);
+            let b = law.shear_planar(dv * c, dv * s, 0.004, 6e-5);
+            let m = a.force[0].abs();
+            assert!((b.force[0] - a.force[0] * c).abs() < 1e-13 * m, "{dv}");
+            assert!((b.force[1] - a.force[0] * s).abs() < 1e-13 * m, "{dv}");
+        }
+        // blocks against central differences, off the axes
+        let fd = |g: &dyn Fn(f64, f64) -> [f64; 2], x: f64, y: f64| {
+            let h = 1e-7 * x.abs().max(y.abs());
+            let (px, mx) = (g(x + h, y), g(x - h, y));
+            let (py, my) = (g(x, y + h), g(x, y - h));
+            [
+                (px[0] - mx[0]) / (2.0 * h),
+                (py[0] - my[0]) / (2.0 * h),
+                (px[1] - mx[1]) / (2.0 * h),
+                (py[1] - my[1]) / (2.0 * h),
+            ]
+        };
+        for (x, y) in [(0.3, -0.2), (-2e-3, 1.2e-3), (1.5, 0.9)] {
+            let g = |x: f64, y: f64| f.contact_planar(x, y, 21.0, 2e5).force;
+            let d = fd(&g, x, y);
+            let b = f.contact_planar(x, y, 21.0, 2e5).block();
+            for (got, want) in [(b[0], d[0]), (b[1], d[1]), (b[1], d[2]), (b[2], d[3])] {
+                assert!(
+                    (got - want).abs() <= 1e-5 * b[0].abs().max(b[2].abs()),
+                    "contact {x} {y}: {got} vs {want}"
+                );
+            }
+            let g = |x: f64, y: f64| law.shear_planar(x, y, 0.004, 6e-5).force;
+            let d = fd(&g, x, y);
+            let b = law.shear_planar(x, y, 0.004, 6e-5).block();
+            for (got, want) in [(b[0], d[0]), (b[1], d[1]), (b[1], d[2]), (b[2], d[3])] {
+                assert!(
+                    (got - want).abs() <= 1e-6 * b[0].abs().max(b[2].abs()),
+                    "shear {x} {y}: {got} vs {want}"
+                );
+            }
+        }
+        // at Δv = 0 the contact's block is F_n μ_f(0)/ε_v in every direction
+        let z = f.contact_planar(0.0, 0.0, 21.0, 2e5);
+        let want = 21.0 * f.coefficient(0.0, 2e5) / 1e-3;
+        assert!((z.along - want).abs() < 1e-9 * want && z.across == z.along);
+        assert_eq!(z.force, [0.0, 0.0]);
     }
 }

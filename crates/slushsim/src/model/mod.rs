@@ -36,13 +36,17 @@
 pub mod column;
 pub mod contact;
 pub mod laws;
+pub mod layout;
 mod melting;
 pub mod params;
+pub mod planar;
 pub mod signal;
 pub mod thermal;
 
 pub use contact::{ContactMode, ContactParams, PassageWindow, PressureDistribution};
+pub use layout::StateLayout;
 pub use params::*;
+pub use planar::LateralObservation;
 pub use signal::{Signal, SignalError};
 pub use thermal::{ThermalCoupling, ThermalParams};
 
@@ -71,8 +75,16 @@ pub struct Inputs {
     pub drum_speed: f64,
     /// Tire speed V_T [m/s].
     pub tire_speed: f64,
-    /// Slip S_x = (V_T − V_dr)/V_dr [-].
+    /// Slip S_x = (V_T − V_dr)/V_dr [-]; in the planar model
+    /// κ = (V_T − V_dr cos α)/(V_dr cos α) (docs/model.md §18).
     pub slip: f64,
+    /// Slip angle α \[rad\] (0 in the 1D model).
+    pub slip_angle: f64,
+    /// Drum surface velocity in the model frame [m/s]: `V_dr (cos α, sin α)`
+    /// (`(V_dr, 0)` in the 1D model).
+    pub drum_velocity: [f64; 2],
+    /// Belt (tire carcass) velocity in the model frame [m/s]: `(V_T, 0)`.
+    pub belt_velocity: [f64; 2],
     /// Sub-block load F_n \[N\].
     pub load: f64,
     /// Wheel load F_z \[N\] (F_n·A_print/A when the sub-block load is given).
@@ -108,6 +120,8 @@ pub struct Observation {
     pub contact_heat: f64,
     /// Budget powers \[W\], section 9.
     pub power: Powers,
+    /// The y components of the planar model (empty in the 1D model).
+    pub lateral: LateralObservation,
 }
 
 /// The power terms of the energy budget \[W\] (MODEL.md section 9).
@@ -146,6 +160,9 @@ impl Powers {
 #[derive(Debug, Clone, Copy)]
 pub struct QuadLayout {
     pub layers: usize,
+    /// Whether the planar entries ([`QuadLayout::position_y`],
+    /// [`QuadLayout::tire_position_y`]) follow.
+    pub planar: bool,
 }
 
 impl QuadLayout {
@@ -188,7 +205,11 @@ impl QuadLayout {
     }
     /// Length of the quadrature vector.
     pub fn len(&self) -> usize {
-        3 * self.layers + 10
+        if self.planar {
+            4 * self.layers + 11
+        } else {
+            3 * self.layers + 10
+        }
     }
     pub fn is_empty(&self) -> bool {
         false
@@ -217,6 +238,19 @@ pub struct Model {
     /// Layer mass of the profile at t = 0 m_i(0) \[kg\] (the melted mass
     /// counts from it).
     layer_mass0: f64,
+    /// Where each quantity sits in the state.
+    layout: StateLayout,
+    /// Slip angle α [deg] (`None`: the 1D model, or α = 0 throughout).
+    slip_angle: Option<Signal>,
+    /// Wheel heading e_w in the model frame (`(1, 0)` unless
+    /// [`Model::rotate_frame`] turned it).
+    heading: [f64; 2],
+    /// `K = R diag(k_e, k_y) Rᵀ` as `[xx, xy, yy]` [N/m] (planar model).
+    stiffness_matrix: [f64; 3],
+    /// `C = R diag(c_e, c_y) Rᵀ` as `[xx, xy, yy]` [N·s/m] (planar model).
+    damping_matrix: [f64; 3],
+    /// Whether K or C have off-diagonal entries (a rotated anisotropic block).
+    cross_terms: bool,
 }
 
 fn compile(spec: &SignalSpec, key: &str, duration: f64) -> Result<Signal, ParamError> {
@@ -324,14 +358,47 @@ impl Model {
             0.0,
             "radius must stay > 0 m",
         )?;
+        let slip_angle = match &d.slip_angle {
+            None => None,
+            Some(spec) => {
+                let s = compile(spec, "drive.slip_angle", duration)?;
+                let (lo, hi) = s.range(0.0, duration);
+                if !(lo > -90.0 && hi < 90.0) {
+                    return Err(ParamError::new(
+                        "drive.slip_angle",
+                        if lo <= -90.0 { lo } else { hi },
+                        "must stay within -90 .. 90 deg (the drum must move forward: cos α > 0; \
+                         the extreme value over the run shown)",
+                    ));
+                }
+                Some(s)
+            }
+        };
+        let planar = d.planar
+            || slip_angle.as_ref().is_some_and(|s| {
+                let (lo, hi) = s.range(0.0, duration);
+                lo != 0.0 || hi != 0.0
+            });
         let v = &params.viscosity;
         let thermal = Thermal::new(&params.thermal);
         let thermal_states = thermal.coupled || !column.never_gains_mass();
         let layer_mass0 = column.at(0.0).layer_mass;
+        let layout = StateLayout {
+            layers: params.column.layers,
+            thermal: thermal_states,
+            planar,
+        };
+        let sb = &params.sub_block;
         Ok(Model {
             thermal,
             thermal_states,
             layer_mass0,
+            layout,
+            slip_angle: if planar { slip_angle } else { None },
+            heading: [1.0, 0.0],
+            stiffness_matrix: [sb.stiffness, 0.0, sb.lateral_stiffness()],
+            damping_matrix: [sb.damping, 0.0, sb.lateral_damping()],
+            cross_terms: false,
             n: params.column.layers,
             viscous: Viscous {
                 mu0: v.mu0,
@@ -360,40 +427,49 @@ impl Model {
         self.n
     }
 
-    /// State dimension: N + 2, or 3N + 2 with thermal states.
+    /// State dimension: N + 2, 3N + 2 with thermal states; 2N + 4 and
+    /// 4N + 4 in the planar model ([`StateLayout`]).
     pub fn dim(&self) -> usize {
-        self.ivb() + 2
+        self.layout.dim()
     }
 
-    /// Index of the deflection d.
-    pub fn id(&self) -> usize {
-        self.ivb() + 1
+    /// Where each quantity sits in the state.
+    pub fn layout(&self) -> &StateLayout {
+        &self.layout
     }
-    /// Index of v_i (0-based layer i). With thermal states each layer is the
-    /// block `[T_i, φ_i, v_i]`, so that every coupling stays within three
-    /// places of the diagonal (see [`Model::bandwidth`]).
+
+    /// Whether this is the planar model (docs/model.md §18): a slip angle
+    /// that is not zero throughout, or `drive.planar = true`.
+    pub fn is_planar(&self) -> bool {
+        self.layout.planar
+    }
+
+    /// Index of the deflection d (d_x in the planar model).
+    pub fn id(&self) -> usize {
+        self.layout.id()
+    }
+    /// Index of v_i (0-based layer i; v_ix in the planar model). With
+    /// thermal states each layer is the block `[T_i, φ_i, v_i]`, so that
+    /// every coupling stays within three places of the diagonal (see
+    /// [`Model::bandwidth`]).
     #[inline]
     pub fn iv(&self, i: usize) -> usize {
-        if self.thermal_states { 3 * i + 2 } else { i }
+        self.layout.iv(i)
     }
-    /// Index of v_b.
+    /// Index of v_b (v_bx in the planar model).
     #[inline]
     pub fn ivb(&self) -> usize {
-        if self.thermal_states {
-            3 * self.n
-        } else {
-            self.n
-        }
+        self.layout.ivb()
     }
     /// Index of the ice fraction φ_i (thermal states only).
     #[inline]
     pub fn iphi(&self, i: usize) -> usize {
-        3 * i + 1
+        self.layout.iphi(i)
     }
     /// Index of the temperature T_i (thermal states only).
     #[inline]
     pub fn itemp(&self, i: usize) -> usize {
-        3 * i
+        self.layout.itemp(i)
     }
     /// Whether φ_i, T_i are states of the stiff system.
     pub fn has_thermal_states(&self) -> bool {
@@ -409,12 +485,40 @@ impl Model {
     /// (T_i and φ_i see v_{i−1}, v_i and, at the top, v_b; v_i sees
     /// v_{i±1}, φ_i and φ_{i+1}).
     pub fn bandwidth(&self) -> (usize, usize) {
-        if self.thermal_states { (3, 3) } else { (1, 1) }
+        self.layout.bandwidth()
     }
 
     /// Quadrature layout.
     pub fn quad_layout(&self) -> QuadLayout {
-        QuadLayout { layers: self.n }
+        QuadLayout {
+            layers: self.n,
+            planar: self.layout.planar,
+        }
+    }
+
+    /// Turns the whole bench, drum, belt and the wheel frame of the
+    /// sub-block's stiffness, damping and centrifugal term, by `angle`
+    /// \[rad\] about z, and makes the model planar. The planar equations are
+    /// isotropic, so every result turns with it (the rotation test of
+    /// docs/model.md §18); a library tool, not a scenario key.
+    pub fn rotate_frame(&mut self, angle: f64) {
+        let (s, c) = angle.sin_cos();
+        self.heading = [c, s];
+        self.layout.planar = true;
+        if self.slip_angle.is_none() {
+            self.slip_angle = Some(Signal::Constant(0.0));
+        }
+        let sb = &self.params.sub_block;
+        let turn = |a: f64, b: f64| {
+            [
+                a * c * c + b * s * s,
+                (a - b) * c * s,
+                a * s * s + b * c * c,
+            ]
+        };
+        self.stiffness_matrix = turn(sb.stiffness, sb.lateral_stiffness());
+        self.damping_matrix = turn(sb.damping, sb.lateral_damping());
+        self.cross_terms = self.stiffness_matrix[1] != 0.0 || self.damping_matrix[1] != 0.0;
     }
 
     /// Sets (or clears) the rolling-contact passage window: inside it the
@@ -468,7 +572,13 @@ impl Model {
     pub fn force_coefficient_at(&self, t: f64, y: &[f64]) -> f64 {
         let (load, _) = self.loads(t);
         let pressure = load / self.params.sub_block.contact_area;
-        let dv = y[self.ivb()] - y[self.iv(self.n - 1)];
+        let l = &self.layout;
+        let top = self.n - 1;
+        let dv = y[l.ivb()] - y[l.iv(top)];
+        if l.planar {
+            let dvy = y[l.ivby()] - y[l.ivy(top)];
+            return self.friction.contact_planar(dv, dvy, load, pressure).force[0] / load;
+        }
         self.friction.contact(dv, load, pressure).force / load
     }
 
@@ -476,9 +586,20 @@ impl Model {
     #[inline]
     pub fn inputs(&self, t: f64) -> Inputs {
         let drum_speed = self.drum.value(t);
+        let alpha = match &self.slip_angle {
+            Some(s) => s.value(t).to_radians(),
+            None => 0.0,
+        };
+        let planar = self.layout.planar;
+        // V_dr cos α: the drum's speed along the wheel plane (V_dr in 1D)
+        let forward = if planar {
+            drum_speed * alpha.cos()
+        } else {
+            drum_speed
+        };
         let tire_speed = match &self.tire {
             Tire::Speed(s) => s.value(t),
-            Tire::Slip(s) => drum_speed * (1.0 + s.value(t)),
+            Tire::Slip(s) => forward * (1.0 + s.value(t)),
         };
         let sb = &self.params.sub_block;
         let (load, wheel_load) = self.loads(t);
@@ -507,10 +628,28 @@ impl Model {
                 v.grain_diameter * (v.grain_density / p).sqrt()
             }
         };
+        let [ex, ey] = self.heading;
+        let (drum_velocity, belt_velocity) = if planar {
+            // the drum at α to the wheel heading ψ: angle α + ψ
+            let (s, c) = if ey == 0.0 {
+                alpha.sin_cos()
+            } else {
+                (alpha + ey.atan2(ex)).sin_cos()
+            };
+            (
+                [drum_speed * c, drum_speed * s],
+                [tire_speed * ex, tire_speed * ey],
+            )
+        } else {
+            ([drum_speed, 0.0], [tire_speed, 0.0])
+        };
         Inputs {
             drum_speed,
             tire_speed,
-            slip: (tire_speed - drum_speed) / drum_speed,
+            slip: (tire_speed - forward) / forward,
+            slip_angle: alpha,
+            drum_velocity,
+            belt_velocity,
             load,
             wheel_load,
             radius,
@@ -545,6 +684,9 @@ impl Model {
     /// Initial state of MODEL.md section 6 (or as set in [`InitialParams`]).
     pub fn initial_state(&self) -> Vec<f64> {
         let inp = self.inputs(0.0);
+        if self.layout.planar {
+            return self.initial_state_planar(&inp);
+        }
         let mut y = vec![0.0; self.dim()];
         let vl = self.params.initial.layer_velocity.unwrap_or(inp.drum_speed);
         for i in 0..self.n {
@@ -594,6 +736,9 @@ impl Model {
     /// Right-hand side `dydt = f(t, y)`, in place and allocation-free.
     pub fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let inp = self.inputs(t);
+        if self.layout.planar {
+            return self.rhs_planar(&inp, y, dydt);
+        }
         if !self.thermal_states {
             return self.rhs_mechanical(&inp, y, dydt);
         }
@@ -695,6 +840,9 @@ impl Model {
             let row = &mut jac[r * dim..(r + 1) * dim];
             row[r.saturating_sub(kl)..=(r + ku).min(dim - 1)].fill(0.0);
         }
+        if self.layout.planar {
+            return self.jacobian_planar(&inp, y, jac);
+        }
         let (ivb, id) = (self.ivb(), self.id());
         let at = |r: usize, c: usize| r * dim + c;
         jac[at(id, ivb)] = 1.0;
@@ -743,10 +891,20 @@ impl Model {
 
     /// A fresh observation buffer sized for this model.
     pub fn new_observation(&self) -> Observation {
+        let lateral = if self.layout.planar {
+            LateralObservation {
+                shear_force: vec![0.0; self.n],
+                shear_rate: vec![0.0; self.n],
+                ..LateralObservation::default()
+            }
+        } else {
+            LateralObservation::default()
+        };
         Observation {
             shear: vec![Shear::default(); self.n],
             heat: vec![0.0; self.n],
             interface_heat: vec![0.0; self.n],
+            lateral,
             ..Observation::default()
         }
     }
@@ -754,6 +912,9 @@ impl Model {
     /// Forces, heat flows and budget powers at `(t, y)`.
     pub fn observe(&self, t: f64, y: &[f64], obs: &mut Observation) {
         let inp = self.inputs(t);
+        if self.layout.planar {
+            return self.observe_planar(inp, y, obs);
+        }
         let n = self.n;
         obs.inputs = inp;
         let mut viscous_heat = 0.0;
@@ -813,6 +974,10 @@ impl Model {
         g[q.budget(QuadLayout::MASS_CHANGE)] = p.mass_change;
         g[q.budget(QuadLayout::GROSS_INPUT)] = p.drum.abs() + p.carcass.abs() + p.centrifugal.abs();
         g[q.budget(QuadLayout::TIRE_POSITION)] = obs.inputs.tire_speed;
+        if self.layout.planar {
+            g[q.budget(QuadLayout::TIRE_POSITION)] = obs.inputs.belt_velocity[0];
+            self.integrands_planar(y, obs, g);
+        }
         self.thermal_integrands(y, obs, g);
     }
 
@@ -824,6 +989,9 @@ impl Model {
     /// [`Model::mechanical_energy`] with the layer mass m_i \[kg\] at the
     /// time of `y` given (`inputs(t).column.layer_mass`, when at hand).
     pub fn mechanical_energy_with(&self, layer_mass: f64, y: &[f64]) -> f64 {
+        if self.layout.planar {
+            return self.mechanical_energy_planar(layer_mass, y);
+        }
         let m = layer_mass;
         let sb = &self.params.sub_block;
         let mut k = 0.0;
@@ -847,5 +1015,7 @@ impl Model {
     }
 }
 
+#[cfg(test)]
+mod planar_tests;
 #[cfg(test)]
 mod tests;

@@ -298,6 +298,25 @@ pub struct SubBlockParams {
     pub print_area: f64,
     /// Whether the centrifugal term `m_b ω_T² R_dyn sin γ` acts (default: true).
     pub centrifugal: bool,
+    /// Lateral stiffness k_y of the planar model [N/m] (docs/model.md §18;
+    /// default: unset, the longitudinal `stiffness` k_e: a square block).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_stiffness: Option<f64>,
+    /// Lateral damping c_y of the planar model [N·s/m] (default: unset, the
+    /// longitudinal `damping` c_e).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_damping: Option<f64>,
+}
+
+impl SubBlockParams {
+    /// k_y [N/m]: `lateral_stiffness`, or k_e when it is unset.
+    pub fn lateral_stiffness(&self) -> f64 {
+        self.lateral_stiffness.unwrap_or(self.stiffness)
+    }
+    /// c_y [N·s/m]: `lateral_damping`, or c_e when it is unset.
+    pub fn lateral_damping(&self) -> f64 {
+        self.lateral_damping.unwrap_or(self.damping)
+    }
 }
 
 impl Default for SubBlockParams {
@@ -309,6 +328,8 @@ impl Default for SubBlockParams {
             contact_area: 1.0e-4,
             print_area: 0.0191,
             centrifugal: true,
+            lateral_stiffness: None,
+            lateral_damping: None,
         }
     }
 }
@@ -395,6 +416,15 @@ pub struct DriveParams {
     pub dynamic_radius: SignalSpec,
     /// Drum radius R_drum \[m\] (default: 1.9, paper). Used for ω_dr only.
     pub drum_radius: f64,
+    /// Slip angle α [deg] (docs/model.md §18; default: unset, 0): the drum
+    /// surface moves at α to the wheel plane, ISO 8855 sign (α > 0 gives
+    /// F_y < 0). A signal like the others, so a sweep is one run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub slip_angle: Option<SignalSpec>,
+    /// Run the planar model even where the slip angle is 0 throughout
+    /// (default: false: the planar model runs only when `slip_angle` is
+    /// non-zero somewhere in the run, the 1D model of sections 1–9 otherwise).
+    pub planar: bool,
 }
 
 /// Reference drum speed: 48 km/h [m/s].
@@ -410,6 +440,8 @@ impl Default for DriveParams {
             sub_block_load: None,
             dynamic_radius: SignalSpec::constant(0.30),
             drum_radius: 1.9,
+            slip_angle: None,
+            planar: false,
         }
     }
 }
@@ -586,6 +618,12 @@ impl ModelParams {
         c.positive("sub_block.mass", s.mass, "kg");
         c.positive("sub_block.stiffness", s.stiffness, "N/m");
         c.non_negative("sub_block.damping", s.damping, "N·s/m");
+        if let Some(k) = s.lateral_stiffness {
+            c.positive("sub_block.lateral_stiffness", k, "N/m");
+        }
+        if let Some(d) = s.lateral_damping {
+            c.non_negative("sub_block.lateral_damping", d, "N·s/m");
+        }
         c.positive("sub_block.contact_area", s.contact_area, "m²");
         c.positive("sub_block.print_area", s.print_area, "m²");
         if s.contact_area > s.print_area {

@@ -373,7 +373,10 @@ fn spectral_radius_lies_within_the_trace_and_gershgorin_bounds() {
 #[test]
 fn quadrature_layout_covers_its_length_exactly_once() {
     for layers in [1, 2, 9, 40] {
-        let q = QuadLayout { layers };
+        let q = QuadLayout {
+            layers,
+            planar: false,
+        };
         let mut seen: Vec<usize> = Vec::new();
         for i in 0..layers {
             seen.extend([q.heat(i), q.position(i), q.potential(i)]);

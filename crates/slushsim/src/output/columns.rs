@@ -3,10 +3,12 @@
 //! The CSV writer, the figures' decimated copy and any other per-sample
 //! output take their columns from [`timeseries_columns`]; a new quantity is
 //! one [`Quantity`] variant, its arm in [`Quantity::value`] and its place in
-//! [`timeseries_columns`].
+//! [`timeseries_columns`]. A planar run (docs/model.md §18) has the 1D
+//! columns (their x components) and, after them, its lateral ones
+//! ([`planar_columns`]); a 1D run's file is unchanged.
 
 use crate::claims::force_coefficient;
-use crate::model::{Model, QuadLayout};
+use crate::model::Model;
 use crate::run::Sample;
 
 /// What a column holds; `usize` is a 0-based layer or interface index.
@@ -42,6 +44,49 @@ pub enum Quantity {
     MeltedMass,
     /// Sensible heat the slush that left the column took along.
     HeatCarriedOut,
+    /// Slip angle α [deg] (planar).
+    SlipAngle,
+    /// Lateral velocity v_iy of layer i (planar).
+    LayerLateralVelocity(usize),
+    /// Lateral sub-block velocity v_by (planar).
+    SubBlockLateralVelocity,
+    /// Lateral force F_y = F_T,y (planar).
+    LateralForce,
+    /// μ_y = F_y/F_n (planar).
+    LateralCoefficient,
+    /// Lateral slip velocity Δv_y = v_by − v_Ny (planar).
+    LateralSlipVelocity,
+    /// Lateral deflection d_y (planar).
+    LateralDeflection,
+    /// Lateral sub-block position q_by = d_y + ∫ V_belt,y dt (planar).
+    SubBlockLateralPosition,
+}
+
+/// Which columns a time series has: the layer count and whether the run is
+/// planar. A bare layer count is the 1D model's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TableShape {
+    pub layers: usize,
+    pub planar: bool,
+}
+
+impl TableShape {
+    /// The shape of `model`'s time series.
+    pub fn of(model: &Model) -> Self {
+        TableShape {
+            layers: model.layers(),
+            planar: model.is_planar(),
+        }
+    }
+}
+
+impl From<usize> for TableShape {
+    fn from(layers: usize) -> Self {
+        TableShape {
+            layers,
+            planar: false,
+        }
+    }
 }
 
 /// One column: header name, unit, quantity.
@@ -56,9 +101,7 @@ impl Quantity {
     /// The value of this quantity in a sample.
     #[inline]
     pub fn value(self, model: &Model, s: &Sample) -> f64 {
-        let l = QuadLayout {
-            layers: model.layers(),
-        };
+        let l = model.quad_layout();
         let inp = &s.obs.inputs;
         match self {
             Quantity::Time => s.t,
@@ -87,6 +130,16 @@ impl Quantity {
             Quantity::Temperature(i) => s.melt.temperature[i],
             Quantity::MeltedMass => s.melt.melted_mass,
             Quantity::HeatCarriedOut => s.melt.heat_out,
+            Quantity::SlipAngle => inp.slip_angle.to_degrees(),
+            Quantity::LayerLateralVelocity(i) => s.y[model.layout().ivy(i)],
+            Quantity::SubBlockLateralVelocity => s.y[model.layout().ivby()],
+            Quantity::LateralForce => s.obs.lateral.contact_force,
+            Quantity::LateralCoefficient => s.obs.lateral.contact_force / inp.load,
+            Quantity::LateralSlipVelocity => s.obs.lateral.slip_velocity[1],
+            Quantity::LateralDeflection => s.y[model.layout().idy()],
+            Quantity::SubBlockLateralPosition => {
+                s.y[model.layout().idy()] + s.quad[l.tire_position_y()]
+            }
         }
     }
 }
@@ -146,7 +199,41 @@ pub fn timeseries_columns(n: usize) -> Vec<Column> {
     c
 }
 
-/// Column names of `timeseries.csv` for `n` layers.
+/// The lateral columns of a planar run for `n` layers, after the 1D ones
+/// (whose velocity, force and deflection columns are then the x components).
+pub fn planar_columns(n: usize) -> Vec<Column> {
+    use Quantity::*;
+    let mut c = Vec::with_capacity(n + 7);
+    let mut one = |name: &str, unit: &'static str, quantity: Quantity| {
+        c.push(Column {
+            name: name.to_string(),
+            unit,
+            quantity,
+        })
+    };
+    one("alpha", "deg", SlipAngle);
+    (0..n).for_each(|i| one(&format!("v_{}_y", i + 1), "m/s", LayerLateralVelocity(i)));
+    one("v_b_y", "m/s", SubBlockLateralVelocity);
+    one("F_y", "N", LateralForce);
+    one("mu_y", "-", LateralCoefficient);
+    one("dv_y", "m/s", LateralSlipVelocity);
+    one("deflection_y", "m", LateralDeflection);
+    one("q_b_y", "m", SubBlockLateralPosition);
+    c
+}
+
+/// The columns of a time series of `shape`, in file order.
+pub fn columns_of(shape: impl Into<TableShape>) -> Vec<Column> {
+    let shape = shape.into();
+    let mut c = timeseries_columns(shape.layers);
+    if shape.planar {
+        c.extend(planar_columns(shape.layers));
+    }
+    c
+}
+
+/// Column names of `timeseries.csv` for `n` layers (1D; [`columns_of`] for
+/// a planar run).
 pub fn csv_header(n: usize) -> Vec<String> {
     timeseries_columns(n).into_iter().map(|c| c.name).collect()
 }
@@ -154,6 +241,36 @@ pub fn csv_header(n: usize) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn planar_names_follow_the_1d_ones_and_are_unique() {
+        let c: Vec<String> = columns_of(TableShape {
+            layers: 9,
+            planar: true,
+        })
+        .into_iter()
+        .map(|c| c.name)
+        .collect();
+        assert_eq!(c[..7 * 9 + 25], csv_header(9)[..]);
+        assert_eq!(c.len(), 7 * 9 + 25 + 9 + 7);
+        for name in [
+            "alpha",
+            "F_y",
+            "mu_y",
+            "dv_y",
+            "deflection_y",
+            "v_9_y",
+            "v_b_y",
+            "q_b_y",
+        ] {
+            assert!(c.iter().any(|n| n == name), "{name}");
+        }
+        let mut s = c.clone();
+        s.sort();
+        s.dedup();
+        assert_eq!(s.len(), c.len());
+        assert_eq!(columns_of(9).len(), 7 * 9 + 25);
+    }
 
     #[test]
     fn names_are_unique_and_start_with_time() {

@@ -25,7 +25,7 @@ use crate::run::{Budget, Recorder, RunResult};
 
 use crate::scenario::Scenario;
 use crate::solver::Stats;
-pub use columns::{BUDGET_COLUMNS, Quantity, csv_header};
+pub use columns::{BUDGET_COLUMNS, Quantity, TableShape, columns_of, csv_header};
 pub use compare::{Comparison, ComparisonTracker, MeasuredMu};
 pub use melt::MeltSummary;
 
@@ -140,6 +140,16 @@ fn recorded(rec: &Recorder, q: Quantity, k: usize) -> f64 {
         Temperature(i) => rec.temperature[i][k],
         MeltedMass => rec.melted_mass[k],
         HeatCarriedOut => rec.heat_out[k],
+        // a Recorder keeps the 1D columns only (timeseries_csv writes those);
+        // a planar run's lateral columns are in a TableRecorder or the stream
+        SlipAngle
+        | LayerLateralVelocity(_)
+        | SubBlockLateralVelocity
+        | LateralForce
+        | LateralCoefficient
+        | LateralSlipVelocity
+        | LateralDeflection
+        | SubBlockLateralPosition => f64::NAN,
     }
 }
 

@@ -12,7 +12,7 @@ use crate::figures::{Columns, Decimator};
 use crate::model::Model;
 use crate::run::{Observer, Sample};
 
-use super::columns::{Column, timeseries_columns};
+use super::columns::{Column, TableShape, columns_of};
 
 /// A column computed from the sample time alone, outside the model (a
 /// measurement); `None` leaves the cell empty (e.g. inside a gap of the
@@ -34,13 +34,17 @@ pub struct CsvStream {
 }
 
 impl CsvStream {
-    /// Creates `path` (truncating it) for a model of `layers` layers and
-    /// writes the header.
-    pub fn create(path: &Path, layers: usize, extra: Vec<ExtraColumn>) -> std::io::Result<Self> {
+    /// Creates `path` (truncating it) for a time series of `shape` (a layer
+    /// count for the 1D model, [`TableShape::of`] a model) and writes the header.
+    pub fn create(
+        path: &Path,
+        shape: impl Into<TableShape>,
+        extra: Vec<ExtraColumn>,
+    ) -> std::io::Result<Self> {
         let out = BufWriter::with_capacity(1 << 20, File::create(path)?);
         let mut s = CsvStream {
             out,
-            columns: timeseries_columns(layers),
+            columns: columns_of(shape),
             extra,
             line: String::new(),
             fmt: crate::csvfmt::Numbers::new(),
@@ -120,8 +124,8 @@ pub struct FigureData {
 }
 
 impl FigureData {
-    pub fn new(layers: usize, extra: Vec<ExtraColumn>) -> Self {
-        let columns = timeseries_columns(layers);
+    pub fn new(shape: impl Into<TableShape>, extra: Vec<ExtraColumn>) -> Self {
+        let columns = columns_of(shape);
         let mut names: Vec<String> = columns.iter().map(|c| c.name.clone()).collect();
         names.extend(extra.iter().map(|c| c.name.clone()));
         FigureData {

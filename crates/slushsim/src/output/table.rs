@@ -10,7 +10,7 @@ use crate::figures::Columns;
 use crate::model::Model;
 use crate::run::{Observer, Sample};
 
-use super::columns::{Column, timeseries_columns};
+use super::columns::{Column, TableShape, columns_of};
 use super::stream::{ExtraColumn, FigureData};
 
 /// The columns of a time series by name, in file order.
@@ -80,9 +80,10 @@ pub struct TableRecorder {
 }
 
 impl TableRecorder {
-    /// For a model of `layers` layers, with `extra` columns after the model's.
-    pub fn new(layers: usize, extra: Vec<ExtraColumn>) -> Self {
-        let quantities = timeseries_columns(layers);
+    /// For a time series of `shape` (a layer count for the 1D model,
+    /// [`TableShape::of`] a model), with `extra` columns after the model's.
+    pub fn new(shape: impl Into<TableShape>, extra: Vec<ExtraColumn>) -> Self {
+        let quantities = columns_of(shape);
         let mut names: Vec<String> = quantities.iter().map(|c| c.name.clone()).collect();
         names.extend(extra.iter().map(|c| c.name.clone()));
         TableRecorder {

@@ -67,6 +67,73 @@ impl CurveSummary {
     }
 }
 
+/// Slip-angle range from zero over which the cornering stiffness is
+/// fitted [deg] (docs/model.md §18).
+pub const CORNERING_ANGLE_WINDOW: f64 = 1.0;
+
+/// The lateral characteristic of a planar rolling run (docs/model.md §18):
+/// peak μ̄_y and the cornering stiffness per unit load at α → 0.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct LateralSummary {
+    /// μ̄_y of largest magnitude over the passages, with its sign [-].
+    pub peak_mu_bar_y: f64,
+    /// Slip angle of that passage [deg].
+    pub peak_slip_angle: f64,
+    /// Revolution index of that passage [-].
+    pub peak_index: usize,
+    /// Cornering stiffness per unit load `C_Fα/F_z = dμ̄_y/dα` at α → 0
+    /// [1/rad]: slope of the least-squares line of μ̄_y against α (in rad)
+    /// through the passages with |α| ≤ 1° (at least the three of smallest
+    /// |α|). Negative in ISO 8855 (F_y < 0 for α > 0), as PKY1 in a `.tir`
+    /// file. `None` when the passages' slip angles do not spread.
+    pub cornering_stiffness: Option<f64>,
+    /// μ̄_y of that line at α = 0 [-].
+    pub mu_bar_y_at_zero_angle: Option<f64>,
+    /// Passages in that fit [-].
+    pub stiffness_points: usize,
+}
+
+impl LateralSummary {
+    /// From the passages of a planar run (in any order).
+    pub fn new(passages: &[Passage]) -> Self {
+        let (peak_mu_bar_y, peak_slip_angle, peak_index) =
+            crate::peak::index(passages.iter().map(|p| p.mu_bar_y))
+                .map(|k| &passages[k])
+                .map(|p| (p.mu_bar_y, p.slip_angle, p.index))
+                .unwrap_or((f64::NAN, f64::NAN, 0));
+        let (a, mu) = (
+            passages.iter().map(|p| p.slip_angle).collect::<Vec<_>>(),
+            passages.iter().map(|p| p.mu_bar_y).collect::<Vec<_>>(),
+        );
+        let (line, stiffness_points) = small_angle_line(&a, &mu);
+        LateralSummary {
+            peak_mu_bar_y,
+            peak_slip_angle,
+            peak_index,
+            cornering_stiffness: line.map(|l| l.1),
+            mu_bar_y_at_zero_angle: line.map(|l| l.0),
+            stiffness_points,
+        }
+    }
+}
+
+/// The least-squares line `(intercept, slope per rad)` of `mu` against the
+/// slip angles `alpha` [deg] with |α| ≤ [`CORNERING_ANGLE_WINDOW`] (at least
+/// the three of smallest |α|), and how many points it has.
+pub fn small_angle_line(alpha: &[f64], mu: &[f64]) -> (Option<(f64, f64)>, usize) {
+    let mut near: Vec<usize> = (0..alpha.len())
+        .filter(|&k| alpha[k].abs() <= CORNERING_ANGLE_WINDOW)
+        .collect();
+    if near.len() < 3 {
+        near = (0..alpha.len()).collect();
+        near.sort_by(|&a, &b| alpha[a].abs().total_cmp(&alpha[b].abs()));
+        near.truncate(3);
+    }
+    let x: Vec<f64> = near.iter().map(|&k| alpha[k].to_radians()).collect();
+    let y: Vec<f64> = near.iter().map(|&k| mu[k]).collect();
+    (least_squares_line(&x, &y), near.len())
+}
+
 /// `(intercept, slope)` of the least-squares line, `None` if `x` does not
 /// spread.
 fn least_squares_line(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {
@@ -191,6 +258,10 @@ mod tests {
             mean_load: 100.0,
             height: 0.04,
             mu_bar,
+            slip_angle: 0.0,
+            mu_bar_y: 0.0,
+            aligning_moment: 0.0,
+            trail: None,
             peak_coefficient: mu_bar,
             sliding_fraction: 0.0,
             heat_per_layer: vec![],
@@ -199,6 +270,36 @@ mod tests {
             relative_residual: 0.0,
             stats: Default::default(),
         }
+    }
+
+    /// The cornering stiffness is the slope per rad of μ̄_y against α over
+    /// |α| ≤ 1° (a line by hand: μ̄_y = 0.002 − 3.0·α[rad]), the peak the
+    /// μ̄_y of largest magnitude with its sign.
+    #[test]
+    fn cornering_stiffness_is_the_small_angle_slope_per_radian() {
+        let line = |a: f64| 0.002 - 3.0 * a.to_radians();
+        let angles = [-0.8, -0.2, 0.0, 0.5, 1.0, 4.0, 8.0];
+        let passages: Vec<Passage> = angles
+            .iter()
+            .enumerate()
+            .map(|(k, &a)| Passage {
+                slip_angle: a,
+                // saturating beyond the window, which the fit must not see
+                mu_bar_y: if a > 1.0 { -0.05 - 0.001 * a } else { line(a) },
+                ..passage(k, 0.0, 0.1)
+            })
+            .collect();
+        let s = LateralSummary::new(&passages);
+        assert_eq!(s.stiffness_points, 5);
+        assert!((s.cornering_stiffness.unwrap() + 3.0).abs() < 1e-12);
+        assert!((s.mu_bar_y_at_zero_angle.unwrap() - 0.002).abs() < 1e-15);
+        assert_eq!(
+            (s.peak_mu_bar_y, s.peak_slip_angle, s.peak_index),
+            (-0.058, 8.0, 6)
+        );
+        // no spread in α: no stiffness
+        let flat: Vec<Passage> = (0..3).map(|k| passage(k, 0.0, 0.1)).collect();
+        assert!(LateralSummary::new(&flat).cornering_stiffness.is_none());
     }
 
     /// A braking ramp (S_x < 0, μ̄ < 0) peaks at its μ̄ of largest magnitude,
@@ -230,6 +331,8 @@ mod tests {
                 stats: Default::default(),
                 solve_wall_s: 0.0,
                 curve: c.clone(),
+                planar: false,
+                lateral: None,
             };
             // measured μ_x at the passage starts t = 0, 1, …: 0.9·the model's
             let t: Vec<f64> = (0..passages.len()).map(|k| k as f64).collect();

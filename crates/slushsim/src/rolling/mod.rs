@@ -25,6 +25,7 @@
 pub mod curve;
 pub mod output;
 pub mod passage;
+pub mod steady;
 
 use std::time::Instant;
 
@@ -35,7 +36,9 @@ use crate::model::{ContactParams, InitialParams, Model, ParamError, PassageWindo
 use crate::solver::{SolverError, SolverOptions, Stats};
 
 pub use curve::CurveSummary;
-pub use passage::{PassageOutcome, PassageSeries, SLIDING_THRESHOLD};
+pub use curve::LateralSummary;
+pub use passage::{LateralSeries, PassageOutcome, PassageSeries, SLIDING_THRESHOLD};
+pub use steady::{SteadyCondition, SteadyError, SteadyOptions, SteadyResult, steady_state};
 
 /// Most revolutions a run may have [-] (a guard against a tiny revolution time).
 pub const MAX_REVOLUTIONS: usize = 1_000_000;
@@ -89,8 +92,19 @@ pub struct Passage {
     pub mean_load: f64,
     /// Slush height h(t_k) \[m\].
     pub height: f64,
-    /// Mean force coefficient μ̄ = ∫ F_T dτ / ∫ F_n dτ [-].
+    /// Mean force coefficient μ̄ = ∫ F_T dτ / ∫ F_n dτ [-] (μ̄_x, the
+    /// longitudinal one, in the planar model).
     pub mu_bar: f64,
+    /// Slip angle α(t_k) [deg] (0 in the 1D model).
+    pub slip_angle: f64,
+    /// Mean lateral force coefficient μ̄_y = ∫ F_y dτ / ∫ F_n dτ [-] (0 in
+    /// the 1D model; ISO 8855: < 0 for α > 0).
+    pub mu_bar_y: f64,
+    /// Mean aligning moment per unit load M̄_z = ∫ M_z dτ / ∫ F_n dτ \[m\]
+    /// about the patch centre (ISO 8855; 0 in the 1D model).
+    pub aligning_moment: f64,
+    /// Pneumatic trail t_p = −M̄_z/μ̄_y \[m\] (`None` where μ̄_y = 0).
+    pub trail: Option<f64>,
     /// Peak of F_T/F_n over the passage [-].
     pub peak_coefficient: f64,
     /// Share of t_c with |Δv| > 0.01 m/s [-].
@@ -122,6 +136,10 @@ pub struct RollingResult {
     pub solve_wall_s: f64,
     /// Peak, slip stiffness and zero-slip value of μ̄(S_x).
     pub curve: CurveSummary,
+    /// Whether the run was planar (docs/model.md §18).
+    pub planar: bool,
+    /// Peak μ̄_y and the cornering stiffness of a planar run.
+    pub lateral: Option<LateralSummary>,
 }
 
 impl RollingResult {
@@ -265,6 +283,10 @@ fn summarise(base: &Model, rev: &Revolution, out: &PassageOutcome) -> Passage {
         mean_load: inp.load,
         height: w.column.height,
         mu_bar: out.impulse / out.load_impulse,
+        slip_angle: inp.slip_angle.to_degrees(),
+        mu_bar_y: out.lateral_impulse / out.load_impulse,
+        aligning_moment: out.moment_impulse / out.load_impulse,
+        trail: (out.lateral_impulse != 0.0).then(|| -out.moment_impulse / out.lateral_impulse),
         peak_coefficient: out.peak_coefficient,
         sliding_fraction: out.sliding_time / w.duration,
         heat_per_layer: out.heat_per_layer.clone(),
@@ -328,7 +350,11 @@ pub fn rolling(
         passages.push(summarise(&base, rev, &out));
     }
     let curve = CurveSummary::new(&passages);
+    let planar = base.is_planar();
+    let lateral = planar.then(|| LateralSummary::new(&passages));
     Ok(RollingResult {
+        planar,
+        lateral,
         revolutions: revs.len(),
         contact_length: contact.contact_length(model.params().sub_block.print_area),
         passages,

@@ -11,8 +11,19 @@ use crate::output::push_csv_row;
 use crate::scenario::Scenario;
 use crate::solver::Stats;
 
-/// Header of `passages.csv` for N layers.
+/// The columns a planar run adds to `passages.csv`, after the 1D ones
+/// (whose `mu_bar` is then μ̄_x): α [deg], μ̄_y [-], M̄_z \[m\] and the
+/// pneumatic trail t_p \[m\] (empty where μ̄_y = 0).
+pub const PLANAR_PASSAGE_COLUMNS: [&str; 4] = ["alpha", "mu_bar_y", "M_z_bar", "trail"];
+
+/// Header of `passages.csv` for N layers (a 1D run; [`passages_header_for`]
+/// for a planar one).
 pub fn passages_header(n: usize, measured: bool) -> Vec<String> {
+    passages_header_for(n, measured, false)
+}
+
+/// Header of `passages.csv` for N layers, planar or not.
+pub fn passages_header_for(n: usize, measured: bool, planar: bool) -> Vec<String> {
     let mut h: Vec<String> = [
         "index",
         "t_start",
@@ -35,6 +46,9 @@ pub fn passages_header(n: usize, measured: bool) -> Vec<String> {
             .iter()
             .map(|s| s.to_string()),
     );
+    if planar {
+        h.extend(PLANAR_PASSAGE_COLUMNS.iter().map(|s| s.to_string()));
+    }
     if measured {
         h.push("mu_x_measured".into());
     }
@@ -44,7 +58,7 @@ pub fn passages_header(n: usize, measured: bool) -> Vec<String> {
 /// `passages.csv`: one row per passage (units in the README).
 pub fn passages_csv(r: &RollingResult, measured: Option<&[f64]>) -> String {
     let n = r.passages.first().map_or(0, |p| p.heat_per_layer.len());
-    let mut s = passages_header(n, measured.is_some()).join(",");
+    let mut s = passages_header_for(n, measured.is_some(), r.planar).join(",");
     s.push('\n');
     let mut fmt = ryu::Buffer::new();
     let mut row = Vec::new();
@@ -70,6 +84,14 @@ pub fn passages_csv(r: &RollingResult, measured: Option<&[f64]>) -> String {
             p.relative_residual,
             p.stats.steps as f64,
         ]);
+        if r.planar {
+            row.extend([
+                p.slip_angle,
+                p.mu_bar_y,
+                p.aligning_moment,
+                p.trail.unwrap_or(f64::NAN),
+            ]);
+        }
         if let Some(m) = measured {
             row.push(m[k]);
         }
@@ -87,6 +109,16 @@ pub fn passage_csv(series: &PassageSeries, start: f64) -> String {
         .collect();
     h.extend((1..=n).map(|i| format!("v_{i}")));
     h.extend(["v_b", "deflection", "P_T"].iter().map(|s| s.to_string()));
+    if series.lateral.is_some() {
+        // the planar passage: the columns above are the x components
+        h.extend(["F_y", "mu_y", "dv_y"].iter().map(|s| s.to_string()));
+        h.extend((1..=n).map(|i| format!("v_{i}_y")));
+        h.extend(
+            ["v_b_y", "deflection_y", "x_p", "M_z"]
+                .iter()
+                .map(|s| s.to_string()),
+        );
+    }
     let mut s = h.join(",");
     s.push('\n');
     let mut fmt = ryu::Buffer::new();
@@ -107,6 +139,16 @@ pub fn passage_csv(series: &PassageSeries, start: f64) -> String {
             series.deflection[k],
             series.contact_heat_flow[k],
         ]);
+        if let Some(l) = &series.lateral {
+            row.extend([l.force[k], l.coefficient[k], l.slip_velocity[k]]);
+            row.extend(l.layer_velocity.iter().map(|v| v[k]));
+            row.extend([
+                l.sub_block_velocity[k],
+                l.deflection[k],
+                l.position[k],
+                l.moment[k],
+            ]);
+        }
         push_csv_row(&mut s, &row, &mut fmt);
     }
     s
@@ -196,6 +238,10 @@ pub struct RollingSummary {
     /// Magic Formula fit (absent in summaries written before it existed).
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// A planar run's peak μ̄_y and cornering stiffness (docs/model.md §18;
+    /// absent for a 1D run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<crate::rolling::LateralSummary>,
 }
 
 impl RollingSummary {
@@ -227,6 +273,7 @@ impl RollingSummary {
             magic_formula_error: None,
             measurement: None,
             warnings: residual_warnings(r, &solver),
+            lateral: r.lateral.clone(),
         }
     }
 }

@@ -8,6 +8,9 @@
 //! - `∫ F_T dτ`, `∫ F_n dτ`, the heat of every layer and the budget terms are
 //!   Gauss–Legendre quadratures (3 nodes, degree 5) on each step's dense
 //!   output, as in [`crate::run`];
+//! - in the planar model (docs/model.md §18) also `∫ F_y dτ` and the
+//!   aligning moment `∫ M_z dτ`, `M_z = x_p F_y + d_y F_x` with the block at
+//!   `x_p = L_c/2 − V_T(t_k) τ` from the patch centre (ISO 8855);
 //! - the peak of `F_T/F_n` and the sliding time (`|Δv| > 0.01 m/s`) are taken
 //!   on [`SUB_POINTS`] points of each step's dense output; a crossing of the
 //!   sliding threshold between two points is located by bisection on the
@@ -39,6 +42,11 @@ pub struct PassageOutcome {
     pub impulse: f64,
     /// `∫ F_n dτ` \[N·s\].
     pub load_impulse: f64,
+    /// `∫ F_y dτ` of the lateral force \[N·s\] (0 in the 1D model).
+    pub lateral_impulse: f64,
+    /// `∫ M_z dτ` of the aligning moment about the patch centre \[N·m·s\]
+    /// (0 in the 1D model).
+    pub moment_impulse: f64,
     /// Largest `F_T/F_n` over the passage [-].
     pub peak_coefficient: f64,
     /// Time with `|Δv| > 0.01 m/s` \[s\].
@@ -76,14 +84,51 @@ pub struct PassageSeries {
     pub deflection: Vec<f64>,
     /// Tire contact heat flow P_T \[W\].
     pub contact_heat_flow: Vec<f64>,
+    /// The lateral series of a planar passage (`None` in the 1D model).
+    pub lateral: Option<LateralSeries>,
+}
+
+/// The lateral time series of a planar passage (docs/model.md §18).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LateralSeries {
+    /// Lateral force F_y \[N\].
+    pub force: Vec<f64>,
+    /// F_y/F_n [-] (its limit where F_n = 0).
+    pub coefficient: Vec<f64>,
+    /// Lateral slip velocity Δv_y [m/s].
+    pub slip_velocity: Vec<f64>,
+    /// Layer lateral velocities v_iy [m/s], one vector per layer.
+    pub layer_velocity: Vec<Vec<f64>>,
+    /// Sub-block lateral velocity v_by [m/s].
+    pub sub_block_velocity: Vec<f64>,
+    /// Lateral deflection d_y \[m\].
+    pub deflection: Vec<f64>,
+    /// Block position from the patch centre x_p \[m\] (ISO 8855: forward).
+    pub position: Vec<f64>,
+    /// Aligning moment M_z = x_p F_y + d_y F_x \[N·m\].
+    pub moment: Vec<f64>,
 }
 
 /// The entry state of MODEL.md section 17 at time `t` \[s\]: every layer at
 /// V_dr(t), the sub-block at V_T(t), deflection 0. Built on the model's own
 /// initial state, so any state the model adds keeps its initial value.
+/// In the planar model the layers move at the drum's velocity vector and
+/// the sub-block at the belt's, with the deflection vector 0.
 pub fn entry_state(model: &Model, t: f64) -> Vec<f64> {
     let inp = model.inputs(t);
     let mut y = model.initial_state();
+    let l = *model.layout();
+    if l.planar {
+        for i in 0..model.layers() {
+            y[l.iv(i)] = inp.drum_velocity[0];
+            y[l.ivy(i)] = inp.drum_velocity[1];
+        }
+        y[l.ivb()] = inp.belt_velocity[0];
+        y[l.ivby()] = inp.belt_velocity[1];
+        y[l.id()] = 0.0;
+        y[l.idy()] = 0.0;
+        return y;
+    }
     for i in 0..model.layers() {
         y[model.iv(i)] = inp.drum_speed;
     }
@@ -106,23 +151,65 @@ fn net_work(q: &[f64], l: &QuadLayout) -> f64 {
 
 /// Pointwise quantities of the passage at one state.
 struct Point {
+    /// F_T/F_n, its x component in the planar model.
     coefficient: f64,
+    /// Δv, its x component in the planar model.
     slip_velocity: f64,
+    /// |Δv| [m/s].
+    slip_speed: f64,
+    /// F_y/F_n and Δv_y (0 in the 1D model).
+    coefficient_y: f64,
+    slip_velocity_y: f64,
 }
 
 fn point(model: &Model, friction: &Friction, t: f64, y: &[f64]) -> Point {
     let pressure = model.contact_pressure(t);
-    let dv = y[model.ivb()] - y[model.iv(model.layers() - 1)];
+    let l = model.layout();
+    let top = model.layers() - 1;
+    let dv = y[l.ivb()] - y[l.iv(top)];
+    if l.planar {
+        let dvy = y[l.ivby()] - y[l.ivy(top)];
+        let u = slushsim_norm(dv, dvy);
+        // μ_f(|Δv|) s(|Δv|) in the direction of Δv (F_T/F_n at any load)
+        let mu = friction.coefficient(u, pressure) * friction.sign(u).0;
+        let (nx, ny) = if u > 0.0 {
+            (dv / u, dvy / u)
+        } else {
+            (1.0, 0.0)
+        };
+        return Point {
+            coefficient: mu * nx,
+            slip_velocity: dv,
+            slip_speed: u,
+            coefficient_y: mu * ny,
+            slip_velocity_y: dvy,
+        };
+    }
     Point {
         coefficient: friction.coefficient(dv, pressure) * friction.sign(dv).0,
         slip_velocity: dv,
+        slip_speed: dv.abs(),
+        coefficient_y: 0.0,
+        slip_velocity_y: 0.0,
     }
+}
+
+use crate::model::laws::norm2 as slushsim_norm;
+
+/// The block's position from the patch centre at `t` \[s\] of a passage
+/// starting at `start` that lasts `t_c` over `length` \[m\]:
+/// `x_p = L_c/2 − V_T(t_k) τ = (L_c/2)(1 − 2τ/t_c)` (docs/model.md §18).
+#[inline]
+fn patch_position(length: f64, start: f64, t_c: f64, t: f64) -> f64 {
+    0.5 * length * (1.0 - 2.0 * (t - start) / t_c)
 }
 
 /// Records the dense output at the requested times.
 struct Sampler {
     next: usize,
     series: PassageSeries,
+    /// Contact length, start and contact time of the passage (x_p).
+    patch: (f64, f64, f64),
 }
 
 impl Sampler {
@@ -140,8 +227,26 @@ impl Sampler {
         }
         s.sub_block_velocity.push(y[model.ivb()]);
         s.deflection.push(y[model.id()]);
-        s.contact_heat_flow
-            .push(inp.load * p.coefficient * p.slip_velocity);
+        if let Some(lat) = &mut s.lateral {
+            let l = model.layout();
+            let (fx, fy) = (inp.load * p.coefficient, inp.load * p.coefficient_y);
+            let (length, start, t_c) = self.patch;
+            let xp = patch_position(length, start, t_c, t);
+            let dy = y[l.idy()];
+            lat.force.push(fy);
+            lat.coefficient.push(p.coefficient_y);
+            lat.slip_velocity.push(p.slip_velocity_y);
+            for (i, v) in lat.layer_velocity.iter_mut().enumerate() {
+                v.push(y[l.ivy(i)]);
+            }
+            lat.sub_block_velocity.push(y[l.ivby()]);
+            lat.deflection.push(dy);
+            lat.position.push(xp);
+            lat.moment.push(xp * fy + dy * fx);
+            // P_T = F_T·Δv
+            let last = s.contact_heat_flow.len() - 1;
+            s.contact_heat_flow[last] += fy * p.slip_velocity_y;
+        }
     }
 }
 
@@ -167,6 +272,8 @@ pub(crate) fn simulate(
     let mut g = vec![0.0; nq];
     let mut quad = vec![0.0; nq];
     let (mut impulse, mut load_impulse, mut contact_heat) = (0.0, 0.0, 0.0);
+    let (mut lateral_impulse, mut moment_impulse) = (0.0, 0.0);
+    let idy = model.layout().idy();
     let mut ys = vec![0.0; y0.len()];
     let times: Vec<f64> = match samples {
         Some(n) => (0..n)
@@ -180,12 +287,20 @@ pub(crate) fn simulate(
             .collect(),
         None => Vec::new(),
     };
+    let planar = model.is_planar();
+    // L_c = V_T(t_k) t_c: the window's contact time was set from it
+    let length = model.inputs(t0).tire_speed * w.duration;
     let mut sampler = Sampler {
         next: 0,
         series: PassageSeries {
             layer_velocity: vec![Vec::with_capacity(times.len()); model.layers()],
+            lateral: planar.then(|| LateralSeries {
+                layer_velocity: vec![Vec::new(); model.layers()],
+                ..LateralSeries::default()
+            }),
             ..PassageSeries::default()
         },
+        patch: (length, t0, w.duration),
     };
     if !times.is_empty() {
         sampler.push(model, &friction, t0, &y0);
@@ -196,7 +311,7 @@ pub(crate) fn simulate(
     let mut sliding_time = 0.0;
     // |Δv| − threshold at the start of the next step: the end of the last
     // (the dense output at a step's start is the state the last one ended in)
-    let mut g_start = first.slip_velocity.abs() - SLIDING_THRESHOLD;
+    let mut g_start = first.slip_speed - SLIDING_THRESHOLD;
     while stepper.t() < t1 {
         stepper.step(model, t1)?;
         let (a, b) = (stepper.t_prev(), stepper.t());
@@ -213,6 +328,12 @@ pub(crate) fn simulate(
             impulse += wk * obs.contact.force;
             load_impulse += wk * obs.inputs.load;
             contact_heat += wk * obs.contact_heat;
+            if planar {
+                let fy = obs.lateral.contact_force;
+                let xp = patch_position(length, t0, w.duration, tk);
+                lateral_impulse += wk * fy;
+                moment_impulse += wk * (xp * fy + ys[idy] * obs.contact.force);
+            }
         }
         let (p, s, g_end) = step_extremes(model, &friction, &*stepper, (a, b), g_start, &mut ys);
         peak = peak.max(p);
@@ -234,6 +355,8 @@ pub(crate) fn simulate(
     let outcome = PassageOutcome {
         impulse,
         load_impulse,
+        lateral_impulse,
+        moment_impulse,
         peak_coefficient: peak,
         sliding_time,
         heat_per_layer: (0..layout.layers).map(|i| quad[layout.heat(i)]).collect(),
@@ -260,7 +383,7 @@ fn step_extremes(
     let excess = |t: f64, ys: &mut [f64]| -> (f64, f64) {
         stepper.dense(t, ys);
         let p = point(model, friction, t, ys);
-        (p.coefficient, p.slip_velocity.abs() - SLIDING_THRESHOLD)
+        (p.coefficient, p.slip_speed - SLIDING_THRESHOLD)
     };
     let m = SUB_POINTS - 1;
     let mut peak = f64::NEG_INFINITY;

@@ -5,7 +5,7 @@
 //! Explicit, so on a stiff stick contact its steps are bounded by stability
 //! (≈ 3.3/|λ|) and it is the right tool only for non-stiff scenarios.
 
-use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper, error_norm, step_factor};
+use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper, step_factor};
 
 /// Nodes c_i.
 pub const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
@@ -175,7 +175,7 @@ impl Stepper for Dopri5 {
                 }
                 self.err[i] = h * e;
             }
-            let err = error_norm(&self.err, &self.y, &self.y_new, self.rtol, self.atol);
+            let err = sys.error_norm(&self.err, &self.y, &self.y_new, self.rtol, self.atol);
             if err <= 1.0 {
                 for i in 0..n {
                     let y0 = self.y[i];

@@ -48,6 +48,14 @@ pub trait OdeSystem {
     fn bandwidth(&self) -> Option<(usize, usize)> {
         None
     }
+    /// The scaled RMS error norm of a step (see the module docs) of the
+    /// error estimate `err` between `y0` and `y1`. The default is
+    /// [`error_norm`], entry by entry; a system whose state holds vectors
+    /// may count each vector as one entry (the planar model does, so its
+    /// step control does not depend on the frame).
+    fn error_norm(&self, err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f64) -> f64 {
+        error_norm(err, y0, y1, rtol, atol)
+    }
     /// Estimate of the Jacobian's spectral radius [1/s].
     fn spectral_radius(&self, t: f64, y: &[f64]) -> f64 {
         let n = self.dim();
@@ -70,6 +78,13 @@ impl OdeSystem for crate::model::Model {
     fn bandwidth(&self) -> Option<(usize, usize)> {
         // each body couples to its neighbours only (see Model::bandwidth)
         Some(crate::model::Model::bandwidth(self))
+    }
+    fn error_norm(&self, err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f64) -> f64 {
+        if self.is_planar() {
+            self.planar_error_norm(err, y0, y1, rtol, atol)
+        } else {
+            error_norm(err, y0, y1, rtol, atol)
+        }
     }
 }
 

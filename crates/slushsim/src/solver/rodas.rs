@@ -25,7 +25,7 @@
 //! piecewise smooth; the difference is taken on the side of the step).
 
 use super::linalg::{lu_factor_banded, lu_solve_banded};
-use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper, error_norm};
+use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper};
 
 /// γ, the diagonal of the method.
 pub const GAMMA: f64 = 0.25;
@@ -291,7 +291,7 @@ impl Stepper for Rodas4 {
                 return Err(SolverError::StepTooSmall { t: self.t, h });
             }
             self.stages(sys, h)?;
-            let err = error_norm(&self.k[5], &self.y, &self.arg, self.rtol, self.atol);
+            let err = sys.error_norm(&self.k[5], &self.y, &self.arg, self.rtol, self.atol);
             // Gustafsson's predictive controller, as in Hairer's rodas.f
             let mut fac = (err.powf(0.25) / 0.9).clamp(1.0 / 6.0, 5.0);
             if err <= 1.0 {

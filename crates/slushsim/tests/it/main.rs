@@ -7,6 +7,7 @@ mod fuzz_props;
 mod known_answers;
 mod measure_known;
 mod physics;
+mod planar;
 mod reference_run;
 mod reference_values;
 mod scipy;
