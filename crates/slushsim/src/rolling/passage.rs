@@ -227,6 +227,8 @@ impl Sampler {
         }
         s.sub_block_velocity.push(y[model.ivb()]);
         s.deflection.push(y[model.id()]);
+        // P_T = F_T·Δv
+        let mut contact_heat = inp.load * p.coefficient * p.slip_velocity;
         if let Some(lat) = &mut s.lateral {
             let l = model.layout();
             let (fx, fy) = (inp.load * p.coefficient, inp.load * p.coefficient_y);
@@ -243,10 +245,9 @@ impl Sampler {
             lat.deflection.push(dy);
             lat.position.push(xp);
             lat.moment.push(xp * fy + dy * fx);
-            // P_T = F_T·Δv
-            let last = s.contact_heat_flow.len() - 1;
-            s.contact_heat_flow[last] += fy * p.slip_velocity_y;
+            contact_heat += fy * p.slip_velocity_y;
         }
+        s.contact_heat_flow.push(contact_heat);
     }
 }
 

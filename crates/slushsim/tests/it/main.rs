@@ -8,6 +8,8 @@ mod known_answers;
 mod measure_known;
 mod physics;
 mod planar;
+mod planar_scipy;
+mod planar_scipy_values;
 mod reference_run;
 mod reference_values;
 mod scipy;
