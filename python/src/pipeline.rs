@@ -14,7 +14,7 @@ use slushsim::measure::Measurement;
 use slushsim::measure::csv::ImportOptions;
 use slushsim::output::resultdir::ResultDir;
 use slushsim::output::table::{Table, TableRecorder};
-use slushsim::output::{Summary, write_figures};
+use slushsim::output::{Summary, TableShape, write_figures};
 use slushsim::plan::{Plan, PlanError, source_of};
 use slushsim::run::{Observer, Observers, RunResult, run};
 use slushsim::scenario::Scenario;
@@ -116,12 +116,16 @@ pub fn execute(
             plan.name
         )));
     }
-    let mut table = TableRecorder::new(plan.model.layers(), plan.extra());
+    let mut table = TableRecorder::new(TableShape::of(&plan.model), plan.extra());
     let mut comparison = plan.comparison();
+    let mut lateral = plan.lateral();
     let res = {
         let mut list: Vec<&mut dyn Observer> = vec![&mut table];
         if let Some(c) = comparison.as_mut() {
             list.push(c);
+        }
+        if let Some(l) = lateral.as_mut() {
+            list.push(l);
         }
         run(
             &plan.model,
@@ -137,7 +141,7 @@ pub fn execute(
             chain(&e)
         ))
     })?;
-    let summary = plan.summary(&res, comparison.as_ref());
+    let summary = plan.summary(&res, comparison.as_ref(), lateral.as_ref());
     Ok(RunOutput {
         table: table.finish(),
         res,

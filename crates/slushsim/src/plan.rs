@@ -18,7 +18,7 @@ use crate::measure::csv::{ImportError, ImportOptions, parse};
 use crate::measure::{AnalysisError, AnalysisOptions, Measurement};
 use crate::model::{DriveParams, Model};
 use crate::output::stream::ExtraColumn;
-use crate::output::{ComparisonTracker, MeasuredMu, Summary};
+use crate::output::{ComparisonTracker, LateralTracker, MeasuredMu, Summary};
 use crate::run::{RunOptions, RunResult};
 use crate::scenario::{DEFAULT_COMPARE_FROM, MeasurementSource, Scenario, ScenarioError};
 
@@ -357,11 +357,27 @@ impl Plan {
             .map(|d| ComparisonTracker::new(d.mu.clone(), d.compare_from))
     }
 
-    /// summary.json of the finished run, with the plan's warnings and the
-    /// comparison (the tracker of [`Plan::comparison`] after the run).
-    pub fn summary(&self, res: &RunResult, comparison: Option<&ComparisonTracker>) -> Summary {
+    /// The observer of a planar run's peak μ_y and cornering stiffness
+    /// (`None` for a 1D run).
+    pub fn lateral(&self) -> Option<LateralTracker> {
+        self.model.is_planar().then(LateralTracker::new)
+    }
+
+    /// summary.json of the finished run, with the plan's warnings, the
+    /// comparison (the tracker of [`Plan::comparison`] after the run) and a
+    /// planar run's lateral summary (the tracker of [`Plan::lateral`]).
+    pub fn summary(
+        &self,
+        res: &RunResult,
+        comparison: Option<&ComparisonTracker>,
+        lateral: Option<&LateralTracker>,
+    ) -> Summary {
         let mut summary = Summary::new(&self.recorded, res);
         summary.warnings.extend(self.warnings.iter().cloned());
+        if let Some(l) = lateral {
+            summary.lateral = l.finish();
+            summary.warnings.extend(l.warnings());
+        }
         if let (Some(d), Some(c)) = (&self.driven, comparison) {
             summary.measurement =
                 Some(c.finish(&d.m.source, d.m.synthetic, d.cutoff_hz, &d.m.gaps));

@@ -57,6 +57,9 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
     }
     h.push_str(&claims(s));
     h.push_str(&summary_table(s));
+    if let Some(l) = &s.lateral {
+        h.push_str(&lateral(l));
+    }
     if let Some(m) = &s.melting {
         h.push_str(&melting(m));
     }
@@ -65,6 +68,35 @@ pub fn html(r: &Results, figures: &[Figure]) -> String {
     h.push_str("<h2>Figures</h2>\n");
     h.push_str(&markup::figures(figures));
     h.push_str(&markup::scenario_and_end("Scenario as run", &s.scenario));
+    h
+}
+
+/// The planar model's lateral numbers (docs/model.md §18).
+fn lateral(l: &crate::output::LateralRunSummary) -> String {
+    let mut h =
+        String::from("<h2>Slip angle and combined slip (docs/model.md §18)</h2>\n<table>\n");
+    h.push_str(&row(
+        "peak μ_y = F_y/F_n [-] (extreme by magnitude; ISO 8855: < 0 for α > 0)",
+        format!("{:.6}", l.peak_mu_y),
+    ));
+    h.push_str(&row(
+        "at t [s], α [deg], κ [-]",
+        format!(
+            "{:.4}, {:.4}, {:.5}",
+            l.peak_time, l.peak_slip_angle, l.peak_slip
+        ),
+    ));
+    h.push_str(&row(
+        "cornering stiffness per unit load dμ_y/dα at α → 0 [1/rad]",
+        match l.cornering_stiffness {
+            Some(k) => format!(
+                "{k:.5} (least-squares slope over the {} samples with |α| ≤ 1°, |κ| ≤ {:.3})",
+                l.stiffness_samples, l.stiffness_max_slip
+            ),
+            None => "n/a (no samples with |α| ≤ 1° that spread in α)".to_string(),
+        },
+    ));
+    h.push_str("</table>\n");
     h
 }
 
@@ -229,6 +261,9 @@ pub fn rolling_html(
             "<p><b>Zero-slip offset μ̄(0) = {z:.3}.</b> A free-rolling tire transmits almost no force; this offset comes from the ground-referenced layer damping (<code>layer_damping.reference = \"ground\"</code>), which brakes the slush against the ground even at zero slip (MODEL.md section 17). It is a property of that damping, not a result; with <code>reference = \"drum\"</code> it vanishes.</p>\n"
         ));
     }
+    if let Some(l) = &s.lateral {
+        h.push_str(&rolling_lateral(l));
+    }
     if let Some(m) = &s.measurement {
         h.push_str(&rolling_measurement(m));
     }
@@ -272,6 +307,32 @@ pub fn rolling_html(
     h.push_str("</table>\n<h2>Figures</h2>\n");
     h.push_str(&markup::figures(figures));
     h.push_str(&markup::scenario_and_end("Scenario as run", &s.scenario));
+    h
+}
+
+/// A planar rolling run's lateral numbers (docs/model.md §18).
+fn rolling_lateral(l: &crate::rolling::LateralSummary) -> String {
+    let mut h =
+        String::from("<h2>Slip angle and combined slip (docs/model.md §18)</h2>\n<table>\n");
+    h.push_str(&row(
+        "peak μ̄_y [-] (extreme by magnitude; ISO 8855: < 0 for α > 0)",
+        format!("{:.6}", l.peak_mu_bar_y),
+    ));
+    h.push_str(&row(
+        "slip angle at the peak [deg] (passage)",
+        format!("{:.4} ({})", l.peak_slip_angle, l.peak_index),
+    ));
+    h.push_str(&row(
+        "cornering stiffness per unit load dμ̄_y/dα at α → 0 [1/rad]",
+        match l.cornering_stiffness {
+            Some(k) => format!(
+                "{k:.5} (least-squares slope over {} passages with |α| ≤ 1° or the three of smallest |α|, |κ| ≤ {:.3})",
+                l.stiffness_points, l.stiffness_max_slip
+            ),
+            None => "n/a (the passages' slip angles do not spread)".to_string(),
+        },
+    ));
+    h.push_str("</table>\n<p>Per passage, passages.csv holds α, μ̄_y, the aligning moment M̄_z = ∫M_z dτ/∫F_n dτ [m] about the patch centre and the pneumatic trail t_p = −M̄_z/μ̄_y; μ̄_x is its column <code>mu_bar</code>.</p>\n");
     h
 }
 

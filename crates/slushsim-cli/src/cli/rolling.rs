@@ -249,6 +249,30 @@ fn print_summary(
         s.mu_bar_peak_slip,
         s.mu_bar_peak_index
     );
+    if let Some(l) = &s.lateral {
+        outln!(
+            "  peak mu_bar_y = {:.4} at alpha = {:.3} deg (passage {}); cornering stiffness at alpha -> 0: {}",
+            l.peak_mu_bar_y,
+            l.peak_slip_angle,
+            l.peak_index,
+            match l.cornering_stiffness {
+                Some(k) => format!(
+                    "dmu_bar_y/dalpha = {k:.4} 1/rad ({} passages)",
+                    l.stiffness_points
+                ),
+                None => "none (the passages' slip angles do not spread)".into(),
+            }
+        );
+        if let Some(p) = r.passages.iter().find(|p| p.index == l.peak_index) {
+            outln!(
+                "  at that passage: mu_bar_x = {:.4}, M_z_bar = {:.4e} m, pneumatic trail {}",
+                p.mu_bar,
+                p.aligning_moment,
+                p.trail
+                    .map_or("none".to_string(), |t| format!("{:.3} mm", t * 1e3))
+            );
+        }
+    }
     if let (Some(k), Some(z)) = (s.slip_stiffness, s.mu_bar_at_zero_slip) {
         outln!(
             "  slip stiffness near zero slip {k:.4}, mu_bar at S_x = 0: {z:.4}{}",

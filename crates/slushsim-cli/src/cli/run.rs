@@ -18,7 +18,7 @@ use anyhow::{Context, Result, bail};
 use slushsim::figures::render_all;
 use slushsim::model::Model;
 use slushsim::output::stream::{CsvStream, FigureData, estimate_csv_bytes};
-use slushsim::output::{ComparisonTracker, Summary, csv_header};
+use slushsim::output::{ComparisonTracker, LateralTracker, Summary, TableShape, columns_of};
 use slushsim::plan::Plan;
 use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
 use slushsim::scenario::keys::parse_assignment;
@@ -233,7 +233,7 @@ fn preflight(a: &RunArgs, p: &Plan) -> Result<OutDir> {
     }
     let dir = OutDir::prepare(&a.out)?;
     let rows = ro.sample_count();
-    let cols = csv_header(n).len() + usize::from(p.driven.is_some());
+    let cols = columns_of(TableShape::of(&p.model)).len() + usize::from(p.driven.is_some());
     let est = estimate_csv_bytes(rows, cols) as f64;
     let limit = a.max_output_gb * 1e9;
     let free = dir.free_bytes().map(|b| b as f64 * 0.95);
@@ -316,17 +316,19 @@ struct Outcome {
     res: RunResult,
     figures: Option<FigureData>,
     comparison: Option<ComparisonTracker>,
+    lateral: Option<LateralTracker>,
     csv_bytes: u64,
 }
 
 /// The run, with the CSV streamed into the temporary set.
 fn execute(a: &RunArgs, p: &Plan, dir: &OutDir) -> Result<Outcome> {
-    let n = p.model.layers();
+    let shape = TableShape::of(&p.model);
     let path = dir.path().join("timeseries.csv");
-    let mut csv = CsvStream::create(&path, n, p.extra())
+    let mut csv = CsvStream::create(&path, shape, p.extra())
         .with_context(|| format!("cannot write {}", path.display()))?;
-    let mut figures = (!a.no_figures).then(|| FigureData::new(n, p.extra()));
+    let mut figures = (!a.no_figures).then(|| FigureData::new(shape, p.extra()));
     let mut comparison = p.comparison();
+    let mut lateral = p.lateral();
     let mut progress = Progress {
         show: !a.quiet && std::io::stderr().is_terminal(),
         started: Instant::now(),
@@ -339,6 +341,9 @@ fn execute(a: &RunArgs, p: &Plan, dir: &OutDir) -> Result<Outcome> {
         }
         if let Some(c) = comparison.as_mut() {
             list.push(c);
+        }
+        if let Some(l) = lateral.as_mut() {
+            list.push(l);
         }
         run(
             &p.model,
@@ -361,6 +366,7 @@ fn execute(a: &RunArgs, p: &Plan, dir: &OutDir) -> Result<Outcome> {
         res,
         figures,
         comparison,
+        lateral,
         csv_bytes,
     })
 }
@@ -372,7 +378,7 @@ fn write_set(
     o: &Outcome,
     plot: &PlotArgs,
 ) -> Result<(Summary, Option<usize>)> {
-    let summary = p.summary(&o.res, o.comparison.as_ref());
+    let summary = p.summary(&o.res, o.comparison.as_ref(), o.lateral.as_ref());
     std::fs::write(dir.path().join("summary.json"), summary.to_json())
         .context("cannot write summary.json")?;
     if let Some(f) = &o.figures {
@@ -449,6 +455,22 @@ fn print_summary(a: &RunArgs, p: &Plan, o: &Outcome, s: &Summary, figures: Optio
         s.peak_time,
         s.peak_slip
     );
+    if let Some(l) = &s.lateral {
+        outln!(
+            "  peak mu_y = F_y/F_n = {:.4} at t = {:.3} s (alpha {:.3} deg, slip {:.4}); cornering stiffness at alpha -> 0: {}",
+            l.peak_mu_y,
+            l.peak_time,
+            l.peak_slip_angle,
+            l.peak_slip,
+            match l.cornering_stiffness {
+                Some(k) => format!(
+                    "dmu_y/dalpha = {k:.4} 1/rad ({} samples)",
+                    l.stiffness_samples
+                ),
+                None => "none (no samples with |alpha| <= 1 deg that spread in alpha)".into(),
+            }
+        );
+    }
     let e = &s.heat_per_layer;
     let layers = if e.len() == 1 {
         format!("layer 1: {:.3} J", e[0])

@@ -10,6 +10,7 @@ pub mod calibration;
 pub mod convergence;
 pub mod data;
 mod melt;
+mod planar;
 pub mod rolling;
 pub mod study;
 
@@ -295,6 +296,10 @@ enum Kind {
     HeatPerLayer,
     EnergyBudget,
     Melt,
+    /// μ_y over α (planar).
+    LateralCoefficient,
+    /// μ_x against μ_y (planar).
+    FrictionEllipse,
 }
 
 impl Kind {
@@ -310,6 +315,8 @@ impl Kind {
             Kind::HeatPerLayer => "heat_per_layer",
             Kind::EnergyBudget => "energy_budget",
             Kind::Melt => "melt",
+            Kind::LateralCoefficient => "planar_mu_y",
+            Kind::FrictionEllipse => "planar_friction_ellipse",
         }
     }
 }
@@ -433,6 +440,8 @@ impl Ctx<'_> {
             Kind::HeatPerLayer => self.heat_bars(root),
             Kind::Melt => self.melt(root),
             Kind::EnergyBudget => self.energy_budget(root),
+            Kind::LateralCoefficient => self.lateral_coefficient(root),
+            Kind::FrictionEllipse => self.friction_ellipse(root),
         }
     }
 
@@ -767,6 +776,9 @@ fn kinds(c: &Columns) -> Vec<Kind> {
     if c.has("ice_1") {
         kinds.push(Kind::Melt);
     }
+    if planar::is_planar(c) {
+        kinds.extend([Kind::LateralCoefficient, Kind::FrictionEllipse]);
+    }
     kinds
 }
 
@@ -889,6 +901,12 @@ fn caption(kind: Kind) -> &'static str {
         }
         Kind::Melt => {
             "Ice mass fraction of every layer over time (MODEL.md section 16), melt-out instants marked."
+        }
+        Kind::LateralCoefficient => {
+            "Lateral force coefficient μ_y = F_y/F_n (ISO 8855: negative for α > 0) and μ_x against the slip angle (docs/model.md §18)."
+        }
+        Kind::FrictionEllipse => {
+            "Friction ellipse: μ_x against μ_y over the run, inside the circle of radius μ_f that the isotropic friction allows."
         }
     }
 }

@@ -30,6 +30,12 @@ enum Kind {
     SlipVelocity,
     /// Layer velocities of the i-th recorded passage.
     Layers(usize),
+    /// μ̄_y (and μ̄_x) over α (planar).
+    LateralMean,
+    /// μ̄_x against μ̄_y (planar).
+    FrictionEllipse,
+    /// Pneumatic trail over α (planar).
+    Trail,
 }
 
 /// Points of a Magic Formula curve over `[lo, hi]`.
@@ -56,6 +62,9 @@ impl RollingData {
                 "Δv [m/s]",
             ),
             Kind::Layers(i) => self.layers(root, i),
+            Kind::LateralMean => super::planar::rolling::mu_y(self, root),
+            Kind::FrictionEllipse => super::planar::rolling::ellipse(self, root),
+            Kind::Trail => super::planar::rolling::trail(self, root),
         }
     }
 
@@ -264,6 +273,18 @@ fn name(kind: Kind, data: &RollingData) -> (String, String) {
                 format!("Layer and sub-block velocities within passage {k}."),
             )
         }
+        Kind::LateralMean => (
+            "rolling_mu_y_alpha".into(),
+            "Mean lateral force coefficient μ̄_y of each passage (ISO 8855: negative for α > 0) and μ̄_x, against the slip angle (docs/model.md §18).".into(),
+        ),
+        Kind::FrictionEllipse => (
+            "rolling_friction_ellipse".into(),
+            "Friction ellipse: μ̄_x against μ̄_y of each passage, inside the circle of radius μ_f that the isotropic friction allows.".into(),
+        ),
+        Kind::Trail => (
+            "rolling_trail_alpha".into(),
+            "Pneumatic trail t_p = −M̄_z/μ̄_y of each passage against the slip angle, with the brush model's L_c/6.".into(),
+        ),
     }
 }
 
@@ -274,6 +295,9 @@ pub fn render_rolling(data: &RollingData) -> Result<Vec<Figure>, String> {
         return Err("passages.csv has no passages to draw".into());
     }
     let mut kinds = vec![Kind::MuSlip];
+    if data.passages.has("mu_bar_y") {
+        kinds.extend([Kind::LateralMean, Kind::FrictionEllipse, Kind::Trail]);
+    }
     if !data.series.is_empty() {
         kinds.extend([Kind::Coefficient, Kind::SlipVelocity]);
         kinds.extend((0..data.series.len()).map(Kind::Layers));

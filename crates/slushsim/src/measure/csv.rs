@@ -137,6 +137,11 @@ fn check_options(o: &ImportOptions) -> Result<(), ImportError> {
     if let Some((what, value)) = bad_radius(o.dynamic_radius, o.drum_radius) {
         return Err(ImportError::BadRadius { what, value });
     }
+    // every unit given must be valid, also for an optional channel the
+    // file turns out not to have (R_dyn, alpha, F_y)
+    for (ch, u) in &o.units {
+        unit_factor(ch, Some(u))?;
+    }
     Ok(())
 }
 
@@ -498,8 +503,39 @@ mod tests {
     }
 
     /// The options are checked on their own, before the file: a channel
-    /// name that is not one of the eight, as a column or a unit key, and a
+    /// name that is not one of the ten, as a column or a unit key, and a
     /// radius that is not a finite positive length, each named.
+    /// A cornering test's optional channels (docs/model.md §18): the slip
+    /// angle in degrees (or radians, mapped to degrees) and F_y in N (or kN),
+    /// named and unit-mapped like the others; absent, they are `None`; a
+    /// slip angle outside ±90° names its line and column.
+    #[test]
+    fn slip_angle_and_lateral_force_are_optional_channels() {
+        let m = parse(GOOD, "m.csv", &ImportOptions::default()).unwrap();
+        assert_eq!((m.slip_angle, m.lateral_force), (None, None));
+        let text = "t,F_z,F_x,omega_T,omega_dr,a,Fy\n0,4000,0,44.4,7.0,0.01,-0.1\n0.001,4001,10,44.5,7.0,0.02,-0.2\n";
+        let mut o = ImportOptions::default();
+        o.columns.insert("alpha".into(), "a".into());
+        o.columns.insert("F_y".into(), "Fy".into());
+        o.units.insert("alpha".into(), "rad".into());
+        o.units.insert("F_y".into(), "kN".into());
+        let m = parse(text, "m.csv", &o).unwrap();
+        let a = m.slip_angle.unwrap();
+        assert!((a[1] - 0.02f64.to_degrees()).abs() < 1e-12, "{a:?}");
+        assert_eq!(m.lateral_force.unwrap(), [-100.0, -200.0]);
+        let bad =
+            "t,F_z,F_x,omega_T,omega_dr,alpha\n0,4000,0,44.4,7.0,1\n0.001,4001,10,44.5,7.0,95\n";
+        let e = err(bad, &ImportOptions::default());
+        assert!(
+            e.contains("line 3") && e.contains("alpha") && e.contains("95"),
+            "{e}"
+        );
+        let mut o = ImportOptions::default();
+        o.units.insert("alpha".into(), "grad".into());
+        let e = err(GOOD, &o);
+        assert!(e.contains("deg, rad"), "{e}");
+    }
+
     #[test]
     fn bad_options_are_named_before_the_file_is_read() {
         for (table, key) in [("columns", "Fz"), ("units", "omega"), ("columns", "")] {

@@ -8,6 +8,7 @@
 pub mod calibration;
 pub mod columns;
 pub mod compare;
+pub mod lateral;
 pub mod measurement;
 pub mod melt;
 pub mod resultdir;
@@ -27,6 +28,7 @@ use crate::scenario::Scenario;
 use crate::solver::Stats;
 pub use columns::{BUDGET_COLUMNS, Quantity, TableShape, columns_of, csv_header};
 pub use compare::{Comparison, ComparisonTracker, MeasuredMu};
+pub use lateral::{LateralRunSummary, LateralTracker};
 pub use melt::MeltSummary;
 
 /// Writes `bytes` to `path` atomically.
@@ -205,6 +207,10 @@ pub struct Summary {
     /// summaries written before it existed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub melting: Option<MeltSummary>,
+    /// A planar run's peak μ_y and cornering stiffness (docs/model.md §18;
+    /// absent for a 1D run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<LateralRunSummary>,
 }
 
 impl Summary {
@@ -234,6 +240,7 @@ impl Summary {
             warnings: res.warnings.clone(),
             measurement: None,
             melting: Some(MeltSummary::new(scenario, res)),
+            lateral: None,
         }
     }
 

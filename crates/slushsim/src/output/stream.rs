@@ -138,7 +138,13 @@ impl FigureData {
     /// A copy fed with whole rows ([`FigureData::push_row`]) of the columns
     /// `names`, rather than by observing a run.
     pub fn with_names(names: Vec<String>) -> Self {
-        let key = names.iter().position(|n| n == "mu_T").into_iter().collect();
+        // the extremes of F_T/F_n (and of F_y/F_n in a planar run) survive
+        let key = names
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| *n == "mu_T" || *n == "mu_y")
+            .map(|(j, _)| j)
+            .collect();
         FigureData {
             dec: Some(Decimator::new(names.len(), key)),
             columns: Vec::new(),

@@ -91,6 +91,9 @@ pub struct LateralSummary {
     pub mu_bar_y_at_zero_angle: Option<f64>,
     /// Passages in that fit [-].
     pub stiffness_points: usize,
+    /// Largest |κ| among those passages [-]: the stiffness is the pure
+    /// cornering one only where this is ≈ 0.
+    pub stiffness_max_slip: f64,
 }
 
 impl LateralSummary {
@@ -105,22 +108,27 @@ impl LateralSummary {
             passages.iter().map(|p| p.slip_angle).collect::<Vec<_>>(),
             passages.iter().map(|p| p.mu_bar_y).collect::<Vec<_>>(),
         );
-        let (line, stiffness_points) = small_angle_line(&a, &mu);
+        let (line, near) = small_angle_line(&a, &mu);
+        let stiffness_max_slip = near
+            .iter()
+            .map(|&k| passages[k].slip.abs())
+            .fold(0.0, f64::max);
         LateralSummary {
+            stiffness_max_slip,
             peak_mu_bar_y,
             peak_slip_angle,
             peak_index,
             cornering_stiffness: line.map(|l| l.1),
             mu_bar_y_at_zero_angle: line.map(|l| l.0),
-            stiffness_points,
+            stiffness_points: near.len(),
         }
     }
 }
 
 /// The least-squares line `(intercept, slope per rad)` of `mu` against the
 /// slip angles `alpha` [deg] with |α| ≤ [`CORNERING_ANGLE_WINDOW`] (at least
-/// the three of smallest |α|), and how many points it has.
-pub fn small_angle_line(alpha: &[f64], mu: &[f64]) -> (Option<(f64, f64)>, usize) {
+/// the three of smallest |α|), and the indices of the points it has.
+pub fn small_angle_line(alpha: &[f64], mu: &[f64]) -> (Option<(f64, f64)>, Vec<usize>) {
     let mut near: Vec<usize> = (0..alpha.len())
         .filter(|&k| alpha[k].abs() <= CORNERING_ANGLE_WINDOW)
         .collect();
@@ -131,7 +139,7 @@ pub fn small_angle_line(alpha: &[f64], mu: &[f64]) -> (Option<(f64, f64)>, usize
     }
     let x: Vec<f64> = near.iter().map(|&k| alpha[k].to_radians()).collect();
     let y: Vec<f64> = near.iter().map(|&k| mu[k]).collect();
-    (least_squares_line(&x, &y), near.len())
+    (least_squares_line(&x, &y), near)
 }
 
 /// `(intercept, slope)` of the least-squares line, `None` if `x` does not
@@ -154,8 +162,18 @@ fn least_squares_line(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {
 
 /// Magic Formula fit of the run's `μ̄(S_x)`; `shifts` also fits S_h, S_v
 /// (the zero-slip offset of ground-referenced layer damping is an S_v).
+/// Passages whose slips do not spread (a slip-angle sweep at constant κ)
+/// determine no curve: [`FitError::Singular`], not a fit to noise.
 pub fn fit(result: &RollingResult, shifts: bool) -> Result<FitResult, FitError> {
     let (s, mu) = result.mu_slip();
+    let (lo, hi) = s
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    if s.len() > 1 && !(hi - lo > 1e-6) {
+        return Err(FitError::Singular);
+    }
     fit_magic_formula(&s, &mu, shifts)
 }
 

@@ -272,10 +272,26 @@ impl RollingSummary {
             magic_formula: None,
             magic_formula_error: None,
             measurement: None,
-            warnings: residual_warnings(r, &solver),
+            warnings: residual_warnings(r, &solver)
+                .into_iter()
+                .chain(lateral_warnings(r))
+                .collect(),
             lateral: r.lateral.clone(),
         }
     }
+}
+
+/// A cornering stiffness taken from passages away from κ = 0 (combined slip).
+fn lateral_warnings(r: &RollingResult) -> Option<String> {
+    let l = r.lateral.as_ref()?;
+    (l.cornering_stiffness.is_some() && l.stiffness_max_slip > 0.01).then(|| {
+        format!(
+            "the cornering stiffness dmu_bar_y/dalpha at alpha -> 0 comes from passages at a longitudinal \
+             slip up to |kappa| = {:.3}, not at kappa = 0: it is that of combined slip, not the pure \
+             cornering stiffness",
+            l.stiffness_max_slip
+        )
+    })
 }
 
 /// The passages whose energy budget does not close to the integration

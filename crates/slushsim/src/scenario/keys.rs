@@ -11,13 +11,14 @@
 use super::{Scenario, ScenarioError};
 
 /// Drive keys that hold a signal table rather than a number.
-const SIGNAL_KEYS: [&str; 6] = [
+const SIGNAL_KEYS: [&str; 7] = [
     "drum_speed",
     "slip",
     "tire_speed",
     "wheel_load",
     "sub_block_load",
     "dynamic_radius",
+    "slip_angle",
 ];
 
 /// Splits `section.key=value` into the key path and its value. The value is

@@ -267,6 +267,8 @@ damping = 2.0              # c_e [N s/m] (paper)
 contact_area = 1.0e-4      # A [m^2] (10 mm x 10 mm)
 print_area = 0.0191        # A_print [m^2], F_n = F_z A / A_print
 centrifugal = true         # include m_b omega_T^2 R_dyn sin(gamma)
+# lateral_stiffness = 19000.0  # k_y [N/m] of the planar model (default: stiffness, a square block)
+# lateral_damping = 2.0      # c_y [N s/m] of the planar model (default: damping)
 
 [friction]                 # mu_f = [mu_v1 + (mu_v0-mu_v1) e^(-gamma_v |dv|)] [mu_p1 + (mu_p0-mu_p1) e^(-gamma_p p)]
 mu_v0 = 0.32
@@ -287,6 +289,11 @@ slip = { kind = "ramp", from = 0.0, to = 0.30 }                   # S_x [-]; V_T
 wheel_load = { kind = "constant", value = 4000.0 }                # F_z [N]
 # sub_block_load = { kind = "constant", value = 20.9 }            # F_n [N], instead of wheel_load
 dynamic_radius = { kind = "constant", value = 0.30 }              # R_dyn [m]
+# slip_angle = { kind = "constant", value = 4.0 }                 # slip angle alpha [deg] (ISO 8855: alpha > 0 gives F_y < 0);
+                           # a signal, so { kind = "ramp", from = 0, to = 12 } sweeps it in one run; with it
+                           # (non-zero) the planar model runs: velocities, deflection and forces in the plane,
+                           # kappa = (V_T - V_dr cos alpha)/(V_dr cos alpha) and V_T = V_dr cos(alpha) (1 + slip)
+planar = false             # run the planar model even where the slip angle is 0 throughout
 
 # [measurement]            # drive the model with a drum-test CSV instead of the signals above
 # file = "drum-test.csv"   # relative to this file

@@ -19,7 +19,8 @@ impl Scenario {
     /// A copy with every implicit value made explicit: the slip ramp and
     /// the wheel load of the reference when no tire speed or load is given,
     /// ramps' `t_end` (the run duration), the span of a linear height
-    /// change, the initial velocities (V_dr(0) and V_T(0)) and the solver
+    /// change, the initial velocities (V_dr(0) and V_T(0)), the lateral
+    /// stiffness and damping of the block (k_e and c_e when unset) and the solver
     /// tolerances of the contact mode (rolling: [`crate::rolling::ROLLING_RTOL`]
     /// and [`crate::rolling::ROLLING_ATOL`] unless set). Validates
     /// as [`Scenario::build`] does.
@@ -54,6 +55,7 @@ impl Scenario {
             &mut d.tire_speed,
             &mut d.wheel_load,
             &mut d.sub_block_load,
+            &mut d.slip_angle,
         ]
         .into_iter()
         .flatten()
@@ -68,9 +70,15 @@ impl Scenario {
             ContactMode::Continuous => s.solver.with_default_tolerances(DEFAULT_RTOL, DEFAULT_ATOL),
             ContactMode::Rolling => crate::rolling::solver_options(&s.solver),
         };
-        let y0 = model.initial_state();
-        s.initial.layer_velocity = Some(y0[model.iv(0)]);
-        s.initial.sub_block_velocity = Some(y0[model.ivb()]);
+        let sb = &mut s.sub_block;
+        sb.lateral_stiffness = Some(sb.lateral_stiffness());
+        sb.lateral_damping = Some(sb.lateral_damping());
+        // the speeds of the initial state (V_dr(0), V_T(0)); in the planar
+        // model the initial velocities lie along the drum and the wheel
+        let inp = model.inputs(0.0);
+        let ini = &mut s.initial;
+        ini.layer_velocity = Some(ini.layer_velocity.unwrap_or(inp.drum_speed));
+        ini.sub_block_velocity = Some(ini.sub_block_velocity.unwrap_or(inp.tire_speed));
         Ok(s)
     }
 }
@@ -88,6 +96,7 @@ impl Scenario {
             ("drive.wheel_load", d.wheel_load.as_ref()),
             ("drive.sub_block_load", d.sub_block_load.as_ref()),
             ("drive.dynamic_radius", Some(&d.dynamic_radius)),
+            ("drive.slip_angle", d.slip_angle.as_ref()),
         ];
         for (key, s) in signals {
             if let Some(SignalSpec::Table { t, .. }) = s {
@@ -155,7 +164,49 @@ mod tests {
             assert_eq!(a.inputs(t), b.inputs(t));
         }
         assert_eq!((r.solver.rtol, r.solver.atol), (Some(1e-8), Some(1e-10)));
+        // the lateral block takes the longitudinal values, recorded
+        assert_eq!(
+            (r.sub_block.lateral_stiffness, r.sub_block.lateral_damping),
+            (Some(19e3), Some(2.0))
+        );
         // resolving twice changes nothing
+        assert_eq!(r.resolved("r").unwrap(), r);
+    }
+
+    /// A planar scenario resolves to the same model: the slip angle ramp's
+    /// end, the lateral block and the initial speeds along the drum and the
+    /// wheel are recorded, and the recorded scenario runs the same inputs
+    /// and initial state.
+    #[test]
+    fn a_planar_scenario_resolves_to_the_same_model() {
+        let mut s = Scenario::default();
+        s.drive.slip_angle = Some(SignalSpec::Ramp {
+            from: 0.0,
+            to: 8.0,
+            t_start: 1.0,
+            t_end: None,
+        });
+        s.sub_block.lateral_stiffness = Some(11e3);
+        let r = s.resolved("planar").unwrap();
+        assert_eq!(
+            r.drive.slip_angle,
+            Some(SignalSpec::Ramp {
+                from: 0.0,
+                to: 8.0,
+                t_start: 1.0,
+                t_end: Some(14.0)
+            })
+        );
+        assert_eq!(
+            (r.sub_block.lateral_stiffness, r.sub_block.lateral_damping),
+            (Some(11e3), Some(2.0))
+        );
+        let (a, b) = (s.build("a").unwrap(), r.build("b").unwrap());
+        assert!(a.is_planar() && b.is_planar());
+        assert_eq!(a.initial_state(), b.initial_state());
+        for t in [0.0, 3.3, 14.0] {
+            assert_eq!(a.inputs(t), b.inputs(t));
+        }
         assert_eq!(r.resolved("r").unwrap(), r);
     }
 
