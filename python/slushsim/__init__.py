@@ -13,6 +13,9 @@ Quick start::
     r.summary["peak_force_coefficient"]       # summary.json as a dict
     r.claims                                  # the paper's claims C1-C4
     r.save("results")                         # what `slushsim run --out results` writes
+    sc["drive"]["slip_angle"] = 4.0           # a slip angle [deg]: the planar model
+    slushsim.run(sc)["F_y"]                   # lateral force [N] (ISO 8855)
+    slushsim.rolling(sc)["mu_bar_y"]          # per passage (rolling contact)
 
 Every computation is the Rust library's, the same functions the ``slushsim``
 command line calls; errors are :class:`ScenarioError`,
@@ -23,6 +26,7 @@ command line calls; errors are :class:`ScenarioError`,
 from ._slushsim import MeasurementError, RunError, ScenarioError, __version__
 from ._scenario import Scenario, Section, reference_scenario, reference_toml
 from ._run import RunResult, run
+from ._rolling import RollingResult, rolling, steady_rolling
 from ._study import Study, load_study, run_study, study_template
 from ._calibrate import Calibration, calibrate
 from ._measure import (
@@ -39,6 +43,7 @@ __all__ = [
     "Measurement",
     "MeasurementError",
     "RunError",
+    "RollingResult",
     "RunResult",
     "Scenario",
     "ScenarioError",
@@ -50,8 +55,10 @@ __all__ = [
     "load_study",
     "reference_scenario",
     "reference_toml",
+    "rolling",
     "run",
     "run_study",
+    "steady_rolling",
     "study_template",
     "synthetic_csv",
     "synthetic_measurement",

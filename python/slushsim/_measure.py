@@ -127,6 +127,8 @@ class Measurement:
         omega_T: Any = None,
         omega_dr: Any = None,
         R_dyn: Any = None,
+        alpha: Any = None,
+        F_y: Any = None,
         dynamic_radius: Optional[float] = None,
         drum_radius: Optional[float] = None,
         name: str = "(arrays)",
@@ -136,7 +138,9 @@ class Measurement:
 
         The tire as ``V_T`` [m/s] or ``omega_T`` [rad/s] (times R_dyn), the drum
         as ``V_dr`` [m/s] or ``omega_dr`` [rad/s] (times ``drum_radius``).
-        ``name`` names it in messages and in a run's summary.
+        ``name`` names it in messages and in a run's summary. A cornering
+        test adds the slip angle ``alpha`` [deg] (it then drives the planar
+        model) and the lateral force ``F_y`` [N].
         """
         given = {
             "t": t,
@@ -147,6 +151,8 @@ class Measurement:
             "omega_T": omega_T,
             "omega_dr": omega_dr,
             "R_dyn": R_dyn,
+            "alpha": alpha,
+            "F_y": F_y,
         }
         channels = {
             k: np.ascontiguousarray(v, dtype=np.float64).reshape(-1)
@@ -178,7 +184,8 @@ class Measurement:
         return len(self._inner)
 
     def channels(self) -> dict:
-        """The channels in SI units: t, F_z, F_x, V_T, V_dr, R_dyn (float64 arrays)."""
+        """The channels in SI units: t, F_z, F_x, V_T, V_dr, R_dyn and, when
+        measured, alpha [deg] and F_y (float64 arrays)."""
         return self._inner.channels()
 
     def to_pandas(self) -> "pandas.DataFrame":

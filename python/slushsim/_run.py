@@ -186,8 +186,12 @@ def run(
     so runs in several threads go in parallel.
 
     Runs the continuous contact (the paper's): a scenario with
-    ``contact.mode = "rolling"`` raises :class:`ScenarioError` (the package
-    has no rolling entry point yet; ``slushsim run`` runs it).
+    ``contact.mode = "rolling"`` raises :class:`ScenarioError`
+    (:func:`rolling` runs it). A slip angle (``drive.slip_angle`` [deg])
+    runs the planar model: the result then also has the columns ``alpha``,
+    ``v_i_y``, ``v_b_y``, ``F_y``, ``mu_y``, ``dv_y``, ``deflection_y`` and
+    ``q_b_y``, and ``summary["lateral"]`` the peak mu_y and the cornering
+    stiffness.
 
     Raises :class:`ScenarioError` for a bad scenario or override,
     :class:`MeasurementError` for a bad measurement, :class:`RunError` when

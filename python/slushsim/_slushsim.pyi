@@ -126,6 +126,30 @@ def run(
     compare_from: Optional[float] = None,
     duration: Optional[float] = None,
 ) -> _RunResult: ...
+class _RollingResult:
+    @property
+    def columns(self) -> list[str]: ...
+    def column(self, name: str) -> npt.NDArray[np.float64]: ...
+    def __len__(self) -> int: ...
+    @property
+    def summary(self) -> dict[str, Any]: ...
+    def to_csv(self) -> str: ...
+
+def rolling_run(
+    scenario: _Scenario,
+    name: str,
+    base_dir: Optional[str] = None,
+    duration: Optional[float] = None,
+) -> _RollingResult: ...
+def steady_rolling(
+    scenario: _Scenario,
+    wheel_load: float,
+    slip: float,
+    slip_angle: float,
+    tolerance: Optional[float] = None,
+    min_passages: Optional[int] = None,
+    max_passages: Optional[int] = None,
+) -> dict[str, Any]: ...
 def fit_magic_formula(
     slip: npt.NDArray[np.float64], mu: npt.NDArray[np.float64], shifts: bool = False, fz_nominal: float = 4000.0
 ) -> dict[str, Any]: ...

@@ -21,6 +21,7 @@ mod errors;
 mod measure;
 mod pipeline;
 mod result;
+mod rolling;
 mod scenario;
 mod study;
 
@@ -39,6 +40,9 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<measure::PyMeasurement>()?;
     m.add_class::<measure::PyAnalysis>()?;
     m.add_function(wrap_pyfunction!(result::run, m)?)?;
+    m.add_class::<rolling::PyRollingResult>()?;
+    m.add_function(wrap_pyfunction!(rolling::rolling_run, m)?)?;
+    m.add_function(wrap_pyfunction!(rolling::steady_rolling, m)?)?;
     m.add_function(wrap_pyfunction!(measure::fit_magic_formula, m)?)?;
     m.add_function(wrap_pyfunction!(measure::synthetic_measurement, m)?)?;
     m.add("STUDY_TEMPLATE", slushsim::study::TEMPLATE)?;

@@ -158,6 +158,11 @@ impl PyMeasurement {
         ] {
             d.set_item(k, PyArray1::from_slice(py, v))?;
         }
+        for (k, v) in [("alpha", &m.slip_angle), ("F_y", &m.lateral_force)] {
+            if let Some(v) = v {
+                d.set_item(k, PyArray1::from_slice(py, v))?;
+            }
+        }
         Ok(d)
     }
 

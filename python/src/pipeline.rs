@@ -111,8 +111,8 @@ pub fn execute(
         // wrong contact's results
         return Err(Failure::Scenario(format!(
             "{}: contact.mode = \"rolling\": run() runs the continuous contact (the paper's); \
-             the package has no rolling entry point yet: run the scenario with `slushsim run` \
-             (its passages.csv and summary.json), or set contact.mode = \"continuous\"",
+             rolling() runs the rolling contact (its passages and summary, as `slushsim run` \
+             writes them), or set contact.mode = \"continuous\"",
             plan.name
         )));
     }

@@ -13,7 +13,8 @@ use super::{Measurement, find_gaps};
 
 /// The channels of a test, each one value per sample, in SI units: `t` \[s\],
 /// `F_z`, `F_x` \[N\], tire and drum either as angular velocity `omega_*`
-/// [rad/s] or as surface speed `V_*` [m/s], optionally `R_dyn` \[m\].
+/// [rad/s] or as surface speed `V_*` [m/s], optionally `R_dyn` \[m\], the
+/// slip angle `alpha` [deg] and the lateral force `F_y` \[N\].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Channels {
     /// Channel name (one of [`super::csv::CHANNELS`]) → values.
@@ -77,6 +78,14 @@ pub enum ArrayError {
     },
     #[error("invalid {what} {value}: must be a finite number > 0 (m)")]
     BadRadius { what: &'static str, value: f64 },
+    #[error(
+        "{source_name}, sample {index}, channel alpha: slip angle {value} deg must lie within -90 .. 90 deg"
+    )]
+    SlipAngle {
+        source_name: String,
+        index: usize,
+        value: f64,
+    },
 }
 
 impl Measurement {
@@ -216,6 +225,15 @@ fn check_samples(source_name: &str, channels: &Channels, t: &[f64]) -> Result<()
                 value: v[index],
             });
         }
+    }
+    if let Some(a) = channels.series.get("alpha")
+        && let Some(index) = a.iter().position(|x| !(x.abs() < 90.0))
+    {
+        return Err(ArrayError::SlipAngle {
+            source_name: src(),
+            index,
+            value: a[index],
+        });
     }
     if let Some(k) = (1..n).find(|&k| t[k] <= t[k - 1]) {
         return Err(ArrayError::TimeNotIncreasing {
