@@ -14,6 +14,7 @@ mod measure_import;
 mod melting;
 mod outputs;
 mod pipes;
+mod planar;
 #[path = "../../../slushsim/tests/it/reference_values.rs"]
 mod reference_values;
 mod rolling;
