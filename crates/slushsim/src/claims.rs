@@ -141,6 +141,9 @@ pub struct ClaimTracker {
     gap_max: (f64, f64),
     /// Last point: time and force coefficient.
     last: (f64, f64),
+    /// The layer velocities of the point being taken (they are not
+    /// contiguous in the state with thermal states or in the planar model).
+    v: Vec<f64>,
 }
 
 /// One point of a run as the claims need it.
@@ -225,16 +228,25 @@ impl ClaimTracker {
 
     /// Takes one point `(t, y)` of the solution with its observation.
     pub fn point(&mut self, model: &Model, t: f64, y: &[f64], obs: &Observation) {
-        let iv = model.iv(0);
+        let mut v = std::mem::take(&mut self.v);
+        let layers: &[f64] = if model.has_thermal_states() || model.is_planar() {
+            v.clear();
+            v.extend((0..self.n).map(|i| y[model.iv(i)]));
+            &v
+        } else {
+            // [v_1..v_N, v_b, d]: the velocities are the state's first N
+            &y[..self.n]
+        };
         self.push(&PointValues {
             t,
-            v: &y[iv..iv + self.n],
+            v: layers,
             v_b: y[model.ivb()],
             drum_speed: obs.inputs.drum_speed,
             force_coefficient: force_coefficient(obs),
             slip: obs.inputs.slip,
             heat_flow: &obs.heat,
         });
+        self.v = v;
     }
 
     /// Takes one point given by its values.
@@ -444,6 +456,42 @@ fn not_applicable(n: usize, points: u64) -> Vec<ClaimCheck> {
             )
         })
         .collect()
+}
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+    use crate::model::{ModelParams, SignalSpec, ThermalCoupling};
+
+    /// The claims read the layer velocities where the state keeps them:
+    /// with thermal states (`[T_i, φ_i, v_i]` per layer) and in the planar
+    /// model (`[v_ix, v_iy]`) they are not contiguous. Layers at
+    /// 13 + 0.1·i m/s give v_N − v_{N−1} = 0.1 m/s in C1 in every layout.
+    #[test]
+    fn the_claims_read_the_layer_velocities_in_every_state_layout() {
+        let mut thermal = ModelParams::default();
+        thermal.thermal.coupling = ThermalCoupling::Viscosity;
+        let mut planar = ModelParams::default();
+        planar.drive.slip_angle = Some(SignalSpec::constant(3.0));
+        for p in [ModelParams::default(), thermal, planar] {
+            let m = Model::new(p, 14.0).unwrap();
+            let mut tr = ClaimTracker::new(m.layers());
+            let mut obs = m.new_observation();
+            for t in [0.6, 0.8, 1.0] {
+                let mut y = m.initial_state();
+                for i in 0..m.layers() {
+                    y[m.iv(i)] = 13.0 + 0.1 * i as f64;
+                }
+                // the block faster than the top layer: F_T > 0
+                y[m.ivb()] = 14.0;
+                m.observe(t, &y, &mut obs);
+                tr.point(&m, t, &y, &obs);
+            }
+            let (_, claims) = tr.finish(&vec![1.0; m.layers()]);
+            let c1 = &claims[0].detail;
+            assert!(c1.contains("= 1.0000e-1 m/s"), "{c1}");
+        }
+    }
 }
 
 #[cfg(test)]
