@@ -282,6 +282,21 @@ impl Viscous {
         }
     }
 
+    /// The force of [`Viscous::shear_planar`] alone \[N\] (the same
+    /// operations, so the same bits), for the right-hand side.
+    #[inline]
+    pub fn force_planar(&self, dvx: f64, dvy: f64, delta: f64, scale: f64) -> [f64; 2] {
+        let (rx, ry) = (dvx / delta, dvy / delta);
+        let i = norm2(rx, ry) * scale;
+        let ib = if self.b == 0.5 {
+            i.sqrt()
+        } else {
+            i.powf(self.b)
+        };
+        let av = self.area * (self.mu0 + self.a * ib);
+        [av * rx, av * ry]
+    }
+
     /// [`Viscous::shear_weighted`] for a velocity jump vector; also returns
     /// `∂F/∂w` \[N\] (a vector along γ̇).
     #[inline]

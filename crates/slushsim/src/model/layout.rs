@@ -28,28 +28,46 @@ pub struct StateLayout {
     /// Whether velocities and the deflection are vectors in the contact
     /// plane (docs/model.md §18).
     pub planar: bool,
+    /// Places per layer: 1, 3 (T, φ, v), 2 (v_x, v_y) or 4 (T, φ, v_x, v_y)
+    /// (kept, not matched per index: the index functions sit in the inner loops).
+    stride: usize,
+    /// Place of v_i in its layer's block: 0, or 2 after T_i and φ_i.
+    v_offset: usize,
 }
 
 impl StateLayout {
-    /// Places per layer: 1, 3 (T, φ, v), 2 (v_x, v_y) or 4 (T, φ, v_x, v_y).
-    #[inline]
-    fn stride(&self) -> usize {
-        match (self.thermal, self.planar) {
+    /// The layout of a model of `layers` layers, with or without thermal
+    /// states, 1D or planar.
+    pub fn new(layers: usize, thermal: bool, planar: bool) -> Self {
+        let stride = match (thermal, planar) {
             (false, false) => 1,
             (true, false) => 3,
             (false, true) => 2,
             (true, true) => 4,
+        };
+        StateLayout {
+            layers,
+            thermal,
+            planar,
+            stride,
+            v_offset: if thermal { 2 } else { 0 },
         }
+    }
+
+    /// This layout made planar (or not).
+    pub fn with_planar(self, planar: bool) -> Self {
+        StateLayout::new(self.layers, self.thermal, planar)
+    }
+
+    #[inline]
+    fn stride(&self) -> usize {
+        self.stride
     }
 
     /// Index of v_i (0-based layer i; its x component in the planar model).
     #[inline]
     pub fn iv(&self, i: usize) -> usize {
-        if self.thermal {
-            self.stride() * i + 2
-        } else {
-            self.stride() * i
-        }
+        self.stride * i + self.v_offset
     }
     /// Index of v_iy (planar only).
     #[inline]
@@ -132,11 +150,7 @@ mod tests {
     fn each_layout_covers_its_dimension_exactly_once() {
         for layers in [1, 2, 9] {
             for (thermal, planar) in [(false, false), (true, false), (false, true), (true, true)] {
-                let l = StateLayout {
-                    layers,
-                    thermal,
-                    planar,
-                };
+                let l = StateLayout::new(layers, thermal, planar);
                 let mut seen = Vec::new();
                 for i in 0..layers {
                     seen.push(l.iv(i));
@@ -163,13 +177,9 @@ mod tests {
             }
         }
         // the 1D layouts are those the model always had
-        let l = StateLayout {
-            layers: 9,
-            thermal: false,
-            planar: false,
-        };
+        let l = StateLayout::new(9, false, false);
         assert_eq!((l.iv(3), l.ivb(), l.id(), l.dim()), (3, 9, 10, 11));
-        let l = StateLayout { thermal: true, ..l };
+        let l = StateLayout::new(9, true, false);
         assert_eq!(
             (l.itemp(1), l.iphi(1), l.iv(1), l.ivb(), l.id()),
             (3, 4, 5, 27, 28)

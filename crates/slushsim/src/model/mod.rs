@@ -383,11 +383,7 @@ impl Model {
         let thermal = Thermal::new(&params.thermal);
         let thermal_states = thermal.coupled || !column.never_gains_mass();
         let layer_mass0 = column.at(0.0).layer_mass;
-        let layout = StateLayout {
-            layers: params.column.layers,
-            thermal: thermal_states,
-            planar,
-        };
+        let layout = StateLayout::new(params.column.layers, thermal_states, planar);
         let sb = &params.sub_block;
         Ok(Model {
             thermal,
@@ -504,7 +500,7 @@ impl Model {
     pub fn rotate_frame(&mut self, angle: f64) {
         let (s, c) = angle.sin_cos();
         self.heading = [c, s];
-        self.layout.planar = true;
+        self.layout = self.layout.with_planar(true);
         if self.slip_angle.is_none() {
             self.slip_angle = Some(Signal::Constant(0.0));
         }
@@ -591,12 +587,11 @@ impl Model {
             None => 0.0,
         };
         let planar = self.layout.planar;
+        let [ex, ey] = self.heading;
+        // (sin α, cos α) once per evaluation
+        let (sa, ca) = if planar { alpha.sin_cos() } else { (0.0, 1.0) };
         // V_dr cos α: the drum's speed along the wheel plane (V_dr in 1D)
-        let forward = if planar {
-            drum_speed * alpha.cos()
-        } else {
-            drum_speed
-        };
+        let forward = if planar { drum_speed * ca } else { drum_speed };
         let tire_speed = match &self.tire {
             Tire::Speed(s) => s.value(t),
             Tire::Slip(s) => forward * (1.0 + s.value(t)),
@@ -628,11 +623,10 @@ impl Model {
                 v.grain_diameter * (v.grain_density / p).sqrt()
             }
         };
-        let [ex, ey] = self.heading;
         let (drum_velocity, belt_velocity) = if planar {
             // the drum at α to the wheel heading ψ: angle α + ψ
             let (s, c) = if ey == 0.0 {
-                alpha.sin_cos()
+                (sa, ca)
             } else {
                 (alpha + ey.atan2(ex)).sin_cos()
             };
@@ -708,7 +702,7 @@ impl Model {
     }
 
     /// Velocity jump and thickness across interface j.
-    #[inline]
+    #[inline(always)]
     fn interface(&self, j: usize, y: &[f64], inp: &Inputs) -> (f64, f64) {
         let dh = inp.column.layer_thickness;
         if j == 0 {
@@ -721,7 +715,7 @@ impl Model {
     /// Shear at interface j with velocity jump `dv` across `delta`, and
     /// `∂F_j/∂φ_j` \[N\] (nonzero only with the viscosity coupling; φ_j is the
     /// ice fraction of the layer above the interface).
-    #[inline]
+    #[inline(always)]
     fn shear(&self, j: usize, dv: f64, delta: f64, y: &[f64], inp: &Inputs) -> (Shear, f64) {
         if !self.thermal.coupled {
             return (self.viscous.shear(dv, delta, inp.inertia_scale), 0.0);

@@ -183,15 +183,22 @@ impl Model {
             dydt[l.iv(i)] = 0.0;
             dydt[l.ivy(i)] = 0.0;
         }
+        let coupled = self.thermal.coupled;
         for j in 0..n {
-            let s = self
-                .planar_shear(j, self.planar_interface(j, y, inp), y, inp)
-                .0;
-            dydt[l.iv(j)] -= s.force[0];
-            dydt[l.ivy(j)] -= s.force[1];
+            let jump = self.planar_interface(j, y, inp);
+            // the force alone (no derivatives) where φ does not enter
+            let f = if coupled {
+                self.planar_shear(j, jump, y, inp).0.force
+            } else {
+                let (dvx, dvy, delta) = jump;
+                self.viscous
+                    .force_planar(dvx, dvy, delta, inp.inertia_scale)
+            };
+            dydt[l.iv(j)] -= f[0];
+            dydt[l.ivy(j)] -= f[1];
             if j > 0 {
-                dydt[l.iv(j - 1)] += s.force[0];
-                dydt[l.ivy(j - 1)] += s.force[1];
+                dydt[l.iv(j - 1)] += f[0];
+                dydt[l.ivy(j - 1)] += f[1];
             }
         }
         let top = n - 1;

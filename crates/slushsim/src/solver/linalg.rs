@@ -41,7 +41,27 @@ pub fn lu_factor_banded(
     if kl == 1 && ku == 1 {
         return tri_factor(a, n, piv);
     }
+    if kl == 3 && ku == 3 {
+        return band_factor::<3, 6>(a, n, piv);
+    }
     for k in 0..n {
+        factor_step(a, n, kl, ku, k, piv)?;
+    }
+    Ok(())
+}
+
+/// Step k of [`lu_factor_banded`]: the pivot of column k, the interchange,
+/// the multipliers and the update of the rows below.
+#[inline(always)]
+fn factor_step(
+    a: &mut [f64],
+    n: usize,
+    kl: usize,
+    ku: usize,
+    k: usize,
+    piv: &mut [usize],
+) -> Result<(), Singular> {
+    {
         let last_row = (k + kl).min(n - 1);
         let last_col = (k + kl + ku).min(n - 1);
         let mut p = k;
@@ -84,10 +104,106 @@ pub fn lu_factor_banded(
     Ok(())
 }
 
+/// [`lu_factor_banded`] for `kl = KL` sub- and `ku = W − KL` super-diagonals
+/// (the planar model: `(3, 3)`): away from the last `W` rows every step has
+/// `KL` rows below and `W` columns of fill, loops of fixed length the
+/// compiler unrolls; the same operations in the same order as the general
+/// code (test `fixed_band_path_gives_the_bits_of_the_general_band_code`).
+fn band_factor<const KL: usize, const W: usize>(
+    a: &mut [f64],
+    n: usize,
+    piv: &mut [usize],
+) -> Result<(), Singular> {
+    assert!(a.len() >= n * n && piv.len() >= n && W > KL);
+    for k in 0..n {
+        if k + W >= n {
+            factor_step(a, n, KL, W - KL, k, piv)?;
+            continue;
+        }
+        let d = k * n + k;
+        let mut p = k;
+        let mut max = a[d].abs();
+        for i in 1..=KL {
+            let v = a[d + i * n].abs();
+            if v > max {
+                max = v;
+                p = k + i;
+            }
+        }
+        if max == 0.0 || !max.is_finite() {
+            return Err(Singular { column: k });
+        }
+        piv[k] = p;
+        if p != k {
+            for j in 0..=W {
+                a.swap(d + j, p * n + k + j);
+            }
+        }
+        let inv = 1.0 / a[d];
+        a[d] = inv;
+        let (top, bottom) = a.split_at_mut((k + 1) * n);
+        let pivot_row: &[f64; W] = top[d + 1..d + 1 + W].try_into().expect("W entries");
+        for row in bottom.chunks_exact_mut(n).take(KL) {
+            let l = row[k] * inv;
+            row[k] = l;
+            if l != 0.0 {
+                let r: &mut [f64; W] = (&mut row[k + 1..k + 1 + W]).try_into().expect("W entries");
+                for j in 0..W {
+                    r[j] -= l * pivot_row[j];
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// [`lu_solve_banded`] for the factors of [`band_factor`], operation for
+/// operation: fixed-length loops away from the last rows.
+fn band_solve<const KL: usize, const W: usize>(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+    let (lu, piv, b) = (&lu[..n * n], &piv[..n], &mut b[..n]);
+    for k in 0..n {
+        let p = piv[k];
+        if p != k {
+            b.swap(k, p);
+        }
+        let bk = b[k];
+        if bk != 0.0 {
+            if k + KL < n {
+                for i in 1..=KL {
+                    b[k + i] -= lu[(k + i) * n + k] * bk;
+                }
+            } else {
+                for i in k + 1..n {
+                    b[i] -= lu[i * n + k] * bk;
+                }
+            }
+        }
+    }
+    for i in (0..n).rev() {
+        let d = i * n + i;
+        let s = if i + W < n {
+            let row: &[f64; W] = lu[d + 1..d + 1 + W].try_into().expect("W entries");
+            let x: &[f64; W] = b[i + 1..i + 1 + W].try_into().expect("W entries");
+            (0..W).map(|j| row[j] * x[j]).sum::<f64>()
+        } else {
+            let end = n;
+            lu[d + 1..i * n + end]
+                .iter()
+                .zip(&b[i + 1..])
+                .map(|(u, x)| u * x)
+                .sum::<f64>()
+        };
+        b[i] = (b[i] - s) * lu[d];
+    }
+}
+
 /// Solves with the factors of [`lu_factor_banded`] (same `kl`, `ku`).
 pub fn lu_solve_banded(lu: &[f64], n: usize, kl: usize, ku: usize, piv: &[usize], b: &mut [f64]) {
     if kl == 1 && ku == 1 {
         return tri_solve(lu, n, piv, b);
+    }
+    if kl == 3 && ku == 3 {
+        return band_solve::<3, 6>(lu, n, piv, b);
     }
     // apply the interchanges and L together, in elimination order, as LAPACK's
     // gbtrs does: each step touches only the kl rows below the pivot
@@ -349,6 +465,46 @@ mod tests {
         lu_solve(&dense, n, &piv, &mut d);
         for i in 0..n {
             assert!((d[i] - x[i]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn fixed_band_path_gives_the_bits_of_the_general_band_code() {
+        // kl = ku = 3 takes band_factor/band_solve; the dense code (kl = ku
+        // = n − 1) does the same operations plus exact ones on zeros, with
+        // pivoting across the band's rows
+        for n in [1, 2, 4, 7, 8, 13, 22, 23] {
+            let mut a = vec![0.0; n * n];
+            for i in 0..n {
+                for j in i.saturating_sub(3)..(i + 4).min(n) {
+                    a[i * n + j] = if i == j && i % 4 == 1 {
+                        1e-4
+                    } else {
+                        // a hash of (i, j): entries of full rank and no pattern
+                        (((i * 73_856_093) ^ (j * 19_349_663)) % 1000) as f64 / 100.0 - 5.0
+                    };
+                }
+            }
+            let b: Vec<f64> = (0..n).map(|i| (1.3 * i as f64).sin() - 0.2).collect();
+            let (mut band, mut dense) = (a.clone(), a.clone());
+            let (mut pb, mut pd) = (vec![0; n], vec![0; n]);
+            lu_factor_banded(&mut band, n, 3, 3, &mut pb).unwrap();
+            lu_factor(&mut dense, n, &mut pd).unwrap();
+            assert_eq!(pb, pd, "n = {n}");
+            let (mut sb, mut sd) = (b.clone(), b.clone());
+            lu_solve_banded(&band, n, 3, 3, &pb, &mut sb);
+            lu_solve(&dense, n, &pd, &mut sd);
+            for i in 0..n {
+                assert_eq!(sb[i].to_bits(), sd[i].to_bits(), "n = {n}, x[{i}]");
+            }
+            // and it solves the system
+            for i in 0..n {
+                let r: f64 = (0..n).map(|j| a[i * n + j] * sb[j]).sum::<f64>() - b[i];
+                assert!(r.abs() < 1e-9, "n = {n}: residual {r}");
+            }
+            if n > 7 {
+                assert!(pb.iter().enumerate().any(|(k, &p)| p != k), "n = {n}: no interchange tested");
+            }
         }
     }
 
