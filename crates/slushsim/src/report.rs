@@ -326,8 +326,8 @@ fn rolling_lateral(l: &crate::rolling::LateralSummary) -> String {
         "cornering stiffness per unit load dμ̄_y/dα at α → 0 [1/rad]",
         match l.cornering_stiffness {
             Some(k) => format!(
-                "{k:.5} (least-squares slope over {} passages with |α| ≤ 1° or the three of smallest |α|, |κ| ≤ {:.3})",
-                l.stiffness_points, l.stiffness_max_slip
+                "{k:.5} (least-squares slope over {} passages with |α| ≤ 1° or the three of smallest |α|; |α| ≤ {:.2}°, |κ| ≤ {:.3})",
+                l.stiffness_points, l.stiffness_max_angle, l.stiffness_max_slip
             ),
             None => "n/a (the passages' slip angles do not spread)".to_string(),
         },

@@ -227,7 +227,7 @@ fn check_samples(source_name: &str, channels: &Channels, t: &[f64]) -> Result<()
         }
     }
     if let Some(a) = channels.series.get("alpha")
-        && let Some(index) = a.iter().position(|x| !(x.abs() < 90.0))
+        && let Some(index) = a.iter().position(|x| x.is_nan() || x.abs() >= 90.0)
     {
         return Err(ArrayError::SlipAngle {
             source_name: src(),

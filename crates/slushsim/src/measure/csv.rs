@@ -368,7 +368,7 @@ impl Measurement {
         self.dynamic_radius.push(r);
         if let Some(col) = c.slip_angle {
             let a = row.number(col)?;
-            if !(a.abs() < 90.0) {
+            if a.is_nan() || a.abs() >= 90.0 {
                 return Err(ImportError::Csv {
                     file: row.file.into(),
                     line: row.line,

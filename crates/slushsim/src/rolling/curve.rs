@@ -94,6 +94,11 @@ pub struct LateralSummary {
     /// Largest |κ| among those passages [-]: the stiffness is the pure
     /// cornering one only where this is ≈ 0.
     pub stiffness_max_slip: f64,
+    /// Largest |α| among those passages [deg]: beyond
+    /// [`CORNERING_ANGLE_WINDOW`] (fewer than three passages inside it) the
+    /// slope is a secant of the saturating curve, not the slope at α → 0.
+    #[serde(default)]
+    pub stiffness_max_angle: f64,
 }
 
 impl LateralSummary {
@@ -113,8 +118,13 @@ impl LateralSummary {
             .iter()
             .map(|&k| passages[k].slip.abs())
             .fold(0.0, f64::max);
+        let stiffness_max_angle = near
+            .iter()
+            .map(|&k| passages[k].slip_angle.abs())
+            .fold(0.0, f64::max);
         LateralSummary {
             stiffness_max_slip,
+            stiffness_max_angle,
             peak_mu_bar_y,
             peak_slip_angle,
             peak_index,
@@ -171,7 +181,7 @@ pub fn fit(result: &RollingResult, shifts: bool) -> Result<FitResult, FitError> 
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
             (a.min(x), b.max(x))
         });
-    if s.len() > 1 && !(hi - lo > 1e-6) {
+    if s.len() > 1 && ((hi - lo).is_nan() || hi - lo <= 1e-6) {
         return Err(FitError::Singular);
     }
     fit_magic_formula(&s, &mu, shifts)
@@ -308,7 +318,7 @@ mod tests {
             })
             .collect();
         let s = LateralSummary::new(&passages);
-        assert_eq!(s.stiffness_points, 5);
+        assert_eq!((s.stiffness_points, s.stiffness_max_angle), (5, 1.0));
         assert!((s.cornering_stiffness.unwrap() + 3.0).abs() < 1e-12);
         assert!((s.mu_bar_y_at_zero_angle.unwrap() - 0.002).abs() < 1e-15);
         assert_eq!(
@@ -318,6 +328,20 @@ mod tests {
         // no spread in α: no stiffness
         let flat: Vec<Passage> = (0..3).map(|k| passage(k, 0.0, 0.1)).collect();
         assert!(LateralSummary::new(&flat).cornering_stiffness.is_none());
+        // fewer than three passages inside 1°: the three of smallest |α|,
+        // and the summary says how far out they reach
+        let far: Vec<Passage> = [0.5, 4.0, 8.0, -6.0]
+            .iter()
+            .enumerate()
+            .map(|(k, &a)| Passage {
+                slip_angle: a,
+                mu_bar_y: line(a),
+                ..passage(k, 0.0, 0.1)
+            })
+            .collect();
+        let s = LateralSummary::new(&far);
+        assert_eq!((s.stiffness_points, s.stiffness_max_angle), (3, 6.0));
+        assert!((s.cornering_stiffness.unwrap() + 3.0).abs() < 1e-12);
     }
 
     /// A braking ramp (S_x < 0, μ̄ < 0) peaks at its μ̄ of largest magnitude,

@@ -281,17 +281,35 @@ impl RollingSummary {
     }
 }
 
-/// A cornering stiffness taken from passages away from κ = 0 (combined slip).
-fn lateral_warnings(r: &RollingResult) -> Option<String> {
-    let l = r.lateral.as_ref()?;
-    (l.cornering_stiffness.is_some() && l.stiffness_max_slip > 0.01).then(|| {
-        format!(
+/// A cornering stiffness taken from passages away from κ = 0 (combined
+/// slip) or beyond the small-angle window (a secant, not the slope at 0).
+fn lateral_warnings(r: &RollingResult) -> Vec<String> {
+    let Some(l) = r
+        .lateral
+        .as_ref()
+        .filter(|l| l.cornering_stiffness.is_some())
+    else {
+        return Vec::new();
+    };
+    let mut w = Vec::new();
+    if l.stiffness_max_slip > 0.01 {
+        w.push(format!(
             "the cornering stiffness dmu_bar_y/dalpha at alpha -> 0 comes from passages at a longitudinal \
              slip up to |kappa| = {:.3}, not at kappa = 0: it is that of combined slip, not the pure \
              cornering stiffness",
             l.stiffness_max_slip
-        )
-    })
+        ));
+    }
+    if l.stiffness_max_angle > crate::rolling::curve::CORNERING_ANGLE_WINDOW {
+        w.push(format!(
+            "the cornering stiffness dmu_bar_y/dalpha at alpha -> 0 comes from passages up to |alpha| = \
+             {:.2} deg (fewer than three within {} deg): a secant of the lateral curve, lower in \
+             magnitude than the slope at alpha = 0 once the curve saturates",
+            l.stiffness_max_angle,
+            crate::rolling::curve::CORNERING_ANGLE_WINDOW
+        ));
+    }
+    w
 }
 
 /// The passages whose energy budget does not close to the integration
@@ -323,4 +341,47 @@ pub(crate) fn residual_warnings(
         worst.index,
         solver.rtol()
     )]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rolling::{CurveSummary, LateralSummary};
+
+    /// The cornering stiffness warns when it is not the pure small-angle
+    /// slope: passages beyond 1° (a secant) or away from κ = 0.
+    #[test]
+    fn a_cornering_stiffness_beyond_the_small_angle_window_or_at_slip_warns() {
+        let result = |max_angle: f64, max_slip: f64, stiffness: Option<f64>| RollingResult {
+            passages: Vec::new(),
+            revolutions: 0,
+            contact_length: 0.1,
+            stats: Default::default(),
+            solve_wall_s: 0.0,
+            curve: CurveSummary::new(&[]),
+            planar: true,
+            lateral: Some(LateralSummary {
+                peak_mu_bar_y: -0.1,
+                peak_slip_angle: 8.0,
+                peak_index: 3,
+                cornering_stiffness: stiffness,
+                mu_bar_y_at_zero_angle: stiffness.map(|_| 0.0),
+                stiffness_points: 3,
+                stiffness_max_slip: max_slip,
+                stiffness_max_angle: max_angle,
+            }),
+        };
+        assert!(lateral_warnings(&result(1.0, 0.0, Some(-0.6))).is_empty());
+        let w = lateral_warnings(&result(4.0, 0.0, Some(-0.6)));
+        assert_eq!(w.len(), 1);
+        assert!(
+            w[0].contains("|alpha| = 4.00 deg") && w[0].contains("secant"),
+            "{w:?}"
+        );
+        let w = lateral_warnings(&result(0.5, 0.2, Some(-0.6)));
+        assert!(w.len() == 1 && w[0].contains("|kappa| = 0.200"), "{w:?}");
+        assert_eq!(lateral_warnings(&result(4.0, 0.2, Some(-0.6))).len(), 2);
+        // no stiffness, nothing to warn about
+        assert!(lateral_warnings(&result(4.0, 0.2, None)).is_empty());
+    }
 }

@@ -114,7 +114,7 @@ impl SteadyCondition {
                 "must be a finite slip > -1 (-): the tire must roll forward",
             ));
         }
-        if !(self.slip_angle.abs() < 90.0) {
+        if self.slip_angle.is_nan() || self.slip_angle.abs() >= 90.0 {
             return Err(ParamError::new(
                 "slip_angle",
                 self.slip_angle,
