@@ -120,7 +120,10 @@ fn main() {
         }
         if which == "sweep" {
             let (steps, passages, wall) = sweep(&angles, 1);
-            println!("sweep: {passages} passages, {steps} steps, {:.1} ms", wall * 1e3);
+            println!(
+                "sweep: {passages} passages, {steps} steps, {:.1} ms",
+                wall * 1e3
+            );
         }
         return;
     }
@@ -165,7 +168,11 @@ fn main() {
             last.0,
             walls[0] * 1e3,
             walls[walls.len() / 2] * 1e3,
-            if threads == 2 { " (target <= 2000 ms)" } else { "" }
+            if threads == 2 {
+                " (target <= 2000 ms)"
+            } else {
+                ""
+            }
         );
     }
 }

@@ -503,7 +503,10 @@ mod tests {
                 assert!(r.abs() < 1e-9, "n = {n}: residual {r}");
             }
             if n > 7 {
-                assert!(pb.iter().enumerate().any(|(k, &p)| p != k), "n = {n}: no interchange tested");
+                assert!(
+                    pb.iter().enumerate().any(|(k, &p)| p != k),
+                    "n = {n}: no interchange tested"
+                );
             }
         }
     }
