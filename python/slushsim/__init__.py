@@ -13,6 +13,9 @@ Quick start::
     r.summary["peak_force_coefficient"]       # summary.json as a dict
     r.claims                                  # the paper's claims C1-C4
     r.save("results")                         # what `slushsim run --out results` writes
+    sc["drive"]["slip_angle"] = 4.0           # a slip angle [deg]: the planar model
+    slushsim.run(sc)["F_y"]                   # lateral force [N] (ISO 8855)
+    slushsim.rolling(sc)["mu_bar_y"]          # per passage (rolling contact)
 
 Also :func:`rolling` (the rolling contact and mu_bar(S_x)),
 :func:`convergence` (the layer-count study), :func:`run_study` (on local
@@ -31,7 +34,7 @@ from ._run import RunResult, run
 from ._study import Study, load_study, run_batch, run_study, study, study_template
 from ._calibrate import Calibration, calibrate
 from ._convergence import Convergence, convergence
-from ._rolling import RollingResult, rolling
+from ._rolling import RollingResult, rolling, steady_rolling
 from ._warnings import CalibrationWarning, RunWarning, SlushsimWarning
 from ._measure import (
     Analysis,
@@ -54,6 +57,7 @@ __all__ = [
     "Measurement",
     "MeasurementError",
     "RunError",
+    "RollingResult",
     "RunResult",
     "Scenario",
     "ScenarioError",
@@ -65,9 +69,11 @@ __all__ = [
     "load_study",
     "reference_scenario",
     "reference_toml",
+    "rolling",
     "run",
     "run_batch",
     "run_study",
+    "steady_rolling",
     "study",
     "study_template",
     "synthetic_csv",

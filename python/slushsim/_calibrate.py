@@ -133,21 +133,29 @@ def calibrate(
 #: A test checks that every option of the library is described here.
 OPTION_DOCS = {
     "parameters": "the free parameters (``[[calibration.parameters]]``; use ``fit=``)",
-    "starts": "number of starts: the given start values, then a seeded Latin hypercube",
-    "seed": "seed of the Latin hypercube",
+    "design": "points of the global phase, a seeded Latin hypercube over the bounds with "
+    "the start values first (0: max(16, 8 per parameter))",
+    "starts": "local refinements from the best distinct points of the global phase",
+    "seed": "seed of the global phase's Latin hypercube and of the drive draws",
+    "drive_draws": "draws of the drive's conditioning error, for the weights and the "
+    "intervals (0: the drive taken as exact)",
     "window": "compared window of model time ``[t0, t1]`` [s] (0 = the first sample; "
     "default: from 10 ms, the settling time, to the last sample)",
     "compared": '``"force_coefficient"`` (F_T/F_n at every sample) or ``"mu_bar"`` (the rolling '
     'contact\'s mean per passage); default ``"mu_bar"`` when ``contact.mode = "rolling"``',
-    "target": '``"raw"`` measured mu_x samples or the low-pass ``"filtered"`` ones (needs a cut-off)',
+    "bandwidth_hz": "compared bandwidth [Hz]: model and measured mu_x compared after the same "
+    'zero-phase low-pass, or ``"none"`` to compare sample by sample',
+    "target": '``"force"`` (F_x over the conditioned drive\'s F_z), ``"raw"`` (F_x/F_z sample '
+    'by sample) or ``"filtered"`` (the low-pass mu_x; needs a cut-off)',
     "weighting": '``"uniform"``, or ``"load"`` (w = F_z / mean F_z)',
     "rtol": "relative tolerance of the model runs inside the fit",
     "atol": "absolute tolerance of the model runs inside the fit",
     "fd_step": "finite-difference step, a fraction of each parameter's range",
-    "max_iterations": "Levenberg-Marquardt iterations per start",
+    "jacobian": '``"central"`` differences of adaptive runs, ``"forward"`` ones, or '
+    '``"replay"`` (forward ones on the nominal run\'s steps)',
+    "max_iterations": "Levenberg-Marquardt iterations per refinement",
     "profile": "also compute profile-likelihood 95 % intervals",
-    "bootstrap": "replicates of the parametric bootstrap over noise (0: none; 20 covered "
-    "the truth in 96.7 % of twin fits), widening the intervals where the model is not linear",
+    "bootstrap": "replicates of the parametric bootstrap over noise and drive (0: none)",
     "condition_warning": "warn of a near-singular Jacobian above this condition number",
 }
 

@@ -197,4 +197,33 @@ def rolling(
     return RollingResult(inner)
 
 
-__all__ = ["RollingResult", "rolling"]
+def steady_rolling(
+    scenario: Optional[Scenario] = None,
+    *,
+    wheel_load: float = 4000.0,
+    slip: float = 0.0,
+    slip_angle: float = 0.0,
+    tolerance: Optional[float] = None,
+    min_passages: Optional[int] = None,
+    max_passages: Optional[int] = None,
+) -> dict:
+    """Steady rolling at one operating point (the virtual tire test's step).
+
+    Holds the wheel load F_z [N], the longitudinal slip kappa [-] and the
+    slip angle alpha [deg] constant and runs the scenario's rolling contact
+    passage by passage until the passage means change by less than
+    ``tolerance`` (default 1e-4) from one passage to the next (at least
+    ``min_passages``, default 2; at most ``max_passages``, default 50).
+    Returns the library's result as a dict: ``mu_bar_x``, ``mu_bar_y``,
+    ``aligning_moment`` (M_z/F_z [m] about the patch centre, ISO 8855),
+    ``trail`` [m], ``passages``, ``steady``, ``change``, ``last`` (the last
+    passage in full). The column follows the scenario's height profile: a
+    constant height settles at the second passage.
+    """
+    sc = reference_or_copy(scenario)
+    return _slushsim.steady_rolling(
+        sc._inner, wheel_load, slip, slip_angle, tolerance, min_passages, max_passages
+    )
+
+
+__all__ = ["RollingResult", "rolling", "steady_rolling"]

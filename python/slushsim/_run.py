@@ -204,6 +204,10 @@ def run(
     ``contact.mode = "rolling"`` raises :class:`ScenarioError`;
     :func:`slushsim.rolling` runs the rolling contact. The run's warnings
     are raised as :class:`RunWarning` and kept on ``result.warnings``.
+    A slip angle (``drive.slip_angle`` [deg]) runs the planar model: the
+    result then also has the columns ``alpha``, ``v_i_y``, ``v_b_y``,
+    ``F_y``, ``mu_y``, ``dv_y``, ``deflection_y`` and ``q_b_y``, and
+    ``summary["lateral"]`` the peak mu_y and the cornering stiffness.
 
     Raises :class:`ScenarioError` for a bad scenario or override,
     :class:`MeasurementError` for a bad measurement, :class:`RunError` when

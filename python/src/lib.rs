@@ -41,6 +41,7 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<measure::PyMeasurement>()?;
     m.add_class::<measure::PyAnalysis>()?;
     m.add_function(wrap_pyfunction!(result::run, m)?)?;
+    m.add_function(wrap_pyfunction!(rolling::steady_rolling, m)?)?;
     m.add_function(wrap_pyfunction!(measure::fit_magic_formula, m)?)?;
     m.add_function(wrap_pyfunction!(measure::synthetic_measurement, m)?)?;
     m.add("STUDY_TEMPLATE", slushsim::study::TEMPLATE)?;

@@ -11,6 +11,7 @@ use pyo3::types::PyBytes;
 use slushsim::output::resultdir::ResultDir;
 use slushsim::output::write_figures;
 use slushsim::rolling::set::{RollingInputs, RollingSet};
+use slushsim::rolling::{SteadyCondition, SteadyOptions, steady_state};
 
 use crate::convert::to_py_via_json;
 use crate::measure::PyMeasurement;
@@ -133,4 +134,44 @@ impl PyRolling {
         py.detach(|| save_set(&self.set, &dir, figures))
             .map_err(Failure::into_py)
     }
+}
+
+/// Steady rolling of `scenario` at the wheel load `wheel_load` \[N\], slip
+/// `slip` [-] and slip angle `slip_angle` [deg]: the passage means once they
+/// change by less than `tolerance` from one passage to the next (the
+/// library's `SteadyResult` as a dict).
+#[pyfunction]
+#[pyo3(signature = (scenario, wheel_load, slip, slip_angle, tolerance=None, min_passages=None, max_passages=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn steady_rolling<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    wheel_load: f64,
+    slip: f64,
+    slip_angle: f64,
+    tolerance: Option<f64>,
+    min_passages: Option<usize>,
+    max_passages: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let sc = scenario.inner.clone();
+    let d = SteadyOptions::default();
+    let opts = SteadyOptions {
+        tolerance: tolerance.unwrap_or(d.tolerance),
+        min_passages: min_passages.unwrap_or(d.min_passages),
+        max_passages: max_passages.unwrap_or(d.max_passages),
+    };
+    let cond = SteadyCondition {
+        wheel_load,
+        slip,
+        slip_angle,
+    };
+    let r = py
+        .detach(|| {
+            steady_state(&sc, &cond, &opts).map_err(|e| match e {
+                slushsim::rolling::SteadyError::Rolling(e) => Failure::Run(chain(&e)),
+                e => Failure::Scenario(chain(&e)),
+            })
+        })
+        .map_err(Failure::into_py)?;
+    to_py_via_json(py, &r)
 }

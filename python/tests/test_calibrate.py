@@ -66,5 +66,5 @@ def test_bad_calibrations_raise_python_errors(tmp_path: Path):
     with pytest.raises(slushsim.ScenarioError, match="no measurement to fit"):
         slushsim.calibrate(fit=["friction.mu_v0=0.2:0.5"])
     m = slushsim.synthetic_measurement()
-    with pytest.raises(slushsim.ScenarioError, match="--fit"):
+    with pytest.raises(slushsim.ScenarioError, match="expected two bounds LOWER:UPPER"):
         slushsim.calibrate(drive=m, fit=["friction.mu_v0=0.5"])

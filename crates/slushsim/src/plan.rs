@@ -18,7 +18,7 @@ use crate::measure::csv::{ImportError, ImportOptions, parse};
 use crate::measure::{AnalysisError, AnalysisOptions, Measurement};
 use crate::model::{DriveParams, Model};
 use crate::output::stream::ExtraColumn;
-use crate::output::{ComparisonTracker, MeasuredMu, Summary};
+use crate::output::{ComparisonTracker, LateralTracker, MeasuredMu, Summary};
 use crate::run::{RunOptions, RunResult};
 use crate::scenario::{DEFAULT_COMPARE_FROM, MeasurementSource, Scenario, ScenarioError};
 
@@ -275,10 +275,16 @@ impl Plan {
                 error,
             })?;
         let mut warnings = Vec::new();
-        let given_drive = DriveParams {
+        let mut given_drive = DriveParams {
             drum_radius: DriveParams::default().drum_radius,
             ..sc.drive.clone()
         };
+        if m.slip_angle.is_none() {
+            // a measurement without a slip angle keeps the scenario's
+            // (docs/decisions.md, "Planar model")
+            given_drive.slip_angle = None;
+            given_drive.planar = false;
+        }
         if given_drive != DriveParams::default() {
             warnings.push(format!(
                 "the [drive] signals of {name} are not used: the measurement {file} drives V_dr, V_T, F_z and R_dyn"
@@ -377,11 +383,27 @@ impl Plan {
             .map(|d| ComparisonTracker::new(d.mu.clone(), d.compare_from))
     }
 
-    /// summary.json of the finished run, with the plan's warnings and the
-    /// comparison (the tracker of [`Plan::comparison`] after the run).
-    pub fn summary(&self, res: &RunResult, comparison: Option<&ComparisonTracker>) -> Summary {
+    /// The observer of a planar run's peak μ_y and cornering stiffness
+    /// (`None` for a 1D run).
+    pub fn lateral(&self) -> Option<LateralTracker> {
+        self.model.is_planar().then(LateralTracker::new)
+    }
+
+    /// summary.json of the finished run, with the plan's warnings, the
+    /// comparison (the tracker of [`Plan::comparison`] after the run) and a
+    /// planar run's lateral summary (the tracker of [`Plan::lateral`]).
+    pub fn summary(
+        &self,
+        res: &RunResult,
+        comparison: Option<&ComparisonTracker>,
+        lateral: Option<&LateralTracker>,
+    ) -> Summary {
         let mut summary = Summary::new(&self.recorded, res);
         summary.warnings.extend(self.warnings.iter().cloned());
+        if let Some(l) = lateral {
+            summary.lateral = l.finish();
+            summary.warnings.extend(l.warnings());
+        }
         if let (Some(d), Some(c)) = (&self.driven, comparison) {
             let mut cmp = c.finish(&d.m.source, d.m.synthetic, d.cutoff_hz, &d.m.gaps);
             cmp.drive = Some(d.drive.clone());

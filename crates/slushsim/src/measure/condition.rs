@@ -156,7 +156,7 @@ impl Measurement {
         let t0 = self.t[0];
         let t: Vec<f64> = self.t.iter().map(|x| x - t0).collect();
         let duration = t[t.len() - 1];
-        let channels: [Channel; 4] = [
+        let mut channels: Vec<Channel> = vec![
             (
                 "V_dr",
                 &self.drum_speed,
@@ -174,8 +174,14 @@ impl Measurement {
             ),
             ("R_dyn", &self.dynamic_radius, None),
         ];
-        let mut specs = Vec::with_capacity(4);
-        let mut reports = Vec::with_capacity(4);
+        // a measured slip angle drives the planar model, conditioned as the
+        // others; without one the scenario's slip angle (if any) stays
+        // (docs/decisions.md, "Planar model")
+        if let Some(a) = &self.slip_angle {
+            channels.push(("alpha", a, None));
+        }
+        let mut specs = Vec::with_capacity(channels.len());
+        let mut reports = Vec::with_capacity(channels.len());
         for (name, raw, filt) in channels {
             let (spec, report) = match how {
                 Conditioning::Spline => {
@@ -209,11 +215,15 @@ impl Measurement {
             reports.push(report);
         }
         let mut specs = specs.into_iter();
-        let mut next = || specs.next().expect("four channels");
+        let mut next = || specs.next().expect("one signal per channel");
         let drum_speed = next();
         let tire_speed = next();
         let wheel_load = next();
         let dynamic_radius = next();
+        let slip_angle = match self.slip_angle {
+            Some(_) => Some(next()),
+            None => base.slip_angle.clone(),
+        };
         Ok(ConditionedDrive {
             drive: DriveParams {
                 drum_speed,
@@ -223,6 +233,8 @@ impl Measurement {
                 sub_block_load: None,
                 dynamic_radius,
                 drum_radius: base.drum_radius,
+                slip_angle,
+                planar: base.planar,
             },
             duration,
             report: DriveReport {
@@ -346,6 +358,8 @@ mod tests {
             dynamic_radius: vec![0.3; n],
             gaps: Vec::new(),
             warnings: Vec::new(),
+            slip_angle: None,
+            lateral_force: None,
         };
         (m, truth)
     }

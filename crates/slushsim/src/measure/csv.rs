@@ -4,11 +4,12 @@
 //! Channels and their default column names: `t` \[s\], `F_z` \[N\], `F_x` \[N\],
 //! `omega_T` [rad/s] (or `V_T` [m/s]), `omega_dr` [rad/s] (or `V_dr` [m/s]),
 //! `R_dyn` \[m\] (optional: a constant radius is used when the column is
-//! absent). Lines starting with `#` are comments; a comment containing
+//! absent), `alpha` [deg] and `F_y` \[N\] (optional: slip angle and lateral
+//! force of a cornering test, ISO 8855). Lines starting with `#` are comments; a comment containing
 //! `SYNTHETIC` marks the file as synthetic.
 //!
 //! Units: time `s`, `ms`; force `N`, `kN`; angular velocity `rad/s`, `rpm`,
-//! `deg/s`; speed `m/s`, `km/h`; length `m`, `mm`.
+//! `deg/s`; speed `m/s`, `km/h`; length `m`, `mm`; angle `deg`, `rad`.
 
 use thiserror::Error;
 
@@ -19,8 +20,8 @@ use super::{Analysis, Measurement, find_gaps};
 use crate::model::Num;
 
 /// The channels a file can provide.
-pub const CHANNELS: [&str; 8] = [
-    "t", "F_z", "F_x", "omega_T", "V_T", "omega_dr", "V_dr", "R_dyn",
+pub const CHANNELS: [&str; 10] = [
+    "t", "F_z", "F_x", "omega_T", "V_T", "omega_dr", "V_dr", "R_dyn", "alpha", "F_y",
 ];
 
 /// Why a file could not be read; every variant names the file.
@@ -98,7 +99,9 @@ pub enum ImportError {
         line: u64,
         message: String,
     },
-    #[error("unknown channel `{0}` (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn)")]
+    #[error(
+        "unknown channel `{0}` (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn, alpha, F_y)"
+    )]
     UnknownChannel(String),
     #[error("unit `{unit}` is not allowed for channel {channel}; allowed: {allowed}")]
     BadUnit {
@@ -121,6 +124,9 @@ struct Columns {
     /// Drum channel; `true` when it is ω_dr (times R_drum), `false` for V_dr.
     drum: (usize, f64, bool),
     dynamic_radius: Option<(usize, f64)>,
+    /// Optional slip angle [deg] and lateral force \[N\] (docs/model.md §18).
+    slip_angle: Option<(usize, f64)>,
+    lateral_force: Option<(usize, f64)>,
 }
 
 /// The options make sense on their own (before the file is read).
@@ -130,6 +136,11 @@ fn check_options(o: &ImportOptions) -> Result<(), ImportError> {
     }
     if let Some((what, value)) = bad_radius(o.dynamic_radius, o.drum_radius) {
         return Err(ImportError::BadRadius { what, value });
+    }
+    // every unit given must be valid, also for an optional channel the
+    // file turns out not to have (R_dyn, alpha, F_y)
+    for (ch, u) in &o.units {
+        unit_factor(ch, Some(u))?;
     }
     Ok(())
 }
@@ -229,6 +240,14 @@ impl Columns {
                 Some(i) => Some((i, unit("R_dyn")?)),
                 None => None,
             },
+            slip_angle: match find("alpha") {
+                Some(i) => Some((i, unit("alpha")?)),
+                None => None,
+            },
+            lateral_force: match find("F_y") {
+                Some(i) => Some((i, unit("F_y")?)),
+                None => None,
+            },
             header,
         })
     }
@@ -307,6 +326,8 @@ impl Measurement {
             tire_speed: Vec::new(),
             drum_speed: Vec::new(),
             dynamic_radius: Vec::new(),
+            slip_angle: None,
+            lateral_force: None,
             gaps: Vec::new(),
             warnings: Vec::new(),
         }
@@ -345,6 +366,25 @@ impl Measurement {
         self.drum_speed
             .push(if c.drum.2 { drum * o.drum_radius } else { drum });
         self.dynamic_radius.push(r);
+        if let Some(col) = c.slip_angle {
+            let a = row.number(col)?;
+            if a.is_nan() || a.abs() >= 90.0 {
+                return Err(ImportError::Csv {
+                    file: row.file.into(),
+                    line: row.line,
+                    message: format!(
+                        "column `{}`: slip angle {} deg must lie within -90 .. 90 deg",
+                        row.header[col.0],
+                        Num(a)
+                    ),
+                });
+            }
+            self.slip_angle.get_or_insert_with(Vec::new).push(a);
+        }
+        if let Some(col) = c.lateral_force {
+            let f = row.number(col)?;
+            self.lateral_force.get_or_insert_with(Vec::new).push(f);
+        }
         Ok(())
     }
 }
@@ -463,8 +503,39 @@ mod tests {
     }
 
     /// The options are checked on their own, before the file: a channel
-    /// name that is not one of the eight, as a column or a unit key, and a
+    /// name that is not one of the ten, as a column or a unit key, and a
     /// radius that is not a finite positive length, each named.
+    /// A cornering test's optional channels (docs/model.md §18): the slip
+    /// angle in degrees (or radians, mapped to degrees) and F_y in N (or kN),
+    /// named and unit-mapped like the others; absent, they are `None`; a
+    /// slip angle outside ±90° names its line and column.
+    #[test]
+    fn slip_angle_and_lateral_force_are_optional_channels() {
+        let m = parse(GOOD, "m.csv", &ImportOptions::default()).unwrap();
+        assert_eq!((m.slip_angle, m.lateral_force), (None, None));
+        let text = "t,F_z,F_x,omega_T,omega_dr,a,Fy\n0,4000,0,44.4,7.0,0.01,-0.1\n0.001,4001,10,44.5,7.0,0.02,-0.2\n";
+        let mut o = ImportOptions::default();
+        o.columns.insert("alpha".into(), "a".into());
+        o.columns.insert("F_y".into(), "Fy".into());
+        o.units.insert("alpha".into(), "rad".into());
+        o.units.insert("F_y".into(), "kN".into());
+        let m = parse(text, "m.csv", &o).unwrap();
+        let a = m.slip_angle.unwrap();
+        assert!((a[1] - 0.02f64.to_degrees()).abs() < 1e-12, "{a:?}");
+        assert_eq!(m.lateral_force.unwrap(), [-100.0, -200.0]);
+        let bad =
+            "t,F_z,F_x,omega_T,omega_dr,alpha\n0,4000,0,44.4,7.0,1\n0.001,4001,10,44.5,7.0,95\n";
+        let e = err(bad, &ImportOptions::default());
+        assert!(
+            e.contains("line 3") && e.contains("alpha") && e.contains("95"),
+            "{e}"
+        );
+        let mut o = ImportOptions::default();
+        o.units.insert("alpha".into(), "grad".into());
+        let e = err(GOOD, &o);
+        assert!(e.contains("deg, rad"), "{e}");
+    }
+
     #[test]
     fn bad_options_are_named_before_the_file_is_read() {
         for (table, key) in [("columns", "Fz"), ("units", "omega"), ("columns", "")] {

@@ -8,6 +8,7 @@
 pub mod calibration;
 pub mod columns;
 pub mod compare;
+pub mod lateral;
 pub mod measurement;
 pub mod melt;
 pub mod resultdir;
@@ -25,8 +26,9 @@ use crate::run::{Budget, Recorder, RunResult};
 
 use crate::scenario::Scenario;
 use crate::solver::Stats;
-pub use columns::{BUDGET_COLUMNS, Quantity, csv_header};
+pub use columns::{BUDGET_COLUMNS, Quantity, TableShape, columns_of, csv_header};
 pub use compare::{Comparison, ComparisonTracker, MeasuredMu};
+pub use lateral::{LateralRunSummary, LateralTracker};
 pub use melt::MeltSummary;
 
 /// Writes `bytes` to `path` atomically.
@@ -140,6 +142,16 @@ fn recorded(rec: &Recorder, q: Quantity, k: usize) -> f64 {
         Temperature(i) => rec.temperature[i][k],
         MeltedMass => rec.melted_mass[k],
         HeatCarriedOut => rec.heat_out[k],
+        // a Recorder keeps the 1D columns only (timeseries_csv writes those);
+        // a planar run's lateral columns are in a TableRecorder or the stream
+        SlipAngle
+        | LayerLateralVelocity(_)
+        | SubBlockLateralVelocity
+        | LateralForce
+        | LateralCoefficient
+        | LateralSlipVelocity
+        | LateralDeflection
+        | SubBlockLateralPosition => f64::NAN,
     }
 }
 
@@ -195,6 +207,10 @@ pub struct Summary {
     /// summaries written before it existed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub melting: Option<MeltSummary>,
+    /// A planar run's peak μ_y and cornering stiffness (docs/model.md §18;
+    /// absent for a 1D run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<LateralRunSummary>,
 }
 
 impl Summary {
@@ -224,6 +240,7 @@ impl Summary {
             warnings: res.warnings.clone(),
             measurement: None,
             melting: Some(MeltSummary::new(scenario, res)),
+            lateral: None,
         }
     }
 
