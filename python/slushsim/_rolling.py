@@ -220,6 +220,8 @@ def steady_rolling(
     passage in full). The column follows the scenario's height profile: a
     constant height settles at the second passage.
     """
+    from ._run import reference_or_copy
+
     sc = reference_or_copy(scenario)
     return _slushsim.steady_rolling(
         sc._inner, wheel_load, slip, slip_angle, tolerance, min_passages, max_passages
