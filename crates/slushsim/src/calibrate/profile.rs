@@ -122,14 +122,21 @@ struct Side {
     lowest: (f64, Vec<f64>),
 }
 
+/// The profile's sum of squares at `z_k` from the other coordinates'
+/// warm start (cost, full unit-box point; `Err`: the model cannot run).
+type ProfilePoint<'a> = dyn Fn(f64, &[f64]) -> Result<(f64, Vec<f64>), String> + 'a;
+
+/// One side (`dir` = ±1) of parameter `k`'s profile: `point` evaluates the
+/// profile ([`profile_point`] in a calibration, an analytic profile in the
+/// tests), `value` maps a unit-box coordinate to the parameter's value.
 fn walk(
-    obj: &Objective,
+    point: &ProfilePoint,
+    value: &dyn Fn(f64) -> f64,
     best: &Minimum,
     s2: f64,
     se_z: f64,
     k: usize,
     dir: f64,
-    o: &CalibrationOptions,
 ) -> Side {
     let zh = best.x[k];
     let mut others: Vec<f64> = best.x.clone();
@@ -140,10 +147,9 @@ fn walk(
         points: Vec::new(),
         lowest: (best.cost, best.x.clone()),
     };
-    let value = |z: f64| obj.params[k].from_unit(z);
     let eval = |dist: f64, others: &[f64], side: &mut Side| -> (f64, Vec<f64>) {
         let zk = (zh + dir * dist).clamp(0.0, 1.0);
-        match profile_point(obj, k, zk, others, o) {
+        match point(zk, others) {
             Ok((cost, z)) => {
                 if cost < side.lowest.0 {
                     side.lowest = (cost, z.clone());
@@ -223,7 +229,17 @@ pub(crate) fn profile_all(
     let tasks: Vec<(usize, f64)> = (0..p).flat_map(|k| [(k, -1.0), (k, 1.0)]).collect();
     let sides: Vec<Side> = tasks
         .par_iter()
-        .map(|&(k, dir)| walk(obj, best, s2, se_z[k], k, dir, o))
+        .map(|&(k, dir)| {
+            walk(
+                &|zk, others| profile_point(obj, k, zk, others, o),
+                &|z| obj.params[k].from_unit(z),
+                best,
+                s2,
+                se_z[k],
+                k,
+                dir,
+            )
+        })
         .collect();
     (0..p)
         .map(|k| {
@@ -247,4 +263,124 @@ pub(crate) fn profile_all(
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lsq::Stop;
+
+    fn optimum(x: Vec<f64>, cost: f64) -> Minimum {
+        Minimum {
+            x,
+            cost,
+            residuals: Vec::new(),
+            jacobian: Vec::new(),
+            iterations: 0,
+            rejected_trials: 0,
+            failed_trials: 0,
+            stop: Stop::SmallStep,
+        }
+    }
+
+    /// χ²₁(0.95) against the tables (3.841, e.g. Abramowitz & Stegun
+    /// Table 26.8) and exactly: χ²₁ is the square of a standard normal, so
+    /// its 0.95 quantile is z²(0.975) and P(χ²₁ ≤ x) = erf(√(x/2)).
+    #[test]
+    fn the_threshold_is_the_chi_squared_quantile_of_one_degree_of_freedom() {
+        assert!((CHI2_1_95 - 3.8415).abs() < 5e-5, "{CHI2_1_95}");
+        let z = crate::study::params::normal_quantile(0.975);
+        assert!(
+            (CHI2_1_95 - z * z).abs() < 1e-14,
+            "{CHI2_1_95} vs {}",
+            z * z
+        );
+        assert!((libm::erf((CHI2_1_95 / 2.0).sqrt()) - 0.95).abs() < 1e-15);
+    }
+
+    /// The profile of an exactly quadratic objective,
+    /// S(z) = S_min + s²·((z − ẑ)/σ)², has D = ((z − ẑ)/σ)², and its 95 %
+    /// interval is ẑ ± √χ²₁(0.95)·σ = ẑ ± 1.95996·σ, the linearised one
+    /// with the normal quantile: √D is linear in the distance, so the
+    /// regula falsi lands on the crossing. Each side may have its own σ
+    /// (an asymmetric profile), and the D of every point is recorded.
+    #[test]
+    fn a_quadratic_profile_crosses_the_threshold_at_its_quantile() {
+        let (zh, s2, smin) = (0.4, 0.5, 3.0);
+        let sigma = |z: f64| if z < zh { 0.01 } else { 0.03 };
+        let profile = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), String> {
+            let mut z = others.to_vec();
+            z.insert(0, zk);
+            Ok((smin + s2 * ((zk - zh) / sigma(zk)).powi(2), z))
+        };
+        let best = optimum(vec![zh, 0.7], smin);
+        for (dir, sd) in [(-1.0, 0.01), (1.0, 0.03)] {
+            let side = walk(&profile, &|z| 10.0 * z, &best, s2, sd, 0, dir);
+            let want = zh + dir * CHI2_1_95.sqrt() * sd;
+            assert!(
+                (side.bound_z - want).abs() < 1e-12,
+                "side {dir}: bound {} vs {want}",
+                side.bound_z
+            );
+            assert!(!side.open);
+            assert!(side.points.len() >= 3, "{:?}", side.points);
+            for [v, d] in &side.points {
+                let z = v / 10.0;
+                let exact = ((z - zh) / sigma(z)).powi(2);
+                assert!(
+                    (d - exact).abs() < 1e-9 * (1.0 + exact),
+                    "D({z}) = {d}, exact {exact}"
+                );
+            }
+            // no point of the profile is below the optimum
+            assert_eq!(side.lowest.0, smin);
+            assert_eq!(side.lowest.1, best.x);
+        }
+    }
+
+    /// A side that reaches its bound before D reaches the threshold is
+    /// open there; a profile point below the optimum's cost is kept as the
+    /// lowest met (a better minimum exists); a point where the model cannot
+    /// run bounds the interval (D = ∞).
+    #[test]
+    fn open_sides_lower_minima_and_failed_points() {
+        let (zh, sd, s2) = (0.97, 0.05, 1.0);
+        let quadratic = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), String> {
+            let mut z = others.to_vec();
+            z.insert(0, zk);
+            Ok((2.0 + s2 * ((zk - zh) / sd).powi(2), z))
+        };
+        let best = optimum(vec![zh], 2.0);
+        let up = walk(&quadratic, &|z| z, &best, s2, sd, 0, 1.0);
+        assert!(up.open);
+        assert_eq!(up.bound_z, 1.0);
+        let down = walk(&quadratic, &|z| z, &best, s2, sd, 0, -1.0);
+        assert!(!down.open);
+        assert!((down.bound_z - (zh - CHI2_1_95.sqrt() * sd)).abs() < 1e-12);
+        // a lower minimum at z < 0.9: the profile dips below the optimum there
+        let dip = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), String> {
+            let (c, z) = quadratic(zk, others)?;
+            Ok((if zk < 0.9 { 1.0 } else { c }, z))
+        };
+        let side = walk(&dip, &|z| z, &best, s2, sd, 0, -1.0);
+        assert_eq!(side.lowest.0, 1.0);
+        assert!(side.lowest.1[0] < 0.9);
+        // the model fails beyond z = 0.9: the interval ends between
+        let fails = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), String> {
+            if zk < 0.9 {
+                Err("no run".into())
+            } else {
+                quadratic(zk, others)
+            }
+        };
+        let wide = optimum(vec![zh], 2.0);
+        let side = walk(&fails, &|z| z, &wide, s2, 1.0, 0, -1.0);
+        assert!(!side.open);
+        assert!(side.bound_z < zh && side.bound_z >= 0.0, "{}", side.bound_z);
+        assert!(
+            side.points.iter().all(|[v, _]| *v >= 0.9),
+            "{:?}",
+            side.points
+        );
+    }
 }

@@ -293,4 +293,123 @@ mod tests {
         assert!(m.contains("friction.mu_v0") && m.contains("invalid"), "{m}");
         assert!(validate(&[param("friction.mu_v0", 0.2, 0.5, None)], &sc).is_ok());
     }
+
+    /// The unit box: `to_unit` and `from_unit` are inverse, the bounds map
+    /// to 0 and 1, a linear parameter's coordinate is affine in the value
+    /// and a log one's in its logarithm (the middle of [0.1, 10] is 1, the
+    /// geometric mean), and the default start is that middle.
+    #[test]
+    fn the_unit_box_maps_bounds_and_middles_and_inverts() {
+        let lin = FitParameter {
+            key: "friction.mu_v0".into(),
+            lower: 0.2,
+            upper: 0.6,
+            start: None,
+            scale: Scale::Linear,
+        };
+        let log = FitParameter {
+            lower: 0.1,
+            upper: 10.0,
+            scale: Scale::Log,
+            ..lin.clone()
+        };
+        assert_eq!(lin.u_bounds(), (0.2, 0.6));
+        assert_eq!(log.u_bounds(), (0.1f64.ln(), 10f64.ln()));
+        for p in [&lin, &log] {
+            assert!((p.from_unit(0.0) - p.lower).abs() < 1e-15 * p.upper);
+            assert!((p.from_unit(1.0) - p.upper).abs() < 1e-14 * p.upper);
+            assert!(p.to_unit(p.lower).abs() < 1e-15);
+            assert!((p.to_unit(p.upper) - 1.0).abs() < 1e-15);
+            for k in 0..=20 {
+                let z = k as f64 / 20.0;
+                assert!((p.to_unit(p.from_unit(z)) - z).abs() < 1e-14, "{z}");
+            }
+        }
+        assert!((lin.from_unit(0.25) - 0.3).abs() < 1e-15);
+        assert!((lin.start_value() - 0.4).abs() < 1e-15);
+        assert!((log.from_unit(0.25) - 10f64.powf(-0.5)).abs() < 1e-15);
+        assert!((log.start_value() - 1.0).abs() < 1e-15);
+        assert!((log.to_unit(1.0) - 0.5).abs() < 1e-15);
+        let given = FitParameter {
+            start: Some(0.5),
+            ..lin.clone()
+        };
+        assert_eq!(given.start_value(), 0.5);
+        let starts = start_values(&[lin.clone(), given, log]);
+        assert_eq!(starts[..2], [0.4, 0.5]);
+        assert!((starts[2] - 1.0).abs() < 1e-15, "{starts:?}");
+        assert_eq!(lin.short_name(), "mu_v0");
+    }
+
+    /// Every part of the `--fit` syntax: spaces, `lin`/`linear`, a start
+    /// before or after the scale, an empty item, and each mistake named.
+    #[test]
+    fn fit_list_syntax_in_full() {
+        let v =
+            parse_fit_list(" friction.mu_v0 = 0.2 : 0.5 : lin ,, viscosity.mu0=10:1000:150:log,")
+                .unwrap();
+        assert_eq!(v.len(), 2);
+        assert_eq!(v[0].key, "friction.mu_v0");
+        assert_eq!(
+            (v[0].lower, v[0].upper, v[0].scale, v[0].start),
+            (0.2, 0.5, Scale::Linear, None)
+        );
+        assert_eq!((v[1].scale, v[1].start), (Scale::Log, Some(150.0)));
+        let v = parse_fit_list("a.b=1:2:log:linear").unwrap();
+        assert_eq!(v[0].scale, Scale::Linear);
+        assert!(parse_fit_list("").unwrap().is_empty());
+        let msg = |t: &str| parse_fit_list(t).unwrap_err().to_string();
+        assert!(
+            msg("a.b").contains("expected KEY=LOWER:UPPER"),
+            "{}",
+            msg("a.b")
+        );
+        assert!(msg("a.b=1").contains("two bounds"));
+        assert!(msg("a.b=x:2").contains("the lower bound `x` is not a number"));
+        assert!(msg("a.b=1:y").contains("the upper bound `y` is not a number"));
+        assert!(msg("a.b=1:2:0.5:0.7").contains("at most a scale"));
+        assert!(msg("a.b=1:2:cubic").contains("start value (or scale log|linear)"));
+        assert!(msg("a.b=1:2:cubic").starts_with("--fit `a.b=1:2:cubic`"));
+    }
+
+    /// `validate`: no parameters, a key twice, infinite bounds, equal
+    /// bounds, a start at each bound (allowed) and just outside.
+    #[test]
+    fn validate_checks_every_rule_at_its_edge() {
+        let sc = Scenario::default();
+        let p = |lower: f64, upper: f64, start: Option<f64>| {
+            param("friction.mu_v0", lower, upper, start)
+        };
+        assert!(matches!(
+            validate(&[], &sc),
+            Err(CalibrateError::NoParameters)
+        ));
+        let twice = validate(&[p(0.2, 0.5, None), p(0.2, 0.4, None)], &sc)
+            .unwrap_err()
+            .to_string();
+        assert!(twice.contains("given twice"), "{twice}");
+        for (lo, hi) in [
+            (f64::NEG_INFINITY, 0.5),
+            (0.2, f64::INFINITY),
+            (f64::NAN, 0.5),
+        ] {
+            let m = validate(&[p(lo, hi, None)], &sc).unwrap_err().to_string();
+            assert!(m.contains("must be finite"), "{m}");
+        }
+        let m = validate(&[p(0.3, 0.3, None)], &sc).unwrap_err().to_string();
+        assert!(m.contains("wrong order"), "{m}");
+        assert!(validate(&[p(0.2, 0.5, Some(0.2))], &sc).is_ok());
+        assert!(validate(&[p(0.2, 0.5, Some(0.5))], &sc).is_ok());
+        for s in [0.2 - 1e-9, 0.5 + 1e-9, f64::NAN] {
+            let m = validate(&[p(0.2, 0.5, Some(s))], &sc)
+                .unwrap_err()
+                .to_string();
+            assert!(m.contains("outside the bounds"), "{s}: {m}");
+        }
+        // with_params sets every value and leaves the rest of the scenario
+        let ps = [p(0.2, 0.5, None), param("viscosity.mu0", 10.0, 500.0, None)];
+        let sc2 = with_params(&sc, &ps, &[0.25, 123.0]).unwrap();
+        assert_eq!((sc2.friction.mu_v0, sc2.viscosity.mu0), (0.25, 123.0));
+        assert_eq!(sc2.friction.mu_v1, sc.friction.mu_v1);
+    }
 }

@@ -257,6 +257,45 @@ mod tests {
         }
     }
 
+    /// Student's t quantile t_{0.975}(df) from the tables (8 digits, e.g.
+    /// Abramowitz & Stegun Table 26.10; every value reproduced by Simpson
+    /// integration of the t density and bisection). The Cornish–Fisher
+    /// series stops after the df⁻³ term, so its error is O(df⁻⁴): within
+    /// 2/df⁴ at every df ≥ 5 (measured: 2.8e-3 at 5, 1.6e-5 at 18, 2.0e-6
+    /// at 30). A dropped or wrong term, or df off by one, is 10⁻⁴ or more
+    /// at df = 18, the smallest a calibration has.
+    #[test]
+    fn t_quantile_is_within_its_series_error_of_the_tables() {
+        let table = [
+            (5.0, 2.570_581_84),
+            (8.0, 2.306_004_14),
+            (10.0, 2.228_138_85),
+            (12.0, 2.178_812_83),
+            (15.0, 2.131_449_55),
+            (18.0, 2.100_922_04),
+            (20.0, 2.085_963_45),
+            (25.0, 2.059_538_55),
+            (30.0, 2.042_272_46),
+            (40.0, 2.021_075_39),
+            (60.0, 2.000_297_82),
+            (120.0, 1.979_930_41),
+            (1000.0, 1.962_339_08),
+        ];
+        for (df, t) in table {
+            let got = t_quantile_975(df);
+            // the series' error, and the tables' rounding to 8 decimals
+            let bound = 2.0 / df.powi(4) + 5e-9;
+            assert!(
+                (got - t).abs() < bound,
+                "t_0.975({df}) = {got:.8}, tables {t:.8}: off by {:.2e}, bound {bound:.1e}",
+                (got - t).abs()
+            );
+            // and always below the exact value (every omitted term is positive)
+            assert!(got < t + 1e-8, "df {df}");
+        }
+        assert!((t_quantile_975(1e12) - 1.959_963_984_540_054).abs() < 1e-11);
+    }
+
     fn p(key: &str, scale: Scale) -> FitParameter {
         FitParameter {
             key: key.into(),
@@ -303,5 +342,321 @@ mod tests {
         assert!((u.per_parameter[1].standard_error - s / 5.0f64.sqrt()).abs() < 1e-12);
         assert!(u.correlation[0][1].abs() < 1e-12);
         assert!((u.condition_number - 1.0).abs() < 1e-9);
+    }
+
+    /// Linear least squares with a known answer: y = β0 + β1·t + β2·t² +
+    /// ε at 21 points (n − p = 18), fitted by [`crate::lsq::minimize`] in
+    /// unit-box coordinates as a calibration is, and the linearised
+    /// uncertainty of [`uncertainty`] against the exact results written
+    /// here: β̂ = (XᵀX)⁻¹Xᵀy, s² = RSS/(n − p), cov = s²(XᵀX)⁻¹ (the 3 × 3
+    /// inverse by cofactors), the interval β̂ ± t_{0.975}(18)·se with the
+    /// tabulated t = 2.10092204 (its series value is 1.55e-5 below it,
+    /// hence the tolerance 2/18⁴ = 1.9e-5 of se, the series' error bound of
+    /// the test above). The correlation is the covariance
+    /// normalised, with a unit diagonal.
+    #[test]
+    fn a_linear_problem_has_the_exact_estimates_errors_and_intervals() {
+        let (x, y, truth) = linear_data(7);
+        let params = quadratic_params();
+        let (values, r, jz) = fit_linear(&params, &x, &y);
+        let u = uncertainty(&params, &values, &r, &jz);
+        let (beta, cov) = exact_ols(&x, &y);
+        let t18 = 2.100_922_04;
+        for k in 0..3 {
+            let se = cov[k][k].sqrt();
+            assert!(
+                (values[k] - beta[k]).abs() < 1e-8 * (1.0 + beta[k].abs()),
+                "β{k}"
+            );
+            let l = u.per_parameter[k];
+            assert!(
+                (l.standard_error - se).abs() < 1e-9 * se,
+                "se(β{k}) = {} vs {se}",
+                l.standard_error
+            );
+            for (got, want) in l.ci95.iter().zip([beta[k] - t18 * se, beta[k] + t18 * se]) {
+                assert!(
+                    (got - want).abs() < 2.0 / 18f64.powi(4) * se,
+                    "interval of β{k}: {:?} vs [{}, {}]",
+                    l.ci95,
+                    beta[k] - t18 * se,
+                    beta[k] + t18 * se
+                );
+            }
+            for j in 0..3 {
+                let c = u.covariance_u.as_ref().unwrap()[k * 3 + j];
+                assert!((c - cov[k][j]).abs() < 1e-9 * (cov[k][k] * cov[j][j]).sqrt());
+                let want = cov[k][j] / (cov[k][k] * cov[j][j]).sqrt();
+                assert!((u.correlation[k][j] - want).abs() < 1e-9, "ρ{k}{j}");
+                assert!((u.correlation[k][j] - u.correlation[j][k]).abs() < 1e-12);
+            }
+            assert!((u.correlation[k][k] - 1.0).abs() < 1e-14);
+        }
+        // the columns of t and t² on [0, 2] are far from orthogonal
+        assert!(u.correlation[1][2] < -0.9, "{:?}", u.correlation);
+        let rss: f64 = r.iter().map(|v| v * v).sum();
+        assert!((u.s - (rss / 18.0).sqrt()).abs() < 1e-12);
+        assert!(truth.iter().all(|b| b.is_finite()));
+    }
+
+    /// Over 400 seeded noise draws, the exact 95 % interval of each
+    /// coefficient covers the true value in 95 % of them, within the
+    /// binomial bound 4·√(400·0.95·0.05) = 17.4 of 380 (with the normal
+    /// quantile 1.96 instead of t it would be 93.4 %; the check is that
+    /// the interval is a confidence interval at all, the exactness is the
+    /// test above).
+    #[test]
+    fn linearised_intervals_of_a_linear_problem_cover_at_their_level() {
+        let params = quadratic_params();
+        let mut covered = [0usize; 3];
+        let seeds = 400;
+        for seed in 0..seeds {
+            let (x, y, truth) = linear_data(1000 + seed);
+            let (values, r, jz) = fit_linear(&params, &x, &y);
+            let u = uncertainty(&params, &values, &r, &jz);
+            for k in 0..3 {
+                let [lo, hi] = u.per_parameter[k].ci95;
+                covered[k] += (lo <= truth[k] && truth[k] <= hi) as usize;
+            }
+        }
+        let bound = 4.0 * (seeds as f64 * 0.95 * 0.05).sqrt();
+        for (k, c) in covered.iter().enumerate() {
+            assert!(
+                (*c as f64 - 0.95 * seeds as f64).abs() < bound,
+                "β{k} covered in {c} of {seeds}"
+            );
+        }
+    }
+
+    /// The standard error and interval of a `log` parameter against a
+    /// finite-difference propagation: the same problem fitted with the
+    /// parameter linear gives se(θ) directly; in log coordinates the code
+    /// reports θ·se(ln θ) (the delta method, dθ/d ln θ = θ), which must
+    /// agree to the finite-difference error of the Jacobians, and the
+    /// interval θ·exp(±t·se(ln θ)), asymmetric about θ.
+    #[test]
+    fn a_log_parameter_has_the_propagated_standard_error_and_interval() {
+        // y = a·exp(−b·t) + noise, b on a log scale
+        let t: Vec<f64> = (0..25).map(|i| 0.1 * i as f64).collect();
+        let noise = |i: usize| 0.01 * (((i * 37 + 11) % 17) as f64 / 8.0 - 1.0);
+        let y: Vec<f64> = t
+            .iter()
+            .enumerate()
+            .map(|(i, t)| 2.0 * (-1.3 * t).exp() + noise(i))
+            .collect();
+        let lin = [
+            param("x.a", 0.5, 5.0, Scale::Linear),
+            param("x.b", 0.1, 10.0, Scale::Linear),
+        ];
+        let log = [lin[0].clone(), param("x.b", 0.1, 10.0, Scale::Log)];
+        let residuals = |ps: &[FitParameter], z: &[f64]| -> Vec<f64> {
+            let (a, b) = (ps[0].from_unit(z[0]), ps[1].from_unit(z[1]));
+            t.iter()
+                .zip(&y)
+                .map(|(t, y)| a * (-b * t).exp() - y)
+                .collect()
+        };
+        // the optimum, by the calibration's minimiser in the linear box
+        struct Fit<'a>(&'a dyn Fn(&[f64]) -> Vec<f64>, usize);
+        impl crate::lsq::Problem for Fit<'_> {
+            fn residual_count(&self) -> usize {
+                self.1
+            }
+            fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), String> {
+                r.copy_from_slice(&(self.0)(x));
+                Ok(())
+            }
+            fn jacobian(&self, x: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), String> {
+                j.copy_from_slice(&central_jacobian(self.0, x, self.1));
+                Ok(())
+            }
+        }
+        let f = |z: &[f64]| residuals(&lin, z);
+        let m = crate::lsq::minimize(
+            &Fit(&f, t.len()),
+            &[0.5, 0.5],
+            &crate::lsq::Options::default(),
+        )
+        .unwrap();
+        let values = [lin[0].from_unit(m.x[0]), lin[1].from_unit(m.x[1])];
+        let z_log = [log[0].to_unit(values[0]), log[1].to_unit(values[1])];
+        let r = residuals(&lin, &m.x);
+        let j_lin = central_jacobian(&|z: &[f64]| residuals(&lin, z), &m.x, t.len());
+        let j_log = central_jacobian(&|z: &[f64]| residuals(&log, z), &z_log, t.len());
+        let u_lin = uncertainty(&lin, &values, &r, &j_lin);
+        let u_log = uncertainty(&log, &values, &r, &j_log);
+        let (se_lin, se_log) = (
+            u_lin.per_parameter[1].standard_error,
+            u_log.per_parameter[1].standard_error,
+        );
+        assert!(se_lin > 0.0 && se_lin.is_finite());
+        assert!(
+            (se_log / se_lin - 1.0).abs() < 1e-6,
+            "se(b) with b on a log scale {se_log:.6e}, propagated from the linear fit {se_lin:.6e}"
+        );
+        // the linear parameter a is the same in both
+        let (a_lin, a_log) = (u_lin.per_parameter[0], u_log.per_parameter[0]);
+        assert!((a_lin.standard_error / a_log.standard_error - 1.0).abs() < 1e-6);
+        // the log interval: b·exp(±t·se(ln b)), se(ln b) = se(b)/b
+        let b = values[1];
+        let tq = t_quantile_975(23.0);
+        let ci = u_log.per_parameter[1].ci95;
+        let want = [b * (-tq * se_lin / b).exp(), b * (tq * se_lin / b).exp()];
+        for (g, w) in ci.iter().zip(want) {
+            assert!((g - w).abs() < 1e-6 * se_lin, "{ci:?} vs {want:?}");
+        }
+        assert!(
+            (ci[0] * ci[1] - b * b).abs() < 1e-9 * b * b,
+            "geometric about b"
+        );
+        assert!(b - ci[0] < ci[1] - b);
+    }
+
+    fn param(key: &str, lower: f64, upper: f64, scale: Scale) -> FitParameter {
+        FitParameter {
+            key: key.into(),
+            lower,
+            upper,
+            start: None,
+            scale,
+        }
+    }
+
+    fn quadratic_params() -> [FitParameter; 3] {
+        [
+            param("x.b0", -10.0, 10.0, Scale::Linear),
+            param("x.b1", -5.0, 15.0, Scale::Linear),
+            param("x.b2", -20.0, 4.0, Scale::Linear),
+        ]
+    }
+
+    /// The design (rows 1, t, t² at t = 0, 0.1, …, 2), y with Gaussian
+    /// noise of sd 0.3 (Box–Muller on a seeded Pcg64), the true β.
+    fn linear_data(seed: u64) -> (Vec<[f64; 3]>, Vec<f64>, [f64; 3]) {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        let truth = [1.5, 2.0, -0.75];
+        let x: Vec<[f64; 3]> = (0..21)
+            .map(|i| {
+                let t = 0.1 * i as f64;
+                [1.0, t, t * t]
+            })
+            .collect();
+        let y = x
+            .iter()
+            .map(|row| {
+                let (u1, u2): (f64, f64) = (rng.random(), rng.random());
+                let e = (-2.0 * (1.0 - u1).ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+                row.iter().zip(truth).map(|(a, b)| a * b).sum::<f64>() + 0.3 * e
+            })
+            .collect();
+        (x, y, truth)
+    }
+
+    /// Central differences of `f` at `z` (column-major, n rows).
+    fn central_jacobian(f: &dyn Fn(&[f64]) -> Vec<f64>, z: &[f64], n: usize) -> Vec<f64> {
+        let h = 1e-6;
+        let mut j = vec![0.0; n * z.len()];
+        for k in 0..z.len() {
+            let (mut up, mut down) = (z.to_vec(), z.to_vec());
+            up[k] += h;
+            down[k] -= h;
+            let (fu, fd) = (f(&up), f(&down));
+            for i in 0..n {
+                j[k * n + i] = (fu[i] - fd[i]) / (2.0 * h);
+            }
+        }
+        j
+    }
+
+    /// Fits the linear model in the unit box with [`crate::lsq::minimize`]:
+    /// the values, the residuals and the unit-box Jacobian at the optimum.
+    fn fit_linear(
+        params: &[FitParameter],
+        x: &[[f64; 3]],
+        y: &[f64],
+    ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        struct Linear<'a> {
+            params: &'a [FitParameter],
+            x: &'a [[f64; 3]],
+            y: &'a [f64],
+        }
+        impl crate::lsq::Problem for Linear<'_> {
+            fn residual_count(&self) -> usize {
+                self.y.len()
+            }
+            fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), String> {
+                let b: Vec<f64> = self
+                    .params
+                    .iter()
+                    .zip(z)
+                    .map(|(p, z)| p.from_unit(*z))
+                    .collect();
+                for (i, row) in self.x.iter().enumerate() {
+                    r[i] = row.iter().zip(&b).map(|(a, b)| a * b).sum::<f64>() - self.y[i];
+                }
+                Ok(())
+            }
+            fn jacobian(&self, _z: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), String> {
+                let n = self.y.len();
+                for (k, p) in self.params.iter().enumerate() {
+                    for (i, row) in self.x.iter().enumerate() {
+                        j[k * n + i] = row[k] * (p.upper - p.lower);
+                    }
+                }
+                Ok(())
+            }
+        }
+        let pr = Linear { params, x, y };
+        let o = crate::lsq::Options {
+            lower: vec![0.0; 3],
+            upper: vec![1.0; 3],
+            ..crate::lsq::Options::default()
+        };
+        let m = crate::lsq::minimize(&pr, &[0.5; 3], &o).unwrap();
+        let values = params
+            .iter()
+            .zip(&m.x)
+            .map(|(p, z)| p.from_unit(*z))
+            .collect();
+        (values, m.residuals, m.jacobian)
+    }
+
+    /// β̂ and s²(XᵀX)⁻¹ of ordinary least squares, by cofactors.
+    fn exact_ols(x: &[[f64; 3]], y: &[f64]) -> ([f64; 3], [[f64; 3]; 3]) {
+        let mut a = [[0.0; 3]; 3];
+        let mut g = [0.0; 3];
+        for (row, yi) in x.iter().zip(y) {
+            for i in 0..3 {
+                g[i] += row[i] * yi;
+                for j in 0..3 {
+                    a[i][j] += row[i] * row[j];
+                }
+            }
+        }
+        let m = |i: usize, j: usize| a[i % 3][j % 3];
+        let mut inv = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                // cofactor of (j, i) by the cyclic rule
+                inv[i][j] = m(j + 1, i + 1) * m(j + 2, i + 2) - m(j + 1, i + 2) * m(j + 2, i + 1);
+            }
+        }
+        let det: f64 = (0..3).map(|j| a[0][j] * inv[j][0]).sum();
+        let mut beta = [0.0; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                inv[i][j] /= det;
+                beta[i] += inv[i][j] * g[j];
+            }
+        }
+        let rss: f64 = x
+            .iter()
+            .zip(y)
+            .map(|(row, yi)| (row.iter().zip(beta).map(|(a, b)| a * b).sum::<f64>() - yi).powi(2))
+            .sum();
+        let s2 = rss / (y.len() - 3) as f64;
+        let cov = inv.map(|row| row.map(|v| v * s2));
+        (beta, cov)
     }
 }

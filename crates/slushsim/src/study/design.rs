@@ -515,6 +515,68 @@ mod tests {
         assert_ne!(p, lhs(50, 3, 8));
     }
 
+    /// Spearman's rank correlation of two samples without ties.
+    fn rank_correlation(x: &[f64], y: &[f64]) -> f64 {
+        let ranks = |v: &[f64]| {
+            let mut idx: Vec<usize> = (0..v.len()).collect();
+            idx.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+            let mut r = vec![0.0; v.len()];
+            for (rank, &i) in idx.iter().enumerate() {
+                r[i] = rank as f64;
+            }
+            r
+        };
+        let (rx, ry) = (ranks(x), ranks(y));
+        let n = x.len() as f64;
+        let d2: f64 = rx.iter().zip(&ry).map(|(a, b)| (a - b) * (a - b)).sum();
+        1.0 - 6.0 * d2 / (n * (n * n - 1.0))
+    }
+
+    /// Every dimension of a Latin hypercube holds exactly one point in each
+    /// of its n strata [m/n, (m+1)/n), and the dimensions are drawn
+    /// independently: not permutations of one another (one permutation
+    /// shared by all dimensions would pass the strata and give a rank
+    /// correlation of 1). Under independence Spearman's ρ of n points has
+    /// a standard deviation 1/√(n − 1); the bound is four of them (a chance
+    /// exceedance in one of the 10 or 28 pairs has probability below 1e-3).
+    #[test]
+    fn every_lhs_dimension_fills_its_strata_once_and_the_dimensions_are_independent() {
+        for (n, k, seed) in [(1, 2, 1), (2, 3, 1), (7, 4, 3), (64, 8, 1), (256, 5, 11)] {
+            let p = lhs(n, k, seed);
+            assert_eq!(p.len(), n);
+            for j in 0..k {
+                let mut count = vec![0usize; n];
+                for row in &p {
+                    assert!((0.0..1.0).contains(&row[j]), "n {n}: {}", row[j]);
+                    count[(row[j] * n as f64) as usize] += 1;
+                }
+                assert!(
+                    count.iter().all(|c| *c == 1),
+                    "n {n}, dimension {j}: points per stratum {count:?}"
+                );
+            }
+            if n >= 64 {
+                let bound = 4.0 / (n as f64 - 1.0).sqrt();
+                for j in 0..k {
+                    for l in j + 1..k {
+                        let x: Vec<f64> = p.iter().map(|r| r[j]).collect();
+                        let y: Vec<f64> = p.iter().map(|r| r[l]).collect();
+                        let rho = rank_correlation(&x, &y);
+                        assert!(
+                            rho.abs() < bound,
+                            "n {n}: dimensions {j} and {l} have rank correlation {rho:.3} (bound {bound:.3})"
+                        );
+                    }
+                }
+            }
+        }
+        // the check itself: identical ranks give 1, reversed −1
+        let x: Vec<f64> = (0..64).map(|i| i as f64).collect();
+        let rev: Vec<f64> = x.iter().rev().copied().collect();
+        assert_eq!(rank_correlation(&x, &x), 1.0);
+        assert_eq!(rank_correlation(&x, &rev), -1.0);
+    }
+
     #[test]
     fn saltelli_rows_share_columns_with_a_and_b() {
         let s = Saltelli {

@@ -127,6 +127,27 @@ pub fn execute(
     opts: &ExecOptions,
     progress: &dyn Progress,
 ) -> Result<ExecOutcome, StudyError> {
+    execute_with(plan, out, opts, progress, &run_point)
+}
+
+/// What computes one design point: `(plan, index, study directory)` → the
+/// point's row of the rows file (one CSV line with its newline) and whether
+/// the run succeeded. [`execute`] runs the model ([`run_point`]); a stand-in
+/// (an analytic function of the point's parameters, its row made by
+/// [`point_row`]) puts the design, restart, merge and Sobol' machinery
+/// around it on known answers, in the tests.
+pub type PointRunner<'a> = dyn Fn(&Plan, usize, &Path) -> (String, bool) + Sync + 'a;
+
+/// [`execute`] with `point` in place of the model run: everything else
+/// (the directory claim, the rows file, which points run, the appends) is
+/// the same.
+pub fn execute_with(
+    plan: &Plan,
+    out: &Path,
+    opts: &ExecOptions,
+    progress: &dyn Progress,
+    point: &PointRunner<'_>,
+) -> Result<ExecOutcome, StudyError> {
     let start = Instant::now();
     claim_dir(plan, out)?;
     let rows_path = match opts.shard {
@@ -160,7 +181,7 @@ pub fn execute(
     let work = || {
         todo.par_iter()
             .try_for_each(|&i| -> Result<(), StudyError> {
-                let (line, ok) = run_point(plan, i, out);
+                let (line, ok) = point(plan, i, out);
                 file.lock()
                     .map_err(|_| io(&rows_path, "a worker panicked while writing"))?
                     .append(&line)?;
@@ -239,19 +260,29 @@ pub fn run_point(plan: &Plan, i: usize, out: &Path) -> (String, bool) {
             .map_err(|e| ("output", e)),
         None => Ok(m),
     });
+    match result {
+        Ok(m) => point_row(plan, i, Ok(&m.values)),
+        Err((kind, msg)) => point_row(plan, i, Err((kind, &msg))),
+    }
+}
+
+/// The row of point `i` (line, ok): its index and parameter values, then
+/// the metric values (one per [`metric_names`] column, in that order) and status `ok`, or for a
+/// failed run empty metrics, the error's kind and its message.
+pub fn point_row(plan: &Plan, i: usize, result: Result<&[f64], (&str, &str)>) -> (String, bool) {
     let mut fmt = ryu::Buffer::new();
     let mut fields = vec![i.to_string()];
     fields.extend(plan.points[i].iter().map(|v| value_text(v, &mut fmt)));
     let nm = metric_names(plan.layers).len();
     let ok = result.is_ok();
     match result {
-        Ok(m) => {
-            fields.extend(m.values.iter().map(|x| number(*x, &mut fmt)));
+        Ok(values) => {
+            fields.extend(values.iter().map(|x| number(*x, &mut fmt)));
             fields.extend(["ok".to_string(), String::new()]);
         }
         Err((kind, msg)) => {
             fields.extend(std::iter::repeat_n(String::new(), nm));
-            fields.extend([kind.to_string(), msg]);
+            fields.extend([kind.to_string(), msg.to_string()]);
         }
     }
     (csv_line(&fields), ok)

@@ -34,7 +34,9 @@ pub use analysis::{
     write_shard_info,
 };
 pub use design::{Keep, Plan, Saltelli};
-pub use exec::{ExecOptions, ExecOutcome, Progress, Quiet, Shard, execute};
+pub use exec::{
+    ExecOptions, ExecOutcome, PointRunner, Progress, Quiet, Shard, execute, execute_with, point_row,
+};
 pub use front::{Finished, draw_figures, plan_from_text, run, write_report};
 pub use metrics::{metric_names, metrics};
 pub use plan::{TEMPLATE, parse_study, read_study_file};

@@ -491,6 +491,241 @@ mod tests {
         check(s, DesignKind::Sobol, &["`mean`"]);
     }
 
+    /// Kolmogorov–Smirnov statistic sup |F_n − F| of a sample against `cdf`.
+    fn ks(mut x: Vec<f64>, cdf: impl Fn(f64) -> f64) -> f64 {
+        x.sort_by(f64::total_cmp);
+        let n = x.len() as f64;
+        x.iter()
+            .enumerate()
+            .map(|(i, &v)| {
+                let f = cdf(v);
+                (f - i as f64 / n).max((i + 1) as f64 / n - f)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// `n` seeded independent draws of `p`: the inverse transform of uniform u.
+    fn draws(p: &Parameter, n: usize, seed: u64) -> Vec<f64> {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        (0..n)
+            .map(|_| p.numeric(&p.at_unit(rng.random::<f64>())))
+            .collect()
+    }
+
+    /// Φ of the standard normal, by `erf` (the code under test uses `erfc`
+    /// and a rational quantile).
+    fn phi(z: f64) -> f64 {
+        0.5 * (1.0 + libm::erf(z / std::f64::consts::SQRT_2))
+    }
+
+    fn drawn(s: ParameterSpec) -> Parameter {
+        resolve(&s, &Scenario::default(), DesignKind::Lhs, "s.toml").unwrap()
+    }
+
+    fn distribution(kind: DistributionKind, low: Option<f64>, high: Option<f64>) -> ParameterSpec {
+        ParameterSpec {
+            distribution: Some(kind),
+            low,
+            high,
+            ..spec("friction.mu_v0")
+        }
+    }
+
+    /// Every distribution a study parameter can take matches its CDF: the
+    /// Kolmogorov–Smirnov statistic of 4000 seeded draws lies below the
+    /// critical value at α = 0.001, 1.949/√n = 0.031 (Smirnov's asymptotic
+    /// law); a wrong inverse transform (a log-uniform drawn uniformly on
+    /// [1, 100], a truncation at the wrong Φ) gives 0.1 to 0.5. The CDFs are
+    /// written here from their definitions.
+    #[test]
+    fn each_distribution_matches_its_cdf() {
+        let n = 4000;
+        let crit = 1.949 / (n as f64).sqrt();
+        let normal = |mean: f64, sd: f64, low: Option<f64>, high: Option<f64>| {
+            let s = ParameterSpec {
+                mean: Some(mean),
+                sd: Some(sd),
+                ..distribution(DistributionKind::Normal, low, high)
+            };
+            let (a, b) = (
+                low.map_or(0.0, |l| phi((l - mean) / sd)),
+                high.map_or(1.0, |h| phi((h - mean) / sd)),
+            );
+            let cdf = move |x: f64| ((phi((x - mean) / sd) - a) / (b - a)).clamp(0.0, 1.0);
+            (drawn(s), Box::new(cdf) as Box<dyn Fn(f64) -> f64>)
+        };
+        let uniform = |low: f64, high: f64| -> Box<dyn Fn(f64) -> f64> {
+            Box::new(move |x: f64| ((x - low) / (high - low)).clamp(0.0, 1.0))
+        };
+        let log_uniform = |low: f64, high: f64| -> Box<dyn Fn(f64) -> f64> {
+            Box::new(move |x: f64| ((x / low).ln() / (high / low).ln()).clamp(0.0, 1.0))
+        };
+        let range = |from: f64, to: f64, log: bool| ParameterSpec {
+            from: Some(from),
+            to: Some(to),
+            spacing: log.then_some(Spacing::Log),
+            ..spec("friction.mu_v0")
+        };
+        let cases: Vec<(&str, Parameter, Box<dyn Fn(f64) -> f64>)> = vec![
+            (
+                "uniform [-3, 5]",
+                drawn(distribution(
+                    DistributionKind::Uniform,
+                    Some(-3.0),
+                    Some(5.0),
+                )),
+                uniform(-3.0, 5.0),
+            ),
+            (
+                "log_uniform [1, 100]",
+                drawn(distribution(
+                    DistributionKind::LogUniform,
+                    Some(1.0),
+                    Some(100.0),
+                )),
+                log_uniform(1.0, 100.0),
+            ),
+            (
+                "range 2 to 4",
+                drawn(range(2.0, 4.0, false)),
+                uniform(2.0, 4.0),
+            ),
+            (
+                "log range 1e-3 to 10",
+                drawn(range(1e-3, 10.0, true)),
+                log_uniform(1e-3, 10.0),
+            ),
+            {
+                let (p, c) = normal(2.0, 0.5, None, None);
+                ("normal(2, 0.5)", p, c)
+            },
+            {
+                let (p, c) = normal(0.0, 1.0, Some(-0.5), Some(2.0));
+                ("normal(0, 1) on [-0.5, 2]", p, c)
+            },
+            {
+                let (p, c) = normal(1.0, 2.0, Some(2.5), None);
+                ("normal(1, 2) above 2.5", p, c)
+            },
+            {
+                let (p, c) = normal(0.0, 1.0, None, Some(-1.0));
+                ("normal(0, 1) below -1", p, c)
+            },
+        ];
+        for (seed, (what, p, cdf)) in cases.into_iter().enumerate() {
+            let x = draws(&p, n, seed as u64 + 1);
+            let d = ks(x.clone(), &cdf);
+            assert!(d < crit, "{what}: KS statistic {d:.4} ≥ {crit:.4}");
+            // the support: no draw outside the bounds
+            assert!(x.iter().all(|v| cdf(*v) >= 0.0 && cdf(*v) <= 1.0), "{what}");
+            if let Domain::Normal {
+                low: Some(l),
+                high: Some(h),
+                ..
+            } = p.domain
+            {
+                assert!(x.iter().all(|v| (l..=h).contains(v)), "{what}");
+            }
+        }
+        // the statistic itself: a uniform sample against a log-uniform CDF
+        let wrong = draws(
+            &drawn(distribution(
+                DistributionKind::Uniform,
+                Some(1.0),
+                Some(100.0),
+            )),
+            n,
+            1,
+        );
+        assert!(ks(wrong, log_uniform(1.0, 100.0)) > 0.3);
+    }
+
+    /// The median of a log-uniform distribution (and of a log-spaced range)
+    /// is the geometric mean of its bounds, not their mean.
+    #[test]
+    fn the_log_uniform_median_is_the_geometric_mean_of_the_bounds() {
+        for (low, high) in [(1.0, 100.0), (1e-3, 10.0), (200.0, 5000.0)] {
+            let g = (low * high as f64).sqrt();
+            let p = drawn(distribution(
+                DistributionKind::LogUniform,
+                Some(low),
+                Some(high),
+            ));
+            let m = p.numeric(&p.at_unit(0.5));
+            assert!(
+                (m - g).abs() < 1e-12 * g,
+                "[{low}, {high}]: median {m}, √(ab) = {g}"
+            );
+            let r = drawn(ParameterSpec {
+                from: Some(low),
+                to: Some(high),
+                spacing: Some(Spacing::Log),
+                ..spec("friction.mu_v0")
+            });
+            let m = r.numeric(&r.at_unit(0.5));
+            assert!((m - g).abs() < 1e-12 * g, "log range [{low}, {high}]: {m}");
+            // and the sample median of seeded draws is near it (±4 standard
+            // errors of a median: 4·√(π/2)·σ_u/√n in u, mapped to the value)
+            let mut x = draws(&p, 4001, 7);
+            x.sort_by(f64::total_cmp);
+            let u_med = (x[2000] / low).ln() / (high / low).ln();
+            assert!((u_med - 0.5).abs() < 4.0 * 0.5 / 4001f64.sqrt(), "{u_med}");
+        }
+    }
+
+    /// A `values` domain (and an integer key) draws each of its values with
+    /// its probability: 1/m each for m values; for an integer key on
+    /// [3, 12], rounding gives the end values half the weight of the others.
+    #[test]
+    fn discrete_draws_have_their_probabilities() {
+        let n = 9000;
+        let count = |x: &[f64], v: f64| x.iter().filter(|y| **y == v).count() as f64;
+        let within = |got: f64, p: f64, what: &str| {
+            let sd = (n as f64 * p * (1.0 - p)).sqrt();
+            assert!(
+                (got - n as f64 * p).abs() < 4.0 * sd,
+                "{what}: {got} draws, expected {} ± {:.0}",
+                n as f64 * p,
+                4.0 * sd
+            );
+        };
+        let words = drawn(ParameterSpec {
+            values: Some(
+                ["ground", "drum"]
+                    .map(|w| toml::Value::String(w.into()))
+                    .to_vec(),
+            ),
+            ..spec("layer_damping.reference")
+        });
+        let x = draws(&words, n, 3);
+        within(count(&x, 0.0), 0.5, "ground");
+        within(count(&x, 1.0), 0.5, "drum");
+        let three = drawn(ParameterSpec {
+            values: Some([0.2, 0.3, 0.4].map(toml::Value::Float).to_vec()),
+            ..spec("friction.mu_v0")
+        });
+        let x = draws(&three, n, 4);
+        for v in [0.2, 0.3, 0.4] {
+            within(count(&x, v), 1.0 / 3.0, &format!("value {v}"));
+        }
+        let layers = drawn(ParameterSpec {
+            distribution: Some(DistributionKind::Uniform),
+            low: Some(3.0),
+            high: Some(12.0),
+            ..spec("column.layers")
+        });
+        let x = draws(&layers, n, 5);
+        for v in 3..=12 {
+            let p = if v == 3 || v == 12 {
+                0.5 / 9.0
+            } else {
+                1.0 / 9.0
+            };
+            within(count(&x, v as f64), p, &format!("{v} layers"));
+        }
+    }
+
     #[test]
     fn integer_keys_are_rounded_and_signals_accept_numbers() {
         let base = Scenario::default();

@@ -28,12 +28,23 @@ use serde::{Deserialize, Serialize};
 
 use super::design::Saltelli;
 
-/// An estimate with its bootstrap interval.
+/// An estimate with its bootstrap interval (NaN where the index is not
+/// defined: an output without variance, fewer than two usable base
+/// samples; written to JSON as `null` and read back as NaN).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
 pub struct Estimate {
+    #[serde(deserialize_with = "nan_from_null")]
     pub value: f64,
+    #[serde(deserialize_with = "nan_from_null")]
     pub low: f64,
+    #[serde(deserialize_with = "nan_from_null")]
     pub high: f64,
+}
+
+/// serde_json writes a NaN as `null`; this reads it back as NaN (without
+/// it a study with one constant metric could not be loaded again).
+fn nan_from_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 impl Estimate {
@@ -48,7 +59,8 @@ impl Estimate {
 pub struct Indices {
     /// Base samples used (all rows finite).
     pub samples_used: usize,
-    /// Var([f_A, f_B]).
+    /// Var([f_A, f_B]) (NaN with fewer than two usable base samples).
+    #[serde(deserialize_with = "nan_from_null")]
     pub variance: f64,
     pub first: Vec<Estimate>,
     pub total: Vec<Estimate>,
@@ -286,6 +298,246 @@ mod tests {
         }
         // the Jansen total index of an input that does nothing is exactly 0
         assert_eq!(ind.total[3].value, 0.0);
+    }
+
+    /// The estimators and the variance that normalises them, against a
+    /// reference written from the formulas of the module doc on a tiny
+    /// design whose outputs are arbitrary numbers laid out by hand: for
+    /// base sample i the rows are A_i, AB_i^(1), AB_i^(2), BA_i^(1),
+    /// BA_i^(2), B_i (k = 2, second order).
+    #[test]
+    fn estimators_and_variance_equal_a_hand_written_reference() {
+        let s = Saltelli {
+            n: 3,
+            k: 2,
+            second_order: true,
+        };
+        //          A     AB1   AB2  BA1   BA2   B
+        let rows = [
+            [1.0, 2.5, 0.5, 3.0, -1.0, 4.0],
+            [2.0, -0.5, 1.5, 0.0, 2.0, -1.5],
+            [0.5, 1.0, 3.5, 2.5, 1.0, 3.0],
+        ];
+        let y: Vec<f64> = rows.iter().flatten().copied().collect();
+        let ind = sobol_indices(&s, &y, 20, 0.9, 1);
+        let n = 3.0;
+        let (fa, fb): (Vec<f64>, Vec<f64>) = rows.iter().map(|r| (r[0], r[5])).unzip();
+        let mean = (fa.iter().sum::<f64>() + fb.iter().sum::<f64>()) / (2.0 * n);
+        // the population variance of the 2n values of f_A and f_B
+        let var = fa
+            .iter()
+            .chain(&fb)
+            .map(|v| (v - mean).powi(2))
+            .sum::<f64>()
+            / (2.0 * n);
+        assert!((mean - 1.5).abs() < 1e-15, "{mean}");
+        assert!(
+            (ind.variance - var).abs() < 1e-14,
+            "{} vs {var}",
+            ind.variance
+        );
+        assert!((var - (32.5 / 6.0 - 1.5 * 1.5)).abs() < 1e-13, "{var}");
+        for j in 0..2 {
+            let ab = |r: &[f64; 6]| r[1 + j];
+            let s1 = rows
+                .iter()
+                .map(|r| (r[5] - mean) * (ab(r) - r[0]))
+                .sum::<f64>()
+                / n
+                / var;
+            let st = rows.iter().map(|r| (r[0] - ab(r)).powi(2)).sum::<f64>() / (2.0 * n) / var;
+            let (e1, et) = (ind.first[j].value, ind.total[j].value);
+            assert!((e1 - s1).abs() < 1e-13, "S1_{j}: {e1} vs {s1}");
+            assert!((et - st).abs() < 1e-13, "ST_{j}: {et} vs {st}");
+        }
+        let s1: Vec<f64> = ind.first.iter().map(|e| e.value).collect();
+        let s12 = rows
+            .iter()
+            .map(|r| (r[3] - mean) * (r[2] - mean) - (r[0] - mean) * (r[5] - mean))
+            .sum::<f64>()
+            / n
+            / var
+            - s1[0]
+            - s1[1];
+        let got = ind.second.as_ref().unwrap();
+        assert_eq!(got.len(), 1);
+        assert_eq!((got[0].0, got[0].1), (0, 1));
+        assert!(
+            (got[0].2.value - s12).abs() < 1e-13,
+            "S12 {:?} vs {s12}",
+            got[0]
+        );
+        assert_eq!(ind.samples_used, 3);
+        // a constant offset changes no index (the estimators are centred)
+        let shifted: Vec<f64> = y.iter().map(|v| v + 1e3).collect();
+        let moved = sobol_indices(&s, &shifted, 20, 0.9, 1);
+        for j in 0..2 {
+            assert!((moved.first[j].value - ind.first[j].value).abs() < 1e-9);
+            assert!((moved.total[j].value - ind.total[j].value).abs() < 1e-9);
+        }
+    }
+
+    /// Saltelli's layout on independent uniform draws (the bootstrap's
+    /// model of the sampling): A_i, AB_i^(j), [BA_i^(j)], B_i.
+    fn iid_design(s: &Saltelli, seed: u64) -> Vec<Vec<f64>> {
+        let mut rng = Pcg64::seed_from_u64(seed);
+        let mut rows = Vec::with_capacity(s.runs());
+        for _ in 0..s.n {
+            let a: Vec<f64> = (0..s.k).map(|_| rng.random()).collect();
+            let b: Vec<f64> = (0..s.k).map(|_| rng.random()).collect();
+            rows.push(a.clone());
+            for j in 0..s.k {
+                let mut r = a.clone();
+                r[j] = b[j];
+                rows.push(r);
+            }
+            if s.second_order {
+                for j in 0..s.k {
+                    let mut r = b.clone();
+                    r[j] = a[j];
+                    rows.push(r);
+                }
+            }
+            rows.push(b);
+        }
+        rows
+    }
+
+    fn ishigami_unit(u: &[f64]) -> f64 {
+        let x: Vec<f64> = u.iter().map(|v| -PI + 2.0 * PI * v).collect();
+        ishigami(&x)
+    }
+
+    /// The percentile interval is taken at the confidence asked for: with
+    /// the same resamples (same seed) the 50 % interval lies inside the
+    /// 95 % one, and for a bootstrap distribution near normal their widths
+    /// are in the ratio z(0.975)/z(0.75) = 1.960/0.674 = 2.91 (±15 % here:
+    /// 4000 resamples, a mildly skewed distribution); a level taken as
+    /// 1 − c instead of (1 − c)/2 on each side gives 3.5 or more, a level
+    /// ignored 1.
+    #[test]
+    fn the_interval_has_the_asked_confidence_level() {
+        let s = Saltelli {
+            n: 1024,
+            k: 3,
+            second_order: false,
+        };
+        let y: Vec<f64> = iid_design(&s, 3).iter().map(|u| ishigami_unit(u)).collect();
+        let wide = sobol_indices(&s, &y, 4000, 0.95, 9);
+        let narrow = sobol_indices(&s, &y, 4000, 0.5, 9);
+        for (what, w, n) in [
+            ("S1", &wide.first, &narrow.first),
+            ("ST", &wide.total, &narrow.total),
+        ] {
+            for j in 0..3 {
+                let (w, n) = (w[j], n[j]);
+                assert_eq!(w.value, n.value);
+                assert!(
+                    w.low < n.low && n.high < w.high,
+                    "{what}_{j}: {n:?} not inside {w:?}"
+                );
+                let ratio = (w.high - w.low) / (n.high - n.low);
+                assert!(
+                    (ratio / 2.906 - 1.0).abs() < 0.15,
+                    "{what}_{j}: 95 %/50 % width ratio {ratio:.3}, normal 2.906"
+                );
+            }
+        }
+    }
+
+    /// Coverage over seeds: on independent designs (what the bootstrap over
+    /// base samples assumes) the intervals of every Ishigami index cover the
+    /// exact value in about the asked share of 120 seeds, at 95 % and at
+    /// 50 % (the level at which a wrong level shows most). The bound is
+    /// binomial: the count lies within 4 standard deviations of 120·c
+    /// (±9.5 at 95 %, ±22 at 50 %). (On the scrambled Sobol' designs of a
+    /// study the error is smaller than on independent draws and the
+    /// intervals cover more often: docs/testing.md.)
+    #[test]
+    fn intervals_cover_the_exact_indices_at_their_level_over_seeds() {
+        let s = Saltelli {
+            n: 256,
+            k: 3,
+            second_order: false,
+        };
+        let (first, total) = ishigami_exact();
+        let seeds = 120;
+        for c in [0.95, 0.5] {
+            let mut covered = [[0usize; 3]; 2];
+            for seed in 0..seeds {
+                let y: Vec<f64> = iid_design(&s, 100 + seed)
+                    .iter()
+                    .map(|u| ishigami_unit(u))
+                    .collect();
+                let ind = sobol_indices(&s, &y, 400, c, seed);
+                for j in 0..3 {
+                    covered[0][j] += ind.first[j].holds(first[j]) as usize;
+                    covered[1][j] += ind.total[j].holds(total[j]) as usize;
+                }
+            }
+            let m = seeds as f64;
+            let sd = (m * c * (1.0 - c)).sqrt();
+            for (what, cov) in ["S1", "ST"].iter().zip(covered) {
+                for j in 0..3 {
+                    let k = cov[j] as f64;
+                    assert!(
+                        (k - m * c).abs() <= 4.0 * sd,
+                        "{what}_{j} at {c}: covered in {k} of {m} seeds, expected {:.0} ± {:.1}",
+                        m * c,
+                        4.0 * sd
+                    );
+                }
+            }
+        }
+    }
+
+    /// The exact Ishigami indices (a = 7, b = 0.1) from its variance
+    /// decomposition: V1 = (1 + bπ⁴/5)²/2, V2 = a²/8, V13 = 8b²π⁸/225.
+    fn ishigami_exact() -> ([f64; 3], [f64; 3]) {
+        let (a, b) = (7.0f64, 0.1f64);
+        let v1 = 0.5 * (1.0 + b * PI.powi(4) / 5.0).powi(2);
+        let v2 = a * a / 8.0;
+        let v13 = 8.0 * b * b * PI.powi(8) / 225.0;
+        let v = v1 + v2 + v13;
+        ([v1 / v, v2 / v, 0.0], [(v1 + v13) / v, v2 / v, v13 / v])
+    }
+
+    #[test]
+    fn the_exact_ishigami_indices_are_the_published_ones() {
+        let (first, total) = ishigami_exact();
+        for (got, want) in first.iter().zip([0.3139, 0.4424, 0.0]) {
+            assert!((got - want).abs() < 5e-5, "{got} vs {want}");
+        }
+        for (got, want) in total.iter().zip([0.5576, 0.4424, 0.2437]) {
+            assert!((got - want).abs() < 5e-5, "{got} vs {want}");
+        }
+    }
+
+    /// Undefined indices (a constant output) survive a round trip through
+    /// JSON as NaN, so sensitivity.json reads back.
+    #[test]
+    fn undefined_indices_read_back_from_json_as_nan() {
+        let s = Saltelli {
+            n: 8,
+            k: 2,
+            second_order: true,
+        };
+        let ind = sobol_indices(&s, &vec![0.25; s.runs()], 20, 0.9, 0);
+        assert_eq!(ind.variance, 0.0);
+        assert!(ind.first[0].value.is_nan() && ind.total[1].high.is_nan());
+        let json = serde_json::to_string(&ind).unwrap();
+        assert!(json.contains("\"value\":null"), "{json}");
+        let back: Indices = serde_json::from_str(&json).unwrap();
+        assert!(
+            back.first
+                .iter()
+                .chain(&back.total)
+                .all(|e| e.value.is_nan() && e.low.is_nan() && e.high.is_nan())
+        );
+        assert!(back.second.unwrap()[0].2.value.is_nan());
+        let few = sobol_indices(&s, &vec![f64::NAN; s.runs()], 20, 0.9, 0);
+        let back: Indices = serde_json::from_str(&serde_json::to_string(&few).unwrap()).unwrap();
+        assert!(back.variance.is_nan() && back.samples_used == 0);
     }
 
     #[test]

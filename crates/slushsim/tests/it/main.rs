@@ -11,6 +11,7 @@ mod reference_run;
 mod reference_values;
 mod scipy;
 mod scipy_values;
+mod study;
 
 use std::path::PathBuf;
 
