@@ -481,6 +481,46 @@ mod tests {
         assert!(m.converging);
     }
 
+    /// A layer list that is not a doubling: the ratio r of each triple is
+    /// its own (here 3 and 1.5), so r(N) = 5 + 3/N² gives p = 2 and the
+    /// limit 5 exactly; a triple whose two ratios differ has no order
+    /// (None), and the finest triple with one gives the order and the
+    /// Richardson estimate.
+    #[test]
+    fn a_layer_list_that_is_not_a_doubling_has_its_own_ratio() {
+        let second = |n: usize| 5.0 + 3.0 / (n * n) as f64;
+        for layers in [vec![4, 12, 36], vec![8, 12, 18, 27]] {
+            let v: Vec<f64> = layers.iter().map(|&n| second(n)).collect();
+            let m = analyse(Metric::PeakTime, &layers, v, second(9));
+            for p in &m.orders {
+                assert!((p.unwrap() - 2.0).abs() < 1e-9, "{layers:?}: {m:?}");
+            }
+            assert!((m.order.unwrap() - 2.0).abs() < 1e-9, "{layers:?}: {m:?}");
+            assert!(
+                (m.richardson.unwrap() - 5.0).abs() < 1e-9,
+                "{layers:?}: {m:?}"
+            );
+            assert!((m.own_error.unwrap() - 3.0 / 81.0).abs() < 1e-9);
+            assert!(m.converging);
+        }
+        // 9, 18, 36, 54: the last triple (ratios 2 and 1.5) has no order
+        let layers = [9, 18, 36, 54];
+        let first = |n: usize| 5.0 + 3.0 / n as f64;
+        let v: Vec<f64> = layers.iter().map(|&n| first(n)).collect();
+        let m = analyse(Metric::FrictionHeat, &layers, v, first(9));
+        assert_eq!(m.orders.len(), 2);
+        assert!((m.orders[0].unwrap() - 1.0).abs() < 1e-9, "{m:?}");
+        assert_eq!(m.orders[1], None);
+        assert!((m.order.unwrap() - 1.0).abs() < 1e-9, "{m:?}");
+        assert!((m.richardson.unwrap() - 5.0).abs() < 1e-9, "{m:?}");
+        // a first-order sequence over a tripling is order 1, not ln 9/ln 2
+        let layers = [3, 9, 27];
+        let v: Vec<f64> = layers.iter().map(|&n| first(n)).collect();
+        let m = analyse(Metric::FrictionHeat, &layers, v, first(3));
+        assert!((m.order.unwrap() - 1.0).abs() < 1e-9, "{m:?}");
+        assert!((m.richardson.unwrap() - 5.0).abs() < 1e-9, "{m:?}");
+    }
+
     #[test]
     fn diverging_sequence_is_not_converging() {
         let layers = [9, 18, 36];

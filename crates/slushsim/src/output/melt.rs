@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::ThermalCoupling;
+use crate::model::column::Column;
 use crate::model::thermal::Thermal;
 use crate::run::RunResult;
 use crate::scenario::Scenario;
@@ -62,11 +63,18 @@ impl MeltSummary {
     /// From a run of `scenario`.
     pub fn new(scenario: &Scenario, res: &RunResult) -> Self {
         let law = Thermal::new(&scenario.thermal);
-        let c = &scenario.column;
-        let m0 = scenario.thermal.ice_fraction
-            * c.density_initial.min(c.density_max)
-            * scenario.sub_block.contact_area
-            * c.height_initial;
+        // the column the run started from: h(0) of its height profile (a
+        // table's first height, not `column.height_initial`, which a table
+        // replaces) and ρ(0), so m0 = φ0·ρ(0)·A·h(0) (docs/model.md §2)
+        let m0 = Column::new(
+            &scenario.column,
+            scenario.sub_block.contact_area,
+            scenario.run.duration,
+        )
+        .map_or(f64::NAN, |c| {
+            let s = c.at(0.0);
+            scenario.thermal.ice_fraction * s.density * scenario.sub_block.contact_area * s.height
+        });
         let m = &res.melting;
         MeltSummary {
             coupling: scenario.thermal.coupling,

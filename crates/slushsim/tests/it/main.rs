@@ -9,9 +9,11 @@ mod measure_known;
 mod physics;
 mod reference_run;
 mod reference_values;
+mod rolling;
 mod scipy;
 mod scipy_values;
 mod study;
+mod summaries;
 
 use std::path::PathBuf;
 
