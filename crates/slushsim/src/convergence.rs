@@ -492,10 +492,13 @@ mod tests {
         for layers in [vec![4, 12, 36], vec![8, 12, 18, 27]] {
             let v: Vec<f64> = layers.iter().map(|&n| second(n)).collect();
             let m = analyse(Metric::PeakTime, &layers, v, second(9));
-            for p in &m.orders {
-                assert!((p.unwrap() - 2.0).abs() < 1e-9, "{layers:?}: {m:?}");
-            }
-            assert!((m.order.unwrap() - 2.0).abs() < 1e-9, "{layers:?}: {m:?}");
+            let two = |p: &Option<f64>| p.is_some_and(|p| (p - 2.0).abs() < 1e-9);
+            assert!(
+                m.orders.iter().all(two),
+                "{layers:?}: observed orders {:?}, exact 2",
+                m.orders
+            );
+            assert!(two(&m.order), "{layers:?}: {m:?}");
             assert!(
                 (m.richardson.unwrap() - 5.0).abs() < 1e-9,
                 "{layers:?}: {m:?}"
