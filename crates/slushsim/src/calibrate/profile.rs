@@ -288,7 +288,10 @@ mod tests {
     /// its 0.95 quantile is z²(0.975) and P(χ²₁ ≤ x) = erf(√(x/2)).
     #[test]
     fn the_threshold_is_the_chi_squared_quantile_of_one_degree_of_freedom() {
-        assert!((CHI2_1_95 - 3.8415).abs() < 5e-5, "{CHI2_1_95}");
+        assert!(
+            (CHI2_1_95 - 3.8415).abs() < 5e-5,
+            "χ²₁(0.95) = {CHI2_1_95}, tables 3.8415"
+        );
         let z = crate::study::params::normal_quantile(0.975);
         assert!(
             (CHI2_1_95 - z * z).abs() < 1e-14,

@@ -21,20 +21,25 @@ fn sampled_sliding(t: &[f64], dv: &[f64]) -> (f64, usize) {
     (time, crossings)
 }
 
-/// Every passage of a slip ramp 0 → 0.6 over 1 s, those that stick and
-/// slide included: the passage's sliding fraction times t_c is the sampled
-/// sliding time within one sample interval per crossing (40 001 samples,
-/// 0.22 µs apart).
+/// Every passage of a slip ramp 0 → ±0.6 over 1 s (traction and braking:
+/// Δv of either sign), those that stick and slide included: the passage's
+/// sliding fraction times t_c is the sampled sliding time within one
+/// sample interval per crossing (40 001 samples, about 0.2 µs apart).
 #[test]
 fn the_sliding_time_is_the_time_above_the_threshold() {
-    let mut p = ModelParams::default();
-    p.drive.slip = Some(slushsim::model::SignalSpec::Ramp {
-        from: 0.0,
-        to: 0.6,
-        t_start: 0.0,
-        t_end: None,
-    });
-    let model = Model::new(p, 1.0).unwrap();
+    for to in [0.6, -0.6] {
+        let mut p = ModelParams::default();
+        p.drive.slip = Some(slushsim::model::SignalSpec::Ramp {
+            from: 0.0,
+            to,
+            t_start: 0.0,
+            t_end: None,
+        });
+        sliding_time_of_every_passage(Model::new(p, 1.0).unwrap(), to);
+    }
+}
+
+fn sliding_time_of_every_passage(model: Model, to: f64) {
     let contact = ContactParams {
         mode: ContactMode::Rolling,
         ..ContactParams::default()
@@ -49,12 +54,15 @@ fn the_sliding_time_is_the_time_above_the_threshold() {
         let got = p.sliding_fraction * p.duration;
         assert!(
             (got - time).abs() <= (crossings as f64 + 1.0) * dt,
-            "passage {}: sliding time {got:.9e} s, sampled {time:.9e} s ({crossings} crossings, sample interval {dt:.2e} s)",
+            "ramp to {to}, passage {}: sliding time {got:.9e} s, sampled {time:.9e} s ({crossings} crossings, sample interval {dt:.2e} s)",
             p.index
         );
         if p.sliding_fraction > 0.01 && p.sliding_fraction < 0.99 {
             partial += 1;
         }
     }
-    assert!(partial >= 2, "passages that stick and slide: {partial}");
+    assert!(
+        partial >= 2,
+        "ramp to {to}: passages that stick and slide: {partial}"
+    );
 }
