@@ -420,7 +420,14 @@ fn a_point_in_two_shard_files_is_an_error_of_the_merge() {
             }
             std::fs::write(dir.path().join(format!("shards/{k}-of-2.csv")), text).unwrap();
         }
-        let e = merge(dir.path()).unwrap_err();
+        let e = match merge(dir.path()) {
+            Ok(m) => panic!(
+                "the merge accepted point 6 twice: {} rows for {} points",
+                m.info.ok + m.info.failed,
+                m.info.points
+            ),
+            Err(e) => e,
+        };
         let msg = e.to_string();
         match e {
             StudyError::Duplicate { index, files, .. } => {
