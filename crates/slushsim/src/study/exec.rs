@@ -141,6 +141,29 @@ pub type PointRunner<'a> = dyn Fn(&Plan, usize, &Path) -> (String, bool) + Sync 
 /// [`execute`] with `point` in place of the model run: everything else
 /// (the directory claim, the rows file, which points run, the appends) is
 /// the same.
+///
+/// # Example
+/// A Sobol' study of y = x₁ + 2x₂ (x uniform on [0, 1]: S₁ = 1/5, S₂ = 4/5)
+/// with the function as the first metric, the others 0:
+/// ```
+/// use slushsim::study::{self, ExecOptions, Plan, Quiet};
+/// let text = "[design]\nkind = \"sobol\"\nn = 1024\n[analysis]\nbootstrap = 100\n\
+///     [[parameter]]\nkey = \"friction.mu_v0\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 1.0\n\
+///     [[parameter]]\nkey = \"friction.mu_v1\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 1.0\n";
+/// let plan = study::plan_from_text(text, "linear", std::path::Path::new("")).unwrap();
+/// let point = |p: &Plan, i: usize, _: &std::path::Path| {
+///     let x = p.numeric(i);
+///     let mut m = vec![0.0; study::metric_names(p.layers).len()];
+///     m[0] = x[0] + 2.0 * x[1];
+///     study::point_row(p, i, Ok(&m))
+/// };
+/// let dir = tempfile::tempdir().unwrap();
+/// let o = study::execute_with(&plan, dir.path(), &ExecOptions::default(), &Quiet, &point).unwrap();
+/// study::finish_if_complete(&plan, dir.path(), &o).unwrap();
+/// let s = study::load(dir.path()).unwrap().sensitivity.unwrap();
+/// let first = &s.metrics[0].indices.first;
+/// assert!((first[0].value - 0.2).abs() < 0.02 && (first[1].value - 0.8).abs() < 0.02);
+/// ```
 pub fn execute_with(
     plan: &Plan,
     out: &Path,

@@ -160,6 +160,16 @@ fn every_passages_csv_column_is_its_quantity_in_its_unit() {
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 8);
+    assert_eq!(r.revolutions, 8);
+    // the run's work is the sum of its passages'
+    let sum = |f: &dyn Fn(&slushsim::solver::Stats) -> u64| -> u64 {
+        r.passages.iter().map(|p| f(&p.stats)).sum()
+    };
+    assert_eq!(r.stats.steps, sum(&|s| s.steps));
+    assert_eq!(r.stats.rejected_steps, sum(&|s| s.rejected_steps));
+    assert_eq!(r.stats.rhs_evals, sum(&|s| s.rhs_evals));
+    assert_eq!(r.stats.jacobian_evals, sum(&|s| s.jacobian_evals));
+    assert_eq!(r.stats.lu_decompositions, sum(&|s| s.lu_decompositions));
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let length = 0.0191 / 0.16;
     let mut t = 0.0;
