@@ -567,7 +567,8 @@ mod tests {
             spacing: log.then_some(Spacing::Log),
             ..spec("friction.mu_v0")
         };
-        let cases: Vec<(&str, Parameter, Box<dyn Fn(f64) -> f64>)> = vec![
+        type Cdf = Box<dyn Fn(f64) -> f64>;
+        let cases: Vec<(&str, Parameter, Cdf)> = vec![
             (
                 "uniform [-3, 5]",
                 drawn(distribution(
@@ -645,8 +646,8 @@ mod tests {
     /// is the geometric mean of its bounds, not their mean.
     #[test]
     fn the_log_uniform_median_is_the_geometric_mean_of_the_bounds() {
-        for (low, high) in [(1.0, 100.0), (1e-3, 10.0), (200.0, 5000.0)] {
-            let g = (low * high as f64).sqrt();
+        for (low, high) in [(1.0f64, 100.0), (1e-3, 10.0), (200.0, 5000.0)] {
+            let g = (low * high).sqrt();
             let p = drawn(distribution(
                 DistributionKind::LogUniform,
                 Some(low),
