@@ -283,6 +283,7 @@ mod tests {
         ];
         for (df, t) in table {
             let got = t_quantile_975(df);
+            eprintln!("t_0.975({df}) = {got:.8}, tables {t:.8}: {:+.2e}", got - t);
             // the series' error, and the tables' rounding to 8 decimals
             let bound = 2.0 / df.powi(4) + 5e-9;
             assert!(
@@ -419,6 +420,7 @@ mod tests {
                 covered[k] += (lo <= truth[k] && truth[k] <= hi) as usize;
             }
         }
+        eprintln!("linearised 95 % intervals covered β in {covered:?} of {seeds} noise draws");
         let bound = 4.0 * (seeds as f64 * 0.95 * 0.05).sqrt();
         for (k, c) in covered.iter().enumerate() {
             assert!(

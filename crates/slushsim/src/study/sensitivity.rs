@@ -437,6 +437,7 @@ mod tests {
                     "{what}_{j}: {n:?} not inside {w:?}"
                 );
                 let ratio = (w.high - w.low) / (n.high - n.low);
+                eprintln!("{what}_{j}: 95 %/50 % width ratio {ratio:.3}");
                 assert!(
                     (ratio / 2.906 - 1.0).abs() < 0.15,
                     "{what}_{j}: 95 %/50 % width ratio {ratio:.3}, normal 2.906"
@@ -445,14 +446,34 @@ mod tests {
         }
     }
 
+    /// How often the intervals at level `c` of the six first- and total-order
+    /// Ishigami indices cover the exact values over `seeds` designs of
+    /// n = 256 (`design(seed)` gives the unit points).
+    fn coverage(design: &dyn Fn(u64) -> Vec<Vec<f64>>, c: f64, seeds: u64) -> [[usize; 3]; 2] {
+        let s = Saltelli {
+            n: 256,
+            k: 3,
+            second_order: false,
+        };
+        let (first, total) = ishigami_exact();
+        let mut covered = [[0usize; 3]; 2];
+        for seed in 0..seeds {
+            let y: Vec<f64> = design(seed).iter().map(|u| ishigami_unit(u)).collect();
+            let ind = sobol_indices(&s, &y, 400, c, seed);
+            for j in 0..3 {
+                covered[0][j] += ind.first[j].holds(first[j]) as usize;
+                covered[1][j] += ind.total[j].holds(total[j]) as usize;
+            }
+        }
+        covered
+    }
+
     /// Coverage over seeds: on independent designs (what the bootstrap over
     /// base samples assumes) the intervals of every Ishigami index cover the
     /// exact value in about the asked share of 120 seeds, at 95 % and at
     /// 50 % (the level at which a wrong level shows most). The bound is
     /// binomial: the count lies within 4 standard deviations of 120·c
-    /// (±9.5 at 95 %, ±22 at 50 %). (On the scrambled Sobol' designs of a
-    /// study the error is smaller than on independent draws and the
-    /// intervals cover more often: docs/testing.md.)
+    /// (±9.5 at 95 %, ±22 at 50 %). `--nocapture` prints the counts.
     #[test]
     fn intervals_cover_the_exact_indices_at_their_level_over_seeds() {
         let s = Saltelli {
@@ -460,21 +481,13 @@ mod tests {
             k: 3,
             second_order: false,
         };
-        let (first, total) = ishigami_exact();
         let seeds = 120;
         for c in [0.95, 0.5] {
-            let mut covered = [[0usize; 3]; 2];
-            for seed in 0..seeds {
-                let y: Vec<f64> = iid_design(&s, 100 + seed)
-                    .iter()
-                    .map(|u| ishigami_unit(u))
-                    .collect();
-                let ind = sobol_indices(&s, &y, 400, c, seed);
-                for j in 0..3 {
-                    covered[0][j] += ind.first[j].holds(first[j]) as usize;
-                    covered[1][j] += ind.total[j].holds(total[j]) as usize;
-                }
-            }
+            let covered = coverage(&|seed| iid_design(&s, 100 + seed), c, seeds);
+            eprintln!(
+                "independent designs, {c}: S1 covered in {:?}, ST in {:?} of {seeds}",
+                covered[0], covered[1]
+            );
             let m = seeds as f64;
             let sd = (m * c * (1.0 - c)).sqrt();
             for (what, cov) in ["S1", "ST"].iter().zip(covered) {
@@ -485,6 +498,38 @@ mod tests {
                         "{what}_{j} at {c}: covered in {k} of {m} seeds, expected {:.0} ± {:.1}",
                         m * c,
                         4.0 * sd
+                    );
+                }
+            }
+        }
+    }
+
+    /// On the scrambled Sobol' designs a study runs, the estimates are more
+    /// accurate than on independent draws, so the intervals cover at least
+    /// their level (one-sided binomial bound: no fewer than 120·c − 4 sd of
+    /// 120 scrambling seeds); docs/decisions.md, "Tests of the statistics".
+    #[test]
+    fn intervals_on_scrambled_designs_cover_at_least_their_level() {
+        let s = Saltelli {
+            n: 256,
+            k: 3,
+            second_order: false,
+        };
+        let seeds = 120;
+        for c in [0.95, 0.5] {
+            let covered = coverage(&|seed| s.unit_points(seed as u32 + 1), c, seeds);
+            eprintln!(
+                "scrambled Sobol' designs, {c}: S1 covered in {:?}, ST in {:?} of {seeds}",
+                covered[0], covered[1]
+            );
+            let m = seeds as f64;
+            let low = m * c - 4.0 * (m * c * (1.0 - c)).sqrt();
+            for (what, cov) in ["S1", "ST"].iter().zip(covered) {
+                for j in 0..3 {
+                    assert!(
+                        cov[j] as f64 >= low,
+                        "{what}_{j} at {c}: covered in {} of {m} scrambled designs, at least {low:.1} expected",
+                        cov[j]
                     );
                 }
             }

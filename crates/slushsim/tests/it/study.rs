@@ -115,6 +115,14 @@ fn ishigami_exact() -> ([f64; 3], [f64; 3], f64) {
 const TOL: f64 = 0.05;
 
 fn check(what: &str, e: &slushsim::study::sensitivity::Estimate, exact: f64) {
+    eprintln!(
+        "{what} = {:.4} [{:.4}, {:.4}], exact {exact:.4}: error {:+.4}, half-width {:.4}",
+        e.value,
+        e.low,
+        e.high,
+        e.value - exact,
+        (e.high - e.low) / 2.0
+    );
     assert!(
         e.holds(exact),
         "{what} = {:.4} [{:.4}, {:.4}] does not hold the exact {exact:.4}",
