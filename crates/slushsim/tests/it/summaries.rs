@@ -6,7 +6,7 @@
 
 use slushsim::measure::AnalysisOptions;
 use slushsim::measure::csv::{ImportOptions, parse};
-use slushsim::model::{ContactMode, ContactParams, Model, ModelParams};
+use slushsim::model::{ContactMode, ContactParams, Model, ModelParams, PassageWindow};
 use slushsim::output::Summary;
 use slushsim::rolling::output::{RollingSummary, passages_csv};
 use slushsim::rolling::{record_passage, rolling};
@@ -148,7 +148,9 @@ fn rolling_run() -> (Model, ContactParams, slushsim::rolling::RollingResult) {
 /// t_c = L_c/V_T with L_c = 0.0191/0.16 m, the drive's speeds and load at
 /// t_k, the linear height profile, and the passage's own time series
 /// (recorded on 4001 points) for μ̄ = ∫F_T dτ / ∫F_n dτ, the peak of
-/// F_T/F_n, the sliding share and ∫P_T dτ (trapezoids within 1e-4, the
+/// F_T/F_n, the sliding share, ∫P_T dτ and the gross energy that
+/// normalises the residual, ∫(|P_drum| + |P_carcass| + |P_cf|) dτ of the
+/// recorded states (trapezoids within 1e-4, the
 /// largest sample within 1e-3, the sliding share within 2e-3).
 #[test]
 fn every_passages_csv_column_is_its_quantity_in_its_unit() {
@@ -227,7 +229,46 @@ fn every_passages_csv_column_is_its_quantity_in_its_unit() {
             1e-15,
             &what("energy_residual [J]"),
         );
-        assert!(get("relative_residual").abs() < 1e-6 && get("relative_residual").abs() <= 1.0);
+        // relative_residual = energy_residual / ∫(|P_drum| + |P_carcass| +
+        // |P_cf|) dτ, the gross energy from the recorded states observed by
+        // the model with the passage's window (section 17: the column of t_k,
+        // frozen)
+        let mut windowed = model.clone();
+        let mut column = model.column_at(t);
+        column.height_rate = 0.0;
+        column.density_rate = 0.0;
+        column.layer_mass_rate = 0.0;
+        windowed.set_passage(Some(PassageWindow {
+            start: t,
+            duration: p.duration,
+            distribution: contact.pressure_distribution,
+            column,
+        }));
+        let mut obs = windowed.new_observation();
+        let mut y = windowed.initial_state();
+        let gross_power: Vec<f64> = (0..series.t.len())
+            .map(|i| {
+                for (j, v) in series.layer_velocity.iter().enumerate() {
+                    y[windowed.iv(j)] = v[i];
+                }
+                y[windowed.ivb()] = series.sub_block_velocity[i];
+                y[windowed.id()] = series.deflection[i];
+                windowed.observe(series.t[i], &y, &mut obs);
+                obs.power.drum.abs() + obs.power.carcass.abs() + obs.power.centrifugal.abs()
+            })
+            .collect();
+        let gross = trapz(&|i| gross_power[i]);
+        if get("energy_residual") == 0.0 {
+            assert_eq!(get("relative_residual"), 0.0);
+        } else {
+            close(
+                get("energy_residual") / get("relative_residual"),
+                gross,
+                1e-4,
+                &what("relative_residual [-] (energy_residual / gross energy)"),
+            );
+        }
+        assert!(get("relative_residual").abs() < 1e-6);
         assert_eq!(get("steps"), p.stats.steps as f64);
         assert!(get("steps") >= 1.0 && get("steps").fract() == 0.0);
         // the next revolution starts one wheel turn later
