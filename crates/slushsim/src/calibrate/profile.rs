@@ -368,6 +368,9 @@ mod tests {
         let side = walk(&dip, &|z| z, &best, s2, sd, 0, -1.0);
         assert_eq!(side.lowest.0, 1.0);
         assert!(side.lowest.1[0] < 0.9);
+        // D never reaches the threshold below: open at the lower bound
+        assert!(side.open);
+        assert_eq!(side.bound_z, 0.0);
         // the model fails beyond z = 0.9: the interval ends between
         let fails = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), String> {
             if zk < 0.9 {
