@@ -607,12 +607,28 @@ mod tests {
         // linear interpolation between order statistics (NumPy's default
         // percentile) puts the 25th percentile at 4 + 0.5·(9 − 4) = 6.5 and
         // the 75th at 49 + 0.5·(64 − 49) = 56.5
-        let boot = [49.0, 0.0, 100.0, 9.0, f64::NAN, 1.0, 64.0, 36.0, 4.0, 81.0, 16.0, 25.0];
+        let boot = [
+            49.0,
+            0.0,
+            100.0,
+            9.0,
+            f64::NAN,
+            1.0,
+            64.0,
+            36.0,
+            4.0,
+            81.0,
+            16.0,
+            25.0,
+        ];
         let e = interval(7.0, boot.to_vec(), 0.5);
         assert_eq!((e.value, e.low, e.high), (7.0, 6.5, 56.5), "{e:?}");
         // at 0.8 the ends fall on order statistics: the 10th and 90th, 1 and 81
         let e = interval(7.0, boot.to_vec(), 0.8);
-        assert!((e.low - 1.0).abs() < 1e-12 && (e.high - 81.0).abs() < 1e-12, "{e:?}");
+        assert!(
+            (e.low - 1.0).abs() < 1e-12 && (e.high - 81.0).abs() < 1e-12,
+            "{e:?}"
+        );
         assert!(interval(1.0, vec![f64::NAN], 0.9).low.is_nan());
     }
 }
