@@ -294,8 +294,52 @@ pub fn execute(
     opts: &ExecOptions,
     progress: &dyn Progress,
 ) -> Result<ExecOutcome, StudyError> {
+    execute_with(plan, out, opts, progress, &run_point)
+}
+
+/// What computes one design point: `(plan, index, study directory)` → the
+/// point's row of the rows file (one CSV line with its newline) and whether
+/// the run succeeded. [`execute`] runs the model ([`run_point`]); a stand-in
+/// (an analytic function of the point's parameters, its row made by
+/// [`point_row`]) puts the design, restart, merge and Sobol' machinery
+/// around it on known answers, in the tests.
+pub type PointRunner<'a> = dyn Fn(&Plan, usize, &Path) -> (String, bool) + Sync + 'a;
+
+/// [`execute`] with `point` in place of the model run: everything else
+/// (the directory claim, the rows file, which points run, the appends) is
+/// the same.
+///
+/// # Example
+/// A Sobol' study of y = x₁ + 2x₂ (x uniform on [0, 1]: S₁ = 1/5, S₂ = 4/5)
+/// with the function as the first metric, the others 0:
+/// ```
+/// use slushsim::study::{self, ExecOptions, Plan, Quiet};
+/// let text = "[design]\nkind = \"sobol\"\nn = 1024\n[analysis]\nbootstrap = 100\n\
+///     [[parameter]]\nkey = \"friction.mu_v0\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 1.0\n\
+///     [[parameter]]\nkey = \"friction.mu_v1\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 1.0\n";
+/// let plan = study::plan_from_text(text, "linear", std::path::Path::new("")).unwrap();
+/// let point = |p: &Plan, i: usize, _: &std::path::Path| {
+///     let x = p.numeric(i);
+///     let mut m = vec![0.0; study::metric_names(p.layers).len()];
+///     m[0] = x[0] + 2.0 * x[1];
+///     study::point_row(p, i, Ok(&m))
+/// };
+/// let dir = tempfile::tempdir().unwrap();
+/// let o = study::execute_with(&plan, dir.path(), &ExecOptions::default(), &Quiet, &point).unwrap();
+/// study::finish_if_complete(&plan, dir.path(), &o).unwrap();
+/// let s = study::load(dir.path()).unwrap().sensitivity.unwrap();
+/// let first = &s.metrics[0].indices.first;
+/// assert!((first[0].value - 0.2).abs() < 0.02 && (first[1].value - 0.8).abs() < 0.02);
+/// ```
+pub fn execute_with(
+    plan: &Plan,
+    out: &Path,
+    opts: &ExecOptions,
+    progress: &dyn Progress,
+    point: &PointRunner<'_>,
+) -> Result<ExecOutcome, StudyError> {
     let mut w = StudyWriter::open(plan, out, opts.shard)?;
-    run_local(&mut w, opts.threads, progress)?;
+    run_local_with(&mut w, opts.threads, progress, point)?;
     Ok(w.outcome())
 }
 
@@ -305,6 +349,16 @@ pub fn run_local(
     w: &mut StudyWriter,
     threads: Option<usize>,
     progress: &dyn Progress,
+) -> Result<(), StudyError> {
+    run_local_with(w, threads, progress, &run_point)
+}
+
+/// [`run_local`] with `point` in place of the model run.
+fn run_local_with(
+    w: &mut StudyWriter,
+    threads: Option<usize>,
+    progress: &dyn Progress,
+    point: &PointRunner<'_>,
 ) -> Result<(), StudyError> {
     let todo = w.todo();
     let already = w.done();
@@ -325,7 +379,7 @@ pub fn run_local(
                         points: 0,
                     });
                 }
-                let (line, ok) = run_point(&plan, i, &out);
+                let (line, ok) = point(&plan, i, &out);
                 writer
                     .lock()
                     .map_err(|_| io(&out, "a worker panicked while writing"))?
@@ -397,19 +451,29 @@ pub fn run_point(plan: &Plan, i: usize, out: &Path) -> (String, bool) {
             .map_err(|e| ("output", e)),
         None => Ok(m),
     });
+    match result {
+        Ok(m) => point_row(plan, i, Ok(&m.values)),
+        Err((kind, msg)) => point_row(plan, i, Err((kind, &msg))),
+    }
+}
+
+/// The row of point `i` (line, ok): its index and parameter values, then
+/// the metric values (one per [`metric_names`] column, in that order) and status `ok`, or for a
+/// failed run empty metrics, the error's kind and its message.
+pub fn point_row(plan: &Plan, i: usize, result: Result<&[f64], (&str, &str)>) -> (String, bool) {
     let mut fmt = ryu::Buffer::new();
     let mut fields = vec![i.to_string()];
     fields.extend(plan.points[i].iter().map(|v| value_text(v, &mut fmt)));
     let nm = metric_names(plan.layers).len();
     let ok = result.is_ok();
     match result {
-        Ok(m) => {
-            fields.extend(m.values.iter().map(|x| number(*x, &mut fmt)));
+        Ok(values) => {
+            fields.extend(values.iter().map(|x| number(*x, &mut fmt)));
             fields.extend(["ok".to_string(), String::new()]);
         }
         Err((kind, msg)) => {
             fields.extend(std::iter::repeat_n(String::new(), nm));
-            fields.extend([kind.to_string(), msg]);
+            fields.extend([kind.to_string(), msg.to_string()]);
         }
     }
     (csv_line(&fields), ok)

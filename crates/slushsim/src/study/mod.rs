@@ -37,7 +37,8 @@ pub use analysis::{
 };
 pub use design::{Keep, Plan, Saltelli};
 pub use exec::{
-    ExecOptions, ExecOutcome, Progress, Quiet, Shard, StudyWriter, execute, run_local, run_point,
+    ExecOptions, ExecOutcome, PointRunner, Progress, Quiet, Shard, StudyWriter, execute,
+    execute_with, point_row, run_local, run_point,
 };
 pub use front::{Finished, complete, draw_figures, open, plan_from_text, run, write_report};
 pub use lock::{Holder, WriterLock};

@@ -13,8 +13,11 @@ mod planar_scipy;
 mod planar_scipy_values;
 mod reference_run;
 mod reference_values;
+mod rolling;
 mod scipy;
 mod scipy_values;
+mod study;
+mod summaries;
 mod tire;
 
 use std::path::PathBuf;
