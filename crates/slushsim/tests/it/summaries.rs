@@ -377,7 +377,9 @@ fn a_filtered_measurement_reports_the_filtered_peak_and_its_slip() {
     assert_eq!(s.peak_time_s, m.t[p]);
     // and the file says the same
     let dir = crate::tempdir();
-    slushsim::output::measurement::write_analysis(dir.path(), &m, &a).unwrap();
+    slushsim::output::measurement::write_analysis(dir.path(), &m, &a)
+        .unwrap()
+        .expect("the twin's Magic Formula fit");
     let j: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("measurement.json")).unwrap(),
     )
