@@ -17,8 +17,11 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_version_is_the_crates():
-    cargo = (ROOT / "python" / "Cargo.toml").read_text()
-    assert f'version = "{slushsim.__version__}"' in cargo
+    # the extension crate takes the workspace's version, as the library and the CLI do
+    assert 'version.workspace = true' in (ROOT / "python" / "Cargo.toml").read_text()
+    cargo = (ROOT / "Cargo.toml").read_text()
+    workspace = cargo.split("[workspace.package]", 1)[1].split("\n[", 1)[0]
+    assert f'version = "{slushsim.__version__}"' in workspace
 
 
 def test_typing_files_are_installed():
