@@ -78,22 +78,29 @@ struct Block {
 
 fn blocks(text: &str) -> Vec<Block> {
     let mut out = Vec::new();
-    let mut cur: Option<Block> = None;
+    // the open block and the length of its fence (a closing fence is at
+    // least as long and has no info string, as in CommonMark)
+    let mut cur: Option<(Block, usize)> = None;
     for (i, l) in text.lines().enumerate() {
         let t = l.trim_start();
-        if let Some(rest) = t.strip_prefix("```") {
-            match cur.take() {
-                None => {
-                    cur = Some(Block {
-                        info: rest.trim().to_string(),
+        let ticks = t.chars().take_while(|&c| c == '`').count();
+        match cur.take() {
+            None if ticks >= 3 => {
+                cur = Some((
+                    Block {
+                        info: t[ticks..].trim().to_string(),
                         line: i + 1,
                         lines: Vec::new(),
-                    })
-                }
-                Some(b) => out.push(b),
+                    },
+                    ticks,
+                ))
             }
-        } else if let Some(b) = cur.as_mut() {
-            b.lines.push(l.to_string());
+            None => {}
+            Some((b, n)) if ticks >= n && t[ticks..].trim().is_empty() => out.push(b),
+            Some((mut b, n)) => {
+                b.lines.push(l.to_string());
+                cur = Some((b, n));
+            }
         }
     }
     assert!(cur.is_none(), "a fenced block is not closed");
@@ -192,6 +199,7 @@ fn run_example(doc: &str, dir: &Path, e: &Example) -> Option<String> {
         .arg(format!("exec 2>&1; {script}"))
         .current_dir(dir)
         .env("PATH", path)
+        .env("LC_ALL", "C")
         .env_remove("SLURM_ARRAY_TASK_ID")
         .env_remove("SLURM_ARRAY_TASK_COUNT")
         .env_remove("JOB_COMPLETION_INDEX")
@@ -292,11 +300,22 @@ fn the_example_matcher_fails_where_it_should() {
     assert!(line_matches("took [..] s, [..] steps", "took 0.12 s, 471 steps"));
     assert!(!line_matches("took [..] s", "took 0.12 ms!"));
     assert!(!line_matches("a[..]a", "a"));
+    let nested = blocks("````markdown\n```console\n$ a\n```\n````\n");
+    assert_eq!((nested.len(), nested[0].info.as_str(), nested[0].lines.len()), (1, "markdown", 3));
     let b = &blocks("```console\n$ slushsim x \\\n  --y\nout\n? 2\n```\n")[0];
     let e = examples(b);
     assert_eq!(e.len(), 1);
     assert_eq!(e[0].command, "slushsim x \\\n  --y");
     assert_eq!((e[0].expected.clone(), e[0].status), (s(&["out"]), 2));
+}
+
+#[test]
+fn every_guide_chapter_is_in_the_books_summary() {
+    let summary = read("docs/SUMMARY.md");
+    for doc in documents().iter().filter(|d| d.starts_with("docs/guide/")) {
+        let link = format!("]({})", &doc["docs/".len()..]);
+        assert!(summary.contains(&link), "docs/SUMMARY.md does not list {doc}");
+    }
 }
 
 #[test]
@@ -558,7 +577,11 @@ fn the_outputs_chapter_names_every_summary_field_and_rolling_column() {
         d,
     );
     let mut keys = BTreeSet::new();
-    for run in ["c", "m", "r"] {
+    slushsim(
+        &["run", "--contact", "rolling", "--drive", "synth.csv", "--duration", "2", "--no-figures", "-q", "--out", "rm"],
+        d,
+    );
+    for run in ["c", "m", "r", "rm"] {
         let s: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(d.join(run).join("summary.json")).unwrap())
                 .unwrap();

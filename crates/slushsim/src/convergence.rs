@@ -465,7 +465,7 @@ pub fn to_csv(r: &ConvergenceResult) -> String {
     s
 }
 
-/// Why [`write`] failed.
+/// Why [`write()`] failed.
 #[derive(Debug, Error)]
 pub enum WriteError {
     #[error("cannot write {path}: {source}")]

@@ -35,7 +35,7 @@ pub struct CalibrateArgs {
     /// Seed of the Latin hypercube [default: 1].
     #[arg(long)]
     seed: Option<u64>,
-    /// Compared window of model time T0:T1 \[s\] (0 = the first sample) [default: all].
+    /// Compared window of model time T0:T1 in s (0 = the first sample) [default: all].
     #[arg(long, value_name = "T0:T1", allow_hyphen_values = true)]
     window: Option<String>,
     /// Compared model quantity: F_T/F_n at every sample, or the rolling contact's mean force coefficient per passage [default: mu_bar with contact.mode = "rolling", else force_coefficient].

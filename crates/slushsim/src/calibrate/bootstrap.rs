@@ -2,7 +2,7 @@
 //! linearisation leaves out (the objective's curvature where the
 //! breakaway moves with the parameters), at the price of a refit per
 //! replicate. The default intervals already count the drive's
-//! uncertainty to first order ([`super::drive_error`]); this is the check
+//! uncertainty to first order (`drive_error`); this is the check
 //! of them, on request.
 //!
 //! Each replicate `b` re-synthesises the measurement from the fitted model

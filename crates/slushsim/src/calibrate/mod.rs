@@ -13,12 +13,12 @@
 //!   coefficient `F_T/F_n` against the measured `μ_x = F_x/F_z` at every
 //!   sample of the window (docs/model.md §7, §10), each run a lean
 //!   [`crate::trace`] integration.
-//! - Global phase ([`global`]): the objective on a seeded Latin hypercube
+//! - Global phase (`global`): the objective on a seeded Latin hypercube
 //!   over the bounds, in parallel.
-//! - Drive uncertainty ([`drive_error`]): draws of the conditioned drive's
+//! - Drive uncertainty (`drive_error`): draws of the conditioned drive's
 //!   error, run at the best point, weight the samples by how much the
 //!   drive's uncertainty moves the model there.
-//! - Local phase ([`multistart`]): the bounded Levenberg–Marquardt of
+//! - Local phase (`multistart`): the bounded Levenberg–Marquardt of
 //!   [`crate::lsq`] in unit-box coordinates from the best distinct design
 //!   points, with forward differences that replay the nominal run's steps;
 //!   then the weights once more at the best end, and a final refinement.
@@ -27,7 +27,7 @@
 //!   the singular values of the column-normalised Jacobian; the profile
 //!   likelihood ([`profile`]) and a refitting bootstrap ([`bootstrap`]) on
 //!   request; and the warnings that say when not to trust a number
-//!   ([`warnings`]).
+//!   (`warnings`).
 
 pub mod bootstrap;
 mod compare;

@@ -13,7 +13,7 @@
 //! ([`crate::scenario::Scenario::with_measured_drive`]), computed by the lean
 //! [`crate::trace`] integration. The weights `w_k` are the sample weights
 //! (uniform, or by load) times the drive-uncertainty weights of
-//! [`super::drive_error`]. The unknowns of the least-squares problem are
+//! `drive_error`. The unknowns of the least-squares problem are
 //! the unit-box coordinates `z ∈ [0, 1]^p` of
 //! [`super::spec::FitParameter::to_unit`].
 //!

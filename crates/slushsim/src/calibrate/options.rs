@@ -118,7 +118,7 @@ pub struct CalibrationOptions {
     /// The compared bandwidth \[Hz\]: model and measured μ_x are compared
     /// after the same zero-phase low-pass at this cut-off (default: 20;
     /// `None`, `bandwidth_hz = "none"` in a file: sample by sample; see
-    /// [`super::compare`]). Not used with `compared = "mu_bar"`.
+    /// `compare`). Not used with `compared = "mu_bar"`.
     #[serde(with = "bandwidth")]
     pub bandwidth_hz: Option<f64>,
     /// The measured μ_x compared: `force` (default: F_x over the drive's
@@ -143,7 +143,7 @@ pub struct CalibrationOptions {
     pub profile: bool,
     /// Replicates of the parametric bootstrap that refits re-synthesised
     /// tests (default: 0, none; the default intervals already count the
-    /// drive's uncertainty, see [`super::drive_error`]).
+    /// drive's uncertainty, see `drive_error`).
     pub bootstrap: usize,
     /// Warn of a near-singular Jacobian above this condition number (default: 100).
     pub condition_warning: f64,

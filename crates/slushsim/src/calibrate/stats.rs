@@ -66,7 +66,7 @@ pub struct Linearised {
 }
 
 /// The drive's uncertainty and the noise's correlation in the
-/// linearisation (see [`super::drive_error`], [`super::compare`]): with
+/// linearisation (see `drive_error`, `compare`): with
 /// them the covariance of `u` is `σ² A⁻¹ M A⁻¹ + (1/R) Σ_r Δu_r Δu_rᵀ`,
 /// `A = JᵀJ`, `Δu_r = A⁻¹ Jᵀ e_r`, J the Jacobian of the residuals in u.
 pub struct DriveTerms<'a> {

@@ -490,7 +490,7 @@ fn lm(problem: &MfProblem<'_>, x0: &[f64]) -> Result<Minimum, FitError> {
 /// Fits the Magic Formula to `(s, mu)`; with `shifts` also S_h and S_v.
 ///
 /// Non-finite points are left out. Without shifts: one Levenberg–Marquardt
-/// run from each of the starts of [`STARTS`], and the lowest minimum is
+/// run from each of the starts of `STARTS`, and the lowest minimum is
 /// kept. With shifts: one from the first start and one from that optimum
 /// without shifts (S_h = S_v = 0), and the lower is kept. A run that does
 /// not converge is passed over if another one does.

@@ -106,7 +106,7 @@ pub struct SmoothFit {
     pub log10_lambda: f64,
     /// Equivalent degrees of freedom tr A [-] (2: a straight line).
     pub edf: f64,
-    /// The GCV score at λ [unit²].
+    /// The GCV score at λ \[unit²\].
     pub gcv: f64,
     /// Residual standard deviation sqrt(RSS/(n − tr A)) [unit]: the noise
     /// level the spline left in the samples.

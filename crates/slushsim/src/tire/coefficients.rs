@@ -76,7 +76,9 @@ pub const NEUTRAL_PKY: (f64, f64) = (1.0, 2.0);
 macro_rules! coefficients {
     ($( $section:ident { $( $name:ident = $neutral:expr, $used:expr, $what:literal; )* } )*) => {
         /// The coefficients of an MF 6.1 property file (see the module doc).
-        #[allow(non_snake_case)]
+        // each field's doc is its description in the .tir file, whose units
+        // in brackets ("[rad]") are not intra-doc links
+        #[allow(non_snake_case, rustdoc::broken_intra_doc_links)]
         #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
         pub struct Coefficients {
             $( $( #[doc = $what] pub $name: f64, )* )*

@@ -1,7 +1,7 @@
 //! The Magic Formula 6.1 tire (docs/model.md §19; Pacejka, *Tire and
 //! Vehicle Dynamics*, 3rd ed., section 4.3.2): its coefficients
 //! ([`coefficients`]), its equations ([`formula`]), the `.tir` property
-//! file that carries it into a vehicle simulation ([`file`]) and its fit to
+//! file that carries it into a vehicle simulation ([`file`](mod@file)) and its fit to
 //! steady-state points of F_x, F_y and M_z over load, slip and slip angle
 //! ([`fit`]).
 //!
@@ -34,7 +34,7 @@ pub use file::{Channel, Header, Ranges, ReadTire, Residual, TireFile, read_tir, 
 pub use fit::{FitOptions, Mf61Fit, TirePoint, fit_mf61};
 pub use formula::Forces;
 
-/// Largest |slip angle| of a condition [rad]: 60° (beyond it tan α, the
+/// Largest |slip angle| of a condition \[rad\]: 60° (beyond it tan α, the
 /// slip of eq. 4.E3, grows without bound and no tire test goes there).
 pub const MAX_SLIP_ANGLE: f64 = std::f64::consts::FRAC_PI_3;
 
