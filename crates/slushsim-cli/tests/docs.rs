@@ -645,8 +645,19 @@ fn no_help_text_shows_a_rustdoc_escape() {
         let mut args = c.clone();
         args.push("--help");
         let h = slushsim(&args, dir.path());
-        for bad in ["\\[", "\\]", "[`", "`]"] {
+        for bad in ["\\[", "\\]"] {
             assert!(!h.contains(bad), "slushsim {c:?} --help shows {bad:?}:\n{h}");
+        }
+        // an intra-doc link, [`name`], shows its brackets in a help text
+        for (i, _) in h.match_indices("[`") {
+            let rest = &h[i + 2..];
+            let end = rest.find('`').unwrap_or(rest.len());
+            let name = &rest[..end];
+            assert!(
+                !(rest[end..].starts_with("`]")
+                    && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == ':')),
+                "slushsim {c:?} --help shows the rustdoc link [`{name}`]:\n{h}"
+            );
         }
     }
 }
