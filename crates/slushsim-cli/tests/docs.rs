@@ -297,11 +297,17 @@ fn the_example_matcher_fails_where_it_should() {
     assert!(lines_match(&s(&["a", "...", "d"]), &["a", "d"]));
     assert!(!lines_match(&s(&["a", "...", "d"]), &["a", "b"]));
     assert!(!lines_match(&s(&["a"]), &["a", "b"]));
-    assert!(line_matches("took [..] s, [..] steps", "took 0.12 s, 471 steps"));
+    assert!(line_matches(
+        "took [..] s, [..] steps",
+        "took 0.12 s, 471 steps"
+    ));
     assert!(!line_matches("took [..] s", "took 0.12 ms!"));
     assert!(!line_matches("a[..]a", "a"));
     let nested = blocks("````markdown\n```console\n$ a\n```\n````\n");
-    assert_eq!((nested.len(), nested[0].info.as_str(), nested[0].lines.len()), (1, "markdown", 3));
+    assert_eq!(
+        (nested.len(), nested[0].info.as_str(), nested[0].lines.len()),
+        (1, "markdown", 3)
+    );
     let b = &blocks("```console\n$ slushsim x \\\n  --y\nout\n? 2\n```\n")[0];
     let e = examples(b);
     assert_eq!(e.len(), 1);
@@ -314,14 +320,20 @@ fn every_guide_chapter_is_in_the_books_summary() {
     let summary = read("docs/SUMMARY.md");
     for doc in documents().iter().filter(|d| d.starts_with("docs/guide/")) {
         let link = format!("]({})", &doc["docs/".len()..]);
-        assert!(summary.contains(&link), "docs/SUMMARY.md does not list {doc}");
+        assert!(
+            summary.contains(&link),
+            "docs/SUMMARY.md does not list {doc}"
+        );
     }
 }
 
 #[test]
 fn the_readme_is_a_front_door() {
     let n = read("README.md").lines().count();
-    assert!(n <= 300, "README.md has {n} lines; the guide (docs/) takes the rest");
+    assert!(
+        n <= 300,
+        "README.md has {n} lines; the guide (docs/) takes the rest"
+    );
 }
 
 /// Runs the binary; its standard output.
@@ -363,12 +375,16 @@ fn key_tables(reference: &str) -> String {
             let name = code.trim_matches(|c| c == '[' || c == ']');
             let _ = write!(out, "\n### `[{name}]`\n\n");
             if commented {
-                out.push_str("The whole section is optional (shown commented out in the file).\n\n");
+                out.push_str(
+                    "The whole section is optional (shown commented out in the file).\n\n",
+                );
             }
             if !comment.is_empty() {
                 let _ = writeln!(out, "{}\n", comment);
             }
-            out.push_str("| key | reference value | meaning (the file's comment) |\n|---|---|---|\n");
+            out.push_str(
+                "| key | reference value | meaning (the file's comment) |\n|---|---|---|\n",
+            );
             in_section = true;
             last_row = None;
             continue;
@@ -376,12 +392,10 @@ fn key_tables(reference: &str) -> String {
         if !in_section {
             continue;
         }
-        let is_key = code
-            .split_once('=')
-            .is_some_and(|(k, _)| {
-                let k = k.trim();
-                !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-            });
+        let is_key = code.split_once('=').is_some_and(|(k, _)| {
+            let k = k.trim();
+            !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        });
         if is_key {
             let (k, v) = code.split_once('=').unwrap();
             let value = if commented {
@@ -410,13 +424,21 @@ fn the_scenario_chapter_lists_every_key_as_slushsim_scenario_prints_it() {
     let generated = key_tables(&slushsim(&["scenario"], dir.path()));
     let path = root().join("docs/guide/scenarios.md");
     let text = std::fs::read_to_string(&path).unwrap();
-    let (a, rest) = text.split_once(KEYS_BEGIN).expect("the key table's begin marker");
-    let (table, b) = rest.split_once(KEYS_END).expect("the key table's end marker");
+    let (a, rest) = text
+        .split_once(KEYS_BEGIN)
+        .expect("the key table's begin marker");
+    let (table, b) = rest
+        .split_once(KEYS_END)
+        .expect("the key table's end marker");
     if table.trim() == generated.trim() {
         return;
     }
     if std::env::var_os("SLUSHSIM_BLESS").is_some() {
-        std::fs::write(&path, format!("{a}{KEYS_BEGIN}\n{}\n\n{KEYS_END}{b}", generated.trim())).unwrap();
+        std::fs::write(
+            &path,
+            format!("{a}{KEYS_BEGIN}\n{}\n\n{KEYS_END}{b}", generated.trim()),
+        )
+        .unwrap();
         return;
     }
     panic!(
@@ -485,7 +507,9 @@ fn documented_names(first_cell: &str) -> BTreeSet<String> {
 
 fn family(name: &str) -> String {
     match name.rfind('_') {
-        Some(i) if !name[i + 1..].is_empty() && name[i + 1..].chars().all(|c| c.is_ascii_digit()) => {
+        Some(i)
+            if !name[i + 1..].is_empty() && name[i + 1..].chars().all(|c| c.is_ascii_digit()) =>
+        {
             format!("{}_#", &name[..i])
         }
         _ => name.to_string(),
@@ -504,28 +528,50 @@ fn the_outputs_chapter_names_every_timeseries_column_with_its_unit() {
     let mut missing = Vec::new();
     for c in slushsim::output::columns::timeseries_columns(3) {
         let f = family(&c.name);
-        let row = rows
-            .iter()
-            .find(|r| documented_names(&r[0]).contains(&f) || documented_names(&r[0]).contains(&c.name));
+        let row = rows.iter().find(|r| {
+            documented_names(&r[0]).contains(&f) || documented_names(&r[0]).contains(&c.name)
+        });
         match row {
             None => missing.push(format!("{} (no row)", c.name)),
             Some(r) => {
                 let unit = r.last().unwrap().replace('–', "-");
                 if unit != c.unit {
-                    missing.push(format!("{}: unit {unit:?} documented, the code writes {:?}", c.name, c.unit));
+                    missing.push(format!(
+                        "{}: unit {unit:?} documented, the code writes {:?}",
+                        c.name, c.unit
+                    ));
                 }
             }
         }
     }
-    assert!(missing.is_empty(), "docs/guide/outputs.md, timeseries.csv: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "docs/guide/outputs.md, timeseries.csv: {missing:?}"
+    );
     // and the run writes what the library lists
     let dir = tempfile::tempdir().unwrap();
     slushsim(
-        &["run", "--duration", "0.02", "--set", "column.layers=3", "--no-figures", "-q", "--out", "r"],
+        &[
+            "run",
+            "--duration",
+            "0.02",
+            "--set",
+            "column.layers=3",
+            "--no-figures",
+            "-q",
+            "--out",
+            "r",
+        ],
         dir.path(),
     );
     let csv = std::fs::read_to_string(dir.path().join("r/timeseries.csv")).unwrap();
-    let header: Vec<String> = csv.lines().next().unwrap().split(',').map(String::from).collect();
+    let header: Vec<String> = csv
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .map(String::from)
+        .collect();
     let listed: Vec<String> = slushsim::output::columns::timeseries_columns(3)
         .into_iter()
         .map(|c| c.name)
@@ -566,25 +612,69 @@ fn the_outputs_chapter_names_every_summary_field_and_rolling_column() {
     let text = read("docs/guide/outputs.md");
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    slushsim(&["run", "--duration", "0.05", "--no-figures", "-q", "--out", "c"], d);
+    slushsim(
+        &[
+            "run",
+            "--duration",
+            "0.05",
+            "--no-figures",
+            "-q",
+            "--out",
+            "c",
+        ],
+        d,
+    );
     slushsim(&["measure", "synth", "--out", "synth.csv"], d);
     slushsim(
-        &["run", "--drive", "synth.csv", "--duration", "1", "--no-figures", "-q", "--out", "m"],
+        &[
+            "run",
+            "--drive",
+            "synth.csv",
+            "--duration",
+            "1",
+            "--no-figures",
+            "-q",
+            "--out",
+            "m",
+        ],
         d,
     );
     slushsim(
-        &["run", "--contact", "rolling", "--duration", "1", "--no-figures", "-q", "--out", "r"],
+        &[
+            "run",
+            "--contact",
+            "rolling",
+            "--duration",
+            "1",
+            "--no-figures",
+            "-q",
+            "--out",
+            "r",
+        ],
         d,
     );
     let mut keys = BTreeSet::new();
     slushsim(
-        &["run", "--contact", "rolling", "--drive", "synth.csv", "--duration", "2", "--no-figures", "-q", "--out", "rm"],
+        &[
+            "run",
+            "--contact",
+            "rolling",
+            "--drive",
+            "synth.csv",
+            "--duration",
+            "2",
+            "--no-figures",
+            "-q",
+            "--out",
+            "rm",
+        ],
         d,
     );
     for run in ["c", "m", "r", "rm"] {
-        let s: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(d.join(run).join("summary.json")).unwrap())
-                .unwrap();
+        let s: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(d.join(run).join("summary.json")).unwrap(),
+        )
+        .unwrap();
         json_keys(&s, &mut keys);
     }
     for f in ["passages.csv"] {
@@ -596,7 +686,12 @@ fn the_outputs_chapter_names_every_summary_field_and_rolling_column() {
     let passage = std::fs::read_dir(d.join("r"))
         .unwrap()
         .map(|e| e.unwrap().path())
-        .find(|p| p.file_name().unwrap().to_string_lossy().starts_with("passage_"))
+        .find(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("passage_")
+        })
         .unwrap();
     let csv = std::fs::read_to_string(passage).unwrap();
     for name in csv.lines().next().unwrap().split(',') {
@@ -613,8 +708,22 @@ fn the_outputs_chapter_names_every_summary_field_and_rolling_column() {
 fn the_version_is_the_same_in_the_cli_the_summary_and_the_changelog() {
     let v = env!("CARGO_PKG_VERSION");
     let dir = tempfile::tempdir().unwrap();
-    assert_eq!(slushsim(&["--version"], dir.path()), format!("slushsim {v}\n"));
-    slushsim(&["run", "--duration", "0.01", "--no-figures", "-q", "--out", "r"], dir.path());
+    assert_eq!(
+        slushsim(&["--version"], dir.path()),
+        format!("slushsim {v}\n")
+    );
+    slushsim(
+        &[
+            "run",
+            "--duration",
+            "0.01",
+            "--no-figures",
+            "-q",
+            "--out",
+            "r",
+        ],
+        dir.path(),
+    );
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("r/summary.json")).unwrap())
             .unwrap();
@@ -631,7 +740,15 @@ fn no_help_text_shows_a_rustdoc_escape() {
     let dir = tempfile::tempdir().unwrap();
     let top = slushsim(&["--help"], dir.path());
     let mut commands: Vec<Vec<&str>> = vec![vec![]];
-    for c in ["run", "scenario", "plot", "report", "study", "calibrate", "convergence"] {
+    for c in [
+        "run",
+        "scenario",
+        "plot",
+        "report",
+        "study",
+        "calibrate",
+        "convergence",
+    ] {
         commands.push(vec![c]);
     }
     for c in ["template", "merge"] {
@@ -646,7 +763,10 @@ fn no_help_text_shows_a_rustdoc_escape() {
         args.push("--help");
         let h = slushsim(&args, dir.path());
         for bad in ["\\[", "\\]"] {
-            assert!(!h.contains(bad), "slushsim {c:?} --help shows {bad:?}:\n{h}");
+            assert!(
+                !h.contains(bad),
+                "slushsim {c:?} --help shows {bad:?}:\n{h}"
+            );
         }
         // an intra-doc link, [`name`], shows its brackets in a help text
         for (i, _) in h.match_indices("[`") {
@@ -655,7 +775,9 @@ fn no_help_text_shows_a_rustdoc_escape() {
             let name = &rest[..end];
             assert!(
                 !(rest[end..].starts_with("`]")
-                    && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == ':')),
+                    && name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == ':')),
                 "slushsim {c:?} --help shows the rustdoc link [`{name}`]:\n{h}"
             );
         }

@@ -22,6 +22,7 @@
 //! in braking (its numbers are still given). The paper's layers 8 and 4 (of 9) are
 //! read for general N as layers N−1 and ⌊N/2⌋; the checks need N ≥ 3 and
 //! report "not applicable" otherwise.
+#![warn(missing_docs)]
 
 use serde::{Deserialize, Serialize};
 
@@ -89,6 +90,7 @@ impl Direction {
             Direction::Braking => -1.0,
         }
     }
+    /// `traction` or `braking`, as in summaries and reports.
     pub fn name(self) -> &'static str {
         match self {
             Direction::Traction => "traction",

@@ -3,6 +3,7 @@
 //! [`crate::measure::csv`], the synthetic test). A leaf module: it depends
 //! on nothing of the crate, so the measurement code does not reach into the
 //! run's output module (and, through it, the scenario).
+#![warn(missing_docs)]
 
 /// Appends one CSV row of numbers, each in the shortest form that reads back
 /// to the same f64 (ryu: several times faster than `core::fmt` on the 770 000
@@ -32,6 +33,7 @@ pub struct Numbers {
 }
 
 impl Numbers {
+    /// A formatter with its own buffers.
     pub fn new() -> Self {
         Numbers {
             buf: zmij::Buffer::new(),

@@ -4,6 +4,7 @@
 //! One function for the series held whole (a recorder's samples, a
 //! measurement, the rolling passages); the streaming trackers (claims,
 //! comparison, convergence) keep the same rule point by point.
+#![warn(missing_docs)]
 
 /// Index of the first value of largest magnitude in `values`; `None` when
 /// there are none. A NaN at the start is kept, one later never wins (the

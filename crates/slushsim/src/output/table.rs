@@ -30,6 +30,7 @@ impl Table {
         self.columns.first().map_or(0, Vec::len)
     }
 
+    /// No rows.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

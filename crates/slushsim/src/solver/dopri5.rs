@@ -91,6 +91,7 @@ pub struct Dopri5 {
 }
 
 impl Dopri5 {
+    /// A stepper for `sys` from `y0` at `t0` with the tolerances and step limits of `opts`.
     pub fn new(sys: &dyn OdeSystem, t0: f64, y0: &[f64], opts: &SolverOptions) -> Self {
         let n = y0.len();
         let z = || vec![0.0; n];

@@ -21,6 +21,7 @@
 //!   Equations I, 2nd ed., Springer 1993 (DOPRI5, II.5).
 //! - Hairer E., Wanner G. Solving Ordinary Differential Equations II, 2nd ed.,
 //!   Springer 1996 (RODAS, IV.7).
+#![warn(missing_docs)]
 
 pub mod dopri5;
 pub mod linalg;
@@ -86,6 +87,7 @@ pub enum Method {
 }
 
 impl Method {
+    /// The name used in scenario files and summaries: `rk4`, `dopri5` or `rodas4`.
     pub fn name(&self) -> &'static str {
         match self {
             Method::Rk4 => "rk4",
@@ -240,29 +242,57 @@ pub enum SolverError {
          estimated explicit stability limit is dt < {limit:.3e} s (spectral radius of the Jacobian \
          {radius:.3e} 1/s); use solver.dt below the limit or the stiff solver (solver.method = \"rodas4\")"
     )]
+    /// A fixed RK4 step above the explicit stability limit.
     Diverged {
+        /// Time of the unstable step \[s\].
         t: f64,
+        /// The step \[s\].
         dt: f64,
+        /// The estimated stability limit of the step \[s\].
         limit: f64,
+        /// Spectral radius of the Jacobian \[1/s\].
         radius: f64,
+        /// What showed the instability.
         cause: &'static str,
     },
     #[error(
         "step size fell to {h:.3e} s at t = {t:.6e} s: the solution is not smooth enough for rtol/atol, or it blows up"
     )]
-    StepTooSmall { t: f64, h: f64 },
-    #[error("gave up after {steps} steps at t = {t:.6e} s (solver.max_steps); {hint}")]
-    TooManySteps {
+    /// The adaptive step fell below what the time can resolve.
+    StepTooSmall {
+        /// Time \[s\].
         t: f64,
+        /// The step it fell to \[s\].
+        h: f64,
+    },
+    #[error("gave up after {steps} steps at t = {t:.6e} s (solver.max_steps); {hint}")]
+    /// `solver.max_steps` reached before the end.
+    TooManySteps {
+        /// Time reached \[s\].
+        t: f64,
+        /// Steps taken.
         steps: u64,
+        /// What to change.
         hint: &'static str,
     },
     #[error("the iteration matrix is singular at t = {t:.6e} s (column {column})")]
-    Singular { t: f64, column: usize },
+    /// The Rosenbrock iteration matrix could not be factorised.
+    Singular {
+        /// Time \[s\].
+        t: f64,
+        /// The column of the zero pivot.
+        column: usize,
+    },
     #[error(
         "a step of {h:.3e} s from t = {t:.6e} s, replayed from another run's step sequence, gave a non-finite state"
     )]
-    ReplayFailed { t: f64, h: f64 },
+    /// A replayed step (another run's step sequence) gave a non-finite state.
+    ReplayFailed {
+        /// Start of the step \[s\].
+        t: f64,
+        /// The step \[s\].
+        h: f64,
+    },
 }
 
 /// One-step integrator with dense output.

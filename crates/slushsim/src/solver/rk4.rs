@@ -62,6 +62,7 @@ pub struct Rk4 {
 }
 
 impl Rk4 {
+    /// A stepper for `sys` from `y0` at `t0` with the fixed step `dt` \[s\].
     pub fn new(sys: &dyn OdeSystem, t0: f64, y0: &[f64], dt: f64) -> Self {
         let n = y0.len();
         let mut f = vec![0.0; n];

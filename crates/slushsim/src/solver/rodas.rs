@@ -146,6 +146,7 @@ pub struct Rodas4 {
 }
 
 impl Rodas4 {
+    /// A stepper for `sys` from `y0` at `t0` with the tolerances and step limits of `opts`.
     pub fn new(sys: &dyn OdeSystem, t0: f64, y0: &[f64], opts: &SolverOptions) -> Self {
         let n = y0.len();
         let z = || vec![0.0; n];
