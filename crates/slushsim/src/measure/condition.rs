@@ -47,7 +47,7 @@ impl Conditioning {
 /// What was done to one channel (summary.json, calibration.json).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ChannelReport {
-    /// `V_dr`, `V_T`, `F_z` or `R_dyn`.
+    /// `V_dr`, `V_T`, `F_z`, `R_dyn` or `alpha`.
     pub channel: String,
     /// `spline`, `constant` (every sample equal), `raw` or `filtered`.
     pub method: String,
