@@ -17,6 +17,11 @@ Quick start::
     slushsim.run(sc)["F_y"]                   # lateral force [N] (ISO 8855)
     slushsim.rolling(sc)["mu_bar_y"]          # per passage (rolling contact)
 
+Also :func:`rolling` (the rolling contact and mu_bar(S_x)),
+:func:`convergence` (the layer-count study), :func:`run_study` (on local
+cores or any executor, e.g. a Dask cluster) and :func:`calibrate`.
+Warnings about a result are :class:`SlushsimWarning` subclasses.
+
 Every computation is the Rust library's, the same functions the ``slushsim``
 command line calls; errors are :class:`ScenarioError`,
 :class:`MeasurementError` (both ``ValueError``) and :class:`RunError` (a
@@ -26,9 +31,11 @@ command line calls; errors are :class:`ScenarioError`,
 from ._slushsim import MeasurementError, RunError, ScenarioError, __version__
 from ._scenario import Scenario, Section, reference_scenario, reference_toml
 from ._run import RunResult, run
-from ._rolling import RollingResult, rolling, steady_rolling
-from ._study import Study, load_study, run_study, study_template
+from ._study import Study, load_study, run_batch, run_study, study, study_template
 from ._calibrate import Calibration, calibrate
+from ._convergence import Convergence, convergence
+from ._rolling import RollingResult, rolling, steady_rolling
+from ._warnings import CalibrationWarning, RunWarning, SlushsimWarning
 from ._measure import (
     Analysis,
     Measurement,
@@ -40,10 +47,16 @@ from ._measure import (
 __all__ = [
     "Analysis",
     "Calibration",
+    "CalibrationWarning",
+    "Convergence",
+    "RollingResult",
+    "RunWarning",
+    "SlushsimWarning",
+    "convergence",
+    "rolling",
     "Measurement",
     "MeasurementError",
     "RunError",
-    "RollingResult",
     "RunResult",
     "Scenario",
     "ScenarioError",
@@ -55,10 +68,11 @@ __all__ = [
     "load_study",
     "reference_scenario",
     "reference_toml",
-    "rolling",
     "run",
+    "run_batch",
     "run_study",
     "steady_rolling",
+    "study",
     "study_template",
     "synthetic_csv",
     "synthetic_measurement",

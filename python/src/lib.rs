@@ -16,6 +16,7 @@
 use pyo3::prelude::*;
 
 mod calibrate;
+mod convergence;
 mod convert;
 mod errors;
 mod measure;
@@ -40,15 +41,27 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<measure::PyMeasurement>()?;
     m.add_class::<measure::PyAnalysis>()?;
     m.add_function(wrap_pyfunction!(result::run, m)?)?;
-    m.add_class::<rolling::PyRollingResult>()?;
-    m.add_function(wrap_pyfunction!(rolling::rolling_run, m)?)?;
-    m.add_function(wrap_pyfunction!(rolling::steady_rolling, m)?)?;
     m.add_function(wrap_pyfunction!(measure::fit_magic_formula, m)?)?;
     m.add_function(wrap_pyfunction!(measure::synthetic_measurement, m)?)?;
     m.add("STUDY_TEMPLATE", slushsim::study::TEMPLATE)?;
+    // the calibration's options and their defaults, from the library's
+    // `Default` (calibrate.__doc__ is made from it, so it cannot drift)
+    m.add(
+        "CALIBRATION_DEFAULTS",
+        serde_json::to_string(&slushsim::calibrate::CalibrationOptions::default())
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?,
+    )?;
     m.add_class::<study::PyStudy>()?;
     m.add_function(wrap_pyfunction!(study::run_study, m)?)?;
     m.add_function(wrap_pyfunction!(study::load_study, m)?)?;
+    m.add_class::<study::PyPlan>()?;
+    m.add_class::<study::PyStudyWriter>()?;
+    m.add_function(wrap_pyfunction!(study::open_study, m)?)?;
+    m.add_class::<rolling::PyRolling>()?;
+    m.add_function(wrap_pyfunction!(rolling::rolling_run, m)?)?;
+    m.add_function(wrap_pyfunction!(rolling::steady_rolling, m)?)?;
+    m.add_class::<convergence::PyConvergence>()?;
+    m.add_function(wrap_pyfunction!(convergence::convergence_study, m)?)?;
     m.add_class::<calibrate::PyCalibration>()?;
     m.add_function(wrap_pyfunction!(calibrate::calibrate_scenario, m)?)?;
     Ok(())

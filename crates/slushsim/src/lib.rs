@@ -30,3 +30,5 @@ pub mod run;
 pub mod scenario;
 pub mod solver;
 pub mod study;
+pub mod tire;
+pub mod trace;

@@ -21,11 +21,11 @@ use slushsim::output::stream::{CsvStream, FigureData, estimate_csv_bytes};
 use slushsim::output::{ComparisonTracker, LateralTracker, Summary, TableShape, columns_of};
 use slushsim::plan::Plan;
 use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
+use slushsim::scenario::Scenario;
 use slushsim::scenario::keys::parse_assignment;
-use slushsim::scenario::{MeasurementSource, Scenario};
 use slushsim::solver::{Method, working_memory_bytes, working_memory_parts};
 
-use super::measure::ImportArgs;
+use super::measure::{DriveArgs, ImportArgs};
 use super::plot::{PlotArgs, write_figures};
 use super::{Interrupted, OutDir, check_interrupt, num};
 
@@ -42,12 +42,12 @@ pub struct RunArgs {
     /// Override solver.method.
     #[arg(long, value_parser = ["rodas4", "dopri5", "rk4"])]
     method: Option<String>,
-    /// Override solver.rtol (from 1e-14 to 1e-2; default 1e-8, rolling contact 1e-7).
-    #[arg(long, allow_hyphen_values = true)]
-    rtol: Option<f64>,
-    /// Override solver.atol (state units m, m/s; from 1e-20 to 1e-3; default 1e-10, rolling contact 1e-9).
-    #[arg(long, allow_hyphen_values = true)]
-    atol: Option<f64>,
+    /// Override solver.rtol (from 1e-14 to 1e-2), or `default` to unset it: the contact mode's default (1e-8, rolling contact 1e-7).
+    #[arg(long, allow_hyphen_values = true, value_parser = tolerance)]
+    rtol: Option<Tolerance>,
+    /// Override solver.atol (state units m, m/s; from 1e-20 to 1e-3), or `default` to unset it (1e-10, rolling contact 1e-9).
+    #[arg(long, allow_hyphen_values = true, value_parser = tolerance)]
+    atol: Option<Tolerance>,
     /// Override solver.dt, the rk4 step (s).
     #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
@@ -59,6 +59,8 @@ pub struct RunArgs {
     drive: Option<PathBuf>,
     #[command(flatten)]
     import: ImportArgs,
+    #[command(flatten)]
+    conditioning: DriveArgs,
     /// With a measurement: compare model and measured mu_x from this time on (s) [default: 0.5].
     #[arg(long, allow_hyphen_values = true)]
     compare_from: Option<f64>,
@@ -117,10 +119,10 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
         };
     }
     if let Some(v) = a.rtol {
-        sc.solver.rtol = Some(v);
+        sc.solver.rtol = v.value();
     }
     if let Some(v) = a.atol {
-        sc.solver.atol = Some(v);
+        sc.solver.atol = v.value();
     }
     if let Some(v) = a.dt {
         sc.solver.dt = v;
@@ -135,22 +137,13 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
         };
     }
     if let Some(f) = &a.drive {
-        sc.measurement = Some(MeasurementSource {
-            file: f.display().to_string(),
-            columns: Default::default(),
-            units: Default::default(),
-            dynamic_radius: None,
-            cutoff_hz: None,
-            compare_from: None,
-            delimiter: None,
-            decimal_comma: None,
-        });
+        sc.measurement = Some(slushsim::plan::file_source(&f.display().to_string()));
     }
-    if a.import.is_set() || a.compare_from.is_some() {
+    if a.import.is_set() || a.compare_from.is_some() || a.conditioning.conditioning.is_some() {
         let Some(ms) = sc.measurement.as_mut() else {
             bail!(
-                "--column, --unit, --dynamic-radius, --drum-radius, --cutoff and --compare-from need a \
-                 measurement (--drive FILE)"
+                "--column, --unit, --dynamic-radius, --drum-radius, --cutoff, --conditioning and \
+                 --compare-from need a measurement (--drive FILE)"
             );
         };
         let o = a.import.options()?;
@@ -161,6 +154,7 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
         ms.compare_from = a.compare_from.or(ms.compare_from);
         ms.delimiter = o.delimiter.or(ms.delimiter);
         ms.decimal_comma = o.decimal_comma.or(ms.decimal_comma);
+        a.conditioning.apply(ms);
     }
     Ok((sc, name))
 }
@@ -393,6 +387,31 @@ fn write_set(
         return Ok((summary, Some(k)));
     }
     Ok((summary, None))
+}
+
+/// `--rtol` / `--atol`: a number, or `default` (unset: the contact mode's default).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tolerance {
+    Default,
+    Value(f64),
+}
+
+impl Tolerance {
+    fn value(self) -> Option<f64> {
+        match self {
+            Tolerance::Default => None,
+            Tolerance::Value(v) => Some(v),
+        }
+    }
+}
+
+fn tolerance(s: &str) -> std::result::Result<Tolerance, String> {
+    if s.trim() == "default" {
+        return Ok(Tolerance::Default);
+    }
+    s.trim().parse().map(Tolerance::Value).map_err(|_| {
+        format!("`{s}` is not a number or `default` (the contact mode's default tolerance)")
+    })
 }
 
 pub fn cmd_run(a: RunArgs) -> Result<()> {

@@ -13,11 +13,14 @@
 //! Parsing of CSV text lives in [`csv`]; this module only computes.
 
 pub mod arrays;
+pub mod condition;
 pub mod csv;
 pub mod dialect;
 pub mod filter;
 pub mod fit;
+pub mod noise;
 pub mod plausible;
+pub mod smooth;
 pub mod synth;
 pub mod twin;
 
@@ -25,7 +28,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{DriveParams, Signal, SignalSpec};
+use crate::model::Signal;
 
 /// How to read a measurement file ([`csv::parse`]); a scenario's
 /// `[measurement]` section and the command line both fill it in.
@@ -223,6 +226,8 @@ pub enum AnalysisError {
         channel: &'static str,
         error: filter::FilterError,
     },
+    #[error("the measured mu_x as a signal: {0}")]
+    Signal(crate::model::SignalError),
 }
 
 impl Measurement {
@@ -293,46 +298,14 @@ impl Measurement {
         })
     }
 
-    /// Drive signals for the model: tables of V_dr, V_T, F_z and R_dyn with time
-    /// shifted so that the first sample is t = 0, and the run duration \[s\].
-    ///
-    /// With `filtered`, the channels of that analysis are used.
-    pub fn drive(&self, base: &DriveParams, filtered: Option<&Derived>) -> (DriveParams, f64) {
-        let t0 = self.t[0];
-        let t: Vec<f64> = self.t.iter().map(|x| x - t0).collect();
-        let (vd, vt, fz) = match filtered {
-            Some(d) => (
-                d.drum_speed.clone(),
-                d.tire_speed.clone(),
-                d.wheel_load.clone(),
-            ),
-            None => (
-                self.drum_speed.clone(),
-                self.tire_speed.clone(),
-                self.wheel_load.clone(),
-            ),
-        };
-        let table = |v: Vec<f64>| SignalSpec::Table {
-            t: t.clone(),
-            values: v,
-        };
-        let d = DriveParams {
-            drum_speed: table(vd),
-            slip: None,
-            tire_speed: Some(table(vt)),
-            wheel_load: Some(table(fz)),
-            sub_block_load: None,
-            dynamic_radius: table(self.dynamic_radius.clone()),
-            drum_radius: base.drum_radius,
-            // a measured slip angle drives the planar model; without one
-            // the scenario's slip angle (if any) stays (docs/decisions.md, "Planar model")
-            slip_angle: match &self.slip_angle {
-                Some(a) => Some(table(a.clone())),
-                None => base.slip_angle.clone(),
-            },
-            planar: base.planar,
-        };
-        (d, t[t.len() - 1])
+    /// `F_x,k / load_k` at every sample: the measured force over a load
+    /// (the drive's conditioned F_z, [`drive_load`]) [-].
+    pub fn force_over_load(&self, load: &[f64]) -> Vec<f64> {
+        self.longitudinal_force
+            .iter()
+            .zip(load)
+            .map(|(f, l)| f / l)
+            .collect()
     }
 
     /// Measured μ_x as a signal of model time (first sample at t = 0).
@@ -350,6 +323,14 @@ impl Measurement {
         };
         Signal::table(t, mu).expect("validated on import")
     }
+}
+
+/// The wheel load the model `model` runs with at every sample time of `m`
+/// (model time from the first sample) \[N\].
+pub fn drive_load(model: &crate::model::Model, m: &Measurement) -> Vec<f64> {
+    m.t.iter()
+        .map(|t| model.inputs(t - m.t[0]).wheel_load)
+        .collect()
 }
 
 #[cfg(test)]

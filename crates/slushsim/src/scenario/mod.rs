@@ -44,6 +44,9 @@ pub struct Scenario {
     pub contact: ContactParams,
     /// What `slushsim calibrate` fits (ignored by `run`).
     pub calibration: Option<crate::calibrate::CalibrationOptions>,
+    /// The matrix of the virtual tire test (MODEL.md section 19; ignored by
+    /// `run`).
+    pub tire_test: Option<crate::tire::virtual_test::TireTestSpec>,
 }
 
 /// `[measurement]`: a drum-test CSV whose V_dr(t), V_T(t), F_z(t) and
@@ -72,14 +75,22 @@ pub struct MeasurementSource {
     /// Numbers written with a decimal comma, `0,5` (default: detected).
     #[serde(default)]
     pub decimal_comma: Option<bool>,
-    /// Start of the comparison with the measured μ_x \[s\] (default: 0.5):
-    /// the start-up before it is left out (see `output::compare`).
+    /// Start of the comparison with the measured μ_x \[s\] (default: 0.01,
+    /// as a calibration's window): the start-up before it is left out (see
+    /// `output::compare`).
     #[serde(default)]
     pub compare_from: Option<f64>,
+    /// How the drive channels become drive signals: `spline` (default: a
+    /// GCV smoothing spline of each channel) or `raw` (the samples, PCHIP
+    /// between them; the filtered ones with `cutoff_hz`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub conditioning: Option<crate::measure::condition::Conditioning>,
 }
 
 /// Default start of a driven run's comparison with its measurement \[s\].
-pub const DEFAULT_COMPARE_FROM: f64 = 0.5;
+/// The same start as a calibration's window (`calibrate::SETTLING_TIME`):
+/// one default everywhere a model is compared with a measurement.
+pub const DEFAULT_COMPARE_FROM: f64 = 0.01;
 
 impl MeasurementSource {
     /// Import options for this source with the scenario's drum radius.
@@ -147,17 +158,28 @@ impl Scenario {
         Model::new(self.model_params(), self.run.duration).map_err(invalid)
     }
 
-    /// A copy whose drive signals and duration come from a measurement.
+    /// A copy whose drive signals and duration come from a measurement,
+    /// conditioned as its `[measurement] conditioning` says (default: the
+    /// spline), with the report of what was done to each channel.
     pub fn with_measured_drive(
         &self,
         m: &crate::measure::Measurement,
         filtered: Option<&crate::measure::Derived>,
-    ) -> Scenario {
-        let (drive, duration) = m.drive(&self.drive, filtered);
+    ) -> Result<
+        (Scenario, crate::measure::condition::DriveReport),
+        crate::measure::condition::ConditionError,
+    > {
+        let how = self
+            .measurement
+            .as_ref()
+            .and_then(|ms| ms.conditioning)
+            .unwrap_or_default();
+        let cutoff = self.measurement.as_ref().and_then(|ms| ms.cutoff_hz);
+        let c = m.conditioned_drive(&self.drive, how, filtered.zip(cutoff))?;
         let mut s = self.clone();
-        s.drive = drive;
-        s.run.duration = duration;
-        s
+        s.drive = c.drive;
+        s.run.duration = c.duration;
+        Ok((s, c.report))
     }
 
     /// The scenario as TOML (for summary.json's record of what was run).
@@ -301,7 +323,7 @@ planar = false             # run the planar model even where the slip angle is 0
 # units = { t = "ms", F_z = "kN" }      # channel = unit, where not SI
 # dynamic_radius = 0.30    # R_dyn [m] if the file has no R_dyn column
 # cutoff_hz = 20.0         # zero-phase low-pass of the channels [Hz]
-# compare_from = 0.5       # compare model and measured mu_x from this time on [s] (start-up left out)
+# compare_from = 0.01      # compare model and measured mu_x (F_x over the drive's F_z) from this time on [s] (start-up left out)
 
 [contact]                  # MODEL.md section 17
 mode = "continuous"        # "continuous" (the paper) | "rolling" (one passage per wheel revolution)

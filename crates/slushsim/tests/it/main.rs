@@ -6,6 +6,7 @@ mod claims;
 mod fuzz_props;
 mod known_answers;
 mod measure_known;
+mod mf61_reference;
 mod physics;
 mod planar;
 mod planar_scipy;
@@ -14,6 +15,7 @@ mod reference_run;
 mod reference_values;
 mod scipy;
 mod scipy_values;
+mod tire;
 
 use std::path::PathBuf;
 
