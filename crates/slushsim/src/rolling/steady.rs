@@ -183,6 +183,8 @@ pub fn steady_state(
     let base = s.build("steady rolling")?;
     super::validate(&base, &s.contact).map_err(RollingError::from)?;
     s.solver.validate()?;
+    // unset tolerances take the rolling contact's defaults, as a rolling run's
+    let solver = super::solver_options(&s.solver);
     let revs = schedule(&base, &s.contact, s.run.duration)?;
     let contact_length = s.contact.contact_length(s.sub_block.print_area);
     let mut model = base.clone();
@@ -191,7 +193,7 @@ pub fn steady_state(
     let (mut change, mut count) = (f64::INFINITY, 0);
     for rev in revs.iter().take(opts.max_passages) {
         model.set_passage(Some(rev.window));
-        let (out, _) = super::passage::simulate(&model, &s.solver, None).map_err(|source| {
+        let (out, _) = super::passage::simulate(&model, &solver, None).map_err(|source| {
             RollingError::Solver {
                 index: rev.index,
                 t: rev.window.start,
