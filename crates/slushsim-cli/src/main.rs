@@ -39,6 +39,8 @@ enum Command {
     Calibrate(Box<cli::calibrate::CalibrateArgs>),
     /// Run a scenario at several layer counts N and report how its results converge (MODEL.md §15).
     Convergence(cli::convergence::ConvergenceArgs),
+    /// Virtual tire test: the [tire_test] matrix of steady rolling conditions, its MF 6.1 fit as tire.tir, tire_test.csv, figures.
+    TireTest(cli::tiretest::TireTestArgs),
 }
 
 fn main() -> ExitCode {
@@ -52,6 +54,7 @@ fn main() -> ExitCode {
         Command::Study(a) => cli::study::cmd(a),
         Command::Calibrate(a) => cli::calibrate::run(*a),
         Command::Convergence(a) => cli::convergence::run(a),
+        Command::TireTest(a) => cli::tiretest::cmd(a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

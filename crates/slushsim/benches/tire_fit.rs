@@ -4,15 +4,11 @@
 //! of a known tire, every channel, fitted from scratch.
 //!
 //! `cargo bench --bench tire_fit` prints the wall time of each of 3 fits,
-//! the points and the Levenberg–Marquardt iterations; then the default
-//! longitudinal virtual test of the reference scenario (5 loads × 25 slips
-//! on the rolling contact, `[tire_test]` defaults) with its runs, passages
-//! and wall time.
+//! the points and the Levenberg–Marquardt iterations. The virtual test
+//! itself, and the fit of its points, are `benches/tire_test.rs`.
 
 use std::time::Instant;
 
-use slushsim::scenario::Scenario;
-use slushsim::tire::virtual_test::{TireTestSpec, run_longitudinal};
 use slushsim::tire::{FitOptions, Mf61, TirePoint, evaluate, fit_mf61};
 
 /// The tire of the fit's round-trip test (tests/it/tire.rs): every
@@ -74,18 +70,4 @@ fn main() {
             f.iterations
         );
     }
-    let t0 = Instant::now();
-    let r = run_longitudinal(&Scenario::default(), &TireTestSpec::default(), "reference").unwrap();
-    let s = t0.elapsed().as_secs_f64();
-    let f = r.fit.as_ref().expect("the fit");
-    println!(
-        "tire_test longitudinal: {} conditions, {} passages, {s:.3} s (fit included: {} coefficients, RMS/F_z at F_z0 {:.2e})",
-        r.conditions.len(),
-        r.passages,
-        f.fitted.len(),
-        f.residuals
-            .iter()
-            .find(|q| q.fz == r.fnomin)
-            .map_or(f64::NAN, |q| q.rms_normalised)
-    );
 }

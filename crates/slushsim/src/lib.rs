@@ -31,4 +31,5 @@ pub mod scenario;
 pub mod solver;
 pub mod study;
 pub mod tire;
+pub mod tiretest;
 pub mod trace;

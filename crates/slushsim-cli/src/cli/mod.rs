@@ -33,6 +33,7 @@ pub mod rolling;
 pub mod run;
 pub mod scenario;
 pub mod study;
+pub mod tiretest;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -63,9 +63,38 @@ enum StudyCommand {
 }
 
 /// Progress bar: done/total, failures, ETA (on a terminal only).
-struct Bar {
+pub(crate) struct Bar {
     bar: Option<indicatif::ProgressBar>,
     failed: AtomicUsize,
+}
+
+impl Bar {
+    /// A bar of `len` runs, drawn on stderr when `show`.
+    pub(crate) fn new(len: usize, show: bool) -> Bar {
+        Bar {
+            bar: show.then(|| {
+                let b = indicatif::ProgressBar::with_draw_target(
+                    Some(len as u64),
+                    indicatif::ProgressDrawTarget::stderr(),
+                );
+                b.set_style(
+                    indicatif::ProgressStyle::with_template(
+                        "  {bar:40} {pos}/{len} runs, {msg}, elapsed {elapsed}, remaining ~{eta}",
+                    )
+                    .expect("valid template"),
+                );
+                b
+            }),
+            failed: AtomicUsize::new(0),
+        }
+    }
+
+    /// Clears the bar.
+    pub(crate) fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
 }
 
 impl Progress for Bar {
@@ -135,22 +164,7 @@ fn run(a: StudyArgs) -> Result<()> {
         None => shard_from_env(|k| std::env::var(k).ok(), a.shard_count)?,
     };
     let show = !a.quiet && std::io::stderr().is_terminal();
-    let bar = Bar {
-        bar: show.then(|| {
-            let b = indicatif::ProgressBar::with_draw_target(
-                Some(plan.len() as u64),
-                indicatif::ProgressDrawTarget::stderr(),
-            );
-            b.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "  {bar:40} {pos}/{len} runs, {msg}, elapsed {elapsed}, remaining ~{eta}",
-                )
-                .expect("valid template"),
-            );
-            b
-        }),
-        failed: AtomicUsize::new(0),
-    };
+    let bar = Bar::new(plan.len(), show);
     super::catch_interrupts();
     let mut w = study::open(&plan, &a.out, shard)?;
     if !a.quiet {
@@ -158,9 +172,7 @@ fn run(a: StudyArgs) -> Result<()> {
         print_start(&path, &a.out, shard, plan.len(), &w.outcome());
     }
     let r = study::run_local(&mut w, a.threads, &bar).and_then(|()| study::complete(&w));
-    if let Some(b) = &bar.bar {
-        b.finish_and_clear();
-    }
+    bar.finish();
     let r = r?;
     if !a.quiet {
         print_ran(r.outcome());

@@ -13,6 +13,7 @@ mod melt;
 mod planar;
 pub mod rolling;
 pub mod study;
+pub mod tire;
 
 use std::sync::Once;
 

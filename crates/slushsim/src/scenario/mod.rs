@@ -46,7 +46,7 @@ pub struct Scenario {
     pub calibration: Option<crate::calibrate::CalibrationOptions>,
     /// The matrix of the virtual tire test (MODEL.md section 19; ignored by
     /// `run`).
-    pub tire_test: Option<crate::tire::virtual_test::TireTestSpec>,
+    pub tire_test: Option<crate::tiretest::TireTestSpec>,
 }
 
 /// `[measurement]`: a drum-test CSV whose V_dr(t), V_T(t), F_z(t) and

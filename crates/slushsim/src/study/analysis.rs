@@ -12,7 +12,6 @@ use serde::{Deserialize, Serialize};
 use super::StudyError;
 use super::design::Plan;
 use super::exec::{ExecOutcome, Shard};
-use super::metrics::metric_names;
 use super::sensitivity::{Estimate, Indices, sobol_indices};
 use super::table::{Row, csv_line, header, number, parse_rows, write_sorted};
 
@@ -129,7 +128,7 @@ pub fn column(rows: &[&Row], header: &[String], name: &str) -> Option<Vec<f64>> 
 
 /// Metrics whose Sobol' indices are computed (all but the wall time).
 pub fn analysed_metrics(plan: &Plan) -> Vec<String> {
-    metric_names(plan.layers)
+    plan.metric_names()
         .into_iter()
         .map(|m| m.0)
         .filter(|m| m != "wall_s")
@@ -234,7 +233,8 @@ pub fn finish(
         design: format!("{:?}", plan.design.kind).to_lowercase(),
         points: plan.len(),
         parameters: plan.parameters.iter().map(|p| p.key.clone()).collect(),
-        metrics: metric_names(plan.layers)
+        metrics: plan
+            .metric_names()
             .into_iter()
             .map(|(n, u)| (n, u.to_string()))
             .collect(),

@@ -45,6 +45,10 @@ pub struct Plan {
     pub layers: usize,
     /// Parameter values of each point, in parameter order.
     pub points: Vec<Vec<toml::Value>>,
+    /// What each point runs (default: the continuous run; a plan.json
+    /// without the key is one).
+    #[serde(default)]
+    pub runner: super::steady::Runner,
 }
 
 /// Which runs keep their full outputs.
@@ -236,7 +240,18 @@ impl Plan {
             analysis: f.analysis.clone(),
             layers,
             points,
+            runner: super::steady::Runner::Continuous,
         })
+    }
+
+    /// The metric columns of the rows file, with their units: those of
+    /// the continuous run ([`super::metrics::metric_names`]) or of a
+    /// steady point ([`super::steady::steady_metric_names`]).
+    pub fn metric_names(&self) -> Vec<(String, &'static str)> {
+        match self.runner {
+            super::steady::Runner::Continuous => super::metrics::metric_names(self.layers),
+            super::steady::Runner::Steady(_) => super::steady::steady_metric_names(),
+        }
     }
 
     /// Number of design points.
@@ -274,6 +289,7 @@ impl Plan {
             && self.design.kind == other.design.kind
             && self.points == other.points
             && self.keep == other.keep
+            && self.runner == other.runner
     }
 }
 

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use super::StudyError;
 use super::design::Plan;
 use super::lock::{Holder, WriterLock};
-use super::metrics::{RunMetrics, metric_names, metrics};
+use super::metrics::{RunMetrics, metrics};
 use super::table::{RowFile, csv_line, header, number, parse_rows, value_text};
 use crate::run::RunError;
 use crate::scenario::{Scenario, ScenarioError};
@@ -368,9 +368,49 @@ fn run_kind(e: &RunError) -> &'static str {
 
 type Outcome = Result<(Scenario, RunMetrics), (&'static str, String)>;
 
+/// A panic's message.
+fn panic_message(p: Box<dyn std::any::Any + Send>) -> (&'static str, String) {
+    let msg = p
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_default();
+    ("panic", format!("internal error (please report): {msg}"))
+}
+
+/// The row of point `i` from its values or its error's kind and message.
+fn row_of(plan: &Plan, i: usize, result: Result<Vec<f64>, (&'static str, String)>) -> (String, bool) {
+    let mut fmt = ryu::Buffer::new();
+    let mut fields = vec![i.to_string()];
+    fields.extend(plan.points[i].iter().map(|v| value_text(v, &mut fmt)));
+    let nm = plan.metric_names().len();
+    let ok = result.is_ok();
+    match result {
+        Ok(values) => {
+            fields.extend(values.iter().map(|x| number(*x, &mut fmt)));
+            fields.extend(["ok".to_string(), String::new()]);
+        }
+        Err((kind, msg)) => {
+            fields.extend(std::iter::repeat_n(String::new(), nm));
+            fields.extend([kind.to_string(), msg]);
+        }
+    }
+    (csv_line(&fields), ok)
+}
+
 /// Runs point `i` and formats its row (line, ok).
 pub fn run_point(plan: &Plan, i: usize, out: &Path) -> (String, bool) {
     let started = Instant::now();
+    if let super::steady::Runner::Steady(opts) = &plan.runner {
+        let result = catch_unwind(AssertUnwindSafe(|| {
+            let sc = plan
+                .scenario(i)
+                .map_err(|e| (scenario_kind(&e), e.to_string()))?;
+            super::steady::steady_point(&sc, opts, started)
+        }))
+        .unwrap_or_else(|p| Err(panic_message(p)));
+        return row_of(plan, i, result);
+    }
     let record = plan.keep.contains(i);
     let result: Outcome = catch_unwind(AssertUnwindSafe(|| {
         let sc = plan
@@ -383,36 +423,14 @@ pub fn run_point(plan: &Plan, i: usize, out: &Path) -> (String, bool) {
             .map_err(|e| (run_kind(&e), e.to_string()))?;
         Ok((sc, m))
     }))
-    .unwrap_or_else(|p| {
-        let msg = p
-            .downcast_ref::<String>()
-            .cloned()
-            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-            .unwrap_or_default();
-        Err(("panic", format!("internal error (please report): {msg}")))
-    });
+    .unwrap_or_else(|p| Err(panic_message(p)));
     let result = result.and_then(|(sc, m)| match &m.recorder {
         Some(rec) => keep_outputs(out, i, &sc, rec, &m.result)
-            .map(|_| m)
+            .map(|_| m.values)
             .map_err(|e| ("output", e)),
-        None => Ok(m),
+        None => Ok(m.values),
     });
-    let mut fmt = ryu::Buffer::new();
-    let mut fields = vec![i.to_string()];
-    fields.extend(plan.points[i].iter().map(|v| value_text(v, &mut fmt)));
-    let nm = metric_names(plan.layers).len();
-    let ok = result.is_ok();
-    match result {
-        Ok(m) => {
-            fields.extend(m.values.iter().map(|x| number(*x, &mut fmt)));
-            fields.extend(["ok".to_string(), String::new()]);
-        }
-        Err((kind, msg)) => {
-            fields.extend(std::iter::repeat_n(String::new(), nm));
-            fields.extend([kind.to_string(), msg]);
-        }
-    }
-    (csv_line(&fields), ok)
+    row_of(plan, i, result)
 }
 
 /// DIR/runs/<i>/: timeseries.csv and summary.json of a kept run.

@@ -27,6 +27,7 @@ pub mod params;
 pub mod plan;
 pub mod report;
 pub mod sensitivity;
+pub mod steady;
 pub mod table;
 
 use thiserror::Error;
@@ -43,6 +44,7 @@ pub use front::{Finished, complete, draw_figures, open, plan_from_text, run, wri
 pub use lock::{Holder, WriterLock};
 pub use metrics::{metric_names, metrics};
 pub use plan::{TEMPLATE, parse_study, read_study_file};
+pub use steady::{Runner, steady_metric_names};
 
 /// Why a study could not be planned, run or merged.
 #[derive(Debug, Error)]

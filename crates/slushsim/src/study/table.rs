@@ -14,13 +14,12 @@ use std::path::{Path, PathBuf};
 
 use super::StudyError;
 use super::design::Plan;
-use super::metrics::metric_names;
 
 /// Header of the rows file of `plan`.
 pub fn header(plan: &Plan) -> Vec<String> {
     let mut h = vec!["index".to_string()];
     h.extend(plan.parameters.iter().map(|p| p.key.clone()));
-    h.extend(metric_names(plan.layers).into_iter().map(|m| m.0));
+    h.extend(plan.metric_names().into_iter().map(|m| m.0));
     h.extend(["status".to_string(), "error".to_string()]);
     h
 }

@@ -26,7 +26,6 @@ pub mod fit;
 pub mod formula;
 pub mod measured;
 pub mod solve;
-pub mod virtual_test;
 
 pub use coefficients::{Coefficients, Info, Mf61, Section};
 pub use error::{ConditionError, TirError, TireFitError};
