@@ -64,19 +64,12 @@ pub struct TireTestSpec {
     pub max_passages: usize,
 }
 
-fn steps(from: f64, step: f64, n: i32) -> Vec<f64> {
-    // whole multiples, so that 0 is exactly 0
-    (0..n)
-        .map(|i| ((from / step).round() + i as f64) * step)
-        .collect()
-}
-
 impl Default for TireTestSpec {
     fn default() -> Self {
         TireTestSpec {
             loads: vec![0.5, 0.75, 1.0, 1.25, 1.5],
-            kappa: steps(-0.3, 0.05, 13),
-            alpha: steps(-12.0, 2.0, 13),
+            kappa: (-6..=6).map(|i| f64::from(i) / 20.0).collect(),
+            alpha: (-6..=6).map(|i| 2.0 * f64::from(i)).collect(),
             combined_alpha: vec![2.0, 4.0, 8.0],
             combined_kappa: None,
             patch: PatchGrowth::Pressure,

@@ -16,6 +16,7 @@ mod reference_values;
 mod scipy;
 mod scipy_values;
 mod tire;
+mod tiretest;
 
 use std::path::PathBuf;
 
