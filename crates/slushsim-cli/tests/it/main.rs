@@ -19,6 +19,7 @@ mod planar;
 mod reference_values;
 mod rolling;
 mod study;
+mod tiretest;
 
 use std::path::PathBuf;
 
