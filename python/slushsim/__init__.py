@@ -19,7 +19,8 @@ Quick start::
 
 Also :func:`rolling` (the rolling contact and mu_bar(S_x)),
 :func:`convergence` (the layer-count study), :func:`run_study` (on local
-cores or any executor, e.g. a Dask cluster) and :func:`calibrate`.
+cores or any executor, e.g. a Dask cluster), :func:`calibrate` and
+:func:`tire_test` (the virtual tire test and its MF 6.1 file).
 Warnings about a result are :class:`SlushsimWarning` subclasses.
 
 Every computation is the Rust library's, the same functions the ``slushsim``
@@ -35,6 +36,7 @@ from ._study import Study, load_study, run_batch, run_study, study, study_templa
 from ._calibrate import Calibration, calibrate
 from ._convergence import Convergence, convergence
 from ._rolling import RollingResult, rolling, steady_rolling
+from ._tire_test import TireTestResult, tire_test
 from ._warnings import CalibrationWarning, RunWarning, SlushsimWarning
 from ._measure import (
     Analysis,
@@ -62,6 +64,7 @@ __all__ = [
     "ScenarioError",
     "Section",
     "Study",
+    "TireTestResult",
     "__version__",
     "calibrate",
     "fit_magic_formula",
@@ -76,4 +79,5 @@ __all__ = [
     "study_template",
     "synthetic_csv",
     "synthetic_measurement",
+    "tire_test",
 ]

@@ -139,6 +139,16 @@ def steady_rolling(
     min_passages: Optional[int] = None,
     max_passages: Optional[int] = None,
 ) -> dict[str, Any]: ...
+def tire_test_run(
+    scenario: _Scenario,
+    name: str,
+    out: str,
+    shard: Optional[tuple[int, int]] = None,
+    threads: Optional[int] = None,
+    figures: bool = True,
+    compare: Optional[str] = None,
+    merge: bool = False,
+) -> Optional[dict[str, Any]]: ...
 def fit_magic_formula(
     slip: npt.NDArray[np.float64], mu: npt.NDArray[np.float64], shifts: bool = False, fz_nominal: float = 4000.0
 ) -> dict[str, Any]: ...

@@ -25,6 +25,7 @@ mod result;
 mod rolling;
 mod scenario;
 mod study;
+mod tiretest;
 
 pub use errors::{MeasurementError, RunError, ScenarioError};
 
@@ -60,6 +61,7 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<rolling::PyRolling>()?;
     m.add_function(wrap_pyfunction!(rolling::rolling_run, m)?)?;
     m.add_function(wrap_pyfunction!(rolling::steady_rolling, m)?)?;
+    m.add_function(wrap_pyfunction!(tiretest::tire_test_run, m)?)?;
     m.add_class::<convergence::PyConvergence>()?;
     m.add_function(wrap_pyfunction!(convergence::convergence_study, m)?)?;
     m.add_class::<calibrate::PyCalibration>()?;

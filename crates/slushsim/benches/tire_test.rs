@@ -62,7 +62,11 @@ fn main() {
         .filter(|p| p.kappa == 0.0 || p.alpha == 0.0)
         .collect();
     let long: Vec<TirePoint> = points.iter().copied().filter(|p| p.alpha == 0.0).collect();
-    for (what, pts) in [("pure longitudinal", &long), ("pure slip", &pure), ("all", &points)] {
+    for (what, pts) in [
+        ("pure longitudinal", &long),
+        ("pure slip", &pure),
+        ("all", &points),
+    ] {
         let t0 = Instant::now();
         let f = fit_mf61(pts, &FitOptions::new(r.fnomin, r.radius, r.speed)).expect("a fit");
         println!(

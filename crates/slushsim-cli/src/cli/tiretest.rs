@@ -156,7 +156,10 @@ fn report(a: &TireTestArgs, r: &TireTestResult, written: &[String]) {
     if !a.quiet {
         out!("{}", tiretest::output::summary_text(r));
         let figs = written.iter().filter(|n| n.ends_with(".png")).count();
-        let files: Vec<&String> = written.iter().filter(|n| !n.starts_with("figures/")).collect();
+        let files: Vec<&String> = written
+            .iter()
+            .filter(|n| !n.starts_with("figures/"))
+            .collect();
         outln!(
             "  wrote {} and {} figures into {}",
             files

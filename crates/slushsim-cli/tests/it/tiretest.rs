@@ -77,7 +77,10 @@ fn a_small_matrix_writes_the_tire_file_the_table_and_the_figures() {
         .assert()
         .success();
     let svg = std::fs::read_to_string(out.join("figures/tire_fx_kappa.svg")).unwrap();
-    assert!(svg.contains("copy.tir"), "the compared tire is in the legend");
+    assert!(
+        svg.contains("copy.tir"),
+        "the compared tire is in the legend"
+    );
 }
 
 #[test]
@@ -118,9 +121,7 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
         if let Some(p) = extra {
             c.arg("--compare").arg(p);
         }
-        c.assert()
-            .code(2)
-            .stderr(predicate::str::contains(want));
+        c.assert().code(2).stderr(predicate::str::contains(want));
         assert!(!out.exists(), "{want}: nothing written");
     }
 }

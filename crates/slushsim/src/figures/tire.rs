@@ -7,9 +7,11 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{COLORS, DrawResult, H, Line, W, axes, draw_legend, draw_lines, encode_png, err, range};
-use crate::tiretest::{ConditionResult, Sweep, TireTestResult};
+use super::{
+    COLORS, DrawResult, H, Line, W, axes, draw_legend, draw_lines, encode_png, err, range,
+};
 use crate::tire::Mf61;
+use crate::tiretest::{ConditionResult, Sweep, TireTestResult};
 
 /// Which figure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,9 +33,15 @@ impl Kind {
     }
     fn caption(self) -> &'static str {
         match self {
-            Kind::Fx => "Longitudinal force F_x(κ) at α = 0 per load: the model's points, the MF 6.1 curves",
-            Kind::Fy => "Lateral force F_y(α) at κ = 0 per load: the model's points, the MF 6.1 curves",
-            Kind::Mz => "Aligning moment M_z(α) at κ = 0 per load: the model's points, the MF 6.1 curves",
+            Kind::Fx => {
+                "Longitudinal force F_x(κ) at α = 0 per load: the model's points, the MF 6.1 curves"
+            }
+            Kind::Fy => {
+                "Lateral force F_y(α) at κ = 0 per load: the model's points, the MF 6.1 curves"
+            }
+            Kind::Mz => {
+                "Aligning moment M_z(α) at κ = 0 per load: the model's points, the MF 6.1 curves"
+            }
             Kind::Ellipse => "F_x against F_y at combined slip (κ sweeps at fixed α), nominal load",
         }
     }
@@ -54,13 +62,17 @@ fn grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 
 /// The distinct load factors of the conditions, ascending.
 fn loads(r: &TireTestResult) -> Vec<f64> {
-    let mut v: Vec<f64> = r.conditions.iter().map(|c| c.condition.load_factor).collect();
+    let mut v: Vec<f64> = r
+        .conditions
+        .iter()
+        .map(|c| c.condition.load_factor)
+        .collect();
     v.sort_by(f64::total_cmp);
     v.dedup();
     v
 }
 
-fn of<'a>(r: &'a TireTestResult, sweep: Sweep, l: f64) -> Vec<&'a ConditionResult> {
+fn of(r: &TireTestResult, sweep: Sweep, l: f64) -> Vec<&ConditionResult> {
     r.conditions
         .iter()
         .filter(|c| c.ok() && c.condition.sweep == sweep && c.condition.load_factor == l)
@@ -106,14 +118,12 @@ fn panel(kind: Kind, r: &TireTestResult, compare: Option<(&str, &Mf61)>) -> Pane
                 let mut pts = of(r, sweep, l);
                 if sweep == Sweep::Lateral {
                     // α = 0 belongs to the κ sweep; it is a point of both curves
-                    pts.extend(
-                        r.conditions.iter().filter(|c| {
-                            c.ok()
-                                && c.condition.load_factor == l
-                                && c.condition.kappa == 0.0
-                                && c.condition.alpha_deg == 0.0
-                        }),
-                    );
+                    pts.extend(r.conditions.iter().filter(|c| {
+                        c.ok()
+                            && c.condition.load_factor == l
+                            && c.condition.kappa == 0.0
+                            && c.condition.alpha_deg == 0.0
+                    }));
                 }
                 if pts.is_empty() {
                     continue;
@@ -194,9 +204,7 @@ fn panel(kind: Kind, r: &TireTestResult, compare: Option<(&str, &Mf61)>) -> Pane
                     .conditions
                     .iter()
                     .filter(|c| {
-                        c.ok()
-                            && c.condition.load_factor == nominal
-                            && c.condition.alpha_deg == *a
+                        c.ok() && c.condition.load_factor == nominal && c.condition.alpha_deg == *a
                     })
                     .collect();
                 let fz = pts[0].fz;
@@ -207,7 +215,10 @@ fn panel(kind: Kind, r: &TireTestResult, compare: Option<(&str, &Mf61)>) -> Pane
                         .collect(),
                     color: COLORS[k % COLORS.len()],
                 });
-                let lo = pts.iter().map(|c| c.condition.kappa).fold(f64::INFINITY, f64::min);
+                let lo = pts
+                    .iter()
+                    .map(|c| c.condition.kappa)
+                    .fold(f64::INFINITY, f64::min);
                 let hi = pts
                     .iter()
                     .map(|c| c.condition.kappa)
@@ -240,7 +251,17 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, kind: Kind, p: &Panel
         let (x, y): (Vec<f64>, Vec<f64>) = d.points.iter().copied().unzip();
         Line::new("", &x, &y, 0)
     };
-    let all: Vec<Line> = p.lines.iter().map(|l| Line::new("", &l.points.iter().map(|q| q.0).collect::<Vec<_>>(), &l.points.iter().map(|q| q.1).collect::<Vec<_>>(), 0))
+    let all: Vec<Line> = p
+        .lines
+        .iter()
+        .map(|l| {
+            Line::new(
+                "",
+                &l.points.iter().map(|q| q.0).collect::<Vec<_>>(),
+                &l.points.iter().map(|q| q.1).collect::<Vec<_>>(),
+                0,
+            )
+        })
         .chain(p.dots.iter().map(dot_line))
         .collect();
     let (mut x, mut y) = (range(all.iter(), 0, 0.03), range(all.iter(), 1, 0.06));
@@ -266,7 +287,10 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, kind: Kind, p: &Panel
 }
 
 /// Draws the figures that apply (a figure without points is left out).
-pub fn render(r: &TireTestResult, compare: Option<(&str, &Mf61)>) -> Result<Vec<super::Figure>, String> {
+pub fn render(
+    r: &TireTestResult,
+    compare: Option<(&str, &Mf61)>,
+) -> Result<Vec<super::Figure>, String> {
     super::register_font();
     let mut figs = Vec::new();
     for kind in [Kind::Fx, Kind::Fy, Kind::Mz, Kind::Ellipse] {

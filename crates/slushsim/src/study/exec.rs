@@ -379,7 +379,11 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> (&'static str, String) {
 }
 
 /// The row of point `i` from its values or its error's kind and message.
-fn row_of(plan: &Plan, i: usize, result: Result<Vec<f64>, (&'static str, String)>) -> (String, bool) {
+fn row_of(
+    plan: &Plan,
+    i: usize,
+    result: Result<Vec<f64>, (&'static str, String)>,
+) -> (String, bool) {
     let mut fmt = ryu::Buffer::new();
     let mut fields = vec![i.to_string()];
     fields.extend(plan.points[i].iter().map(|v| value_text(v, &mut fmt)));

@@ -172,7 +172,11 @@ pub fn report(
             ));
             h.push_str(&row(
                 "left neutral (not determined)",
-                f.not_determined.keys().cloned().collect::<Vec<_>>().join(" "),
+                f.not_determined
+                    .keys()
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(" "),
             ));
             h.push_str("</table>\n");
             h.push_str(&markup::table_head(&[
@@ -289,7 +293,11 @@ pub fn summary_text(r: &TireTestResult) -> String {
             f.fitted.len(),
             f.not_determined.len()
         );
-        for q in f.residuals.iter().filter(|q| (q.fz - r.fnomin).abs() <= 1e-6 * r.fnomin) {
+        for q in f
+            .residuals
+            .iter()
+            .filter(|q| (q.fz - r.fnomin).abs() <= 1e-6 * r.fnomin)
+        {
             let _ = writeln!(
                 s,
                 "  residual {} at FNOMIN: {:.4e} {} ({:.3e} of F_z{})",
@@ -297,7 +305,11 @@ pub fn summary_text(r: &TireTestResult) -> String {
                 q.rms,
                 q.channel.unit(),
                 q.rms_normalised,
-                if q.channel == crate::tire::Channel::Mz { " R_0" } else { "" }
+                if q.channel == crate::tire::Channel::Mz {
+                    " R_0"
+                } else {
+                    ""
+                }
             );
         }
     }

@@ -46,7 +46,11 @@ pub fn steady_options(spec: &TireTestSpec) -> SteadyOptions {
 }
 
 /// Lays out the virtual test of `scenario` (named `name`) over `spec`.
-pub fn plan(scenario: &Scenario, spec: &TireTestSpec, name: &str) -> Result<TireTestRun, TireTestError> {
+pub fn plan(
+    scenario: &Scenario,
+    spec: &TireTestSpec,
+    name: &str,
+) -> Result<TireTestRun, TireTestError> {
     spec.validate()?;
     if scenario.drive.sub_block_load.is_some() {
         return Err(TireTestError::Spec {

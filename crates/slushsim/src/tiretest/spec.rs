@@ -214,7 +214,15 @@ impl TireTestSpec {
                 push(k, 0.0, Sweep::Longitudinal);
             }
             for &a in &self.alpha {
-                push(0.0, a, if a == 0.0 { Sweep::Longitudinal } else { Sweep::Lateral });
+                push(
+                    0.0,
+                    a,
+                    if a == 0.0 {
+                        Sweep::Longitudinal
+                    } else {
+                        Sweep::Lateral
+                    },
+                );
             }
             for &a in &self.combined_alpha {
                 for &k in &combined_kappa {
@@ -238,10 +246,10 @@ impl TireTestSpec {
             } else if v.len() > 4 {
                 format!("{} values {} .. {}", v.len(), v[0], v[v.len() - 1])
             } else {
-                format!(
-                    "{}",
-                    v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
-                )
+                v.iter()
+                    .map(|x| x.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             }
         };
         format!(
@@ -277,7 +285,10 @@ mod tests {
             ),
             (65, 60, 180)
         );
-        assert!(c.iter().all(|c| (c.kappa == 0.0) || (c.sweep != Sweep::Lateral)));
+        assert!(
+            c.iter()
+                .all(|c| (c.kappa == 0.0) || (c.sweep != Sweep::Lateral))
+        );
         assert_eq!(s.validate().unwrap(), ());
     }
 

@@ -22,7 +22,9 @@ use super::mf61_reference::RefTire;
 fn spec() -> TireTestSpec {
     TireTestSpec {
         loads: vec![0.5, 1.0, 1.5],
-        kappa: vec![-0.3, -0.2, -0.1, -0.05, -0.02, 0.0, 0.02, 0.05, 0.1, 0.2, 0.3],
+        kappa: vec![
+            -0.3, -0.2, -0.1, -0.05, -0.02, 0.0, 0.02, 0.05, 0.1, 0.2, 0.3,
+        ],
         alpha: vec![-12.0, -8.0, -4.0, -2.0, -1.0, 1.0, 2.0, 4.0, 8.0, 12.0],
         combined_alpha: vec![2.0, 8.0],
         combined_kappa: Some(vec![-0.2, -0.1, -0.05, 0.05, 0.1, 0.2]),
@@ -68,14 +70,20 @@ fn the_matrix_runs_steady_and_every_group_is_fitted() {
     // every passage starts from the entry state on the same column: steady
     // at the second
     assert!(
-        r.conditions.iter().all(|c| c.ok() && c.steady && c.passages == 2),
+        r.conditions
+            .iter()
+            .all(|c| c.ok() && c.steady && c.passages == 2),
         "{:?}",
         r.conditions.iter().find(|c| !c.steady)
     );
     assert_eq!(r.passages, 2 * r.runs);
     let f = r.fit.as_ref().unwrap();
     for n in ["PCX1", "PDX1", "PKX1", "PKY1", "QDZ1", "RCY1"] {
-        assert!(f.fitted.contains_key(n), "{n}: {:?}", f.not_determined.get(n));
+        assert!(
+            f.fitted.contains_key(n),
+            "{n}: {:?}",
+            f.not_determined.get(n)
+        );
     }
     // the header names the scenario, the model and the matrix
     for want in [
@@ -222,9 +230,11 @@ fn with_the_print_kept_mu_falls_with_the_load_as_the_pressure_factor_says() {
         c.PDX2,
         fit.not_determined.get("PDX2")
     );
-    assert!(std::fs::read_to_string(dir.path().join("tire.tir"))
-        .unwrap()
-        .contains("patch = area"));
+    assert!(
+        std::fs::read_to_string(dir.path().join("tire.tir"))
+            .unwrap()
+            .contains("patch = area")
+    );
 }
 
 /// Two shards and a merge give the single run's tire_test.csv and tire.tir,
@@ -272,6 +282,8 @@ fn shards_and_their_merge_give_the_single_runs_files() {
         loads: vec![0.5],
         ..TireTestSpec::default()
     });
-    let e = run(&other, "reference", &opts, &Quiet).unwrap_err().to_string();
+    let e = run(&other, "reference", &opts, &Quiet)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("holds another virtual test"), "{e}");
 }
