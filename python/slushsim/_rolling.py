@@ -41,6 +41,11 @@ class RollingResult:
     ``r.passage(k)``: passage_K.csv of a recorded passage; ``r.tir``: the
     fit as mu_bar.tir; ``r.warnings``: the run's warnings (also raised as
     :class:`RunWarning`).
+
+    A planar run (a slip angle) has ``alpha`` [deg], ``mu_bar_y`` [-],
+    ``M_z_bar`` [m] and ``trail`` [m] after the 1D columns, whose
+    ``mu_bar`` is then mu_bar_x; ``summary["lateral"]``: peak mu_bar_y and
+    the cornering stiffness at alpha -> 0 per unit load [1/rad].
     """
 
     def __init__(self, inner: Any) -> None:

@@ -25,6 +25,7 @@ mod result;
 mod rolling;
 mod scenario;
 mod study;
+mod tiretest;
 
 pub use errors::{MeasurementError, RunError, ScenarioError};
 
@@ -41,7 +42,6 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<measure::PyMeasurement>()?;
     m.add_class::<measure::PyAnalysis>()?;
     m.add_function(wrap_pyfunction!(result::run, m)?)?;
-    m.add_function(wrap_pyfunction!(rolling::steady_rolling, m)?)?;
     m.add_function(wrap_pyfunction!(measure::fit_magic_formula, m)?)?;
     m.add_function(wrap_pyfunction!(measure::synthetic_measurement, m)?)?;
     m.add("STUDY_TEMPLATE", slushsim::study::TEMPLATE)?;
@@ -60,6 +60,8 @@ fn _slushsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::open_study, m)?)?;
     m.add_class::<rolling::PyRolling>()?;
     m.add_function(wrap_pyfunction!(rolling::rolling_run, m)?)?;
+    m.add_function(wrap_pyfunction!(rolling::steady_rolling, m)?)?;
+    m.add_function(wrap_pyfunction!(tiretest::tire_test_run, m)?)?;
     m.add_class::<convergence::PyConvergence>()?;
     m.add_function(wrap_pyfunction!(convergence::convergence_study, m)?)?;
     m.add_class::<calibrate::PyCalibration>()?;

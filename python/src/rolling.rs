@@ -2,7 +2,10 @@
 //! plan of `slushsim run` ([`crate::pipeline::plan`]) and the library's
 //! [`RollingSet`] (passages, recorded passages, summary, the Magic Formula
 //! fit of μ̄(S_x), the comparison with a driving measurement, figures),
-//! written as the command line writes it. The runs release the GIL.
+//! written as the command line writes it; and steady rolling at one
+//! operating point (the virtual tire test's entry point, docs/model.md
+//! §18, the library's [`slushsim::rolling::steady_state`]). The runs
+//! release the GIL.
 
 use std::path::{Path, PathBuf};
 

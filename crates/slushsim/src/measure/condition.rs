@@ -356,10 +356,10 @@ mod tests {
                 .collect(),
             drum_speed: truth.iter().map(|v| v + 0.0095 * rng.normal()).collect(),
             dynamic_radius: vec![0.3; n],
-            gaps: Vec::new(),
-            warnings: Vec::new(),
             slip_angle: None,
             lateral_force: None,
+            gaps: Vec::new(),
+            warnings: Vec::new(),
         };
         (m, truth)
     }

@@ -19,6 +19,7 @@ mod scipy_values;
 mod study;
 mod summaries;
 mod tire;
+mod tiretest;
 
 use std::path::PathBuf;
 
