@@ -257,11 +257,15 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
     );
     let worse = c.minima.len().saturating_sub(1);
     outln!(
-        "  global phase {} points, {} local refinements: {} minimum{}{}; {} iterations at the best",
+        "  global phase {} points, {} local refinements: {} {}{}; {} iterations at the best",
         c.design.len(),
         c.starts.len(),
         c.minima.len(),
-        if c.minima.len() == 1 { "" } else { "s" },
+        if c.minima.len() == 1 {
+            "minimum"
+        } else {
+            "minima"
+        },
         if worse > 0 {
             format!(
                 " (the best, and {worse} worse by Δχ² ≥ {:.0})",

@@ -142,6 +142,9 @@ pub fn cmd_report(a: ReportCmd) -> Result<()> {
     if a.dir.join("plan.json").exists() {
         return super::study::report(&a.dir);
     }
+    if a.dir.join("calibration.json").exists() {
+        return calibration_report(&a.dir, a.quiet);
+    }
     let r = load_results(&a.dir)?;
     let figs = render_all(&r, &a.plot.options()).map_err(anyhow::Error::msg)?;
     let path = a.dir.join("report.html");
@@ -149,6 +152,24 @@ pub fn cmd_report(a: ReportCmd) -> Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))?;
     if !a.quiet {
         outln!("slushsim report: wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `slushsim report DIR` of a calibration: the figures and report.html
+/// drawn again from its calibration.json.
+fn calibration_report(dir: &Path, quiet: bool) -> Result<()> {
+    let path = dir.join("calibration.json");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let c: slushsim::calibrate::Calibration = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not a calibration result", path.display()))?;
+    let n = slushsim::output::calibration::write_calibration(dir, &c, None, true)?;
+    if !quiet {
+        outln!(
+            "slushsim report: wrote {} and {n} figures",
+            dir.join("report.html").display()
+        );
     }
     Ok(())
 }

@@ -646,3 +646,163 @@ fn the_compared_quantity_follows_the_contact_mode_unless_given() {
         .code(2)
         .stderr(predicate::str::contains("mu_bar"));
 }
+
+/// A 3 s twin of SHORT with mu_v0 = 0.33, written to `dir/twin.csv`, and the
+/// scenario SHORT as `dir/short.toml`.
+fn twin_files(dir: &std::path::Path) -> (std::path::PathBuf, std::path::PathBuf) {
+    let truth = write(
+        dir,
+        "truth.toml",
+        &format!("{SHORT}[friction]\nmu_v0 = 0.33\n"),
+    );
+    let csv = dir.join("twin.csv");
+    slushsim()
+        .args(["measure", "synth", "--from-model"])
+        .arg(&truth)
+        .arg("--out")
+        .arg(&csv)
+        .assert()
+        .success();
+    (write(dir, "short.toml", SHORT), csv)
+}
+
+/// `calibrate --set` applies a key as `run --set` does (here the friction
+/// law's other coefficient, visible in fitted.toml); `run fitted.toml
+/// --drive` compares the same target over the same window at the fit's
+/// tolerances, so its RMS is the calibration's sample-by-sample residual
+/// RMS; `slushsim report` on the calibration directory draws its report.
+#[test]
+fn calibrate_set_the_fitted_run_and_report_agree_with_the_calibration() {
+    let dir = tempdir();
+    let (sc, csv) = twin_files(dir.path());
+    let out = dir.path().join("cal");
+    slushsim()
+        .arg("calibrate")
+        .arg(&sc)
+        .arg("--drive")
+        .arg(&csv)
+        .args(["--set", "friction.mu_v1=0.21"])
+        .args([
+            "--fit",
+            "friction.mu_v0=0.2:0.5",
+            "--no-figures",
+            "-q",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let fitted = std::fs::read_to_string(out.join("fitted.toml")).unwrap();
+    let f = Scenario::from_toml(&fitted, "fitted.toml").unwrap();
+    assert_eq!(f.friction.mu_v1, 0.21, "--set not applied");
+    assert_eq!(f.solver.rtol, Some(CalibrationOptions::default().rtol));
+    let c: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap())
+            .unwrap();
+    assert_eq!(c["drive"]["conditioning"], "spline");
+    let run = dir.path().join("run");
+    slushsim()
+        .arg("run")
+        .arg(out.join("fitted.toml"))
+        .arg("--drive")
+        .arg(&csv)
+        .args(["-q", "--no-figures", "--out"])
+        .arg(&run)
+        .assert()
+        .success();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    let (a, b) = (
+        c["residual_rms"].as_f64().unwrap(),
+        s["measurement"]["rms_difference"].as_f64().unwrap(),
+    );
+    assert!(
+        (a - b).abs() < 1e-9 * a,
+        "calibrate RMS {a} vs run --drive RMS {b}"
+    );
+    assert_eq!(s["measurement"]["drive"]["conditioning"], "spline");
+    slushsim()
+        .arg("report")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("report.html"));
+    assert!(out.join("report.html").exists() && out.join("figures").is_dir());
+}
+
+/// A drum test written with t in ms and F_z in kN: the fit is hundreds of
+/// times the noise, so the calibration fails naming the cause instead of
+/// writing a result; nothing is written.
+#[test]
+fn a_measurement_in_wrong_units_fails_loudly_and_writes_nothing() {
+    let dir = tempdir();
+    let (_, csv) = twin_files(dir.path());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let mut out = String::new();
+    let header: Vec<&str>;
+    loop {
+        let l = lines.next().unwrap();
+        out.push_str(l);
+        out.push('\n');
+        if !l.starts_with('#') {
+            header = l.split(',').collect();
+            break;
+        }
+    }
+    let (it, iz) = (
+        header.iter().position(|h| *h == "t").unwrap(),
+        header.iter().position(|h| *h == "F_z").unwrap(),
+    );
+    for l in lines {
+        let mut v: Vec<String> = l.split(',').map(str::to_string).collect();
+        v[it] = format!("{}", v[it].parse::<f64>().unwrap() * 1000.0);
+        v[iz] = format!("{}", v[iz].parse::<f64>().unwrap() / 1000.0);
+        out.push_str(&v.join(","));
+        out.push('\n');
+    }
+    let bad = write(dir.path(), "units.csv", &out);
+    let res = dir.path().join("cal");
+    slushsim()
+        .arg("calibrate")
+        .arg("--drive")
+        .arg(&bad)
+        .args(["--fit", "friction.mu_v0=0.2:0.5", "--no-figures", "--out"])
+        .arg(&res)
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("times the noise"));
+    assert!(!res.join("fitted.toml").exists() && !res.join("calibration.json").exists());
+}
+
+/// A gap in the measurement is warned about by calibrate too, in its output
+/// and in calibration.json (the import's warnings reach the result).
+#[test]
+fn a_gap_in_the_measurement_is_a_calibration_warning() {
+    let dir = tempdir();
+    let (sc, csv) = twin_files(dir.path());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let kept: Vec<&str> = text
+        .lines()
+        .filter(|l| {
+            l.split(',')
+                .next()
+                .and_then(|t| t.parse::<f64>().ok())
+                .is_none_or(|t| !(1.0..1.3).contains(&t))
+        })
+        .collect();
+    let gap = write(dir.path(), "gap.csv", &(kept.join("\n") + "\n"));
+    let out = dir.path().join("cal");
+    slushsim()
+        .arg("calibrate")
+        .arg(&sc)
+        .arg("--drive")
+        .arg(&gap)
+        .args(["--fit", "friction.mu_v0=0.2:0.5", "--no-figures", "--out"])
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("warning").and(predicate::str::contains("gap")));
+    let c = std::fs::read_to_string(out.join("calibration.json")).unwrap();
+    assert!(c.contains("gap"), "no gap in calibration.json");
+}

@@ -146,7 +146,8 @@ pub enum WarningKind {
 }
 
 /// The compared samples with the fitted model (for figures).
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Series {
     /// Model time \[s\].
     pub t: Vec<f64>,
@@ -226,7 +227,9 @@ pub struct Calibration {
     pub bootstrap_failed: usize,
     /// Noise levels estimated from the measurement (with the bootstrap).
     pub noise: Option<bootstrap::NoiseLevels>,
-    #[serde(skip)]
+    /// Every compared sample of the fit (what the figures draw, and what
+    /// `slushsim report DIR` draws them again from).
+    #[serde(default)]
     pub series: Series,
     /// The scenario with the fitted values (not driven).
     #[serde(skip)]
@@ -243,6 +246,12 @@ impl Calibration {
             CalibrateError::Fitted("the scenario is invalid at the fitted values".into())
         })?;
         sc.calibration = None;
+        // the tolerances the fit ran at, so that `run fitted.toml --drive`
+        // reproduces the calibration's residual RMS
+        if sc.solver.method != crate::solver::Method::Rk4 {
+            sc.solver.rtol = Some(self.rtol);
+            sc.solver.atol = Some(self.atol);
+        }
         if let Some(ms) = sc.measurement.as_mut() {
             let p = std::path::Path::new(&ms.file);
             if let Ok(abs) = std::fs::canonicalize(p) {
