@@ -806,3 +806,63 @@ fn a_gap_in_the_measurement_is_a_calibration_warning() {
     let c = std::fs::read_to_string(out.join("calibration.json")).unwrap();
     assert!(c.contains("gap"), "no gap in calibration.json");
 }
+
+/// The conditioned drive of a twin (noise on every channel) moves the
+/// breakaway (the peak of F_T/F_n) by less than 5 ms against the run driven
+/// by the twin's own noise-free drive, and each spline leaves the channel's
+/// noise as its residual (it neither follows the noise nor cuts the signal).
+#[test]
+fn the_conditioned_drive_of_a_twin_keeps_the_breakaway_within_5_ms() {
+    let dir = tempdir();
+    let truth = write(
+        dir.path(),
+        "truth.toml",
+        "[friction]\nmu_v0 = 0.35\ngamma_v = 0.8\n",
+    );
+    let csv = dir.path().join("twin.csv");
+    slushsim()
+        .args(["measure", "synth", "--from-model"])
+        .arg(&truth)
+        .args(["--seed", "3", "--out"])
+        .arg(&csv)
+        .assert()
+        .success();
+    let peak = |args: &[&std::ffi::OsStr], out: &str| -> serde_json::Value {
+        let o = dir.path().join(out);
+        slushsim()
+            .arg("run")
+            .args(args)
+            .args(["-q", "--no-figures", "--out"])
+            .arg(&o)
+            .assert()
+            .success();
+        serde_json::from_str(&std::fs::read_to_string(o.join("summary.json")).unwrap()).unwrap()
+    };
+    let own = peak(&[truth.as_os_str()], "own");
+    let driven = peak(
+        &[truth.as_os_str(), "--drive".as_ref(), csv.as_os_str()],
+        "driven",
+    );
+    let (a, b) = (
+        own["peak_time"].as_f64().unwrap(),
+        driven["peak_time"].as_f64().unwrap(),
+    );
+    assert!(
+        (a - b).abs() < 5e-3,
+        "breakaway {a} s vs {b} s driven by the twin"
+    );
+    for ch in driven["measurement"]["drive"]["channels"]
+        .as_array()
+        .unwrap()
+    {
+        if ch["method"] != "spline" {
+            continue;
+        }
+        let ratio = ch["residual_sd"].as_f64().unwrap() / ch["noise_sd"].as_f64().unwrap();
+        assert!(
+            (0.8..1.2).contains(&ratio),
+            "{}: residual/noise {ratio}",
+            ch["channel"]
+        );
+    }
+}
