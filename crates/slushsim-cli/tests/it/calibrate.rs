@@ -173,6 +173,15 @@ fn several_starts_each_reported_and_grouped_into_minima() {
     assert_eq!(grouped + stalled, 4);
     assert_eq!(c.minima[0].starts[0], c.best_start);
     assert!(c.minima.windows(2).all(|w| w[0].cost <= w[1].cost));
+    // the reported optimum is the lowest minimum found
+    for (p, v) in c.parameters.iter().zip(&c.minima[0].values) {
+        assert!(
+            (p.value - v).abs() <= 1e-12 * v.abs().max(1.0),
+            "{}: reported {} but the lowest minimum is at {v}",
+            p.key,
+            p.value
+        );
+    }
     // another minimum is warned of only where it fits as well as the best
     let equal = c
         .minima
