@@ -279,54 +279,7 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
         },
         c.iterations
     );
-    let channels: Vec<String> = c
-        .drive
-        .channels
-        .iter()
-        .filter_map(|ch| {
-            ch.degrees_of_freedom
-                .map(|d| format!("{} {:.1}", ch.channel, d))
-        })
-        .collect();
-    let dw = &c.drive_weights;
-    outln!(
-        "  drive: {}{}{}",
-        c.drive.conditioning.name(),
-        if channels.is_empty() {
-            String::new()
-        } else {
-            format!(" (degrees of freedom {})", channels.join(", "))
-        },
-        match dw.span {
-            Some([a, b]) if dw.draws > 0 => format!(
-                "; its uncertainty ({} draws) halves the weight of {} compared residuals in t = {a:.3}..{b:.3} s",
-                dw.draws, dw.downweighted
-            ),
-            _ if dw.draws > 0 => format!(
-                "; its uncertainty ({} draws) moves no compared residual by more than the noise",
-                dw.draws
-            ),
-            _ => "; taken as exact (no drive draws)".to_string(),
-        }
-    );
-    outln!(
-        "  {} model runs ({} failed) in {:.2} s (rtol {:e})",
-        c.evaluations,
-        c.failed_evaluations,
-        c.wall_s,
-        c.rtol
-    );
-    if let Some(n) = &c.noise {
-        outln!(
-            "  bootstrap: {} replicates ({} failed), noise estimated from the measurement: F_z {:.3} N, F_x {:.3} N, V_T {:.2e} m/s, V_dr {:.2e} m/s",
-            c.bootstrap_replicates,
-            c.bootstrap_failed,
-            n.wheel_load,
-            n.longitudinal_force,
-            n.tire_speed,
-            n.drum_speed
-        );
-    }
+    print_drive_and_runs(c);
     for w in &c.warnings {
         outln!("  warning: {}", w.message);
     }
@@ -429,4 +382,56 @@ pub fn synth_from_model(
         tw.t.len()
     );
     Ok(())
+}
+
+/// The summary's lines on the drive, the model runs and the noise.
+fn print_drive_and_runs(c: &Calibration) {
+    let channels: Vec<String> = c
+        .drive
+        .channels
+        .iter()
+        .filter_map(|ch| {
+            ch.degrees_of_freedom
+                .map(|d| format!("{} {:.1}", ch.channel, d))
+        })
+        .collect();
+    let dw = &c.drive_weights;
+    outln!(
+        "  drive: {}{}{}",
+        c.drive.conditioning.name(),
+        if channels.is_empty() {
+            String::new()
+        } else {
+            format!(" (degrees of freedom {})", channels.join(", "))
+        },
+        match dw.span {
+            Some([a, b]) if dw.draws > 0 => format!(
+                "; its uncertainty ({} draws) halves the weight of {} compared residuals in t = {a:.3}..{b:.3} s",
+                dw.draws, dw.downweighted
+            ),
+            _ if dw.draws > 0 => format!(
+                "; its uncertainty ({} draws) moves no compared residual by more than the noise",
+                dw.draws
+            ),
+            _ => "; taken as exact (no drive draws)".to_string(),
+        }
+    );
+    outln!(
+        "  {} model runs ({} failed) in {:.2} s (rtol {:e})",
+        c.evaluations,
+        c.failed_evaluations,
+        c.wall_s,
+        c.rtol
+    );
+    if let Some(n) = &c.noise {
+        outln!(
+            "  bootstrap: {} replicates ({} failed), noise estimated from the measurement: F_z {:.3} N, F_x {:.3} N, V_T {:.2e} m/s, V_dr {:.2e} m/s",
+            c.bootstrap_replicates,
+            c.bootstrap_failed,
+            n.wheel_load,
+            n.longitudinal_force,
+            n.tire_speed,
+            n.drum_speed
+        );
+    }
 }

@@ -144,31 +144,18 @@ pub fn calibrate(
     warnings::fail_loudly(&ctx, m)?;
     let mut warns = warnings::measurement(m);
     warns.extend(warnings::collect(&ctx, &parameters, &starts, &minima));
-    if o.profile {
-        let naive = stats::uncertainty(&o.parameters, &values, &fin.residuals, &fin.jacobian);
-        add_profiles(
-            &obj,
-            &fin,
-            &unc,
-            &naive.se_u,
-            o,
-            &mut parameters,
-            &mut warns,
-        );
-    }
-    let boot = (o.bootstrap > 0).then(|| {
-        let f = bootstrap::Fitted {
-            z: &fin.x,
-            mu: &fitted_mu,
-            parameters: &parameters,
-            se_u: &unc.se_u,
-            dof: &unc.dof,
-            weights: &obj.weights,
-        };
-        let b = bootstrap::bootstrap(scenario, m, o, &setup, &f);
-        add_bootstrap(&b, o, &mut parameters, &mut warns);
-        b
-    });
+    let extra = Extra {
+        scenario,
+        m,
+        o,
+        setup: &setup,
+        obj: &obj,
+        fin: &fin,
+        unc: &unc,
+        values: &values,
+        fitted_mu: &fitted_mu,
+    };
+    let boot = extra.add(&mut parameters, &mut warns);
     let s = &setup.samples;
     let fitted = spec::with_params(scenario, &o.parameters, &values).ok();
     let fitted_mu_for_series = fitted_mu.clone();
@@ -405,6 +392,49 @@ fn uncertainty(
         &fin.jacobian,
         Some(&dt),
     )
+}
+
+/// What the optional intervals (`profile`, `bootstrap`) need of the fit.
+struct Extra<'a> {
+    scenario: &'a Scenario,
+    m: &'a Measurement,
+    o: &'a CalibrationOptions,
+    setup: &'a Setup,
+    obj: &'a Objective,
+    fin: &'a lsq::Minimum,
+    unc: &'a stats::Uncertainty,
+    values: &'a [f64],
+    fitted_mu: &'a [f64],
+}
+
+impl Extra<'_> {
+    /// Adds the profile and bootstrap intervals that the options ask for
+    /// (and their warnings); the bootstrap's record when it ran.
+    fn add(
+        &self,
+        parameters: &mut [FittedParameter],
+        warns: &mut Vec<Warning>,
+    ) -> Option<bootstrap::Bootstrap> {
+        let (o, fin) = (self.o, self.fin);
+        if o.profile {
+            let naive =
+                stats::uncertainty(&o.parameters, self.values, &fin.residuals, &fin.jacobian);
+            add_profiles(self.obj, fin, self.unc, &naive.se_u, o, parameters, warns);
+        }
+        (o.bootstrap > 0).then(|| {
+            let f = bootstrap::Fitted {
+                z: &fin.x,
+                mu: self.fitted_mu,
+                parameters,
+                se_u: &self.unc.se_u,
+                dof: &self.unc.dof,
+                weights: &self.obj.weights,
+            };
+            let b = bootstrap::bootstrap(self.scenario, self.m, o, self.setup, &f);
+            add_bootstrap(&b, o, parameters, warns);
+            b
+        })
+    }
 }
 
 fn all_failed(local: &[Local]) -> CalibrateError {
