@@ -157,6 +157,32 @@ fn print_summary(
             }
         );
     }
+    print_fit_and_measurement(s);
+    outln!(
+        "  energy budget: largest relative residual of a passage {:.3e}",
+        s.max_relative_residual
+    );
+    let names: Vec<String> = picks.iter().map(|k| format!("passage_{k}.csv")).collect();
+    outln!(
+        "  wrote {}/passages.csv, {}, summary.json{}",
+        a.out.display(),
+        names.join(", "),
+        if s.magic_formula.is_some() {
+            ", mu_bar.tir"
+        } else {
+            ""
+        }
+    );
+    if let Some(k) = figures {
+        outln!(
+            "  drew {k} figures into {}/figures (PNG and SVG)",
+            a.out.display()
+        );
+    }
+}
+
+/// The summary's lines on the Magic Formula fit of μ̄ and the measurement.
+fn print_fit_and_measurement(s: &RollingSummary) {
     match &s.magic_formula {
         Some(f) => {
             let c = &f.coefficients;
@@ -186,27 +212,6 @@ fn print_summary(
             m.measured_peak,
             m.measured_peak_slip,
             m.peak_difference
-        );
-    }
-    outln!(
-        "  energy budget: largest relative residual of a passage {:.3e}",
-        s.max_relative_residual
-    );
-    let names: Vec<String> = picks.iter().map(|k| format!("passage_{k}.csv")).collect();
-    outln!(
-        "  wrote {}/passages.csv, {}, summary.json{}",
-        a.out.display(),
-        names.join(", "),
-        if s.magic_formula.is_some() {
-            ", mu_bar.tir"
-        } else {
-            ""
-        }
-    );
-    if let Some(k) = figures {
-        outln!(
-            "  drew {k} figures into {}/figures (PNG and SVG)",
-            a.out.display()
         );
     }
 }
