@@ -129,17 +129,7 @@ pub fn calibrate(
     })?;
     let rms = obj.rms_of(&fitted_mu);
     let noise_sd = setup.samples.noise_raw;
-    let ctx = warnings::Context {
-        o,
-        samples: &setup.samples,
-        weights: &obj.weights,
-        residuals: &fin.residuals,
-        jacobian: &fin.jacobian,
-        unc: &unc,
-        noise_sd: setup.samples.noise,
-        drive_variance: &effect.variance,
-        independent_every: obj.comparison.as_ref().map_or(1, |c| c.independent_every),
-    };
+    let ctx = warning_context(o, &setup, &obj, &fin, &unc, &effect.variance);
     let residual_to_noise = warnings::residual_to_noise(&ctx);
     warnings::fail_loudly(&ctx, m)?;
     let mut warns = warnings::measurement(m);
@@ -156,6 +146,7 @@ pub fn calibrate(
         fitted_mu: &fitted_mu,
     };
     let boot = extra.add(&mut parameters, &mut warns);
+    let runs = counts(&[base, &obj1, &obj]);
     let s = &setup.samples;
     let fitted = spec::with_params(scenario, &o.parameters, &values).ok();
     let fitted_mu_for_series = fitted_mu.clone();
@@ -181,13 +172,8 @@ pub fn calibrate(
         residual_to_noise,
         drive_weights,
         iterations: starts[best].iterations,
-        evaluations: base.evaluations.load(Ordering::Relaxed)
-            + obj1.evaluations.load(Ordering::Relaxed)
-            + obj.evaluations.load(Ordering::Relaxed)
-            + boot.as_ref().map_or(0, |b| b.evaluations),
-        failed_evaluations: base.failures.load(Ordering::Relaxed)
-            + obj1.failures.load(Ordering::Relaxed)
-            + obj.failures.load(Ordering::Relaxed),
+        evaluations: runs.0 + boot.as_ref().map_or(0, |b| b.evaluations),
+        failed_evaluations: runs.1,
         wall_s: started.elapsed().as_secs_f64(),
         design: global::report(base, &design),
         best_start: best,
@@ -392,6 +378,38 @@ fn uncertainty(
         &fin.jacobian,
         Some(&dt),
     )
+}
+
+/// Model runs made and failed by the objectives `objs`.
+fn counts(objs: &[&Objective]) -> (usize, usize) {
+    objs.iter().fold((0, 0), |(n, f), o| {
+        (
+            n + o.evaluations.load(Ordering::Relaxed),
+            f + o.failures.load(Ordering::Relaxed),
+        )
+    })
+}
+
+/// What the warnings judge the final fit by.
+fn warning_context<'a>(
+    o: &'a CalibrationOptions,
+    setup: &'a Setup,
+    obj: &'a Objective,
+    fin: &'a lsq::Minimum,
+    unc: &'a stats::Uncertainty,
+    drive_variance: &'a [f64],
+) -> warnings::Context<'a> {
+    warnings::Context {
+        o,
+        samples: &setup.samples,
+        weights: &obj.weights,
+        residuals: &fin.residuals,
+        jacobian: &fin.jacobian,
+        unc,
+        noise_sd: setup.samples.noise,
+        drive_variance,
+        independent_every: obj.comparison.as_ref().map_or(1, |c| c.independent_every),
+    }
 }
 
 /// What the optional intervals (`profile`, `bootstrap`) need of the fit.
