@@ -8,6 +8,10 @@
 //! keys, build, run with the metrics observer, format and append the row) on
 //! 1 and on 2 threads; the study's overhead per run against the bare solve,
 //! and the speed-up from 1 to 2 threads.
+//!
+//! `SLUSHSIM_BENCH_ONCE=N valgrind --tool=callgrind target/release/deps/study-HASH`
+//! runs the same study with N base samples (6·N runs) once on one thread,
+//! for an instruction count per run that does not depend on the load.
 
 use std::path::Path;
 use std::time::Instant;
@@ -48,6 +52,11 @@ struct Null;
 impl Observer for Null {
     fn on_sample(&mut self, _: &Model, _: &Sample) -> Result<(), String> {
         Ok(())
+    }
+    /// The bare solve is the solve a study needs: no melting (as
+    /// `MetricsObserver` declines it).
+    fn wants_melting(&self) -> bool {
+        false
     }
 }
 
@@ -94,6 +103,20 @@ fn study(plan: &Plan, threads: usize) {
 }
 
 fn main() {
+    // SLUSHSIM_BENCH_ONCE=N: the study of N base samples (N·6 runs) once on
+    // one thread and nothing else, for instruction counts that do not depend
+    // on the machine's load (`valgrind --tool=callgrind`)
+    if let Some(n) = std::env::var("SLUSHSIM_BENCH_ONCE")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+    {
+        let text = PLAN.replace("n = 171", &format!("n = {n}"));
+        let file = parse_study(&text, "bench", Path::new("")).expect("valid study");
+        let plan = Plan::new(&file).expect("valid plan");
+        study(&plan, 1);
+        println!("study of {} runs, once, 1 thread", plan.len());
+        return;
+    }
     let file = parse_study(PLAN, "bench", Path::new("")).expect("valid study");
     let plan = Plan::new(&file).expect("valid plan");
     let n = plan.len();

@@ -301,6 +301,19 @@ pub trait Observer {
     fn interrupted(&self) -> bool {
         false
     }
+    /// Whether this observer reads the one-way melting of the samples
+    /// ([`Sample::melt`]) or the run's [`RunResult::melting`] (MODEL.md
+    /// section 16). An observer that reads only the mechanics, the heat and
+    /// the budget (a study's metrics) returns `false`: a model without
+    /// thermal states then skips the melting quadratures of every step and
+    /// sample (about an eighth of a solve), the samples carry NaN ice,
+    /// temperature and melted mass, and the result's melting is NaN with no
+    /// melt-out instants. Everything else is the same to the bit (the
+    /// melting of a one-way model does not act back on the mechanics). A
+    /// model with thermal states computes its melting in any case.
+    fn wants_melting(&self) -> bool {
+        true
+    }
 }
 
 /// Several observers in one: each call goes to all of them, in order.
@@ -325,6 +338,9 @@ impl Observer for Observers<'_> {
     }
     fn interrupted(&self) -> bool {
         self.0.iter().any(|o| o.interrupted())
+    }
+    fn wants_melting(&self) -> bool {
+        self.0.iter().any(|o| o.wants_melting())
     }
 }
 
@@ -505,7 +521,7 @@ pub fn run(
     solver.validate()?;
     let start = Instant::now();
     let t_end = opts.duration;
-    let mut d = Driver::new(model, opts);
+    let mut d = Driver::new(model, opts, observer.wants_melting());
     let y0 = model.initial_state();
     let e0 = model.mechanical_energy(0.0, &y0);
     check_finite(0.0, "initial state y", &y0)?;
@@ -617,14 +633,27 @@ struct Driver<'m> {
     tracker: ClaimTracker,
     /// Melt potentials at the Gauss nodes (exact one-way melting).
     potential: Vec<f64>,
+    /// The one-way melting is integrated ([`Observer::wants_melting`], or a
+    /// model with thermal states, whose melting is part of the state).
+    melting: bool,
     melt: MeltValues,
     melt_out: MeltOutTracker,
 }
 
 impl<'m> Driver<'m> {
-    fn new(model: &'m Model, opts: &RunOptions) -> Self {
+    fn new(model: &'m Model, opts: &RunOptions, melting: bool) -> Self {
         let layout = model.quad_layout();
         let nq = layout.len();
+        let melting = melting || model.has_thermal_states();
+        let mut melt = MeltValues::new(model.layers());
+        if !melting {
+            let nan = |v: &mut Vec<f64>| v.fill(f64::NAN);
+            nan(&mut melt.ice);
+            nan(&mut melt.temperature);
+            nan(&mut melt.progress);
+            melt.melted_mass = f64::NAN;
+            melt.heat_out = f64::NAN;
+        }
         Driver {
             model,
             layout,
@@ -642,7 +671,8 @@ impl<'m> Driver<'m> {
             contact_heat: 0.0,
             tracker: ClaimTracker::new(model.layers()),
             potential: vec![0.0; layout.layers],
-            melt: MeltValues::new(model.layers()),
+            melting,
+            melt,
             melt_out: MeltOutTracker::new(model),
         }
     }
@@ -664,13 +694,15 @@ impl<'m> Driver<'m> {
         check_finite(t, "quadrature (heat, work)", q)?;
         check_finite(t, "energy residual", &[residual])?;
         self.sample.check()?;
-        let m = &mut self.melt;
-        let mass = self.sample.obs.inputs.column.layer_mass;
-        let totals =
-            model.thermal_sample(mass, y, q, &mut m.ice, &mut m.temperature, &mut m.progress);
-        m.melted_mass = totals.melted_mass;
-        m.heat_out = totals.heat_out;
-        self.melt_out.push(t, &m.progress);
+        if self.melting {
+            let m = &mut self.melt;
+            let mass = self.sample.obs.inputs.column.layer_mass;
+            let totals =
+                model.thermal_sample(mass, y, q, &mut m.ice, &mut m.temperature, &mut m.progress);
+            m.melted_mass = totals.melted_mass;
+            m.heat_out = totals.heat_out;
+            self.melt_out.push(t, &m.progress);
+        }
         let s = Sample {
             t,
             y,
@@ -704,7 +736,7 @@ impl<'m> Driver<'m> {
             model.integrands(&node.y, &node.obs, &mut self.g[k]);
             self.contact_heat += h * GL_WEIGHTS[k] * node.obs.contact_heat;
         }
-        if !model.has_thermal_states() {
+        if self.melting && !model.has_thermal_states() {
             let l = &self.layout;
             let rate = self
                 .nodes
@@ -904,7 +936,11 @@ impl<'m> Driver<'m> {
             claims,
             warnings,
             melting: MeltResult {
-                melt_out_time: self.melt_out.times.clone(),
+                melt_out_time: if self.melting {
+                    self.melt_out.times.clone()
+                } else {
+                    Vec::new()
+                },
                 last: self.melt.clone(),
             },
         }
@@ -1100,5 +1136,51 @@ mod tests {
             };
             assert_eq!(o.sample_times(), [0.0, 14.0], "output_interval {dt}");
         }
+    }
+
+    /// A recorder that declines the melting.
+    struct Mechanics(Recorder);
+    impl Observer for Mechanics {
+        fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), String> {
+            self.0.on_sample(model, sample)
+        }
+        fn wants_melting(&self) -> bool {
+            false
+        }
+    }
+
+    /// An observer that does not want the melting gets the same mechanics,
+    /// heat, budget, peak and claims to the bit, in fewer instructions, and
+    /// melting values that say they were not computed (NaN, no melt-out).
+    #[test]
+    fn a_run_without_the_melting_has_the_same_mechanics_to_the_bit() {
+        use crate::model::{Model, ModelParams};
+        let opts = RunOptions {
+            duration: 1.0,
+            output_interval: 0.05,
+        };
+        let model = Model::new(ModelParams::default(), opts.duration).unwrap();
+        let so = SolverOptions::default();
+        let mut full = Recorder::default();
+        let a = run(&model, &opts, &so, &mut full).unwrap();
+        let mut lean = Mechanics(Recorder::default());
+        let b = run(&model, &opts, &so, &mut lean).unwrap();
+        let lean = lean.0;
+        assert_eq!(a.heat_per_layer, b.heat_per_layer);
+        assert_eq!(a.budget, b.budget);
+        assert_eq!(a.stats, b.stats);
+        assert_eq!(format!("{:?}", a.peak), format!("{:?}", b.peak));
+        assert_eq!(format!("{:?}", a.claims), format!("{:?}", b.claims));
+        assert_eq!(full.v, lean.v);
+        assert_eq!(full.force_coefficient, lean.force_coefficient);
+        assert_eq!(full.energy_residual, lean.energy_residual);
+        // the full run melts (the reference's friction heat reaches the ice)
+        assert!(a.melting.last.melted_mass > 0.0);
+        assert!(full.melted_mass.iter().all(|m| m.is_finite()));
+        assert_eq!(a.melting.melt_out_time.len(), model.layers());
+        assert!(b.melting.last.melted_mass.is_nan() && b.melting.last.heat_out.is_nan());
+        assert!(b.melting.last.ice.iter().all(|x| x.is_nan()));
+        assert!(b.melting.melt_out_time.is_empty());
+        assert!(lean.melted_mass.iter().all(|m| m.is_nan()));
     }
 }

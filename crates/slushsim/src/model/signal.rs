@@ -213,6 +213,59 @@ pub struct KnotSpline {
     pub curvatures: Vec<f64>,
     /// `∫_{t_0}^{t_k}` of the spline, for the exact integral.
     cum: Vec<f64>,
+    /// Knots per second of the mean spacing, `(n − 1)/(t_{n−1} − t_0)`
+    /// [1/s], for [`segment_of`].
+    per_second: f64,
+    /// Segment k as `c0 + c1 s + c2 s² + c3 s³` in `s = x − t_k` \[s\]: the
+    /// right-hand side of a driven run evaluates four of these splines, and
+    /// the knot form's three divisions per evaluation were most of the cost
+    /// of a drive channel once the segment is found in O(1).
+    poly: Vec<[f64; 4]>,
+}
+
+/// Index k with `t_k <= x < t_{k+1}`, clamped to `0..=n − 2`, of strictly
+/// increasing knots `t` whose mean density is `per_second` \[1/s\].
+///
+/// A driven run evaluates its four drive channels at every right-hand side,
+/// each a spline of up to a thousand knots: a binary search there was a
+/// third of a calibration's time (cache misses over the knot arrays, an
+/// unpredictable branch per halving). The knots of a measurement are
+/// (nearly) evenly spaced, so the index is guessed from the mean spacing and
+/// corrected by a few steps to the neighbours; uneven knots (a gap, a
+/// table of a few hand-written points) fall back to the binary search on the
+/// part that is left. The same index as `partition_point`, always.
+#[inline]
+fn segment_of(t: &[f64], per_second: f64, x: f64) -> usize {
+    let n = t.len();
+    let last = n.saturating_sub(2);
+    let guess = (x - t[0]) * per_second;
+    // NaN and negative guesses go to 0 by the saturating cast
+    let mut k = (guess as usize).min(last);
+    for _ in 0..4 {
+        if t[k] > x {
+            if k == 0 {
+                return 0;
+            }
+            k -= 1;
+        } else if k < last && t[k + 1] <= x {
+            k += 1;
+        } else {
+            return k;
+        }
+    }
+    if t[k] > x {
+        t[..=k].partition_point(|&a| a <= x).max(1) - 1
+    } else {
+        (k + t[k..].partition_point(|&a| a <= x)).clamp(1, n - 1) - 1
+    }
+}
+
+/// `(n − 1)/(t_{n−1} − t_0)` of knots `t` [1/s] (0 for fewer than 2).
+fn knot_density(t: &[f64]) -> f64 {
+    match (t.first(), t.last()) {
+        (Some(a), Some(b)) if b > a => (t.len() - 1) as f64 / (b - a),
+        _ => 0.0,
+    }
 }
 
 impl KnotSpline {
@@ -250,22 +303,33 @@ impl KnotSpline {
     /// A spline of parts already checked (a smoothing fit's own).
     pub(crate) fn from_parts(t: Vec<f64>, values: Vec<f64>, curvatures: Vec<f64>) -> Self {
         let n = t.len();
+        let per_second = knot_density(&t);
         let mut s = KnotSpline {
             t,
             values,
             curvatures,
             cum: vec![0.0; n],
+            per_second,
+            poly: Vec::with_capacity(n.saturating_sub(1)),
         };
         for k in 1..n {
             s.cum[k] = s.cum[k - 1] + s.segment_integral(k - 1, s.t[k]);
+            let (y0, y1, m0, m1, h) = s.parts(k - 1);
+            // the knot form's Taylor coefficients at t_k: v = y0,
+            // v' = (y1 − y0)/h − h (2 M0 + M1)/6, v'' = M0, v''' = (M1 − M0)/h
+            s.poly.push([
+                y0,
+                (y1 - y0) / h - h * (2.0 * m0 + m1) / 6.0,
+                0.5 * m0,
+                (m1 - m0) / (6.0 * h),
+            ]);
         }
         s
     }
 
     /// Index k with `t_k <= x < t_{k+1}` (clamped to the last interval).
     fn segment(&self, x: f64) -> usize {
-        let n = self.t.len();
-        self.t.partition_point(|&a| a <= x).clamp(1, n - 1) - 1
+        segment_of(&self.t, self.per_second, x)
     }
 
     /// `(y_k, y_{k+1}, M_k, M_{k+1}, h)` of segment k.
@@ -294,12 +358,10 @@ impl KnotSpline {
             return (self.values[n - 1], 0.0);
         }
         let k = self.segment(x);
-        let (y0, y1, m0, m1, h) = self.parts(k);
-        let a = (self.t[k + 1] - x) / h;
-        let b = 1.0 - a;
-        let v = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-        let dv =
-            (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0 + (3.0 * b * b - 1.0) / 6.0 * h * m1;
+        let [c0, c1, c2, c3] = self.poly[k];
+        let s = x - self.t[k];
+        let v = c0 + s * (c1 + s * (c2 + s * c3));
+        let dv = c1 + s * (2.0 * c2 + s * (3.0 * c3));
         (v, dv)
     }
 
@@ -421,6 +483,8 @@ pub struct Pchip {
     d: Vec<f64>,
     /// `∫_{t_0}^{t_k}` of the interpolant, for the exact integral.
     cum: Vec<f64>,
+    /// Mean knot density [1/s], for [`segment_of`].
+    per_second: f64,
 }
 
 /// Checks samples `(t_k, v_k)`: equal lengths, at least 2, finite, `t`
@@ -475,11 +539,13 @@ impl Pchip {
             d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
             d[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
         }
+        let per_second = knot_density(&t);
         let mut p = Pchip {
             t,
             v,
             d,
             cum: vec![0.0; n],
+            per_second,
         };
         for k in 1..n {
             p.cum[k] = p.cum[k - 1] + p.segment_integral(k - 1, p.t[k]);
@@ -494,13 +560,7 @@ impl Pchip {
 
     fn segment(&self, t: f64) -> usize {
         // index k with t_k <= t < t_{k+1}
-        match self
-            .t
-            .binary_search_by(|x| x.partial_cmp(&t).expect("finite"))
-        {
-            Ok(k) => k.min(self.t.len() - 2),
-            Err(k) => k.saturating_sub(1).min(self.t.len() - 2),
-        }
+        segment_of(&self.t, self.per_second, t)
     }
 
     /// Value and derivative at `t`; constant extrapolation outside the table.
@@ -582,6 +642,94 @@ fn end_slope(h0: f64, h1: f64, del0: f64, del1: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::model::params::{ModelParams, SignalSpec};
+
+    /// The spline's power form gives the knot form's value and slope
+    /// (de Boor's `a y0 + b y1 + ((a³ − a) M0 + (b³ − b) M1) h²/6`, written
+    /// out here) to rounding, inside every segment and at the knots.
+    #[test]
+    fn the_power_form_is_the_knot_form() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(9);
+        let n = 200;
+        let mut t = vec![0.0];
+        for _ in 1..n {
+            let next = t[t.len() - 1] + rng.random_range(0.5e-3..1.5e-3);
+            t.push(next);
+        }
+        let v: Vec<f64> = (0..n).map(|_| rng.random_range(10.0..14.0)).collect();
+        let m: Vec<f64> = (0..n).map(|_| rng.random_range(-1e5..1e5)).collect();
+        let sp = KnotSpline::new(t.clone(), v.clone(), m.clone()).unwrap();
+        for k in 0..n - 1 {
+            let h = t[k + 1] - t[k];
+            for b in [0.0, 0.1, 0.37, 0.5, 0.81, 0.999] {
+                let x = t[k] + b * h;
+                let a = (t[k + 1] - x) / h;
+                let b = 1.0 - a;
+                let want = a * v[k]
+                    + b * v[k + 1]
+                    + ((a * a * a - a) * m[k] + (b * b * b - b) * m[k + 1]) * h * h / 6.0;
+                let slope = (v[k + 1] - v[k]) / h - (3.0 * a * a - 1.0) / 6.0 * h * m[k]
+                    + (3.0 * b * b - 1.0) / 6.0 * h * m[k + 1];
+                let (got, dgot) = sp.eval(x);
+                assert!(
+                    (got - want).abs() <= 1e-14 * want.abs(),
+                    "v at {x}: {got} vs {want}"
+                );
+                // the slope is a difference of terms of size (v1 − v0)/h ≈ 4e3
+                assert!(
+                    (dgot - slope).abs() <= 1e-10 * (1.0 + slope.abs()),
+                    "v' at {x}: {dgot} vs {slope}"
+                );
+            }
+        }
+        assert_eq!(sp.eval(t[0]).0, v[0]);
+    }
+
+    /// The guessed segment is the binary search's, on even knots, on knots
+    /// with gaps and clusters, at the knots themselves, between them and
+    /// outside: every k with `t_k <= x < t_{k+1}` (clamped).
+    #[test]
+    fn the_guessed_segment_is_the_binary_searchs() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(5);
+        let reference =
+            |t: &[f64], x: f64| t.partition_point(|&a| a <= x).clamp(1, t.len() - 1) - 1;
+        let mut sets: Vec<Vec<f64>> = vec![
+            (0..1001).map(|i| i as f64 * 1e-3).collect(),
+            vec![0.0, 1.0],
+            vec![0.0, 1e-3, 2e-3, 10.0, 10.001, 14.0],
+        ];
+        for _ in 0..20 {
+            let n = rng.random_range(2..300);
+            let mut t = vec![rng.random_range(-5.0..5.0)];
+            for _ in 1..n {
+                // mostly even, sometimes a gap of up to 500 spacings
+                let gap = if rng.random_bool(0.05) {
+                    rng.random_range(1.0..500.0)
+                } else {
+                    rng.random_range(0.5..1.5)
+                };
+                let next = t[t.len() - 1] + 1e-3 * gap;
+                t.push(next);
+            }
+            sets.push(t);
+        }
+        for t in &sets {
+            let d = knot_density(t);
+            let (a, b) = (t[0], t[t.len() - 1]);
+            let mut xs: Vec<f64> = t.clone();
+            xs.extend(t.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+            xs.extend((0..500).map(|_| rng.random_range(a - 1.0..b + 1.0)));
+            for x in xs {
+                assert_eq!(
+                    segment_of(t, d, x),
+                    reference(t, x),
+                    "x = {x} on {} knots",
+                    t.len()
+                );
+            }
+        }
+    }
 
     /// A constant's value, zero derivative, range and integral c·t by hand
     /// (13.333 m/s held for 14 s: the drum's 48 km/h travel 186.667 m).

@@ -206,34 +206,25 @@ impl Rodas4 {
             }
         })?;
         self.stats.lu_decompositions += 1;
-        // the sums below run over j inside each component i, in the order
-        // of the formulas (stage by stage over whole vectors: no index
-        // bookkeeping in the inner loop, the same operations)
         for s in 0..6 {
-            // stage argument and right-hand side
+            // stage argument and right-hand side; k_s holds Σ_j c_sj k_j
+            // first, then the stage's right-hand side
             if s == 0 {
                 self.fx.copy_from_slice(&self.f0);
+                self.k[0].fill(0.0);
             } else {
-                self.arg.copy_from_slice(&self.y);
-                for j in 0..s {
-                    let c = A[s][j];
-                    for (a, k) in self.arg.iter_mut().zip(&self.k[j]) {
-                        *a += c * k;
-                    }
+                let (y, arg, k) = (&self.y, &mut self.arg, &mut self.k);
+                match s {
+                    1 => combine::<1>(y, k, arg),
+                    2 => combine::<2>(y, k, arg),
+                    3 => combine::<3>(y, k, arg),
+                    4 => combine::<4>(y, k, arg),
+                    _ => combine::<5>(y, k, arg),
                 }
                 sys.rhs(self.t + C[s] * h, &self.arg, &mut self.fx);
                 self.stats.rhs_evals += 1;
             }
-            let (done, rest) = self.k.split_at_mut(s);
-            let ks = &mut rest[0];
-            // ks holds Σ_j c_sj k_j first, then the stage's right-hand side
-            ks.fill(0.0);
-            for (j, kj) in done.iter().enumerate() {
-                let c = CC[s][j];
-                for (x, k) in ks.iter_mut().zip(kj) {
-                    *x += c * k;
-                }
-            }
+            let ks = &mut self.k[s];
             let hd = h * D[s];
             for ((x, f), ft) in ks.iter_mut().zip(&self.fx).zip(&self.ft) {
                 *x = f + hd * ft + *x / h;
@@ -244,6 +235,32 @@ impl Rodas4 {
             *a += k;
         }
         Ok(())
+    }
+}
+
+/// The stage-`S` argument `arg = y + Σ_{j<S} a_Sj k_j` and the known part
+/// `k_S = Σ_{j<S} c_Sj k_j` of its right-hand side, in one pass over the
+/// unknowns with the stage count fixed at compile time: the sums run over j
+/// inside each component i in the order of the formulas, the same
+/// operations as one vector pass per term (so the same bits), without the
+/// 2·S passes over whole vectors that were a tenth of a solve.
+#[inline(always)]
+fn combine<const S: usize>(y: &[f64], k: &mut [Vec<f64>; 6], arg: &mut [f64]) {
+    let n = y.len();
+    let (done, rest) = k.split_at_mut(S);
+    let ks = &mut rest[0][..n];
+    let arg = &mut arg[..n];
+    let done: [&[f64]; S] = std::array::from_fn(|j| &done[j][..n]);
+    let (a, c) = (&A[S], &CC[S]);
+    for i in 0..n {
+        let mut x = y[i];
+        let mut z = 0.0;
+        for j in 0..S {
+            x += a[j] * done[j][i];
+            z += c[j] * done[j][i];
+        }
+        arg[i] = x;
+        ks[i] = z;
     }
 }
 

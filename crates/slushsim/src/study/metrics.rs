@@ -67,6 +67,11 @@ impl Observer for MetricsObserver {
             None => Ok(()),
         }
     }
+    /// The metrics hold no melting column: without a recorder the run skips
+    /// the one-way melting (the same rows to the bit, an eighth less work).
+    fn wants_melting(&self) -> bool {
+        self.recorder.is_some()
+    }
 }
 
 /// What one run of a study gives.
