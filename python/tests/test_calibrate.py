@@ -68,3 +68,22 @@ def test_bad_calibrations_raise_python_errors(tmp_path: Path):
     m = slushsim.synthetic_measurement()
     with pytest.raises(slushsim.ScenarioError, match="expected two bounds LOWER:UPPER"):
         slushsim.calibrate(drive=m, fit=["friction.mu_v0=0.5"])
+
+
+def test_the_default_calibration_is_the_command_lines_default(tmp_path: Path, slushsim_cli):
+    """No option given on either side: the same defaults (drive conditioning,
+    global phase, drive draws, tolerances, window) give the same numbers."""
+    sc = tmp_path / "twin.toml"
+    sc.write_text(SHORT)
+    csv = tmp_path / "twin.csv"
+    slushsim_cli("measure", "synth", "--from-model", sc, "--rate", "200", "--seed", "4", "--out", csv)
+    fit = "friction.mu_v0=0.2:0.5"
+    slushsim_cli("calibrate", sc, "--drive", csv, "--fit", fit, "--out", tmp_path / "cli", "-q")
+    c = slushsim.calibrate(slushsim.Scenario.from_toml(sc), drive=csv, fit=[fit])
+    cli = json.loads((tmp_path / "cli" / "calibration.json").read_text())
+    mine = c.result
+    for d in (cli, mine):
+        d.pop("wall_s")
+    assert mine == cli
+    (p,) = c.parameters
+    assert p["ci95"][0] < 0.32 < p["ci95"][1]  # the twin's truth, by default
