@@ -69,6 +69,27 @@ pub struct Row {
     pub line: String,
 }
 
+/// The fields of one CSV line (`None`: not a row). A line without quotes is
+/// split at its commas, which is what a CSV reader makes of it; only a line
+/// with quotes goes through the `csv` crate, whose reader costs ≈ 0.2 M
+/// instructions to build (its 8 KiB buffer and state machine), once per
+/// line: as much as 1.5 % of a study's run when every row was parsed so.
+fn row_fields(line: &str) -> Option<Vec<String>> {
+    let body = line.strip_suffix('\n').unwrap_or(line);
+    let body = body.strip_suffix('\r').unwrap_or(body);
+    if body.is_empty() {
+        return None;
+    }
+    if !body.contains('"') {
+        return Some(body.split(',').map(String::from).collect());
+    }
+    let mut rd = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(line.as_bytes());
+    let rec = rd.records().next().and_then(|r| r.ok())?;
+    Some(rec.iter().map(String::from).collect())
+}
+
 /// Parses the data lines of a rows file; `name` for messages.
 pub fn parse_rows(text: &str, header: &[String], name: &str) -> Result<Vec<Row>, StudyError> {
     let corrupt = |line: usize, m: String| StudyError::Corrupt {
@@ -88,15 +109,7 @@ pub fn parse_rows(text: &str, header: &[String], name: &str) -> Result<Vec<Row>,
     }
     let mut rows = Vec::new();
     for (k, line) in lines.enumerate() {
-        let mut rd = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .from_reader(line.as_bytes());
-        let rec = rd
-            .records()
-            .next()
-            .and_then(|r| r.ok())
-            .ok_or_else(|| corrupt(k + 2, "not a CSV row".into()))?;
-        let fields: Vec<String> = rec.iter().map(String::from).collect();
+        let fields = row_fields(line).ok_or_else(|| corrupt(k + 2, "not a CSV row".into()))?;
         if fields.len() != header.len() {
             return Err(corrupt(
                 k + 2,
@@ -207,6 +220,32 @@ pub fn write_sorted(path: &Path, header: &[String], rows: &[&Row]) -> Result<(),
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The comma split of an unquoted line is the CSV reader's record, and
+    /// quoted lines still go through the reader.
+    #[test]
+    fn a_row_is_split_as_the_csv_reader_splits_it() {
+        let by_reader = |line: &str| -> Option<Vec<String>> {
+            let mut rd = csv::ReaderBuilder::new()
+                .has_headers(false)
+                .from_reader(line.as_bytes());
+            let rec = rd.records().next().and_then(|r| r.ok())?;
+            Some(rec.iter().map(String::from).collect())
+        };
+        for line in [
+            "3,0.25,1e-3,ok,\n",
+            "3,0.25,,ok,\r\n",
+            "0,-1.5e+300,NaN,failed,solver gave up\n",
+            "7,1,2",
+            ",\n",
+            "12,\"a, quoted\",ok\n",
+            "12,\"say \"\"x\"\"\",ok\n",
+        ] {
+            assert_eq!(row_fields(line), by_reader(line), "{line:?}");
+        }
+        assert_eq!(row_fields("\n"), None);
+        assert_eq!(row_fields(""), None);
+    }
 
     #[test]
     fn an_incomplete_last_line_is_dropped_and_done_rows_kept() {
