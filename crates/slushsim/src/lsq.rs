@@ -35,16 +35,18 @@ use thiserror::Error;
 
 use crate::solver::linalg::{lu_factor, lu_solve};
 
-/// A least-squares problem in `p` unknowns with `n` residuals.
-pub trait Problem {
+/// A least-squares problem in `p` unknowns with `n` residuals, whose
+/// points that cannot be evaluated are errors of type `E` (a message by
+/// default; [`minimize`] reports them as text).
+pub trait Problem<E = String> {
     /// Number of residuals `n`.
     fn residual_count(&self) -> usize;
     /// Residuals at `x` into `r` (length `n`). `Err` means the point cannot
     /// be evaluated; a trial step there is rejected.
-    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), String>;
+    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), E>;
     /// Jacobian `∂r/∂x` at `x` into `jac`, column-major (`jac[k·n + i] =
     /// ∂r_i/∂x_k`); `r` holds the residuals at `x`.
-    fn jacobian(&self, x: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), String>;
+    fn jacobian(&self, x: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), E>;
 }
 
 /// Settings of [`minimize`].
@@ -213,8 +215,8 @@ struct State {
     failed: usize,
 }
 
-fn try_steps(
-    pr: &dyn Problem,
+fn try_steps<E, P: Problem<E> + ?Sized>(
+    pr: &P,
     s: &mut State,
     a: &[f64],
     g: &[f64],
@@ -279,7 +281,11 @@ fn try_steps(
 /// let m = minimize(&Rosen, &[-1.2, 1.0], &o).unwrap();
 /// assert!((m.x[0] - 0.5).abs() < 1e-9 && (m.x[1] - 0.25).abs() < 1e-6);
 /// ```
-pub fn minimize(pr: &dyn Problem, x0: &[f64], o: &Options) -> Result<Minimum, LmError> {
+pub fn minimize<E: std::fmt::Display, P: Problem<E> + ?Sized>(
+    pr: &P,
+    x0: &[f64],
+    o: &Options,
+) -> Result<Minimum, LmError> {
     let p = x0.len();
     for b in [&o.lower, &o.upper] {
         if !b.is_empty() && b.len() != p {
@@ -293,7 +299,8 @@ pub fn minimize(pr: &dyn Problem, x0: &[f64], o: &Options) -> Result<Minimum, Lm
     let mut x = x0.to_vec();
     clip(&mut x, o);
     let mut r = vec![0.0; n];
-    pr.residuals(&x, &mut r).map_err(LmError::Start)?;
+    pr.residuals(&x, &mut r)
+        .map_err(|e| LmError::Start(e.to_string()))?;
     let cost = sum_sq(&r);
     if !cost.is_finite() {
         return Err(LmError::Start("the residuals are not finite".into()));
@@ -311,9 +318,9 @@ pub fn minimize(pr: &dyn Problem, x0: &[f64], o: &Options) -> Result<Minimum, Lm
     let mut stop = None;
     loop {
         pr.jacobian(&s.x, &s.r, &mut jac)
-            .map_err(|message| LmError::Jacobian {
+            .map_err(|e| LmError::Jacobian {
                 iteration: iterations,
-                message,
+                message: e.to_string(),
             })?;
         if stop.is_some() {
             break;

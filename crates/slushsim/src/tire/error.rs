@@ -71,3 +71,27 @@ pub enum TireFitError {
     #[error("{group}: the fit did not converge ({reason})")]
     NoConvergence { group: &'static str, reason: String },
 }
+
+/// Why a trial of a group's fit cannot be evaluated: the bounded
+/// Levenberg–Marquardt method ([`crate::lsq`]) rejects such a step, and
+/// reports it when it happens at the start or in the Jacobian.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum GroupEvalError {
+    #[error(
+        "{group}: the formula is not finite at point {point} (F_z = {fz} N, kappa = {kappa}, alpha = {alpha} rad)"
+    )]
+    Residual {
+        group: &'static str,
+        /// Index of the point in the fit's list.
+        point: usize,
+        fz: f64,
+        kappa: f64,
+        alpha: f64,
+    },
+    #[error("{group}: the Jacobian column of {coefficient} = {value} is not finite")]
+    Jacobian {
+        group: &'static str,
+        coefficient: &'static str,
+        value: f64,
+    },
+}

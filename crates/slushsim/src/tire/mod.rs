@@ -28,7 +28,7 @@ pub mod measured;
 pub mod solve;
 
 pub use coefficients::{Coefficients, Info, Mf61, Section};
-pub use error::{ConditionError, TirError, TireFitError};
+pub use error::{ConditionError, GroupEvalError, TirError, TireFitError};
 pub use file::{Channel, Header, Ranges, ReadTire, Residual, TireFile, read_tir, write_tir};
 pub use fit::{FitOptions, Mf61Fit, TirePoint, fit_mf61};
 pub use formula::Forces;
