@@ -173,3 +173,48 @@ fn a_slurm_array_shard_and_the_merge_give_the_single_runs_files() {
         );
     }
 }
+
+/// Each warning is printed once, and the file's header carries each once:
+/// the guide's small matrix, whose combined F_x group meets a singular
+/// direction among its core coefficients in several rounds of its fit
+/// (it was printed once per round).
+#[test]
+fn each_warning_is_printed_once() {
+    let d = tempdir();
+    let sc = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/tire_test/quick.toml");
+    let out = d.path().join("tt");
+    let a = slushsim()
+        .args(["tire-test"])
+        .arg(&sc)
+        .arg("--out")
+        .arg(&out)
+        .arg("--no-figures")
+        .assert()
+        .success();
+    let stderr = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+    let warnings: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("slushsim: warning: "))
+        .collect();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("combined slip, F_x: the points do not determine the shape")),
+        "the case of the duplicate is not met: {stderr}"
+    );
+    for w in &warnings {
+        let n = warnings.iter().filter(|v| *v == w).count();
+        assert_eq!(n, 1, "{w} printed {n} times:\n{stderr}");
+    }
+    let tir = std::fs::read_to_string(out.join("tire.tir")).unwrap();
+    let marked: Vec<&str> = tir.lines().filter(|l| l.starts_with("$ ***   ")).collect();
+    assert_eq!(marked.len(), warnings.len(), "{tir}");
+    for m in &marked {
+        assert_eq!(
+            marked.iter().filter(|v| *v == m).count(),
+            1,
+            "{m} in\n{tir}"
+        );
+    }
+}
