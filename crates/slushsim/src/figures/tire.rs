@@ -93,155 +93,169 @@ struct Panel {
     equal: bool,
 }
 
+/// A tire whose curves are drawn: its label, and whether thin (compared).
+type Drawn<'a> = (String, &'a Mf61, bool);
+
+/// A curve of a tire, thin for the compared one.
+fn curve(label: String, x: &[f64], y: Vec<f64>, k: usize, thin: bool) -> Line {
+    let l = Line::new(label, x, &y, k);
+    if thin { self::thin(l) } else { l }
+}
+
 /// The lines and dots of figure `kind`.
 fn panel(kind: Kind, r: &TireTestResult, compare: Option<(&str, &Mf61)>) -> Panel {
     let fit = r.fit.as_ref().map(|f| &f.tire);
-    let mut lines = Vec::new();
-    let mut dots = Vec::new();
-    let tires: Vec<(String, &Mf61, bool)> = fit
+    let tires: Vec<Drawn<'_>> = fit
         .map(|t| ("MF 6.1 fit".to_string(), t, false))
         .into_iter()
         .chain(compare.map(|(n, t)| (n.to_string(), t, true)))
         .collect();
-    let curve = |label: String, x: &[f64], y: Vec<f64>, k: usize, thin: bool| {
-        let l = Line::new(label, x, &y, k);
-        if thin { self::thin(l) } else { l }
+    match kind {
+        Kind::Fx | Kind::Fy | Kind::Mz => sweep_panel(kind, r, &tires),
+        Kind::Ellipse => ellipse_panel(r, &tires),
+    }
+}
+
+/// F_x(κ) at α = 0, or F_y(α) or M_z(α) at κ = 0: per load, the points and
+/// each tire's curve over their range.
+fn sweep_panel(kind: Kind, r: &TireTestResult, tires: &[Drawn<'_>]) -> Panel {
+    let mut lines = Vec::new();
+    let mut dots = Vec::new();
+    let sweep = if kind == Kind::Fx {
+        Sweep::Longitudinal
+    } else {
+        Sweep::Lateral
+    };
+    for (k, l) in loads(r).into_iter().enumerate() {
+        let mut pts = of(r, sweep, l);
+        if sweep == Sweep::Lateral {
+            // α = 0 belongs to the κ sweep; it is a point of both curves
+            pts.extend(r.conditions.iter().filter(|c| {
+                c.ok()
+                    && c.condition.load_factor == l
+                    && c.condition.kappa == 0.0
+                    && c.condition.alpha_deg == 0.0
+            }));
+        }
+        if pts.is_empty() {
+            continue;
+        }
+        let fz = pts[0].fz;
+        let xs: Vec<f64> = pts
+            .iter()
+            .map(|c| {
+                if kind == Kind::Fx {
+                    c.condition.kappa
+                } else {
+                    c.condition.alpha_deg
+                }
+            })
+            .collect();
+        let ys: Vec<f64> = pts
+            .iter()
+            .map(|c| match kind {
+                Kind::Fx => c.mu_bar_x * c.fz,
+                Kind::Fy => c.mu_bar_y * c.fz,
+                _ => c.aligning_moment * c.fz,
+            })
+            .collect();
+        dots.push(Dots {
+            points: xs.iter().copied().zip(ys).collect(),
+            color: COLORS[k % COLORS.len()],
+        });
+        let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let x = grid(lo, hi, 241);
+        for (name, t, thin) in tires {
+            let y: Vec<f64> = x.iter().map(|&v| sweep_value(kind, t, v, fz)).collect();
+            lines.push(curve(format!("{name}, F_z = {fz:.0} N"), &x, y, k, *thin));
+        }
+    }
+    let (xl, yl) = match kind {
+        Kind::Fx => ("longitudinal slip κ [-]", "longitudinal force F_x [N]"),
+        Kind::Fy => ("slip angle α [deg]", "lateral force F_y [N] (ISO 8855)"),
+        _ => ("slip angle α [deg]", "aligning moment M_z [N m] (ISO 8855)"),
+    };
+    Panel {
+        xl,
+        yl,
+        lines,
+        dots,
+        equal: false,
+    }
+}
+
+/// The value of figure `kind`'s channel of `t` at the abscissa `v` (κ for
+/// F_x, α [deg] otherwise) and load `fz` \[N\].
+fn sweep_value(kind: Kind, t: &Mf61, v: f64, fz: f64) -> f64 {
+    let f = if kind == Kind::Fx {
+        t.forces_unchecked(v, 0.0, fz)
+    } else {
+        t.forces_unchecked(0.0, v.to_radians(), fz)
     };
     match kind {
-        Kind::Fx | Kind::Fy | Kind::Mz => {
-            let sweep = if kind == Kind::Fx {
-                Sweep::Longitudinal
-            } else {
-                Sweep::Lateral
-            };
-            for (k, l) in loads(r).into_iter().enumerate() {
-                let mut pts = of(r, sweep, l);
-                if sweep == Sweep::Lateral {
-                    // α = 0 belongs to the κ sweep; it is a point of both curves
-                    pts.extend(r.conditions.iter().filter(|c| {
-                        c.ok()
-                            && c.condition.load_factor == l
-                            && c.condition.kappa == 0.0
-                            && c.condition.alpha_deg == 0.0
-                    }));
-                }
-                if pts.is_empty() {
-                    continue;
-                }
-                let fz = pts[0].fz;
-                let xs: Vec<f64> = pts
-                    .iter()
-                    .map(|c| {
-                        if kind == Kind::Fx {
-                            c.condition.kappa
-                        } else {
-                            c.condition.alpha_deg
-                        }
-                    })
-                    .collect();
-                let ys: Vec<f64> = pts
-                    .iter()
-                    .map(|c| match kind {
-                        Kind::Fx => c.mu_bar_x * c.fz,
-                        Kind::Fy => c.mu_bar_y * c.fz,
-                        _ => c.aligning_moment * c.fz,
-                    })
-                    .collect();
-                dots.push(Dots {
-                    points: xs.iter().copied().zip(ys).collect(),
-                    color: COLORS[k % COLORS.len()],
-                });
-                let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
-                let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                let x = grid(lo, hi, 241);
-                for (name, t, thin) in &tires {
-                    let y: Vec<f64> = x
-                        .iter()
-                        .map(|&v| {
-                            let f = if kind == Kind::Fx {
-                                t.forces_unchecked(v, 0.0, fz)
-                            } else {
-                                t.forces_unchecked(0.0, v.to_radians(), fz)
-                            };
-                            match kind {
-                                Kind::Fx => f.fx,
-                                Kind::Fy => f.fy,
-                                _ => f.mz,
-                            }
-                        })
-                        .collect();
-                    lines.push(curve(format!("{name}, F_z = {fz:.0} N"), &x, y, k, *thin));
-                }
-            }
-            let (xl, yl) = match kind {
-                Kind::Fx => ("longitudinal slip κ [-]", "longitudinal force F_x [N]"),
-                Kind::Fy => ("slip angle α [deg]", "lateral force F_y [N] (ISO 8855)"),
-                _ => ("slip angle α [deg]", "aligning moment M_z [N m] (ISO 8855)"),
-            };
-            Panel {
-                xl,
-                yl,
-                lines,
-                dots,
-                equal: false,
-            }
-        }
-        Kind::Ellipse => {
-            let ls = loads(r);
-            let nominal = ls
+        Kind::Fx => f.fx,
+        Kind::Fy => f.fy,
+        _ => f.mz,
+    }
+}
+
+/// F_x against F_y at combined slip, nominal load: per slip angle, the
+/// points and each tire's curve over their κ range.
+fn ellipse_panel(r: &TireTestResult, tires: &[Drawn<'_>]) -> Panel {
+    let mut lines = Vec::new();
+    let mut dots = Vec::new();
+    let ls = loads(r);
+    let nominal = ls
+        .iter()
+        .copied()
+        .min_by(|a, b| (a - 1.0).abs().total_cmp(&(b - 1.0).abs()))
+        .unwrap_or(1.0);
+    let mut alphas: Vec<f64> = of(r, Sweep::Combined, nominal)
+        .iter()
+        .map(|c| c.condition.alpha_deg)
+        .collect();
+    alphas.sort_by(f64::total_cmp);
+    alphas.dedup();
+    for (k, a) in alphas.iter().enumerate() {
+        let pts: Vec<&ConditionResult> = r
+            .conditions
+            .iter()
+            .filter(|c| c.ok() && c.condition.load_factor == nominal && c.condition.alpha_deg == *a)
+            .collect();
+        let fz = pts[0].fz;
+        dots.push(Dots {
+            points: pts
                 .iter()
-                .copied()
-                .min_by(|a, b| (a - 1.0).abs().total_cmp(&(b - 1.0).abs()))
-                .unwrap_or(1.0);
-            let mut alphas: Vec<f64> = of(r, Sweep::Combined, nominal)
+                .map(|c| (c.mu_bar_y * c.fz, c.mu_bar_x * c.fz))
+                .collect(),
+            color: COLORS[k % COLORS.len()],
+        });
+        let lo = pts
+            .iter()
+            .map(|c| c.condition.kappa)
+            .fold(f64::INFINITY, f64::min);
+        let hi = pts
+            .iter()
+            .map(|c| c.condition.kappa)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let kap = grid(lo, hi, 241);
+        for (name, t, thin) in tires {
+            let f: Vec<_> = kap
                 .iter()
-                .map(|c| c.condition.alpha_deg)
+                .map(|&kk| t.forces_unchecked(kk, a.to_radians(), fz))
                 .collect();
-            alphas.sort_by(f64::total_cmp);
-            alphas.dedup();
-            for (k, a) in alphas.iter().enumerate() {
-                let pts: Vec<&ConditionResult> = r
-                    .conditions
-                    .iter()
-                    .filter(|c| {
-                        c.ok() && c.condition.load_factor == nominal && c.condition.alpha_deg == *a
-                    })
-                    .collect();
-                let fz = pts[0].fz;
-                dots.push(Dots {
-                    points: pts
-                        .iter()
-                        .map(|c| (c.mu_bar_y * c.fz, c.mu_bar_x * c.fz))
-                        .collect(),
-                    color: COLORS[k % COLORS.len()],
-                });
-                let lo = pts
-                    .iter()
-                    .map(|c| c.condition.kappa)
-                    .fold(f64::INFINITY, f64::min);
-                let hi = pts
-                    .iter()
-                    .map(|c| c.condition.kappa)
-                    .fold(f64::NEG_INFINITY, f64::max);
-                let kap = grid(lo, hi, 241);
-                for (name, t, thin) in &tires {
-                    let f: Vec<_> = kap
-                        .iter()
-                        .map(|&kk| t.forces_unchecked(kk, a.to_radians(), fz))
-                        .collect();
-                    let x: Vec<f64> = f.iter().map(|f| f.fy).collect();
-                    let y: Vec<f64> = f.iter().map(|f| f.fx).collect();
-                    lines.push(curve(format!("{name}, α = {a}°"), &x, y, k, *thin));
-                }
-            }
-            Panel {
-                xl: "lateral force F_y [N]",
-                yl: "longitudinal force F_x [N]",
-                lines,
-                dots,
-                equal: true,
-            }
+            let x: Vec<f64> = f.iter().map(|f| f.fy).collect();
+            let y: Vec<f64> = f.iter().map(|f| f.fx).collect();
+            lines.push(curve(format!("{name}, α = {a}°"), &x, y, k, *thin));
         }
+    }
+    Panel {
+        xl: "lateral force F_y [N]",
+        yl: "longitudinal force F_x [N]",
+        lines,
+        dots,
+        equal: true,
     }
 }
 

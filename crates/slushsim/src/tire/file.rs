@@ -145,7 +145,6 @@ fn wrapped(s: &mut String, lead: &str, items: &[String]) {
 /// full (shortest round-trip form), so [`read_tir`] gives back the same
 /// numbers.
 pub fn write_tir(f: &TireFile) -> String {
-    let t = &f.tire;
     let h = &f.header;
     let mut s = String::new();
     if !h.warnings.is_empty() {
@@ -164,7 +163,25 @@ pub fn write_tir(f: &TireFile) -> String {
         "! : COMMENT : written by slushsim {}",
         env!("CARGO_PKG_VERSION")
     );
-    rule(&mut s, "header");
+    write_header(&mut s, h);
+    for (rule_name, section, entries) in operating_sections(f) {
+        if let Some(r) = rule_name {
+            rule(&mut s, r);
+        }
+        let _ = writeln!(s, "[{section}]");
+        for (key, value, comment) in entries {
+            kv(&mut s, key, &value, comment);
+        }
+    }
+    write_coefficients(&mut s, &f.tire, h);
+    s
+}
+
+/// The header comment: the model, the source, the coefficients fitted and
+/// left neutral (grouped by reason), the residuals, the cautions and the
+/// verdict on the fit's quality.
+fn write_header(s: &mut String, h: &Header) {
+    rule(s, "header");
     let _ = writeln!(
         s,
         "$ Magic Formula 6.1 (Pacejka, Tire and Vehicle Dynamics, 3rd ed., 4.3.2),"
@@ -187,26 +204,10 @@ pub fn write_tir(f: &TireFile) -> String {
     if fitted.is_empty() {
         let _ = writeln!(s, "$ fitted: none");
     } else {
-        wrapped(&mut s, "fitted (± standard error):", &fitted);
+        wrapped(s, "fitted (± standard error):", &fitted);
     }
-    // the model's coefficients left neutral, grouped by reason
-    let mut by_reason: BTreeMap<&str, Vec<String>> = BTreeMap::new();
-    for i in Coefficients::INFO
-        .iter()
-        .filter(|i| i.used && i.section != Section::Scaling)
-    {
-        if h.fitted.contains_key(i.name) {
-            continue;
-        }
-        let why = h
-            .not_determined
-            .get(i.name)
-            .map(String::as_str)
-            .unwrap_or("no data for its group");
-        by_reason.entry(why).or_default().push(i.name.to_string());
-    }
-    for (why, names) in &by_reason {
-        wrapped(&mut s, &format!("neutral, not determined ({why}):"), names);
+    for (why, names) in &neutral_by_reason(h) {
+        wrapped(s, &format!("neutral, not determined ({why}):"), names);
     }
     let _ = writeln!(
         s,
@@ -243,95 +244,126 @@ pub fn write_tir(f: &TireFile) -> String {
             let _ = writeln!(s, "$   {w}");
         }
     }
-    rule(&mut s, "units");
-    s.push_str("[UNITS]\n");
-    kv(&mut s, "LENGTH", "'meter'", "");
-    kv(&mut s, "FORCE", "'newton'", "");
-    kv(&mut s, "ANGLE", "'radian'", "");
-    kv(&mut s, "MASS", "'kg'", "");
-    kv(&mut s, "TIME", "'second'", "");
-    rule(&mut s, "model");
-    s.push_str("[MODEL]\n");
-    kv(&mut s, "FITTYP", "61", "Magic Formula 6.1");
-    kv(
-        &mut s,
-        "TYRESIDE",
-        "'LEFT'",
-        "coefficients as fitted, not mirrored",
-    );
-    kv(&mut s, "LONGVL", &num(t.longvl), "reference speed [m/s]");
-    rule(&mut s, "dimensions");
-    s.push_str("[DIMENSION]\n");
-    kv(
-        &mut s,
-        "UNLOADED_RADIUS",
-        &num(t.unloaded_radius),
-        "R_0 [m]",
-    );
-    rule(&mut s, "operating conditions");
-    s.push_str("[OPERATING_CONDITIONS]\n");
-    kv(
-        &mut s,
-        "INFLPRES",
-        &num(t.inflpres),
-        "inflation pressure [Pa]",
-    );
-    kv(&mut s, "NOMPRES", &num(t.nompres), "nominal pressure [Pa]");
-    rule(&mut s, "vertical");
-    s.push_str("[VERTICAL]\n");
-    kv(
-        &mut s,
-        "FNOMIN",
-        &num(t.fnomin),
-        "nominal wheel load F_z0 [N]",
-    );
+}
+
+/// The model's coefficients that were not fitted, grouped by why.
+fn neutral_by_reason(h: &Header) -> BTreeMap<&str, Vec<String>> {
+    let mut by_reason: BTreeMap<&str, Vec<String>> = BTreeMap::new();
+    for i in Coefficients::INFO
+        .iter()
+        .filter(|i| i.used && i.section != Section::Scaling)
+    {
+        if h.fitted.contains_key(i.name) {
+            continue;
+        }
+        let why = h
+            .not_determined
+            .get(i.name)
+            .map(String::as_str)
+            .unwrap_or("no data for its group");
+        by_reason.entry(why).or_default().push(i.name.to_string());
+    }
+    by_reason
+}
+
+/// One section before the coefficients: the rule above it (if any), its
+/// name, and its `(key, value, comment)` lines.
+type FixedSection = (
+    Option<&'static str>,
+    &'static str,
+    Vec<(&'static str, String, &'static str)>,
+);
+
+/// The sections of units, model, dimensions, operating conditions, load
+/// and the data's ranges, in file order.
+fn operating_sections(f: &TireFile) -> Vec<FixedSection> {
+    let t = &f.tire;
     let r = &f.ranges;
-    rule(&mut s, "ranges of the data");
-    s.push_str("[LONG_SLIP_RANGE]\n");
-    kv(
-        &mut s,
-        "KPUMIN",
-        &num(r.kappa.0),
-        "smallest kappa of the data [-]",
-    );
-    kv(
-        &mut s,
-        "KPUMAX",
-        &num(r.kappa.1),
-        "largest kappa of the data [-]",
-    );
-    s.push_str("[SLIP_ANGLE_RANGE]\n");
-    kv(
-        &mut s,
-        "ALPMIN",
-        &num(r.alpha.0),
-        "smallest alpha of the data [rad]",
-    );
-    kv(
-        &mut s,
-        "ALPMAX",
-        &num(r.alpha.1),
-        "largest alpha of the data [rad]",
-    );
-    s.push_str("[INCLINATION_ANGLE_RANGE]\n");
-    kv(&mut s, "CAMMIN", "0", "camber is zero [rad]");
-    kv(&mut s, "CAMMAX", "0", "camber is zero [rad]");
-    s.push_str("[VERTICAL_FORCE_RANGE]\n");
-    kv(
-        &mut s,
-        "FZMIN",
-        &num(r.fz.0),
-        "smallest load of the data [N]",
-    );
-    kv(
-        &mut s,
-        "FZMAX",
-        &num(r.fz.1),
-        "largest load of the data [N]",
-    );
+    let text = |v: &str| v.to_string();
+    vec![
+        (
+            Some("units"),
+            "UNITS",
+            vec![
+                ("LENGTH", text("'meter'"), ""),
+                ("FORCE", text("'newton'"), ""),
+                ("ANGLE", text("'radian'"), ""),
+                ("MASS", text("'kg'"), ""),
+                ("TIME", text("'second'"), ""),
+            ],
+        ),
+        (
+            Some("model"),
+            "MODEL",
+            vec![
+                ("FITTYP", text("61"), "Magic Formula 6.1"),
+                (
+                    "TYRESIDE",
+                    text("'LEFT'"),
+                    "coefficients as fitted, not mirrored",
+                ),
+                ("LONGVL", num(t.longvl), "reference speed [m/s]"),
+            ],
+        ),
+        (
+            Some("dimensions"),
+            "DIMENSION",
+            vec![("UNLOADED_RADIUS", num(t.unloaded_radius), "R_0 [m]")],
+        ),
+        (
+            Some("operating conditions"),
+            "OPERATING_CONDITIONS",
+            vec![
+                ("INFLPRES", num(t.inflpres), "inflation pressure [Pa]"),
+                ("NOMPRES", num(t.nompres), "nominal pressure [Pa]"),
+            ],
+        ),
+        (
+            Some("vertical"),
+            "VERTICAL",
+            vec![("FNOMIN", num(t.fnomin), "nominal wheel load F_z0 [N]")],
+        ),
+        (
+            Some("ranges of the data"),
+            "LONG_SLIP_RANGE",
+            vec![
+                ("KPUMIN", num(r.kappa.0), "smallest kappa of the data [-]"),
+                ("KPUMAX", num(r.kappa.1), "largest kappa of the data [-]"),
+            ],
+        ),
+        (
+            None,
+            "SLIP_ANGLE_RANGE",
+            vec![
+                ("ALPMIN", num(r.alpha.0), "smallest alpha of the data [rad]"),
+                ("ALPMAX", num(r.alpha.1), "largest alpha of the data [rad]"),
+            ],
+        ),
+        (
+            None,
+            "INCLINATION_ANGLE_RANGE",
+            vec![
+                ("CAMMIN", text("0"), "camber is zero [rad]"),
+                ("CAMMAX", text("0"), "camber is zero [rad]"),
+            ],
+        ),
+        (
+            None,
+            "VERTICAL_FORCE_RANGE",
+            vec![
+                ("FZMIN", num(r.fz.0), "smallest load of the data [N]"),
+                ("FZMAX", num(r.fz.1), "largest load of the data [N]"),
+            ],
+        ),
+    ]
+}
+
+/// Every coefficient section, each coefficient with its status (fitted,
+/// neutral and why) and what it is.
+fn write_coefficients(s: &mut String, t: &Mf61, h: &Header) {
     let c = &t.coefficients;
     for sec in Section::ALL {
-        rule(&mut s, &sec.name().to_lowercase());
+        rule(s, &sec.name().to_lowercase());
         let _ = writeln!(s, "[{}]", sec.name());
         for i in Coefficients::INFO.iter().filter(|i| i.section == sec) {
             let v = c.get(i.name).expect("INFO names are fields");
@@ -345,10 +377,9 @@ pub fn write_tir(f: &TireFile) -> String {
                 "neutral: outside"
             };
             let what = i.what.trim_end_matches('.');
-            kv(&mut s, i.name, &num(v), &format!("{status}; {what}"));
+            kv(s, i.name, &num(v), &format!("{status}; {what}"));
         }
     }
-    s
 }
 
 /// A value of the file: a number or a quoted string.
@@ -415,12 +446,51 @@ fn parse_value(v: &str) -> Option<(Value, String)> {
 /// scaling factor other than 1 (the evaluator has none), a missing
 /// section or key that the equations use, and lines it cannot read.
 pub fn read_tir(text: &str, file: &str) -> Result<ReadTire, TirError> {
+    let (entries, do_not_use) = parse(text, file)?;
+    let e = Entries { entries, file };
+    // the version first: a file of another version fails on that, not on
+    // a key it does not have
+    e.check_version()?;
+    e.check_units()?;
+    let fnomin = e.positive("VERTICAL", "FNOMIN", true)?.expect("required");
+    let unloaded_radius = e
+        .positive("DIMENSION", "UNLOADED_RADIUS", true)?
+        .expect("required");
+    let longvl = e.positive("MODEL", "LONGVL", true)?.expect("required");
+    let nompres = e
+        .positive("OPERATING_CONDITIONS", "NOMPRES", true)?
+        .expect("required");
+    let inflpres = e
+        .positive("OPERATING_CONDITIONS", "INFLPRES", false)?
+        .unwrap_or(nompres);
+    let coefficients = e.coefficients()?;
+    let ranges = e.ranges()?;
+    Ok(ReadTire {
+        tire: Mf61 {
+            fnomin,
+            unloaded_radius,
+            longvl,
+            nompres,
+            inflpres,
+            coefficients,
+        },
+        ranges,
+        do_not_use,
+    })
+}
+
+/// The entries of a file by (section, key), upper case.
+type EntryMap = BTreeMap<(String, String), Entry>;
+
+/// The `KEY = value` entries of `text` by section, and whether a comment
+/// marks it `DO NOT USE AS IS`.
+fn parse(text: &str, file: &str) -> Result<(EntryMap, bool), TirError> {
     let syntax = |line: usize, message: String| TirError::Syntax {
         file: file.to_string(),
         line,
         message,
     };
-    let mut entries: BTreeMap<(String, String), Entry> = BTreeMap::new();
+    let mut entries = EntryMap::new();
     let mut section: Option<String> = None;
     let mut do_not_use = false;
     for (k, raw) in text.lines().enumerate() {
@@ -484,138 +554,168 @@ pub fn read_tir(text: &str, file: &str) -> Result<ReadTire, TirError> {
             },
         );
     }
-    let get = |sec: &str, key: &str| entries.get(&(sec.to_string(), key.to_string()));
-    let missing = |sec: &str, key: &str| TirError::Missing {
-        file: file.to_string(),
-        section: sec.to_string(),
-        key: key.to_string(),
-    };
-    let value_error = |e: &Entry, key: &str, message: &str| TirError::Value {
-        file: file.to_string(),
-        line: e.line,
-        key: key.to_string(),
-        value: e.raw.clone(),
-        message: message.to_string(),
-    };
-    let number = |sec: &str, key: &str| -> Result<Option<(f64, &Entry)>, TirError> {
-        match get(sec, key) {
+    Ok((entries, do_not_use))
+}
+
+/// The parsed entries of the file named `file`, and the checks on them.
+struct Entries<'a> {
+    entries: EntryMap,
+    file: &'a str,
+}
+
+/// The SI units a file may give, by key (the first is the one written).
+const SI_UNITS: [(&str, &[&str]); 5] = [
+    ("LENGTH", &["meter", "metre", "m"]),
+    ("FORCE", &["newton", "n"]),
+    ("ANGLE", &["radian", "radians", "rad"]),
+    ("MASS", &["kg", "kilogram"]),
+    ("TIME", &["second", "seconds", "s", "sec"]),
+];
+
+impl Entries<'_> {
+    fn get(&self, sec: &str, key: &str) -> Option<&Entry> {
+        self.entries.get(&(sec.to_string(), key.to_string()))
+    }
+
+    fn missing(&self, sec: &str, key: &str) -> TirError {
+        TirError::Missing {
+            file: self.file.to_string(),
+            section: sec.to_string(),
+            key: key.to_string(),
+        }
+    }
+
+    fn value_error(&self, e: &Entry, key: &str, message: &str) -> TirError {
+        TirError::Value {
+            file: self.file.to_string(),
+            line: e.line,
+            key: key.to_string(),
+            value: e.raw.clone(),
+            message: message.to_string(),
+        }
+    }
+
+    /// The finite number at `key` of `sec`, if given.
+    fn number(&self, sec: &str, key: &str) -> Result<Option<(f64, &Entry)>, TirError> {
+        match self.get(sec, key) {
             None => Ok(None),
             Some(e) => match e.value {
                 Value::Number(v) if v.is_finite() => Ok(Some((v, e))),
-                _ => Err(value_error(e, key, "must be a finite number")),
+                _ => Err(self.value_error(e, key, "must be a finite number")),
             },
         }
-    };
-    // the version first: a file of another version fails on that, not on
-    // a key it does not have
-    let Some(fittyp) = get("MODEL", "FITTYP") else {
-        return Err(TirError::NotMf61 {
-            file: file.to_string(),
-            line: None,
-            reason: "no FITTYP in [MODEL]".into(),
-        });
-    };
-    if fittyp.value != Value::Number(61.0) {
+    }
+
+    /// The number > 0 at `key` of `sec`; an error if `required` and missing.
+    fn positive(&self, sec: &str, key: &str, required: bool) -> Result<Option<f64>, TirError> {
+        match self.number(sec, key)? {
+            None if required => Err(self.missing(sec, key)),
+            None => Ok(None),
+            Some((v, _)) if v > 0.0 => Ok(Some(v)),
+            Some((_, e)) => Err(self.value_error(e, key, "must be > 0")),
+        }
+    }
+
+    /// `FITTYP = 61`, or why the file is not MF 6.1.
+    fn check_version(&self) -> Result<(), TirError> {
+        let Some(fittyp) = self.get("MODEL", "FITTYP") else {
+            return Err(TirError::NotMf61 {
+                file: self.file.to_string(),
+                line: None,
+                reason: "no FITTYP in [MODEL]".into(),
+            });
+        };
+        if fittyp.value == Value::Number(61.0) {
+            return Ok(());
+        }
         let what = match fittyp.value {
             Value::Number(v) if v == 6.0 || v == 21.0 => " (MF 5.2)",
             Value::Number(62.0) => " (MF 6.2)",
             _ => "",
         };
-        return Err(TirError::NotMf61 {
-            file: file.to_string(),
+        Err(TirError::NotMf61 {
+            file: self.file.to_string(),
             line: Some(fittyp.line),
             reason: format!(
                 "FITTYP = {}{what}; this reader reads MF 6.1 files, FITTYP = 61",
                 fittyp.raw
             ),
-        });
-    }
-    for (key, valid) in [
-        ("LENGTH", &["meter", "metre", "m"][..]),
-        ("FORCE", &["newton", "n"][..]),
-        ("ANGLE", &["radian", "radians", "rad"][..]),
-        ("MASS", &["kg", "kilogram"][..]),
-        ("TIME", &["second", "seconds", "s", "sec"][..]),
-    ] {
-        match get("UNITS", key) {
-            None if ["MASS", "TIME"].contains(&key) => {}
-            None => return Err(missing("UNITS", key)),
-            Some(e) => {
-                let ok = matches!(&e.value, Value::Text(t) if valid.contains(&t.trim().to_lowercase().as_str()));
-                if !ok {
-                    return Err(value_error(
-                        e,
-                        key,
-                        &format!("only SI units are read ({})", valid[0]),
-                    ));
-                }
-            }
-        }
-    }
-    let positive = |sec: &str, key: &str, required: bool| -> Result<Option<f64>, TirError> {
-        match number(sec, key)? {
-            None if required => Err(missing(sec, key)),
-            None => Ok(None),
-            Some((v, _)) if v > 0.0 => Ok(Some(v)),
-            Some((_, e)) => Err(value_error(e, key, "must be > 0")),
-        }
-    };
-    let fnomin = positive("VERTICAL", "FNOMIN", true)?.expect("required");
-    let unloaded_radius = positive("DIMENSION", "UNLOADED_RADIUS", true)?.expect("required");
-    let longvl = positive("MODEL", "LONGVL", true)?.expect("required");
-    let nompres = positive("OPERATING_CONDITIONS", "NOMPRES", true)?.expect("required");
-    let inflpres = positive("OPERATING_CONDITIONS", "INFLPRES", false)?.unwrap_or(nompres);
-    let mut c = Coefficients::neutral();
-    for i in Coefficients::INFO {
-        let sec = i.section.name();
-        match number(sec, i.name)? {
-            Some((v, e)) => {
-                if i.section == Section::Scaling && v != 1.0 {
-                    return Err(value_error(
-                        e,
-                        i.name,
-                        "scaling factors other than 1 are not supported (the evaluator has lambda = 1)",
-                    ));
-                }
-                *c.get_mut(i.name).expect("INFO names are fields") = v;
-            }
-            None if i.used && i.section != Section::Scaling => return Err(missing(sec, i.name)),
-            None => {}
-        }
-    }
-    if let Some((v, e)) = number("SCALING_COEFFICIENTS", "LMUV")?
-        && v != 0.0
-    {
-        return Err(value_error(
-            e,
-            "LMUV",
-            "a speed-dependent friction scaling is not supported (must be 0)",
-        ));
-    }
-    let pair = |sec: &str, a: &str, b: &str| -> Result<Option<(f64, f64)>, TirError> {
-        Ok(match (number(sec, a)?, number(sec, b)?) {
-            (Some((x, _)), Some((y, _))) => Some((x, y)),
-            _ => None,
         })
-    };
-    let ranges = match (
-        pair("LONG_SLIP_RANGE", "KPUMIN", "KPUMAX")?,
-        pair("SLIP_ANGLE_RANGE", "ALPMIN", "ALPMAX")?,
-        pair("VERTICAL_FORCE_RANGE", "FZMIN", "FZMAX")?,
-    ) {
-        (Some(kappa), Some(alpha), Some(fz)) => Some(Ranges { kappa, alpha, fz }),
-        _ => None,
-    };
-    Ok(ReadTire {
-        tire: Mf61 {
-            fnomin,
-            unloaded_radius,
-            longvl,
-            nompres,
-            inflpres,
-            coefficients: c,
-        },
-        ranges,
-        do_not_use,
-    })
+    }
+
+    /// SI units in `[UNITS]` (MASS and TIME may be missing).
+    fn check_units(&self) -> Result<(), TirError> {
+        for (key, valid) in SI_UNITS {
+            match self.get("UNITS", key) {
+                None if ["MASS", "TIME"].contains(&key) => {}
+                None => return Err(self.missing("UNITS", key)),
+                Some(e) => {
+                    let ok = matches!(&e.value, Value::Text(t) if valid.contains(&t.trim().to_lowercase().as_str()));
+                    if !ok {
+                        return Err(self.value_error(
+                            e,
+                            key,
+                            &format!("only SI units are read ({})", valid[0]),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Every coefficient: those the equations use required, the scaling
+    /// factors 1 and `LMUV` 0.
+    fn coefficients(&self) -> Result<Coefficients, TirError> {
+        let mut c = Coefficients::neutral();
+        for i in Coefficients::INFO {
+            let sec = i.section.name();
+            match self.number(sec, i.name)? {
+                Some((v, e)) => {
+                    if i.section == Section::Scaling && v != 1.0 {
+                        return Err(self.value_error(
+                            e,
+                            i.name,
+                            "scaling factors other than 1 are not supported (the evaluator has lambda = 1)",
+                        ));
+                    }
+                    *c.get_mut(i.name).expect("INFO names are fields") = v;
+                }
+                None if i.used && i.section != Section::Scaling => {
+                    return Err(self.missing(sec, i.name));
+                }
+                None => {}
+            }
+        }
+        if let Some((v, e)) = self.number("SCALING_COEFFICIENTS", "LMUV")?
+            && v != 0.0
+        {
+            return Err(self.value_error(
+                e,
+                "LMUV",
+                "a speed-dependent friction scaling is not supported (must be 0)",
+            ));
+        }
+        Ok(c)
+    }
+
+    /// The ranges, when all four sections give both of their bounds.
+    fn ranges(&self) -> Result<Option<Ranges>, TirError> {
+        let pair = |sec: &str, a: &str, b: &str| -> Result<Option<(f64, f64)>, TirError> {
+            Ok(match (self.number(sec, a)?, self.number(sec, b)?) {
+                (Some((x, _)), Some((y, _))) => Some((x, y)),
+                _ => None,
+            })
+        };
+        Ok(
+            match (
+                pair("LONG_SLIP_RANGE", "KPUMIN", "KPUMAX")?,
+                pair("SLIP_ANGLE_RANGE", "ALPMIN", "ALPMAX")?,
+                pair("VERTICAL_FORCE_RANGE", "FZMIN", "FZMAX")?,
+            ) {
+                (Some(kappa), Some(alpha), Some(fz)) => Some(Ranges { kappa, alpha, fz }),
+                _ => None,
+            },
+        )
+    }
 }

@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 use super::coefficients::{DEFAULT_PRESSURE_PA, Mf61};
 use super::error::TireFitError;
 use super::file::{Channel, Header, Ranges, Residual, TireFile};
-use super::solve::{GroupSpec, fit_group};
+use super::solve::{GroupFit, GroupSpec, fit_group};
 use crate::measure::fit::fit_magic_formula;
 
 /// One steady condition and what was measured there (ISO signs).
@@ -401,6 +401,23 @@ const COMB_Y_CORE: &[&str] = &["RBY1", "RCY1"];
 /// non-finite value, and a list without the pure longitudinal points
 /// (α = 0, F_x) that every file needs.
 pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFitError> {
+    check(points, o)?;
+    let mut tire = Mf61 {
+        nompres: o.pressure,
+        inflpres: o.pressure,
+        ..Mf61::neutral(o.fnomin, o.unloaded_radius, o.longvl)
+    };
+    let mut acc = Outcome::default();
+    fit_longitudinal(&mut tire, points, o, &mut acc)?;
+    let lat_ok = fit_lateral(&mut tire, points, o, &mut acc);
+    fit_aligning(&mut tire, points, o, lat_ok, &mut acc);
+    fit_combined_x(&mut tire, points, &mut acc);
+    fit_combined_y(&mut tire, points, lat_ok, &mut acc);
+    Ok(acc.finish(tire, points))
+}
+
+/// The refusals of [`fit_mf61`] that need no fit.
+fn check(points: &[TirePoint], o: &FitOptions) -> Result<(), TireFitError> {
     if points.is_empty() {
         return Err(TireFitError::NoPoints);
     }
@@ -432,37 +449,94 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
             }
         }
     }
-    let mut tire = Mf61 {
-        nompres: o.pressure,
-        inflpres: o.pressure,
-        ..Mf61::neutral(o.fnomin, o.unloaded_radius, o.longvl)
-    };
-    let mut fitted = BTreeMap::new();
-    let mut why = BTreeMap::new();
-    let mut warnings = Vec::new();
-    let mut iterations = 0;
-    let idx = |f: &dyn Fn(&TirePoint) -> bool| -> Vec<usize> {
-        (0..points.len()).filter(|&i| f(&points[i])).collect()
-    };
-    let sel = |ix: &[usize]| -> Vec<&TirePoint> { ix.iter().map(|&i| &points[i]).collect() };
-    let mut absorb = |g: super::solve::GroupFit,
-                      fitted: &mut BTreeMap<String, f64>,
-                      why: &mut BTreeMap<String, String>,
-                      warnings: &mut Vec<String>| {
-        fitted.extend(g.fitted);
-        why.extend(g.not_determined);
-        warnings.extend(g.warnings);
-        iterations += g.iterations;
-    };
-    let group_why =
-        |names: &[(&str, f64, f64)], reason: &str, why: &mut BTreeMap<String, String>| {
-            for p in names {
-                why.insert(p.0.into(), reason.into());
-            }
-        };
+    Ok(())
+}
 
-    // --- pure longitudinal
-    let long_ix = idx(&|p| p.alpha.abs() <= ZERO && p.fx.is_some());
+/// What the groups' fits give, gathered group by group.
+#[derive(Default)]
+struct Outcome {
+    fitted: BTreeMap<String, f64>,
+    why: BTreeMap<String, String>,
+    warnings: Vec<String>,
+    iterations: usize,
+}
+
+impl Outcome {
+    fn absorb(&mut self, g: GroupFit) {
+        self.fitted.extend(g.fitted);
+        self.why.extend(g.not_determined);
+        self.warnings.extend(g.warnings);
+        self.iterations += g.iterations;
+    }
+
+    /// Every coefficient of a group without points, left neutral for `reason`.
+    fn group_why(&mut self, names: &[(&str, f64, f64)], reason: &str) {
+        for p in names {
+            self.why.insert(p.0.into(), reason.into());
+        }
+    }
+
+    /// The fit of `tire` to `points`: residuals, ranges, and the
+    /// coefficients never fitted.
+    fn finish(mut self, tire: Mf61, points: &[TirePoint]) -> Mf61Fit {
+        for k in self.fitted.keys() {
+            self.why.remove(k);
+        }
+        // the model's residual moment and moment arm are not fitted
+        for n in ["QBZ9", "QBZ10", "QDZ6", "QDZ7", "SSZ1", "SSZ2"] {
+            self.why
+                .entry(n.into())
+                .or_insert_with(|| "M_z is fitted from the pneumatic trail alone".into());
+        }
+        let residuals = residuals(&tire, points);
+        let range = |f: &dyn Fn(&TirePoint) -> f64| {
+            points
+                .iter()
+                .map(f)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                })
+        };
+        let ranges = Ranges {
+            kappa: range(&|p| p.kappa),
+            alpha: range(&|p| p.alpha),
+            fz: range(&|p| p.fz),
+        };
+        Mf61Fit {
+            tire,
+            fitted: self.fitted,
+            not_determined: self.why,
+            residuals,
+            ranges,
+            warnings: self.warnings,
+            iterations: self.iterations,
+        }
+    }
+}
+
+/// The indices of the points for which `f` holds.
+fn indices(points: &[TirePoint], f: impl Fn(&TirePoint) -> bool) -> Vec<usize> {
+    (0..points.len()).filter(|&i| f(&points[i])).collect()
+}
+
+/// The points of the indices `ix`.
+fn select<'a>(points: &'a [TirePoint], ix: &[usize]) -> Vec<&'a TirePoint> {
+    ix.iter().map(|&i| &points[i]).collect()
+}
+
+/// The largest |y|, at least 0.05 (a start's peak).
+fn peak_of(y: &[f64]) -> f64 {
+    y.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(0.05)
+}
+
+/// The pure longitudinal group (α = 0, F_x), which every file needs.
+fn fit_longitudinal(
+    tire: &mut Mf61,
+    points: &[TirePoint],
+    o: &FitOptions,
+    acc: &mut Outcome,
+) -> Result<(), TireFitError> {
+    let long_ix = indices(points, |p| p.alpha.abs() <= ZERO && p.fx.is_some());
     let need = 6;
     if long_ix.len() < need {
         return Err(TireFitError::TooFewLongitudinal {
@@ -470,365 +544,348 @@ pub fn fit_mf61(points: &[TirePoint], o: &FitOptions) -> Result<Mf61Fit, TireFit
             got: long_ix.len(),
         });
     }
-    {
-        let pts = sel(&long_ix);
-        let nl = loads(&pts).len();
-        let signs = both_signs(pts.iter().map(|p| p.kappa));
-        let params = candidates(
-            &LONG,
-            nl,
-            &["PDX2", "PEX2", "PEX3", "PKX2", "PKX3", "PHX2", "PVX2"],
-            &["PEX3", "PKX3"],
-            &["PEX4"],
-            signs,
-            &mut why,
-        );
-        let near = nearest_load(&pts, o.fnomin);
-        let y: Vec<f64> = near
-            .iter()
-            .map(|p| p.fx.expect("selected") / p.fz)
-            .collect();
-        let mut starts = Vec::new();
-        // from the plain fits of each load: C at the nominal load, the
-        // load curves of D, E, K/F_z and the shifts through their values
-        let pl = per_load(
-            &pts,
-            o.fnomin,
-            |p| p.kappa,
-            |p| p.fx.expect("selected") / p.fz,
-        );
-        if !pl.is_empty() {
-            let d: Vec<f64> = pl.iter().map(|q| q.1).collect();
-            let col = |k: usize| -> Vec<f64> { pl.iter().map(|q| q.2[k]).collect() };
-            let deg = |a: &str, b: &str| {
-                usize::from(active(&params, a)) + usize::from(active(&params, b))
-            };
-            let nominal = pl
-                .iter()
-                .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-                .expect("not empty");
-            let dd = polyfit(&d, &col(2), deg("PDX2", ""));
-            let ee = polyfit(
-                &d,
-                &col(3).iter().map(|e| e.min(0.99)).collect::<Vec<_>>(),
-                deg("PEX2", "PEX3"),
-            );
-            let sh = polyfit(&d, &col(4), deg("PHX2", ""));
-            let sv = polyfit(&d, &col(5), deg("PVX2", ""));
-            let k: Vec<f64> = pl.iter().map(|q| q.2[0] * q.2[1] * q.2[2]).collect();
-            let (k1, k2, k3) = if active(&params, "PKX2") {
-                exp_linear(&d, &k, active(&params, "PKX3"))
-            } else {
-                (k.iter().sum::<f64>() / k.len() as f64, 0.0, 0.0)
-            };
-            let m = BTreeMap::from([
-                ("PCX1", nominal.2[1]),
-                ("PDX1", dd[0]),
-                ("PDX2", dd[1]),
-                ("PEX1", ee[0]),
-                ("PEX2", ee[1]),
-                ("PEX3", ee[2]),
-                ("PKX1", k1),
-                ("PKX2", k2),
-                ("PKX3", k3),
-                ("PHX1", sh[0]),
-                ("PHX2", sh[1]),
-                ("PVX1", sv[0]),
-                ("PVX2", sv[1]),
-            ]);
-            starts.push(start_of(&params, &m));
-        }
-        let peak = y.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(0.05);
-        for (c, e) in [(1.6, 0.0), (1.3, -1.0)] {
-            let m = BTreeMap::from([
-                ("PCX1", c),
-                ("PDX1", peak),
-                ("PEX1", e),
-                ("PKX1", 20.0 * peak),
-            ]);
-            starts.push(start_of(&params, &m));
-        }
-        let g = fit_group(
-            &mut tire,
-            GroupSpec {
-                name: "pure longitudinal",
-                channel: Channel::Fx,
-                params,
-                core: LONG_CORE,
-                starts,
-                members: long_ix.clone(),
-                points,
-            },
-        );
-        absorb(g, &mut fitted, &mut why, &mut warnings);
-    }
+    let pts = select(points, &long_ix);
+    let params = candidates(
+        &LONG,
+        loads(&pts).len(),
+        &["PDX2", "PEX2", "PEX3", "PKX2", "PKX3", "PHX2", "PVX2"],
+        &["PEX3", "PKX3"],
+        &["PEX4"],
+        both_signs(pts.iter().map(|p| p.kappa)),
+        &mut acc.why,
+    );
+    let starts = longitudinal_starts(&pts, &params, o.fnomin);
+    let g = fit_group(
+        tire,
+        GroupSpec {
+            name: "pure longitudinal",
+            channel: Channel::Fx,
+            params,
+            core: LONG_CORE,
+            starts,
+            members: long_ix,
+            points,
+        },
+    );
+    acc.absorb(g);
+    Ok(())
+}
 
-    // --- pure lateral and aligning
-    let lat_ix = idx(&|p| p.kappa.abs() <= ZERO && p.fy.is_some());
-    let lat_pts = sel(&lat_ix);
-    let lat_ok = lat_pts.iter().filter(|p| p.alpha.abs() > ZERO).count() >= 6;
-    if lat_ok {
-        let nl = loads(&lat_pts).len();
-        let signs = both_signs(lat_pts.iter().map(|p| p.alpha));
-        let params = candidates(
-            &LAT,
-            nl,
-            &["PDY2", "PEY2", "PKY2", "PKY4", "PHY2", "PVY2"],
-            &["PKY4"],
-            &["PEY3"],
-            signs,
-            &mut why,
-        );
-        let near = nearest_load(&lat_pts, o.fnomin);
-        let y: Vec<f64> = near
+/// The starts of the pure longitudinal group: from the plain fits of each
+/// load (C at the nominal load, the load curves of D, E, K/F_z and the
+/// shifts through their values), then two generic ones.
+fn longitudinal_starts(
+    pts: &[&TirePoint],
+    params: &[(&'static str, f64, f64)],
+    fnomin: f64,
+) -> Vec<Vec<f64>> {
+    let fx = |p: &TirePoint| p.fx.expect("selected") / p.fz;
+    let mut starts = Vec::new();
+    let pl = per_load(pts, fnomin, |p| p.kappa, fx);
+    if !pl.is_empty() {
+        let d: Vec<f64> = pl.iter().map(|q| q.1).collect();
+        let col = |k: usize| -> Vec<f64> { pl.iter().map(|q| q.2[k]).collect() };
+        let deg =
+            |a: &str, b: &str| usize::from(active(params, a)) + usize::from(active(params, b));
+        let nominal = pl
             .iter()
-            .map(|p| -p.fy.expect("selected") / p.fz)
-            .collect();
-        let mut starts = Vec::new();
-        // the plain fit of −F_y/F_z over α* = tan α at each load gives
-        // B' = −B_y > 0 and S_v' = −S_Vy/F_z
-        let pl = per_load(
-            &lat_pts,
-            o.fnomin,
-            |p| p.alpha.tan(),
-            |p| -p.fy.expect("selected") / p.fz,
+            .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .expect("not empty");
+        let dd = polyfit(&d, &col(2), deg("PDX2", ""));
+        let ee = polyfit(
+            &d,
+            &col(3).iter().map(|e| e.min(0.99)).collect::<Vec<_>>(),
+            deg("PEX2", "PEX3"),
         );
-        if !pl.is_empty() {
-            let d: Vec<f64> = pl.iter().map(|q| q.1).collect();
-            let col = |k: usize| -> Vec<f64> { pl.iter().map(|q| q.2[k]).collect() };
-            let deg = |a: &str| usize::from(active(&params, a));
-            let nominal = pl
-                .iter()
-                .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-                .expect("not empty");
-            let dd = polyfit(&d, &col(2), deg("PDY2"));
-            let ee = polyfit(
-                &d,
-                &col(3).iter().map(|e| e.min(0.99)).collect::<Vec<_>>(),
-                deg("PEY2"),
-            );
-            let sh = polyfit(&d, &col(4), deg("PHY2"));
-            let sv = polyfit(&d, &col(5), deg("PVY2"));
-            let fz: Vec<f64> = pl.iter().map(|q| q.0).collect();
-            let k: Vec<f64> = pl.iter().map(|q| -q.2[0] * q.2[1] * q.2[2] * q.0).collect();
-            let (k1, k2, k4) = kya_curve(
-                &fz,
-                &k,
-                o.fnomin,
-                active(&params, "PKY2"),
-                active(&params, "PKY4"),
-            );
-            let m = BTreeMap::from([
-                ("PCY1", nominal.2[1]),
-                ("PDY1", dd[0]),
-                ("PDY2", dd[1]),
-                ("PEY1", ee[0]),
-                ("PEY2", ee[1]),
-                ("PKY1", k1),
-                ("PKY2", k2),
-                ("PKY4", k4),
-                ("PHY1", sh[0]),
-                ("PHY2", sh[1]),
-                ("PVY1", -sv[0]),
-                ("PVY2", -sv[1]),
-            ]);
-            starts.push(start_of(&params, &m));
-        }
-        let peak = y.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(0.05);
+        let sh = polyfit(&d, &col(4), deg("PHX2", ""));
+        let sv = polyfit(&d, &col(5), deg("PVX2", ""));
+        let k: Vec<f64> = pl.iter().map(|q| q.2[0] * q.2[1] * q.2[2]).collect();
+        let (k1, k2, k3) = if active(params, "PKX2") {
+            exp_linear(&d, &k, active(params, "PKX3"))
+        } else {
+            (k.iter().sum::<f64>() / k.len() as f64, 0.0, 0.0)
+        };
         let m = BTreeMap::from([
-            ("PCY1", 1.3),
-            ("PDY1", peak),
-            ("PKY1", -15.0 * peak),
-            ("PKY2", 1.0),
-            ("PKY4", 2.0),
+            ("PCX1", nominal.2[1]),
+            ("PDX1", dd[0]),
+            ("PDX2", dd[1]),
+            ("PEX1", ee[0]),
+            ("PEX2", ee[1]),
+            ("PEX3", ee[2]),
+            ("PKX1", k1),
+            ("PKX2", k2),
+            ("PKX3", k3),
+            ("PHX1", sh[0]),
+            ("PHX2", sh[1]),
+            ("PVX1", sv[0]),
+            ("PVX2", sv[1]),
         ]);
-        starts.push(start_of(&params, &m));
-        let g = fit_group(
-            &mut tire,
-            GroupSpec {
-                name: "pure lateral",
-                channel: Channel::Fy,
-                params,
-                core: LAT_CORE,
-                starts,
-                members: lat_ix.clone(),
-                points,
-            },
-        );
-        absorb(g, &mut fitted, &mut why, &mut warnings);
-    } else {
-        group_why(
-            &LAT,
-            "no pure lateral points (kappa = 0, alpha != 0, F_y)",
-            &mut why,
-        );
+        starts.push(start_of(params, &m));
     }
-    let mz_ix = idx(&|p| p.kappa.abs() <= ZERO && p.mz.is_some());
-    let mz_pts = sel(&mz_ix);
-    if lat_ok && mz_pts.iter().filter(|p| p.alpha.abs() > ZERO).count() >= 6 {
-        let nl = loads(&mz_pts).len();
-        let signs = both_signs(mz_pts.iter().map(|p| p.alpha));
-        let mut all = ALIGN.to_vec();
-        all.push(QHZ2);
-        let params = candidates(
-            &all,
-            nl,
-            &["QBZ2", "QBZ3", "QDZ2", "QEZ2", "QEZ3", "QHZ2"],
-            &["QBZ3", "QEZ3"],
-            &["QEZ4"],
-            signs,
-            &mut why,
-        );
-        // the trail at the smallest slip angle of the nominal load: t ≈ −M_z/F_y
-        let near = nearest_load(&mz_pts, o.fnomin);
-        let t0 = near
+    let y: Vec<f64> = nearest_load(pts, fnomin).iter().map(|p| fx(p)).collect();
+    let peak = peak_of(&y);
+    for (c, e) in [(1.6, 0.0), (1.3, -1.0)] {
+        let m = BTreeMap::from([
+            ("PCX1", c),
+            ("PDX1", peak),
+            ("PEX1", e),
+            ("PKX1", 20.0 * peak),
+        ]);
+        starts.push(start_of(params, &m));
+    }
+    starts
+}
+
+/// The pure lateral group (κ = 0, F_y), if there are at least 6 points
+/// with α ≠ 0; returns whether there were (the aligning and the combined
+/// F_y groups build on it).
+fn fit_lateral(tire: &mut Mf61, points: &[TirePoint], o: &FitOptions, acc: &mut Outcome) -> bool {
+    let lat_ix = indices(points, |p| p.kappa.abs() <= ZERO && p.fy.is_some());
+    let lat_pts = select(points, &lat_ix);
+    let lat_ok = lat_pts.iter().filter(|p| p.alpha.abs() > ZERO).count() >= 6;
+    if !lat_ok {
+        acc.group_why(&LAT, "no pure lateral points (kappa = 0, alpha != 0, F_y)");
+        return false;
+    }
+    let params = candidates(
+        &LAT,
+        loads(&lat_pts).len(),
+        &["PDY2", "PEY2", "PKY2", "PKY4", "PHY2", "PVY2"],
+        &["PKY4"],
+        &["PEY3"],
+        both_signs(lat_pts.iter().map(|p| p.alpha)),
+        &mut acc.why,
+    );
+    let starts = lateral_starts(&lat_pts, &params, o.fnomin);
+    let g = fit_group(
+        tire,
+        GroupSpec {
+            name: "pure lateral",
+            channel: Channel::Fy,
+            params,
+            core: LAT_CORE,
+            starts,
+            members: lat_ix,
+            points,
+        },
+    );
+    acc.absorb(g);
+    true
+}
+
+/// The starts of the pure lateral group: the plain fit of −F_y/F_z over
+/// α* = tan α at each load (it gives B' = −B_y > 0 and S_v' = −S_Vy/F_z),
+/// then a generic one.
+fn lateral_starts(
+    pts: &[&TirePoint],
+    params: &[(&'static str, f64, f64)],
+    fnomin: f64,
+) -> Vec<Vec<f64>> {
+    let fy = |p: &TirePoint| -p.fy.expect("selected") / p.fz;
+    let mut starts = Vec::new();
+    let pl = per_load(pts, fnomin, |p| p.alpha.tan(), fy);
+    if !pl.is_empty() {
+        let d: Vec<f64> = pl.iter().map(|q| q.1).collect();
+        let col = |k: usize| -> Vec<f64> { pl.iter().map(|q| q.2[k]).collect() };
+        let deg = |a: &str| usize::from(active(params, a));
+        let nominal = pl
             .iter()
-            .filter(|p| p.alpha.abs() > ZERO)
-            .min_by(|a, b| a.alpha.abs().total_cmp(&b.alpha.abs()))
-            .map(|p| {
-                let fy = tire.forces_unchecked(p.kappa, p.alpha, p.fz).fy;
-                -p.mz.expect("selected") / fy
-            })
-            .filter(|t| t.is_finite() && *t > 0.0)
-            .unwrap_or(0.03);
-        let mut starts = Vec::new();
-        for (b, c, e) in [(10.0, 1.4, 0.0), (5.0, 1.2, -1.0), (20.0, 1.6, -2.0)] {
-            let m = BTreeMap::from([
-                ("QBZ1", b),
-                ("QCZ1", c),
-                ("QDZ1", t0 / o.unloaded_radius),
-                ("QEZ1", e),
-            ]);
-            starts.push(start_of(&params, &m));
-        }
-        let g = fit_group(
-            &mut tire,
-            GroupSpec {
-                name: "aligning",
-                channel: Channel::Mz,
-                params,
-                core: ALIGN_CORE,
-                starts,
-                members: mz_ix.clone(),
-                points,
-            },
+            .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .expect("not empty");
+        let dd = polyfit(&d, &col(2), deg("PDY2"));
+        let ee = polyfit(
+            &d,
+            &col(3).iter().map(|e| e.min(0.99)).collect::<Vec<_>>(),
+            deg("PEY2"),
         );
-        absorb(g, &mut fitted, &mut why, &mut warnings);
-    } else {
-        let mut all = ALIGN.to_vec();
-        all.push(QHZ2);
-        group_why(
+        let sh = polyfit(&d, &col(4), deg("PHY2"));
+        let sv = polyfit(&d, &col(5), deg("PVY2"));
+        let fz: Vec<f64> = pl.iter().map(|q| q.0).collect();
+        let k: Vec<f64> = pl.iter().map(|q| -q.2[0] * q.2[1] * q.2[2] * q.0).collect();
+        let (k1, k2, k4) = kya_curve(
+            &fz,
+            &k,
+            fnomin,
+            active(params, "PKY2"),
+            active(params, "PKY4"),
+        );
+        let m = BTreeMap::from([
+            ("PCY1", nominal.2[1]),
+            ("PDY1", dd[0]),
+            ("PDY2", dd[1]),
+            ("PEY1", ee[0]),
+            ("PEY2", ee[1]),
+            ("PKY1", k1),
+            ("PKY2", k2),
+            ("PKY4", k4),
+            ("PHY1", sh[0]),
+            ("PHY2", sh[1]),
+            ("PVY1", -sv[0]),
+            ("PVY2", -sv[1]),
+        ]);
+        starts.push(start_of(params, &m));
+    }
+    let y: Vec<f64> = nearest_load(pts, fnomin).iter().map(|p| fy(p)).collect();
+    let peak = peak_of(&y);
+    let m = BTreeMap::from([
+        ("PCY1", 1.3),
+        ("PDY1", peak),
+        ("PKY1", -15.0 * peak),
+        ("PKY2", 1.0),
+        ("PKY4", 2.0),
+    ]);
+    starts.push(start_of(params, &m));
+    starts
+}
+
+/// The aligning group (κ = 0, M_z: the pneumatic trail), on top of the
+/// pure lateral group.
+fn fit_aligning(
+    tire: &mut Mf61,
+    points: &[TirePoint],
+    o: &FitOptions,
+    lat_ok: bool,
+    acc: &mut Outcome,
+) {
+    let mut all = ALIGN.to_vec();
+    all.push(QHZ2);
+    let mz_ix = indices(points, |p| p.kappa.abs() <= ZERO && p.mz.is_some());
+    let mz_pts = select(points, &mz_ix);
+    if !(lat_ok && mz_pts.iter().filter(|p| p.alpha.abs() > ZERO).count() >= 6) {
+        acc.group_why(
             &all,
             "no pure-slip aligning points (kappa = 0, alpha != 0, M_z, with F_y)",
-            &mut why,
         );
+        return;
     }
+    let params = candidates(
+        &all,
+        loads(&mz_pts).len(),
+        &["QBZ2", "QBZ3", "QDZ2", "QEZ2", "QEZ3", "QHZ2"],
+        &["QBZ3", "QEZ3"],
+        &["QEZ4"],
+        both_signs(mz_pts.iter().map(|p| p.alpha)),
+        &mut acc.why,
+    );
+    // the trail at the smallest slip angle of the nominal load: t ≈ −M_z/F_y
+    let t0 = nearest_load(&mz_pts, o.fnomin)
+        .iter()
+        .filter(|p| p.alpha.abs() > ZERO)
+        .min_by(|a, b| a.alpha.abs().total_cmp(&b.alpha.abs()))
+        .map(|p| {
+            let fy = tire.forces_unchecked(p.kappa, p.alpha, p.fz).fy;
+            -p.mz.expect("selected") / fy
+        })
+        .filter(|t| t.is_finite() && *t > 0.0)
+        .unwrap_or(0.03);
+    let mut starts = Vec::new();
+    for (b, c, e) in [(10.0, 1.4, 0.0), (5.0, 1.2, -1.0), (20.0, 1.6, -2.0)] {
+        let m = BTreeMap::from([
+            ("QBZ1", b),
+            ("QCZ1", c),
+            ("QDZ1", t0 / o.unloaded_radius),
+            ("QEZ1", e),
+        ]);
+        starts.push(start_of(&params, &m));
+    }
+    let g = fit_group(
+        tire,
+        GroupSpec {
+            name: "aligning",
+            channel: Channel::Mz,
+            params,
+            core: ALIGN_CORE,
+            starts,
+            members: mz_ix,
+            points,
+        },
+    );
+    acc.absorb(g);
+}
 
-    // --- combined slip
-    let comb = |p: &TirePoint| p.kappa.abs() > ZERO && p.alpha.abs() > ZERO;
-    let cx_ix = idx(&|p| comb(p) && p.fx.is_some());
-    if cx_ix.len() >= 6 {
-        let mut starts = Vec::new();
-        for b in [5.0, 12.0, 30.0] {
-            let m = BTreeMap::from([("RBX1", b), ("RBX2", 5.0), ("RCX1", 1.0)]);
-            starts.push(start_of(&COMB_X, &m));
-        }
-        let g = fit_group(
-            &mut tire,
-            GroupSpec {
-                name: "combined slip, F_x",
-                channel: Channel::Fx,
-                params: COMB_X.to_vec(),
-                core: COMB_X_CORE,
-                starts,
-                members: cx_ix,
-                points,
-            },
-        );
-        absorb(g, &mut fitted, &mut why, &mut warnings);
-    } else {
-        group_why(
+/// Whether `p` is a point of combined slip (κ ≠ 0 and α ≠ 0).
+fn combined(p: &TirePoint) -> bool {
+    p.kappa.abs() > ZERO && p.alpha.abs() > ZERO
+}
+
+/// The combined-slip weight of F_x (κ ≠ 0, α ≠ 0, F_x), on top of the
+/// pure longitudinal group.
+fn fit_combined_x(tire: &mut Mf61, points: &[TirePoint], acc: &mut Outcome) {
+    let cx_ix = indices(points, |p| combined(p) && p.fx.is_some());
+    if cx_ix.len() < 6 {
+        acc.group_why(
             &COMB_X,
             "no combined-slip points (kappa != 0 and alpha != 0, F_x)",
-            &mut why,
         );
+        return;
     }
-    let cy_ix = idx(&|p| comb(p) && p.fy.is_some());
-    if lat_ok && cy_ix.len() >= 6 {
-        let pts = sel(&cy_ix);
-        let params = candidates(
-            &COMB_Y,
-            loads(&pts).len(),
-            &["RVY2"],
-            &[],
-            &[],
-            true,
-            &mut why,
-        );
-        let mut starts = Vec::new();
-        for (b, v6) in [(5.0, 5.0), (12.0, -5.0), (12.0, 5.0)] {
-            let m = BTreeMap::from([
-                ("RBY1", b),
-                ("RBY2", 2.0),
-                ("RCY1", 1.0),
-                ("RVY1", 0.02),
-                ("RVY4", 10.0),
-                ("RVY5", 1.0),
-                ("RVY6", v6),
-            ]);
-            starts.push(start_of(&params, &m));
-        }
-        let g = fit_group(
-            &mut tire,
-            GroupSpec {
-                name: "combined slip, F_y",
-                channel: Channel::Fy,
-                params,
-                core: COMB_Y_CORE,
-                starts,
-                members: cy_ix,
-                points,
-            },
-        );
-        absorb(g, &mut fitted, &mut why, &mut warnings);
-    } else {
-        group_why(
+    let mut starts = Vec::new();
+    for b in [5.0, 12.0, 30.0] {
+        let m = BTreeMap::from([("RBX1", b), ("RBX2", 5.0), ("RCX1", 1.0)]);
+        starts.push(start_of(&COMB_X, &m));
+    }
+    let g = fit_group(
+        tire,
+        GroupSpec {
+            name: "combined slip, F_x",
+            channel: Channel::Fx,
+            params: COMB_X.to_vec(),
+            core: COMB_X_CORE,
+            starts,
+            members: cx_ix,
+            points,
+        },
+    );
+    acc.absorb(g);
+}
+
+/// The combined-slip weight and κ-induced side force of F_y (κ ≠ 0,
+/// α ≠ 0, F_y), on top of the pure lateral group.
+fn fit_combined_y(tire: &mut Mf61, points: &[TirePoint], lat_ok: bool, acc: &mut Outcome) {
+    let cy_ix = indices(points, |p| combined(p) && p.fy.is_some());
+    if !(lat_ok && cy_ix.len() >= 6) {
+        acc.group_why(
             &COMB_Y,
             "no combined-slip points (kappa != 0 and alpha != 0, F_y)",
-            &mut why,
         );
+        return;
     }
-    for k in fitted.keys() {
-        why.remove(k);
+    let pts = select(points, &cy_ix);
+    let params = candidates(
+        &COMB_Y,
+        loads(&pts).len(),
+        &["RVY2"],
+        &[],
+        &[],
+        true,
+        &mut acc.why,
+    );
+    let mut starts = Vec::new();
+    for (b, v6) in [(5.0, 5.0), (12.0, -5.0), (12.0, 5.0)] {
+        let m = BTreeMap::from([
+            ("RBY1", b),
+            ("RBY2", 2.0),
+            ("RCY1", 1.0),
+            ("RVY1", 0.02),
+            ("RVY4", 10.0),
+            ("RVY5", 1.0),
+            ("RVY6", v6),
+        ]);
+        starts.push(start_of(&params, &m));
     }
-    // the model's residual moment and moment arm are not fitted
-    for n in ["QBZ9", "QBZ10", "QDZ6", "QDZ7", "SSZ1", "SSZ2"] {
-        why.entry(n.into())
-            .or_insert_with(|| "M_z is fitted from the pneumatic trail alone".into());
-    }
-    let residuals = residuals(&tire, points);
-    let range = |f: &dyn Fn(&TirePoint) -> f64| {
-        points
-            .iter()
-            .map(f)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            })
-    };
-    let ranges = Ranges {
-        kappa: range(&|p| p.kappa),
-        alpha: range(&|p| p.alpha),
-        fz: range(&|p| p.fz),
-    };
-    Ok(Mf61Fit {
+    let g = fit_group(
         tire,
-        fitted,
-        not_determined: why,
-        residuals,
-        ranges,
-        warnings,
-        iterations,
-    })
+        GroupSpec {
+            name: "combined slip, F_y",
+            channel: Channel::Fy,
+            params,
+            core: COMB_Y_CORE,
+            starts,
+            members: cy_ix,
+            points,
+        },
+    );
+    acc.absorb(g);
 }
 
 /// RMS of (file − data) per channel and load, loads ascending.

@@ -264,6 +264,58 @@ fn check_dir(t: &TireTestRun, out: &Path) -> Result<(), TireTestError> {
 /// The conditions' results from a finished study of `t`, the fit and the
 /// warnings (no I/O).
 pub fn analyse(t: &TireTestRun, d: &StudyData) -> TireTestResult {
+    let conditions = condition_results(t, d);
+    let ok: Vec<&ConditionResult> = conditions.iter().filter(|c| c.ok()).collect();
+    let points: Vec<TirePoint> = ok
+        .iter()
+        .map(|c| TirePoint {
+            fz: c.fz,
+            kappa: c.condition.kappa,
+            alpha: c.condition.alpha_deg.to_radians(),
+            fx: Some(c.mu_bar_x * c.fz),
+            fy: Some(c.mu_bar_y * c.fz),
+            mz: Some(c.aligning_moment * c.fz),
+        })
+        .collect();
+    let fit = fit_mf61(&points, &FitOptions::new(t.fnomin, t.radius, t.speed));
+    let mut warnings = failed_warning(&conditions).into_iter().collect::<Vec<_>>();
+    let cautions = unsteady_caution(t, &ok).into_iter().collect();
+    let (fit, fit_error) = match fit {
+        Ok(mut f) => {
+            warnings.extend(f.warnings.iter().cloned());
+            let poor = poor_residuals(&f, &points);
+            warnings.extend(poor.iter().cloned());
+            f.warnings.extend(poor);
+            (Some(f), None)
+        }
+        Err(e) => {
+            warnings.push(format!("no MF 6.1 file: {e}"));
+            (None, Some(e.to_string()))
+        }
+    };
+    let wall = d
+        .column("wall_s")
+        .unwrap_or_else(|| vec![f64::NAN; d.rows.len()]);
+    TireTestResult {
+        slushsim_version: env!("CARGO_PKG_VERSION").to_string(),
+        scenario: t.name.clone(),
+        spec: t.spec.clone(),
+        fnomin: t.fnomin,
+        radius: t.radius,
+        speed: t.speed,
+        runs: conditions.len(),
+        passages: conditions.iter().map(|c| c.passages).sum(),
+        run_wall_total_s: wall.iter().filter(|w| w.is_finite()).sum(),
+        conditions,
+        fit,
+        fit_error,
+        warnings,
+        cautions,
+    }
+}
+
+/// Each condition's result from the rows of the finished study.
+fn condition_results(t: &TireTestRun, d: &StudyData) -> Vec<ConditionResult> {
     let col = |n: &str| d.column(n).unwrap_or_else(|| vec![f64::NAN; d.rows.len()]);
     let (mx, my, mz, tr) = (
         col("mu_bar_x"),
@@ -271,12 +323,11 @@ pub fn analyse(t: &TireTestRun, d: &StudyData) -> TireTestResult {
         col("aligning_moment"),
         col("trail"),
     );
-    let (np, ch, st, lc, wall) = (
+    let (np, ch, st, lc) = (
         col("passages"),
         col("change"),
         col("steady"),
         col("contact_length"),
-        col("wall_s"),
     );
     let status = d.header.len() - 2;
     let mut conditions = Vec::with_capacity(t.conditions.len());
@@ -298,80 +349,42 @@ pub fn analyse(t: &TireTestRun, d: &StudyData) -> TireTestResult {
             error,
         });
     }
-    let ok: Vec<&ConditionResult> = conditions.iter().filter(|c| c.ok()).collect();
-    let points: Vec<TirePoint> = ok
-        .iter()
-        .map(|c| TirePoint {
-            fz: c.fz,
-            kappa: c.condition.kappa,
-            alpha: c.condition.alpha_deg.to_radians(),
-            fx: Some(c.mu_bar_x * c.fz),
-            fy: Some(c.mu_bar_y * c.fz),
-            mz: Some(c.aligning_moment * c.fz),
-        })
-        .collect();
-    let fit = fit_mf61(&points, &FitOptions::new(t.fnomin, t.radius, t.speed));
-    let mut warnings = Vec::new();
-    let mut cautions = Vec::new();
+    conditions
+}
+
+/// The warning that conditions failed (they are not in the fit), if any did.
+fn failed_warning(conditions: &[ConditionResult]) -> Option<String> {
     let failed: Vec<&ConditionResult> = conditions.iter().filter(|c| !c.ok()).collect();
-    if !failed.is_empty() {
-        warnings.push(format!(
-            "{} of {} conditions failed and are not in the fit (first: F_z = {} N, kappa = {}, alpha = {} deg: {})",
-            failed.len(),
-            conditions.len(),
-            failed[0].fz,
-            failed[0].condition.kappa,
-            failed[0].condition.alpha_deg,
-            failed[0].error.as_deref().unwrap_or_default()
-        ));
-    }
+    let first = failed.first()?;
+    Some(format!(
+        "{} of {} conditions failed and are not in the fit (first: F_z = {} N, kappa = {}, alpha = {} deg: {})",
+        failed.len(),
+        conditions.len(),
+        first.fz,
+        first.condition.kappa,
+        first.condition.alpha_deg,
+        first.error.as_deref().unwrap_or_default()
+    ))
+}
+
+/// The caution that conditions did not settle (their last passage is
+/// used), if any did not.
+fn unsteady_caution(t: &TireTestRun, ok: &[&ConditionResult]) -> Option<String> {
     let unsteady: Vec<&&ConditionResult> = ok.iter().filter(|c| !c.steady).collect();
-    if !unsteady.is_empty() {
-        let worst = unsteady
-            .iter()
-            .max_by(|a, b| a.change.total_cmp(&b.change))
-            .expect("not empty");
-        cautions.push(format!(
-            "{} of {} conditions did not settle within {} passages (tolerance {}; largest last change {:.3e} at F_z = {} N, kappa = {}, alpha = {} deg): their last passage is used",
-            unsteady.len(),
-            ok.len(),
-            t.spec.max_passages,
-            t.spec.tolerance,
-            worst.change,
-            worst.fz,
-            worst.condition.kappa,
-            worst.condition.alpha_deg
-        ));
-    }
-    let (fit, fit_error) = match fit {
-        Ok(mut f) => {
-            warnings.extend(f.warnings.iter().cloned());
-            let poor = poor_residuals(&f, &points);
-            warnings.extend(poor.iter().cloned());
-            f.warnings.extend(poor);
-            (Some(f), None)
-        }
-        Err(e) => {
-            warnings.push(format!("no MF 6.1 file: {e}"));
-            (None, Some(e.to_string()))
-        }
-    };
-    TireTestResult {
-        slushsim_version: env!("CARGO_PKG_VERSION").to_string(),
-        scenario: t.name.clone(),
-        spec: t.spec.clone(),
-        fnomin: t.fnomin,
-        radius: t.radius,
-        speed: t.speed,
-        runs: conditions.len(),
-        passages: conditions.iter().map(|c| c.passages).sum(),
-        run_wall_total_s: wall.iter().filter(|w| w.is_finite()).sum(),
-        conditions,
-        fit,
-        fit_error,
-        warnings,
-        cautions,
-    }
+    let worst = unsteady
+        .iter()
+        .max_by(|a, b| a.change.total_cmp(&b.change))?;
+    Some(format!(
+        "{} of {} conditions did not settle within {} passages (tolerance {}; largest last change {:.3e} at F_z = {} N, kappa = {}, alpha = {} deg): their last passage is used",
+        unsteady.len(),
+        ok.len(),
+        t.spec.max_passages,
+        t.spec.tolerance,
+        worst.change,
+        worst.fz,
+        worst.condition.kappa,
+        worst.condition.alpha_deg
+    ))
 }
 
 /// "poor fit" warnings: a channel at a load whose RMS residual exceeds

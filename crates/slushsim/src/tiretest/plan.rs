@@ -63,24 +63,7 @@ pub fn plan(
     let inp = model.inputs(0.0);
     let (fnomin, radius, speed) = (inp.wheel_load, inp.radius, inp.drum_speed);
     let conditions = spec.conditions();
-    let mut s = scenario.clone();
-    s.measurement = None;
-    s.calibration = None;
-    s.tire_test = None;
-    s.contact.mode = ContactMode::Rolling;
-    s.contact.every = 1;
-    let h = inp.column.height;
-    s.column.height_initial = h;
-    s.column.height_final = h;
-    s.column.height_profile = HeightProfile::Linear;
-    s.column.height_table = None;
-    s.column.height_change_time = None;
-    let d = &mut s.drive;
-    d.wheel_load = Some(SignalSpec::constant(fnomin));
-    d.sub_block_load = None;
-    d.slip = Some(SignalSpec::constant(0.0));
-    d.tire_speed = None;
-    d.slip_angle = Some(SignalSpec::constant(0.0));
+    let mut s = prepared(scenario, fnomin, inp.column.height);
     let (area, length) = (
         s.sub_block.print_area,
         s.contact.contact_length(s.sub_block.print_area),
@@ -111,31 +94,12 @@ pub fn plan(
             .to_vec()
         })
         .collect();
-    let parameters = KEYS
-        .iter()
-        .enumerate()
-        .map(|(j, k)| {
-            let mut values: Vec<toml::Value> = Vec::new();
-            for p in &points {
-                if !values.contains(&p[j]) {
-                    values.push(p[j].clone());
-                }
-            }
-            Parameter {
-                key: (*k).to_string(),
-                domain: Domain::Values { values },
-                integer: false,
-            }
-        })
-        .collect();
-    // every condition's scenario must build: a bad one is refused before
-    // anything runs (the largest load and print, the extreme slips)
     let plan = Plan {
         slushsim_version: env!("CARGO_PKG_VERSION").to_string(),
         source: name.to_string(),
         layers: s.column.layers,
         base: s,
-        parameters,
+        parameters: parameters(&points),
         design: DesignSpec {
             kind: DesignKind::List,
             n: None,
@@ -149,6 +113,8 @@ pub fn plan(
         points,
         runner: Runner::Steady(steady_options(spec)),
     };
+    // every condition's scenario must build: a bad one is refused before
+    // anything runs (the largest load and print, the extreme slips)
     for i in 0..plan.len() {
         plan.scenario(i)?.build(name)?;
     }
@@ -162,4 +128,50 @@ pub fn plan(
         plan,
         scenario: scenario.clone(),
     })
+}
+
+/// The scenario of every condition before its values are set: the slush
+/// held at its column of t = 0 (height `h` \[m\]), the rolling contact at
+/// every revolution, constant signals of load `fnomin` \[N\], no slip, no
+/// slip angle, and no `[measurement]`, `[calibration]` or `[tire_test]`.
+fn prepared(scenario: &Scenario, fnomin: f64, h: f64) -> Scenario {
+    let mut s = scenario.clone();
+    s.measurement = None;
+    s.calibration = None;
+    s.tire_test = None;
+    s.contact.mode = ContactMode::Rolling;
+    s.contact.every = 1;
+    s.column.height_initial = h;
+    s.column.height_final = h;
+    s.column.height_profile = HeightProfile::Linear;
+    s.column.height_table = None;
+    s.column.height_change_time = None;
+    let d = &mut s.drive;
+    d.wheel_load = Some(SignalSpec::constant(fnomin));
+    d.sub_block_load = None;
+    d.slip = Some(SignalSpec::constant(0.0));
+    d.tire_speed = None;
+    d.slip_angle = Some(SignalSpec::constant(0.0));
+    s
+}
+
+/// The study's parameters: one per key of [`KEYS`], its values those of
+/// the design points in their order of first appearance.
+fn parameters(points: &[Vec<toml::Value>]) -> Vec<Parameter> {
+    KEYS.iter()
+        .enumerate()
+        .map(|(j, k)| {
+            let mut values: Vec<toml::Value> = Vec::new();
+            for p in points {
+                if !values.contains(&p[j]) {
+                    values.push(p[j].clone());
+                }
+            }
+            Parameter {
+                key: (*k).to_string(),
+                domain: Domain::Values { values },
+                integer: false,
+            }
+        })
+        .collect()
 }
