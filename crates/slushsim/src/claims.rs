@@ -27,7 +27,6 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Model, Observation};
-use crate::run::Recorder;
 
 /// Outcome of one claim.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -165,39 +164,6 @@ pub struct PointValues<'a> {
     pub slip: f64,
     /// Heat flow Q_1..Q_N \[W\].
     pub heat_flow: &'a [f64],
-}
-
-/// C1–C4 on recorded samples, for when only samples are at hand; a run's
-/// own [`crate::run::RunResult::claims`] are taken from the solution and do
-/// not depend on the output interval.
-pub fn check(rec: &Recorder) -> Vec<ClaimCheck> {
-    let n = rec.v.len();
-    let mut tr = ClaimTracker::new(n);
-    if n == 0 {
-        return not_applicable(0, 0);
-    }
-    let (mut v, mut q) = (vec![0.0; n], vec![0.0; n]);
-    for k in 0..rec.len() {
-        for i in 0..n {
-            v[i] = rec.v[i][k];
-            q[i] = rec.heat_flow[i][k];
-        }
-        tr.push(&PointValues {
-            t: rec.t[k],
-            v: &v,
-            v_b: rec.v_b[k],
-            drum_speed: rec.drum_speed[k],
-            force_coefficient: rec.force_coefficient[k],
-            // hand-built recorders may leave the slip out: it only labels the peak
-            slip: rec.slip.get(k).copied().unwrap_or(0.0),
-            heat_flow: &q,
-        });
-    }
-    let last = rec.len().saturating_sub(1);
-    let e: Vec<f64> = (0..n)
-        .map(|i| rec.heat[i].get(last).copied().unwrap_or(0.0))
-        .collect();
-    tr.finish(&e).1
 }
 
 /// Force coefficient F_T/F_n of an observation [-].
@@ -520,25 +486,6 @@ mod tests {
             c[0].detail.contains("2 layer(s), 0 point(s)"),
             "{}",
             c[0].detail
-        );
-        let rec = Recorder {
-            v: vec![vec![1.0, 1.0]; 2],
-            t: vec![0.0, 1.0],
-            v_b: vec![1.0; 2],
-            drum_speed: vec![1.0; 2],
-            force_coefficient: vec![0.1; 2],
-            slip: vec![0.0; 2],
-            heat_flow: vec![vec![0.0; 2]; 2],
-            heat: vec![vec![0.0; 2]; 2],
-            ..Recorder::default()
-        };
-        let c = check(&rec);
-        assert_eq!(c.len(), 4);
-        assert!(c.iter().all(|c| !c.applicable));
-        assert!(
-            c[3].detail.contains("2 layer(s), 2 point(s)"),
-            "{}",
-            c[3].detail
         );
     }
 

@@ -15,7 +15,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::claims::{ClaimCheck, ClaimTracker, Peak, force_coefficient};
+use crate::claims::{ClaimCheck, ClaimTracker, Peak, PointValues, force_coefficient};
 use crate::model::{Model, Observation, ParamError, QuadLayout};
 use crate::solver::{SolverError, SolverOptions, Stats, Stepper, make_stepper};
 
@@ -973,6 +973,40 @@ impl Recorder {
     pub fn peak_index(&self) -> usize {
         crate::peak::index(self.force_coefficient.iter().copied()).unwrap_or(0)
     }
+
+    /// C1–C4 on the recorded samples, for when only samples are at hand; a
+    /// run's own [`RunResult::claims`] are taken from the solution and do
+    /// not depend on the output interval.
+    pub fn claims(&self) -> Vec<ClaimCheck> {
+        let n = self.v.len();
+        let mut tr = ClaimTracker::new(n);
+        if n == 0 {
+            // not applicable, no points
+            return tr.finish(&[]).1;
+        }
+        let (mut v, mut q) = (vec![0.0; n], vec![0.0; n]);
+        for k in 0..self.len() {
+            for i in 0..n {
+                v[i] = self.v[i][k];
+                q[i] = self.heat_flow[i][k];
+            }
+            tr.push(&PointValues {
+                t: self.t[k],
+                v: &v,
+                v_b: self.v_b[k],
+                drum_speed: self.drum_speed[k],
+                force_coefficient: self.force_coefficient[k],
+                // hand-built recorders may leave the slip out: it only labels the peak
+                slip: self.slip.get(k).copied().unwrap_or(0.0),
+                heat_flow: &q,
+            });
+        }
+        let last = self.len().saturating_sub(1);
+        let e: Vec<f64> = (0..n)
+            .map(|i| self.heat[i].get(last).copied().unwrap_or(0.0))
+            .collect();
+        tr.finish(&e).1
+    }
 }
 
 impl Observer for Recorder {
@@ -1059,6 +1093,32 @@ impl Observer for Recorder {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn claims_on_fewer_than_three_recorded_layers_are_not_applicable() {
+        let rec = Recorder {
+            v: vec![vec![1.0, 1.0]; 2],
+            t: vec![0.0, 1.0],
+            v_b: vec![1.0; 2],
+            drum_speed: vec![1.0; 2],
+            force_coefficient: vec![0.1; 2],
+            slip: vec![0.0; 2],
+            heat_flow: vec![vec![0.0; 2]; 2],
+            heat: vec![vec![0.0; 2]; 2],
+            ..Recorder::default()
+        };
+        let c = rec.claims();
+        assert_eq!(c.len(), 4);
+        assert!(c.iter().all(|c| !c.applicable));
+        assert!(
+            c[3].detail.contains("2 layer(s), 2 point(s)"),
+            "{}",
+            c[3].detail
+        );
+        let c = Recorder::default().claims();
+        assert!(c.iter().all(|c| !c.applicable));
+        assert!(c[0].detail.contains("0 layer(s), 0 point(s)"), "{}", c[0].detail);
+    }
 
     #[test]
     fn partial_weights_end_in_gauss_weights_and_integrate_quadratics() {

@@ -18,6 +18,7 @@ mod planar;
 #[path = "../../../slushsim/tests/it/reference_values.rs"]
 mod reference_values;
 mod rolling;
+mod structure;
 mod study;
 mod tiretest;
 

@@ -1,4 +1,4 @@
-//! The claim checks C1–C4 (MODEL.md §13, crates/slushsim/src/claims.rs) on recorders built by
+//! The claim checks C1–C4 (MODEL.md §13, crates/slushsim/src/claims.rs, `Recorder::claims`) on recorders built by
 //! hand to sit just either side of each threshold, so that a changed
 //! threshold, comparison, layer index or sample range changes a verdict.
 //!
@@ -7,7 +7,6 @@
 //! all four claims with margin; each test moves one number across one
 //! threshold.
 
-use slushsim::claims::check;
 use slushsim::run::Recorder;
 
 const N: usize = 9;
@@ -62,7 +61,7 @@ fn base() -> Recorder {
 
 /// Verdicts of C1..C4.
 fn verdicts(rec: &Recorder) -> [bool; 4] {
-    let c = check(rec);
+    let c = rec.claims();
     assert_eq!(c.len(), 4);
     for (k, id) in ["C1", "C2", "C3", "C4"].iter().enumerate() {
         assert_eq!(c[k].id, *id);
@@ -296,7 +295,7 @@ fn c4_force_coefficient_must_fall_after_the_peak() {
 fn one_sample_is_not_applicable_two_samples_and_three_layers_are() {
     let mut r = base();
     r.t.truncate(1);
-    let c = check(&r);
+    let c = r.claims();
     assert_eq!(c.len(), 4);
     assert!(c.iter().all(|c| !c.applicable && !c.pass));
     // two samples (every series cut to the first two): the checks apply
@@ -308,11 +307,11 @@ fn one_sample_is_not_applicable_two_samples_and_three_layers_are() {
     for s in r.v.iter_mut().chain(&mut r.heat).chain(&mut r.heat_flow) {
         s.truncate(2);
     }
-    let c = check(&r);
+    let c = r.claims();
     assert!(c.iter().all(|c| c.applicable));
     // N = 3 is the smallest applicable column
     let r = base_n(3);
-    let c = check(&r);
+    let c = r.claims();
     assert!(c.iter().all(|c| c.applicable));
 }
 
@@ -338,7 +337,7 @@ fn braking() -> Recorder {
 }
 
 fn braking_verdicts(rec: &Recorder) -> [bool; 4] {
-    let c = check(rec);
+    let c = rec.claims();
     assert!(c[0].statement.contains("(braking)"), "{}", c[0].statement);
     assert!(!c[2].applicable, "C3 in braking");
     [c[0].pass, c[1].pass, c[2].pass, c[3].pass]
@@ -406,12 +405,12 @@ fn c1_names_the_first_time_of_the_smallest_top_gap() {
     // every sample from 0.5 s on has the same top gap, 0.1 m/s: the detail
     // gives the first of them, in traction and in braking
     for (r, gap) in [(base(), "v_N - v_N-1"), (braking(), "v_N-1 - v_N")] {
-        let d = &check(&r)[0].detail;
+        let d = &r.claims()[0].detail;
         assert!(d.contains(gap), "{d}");
         assert!(d.contains("m/s at t = 0.500 s"), "{d}");
     }
     // a smaller gap later is named with its time
     let mut r = base();
     r.v[N - 1][6] = r.v[N - 2][6] + 0.01;
-    assert!(check(&r)[0].detail.contains("at t = 4.000 s"));
+    assert!(r.claims()[0].detail.contains("at t = 4.000 s"));
 }

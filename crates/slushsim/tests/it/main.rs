@@ -16,6 +16,7 @@ mod reference_values;
 mod rolling;
 mod scipy;
 mod scipy_values;
+mod structure;
 mod study;
 mod summaries;
 mod tire;

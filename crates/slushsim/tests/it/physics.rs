@@ -207,7 +207,7 @@ fn paper_claims_c1_to_c4_hold_on_the_reference_run() {
     let p = rec.peak_index();
     assert!(mu >= rec.force_coefficient[p] && mu - rec.force_coefficient[p] < 1e-5);
     // checked on the 1 ms samples instead, the verdicts are the same
-    let on_samples = slushsim::claims::check(&rec);
+    let on_samples = rec.claims();
     assert!(on_samples.iter().all(|c| c.pass), "{on_samples:?}");
 }
 
