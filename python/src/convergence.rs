@@ -1,7 +1,7 @@
 //! The convergence study, as `slushsim convergence`: the library's
 //! [`slushsim::convergence::study`] over layer counts, its
 //! convergence.json / convergence.csv and figures, written as the command
-//! line writes them ([`slushsim::convergence::write`]).
+//! line writes them ([`slushsim::output::convergence::write_convergence`]).
 
 use std::path::PathBuf;
 
@@ -73,7 +73,7 @@ impl PyConvergence {
     /// figures/ into `dir`, as `slushsim convergence --out dir`.
     #[pyo3(signature = (dir, figures=true))]
     fn save(&self, py: Python<'_>, dir: PathBuf, figures: bool) -> PyResult<usize> {
-        py.detach(|| slushsim::convergence::write(&dir, &self.r, figures))
+        py.detach(|| slushsim::output::convergence::write_convergence(&dir, &self.r, figures))
             .map_err(|e| Failure::Io(chain(&e)).into_py())
     }
 }

@@ -12,11 +12,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slushsim::measure::arrays::Channels;
 use slushsim::measure::csv::{ImportOptions, derived_csv, parse};
-use slushsim::measure::fit::{self, FitResult, tir_file};
+use slushsim::measure::fit::{self, FitResult};
 use slushsim::measure::synth::{SynthOptions, generate};
 use slushsim::measure::{Analysis, AnalysisOptions, Derived, Measurement};
 use slushsim::output::measurement::{
-    AnalysisRecord, fit_analysis, fit_measured, write_analysis, write_fit,
+    AnalysisRecord, fit_analysis, fit_measured, tir_file, write_analysis, write_fit,
 };
 use slushsim::tire::measured::PlainNominal;
 

@@ -176,7 +176,13 @@ pub fn figures_of(
     o: &PlotOptions,
 ) -> Result<Vec<slushsim::figures::Figure>, Failure> {
     o.validate(out.res.heat_per_layer.len(), out.duration)
-        .map_err(Failure::Scenario)?;
+        // named as the keyword arguments of figures()/save()
+        .map_err(|e| {
+            Failure::Scenario(e.with_name(match e.option() {
+                "velocity_layers" => "layers",
+                other => other,
+            }))
+        })?;
     let r = Results {
         columns: out.table.figure_data(),
         summary: out.summary.clone(),

@@ -76,7 +76,8 @@ def test_arrays_give_the_measurement_the_csv_gives():
     [
         (lambda s: s.replace("4010", "nan"), ["line 3", "F_z", "not finite"]),
         (lambda s: s.replace("0.002,", "0.001,"), ["line 4", "does not increase", "duplicate"]),
-        (lambda s: s.replace("F_x", "Fx"), ["missing column `F_x`", "--column"]),
+        # the library names the scenario key, the command line adds its flag
+        (lambda s: s.replace("F_x", "Fx"), ["missing column `F_x`", "[measurement] columns", "(--column CHANNEL=NAME)"]),
         (lambda s: s.replace("120", "abc"), ["line 4", "`abc` is not a number"]),
         (lambda s: s.splitlines()[0] + "\n", ["no data rows"]),
     ],
@@ -88,7 +89,7 @@ def test_bad_files_raise_measurement_error_with_the_cli_message(tmp_path: Path, 
     with pytest.raises(MeasurementError) as e:
         Measurement.from_csv(p)
     assert isinstance(e.value, ValueError)
-    assert str(e.value) == cli_message
+    assert cli_message in (str(e.value), f"{e.value} (--column CHANNEL=NAME)")
     for w in words:
         assert w in cli_message, cli_message
 

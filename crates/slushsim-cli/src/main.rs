@@ -68,7 +68,7 @@ fn main() -> ExitCode {
             ExitCode::from(130)
         }
         Err(e) => {
-            eprintln!("slushsim: error: {e:#}");
+            eprintln!("slushsim: error: {}", cli::hints::message(&e));
             ExitCode::from(2)
         }
     }

@@ -126,7 +126,12 @@ impl Graph {
                 Circle { files, edges }
             })
             .collect();
-        out.sort_by(|a, b| b.files.len().cmp(&a.files.len()).then(a.files.cmp(&b.files)));
+        out.sort_by(|a, b| {
+            b.files
+                .len()
+                .cmp(&a.files.len())
+                .then(a.files.cmp(&b.files))
+        });
         out
     }
 
@@ -609,14 +614,20 @@ mod tests {
         let d = tree_of(&[
             ("lib.rs", "pub mod a;\npub mod b;\n"),
             ("a.rs", "use crate::b::{B, other::{X}};\npub struct A;\n"),
-            ("b.rs", "pub struct B;\nfn f() -> crate::a::A { crate::a::A }\n"),
+            (
+                "b.rs",
+                "pub struct B;\nfn f() -> crate::a::A { crate::a::A }\n",
+            ),
         ]);
         let c = circles(&d.0).unwrap();
         assert_eq!(c.len(), 1, "{c:?}");
         assert_eq!(c[0].files, ["a.rs", "b.rs"]);
         assert_eq!(
             c[0].edges,
-            [("a.rs".into(), "b.rs".into()), ("b.rs".into(), "a.rs".into())]
+            [
+                ("a.rs".into(), "b.rs".into()),
+                ("b.rs".into(), "a.rs".into())
+            ]
         );
     }
 
@@ -625,7 +636,10 @@ mod tests {
         let d = tree_of(&[
             ("m/mod.rs", "mod x; mod y;\nuse crate::other::O;\n"),
             ("m/x.rs", "use super::y::Y;\n"),
-            ("m/y.rs", "pub struct Y; fn f() { super::super::other::g(); }\n"),
+            (
+                "m/y.rs",
+                "pub struct Y; fn f() { super::super::other::g(); }\n",
+            ),
             ("other.rs", "pub fn g() {}\npub struct O(crate::m::x::X);\n"),
         ]);
         let c = circles(&d.0).unwrap();

@@ -18,7 +18,7 @@ use slushsim::solver::{OdeSystem, SolverOptions};
 struct Nothing;
 
 impl Observer for Nothing {
-    fn on_sample(&mut self, _: &Model, _: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, _: &Model, _: &Sample) -> Result<(), slushsim::run::ObserverError> {
         Ok(())
     }
 }

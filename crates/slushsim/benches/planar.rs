@@ -30,7 +30,7 @@ use slushsim::solver::SolverOptions;
 struct Sink;
 
 impl Observer for Sink {
-    fn on_sample(&mut self, _m: &Model, _s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, _m: &Model, _s: &Sample) -> Result<(), slushsim::run::ObserverError> {
         Ok(())
     }
 }

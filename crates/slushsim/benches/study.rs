@@ -46,7 +46,7 @@ high = 800.0
 
 struct Null;
 impl Observer for Null {
-    fn on_sample(&mut self, _: &Model, _: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, _: &Model, _: &Sample) -> Result<(), slushsim::run::ObserverError> {
         Ok(())
     }
 }

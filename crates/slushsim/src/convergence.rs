@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::model::{Formulation, Model, Observation};
-use crate::run::{Observer, RunError, RunResult, Sample, run};
+use crate::run::{Observer, ObserverError, RunError, RunResult, Sample, run};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Why a study could not be made.
@@ -39,7 +39,7 @@ pub enum ConvergenceError {
     )]
     Measurement,
     #[error(
-        "contact.mode = \"rolling\": a convergence study runs the continuous contact (the paper's); remove the key (default \"continuous\"), or compare rolling runs of `slushsim run --set column.layers=N`"
+        "contact.mode = \"rolling\": a convergence study runs the continuous contact (the paper's); remove the key (default \"continuous\"), or compare rolling runs, one for each column.layers = N"
     )]
     Rolling,
     #[error("the run with N = {layers} layers failed: {source}")]
@@ -343,7 +343,7 @@ struct Peaks {
 }
 
 impl Observer for Peaks {
-    fn on_sample(&mut self, _m: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, _m: &Model, s: &Sample) -> Result<(), ObserverError> {
         let obs: &Observation = s.obs;
         self.push(s.t, obs.contact.force / obs.inputs.load);
         self.last_thickness = obs.inputs.column.layer_thickness;
@@ -463,48 +463,6 @@ pub fn to_csv(r: &ConvergenceResult) -> String {
         ));
     }
     s
-}
-
-/// Why [`write()`] failed.
-#[derive(Debug, Error)]
-pub enum WriteError {
-    #[error("cannot write {path}: {source}")]
-    Io {
-        path: String,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error("cannot draw the figures: {0}")]
-    Figures(String),
-}
-
-/// Writes `dir/convergence.json`, `dir/convergence.csv` and, with
-/// `figures`, `dir/figures/*.png|svg` (what `slushsim convergence --out dir`
-/// writes, each file atomically); returns how many figures.
-pub fn write(
-    dir: &std::path::Path,
-    r: &ConvergenceResult,
-    figures: bool,
-) -> Result<usize, WriteError> {
-    let io = |p: &std::path::Path| {
-        let path = p.display().to_string();
-        move |source| WriteError::Io { path, source }
-    };
-    let figs = if figures {
-        crate::figures::convergence::render(r).map_err(WriteError::Figures)?
-    } else {
-        Vec::new()
-    };
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
-    let json = serde_json::to_string_pretty(r).unwrap_or_default();
-    let p = dir.join("convergence.json");
-    crate::output::write_atomic(&p, json.as_bytes()).map_err(io(&p))?;
-    let p = dir.join("convergence.csv");
-    crate::output::write_atomic(&p, to_csv(r).as_bytes()).map_err(io(&p))?;
-    if figures {
-        crate::output::write_figures(dir, &figs).map_err(io(&dir.join("figures")))?;
-    }
-    Ok(figs.len())
 }
 
 #[cfg(test)]

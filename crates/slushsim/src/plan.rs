@@ -34,17 +34,17 @@ pub enum PlanError {
     #[error("measurement {file}: {error}")]
     Analysis { file: String, error: AnalysisError },
     #[error(
-        "--duration {duration} s is longer than the measurement {file} ({measured} s); a driven run lasts at most as long as its measurement"
+        "run.duration = {duration} s is longer than the measurement {file} ({measured} s); a driven run lasts at most as long as its measurement"
     )]
     TooLong {
         duration: String,
         file: String,
         measured: String,
     },
-    #[error("--compare-from {0}: must be a finite time >= 0 (s)")]
+    #[error("compare-from time {0}: must be a finite time >= 0 (s)")]
     CompareFrom(f64),
     #[error(
-        "no measurement to fit: give a measurement file (--drive FILE.csv, or drive= in Python) or [measurement] file = ... in the scenario"
+        "no measurement to fit: give a measurement file, or [measurement] file = ... in the scenario"
     )]
     NoMeasurement,
     #[error(transparent)]

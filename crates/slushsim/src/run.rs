@@ -153,8 +153,12 @@ pub enum RunError {
     Param(#[from] ParamError),
     #[error(transparent)]
     Solver(#[from] SolverError),
-    #[error("output failed at t = {t:.6} s: {message}")]
-    Observer { t: f64, message: String },
+    #[error("output failed at t = {t:.6} s: {source}")]
+    Observer {
+        t: f64,
+        #[source]
+        source: ObserverError,
+    },
     /// A state or observable became NaN or infinite: the scenario is
     /// outside what the equations can represent in f64.
     #[error(
@@ -170,6 +174,22 @@ pub enum RunError {
     /// The observer asked to stop (Ctrl-C, SIGTERM).
     #[error("interrupted at t = {t:.4} s")]
     Interrupted { t: f64 },
+}
+
+/// Why an observer could not take a sample ([`Observer::on_sample`]).
+#[derive(Debug, Error)]
+pub enum ObserverError {
+    /// A file the observer writes could not be written.
+    #[error("cannot write {file}: {source}")]
+    Write {
+        /// The file, as the observer names it (e.g. `timeseries.csv`).
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Any other failure, of an observer of the caller's.
+    #[error(transparent)]
+    Other(Box<dyn std::error::Error + Send + Sync>),
 }
 
 /// Why a run that did not fail stopped.
@@ -293,7 +313,7 @@ pub trait Observer {
     /// Called once before the first sample with the number of samples to come.
     fn on_start(&mut self, _model: &Model, _samples: usize) {}
     /// Called at every output time, in order.
-    fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), String>;
+    fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), ObserverError>;
     /// Called after every accepted step with the time reached \[s\].
     fn on_progress(&mut self, _t: f64, _t_end: f64) {}
     /// Asked after every accepted step: `true` stops the run with
@@ -312,7 +332,7 @@ impl Observer for Observers<'_> {
             o.on_start(model, samples);
         }
     }
-    fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), ObserverError> {
         for o in &mut self.0 {
             o.on_sample(model, sample)?;
         }
@@ -683,7 +703,7 @@ impl<'m> Driver<'m> {
         };
         observer
             .on_sample(model, &s)
-            .map_err(|message| RunError::Observer { t, message })?;
+            .map_err(|source| RunError::Observer { t, source })?;
         self.next += 1;
         Ok(())
     }
@@ -1044,7 +1064,7 @@ impl Observer for Recorder {
         };
     }
 
-    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), ObserverError> {
         let n = model.layers();
         if self.v.len() != n {
             self.on_start(model, 0);
@@ -1117,7 +1137,11 @@ mod tests {
         );
         let c = Recorder::default().claims();
         assert!(c.iter().all(|c| !c.applicable));
-        assert!(c[0].detail.contains("0 layer(s), 0 point(s)"), "{}", c[0].detail);
+        assert!(
+            c[0].detail.contains("0 layer(s), 0 point(s)"),
+            "{}",
+            c[0].detail
+        );
     }
 
     #[test]

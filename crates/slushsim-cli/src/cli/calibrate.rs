@@ -6,17 +6,16 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 
 use slushsim::calibrate::{
     Calibration, CalibrationOptions, Compared, Target, Weighting, calibrate,
 };
-use slushsim::measure::twin::{TwinOptions, from_model};
 use slushsim::output::calibration::write_calibration;
 use slushsim::plan::{CalibrationInput, file_source};
 use slushsim::scenario::{MeasurementSource, Scenario};
 
-use super::measure::ImportArgs;
+use super::import::ImportArgs;
 
 /// The library's defaults, written once ([`CalibrationOptions::default`]).
 static D: std::sync::LazyLock<CalibrationOptions> =
@@ -341,46 +340,6 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
     if !a.quiet {
         print_summary(&c, &a.out, figures);
     }
-    Ok(())
-}
-
-/// `slushsim measure synth --from-model SCENARIO`.
-pub fn synth_from_model(
-    scenario: &Path,
-    out: &Path,
-    seed: u64,
-    rate: Option<f64>,
-    noise: Option<&str>,
-    force: bool,
-) -> Result<()> {
-    let (sc, name) = super::load_scenario(Some(scenario), &[])?;
-    let mut o = TwinOptions {
-        seed,
-        rate_hz: rate.unwrap_or(TwinOptions::default().rate_hz),
-        ..TwinOptions::default()
-    };
-    if let Some(text) = noise {
-        let v: Vec<f64> = text
-            .split(',')
-            .map(|x| x.trim().parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|_| anyhow::anyhow!("--noise {text}: expected four numbers FZ,FX,WT,WD, e.g. --noise 25,8,0.02,0.005"))?;
-        let [fz, fx, wt, wd] = v[..] else {
-            bail!(
-                "--noise {text}: expected four numbers FZ,FX,WT,WD (N, N, rad/s, rad/s), got {}",
-                v.len()
-            );
-        };
-        o.noise = [fz, fx, wt, wd];
-    }
-    let tw =
-        from_model(&sc, &name, &o).with_context(|| format!("measure synth --from-model {name}"))?;
-    super::write_new_file(out, tw.csv.as_bytes(), force)?;
-    outln!(
-        "slushsim measure synth: wrote {} (SYNTHETIC, from the model {name}, seed {seed}, {} samples)",
-        out.display(),
-        tw.t.len()
-    );
     Ok(())
 }
 

@@ -58,7 +58,7 @@ pub fn run(a: ConvergenceArgs) -> Result<()> {
     }
     let r = study(&sc, &name, &a.layers)
         .with_context(|| format!("convergence study of {name} failed; nothing was written"))?;
-    let figures = slushsim::convergence::write(&a.out, &r, !a.no_figures)?;
+    let figures = slushsim::output::convergence::write_convergence(&a.out, &r, !a.no_figures)?;
     if !a.quiet {
         print_table(&name, &r);
         outln!(

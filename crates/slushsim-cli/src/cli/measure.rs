@@ -6,11 +6,12 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::Subcommand;
 
-use slushsim::measure::csv::{ImportOptions, parse};
+use slushsim::measure::AnalysisOptions;
 use slushsim::measure::synth::{SynthOptions, generate};
-use slushsim::measure::{AnalysisOptions, Measurement};
+use slushsim::measure::twin::{TwinOptions, from_model};
 use slushsim::output::measurement::{fit_measured, write_analysis, write_fit};
-use slushsim::scenario::MeasurementSource;
+
+use super::import::{ImportArgs, read_measurement};
 
 #[derive(Subcommand)]
 pub enum MeasureCommand {
@@ -71,120 +72,6 @@ pub enum MeasureCommand {
     },
 }
 
-/// How to read a measurement CSV.
-#[derive(clap::Args, Clone, Default)]
-pub struct ImportArgs {
-    /// Map a channel to a column name, CHANNEL=NAME (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn; default names are the channel names).
-    #[arg(long = "column", value_name = "CHANNEL=NAME")]
-    pub columns: Vec<String>,
-    /// Unit of a channel, CHANNEL=UNIT (t: s|ms; F_z, F_x: N|kN; omega_*: rad/s|rpm|deg/s; V_*: m/s|km/h; R_dyn: m|mm).
-    #[arg(long = "unit", value_name = "CHANNEL=UNIT")]
-    pub units: Vec<String>,
-    /// Constant dynamic radius (m) when the file has no R_dyn column [default: 0.30].
-    #[arg(long, allow_hyphen_values = true)]
-    pub dynamic_radius: Option<f64>,
-    /// Drum radius (m) [default: 1.9].
-    #[arg(long, allow_hyphen_values = true)]
-    pub drum_radius: Option<f64>,
-    /// Zero-phase Butterworth low-pass of the channels, cut-off (Hz).
-    #[arg(long, allow_hyphen_values = true)]
-    pub cutoff: Option<f64>,
-    /// Field delimiter: `,` `;` or `tab` [default: detected from the header row].
-    #[arg(long, value_parser = parse_delimiter)]
-    pub delimiter: Option<char>,
-    /// Numbers are written with a decimal comma (0,5) [default: detected when the delimiter is not `,`].
-    #[arg(long)]
-    pub decimal_comma: bool,
-}
-
-/// How a measurement drives the model (`run --drive`, `calibrate`).
-#[derive(clap::Args, Default)]
-pub struct DriveArgs {
-    /// How the measured drive channels (V_dr, V_T, F_z, R_dyn) become the model's drive: a GCV smoothing spline of each channel, or the samples as they are (PCHIP between them; the low-pass filtered ones with --cutoff) [default: spline].
-    #[arg(long, value_parser = ["spline", "raw"])]
-    pub conditioning: Option<String>,
-}
-
-impl DriveArgs {
-    /// The choice into a scenario's `[measurement]`.
-    pub fn apply(&self, ms: &mut slushsim::scenario::MeasurementSource) {
-        use slushsim::measure::condition::Conditioning;
-        if let Some(c) = &self.conditioning {
-            ms.conditioning = Some(if c == "raw" {
-                Conditioning::Raw
-            } else {
-                Conditioning::Spline
-            });
-        }
-    }
-}
-
-fn parse_delimiter(s: &str) -> Result<char, String> {
-    match s {
-        "," | "comma" => Ok(','),
-        ";" | "semicolon" => Ok(';'),
-        "tab" | "\\t" | "\t" => Ok('\t'),
-        _ => Err(format!("`{s}`: the delimiter must be `,`, `;` or `tab`")),
-    }
-}
-
-fn pairs(v: &[String], what: &str) -> Result<std::collections::BTreeMap<String, String>> {
-    let mut m = std::collections::BTreeMap::new();
-    for p in v {
-        let Some((k, val)) = p.split_once('=') else {
-            bail!("--{what} {p}: expected CHANNEL=VALUE, e.g. --{what} t=time_ms");
-        };
-        m.insert(k.trim().to_string(), val.trim().to_string());
-    }
-    Ok(m)
-}
-
-impl ImportArgs {
-    pub fn options(&self) -> Result<ImportOptions> {
-        let d = ImportOptions::default();
-        Ok(ImportOptions {
-            columns: pairs(&self.columns, "column")?,
-            units: pairs(&self.units, "unit")?,
-            dynamic_radius: self.dynamic_radius.unwrap_or(d.dynamic_radius),
-            drum_radius: self.drum_radius.unwrap_or(d.drum_radius),
-            delimiter: self.delimiter,
-            decimal_comma: self.decimal_comma.then_some(true),
-        })
-    }
-    /// Sets the options given on the command line in a scenario's
-    /// `[measurement]` section (the others stay as the scenario has them).
-    pub fn apply_to(&self, ms: &mut MeasurementSource) -> Result<()> {
-        let o = self.options()?;
-        ms.columns.extend(o.columns);
-        ms.units.extend(o.units);
-        ms.dynamic_radius = self.dynamic_radius.or(ms.dynamic_radius);
-        ms.cutoff_hz = self.cutoff.or(ms.cutoff_hz);
-        ms.delimiter = o.delimiter.or(ms.delimiter);
-        ms.decimal_comma = o.decimal_comma.or(ms.decimal_comma);
-        Ok(())
-    }
-    pub fn is_set(&self) -> bool {
-        !self.columns.is_empty()
-            || !self.units.is_empty()
-            || self.dynamic_radius.is_some()
-            || self.drum_radius.is_some()
-            || self.cutoff.is_some()
-            || self.delimiter.is_some()
-            || self.decimal_comma
-    }
-}
-
-pub fn read_measurement(path: &Path, o: &ImportOptions) -> Result<Measurement> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read measurement file {name}"))?;
-    let m = parse(&text, &name, o)?;
-    for w in &m.warnings {
-        eprintln!("slushsim: warning: {name}: {w}");
-    }
-    Ok(m)
-}
-
 pub fn cmd_measure(c: MeasureCommand) -> Result<()> {
     match c {
         MeasureCommand::Analyze {
@@ -207,7 +94,7 @@ pub fn cmd_measure(c: MeasureCommand) -> Result<()> {
             from_model: Some(sc),
             rate,
             noise,
-        } => super::calibrate::synth_from_model(&sc, &out, seed, rate, noise.as_deref(), force),
+        } => synth_from_model(&sc, &out, seed, rate, noise.as_deref(), force),
         MeasureCommand::Synth {
             out, seed, force, ..
         } => {
@@ -224,6 +111,46 @@ pub fn cmd_measure(c: MeasureCommand) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// `slushsim measure synth --from-model SCENARIO`.
+pub fn synth_from_model(
+    scenario: &Path,
+    out: &Path,
+    seed: u64,
+    rate: Option<f64>,
+    noise: Option<&str>,
+    force: bool,
+) -> Result<()> {
+    let (sc, name) = super::load_scenario(Some(scenario), &[])?;
+    let mut o = TwinOptions {
+        seed,
+        rate_hz: rate.unwrap_or(TwinOptions::default().rate_hz),
+        ..TwinOptions::default()
+    };
+    if let Some(text) = noise {
+        let v: Vec<f64> = text
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| anyhow::anyhow!("--noise {text}: expected four numbers FZ,FX,WT,WD, e.g. --noise 25,8,0.02,0.005"))?;
+        let [fz, fx, wt, wd] = v[..] else {
+            bail!(
+                "--noise {text}: expected four numbers FZ,FX,WT,WD (N, N, rad/s, rad/s), got {}",
+                v.len()
+            );
+        };
+        o.noise = [fz, fx, wt, wd];
+    }
+    let tw =
+        from_model(&sc, &name, &o).with_context(|| format!("measure synth --from-model {name}"))?;
+    super::write_new_file(out, tw.csv.as_bytes(), force)?;
+    outln!(
+        "slushsim measure synth: wrote {} (SYNTHETIC, from the model {name}, seed {seed}, {} samples)",
+        out.display(),
+        tw.t.len()
+    );
+    Ok(())
 }
 
 /// `measure analyze`: derived quantities and a summary into `out`.

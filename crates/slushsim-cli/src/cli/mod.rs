@@ -27,6 +27,8 @@ macro_rules! out {
 
 pub mod calibrate;
 pub mod convergence;
+pub mod hints;
+pub mod import;
 pub mod measure;
 pub mod plot;
 pub mod rolling;
@@ -244,8 +246,10 @@ pub fn load_scenario(
     };
     let values = set
         .iter()
-        .map(|s| slushsim::scenario::keys::parse_assignment(s))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|s| {
+            slushsim::scenario::keys::parse_assignment(s).with_context(|| format!("--set {s}"))
+        })
+        .collect::<Result<Vec<_>>>()?;
     if values.is_empty() {
         Ok((sc, name))
     } else {

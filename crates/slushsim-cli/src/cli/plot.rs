@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 
-use slushsim::figures::{Columns, Figure, PlotOptions, Results, overlay, render_all};
+use slushsim::figures::{
+    Columns, Figure, PlotOptionError, PlotOptions, Results, overlay, render_all,
+};
 use slushsim::output::{Summary, write_atomic};
 
 /// Which layers and instants the figures show.
@@ -21,6 +23,15 @@ pub struct PlotArgs {
     /// Instants of the velocity profile, in s [default: 0.1 t_end, peak, 0.75 t_end, t_end].
     #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
     pub instants: Option<Vec<f64>>,
+}
+
+/// A [`PlotOptionError`] with the option named by its flag.
+pub fn flag_message(e: &PlotOptionError) -> String {
+    e.with_name(match e.option() {
+        "velocity_layers" => "--layers",
+        "heat_layers" => "--heat-layers",
+        _ => "--instants",
+    })
 }
 
 impl PlotArgs {
@@ -110,7 +121,9 @@ pub fn cmd_plot(a: PlotCmd) -> Result<()> {
         .map_err(anyhow::Error::msg)?;
         series.push((d.display().to_string(), c));
     }
-    let fig = overlay(&series, cols).map_err(anyhow::Error::msg)?;
+    let fig = overlay(&series, cols)
+        .map_err(anyhow::Error::msg)
+        .context("--columns")?;
     let written = match &a.out {
         Some(p) => {
             let bytes = match p.extension().and_then(|e| e.to_str()) {

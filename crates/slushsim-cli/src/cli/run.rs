@@ -24,7 +24,7 @@ use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
 use slushsim::scenario::Scenario;
 use slushsim::solver::{Method, working_memory_bytes, working_memory_parts};
 
-use super::measure::{DriveArgs, ImportArgs};
+use super::import::{DriveArgs, ImportArgs};
 use super::plot::{PlotArgs, write_figures};
 use super::{Interrupted, OutDir, check_interrupt, num};
 
@@ -187,7 +187,7 @@ fn preflight(a: &RunArgs, p: &Plan) -> Result<OutDir> {
         a.plot
             .options()
             .validate(n, ro.duration)
-            .map_err(anyhow::Error::msg)?;
+            .map_err(|e| anyhow::anyhow!(super::plot::flag_message(&e)))?;
     }
     let dim = p.model.dim();
     let mem = working_memory_bytes(p.run_sc.solver.method, dim) as f64;
@@ -252,7 +252,11 @@ impl Progress {
 }
 
 impl Observer for Progress {
-    fn on_sample(&mut self, _model: &Model, _sample: &Sample) -> Result<(), String> {
+    fn on_sample(
+        &mut self,
+        _model: &Model,
+        _sample: &Sample,
+    ) -> Result<(), slushsim::run::ObserverError> {
         Ok(())
     }
     fn on_progress(&mut self, t: f64, t_end: f64) {

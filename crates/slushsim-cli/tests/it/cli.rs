@@ -251,3 +251,48 @@ fn a_failed_run_keeps_earlier_results_intact() {
         "{\"old\": true}"
     );
 }
+
+/// The library's messages name settings in their own terms (Python users
+/// read them too); the command line adds the flag that sets each.
+#[test]
+fn library_errors_end_with_the_flag_that_sets_what_they_name() {
+    let dir = tempdir();
+    let csv = write(dir.path(), "m.csv", "t,F_z,F_x,omega_T\n0,4000,0,44\n");
+    let a = slushsim()
+        .args(["measure", "analyze"])
+        .arg(&csv)
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(
+        err.contains("missing column `omega_dr`")
+            && err.contains("[measurement] columns")
+            && err.trim_end().ends_with("(--column CHANNEL=NAME)"),
+        "{err}"
+    );
+    let file = write(dir.path(), "f", "x");
+    let a = slushsim()
+        .args(["run", "--duration", "0.01", "--no-figures", "--out"])
+        .arg(&file)
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(
+        err.contains("exists and is not a directory") && err.trim_end().ends_with("(--out)"),
+        "{err}"
+    );
+    let a = slushsim()
+        .args(["run", "--set", "friction", "--out"])
+        .arg(dir.path().join("r"))
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(
+        err.contains(
+            "--set friction: scenario assignment: `friction` is not of the form section.key=value"
+        ),
+        "{err}"
+    );
+}

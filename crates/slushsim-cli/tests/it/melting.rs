@@ -109,7 +109,7 @@ impl Observer for Top {
     fn on_start(&mut self, m: &Model, samples: usize) {
         self.rec.on_start(m, samples)
     }
-    fn on_sample(&mut self, m: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, m: &Model, s: &Sample) -> Result<(), slushsim::run::ObserverError> {
         let n = m.layers();
         self.viscosity = s.obs.shear[n - 1].viscosity;
         self.ice = s.y[m.iphi(n - 1)];

@@ -225,7 +225,10 @@ fn a_rolling_run_replaces_its_whole_set_or_leaves_it_as_it_was() {
     // fails after the solve (no passage 99): the set stays as it was
     let a = run("99").assert().code(2);
     let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
-    assert!(err.contains("--passages 99"), "{err}");
+    assert!(
+        err.contains("recorded passage 99: no such passage") && err.contains("(--passages)"),
+        "{err}"
+    );
     assert_eq!(names(&out), second);
     assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), summary);
     assert_eq!(

@@ -13,7 +13,7 @@ pub enum CalibrateError {
     #[error("fit `{text}`: {why}")]
     FitSyntax { text: String, why: String },
     #[error(
-        "no parameters to fit: give KEY=LOWER:UPPER (the command line's --fit) or [[calibration.parameters]] in the scenario"
+        "no parameters to fit: give [[calibration.parameters]] in the scenario, or a fit list KEY=LOWER:UPPER"
     )]
     NoParameters,
     #[error("calibration parameter {key}: {why}")]

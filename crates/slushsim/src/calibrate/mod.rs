@@ -36,7 +36,7 @@ mod error;
 mod global;
 mod multistart;
 pub mod objective;
-mod options;
+pub(crate) mod options;
 pub mod profile;
 pub mod report;
 mod result;

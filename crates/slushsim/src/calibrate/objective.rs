@@ -29,6 +29,7 @@ use rayon::prelude::*;
 
 use super::Compared;
 use super::compare::Comparison;
+pub use super::options::JacobianKind;
 use super::spec::{FitParameter, with_params};
 use crate::lsq::Problem;
 use crate::model::DriveParams;
@@ -113,22 +114,6 @@ pub(crate) struct Objective {
 
 /// A run's unit-box point `z` and its accepted step times \[s\].
 type StepRecord = (Vec<f64>, Arc<Vec<f64>>);
-
-/// How the Jacobian's columns are differenced.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum JacobianKind {
-    /// Central differences of adaptive runs (default): robust where the
-    /// objective is rough on the scale of the step (a stick–slip transient).
-    #[default]
-    Central,
-    /// Forward differences of adaptive runs: half the runs of `central`,
-    /// a secant of the step's length (the global phase's local search).
-    Forward,
-    /// Forward differences that replay the nominal run's steps: smooth in
-    /// the parameters and half the runs, for objectives that are smooth.
-    Replay,
-}
 
 /// How many step sequences [`Objective`] remembers.
 const STEP_CACHE: usize = 64;

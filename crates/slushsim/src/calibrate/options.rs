@@ -2,11 +2,12 @@
 //! every default in one place ([`CalibrationOptions::default`]; the command
 //! line's and the Python package's help text are generated from it, see
 //! [`CalibrationOptions::defaults_text`]).
+//!
+//! Plain data that imports nothing of the crate: the scenario holds this
+//! section, and the calibration (which runs scenarios) reads it, so the
+//! section sits below both (no import circle, issue 27).
 
 use serde::{Deserialize, Serialize};
-
-use super::spec::FitParameter;
-use crate::scenario::Scenario;
 
 /// The model quantity compared with the measurement (default: by the
 /// scenario's `contact.mode`, see [`CalibrationOptions::compared_for`]).
@@ -55,6 +56,86 @@ pub enum Weighting {
     /// `w_k = F_z,k / mean(F_z)`: μ_x's noise from the F_x channel is
     /// `σ_Fx/F_z`, so samples at a higher load are more precise.
     Load,
+}
+
+/// How a parameter is searched and sampled between its bounds.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Scale {
+    /// Uniform in the value (default).
+    #[default]
+    Linear,
+    /// Uniform in the logarithm (for a parameter spanning decades; needs lower > 0).
+    Log,
+}
+
+/// One free parameter of a calibration.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FitParameter {
+    /// Scenario key path, e.g. `friction.mu_v0`.
+    pub key: String,
+    /// Lower bound (in the key's unit).
+    pub lower: f64,
+    /// Upper bound (in the key's unit).
+    pub upper: f64,
+    /// Start value of the first start (default: the middle of the bounds, geometric for `log`).
+    #[serde(default)]
+    pub start: Option<f64>,
+    #[serde(default)]
+    pub scale: Scale,
+}
+
+impl FitParameter {
+    /// The bounds in search coordinates `u` (the value, or its logarithm).
+    pub fn u_bounds(&self) -> (f64, f64) {
+        match self.scale {
+            Scale::Linear => (self.lower, self.upper),
+            Scale::Log => (self.lower.ln(), self.upper.ln()),
+        }
+    }
+    /// Value → unit-box coordinate `z ∈ [0, 1]`.
+    pub fn to_unit(&self, value: f64) -> f64 {
+        let (a, b) = self.u_bounds();
+        let u = match self.scale {
+            Scale::Linear => value,
+            Scale::Log => value.ln(),
+        };
+        (u - a) / (b - a)
+    }
+    /// Unit-box coordinate → value.
+    pub fn from_unit(&self, z: f64) -> f64 {
+        let (a, b) = self.u_bounds();
+        let u = a + z * (b - a);
+        match self.scale {
+            Scale::Linear => u,
+            Scale::Log => u.exp(),
+        }
+    }
+    /// The start value (given, or the middle of the bounds).
+    pub fn start_value(&self) -> f64 {
+        self.start.unwrap_or_else(|| self.from_unit(0.5))
+    }
+    /// The last part of the key (`mu_v0` of `friction.mu_v0`).
+    pub fn short_name(&self) -> &str {
+        self.key.rsplit('.').next().unwrap_or(&self.key)
+    }
+}
+
+/// How the Jacobian's columns are differenced.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JacobianKind {
+    /// Central differences of adaptive runs (default): robust where the
+    /// objective is rough on the scale of the step (a stick–slip transient).
+    #[default]
+    Central,
+    /// Forward differences of adaptive runs: half the runs of `central`,
+    /// a secant of the step's length (the global phase's local search).
+    Forward,
+    /// Forward differences that replay the nominal run's steps: smooth in
+    /// the parameters and half the runs, for objectives that are smooth.
+    Replay,
 }
 
 /// The default compared bandwidth \[Hz\] ([`CalibrationOptions::bandwidth_hz`]).
@@ -136,7 +217,7 @@ pub struct CalibrationOptions {
     /// stick–slip transient gives the objective, docs/decisions.md).
     pub fd_step: f64,
     /// How the Jacobian is differenced: `central` (default) or `replay`.
-    pub jacobian: super::objective::JacobianKind,
+    pub jacobian: JacobianKind,
     /// Levenberg–Marquardt iterations per start (default: 30).
     pub max_iterations: usize,
     /// Also compute profile-likelihood intervals (default: false).
@@ -165,7 +246,7 @@ impl Default for CalibrationOptions {
             rtol: 1e-9,
             atol: 1e-11,
             fd_step: 1e-2,
-            jacobian: super::objective::JacobianKind::Central,
+            jacobian: JacobianKind::Central,
             max_iterations: 30,
             profile: false,
             bootstrap: 0,
@@ -175,15 +256,6 @@ impl Default for CalibrationOptions {
 }
 
 impl CalibrationOptions {
-    /// The compared quantity for `scenario`: the option, or by its contact
-    /// mode (the rolling contact's μ̄ per passage, else F_T/F_n).
-    pub fn compared_for(&self, scenario: &Scenario) -> Compared {
-        self.compared.unwrap_or(match scenario.contact.mode {
-            crate::model::ContactMode::Rolling => Compared::MuBar,
-            crate::model::ContactMode::Continuous => Compared::ForceCoefficient,
-        })
-    }
-
     /// Points of the global phase for `p` parameters.
     pub fn design_points(&self) -> usize {
         if self.design > 0 {

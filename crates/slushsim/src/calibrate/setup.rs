@@ -68,6 +68,19 @@ pub(super) struct Samples {
     pub compared_times: Vec<f64>,
 }
 
+// Here rather than beside the options: it reads the scenario, which the
+// `[calibration]` section must not import (options.rs).
+impl CalibrationOptions {
+    /// The compared quantity for `scenario`: the option, or by its contact
+    /// mode (the rolling contact's μ̄ per passage, else F_T/F_n).
+    pub fn compared_for(&self, scenario: &Scenario) -> Compared {
+        self.compared.unwrap_or(match scenario.contact.mode {
+            crate::model::ContactMode::Rolling => Compared::MuBar,
+            crate::model::ContactMode::Continuous => Compared::ForceCoefficient,
+        })
+    }
+}
+
 impl Samples {
     fn empty(window: [f64; 2]) -> Samples {
         Samples {

@@ -1,76 +1,12 @@
-//! What to fit: the free parameters (scenario key, bounds, start, scale) and
-//! the `[calibration]` section of a scenario file. Keys are scenario key
+//! What to fit: the free parameters (scenario key, bounds, start, scale;
+//! their type is the `[calibration]` section's, in `options`), read from
+//! the `KEY=LOWER:UPPER` form and checked against a scenario. Keys are scenario key
 //! paths ([`crate::scenario::keys`]); a parameter is checked by setting it
 //! through [`Scenario::with_values`] exactly as `--set` would.
 
-use serde::{Deserialize, Serialize};
-
 use super::CalibrateError;
+pub use super::options::{FitParameter, Scale};
 use crate::scenario::Scenario;
-
-/// How a parameter is searched and sampled between its bounds.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Scale {
-    /// Uniform in the value (default).
-    #[default]
-    Linear,
-    /// Uniform in the logarithm (for a parameter spanning decades; needs lower > 0).
-    Log,
-}
-
-/// One free parameter of a calibration.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct FitParameter {
-    /// Scenario key path, e.g. `friction.mu_v0`.
-    pub key: String,
-    /// Lower bound (in the key's unit).
-    pub lower: f64,
-    /// Upper bound (in the key's unit).
-    pub upper: f64,
-    /// Start value of the first start (default: the middle of the bounds, geometric for `log`).
-    #[serde(default)]
-    pub start: Option<f64>,
-    #[serde(default)]
-    pub scale: Scale,
-}
-
-impl FitParameter {
-    /// The bounds in search coordinates `u` (the value, or its logarithm).
-    pub fn u_bounds(&self) -> (f64, f64) {
-        match self.scale {
-            Scale::Linear => (self.lower, self.upper),
-            Scale::Log => (self.lower.ln(), self.upper.ln()),
-        }
-    }
-    /// Value → unit-box coordinate `z ∈ [0, 1]`.
-    pub fn to_unit(&self, value: f64) -> f64 {
-        let (a, b) = self.u_bounds();
-        let u = match self.scale {
-            Scale::Linear => value,
-            Scale::Log => value.ln(),
-        };
-        (u - a) / (b - a)
-    }
-    /// Unit-box coordinate → value.
-    pub fn from_unit(&self, z: f64) -> f64 {
-        let (a, b) = self.u_bounds();
-        let u = a + z * (b - a);
-        match self.scale {
-            Scale::Linear => u,
-            Scale::Log => u.exp(),
-        }
-    }
-    /// The start value (given, or the middle of the bounds).
-    pub fn start_value(&self) -> f64 {
-        self.start.unwrap_or_else(|| self.from_unit(0.5))
-    }
-    /// The last part of the key (`mu_v0` of `friction.mu_v0`).
-    pub fn short_name(&self) -> &str {
-        self.key.rsplit('.').next().unwrap_or(&self.key)
-    }
-}
 
 /// Reads `KEY=LOWER:UPPER[:log|:linear][:START]`, several separated by `,`
 /// (`friction.mu_v0=0.2:0.5,viscosity.mu0=10:1000:log:200`).

@@ -9,6 +9,7 @@
 pub mod calibration;
 pub mod convergence;
 pub mod data;
+mod error;
 mod melt;
 mod planar;
 pub mod rolling;
@@ -22,6 +23,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 pub use data::{Columns, Decimator, Results};
+pub use error::PlotOptionError;
 
 use crate::measure::fit::{MagicFormula, fit_magic_formula};
 
@@ -52,14 +54,12 @@ pub struct PlotOptions {
 impl PlotOptions {
     /// Checks the layers against `n` and the instants against the run
     /// `[0, t_end]` \[s\], before anything is computed.
-    pub fn validate(&self, n: usize, t_end: f64) -> Result<(), String> {
-        layers_or(&self.velocity_layers, vec![n], n, "--layers")?;
-        layers_or(&self.heat_layers, vec![n], n, "--heat-layers")?;
+    pub fn validate(&self, n: usize, t_end: f64) -> Result<(), PlotOptionError> {
+        layers_or(&self.velocity_layers, vec![n], n, "velocity_layers")?;
+        layers_or(&self.heat_layers, vec![n], n, "heat_layers")?;
         for &ti in self.instants.iter().flatten() {
             if !(ti.is_finite() && (0.0..=t_end).contains(&ti)) {
-                return Err(format!(
-                    "--instants: {ti} s is outside the run (0 to {t_end} s)"
-                ));
+                return Err(PlotOptionError::InstantOutside { t: ti, t_end });
             }
         }
         Ok(())
@@ -327,8 +327,8 @@ fn layers_or(
     opt: &Option<Vec<usize>>,
     default: Vec<usize>,
     n: usize,
-    what: &str,
-) -> Result<Vec<usize>, String> {
+    option: &'static str,
+) -> Result<Vec<usize>, PlotOptionError> {
     let mut l = opt.clone().unwrap_or(default);
     let mut seen = Vec::new();
     l.retain(|i| {
@@ -338,9 +338,11 @@ fn layers_or(
     });
     for &i in &l {
         if i == 0 || i > n {
-            return Err(format!(
-                "{what}: layer {i} does not exist; layers are 1 to {n}"
-            ));
+            return Err(PlotOptionError::NoSuchLayer {
+                option,
+                layer: i,
+                layers: n,
+            });
         }
     }
     Ok(l)
@@ -482,7 +484,8 @@ impl Ctx<'_> {
             vec![n.saturating_sub(1).max(1), n],
             n,
             "velocity layers",
-        )?;
+        )
+        .map_err(|e| e.to_string())?;
         let mut lines = self.layer_lines(&ls, "v")?;
         let mut d = Line::new("drum V_dr", t, self.col("V_dr")?, 5);
         d.width = 1;
@@ -533,7 +536,8 @@ impl Ctx<'_> {
             vec![n.saturating_sub(1).max(1), (n / 2).max(1)],
             n,
             "heat layers",
-        )?;
+        )
+        .map_err(|e| e.to_string())?;
         let lines = self.layer_lines(&ls, "Q")?;
         line_chart(
             root,
@@ -847,7 +851,7 @@ pub fn render_all(r: &Results, o: &PlotOptions) -> Result<Vec<Figure>, String> {
 pub fn overlay(series: &[(String, Columns)], columns: &[String]) -> Result<Figure, String> {
     register_font();
     if columns.is_empty() {
-        return Err("--columns: name at least one column of timeseries.csv".into());
+        return Err("no columns to draw: name at least one column of timeseries.csv".into());
     }
     let mut lines = Vec::new();
     for (label, c) in series {

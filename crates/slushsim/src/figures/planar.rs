@@ -12,7 +12,7 @@ use crate::scenario::Scenario;
 
 /// The friction law's coefficient at zero slip speed, μ_f(0, p̄) [-], the
 /// radius of the largest friction circle (the sub-block's mean load).
-fn static_coefficient(sc: &Scenario, mean_load: f64) -> f64 {
+pub(super) fn static_coefficient(sc: &Scenario, mean_load: f64) -> f64 {
     Friction::new(&sc.friction).coefficient(0.0, mean_load / sc.sub_block.contact_area)
 }
 
@@ -22,7 +22,7 @@ fn sliding_coefficient(sc: &Scenario, mean_load: f64, speed: f64) -> f64 {
 }
 
 /// Whether the slip angle varies (then it is the x axis of the α figures).
-fn spreads(x: &[f64]) -> bool {
+pub(super) fn spreads(x: &[f64]) -> bool {
     let (lo, hi) = x
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
@@ -32,7 +32,7 @@ fn spreads(x: &[f64]) -> bool {
 }
 
 /// A circle of radius `r` as a line.
-fn circle(label: String, r: f64, k: usize) -> Line {
+pub(super) fn circle(label: String, r: f64, k: usize) -> Line {
     let (x, y): (Vec<f64>, Vec<f64>) = (0..=360)
         .map(|d| {
             let a = (d as f64).to_radians();
@@ -149,110 +149,5 @@ impl super::Ctx<'_> {
             points,
             circles,
         )
-    }
-}
-
-/// Rolling figures of a planar run (from passages.csv).
-pub(super) mod rolling {
-    use super::*;
-    use crate::figures::rolling::RollingData;
-
-    /// The x axis of the per-passage figures: α where it varies, else S_x.
-    fn axis(data: &RollingData) -> Result<(&[f64], &'static str), String> {
-        let a = data.passages.get("alpha")?;
-        Ok(if spreads(a) {
-            (a, "slip angle α [deg]")
-        } else {
-            (data.passages.get("S_x")?, "longitudinal slip κ [-]")
-        })
-    }
-
-    pub(in crate::figures) fn mu_y<DB: DrawingBackend>(
-        data: &RollingData,
-        root: &DrawingArea<DB, Shift>,
-    ) -> DrawResult {
-        let (x, xl) = axis(data)?;
-        let mut y = Line::new("μ̄_y (lateral)", x, data.passages.get("mu_bar_y")?, 1);
-        y.markers = true;
-        let mut xx = Line::new("μ̄_x (longitudinal)", x, data.passages.get("mu_bar")?, 0);
-        xx.markers = true;
-        let title = match &data.summary.lateral {
-            Some(l) => format!(
-                "Passage means: peak μ̄_y {:.3} at α = {:.2}°{}",
-                l.peak_mu_bar_y,
-                l.peak_slip_angle,
-                l.cornering_stiffness
-                    .map(|k| format!(", dμ̄_y/dα at α → 0: {k:.2} 1/rad"))
-                    .unwrap_or_default()
-            ),
-            None => "Passage means μ̄_x, μ̄_y".into(),
-        };
-        line_chart_at(
-            root,
-            &title,
-            xl,
-            "mean force coefficient [-]",
-            &[y, xx],
-            SeriesLabelPosition::LowerLeft,
-        )
-    }
-
-    pub(in crate::figures) fn ellipse<DB: DrawingBackend>(
-        data: &RollingData,
-        root: &DrawingArea<DB, Shift>,
-    ) -> DrawResult {
-        let p = &data.passages;
-        let mut points = Line::new(
-            "(μ̄_y, μ̄_x) of each passage",
-            p.get("mu_bar_y")?,
-            p.get("mu_bar")?,
-            0,
-        );
-        points.markers = true;
-        let fnn = p.get("F_n_mean")?;
-        let mean = fnn.iter().sum::<f64>() / fnn.len() as f64;
-        let r0 = static_coefficient(&data.summary.scenario, mean);
-        super::ellipse(
-            root,
-            "Friction ellipse of the passage means (isotropic friction: inside the circle of μ_f)",
-            points,
-            vec![circle(format!("μ_f at stick (mean load): {r0:.3}"), r0, 5)],
-        )
-    }
-
-    pub(in crate::figures) fn trail<DB: DrawingBackend>(
-        data: &RollingData,
-        root: &DrawingArea<DB, Shift>,
-    ) -> DrawResult {
-        let (x, xl) = axis(data)?;
-        let t: Vec<f64> = data
-            .passages
-            .get("trail")?
-            .iter()
-            .map(|v| v * 1e3)
-            .collect();
-        let mut l = Line::new("pneumatic trail t_p = −M̄_z/μ̄_y", x, &t, 2);
-        l.markers = true;
-        let mut zero = Line::new("zero", &[x[0], x[x.len() - 1]], &[0.0, 0.0], 5);
-        zero.color = RGBColor(190, 190, 190);
-        zero.width = 1;
-        let lc = data.summary.contact_length;
-        let mut brush = Line::new(
-            format!("brush model L_c/6 = {:.1} mm", lc / 6.0 * 1e3),
-            &[x[0], x[x.len() - 1]],
-            &[lc / 6.0 * 1e3, lc / 6.0 * 1e3],
-            5,
-        );
-        brush.width = 1;
-        let mut chart = axes(
-            root,
-            "Pneumatic trail of each passage (negative: the force acts ahead of the patch centre)",
-            xl,
-            "pneumatic trail t_p [mm]",
-            range([&l, &zero, &brush].into_iter(), 0, 0.0),
-            range([&l, &zero, &brush].into_iter(), 1, 0.06),
-        )?;
-        draw_lines(&mut chart, &[zero, brush, l])?;
-        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
     }
 }

@@ -62,9 +62,9 @@ impl RollingData {
                 "Δv [m/s]",
             ),
             Kind::Layers(i) => self.layers(root, i),
-            Kind::LateralMean => super::planar::rolling::mu_y(self, root),
-            Kind::FrictionEllipse => super::planar::rolling::ellipse(self, root),
-            Kind::Trail => super::planar::rolling::trail(self, root),
+            Kind::LateralMean => planar::mu_y(self, root),
+            Kind::FrictionEllipse => planar::ellipse(self, root),
+            Kind::Trail => planar::trail(self, root),
         }
     }
 
@@ -328,4 +328,115 @@ pub fn render_rolling(data: &RollingData) -> Result<Vec<Figure>, String> {
         });
     }
     Ok(figs)
+}
+
+/// Rolling figures of a planar run (from passages.csv); here rather than
+/// in planar.rs, which the rolling figures would otherwise import in a
+/// circle (issue 27).
+mod planar {
+    use plotters::coord::Shift;
+    use plotters::prelude::*;
+
+    use super::RollingData;
+    use crate::figures::planar::{self as figs, circle, spreads, static_coefficient};
+    use crate::figures::{DrawResult, Line, axes, draw_legend, draw_lines, line_chart_at, range};
+
+    /// The x axis of the per-passage figures: α where it varies, else S_x.
+    fn axis(data: &RollingData) -> Result<(&[f64], &'static str), String> {
+        let a = data.passages.get("alpha")?;
+        Ok(if spreads(a) {
+            (a, "slip angle α [deg]")
+        } else {
+            (data.passages.get("S_x")?, "longitudinal slip κ [-]")
+        })
+    }
+
+    pub(super) fn mu_y<DB: DrawingBackend>(
+        data: &RollingData,
+        root: &DrawingArea<DB, Shift>,
+    ) -> DrawResult {
+        let (x, xl) = axis(data)?;
+        let mut y = Line::new("μ̄_y (lateral)", x, data.passages.get("mu_bar_y")?, 1);
+        y.markers = true;
+        let mut xx = Line::new("μ̄_x (longitudinal)", x, data.passages.get("mu_bar")?, 0);
+        xx.markers = true;
+        let title = match &data.summary.lateral {
+            Some(l) => format!(
+                "Passage means: peak μ̄_y {:.3} at α = {:.2}°{}",
+                l.peak_mu_bar_y,
+                l.peak_slip_angle,
+                l.cornering_stiffness
+                    .map(|k| format!(", dμ̄_y/dα at α → 0: {k:.2} 1/rad"))
+                    .unwrap_or_default()
+            ),
+            None => "Passage means μ̄_x, μ̄_y".into(),
+        };
+        line_chart_at(
+            root,
+            &title,
+            xl,
+            "mean force coefficient [-]",
+            &[y, xx],
+            SeriesLabelPosition::LowerLeft,
+        )
+    }
+
+    pub(super) fn ellipse<DB: DrawingBackend>(
+        data: &RollingData,
+        root: &DrawingArea<DB, Shift>,
+    ) -> DrawResult {
+        let p = &data.passages;
+        let mut points = Line::new(
+            "(μ̄_y, μ̄_x) of each passage",
+            p.get("mu_bar_y")?,
+            p.get("mu_bar")?,
+            0,
+        );
+        points.markers = true;
+        let fnn = p.get("F_n_mean")?;
+        let mean = fnn.iter().sum::<f64>() / fnn.len() as f64;
+        let r0 = static_coefficient(&data.summary.scenario, mean);
+        figs::ellipse(
+            root,
+            "Friction ellipse of the passage means (isotropic friction: inside the circle of μ_f)",
+            points,
+            vec![circle(format!("μ_f at stick (mean load): {r0:.3}"), r0, 5)],
+        )
+    }
+
+    pub(super) fn trail<DB: DrawingBackend>(
+        data: &RollingData,
+        root: &DrawingArea<DB, Shift>,
+    ) -> DrawResult {
+        let (x, xl) = axis(data)?;
+        let t: Vec<f64> = data
+            .passages
+            .get("trail")?
+            .iter()
+            .map(|v| v * 1e3)
+            .collect();
+        let mut l = Line::new("pneumatic trail t_p = −M̄_z/μ̄_y", x, &t, 2);
+        l.markers = true;
+        let mut zero = Line::new("zero", &[x[0], x[x.len() - 1]], &[0.0, 0.0], 5);
+        zero.color = RGBColor(190, 190, 190);
+        zero.width = 1;
+        let lc = data.summary.contact_length;
+        let mut brush = Line::new(
+            format!("brush model L_c/6 = {:.1} mm", lc / 6.0 * 1e3),
+            &[x[0], x[x.len() - 1]],
+            &[lc / 6.0 * 1e3, lc / 6.0 * 1e3],
+            5,
+        );
+        brush.width = 1;
+        let mut chart = axes(
+            root,
+            "Pneumatic trail of each passage (negative: the force acts ahead of the patch centre)",
+            xl,
+            "pneumatic trail t_p [mm]",
+            range([&l, &zero, &brush].into_iter(), 0, 0.0),
+            range([&l, &zero, &brush].into_iter(), 1, 0.06),
+        )?;
+        draw_lines(&mut chart, &[zero, brush, l])?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+    }
 }

@@ -11,10 +11,9 @@
 //! Units: time `s`, `ms`; force `N`, `kN`; angular velocity `rad/s`, `rpm`,
 //! `deg/s`; speed `m/s`, `km/h`; length `m`, `mm`; angle `deg`, `rad`.
 
-use thiserror::Error;
-
 pub use super::ImportOptions;
 use super::dialect::Dialect;
+pub use super::error::ImportError;
 use super::plausible::{self, unit_factor};
 use super::{Analysis, Measurement, find_gaps};
 use crate::model::Num;
@@ -23,95 +22,6 @@ use crate::model::Num;
 pub const CHANNELS: [&str; 10] = [
     "t", "F_z", "F_x", "omega_T", "V_T", "omega_dr", "V_dr", "R_dyn", "alpha", "F_y",
 ];
-
-/// Why a file could not be read; every variant names the file.
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum ImportError {
-    #[error("{file}: the file has no data rows (it is empty, or holds only a header or comments)")]
-    Empty { file: String },
-    #[error(
-        "{file}: missing column `{column}` for channel {channel} (columns present: {present}); map a column with --column CHANNEL=NAME{hint}"
-    )]
-    MissingColumn {
-        file: String,
-        column: String,
-        channel: String,
-        present: String,
-        /// Why the header may have been misread (a wrong delimiter), or empty.
-        hint: String,
-    },
-    #[error(
-        "{file}, line {line}: column `{column}` appears twice in the header (columns {first} and {second}); every column name must be unique"
-    )]
-    DuplicateColumn {
-        file: String,
-        line: u64,
-        column: String,
-        /// 1-based positions of the two columns.
-        first: usize,
-        second: usize,
-    },
-    #[error("{file}, line {line}, column `{column}`: `{value}` is not a number{hint}")]
-    NotANumber {
-        file: String,
-        line: u64,
-        column: String,
-        value: String,
-        /// A decimal comma or point where the other was expected, or empty.
-        hint: String,
-    },
-    #[error(
-        "delimiter {delimiter:?} is not allowed; allowed: `,`, `;` or a tab (--delimiter tab, delimiter = \"\\t\")"
-    )]
-    BadDelimiter { delimiter: char },
-    #[error(
-        "{file}: a decimal comma needs a delimiter other than `,` (give --delimiter ';' or --delimiter tab)"
-    )]
-    DecimalCommaWithCommaDelimiter { file: String },
-    #[error(
-        "{file}, line {line}, column `{column}`: {} is not finite (NaN or infinite values are not allowed)", Num(*.value)
-    )]
-    NotFinite {
-        file: String,
-        line: u64,
-        column: String,
-        value: f64,
-    },
-    #[error("{file}, line {line}: time {} s does not increase (previous sample {} s){dup}", Num(*.t), Num(*.prev))]
-    TimeNotIncreasing {
-        file: String,
-        line: u64,
-        t: f64,
-        prev: f64,
-        dup: &'static str,
-    },
-    #[error("{file}, line {line}, column `{column}`: {what} must be > 0, got {}", Num(*.value))]
-    NotPositive {
-        file: String,
-        line: u64,
-        column: String,
-        what: &'static str,
-        value: f64,
-    },
-    #[error("{file}, line {line}: {message}")]
-    Csv {
-        file: String,
-        line: u64,
-        message: String,
-    },
-    #[error(
-        "unknown channel `{0}` (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn, alpha, F_y)"
-    )]
-    UnknownChannel(String),
-    #[error("unit `{unit}` is not allowed for channel {channel}; allowed: {allowed}")]
-    BadUnit {
-        channel: String,
-        unit: String,
-        allowed: &'static str,
-    },
-    #[error("invalid {what} {}: must be a finite number > 0 (m)", Num(*.value))]
-    BadRadius { what: &'static str, value: f64 },
-}
 
 /// Where each channel is in the file, and its factor to SI.
 struct Columns {
@@ -645,7 +555,9 @@ mod tests {
         assert!(
             e.contains("m.csv")
                 && e.contains("missing column `F_z`")
-                && e.contains("t, F_x, omega_T, omega_dr"),
+                && e.contains("t, F_x, omega_T, omega_dr")
+                && e.contains("[measurement] columns")
+                && !e.contains("--column"),
             "{e}"
         );
         let e = err(

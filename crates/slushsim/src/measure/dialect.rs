@@ -3,7 +3,7 @@
 //! `0,5`). Either is given ([`super::ImportOptions`]) or detected: the
 //! delimiter from the header row, the decimal comma from the first data rows.
 
-use super::csv::ImportError;
+use super::error::ImportError;
 
 /// The delimiters a file may use.
 pub const DELIMITERS: [char; 3] = [',', ';', '\t'];

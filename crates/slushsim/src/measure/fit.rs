@@ -548,14 +548,6 @@ pub fn fit_magic_formula(s: &[f64], mu: &[f64], shifts: bool) -> Result<FitResul
     })
 }
 
-/// The fit as a complete MF 6.1 property file (docs/model.md §19,
-/// [`crate::tire::measured`]): the pure longitudinal coefficients at the
-/// nominal load, every other coefficient neutral and listed as such, the
-/// fit's warnings marking it `DO NOT USE AS IS`.
-pub fn tir_file(fit: &FitResult, nominal: &crate::tire::measured::PlainNominal) -> String {
-    crate::tire::write_tir(&crate::tire::measured::plain_tire_file(fit, nominal))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

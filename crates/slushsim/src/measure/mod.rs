@@ -16,6 +16,7 @@ pub mod arrays;
 pub mod condition;
 pub mod csv;
 pub mod dialect;
+pub mod error;
 pub mod filter;
 pub mod fit;
 pub mod noise;

@@ -12,7 +12,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::Measurement;
-use super::csv::ImportError;
+use super::error::ImportError;
 
 /// Conversion factor of `unit` to SI for `channel` (`None`: SI already).
 pub fn unit_factor(channel: &str, unit: Option<&str>) -> Result<f64, ImportError> {

@@ -24,7 +24,7 @@
 use super::synth::Rng;
 use crate::model::{ContactMode, Model};
 use crate::rolling::{RollingError, rolling};
-use crate::run::{Observer, RunError, Sample, run};
+use crate::run::{Observer, ObserverError, RunError, Sample, run};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Relative tolerance of a continuous twin's run when `solver.rtol` is unset [-].
@@ -81,7 +81,7 @@ struct Channels {
 }
 
 impl Observer for Channels {
-    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), ObserverError> {
         let inp = &s.obs.inputs;
         self.t.push(s.t);
         self.fz.push(inp.wheel_load);

@@ -15,7 +15,7 @@ use crate::claims::force_coefficient;
 use crate::measure::Gap;
 use crate::measure::condition::DriveReport;
 use crate::model::{Model, Signal};
-use crate::run::{Observer, Sample};
+use crate::run::{Observer, ObserverError, Sample};
 
 /// Model force coefficient F_T/F_n against the measured μ_x = F_x/F_z.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -131,7 +131,7 @@ impl ComparisonTracker {
 }
 
 impl Observer for ComparisonTracker {
-    fn on_sample(&mut self, _model: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, _model: &Model, s: &Sample) -> Result<(), ObserverError> {
         match self.mu.at(s.t) {
             Some(m) if s.t >= self.compare_from => {
                 let d = force_coefficient(s.obs) - m;

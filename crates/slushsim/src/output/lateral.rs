@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::Model;
 use crate::rolling::curve::CORNERING_ANGLE_WINDOW;
-use crate::run::{Observer, Sample};
+use crate::run::{Observer, ObserverError, Sample};
 
 /// `summary.json`'s record of a planar run's lateral force.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -96,7 +96,7 @@ impl LateralTracker {
 }
 
 impl Observer for LateralTracker {
-    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), ObserverError> {
         if !model.is_planar() {
             return Ok(());
         }

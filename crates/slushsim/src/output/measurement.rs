@@ -10,9 +10,18 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 use crate::measure::csv::derived_csv;
-use crate::measure::fit::{FitError, FitResult, fit_magic_formula, tir_file};
+use crate::measure::fit::{FitError, FitResult, fit_magic_formula};
 use crate::measure::{Analysis, AnalysisError, AnalysisOptions, AnalysisSummary, Measurement};
 use crate::tire::measured::{PlainNominal, slip_range};
+
+/// The fit as a complete MF 6.1 property file (docs/model.md §19,
+/// [`crate::tire::measured`]; here rather than beside the fit, which the
+/// tire module reads): the pure longitudinal coefficients at the
+/// nominal load, every other coefficient neutral and listed as such, the
+/// fit's warnings marking it `DO NOT USE AS IS`.
+pub fn tir_file(fit: &FitResult, nominal: &PlainNominal) -> String {
+    crate::tire::write_tir(&crate::tire::measured::plain_tire_file(fit, nominal))
+}
 
 /// Why a measurement's fit or files could not be made.
 #[derive(Debug, Error)]

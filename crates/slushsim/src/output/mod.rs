@@ -8,6 +8,7 @@
 pub mod calibration;
 pub mod columns;
 pub mod compare;
+pub mod convergence;
 pub mod lateral;
 pub mod measurement;
 pub mod melt;

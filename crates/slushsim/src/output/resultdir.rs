@@ -39,14 +39,14 @@ pub fn is_result_file(name: &str) -> bool {
 /// Why a result set cannot be written.
 #[derive(Debug, Error)]
 pub enum OutputError {
-    #[error("--out {0} exists and is not a directory; choose a directory name")]
+    #[error("the output directory {0} exists and is not a directory; choose a directory name")]
     NotADirectory(PathBuf),
     #[error(
-        "--out {dir} holds files that are not a slushsim result set ({names}); a run replaces its \
+        "the output directory {dir} holds files that are not a slushsim result set ({names}); a run replaces its \
          whole output directory, so choose a new or empty directory, or an earlier run's directory"
     )]
     Foreign { dir: PathBuf, names: String },
-    #[error("--out {dir} cannot be created: {file} is a file, not a directory")]
+    #[error("the output directory {dir} cannot be created: {file} is a file, not a directory")]
     BelowFile { dir: PathBuf, file: PathBuf },
     #[error("cannot create the output directory next to {dir}: {error}")]
     Create { dir: PathBuf, error: io::Error },

@@ -10,7 +10,7 @@ use std::path::Path;
 
 use crate::figures::{Columns, Decimator};
 use crate::model::Model;
-use crate::run::{Observer, Sample};
+use crate::run::{Observer, ObserverError, Sample};
 
 use super::columns::{Column, TableShape, columns_of};
 
@@ -78,7 +78,7 @@ impl CsvStream {
 }
 
 impl Observer for CsvStream {
-    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), ObserverError> {
         self.line.clear();
         for (j, c) in self.columns.iter().enumerate() {
             if j > 0 {
@@ -96,7 +96,10 @@ impl Observer for CsvStream {
         self.line.push('\n');
         self.out
             .write_all(self.line.as_bytes())
-            .map_err(|e| format!("cannot write timeseries.csv: {e}"))?;
+            .map_err(|source| ObserverError::Write {
+                file: "timeseries.csv".into(),
+                source,
+            })?;
         self.rows += 1;
         self.bytes += self.line.len() as u64;
         Ok(())
@@ -168,7 +171,7 @@ impl FigureData {
 }
 
 impl Observer for FigureData {
-    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), ObserverError> {
         let mut row: Vec<f64> = self
             .columns
             .iter()

@@ -8,7 +8,7 @@
 
 use crate::figures::Columns;
 use crate::model::Model;
-use crate::run::{Observer, Sample};
+use crate::run::{Observer, ObserverError, Sample};
 
 use super::columns::{Column, TableShape, columns_of};
 use super::stream::{ExtraColumn, FigureData};
@@ -111,7 +111,7 @@ impl Observer for TableRecorder {
         }
     }
 
-    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), ObserverError> {
         let m = self.quantities.len();
         for (j, c) in self.quantities.iter().enumerate() {
             self.table.columns[j].push(c.quantity.value(model, s));

@@ -15,10 +15,9 @@ use super::output::{RollingMeasurement, RollingSummary, passage_csv, passages_cs
 use super::{RollingError, RollingResult, record_passage, rolling};
 use crate::figures::Columns;
 use crate::figures::rolling::{RollingData, render_rolling};
-use crate::measure::fit::tir_file;
 use crate::measure::{AnalysisOptions, Measurement};
 use crate::model::{Model, Signal};
-use crate::output::measurement::fit_measured;
+use crate::output::measurement::{fit_measured, tir_file};
 use crate::scenario::Scenario;
 
 /// Why a rolling result set could not be made.
@@ -30,7 +29,9 @@ pub enum RollingSetError {
         #[source]
         source: RollingError,
     },
-    #[error("--passages {asked}: no such passage; the run simulated passages 0 to {last}{steps}")]
+    #[error(
+        "recorded passage {asked}: no such passage; the run simulated passages 0 to {last}{steps}"
+    )]
     NoSuchPassage {
         asked: usize,
         last: usize,

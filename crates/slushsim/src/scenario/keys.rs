@@ -8,7 +8,7 @@
 //! A drive signal (`drive.drum_speed`, `drive.slip`, …) set to a bare number
 //! becomes the constant signal `{ kind = "constant", value = x }`.
 
-use super::{Scenario, ScenarioError};
+use super::{KeyError, Scenario, ScenarioError};
 
 /// Drive keys that hold a signal table rather than a number.
 const SIGNAL_KEYS: [&str; 7] = [
@@ -25,20 +25,22 @@ const SIGNAL_KEYS: [&str; 7] = [
 /// read as TOML (`0.35`, `"drum"`, `true`, `{ kind = "ramp", from = 0, to = 0.2 }`);
 /// a bare word that is not TOML is taken as a string (`reference=drum`).
 pub fn parse_assignment(text: &str) -> Result<(String, toml::Value), ScenarioError> {
-    let bad = |message: String| ScenarioError::Parse {
-        source_name: "--set".to_string(),
-        message,
+    let bad = |error: KeyError| ScenarioError::Key {
+        source_name: "assignment".to_string(),
+        error,
     };
     let (path, value) = text.split_once('=').ok_or_else(|| {
-        bad(format!(
-            "`{text}` is not of the form section.key=value (e.g. friction.mu_v0=0.35)"
-        ))
+        bad(KeyError::NotAnAssignment {
+            text: text.to_string(),
+        })
     })?;
     let path = path.trim();
-    check_path(path).map_err(&bad)?;
+    check_path(path).map_err(bad)?;
     let value = value.trim();
     if value.is_empty() {
-        return Err(bad(format!("`{path}` has no value after `=`")));
+        return Err(bad(KeyError::NoValue {
+            path: path.to_string(),
+        }));
     }
     let parsed = format!("v = {value}")
         .parse::<toml::Table>()
@@ -49,7 +51,7 @@ pub fn parse_assignment(text: &str) -> Result<(String, toml::Value), ScenarioErr
 }
 
 /// A key path is two or more dot-separated names of letters, digits and `_`.
-fn check_path(path: &str) -> Result<(), String> {
+fn check_path(path: &str) -> Result<(), KeyError> {
     let parts: Vec<&str> = path.split('.').collect();
     let ok = parts.len() >= 2
         && parts
@@ -58,9 +60,9 @@ fn check_path(path: &str) -> Result<(), String> {
     if ok {
         Ok(())
     } else {
-        Err(format!(
-            "`{path}` is not a scenario key path: expected section.key (e.g. column.layers, drive.slip.to)"
-        ))
+        Err(KeyError::NotAPath {
+            path: path.to_string(),
+        })
     }
 }
 
@@ -83,11 +85,9 @@ impl Scenario {
             message: e.to_string(),
         })?;
         for (path, value) in values {
-            set_in_tree(&mut tree, path, value.clone()).map_err(|message| {
-                ScenarioError::Parse {
-                    source_name: format!("key {path}"),
-                    message,
-                }
+            set_in_tree(&mut tree, path, value.clone()).map_err(|error| ScenarioError::Key {
+                source_name: format!("key {path}"),
+                error,
             })?;
         }
         let keys: Vec<&str> = values.iter().map(|(p, _)| p.as_str()).collect();
@@ -110,29 +110,29 @@ impl Scenario {
     }
 }
 
-fn set_in_tree(tree: &mut toml::Value, path: &str, value: toml::Value) -> Result<(), String> {
+fn set_in_tree(tree: &mut toml::Value, path: &str, value: toml::Value) -> Result<(), KeyError> {
     check_path(path)?;
     let parts: Vec<&str> = path.split('.').collect();
     let (last, parents) = parts.split_last().expect("checked: two or more parts");
     let mut node = tree;
     for (depth, part) in parents.iter().enumerate() {
-        let table = node
-            .as_table_mut()
-            .ok_or_else(|| format!("`{}` is not a section", parts[..depth].join(".")))?;
+        let table = node.as_table_mut().ok_or_else(|| KeyError::NotASection {
+            section: parts[..depth].join("."),
+        })?;
         let missing = !table.contains_key(*part);
         if missing && depth + 1 < parents.len() {
-            return Err(format!(
-                "`{}` is not set in the scenario, so `{path}` cannot be set inside it",
-                parts[..=depth].join(".")
-            ));
+            return Err(KeyError::ParentNotSet {
+                section: parts[..=depth].join("."),
+                path: path.to_string(),
+            });
         }
         node = table
             .entry(part.to_string())
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
     }
-    let table = node
-        .as_table_mut()
-        .ok_or_else(|| format!("`{}` is not a section", parents.join(".")))?;
+    let table = node.as_table_mut().ok_or_else(|| KeyError::NotASection {
+        section: parents.join("."),
+    })?;
     let is_signal = parents == ["drive"] && SIGNAL_KEYS.contains(last);
     let value = match value {
         toml::Value::Integer(_) | toml::Value::Float(_) if is_signal => {

@@ -5,18 +5,20 @@
 //! the key, the value and what is allowed.
 
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
 use crate::measure::ImportOptions;
 use crate::model::{
     ColumnParams, ContactParams, DriveParams, FrictionParams, InitialParams, LayerDampingParams,
-    Model, ModelParams, ParamError, SubBlockParams, ThermalParams, ViscosityParams,
+    Model, ModelParams, SubBlockParams, ThermalParams, ViscosityParams,
 };
 use crate::run::RunOptions;
 
+mod error;
 pub mod keys;
 mod resolve;
+
 use crate::solver::SolverOptions;
+pub use error::{KeyError, ScenarioError};
 
 /// A complete scenario.
 ///
@@ -43,10 +45,10 @@ pub struct Scenario {
     /// Contact mode: continuous (the paper) or rolling (MODEL.md section 17).
     pub contact: ContactParams,
     /// What `slushsim calibrate` fits (ignored by `run`).
-    pub calibration: Option<crate::calibrate::CalibrationOptions>,
+    pub calibration: Option<crate::calibrate::options::CalibrationOptions>,
     /// The matrix of the virtual tire test (MODEL.md section 19; ignored by
     /// `run`).
-    pub tire_test: Option<crate::tiretest::TireTestSpec>,
+    pub tire_test: Option<crate::tiretest::spec::TireTestSpec>,
 }
 
 /// `[measurement]`: a drum-test CSV whose V_dr(t), V_T(t), F_z(t) and
@@ -106,21 +108,6 @@ impl MeasurementSource {
             decimal_comma: self.decimal_comma,
         }
     }
-}
-
-/// Why a scenario could not be used.
-#[derive(Debug, Error)]
-pub enum ScenarioError {
-    #[error("scenario {source_name}: {message}")]
-    Parse {
-        source_name: String,
-        message: String,
-    },
-    #[error("scenario {source_name}: {error}")]
-    Invalid {
-        source_name: String,
-        error: ParamError,
-    },
 }
 
 impl Scenario {

@@ -49,7 +49,7 @@ pub fn shard_from_env(
         let Some(n) = count else {
             return Err(StudyError::Shard {
                 message: format!(
-                    "JOB_COMPLETION_INDEX = {k} is set: give the number of shards with --shard-count N (the Job's completions)"
+                    "JOB_COMPLETION_INDEX = {k} is set: give the number of shards N (the Job's completions)"
                 ),
             });
         };
@@ -500,7 +500,7 @@ mod tests {
         let s = shard_from_env(env(&[("JOB_COMPLETION_INDEX", "1")]), Some(3));
         assert_eq!(s.unwrap(), Some(Shard { k: 1, n: 3 }));
         let e = shard_from_env(env(&[("JOB_COMPLETION_INDEX", "1")]), None).unwrap_err();
-        assert!(e.to_string().contains("--shard-count"), "{e}");
+        assert!(e.to_string().contains("the number of shards N"), "{e}");
         let e = shard_from_env(env(&[("JOB_COMPLETION_INDEX", "5")]), Some(3)).unwrap_err();
         assert!(e.to_string().contains("5 of 3"), "{e}");
         assert_eq!(shard_from_env(env(&[]), None).unwrap(), None);

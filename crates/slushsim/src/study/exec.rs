@@ -29,7 +29,7 @@ impl Shard {
     /// Parses `K/N`.
     pub fn parse(text: &str) -> Result<Shard, StudyError> {
         let bad = || StudyError::Shard {
-            message: format!("`{text}` is not K/N with 0 ≤ K < N (e.g. --shard 0/4)"),
+            message: format!("`{text}` is not K/N with 0 ≤ K < N (e.g. 0/4)"),
         };
         let (k, n) = text.split_once('/').ok_or_else(bad)?;
         let k: usize = k.trim().parse().map_err(|_| bad())?;

@@ -52,7 +52,7 @@ pub fn open(plan: &Plan, out: &Path, shard: Option<Shard>) -> Result<StudyWriter
     if out.exists() && !out.is_dir() {
         return Err(StudyError::Io {
             path: out.display().to_string(),
-            message: "--out exists and is not a directory; choose a directory name".into(),
+            message: "exists and is not a directory; choose a directory name".into(),
         });
     }
     StudyWriter::open(plan, out, shard)
@@ -141,7 +141,7 @@ mod tests {
         let e = run(&plan, &file, &ExecOptions::default(), &Quiet)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("--out exists and is not a directory"), "{e}");
+        assert!(e.contains("f: exists and is not a directory"), "{e}");
         let out = dir.path().join("s");
         match run(&plan, &out, &ExecOptions::default(), &Quiet).unwrap() {
             Finished::Complete { outcome, info } => {

@@ -12,7 +12,7 @@
 use std::time::Instant;
 
 use crate::model::Model;
-use crate::run::{Observer, Recorder, RunError, RunResult, Sample, run};
+use crate::run::{Observer, ObserverError, Recorder, RunError, RunResult, Sample, run};
 use crate::scenario::Scenario;
 
 /// Metric columns of runs.csv for heat columns of `layers` layers, with the unit of each.
@@ -60,7 +60,7 @@ impl Observer for MetricsObserver {
             r.on_start(model, samples);
         }
     }
-    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, model: &Model, s: &Sample) -> Result<(), ObserverError> {
         self.last = s.obs.contact.force / s.obs.inputs.load;
         match &mut self.recorder {
             Some(r) => r.on_sample(model, s),

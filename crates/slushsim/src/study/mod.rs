@@ -65,7 +65,7 @@ pub enum StudyError {
         message: String,
     },
     #[error(
-        "{dir} holds another study (its plan.json differs from this plan); use another --out directory, or remove {dir} to start over"
+        "{dir} holds another study (its plan.json differs from this plan); use another output directory, or remove {dir} to start over"
     )]
     DifferentStudy { dir: String },
     #[error("shard: {message}")]

@@ -4,9 +4,10 @@
 
 use slushsim::measure::condition::Conditioning;
 use slushsim::measure::csv::{ImportOptions, parse};
-use slushsim::measure::fit::{MagicFormula, fit_magic_formula, tir_file};
+use slushsim::measure::fit::{MagicFormula, fit_magic_formula};
 use slushsim::measure::{AnalysisOptions, Measurement};
 use slushsim::model::{DriveParams, Model, ModelParams};
+use slushsim::output::measurement::tir_file;
 use slushsim::tire::measured::PlainNominal;
 use slushsim::tire::read_tir;
 
