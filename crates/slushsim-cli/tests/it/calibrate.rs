@@ -6,7 +6,6 @@
 //! sampled at 1 kHz with the noise of the synthetic reference test, so that
 //! each test stays within a few seconds.
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
 use slushsim::calibrate::{
@@ -19,9 +18,7 @@ use slushsim::scenario::{MeasurementSource, Scenario};
 
 use crate::{tempdir, write};
 
-fn slushsim() -> Command {
-    Command::cargo_bin("slushsim").unwrap()
-}
+use slushsim_testkit::slushsim;
 
 const SHORT: &str = r#"
 [run]

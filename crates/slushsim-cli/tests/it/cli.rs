@@ -1,14 +1,11 @@
 //! The `slushsim` command line: the reference run, the scenario template,
 //! and every kind of bad input (clear message, exit code 2, no output file).
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
 use crate::{tempdir, write};
 
-fn slushsim() -> Command {
-    Command::cargo_bin("slushsim").unwrap()
-}
+use slushsim_testkit::slushsim;
 
 #[test]
 fn reference_run_writes_csv_and_summary() {

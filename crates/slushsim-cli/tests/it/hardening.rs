@@ -5,7 +5,6 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
 use slushsim::model::{Model, ModelParams};
@@ -14,18 +13,9 @@ use slushsim::solver::SolverOptions;
 
 use crate::{summary, tempdir, write};
 
-fn slushsim() -> Command {
-    Command::cargo_bin("slushsim").unwrap()
-}
+use slushsim_testkit::slushsim;
 
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
+use slushsim_testkit::names;
 
 #[test]
 fn braking_and_traction_are_summarised_by_magnitude_with_sign() {

@@ -1,7 +1,6 @@
 //! Drum-test measurements (issue 3): synthetic round trips, the Magic Formula
 //! fit, bad data through the CLI, and the model driven by a measurement.
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
 use slushsim::measure::AnalysisOptions;
@@ -11,9 +10,7 @@ use slushsim::measure::synth::{SynthOptions, generate};
 
 use crate::{tempdir, write};
 
-fn slushsim() -> Command {
-    Command::cargo_bin("slushsim").unwrap()
-}
+use slushsim_testkit::slushsim;
 
 #[test]
 fn synth_then_analyze_gives_back_the_generators_peak_and_slip() {

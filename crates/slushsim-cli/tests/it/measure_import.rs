@@ -2,14 +2,11 @@
 //! delimiters, decimal commas, a duplicated header, and units that look
 //! wrong, through the command line.
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
 use crate::{tempdir, write};
 
-fn slushsim() -> Command {
-    Command::cargo_bin("slushsim").unwrap()
-}
+use slushsim_testkit::slushsim;
 
 /// `n` rows `dt` apart, F_z and F_x as given, written with `delim` and,
 /// with `comma`, decimal commas.

@@ -4,7 +4,6 @@
 //! reference of `reference_values.rs`); the summary against the same; and
 //! the SVG figures against the data they draw.
 
-use std::collections::HashMap;
 use std::path::Path;
 
 use assert_cmd::Command;
@@ -15,20 +14,7 @@ use crate::tempdir;
 const N: usize = 9;
 const VDR: f64 = 48.0 / 3.6;
 
-/// Columns of a CSV file by header name.
-fn read_csv(path: &Path) -> HashMap<String, Vec<f64>> {
-    let mut rdr = csv::Reader::from_path(path).unwrap();
-    let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
-    let mut cols: HashMap<String, Vec<f64>> =
-        header.iter().map(|h| (h.clone(), Vec::new())).collect();
-    for rec in rdr.records() {
-        let rec = rec.unwrap();
-        for (h, v) in header.iter().zip(rec.iter()) {
-            cols.get_mut(h).unwrap().push(v.parse().unwrap());
-        }
-    }
-    cols
-}
+use slushsim_testkit::read_csv;
 
 fn rel(got: f64, want: f64) -> f64 {
     ((got - want) / want).abs()

@@ -3,14 +3,11 @@
 //! of a continuous run and of a rolling sweep, a measured slip angle, the
 //! keys documented by `slushsim scenario`, and bad input.
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
 use crate::{summary, tempdir, write};
 
-fn slushsim() -> Command {
-    Command::cargo_bin("slushsim").unwrap()
-}
+use slushsim_testkit::slushsim;
 
 #[test]
 fn a_slip_angle_run_writes_the_lateral_columns_summary_figures_and_report() {

@@ -1,14 +1,11 @@
 //! Rolling contact from the command line (MODEL.md section 17): the files it
 //! writes, the report and the figures, the measured comparison, and bad input.
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
 use crate::{tempdir, write};
 
-fn slushsim() -> Command {
-    Command::cargo_bin("slushsim").unwrap()
-}
+use slushsim_testkit::slushsim;
 
 const SHORT: &str = "[run]\nduration = 1.5\n[contact]\nmode = \"rolling\"\n";
 
@@ -180,14 +177,7 @@ fn bad_rolling_input_is_named() {
     );
 }
 
-fn names(dir: &std::path::Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
+use slushsim_testkit::names;
 
 /// Rolling output goes through the all-or-nothing result set of `run --out`:
 /// a new run replaces the whole set (no passage_K.csv of an earlier run

@@ -12,7 +12,6 @@ mod planar;
 mod planar_scipy;
 mod planar_scipy_values;
 mod reference_run;
-mod reference_values;
 mod rolling;
 mod scipy;
 mod scipy_values;
@@ -22,19 +21,5 @@ mod summaries;
 mod tire;
 mod tiretest;
 
-use std::path::PathBuf;
-
-/// A fresh temporary directory, removed on drop.
-pub fn tempdir() -> tempfile::TempDir {
-    tempfile::Builder::new()
-        .prefix("slushsim-test-")
-        .tempdir()
-        .unwrap()
-}
-
-/// Writes `text` to `dir/name` and returns the path.
-pub fn write(dir: &std::path::Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+// the helpers shared with the command line's tests (crates/slushsim-testkit)
+pub use slushsim_testkit::{reference_values, tempdir, write};
