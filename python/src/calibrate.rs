@@ -4,7 +4,7 @@
 //! scenario's `[calibration]` section (set from Python by key path) and the
 //! free parameters as `--fit KEY=LO:HI[:log][:START]` texts
 //! ([`slushsim::calibrate::parse_fit_list`]), assembled by the library's
-//! [`slushsim::plan::CalibrationInput`] and written by
+//! [`slushsim::setup::CalibrationInput`] and written by
 //! [`slushsim::output::calibration::write_calibration`], as the command
 //! line assembles and writes them.
 
@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slushsim::calibrate::{Calibration, calibrate};
 use slushsim::output::calibration::write_calibration;
-use slushsim::plan::{CalibrationInput, source_of};
+use slushsim::setup::{CalibrationInput, source_of};
 
 use crate::convert::to_py_via_json;
 use crate::measure::PyMeasurement;

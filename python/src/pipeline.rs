@@ -1,5 +1,5 @@
 //! One run as `slushsim run` makes it, through the library's
-//! [`slushsim::plan::Plan`] (scenario resolved and built, measurement read,
+//! [`slushsim::setup::RunSetup`] (scenario resolved and built, measurement read,
 //! analysed and made the drive, warnings, comparison, summary), recorded
 //! whole in memory by [`TableRecorder`]; and the result set written as
 //! `--out` writes it ([`ResultDir`]: a temporary directory moved into
@@ -15,9 +15,9 @@ use slushsim::measure::csv::ImportOptions;
 use slushsim::output::resultdir::ResultDir;
 use slushsim::output::table::{Table, TableRecorder};
 use slushsim::output::{Summary, TableShape, write_figures};
-use slushsim::plan::{Plan, PlanError, source_of};
 use slushsim::run::{Observer, Observers, RunResult, run};
 use slushsim::scenario::Scenario;
+use slushsim::setup::{RunSetup, SetupError, source_of};
 
 /// A library error by kind, carried out of the GIL-free section.
 #[derive(Debug)]
@@ -45,20 +45,25 @@ pub fn chain(e: &dyn Error) -> String {
     let mut s = e.to_string();
     let mut cause = e.source();
     while let Some(c) = cause {
-        s.push_str(": ");
-        s.push_str(&c.to_string());
+        // a message that already ends with its source's (the library's
+        // errors print their cause) has it once, as the command line does
+        let m = c.to_string();
+        if !s.ends_with(&m) {
+            s.push_str(": ");
+            s.push_str(&m);
+        }
         cause = c.source();
     }
     s
 }
 
-pub fn plan_failure(e: PlanError) -> Failure {
+pub fn plan_failure(e: SetupError) -> Failure {
     match e {
-        PlanError::Scenario(_)
-        | PlanError::TooLong { .. }
-        | PlanError::CompareFrom(_)
-        | PlanError::NoMeasurement
-        | PlanError::Calibration(_) => Failure::Scenario(chain(&e)),
+        SetupError::Scenario(_)
+        | SetupError::TooLong { .. }
+        | SetupError::CompareFrom(_)
+        | SetupError::NoMeasurement
+        | SetupError::Calibration(_) => Failure::Scenario(chain(&e)),
         _ => Failure::Measurement(chain(&e)),
     }
 }
@@ -114,9 +119,9 @@ pub fn plan(
     base: &Path,
     drive: Option<Drive>,
     duration: Option<f64>,
-) -> Result<Plan, Failure> {
+) -> Result<RunSetup, Failure> {
     match drive {
-        None => Plan::new(sc, name.to_string(), base, false, duration),
+        None => RunSetup::new(sc, name.to_string(), base, false, duration),
         Some(d) => {
             sc.measurement = Some(source_of(
                 &d.measurement,
@@ -124,14 +129,14 @@ pub fn plan(
                 d.cutoff_hz,
                 d.compare_from,
             ));
-            Plan::driven(sc, name.to_string(), d.measurement, duration)
+            RunSetup::driven(sc, name.to_string(), d.measurement, duration)
         }
     }
     .map_err(plan_failure)
 }
 
 /// The continuous run of `plan`, recorded whole.
-fn continuous(plan: Plan) -> Result<RunOutput, Failure> {
+fn continuous(plan: RunSetup) -> Result<RunOutput, Failure> {
     let mut table = TableRecorder::new(TableShape::of(&plan.model), plan.extra());
     let mut comparison = plan.comparison();
     let mut lateral = plan.lateral();

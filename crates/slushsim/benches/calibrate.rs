@@ -24,8 +24,8 @@ use slushsim::calibrate::{Calibration, CalibrationOptions, calibrate, parse_fit_
 use slushsim::measure::Measurement;
 use slushsim::measure::csv::{ImportOptions, parse};
 use slushsim::measure::twin::{TwinOptions, from_model};
-use slushsim::plan::file_source;
 use slushsim::scenario::Scenario;
+use slushsim::setup::file_source;
 
 const TWO: &str = "friction.mu_v0=0.25:0.45,friction.gamma_v=0.1:2.0";
 const TWO_TRUTH: [f64; 2] = [0.35, 0.8];

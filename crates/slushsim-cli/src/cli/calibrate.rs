@@ -12,8 +12,8 @@ use slushsim::calibrate::{
     Calibration, CalibrationOptions, Compared, Target, Weighting, calibrate,
 };
 use slushsim::output::calibration::write_calibration;
-use slushsim::plan::{CalibrationInput, file_source};
 use slushsim::scenario::{MeasurementSource, Scenario};
+use slushsim::setup::{CalibrationInput, file_source};
 
 use super::import::ImportArgs;
 

@@ -9,8 +9,8 @@ use slushsim::calibrate::CalibrateError;
 use slushsim::convergence::ConvergenceError;
 use slushsim::measure::csv::ImportError;
 use slushsim::output::resultdir::OutputError;
-use slushsim::plan::PlanError;
 use slushsim::rolling::set::RollingSetError;
+use slushsim::setup::SetupError;
 use slushsim::study::StudyError;
 
 /// `e` and its causes joined by `: `, a cause left out where the message
@@ -45,13 +45,13 @@ fn flag(e: &(dyn Error + 'static)) -> Option<&'static str> {
     if let Some(e) = e.downcast_ref::<CalibrateError>() {
         return calibrate(e);
     }
-    if let Some(e) = e.downcast_ref::<PlanError>() {
+    if let Some(e) = e.downcast_ref::<SetupError>() {
         return match e {
-            PlanError::TooLong { .. } => Some("--duration"),
-            PlanError::CompareFrom(_) => Some("--compare-from"),
-            PlanError::NoMeasurement => Some("--drive FILE.csv"),
-            PlanError::Import(e) => import(e),
-            PlanError::Calibration(e) => calibrate(e),
+            SetupError::TooLong { .. } => Some("--duration"),
+            SetupError::CompareFrom(_) => Some("--compare-from"),
+            SetupError::NoMeasurement => Some("--drive FILE.csv"),
+            SetupError::Import(e) => import(e),
+            SetupError::Calibration(e) => calibrate(e),
             _ => None,
         };
     }
@@ -130,7 +130,7 @@ mod tests {
                 && m.ends_with(" (--out)"),
             "{m}"
         );
-        let e = anyhow::Error::new(PlanError::Calibration(CalibrateError::NoParameters));
+        let e = anyhow::Error::new(SetupError::Calibration(CalibrateError::NoParameters));
         assert!(
             message(&e).ends_with("(--fit KEY=LOWER:UPPER)"),
             "{}",

@@ -225,7 +225,7 @@ pub fn write_new_file(path: &Path, bytes: &[u8], force: bool) -> Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-pub use slushsim::plan::num;
+pub use slushsim::setup::num;
 
 /// The scenario of `path` (the built-in reference without one) with the
 /// `--set SECTION.KEY=VALUE` assignments applied and validated as in a file;

@@ -19,9 +19,9 @@ use slushsim::figures::render_all;
 use slushsim::model::Model;
 use slushsim::output::stream::{CsvStream, FigureData, estimate_csv_bytes};
 use slushsim::output::{ComparisonTracker, LateralTracker, Summary, TableShape, columns_of};
-use slushsim::plan::Plan;
 use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
 use slushsim::scenario::Scenario;
+use slushsim::setup::RunSetup;
 use slushsim::solver::{Method, working_memory_bytes, working_memory_parts};
 
 use super::import::{DriveArgs, ImportArgs};
@@ -114,7 +114,7 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
         };
     }
     if let Some(f) = &a.drive {
-        sc.measurement = Some(slushsim::plan::file_source(&f.display().to_string()));
+        sc.measurement = Some(slushsim::setup::file_source(&f.display().to_string()));
     }
     if a.import.is_set() || a.compare_from.is_some() || a.conditioning.conditioning.is_some() {
         let Some(ms) = sc.measurement.as_mut() else {
@@ -143,15 +143,15 @@ impl RunArgs {
 }
 
 /// The run's plan: the CLI's scenario (file, `--set`, flags) planned by the
-/// library ([`Plan::new`], the same steps the Python package takes).
-fn plan(a: &RunArgs) -> Result<Plan> {
+/// library ([`RunSetup::new`], the same steps the Python package takes).
+fn plan(a: &RunArgs) -> Result<RunSetup> {
     let (sc, name) = scenario_with_overrides(a)?;
     let base = a
         .scenario
         .as_deref()
         .and_then(Path::parent)
         .unwrap_or(Path::new(""));
-    let plan = Plan::new(sc, name, base, a.drive.is_some(), a.duration)?;
+    let plan = RunSetup::new(sc, name, base, a.drive.is_some(), a.duration)?;
     if let Some(d) = &plan.driven {
         for w in &d.m.warnings {
             eprintln!("slushsim: warning: {}: {w}", d.m.source);
@@ -180,7 +180,7 @@ fn size_text(bytes: f64) -> String {
 }
 
 /// What can only fail after the solve, checked before it.
-fn preflight(a: &RunArgs, p: &Plan) -> Result<OutDir> {
+fn preflight(a: &RunArgs, p: &RunSetup) -> Result<OutDir> {
     let n = p.model.layers();
     let ro = &p.run_sc.run;
     if !a.no_figures {
@@ -296,7 +296,7 @@ struct Outcome {
 }
 
 /// The run, with the CSV streamed into the temporary set.
-fn execute(a: &RunArgs, p: &Plan, dir: &OutDir) -> Result<Outcome> {
+fn execute(a: &RunArgs, p: &RunSetup, dir: &OutDir) -> Result<Outcome> {
     let shape = TableShape::of(&p.model);
     let path = dir.path().join("timeseries.csv");
     let mut csv = CsvStream::create(&path, shape, p.extra())
@@ -348,7 +348,7 @@ fn execute(a: &RunArgs, p: &Plan, dir: &OutDir) -> Result<Outcome> {
 
 /// `summary.json` and the figures, into the temporary set.
 fn write_set(
-    p: &Plan,
+    p: &RunSetup,
     dir: &OutDir,
     o: &Outcome,
     plot: &PlotArgs,
@@ -427,7 +427,7 @@ pub fn cmd_run(a: RunArgs) -> Result<()> {
     Ok(())
 }
 
-fn print_summary(a: &RunArgs, p: &Plan, o: &Outcome, s: &Summary, figures: Option<usize>) {
+fn print_summary(a: &RunArgs, p: &RunSetup, o: &Outcome, s: &Summary, figures: Option<usize>) {
     let res = &o.res;
     let b = &s.energy_budget;
     match &p.driven {

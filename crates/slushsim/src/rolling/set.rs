@@ -41,7 +41,7 @@ pub enum RollingSetError {
     Output(String),
 }
 
-/// What a rolling run needs: the plan of `slushsim run` ([`crate::plan::Plan`]).
+/// What a rolling run needs: the set-up of `slushsim run` ([`crate::setup::RunSetup`]).
 pub struct RollingInputs<'a> {
     /// Name of the scenario for messages.
     pub name: &'a str,

@@ -1,9 +1,9 @@
 //! A run as `slushsim run` makes it, for the Python package (the command
 //! line's `crates/slushsim-cli/src/cli/run.rs` holds the same steps; it is to call this module): the scenario resolved and built, or, with a
 //! measurement, the measurement read and analysed and its channels made the
-//! drive signals ([`Plan`]); the observers a run needs besides the front
+//! drive signals ([`RunSetup`]); the observers a run needs besides the front
 //! end's own (the measured μ_x column, the comparison); and the summary
-//! ([`Plan::summary`]). Where the results go (a streamed file, memory) and
+//! ([`RunSetup::summary`]). Where the results go (a streamed file, memory) and
 //! how progress shows stay with the front end. Also the measurement sources
 //! as the fronts name them ([`file_source`], [`source_of`],
 //! [`resolved_source`]) and the inputs of a calibration as `slushsim
@@ -24,7 +24,7 @@ use crate::scenario::{DEFAULT_COMPARE_FROM, MeasurementSource, Scenario, Scenari
 
 /// Why a run cannot be planned; each message names the file, key or value.
 #[derive(Debug, Error)]
-pub enum PlanError {
+pub enum SetupError {
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
     #[error("cannot read measurement file {file}: {error}")]
@@ -57,9 +57,9 @@ pub enum PlanError {
 }
 
 /// Reads a drum-test CSV file (named by its path in messages).
-pub fn read_measurement(path: &Path, o: &ImportOptions) -> Result<Measurement, PlanError> {
+pub fn read_measurement(path: &Path, o: &ImportOptions) -> Result<Measurement, SetupError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|error| PlanError::Read {
+    let text = std::fs::read_to_string(path).map_err(|error| SetupError::Read {
         file: name.clone(),
         error,
     })?;
@@ -142,7 +142,7 @@ impl CalibrationInput {
         file_as_given: bool,
         given: Option<(Measurement, MeasurementSource)>,
         fit: &[String],
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, SetupError> {
         let mut options = scenario.calibration.clone().unwrap_or_default();
         if !fit.is_empty() {
             options.parameters = Vec::new();
@@ -158,7 +158,7 @@ impl CalibrationInput {
                 let ms = scenario
                     .measurement
                     .as_ref()
-                    .ok_or(PlanError::NoMeasurement)?;
+                    .ok_or(SetupError::NoMeasurement)?;
                 let ms = resolved_source(ms, base, file_as_given);
                 let m = read_measurement(
                     Path::new(&ms.file),
@@ -190,7 +190,7 @@ pub struct Driven {
 
 /// What will run: the scenario as given (recorded in the summary) and as
 /// run, the model, the measurement that drives it, and warnings.
-pub struct Plan {
+pub struct RunSetup {
     pub name: String,
     /// Recorded in summary.json: every parameter as run.
     pub recorded: Scenario,
@@ -209,7 +209,7 @@ pub fn num(x: f64) -> String {
     }
 }
 
-impl Plan {
+impl RunSetup {
     /// Plans `sc` (named `name` in messages). A `[measurement]` file is read
     /// relative to `base` (the scenario file's directory) unless absolute
     /// or `file_as_given` (a measurement named on the command line).
@@ -221,7 +221,7 @@ impl Plan {
         base: &Path,
         file_as_given: bool,
         duration: Option<f64>,
-    ) -> Result<Plan, PlanError> {
+    ) -> Result<RunSetup, SetupError> {
         let Some(ms) = sc.measurement.clone() else {
             if let Some(v) = duration {
                 sc.run.duration = v;
@@ -234,7 +234,7 @@ impl Plan {
             }
             let model = recorded.build(&name)?;
             let warnings = recorded.coverage_warnings();
-            return Ok(Plan {
+            return Ok(RunSetup {
                 name,
                 run_sc: recorded.clone(),
                 recorded,
@@ -248,7 +248,7 @@ impl Plan {
             Path::new(&ms.file),
             &ms.import_options(sc.drive.drum_radius),
         )?;
-        Plan::driven(sc, name, m, duration)
+        RunSetup::driven(sc, name, m, duration)
     }
 
     /// Plans `sc` driven by the measurement `m` (read as `sc.measurement`
@@ -258,7 +258,7 @@ impl Plan {
         name: String,
         m: Measurement,
         duration: Option<f64>,
-    ) -> Result<Plan, PlanError> {
+    ) -> Result<RunSetup, SetupError> {
         let ms = sc
             .measurement
             .get_or_insert_with(|| file_source(&m.source))
@@ -270,7 +270,7 @@ impl Plan {
                 contact_area: sc.sub_block.contact_area,
                 print_area: sc.sub_block.print_area,
             })
-            .map_err(|error| PlanError::Analysis {
+            .map_err(|error| SetupError::Analysis {
                 file: file.clone(),
                 error,
             })?;
@@ -299,14 +299,14 @@ impl Plan {
         }
         let (mut run_sc, drive_report) =
             sc.with_measured_drive(&m, an.filtered.as_ref())
-                .map_err(|error| PlanError::Condition {
+                .map_err(|error| SetupError::Condition {
                     file: file.clone(),
                     error,
                 })?;
         let measured = run_sc.run.duration;
         if let Some(d) = duration {
             if d.is_nan() || d > measured * (1.0 + 1e-12) {
-                return Err(PlanError::TooLong {
+                return Err(SetupError::TooLong {
                     duration: num(d),
                     file,
                     measured: num(measured),
@@ -330,7 +330,7 @@ impl Plan {
         sc.run.duration = run_sc.run.duration;
         let compare_from = ms.compare_from.unwrap_or(DEFAULT_COMPARE_FROM);
         if !(compare_from.is_finite() && compare_from >= 0.0) {
-            return Err(PlanError::CompareFrom(compare_from));
+            return Err(SetupError::CompareFrom(compare_from));
         }
         // the compared μ_x: the measured F_x over the drive's F_z, as
         // calibrate compares it by default (calibrate::Target::Force)
@@ -340,12 +340,12 @@ impl Plan {
             m.t.iter().map(|t| t - t0).collect(),
             m.force_over_load(&load),
         )
-        .map_err(|e| PlanError::Analysis {
+        .map_err(|e| SetupError::Analysis {
             file: file.clone(),
             error: crate::measure::AnalysisError::Signal(e),
         })?;
         let mu = MeasuredMu::new(mu_signal.clone(), &m.gaps, m.t[0]);
-        Ok(Plan {
+        Ok(RunSetup {
             name,
             recorded: sc,
             run_sc,
@@ -390,8 +390,8 @@ impl Plan {
     }
 
     /// summary.json of the finished run, with the plan's warnings, the
-    /// comparison (the tracker of [`Plan::comparison`] after the run) and a
-    /// planar run's lateral summary (the tracker of [`Plan::lateral`]).
+    /// comparison (the tracker of [`RunSetup::comparison`] after the run) and a
+    /// planar run's lateral summary (the tracker of [`RunSetup::lateral`]).
     pub fn summary(
         &self,
         res: &RunResult,
