@@ -148,7 +148,11 @@ fn bad_rolling_input_is_named() {
     rejects(
         SHORT,
         &["--passages", "13"],
-        &["--passages 13", "passages 0 to 12"],
+        &[
+            "recorded passage 13: no such passage",
+            "(--passages)",
+            "passages 0 to 12",
+        ],
     );
     rejects(
         &format!("{SHORT}every = 0\n"),

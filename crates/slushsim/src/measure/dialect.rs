@@ -207,7 +207,12 @@ mod tests {
     #[test]
     fn a_decimal_comma_with_a_comma_delimiter_is_an_error() {
         let e = Dialect::of("t,F_z\n0,1\n", "f.csv", None, Some(true)).unwrap_err();
-        assert!(e.to_string().contains("f.csv") && e.to_string().contains("--delimiter"));
+        // the library names the setting; the command line adds its flag
+        let m = e.to_string();
+        assert!(
+            m.contains("f.csv") && m.contains("delimiter = \";\"") && !m.contains("--"),
+            "{m}"
+        );
         let e = Dialect::of("t,F_z\n", "f.csv", Some('|'), None).unwrap_err();
         assert!(e.to_string().contains("tab"), "{e}");
     }
