@@ -50,7 +50,7 @@ high = 800.0
 
 struct Null;
 impl Observer for Null {
-    fn on_sample(&mut self, _: &Model, _: &Sample) -> Result<(), String> {
+    fn on_sample(&mut self, _: &Model, _: &Sample) -> Result<(), slushsim::run::ObserverError> {
         Ok(())
     }
     /// The bare solve is the solve a study needs: no melting (as

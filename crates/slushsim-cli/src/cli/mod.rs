@@ -27,6 +27,8 @@ macro_rules! out {
 
 pub mod calibrate;
 pub mod convergence;
+pub mod hints;
+pub mod import;
 pub mod measure;
 pub mod plot;
 pub mod rolling;
@@ -223,7 +225,7 @@ pub fn write_new_file(path: &Path, bytes: &[u8], force: bool) -> Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-pub use slushsim::plan::num;
+pub use slushsim::setup::num;
 
 /// The scenario of `path` (the built-in reference without one) with the
 /// `--set SECTION.KEY=VALUE` assignments applied and validated as in a file;
@@ -244,8 +246,10 @@ pub fn load_scenario(
     };
     let values = set
         .iter()
-        .map(|s| slushsim::scenario::keys::parse_assignment(s))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|s| {
+            slushsim::scenario::keys::parse_assignment(s).with_context(|| format!("--set {s}"))
+        })
+        .collect::<Result<Vec<_>>>()?;
     if values.is_empty() {
         Ok((sc, name))
     } else {

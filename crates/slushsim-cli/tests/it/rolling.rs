@@ -1,14 +1,11 @@
 //! Rolling contact from the command line (MODEL.md section 17): the files it
 //! writes, the report and the figures, the measured comparison, and bad input.
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
 use crate::{tempdir, write};
 
-fn slushsim() -> Command {
-    Command::cargo_bin("slushsim").unwrap()
-}
+use slushsim_testkit::slushsim;
 
 const SHORT: &str = "[run]\nduration = 1.5\n[contact]\nmode = \"rolling\"\n";
 
@@ -151,7 +148,11 @@ fn bad_rolling_input_is_named() {
     rejects(
         SHORT,
         &["--passages", "13"],
-        &["--passages 13", "passages 0 to 12"],
+        &[
+            "recorded passage 13: no such passage",
+            "(--passages)",
+            "passages 0 to 12",
+        ],
     );
     rejects(
         &format!("{SHORT}every = 0\n"),
@@ -180,14 +181,7 @@ fn bad_rolling_input_is_named() {
     );
 }
 
-fn names(dir: &std::path::Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
+use slushsim_testkit::names;
 
 /// Rolling output goes through the all-or-nothing result set of `run --out`:
 /// a new run replaces the whole set (no passage_K.csv of an earlier run
@@ -225,7 +219,10 @@ fn a_rolling_run_replaces_its_whole_set_or_leaves_it_as_it_was() {
     // fails after the solve (no passage 99): the set stays as it was
     let a = run("99").assert().code(2);
     let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
-    assert!(err.contains("--passages 99"), "{err}");
+    assert!(
+        err.contains("recorded passage 99: no such passage") && err.contains("(--passages)"),
+        "{err}"
+    );
     assert_eq!(names(&out), second);
     assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), summary);
     assert_eq!(
