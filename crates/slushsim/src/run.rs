@@ -1225,7 +1225,7 @@ mod tests {
     /// A recorder that declines the melting.
     struct Mechanics(Recorder);
     impl Observer for Mechanics {
-        fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), String> {
+        fn on_sample(&mut self, model: &Model, sample: &Sample) -> Result<(), ObserverError> {
             self.0.on_sample(model, sample)
         }
         fn wants_melting(&self) -> bool {
