@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 use std::sync::atomic::Ordering;
 
 use super::multistart::run_start;
-use super::objective::interpolate;
+use super::objective::{Residuals, interpolate};
 use super::setup::{Setup, objective};
 use super::spec::Scale;
 use super::{CalibrationOptions, Compared, FittedParameter, Target};
@@ -235,7 +235,7 @@ pub(super) fn bootstrap(
     setup: &Setup,
     f: &Fitted,
 ) -> Bootstrap {
-    let (z_hat, mu_fit, fitted, se_u, dof) = (f.z, f.mu, f.parameters, f.se_u, f.dof);
+    let (z_hat, mu_fit, fitted, se_u) = (f.z, f.mu, f.parameters, f.se_u);
     let noise = NoiseLevels {
         wheel_load: noise_sd(&m.wheel_load),
         longitudinal_force: noise_sd(&m.longitudinal_force),
@@ -262,37 +262,79 @@ pub(super) fn bootstrap(
             evaluations: 0,
         };
     };
-    let fits: Vec<(Option<Vec<f64>>, usize)> = (0..o.bootstrap)
+    let refit_one = |seed: u64| {
+        let mb = replicate(m, setup, &smooth, mu_fit, &noise, seed);
+        let Ok(s) = objective(scenario, &mb, &refit) else {
+            return (None, 0);
+        };
+        let obj = s.obj.with_weights(f.weights.to_vec());
+        let values = refit_from(&obj, z_hat, &refit);
+        (values, obj.evaluations.load(Ordering::Relaxed))
+    };
+    let r = resample(f, o.bootstrap, o.seed, &refit_one);
+    Bootstrap {
+        intervals: r.intervals,
+        noise,
+        failed: r.failed,
+        evaluations: r.evaluations,
+    }
+}
+
+/// What the replicates give, whatever the residual function.
+pub(super) struct Resampled {
+    pub intervals: Vec<BootstrapInterval>,
+    /// Replicates whose refit failed (left out).
+    pub failed: usize,
+    /// Model runs of all replicates.
+    pub evaluations: usize,
+}
+
+/// The bootstrap's statistics for any residual function: `replicates`
+/// replicates, the b-th seeded by [`replicate_seed`]`(seed, b)` and
+/// refitted by `refit_one` (the refitted values, `None` where the refit
+/// failed, and the model runs it made), in parallel; the intervals of
+/// every parameter of `f` from the refits that succeeded. [`bootstrap`]
+/// refits re-synthesised measurements; the tests, linear problems.
+pub(super) fn resample(
+    f: &Fitted,
+    replicates: usize,
+    seed: u64,
+    refit_one: &(dyn Fn(u64) -> (Option<Vec<f64>>, usize) + Sync),
+) -> Resampled {
+    let fits: Vec<(Option<Vec<f64>>, usize)> = (0..replicates)
         .into_par_iter()
-        .map(|b| {
-            let mb = replicate(m, setup, &smooth, mu_fit, &noise, replicate_seed(o.seed, b));
-            let Ok(s) = objective(scenario, &mb, &refit) else {
-                return (None, 0);
-            };
-            let obj = s.obj.with_weights(f.weights.to_vec());
-            let (res, min) = run_start(&obj, z_hat, &refit, 0.1);
-            let runs = obj.evaluations.load(Ordering::Relaxed);
-            let ok = res.stop.is_some_and(|st| st.converged());
-            (min.filter(|_| ok).map(|mm| obj.values(&mm.x)), runs)
-        })
+        .map(|b| refit_one(replicate_seed(seed, b)))
         .collect();
     let evaluations = fits.iter().map(|f| f.1).sum();
     let good: Vec<&Vec<f64>> = fits.iter().filter_map(|f| f.0.as_ref()).collect();
-    let intervals = fitted
+    let intervals = f
+        .parameters
         .iter()
         .enumerate()
-        .map(|(k, f)| {
+        .map(|(k, p)| {
             let u: Vec<f64> = good.iter().map(|v| v[k]).collect();
-            let t = super::stats::t_quantile_975(dof[k]);
-            interval(f, se_u[k], &u, t)
+            let t = super::stats::t_quantile_975(f.dof[k]);
+            interval(p, f.se_u[k], &u, t)
         })
         .collect();
-    Bootstrap {
+    Resampled {
         intervals,
-        noise,
-        failed: o.bootstrap - good.len(),
+        failed: replicates - good.len(),
         evaluations,
     }
+}
+
+/// One replicate's refit of `obj`: one start at the fit's optimum `z_hat`
+/// (the calibration's final refinement, χ² 0.1); the values if it
+/// converged.
+pub(super) fn refit_from<R: Residuals + ?Sized>(
+    obj: &R,
+    z_hat: &[f64],
+    o: &CalibrationOptions,
+) -> Option<Vec<f64>> {
+    let (res, min) = run_start(obj, z_hat, o, 0.1);
+    let ok = res.stop.is_some_and(|st| st.converged());
+    min.filter(|_| ok).map(|mm| obj.values(&mm.x))
 }
 
 #[cfg(test)]

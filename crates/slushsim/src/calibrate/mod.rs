@@ -34,6 +34,8 @@ mod compare;
 mod drive_error;
 mod error;
 mod global;
+#[cfg(test)]
+mod linear_tests;
 mod multistart;
 pub mod objective;
 mod options;

@@ -4,7 +4,7 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::objective::{Counted, Objective};
+use super::objective::{Counted, Residuals};
 use super::{CalibrationOptions, LocalMinimum, StartResult};
 use crate::lsq;
 
@@ -33,8 +33,8 @@ pub fn latin_hypercube(k: usize, p: usize, seed: u64) -> Vec<Vec<f64>> {
 /// `ΔS < chi2·σ²` for `S ≈ nσ²`): a change of the objective below the
 /// noise's resolution (χ² changes of 0.1 move a parameter by a third of a
 /// standard error at most), not a change of the model's rounding.
-pub(super) fn run_start(
-    obj: &Objective,
+pub(super) fn run_start<R: Residuals + ?Sized>(
+    obj: &R,
     z0: &[f64],
     o: &CalibrationOptions,
     chi2: f64,
@@ -43,7 +43,7 @@ pub(super) fn run_start(
         objective: obj,
         evaluations: AtomicUsize::new(0),
     };
-    let n = obj.weights.len().max(1) as f64;
+    let n = obj.residual_count().max(1) as f64;
     let lo = lsq::Options {
         max_iterations: o.max_iterations,
         ftol: (chi2 / n).min(1e-3),

@@ -432,13 +432,46 @@ impl Problem for Objective {
     }
 }
 
+/// What the local refinement ([`super::multistart`]), the profile
+/// ([`super::profile`]) and the bootstrap's refits ([`super::bootstrap`])
+/// need of a residual function of the unit-box coordinates z: the
+/// calibration's [`Objective`], or (in the tests) a linear least-squares
+/// problem whose intervals are known exactly. A seam for the tests: every
+/// calibration runs the same code with the objective as before.
+pub(crate) trait Residuals: Problem + Sync {
+    /// The fitted parameters: bounds and scale of each coordinate.
+    fn params(&self) -> &[FitParameter];
+    /// Column `k` of the Jacobian `∂r/∂z` at `z`, `r` the residuals there.
+    fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, String>;
+    /// Parameter values of unit-box coordinates `z`.
+    fn values(&self, z: &[f64]) -> Vec<f64> {
+        self.params()
+            .iter()
+            .zip(z)
+            .map(|(p, &z)| p.from_unit(z))
+            .collect()
+    }
+}
+
+impl Residuals for Objective {
+    fn params(&self) -> &[FitParameter] {
+        &self.params
+    }
+    fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, String> {
+        Objective::column(self, z, r, k)
+    }
+    fn values(&self, z: &[f64]) -> Vec<f64> {
+        Objective::values(self, z)
+    }
+}
+
 /// Counts the evaluations of one start (the objective's counters are shared).
-pub(crate) struct Counted<'a> {
-    pub objective: &'a Objective,
+pub(crate) struct Counted<'a, R: ?Sized> {
+    pub objective: &'a R,
     pub evaluations: AtomicUsize,
 }
 
-impl Problem for Counted<'_> {
+impl<R: Problem + ?Sized> Problem for Counted<'_, R> {
     fn residual_count(&self) -> usize {
         self.objective.residual_count()
     }

@@ -27,7 +27,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::CalibrationOptions;
-use super::objective::Objective;
+use super::objective::Residuals;
 use super::stats::Uncertainty;
 use crate::lsq::{self, Minimum, Problem};
 
@@ -51,13 +51,13 @@ pub struct ProfileInterval {
 }
 
 /// Parameter `k` held at `zk`, the others free.
-struct Fixed<'a> {
-    obj: &'a Objective,
+struct Fixed<'a, R: ?Sized> {
+    obj: &'a R,
     k: usize,
     zk: f64,
 }
 
-impl Fixed<'_> {
+impl<R: ?Sized> Fixed<'_, R> {
     fn full(&self, x: &[f64]) -> Vec<f64> {
         let mut z = x.to_vec();
         z.insert(self.k, self.zk);
@@ -65,7 +65,7 @@ impl Fixed<'_> {
     }
 }
 
-impl Problem for Fixed<'_> {
+impl<R: Residuals + ?Sized> Problem for Fixed<'_, R> {
     fn residual_count(&self) -> usize {
         self.obj.residual_count()
     }
@@ -89,8 +89,8 @@ impl Problem for Fixed<'_> {
 
 /// The profile's sum of squares at `zk`, warm-started from `others`;
 /// returns the cost and the full unit-box point.
-fn profile_point(
-    obj: &Objective,
+fn profile_point<R: Residuals + ?Sized>(
+    obj: &R,
     k: usize,
     zk: f64,
     others: &[f64],
@@ -207,7 +207,9 @@ fn walk(
     side
 }
 
-/// Profile-likelihood intervals of every parameter at the optimum `best`.
+/// Profile-likelihood intervals of every parameter at the optimum `best`
+/// of the residual function `obj` (the calibration's objective; any
+/// [`Residuals`] in the tests).
 ///
 /// `naive_se_u`: the standard errors of the search coordinates as
 /// `s²(JᵀJ)⁻¹` gives them, for independent residuals. Where the residuals
@@ -216,8 +218,8 @@ fn walk(
 /// scaled by `(se_u/naive_se_u)²` for that parameter, so that where the
 /// objective is quadratic the profile interval is the default one, and
 /// where it is not it keeps the objective's shape.
-pub(crate) fn profile_all(
-    obj: &Objective,
+pub(crate) fn profile_all<R: Residuals + ?Sized>(
+    obj: &R,
     best: &Minimum,
     unc: &Uncertainty,
     naive_se_u: &[f64],
@@ -233,7 +235,7 @@ pub(crate) fn profile_all(
         .collect();
     let se_z: Vec<f64> = (0..p)
         .map(|k| {
-            let (a, b) = obj.params[k].u_bounds();
+            let (a, b) = obj.params()[k].u_bounds();
             unc.covariance_u
                 .as_ref()
                 .map(|c| c[k * p + k].sqrt() / (b - a))
@@ -247,7 +249,7 @@ pub(crate) fn profile_all(
         .map(|&(k, dir)| {
             walk(
                 &|zk, others| profile_point(obj, k, zk, others, o),
-                &|z| obj.params[k].from_unit(z),
+                &|z| obj.params()[k].from_unit(z),
                 best,
                 s2 * inflation[k],
                 se_z[k],
@@ -266,7 +268,7 @@ pub(crate) fn profile_all(
             };
             let mut points = lo.points.clone();
             points.extend_from_slice(&hi.points);
-            let v = |z: f64| obj.params[k].from_unit(z);
+            let v = |z: f64| obj.params()[k].from_unit(z);
             ProfileInterval {
                 lower: v(lo.bound_z),
                 upper: v(hi.bound_z),
