@@ -355,7 +355,12 @@ fn the_bootstrap_of_a_linear_problem_has_the_exact_spread_and_percentiles() {
             );
             let want_u = u_hat
                 + dir * t * se_u.max(bi.standard_error / if k == 2 { values[k] } else { 1.0 });
-            assert!((to_u(*got) - want_u).abs() < 1e-9 * se_u.max(1e-300) + 1e-12);
+            assert!(
+                (to_u(*got) - want_u).abs() < 1e-9 * se_u,
+                "β{k}: bootstrap interval {:?}, end {i} in u {} vs û ± t·max(se_lin, se_boot) = {want_u}",
+                bi.ci95,
+                to_u(*got)
+            );
         }
         assert_eq!(
             bi.widened,

@@ -2,7 +2,9 @@
 //! (issue 29): the melting record of summary.json (the initial ice from the
 //! initial column, the melted ice from the heat balance), every column of a
 //! rolling run's passages.csv in its unit, the tolerances a rolling run
-//! records, and the peak of a filtered measurement in measurement.json.
+//! and a sliding run record, the energy budget of summary.json against
+//! its time series, and the peak of a filtered measurement in
+//! measurement.json.
 
 use slushsim::measure::AnalysisOptions;
 use slushsim::measure::csv::{ImportOptions, parse};
@@ -12,7 +14,7 @@ use slushsim::rolling::output::{RollingSummary, passages_csv};
 use slushsim::rolling::{record_passage, rolling};
 use slushsim::run::{Recorder, run};
 use slushsim::scenario::Scenario;
-use slushsim::solver::SolverOptions;
+use slushsim::solver::{Method, SolverOptions};
 
 fn close(got: f64, want: f64, rel: f64, what: &str) {
     assert!(
@@ -387,4 +389,126 @@ fn a_filtered_measurement_reports_the_filtered_peak_and_its_slip() {
     assert_eq!(j["peak_slip"].as_f64().unwrap(), s.peak_slip);
     assert_eq!(j["peak_time_s"].as_f64().unwrap(), s.peak_time_s);
     assert_eq!(j["cutoff_hz"].as_f64().unwrap(), 20.0);
+}
+
+/// summary.json's energy budget against the time series it summarises
+/// (docs/model.md, the energy budget): every work term is its cumulative
+/// column at the last row; the frictional heat is Σ E_i there; the contact
+/// share is ∫ P_T dt (trapezoids of the 1 ms samples, 1e-5 relative); the
+/// mechanical energy change is K + U at the end less at the start; the
+/// residual is that change less the net work W_drum + W_carcass + W_cf −
+/// Σ E_i − W_sub_block_damping − W_layer_damping − W_mass_change, the
+/// energy_residual column at the end; the relative residual is it over
+/// W_gross.
+#[test]
+fn the_energy_budget_of_summary_json_is_its_time_series_at_the_end() {
+    let mut sc = Scenario::default();
+    sc.run.duration = 2.0;
+    sc.run.output_interval = 1e-3;
+    let (_, rec, s) = recorded(sc);
+    let b = &s.energy_budget;
+    let last = rec.len() - 1;
+    assert_eq!(rec.t[last], 2.0);
+    let w = rec.budget[last];
+    let (drum, carcass, cf, sbd, ld, mass, gross) = (w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
+    for (got, want, what) in [
+        (b.drum_work, drum, "W_drum"),
+        (b.carcass_work, carcass, "W_carcass"),
+        (b.centrifugal_work, cf, "W_centrifugal"),
+        (b.sub_block_damping, sbd, "W_sub_block_damping"),
+        (b.layer_damping, ld, "W_layer_damping"),
+        (b.mass_change, mass, "W_mass_change"),
+        (b.gross_input, gross, "W_gross"),
+    ] {
+        if want == 0.0 {
+            assert_eq!(got, 0.0, "{what}");
+        } else {
+            close(got, want, 1e-12, what);
+        }
+    }
+    assert!(drum.abs() > 1.0 && gross >= drum.abs(), "{b:?}");
+    let heat: f64 = rec.heat.iter().map(|e| e[last]).sum();
+    close(b.friction_heat, heat, 1e-12, "friction heat = Σ E_i");
+    let p_t: f64 = (1..rec.len())
+        .map(|k| 0.5 * (rec.contact_heat[k] + rec.contact_heat[k - 1]) * (rec.t[k] - rec.t[k - 1]))
+        .sum();
+    assert!(p_t > 0.0);
+    close(b.contact_heat, p_t, 1e-5, "contact heat = ∫ P_T dt");
+    let me = rec.mechanical_energy[last] - rec.mechanical_energy[0];
+    assert!(
+        (b.mechanical_energy_change - me).abs() <= 1e-12 * gross,
+        "ΔE_mech: {} vs {me}",
+        b.mechanical_energy_change
+    );
+    let residual = me - (drum + carcass + cf - heat - sbd - ld - mass);
+    assert!(
+        (b.residual - residual).abs() <= 1e-12 * gross,
+        "residual: {} vs {residual}",
+        b.residual
+    );
+    assert!(
+        (b.residual - rec.energy_residual[last]).abs() <= 1e-12 * gross,
+        "residual {} vs the energy_residual column's {}",
+        b.residual,
+        rec.energy_residual[last]
+    );
+    close(b.relative_residual, b.residual / gross, 1e-12, "relative residual");
+    // and summary.json says the same
+    let j: serde_json::Value = serde_json::from_str(&s.to_json()).unwrap();
+    assert_eq!(j["energy_budget"]["contact_heat"].as_f64().unwrap(), b.contact_heat);
+    assert_eq!(j["energy_budget"]["residual"].as_f64().unwrap(), b.residual);
+}
+
+/// A sliding run records the tolerances it integrated with: the
+/// continuous defaults 1e-8 and 1e-10 when none is set, a set one as set,
+/// in summary.json's solver record and its resolved scenario; the run's
+/// work is that of a run given both explicitly (and differs between the
+/// tolerances, so the work tells them apart). An rk4 run records its fixed
+/// step, and took duration/dt steps of it.
+#[test]
+fn a_sliding_run_records_the_tolerances_it_used() {
+    let base = {
+        let mut sc = Scenario::default();
+        sc.run.duration = 0.3;
+        sc
+    };
+    let mut works = Vec::new();
+    for (rtol, atol, want) in [
+        (None, None, (1e-8, 1e-10)),
+        (Some(1e-6), None, (1e-6, 1e-10)),
+        (None, Some(1e-8), (1e-8, 1e-8)),
+    ] {
+        let mut sc = base.clone();
+        sc.solver.rtol = rtol;
+        sc.solver.atol = atol;
+        let (resolved, _, s) = recorded(sc.clone());
+        assert_eq!(
+            (s.solver.rtol, s.solver.atol),
+            want,
+            "set {rtol:?} {atol:?}"
+        );
+        assert_eq!(
+            (s.scenario.solver.rtol, s.scenario.solver.atol),
+            (Some(want.0), Some(want.1)),
+            "the resolved scenario, set {rtol:?} {atol:?}"
+        );
+        assert_eq!(s.solver.dt, None);
+        let mut both = base.clone();
+        both.solver = SolverOptions::default().with_tolerances(want.0, want.1);
+        let (_, _, sb) = recorded(both);
+        assert_eq!(s.solver.stats, sb.solver.stats, "set {rtol:?} {atol:?}");
+        assert_eq!(resolved.solver, s.scenario.solver);
+        works.push(s.solver.stats);
+    }
+    assert_ne!(works[0], works[1]);
+    assert_ne!(works[0], works[2]);
+    let mut sc = base;
+    sc.run.duration = 1e-4;
+    sc.run.output_interval = 1e-5;
+    sc.solver.method = Method::Rk4;
+    sc.solver.dt = 1e-7;
+    let (_, _, s) = recorded(sc);
+    assert_eq!(s.solver.name, "rk4");
+    assert_eq!(s.solver.dt, Some(1e-7));
+    assert_eq!(s.solver.stats.steps, 1000);
 }
