@@ -245,6 +245,19 @@ fn profile_intervals_of_a_linear_problem_are_the_exact_likelihood_intervals() {
                 assert!((beta[k] - (beta[k] - lo) * scale - pi.lower).abs() < tol);
                 assert!((beta[k] + (hi - beta[k]) * scale - pi.upper).abs() < tol);
             }
+            // the walk's work: each side steps 1.5 linearised standard
+            // errors (D = 2.25 below the threshold), then 1.6 times that
+            // (2.4 se, D = 5.76 above it), then two regula-falsi points
+            assert_eq!(pi.points.len(), 8, "seed {seed}, β{k}: {:?}", pi.points);
+            if k < 2 {
+                for (i, want) in [(0, 2.25), (1, 5.76), (4, 2.25), (5, 5.76)] {
+                    assert!(
+                        (pi.points[i][1] - want).abs() < 1e-6,
+                        "seed {seed}, β{k}: point {i} at D = {}, the walk's D {want}",
+                        pi.points[i][1]
+                    );
+                }
+            }
             for [v, d] in &pi.points {
                 let exact = ((v - beta[k]) / se).powi(2);
                 assert!(

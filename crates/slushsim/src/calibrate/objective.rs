@@ -489,6 +489,27 @@ impl<R: Problem + ?Sized> Problem for Counted<'_, R> {
 mod tests {
     use super::*;
 
+    /// Without a compared bandwidth the residuals are w_k·(μ_k − μ_x,k),
+    /// sample by sample (hand values).
+    #[test]
+    fn residuals_are_the_weighted_differences_from_the_target() {
+        let obj = Objective::new(
+            Scenario::default(),
+            Vec::new(),
+            Compared::ForceCoefficient,
+            Vec::new(),
+            vec![0.0, 0.1, 0.2],
+            vec![0.25, 0.5, -0.125],
+            None,
+            vec![1.0, 2.0, 4.0],
+            1e-2,
+        );
+        let mut r = [0.0; 3];
+        obj.residuals_of(&[0.5, 0.25, 0.125], &mut r);
+        assert_eq!(r, [0.25, -0.5, 1.0]);
+        assert_eq!(obj.rms_of(&[0.5, 0.5, -0.125]), (0.0625f64 / 3.0).sqrt());
+    }
+
     #[test]
     fn interpolation_hits_samples_and_interpolates_between() {
         let t = [0.0, 1.0, 2.0, 3.0];

@@ -524,6 +524,52 @@ mod tests {
         assert!(runs_test(&[1.0; 40]).is_none());
     }
 
+    /// A bootstrap interval more than 1.5 times as wide as the default one
+    /// is a warning naming the ratio of the widths; 1.2 times is none;
+    /// failed replicates are counted in a warning of their own.
+    #[test]
+    fn a_bootstrap_interval_much_wider_than_the_default_is_a_warning() {
+        let with = |ci: [f64; 2], boot: [f64; 2]| FittedParameter {
+            key: "friction.mu_v0".into(),
+            value: 1.5,
+            standard_error: 0.25,
+            standard_error_noise: 0.25,
+            standard_error_drive: 0.0,
+            ci95: ci,
+            clipped: None,
+            determined: true,
+            profile_ci95: None,
+            bootstrap_ci95: Some(super::super::bootstrap::BootstrapInterval {
+                ci95: boot,
+                percentile_ci95: boot,
+                standard_error: 0.5,
+                widened: true,
+                replicates: 10,
+            }),
+            lower: 0.0,
+            upper: 10.0,
+            scale: crate::calibrate::Scale::Linear,
+            at_bound: None,
+        };
+        // widths 1 and 2 (the endpoints' sums are 3 and 6)
+        let w = bootstrap(&[with([1.0, 2.0], [0.5, 2.5])], 0, 10);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].message.contains("is 2.0 times as wide"),
+            "{}",
+            w[0].message
+        );
+        assert_eq!(w[0].parameters, vec!["friction.mu_v0".to_string()]);
+        assert!(bootstrap(&[with([1.0, 2.0], [0.9, 2.1])], 0, 10).is_empty());
+        let w = bootstrap(&[with([1.0, 2.0], [0.9, 2.1])], 3, 10);
+        assert_eq!(w.len(), 1);
+        assert!(
+            w[0].message.starts_with("3 of 10 bootstrap replicates"),
+            "{}",
+            w[0].message
+        );
+    }
+
     #[test]
     fn the_worst_window_is_found() {
         let mut r = vec![0.1; 200];

@@ -452,10 +452,18 @@ fn the_energy_budget_of_summary_json_is_its_time_series_at_the_end() {
         b.residual,
         rec.energy_residual[last]
     );
-    close(b.relative_residual, b.residual / gross, 1e-12, "relative residual");
+    close(
+        b.relative_residual,
+        b.residual / gross,
+        1e-12,
+        "relative residual",
+    );
     // and summary.json says the same
     let j: serde_json::Value = serde_json::from_str(&s.to_json()).unwrap();
-    assert_eq!(j["energy_budget"]["contact_heat"].as_f64().unwrap(), b.contact_heat);
+    assert_eq!(
+        j["energy_budget"]["contact_heat"].as_f64().unwrap(),
+        b.contact_heat
+    );
     assert_eq!(j["energy_budget"]["residual"].as_f64().unwrap(), b.residual);
 }
 
