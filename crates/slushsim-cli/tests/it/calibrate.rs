@@ -94,6 +94,31 @@ fn twin_with_three_parameters_converges_and_its_intervals_hold_the_truth() {
     assert_covers(&c, &[0.32, 0.5, 200.0]);
     // the residual is the measurement noise (σ(μ_x) ≈ 0.0027), not misfit
     assert!(c.residual_rms < 0.003, "{}", c.residual_rms);
+    // calibration.json's summary numbers against its own series: the RMS
+    // of fitted − measured over the compared samples, their count, and
+    // the noise left in the residuals over the noise of the data, ≈ 1 for
+    // a twin fitted to its noise
+    let s = &c.series;
+    assert_eq!(c.samples, s.t.len());
+    assert_eq!((s.fitted.len(), s.measured.len()), (c.samples, c.samples));
+    let rms = (s
+        .fitted
+        .iter()
+        .zip(&s.measured)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        / c.samples as f64)
+        .sqrt();
+    assert!(
+        (c.residual_rms - rms).abs() < 1e-12 * rms,
+        "residual_rms {} vs the series' {rms}",
+        c.residual_rms
+    );
+    assert!(
+        (c.residual_to_noise - 1.0).abs() < 0.2,
+        "residual to noise {}",
+        c.residual_to_noise
+    );
     assert!(c.condition_number < 10.0, "{}", c.condition_number);
     assert!(c.warnings.is_empty(), "{:?}", c.warnings);
     // the fitted scenario carries the values, the rest as given

@@ -381,3 +381,34 @@ fn the_bootstrap_of_a_linear_problem_has_the_exact_spread_and_percentiles() {
         );
     }
 }
+
+/// A parameter is "determined" when its 95 % interval is narrower than
+/// half its bounds: the same problem with β0's bounds [1.42, 1.58] (0.16
+/// wide; its interval ≈ 0.115 wide, inside them) leaves β0 undetermined
+/// and β1 (bounds 12 wide) determined; the interval is reported as
+/// computed, not clipped.
+#[test]
+fn an_interval_wider_than_half_the_bounds_is_not_determined() {
+    let mut lin = problem(3);
+    lin.params[0] = param("x.b0", 1.42, 1.58, Scale::Linear);
+    let best = optimum(&lin);
+    let values = lin.values(&best.x);
+    let unc = stats::uncertainty(&lin.params, &values, &best.residuals, &best.jacobian);
+    let fitted = fitted_parameters(&options(&lin), &values, &unc, &best.x);
+    let (beta, c, s2) = exact_ols(&lin.x, &lin.y);
+    let width = 2.0 * stats::t_quantile_975(22.0) * (s2 * c[0][0]).sqrt();
+    assert!(
+        (0.08..0.16).contains(&width),
+        "the test needs an interval between half the bounds and the bounds: {width}"
+    );
+    assert!((values[0] - beta[0]).abs() < 1e-9, "{values:?} vs {beta:?}");
+    let b0 = &fitted[0];
+    assert!(
+        (b0.ci95[1] - b0.ci95[0] - width).abs() < 1e-4 * width,
+        "{:?}",
+        b0.ci95
+    );
+    assert_eq!(b0.clipped, None);
+    assert!(!b0.determined, "{b0:?}");
+    assert!(fitted[1].determined && fitted[2].determined);
+}

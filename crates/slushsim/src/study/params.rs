@@ -489,6 +489,26 @@ mod tests {
         check(s.clone(), DesignKind::Grid, &["grid design needs"]);
         s.mean = Some(1.0);
         check(s, DesignKind::Sobol, &["`mean`"]);
+        // a truncation far in one tail holds no probability (Φ = 1 at both
+        // bounds to double precision); one a little way out is fine
+        let mut s = spec("friction.mu_v0");
+        s.distribution = Some(DistributionKind::Normal);
+        s.mean = Some(0.3);
+        s.sd = Some(0.01);
+        s.low = Some(0.8);
+        s.high = Some(0.9);
+        check(
+            s.clone(),
+            DesignKind::Sobol,
+            &[
+                "friction.mu_v0",
+                "holds no probability",
+                "normal(0.3, 0.01)",
+            ],
+        );
+        s.low = Some(0.33);
+        s.high = Some(0.35);
+        assert!(resolve(&s, &base, DesignKind::Sobol, "s.toml").is_ok());
     }
 
     /// Kolmogorov–Smirnov statistic sup |F_n − F| of a sample against `cdf`.
