@@ -229,6 +229,17 @@ fn reference_passages_close_the_energy_budget_and_follow_the_revolutions() {
         assert!((p.duration - 0.119_375 / p.tire_speed).abs() < 1e-15);
         assert!(p.heat_per_layer.iter().all(|&e| e >= 0.0));
     }
+    // the curve's points are the passages' (S_x, μ̄), in order; the
+    // largest residual is the passages' largest by magnitude
+    let (slip, mu) = r.mu_slip();
+    assert_eq!(slip, r.passages.iter().map(|p| p.slip).collect::<Vec<_>>());
+    assert_eq!(mu, r.passages.iter().map(|p| p.mu_bar).collect::<Vec<_>>());
+    let worst = r
+        .passages
+        .iter()
+        .map(|p| p.relative_residual.abs())
+        .fold(0.0, f64::max);
+    assert_eq!(r.max_relative_residual(), worst);
     let c = &r.curve;
     assert!(c.peak_mu_bar > 0.2 && c.peak_mu_bar < 0.3, "{c:?}");
     // the ground-referenced damping's offset at zero slip
