@@ -33,6 +33,8 @@
 
 use std::collections::BTreeMap;
 
+use rayon::prelude::*;
+
 use crate::lsq::{Minimum, Options, Problem, covariance, minimize, svd};
 
 use super::coefficients::{Coefficients, Mf61};
@@ -155,7 +157,7 @@ impl Problem<GroupEvalError> for GroupProblem<'_> {
     }
     fn jacobian(&self, x: &[f64], _r: &[f64], jac: &mut [f64]) -> Result<(), GroupEvalError> {
         let n = self.members.len();
-        let mut t = self.tire(x);
+        let t = self.tire(x);
         // the stages at x; a column refreshes only its coefficient's stage
         let centre: Vec<Parts> = self
             .parts
@@ -166,29 +168,41 @@ impl Problem<GroupEvalError> for GroupProblem<'_> {
                 f
             })
             .collect();
-        let (mut up, mut dn) = (vec![0.0; n], vec![0.0; n]);
-        for (a, name) in self.names.iter().enumerate() {
-            let stages = refreshed(&[name], self.channel);
-            let h = 1e-6 * x[a].abs().max(0.1);
-            let hi = (x[a] + h).min(self.upper[a]);
-            let lo = (x[a] - h).max(self.lower[a]);
-            *t.coefficients.get_mut(name).expect("known") = hi;
-            self.fill_from(&t, &centre, stages, &mut up);
-            *t.coefficients.get_mut(name).expect("known") = lo;
-            self.fill_from(&t, &centre, stages, &mut dn);
-            *t.coefficients.get_mut(name).expect("known") = x[a];
-            let d = hi - lo;
-            let column = &mut jac[a * n..(a + 1) * n];
-            for (c, (u, l)) in column.iter_mut().zip(up.iter().zip(&dn)) {
-                *c = (u - l) / d;
-            }
-            if !column.iter().all(|v| v.is_finite()) {
-                return Err(GroupEvalError::Jacobian {
-                    group: self.group,
-                    coefficient: name,
-                    value: x[a],
-                });
-            }
+        // the columns in parallel (each with its own copy of the tire; the
+        // same operations per column, so the same bits on any thread count),
+        // the first failing column in order reported
+        let failed: Vec<Option<&'static str>> = jac
+            .par_chunks_mut(n)
+            .zip(self.names.par_iter())
+            .enumerate()
+            .map(|(a, (column, name))| {
+                let mut t = t.clone();
+                let (mut up, mut dn) = (vec![0.0; n], vec![0.0; n]);
+                let stages = refreshed(&[name], self.channel);
+                let h = 1e-6 * x[a].abs().max(0.1);
+                let hi = (x[a] + h).min(self.upper[a]);
+                let lo = (x[a] - h).max(self.lower[a]);
+                *t.coefficients.get_mut(name).expect("known") = hi;
+                self.fill_from(&t, &centre, stages, &mut up);
+                *t.coefficients.get_mut(name).expect("known") = lo;
+                self.fill_from(&t, &centre, stages, &mut dn);
+                let d = hi - lo;
+                for (c, (u, l)) in column.iter_mut().zip(up.iter().zip(&dn)) {
+                    *c = (u - l) / d;
+                }
+                (!column.iter().all(|v| v.is_finite())).then_some(*name)
+            })
+            .collect();
+        if let Some((a, name)) = failed
+            .iter()
+            .enumerate()
+            .find_map(|(a, f)| f.map(|name| (a, name)))
+        {
+            return Err(GroupEvalError::Jacobian {
+                group: self.group,
+                coefficient: name,
+                value: x[a],
+            });
         }
         Ok(())
     }
