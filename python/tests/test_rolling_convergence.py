@@ -55,7 +55,8 @@ def test_a_bad_passage_is_the_cli_message(tmp_path: Path, slushsim_cli):
     msg = slushsim_cli.error("run", "--contact", "rolling", "--duration", "1", "--passages", "99", "--out", tmp_path / "o")
     with pytest.raises(slushsim.ScenarioError) as e:
         slushsim.rolling(duration=1.0, passages=[99])
-    assert str(e.value) == msg
+    # the library's message, to which the command line adds its flag
+    assert msg == f"{e.value} (--passages)"
 
 
 def test_the_rolling_default_tolerance_is_unset_and_an_override_is_recorded(tmp_path: Path):

@@ -88,14 +88,21 @@ def test_calibrate_doc_names_every_option_with_the_librarys_default():
 
 def test_an_interrupted_calibration_returns_at_once_and_says_nothing_was_kept(twin):
     sc, csv = twin
+    # a calibration far longer than the timer (a bootstrap of 200 refits), and
+    # the timer cancelled if it returns first: a SIGINT must not outlive the
+    # test (a faster engine once let it land in pytest's own clean-up)
     t = threading.Timer(0.8, lambda: os.kill(os.getpid(), signal.SIGINT))
     t.start()
     t0 = time.monotonic()
-    with pytest.raises(KeyboardInterrupt) as e:
-        slushsim.calibrate(
-            slushsim.Scenario.from_toml(sc), drive=csv, cutoff_hz=20.0,
-            fit=["friction.mu_v0=0.2:0.5", "viscosity.mu0=50:500:log"], starts=8,
-        )
+    try:
+        with pytest.raises(KeyboardInterrupt) as e:
+            slushsim.calibrate(
+                slushsim.Scenario.from_toml(sc), drive=csv, cutoff_hz=20.0,
+                fit=["friction.mu_v0=0.2:0.5", "viscosity.mu0=50:500:log"], starts=8,
+                bootstrap=200,
+            )
+    finally:
+        t.cancel()
     took = time.monotonic() - t0
     t.join()
     assert took < 3.0, took
