@@ -6,8 +6,6 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 
 use slushsim::convergence::{ConvergenceResult, study};
-use slushsim::scenario::Scenario;
-use slushsim::scenario::keys::parse_assignment;
 
 /// Arguments of `slushsim convergence`.
 #[derive(clap::Args)]
@@ -32,27 +30,9 @@ pub struct ConvergenceArgs {
     quiet: bool,
 }
 
-fn load(a: &ConvergenceArgs) -> Result<(Scenario, String)> {
-    let (sc, name) = match &a.scenario {
-        None => (Scenario::default(), "(built-in reference)".to_string()),
-        Some(p) => {
-            let name = p.display().to_string();
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read scenario file {name}"))?;
-            (Scenario::from_toml(&text, &name)?, name)
-        }
-    };
-    let values = a
-        .set
-        .iter()
-        .map(|s| parse_assignment(s))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok((sc.with_values(&values)?, name))
-}
-
 /// Runs the study and writes its files.
 pub fn run(a: ConvergenceArgs) -> Result<()> {
-    let (sc, name) = load(&a)?;
+    let (sc, name) = super::load_scenario(a.scenario.as_deref(), &a.set)?;
     if a.out.exists() && !a.out.is_dir() {
         anyhow::bail!("--out {} exists and is not a directory", a.out.display());
     }

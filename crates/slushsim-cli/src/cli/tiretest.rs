@@ -8,7 +8,6 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::Args;
 
-use slushsim::scenario::Scenario;
 use slushsim::study::{Shard, shard_from_env};
 use slushsim::tire::{Mf61, read_tir};
 use slushsim::tiretest::{self, TireTestError, TireTestOptions, TireTestOutcome, TireTestResult};
@@ -48,18 +47,6 @@ pub struct TireTestArgs {
     no_figures: bool,
 }
 
-fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String)> {
-    match path {
-        None => Ok((Scenario::default(), "(built-in reference)".to_string())),
-        Some(p) => {
-            let name = p.display().to_string();
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read scenario file {name}"))?;
-            Ok((Scenario::from_toml(&text, &name)?, name))
-        }
-    }
-}
-
 /// The tire to compare with, read and checked before anything runs.
 fn load_compare(path: &Path) -> Result<Mf61> {
     let name = path.display().to_string();
@@ -81,7 +68,7 @@ fn lift(e: TireTestError) -> anyhow::Error {
 }
 
 pub fn cmd(a: TireTestArgs) -> Result<()> {
-    let (sc, name) = load_scenario(a.scenario.as_deref())?;
+    let (sc, name) = super::load_scenario(a.scenario.as_deref(), &[])?;
     let compare = a.compare.as_deref().map(load_compare).transpose()?;
     let label = a
         .compare
