@@ -99,7 +99,8 @@ fn an_interrupted_calibration_says_nothing_was_written_and_how_to_start_again() 
         .unwrap();
     assert!(ok.success());
     let out = dir.path().join("cal");
-    // 40 starts of two parameters: far longer than the wait below
+    // 40 starts of two parameters and a bootstrap of 200 refits: far
+    // longer than the wait below (40 starts alone once finished first)
     let mut child = Command::new(bin)
         .arg("calibrate")
         .arg(&sc)
@@ -110,6 +111,8 @@ fn an_interrupted_calibration_says_nothing_was_written_and_how_to_start_again() 
             "friction.mu_v0=0.2:0.5,viscosity.mu0=50:500:log",
             "--starts",
             "40",
+            "--bootstrap",
+            "200",
             "--out",
         ])
         .arg(&out)
