@@ -268,7 +268,13 @@ mod tests {
         assert!((p.mu_bar - r.mu_bar_x).abs() < 1e-5);
         assert!((p.mu_bar_y - r.mu_bar_y).abs() < 1e-5);
         assert!((p.aligning_moment - r.aligning_moment).abs() < 1e-7);
-        assert_eq!(r.trail.unwrap(), -r.aligning_moment / r.mu_bar_y);
+        // the trail is the ratio of the impulses, M̄_z and μ̄_y each that
+        // impulse over the passage: the same quotient up to rounding
+        let trail = -r.aligning_moment / r.mu_bar_y;
+        assert!(
+            (r.trail.unwrap() - trail).abs() <= 1e-12 * trail.abs(),
+            "{r:?}"
+        );
     }
 
     /// The reference's falling height changes every passage by more than a

@@ -185,8 +185,9 @@ impl Rodas4 {
         }
     }
 
-    /// The six stages for step `h`; leaves `y + Σ… + k_6` in `arg`, `k_6` in `k[5]`.
-    fn stages(&mut self, sys: &dyn OdeSystem, h: f64) -> Result<(), SolverError> {
+    /// The six stages for step `h` ending at `t_new` (= t + h, or the stop
+    /// it was shortened to); leaves `y + Σ… + k_6` in `arg`, `k_6` in `k[5]`.
+    fn stages(&mut self, sys: &dyn OdeSystem, h: f64, t_new: f64) -> Result<(), SolverError> {
         let n = self.y.len();
         let inv = 1.0 / (GAMMA * h);
         let (kl, ku) = self.band;
@@ -221,7 +222,7 @@ impl Rodas4 {
                     4 => combine::<4>(y, k, arg),
                     _ => combine::<5>(y, k, arg),
                 }
-                sys.rhs(self.t + C[s] * h, &self.arg, &mut self.fx);
+                sys.rhs(stage_time(self.t, h, C[s], t_new), &self.arg, &mut self.fx);
                 self.stats.rhs_evals += 1;
             }
             let ks = &mut self.k[s];
@@ -261,6 +262,29 @@ fn combine<const S: usize>(y: &[f64], k: &mut [Vec<f64>; 6], arg: &mut [f64]) {
         }
         arg[i] = x;
         ks[i] = z;
+    }
+}
+
+/// The time of a stage at `t + c·h` of a step ending at `t_new`: for the
+/// stages at the step's end (c = 1) the last time before `t_new`, so that
+/// the step sees the drive from inside the step (its limit from the left).
+///
+/// Why: the steps end at the drive's corners ([`crate::run::Stops`]), and
+/// a signal gives its derivative from the right at a corner (what the next
+/// step steps into). A linear column height that ends its change with the
+/// run (the reference scenario) has ḣ = 0 at t = t_end itself, so the layer
+/// mass rate ṁ jumped in the last two stages of every attempt to reach
+/// t_end: each attempt was rejected and the step halved, 23 extra steps and
+/// 12 rejections at the end of the 14 s reference run (471 steps, 35
+/// rejected). One ulp earlier the signals' values are the same to rounding
+/// and their derivatives the step's own. The step after a corner starts
+/// from `f(t_new)` at the corner itself (from the right), as before.
+#[inline]
+fn stage_time(t: f64, h: f64, c: f64, t_new: f64) -> f64 {
+    if c == 1.0 {
+        t_new.next_down().max(t)
+    } else {
+        t + c * h
     }
 }
 
@@ -336,7 +360,8 @@ impl Stepper for Rodas4 {
             if h <= 1e-14 * self.t.abs().max(1.0) {
                 return Err(SolverError::StepTooSmall { t: self.t, h });
             }
-            self.stages(sys, h)?;
+            let t_new = if last { t_end } else { self.t + h };
+            self.stages(sys, h, t_new)?;
             let err = sys.error_norm(&self.k[5], &self.y, &self.arg, self.rtol, self.atol);
             // Gustafsson's predictive controller, as in Hairer's rodas.f
             let mut fac = (err.powf(0.25) / 0.9).clamp(1.0 / 6.0, 5.0);
@@ -354,7 +379,7 @@ impl Stepper for Rodas4 {
                 self.h_old = h;
                 self.err_old = err.max(1e-2);
                 self.rejected_last = false;
-                self.accept(sys, if last { t_end } else { self.t + h });
+                self.accept(sys, t_new);
                 if !last {
                     self.h = h_new;
                 }
@@ -372,7 +397,7 @@ impl Stepper for Rodas4 {
             return Err(SolverError::StepTooSmall { t: self.t, h });
         }
         self.prepare(sys);
-        self.stages(sys, h)?;
+        self.stages(sys, h, t_next)?;
         if !self.arg.iter().all(|v| v.is_finite()) {
             return Err(SolverError::ReplayFailed { t: self.t, h });
         }
