@@ -181,7 +181,9 @@ fn a_column_that_gains_mass_takes_in_fresh_ice_and_keeps_the_identity() {
 fn paper_default_is_unchanged() {
     // the reference run as before melting and the consistent column existed
     // (pinned after the ramp-corner fix of issue 7, which changed the step
-    // sequence from 465/27/3391 and the results within the tolerance)
+    // sequence from 465/27/3391 and the results within the tolerance, and
+    // again after the stages at a step's end moved inside it, issue 28:
+    // 471/35/3473 before)
     let (_, rec, res) = solve(ModelParams::default(), 1e-3);
     assert_eq!(
         (
@@ -189,12 +191,12 @@ fn paper_default_is_unchanged() {
             res.stats.rejected_steps,
             res.stats.rhs_evals
         ),
-        (471, 35, 3473)
+        (449, 23, 3259)
     );
-    assert_eq!(res.budget.friction_heat, 108.75377224016424);
-    assert_eq!(res.heat_per_layer[8], 75.37598661682627);
+    assert_eq!(res.budget.friction_heat, 108.75377224164677);
+    assert_eq!(res.heat_per_layer[8], 75.375986617748);
     let k = rec.peak_index();
-    assert_eq!(rec.force_coefficient[k], 0.297793289068543);
+    assert_eq!(rec.force_coefficient[k], 0.29779328906081304);
 }
 
 #[test]
