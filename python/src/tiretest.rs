@@ -16,7 +16,7 @@ use crate::scenario::PyScenario;
 
 fn failure(e: TireTestError) -> Failure {
     match &e {
-        TireTestError::Spec { .. }
+        TireTestError::Spec(_)
         | TireTestError::Scenario(_)
         | TireTestError::DifferentTest { .. } => Failure::Scenario(chain(&e)),
         TireTestError::Study(StudyError::Io { .. })

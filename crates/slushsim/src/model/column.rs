@@ -2,7 +2,8 @@
 //! mass `m_i = ρ·A·h/N` and its exact rate `ṁ_i = (ρ̇·h + ρ·ḣ)·A/N`
 //! (eq. 3 and 5, MODEL.md section 2).
 
-use super::params::{ColumnParams, HeightProfile, ParamError};
+use super::error::ParamError;
+use super::params::{ColumnParams, HeightProfile};
 use super::signal::Signal;
 
 /// Height law `h(t)` \[m\] with exact derivative.

@@ -20,7 +20,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::column::ColumnState;
-use super::params::ParamError;
+use super::error::ParamError;
 
 /// How the sub-block meets the slush.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]

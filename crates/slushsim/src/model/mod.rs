@@ -35,6 +35,7 @@
 
 pub mod column;
 pub mod contact;
+mod error;
 pub mod laws;
 pub mod layout;
 mod melting;

@@ -26,7 +26,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::params::ParamError;
+use super::error::ParamError;
 
 /// Latent heat of fusion of ice L_f [J/kg].
 pub const LATENT_HEAT: f64 = 333.55e3;

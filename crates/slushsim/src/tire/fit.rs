@@ -28,25 +28,9 @@ use serde::{Deserialize, Serialize};
 use super::coefficients::{DEFAULT_PRESSURE_PA, Mf61};
 use super::error::TireFitError;
 use super::file::{Channel, Header, Ranges, Residual, TireFile};
+use super::point::TirePoint;
 use super::solve::{GroupFit, GroupSpec, fit_group};
 use crate::measure::fit::fit_magic_formula;
-
-/// One steady condition and what was measured there (ISO signs).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct TirePoint {
-    /// Wheel load F_z \[N\] (> 0).
-    pub fz: f64,
-    /// Longitudinal slip κ [-].
-    pub kappa: f64,
-    /// Slip angle α \[rad\] (|α| ≤ 60°).
-    pub alpha: f64,
-    /// Longitudinal force F_x \[N\], if measured.
-    pub fx: Option<f64>,
-    /// Lateral force F_y \[N\], if measured.
-    pub fy: Option<f64>,
-    /// Aligning moment M_z \[N·m\], if measured.
-    pub mz: Option<f64>,
-}
 
 /// The operating data the fitted file is nominal at.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

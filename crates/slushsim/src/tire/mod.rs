@@ -25,13 +25,15 @@ pub mod file;
 pub mod fit;
 pub mod formula;
 pub mod measured;
+mod point;
 pub mod solve;
 
 pub use coefficients::{Coefficients, Info, Mf61, Section};
 pub use error::{ConditionError, GroupEvalError, TirError, TireFitError};
 pub use file::{Channel, Header, Ranges, ReadTire, Residual, TireFile, read_tir, write_tir};
-pub use fit::{FitOptions, Mf61Fit, TirePoint, fit_mf61};
+pub use fit::{FitOptions, Mf61Fit, fit_mf61};
 pub use formula::Forces;
+pub use point::TirePoint;
 
 /// Largest |slip angle| of a condition \[rad\]: 60° (beyond it tan α, the
 /// slip of eq. 4.E3, grows without bound and no tire test goes there).

@@ -40,8 +40,8 @@ use crate::lsq::{Minimum, Options, Problem, covariance, minimize, svd};
 use super::coefficients::{Coefficients, Mf61};
 use super::error::GroupEvalError;
 use super::file::Channel;
-use super::fit::TirePoint;
 use super::formula::{Parts, Stages};
+use super::point::TirePoint;
 
 /// Relative singular value below which a direction is singular [-].
 pub const SINGULAR: f64 = 1e-7;

@@ -36,7 +36,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-pub use spec::{Condition, PatchGrowth, Sweep, TireTestSpec};
+pub use spec::{Condition, PatchGrowth, SpecError, Sweep, TireTestSpec};
 
 use crate::scenario::{Scenario, ScenarioError};
 use crate::study::{self, ExecOutcome, Finished, Plan, Progress, Shard, StudyData, StudyError};
@@ -45,12 +45,8 @@ use crate::tire::{FitOptions, Mf61, Mf61Fit, TirePoint, fit_mf61};
 /// Why a virtual test could not run.
 #[derive(Debug, Error)]
 pub enum TireTestError {
-    #[error("tire_test.{key} = {value}: must be {valid}")]
-    Spec {
-        key: &'static str,
-        value: String,
-        valid: &'static str,
-    },
+    #[error(transparent)]
+    Spec(#[from] SpecError),
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
     #[error(transparent)]

@@ -17,7 +17,7 @@
 //! rolling contact at every revolution, and lasts long enough for
 //! `max_passages` revolutions of the slowest condition.
 
-use super::spec::{PatchGrowth, TireTestSpec};
+use super::spec::{PatchGrowth, SpecError, TireTestSpec};
 use super::{TireTestError, TireTestRun};
 use crate::model::{ContactMode, HeightProfile, SignalSpec};
 use crate::rolling::SteadyOptions;
@@ -53,11 +53,12 @@ pub fn plan(
 ) -> Result<TireTestRun, TireTestError> {
     spec.validate()?;
     if scenario.drive.sub_block_load.is_some() {
-        return Err(TireTestError::Spec {
+        return Err(SpecError {
             key: "loads",
             value: "(drive.sub_block_load)".into(),
             valid: "factors of the wheel load: give drive.wheel_load, not drive.sub_block_load",
-        });
+        }
+        .into());
     }
     let model = scenario.build(name)?;
     let inp = model.inputs(0.0);

@@ -3,7 +3,22 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::TireTestError;
+use thiserror::Error;
+
+/// An invalid entry of the `[tire_test]` section: which key, what it was,
+/// what would be valid. Defined beside the section (not in tiretest/mod.rs,
+/// which runs scenarios), so that the scenario, which holds the section,
+/// does not import the test's runner.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("tire_test.{key} = {value}: must be {valid}")]
+pub struct SpecError {
+    /// The key under `[tire_test]`, e.g. `loads`.
+    pub key: &'static str,
+    /// The value as given.
+    pub value: String,
+    /// What would be valid.
+    pub valid: &'static str,
+}
 
 /// How the print grows with the load (docs/model.md §19).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
@@ -125,8 +140,8 @@ impl TireTestSpec {
     /// Checks the matrix: loads given, finite and > 0; at least one
     /// condition; slips finite and > −1; slip angles within ±60°; a
     /// positive tolerance; at least 2 passages.
-    pub fn validate(&self) -> Result<(), TireTestError> {
-        let bad = |key, value: String, valid| Err(TireTestError::Spec { key, value, valid });
+    pub fn validate(&self) -> Result<(), SpecError> {
+        let bad = |key, value: String, valid| Err(SpecError { key, value, valid });
         if self.loads.is_empty() {
             return bad(
                 "loads",

@@ -3,23 +3,11 @@
 
 use std::path::Path;
 
-/// Circles left to their owners, each with the reason; the test fails on any
-/// other, and on one of these once it is gone (so the list shrinks).
-const KNOWN: &[(&[&str], &str)] = &[
-    (
-        &["model/params.rs", "model/thermal.rs"],
-        "ParamError lives in params.rs, which thermal.rs raises and params.rs builds on; model/ is the lead's",
-    ),
-    (
-        &["scenario/mod.rs", "tiretest/mod.rs", "tiretest/spec.rs"],
-        "the scenario holds the [tire_test] section (tiretest/spec.rs), which imports TireTestError from \
-         tiretest/mod.rs, which runs scenarios; moving TireTestError to tiretest/error.rs breaks it (tiretest/ is another helper's)",
-    ),
-    (
-        &["tire/fit.rs", "tire/solve.rs"],
-        "tire/ is another helper's",
-    ),
-];
+/// Circles allowed, each with its reason: none any more (the last three,
+/// model/params ↔ thermal, scenario → tiretest → scenario and tire/fit ↔
+/// solve, went with model/error.rs, tiretest::SpecError and tire/point.rs).
+/// The test fails on any circle, and on a listed one once it is gone.
+const KNOWN: &[(&[&str], &str)] = &[];
 
 #[test]
 fn no_import_circles_between_the_library_files() {
