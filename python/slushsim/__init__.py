@@ -37,7 +37,7 @@ from ._calibrate import Calibration, calibrate
 from ._convergence import Convergence, convergence
 from ._rolling import RollingResult, rolling, steady_rolling
 from ._tire_test import TireTestResult, tire_test
-from ._warnings import CalibrationWarning, RunWarning, SlushsimWarning
+from ._warnings import CalibrationWarning, RunWarning, SlushsimWarning, StudyWarning
 from ._measure import (
     Analysis,
     Measurement,
@@ -54,6 +54,7 @@ __all__ = [
     "RollingResult",
     "RunWarning",
     "SlushsimWarning",
+    "StudyWarning",
     "convergence",
     "rolling",
     "Measurement",

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 import numpy as np
 
 from . import _html, _slushsim
+from ._warnings import StudyWarning, emit
 from ._scenario import _is_path
 from ._slushsim import RunError
 
@@ -28,6 +29,16 @@ class Study:
 
     def __init__(self, inner: Any) -> None:
         self._inner = inner
+        # study.json's warnings, raised as StudyWarning when the result is
+        # made (or loaded) and kept
+        self._warnings = emit(StudyWarning, inner.info.get("warnings", []), stacklevel=4)
+
+    @property
+    def warnings(self) -> list:
+        """The study's warnings (study.json's ``warnings``) as
+        :class:`StudyWarning` objects; each was also raised when the study
+        was made or loaded."""
+        return list(self._warnings)
 
     @property
     def dir(self) -> str:

@@ -1,7 +1,8 @@
 """The package's warnings: a result that should not be trusted as it is.
 
 Every warning the library attaches to a result (``summary.json``'s
-``warnings``, ``calibration.json``'s ``warnings``) is also raised with
+``warnings``, ``calibration.json``'s ``warnings``, ``study.json``'s
+``warnings``) is also raised with
 :func:`warnings.warn` in one of these categories when the result is made,
 and kept on the result's ``.warnings``. Filter them as any warning::
 
@@ -36,6 +37,11 @@ class CalibrationWarning(SlushsimWarning):
     its bound, a near-singular Jacobian, intervals widened by the bootstrap, ..."""
 
 
+class StudyWarning(SlushsimWarning):
+    """A warning of a study: Sobol' indices too imprecise at the design's
+    base sample count to rank the parameters, ..."""
+
+
 def emit(category: type, items: Iterable, stacklevel: int = 3) -> list:
     """Raises each item (a message, or a dict with kind, parameters,
     message) as a warning of ``category``; returns them as warnings."""
@@ -50,4 +56,4 @@ def emit(category: type, items: Iterable, stacklevel: int = 3) -> list:
     return out
 
 
-__all__ = ["CalibrationWarning", "RunWarning", "SlushsimWarning"]
+__all__ = ["CalibrationWarning", "RunWarning", "SlushsimWarning", "StudyWarning"]

@@ -114,3 +114,32 @@ def test_an_interrupted_calibration_returns_at_once_and_says_nothing_was_kept(tw
 def test_the_readme_install_line_names_the_pandas_extra():
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
     assert 'pip install "./python[pandas]"' in readme
+
+
+def test_imprecise_sobol_indices_are_a_study_warning_and_on_the_result(tmp_path: Path, slushsim_cli):
+    plan = {
+        "run": {"duration": 0.5, "output_interval": 0.05},
+        "design": {"kind": "sobol", "n": 8, "seed": 3},
+        "analysis": {"bootstrap": 50},
+        "parameter": [
+            {"key": "drive.drum_speed", "from": 8.0, "to": 20.0},
+            {"key": "friction.mu_v0", "from": 0.25, "to": 0.40},
+        ],
+    }
+    with pytest.warns(slushsim.StudyWarning) as got:
+        s = slushsim.run_study(plan, tmp_path / "s", figures=False)
+    assert issubclass(slushsim.StudyWarning, slushsim.SlushsimWarning)
+    msgs = [str(w.message) for w in got]
+    assert msgs == s.info["warnings"] == s.sensitivity["warnings"]
+    assert "too imprecise to rank the parameters at n = 8 base samples" in msgs[0]
+    assert [str(w) for w in s.warnings] == msgs
+    # the command line prints the same warning for the same study
+    toml = tmp_path / "plan.toml"
+    toml.write_text(
+        '[run]\nduration = 0.5\noutput_interval = 0.05\n'
+        '[design]\nkind = "sobol"\nn = 8\nseed = 3\n[analysis]\nbootstrap = 50\n'
+        '[[parameter]]\nkey = "drive.drum_speed"\nfrom = 8.0\nto = 20.0\n'
+        '[[parameter]]\nkey = "friction.mu_v0"\nfrom = 0.25\nto = 0.40\n'
+    )
+    err = slushsim_cli("study", toml, "--no-figures", "--out", tmp_path / "c").stderr
+    assert f"slushsim: warning: {msgs[0]}" in err

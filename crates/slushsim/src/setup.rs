@@ -274,29 +274,7 @@ impl RunSetup {
                 file: file.clone(),
                 error,
             })?;
-        let mut warnings = Vec::new();
-        let mut given_drive = DriveParams {
-            drum_radius: DriveParams::default().drum_radius,
-            ..sc.drive.clone()
-        };
-        if m.slip_angle.is_none() {
-            // a measurement without a slip angle keeps the scenario's
-            // (docs/decisions.md, "Planar model")
-            given_drive.slip_angle = None;
-            given_drive.planar = false;
-        }
-        if given_drive != DriveParams::default() {
-            warnings.push(format!(
-                "the [drive] signals of {name} are not used: the measurement {file} drives V_dr, V_T, F_z and R_dyn"
-            ));
-        }
-        if sc.run.duration != RunOptions::default().duration {
-            warnings.push(format!(
-                "run.duration = {} s of {name} is not used: a driven run lasts as long as its measurement \
-                 (use --duration to run only its first part)",
-                num(sc.run.duration)
-            ));
-        }
+        let warnings = unused_input_warnings(&sc, &name, &file, &m);
         let (mut run_sc, drive_report) =
             sc.with_measured_drive(&m, an.filtered.as_ref())
                 .map_err(|error| SetupError::Condition {
@@ -313,18 +291,6 @@ impl RunSetup {
                 });
             }
             run_sc.run.duration = d;
-        }
-        if !m.gaps.is_empty() {
-            let g = &m.gaps[0];
-            warnings.push(format!(
-                "the measurement {file} has {} gap(s) in its sampling (first: {} s -> {} s before line {}); the \
-                 drive is interpolated across them, but the comparison leaves them out and mu_x_measured \
-                 is empty there",
-                m.gaps.len(),
-                g.from,
-                g.to,
-                g.line
-            ));
         }
         let model = run_sc.build(&name)?;
         sc.run.duration = run_sc.run.duration;
@@ -411,6 +377,48 @@ impl RunSetup {
         }
         summary
     }
+}
+
+/// The warnings of a driven run about what the measurement replaces: the
+/// scenario's `[drive]` signals and `run.duration`, and gaps in the
+/// measurement's sampling.
+fn unused_input_warnings(sc: &Scenario, name: &str, file: &str, m: &Measurement) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let mut given_drive = DriveParams {
+        drum_radius: DriveParams::default().drum_radius,
+        ..sc.drive.clone()
+    };
+    if m.slip_angle.is_none() {
+        // a measurement without a slip angle keeps the scenario's
+        // (docs/decisions.md, "Planar model")
+        given_drive.slip_angle = None;
+        given_drive.planar = false;
+    }
+    if given_drive != DriveParams::default() {
+        warnings.push(format!(
+            "the [drive] signals of {name} are not used: the measurement {file} drives V_dr, V_T, F_z and R_dyn"
+        ));
+    }
+    if sc.run.duration != RunOptions::default().duration {
+        warnings.push(format!(
+            "run.duration = {} s of {name} is not used: a driven run lasts as long as its measurement \
+             (use --duration to run only its first part)",
+            num(sc.run.duration)
+        ));
+    }
+    if !m.gaps.is_empty() {
+        let g = &m.gaps[0];
+        warnings.push(format!(
+            "the measurement {file} has {} gap(s) in its sampling (first: {} s -> {} s before line {}); the \
+             drive is interpolated across them, but the comparison leaves them out and mu_x_measured \
+             is empty there",
+            m.gaps.len(),
+            g.from,
+            g.to,
+            g.line
+        ));
+    }
+    warnings
 }
 
 #[cfg(test)]

@@ -279,6 +279,7 @@ fn print_info(dir: &Path, i: &StudyInfo) {
     if i.failures.len() > 5 {
         outln!("  … {} more failures in runs.csv", i.failures.len() - 5);
     }
+    super::print_warnings(&i.warnings);
 }
 
 fn draw(dir: &Path, quiet: bool) -> Result<()> {

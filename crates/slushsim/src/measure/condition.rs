@@ -138,6 +138,39 @@ pub struct ConditionError {
 /// A drive channel: its name, raw samples and (for `raw`) filtered samples.
 type Channel<'a> = (&'static str, &'a [f64], Option<&'a [f64]>);
 
+/// A channel taken as sampled (or as low-passed, `filtered`): its table
+/// signal and report, for [`Conditioning::Raw`].
+fn raw_channel(
+    name: &'static str,
+    t: &[f64],
+    raw: &[f64],
+    filtered: Option<&[f64]>,
+) -> (SignalSpec, ChannelReport) {
+    let values = filtered.unwrap_or(raw).to_vec();
+    let report = ChannelReport {
+        channel: name.into(),
+        method: if filtered.is_some() {
+            "filtered"
+        } else {
+            "raw"
+        }
+        .into(),
+        knots: values.len(),
+        lambda: None,
+        degrees_of_freedom: None,
+        residual_sd: None,
+        noise_sd: super::noise::noise_sd(raw),
+        straight: false,
+    };
+    (
+        SignalSpec::Table {
+            t: t.to_vec(),
+            values,
+        },
+        report,
+    )
+}
+
 impl Measurement {
     /// The drive signals of this measurement (time shifted so that the
     /// first sample is t = 0), conditioned as `how` says; `filtered` (the
@@ -190,26 +223,7 @@ impl Measurement {
                         error,
                     })?
                 }
-                Conditioning::Raw => {
-                    let values = filt.unwrap_or(raw).to_vec();
-                    let report = ChannelReport {
-                        channel: name.into(),
-                        method: if filt.is_some() { "filtered" } else { "raw" }.into(),
-                        knots: values.len(),
-                        lambda: None,
-                        degrees_of_freedom: None,
-                        residual_sd: None,
-                        noise_sd: super::noise::noise_sd(raw),
-                        straight: false,
-                    };
-                    (
-                        SignalSpec::Table {
-                            t: t.clone(),
-                            values,
-                        },
-                        report,
-                    )
-                }
+                Conditioning::Raw => raw_channel(name, &t, raw, filt),
             };
             specs.push(spec);
             reports.push(report);

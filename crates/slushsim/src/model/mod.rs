@@ -299,6 +299,57 @@ fn check_min(s: &Signal, key: &str, duration: f64, lo: f64, what: &str) -> Resul
     }
 }
 
+/// The load signal of the drive: the sub-block's F_n or the wheel's F_z \[N\]
+/// (4000 N when neither is given), each checked to stay > 0.
+fn compile_load(d: &DriveParams, duration: f64) -> Result<Load, ParamError> {
+    Ok(match (&d.sub_block_load, &d.wheel_load) {
+        (Some(f), _) => {
+            let s = compile(f, "drive.sub_block_load", duration)?;
+            check_min(
+                &s,
+                "drive.sub_block_load",
+                duration,
+                0.0,
+                "load must stay > 0 N",
+            )?;
+            Load::SubBlock(s)
+        }
+        (None, Some(f)) => {
+            let s = compile(f, "drive.wheel_load", duration)?;
+            check_min(
+                &s,
+                "drive.wheel_load",
+                duration,
+                0.0,
+                "load must stay > 0 N",
+            )?;
+            Load::Wheel(s)
+        }
+        (None, None) => Load::Wheel(Signal::Constant(4000.0)),
+    })
+}
+
+/// The slip angle α \[deg\] of the drive, if given, checked to stay within
+/// ±90° over the run.
+fn compile_slip_angle(d: &DriveParams, duration: f64) -> Result<Option<Signal>, ParamError> {
+    Ok(match &d.slip_angle {
+        None => None,
+        Some(spec) => {
+            let s = compile(spec, "drive.slip_angle", duration)?;
+            let (lo, hi) = s.range(0.0, duration);
+            if !(lo > -90.0 && hi < 90.0) {
+                return Err(ParamError::new(
+                    "drive.slip_angle",
+                    if lo <= -90.0 { lo } else { hi },
+                    "must stay within -90 .. 90 deg (the drum must move forward: cos α > 0; \
+                     the extreme value over the run shown)",
+                ));
+            }
+            Some(s)
+        }
+    })
+}
+
 impl Model {
     /// Validates `params` and compiles the drive for a run of `duration` \[s\].
     ///
@@ -333,31 +384,7 @@ impl Model {
             (None, Some(s)) => Tire::Slip(compile(s, "drive.slip", duration)?),
             (None, None) => Tire::Slip(Signal::ramp(0.0, 0.30, 0.0, duration).expect("valid")),
         };
-        let load = match (&d.sub_block_load, &d.wheel_load) {
-            (Some(f), _) => {
-                let s = compile(f, "drive.sub_block_load", duration)?;
-                check_min(
-                    &s,
-                    "drive.sub_block_load",
-                    duration,
-                    0.0,
-                    "load must stay > 0 N",
-                )?;
-                Load::SubBlock(s)
-            }
-            (None, Some(f)) => {
-                let s = compile(f, "drive.wheel_load", duration)?;
-                check_min(
-                    &s,
-                    "drive.wheel_load",
-                    duration,
-                    0.0,
-                    "load must stay > 0 N",
-                )?;
-                Load::Wheel(s)
-            }
-            (None, None) => Load::Wheel(Signal::Constant(4000.0)),
-        };
+        let load = compile_load(d, duration)?;
         let radius = compile(&d.dynamic_radius, "drive.dynamic_radius", duration)?;
         check_min(
             &radius,
@@ -366,22 +393,7 @@ impl Model {
             0.0,
             "radius must stay > 0 m",
         )?;
-        let slip_angle = match &d.slip_angle {
-            None => None,
-            Some(spec) => {
-                let s = compile(spec, "drive.slip_angle", duration)?;
-                let (lo, hi) = s.range(0.0, duration);
-                if !(lo > -90.0 && hi < 90.0) {
-                    return Err(ParamError::new(
-                        "drive.slip_angle",
-                        if lo <= -90.0 { lo } else { hi },
-                        "must stay within -90 .. 90 deg (the drum must move forward: cos α > 0; \
-                         the extreme value over the run shown)",
-                    ));
-                }
-                Some(s)
-            }
-        };
+        let slip_angle = compile_slip_angle(d, duration)?;
         let planar = d.planar
             || slip_angle.as_ref().is_some_and(|s| {
                 let (lo, hi) = s.range(0.0, duration);

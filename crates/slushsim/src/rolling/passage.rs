@@ -251,6 +251,43 @@ impl Sampler {
     }
 }
 
+/// `n` equally spaced times over `[t0, t0 + duration]` \[s\], ends
+/// included (the last exactly `t0 + duration`); none without `n`.
+fn sample_times(n: Option<usize>, t0: f64, duration: f64) -> Vec<f64> {
+    let t1 = t0 + duration;
+    match n {
+        Some(n) => (0..n)
+            .map(|i| {
+                if i + 1 == n {
+                    t1
+                } else {
+                    t0 + duration * i as f64 / (n - 1) as f64
+                }
+            })
+            .collect(),
+        None => Vec::new(),
+    }
+}
+
+impl Sampler {
+    /// An empty series for `count` samples of `model`'s passage; `patch` is
+    /// (contact length L_c \[m\], window start \[s\], contact time \[s\]).
+    fn new(model: &Model, count: usize, patch: (f64, f64, f64)) -> Self {
+        Sampler {
+            next: 0,
+            series: PassageSeries {
+                layer_velocity: vec![Vec::with_capacity(count); model.layers()],
+                lateral: model.is_planar().then(|| LateralSeries {
+                    layer_velocity: vec![Vec::new(); model.layers()],
+                    ..LateralSeries::default()
+                }),
+                ..PassageSeries::default()
+            },
+            patch,
+        }
+    }
+}
+
 /// Integrates the passage `model.passage()` (set by
 /// [`super::simulate_passage`] and [`super::rolling`]) from the entry state;
 /// with `samples`, also records the dense output at that many equally spaced
@@ -276,33 +313,11 @@ pub(crate) fn simulate(
     let (mut lateral_impulse, mut moment_impulse) = (0.0, 0.0);
     let idy = model.layout().idy();
     let mut ys = vec![0.0; y0.len()];
-    let times: Vec<f64> = match samples {
-        Some(n) => (0..n)
-            .map(|i| {
-                if i + 1 == n {
-                    t1
-                } else {
-                    t0 + w.duration * i as f64 / (n - 1) as f64
-                }
-            })
-            .collect(),
-        None => Vec::new(),
-    };
+    let times = sample_times(samples, t0, w.duration);
     let planar = model.is_planar();
     // L_c = V_T(t_k) t_c: the window's contact time was set from it
     let length = model.inputs(t0).tire_speed * w.duration;
-    let mut sampler = Sampler {
-        next: 0,
-        series: PassageSeries {
-            layer_velocity: vec![Vec::with_capacity(times.len()); model.layers()],
-            lateral: planar.then(|| LateralSeries {
-                layer_velocity: vec![Vec::new(); model.layers()],
-                ..LateralSeries::default()
-            }),
-            ..PassageSeries::default()
-        },
-        patch: (length, t0, w.duration),
-    };
+    let mut sampler = Sampler::new(model, times.len(), (length, t0, w.duration));
     if !times.is_empty() {
         sampler.push(model, &friction, t0, &y0);
         sampler.next = 1;

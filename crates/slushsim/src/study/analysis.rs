@@ -89,6 +89,10 @@ pub struct StudyInfo {
     pub run_wall_mean_s: f64,
     /// Sobol' indices written (sensitivity.csv, .json).
     pub sensitivity: bool,
+    /// What the results should not be trusted for (today: Sobol' indices
+    /// too imprecise at the design's base sample count).
+    #[serde(default)]
+    pub warnings: Vec<String>,
     pub plan: Plan,
 }
 
@@ -100,6 +104,9 @@ pub struct Sensitivity {
     pub bootstrap: usize,
     pub confidence: f64,
     pub metrics: Vec<MetricIndices>,
+    /// [`precision_warning`] of the indices, if any.
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -146,14 +153,90 @@ fn sensitivity(plan: &Plan, rows: &[&Row], head: &[String]) -> Option<Sensitivit
             let indices = sobol_indices(&s, &y, a.bootstrap, a.confidence, plan.design.seed);
             Some(MetricIndices { metric: m, indices })
         })
+        .collect::<Vec<_>>();
+    let parameters: Vec<String> = plan.parameters.iter().map(|p| p.key.clone()).collect();
+    let warnings = precision_warning(&metrics, &parameters, s.n, a.confidence)
+        .into_iter()
         .collect();
     Some(Sensitivity {
         base_samples: s.n,
-        parameters: plan.parameters.iter().map(|p| p.key.clone()).collect(),
+        parameters,
         bootstrap: a.bootstrap,
         confidence: a.confidence,
         metrics,
+        warnings,
     })
+}
+
+/// The half-width of a bootstrap interval below which the indices are
+/// taken as precise \[-\]: ±0.1 tells a parameter of 0.3 from one of 0.5.
+pub const PRECISE_HALF_WIDTH: f64 = 0.1;
+
+/// A warning when the Sobol' indices of the physical metrics (not the
+/// [`crate::study::metrics::SOLVER_METRICS`], whose variation is numerical
+/// noise) are too imprecise to rank the parameters: an interval wider than
+/// ±[`PRECISE_HALF_WIDTH`] or an
+/// estimate outside [0, 1] (beyond 0.05: an index outside is sampling
+/// error, not a property of the model). Names how many metrics are
+/// affected, the widest interval, and the base sample count that would
+/// bring it to ±0.05 (the intervals narrow as 1/√n), rounded up to a power
+/// of 2 as Sobol' sequences want. `None` when every index is precise.
+pub fn precision_warning(
+    metrics: &[MetricIndices],
+    parameters: &[String],
+    n: usize,
+    confidence: f64,
+) -> Option<String> {
+    let mut affected = 0;
+    let mut outside = false;
+    // (half-width, metric, "S1"/"ST", parameter, estimate)
+    let mut widest: Option<(f64, &str, &str, &str, Estimate)> = None;
+    let physical: Vec<&MetricIndices> = metrics
+        .iter()
+        .filter(|m| !crate::study::metrics::SOLVER_METRICS.contains(&m.metric.as_str()))
+        .collect();
+    for m in physical.iter().copied() {
+        let mut bad = false;
+        let both = [("S1", &m.indices.first), ("ST", &m.indices.total)];
+        for (kind, estimates) in both {
+            for (e, key) in estimates.iter().zip(parameters) {
+                if !(e.value.is_finite() && e.low.is_finite() && e.high.is_finite()) {
+                    continue;
+                }
+                let half = 0.5 * (e.high - e.low);
+                let out = e.value < -0.05 || e.value > 1.05;
+                outside |= out;
+                if half > PRECISE_HALF_WIDTH || out {
+                    bad = true;
+                }
+                if widest.as_ref().is_none_or(|w| half > w.0) {
+                    widest = Some((half, &m.metric, kind, key, *e));
+                }
+            }
+        }
+        affected += usize::from(bad);
+    }
+    let (half, metric, kind, key, e) = widest?;
+    if affected == 0 {
+        return None;
+    }
+    let needed = (n as f64 * (half / 0.05).powi(2)).ceil().max(1.0) as usize;
+    Some(format!(
+        "the Sobol' indices of {affected} of {} metrics are too imprecise to rank the parameters at n = {n} base samples \
+         (widest: {kind} of {key} for {metric} = {:.2}, {:.0} % interval [{:.2}, {:.2}]{}); the intervals narrow \
+         as 1/sqrt(n): n = {} would bring them to +-0.05",
+        physical.len(),
+        e.value,
+        100.0 * confidence,
+        e.low,
+        e.high,
+        if outside {
+            "; an index outside [0, 1] is sampling error"
+        } else {
+            ""
+        },
+        needed.next_power_of_two()
+    ))
 }
 
 fn sensitivity_csv(s: &Sensitivity) -> String {
@@ -250,6 +333,10 @@ pub fn finish(
             total / walls.len() as f64
         },
         sensitivity: sens.is_some(),
+        warnings: sens
+            .as_ref()
+            .map(|s| s.warnings.clone())
+            .unwrap_or_default(),
         plan: plan.clone(),
     };
     let p = out.join("study.json");
@@ -476,6 +563,56 @@ mod tests {
             .map(|(k, v)| (k.to_string(), v.to_string()))
             .collect();
         move |k| m.get(k).cloned()
+    }
+
+    /// The Ishigami function's indices at n = 64 are too wide to rank its
+    /// parameters (the warning names the widest and the n that would do);
+    /// at n = 4096 every interval is within ±0.05 and there is none.
+    #[test]
+    fn imprecise_sobol_indices_are_warned_about_with_the_n_that_would_do() {
+        use crate::study::Saltelli;
+        use crate::study::sensitivity::sobol_indices;
+        use std::f64::consts::PI;
+        let ishigami = |u: &[f64]| {
+            let x: Vec<f64> = u.iter().map(|v| -PI + 2.0 * PI * v).collect();
+            x[0].sin() + 7.0 * x[1].sin().powi(2) + 0.1 * x[2].powi(4) * x[0].sin()
+        };
+        let params: Vec<String> = ["x1", "x2", "x3"].map(String::from).to_vec();
+        let at = |n: usize| {
+            let s = Saltelli {
+                n,
+                k: 3,
+                second_order: false,
+            };
+            let y: Vec<f64> = s.unit_points(1).iter().map(|u| ishigami(u)).collect();
+            let m = MetricIndices {
+                metric: "y".into(),
+                indices: sobol_indices(&s, &y, 200, 0.95, 1),
+            };
+            (m.clone(), precision_warning(&[m], &params, n, 0.95))
+        };
+        let (m, w) = at(64);
+        let w = w.expect("n = 64 is imprecise");
+        let widest = m
+            .indices
+            .first
+            .iter()
+            .chain(&m.indices.total)
+            .map(|e| 0.5 * (e.high - e.low))
+            .fold(0.0, f64::max);
+        assert!(widest > PRECISE_HALF_WIDTH, "{m:?}");
+        let needed = (64.0 * (widest / 0.05f64).powi(2)).ceil() as usize;
+        assert!(
+            w.starts_with("the Sobol' indices of 1 of 1 metrics are too imprecise"),
+            "{w}"
+        );
+        assert!(w.contains("n = 64 base samples"), "{w}");
+        assert!(
+            w.contains(&format!("n = {} would", needed.next_power_of_two())),
+            "{w}"
+        );
+        let (m, w) = at(4096);
+        assert_eq!(w, None, "{m:?}");
     }
 
     #[test]

@@ -15,6 +15,20 @@ use crate::model::Model;
 use crate::run::{Observer, ObserverError, Recorder, RunError, RunResult, Sample, run};
 use crate::scenario::Scenario;
 
+/// The metrics that describe the integration, not the physics: the energy
+/// budget's residual (integration error), the step counts and the wall
+/// time. Their variation over a design is numerical noise, so their Sobol'
+/// indices do not rank the parameters ([`crate::study::analysis::precision_warning`]
+/// leaves them out).
+pub const SOLVER_METRICS: [&str; 6] = [
+    "energy_residual",
+    "relative_energy_residual",
+    "steps",
+    "rejected_steps",
+    "rhs_evals",
+    "wall_s",
+];
+
 /// Metric columns of runs.csv for heat columns of `layers` layers, with the unit of each.
 pub fn metric_names(layers: usize) -> Vec<(String, &'static str)> {
     let mut m: Vec<(String, &'static str)> = vec![

@@ -87,6 +87,9 @@ pub fn html(d: &StudyData, figures: &[Figure]) -> String {
             s.bootstrap,
             100.0 * s.confidence
         ));
+        for w in &s.warnings {
+            h.push_str(&format!("<p class=\"fail\">Warning: {}</p>\n", esc(w)));
+        }
         h.push_str(&markup::table_head(&[
             "metric",
             "parameter",
