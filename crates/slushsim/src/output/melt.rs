@@ -52,12 +52,26 @@ impl MeltSummary {
                 .collect();
             format!("{} of {n} layers melt out: {}", out.len(), list.join(", "))
         };
-        format!(
+        let mut text = format!(
             "Melting ({coupling}): {which}. {:.2} mg of the {:.2} mg of ice melted; {:.3} J of sensible heat left the column with the slush.",
             self.melted_mass * 1e6,
             self.ice_mass_initial * 1e6,
             self.heat_carried_out
-        )
+        );
+        // the hottest layer that melted out: water the model goes on heating
+        let hottest = out
+            .iter()
+            .filter_map(|&(i, _)| Some((i, *self.final_temperature.get(i - 1)?)))
+            .filter(|(_, t)| t.is_finite() && *t > 0.5)
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((i, t)) = hottest {
+            text.push_str(&format!(
+                " A layer that melted out is water, which the model goes on heating with its share of the \
+                 frictional heat (no heat to the tread, the drum or the air, no evaporation): layer {i} ends at \
+                 {t:.1} °C, an upper bound of the water's temperature, not a prediction."
+            ));
+        }
+        text
     }
 
     /// From a run of `scenario`.
@@ -85,5 +99,35 @@ impl MeltSummary {
             heat_carried_out: m.last.heat_out,
             final_temperature: m.last.temperature.clone(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn summary(melt_out: Vec<Option<f64>>, final_temperature: Vec<f64>) -> MeltSummary {
+        MeltSummary {
+            coupling: ThermalCoupling::None,
+            ice_fraction_initial: 0.5,
+            ice_mass_initial: 2e-6,
+            melt_out_time: melt_out,
+            melted_mass: 1e-6,
+            heat_carried_out: 0.1,
+            final_temperature,
+        }
+    }
+
+    /// The report's sentence names the hottest melted-out layer and says
+    /// what its temperature is (issue 27: 76.5 °C without a word); a layer
+    /// still holding ice is at 0 °C and gets no such sentence.
+    #[test]
+    fn a_melted_out_layers_temperature_is_explained() {
+        let s = summary(vec![None, Some(3.7), Some(5.0)], vec![0.0, 76.5, 20.0]);
+        let d = s.describe();
+        assert!(d.starts_with("Melting (one-way, the mechanics unchanged): 2 of 3 layers melt out: layer 2 at 3.700 s, layer 3 at 5.000 s."), "{d}");
+        assert!(d.contains("layer 2 ends at 76.5 °C, an upper bound of the water's temperature"), "{d}");
+        let frozen = summary(vec![None, None], vec![0.0, 0.0]);
+        assert!(!frozen.describe().contains("upper bound"));
     }
 }
