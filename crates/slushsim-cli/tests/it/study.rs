@@ -286,7 +286,7 @@ values = ["ground", "drum"]
         .success()
         .stdout(predicate::str::contains("4 ok, 2 failed"))
         .stdout(predicate::str::contains("run 2 invalid"))
-        .stdout(predicate::str::contains("drew 6 figures"));
+        .stdout(predicate::str::contains("drew 5 figures"));
     let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
     let row2 = text.lines().nth(3).unwrap();
     assert!(row2.starts_with("2,-0.001,ground,,"), "{row2}");
@@ -333,6 +333,10 @@ values = ["ground", "drum"]
         out.join("figures/heatmap_peak_force_coefficient.svg")
             .exists()
     );
+    // the slip is a ramp in time: peak_slip is peak_time up to a linear
+    // map, so its figures (the same picture) are left out, and said so
+    assert!(out.join("figures/scatter_peak_time.png").exists());
+    assert!(!out.join("figures/scatter_peak_slip.png").exists());
     slushsim()
         .arg("report")
         .arg(&out)
@@ -342,6 +346,10 @@ values = ["ground", "drum"]
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("slushsim study report") && html.contains("Failures (2)"));
     assert!(html.contains("data:image/png;base64,") && html.contains("sub_block.mass"));
+    assert!(
+        html.contains("peak_slip is an affine function of peak_time over these runs"),
+        "the report says why peak_slip has no figure"
+    );
 }
 
 #[test]

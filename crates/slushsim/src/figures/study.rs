@@ -393,28 +393,97 @@ impl Ctx<'_> {
 }
 
 /// Draws every study figure that applies.
+/// Pairs `(kept, left out)` of the scatter metrics where the later is an
+/// exact affine function of the earlier over the study's runs (the
+/// least-squares line leaves no run further off than 1e-9 of the later's
+/// range, both varying): `peak_slip` of `peak_time` when the slip is a ramp
+/// in time (issue 27). Their Sobol' indices are the same, so the figures of
+/// the second would repeat the first's. (A correlation near 1 would not do:
+/// two tight clusters of runs correlate any two metrics.)
+fn affine_twins(d: &StudyData) -> Vec<(&'static str, &'static str)> {
+    let mut out = Vec::new();
+    for (j, (b, _)) in SCATTER_METRICS.iter().enumerate() {
+        for (a, _) in &SCATTER_METRICS[..j] {
+            if out.iter().any(|(_, t)| t == a) {
+                continue;
+            }
+            if let (Some(x), Some(y)) = (d.column(a), d.column(b))
+                && affine_misfit(&x, &y).is_some_and(|r| r <= 1e-9)
+            {
+                out.push((*a, *b));
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// The largest distance of a finite pair of `(x, y)` from the
+/// least-squares line of `y` on `x`, over the range of `y`; `None` with
+/// fewer than 3 pairs or a side that does not vary.
+fn affine_misfit(x: &[f64], y: &[f64]) -> Option<f64> {
+    let p: Vec<(f64, f64)> = x
+        .iter()
+        .zip(y)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(a, b)| (*a, *b))
+        .collect();
+    if p.len() < 3 {
+        return None;
+    }
+    let n = p.len() as f64;
+    let (mx, my) = p
+        .iter()
+        .fold((0.0, 0.0), |s, q| (s.0 + q.0 / n, s.1 + q.1 / n));
+    let (mut sxx, mut sxy) = (0.0, 0.0);
+    for (a, b) in &p {
+        sxx += (a - mx) * (a - mx);
+        sxy += (a - mx) * (b - my);
+    }
+    let (lo, hi) = p.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |r, q| {
+        (r.0.min(q.1), r.1.max(q.1))
+    });
+    if sxx <= 0.0 || hi <= lo {
+        return None;
+    }
+    let slope = sxy / sxx;
+    let worst = p
+        .iter()
+        .map(|(a, b)| (b - my - slope * (a - mx)).abs())
+        .fold(0.0, f64::max);
+    Some(worst / (hi - lo))
+}
+
 pub fn render(d: &StudyData) -> Result<Vec<Figure>, String> {
     register_font();
     let ctx = Ctx { d };
     let k = d.info.parameters.len();
     let mut kinds: Vec<(String, String, Kind)> = Vec::new();
+    let twins = affine_twins(d);
+    let drawn = |m: &str| !twins.iter().any(|(_, t)| *t == m);
     for (m, _) in SCATTER_METRICS {
+        if !drawn(m) {
+            continue;
+        }
         if d.column(m).is_some_and(|v| v.iter().any(|x| x.is_finite())) {
-            kinds.push((
-                format!("scatter_{m}"),
-                format!(
-                    "{} against each parameter; each dot one run, coloured by the next parameter.",
-                    label(m)
-                ),
-                Kind::Scatter(m),
-            ));
+            let mut caption = format!(
+                "{} against each parameter; each dot one run, coloured by the next parameter.",
+                label(m)
+            );
+            for (_, t) in twins.iter().filter(|(o, _)| *o == m) {
+                caption.push_str(&format!(
+                    " {t} is an affine function of {m} over these runs (correlation 1 to 1e-12: the slip \
+                     is a ramp in time), so it has the same Sobol' indices and its figures are left out."
+                ));
+            }
+            kinds.push((format!("scatter_{m}"), caption, Kind::Scatter(m)));
         }
     }
     if let Some(s) = &d.sensitivity {
         for mi in s
             .metrics
             .iter()
-            .filter(|mi| SCATTER_METRICS.iter().any(|m| m.0 == mi.metric))
+            .filter(|mi| SCATTER_METRICS.iter().any(|m| m.0 == mi.metric) && drawn(&mi.metric))
         {
             if mi.indices.first.iter().any(|e| e.value.is_finite()) {
                 kinds.push((
@@ -476,6 +545,30 @@ pub fn render(d: &StudyData) -> Result<Vec<Figure>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An exact line is a twin; two tight clusters of runs, over which any
+    /// two metrics correlate, are not; a constant side or two pairs is none.
+    #[test]
+    fn only_an_exact_affine_map_makes_a_metric_a_twin() {
+        let t = [0.48, 0.66, 0.49, 0.67];
+        let slip: Vec<f64> = t.iter().map(|x| 0.3 * x / 1.0).collect();
+        assert!(affine_misfit(&t, &slip).unwrap() < 1e-12);
+        let a = [
+            0.2082384979270081,
+            0.22072940446891773,
+            0.20823849793135124,
+            0.22072940459085433,
+        ];
+        let b = [
+            7.761614256471528,
+            8.408452992222426,
+            7.761613556638846,
+            8.408452902043722,
+        ];
+        assert!(affine_misfit(&a, &b).unwrap() > 1e-9);
+        assert_eq!(affine_misfit(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0]), None);
+        assert_eq!(affine_misfit(&[1.0, 2.0], &[1.0, 2.0]), None);
+    }
 
     #[test]
     fn viridis_runs_from_purple_to_yellow() {

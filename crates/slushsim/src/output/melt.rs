@@ -126,7 +126,10 @@ mod tests {
         let s = summary(vec![None, Some(3.7), Some(5.0)], vec![0.0, 76.5, 20.0]);
         let d = s.describe();
         assert!(d.starts_with("Melting (one-way, the mechanics unchanged): 2 of 3 layers melt out: layer 2 at 3.700 s, layer 3 at 5.000 s."), "{d}");
-        assert!(d.contains("layer 2 ends at 76.5 °C, an upper bound of the water's temperature"), "{d}");
+        assert!(
+            d.contains("layer 2 ends at 76.5 °C, an upper bound of the water's temperature"),
+            "{d}"
+        );
         let frozen = summary(vec![None, None], vec![0.0, 0.0]);
         assert!(!frozen.describe().contains("upper bound"));
     }
