@@ -192,7 +192,7 @@ def run(
     """Runs a scenario (default: the reference) and returns its result.
 
     The keyword arguments override the scenario as ``slushsim run``'s options
-    do (``--method rodas4|dopri5|rk4``, ``--rtol``, ``--atol``, ``--dt``,
+    do (``--method rodas4|rodas5p|dopri5|rk4``, ``--rtol``, ``--atol``, ``--dt``,
     ``--duration``; ``output_interval`` is ``run.output_interval``).
     ``drive`` is a :class:`Measurement`, or a CSV path as ``--drive FILE``;
     ``cutoff_hz`` low-passes its channels first, ``compare_from`` [s] starts

@@ -39,7 +39,7 @@ pub struct RunArgs {
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     set: Vec<String>,
     /// Override solver.method.
-    #[arg(long, value_parser = ["rodas4", "dopri5", "rk4"])]
+    #[arg(long, value_parser = ["rodas4", "rodas5p", "dopri5", "rk4"])]
     method: Option<String>,
     /// Override solver.rtol (from 1e-14 to 1e-2), or `default` to unset it: the contact mode's default (1e-8, rolling contact 1e-7).
     #[arg(long, allow_hyphen_values = true, value_parser = tolerance)]
@@ -92,6 +92,7 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
         sc.solver.method = match m.as_str() {
             "rk4" => Method::Rk4,
             "dopri5" => Method::Dopri5,
+            "rodas5p" => Method::Rodas5p,
             _ => Method::Rodas4,
         };
     }

@@ -232,7 +232,7 @@ duration = 14.0            # t_end [s] (paper: one ~14 s acceleration run)
 output_interval = 0.001    # sampling of timeseries.csv [s]
 
 [solver]
-method = "rodas4"          # "rodas4" (stiff, default) | "dopri5" | "rk4"
+method = "rodas4"          # "rodas4" (stiff, default) | "rodas5p" (stiff, order 5) | "dopri5" | "rk4"
 # rtol = 1e-8              # relative tolerance (adaptive methods; default: 1e-8, rolling contact 1e-7)
 # atol = 1e-10             # absolute tolerance [m, m/s] (default: 1e-10, rolling contact 1e-9)
 dt = 1e-7                  # fixed step of rk4 [s]; the paper's 1e-5 is unstable here

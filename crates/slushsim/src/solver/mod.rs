@@ -6,6 +6,9 @@
 //! - [`Rodas4`]: the stiffly accurate, L-stable Rosenbrock method RODAS of
 //!   Hairer & Wanner, order 4(3), with the analytic Jacobian; the default,
 //!   because the stick contact has eigenvalues near −1e7 1/s.
+//! - [`Rodas5P`]: the stiffly accurate, L-stable Rosenbrock method Rodas5P
+//!   of Steinebach, order 5(4) with a 4th-order dense output, in the same
+//!   structure (8 stages instead of 6).
 //!
 //! Every integrator advances one accepted step at a time ([`Stepper::step`])
 //! and interpolates inside the last step ([`Stepper::dense`]); the run driver
@@ -21,16 +24,21 @@
 //!   Equations I, 2nd ed., Springer 1993 (DOPRI5, II.5).
 //! - Hairer E., Wanner G. Solving Ordinary Differential Equations II, 2nd ed.,
 //!   Springer 1996 (RODAS, IV.7).
+//! - Steinebach G. Construction of Rosenbrock–Wanner method Rodas5P and
+//!   numerical benchmarks within the Julia Differential Equations package.
+//!   BIT Numer. Math. 63, 27 (2023) (Rodas5P).
 #![warn(missing_docs)]
 
 pub mod dopri5;
 pub mod linalg;
 pub mod rk4;
 pub mod rodas;
+pub mod rodas5;
 
 pub use dopri5::Dopri5;
 pub use rk4::Rk4;
 pub use rodas::Rodas4;
+pub use rodas5::Rodas5P;
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -99,15 +107,19 @@ pub enum Method {
     Dopri5,
     /// Adaptive Rosenbrock RODAS 4(3), stiff (default).
     Rodas4,
+    /// Adaptive Rosenbrock Rodas5P 5(4), stiff.
+    Rodas5p,
 }
 
 impl Method {
-    /// The name used in scenario files and summaries: `rk4`, `dopri5` or `rodas4`.
+    /// The name used in scenario files and summaries: `rk4`, `dopri5`,
+    /// `rodas4` or `rodas5p`.
     pub fn name(&self) -> &'static str {
         match self {
             Method::Rk4 => "rk4",
             Method::Dopri5 => "dopri5",
             Method::Rodas4 => "rodas4",
+            Method::Rodas5p => "rodas5p",
         }
     }
 }
@@ -339,12 +351,12 @@ pub trait Stepper {
 }
 
 /// Working memory of a method for a system of `dim` states \[bytes\]: the
-/// dense Jacobian and its LU factors of `rodas4`; the explicit methods
+/// dense Jacobian and its LU factors of `rodas4` and `rodas5p`; the explicit methods
 /// keep a few state vectors (their stability check builds one Jacobian).
 pub fn working_memory_bytes(method: Method, dim: usize) -> u64 {
     let matrix = (dim as u64).saturating_mul(dim as u64).saturating_mul(8);
     match method {
-        Method::Rodas4 => matrix.saturating_mul(2),
+        Method::Rodas4 | Method::Rodas5p => matrix.saturating_mul(2),
         Method::Dopri5 | Method::Rk4 => matrix,
     }
 }
@@ -352,7 +364,7 @@ pub fn working_memory_bytes(method: Method, dim: usize) -> u64 {
 /// What [`working_memory_bytes`] counts for `method`, for messages.
 pub fn working_memory_parts(method: Method) -> &'static str {
     match method {
-        Method::Rodas4 => "a dense Jacobian and its LU",
+        Method::Rodas4 | Method::Rodas5p => "a dense Jacobian and its LU",
         Method::Dopri5 | Method::Rk4 => "the one dense Jacobian of its stability check",
     }
 }
@@ -368,6 +380,7 @@ pub fn make_stepper(
         Method::Rk4 => Box::new(Rk4::new(sys, t0, y0, opts.dt)),
         Method::Dopri5 => Box::new(Dopri5::new(sys, t0, y0, opts)),
         Method::Rodas4 => Box::new(Rodas4::new(sys, t0, y0, opts)),
+        Method::Rodas5p => Box::new(Rodas5P::new(sys, t0, y0, opts)),
     }
 }
 
@@ -395,3 +408,5 @@ pub(crate) fn step_factor(err: f64, order_plus_one: f64, fmin: f64, fmax: f64) -
 
 #[cfg(test)]
 pub(crate) mod testprobs;
+#[cfg(test)]
+mod testprobs_rodas5p;

@@ -280,7 +280,7 @@ fn combine<const S: usize>(y: &[f64], k: &mut [Vec<f64>; 6], arg: &mut [f64]) {
 /// and their derivatives the step's own. The step after a corner starts
 /// from `f(t_new)` at the corner itself (from the right), as before.
 #[inline]
-fn stage_time(t: f64, h: f64, c: f64, t_new: f64) -> f64 {
+pub(super) fn stage_time(t: f64, h: f64, c: f64, t_new: f64) -> f64 {
     if c == 1.0 {
         t_new.next_down().max(t)
     } else {

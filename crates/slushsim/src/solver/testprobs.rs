@@ -5,8 +5,8 @@
 use super::*;
 
 /// Harmonic oscillator y'' = −ω² y, exact y = cos ωt.
-struct Oscillator {
-    w: f64,
+pub(super) struct Oscillator {
+    pub(super) w: f64,
 }
 
 impl OdeSystem for Oscillator {
@@ -24,8 +24,8 @@ impl OdeSystem for Oscillator {
 
 /// Prothero–Robinson: y' = λ (y − cos t) − sin t, exact y = cos t for any λ.
 /// Stiff for λ ≪ 0, non-autonomous (exercises ∂f/∂t).
-struct Prothero {
-    lambda: f64,
+pub(super) struct Prothero {
+    pub(super) lambda: f64,
 }
 
 impl OdeSystem for Prothero {
@@ -41,7 +41,7 @@ impl OdeSystem for Prothero {
 }
 
 /// y' = c: y = y0 + c·t, integrated exactly by every stepper.
-struct Constant(f64);
+pub(super) struct Constant(pub(super) f64);
 
 impl OdeSystem for Constant {
     fn dim(&self) -> usize {
@@ -55,14 +55,14 @@ impl OdeSystem for Constant {
     }
 }
 
-fn integrate(st: &mut dyn Stepper, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError> {
+pub(super) fn integrate(st: &mut dyn Stepper, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError> {
     while st.t() < t_end {
         st.step(sys, t_end)?;
     }
     Ok(())
 }
 
-fn opts(method: Method, rtol: f64) -> SolverOptions {
+pub(super) fn opts(method: Method, rtol: f64) -> SolverOptions {
     SolverOptions {
         method,
         rtol: Some(rtol),
@@ -198,7 +198,7 @@ fn adaptive_error(
 #[test]
 fn adaptive_error_scales_with_tolerance() {
     let osc = Oscillator { w: 2.0 };
-    for m in [Method::Dopri5, Method::Rodas4] {
+    for m in [Method::Dopri5, Method::Rodas4, Method::Rodas5p] {
         let e: Vec<f64> = [1e-4, 1e-6, 1e-8]
             .iter()
             .map(|&r| adaptive_error(m, r, &osc, 1.0, 20.0f64.cos(), 10.0))
@@ -221,7 +221,7 @@ fn adaptive_error_scales_with_tolerance() {
 #[test]
 fn every_stepper_is_accurate_on_a_non_autonomous_problem() {
     let sys = Prothero { lambda: -2.0 };
-    for m in [Method::Dopri5, Method::Rodas4, Method::Rk4] {
+    for m in [Method::Dopri5, Method::Rodas4, Method::Rodas5p, Method::Rk4] {
         let mut o = opts(m, 1e-9);
         o.dt = 1e-3;
         let mut st = make_stepper(&o, &sys, 0.0, &[1.0]);
@@ -239,7 +239,7 @@ fn every_stepper_is_accurate_on_a_non_autonomous_problem() {
 #[test]
 fn the_adaptive_steppers_land_on_t_end_despite_rounding() {
     assert!((0..9).fold(0.0, |t: f64, _| t + 0.1) + 0.1 < 1.0);
-    for m in [Method::Dopri5, Method::Rodas4] {
+    for m in [Method::Dopri5, Method::Rodas4, Method::Rodas5p] {
         let mut o = opts(m, 1e-8);
         o.initial_step = 0.1;
         o.max_step = 0.1;
@@ -267,7 +267,7 @@ fn rodas_is_accurate_and_cheap_on_a_very_stiff_problem() {
 /// (twice) and −1999; from y(0) = (1, 1, 0) the exact solution is
 /// y_0 = (e^{−t} + e^{−1999 t})/2, y_1 = e^{−t}, y_2 = (e^{−t} − e^{−1999 t})/2.
 /// It declares no band, so the implicit solver must factorise it dense.
-struct Coupled;
+pub(super) struct Coupled;
 
 impl OdeSystem for Coupled {
     fn dim(&self) -> usize {
@@ -303,7 +303,7 @@ fn rodas_factorises_a_system_without_a_band_dense() {
 #[test]
 fn dense_output_is_accurate_inside_steps() {
     let sys = Oscillator { w: 1.0 };
-    for m in [Method::Dopri5, Method::Rodas4, Method::Rk4] {
+    for m in [Method::Dopri5, Method::Rodas4, Method::Rodas5p, Method::Rk4] {
         let mut o = opts(m, 1e-9);
         o.dt = 1e-3;
         let mut st = make_stepper(&o, &sys, 0.0, &[1.0, 0.0]);
@@ -335,6 +335,7 @@ fn dense_output_has_its_local_order_within_one_step() {
     for (m, order) in [
         (Method::Dopri5, 5.0),
         (Method::Rodas4, 4.0),
+        (Method::Rodas5p, 5.0),
         (Method::Rk4, 4.0),
     ] {
         let err = |h: f64| {
@@ -363,10 +364,10 @@ fn dense_output_has_its_local_order_within_one_step() {
 }
 
 /// Counts the calls a stepper makes of the system it integrates.
-struct Counting<'a> {
-    inner: &'a dyn OdeSystem,
-    rhs: std::cell::Cell<u64>,
-    jacobian: std::cell::Cell<u64>,
+pub(super) struct Counting<'a> {
+    pub(super) inner: &'a dyn OdeSystem,
+    pub(super) rhs: std::cell::Cell<u64>,
+    pub(super) jacobian: std::cell::Cell<u64>,
 }
 
 impl OdeSystem for Counting<'_> {
@@ -392,11 +393,11 @@ impl OdeSystem for Counting<'_> {
 /// per step as each method spends them (RK4 4 stages; Dopri5 6 new stages
 /// per attempt, the 7th is the next step's first; Rodas4 one Jacobian, one
 /// ∂f/∂t difference and one LU per step, 5 stages per attempt and f at the
-/// accepted end). A rejection is provoked by a first step far too long.
+/// accepted end; Rodas5P the same with 7 stages per attempt). A rejection is provoked by a first step far too long.
 #[test]
 fn the_reported_statistics_are_the_calls_made() {
     let inner = Prothero { lambda: -50.0 };
-    for m in [Method::Rk4, Method::Dopri5, Method::Rodas4] {
+    for m in [Method::Rk4, Method::Dopri5, Method::Rodas4, Method::Rodas5p] {
         let sys = Counting {
             inner: &inner,
             rhs: 0.into(),
@@ -415,6 +416,7 @@ fn the_reported_statistics_are_the_calls_made() {
             Method::Rk4 => (1 + 4 * s.steps, 0, 0),
             Method::Dopri5 => (1 + 6 * attempts, 0, 0),
             Method::Rodas4 => (1 + 2 * s.steps + 5 * attempts, s.steps, attempts),
+            Method::Rodas5p => (1 + 2 * s.steps + 7 * attempts, s.steps, attempts),
         };
         assert_eq!(
             (s.rhs_evals, s.jacobian_evals, s.lu_decompositions),
@@ -460,17 +462,17 @@ fn rk4_merges_a_last_sliver_only_below_1e_9_of_its_step() {
 fn working_memory_by_hand() {
     // 100 layers: 102 states
     assert_eq!(working_memory_bytes(Method::Rodas4, 102), 166_464);
+    assert_eq!(working_memory_bytes(Method::Rodas5p, 102), 166_464);
     assert_eq!(working_memory_bytes(Method::Dopri5, 102), 83_232);
     assert_eq!(working_memory_bytes(Method::Rk4, 102), 83_232);
     assert_eq!(working_memory_bytes(Method::Rodas4, 0), 0);
     let huge = 1usize << 40;
-    for m in [Method::Rodas4, Method::Dopri5, Method::Rk4] {
+    for m in [Method::Rodas4, Method::Rodas5p, Method::Dopri5, Method::Rk4] {
         assert_eq!(working_memory_bytes(m, huge), u64::MAX, "{m:?}");
     }
-    assert_eq!(
-        working_memory_parts(Method::Rodas4),
-        "a dense Jacobian and its LU"
-    );
+    for m in [Method::Rodas4, Method::Rodas5p] {
+        assert_eq!(working_memory_parts(m), "a dense Jacobian and its LU");
+    }
     for m in [Method::Dopri5, Method::Rk4] {
         assert_eq!(
             working_memory_parts(m),
@@ -532,7 +534,7 @@ fn rk4_takes_a_step_at_its_stability_limit_and_refuses_one_beyond() {
 }
 
 /// y' = y²: from y(0) = y0 > 0 it blows up at t = 1/y0.
-struct Blow;
+pub(super) struct Blow;
 
 impl OdeSystem for Blow {
     fn dim(&self) -> usize {
@@ -640,8 +642,8 @@ fn rk4_takes_a_linear_drift_for_a_drift_not_a_runaway() {
 /// smooth, so RODAS takes steps with γ h L > 1, and the partial pivoting of
 /// `I − γ h J` then swaps rows (|−γ h L| > 1 + γ h on the diagonal), which
 /// moves the super-diagonal entries into the LU's fill.
-struct Chain {
-    banded: bool,
+pub(super) struct Chain {
+    pub(super) banded: bool,
 }
 
 impl OdeSystem for Chain {
@@ -743,6 +745,7 @@ fn every_stepper_is_named_as_its_method() {
         (Method::Rk4, "rk4"),
         (Method::Dopri5, "dopri5"),
         (Method::Rodas4, "rodas4"),
+        (Method::Rodas5p, "rodas5p"),
     ] {
         assert_eq!(m.name(), name);
         let st = make_stepper(&opts(m, 1e-6), &sys, 0.0, &[0.0]);
@@ -759,7 +762,7 @@ fn every_stepper_is_named_as_its_method() {
 /// lags the true one) and h = 9.92e-13 s for both.
 #[test]
 fn adaptive_steppers_stop_on_a_step_too_small_relative_to_t() {
-    for m in [Method::Rodas4, Method::Dopri5] {
+    for m in [Method::Rodas4, Method::Rodas5p, Method::Dopri5] {
         let o = SolverOptions {
             method: m,
             ..SolverOptions::default()

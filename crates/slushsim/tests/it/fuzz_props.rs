@@ -67,6 +67,7 @@ const VALUES: &[&str] = &[
     "\"rk4\"",
     "\"dopri5\"",
     "\"rodas4\"",
+    "\"rodas5p\"",
     "\"table\"",
     "\"exponential\"",
     "\"granular\"",
