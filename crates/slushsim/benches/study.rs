@@ -12,6 +12,11 @@
 //! `SLUSHSIM_BENCH_ONCE=N valgrind --tool=callgrind target/release/deps/study-HASH`
 //! runs the same study with N base samples (6·N runs) once on one thread,
 //! for an instruction count per run that does not depend on the load.
+//!
+//! `SLUSHSIM_BENCH_METHOD=rodas5p` (or any `solver.method` name) sets the
+//! solver method of the plan's base scenario (an inline `[solver]` section
+//! of the study file), in both modes; unset, the scenario's default
+//! (`rodas4`). Compare methods only in back-to-back pairs on one build.
 
 use std::path::Path;
 use std::time::Instant;
@@ -102,6 +107,16 @@ fn study(plan: &Plan, threads: usize) {
     assert_eq!(o.ran, plan.len());
 }
 
+/// The study file: [`PLAN`] with `n` base samples, and the solver method
+/// of `SLUSHSIM_BENCH_METHOD` if it is set.
+fn plan_text(n: usize) -> String {
+    let mut text = PLAN.replace("n = 171", &format!("n = {n}"));
+    if let Ok(m) = std::env::var("SLUSHSIM_BENCH_METHOD") {
+        text.push_str(&format!("[solver]\nmethod = \"{m}\"\n"));
+    }
+    text
+}
+
 fn main() {
     // SLUSHSIM_BENCH_ONCE=N: the study of N base samples (N·6 runs) once on
     // one thread and nothing else, for instruction counts that do not depend
@@ -110,14 +125,17 @@ fn main() {
         .ok()
         .and_then(|v| v.parse::<usize>().ok())
     {
-        let text = PLAN.replace("n = 171", &format!("n = {n}"));
-        let file = parse_study(&text, "bench", Path::new("")).expect("valid study");
+        let file = parse_study(&plan_text(n), "bench", Path::new("")).expect("valid study");
         let plan = Plan::new(&file).expect("valid plan");
         study(&plan, 1);
-        println!("study of {} runs, once, 1 thread", plan.len());
+        println!(
+            "study of {} runs ({}), once, 1 thread",
+            plan.len(),
+            file.base.solver.method.name()
+        );
         return;
     }
-    let file = parse_study(PLAN, "bench", Path::new("")).expect("valid study");
+    let file = parse_study(&plan_text(171), "bench", Path::new("")).expect("valid study");
     let plan = Plan::new(&file).expect("valid plan");
     let n = plan.len();
     let cases: Vec<_> = (0..n)
@@ -141,7 +159,8 @@ fn main() {
     let one = best(|| study(&plan, 1));
     let two = best(|| study(&plan, 2));
     println!(
-        "study benchmark: Sobol' design, 4 parameters, {n} runs of the 14 s reference, output every 0.1 s"
+        "study benchmark: Sobol' design, 4 parameters, {n} runs of the 14 s reference, output every 0.1 s, {}",
+        file.base.solver.method.name()
     );
     println!("| what | wall time | runs/s | wall per run | CPU per run |");
     println!("|---|---|---|---|---|");

@@ -78,7 +78,15 @@ pub const D: [f64; STAGES] = [
 pub const A: [[f64; STAGES - 1]; STAGES] = [
     [0.0; 7],
     [3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [2.849394379747939, 0.45842242204463923, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [
+        2.849394379747939,
+        0.45842242204463923,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
     [
         -6.954028509809101,
         2.489845061869568,
@@ -129,7 +137,15 @@ pub const A: [[f64; STAGES - 1]; STAGES] = [
 pub const CC: [[f64; STAGES - 1]; STAGES] = [
     [0.0; 7],
     [-14.155112264123755, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [-17.97296035885952, -2.859693295451294, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [
+        -17.97296035885952,
+        -2.859693295451294,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
     [
         147.12150275711716,
         -1.41221402718213,
@@ -437,7 +453,13 @@ impl Stepper for Rodas5P {
             }
             let t_new = if last { t_end } else { self.t + h };
             self.stages(sys, h, t_new)?;
-            let err = sys.error_norm(&self.k[STAGES - 1], &self.y, &self.arg, self.rtol, self.atol);
+            let err = sys.error_norm(
+                &self.k[STAGES - 1],
+                &self.y,
+                &self.arg,
+                self.rtol,
+                self.atol,
+            );
             // Gustafsson's predictive controller, as in RODAS4, with the
             // exponent 1/(q + 1) = 1/5 of the order-4 estimate
             let mut fac = (err.powf(0.2) / 0.9).clamp(1.0 / 6.0, 5.0);

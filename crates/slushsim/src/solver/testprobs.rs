@@ -55,7 +55,11 @@ impl OdeSystem for Constant {
     }
 }
 
-pub(super) fn integrate(st: &mut dyn Stepper, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError> {
+pub(super) fn integrate(
+    st: &mut dyn Stepper,
+    sys: &dyn OdeSystem,
+    t_end: f64,
+) -> Result<(), SolverError> {
     while st.t() < t_end {
         st.step(sys, t_end)?;
     }

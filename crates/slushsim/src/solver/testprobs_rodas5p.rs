@@ -83,7 +83,11 @@ fn rodas5p_tableau_identities() {
         let one = D[i] / GAMMA - (0..i).map(|j| CC[i][j] * D[j]).sum::<f64>();
         assert!((one - 1.0).abs() < 1e-13, "row {i} of Γ⁻¹d: {one}");
         for j in i..STAGES - 1 {
-            assert_eq!((A[i][j], CC[i][j]), (0.0, 0.0), "({i}, {j}) above the diagonal");
+            assert_eq!(
+                (A[i][j], CC[i][j]),
+                (0.0, 0.0),
+                "({i}, {j}) above the diagonal"
+            );
         }
     }
     assert_eq!((C[5], C[6], C[7]), (1.0, 1.0, 1.0));
@@ -121,7 +125,10 @@ fn rodas5p_global_error_is_of_order_five() {
     eprintln!("rodas4 fixed-step errors {e4:?}");
     for w in e4.windows(2) {
         let order = (w[0] / w[1]).log2();
-        assert!((3.8..4.4).contains(&order), "rodas4 order {order}: errors {e4:?}");
+        assert!(
+            (3.8..4.4).contains(&order),
+            "rodas4 order {order}: errors {e4:?}"
+        );
     }
 }
 
@@ -288,7 +295,10 @@ fn rodas5p_error_control_meets_the_tolerance_on_van_der_pol() {
             s.steps, s.rejected_steps, s4.steps
         );
         assert!(err < 100.0 * rtol, "rtol {rtol:e}: error {err:e}");
-        assert!(err < last, "rtol {rtol:e}: error {err:e} not below {last:e}");
+        assert!(
+            err < last,
+            "rtol {rtol:e}: error {err:e} not below {last:e}"
+        );
         last = err;
         if rtol <= 1e-7 {
             assert!(s.steps < s4.steps, "rtol {rtol:e}: {s:?} vs rodas4 {s4:?}");

@@ -12,6 +12,7 @@ mod planar;
 mod planar_scipy;
 mod planar_scipy_values;
 mod reference_run;
+mod rodas5p;
 mod rolling;
 mod scipy;
 mod scipy_values;
