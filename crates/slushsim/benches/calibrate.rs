@@ -17,6 +17,9 @@
 //! interval contains the truth, the mean error (the bias) and its standard
 //! deviation, and the mean |error|/se (about 0.8 for a right se).
 //! `SLUSHSIM_BENCH_CONFIG=2` or `=4` runs one configuration only.
+//! `SLUSHSIM_BENCH_METHOD=rodas5p` (or any `solver.method` name) sets the
+//! solver method of the calibrated scenario (the twin is always made with
+//! the default, rodas4); unset, rodas4.
 
 use std::time::Instant;
 
@@ -65,10 +68,14 @@ fn twin(seed: u64) -> (Scenario, Measurement) {
     let tw = from_model(&sc, "truth.toml", &to).expect("the twin runs");
     let m = parse(&tw.csv, "twin.csv", &ImportOptions::default()).expect("the twin reads");
     // the calibrated scenario: the reference, driven by the twin
-    let base = Scenario {
+    let mut base = Scenario {
         measurement: Some(file_source("twin.csv")),
         ..Scenario::default()
     };
+    if let Ok(name) = std::env::var("SLUSHSIM_BENCH_METHOD") {
+        base.solver.method = serde_json::from_value(serde_json::Value::String(name.clone()))
+            .unwrap_or_else(|e| panic!("SLUSHSIM_BENCH_METHOD={name}: {e}"));
+    }
     (base, m)
 }
 
