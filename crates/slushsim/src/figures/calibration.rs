@@ -290,7 +290,7 @@ pub fn render(c: &Calibration) -> Result<Vec<Figure>, String> {
     for kind in kinds {
         let mut rgb = vec![0u8; (W * H * 3) as usize];
         {
-            let root = BitMapBackend::with_buffer(&mut rgb, (W, H)).into_drawing_area();
+            let root = super::bitmap::Png::with_buffer(&mut rgb, (W, H)).into_drawing_area();
             draw(kind, c, &root)?;
             root.present().map_err(err)?;
         }

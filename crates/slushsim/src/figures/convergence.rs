@@ -239,7 +239,7 @@ pub fn render(r: &ConvergenceResult) -> Result<Vec<Figure>, String> {
     for (kind, name, title) in kinds {
         let mut rgb = vec![0u8; (W * H * 3) as usize];
         {
-            let root = BitMapBackend::with_buffer(&mut rgb, (W, H)).into_drawing_area();
+            let root = super::bitmap::Png::with_buffer(&mut rgb, (W, H)).into_drawing_area();
             draw(r, kind, &root)?;
             root.present().map_err(err)?;
         }

@@ -6,6 +6,7 @@
 //! Long series are decimated for drawing by keeping the minimum and the
 //! maximum of each bucket, so peaks survive.
 
+mod bitmap;
 pub mod calibration;
 pub mod convergence;
 pub mod data;
@@ -791,12 +792,12 @@ fn kinds(c: &Columns) -> Vec<Kind> {
 fn render(
     name: &str,
     title: &str,
-    draw: impl Fn(&DrawingArea<BitMapBackend, Shift>) -> DrawResult,
+    draw: impl Fn(&DrawingArea<bitmap::Png, Shift>) -> DrawResult,
     draw_svg: impl Fn(&DrawingArea<SVGBackend, Shift>) -> DrawResult,
 ) -> Result<Figure, String> {
     let mut rgb = vec![0u8; (W * H * 3) as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut rgb, (W, H)).into_drawing_area();
+        let root = bitmap::Png::with_buffer(&mut rgb, (W, H)).into_drawing_area();
         draw(&root)?;
         root.present().map_err(err)?;
     }

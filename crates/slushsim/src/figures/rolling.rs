@@ -306,7 +306,7 @@ pub fn render_rolling(data: &RollingData) -> Result<Vec<Figure>, String> {
     for kind in kinds {
         let mut rgb = vec![0u8; (W * H * 3) as usize];
         {
-            let root = BitMapBackend::with_buffer(&mut rgb, (W, H)).into_drawing_area();
+            let root = super::bitmap::Png::with_buffer(&mut rgb, (W, H)).into_drawing_area();
             data.draw(kind, &root)?;
             root.present().map_err(err)?;
         }

@@ -519,7 +519,7 @@ pub fn render(d: &StudyData) -> Result<Vec<Figure>, String> {
         };
         let mut rgb = vec![0u8; (W * h * 3) as usize];
         {
-            let root = BitMapBackend::with_buffer(&mut rgb, (W, h)).into_drawing_area();
+            let root = super::bitmap::Png::with_buffer(&mut rgb, (W, h)).into_drawing_area();
             ctx.draw(kind, &root)?;
             root.present().map_err(err)?;
         }

@@ -314,7 +314,7 @@ pub fn render(
         }
         let mut rgb = vec![0u8; (W * H * 3) as usize];
         {
-            let root = BitMapBackend::with_buffer(&mut rgb, (W, H)).into_drawing_area();
+            let root = super::bitmap::Png::with_buffer(&mut rgb, (W, H)).into_drawing_area();
             draw(&root, kind, &p)?;
             root.present().map_err(err)?;
         }
