@@ -29,7 +29,7 @@ enum Command {
     /// Redraw the figures of a results directory into DIR/figures, or draw chosen columns of one or more runs.
     Plot(cli::plot::PlotCmd),
     /// Write DIR/report.html: figures, scenario, summary, solver statistics, energy budget, claims C1–C4 (of a study directory: design, indices, figures, failures).
-    Report(cli::plot::ReportCmd),
+    Report(cli::report::ReportCmd),
     /// Drum-test measurements: analyze, fit a Magic Formula, make a synthetic test.
     #[command(subcommand)]
     Measure(cli::measure::MeasureCommand),
@@ -46,15 +46,15 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let r = match cli.command {
-        Command::Run(a) => cli::run::cmd_run(*a),
-        Command::Scenario(a) => cli::scenario::cmd_scenario(a),
-        Command::Plot(a) => cli::plot::cmd_plot(a),
-        Command::Report(a) => cli::plot::cmd_report(a),
-        Command::Measure(c) => cli::measure::cmd_measure(c),
-        Command::Study(a) => cli::study::cmd(a),
+        Command::Run(a) => cli::run::run(*a),
+        Command::Scenario(a) => cli::scenario::run(a),
+        Command::Plot(a) => cli::plot::run(a),
+        Command::Report(a) => cli::report::run(a),
+        Command::Measure(c) => cli::measure::run(c),
+        Command::Study(a) => cli::study::run(a),
         Command::Calibrate(a) => cli::calibrate::run(*a),
         Command::Convergence(a) => cli::convergence::run(a),
-        Command::TireTest(a) => cli::tiretest::cmd(a),
+        Command::TireTest(a) => cli::tiretest::run(a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

@@ -72,7 +72,7 @@ pub enum MeasureCommand {
     },
 }
 
-pub fn cmd_measure(c: MeasureCommand) -> Result<()> {
+pub fn run(c: MeasureCommand) -> Result<()> {
     match c {
         MeasureCommand::Analyze {
             file,

@@ -31,6 +31,7 @@ pub mod hints;
 pub mod import;
 pub mod measure;
 pub mod plot;
+pub mod report;
 pub mod rolling;
 pub mod run;
 pub mod scenario;

@@ -1,6 +1,5 @@
-//! `slushsim plot` and `slushsim report`: the figures and the HTML report
-//! of a results directory, and any columns of one or more runs on one
-//! figure (a front over `slushsim::figures` and `slushsim::report`).
+//! `slushsim plot`: the figures of a results directory, and any columns of
+//! one or more runs on one figure (a front over `slushsim::figures`).
 
 use std::path::{Path, PathBuf};
 
@@ -62,17 +61,6 @@ pub struct PlotCmd {
     quiet: bool,
 }
 
-#[derive(clap::Args)]
-pub struct ReportCmd {
-    /// Results directory (timeseries.csv and summary.json).
-    dir: PathBuf,
-    #[command(flatten)]
-    plot: PlotArgs,
-    /// Print nothing but errors.
-    #[arg(long, short)]
-    quiet: bool,
-}
-
 /// Reads a results directory (the time series through a bounded decimated copy).
 pub fn load_results(dir: &Path) -> Result<Results> {
     let json_path = dir.join("summary.json");
@@ -91,7 +79,7 @@ pub fn write_figures(dir: &Path, figs: &[Figure]) -> Result<usize> {
         .with_context(|| format!("cannot write the figures into {}", dir.display()))
 }
 
-pub fn cmd_plot(a: PlotCmd) -> Result<()> {
+pub fn run(a: PlotCmd) -> Result<()> {
     let Some(cols) = &a.columns else {
         if a.dirs.len() > 1 || a.out.is_some() {
             bail!("several directories and --out need --columns (e.g. --columns mu_T)");
@@ -144,45 +132,6 @@ pub fn cmd_plot(a: PlotCmd) -> Result<()> {
     };
     if !a.quiet {
         outln!("slushsim plot: drew {} into {written}", cols.join(", "));
-    }
-    Ok(())
-}
-
-pub fn cmd_report(a: ReportCmd) -> Result<()> {
-    if super::rolling::is_rolling_dir(&a.dir) {
-        return super::rolling::report(&a.dir);
-    }
-    if a.dir.join("plan.json").exists() {
-        return super::study::report(&a.dir);
-    }
-    if a.dir.join("calibration.json").exists() {
-        return calibration_report(&a.dir, a.quiet);
-    }
-    let r = load_results(&a.dir)?;
-    let figs = render_all(&r, &a.plot.options()).map_err(anyhow::Error::msg)?;
-    let path = a.dir.join("report.html");
-    write_atomic(&path, slushsim::report::html(&r, &figs).as_bytes())
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    if !a.quiet {
-        outln!("slushsim report: wrote {}", path.display());
-    }
-    Ok(())
-}
-
-/// `slushsim report DIR` of a calibration: the figures and report.html
-/// drawn again from its calibration.json.
-fn calibration_report(dir: &Path, quiet: bool) -> Result<()> {
-    let path = dir.join("calibration.json");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    let c: slushsim::calibrate::Calibration = serde_json::from_str(&text)
-        .with_context(|| format!("{} is not a calibration result", path.display()))?;
-    let n = slushsim::output::calibration::write_calibration(dir, &c, None, true)?;
-    if !quiet {
-        outln!(
-            "slushsim report: wrote {} and {n} figures",
-            dir.join("report.html").display()
-        );
     }
     Ok(())
 }

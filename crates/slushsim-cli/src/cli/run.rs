@@ -19,7 +19,7 @@ use slushsim::figures::render_all;
 use slushsim::model::Model;
 use slushsim::output::stream::{CsvStream, FigureData, estimate_csv_bytes};
 use slushsim::output::{ComparisonTracker, LateralTracker, Summary, TableShape, columns_of};
-use slushsim::run::{Observer, Observers, RunError, RunResult, Sample, run};
+use slushsim::run::{Observer, Observers, RunError, RunResult, Sample};
 use slushsim::scenario::Scenario;
 use slushsim::setup::RunSetup;
 use slushsim::solver::{Method, working_memory_bytes, working_memory_parts};
@@ -321,7 +321,7 @@ fn execute(a: &RunArgs, p: &RunSetup, dir: &OutDir) -> Result<Outcome> {
         if let Some(l) = lateral.as_mut() {
             list.push(l);
         }
-        run(
+        slushsim::run::run(
             &p.model,
             &p.run_sc.run,
             &p.run_sc.solver,
@@ -396,7 +396,7 @@ fn tolerance(s: &str) -> std::result::Result<Tolerance, String> {
     })
 }
 
-pub fn cmd_run(a: RunArgs) -> Result<()> {
+pub fn run(a: RunArgs) -> Result<()> {
     super::catch_interrupts();
     let plan = plan(&a)?;
     if plan.run_sc.contact.mode == slushsim::model::ContactMode::Rolling {

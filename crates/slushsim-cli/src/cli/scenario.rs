@@ -15,7 +15,7 @@ pub struct ScenarioArgs {
     force: bool,
 }
 
-pub fn cmd_scenario(a: ScenarioArgs) -> Result<()> {
+pub fn run(a: ScenarioArgs) -> Result<()> {
     match a.out {
         None => {
             out!("{REFERENCE_TOML}");

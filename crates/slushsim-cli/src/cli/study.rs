@@ -125,7 +125,7 @@ impl Progress for Bar {
     }
 }
 
-pub fn cmd(a: StudyArgs) -> Result<()> {
+pub fn run(a: StudyArgs) -> Result<()> {
     match a.command {
         Some(StudyCommand::Template { out: None }) => {
             out!("{TEMPLATE}");
@@ -152,11 +152,11 @@ pub fn cmd(a: StudyArgs) -> Result<()> {
             }
             Ok(())
         }
-        None => run(a),
+        None => run_plan(a),
     }
 }
 
-fn run(a: StudyArgs) -> Result<()> {
+fn run_plan(a: StudyArgs) -> Result<()> {
     let path = a.plan.clone().context("a study file is required")?;
     let plan = study::plan_from_file(&path)?;
     let shard = match &a.shard {

@@ -67,7 +67,7 @@ fn lift(e: TireTestError) -> anyhow::Error {
     }
 }
 
-pub fn cmd(a: TireTestArgs) -> Result<()> {
+pub fn run(a: TireTestArgs) -> Result<()> {
     let (sc, name) = super::load_scenario(a.scenario.as_deref(), &[])?;
     let compare = a.compare.as_deref().map(load_compare).transpose()?;
     let label = a
