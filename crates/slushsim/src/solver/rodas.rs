@@ -137,11 +137,8 @@ pub struct Rodas4 {
     arg: Vec<f64>,
     fx: Vec<f64>,
     cont: [Vec<f64>; 2],
-    /// Controller memory (Gustafsson's predictive controller).
-    h_old: f64,
-    err_old: f64,
-    first: bool,
-    rejected_last: bool,
+    /// Gustafsson's predictive controller.
+    control: Gustafsson,
     stats: Stats,
 }
 
@@ -174,10 +171,7 @@ impl Rodas4 {
             arg: z(),
             fx: z(),
             cont: [z(), z()],
-            h_old: 0.0,
-            err_old: 1.0,
-            first: true,
-            rejected_last: false,
+            control: Gustafsson::new(0.25),
             stats: Stats {
                 rhs_evals: 1,
                 ..Stats::default()
@@ -325,6 +319,54 @@ impl Rodas4 {
     }
 }
 
+/// Gustafsson's predictive step-size controller, as in Hairer's `rodas.f`,
+/// shared by the Rosenbrock methods (their estimates differ only in order:
+/// `exponent` = 1/(q + 1) for an order-q estimate).
+#[derive(Debug, Clone)]
+pub(super) struct Gustafsson {
+    exponent: f64,
+    h_old: f64,
+    err_old: f64,
+    first: bool,
+    rejected_last: bool,
+}
+
+impl Gustafsson {
+    pub(super) fn new(exponent: f64) -> Self {
+        Gustafsson {
+            exponent,
+            h_old: 0.0,
+            err_old: 1.0,
+            first: true,
+            rejected_last: false,
+        }
+    }
+
+    /// The verdict on an attempt of step `h` with error norm `err`:
+    /// `Ok(next step)` when accepted (`err` ≤ 1), `Err(step to retry with)`.
+    pub(super) fn judge(&mut self, err: f64, h: f64) -> Result<f64, f64> {
+        let mut fac = (err.powf(self.exponent) / 0.9).clamp(1.0 / 6.0, 5.0);
+        if err > 1.0 {
+            self.rejected_last = true;
+            return Err(h / fac);
+        }
+        if !self.first {
+            let pred = ((self.h_old / h) * (err * err / self.err_old).powf(self.exponent) / 0.9)
+                .clamp(1.0 / 6.0, 5.0);
+            fac = fac.max(pred);
+        }
+        let mut h_new = h / fac;
+        if self.rejected_last {
+            h_new = h_new.min(h);
+        }
+        self.first = false;
+        self.h_old = h;
+        self.err_old = err.max(1e-2);
+        self.rejected_last = false;
+        Ok(h_new)
+    }
+}
+
 impl Stepper for Rodas4 {
     fn name(&self) -> &'static str {
         "rodas4"
@@ -364,30 +406,19 @@ impl Stepper for Rodas4 {
             self.stages(sys, h, t_new)?;
             let err = sys.error_norm(&self.k[5], &self.y, &self.arg, self.rtol, self.atol);
             // Gustafsson's predictive controller, as in Hairer's rodas.f
-            let mut fac = (err.powf(0.25) / 0.9).clamp(1.0 / 6.0, 5.0);
-            if err <= 1.0 {
-                if !self.first {
-                    let pred = ((self.h_old / h) * (err * err / self.err_old).powf(0.25) / 0.9)
-                        .clamp(1.0 / 6.0, 5.0);
-                    fac = fac.max(pred);
+            match self.control.judge(err, h) {
+                Ok(h_new) => {
+                    self.accept(sys, t_new);
+                    if !last {
+                        self.h = h_new;
+                    }
+                    return Ok(());
                 }
-                let mut h_new = h / fac;
-                if self.rejected_last {
-                    h_new = h_new.min(h);
+                Err(h_retry) => {
+                    self.stats.rejected_steps += 1;
+                    self.h = h_retry;
                 }
-                self.first = false;
-                self.h_old = h;
-                self.err_old = err.max(1e-2);
-                self.rejected_last = false;
-                self.accept(sys, t_new);
-                if !last {
-                    self.h = h_new;
-                }
-                return Ok(());
             }
-            self.stats.rejected_steps += 1;
-            self.rejected_last = true;
-            self.h = h / fac;
         }
     }
 

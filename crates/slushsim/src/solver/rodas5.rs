@@ -44,7 +44,7 @@
 //!   `rosenbrock_interpolants.jl` (`interp_order == 3`).
 
 use super::linalg::{lu_factor_banded, lu_solve_banded};
-use super::rodas::stage_time;
+use super::rodas::{Gustafsson, stage_time};
 use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper};
 
 /// Number of stages.
@@ -249,11 +249,8 @@ pub struct Rodas5P {
     arg: Vec<f64>,
     fx: Vec<f64>,
     cont: [Vec<f64>; 3],
-    /// Controller memory (Gustafsson's predictive controller).
-    h_old: f64,
-    err_old: f64,
-    first: bool,
-    rejected_last: bool,
+    /// Gustafsson's predictive controller.
+    control: Gustafsson,
     stats: Stats,
 }
 
@@ -286,10 +283,7 @@ impl Rodas5P {
             arg: z(),
             fx: z(),
             cont: [z(), z(), z()],
-            h_old: 0.0,
-            err_old: 1.0,
-            first: true,
-            rejected_last: false,
+            control: Gustafsson::new(0.2),
             stats: Stats {
                 rhs_evals: 1,
                 ..Stats::default()
@@ -462,30 +456,19 @@ impl Stepper for Rodas5P {
             );
             // Gustafsson's predictive controller, as in RODAS4, with the
             // exponent 1/(q + 1) = 1/5 of the order-4 estimate
-            let mut fac = (err.powf(0.2) / 0.9).clamp(1.0 / 6.0, 5.0);
-            if err <= 1.0 {
-                if !self.first {
-                    let pred = ((self.h_old / h) * (err * err / self.err_old).powf(0.2) / 0.9)
-                        .clamp(1.0 / 6.0, 5.0);
-                    fac = fac.max(pred);
+            match self.control.judge(err, h) {
+                Ok(h_new) => {
+                    self.accept(sys, t_new);
+                    if !last {
+                        self.h = h_new;
+                    }
+                    return Ok(());
                 }
-                let mut h_new = h / fac;
-                if self.rejected_last {
-                    h_new = h_new.min(h);
+                Err(h_retry) => {
+                    self.stats.rejected_steps += 1;
+                    self.h = h_retry;
                 }
-                self.first = false;
-                self.h_old = h;
-                self.err_old = err.max(1e-2);
-                self.rejected_last = false;
-                self.accept(sys, t_new);
-                if !last {
-                    self.h = h_new;
-                }
-                return Ok(());
             }
-            self.stats.rejected_steps += 1;
-            self.rejected_last = true;
-            self.h = h / fac;
         }
     }
 
