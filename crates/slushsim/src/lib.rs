@@ -12,6 +12,7 @@
 // Index loops mirror the formulas of the numerical kernels (stage sums over
 // i, j of a tableau); iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 pub mod calibrate;
 pub mod claims;

@@ -9,88 +9,147 @@ use crate::model::Num;
 /// Why a file could not be read; every variant names the file.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ImportError {
+    /// The file holds no data rows: it is empty, or has only a header or comments.
     #[error("{file}: the file has no data rows (it is empty, or holds only a header or comments)")]
-    Empty { file: String },
+    Empty {
+        /// The file's name as given to the reader.
+        file: String,
+    },
+    /// A channel's column (its default name or the one mapped in `[measurement] columns`) is not in the header.
     #[error(
         "{file}: missing column `{column}` for channel {channel} (columns present: {present}); map a column to the channel with [measurement] columns = {{ CHANNEL = \"NAME\" }}{hint}"
     )]
     MissingColumn {
+        /// The file's name.
         file: String,
+        /// The column name that was looked for.
         column: String,
+        /// The channel that needs the column, e.g. `F_x`.
         channel: String,
+        /// The header's column names, comma-separated.
         present: String,
         /// Why the header may have been misread (a wrong delimiter), or empty.
         hint: String,
     },
+    /// A column name appears twice in the header, so a channel could be read from either.
     #[error(
         "{file}, line {line}: column `{column}` appears twice in the header (columns {first} and {second}); every column name must be unique"
     )]
     DuplicateColumn {
+        /// The file's name.
         file: String,
+        /// 1-based line of the header in the file.
         line: u64,
+        /// The repeated column name.
         column: String,
         /// 1-based positions of the two columns.
         first: usize,
+        /// 1-based position of the second occurrence.
         second: usize,
     },
+    /// A field of a data row does not parse as a number.
     #[error("{file}, line {line}, column `{column}`: `{value}` is not a number{hint}")]
     NotANumber {
+        /// The file's name.
         file: String,
+        /// 1-based line in the file.
         line: u64,
+        /// The column's name in the header.
         column: String,
+        /// The field as written in the file.
         value: String,
         /// A decimal comma or point where the other was expected, or empty.
         hint: String,
     },
+    /// The `delimiter` option is not `,`, `;` or a tab.
     #[error(
         "delimiter {delimiter:?} is not allowed; allowed: `,`, `;` or a tab (delimiter = \"\\t\")"
     )]
-    BadDelimiter { delimiter: char },
+    BadDelimiter {
+        /// The delimiter that was given.
+        delimiter: char,
+    },
+    /// A decimal comma was asked for together with the `,` delimiter, which cannot both hold.
     #[error(
         "{file}: a decimal comma needs a delimiter other than `,` (give delimiter = \";\" or a tab)"
     )]
-    DecimalCommaWithCommaDelimiter { file: String },
+    DecimalCommaWithCommaDelimiter {
+        /// The file's name.
+        file: String,
+    },
+    /// A field parses as NaN or an infinity.
     #[error(
         "{file}, line {line}, column `{column}`: {} is not finite (NaN or infinite values are not allowed)", Num(*.value)
     )]
     NotFinite {
+        /// The file's name.
         file: String,
+        /// 1-based line in the file.
         line: u64,
+        /// The column's name in the header.
         column: String,
+        /// The value read, in the column's unit.
         value: f64,
     },
+    /// The time column does not strictly increase from one row to the next.
     #[error("{file}, line {line}: time {} s does not increase (previous sample {} s){dup}", Num(*.t), Num(*.prev))]
     TimeNotIncreasing {
+        /// The file's name.
         file: String,
+        /// 1-based line of the offending row.
         line: u64,
+        /// Time of this row \[s\].
         t: f64,
+        /// Time of the previous row \[s\].
         prev: f64,
+        /// `" (duplicate time stamp)"` when the two times are equal, else empty.
         dup: &'static str,
     },
+    /// A channel that must be positive (the wheel load, the dynamic radius) has a value ≤ 0.
     #[error("{file}, line {line}, column `{column}`: {what} must be > 0, got {}", Num(*.value))]
     NotPositive {
+        /// The file's name.
         file: String,
+        /// 1-based line in the file.
         line: u64,
+        /// The column's name in the header.
         column: String,
+        /// The quantity, e.g. `wheel load`.
         what: &'static str,
+        /// The value read, in SI units after conversion.
         value: f64,
     },
+    /// The CSV reader failed (unbalanced quotes, a row of the wrong length, bad UTF-8), or a slip angle lies outside −90 .. 90 deg.
     #[error("{file}, line {line}: {message}")]
     Csv {
+        /// The file's name.
         file: String,
+        /// 1-based line in the file (0 when the reader gives no position).
         line: u64,
+        /// The reader's own message.
         message: String,
     },
+    /// A key of `[measurement] columns` or `units` is not a channel name; carries the key.
     #[error(
         "unknown channel `{0}` (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn, alpha, F_y)"
     )]
     UnknownChannel(String),
+    /// A unit given in `[measurement] units` is not one the channel accepts.
     #[error("unit `{unit}` is not allowed for channel {channel}; allowed: {allowed}")]
     BadUnit {
+        /// The channel, e.g. `t`.
         channel: String,
+        /// The unit that was given.
         unit: String,
+        /// The units the channel accepts, comma-separated.
         allowed: &'static str,
     },
+    /// The `dynamic_radius` or `drum_radius` option is not a finite number > 0.
     #[error("invalid {what} {}: must be a finite number > 0 (m)", Num(*.value))]
-    BadRadius { what: &'static str, value: f64 },
+    BadRadius {
+        /// `"dynamic radius"` or `"drum radius"`.
+        what: &'static str,
+        /// The value given \[m\].
+        value: f64,
+    },
 }
