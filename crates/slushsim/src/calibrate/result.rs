@@ -14,7 +14,9 @@ use crate::scenario::Scenario;
 /// A fitted parameter.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct FittedParameter {
+    /// Scenario key path of the parameter, e.g. `friction.mu_v0`.
     pub key: String,
+    /// The fitted value, in the key's unit.
     pub value: f64,
     /// Standard error [unit of the parameter]: the measurement noise and
     /// the drive's uncertainty together (NaN when the Jacobian is singular).
@@ -35,8 +37,11 @@ pub struct FittedParameter {
     pub profile_ci95: Option<profile::ProfileInterval>,
     /// Parametric-bootstrap 95 % interval (with `bootstrap` > 0).
     pub bootstrap_ci95: Option<bootstrap::BootstrapInterval>,
+    /// Lower bound of the search, in the key's unit.
     pub lower: f64,
+    /// Upper bound of the search, in the key's unit.
     pub upper: f64,
+    /// Whether it was searched in the value or in its logarithm.
     pub scale: Scale,
     /// "lower" or "upper" when the value sits at a bound.
     pub at_bound: Option<String>,
@@ -45,6 +50,7 @@ pub struct FittedParameter {
 /// One local refinement (Levenberg–Marquardt from a point of the global phase).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct StartResult {
+    /// Values where the refinement started, one per parameter (in the keys' units).
     pub start: Vec<f64>,
     /// Values where it ended (absent if it failed).
     pub end: Option<Vec<f64>>,
@@ -53,26 +59,31 @@ pub struct StartResult {
     pub rms: f64,
     /// Weighted sum of squares at the end.
     pub cost: f64,
+    /// Levenberg–Marquardt iterations made.
     pub iterations: usize,
     /// Model runs of this start.
     pub evaluations: usize,
     /// Trial steps rejected because the model run failed there.
     pub failed_trials: usize,
+    /// Why the refinement stopped (absent if it failed).
     pub stop: Option<Stop>,
     /// Index into `minima` of the minimum it reached.
     pub minimum: Option<usize>,
     /// It stopped where it started (no accepted step): not a minimum.
     #[serde(default)]
     pub stalled: bool,
+    /// Why the refinement failed (absent if it ended).
     pub error: Option<String>,
 }
 
 /// A distinct local minimum reached by one or more starts.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct LocalMinimum {
+    /// The parameter values at the minimum, one per parameter (in the keys' units).
     pub values: Vec<f64>,
     /// RMS of the compared residuals, as [`StartResult::rms`] [-].
     pub rms: f64,
+    /// Weighted sum of squares S of the compared residuals there [-].
     pub cost: f64,
     /// Indices of the starts that ended here.
     pub starts: Vec<usize>,
@@ -85,6 +96,7 @@ pub struct LocalMinimum {
 /// A point of the global phase.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct DesignPoint {
+    /// The parameter values of the point, one per parameter (in the keys' units).
     pub values: Vec<f64>,
     /// Residual RMS there (unweighted; NaN where the model failed) [-].
     pub rms: f64,
@@ -111,23 +123,35 @@ pub struct DriveWeights {
 /// A warning of the calibration, also printed and in the report.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Warning {
+    /// What the warning is about.
     pub kind: WarningKind,
     /// Keys concerned.
     pub parameters: Vec<String>,
+    /// The warning as printed, with the numbers and the advice.
     pub message: String,
 }
 
+/// The kind of a calibration [`Warning`] (the `kind` field of `calibration.json`, in snake_case).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum WarningKind {
+    /// A fitted value sits at one of its bounds: the optimum may lie outside them.
     AtBound,
+    /// The Jacobian is near-singular (its condition number above the warning level): the test cannot separate some parameters.
     NearSingular,
+    /// A parameter's Jacobian column is zero: it has no effect on the compared quantity.
     Insensitive,
+    /// Other local minima fit as well as the best (ΔS/s² below χ²_p(0.95)) at other values.
     SeveralMinima,
+    /// A local refinement failed.
     StartFailed,
+    /// A local refinement reached its iteration limit without converging.
     NotConverged,
+    /// Samples have weighted residuals beyond 6 times the noise.
     Outliers,
+    /// A profile-likelihood interval is open at one side: the data do not exclude values as far as the bound.
     ProfileOpen,
+    /// A profile met a lower sum of squares than the reported optimum: the optimum is not the global one.
     ProfileLowerMinimum,
     /// The bootstrap interval is much wider than the linearised one, or
     /// replicates failed.
@@ -164,6 +188,7 @@ pub struct Series {
     /// The fitted model and the measurement through the compared bandwidth
     /// at those times [-] (the samples themselves without one).
     pub compared_fitted: Vec<f64>,
+    /// The measurement through the compared bandwidth at `compared_t` [-] (the samples themselves without one).
     pub compared_measured: Vec<f64>,
     /// The weights of the compared residuals [-].
     pub compared_weights: Vec<f64>,
@@ -172,21 +197,31 @@ pub struct Series {
 /// The result of [`super::calibrate`] (`calibration.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Calibration {
+    /// The measurement's source (its file name, or a synthetic label).
     pub measurement: String,
+    /// Whether the measurement was synthesised from the model rather than read.
     pub synthetic: bool,
+    /// What was compared: the force coefficient of every sample, or the rolling contact's μ̄ of every passage.
     pub compared: Compared,
+    /// The measured quantity fitted.
     pub target: Target,
+    /// How the samples were weighted.
     pub weighting: Weighting,
     /// Compared window of model time \[s\].
     pub window: [f64; 2],
+    /// The measurement's low-pass cut-off `[measurement] cutoff_hz` \[Hz\], if given.
     pub cutoff_hz: Option<f64>,
     /// What the conditioning did to each drive channel.
     pub drive: DriveReport,
+    /// Samples in the compared window.
     pub samples: usize,
+    /// The fitted parameters, in the order of `[calibration] parameters`.
     pub parameters: Vec<FittedParameter>,
+    /// Correlation matrix of the fitted parameters (p × p, in the order of `parameters`) [-].
     pub correlation: Vec<Vec<f64>>,
     /// Singular values of the column-normalised Jacobian.
     pub singular_values: Vec<f64>,
+    /// Condition number of the column-normalised Jacobian (largest over smallest singular value) [-].
     pub condition_number: f64,
     /// RMS of F_T/F_n − μ_x over the window's samples, one by one (not
     /// filtered, not weighted: what `run --drive` prints) [-].
@@ -209,17 +244,23 @@ pub struct Calibration {
     pub evaluations: usize,
     /// Model runs that failed (trial points rejected).
     pub failed_evaluations: usize,
+    /// Wall-clock time of the calibration \[s\].
     pub wall_s: f64,
     /// The points of the global phase.
     pub design: Vec<DesignPoint>,
     /// Index of the best start.
     pub best_start: usize,
+    /// Every local refinement, in the order they were started.
     pub starts: Vec<StartResult>,
+    /// The distinct local minima the starts reached.
     pub minima: Vec<LocalMinimum>,
+    /// The calibration's warnings (also printed and in the report).
     pub warnings: Vec<Warning>,
     /// Solver tolerances of the runs inside the fit.
     pub rtol: f64,
+    /// Absolute tolerance of the model runs inside the fit.
     pub atol: f64,
+    /// Difference step of the Jacobian in unit-box coordinates, a fraction of each parameter's range [-].
     pub fd_step: f64,
     /// Bootstrap replicates asked for (0: none).
     pub bootstrap_replicates: usize,

@@ -24,66 +24,112 @@ pub struct Channels {
 /// Why arrays do not make a measurement.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ArrayError {
+    /// A key of [`Channels::series`] is not a channel name.
     #[error(
         "{source_name}: unknown channel `{channel}` (channels: t, F_z, F_x, omega_T, V_T, omega_dr, V_dr, R_dyn, alpha, F_y)"
     )]
     UnknownChannel {
+        /// The name of the measurement in messages.
         source_name: String,
+        /// The unknown key.
         channel: String,
     },
+    /// A required channel is absent.
     #[error("{source_name}: missing channel {channel}")]
     Missing {
+        /// The name of the measurement in messages.
         source_name: String,
+        /// The channel, e.g. `F_x` or `omega_T (or V_T)`.
         channel: &'static str,
     },
+    /// A speed is given both as angular velocity and as surface speed.
     #[error("{source_name}: give either {a} or {b}, not both")]
     Both {
+        /// The name of the measurement in messages.
         source_name: String,
+        /// The angular-velocity channel, e.g. `omega_T`.
         a: &'static str,
+        /// The surface-speed channel, e.g. `V_T`.
         b: &'static str,
     },
+    /// A channel has not as many samples as `t`.
     #[error("{source_name}: channel {channel} has {got} samples, t has {expected}")]
     Length {
+        /// The name of the measurement in messages.
         source_name: String,
+        /// The channel.
         channel: String,
+        /// Its number of samples.
         got: usize,
+        /// The number of samples of `t`.
         expected: usize,
     },
+    /// Fewer than 2 samples.
     #[error("{source_name}: a time series needs at least 2 samples, got {got}")]
-    TooShort { source_name: String, got: usize },
+    TooShort {
+        /// The name of the measurement in messages.
+        source_name: String,
+        /// The number of samples given.
+        got: usize,
+    },
+    /// A sample is NaN or infinite.
     #[error(
         "{source_name}, sample {index}, channel {channel}: {value} is not finite (NaN or infinite values are not allowed)"
     )]
     NotFinite {
+        /// The name of the measurement in messages.
         source_name: String,
+        /// 0-based index of the sample.
         index: usize,
+        /// The channel.
         channel: String,
+        /// The value, in the channel's SI unit.
         value: f64,
     },
+    /// `t` does not strictly increase.
     #[error(
         "{source_name}, sample {index}: time {t} s does not increase (previous sample {prev} s)"
     )]
     TimeNotIncreasing {
+        /// The name of the measurement in messages.
         source_name: String,
+        /// 0-based index of the sample.
         index: usize,
+        /// Its time \[s\].
         t: f64,
+        /// The previous sample's time \[s\].
         prev: f64,
     },
+    /// A channel that must be positive (wheel load, dynamic radius, drum speed) has a sample ≤ 0.
     #[error("{source_name}, sample {index}, channel {channel}: must be > 0, got {value}")]
     NotPositive {
+        /// The name of the measurement in messages.
         source_name: String,
+        /// 0-based index of the sample.
         index: usize,
+        /// The channel.
         channel: &'static str,
+        /// The value, in the channel's SI unit.
         value: f64,
     },
+    /// The dynamic or drum radius argument is not a finite number > 0.
     #[error("invalid {what} {value}: must be a finite number > 0 (m)")]
-    BadRadius { what: &'static str, value: f64 },
+    BadRadius {
+        /// `"dynamic radius"` or `"drum radius"`.
+        what: &'static str,
+        /// The value given \[m\].
+        value: f64,
+    },
+    /// A slip angle is NaN or outside −90 .. 90 deg.
     #[error(
         "{source_name}, sample {index}, channel alpha: slip angle {value} deg must lie within -90 .. 90 deg"
     )]
     SlipAngle {
+        /// The name of the measurement in messages.
         source_name: String,
+        /// 0-based index of the sample.
         index: usize,
+        /// The slip angle \[deg\].
         value: f64,
     },
 }

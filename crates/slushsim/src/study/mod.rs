@@ -50,61 +50,114 @@ pub use steady::{Runner, steady_metric_names};
 /// Why a study could not be planned, run or merged.
 #[derive(Debug, Error)]
 pub enum StudyError {
+    /// The study file is invalid: a key is missing, unknown, or its value out of range.
     #[error("study {file}: {key}: {message}")]
     Plan {
+        /// The study file's name.
         file: String,
+        /// The key concerned, e.g. `design.n`.
         key: String,
+        /// What is wrong and what is valid.
         message: String,
     },
+    /// Reading or writing a file of the study failed.
     #[error("{path}: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file or directory.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// A file the study wrote cannot be read back (a row that does not parse or does not belong to it).
     #[error("{file} line {line}: {message}")]
     Corrupt {
+        /// The file.
         file: String,
+        /// 1-based line in the file (0 when the problem is not one line's).
         line: usize,
+        /// What is wrong.
         message: String,
     },
+    /// The output directory holds a study with another plan.
     #[error(
         "{dir} holds another study (its plan.json differs from this plan); use another output directory, or remove {dir} to start over"
     )]
-    DifferentStudy { dir: String },
+    DifferentStudy {
+        /// The output directory.
+        dir: String,
+    },
+    /// A shard specification is not `K/N` with 0 ≤ K < N.
     #[error("shard: {message}")]
-    Shard { message: String },
+    Shard {
+        /// What is wrong with it.
+        message: String,
+    },
+    /// Merging found design points that no shard file holds.
     #[error(
         "merge {dir}: {count} of {total} design points are missing: {listing}; run those shards again (the same command resumes them), then merge"
     )]
     Missing {
+        /// The study's directory.
         dir: String,
+        /// The number of missing points.
         count: usize,
+        /// The number of points of the plan.
         total: usize,
+        /// The missing points' indices (shortened when long).
         listing: String,
     },
+    /// Merging found a design point in more than one shard file.
     #[error("merge {dir}: design point {index} is in more than one file: {files}")]
     Duplicate {
+        /// The study's directory.
         dir: String,
+        /// The point's index in the design.
         index: usize,
+        /// The files that hold it.
         files: String,
     },
+    /// The directory holds no study (no `plan.json`, or no shard files).
     #[error("{dir}: {message}")]
-    NotAStudy { dir: String, message: String },
+    NotAStudy {
+        /// The directory.
+        dir: String,
+        /// What was not found.
+        message: String,
+    },
+    /// The study has not run all its points, so it cannot be analysed.
     #[error("{file} is not complete; run the same study again (it resumes where it stopped)")]
-    Incomplete { file: String },
+    Incomplete {
+        /// The rows file.
+        file: String,
+    },
+    /// Another process holds the rows file's writer lock.
     #[error("{file} is being written by another process: {holder}; {rule}")]
     Locked {
+        /// The rows file.
         file: String,
+        /// The holder: host, process id and start time.
         holder: String,
+        /// What to do: wait for it, or remove a stale lock of another host.
         rule: String,
     },
+    /// The run was cancelled (its [`Progress`] reported `cancelled`, e.g. on Ctrl-C) before every point was done; the done ones are kept.
     #[error(
         "interrupted: {done} of {points} design points are done and kept in {file}; run the same study again to resume from there"
     )]
     Interrupted {
+        /// The rows file that keeps the done points.
         file: String,
+        /// Points done.
         done: usize,
+        /// Points of the plan (of this shard).
         points: usize,
     },
+    /// Drawing the study's figures failed.
     #[error("cannot draw the study's figures: {message}")]
-    Figures { message: String },
+    Figures {
+        /// The drawing's error.
+        message: String,
+    },
 }
 
 /// Reads, checks and lays out a study file.
