@@ -39,6 +39,7 @@ impl Default for RunOptions {
 }
 
 impl RunOptions {
+    /// Checks that `duration` and `output_interval` are finite and > 0.
     pub fn validate(&self) -> Result<(), ParamError> {
         if !(self.duration.is_finite() && self.duration > 0.0) {
             return Err(ParamError::new(
@@ -103,6 +104,7 @@ pub struct SampleClock {
 }
 
 impl SampleClock {
+    /// The clock of `o.output_interval` over `o.duration`.
     pub fn new(o: &RunOptions) -> Self {
         let dt = o.output_interval;
         let decimal = (0..=15).find_map(|d| {
@@ -149,13 +151,18 @@ impl SampleClock {
 /// Why the run failed.
 #[derive(Debug, Error)]
 pub enum RunError {
+    /// A parameter is invalid.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// The integrator failed (an unstable fixed step, a step size that fell too small, too many steps, …).
     #[error(transparent)]
     Solver(#[from] SolverError),
+    /// An observer failed to take a sample.
     #[error("output failed at t = {t:.6} s: {source}")]
     Observer {
+        /// Model time of the sample \[s\].
         t: f64,
+        /// What failed.
         #[source]
         source: ObserverError,
     },
@@ -167,13 +174,19 @@ pub enum RunError {
          [friction] or the drive)"
     )]
     NonFinite {
+        /// Model time where it was found \[s\].
         t: f64,
+        /// The quantity and the index of the entry, e.g. `state y[3]` or `heat flow Q[0]`.
         quantity: String,
+        /// Its value (NaN or ±∞).
         value: f64,
     },
     /// The observer asked to stop (Ctrl-C, SIGTERM).
     #[error("interrupted at t = {t:.4} s")]
-    Interrupted { t: f64 },
+    Interrupted {
+        /// Model time where the run stopped \[s\].
+        t: f64,
+    },
 }
 
 /// Why an observer could not take a sample ([`Observer::on_sample`]).
@@ -184,6 +197,7 @@ pub enum ObserverError {
     Write {
         /// The file, as the observer names it (e.g. `timeseries.csv`).
         file: String,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
@@ -396,9 +410,11 @@ pub struct Budget {
 /// What a finished run reports.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct RunResult {
+    /// Why the run stopped.
     pub stop_reason: StopReason,
     /// Integrator name.
     pub solver: String,
+    /// Work done: steps, rejections, right-hand-side and Jacobian evaluations.
     pub stats: Stats,
     /// Wall time of the integration loop \[s\] (sampling and quadrature included).
     pub solve_wall_s: f64,
@@ -406,6 +422,7 @@ pub struct RunResult {
     pub samples: usize,
     /// Cumulative heat per layer E_i \[J\].
     pub heat_per_layer: Vec<f64>,
+    /// The energy budget (docs/model.md §9) at the end of the run.
     pub budget: Budget,
     /// Extreme of F_T/F_n by magnitude, located on the solution (not the samples).
     pub peak: Peak,
@@ -582,6 +599,7 @@ pub struct Stops {
 }
 
 impl Stops {
+    /// The stops for a run of `model` to `t_end` \[s\] with `solver`: the drive's breakpoints (none for RK4), then `t_end`.
     pub fn new(model: &Model, solver: &SolverOptions, t_end: f64) -> Self {
         let at = match solver.method {
             crate::solver::Method::Rk4 => Vec::new(),
@@ -970,6 +988,7 @@ impl<'m> Driver<'m> {
 /// Column-oriented record of every sample, kept in memory.
 #[derive(Debug, Clone, Default)]
 pub struct Recorder {
+    /// Model time of every sample \[s\].
     pub t: Vec<f64>,
     /// Layer velocities v_i [m/s], one vector per layer.
     pub v: Vec<Vec<f64>>,
@@ -981,10 +1000,15 @@ pub struct Recorder {
     pub q_b: Vec<f64>,
     /// Deflection d = q_b − x_T \[m\].
     pub deflection: Vec<f64>,
+    /// Tire surface speed V_T [m/s].
     pub tire_speed: Vec<f64>,
+    /// Drum surface speed V_dr [m/s].
     pub drum_speed: Vec<f64>,
+    /// Longitudinal slip S_x [-].
     pub slip: Vec<f64>,
+    /// Wheel load F_z \[N\].
     pub wheel_load: Vec<f64>,
+    /// Sub-block load F_n \[N\] (docs/model.md §7).
     pub load: Vec<f64>,
     /// Transmitted friction force F_T·s(Δv) \[N\].
     pub friction_force: Vec<f64>,
@@ -998,11 +1022,15 @@ pub struct Recorder {
     pub interface_heat: Vec<Vec<f64>>,
     /// Heat flow of the tire contact P_T \[W\].
     pub contact_heat: Vec<f64>,
+    /// Slush column height h \[m\] (docs/model.md §2).
     pub height: Vec<f64>,
+    /// Slush density ρ [kg/m³].
     pub density: Vec<f64>,
+    /// Energy-budget residual \[J\] (docs/model.md §9).
     pub energy_residual: Vec<f64>,
     /// Budget integrals \[J\] per sample, in [`QuadLayout`] budget order.
     pub budget: Vec<[f64; 8]>,
+    /// Mechanical energy K + U \[J\].
     pub mechanical_energy: Vec<f64>,
     /// Ice mass fraction φ_i of every layer [-] (MODEL.md section 16).
     pub ice: Vec<Vec<f64>>,
@@ -1021,6 +1049,7 @@ impl Recorder {
     pub fn len(&self) -> usize {
         self.t.len()
     }
+    /// Whether no sample was recorded.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }

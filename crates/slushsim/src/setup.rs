@@ -25,33 +25,57 @@ use crate::scenario::{DEFAULT_COMPARE_FROM, MeasurementSource, Scenario, Scenari
 /// Why a run cannot be planned; each message names the file, key or value.
 #[derive(Debug, Error)]
 pub enum SetupError {
+    /// The scenario is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// The measurement file cannot be read.
     #[error("cannot read measurement file {file}: {error}")]
-    Read { file: String, error: std::io::Error },
+    Read {
+        /// The file's path.
+        file: String,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// The measurement file is not a valid drum-test CSV file.
     #[error(transparent)]
     Import(#[from] ImportError),
+    /// The measurement's analysis (filtering, slip, force coefficient) failed.
     #[error("measurement {file}: {error}")]
-    Analysis { file: String, error: AnalysisError },
+    Analysis {
+        /// The measurement's source.
+        file: String,
+        /// What failed.
+        error: AnalysisError,
+    },
+    /// The duration asked for is longer than the measurement that drives the run.
     #[error(
         "run.duration = {duration} s is longer than the measurement {file} ({measured} s); a driven run lasts at most as long as its measurement"
     )]
     TooLong {
+        /// The duration asked for \[s\], formatted.
         duration: String,
+        /// The measurement's source.
         file: String,
+        /// The measurement's duration \[s\], formatted.
         measured: String,
     },
+    /// The comparison start `[measurement] compare_from` is not a finite time ≥ 0; carries it \[s\].
     #[error("compare-from time {0}: must be a finite time >= 0 (s)")]
     CompareFrom(f64),
+    /// A calibration has no measurement: none given and no `[measurement] file` in the scenario.
     #[error(
         "no measurement to fit: give a measurement file, or [measurement] file = ... in the scenario"
     )]
     NoMeasurement,
+    /// The `[calibration]` section or a fit-parameter text is invalid.
     #[error(transparent)]
     Calibration(#[from] crate::calibrate::CalibrateError),
+    /// The measured channels cannot be made drive signals.
     #[error("measurement {file}: {error}")]
     Condition {
+        /// The measurement's source.
         file: String,
+        /// What failed.
         error: crate::measure::condition::ConditionError,
     },
 }
@@ -125,8 +149,11 @@ pub fn resolved_source(
 /// scenario (its `[measurement]` the one fitted, file resolved), the
 /// measurement and the options.
 pub struct CalibrationInput {
+    /// The scenario, its `[measurement]` the one fitted (file resolved).
     pub scenario: Scenario,
+    /// The measurement fitted.
     pub measurement: Measurement,
+    /// The calibration options (the scenario's `[calibration]`, its parameters replaced by `fit` when given).
     pub options: CalibrationOptions,
 }
 
@@ -178,11 +205,15 @@ impl CalibrationInput {
 
 /// A measurement driving the run.
 pub struct Driven {
+    /// The measurement.
     pub m: Measurement,
     /// Measured μ_x(t) (filtered when a cut-off is set), time from the file's start.
     pub mu_signal: crate::model::Signal,
+    /// The measured μ_x over model time, for the comparison observer (unknown inside gaps).
     pub mu: MeasuredMu,
+    /// The low-pass cut-off `[measurement] cutoff_hz` \[Hz\], if given.
     pub cutoff_hz: Option<f64>,
+    /// Model time from which the run is compared with the measurement \[s\] (default: [`DEFAULT_COMPARE_FROM`]).
     pub compare_from: f64,
     /// What the conditioning did to each drive channel.
     pub drive: crate::measure::condition::DriveReport,
@@ -191,12 +222,17 @@ pub struct Driven {
 /// What will run: the scenario as given (recorded in the summary) and as
 /// run, the model, the measurement that drives it, and warnings.
 pub struct RunSetup {
+    /// The run's name in messages.
     pub name: String,
     /// Recorded in summary.json: every parameter as run.
     pub recorded: Scenario,
+    /// The scenario as run (with a measurement: its drive made from the measured channels).
     pub run_sc: Scenario,
+    /// The model built from `run_sc`.
     pub model: Model,
+    /// The measurement that drives the run, if any.
     pub driven: Option<Driven>,
+    /// Warnings for the user: tables that do not cover the run, or (driven) scenario inputs the measurement replaces and gaps in its sampling.
     pub warnings: Vec<String>,
 }
 

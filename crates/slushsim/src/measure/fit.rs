@@ -82,6 +82,7 @@ impl MagicFormula {
 /// A fit with its uncertainty.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct FitResult {
+    /// The fitted Magic Formula coefficients (B, C, D, E, S_h, S_v) of μ(S_x).
     pub coefficients: MagicFormula,
     /// Standard errors of (B, C, D, E, S_h, S_v); 0 for parameters held fixed.
     pub standard_errors: MagicFormula,
@@ -133,47 +134,84 @@ impl FitResult {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Error)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum FitWarning {
+    /// A coefficient's standard error exceeds its limit: the data do not determine it.
     #[error(
         "{name} = {value:.4e} ± {standard_error:.2e}: the standard error exceeds {limit}, so the data do not determine {name}"
     )]
     Undetermined {
+        /// The coefficient, e.g. `E`.
         name: String,
+        /// Its fitted value.
         value: f64,
+        /// Its standard error.
         standard_error: f64,
         /// What the standard error was compared with.
         limit: String,
     },
+    /// The fitted curve still rises at the end of the data: the data never reach its peak, so D and the curve beyond are extrapolated.
     #[error(
         "the fitted curve peaks outside the data: it still rises at S_x = {edge:.4e}, the end of the data (S_x from {s_min:.4e} to {s_max:.4e}); the data never reach the peak, so D and the curve beyond S_x = {edge:.4e} are extrapolated"
     )]
-    PeakOutsideData { edge: f64, s_min: f64, s_max: f64 },
+    PeakOutsideData {
+        /// The slip at the end of the data where the curve still rises [-].
+        edge: f64,
+        /// The smallest slip of the data [-].
+        s_min: f64,
+        /// The largest slip of the data [-].
+        s_max: f64,
+    },
+    /// The RMS residual is well above the noise of the data: the Magic Formula does not represent them.
     #[error(
         "poor fit: the RMS residual {rms:.4} is {ratio:.1} times the noise of the data ({noise:.2e}, from the residuals' differences in slip order); the Magic Formula does not represent these data"
     )]
-    PoorFit { rms: f64, noise: f64, ratio: f64 },
+    PoorFit {
+        /// RMS residual of the fit [-].
+        rms: f64,
+        /// Noise of the data, from the residuals' differences in slip order [-].
+        noise: f64,
+        /// `rms / noise` [-].
+        ratio: f64,
+    },
+    /// Ordered by slip, the residuals' signs form too few runs for noise: the curve misses the data systematically.
     #[error(
         "the residuals have structure: ordered by slip their signs form {runs} runs where noise would give {expected:.0} ± {sd:.0} (z = {z:.1}); the curve misses the data systematically"
     )]
     StructuredResiduals {
+        /// Runs of one sign counted.
         runs: usize,
+        /// Runs that independent noise would give.
         expected: f64,
+        /// Standard deviation of that number under noise.
         sd: f64,
+        /// `(runs − expected) / sd` [-].
         z: f64,
     },
+    /// The curve misses the data's peak by more than the noise allows.
     #[error(
         "the fit misses the peak: the data peak at {data_peak:.4} (mean of {window} points at S_x = {slip:.4}), the curve there at {fit_peak:.4} (difference {difference:+.4})"
     )]
     PeakMissed {
+        /// The data's peak force coefficient (mean over `window` points) [-].
         data_peak: f64,
+        /// The curve's value at that slip [-].
         fit_peak: f64,
+        /// `fit_peak − data_peak` [-].
         difference: f64,
+        /// The slip of the data's peak [-].
         slip: f64,
+        /// Number of points averaged for the data's peak.
         window: usize,
     },
+    /// E > 1: the curve has a cusp, which MF 6.1 tools (limiting E to 1) do not reproduce.
     #[error(
         "E = {e:.4} > 1: the curve has a cusp (beyond B·x = {turn:.3} its argument turns back); MF 6.1 tools limit E to 1 (Pacejka eq. 4.E14), so the .tir gives another curve there"
     )]
-    CuspE { e: f64, turn: f64 },
+    CuspE {
+        /// The fitted curvature factor E [-].
+        e: f64,
+        /// `B·x` beyond which the curve's argument turns back [-].
+        turn: f64,
+    },
 }
 
 /// Grid of the peak search over the data's slip range.
@@ -356,12 +394,21 @@ pub fn check_quality(mf: &MagicFormula, s: &[f64], mu: &[f64]) -> (Vec<FitWarnin
     (w, noise)
 }
 
+/// Why a Magic Formula fit of μ(S_x) could not be made.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum FitError {
+    /// Too few finite (slip, force coefficient) points for the coefficients fitted.
     #[error("the fit needs at least {need} finite (slip, force coefficient) points, got {got}")]
-    TooFewPoints { need: usize, got: usize },
+    TooFewPoints {
+        /// Points needed.
+        need: usize,
+        /// Finite points given.
+        got: usize,
+    },
+    /// The Levenberg–Marquardt iteration did not converge; carries the iteration limit.
     #[error("the fit did not converge in {0} iterations")]
     NoConvergence(usize),
+    /// The points do not determine the coefficients (a singular normal matrix).
     #[error("the fit is degenerate (the points do not determine the coefficients)")]
     Singular,
 }
