@@ -14,33 +14,55 @@ use crate::run::Sample;
 /// What a column holds; `usize` is a 0-based layer or interface index.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quantity {
+    /// Model time `t` \[s\].
     Time,
+    /// Velocity `v_i` of layer i [m/s].
     LayerVelocity(usize),
+    /// Sub-block velocity `v_b` [m/s].
     SubBlockVelocity,
+    /// Tire surface speed `V_T` [m/s].
     TireSpeed,
+    /// Drum surface speed `V_dr` [m/s].
     DrumSpeed,
+    /// Sub-block load `F_n` \[N\] (docs/model.md §7).
     SubBlockLoad,
+    /// Transmitted friction force `F_T` = F_T·s(Δv) \[N\].
     FrictionForce,
+    /// Force coefficient `mu_T` = F_T·s(Δv)/F_n [-].
     ForceCoefficient,
+    /// Heat flow `Q_i` into layer i \[W\] (docs/model.md §8).
     HeatFlow(usize),
+    /// Cumulative heat `E_i` of layer i \[J\].
     Heat(usize),
+    /// Slush column height `h` \[m\] (docs/model.md §2).
     Height,
+    /// Slush density `rho` [kg/m³].
     Density,
+    /// Energy-budget residual `energy_residual` \[J\] (docs/model.md §9).
     EnergyResidual,
+    /// Longitudinal slip `S_x` [-].
     Slip,
+    /// Wheel load `F_z` \[N\].
     WheelLoad,
+    /// Sub-block position `q_b` \[m\].
     SubBlockPosition,
+    /// Deflection `d` = q_b − x_T \[m\].
     Deflection,
+    /// Displacement `q_i` of layer i \[m\].
     LayerPosition(usize),
     /// Budget integral `k` in [`QuadLayout`] budget order (0..7).
     Budget(usize),
+    /// Mechanical energy K + U \[J\] (docs/model.md §9).
     MechanicalEnergy,
+    /// Heat flow `P_j` of viscous interface j \[W\] (docs/model.md §8).
     InterfaceHeat(usize),
+    /// Heat flow `P_T` of the tire contact \[W\].
     ContactHeat,
     /// Ice mass fraction of layer i (MODEL.md section 16).
     Ice(usize),
     /// Temperature of layer i.
     Temperature(usize),
+    /// Ice melted since t = 0 `melted_mass` \[kg\].
     MeltedMass,
     /// Sensible heat the slush that left the column took along.
     HeatCarriedOut,
@@ -66,7 +88,9 @@ pub enum Quantity {
 /// planar. A bare layer count is the 1D model's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TableShape {
+    /// Number of slush layers N.
     pub layers: usize,
+    /// Whether the run is planar (has the lateral columns).
     pub planar: bool,
 }
 
@@ -92,8 +116,11 @@ impl From<usize> for TableShape {
 /// One column: header name, unit, quantity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
+    /// Header name, e.g. `v_1`.
     pub name: String,
+    /// Unit as written in the docs, e.g. `m/s` (`-` when dimensionless).
     pub unit: &'static str,
+    /// What the column holds.
     pub quantity: Quantity,
 }
 

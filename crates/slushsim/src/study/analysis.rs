@@ -61,23 +61,34 @@ pub fn shard_from_env(
 /// A failed run in study.json.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Failure {
+    /// The design point's index.
     pub index: usize,
+    /// The run's status: the kind of its error (`invalid`, `solver`, `output`, `non-finite`, `interrupted`, …).
     pub status: String,
+    /// The error's message.
     pub error: String,
 }
 
 /// `study.json`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct StudyInfo {
+    /// The version of slushsim that ran the study.
     pub slushsim_version: String,
+    /// The study file it was planned from.
     pub source: String,
+    /// The design's kind, in lower case (e.g. `sobol`).
     pub design: String,
+    /// Design points of the plan.
     pub points: usize,
+    /// The scenario keys varied, in design order.
     pub parameters: Vec<String>,
     /// Metric columns and their units.
     pub metrics: Vec<(String, String)>,
+    /// Runs that succeeded.
     pub ok: usize,
+    /// Runs that failed.
     pub failed: usize,
+    /// Every failed run, by index.
     pub failures: Vec<Failure>,
     /// Shards merged (None: one process).
     pub shards: Option<usize>,
@@ -93,25 +104,34 @@ pub struct StudyInfo {
     /// too imprecise at the design's base sample count).
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// The plan the study ran.
     pub plan: Plan,
 }
 
 /// Sobol' indices of every metric (`sensitivity.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Sensitivity {
+    /// Base samples n of the Saltelli design.
     pub base_samples: usize,
+    /// The scenario keys varied, in the order of the indices.
     pub parameters: Vec<String>,
+    /// Bootstrap resamples of the confidence intervals.
     pub bootstrap: usize,
+    /// Confidence level of the intervals [-] (e.g. 0.95).
     pub confidence: f64,
+    /// The indices of every metric.
     pub metrics: Vec<MetricIndices>,
     /// [`precision_warning`] of the indices, if any.
     #[serde(default)]
     pub warnings: Vec<String>,
 }
 
+/// The Sobol' indices of one metric.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MetricIndices {
+    /// The metric's column name.
     pub metric: String,
+    /// Its indices (flattened into the metric's JSON object).
     #[serde(flatten)]
     pub indices: Indices,
 }
@@ -379,7 +399,9 @@ pub fn write_shard_info(out: &Path, shard: Shard, o: &ExecOutcome) -> Result<(),
 /// What a merge found.
 #[derive(Debug, Clone)]
 pub struct MergeOutcome {
+    /// The number of shards merged.
     pub shards: usize,
+    /// The merged study's `study.json`.
     pub info: StudyInfo,
 }
 
@@ -501,9 +523,13 @@ pub fn merge(dir: &Path) -> Result<MergeOutcome, StudyError> {
 /// A finished study directory, for figures and the report.
 #[derive(Debug, Clone)]
 pub struct StudyData {
+    /// The study's `study.json`.
     pub info: StudyInfo,
+    /// The column names of `runs.csv`.
     pub header: Vec<String>,
+    /// The rows of `runs.csv`, by index.
     pub rows: Vec<Row>,
+    /// The Sobol' indices (`sensitivity.json`), when the design has them.
     pub sensitivity: Option<Sensitivity>,
 }
 
