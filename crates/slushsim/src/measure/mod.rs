@@ -102,6 +102,7 @@ pub struct Gap {
     pub line: u64,
     /// Time before and after \[s\].
     pub from: f64,
+    /// Time after the gap \[s\].
     pub to: f64,
 }
 
@@ -153,9 +154,13 @@ impl Default for AnalysisOptions {
 /// Derived series of one kind (raw or filtered).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Derived {
+    /// Wheel load F_z \[N\].
     pub wheel_load: Vec<f64>,
+    /// Longitudinal force F_x \[N\].
     pub longitudinal_force: Vec<f64>,
+    /// Tire surface speed V_T [m/s].
     pub tire_speed: Vec<f64>,
+    /// Drum surface speed V_dr [m/s].
     pub drum_speed: Vec<f64>,
     /// S_x [-].
     pub slip: Vec<f64>,
@@ -183,8 +188,11 @@ fn derive(fz: &[f64], fx: &[f64], vt: &[f64], vd: &[f64], o: &AnalysisOptions) -
 /// Summary figures of a test (`measurement.json`).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct AnalysisSummary {
+    /// The measurement's source (file name or label).
     pub source: String,
+    /// Whether the measurement was synthesised from the model.
     pub synthetic: bool,
+    /// Number of samples.
     pub samples: usize,
     /// t_last − t_first \[s\].
     pub duration_s: f64,
@@ -199,12 +207,17 @@ pub struct AnalysisSummary {
     pub peak_slip: f64,
     /// Time of the peak \[s\].
     pub peak_time_s: f64,
+    /// Mean wheel load \[N\].
     pub wheel_load_mean_n: f64,
+    /// Smallest wheel load \[N\].
     pub wheel_load_min_n: f64,
+    /// Largest wheel load \[N\].
     pub wheel_load_max_n: f64,
     /// Mean drum speed [m/s] and [km/h].
     pub drum_speed_mean_m_s: f64,
+    /// Mean drum speed [km/h].
     pub drum_speed_mean_km_h: f64,
+    /// Gaps in the sampling.
     pub gaps: Vec<Gap>,
     /// Channels whose numbers look like a wrong unit (the import's warnings).
     #[serde(default)]
@@ -214,19 +227,26 @@ pub struct AnalysisSummary {
 /// A complete analysis.
 #[derive(Debug, Clone)]
 pub struct Analysis {
+    /// The derived series of the samples as read.
     pub raw: Derived,
+    /// The same of the zero-phase filtered channels, with a cut-off.
     pub filtered: Option<Derived>,
+    /// The summary (`measurement.json`).
     pub summary: AnalysisSummary,
 }
 
 /// Why an analysis could not be made.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum AnalysisError {
+    /// Filtering a channel failed (a cut-off not below the Nyquist frequency, or too few samples).
     #[error("filtering {channel}: {error}")]
     Filter {
+        /// The channel, e.g. `F_x`.
         channel: &'static str,
+        /// What failed.
         error: filter::FilterError,
     },
+    /// The measured μ_x could not be made a signal (for the comparison).
     #[error("the measured mu_x as a signal: {0}")]
     Signal(crate::model::SignalError),
 }

@@ -15,31 +15,47 @@ pub use super::error::{Num, ParamError, ParamValue};
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SignalSpec {
     /// `value` at all times.
-    Constant { value: f64 },
+    Constant {
+        /// The value, in the quantity's unit.
+        value: f64,
+    },
     /// `from` until `t_start` \[s\] (default 0), linear to `to` at `t_end` \[s\]
     /// (default: the run duration), then `to`.
     Ramp {
+        /// The value before the ramp, in the quantity's unit.
         from: f64,
+        /// The value after the ramp.
         to: f64,
+        /// Start of the ramp \[s\] (default: 0).
         #[serde(default)]
         t_start: f64,
+        /// End of the ramp \[s\] (default: the run duration).
         #[serde(default)]
         t_end: Option<f64>,
     },
     /// Samples `(t[k], values[k])`, monotone cubic (PCHIP) in between.
-    Table { t: Vec<f64>, values: Vec<f64> },
+    Table {
+        /// Sample times \[s\], increasing.
+        t: Vec<f64>,
+        /// The values at those times, in the quantity's unit.
+        values: Vec<f64>,
+    },
     /// A C² cubic spline by its knots `t` \[s\], its `values` and its second
     /// derivatives `curvatures` [unit/s²] there (what the conditioning of a
     /// measured drive makes of a channel, docs/model.md; the end values are
     /// held outside).
     Spline {
+        /// Knot times \[s\], increasing.
         t: Vec<f64>,
+        /// The values at the knots, in the quantity's unit.
         values: Vec<f64>,
+        /// The second derivatives at the knots [unit/s²].
         curvatures: Vec<f64>,
     },
 }
 
 impl SignalSpec {
+    /// A constant signal of `value`.
     pub fn constant(value: f64) -> Self {
         SignalSpec::Constant { value }
     }
@@ -401,13 +417,21 @@ pub struct InitialParams {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct ModelParams {
+    /// `[column]`: the slush column's height, density and layers (docs/model.md §2).
     pub column: ColumnParams,
+    /// `[viscosity]`: the slush viscosity law (docs/model.md §3).
     pub viscosity: ViscosityParams,
+    /// `[layer_damping]`: the layers' damping c_i (docs/model.md §6).
     pub layer_damping: LayerDampingParams,
+    /// `[sub_block]`: the tread sub-block's mass, stiffness, damping and areas (docs/model.md §6–7).
     pub sub_block: SubBlockParams,
+    /// `[friction]`: the tire–slush friction law (docs/model.md §5).
     pub friction: FrictionParams,
+    /// `[drive]`: the drum, tire and load signals.
     pub drive: DriveParams,
+    /// `[initial]`: the state at t = 0.
     pub initial: InitialParams,
+    /// `[thermal]`: the melting model's heat parameters.
     pub thermal: super::thermal::ThermalParams,
 }
 

@@ -64,18 +64,25 @@ pub struct ParameterSpec {
     pub sd: Option<f64>,
 }
 
+/// The spacing of a `from`..`to` range (`spacing` of a `[\[parameter\]]`): of a grid's points, and of the draws of lhs and sobol designs.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Spacing {
+    /// Equal steps in the value; uniform draws (default).
     Linear,
+    /// Equal steps in the logarithm; log-uniform draws (needs `from` > 0).
     Log,
 }
 
+/// A parameter's distribution in lhs and sobol designs (`distribution` of a `[\[parameter\]]`).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum DistributionKind {
+    /// Uniform between `low` and `high`.
     Uniform,
+    /// Uniform in the logarithm between `low` and `high` (> 0).
     LogUniform,
+    /// Normal with `mean` and `sd`, truncated to `[low, high]` when given.
     Normal,
 }
 
@@ -83,6 +90,7 @@ pub enum DistributionKind {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct DesignSpec {
+    /// The design (`kind` of `[design]`).
     pub kind: DesignKind,
     /// lhs: number of points; sobol: number of base samples N.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -102,12 +110,17 @@ fn one() -> u64 {
     1
 }
 
+/// The kind of design (`[design] kind`).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum DesignKind {
+    /// Every combination of the parameters' values or range points.
     Grid,
+    /// A Latin hypercube of `n` points.
     Lhs,
+    /// Saltelli's scrambled Sobol' design of `n` base samples, for Sobol' indices.
     Sobol,
+    /// The rows of a CSV file (`[design] file`).
     List,
 }
 
@@ -115,7 +128,9 @@ pub enum DesignKind {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(untagged)]
 pub enum KeepSpec {
+    /// Keep these runs' full outputs (design indices).
     Indices(Vec<usize>),
+    /// `["timeseries"]`: keep every run's full outputs.
     Words(Vec<String>),
 }
 
@@ -160,12 +175,17 @@ pub struct StudyFile {
     pub source_name: String,
     /// Its directory (relative paths of `base` and `design.file` start here).
     pub dir: PathBuf,
+    /// The base scenario, resolved (from `base = "…"` or the file's own scenario sections).
     pub base: Scenario,
     /// `base = "…"` as written, if given.
     pub base_file: Option<String>,
+    /// The `[\[parameter\]]` entries.
     pub parameters: Vec<ParameterSpec>,
+    /// `[design]`.
     pub design: DesignSpec,
+    /// `keep`, if given.
     pub keep: Option<KeepSpec>,
+    /// `[analysis]`.
     pub analysis: AnalysisSpec,
 }
 

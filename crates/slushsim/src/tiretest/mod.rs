@@ -45,20 +45,34 @@ use crate::tire::{FitOptions, Mf61, Mf61Fit, TirePoint, fit_mf61};
 /// Why a virtual test could not run.
 #[derive(Debug, Error)]
 pub enum TireTestError {
+    /// The `[tire_test]` matrix is invalid.
     #[error(transparent)]
     Spec(#[from] SpecError),
+    /// The scenario is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// The study that runs the conditions failed.
     #[error(transparent)]
     Study(#[from] StudyError),
+    /// The output directory holds another virtual test or study (its `plan.json` differs).
     #[error(
         "{dir} holds another virtual test or study (its plan.json differs from this matrix); use another --out directory, or remove {dir} to start over"
     )]
-    DifferentTest { dir: String },
+    DifferentTest {
+        /// The output directory.
+        dir: String,
+    },
+    /// Drawing the test's figures failed; carries why.
     #[error("cannot draw the tire test's figures: {0}")]
     Figures(String),
+    /// Writing an output file failed.
     #[error("cannot write {path}: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
 }
 
 /// A laid-out virtual test: the matrix and the study that runs it.
@@ -66,6 +80,7 @@ pub enum TireTestError {
 pub struct TireTestRun {
     /// The scenario's name (messages, the file's header).
     pub name: String,
+    /// The test matrix (`[tire_test]`).
     pub spec: TireTestSpec,
     /// One per design point of `plan`, in its order.
     pub conditions: Vec<Condition>,
@@ -75,6 +90,7 @@ pub struct TireTestRun {
     pub radius: f64,
     /// `LONGVL`: the drum speed at t = 0 [m/s].
     pub speed: f64,
+    /// The study plan: one design point per condition.
     pub plan: Plan,
     /// The scenario as given.
     pub scenario: Scenario,
@@ -83,6 +99,7 @@ pub struct TireTestRun {
 /// The outcome of one condition.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConditionResult {
+    /// The condition (load factor, slip, slip angle) that ran.
     #[serde(flatten)]
     pub condition: Condition,
     /// Wheel load F_z = l·FNOMIN \[N\].
@@ -117,14 +134,19 @@ impl ConditionResult {
 /// The virtual test, its fit and why not to trust it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TireTestResult {
+    /// The version of slushsim that ran the test.
     pub slushsim_version: String,
     /// The scenario's name.
     pub scenario: String,
+    /// The test matrix (`[tire_test]`).
     pub spec: TireTestSpec,
     /// `FNOMIN` \[N\], `UNLOADED_RADIUS` \[m\], `LONGVL` [m/s].
     pub fnomin: f64,
+    /// `UNLOADED_RADIUS` \[m\].
     pub radius: f64,
+    /// `LONGVL` [m/s].
     pub speed: f64,
+    /// The outcome of every condition, in matrix order.
     pub conditions: Vec<ConditionResult>,
     /// The MF 6.1 fit, if it could be made.
     pub fit: Option<Mf61Fit>,
@@ -136,6 +158,7 @@ pub struct TireTestResult {
     pub cautions: Vec<String>,
     /// Runs (conditions) and passages over all of them [-].
     pub runs: usize,
+    /// Passages over all conditions [-].
     pub passages: usize,
     /// Sum of the conditions' wall times \[s\].
     pub run_wall_total_s: f64,
@@ -181,7 +204,9 @@ pub enum TireTestOutcome {
     Shard(ExecOutcome),
     /// Every condition is in: the fit and the files written.
     Complete {
+        /// The outcome of this process's shard, if it ran one (`None` for a merge).
         outcome: Option<ExecOutcome>,
+        /// The test's result, as `tire_test.json` holds it.
         result: Box<TireTestResult>,
         /// The files written, relative to the directory.
         written: Vec<String>,
