@@ -23,16 +23,43 @@ use super::params::Num;
 /// Why a signal could not be built.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SignalError {
+    /// A table has fewer than 2 samples; carries the count.
     #[error("table needs at least 2 samples, got {0}")]
     TooFewSamples(usize),
+    /// A table's time and value lists differ in length.
     #[error("table has {t} time values but {v} signal values; they must be equal")]
-    LengthMismatch { t: usize, v: usize },
+    LengthMismatch {
+        /// Number of times.
+        t: usize,
+        /// Number of values.
+        v: usize,
+    },
+    /// A table's times do not increase strictly.
     #[error("table time must increase strictly, but t[{index}] = {} follows t[{prev}] = {}", Num(*.t1), Num(*.t0), prev = index - 1)]
-    NotIncreasing { index: usize, t0: f64, t1: f64 },
+    NotIncreasing {
+        /// Index of the later time.
+        index: usize,
+        /// The earlier time `t[index − 1]` \[s\].
+        t0: f64,
+        /// The later time `t\[index\]` \[s\].
+        t1: f64,
+    },
+    /// A time or value is NaN or infinite.
     #[error("value {} at index {index} is not a finite number", Num(*.value))]
-    NotFinite { index: usize, value: f64 },
+    NotFinite {
+        /// Its index.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A ramp's end is not after its start.
     #[error("ramp must end after it starts, got t_start = {} s, t_end = {} s", Num(*.t_start), Num(*.t_end))]
-    BadRamp { t_start: f64, t_end: f64 },
+    BadRamp {
+        /// Start \[s\].
+        t_start: f64,
+        /// End \[s\].
+        t_end: f64,
+    },
 }
 
 /// A scalar function of time with its exact first derivative.
@@ -42,9 +69,13 @@ pub enum Signal {
     Constant(f64),
     /// `from` until `t_start`, then linear to `to` at `t_end` \[s\], then `to`.
     Ramp {
+        /// The value before the ramp.
         from: f64,
+        /// The value after it.
         to: f64,
+        /// Start of the ramp \[s\].
         t_start: f64,
+        /// End of the ramp \[s\].
         t_end: f64,
     },
     /// Monotone cubic Hermite interpolation of samples.

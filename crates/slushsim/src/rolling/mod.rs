@@ -47,31 +47,54 @@ pub const MAX_REVOLUTIONS: usize = 1_000_000;
 /// Why a rolling run failed.
 #[derive(Debug, Error)]
 pub enum RollingError {
+    /// A parameter is invalid.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// The integrator failed in a passage.
     #[error("passage {index} at t = {t:.6} s: {source}")]
     Solver {
+        /// The passage's revolution index k.
         index: usize,
+        /// Model time of the passage's entry \[s\].
         t: f64,
+        /// What failed.
         #[source]
         source: SolverError,
     },
+    /// The tire does not roll (V_T ≤ 0 or R_dyn ≤ 0), so there is no revolution time.
     #[error(
         "rolling contact needs a rolling tire: V_T = {tire_speed} m/s, R_dyn = {radius} m at t = {t:.6} s (both must be > 0)"
     )]
     NotRolling {
+        /// Model time \[s\].
         t: f64,
+        /// Tire surface speed V_T [m/s].
         tire_speed: f64,
+        /// Dynamic radius R_dyn \[m\].
         radius: f64,
     },
+    /// The run has more wheel revolutions than [`MAX_REVOLUTIONS`].
     #[error(
         "the run has more than {max} wheel revolutions (revolution time {period:.3e} s at t = {t:.6} s); shorten run.duration"
     )]
-    TooManyRevolutions { t: f64, period: f64, max: usize },
+    TooManyRevolutions {
+        /// Model time where the count passed the limit \[s\].
+        t: f64,
+        /// The revolution time there \[s\].
+        period: f64,
+        /// The limit.
+        max: usize,
+    },
+    /// The first passage ends after the run's end.
     #[error(
         "no passage fits into the run: the first ends at {end:.6} s, after run.duration = {duration} s"
     )]
-    NoPassage { end: f64, duration: f64 },
+    NoPassage {
+        /// End of the first passage \[s\].
+        end: f64,
+        /// `run.duration` \[s\].
+        duration: f64,
+    },
 }
 
 /// One passage through the contact patch.
@@ -403,8 +426,10 @@ pub fn from_scenario(
 /// Why [`from_scenario`] failed.
 #[derive(Debug, Error)]
 pub enum RollingScenarioError {
+    /// The scenario is invalid.
     #[error(transparent)]
     Scenario(#[from] crate::scenario::ScenarioError),
+    /// The rolling run failed.
     #[error(transparent)]
     Rolling(#[from] RollingError),
 }

@@ -31,15 +31,21 @@ pub const MAX_POINTS: usize = 10_000_000;
 /// A study ready to run: every point known, keyed by its index.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Plan {
+    /// The version of slushsim that planned the study.
     pub slushsim_version: String,
     /// The study file it came from.
     pub source: String,
+    /// The base scenario every point starts from.
     pub base: Scenario,
+    /// The checked parameters, in design order.
     pub parameters: Vec<Parameter>,
+    /// `[design]` as written.
     pub design: DesignSpec,
     /// Saltelli layout of a sobol design.
     pub saltelli: Option<Saltelli>,
+    /// Which runs keep their full outputs.
     pub keep: Keep,
+    /// `[analysis]` options.
     pub analysis: AnalysisSpec,
     /// Layers of the heat columns (the most any point has).
     pub layers: usize,
@@ -55,12 +61,16 @@ pub struct Plan {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(rename_all = "snake_case")]
 pub enum Keep {
+    /// No run keeps its full outputs (only the metrics row).
     None,
+    /// Every run keeps them (`keep = ["timeseries"]`).
     All,
+    /// The runs of these design indices keep them.
     Indices(Vec<usize>),
 }
 
 impl Keep {
+    /// Whether run `i` keeps its full outputs.
     pub fn contains(&self, i: usize) -> bool {
         match self {
             Keep::None => false,
@@ -73,8 +83,11 @@ impl Keep {
 /// Saltelli's sample layout: N base samples of k parameters.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 pub struct Saltelli {
+    /// Base samples N.
     pub n: usize,
+    /// Parameters k.
     pub k: usize,
+    /// Whether the layout has the BA rows of the second-order indices.
     pub second_order: bool,
 }
 
@@ -87,6 +100,7 @@ impl Saltelli {
             self.k + 2
         }
     }
+    /// Rows of the whole design, N · stride.
     pub fn runs(&self) -> usize {
         self.n * self.stride()
     }
@@ -94,12 +108,15 @@ impl Saltelli {
     pub fn a(&self, i: usize) -> usize {
         i * self.stride()
     }
+    /// Row of AB_i^(j): A_i with column j from B_i.
     pub fn ab(&self, i: usize, j: usize) -> usize {
         i * self.stride() + 1 + j
     }
+    /// Row of BA_i^(j): B_i with column j from A_i (second order only).
     pub fn ba(&self, i: usize, j: usize) -> usize {
         i * self.stride() + 1 + self.k + j
     }
+    /// Row of B_i.
     pub fn b(&self, i: usize) -> usize {
         i * self.stride() + self.stride() - 1
     }
@@ -258,6 +275,7 @@ impl Plan {
     pub fn len(&self) -> usize {
         self.points.len()
     }
+    /// Whether the plan has no points.
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }

@@ -15,28 +15,43 @@ use crate::scenario::Scenario;
 pub enum Domain {
     /// Explicit values; lhs/sobol draw one of them with equal probability.
     Values {
+        /// The values (numbers, or strings for a key that takes a word).
         values: Vec<toml::Value>,
     },
     /// `from`..`to`: `steps` points (grid), or uniform / log-uniform (lhs, sobol).
     Range {
+        /// Range start.
         from: f64,
+        /// Range end.
         to: f64,
+        /// Number of grid points (grid designs).
         steps: Option<usize>,
+        /// Log spacing (log-uniform draws in lhs and sobol designs).
         log: bool,
     },
+    /// Uniform between `low` and `high`.
     Uniform {
+        /// Lower bound.
         low: f64,
+        /// Upper bound.
         high: f64,
     },
+    /// Uniform in the logarithm between `low` and `high` (both > 0).
     LogUniform {
+        /// Lower bound (> 0).
         low: f64,
+        /// Upper bound.
         high: f64,
     },
     /// Normal, optionally truncated to [low, high].
     Normal {
+        /// Mean.
         mean: f64,
+        /// Standard deviation (> 0).
         sd: f64,
+        /// Lower truncation, if any.
         low: Option<f64>,
+        /// Upper truncation, if any.
         high: Option<f64>,
     },
 }
@@ -46,6 +61,7 @@ pub enum Domain {
 pub struct Parameter {
     /// Scenario key path.
     pub key: String,
+    /// Where its values come from.
     pub domain: Domain,
     /// The key holds an integer (e.g. `column.layers`): drawn values are rounded.
     pub integer: bool,
