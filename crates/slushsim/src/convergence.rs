@@ -30,21 +30,33 @@ use crate::scenario::{Scenario, ScenarioError};
 /// Why a study could not be made.
 #[derive(Debug, Error)]
 pub enum ConvergenceError {
+    /// The layer list is unusable: fewer than three counts, a zero, or not strictly increasing.
     #[error("layer list {given:?}: {problem}")]
-    Layers { given: Vec<usize>, problem: String },
+    Layers {
+        /// The list as given.
+        given: Vec<usize>,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// The scenario is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// The scenario has a `[measurement]` section, which cannot drive a convergence study.
     #[error(
         "the scenario's [measurement] section cannot drive a convergence study; remove it (the drive signals of [drive] are used)"
     )]
     Measurement,
+    /// The scenario has `contact.mode = "rolling"`; a convergence study runs the continuous contact.
     #[error(
         "contact.mode = \"rolling\": a convergence study runs the continuous contact (the paper's); remove the key (default \"continuous\"), or compare rolling runs, one for each column.layers = N"
     )]
     Rolling,
+    /// The run of one level failed.
     #[error("the run with N = {layers} layers failed: {source}")]
     Run {
+        /// The level's layer count N.
         layers: usize,
+        /// What failed.
         #[source]
         source: RunError,
     },
@@ -123,6 +135,7 @@ pub struct Level {
     pub layers: usize,
     /// Values in [`METRICS`] order.
     pub values: Vec<f64>,
+    /// The viscous heat per unit height across the column at the end of the run.
     pub profile: HeatProfile,
     /// Accepted solver steps.
     pub steps: u64,
@@ -133,7 +146,9 @@ pub struct Level {
 /// One metric across the levels.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct MetricStudy {
+    /// The metric.
     pub metric: Metric,
+    /// Its unit, e.g. `s`, `J` or `-`.
     pub unit: String,
     /// Value at each level of the sequence.
     pub values: Vec<f64>,
@@ -156,6 +171,7 @@ pub struct MetricStudy {
 /// What [`study`] returns.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ConvergenceResult {
+    /// The column formulation of the runs (`column.formulation`, docs/model.md §15).
     pub formulation: Formulation,
     /// The scenario's own layer count.
     pub own_layers: usize,
@@ -163,6 +179,7 @@ pub struct ConvergenceResult {
     pub levels: Vec<Level>,
     /// The scenario's own N when it is not in the sequence.
     pub own_level: Option<Level>,
+    /// Every metric across the levels, in [`METRICS`] order.
     pub metrics: Vec<MetricStudy>,
     /// Peak time and frictional heat both converge.
     pub converges: bool,

@@ -108,29 +108,46 @@ impl Stop {
 /// The result of [`minimize`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Minimum {
+    /// The parameters at the minimum.
     pub x: Vec<f64>,
     /// S = Σ r² at `x`.
     pub cost: f64,
+    /// The residuals r at `x`.
     pub residuals: Vec<f64>,
     /// Jacobian at `x`, column-major.
     pub jacobian: Vec<f64>,
+    /// Iterations made.
     pub iterations: usize,
     /// Trials rejected because they raised S.
     pub rejected_trials: usize,
     /// Trials rejected because the residuals could not be evaluated there.
     pub failed_trials: usize,
+    /// Why it stopped.
     pub stop: Stop,
 }
 
 /// Why [`minimize`] could not run.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum LmError {
+    /// The residuals cannot be evaluated at the start point; carries why.
     #[error("the residuals cannot be evaluated at the start point: {0}")]
     Start(String),
+    /// The Jacobian cannot be evaluated.
     #[error("the Jacobian cannot be evaluated (iteration {iteration}): {message}")]
-    Jacobian { iteration: usize, message: String },
+    Jacobian {
+        /// The iteration.
+        iteration: usize,
+        /// Why.
+        message: String,
+    },
+    /// The bounds' length differs from the number of unknowns.
     #[error("the bounds have {got} entries for {expected} unknowns")]
-    Bounds { expected: usize, got: usize },
+    Bounds {
+        /// The number of unknowns.
+        expected: usize,
+        /// The number of bounds.
+        got: usize,
+    },
 }
 
 fn clip(x: &mut [f64], o: &Options) {

@@ -80,38 +80,66 @@ pub const DYNAMIC_RADIUS_RANGE_M: (f64, f64) = (0.1, 2.0);
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, thiserror::Error)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ImportWarning {
+    /// The median sampling rate lies outside what a drum test uses (often time stamps in ms read as s).
     #[error(
         "sampling at {rate_hz:.3e} Hz over {duration_s:.4e} s is implausible for a drum test (expected {MIN_SAMPLE_RATE_HZ} Hz to {MAX_SAMPLE_RATE_HZ:e} Hz); {hint}"
     )]
     SampleRate {
+        /// Median sampling rate \[Hz\].
         rate_hz: f64,
+        /// Duration of the file \[s\].
         duration_s: f64,
+        /// Which time unit the file may use.
         hint: String,
     },
+    /// The mean wheel load lies outside the plausible range (often kN read as N).
     #[error(
         "mean wheel load F_z = {mean_n:.4e} N is implausible (expected {} N to {:e} N); {hint}",
         WHEEL_LOAD_RANGE_N.0,
         WHEEL_LOAD_RANGE_N.1
     )]
-    WheelLoad { mean_n: f64, hint: String },
+    WheelLoad {
+        /// Mean wheel load F_z \[N\].
+        mean_n: f64,
+        /// Which unit the load may be in.
+        hint: String,
+    },
+    /// |F_x/F_z| exceeds what a tire gives (about 2): F_x and F_z may be in different units.
     #[error(
         "|F_x/F_z| reaches {max:.4e} (a tire gives at most about 2); are F_x and F_z in different units? (--unit F_x=kN or --unit F_z=kN)"
     )]
-    ForceRatio { max: f64 },
+    ForceRatio {
+        /// Largest |F_x/F_z| [-].
+        max: f64,
+    },
+    /// The mean drum speed exceeds [`MAX_DRUM_SPEED_M_S`] (a wrong speed unit or drum radius).
     #[error(
         "mean drum speed V_dr = {mean_m_s:.4e} m/s is implausible (above {MAX_DRUM_SPEED_M_S} m/s = 360 km/h); is omega_dr in rpm or deg/s (--unit omega_dr=rpm), V_dr in km/h (--unit V_dr=km/h), or --drum-radius wrong?"
     )]
-    DrumSpeed { mean_m_s: f64 },
+    DrumSpeed {
+        /// Mean drum speed V_dr [m/s].
+        mean_m_s: f64,
+    },
+    /// The median |S_x| exceeds [`MAX_MEDIAN_SLIP`] (a wrong speed unit or radius).
     #[error(
         "median slip |S_x| = {median:.4e} is implausible (above {MAX_MEDIAN_SLIP}); check the units of omega_T or V_T and of omega_dr or V_dr (--unit), the dynamic radius and --drum-radius"
     )]
-    Slip { median: f64 },
+    Slip {
+        /// Median |S_x| [-].
+        median: f64,
+    },
+    /// The mean dynamic radius lies outside the plausible range (often mm read as m).
     #[error(
         "mean dynamic radius R_dyn = {mean_m:.4e} m is implausible (expected {} m to {} m); {hint}",
         DYNAMIC_RADIUS_RANGE_M.0,
         DYNAMIC_RADIUS_RANGE_M.1
     )]
-    DynamicRadius { mean_m: f64, hint: String },
+    DynamicRadius {
+        /// Mean dynamic radius R_dyn \[m\].
+        mean_m: f64,
+        /// Which unit the radius may be in.
+        hint: String,
+    },
 }
 
 fn mean(x: &[f64]) -> f64 {

@@ -83,14 +83,36 @@ impl Default for SmoothOptions {
 /// Why a channel could not be smoothed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SmoothError {
+    /// Fewer than 4 samples; carries the count.
     #[error("smoothing needs at least 4 samples, got {0}")]
     TooFewSamples(usize),
+    /// The time and value lists differ in length.
     #[error("{t} time values but {y} signal values; they must be equal")]
-    LengthMismatch { t: usize, y: usize },
+    LengthMismatch {
+        /// Number of times.
+        t: usize,
+        /// Number of values.
+        y: usize,
+    },
+    /// The times do not increase strictly.
     #[error("time must increase strictly, but t[{index}] = {} follows {}", Num(*.t1), Num(*.t0))]
-    NotIncreasing { index: usize, t0: f64, t1: f64 },
+    NotIncreasing {
+        /// Index of the later time.
+        index: usize,
+        /// The earlier time \[s\].
+        t0: f64,
+        /// The later time \[s\].
+        t1: f64,
+    },
+    /// A time or value is NaN or infinite.
     #[error("value {} at index {index} is not a finite number", Num(*.value))]
-    NotFinite { index: usize, value: f64 },
+    NotFinite {
+        /// Its index.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// The spline's equations are singular at every trial smoothing parameter.
     #[error("the smoothing spline's equations are singular at every trial smoothing (λ)")]
     Singular,
 }
@@ -98,6 +120,7 @@ pub enum SmoothError {
 /// A smoothed channel and how it was smoothed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SmoothFit {
+    /// The smoothing spline.
     pub spline: KnotSpline,
     /// The smoothing parameter chosen, λ \[signal²·s³\] (the penalty is
     /// `λ ∫ ĝ''(t)² dt`, as SciPy's `make_smoothing_spline` writes it).

@@ -26,15 +26,26 @@ pub fn tir_file(fit: &FitResult, nominal: &PlainNominal) -> String {
 /// Why a measurement's fit or files could not be made.
 #[derive(Debug, Error)]
 pub enum MeasurementOutputError {
+    /// The measurement's analysis failed.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+    /// The Magic Formula fit failed.
     #[error("Magic Formula fit of the measurement {file}: {error}")]
-    Fit { file: String, error: FitError },
+    Fit {
+        /// The measurement's source.
+        file: String,
+        /// Why.
+        error: FitError,
+    },
+    /// A file cannot be written.
     #[error("cannot write {path}: {error}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         error: std::io::Error,
     },
+    /// The JSON cannot be serialised.
     #[error("{0}")]
     Json(#[from] serde_json::Error),
 }
@@ -42,6 +53,7 @@ pub enum MeasurementOutputError {
 /// A measurement's Magic Formula fit and the load it is nominal at.
 #[derive(Debug, Clone)]
 pub struct MeasuredFit {
+    /// The Magic Formula fit of μ_x(S_x).
     pub fit: FitResult,
     /// Mean wheel load of the measurement \[N\]: `FNOMIN` of the `.tir` file.
     pub fz_nominal: f64,
@@ -107,9 +119,12 @@ pub fn fit_measured(
 /// or why there is none.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct AnalysisRecord<'a> {
+    /// The analysis summary (its fields at the top level of the JSON).
     #[serde(flatten)]
     pub summary: &'a AnalysisSummary,
+    /// The Magic Formula fit, if it could be made.
     pub magic_formula: Option<&'a FitResult>,
+    /// Why it could not.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub magic_formula_error: Option<String>,
 }

@@ -39,19 +39,44 @@ pub fn is_result_file(name: &str) -> bool {
 /// Why a result set cannot be written.
 #[derive(Debug, Error)]
 pub enum OutputError {
+    /// The output path exists and is not a directory; carries the path.
     #[error("the output directory {0} exists and is not a directory; choose a directory name")]
     NotADirectory(PathBuf),
+    /// The output directory holds files that are not a slushsim result set, which a run would replace.
     #[error(
         "the output directory {dir} holds files that are not a slushsim result set ({names}); a run replaces its \
          whole output directory, so choose a new or empty directory, or an earlier run's directory"
     )]
-    Foreign { dir: PathBuf, names: String },
+    Foreign {
+        /// The output directory.
+        dir: PathBuf,
+        /// The first foreign files' names (up to five, then how many more).
+        names: String,
+    },
+    /// A parent of the output directory is a file.
     #[error("the output directory {dir} cannot be created: {file} is a file, not a directory")]
-    BelowFile { dir: PathBuf, file: PathBuf },
+    BelowFile {
+        /// The output directory.
+        dir: PathBuf,
+        /// The file in its path.
+        file: PathBuf,
+    },
+    /// The staging directory beside the output directory cannot be created or written (or the directory cannot be inspected).
     #[error("cannot create the output directory next to {dir}: {error}")]
-    Create { dir: PathBuf, error: io::Error },
+    Create {
+        /// The output directory.
+        dir: PathBuf,
+        /// The operating system's error.
+        error: io::Error,
+    },
+    /// The finished set cannot be moved into the output directory.
     #[error("cannot move the results into {dir}: {error}")]
-    Commit { dir: PathBuf, error: io::Error },
+    Commit {
+        /// The output directory.
+        dir: PathBuf,
+        /// The operating system's error.
+        error: io::Error,
+    },
 }
 
 /// The temporary directory a result set is written into.

@@ -157,8 +157,11 @@ pub fn passage_csv(series: &PassageSeries, start: f64) -> String {
 /// Solver settings and work of a rolling run.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct RollingSolver {
+    /// The integrator's name.
     pub name: String,
+    /// Relative tolerance of the passages [-].
     pub rtol: f64,
+    /// Absolute tolerance of the passages.
     pub atol: f64,
     /// Summed over all passages.
     pub stats: Stats,
@@ -175,9 +178,11 @@ pub struct RollingMeasurement {
     pub rms_difference: f64,
     /// Peak of the measurement's Magic Formula fit over the passages' slips [-].
     pub measured_peak: f64,
+    /// Slip of the measured peak [-].
     pub measured_peak_slip: f64,
     /// Model peak − measured peak [-].
     pub peak_difference: f64,
+    /// Model peak slip − measured peak slip [-].
     pub peak_slip_difference: f64,
     /// The measurement's fit (B, C, D, E, S_h, S_v); null where it did not
     /// converge or does not determine its coefficients (the peak is then the
@@ -186,6 +191,7 @@ pub struct RollingMeasurement {
 }
 
 impl RollingMeasurement {
+    /// The record of the comparison `c` with the measurement `file`.
     pub fn new(file: &str, synthetic: bool, c: &MeasuredComparison) -> Self {
         RollingMeasurement {
             file: file.to_string(),
@@ -205,6 +211,7 @@ impl RollingMeasurement {
 pub struct RollingSummary {
     /// Always `"rolling"` (tells `plot` and `report` what the directory holds).
     pub mode: String,
+    /// The version of slushsim that ran.
     pub slushsim_version: String,
     /// Every parameter as run.
     pub scenario: Scenario,
@@ -212,16 +219,21 @@ pub struct RollingSummary {
     pub contact_length: f64,
     /// Revolutions in the run and passages simulated [-].
     pub revolutions: usize,
+    /// Passages simulated [-].
     pub passages: usize,
     /// Peak of μ̄(S_x) [-], its slip [-] and revolution index.
     pub mu_bar_peak: f64,
+    /// Slip of the peak [-].
     pub mu_bar_peak_slip: f64,
+    /// Revolution index of the peak's passage.
     pub mu_bar_peak_index: usize,
     /// dμ̄/dS_x near zero slip [-] and the line's μ̄ at S_x = 0 [-].
     pub slip_stiffness: Option<f64>,
+    /// μ̄ of the near-zero-slip line at S_x = 0 [-].
     pub mu_bar_at_zero_slip: Option<f64>,
     /// Largest |energy residual / gross energy| of any passage [-].
     pub max_relative_residual: f64,
+    /// Solver settings and work.
     pub solver: RollingSolver,
     /// Wall time of all passages \[s\].
     pub solve_wall_s: f64,
@@ -245,6 +257,7 @@ pub struct RollingSummary {
 }
 
 impl RollingSummary {
+    /// The summary of the rolling result `r` of `sc`, run with the integrator `solver_name`.
     pub fn new(sc: &Scenario, r: &RollingResult, solver_name: &str) -> Self {
         let c = &r.curve;
         let solver = crate::rolling::solver_options(&sc.solver);

@@ -23,20 +23,28 @@ use crate::scenario::Scenario;
 /// Why a rolling result set could not be made.
 #[derive(Debug, Error)]
 pub enum RollingSetError {
+    /// The rolling run failed; nothing was written.
     #[error("rolling run of {name} failed; no results were written")]
     Run {
+        /// The scenario's name.
         name: String,
+        /// What failed.
         #[source]
         source: RollingError,
     },
+    /// A passage asked to be recorded was not simulated.
     #[error(
         "recorded passage {asked}: no such passage; the run simulated passages 0 to {last}{steps}"
     )]
     NoSuchPassage {
+        /// The revolution index asked for.
         asked: usize,
+        /// The last passage simulated.
         last: usize,
+        /// ` in steps of contact.every = K` when only every K-th passage is simulated, else empty.
         steps: String,
     },
+    /// Reading the files back for the figures, or drawing them, failed; carries why.
     #[error("{0}")]
     Output(String),
 }
@@ -49,6 +57,7 @@ pub struct RollingInputs<'a> {
     pub scenario: &'a Scenario,
     /// The scenario as run (drive and duration from a measurement, if any).
     pub run_scenario: &'a Scenario,
+    /// The model built from `run_scenario`.
     pub model: &'a Model,
     /// The measurement and its μ_x(t), when one drives the run.
     pub measured: Option<(&'a Measurement, &'a Signal)>,
@@ -61,7 +70,9 @@ pub struct RollingInputs<'a> {
 /// Everything a rolling run writes, in memory.
 #[derive(Debug, Clone)]
 pub struct RollingSet {
+    /// The passages and the μ̄(S_x) curve.
     pub result: RollingResult,
+    /// `summary.json`.
     pub summary: RollingSummary,
     /// passages.csv.
     pub passages_csv: String,
