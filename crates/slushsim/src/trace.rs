@@ -43,12 +43,23 @@ pub struct Trace {
 /// Why a trace failed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum TraceError {
+    /// The integrator failed.
     #[error(transparent)]
     Solver(#[from] SolverError),
+    /// F_T/F_n is NaN or infinite at a requested time.
     #[error("F_T/F_n is not finite at t = {t} s")]
-    NotFinite { t: f64 },
+    NotFinite {
+        /// The time \[s\].
+        t: f64,
+    },
+    /// The requested times are not finite, ≥ 0 and increasing.
     #[error("the requested times must be finite, >= 0 and increasing (time {index} is {t} s)")]
-    Times { index: usize, t: f64 },
+    Times {
+        /// Index of the first bad time.
+        index: usize,
+        /// The time \[s\].
+        t: f64,
+    },
 }
 
 /// Integrates `model` from 0 to the last of `times` (increasing, ≥ 0) and

@@ -69,10 +69,12 @@ pub struct ChannelReport {
 /// What conditioning was applied to a measured drive.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct DriveReport {
+    /// How the channels were conditioned (`[measurement] conditioning`).
     pub conditioning: Conditioning,
     /// The low-pass cut-off of the raw drive's filtered channels \[Hz\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cutoff_hz: Option<f64>,
+    /// What was done to each channel.
     pub channels: Vec<ChannelReport>,
 }
 
@@ -80,8 +82,11 @@ pub struct DriveReport {
 /// (first sample at t = 0) and what was done to each channel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConditionedDrive {
+    /// The drive signals, time from the first sample.
     pub drive: DriveParams,
+    /// The run duration: the last sample's time minus the first's \[s\].
     pub duration: f64,
+    /// What was done to each channel.
     pub report: DriveReport,
 }
 
@@ -131,7 +136,9 @@ fn spline_channel(
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 #[error("conditioning the drive channel {channel}: {error}")]
 pub struct ConditionError {
+    /// The channel, e.g. `F_z`.
     pub channel: &'static str,
+    /// Why its smoothing spline could not be made.
     pub error: SmoothError,
 }
 

@@ -14,14 +14,27 @@
 
 use thiserror::Error;
 
+/// Why a channel could not be low-pass filtered.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum FilterError {
+    /// The cut-off is not a finite number > 0 below the Nyquist frequency.
     #[error(
         "cut-off {} Hz must be a finite number > 0 and below the Nyquist frequency {nyquist:.3} Hz of the sampling", crate::model::Num(*.cutoff)
     )]
-    BadCutoff { cutoff: f64, nyquist: f64 },
+    BadCutoff {
+        /// The cut-off given \[Hz\].
+        cutoff: f64,
+        /// Half the sampling rate \[Hz\].
+        nyquist: f64,
+    },
+    /// Too few samples for the filter.
     #[error("filtering needs at least {need} samples, got {got}")]
-    TooShort { need: usize, got: usize },
+    TooShort {
+        /// Samples needed.
+        need: usize,
+        /// Samples given.
+        got: usize,
+    },
 }
 
 /// Biquad coefficients `b0, b1, b2, a1, a2` (a0 = 1).

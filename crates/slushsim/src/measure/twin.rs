@@ -35,6 +35,7 @@ pub const TWIN_ATOL: f64 = 1e-12;
 /// Settings of [`from_model`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwinOptions {
+    /// Seed of the noise (default: 1).
     pub seed: u64,
     /// Sampling rate \[Hz\] (default: 1000).
     pub rate_hz: f64,
@@ -56,14 +57,19 @@ impl Default for TwinOptions {
 /// Why the twin could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum TwinError {
+    /// The scenario is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// The continuous model run failed.
     #[error("the model run failed: {0}")]
     Run(#[from] RunError),
+    /// The rolling run failed.
     #[error("the rolling run failed: {0}")]
     Rolling(#[from] RollingError),
+    /// The sampling rate is not a finite number > 0 giving at least 2 samples; carries it \[Hz\].
     #[error("rate {0} Hz: must be a finite number > 0 giving at least 2 samples")]
     Rate(f64),
+    /// A noise standard deviation is negative or not finite; carries all four.
     #[error("noise {0:?}: every standard deviation must be finite and ≥ 0")]
     Noise([f64; 4]),
 }
@@ -141,6 +147,7 @@ pub struct Twin {
     pub csv: String,
     /// Time \[s\] and the model's F_T/F_n [-] at every sample (no noise).
     pub t: Vec<f64>,
+    /// The model's F_T/F_n at every sample [-] (no noise).
     pub force_coefficient: Vec<f64>,
 }
 

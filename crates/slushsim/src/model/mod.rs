@@ -108,6 +108,7 @@ pub struct Inputs {
 /// Instantaneous forces and powers at one state (MODEL.md sections 4, 5, 8, 9).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Observation {
+    /// The time-dependent inputs at this state's time.
     pub inputs: Inputs,
     /// Interfaces j = 0..N−1 (0 = drum–layer 1).
     pub shear: Vec<Shear>,
@@ -160,6 +161,7 @@ impl Powers {
 /// position).
 #[derive(Debug, Clone, Copy)]
 pub struct QuadLayout {
+    /// Number of slush layers N.
     pub layers: usize,
     /// Whether the planar entries ([`QuadLayout::position_y`],
     /// [`QuadLayout::tire_position_y`]) follow.
@@ -175,11 +177,17 @@ impl QuadLayout {
     pub fn position(&self, i: usize) -> usize {
         self.layers + i
     }
+    /// Index of W_drum = ∫ P_drum dt \[J\] among the budget integrals.
     pub const DRUM: usize = 0;
+    /// Index of W_carcass = ∫ P_carcass dt \[J\].
     pub const CARCASS: usize = 1;
+    /// Index of W_centrifugal = ∫ P_cf dt \[J\].
     pub const CENTRIFUGAL: usize = 2;
+    /// Index of W_sub_block_damping = ∫ P_ce dt \[J\].
     pub const SUB_BLOCK_DAMPING: usize = 3;
+    /// Index of W_layer_damping = ∫ W_damp dt \[J\].
     pub const LAYER_DAMPING: usize = 4;
+    /// Index of W_mass_change = ∫ W_mass dt \[J\].
     pub const MASS_CHANGE: usize = 5;
     /// ∫ (|P_drum| + |P_carcass| + |P_cf|) dt: gross energy exchanged at the boundaries.
     pub const GROSS_INPUT: usize = 6;
@@ -212,6 +220,7 @@ impl QuadLayout {
             3 * self.layers + 10
         }
     }
+    /// Always false: the vector holds at least the budget integrals.
     pub fn is_empty(&self) -> bool {
         false
     }

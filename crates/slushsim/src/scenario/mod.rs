@@ -29,14 +29,23 @@ pub use error::{KeyError, ScenarioError};
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct Scenario {
+    /// `[run]`: duration and output interval.
     pub run: RunOptions,
+    /// `[solver]`: the integrator and its tolerances (docs/model.md §13).
     pub solver: SolverOptions,
+    /// `[column]`: the slush column's height, density and layers (docs/model.md §2).
     pub column: ColumnParams,
+    /// `[viscosity]`: the slush viscosity law (docs/model.md §3).
     pub viscosity: ViscosityParams,
+    /// `[layer_damping]`: the layers' damping c_i (docs/model.md §6).
     pub layer_damping: LayerDampingParams,
+    /// `[sub_block]`: the tread sub-block's mass, stiffness, damping and areas (docs/model.md §6–7).
     pub sub_block: SubBlockParams,
+    /// `[friction]`: the tire–slush friction law (docs/model.md §5).
     pub friction: FrictionParams,
+    /// `[drive]`: the drum, tire and load signals.
     pub drive: DriveParams,
+    /// `[initial]`: the state at t = 0.
     pub initial: InitialParams,
     /// Melting and liquid water (MODEL.md section 16).
     pub thermal: ThermalParams,
