@@ -11,12 +11,20 @@ use thiserror::Error;
 pub enum PlotOptionError {
     /// A layer number outside `1..=layers`.
     NoSuchLayer {
+        /// The option's field name.
         option: &'static str,
+        /// The layer number given (1-based).
         layer: usize,
+        /// The run's layer count.
         layers: usize,
     },
     /// An instant `t` \[s\] outside the run `[0, t_end]`.
-    InstantOutside { t: f64, t_end: f64 },
+    InstantOutside {
+        /// The instant \[s\].
+        t: f64,
+        /// End of the run \[s\].
+        t_end: f64,
+    },
 }
 
 impl PlotOptionError {

@@ -74,9 +74,13 @@ pub struct Figure {
     pub name: String,
     /// Caption.
     pub title: String,
+    /// Width \[px\].
     pub width: u32,
+    /// Height \[px\].
     pub height: u32,
+    /// The PNG file's bytes.
     pub png: Vec<u8>,
+    /// The SVG text.
     pub svg: String,
 }
 

@@ -15,6 +15,7 @@ use super::fit::MagicFormula;
 /// The generator's settings and ground truth.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SynthOptions {
+    /// Seed of the noise (default: 1).
     pub seed: u64,
     /// Sampling rate \[Hz\] (default: 1000).
     pub rate_hz: f64,
@@ -80,10 +81,13 @@ impl Rng {
 
 /// Generated test: the measurement and its angular velocities as written.
 pub struct Synthetic {
+    /// The measurement, with the SI channels.
     pub measurement: Measurement,
     /// ω_T [rad/s] and ω_dr [rad/s] per sample.
     pub omega_tire: Vec<f64>,
+    /// Drum angular velocity ω_dr per sample [rad/s].
     pub omega_drum: Vec<f64>,
+    /// The settings it was generated with.
     pub options: SynthOptions,
 }
 

@@ -13,13 +13,18 @@ use crate::calibrate::Calibration;
 /// Why the files of a calibration could not be written.
 #[derive(Debug, Error)]
 pub enum CalibrationWriteError {
+    /// A file cannot be written.
     #[error("cannot write {path}: {error}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         error: std::io::Error,
     },
+    /// Drawing the figures failed; carries why.
     #[error("cannot draw the calibration's figures: {0}")]
     Figures(String),
+    /// `calibration.json` cannot be serialised.
     #[error("calibration.json: {0}")]
     Json(#[from] serde_json::Error),
 }

@@ -20,8 +20,11 @@ use crate::run::{Observer, ObserverError, Sample};
 /// Model force coefficient F_T/F_n against the measured μ_x = F_x/F_z.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Comparison {
+    /// The measurement's source.
     pub file: String,
+    /// Whether the measurement is synthetic.
     pub synthetic: bool,
+    /// The low-pass cut-off of the measured μ_x \[Hz\], if one was set.
     pub cutoff_hz: Option<f64>,
     /// RMS of (F_T/F_n − μ_x) over the compared samples [-].
     pub rms_difference: f64,
@@ -38,6 +41,7 @@ pub struct Comparison {
     /// Samples compared, and samples left out (start-up and gaps).
     #[serde(default)]
     pub compared_samples: usize,
+    /// Samples left out: before `compare_from` and inside gaps.
     #[serde(default)]
     pub excluded_samples: usize,
     /// Gaps of the measurement (file time), never compared.
@@ -92,6 +96,7 @@ pub struct ComparisonTracker {
 }
 
 impl ComparisonTracker {
+    /// A tracker of the measured `mu` that compares from model time `compare_from` \[s\].
     pub fn new(mu: MeasuredMu, compare_from: f64) -> Self {
         ComparisonTracker {
             mu,

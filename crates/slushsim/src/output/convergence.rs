@@ -9,12 +9,16 @@ use crate::convergence::ConvergenceResult;
 /// Why [`write_convergence`] failed.
 #[derive(Debug, Error)]
 pub enum ConvergenceWriteError {
+    /// A file cannot be written.
     #[error("cannot write {path}: {source}")]
     Io {
+        /// The file.
         path: String,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
+    /// Drawing the figures failed; carries why.
     #[error("cannot draw the figures: {0}")]
     Figures(String),
 }

@@ -159,11 +159,15 @@ fn recorded(rec: &Recorder, q: Quantity, k: usize) -> f64 {
 /// Solver name and work.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct SolverSummary {
+    /// The integrator's name (`solver.method`).
     pub name: String,
+    /// Relative tolerance [-].
     pub rtol: f64,
+    /// Absolute tolerance (in the state's units).
     pub atol: f64,
     /// Fixed step \[s\] (rk4 only).
     pub dt: Option<f64>,
+    /// Work done: steps, rejections, evaluations (flattened into the object).
     #[serde(flatten)]
     pub stats: Stats,
 }
@@ -172,6 +176,7 @@ pub struct SolverSummary {
 /// `#[serde(default)]`, so older summaries still read.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
+    /// The version of slushsim that ran.
     pub slushsim_version: String,
     /// The scenario as run, every parameter explicit (resolved: no value is
     /// left to a default), so that running it again gives the same results.
@@ -190,6 +195,7 @@ pub struct Summary {
     pub heat_per_layer: Vec<f64>,
     /// Energy budget \[J\] and its relative residual.
     pub energy_budget: Budget,
+    /// The integrator, its tolerances and its work.
     pub solver: SolverSummary,
     /// Wall time of the integration \[s\].
     pub solve_wall_s: f64,

@@ -21,7 +21,9 @@ use crate::scenario::{Scenario, ScenarioError};
 /// Shard K of N: the design points with index mod N = K (K from 0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// This shard's number K (0 ≤ K < N).
     pub k: usize,
+    /// Number of shards N.
     pub n: usize,
 }
 
@@ -37,6 +39,7 @@ impl Shard {
         Shard::new(k, n).map_err(|_| bad())
     }
 
+    /// Shard `k` of `n`; an error unless 0 ≤ k < n.
     pub fn new(k: usize, n: usize) -> Result<Shard, StudyError> {
         if n == 0 || k >= n {
             return Err(StudyError::Shard {
@@ -46,6 +49,7 @@ impl Shard {
         Ok(Shard { k, n })
     }
 
+    /// Whether design point `index` belongs to this shard.
     pub fn contains(&self, index: usize) -> bool {
         index % self.n == self.k
     }

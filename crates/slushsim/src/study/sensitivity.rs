@@ -33,10 +33,13 @@ use super::design::Saltelli;
 /// samples; written to JSON as `null` and read back as NaN).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
 pub struct Estimate {
+    /// The estimate [-].
     #[serde(deserialize_with = "nan_from_null")]
     pub value: f64,
+    /// Lower end of the bootstrap interval [-].
     #[serde(deserialize_with = "nan_from_null")]
     pub low: f64,
+    /// Upper end of the bootstrap interval [-].
     #[serde(deserialize_with = "nan_from_null")]
     pub high: f64,
 }
@@ -62,7 +65,9 @@ pub struct Indices {
     /// Var([f_A, f_B]) (NaN with fewer than two usable base samples).
     #[serde(deserialize_with = "nan_from_null")]
     pub variance: f64,
+    /// First-order indices S_j, one per parameter.
     pub first: Vec<Estimate>,
+    /// Total indices S_Tj, one per parameter.
     pub total: Vec<Estimate>,
     /// S_jl for j < l, row-major over the pairs, when the design has them.
     pub second: Option<Vec<(usize, usize, Estimate)>>,

@@ -15,11 +15,17 @@ use serde::{Deserialize, Serialize};
 /// A section of the property file holding coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Section {
+    /// `[SCALING_COEFFICIENTS]`: the λ scaling factors.
     Scaling,
+    /// `[LONGITUDINAL_COEFFICIENTS]`: the longitudinal force F_x (`PCX1`, `PDX1`, …).
     Longitudinal,
+    /// `[OVERTURNING_COEFFICIENTS]`: the overturning moment M_x.
     Overturning,
+    /// `[LATERAL_COEFFICIENTS]`: the lateral force F_y.
     Lateral,
+    /// `[ROLLING_COEFFICIENTS]`: the rolling resistance moment M_y.
     Rolling,
+    /// `[ALIGNING_COEFFICIENTS]`: the aligning moment M_z.
     Aligning,
 }
 

@@ -52,6 +52,7 @@ impl Channel {
 /// The residual of one channel at one load.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Residual {
+    /// The channel, e.g. F_x.
     pub channel: Channel,
     /// The load of these points \[N\].
     pub fz: f64,
@@ -101,8 +102,11 @@ pub struct Header {
 /// A tire property file: the tire, the data's range and the header.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TireFile {
+    /// The tire: its coefficients and nominal values.
     pub tire: Mf61,
+    /// Where the coefficients were fitted (the file's range sections).
     pub ranges: Ranges,
+    /// What the header comment says.
     pub header: Header,
 }
 
@@ -392,6 +396,7 @@ enum Value {
 /// What [`read_tir`] gives back.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReadTire {
+    /// The tire: its coefficients and nominal values.
     pub tire: Mf61,
     /// The ranges, when the file has all four of KPUMIN/MAX, ALPMIN/MAX and
     /// FZMIN/MAX.
