@@ -82,6 +82,7 @@ pub struct FitParameter {
     /// Start value of the first start (default: the middle of the bounds, geometric for `log`).
     #[serde(default)]
     pub start: Option<f64>,
+    /// Whether the search is in the value or its logarithm (default: linear).
     #[serde(default)]
     pub scale: Scale,
 }

@@ -37,10 +37,13 @@ pub const CHI2_1_95: f64 = 3.841_458_820_694_124;
 /// A profile-likelihood interval.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ProfileInterval {
+    /// Lower end, in the parameter's unit.
     pub lower: f64,
+    /// Upper end, in the parameter's unit.
     pub upper: f64,
     /// The interval reaches the lower bound without crossing the threshold.
     pub lower_open: bool,
+    /// The interval reaches the upper bound without crossing the threshold.
     pub upper_open: bool,
     /// Profile points (value, D) in the order computed.
     pub points: Vec<[f64; 2]>,

@@ -83,6 +83,7 @@ pub struct DriveTerms<'a> {
 /// Everything the linearisation gives.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Uncertainty {
+    /// Each parameter's linearised uncertainty, in parameter order.
     pub per_parameter: Vec<Linearised>,
     /// Standard error of each search coordinate u (the value, or its
     /// logarithm) (NaN where singular).

@@ -127,6 +127,7 @@ impl Columns {
             .map_or(0, Vec::len)
     }
 
+    /// Whether the table has no rows.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -284,7 +285,9 @@ fn absorb(b: &mut Bucket, keys: &[usize], row: &[f64]) {
 /// What the figures are drawn from.
 #[derive(Debug, Clone)]
 pub struct Results {
+    /// The (decimated) time series, by column.
     pub columns: Columns,
+    /// `summary.json`.
     pub summary: Summary,
 }
 

@@ -18,8 +18,11 @@ use crate::rolling::output::RollingSummary;
 /// and each recorded `passage_K.csv` with its index K.
 #[derive(Debug, Clone)]
 pub struct RollingData {
+    /// `summary.json`.
     pub summary: RollingSummary,
+    /// `passages.csv`.
     pub passages: Columns,
+    /// Every recorded `passage_K.csv`, with its revolution index K.
     pub series: Vec<(usize, Columns)>,
 }
 

@@ -392,7 +392,6 @@ impl Ctx<'_> {
     }
 }
 
-/// Draws every study figure that applies.
 /// Pairs `(kept, left out)` of the scatter metrics where the later is an
 /// exact affine function of the earlier over the study's runs (the
 /// least-squares line leaves no run further off than 1e-9 of the later's
@@ -454,6 +453,10 @@ fn affine_misfit(x: &[f64], y: &[f64]) -> Option<f64> {
     Some(worst / (hi - lo))
 }
 
+/// Draws every study figure that applies to `d` (PNG and SVG in memory): the
+/// scatter of each main metric against the parameters, the Sobol' indices
+/// (with a Sobol' design), the heat map of a two-parameter grid; the error
+/// says what could not be drawn.
 pub fn render(d: &StudyData) -> Result<Vec<Figure>, String> {
     register_font();
     let ctx = Ctx { d };

@@ -14,10 +14,13 @@ const SNIFF_ROWS: usize = 20;
 /// A file's delimiter and decimal separator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dialect {
+    /// The field delimiter: `,`, `;` or a tab.
     pub delimiter: char,
+    /// Whether numbers use a decimal comma.
     pub decimal_comma: bool,
     /// Whether each was detected rather than given (for the error hints).
     pub delimiter_detected: bool,
+    /// Whether the decimal comma was detected rather than given.
     pub decimal_comma_detected: bool,
 }
 

@@ -49,6 +49,7 @@ impl std::fmt::Display for Num {
 
 /// What a [`ParamError`] can show as the offending value.
 pub trait ParamValue {
+    /// The value as the message shows it.
     fn shown(&self) -> String;
 }
 

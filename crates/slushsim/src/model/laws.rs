@@ -122,6 +122,7 @@ pub struct Friction {
 }
 
 impl Friction {
+    /// The friction law of the parameters `p`.
     pub fn new(p: &FrictionParams) -> Self {
         Friction { p: p.clone() }
     }

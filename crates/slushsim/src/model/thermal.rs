@@ -133,6 +133,7 @@ pub struct Thermal {
 }
 
 impl Thermal {
+    /// The melting model of the parameters `p`.
     pub fn new(p: &ThermalParams) -> Self {
         Thermal {
             phi0: p.ice_fraction,

@@ -22,7 +22,9 @@ pub struct LateralRunSummary {
     pub peak_mu_y: f64,
     /// Its time \[s\], slip angle [deg] and longitudinal slip κ [-].
     pub peak_time: f64,
+    /// Slip angle at the peak \[deg\].
     pub peak_slip_angle: f64,
+    /// Longitudinal slip κ at the peak [-].
     pub peak_slip: f64,
     /// Cornering stiffness per unit load `C_Fα/F_z = dμ_y/dα` at α → 0
     /// [1/rad] (see the module docs); `None` without samples at |α| ≤ 1° that
@@ -48,6 +50,7 @@ pub struct LateralTracker {
 }
 
 impl LateralTracker {
+    /// A tracker that has seen no sample.
     pub fn new() -> Self {
         LateralTracker::default()
     }

@@ -18,7 +18,9 @@ use super::columns::{Column, TableShape, columns_of};
 /// measurement); `None` leaves the cell empty (e.g. inside a gap of the
 /// measurement, where it is not known).
 pub struct ExtraColumn {
+    /// Header name.
     pub name: String,
+    /// The value at model time t \[s\]; `None` leaves the cell empty.
     pub value: Box<dyn Fn(f64) -> Option<f64>>,
 }
 
@@ -127,6 +129,7 @@ pub struct FigureData {
 }
 
 impl FigureData {
+    /// A collector of the columns of a run of `shape`, then `extra`.
     pub fn new(shape: impl Into<TableShape>, extra: Vec<ExtraColumn>) -> Self {
         let columns = columns_of(shape);
         let mut names: Vec<String> = columns.iter().map(|c| c.name.clone()).collect();

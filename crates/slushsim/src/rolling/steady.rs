@@ -90,10 +90,13 @@ pub struct SteadyResult {
 /// Why a steady rolling run failed.
 #[derive(Debug, Error)]
 pub enum SteadyError {
+    /// The scenario is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// The rolling run failed.
     #[error(transparent)]
     Rolling(#[from] RollingError),
+    /// A condition or option is out of range.
     #[error(transparent)]
     Param(#[from] ParamError),
 }

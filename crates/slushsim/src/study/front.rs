@@ -29,6 +29,7 @@ pub enum Finished {
     /// Every point is done: runs.csv sorted, study.json (and the
     /// sensitivity indices) written.
     Complete {
+        /// What the run did.
         outcome: ExecOutcome,
         /// study.json (boxed: it holds the whole plan).
         info: Box<StudyInfo>,

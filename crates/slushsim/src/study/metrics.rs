@@ -60,6 +60,7 @@ pub struct MetricsObserver {
 }
 
 impl MetricsObserver {
+    /// An observer that also records every sample when `record`.
     pub fn new(record: bool) -> Self {
         MetricsObserver {
             last: f64::NAN,
@@ -94,6 +95,7 @@ pub struct RunMetrics {
     /// In the order of [`metric_names`]; NaN where a column does not apply
     /// (heat of a layer a run does not have).
     pub values: Vec<f64>,
+    /// The run's result.
     pub result: RunResult,
     /// The full record, when asked for.
     pub recorder: Option<Recorder>,

@@ -62,6 +62,7 @@ pub fn value_text(v: &toml::Value, fmt: &mut ryu::Buffer) -> String {
 /// One parsed row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
+    /// The design point's index (the first field).
     pub index: usize,
     /// Every field, `index` included, as written.
     pub fields: Vec<String>,
@@ -130,6 +131,7 @@ pub fn parse_rows(text: &str, header: &[String], name: &str) -> Result<Vec<Row>,
 
 /// A rows file open for appending.
 pub struct RowFile {
+    /// The file's path.
     pub path: PathBuf,
     file: File,
     /// Rows already there (from an earlier, interrupted run), by index.

@@ -61,6 +61,7 @@ impl FitOptions {
 /// and why, the residuals and the warnings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mf61Fit {
+    /// The fitted tire (unfitted coefficients neutral).
     pub tire: Mf61,
     /// Fitted coefficients with their standard errors.
     pub fitted: BTreeMap<String, f64>,

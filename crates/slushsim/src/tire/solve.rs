@@ -51,7 +51,9 @@ pub const MAX_ITERATIONS: usize = 1000;
 
 /// A group to fit.
 pub struct GroupSpec<'a> {
+    /// The group's name in messages, e.g. `pure longitudinal`.
     pub name: &'static str,
+    /// The channel whose residuals it minimises.
     pub channel: Channel,
     /// The coefficients to fit, with their bounds.
     pub params: Vec<(&'static str, f64, f64)>,
@@ -61,6 +63,7 @@ pub struct GroupSpec<'a> {
     pub starts: Vec<Vec<f64>>,
     /// The points (indices into `points`).
     pub members: Vec<usize>,
+    /// Every point of the fit.
     pub points: &'a [TirePoint],
 }
 

@@ -107,6 +107,7 @@ pub enum Sweep {
 }
 
 impl Sweep {
+    /// The sweep's name in files and messages.
     pub fn name(self) -> &'static str {
         match self {
             Sweep::Longitudinal => "longitudinal",
@@ -125,6 +126,7 @@ pub struct Condition {
     pub kappa: f64,
     /// Slip angle α [deg].
     pub alpha_deg: f64,
+    /// The sweep it belongs to.
     pub sweep: Sweep,
 }
 
