@@ -186,7 +186,7 @@ fn sweep_panel(kind: Kind, r: &TireTestResult, tires: &[Drawn<'_>]) -> Panel {
 }
 
 /// The value of figure `kind`'s channel of `t` at the abscissa `v` (κ for
-/// F_x, α [deg] otherwise) and load `fz` \[N\].
+/// F_x, α \[deg\] otherwise) and load `fz` \[N\].
 fn sweep_value(kind: Kind, t: &Mf61, v: f64, fz: f64) -> f64 {
     let f = if kind == Kind::Fx {
         t.forces_unchecked(v, 0.0, fz)

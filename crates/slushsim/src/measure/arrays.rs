@@ -14,7 +14,7 @@ use super::{Measurement, find_gaps};
 /// The channels of a test, each one value per sample, in SI units: `t` \[s\],
 /// `F_z`, `F_x` \[N\], tire and drum either as angular velocity `omega_*`
 /// [rad/s] or as surface speed `V_*` [m/s], optionally `R_dyn` \[m\], the
-/// slip angle `alpha` [deg] and the lateral force `F_y` \[N\].
+/// slip angle `alpha` \[deg\] and the lateral force `F_y` \[N\].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Channels {
     /// Channel name (one of [`super::csv::CHANNELS`]) → values.

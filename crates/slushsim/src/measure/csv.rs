@@ -4,7 +4,7 @@
 //! Channels and their default column names: `t` \[s\], `F_z` \[N\], `F_x` \[N\],
 //! `omega_T` [rad/s] (or `V_T` [m/s]), `omega_dr` [rad/s] (or `V_dr` [m/s]),
 //! `R_dyn` \[m\] (optional: a constant radius is used when the column is
-//! absent), `alpha` [deg] and `F_y` \[N\] (optional: slip angle and lateral
+//! absent), `alpha` \[deg\] and `F_y` \[N\] (optional: slip angle and lateral
 //! force of a cornering test, ISO 8855). Lines starting with `#` are comments; a comment containing
 //! `SYNTHETIC` marks the file as synthetic.
 //!
@@ -34,7 +34,7 @@ struct Columns {
     /// Drum channel; `true` when it is ω_dr (times R_drum), `false` for V_dr.
     drum: (usize, f64, bool),
     dynamic_radius: Option<(usize, f64)>,
-    /// Optional slip angle [deg] and lateral force \[N\] (docs/model.md §18).
+    /// Optional slip angle \[deg\] and lateral force \[N\] (docs/model.md §18).
     slip_angle: Option<(usize, f64)>,
     lateral_force: Option<(usize, f64)>,
 }

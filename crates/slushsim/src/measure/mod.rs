@@ -84,7 +84,7 @@ pub struct Measurement {
     pub drum_speed: Vec<f64>,
     /// Dynamic radius R_dyn \[m\].
     pub dynamic_radius: Vec<f64>,
-    /// Slip angle α [deg] (ISO 8855), when the file has the channel
+    /// Slip angle α \[deg\] (ISO 8855), when the file has the channel
     /// (docs/model.md §18): it then drives the planar model.
     pub slip_angle: Option<Vec<f64>>,
     /// Lateral force F_y \[N\] (ISO 8855), when the file has the channel.

@@ -9,7 +9,7 @@ use super::{Inputs, Model, Observation, QuadLayout};
 struct LayerHeat {
     /// Q_i \[W\].
     q: f64,
-    /// ∂Q_i/∂v_{i−1} [N] (0 for layer 1: below it is the drum).
+    /// ∂Q_i/∂v_{i−1} \[N\] (0 for layer 1: below it is the drum).
     d_lower: f64,
     /// ∂Q_i/∂v_i \[N\].
     d_self: f64,

@@ -250,7 +250,7 @@ pub struct Model {
     layer_mass0: f64,
     /// Where each quantity sits in the state.
     layout: StateLayout,
-    /// Slip angle α [deg] (`None`: the 1D model, or α = 0 throughout).
+    /// Slip angle α \[deg\] (`None`: the 1D model, or α = 0 throughout).
     slip_angle: Option<Signal>,
     /// Wheel heading e_w in the model frame (`(1, 0)` unless
     /// [`Model::rotate_frame`] turned it).

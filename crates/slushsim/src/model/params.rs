@@ -371,7 +371,7 @@ pub struct DriveParams {
     pub dynamic_radius: SignalSpec,
     /// Drum radius R_drum \[m\] (default: 1.9, paper). Used for ω_dr only.
     pub drum_radius: f64,
-    /// Slip angle α [deg] (docs/model.md §18; default: unset, 0): the drum
+    /// Slip angle α \[deg\] (docs/model.md §18; default: unset, 0): the drum
     /// surface moves at α to the wheel plane, ISO 8855 sign (α > 0 gives
     /// F_y < 0). A signal like the others, so a sweep is one run.
     #[serde(skip_serializing_if = "Option::is_none")]

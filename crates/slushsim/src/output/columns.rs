@@ -50,7 +50,7 @@ pub enum Quantity {
     Deflection,
     /// Displacement `q_i` of layer i \[m\].
     LayerPosition(usize),
-    /// Budget integral `k` in [`QuadLayout`] budget order (0..7).
+    /// Budget integral `k` in [`QuadLayout`](crate::model::QuadLayout) budget order (0..7).
     Budget(usize),
     /// Mechanical energy K + U \[J\] (docs/model.md §9).
     MechanicalEnergy,
@@ -66,7 +66,7 @@ pub enum Quantity {
     MeltedMass,
     /// Sensible heat the slush that left the column took along.
     HeatCarriedOut,
-    /// Slip angle α [deg] (planar).
+    /// Slip angle α \[deg\] (planar).
     SlipAngle,
     /// Lateral velocity v_iy of layer i (planar).
     LayerLateralVelocity(usize),
@@ -171,7 +171,7 @@ impl Quantity {
     }
 }
 
-/// Cumulative budget integrals \[J\] (MODEL.md section 9), in [`QuadLayout`]
+/// Cumulative budget integrals \[J\] (MODEL.md section 9), in [`QuadLayout`](crate::model::QuadLayout)
 /// budget order, then the mechanical energy K + U \[J\].
 pub const BUDGET_COLUMNS: [&str; 8] = [
     "W_drum",

@@ -20,7 +20,7 @@ use crate::run::{Observer, ObserverError, Sample};
 pub struct LateralRunSummary {
     /// μ_y = F_y/F_n of largest magnitude over the samples, with its sign [-].
     pub peak_mu_y: f64,
-    /// Its time \[s\], slip angle [deg] and longitudinal slip κ [-].
+    /// Its time \[s\], slip angle \[deg\] and longitudinal slip κ [-].
     pub peak_time: f64,
     /// Slip angle at the peak \[deg\].
     pub peak_slip_angle: f64,
@@ -44,7 +44,7 @@ pub struct LateralRunSummary {
 #[derive(Debug, Clone, Default)]
 pub struct LateralTracker {
     peak: Option<(f64, f64, f64, f64)>,
-    /// n, Σx, Σy, Σx², Σxy of the small-angle samples (x = α [rad], y = μ_y).
+    /// n, Σx, Σy, Σx², Σxy of the small-angle samples (x = α \[rad\], y = μ_y).
     sums: [f64; 5],
     max_slip: f64,
 }

@@ -67,7 +67,7 @@ impl CurveSummary {
 }
 
 /// Slip-angle range from zero over which the cornering stiffness is
-/// fitted [deg] (docs/model.md §18).
+/// fitted \[deg\] (docs/model.md §18).
 pub const CORNERING_ANGLE_WINDOW: f64 = 1.0;
 
 /// The lateral characteristic of a planar rolling run (docs/model.md §18):
@@ -76,7 +76,7 @@ pub const CORNERING_ANGLE_WINDOW: f64 = 1.0;
 pub struct LateralSummary {
     /// μ̄_y of largest magnitude over the passages, with its sign [-].
     pub peak_mu_bar_y: f64,
-    /// Slip angle of that passage [deg].
+    /// Slip angle of that passage \[deg\].
     pub peak_slip_angle: f64,
     /// Revolution index of that passage [-].
     pub peak_index: usize,
@@ -93,7 +93,7 @@ pub struct LateralSummary {
     /// Largest |κ| among those passages [-]: the stiffness is the pure
     /// cornering one only where this is ≈ 0.
     pub stiffness_max_slip: f64,
-    /// Largest |α| among those passages [deg]: beyond
+    /// Largest |α| among those passages \[deg\]: beyond
     /// [`CORNERING_ANGLE_WINDOW`] (fewer than three passages inside it) the
     /// slope is a secant of the saturating curve, not the slope at α → 0.
     #[serde(default)]
@@ -135,7 +135,7 @@ impl LateralSummary {
 }
 
 /// The least-squares line `(intercept, slope per rad)` of `mu` against the
-/// slip angles `alpha` [deg] with |α| ≤ [`CORNERING_ANGLE_WINDOW`] (at least
+/// slip angles `alpha` \[deg\] with |α| ≤ [`CORNERING_ANGLE_WINDOW`] (at least
 /// the three of smallest |α|), and the indices of the points it has.
 pub fn small_angle_line(alpha: &[f64], mu: &[f64]) -> (Option<(f64, f64)>, Vec<usize>) {
     let mut near: Vec<usize> = (0..alpha.len())

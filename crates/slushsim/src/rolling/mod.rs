@@ -119,7 +119,7 @@ pub struct Passage {
     /// Mean force coefficient μ̄ = ∫ F_T dτ / ∫ F_n dτ [-] (μ̄_x, the
     /// longitudinal one, in the planar model).
     pub mu_bar: f64,
-    /// Slip angle α(t_k) [deg] (0 in the 1D model).
+    /// Slip angle α(t_k) \[deg\] (0 in the 1D model).
     pub slip_angle: f64,
     /// Mean lateral force coefficient μ̄_y = ∫ F_y dτ / ∫ F_n dτ [-] (0 in
     /// the 1D model; ISO 8855: < 0 for α > 0).

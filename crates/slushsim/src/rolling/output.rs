@@ -12,7 +12,7 @@ use crate::scenario::Scenario;
 use crate::solver::Stats;
 
 /// The columns a planar run adds to `passages.csv`, after the 1D ones
-/// (whose `mu_bar` is then μ̄_x): α [deg], μ̄_y [-], M̄_z \[m\] and the
+/// (whose `mu_bar` is then μ̄_x): α \[deg\], μ̄_y [-], M̄_z \[m\] and the
 /// pneumatic trail t_p \[m\] (empty where μ̄_y = 0).
 pub const PLANAR_PASSAGE_COLUMNS: [&str; 4] = ["alpha", "mu_bar_y", "M_z_bar", "trail"];
 

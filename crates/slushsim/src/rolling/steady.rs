@@ -32,7 +32,7 @@ pub struct SteadyCondition {
     pub wheel_load: f64,
     /// Longitudinal slip κ [-], > −1: `V_T = V_dr cos α (1 + κ)`.
     pub slip: f64,
-    /// Slip angle α [deg], within −90 .. 90 (ISO 8855).
+    /// Slip angle α \[deg\], within −90 .. 90 (ISO 8855).
     pub slip_angle: f64,
 }
 

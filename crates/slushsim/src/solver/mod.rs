@@ -59,7 +59,7 @@ pub trait OdeSystem {
     }
     /// The scaled RMS error norm of a step (see the module docs) of the
     /// error estimate `err` between `y0` and `y1`. The default is
-    /// [`error_norm`], entry by entry; a system whose state holds vectors
+    /// `error_norm`, entry by entry; a system whose state holds vectors
     /// may count each vector as one entry (the planar model does, so its
     /// step control does not depend on the frame).
     fn error_norm(&self, err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f64) -> f64 {

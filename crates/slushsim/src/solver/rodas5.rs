@@ -25,7 +25,7 @@
 //! system above, so its `A`, `C`, `c`, `d` and `H` carry over unchanged.
 //! `∂f/∂t` is one forward difference in `t` at the step start, as in
 //! RODAS4; the three stages at c = 1 see the drive from inside the step
-//! ([`super::rodas::stage_time`]).
+//! (`solver::rodas::stage_time`).
 //!
 //! Per step: one Jacobian, one LU, 8 solves, 7 stage right-hand sides per
 //! attempt, one for `∂f/∂t` and one at acceptance (RODAS4: 6 solves, 5 + 2).

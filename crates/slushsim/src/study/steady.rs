@@ -1,5 +1,5 @@
 //! What a study's design point runs ([`Runner`]): the continuous run of the
-//! paper and its metrics ([`super::metrics`], the default), or steady rolling
+//! paper and its metrics ([`super::metrics()`], the default), or steady rolling
 //! (docs/model.md §19): the point's scenario held at its constant wheel load
 //! `drive.wheel_load`, slip `drive.slip` and slip angle `drive.slip_angle`
 //! on the rolling contact until the passage means are steady
@@ -19,7 +19,7 @@ use crate::scenario::Scenario;
 #[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
 #[serde(rename_all = "snake_case")]
 pub enum Runner {
-    /// The continuous run (the paper's contact) and [`super::metrics`] (default).
+    /// The continuous run (the paper's contact) and [`super::metrics()`] (default).
     #[default]
     Continuous,
     /// Steady rolling at the point's constant drive, with these steadiness options.

@@ -3,7 +3,7 @@
 //! condition with its means, the fitted file's values and steadiness),
 //! `tire_test.json` (the result), the figures and `report.html`. All are
 //! rendered in memory first ([`render`]), then written each atomically
-//! ([`write`]): an error while rendering writes nothing.
+//! ([`write()`]): an error while rendering writes nothing.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -80,8 +80,8 @@ pub const CSV_COLUMNS: [&str; 22] = [
     "error",
 ];
 
-/// `tire_test.csv`: one row per condition (units: F [N], M_z [N m],
-/// M_z_bar, trail and contact_length [m], alpha [deg]); the `_mf` columns
+/// `tire_test.csv`: one row per condition (units: F \[N\], M_z [N m],
+/// M_z_bar, trail and contact_length \[m\], alpha \[deg\]); the `_mf` columns
 /// are the fitted file's values there (empty without a fit).
 pub fn csv(r: &TireTestResult) -> String {
     let mut fmt = ryu::Buffer::new();

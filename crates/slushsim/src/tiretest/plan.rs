@@ -5,7 +5,7 @@
 //! A condition at load factor l, slip κ and slip angle α is the prepared
 //! scenario with
 //! - `drive.wheel_load.value = l·F_z0`, `drive.slip.value = κ`,
-//!   `drive.slip_angle.value = α` [deg] (constant signals; F_z0, the
+//!   `drive.slip_angle.value = α` \[deg\] (constant signals; F_z0, the
 //!   scenario's wheel load at t = 0, is `FNOMIN`);
 //! - `sub_block.print_area = l·A_print` and `contact.length = l·L_c` with
 //!   the default patch law (`A_print ∝ F_z`), the scenario's own with

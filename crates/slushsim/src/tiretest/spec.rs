@@ -47,7 +47,7 @@ impl PatchGrowth {
     }
 }
 
-/// Largest |slip angle| of a condition [deg] (the MF 6.1 evaluator's limit,
+/// Largest |slip angle| of a condition \[deg\] (the MF 6.1 evaluator's limit,
 /// [`crate::tire::MAX_SLIP_ANGLE`]).
 pub const MAX_SLIP_ANGLE_DEG: f64 = 60.0;
 
@@ -63,10 +63,10 @@ pub struct TireTestSpec {
     /// Longitudinal slips κ of the sweep at α = 0 [-] (default: −0.3 to 0.3
     /// in steps of 0.05).
     pub kappa: Vec<f64>,
-    /// Slip angles α of the sweep at κ = 0 [deg] (default: −12 to 12 in
+    /// Slip angles α of the sweep at κ = 0 \[deg\] (default: −12 to 12 in
     /// steps of 2).
     pub alpha: Vec<f64>,
-    /// Slip angles of the combined-slip κ sweeps [deg] (default: 2, 4, 8).
+    /// Slip angles of the combined-slip κ sweeps \[deg\] (default: 2, 4, 8).
     pub combined_alpha: Vec<f64>,
     /// The κ of those sweeps [-] (default: `kappa` without 0).
     pub combined_kappa: Option<Vec<f64>>,
@@ -124,7 +124,7 @@ pub struct Condition {
     pub load_factor: f64,
     /// Longitudinal slip κ [-].
     pub kappa: f64,
-    /// Slip angle α [deg].
+    /// Slip angle α \[deg\].
     pub alpha_deg: f64,
     /// The sweep it belongs to.
     pub sweep: Sweep,
