@@ -171,7 +171,7 @@ pub struct MetricStudy {
 /// What [`study`] returns.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ConvergenceResult {
-    /// The column formulation of the runs (`column.formulation`, docs/model.md §15).
+    /// The column formulation of the runs (`column.formulation`, [`Formulation`]).
     pub formulation: Formulation,
     /// The scenario's own layer count.
     pub own_layers: usize,

@@ -1,7 +1,7 @@
 //! Nonlinear least squares: a bounded Levenberg–Marquardt method, the
 //! covariance of its optimum and a singular value decomposition of the
 //! Jacobian. Used by the Magic Formula fit ([`crate::measure::fit`]) and by
-//! the calibration of the model ([`crate::calibrate`]).
+//! the calibration of the model ([`crate::calibrate`](mod@crate::calibrate)).
 //!
 //! Minimises `S(x) = Σ_k r_k(x)²` with `lower ≤ x ≤ upper`. Each iteration
 //! solves the damped normal equations (Marquardt's scaling)

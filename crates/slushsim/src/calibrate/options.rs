@@ -19,7 +19,7 @@ pub enum Compared {
     #[default]
     ForceCoefficient,
     /// The rolling contact's mean force coefficient per passage `μ̄_k`
-    /// (docs/model.md §17, [`crate::rolling`]) against the mean of the
+    /// (docs/model.md §17, [`crate::rolling`](mod@crate::rolling)) against the mean of the
     /// measured μ_x over that passage's contact time `[t_k, t_k + t_c]`:
     /// what a drum measures, the tire's force coefficient over slip.
     MuBar,

@@ -1,4 +1,4 @@
-//! Figures of a calibration ([`crate::calibrate`]): measured and fitted
+//! Figures of a calibration ([`crate::calibrate`](mod@crate::calibrate)): measured and fitted
 //! force coefficient over time and over slip, the residuals, and the
 //! correlation matrix as a heat map. PNG and SVG like the run's figures.
 

@@ -7,7 +7,7 @@
 //!
 //! - `∫ F_T dτ`, `∫ F_n dτ`, the heat of every layer and the budget terms are
 //!   Gauss–Legendre quadratures (3 nodes, degree 5) on each step's dense
-//!   output, as in [`crate::run`];
+//!   output, as in [`crate::run`](mod@crate::run);
 //! - in the planar model (docs/model.md §18) also `∫ F_y dτ` and the
 //!   aligning moment `∫ M_z dτ`, `M_z = x_p F_y + d_y F_x` with the block at
 //!   `x_p = L_c/2 − V_T(t_k) τ` from the patch centre (ISO 8855);
