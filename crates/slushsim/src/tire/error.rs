@@ -31,7 +31,7 @@ pub enum TirError {
         /// What is wrong with the line.
         message: String,
     },
-    /// The file is a property file but not of MF 6.1 (its `FILE_FORMAT`, `FITTYP` or layout says otherwise).
+    /// The file is not an MF 6.1 property file: `[MODEL]` has no `FITTYP`, or its `FITTYP` is not 61 (MF 5.2, 6, 21, …).
     #[error("{file}{}: not an MF 6.1 tire property file: {reason}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
     NotMf61 {
         /// The file's name.
