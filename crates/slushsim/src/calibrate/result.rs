@@ -199,7 +199,7 @@ pub struct Series {
 pub struct Calibration {
     /// The measurement's source (its file name, or a synthetic label).
     pub measurement: String,
-    /// Whether the measurement was synthesised from the model rather than read.
+    /// Whether the measurement is synthetic (its file declares itself so, or it was generated).
     pub synthetic: bool,
     /// What was compared: the force coefficient of every sample, or the rolling contact's μ̄ of every passage.
     pub compared: Compared,

@@ -190,7 +190,7 @@ fn derive(fz: &[f64], fx: &[f64], vt: &[f64], vd: &[f64], o: &AnalysisOptions) -
 pub struct AnalysisSummary {
     /// The measurement's source (file name or label).
     pub source: String,
-    /// Whether the measurement was synthesised from the model.
+    /// Whether the measurement is synthetic (its file declares itself so, or it was generated).
     pub synthetic: bool,
     /// Number of samples.
     pub samples: usize,
