@@ -36,17 +36,21 @@ use thiserror::Error;
 use crate::solver::linalg::{lu_factor, lu_solve};
 
 /// A least-squares problem in `p` unknowns with `n` residuals, whose
-/// points that cannot be evaluated are errors of type `E` (a message by
-/// default; [`minimize`] reports them as text).
-pub trait Problem<E = String> {
+/// points that cannot be evaluated are errors of its own type
+/// ([`Problem::Error`]); [`minimize`] keeps such an error as the source of
+/// its [`LmError`] where it stops on one.
+pub trait Problem {
+    /// Why a point cannot be evaluated (e.g. the model run that fails
+    /// there); [`std::convert::Infallible`] for a problem that always can.
+    type Error: std::error::Error + Send + Sync + 'static;
     /// Number of residuals `n`.
     fn residual_count(&self) -> usize;
     /// Residuals at `x` into `r` (length `n`). `Err` means the point cannot
     /// be evaluated; a trial step there is rejected.
-    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), E>;
+    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), Self::Error>;
     /// Jacobian `∂r/∂x` at `x` into `jac`, column-major (`jac[k·n + i] =
     /// ∂r_i/∂x_k`); `r` holds the residuals at `x`.
-    fn jacobian(&self, x: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), E>;
+    fn jacobian(&self, x: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), Self::Error>;
 }
 
 /// Settings of [`minimize`].
@@ -122,13 +126,21 @@ pub struct Minimum {
     pub stop: Stop,
 }
 
-/// Why [`minimize`] could not run.
+/// Why [`minimize`] could not run; `E` is the problem's own error
+/// ([`Problem::Error`]), kept as the source where the problem could not be
+/// evaluated.
 #[derive(Debug, Error, Clone, PartialEq)]
-pub enum LmError {
+pub enum LmError<E: std::error::Error + 'static> {
     #[error("the residuals cannot be evaluated at the start point: {0}")]
-    Start(String),
-    #[error("the Jacobian cannot be evaluated (iteration {iteration}): {message}")]
-    Jacobian { iteration: usize, message: String },
+    Start(#[source] E),
+    #[error("the residuals cannot be evaluated at the start point: the residuals are not finite")]
+    StartNotFinite,
+    #[error("the Jacobian cannot be evaluated (iteration {iteration}): {source}")]
+    Jacobian {
+        iteration: usize,
+        #[source]
+        source: E,
+    },
     #[error("the bounds have {got} entries for {expected} unknowns")]
     Bounds { expected: usize, got: usize },
 }
@@ -215,7 +227,7 @@ struct State {
     failed: usize,
 }
 
-fn try_steps<E, P: Problem<E> + ?Sized>(
+fn try_steps<P: Problem + ?Sized>(
     pr: &P,
     s: &mut State,
     a: &[f64],
@@ -269,11 +281,12 @@ fn try_steps<E, P: Problem<E> + ?Sized>(
 /// // r = (x0 − 1, 10·(x1 − x0²)) : Rosenbrock, minimum at (1, 1); x0 ≤ 0.5 binds
 /// struct Rosen;
 /// impl Problem for Rosen {
+///     type Error = std::convert::Infallible;
 ///     fn residual_count(&self) -> usize { 2 }
-///     fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), String> {
+///     fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), Self::Error> {
 ///         r[0] = x[0] - 1.0; r[1] = 10.0 * (x[1] - x[0] * x[0]); Ok(())
 ///     }
-///     fn jacobian(&self, x: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), String> {
+///     fn jacobian(&self, x: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), Self::Error> {
 ///         j[0] = 1.0; j[1] = -20.0 * x[0]; j[2] = 0.0; j[3] = 10.0; Ok(())
 ///     }
 /// }
@@ -281,11 +294,11 @@ fn try_steps<E, P: Problem<E> + ?Sized>(
 /// let m = minimize(&Rosen, &[-1.2, 1.0], &o).unwrap();
 /// assert!((m.x[0] - 0.5).abs() < 1e-9 && (m.x[1] - 0.25).abs() < 1e-6);
 /// ```
-pub fn minimize<E: std::fmt::Display, P: Problem<E> + ?Sized>(
+pub fn minimize<P: Problem + ?Sized>(
     pr: &P,
     x0: &[f64],
     o: &Options,
-) -> Result<Minimum, LmError> {
+) -> Result<Minimum, LmError<P::Error>> {
     let p = x0.len();
     for b in [&o.lower, &o.upper] {
         if !b.is_empty() && b.len() != p {
@@ -299,11 +312,10 @@ pub fn minimize<E: std::fmt::Display, P: Problem<E> + ?Sized>(
     let mut x = x0.to_vec();
     clip(&mut x, o);
     let mut r = vec![0.0; n];
-    pr.residuals(&x, &mut r)
-        .map_err(|e| LmError::Start(e.to_string()))?;
+    pr.residuals(&x, &mut r).map_err(LmError::Start)?;
     let cost = sum_sq(&r);
     if !cost.is_finite() {
-        return Err(LmError::Start("the residuals are not finite".into()));
+        return Err(LmError::StartNotFinite);
     }
     let mut s = State {
         x,
@@ -318,9 +330,9 @@ pub fn minimize<E: std::fmt::Display, P: Problem<E> + ?Sized>(
     let mut stop = None;
     loop {
         pr.jacobian(&s.x, &s.r, &mut jac)
-            .map_err(|e| LmError::Jacobian {
+            .map_err(|source| LmError::Jacobian {
                 iteration: iterations,
-                message: e.to_string(),
+                source,
             })?;
         if stop.is_some() {
             break;
@@ -470,21 +482,30 @@ mod tests {
         calls: std::cell::Cell<usize>,
     }
 
+    /// The test problem's own error: a rate it cannot evaluate.
+    #[derive(Debug, Error, Clone, PartialEq)]
+    #[error("b = {0} cannot be evaluated")]
+    struct NotEvaluable(f64);
+
     impl Problem for Decay {
+        type Error = NotEvaluable;
         fn residual_count(&self) -> usize {
             self.t.len()
         }
-        fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), String> {
+        fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), NotEvaluable> {
             self.calls.set(self.calls.get() + 1);
             if x[1] > self.fail_above || self.calls.get() == self.fail_call {
-                return Err(format!("b = {} cannot be evaluated", x[1]));
+                return Err(NotEvaluable(x[1]));
             }
             for (k, (t, y)) in self.t.iter().zip(&self.y).enumerate() {
                 r[k] = x[0] * (-x[1] * t).exp() - y;
             }
             Ok(())
         }
-        fn jacobian(&self, x: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), String> {
+        fn jacobian(&self, x: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), NotEvaluable> {
+            if x[1] > self.fail_above {
+                return Err(NotEvaluable(x[1]));
+            }
             let n = self.t.len();
             for (k, t) in self.t.iter().enumerate() {
                 let e = (-x[1] * t).exp();
@@ -549,9 +570,51 @@ mod tests {
     }
 
     #[test]
-    fn start_that_cannot_be_evaluated_is_an_error() {
+    fn start_that_cannot_be_evaluated_is_an_error_whose_source_is_the_problems() {
         let e = minimize(&decay(1.0), &[1.0, 1.2], &Options::default()).unwrap_err();
-        assert!(matches!(e, LmError::Start(_)), "{e}");
+        assert_eq!(e, LmError::Start(NotEvaluable(1.2)));
+        assert_eq!(
+            e.to_string(),
+            "the residuals cannot be evaluated at the start point: b = 1.2 cannot be evaluated"
+        );
+        let source = std::error::Error::source(&e).expect("the problem's error");
+        assert_eq!(
+            source.downcast_ref::<NotEvaluable>(),
+            Some(&NotEvaluable(1.2))
+        );
+    }
+
+    /// A Jacobian that cannot be evaluated stops the minimisation with the
+    /// iteration and the problem's error; non-finite start residuals are
+    /// their own variant.
+    #[test]
+    fn a_failing_jacobian_and_a_non_finite_start_are_errors() {
+        struct NoJacobian;
+        impl Problem for NoJacobian {
+            type Error = NotEvaluable;
+            fn residual_count(&self) -> usize {
+                1
+            }
+            fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), NotEvaluable> {
+                r[0] = if x[0] > 5.0 { f64::NAN } else { x[0] };
+                Ok(())
+            }
+            fn jacobian(&self, x: &[f64], _r: &[f64], _j: &mut [f64]) -> Result<(), NotEvaluable> {
+                Err(NotEvaluable(x[0]))
+            }
+        }
+        let e = minimize(&NoJacobian, &[2.0], &Options::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "the Jacobian cannot be evaluated (iteration 0): b = 2 cannot be evaluated"
+        );
+        assert!(std::error::Error::source(&e).is_some_and(|s| s.is::<NotEvaluable>()));
+        let e = minimize(&NoJacobian, &[6.0], &Options::default()).unwrap_err();
+        assert_eq!(e, LmError::StartNotFinite);
+        assert!(
+            e.to_string().ends_with("the residuals are not finite"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -32,6 +32,7 @@
 
 use rayon::prelude::*;
 
+use super::error::EvalError;
 use super::objective::Objective;
 use super::result::DriveWeights;
 use crate::measure::Measurement;
@@ -62,7 +63,7 @@ pub(super) fn drive_effect(
     z: &[f64],
     draws: usize,
     seed: u64,
-) -> Result<DriveEffect, String> {
+) -> Result<DriveEffect, EvalError> {
     let theta = obj.values(z);
     let nominal = obj.model_mu(&theta)?;
     let results: Vec<Option<Vec<f64>>> = (0..draws)

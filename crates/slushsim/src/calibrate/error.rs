@@ -4,6 +4,9 @@ use thiserror::Error;
 
 use crate::measure::AnalysisError;
 use crate::measure::condition::ConditionError;
+use crate::rolling::RollingError;
+use crate::scenario::ScenarioError;
+use crate::trace::TraceError;
 
 /// Why a calibration could not be made. The messages name the option or
 /// parameter and what would be valid; they do not name command-line flags
@@ -37,6 +40,8 @@ pub enum CalibrateError {
     Analysis(#[from] AnalysisError),
     #[error("no start could be calibrated: {0}")]
     AllStartsFailed(String),
+    #[error("no start could be calibrated: the model fails at the optimum: {0}")]
+    AtOptimum(#[source] EvalError),
     #[error("{0}")]
     Compared(String),
     #[error("the fitted scenario cannot be written: {0}")]
@@ -51,5 +56,52 @@ pub enum CalibrateError {
         noise: f64,
         ratio: f64,
         hint: String,
+    },
+}
+
+/// Why the model cannot be evaluated at a point of a calibration: the
+/// bounded least-squares method rejects a trial step there
+/// ([`crate::lsq::Problem::Error`]), and reports it (as its source) when it
+/// happens at a start or in the Jacobian.
+#[derive(Debug, Error)]
+pub enum EvalError {
+    /// The fitted values cannot be set in the scenario.
+    #[error(transparent)]
+    Parameters(Box<CalibrateError>),
+    /// The scenario with the fitted values is not a valid model.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The run of the force coefficient failed.
+    #[error(transparent)]
+    Trace(#[from] TraceError),
+    /// The rolling run (compared = "mu_bar") failed.
+    #[error(transparent)]
+    Rolling(#[from] RollingError),
+    /// A compared passage is not in the rolling run: the fitted parameters
+    /// changed the schedule.
+    #[error("passage {0} is not in the rolling run")]
+    NoSuchPassage(usize),
+    /// A compared passage's mean force coefficient is not finite.
+    #[error("mu_bar of passage {0} is not finite")]
+    MuBarNotFinite(usize),
+    /// A Jacobian column: the model fails at both difference points.
+    #[error("the model fails on both sides of {key} = {value}: {source}")]
+    BothSides {
+        /// The parameter's scenario key.
+        key: String,
+        /// Its value at the point.
+        value: f64,
+        #[source]
+        source: Box<EvalError>,
+    },
+    /// A Jacobian column: neither difference step stays inside the bounds.
+    #[error(
+        "the model fails on both sides of {key} = {value}: the difference step leaves the bounds"
+    )]
+    StepOutside {
+        /// The parameter's scenario key.
+        key: String,
+        /// Its value at the point.
+        value: f64,
     },
 }

@@ -59,17 +59,18 @@ impl Linear {
 }
 
 impl Problem for Linear {
+    type Error = std::convert::Infallible;
     fn residual_count(&self) -> usize {
         self.y.len()
     }
-    fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), String> {
+    fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), Self::Error> {
         let beta = self.values(z);
         for (i, row) in self.x.iter().enumerate() {
             r[i] = row.iter().zip(&beta).map(|(a, b)| a * b).sum::<f64>() - self.y[i];
         }
         Ok(())
     }
-    fn jacobian(&self, z: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), String> {
+    fn jacobian(&self, z: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), Self::Error> {
         let n = self.y.len();
         for k in 0..z.len() {
             jac[k * n..(k + 1) * n].copy_from_slice(&self.column(z, r, k)?);
@@ -82,7 +83,7 @@ impl Residuals for Linear {
     fn params(&self) -> &[FitParameter] {
         &self.params
     }
-    fn column(&self, z: &[f64], _r: &[f64], k: usize) -> Result<Vec<f64>, String> {
+    fn column(&self, z: &[f64], _r: &[f64], k: usize) -> Result<Vec<f64>, Self::Error> {
         let d = self.dbeta_dz(z, k);
         Ok(self.x.iter().map(|row| row[k] * d).collect())
     }

@@ -52,7 +52,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-pub use error::CalibrateError;
+pub use error::{CalibrateError, EvalError};
 pub use multistart::latin_hypercube;
 pub use options::{CalibrationOptions, Compared, DEFAULT_BANDWIDTH_HZ, Target, Weighting};
 pub use result::{
@@ -126,9 +126,7 @@ pub fn calibrate(
     let values = obj.values(&fin.x);
     let unc = uncertainty(&obj, &setup, &effect, &fin, o, &values);
     let mut parameters = fitted_parameters(o, &values, &unc, &fin.x);
-    let fitted_mu = obj.model_mu(&values).map_err(|e| {
-        CalibrateError::AllStartsFailed(format!("the model fails at the optimum: {e}"))
-    })?;
+    let fitted_mu = obj.model_mu(&values).map_err(CalibrateError::AtOptimum)?;
     let rms = obj.rms_of(&fitted_mu);
     let noise_sd = setup.samples.noise_raw;
     let ctx = warning_context(o, &setup, &obj, &fin, &unc, &effect.variance);

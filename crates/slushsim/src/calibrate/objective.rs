@@ -29,6 +29,7 @@ use rayon::prelude::*;
 
 use super::Compared;
 use super::compare::Comparison;
+use super::error::EvalError;
 pub use super::options::JacobianKind;
 use super::spec::{FitParameter, with_params};
 use crate::lsq::Problem;
@@ -39,18 +40,18 @@ use crate::trace::{Steps, force_coefficient};
 
 /// μ̄ of the passages with revolution indices `indices` (an error if one
 /// is missing: the fitted parameters changed the schedule).
-pub(crate) fn mu_bar_of(r: &RollingResult, indices: &[usize]) -> Result<Vec<f64>, String> {
+pub(crate) fn mu_bar_of(r: &RollingResult, indices: &[usize]) -> Result<Vec<f64>, EvalError> {
     indices
         .iter()
         .map(|&i| {
             let mu = r
                 .position(i)
                 .map(|k| r.passages[k].mu_bar)
-                .ok_or_else(|| format!("passage {i} is not in the rolling run"))?;
+                .ok_or(EvalError::NoSuchPassage(i))?;
             if mu.is_finite() {
                 Ok(mu)
             } else {
-                Err(format!("mu_bar of passage {i} is not finite"))
+                Err(EvalError::MuBarNotFinite(i))
             }
         })
         .collect()
@@ -165,7 +166,7 @@ impl Objective {
         theta: &[f64],
         drive: Option<&DriveParams>,
         steps: Option<&[f64]>,
-    ) -> Result<Evaluation, String> {
+    ) -> Result<Evaluation, EvalError> {
         self.evaluations.fetch_add(1, Ordering::Relaxed);
         let r = self.run_at(theta, drive, steps);
         if r.is_err() {
@@ -175,7 +176,7 @@ impl Objective {
     }
 
     /// The model's compared quantity at values `theta` (adaptive steps).
-    pub fn model_mu(&self, theta: &[f64]) -> Result<Vec<f64>, String> {
+    pub fn model_mu(&self, theta: &[f64]) -> Result<Vec<f64>, EvalError> {
         self.evaluate(theta, None, None).map(|e| e.mu)
     }
 
@@ -184,25 +185,24 @@ impl Objective {
         theta: &[f64],
         drive: Option<&DriveParams>,
         steps: Option<&[f64]>,
-    ) -> Result<Evaluation, String> {
-        let mut sc = with_params(&self.base, &self.params, theta).map_err(|e| e.to_string())?;
+    ) -> Result<Evaluation, EvalError> {
+        let mut sc = with_params(&self.base, &self.params, theta)
+            .map_err(|e| EvalError::Parameters(Box::new(e)))?;
         if let Some(d) = drive {
             sc.drive = d.clone();
         }
-        let model = sc.build("calibration").map_err(|e| e.to_string())?;
+        let model = sc.build("calibration")?;
         match self.compared {
             Compared::ForceCoefficient => {
                 let how = steps.map_or(Steps::Adaptive, Steps::Replay);
-                let tr = force_coefficient(&model, &sc.solver, &self.times, how)
-                    .map_err(|e| e.to_string())?;
+                let tr = force_coefficient(&model, &sc.solver, &self.times, how)?;
                 Ok(Evaluation {
                     mu: tr.values,
                     steps: Arc::new(tr.steps),
                 })
             }
             Compared::MuBar => {
-                let r = rolling(&model, &sc.contact, &sc.solver, self.run_duration())
-                    .map_err(|e| e.to_string())?;
+                let r = rolling(&model, &sc.contact, &sc.solver, self.run_duration())?;
                 Ok(Evaluation {
                     mu: mu_bar_of(&r, &self.passages)?,
                     steps: Arc::new(Vec::new()),
@@ -278,7 +278,7 @@ impl Objective {
     }
 
     /// The step sequence of a run at `z`: remembered, or by a new run.
-    fn steps_at(&self, z: &[f64]) -> Result<Arc<Vec<f64>>, String> {
+    fn steps_at(&self, z: &[f64]) -> Result<Arc<Vec<f64>>, EvalError> {
         let found = self
             .steps
             .lock()
@@ -305,7 +305,7 @@ impl Objective {
         k: usize,
         step: f64,
         steps: &[f64],
-    ) -> Option<Result<Vec<f64>, String>> {
+    ) -> Option<Result<Vec<f64>, EvalError>> {
         let mut zt = z.to_vec();
         zt[k] += step;
         if !(0.0..=1.0).contains(&zt[k]) {
@@ -329,14 +329,16 @@ impl Objective {
         r: &[f64],
         k: usize,
         steps: &[f64],
-    ) -> Result<Vec<f64>, String> {
+    ) -> Result<Vec<f64>, EvalError> {
         let h = self.fd_step;
-        let fails = |e: String| {
-            format!(
-                "the model fails on both sides of {} = {}: {e}",
-                self.params[k].key,
-                self.params[k].from_unit(z[k])
-            )
+        let (key, value) = (self.params[k].key.clone(), self.params[k].from_unit(z[k]));
+        let fails = |e: Option<EvalError>| match e {
+            Some(e) => EvalError::BothSides {
+                key,
+                value,
+                source: Box::new(e),
+            },
+            None => EvalError::StepOutside { key, value },
         };
         if self.jacobian == JacobianKind::Central {
             let up = self.shifted(z, k, h, &[]);
@@ -347,12 +349,12 @@ impl Objective {
                 }
                 (Some(Ok(a)), _) => Ok(a.iter().zip(r).map(|(x, y)| (x - y) / h).collect()),
                 (_, Some(Ok(b))) => Ok(r.iter().zip(&b).map(|(x, y)| (x - y) / h).collect()),
-                (Some(Err(e)), _) | (_, Some(Err(e))) => Err(fails(e)),
-                (None, None) => Err(fails("the difference step leaves the bounds".into())),
+                (Some(Err(e)), _) | (_, Some(Err(e))) => Err(fails(Some(e))),
+                (None, None) => Err(fails(None)),
             };
         }
         let first = if z[k] + h <= 1.0 { h } else { -h };
-        let mut last_err = String::new();
+        let mut last_err = None;
         let steps = if self.jacobian == JacobianKind::Forward {
             &[]
         } else {
@@ -361,7 +363,7 @@ impl Objective {
         for step in [first, -first] {
             match self.shifted(z, k, step, steps) {
                 Some(Ok(rt)) => return Ok(rt.iter().zip(r).map(|(a, b)| (a - b) / step).collect()),
-                Some(Err(e)) => last_err = e,
+                Some(Err(e)) => last_err = Some(e),
                 None => {}
             }
         }
@@ -369,7 +371,7 @@ impl Objective {
     }
 
     /// One Jacobian column at `z` (see [`Objective::column_with`]).
-    pub(crate) fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, String> {
+    pub(crate) fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, EvalError> {
         let steps = match self.jacobian {
             JacobianKind::Replay => self.steps_at(z)?,
             JacobianKind::Central | JacobianKind::Forward => Arc::new(Vec::new()),
@@ -391,22 +393,23 @@ impl Objective {
 }
 
 impl Problem for Objective {
+    type Error = EvalError;
     fn residual_count(&self) -> usize {
         self.weights.len()
     }
-    fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), String> {
+    fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), EvalError> {
         let e = self.evaluate(&self.values(z), None, None)?;
         self.remember(z, e.steps.clone());
         self.residuals_of(&e.mu, r);
         Ok(())
     }
-    fn jacobian(&self, z: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), String> {
+    fn jacobian(&self, z: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), EvalError> {
         let n = r.len();
         let steps = match self.jacobian {
             JacobianKind::Replay => self.steps_at(z)?,
             JacobianKind::Central | JacobianKind::Forward => Arc::new(Vec::new()),
         };
-        let cols: Vec<Result<Vec<f64>, String>> = (0..z.len())
+        let cols: Vec<Result<Vec<f64>, EvalError>> = (0..z.len())
             .into_par_iter()
             .map(|k| self.column_with(z, r, k, &steps))
             .collect();
@@ -427,7 +430,7 @@ pub(crate) trait Residuals: Problem + Sync {
     /// The fitted parameters: bounds and scale of each coordinate.
     fn params(&self) -> &[FitParameter];
     /// Column `k` of the Jacobian `∂r/∂z` at `z`, `r` the residuals there.
-    fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, String>;
+    fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, Self::Error>;
     /// Parameter values of unit-box coordinates `z`.
     fn values(&self, z: &[f64]) -> Vec<f64> {
         self.params()
@@ -442,7 +445,7 @@ impl Residuals for Objective {
     fn params(&self) -> &[FitParameter] {
         &self.params
     }
-    fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, String> {
+    fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, EvalError> {
         Objective::column(self, z, r, k)
     }
     fn values(&self, z: &[f64]) -> Vec<f64> {
@@ -457,14 +460,15 @@ pub(crate) struct Counted<'a, R: ?Sized> {
 }
 
 impl<R: Problem + ?Sized> Problem for Counted<'_, R> {
+    type Error = R::Error;
     fn residual_count(&self) -> usize {
         self.objective.residual_count()
     }
-    fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), String> {
+    fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), R::Error> {
         self.evaluations.fetch_add(1, Ordering::Relaxed);
         self.objective.residuals(z, r)
     }
-    fn jacobian(&self, z: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), String> {
+    fn jacobian(&self, z: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), R::Error> {
         self.evaluations.fetch_add(z.len(), Ordering::Relaxed);
         self.objective.jacobian(z, r, jac)
     }
@@ -493,6 +497,56 @@ mod tests {
         obj.residuals_of(&[0.5, 0.25, 0.125], &mut r);
         assert_eq!(r, [0.25, -0.5, 1.0]);
         assert_eq!(obj.rms_of(&[0.5, 0.5, -0.125]), (0.0625f64 / 3.0).sqrt());
+    }
+
+    /// A Jacobian column where the model fails on both sides names the
+    /// parameter and its value, and keeps the run's error as its source.
+    #[test]
+    fn a_column_that_cannot_be_differenced_names_the_parameter_and_keeps_the_cause() {
+        let p = FitParameter {
+            key: "friction.no_such_key".into(),
+            lower: 0.0,
+            upper: 2.0,
+            start: None,
+            scale: super::super::Scale::Linear,
+        };
+        let obj = Objective::new(
+            Scenario::default(),
+            vec![p],
+            Compared::ForceCoefficient,
+            Vec::new(),
+            vec![0.0, 0.1],
+            vec![0.0, 0.0],
+            None,
+            vec![1.0, 1.0],
+            1e-2,
+        );
+        let e = obj.column(&[0.5], &[0.0, 0.0], 0).unwrap_err();
+        let EvalError::BothSides { key, value, source } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!((key.as_str(), *value), ("friction.no_such_key", 1.0));
+        assert!(matches!(**source, EvalError::Parameters(_)), "{source:?}");
+        let text = e.to_string();
+        assert!(
+            text.starts_with("the model fails on both sides of friction.no_such_key = 1: ")
+                && text.contains("calibration parameter friction.no_such_key"),
+            "{text}"
+        );
+        let cause = std::error::Error::source(&e).expect("the run's error");
+        assert_eq!(cause.to_string(), source.to_string());
+        // no difference step inside the bounds: its own variant
+        let mut narrow = obj.with_weights(vec![1.0, 1.0]);
+        narrow.fd_step = 2.0;
+        narrow.jacobian = JacobianKind::Central;
+        let e = narrow.column(&[0.5], &[0.0, 0.0], 0).unwrap_err();
+        assert!(matches!(e, EvalError::StepOutside { .. }), "{e:?}");
+        assert!(
+            e.to_string()
+                .ends_with("the difference step leaves the bounds"),
+            "{e}"
+        );
+        assert_eq!(obj.failures.load(Ordering::Relaxed), 2);
     }
 
     #[test]

@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use super::CalibrationOptions;
 use super::objective::Residuals;
 use super::stats::Uncertainty;
-use crate::lsq::{self, Minimum, Problem};
+use crate::lsq::{self, LmError, Minimum, Problem};
 
 /// χ²₁ quantile 0.95.
 pub const CHI2_1_95: f64 = 3.841_458_820_694_124;
@@ -66,17 +66,18 @@ impl<R: ?Sized> Fixed<'_, R> {
 }
 
 impl<R: Residuals + ?Sized> Problem for Fixed<'_, R> {
+    type Error = R::Error;
     fn residual_count(&self) -> usize {
         self.obj.residual_count()
     }
-    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), String> {
+    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), R::Error> {
         self.obj.residuals(&self.full(x), r)
     }
-    fn jacobian(&self, x: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), String> {
+    fn jacobian(&self, x: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), R::Error> {
         let z = self.full(x);
         let n = r.len();
         let free: Vec<usize> = (0..z.len()).filter(|&j| j != self.k).collect();
-        let cols: Vec<Result<Vec<f64>, String>> = free
+        let cols: Vec<Result<Vec<f64>, R::Error>> = free
             .par_iter()
             .map(|&j| self.obj.column(&z, r, j))
             .collect();
@@ -88,18 +89,20 @@ impl<R: Residuals + ?Sized> Problem for Fixed<'_, R> {
 }
 
 /// The profile's sum of squares at `zk`, warm-started from `others`;
-/// returns the cost and the full unit-box point.
+/// returns the cost and the full unit-box point. With one parameter the
+/// profile is the objective at `zk` itself, whose failure is the error of
+/// a start point.
 fn profile_point<R: Residuals + ?Sized>(
     obj: &R,
     k: usize,
     zk: f64,
     others: &[f64],
     o: &CalibrationOptions,
-) -> Result<(f64, Vec<f64>), String> {
+) -> Result<(f64, Vec<f64>), LmError<R::Error>> {
     let fixed = Fixed { obj, k, zk };
     if others.is_empty() {
         let mut r = vec![0.0; obj.residual_count()];
-        fixed.residuals(&[], &mut r)?;
+        fixed.residuals(&[], &mut r).map_err(LmError::Start)?;
         return Ok((r.iter().map(|v| v * v).sum(), vec![zk]));
     }
     let lo = lsq::Options {
@@ -110,7 +113,7 @@ fn profile_point<R: Residuals + ?Sized>(
         upper: vec![1.0; others.len()],
         ..lsq::Options::default()
     };
-    let m = lsq::minimize(&fixed, others, &lo).map_err(|e| e.to_string())?;
+    let m = lsq::minimize(&fixed, others, &lo)?;
     Ok((m.cost, fixed.full(&m.x)))
 }
 
@@ -124,13 +127,13 @@ struct Side {
 
 /// The profile's sum of squares at `z_k` from the other coordinates'
 /// warm start (cost, full unit-box point; `Err`: the model cannot run).
-type ProfilePoint<'a> = dyn Fn(f64, &[f64]) -> Result<(f64, Vec<f64>), String> + 'a;
+type ProfilePoint<'a, E> = dyn Fn(f64, &[f64]) -> Result<(f64, Vec<f64>), E> + 'a;
 
 /// One side (`dir` = ±1) of parameter `k`'s profile: `point` evaluates the
 /// profile ([`profile_point`] in a calibration, an analytic profile in the
 /// tests), `value` maps a unit-box coordinate to the parameter's value.
-fn walk(
-    point: &ProfilePoint,
+fn walk<E>(
+    point: &ProfilePoint<E>,
     value: &dyn Fn(f64) -> f64,
     best: &Minimum,
     s2: f64,
@@ -328,7 +331,7 @@ mod tests {
     fn a_quadratic_profile_crosses_the_threshold_at_its_quantile() {
         let (zh, s2, smin) = (0.4, 0.5, 3.0);
         let sigma = |z: f64| if z < zh { 0.01 } else { 0.03 };
-        let profile = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), String> {
+        let profile = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), &'static str> {
             let mut z = others.to_vec();
             z.insert(0, zk);
             Ok((smin + s2 * ((zk - zh) / sigma(zk)).powi(2), z))
@@ -365,7 +368,7 @@ mod tests {
     #[test]
     fn open_sides_lower_minima_and_failed_points() {
         let (zh, sd, s2) = (0.97, 0.05, 1.0);
-        let quadratic = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), String> {
+        let quadratic = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), &'static str> {
             let mut z = others.to_vec();
             z.insert(0, zk);
             Ok((2.0 + s2 * ((zk - zh) / sd).powi(2), z))
@@ -378,7 +381,7 @@ mod tests {
         assert!(!down.open);
         assert!((down.bound_z - (zh - CHI2_1_95.sqrt() * sd)).abs() < 1e-12);
         // a lower minimum at z < 0.9: the profile dips below the optimum there
-        let dip = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), String> {
+        let dip = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), &'static str> {
             let (c, z) = quadratic(zk, others)?;
             Ok((if zk < 0.9 { 1.0 } else { c }, z))
         };
@@ -389,9 +392,9 @@ mod tests {
         assert!(side.open);
         assert_eq!(side.bound_z, 0.0);
         // the model fails beyond z = 0.9: the interval ends between
-        let fails = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), String> {
+        let fails = |zk: f64, others: &[f64]| -> Result<(f64, Vec<f64>), &'static str> {
             if zk < 0.9 {
-                Err("no run".into())
+                Err("no run")
             } else {
                 quadratic(zk, others)
             }

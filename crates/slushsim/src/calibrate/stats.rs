@@ -603,14 +603,15 @@ mod tests {
         // the optimum, by the calibration's minimiser in the linear box
         struct Fit<'a>(&'a dyn Fn(&[f64]) -> Vec<f64>, usize);
         impl crate::lsq::Problem for Fit<'_> {
+            type Error = std::convert::Infallible;
             fn residual_count(&self) -> usize {
                 self.1
             }
-            fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), String> {
+            fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), Self::Error> {
                 r.copy_from_slice(&(self.0)(x));
                 Ok(())
             }
-            fn jacobian(&self, x: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), String> {
+            fn jacobian(&self, x: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), Self::Error> {
                 j.copy_from_slice(&central_jacobian(self.0, x, self.1));
                 Ok(())
             }
@@ -726,10 +727,11 @@ mod tests {
             y: &'a [f64],
         }
         impl crate::lsq::Problem for Linear<'_> {
+            type Error = std::convert::Infallible;
             fn residual_count(&self) -> usize {
                 self.y.len()
             }
-            fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), String> {
+            fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), Self::Error> {
                 let b: Vec<f64> = self
                     .params
                     .iter()
@@ -741,7 +743,7 @@ mod tests {
                 }
                 Ok(())
             }
-            fn jacobian(&self, _z: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), String> {
+            fn jacobian(&self, _z: &[f64], _r: &[f64], j: &mut [f64]) -> Result<(), Self::Error> {
                 let n = self.y.len();
                 for (k, p) in self.params.iter().enumerate() {
                     for (i, row) in self.x.iter().enumerate() {

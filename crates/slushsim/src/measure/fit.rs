@@ -383,17 +383,20 @@ impl MfProblem<'_> {
 }
 
 impl Problem for MfProblem<'_> {
+    /// The formula is evaluated everywhere (a non-finite value is a
+    /// rejected trial of [`minimize`], not an error).
+    type Error = std::convert::Infallible;
     fn residual_count(&self) -> usize {
         self.s.len()
     }
-    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), String> {
+    fn residuals(&self, x: &[f64], r: &mut [f64]) -> Result<(), Self::Error> {
         let mf = self.formula(x);
         for (k, (&s, &m)) in self.s.iter().zip(self.mu).enumerate() {
             r[k] = mf.eval(s) - m;
         }
         Ok(())
     }
-    fn jacobian(&self, x: &[f64], _r: &[f64], jac: &mut [f64]) -> Result<(), String> {
+    fn jacobian(&self, x: &[f64], _r: &[f64], jac: &mut [f64]) -> Result<(), Self::Error> {
         let mf = self.formula(x);
         let n = self.s.len();
         for (k, &s) in self.s.iter().enumerate() {

@@ -134,7 +134,8 @@ impl GroupProblem<'_> {
     }
 }
 
-impl Problem<GroupEvalError> for GroupProblem<'_> {
+impl Problem for GroupProblem<'_> {
+    type Error = GroupEvalError;
     fn residual_count(&self) -> usize {
         self.members.len()
     }
