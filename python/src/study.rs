@@ -25,8 +25,12 @@ pub struct PyStudy {
 
 fn study_failure(e: study::StudyError) -> Failure {
     match e {
-        study::StudyError::Plan { .. } => Failure::Scenario(chain(&e)),
-        study::StudyError::Io { .. } | study::StudyError::Figures { .. } => Failure::Io(chain(&e)),
+        study::StudyError::Plan { .. } | study::StudyError::Parameter { .. } => {
+            Failure::Scenario(chain(&e))
+        }
+        study::StudyError::Io { .. }
+        | study::StudyError::KeptRun { .. }
+        | study::StudyError::Figures { .. } => Failure::Io(chain(&e)),
         _ => Failure::Run(chain(&e)),
     }
 }

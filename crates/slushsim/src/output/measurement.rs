@@ -29,10 +29,15 @@ pub enum MeasurementOutputError {
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
     #[error("Magic Formula fit of the measurement {file}: {error}")]
-    Fit { file: String, error: FitError },
+    Fit {
+        file: String,
+        #[source]
+        error: FitError,
+    },
     #[error("cannot write {path}: {error}")]
     Io {
         path: PathBuf,
+        #[source]
         error: std::io::Error,
     },
     #[error("{0}")]
@@ -144,17 +149,18 @@ fn write(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), MeasurementOutputEr
 /// `dir/derived.csv`, `dir/measurement.json` (the summary with the Magic
 /// Formula fit of μ_x(S_x) and its warnings, or the fit's error) and, when
 /// the fit was made, `dir/longitudinal.tir` of an analysis of `m`; returns
-/// the fit or why there is none (not an error of the analysis).
+/// the fit or why there is none (a [`MeasurementOutputError::Fit`], not an
+/// error of the analysis: the outer error is that of the files).
 pub fn write_analysis(
     dir: &Path,
     m: &Measurement,
     an: &Analysis,
-) -> Result<Result<MeasuredFit, String>, MeasurementOutputError> {
-    let fit = fit_analysis(m, an).map_err(|e| e.to_string());
+) -> Result<Result<MeasuredFit, MeasurementOutputError>, MeasurementOutputError> {
+    let fit = fit_analysis(m, an);
     let record = AnalysisRecord {
         summary: &an.summary,
         magic_formula: fit.as_ref().ok().map(|f| &f.fit),
-        magic_formula_error: fit.as_ref().err().cloned(),
+        magic_formula_error: fit.as_ref().err().map(|e| e.to_string()),
     };
     let json = serde_json::to_string_pretty(&record)?;
     write(dir, "derived.csv", derived_csv(m, an).as_bytes())?;
@@ -170,4 +176,64 @@ pub fn write_fit(dir: &Path, f: &MeasuredFit) -> Result<(), MeasurementOutputErr
     let json = serde_json::to_string_pretty(&f.fit)?;
     write(dir, "fit.json", json.as_bytes())?;
     write(dir, "longitudinal.tir", f.tir().as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three samples of a drum test (100 Hz, F_z = 4 kN, slip 0.1).
+    fn three_samples() -> Measurement {
+        let n = 3;
+        Measurement {
+            source: "three.csv".into(),
+            synthetic: false,
+            t: (0..n).map(|i| i as f64 * 0.01).collect(),
+            wheel_load: vec![4000.0; n],
+            longitudinal_force: vec![1600.0, 1700.0, 1800.0],
+            tire_speed: vec![14.3; n],
+            drum_speed: vec![13.0; n],
+            dynamic_radius: vec![0.3; n],
+            slip_angle: None,
+            lateral_force: None,
+            gaps: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+
+    /// A fit that cannot be made is not an error of the files: the inner
+    /// error names the measurement and keeps the fit's error as its
+    /// source, and measurement.json says why there is no fit.
+    #[test]
+    fn an_analysis_without_a_fit_keeps_the_fits_error() {
+        let m = three_samples();
+        let an = m.analyze(&AnalysisOptions::default()).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("out");
+        let e = write_analysis(&dir, &m, &an)
+            .unwrap()
+            .expect_err("3 points cannot be fitted");
+        let MeasurementOutputError::Fit { file, error } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!(file, "three.csv");
+        assert!(
+            matches!(error, FitError::TooFewPoints { got: 3, .. }),
+            "{error:?}"
+        );
+        let text = e.to_string();
+        assert!(
+            text.starts_with(
+                "Magic Formula fit of the measurement three.csv: the fit needs at least"
+            ),
+            "{text}"
+        );
+        let source = std::error::Error::source(&e).expect("the fit's error");
+        assert_eq!(source.downcast_ref::<FitError>(), Some(error));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("measurement.json")).unwrap())
+                .unwrap();
+        assert_eq!(json["magic_formula_error"].as_str(), Some(text.as_str()));
+        assert!(!dir.join("longitudinal.tir").exists());
+    }
 }

@@ -495,7 +495,7 @@ pub fn run_point(plan: &Plan, i: usize, out: &Path) -> (String, bool) {
     let result = result.and_then(|(sc, m)| match &m.recorder {
         Some(rec) => keep_outputs(out, i, &sc, rec, &m.result)
             .map(|_| m.values)
-            .map_err(|e| ("output", e)),
+            .map_err(|e| ("output", e.to_string())),
         None => Ok(m.values),
     });
     row_of(plan, i, result)
@@ -508,7 +508,7 @@ fn keep_outputs(
     sc: &Scenario,
     rec: &crate::run::Recorder,
     res: &crate::run::RunResult,
-) -> Result<(), String> {
+) -> Result<(), StudyError> {
     let dir = out.join("runs").join(i.to_string());
     let summary = crate::output::Summary::new(sc, res);
     let csv = crate::output::timeseries_csv(rec, None);
@@ -517,7 +517,7 @@ fn keep_outputs(
         crate::output::write_atomic(&dir.join("timeseries.csv"), csv.as_bytes())?;
         crate::output::write_atomic(&dir.join("summary.json"), summary.to_json().as_bytes())
     };
-    write().map_err(|e| format!("cannot write {}: {e}", dir.display()))
+    write().map_err(|error| StudyError::KeptRun { dir, error })
 }
 
 #[cfg(test)]

@@ -44,6 +44,7 @@ pub use exec::{
 pub use front::{Finished, complete, draw_figures, open, plan_from_text, run, write_report};
 pub use lock::{Holder, WriterLock};
 pub use metrics::{metric_names, metrics};
+pub use params::ParameterError;
 pub use plan::{TEMPLATE, parse_study, read_study_file};
 pub use steady::{Runner, steady_metric_names};
 
@@ -56,8 +57,23 @@ pub enum StudyError {
         key: String,
         message: String,
     },
+    #[error("study {file}: parameter {key}: {error}")]
+    Parameter {
+        file: String,
+        /// The parameter's scenario key path.
+        key: String,
+        #[source]
+        error: ParameterError,
+    },
     #[error("{path}: {message}")]
     Io { path: String, message: String },
+    /// The files of a kept run (`DIR/runs/<i>/`) cannot be written.
+    #[error("cannot write {}: {error}", dir.display())]
+    KeptRun {
+        dir: std::path::PathBuf,
+        #[source]
+        error: std::io::Error,
+    },
     #[error("{file} line {line}: {message}")]
     Corrupt {
         file: String,

@@ -4,10 +4,11 @@
 //! coordinate u ∈ [0, 1) to a value (inverse transform sampling).
 
 use serde::{Deserialize, Serialize};
+use thiserror::Error;
 
 use super::StudyError;
 use super::plan::{DesignKind, DistributionKind, ParameterSpec, Spacing};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 
 /// Where a parameter's values come from.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -212,12 +213,66 @@ pub fn normal_quantile(p: f64) -> f64 {
     x - u / (1.0 + x * u / 2.0)
 }
 
-fn bad(file: &str, key: &str, message: impl Into<String>) -> StudyError {
-    StudyError::Plan {
-        file: file.to_string(),
-        key: key.to_string(),
-        message: message.into(),
-    }
+/// Why a `[[parameter]]` of a study cannot be used: the field at fault and
+/// what would be valid ([`StudyError::Parameter`] adds the file and the
+/// key).
+#[derive(Debug, Error)]
+pub enum ParameterError {
+    #[error(
+        "give exactly one of `values = [...]`, a range (`from`, `to`, `steps`) or a `distribution`"
+    )]
+    NotOneDomain,
+    #[error("`{0}` does not apply to this parameter's domain")]
+    DoesNotApply(&'static str),
+    #[error("a grid design needs `values = [...]` or `from`, `to` and `steps`")]
+    NotAGridDomain,
+    #[error("cannot be set in the base scenario: {0}")]
+    NotSettable(#[source] ScenarioError),
+    #[error("`values` is empty")]
+    NoValues,
+    #[error("`values` must be all numbers or all words (strings, booleans)")]
+    MixedValues,
+    #[error("`values` holds {0}; values must be finite")]
+    NotFiniteValue(toml::Value),
+    #[error("a range needs both `from` and `to`")]
+    NoRangeBounds,
+    #[error("range {from} to {to}: bounds must be finite")]
+    NotFiniteRange { from: f64, to: f64 },
+    #[error("log spacing needs from > 0, got from = {0}")]
+    LogRangeFrom(f64),
+    #[error("range bounds in the wrong order: from = {from} > to = {to}")]
+    RangeOrder { from: f64, to: f64 },
+    #[error("a grid range needs `steps` (the number of points)")]
+    NoSteps,
+    #[error("empty range: steps = 0")]
+    ZeroSteps,
+    #[error("empty range: from = to = {from} with steps = {steps}; use values = [{from}]")]
+    EmptyGridRange { from: f64, steps: usize },
+    #[error("`steps` is for grid designs; lhs and sobol draw from the whole range")]
+    StepsNotForSampling,
+    #[error("empty range: from = to = {0}")]
+    EmptyRange(f64),
+    #[error("this distribution needs `low` and `high`")]
+    NoBounds,
+    #[error("bounds {low}, {high} must be finite")]
+    NotFiniteBounds { low: f64, high: f64 },
+    #[error("bounds in the wrong order: low = {low} must be < high = {high}")]
+    BoundsOrder { low: f64, high: f64 },
+    #[error("log_uniform needs low > 0, got low = {0}")]
+    LogUniformLow(f64),
+    #[error("normal needs `mean` and `sd`")]
+    NoMeanSd,
+    #[error("normal needs a finite mean and sd > 0, got mean = {mean}, sd = {sd}")]
+    BadNormal { mean: f64, sd: f64 },
+    #[error("truncation bounds in the wrong order: low = {low} must be < high = {high}")]
+    TruncationOrder { low: f64, high: f64 },
+    #[error("the truncation [{low:?}, {high:?}] holds no probability of normal({mean}, {sd})")]
+    EmptyTruncation {
+        low: Option<f64>,
+        high: Option<f64>,
+        mean: f64,
+        sd: f64,
+    },
 }
 
 /// Checks a `[[parameter]]` against the base scenario and the design.
@@ -227,8 +282,18 @@ pub fn resolve(
     kind: DesignKind,
     file: &str,
 ) -> Result<Parameter, StudyError> {
-    let key = format!("parameter {}", spec.key);
-    let err = |m: String| bad(file, &key, m);
+    resolve_spec(spec, base, kind).map_err(|error| StudyError::Parameter {
+        file: file.to_string(),
+        key: spec.key.clone(),
+        error,
+    })
+}
+
+fn resolve_spec(
+    spec: &ParameterSpec,
+    base: &Scenario,
+    kind: DesignKind,
+) -> Result<Parameter, ParameterError> {
     let integer = matches!(base.value_at(&spec.key), Some(toml::Value::Integer(_)));
     let has_range = spec.from.is_some() || spec.to.is_some() || spec.steps.is_some();
     let given = [
@@ -237,22 +302,17 @@ pub fn resolve(
         spec.distribution.is_some(),
     ];
     if given.iter().filter(|g| **g).count() != 1 {
-        return Err(err(
-            "give exactly one of `values = [...]`, a range (`from`, `to`, `steps`) or a `distribution`".into(),
-        ));
+        return Err(ParameterError::NotOneDomain);
     }
     let domain = if let Some(values) = &spec.values {
-        values_domain(values).map_err(err)?
+        values_domain(values)?
     } else if has_range {
-        range_domain(spec, kind).map_err(err)?
+        range_domain(spec, kind)?
     } else {
-        distribution_domain(spec).map_err(err)?
+        distribution_domain(spec)?
     };
-    let extra = extra_fields(spec, &domain);
-    if let Some(f) = extra {
-        return Err(err(format!(
-            "`{f}` does not apply to this parameter's domain"
-        )));
+    if let Some(f) = extra_fields(spec, &domain) {
+        return Err(ParameterError::DoesNotApply(f));
     }
     if kind == DesignKind::Grid
         && !matches!(
@@ -260,9 +320,7 @@ pub fn resolve(
             Domain::Values { .. } | Domain::Range { steps: Some(_), .. }
         )
     {
-        return Err(err(
-            "a grid design needs `values = [...]` or `from`, `to` and `steps`".into(),
-        ));
+        return Err(ParameterError::NotAGridDomain);
     }
     let p = Parameter {
         key: spec.key.clone(),
@@ -275,13 +333,13 @@ pub fn resolve(
         _ => p.at_unit(0.5),
     };
     base.with_values(&[(p.key.clone(), probe)])
-        .map_err(|e| err(format!("cannot be set in the base scenario: {e}")))?;
+        .map_err(ParameterError::NotSettable)?;
     Ok(p)
 }
 
-fn values_domain(values: &[toml::Value]) -> Result<Domain, String> {
+fn values_domain(values: &[toml::Value]) -> Result<Domain, ParameterError> {
     if values.is_empty() {
-        return Err("`values` is empty".into());
+        return Err(ParameterError::NoValues);
     }
     let numeric = |v: &toml::Value| matches!(v, toml::Value::Float(_) | toml::Value::Integer(_));
     let all_num = values.iter().all(numeric);
@@ -289,54 +347,42 @@ fn values_domain(values: &[toml::Value]) -> Result<Domain, String> {
         .iter()
         .all(|v| matches!(v, toml::Value::String(_) | toml::Value::Boolean(_)));
     if !(all_num || all_word) {
-        return Err("`values` must be all numbers or all words (strings, booleans)".into());
+        return Err(ParameterError::MixedValues);
     }
     if let Some(v) = values
         .iter()
         .find(|v| matches!(v, toml::Value::Float(x) if !x.is_finite()))
     {
-        return Err(format!("`values` holds {v}; values must be finite"));
+        return Err(ParameterError::NotFiniteValue(v.clone()));
     }
     Ok(Domain::Values {
         values: values.to_vec(),
     })
 }
 
-fn range_domain(spec: &ParameterSpec, kind: DesignKind) -> Result<Domain, String> {
+fn range_domain(spec: &ParameterSpec, kind: DesignKind) -> Result<Domain, ParameterError> {
     let (Some(from), Some(to)) = (spec.from, spec.to) else {
-        return Err("a range needs both `from` and `to`".into());
+        return Err(ParameterError::NoRangeBounds);
     };
     if !(from.is_finite() && to.is_finite()) {
-        return Err(format!("range {from} to {to}: bounds must be finite"));
+        return Err(ParameterError::NotFiniteRange { from, to });
     }
     let log = spec.spacing == Some(Spacing::Log);
     if log && from <= 0.0 {
-        return Err(format!("log spacing needs from > 0, got from = {from}"));
+        return Err(ParameterError::LogRangeFrom(from));
     }
     if from > to {
-        return Err(format!(
-            "range bounds in the wrong order: from = {from} > to = {to}"
-        ));
+        return Err(ParameterError::RangeOrder { from, to });
     }
     match (kind, spec.steps) {
-        (DesignKind::Grid, None) => {
-            return Err("a grid range needs `steps` (the number of points)".into());
-        }
-        (DesignKind::Grid, Some(0)) => return Err("empty range: steps = 0".into()),
-        (DesignKind::Grid, Some(s)) if s > 1 && from == to => {
-            return Err(format!(
-                "empty range: from = to = {from} with steps = {s}; use values = [{from}]"
-            ));
+        (DesignKind::Grid, None) => return Err(ParameterError::NoSteps),
+        (DesignKind::Grid, Some(0)) => return Err(ParameterError::ZeroSteps),
+        (DesignKind::Grid, Some(steps)) if steps > 1 && from == to => {
+            return Err(ParameterError::EmptyGridRange { from, steps });
         }
         (DesignKind::Grid, _) => {}
-        (_, Some(_)) => {
-            return Err(
-                "`steps` is for grid designs; lhs and sobol draw from the whole range".into(),
-            );
-        }
-        (_, None) if from == to => {
-            return Err(format!("empty range: from = to = {from}"));
-        }
+        (_, Some(_)) => return Err(ParameterError::StepsNotForSampling),
+        (_, None) if from == to => return Err(ParameterError::EmptyRange(from)),
         _ => {}
     }
     Ok(Domain::Range {
@@ -347,21 +393,19 @@ fn range_domain(spec: &ParameterSpec, kind: DesignKind) -> Result<Domain, String
     })
 }
 
-fn distribution_domain(spec: &ParameterSpec) -> Result<Domain, String> {
-    let bounds = |log: bool| -> Result<(f64, f64), String> {
+fn distribution_domain(spec: &ParameterSpec) -> Result<Domain, ParameterError> {
+    let bounds = |log: bool| -> Result<(f64, f64), ParameterError> {
         let (Some(low), Some(high)) = (spec.low, spec.high) else {
-            return Err("this distribution needs `low` and `high`".into());
+            return Err(ParameterError::NoBounds);
         };
         if !(low.is_finite() && high.is_finite()) {
-            return Err(format!("bounds {low}, {high} must be finite"));
+            return Err(ParameterError::NotFiniteBounds { low, high });
         }
         if low >= high {
-            return Err(format!(
-                "bounds in the wrong order: low = {low} must be < high = {high}"
-            ));
+            return Err(ParameterError::BoundsOrder { low, high });
         }
         if log && low <= 0.0 {
-            return Err(format!("log_uniform needs low > 0, got low = {low}"));
+            return Err(ParameterError::LogUniformLow(low));
         }
         Ok((low, high))
     };
@@ -372,26 +416,24 @@ fn distribution_domain(spec: &ParameterSpec) -> Result<Domain, String> {
         }
         DistributionKind::Normal => {
             let (Some(mean), Some(sd)) = (spec.mean, spec.sd) else {
-                return Err("normal needs `mean` and `sd`".into());
+                return Err(ParameterError::NoMeanSd);
             };
             if !(mean.is_finite() && sd.is_finite() && sd > 0.0) {
-                return Err(format!(
-                    "normal needs a finite mean and sd > 0, got mean = {mean}, sd = {sd}"
-                ));
+                return Err(ParameterError::BadNormal { mean, sd });
             }
-            if let (Some(l), Some(h)) = (spec.low, spec.high)
-                && l >= h
+            if let (Some(low), Some(high)) = (spec.low, spec.high)
+                && low >= high
             {
-                return Err(format!(
-                    "truncation bounds in the wrong order: low = {l} must be < high = {h}"
-                ));
+                return Err(ParameterError::TruncationOrder { low, high });
             }
             let (pa, pb) = truncation(mean, sd, spec.low, spec.high);
             if pb - pa < 1e-12 {
-                return Err(format!(
-                    "the truncation [{:?}, {:?}] holds no probability of normal({mean}, {sd})",
-                    spec.low, spec.high
-                ));
+                return Err(ParameterError::EmptyTruncation {
+                    low: spec.low,
+                    high: spec.high,
+                    mean,
+                    sd,
+                });
             }
             Ok(Domain::Normal {
                 mean,
@@ -446,6 +488,46 @@ mod tests {
             key: key.into(),
             ..ParameterSpec::default()
         }
+    }
+
+    /// The study's error names the file and the key, and keeps the typed
+    /// parameter error as its source (with the scenario's error below it
+    /// where the key cannot be set).
+    #[test]
+    fn a_bad_parameter_is_a_typed_error_below_the_studys() {
+        let base = Scenario::default();
+        let mut s = spec("friction.mu_v0");
+        (s.from, s.to) = (Some(0.4), Some(0.3));
+        let e = resolve(&s, &base, DesignKind::Lhs, "s.toml").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "study s.toml: parameter friction.mu_v0: range bounds in the wrong order: from = 0.4 > to = 0.3"
+        );
+        let source = std::error::Error::source(&e).expect("the parameter's error");
+        assert!(
+            matches!(
+                source.downcast_ref::<ParameterError>(),
+                Some(&ParameterError::RangeOrder { from: 0.4, to: 0.3 })
+            ),
+            "{source:?}"
+        );
+        let mut s = spec("friction.no_such_key");
+        s.values = Some(vec![toml::Value::Float(0.3)]);
+        let e = resolve(&s, &base, DesignKind::Grid, "s.toml").unwrap_err();
+        let StudyError::Parameter { key, error, .. } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!(key, "friction.no_such_key");
+        let ParameterError::NotSettable(scenario) = error else {
+            panic!("{error:?}");
+        };
+        assert!(
+            e.to_string().starts_with(
+                "study s.toml: parameter friction.no_such_key: cannot be set in the base scenario: "
+            ) && e.to_string().ends_with(&scenario.to_string()),
+            "{e}"
+        );
+        assert!(std::error::Error::source(error).is_some_and(|c| c.is::<ScenarioError>()));
     }
 
     #[test]
