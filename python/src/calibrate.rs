@@ -102,7 +102,7 @@ impl PyCalibration {
     ) -> PyResult<Vec<(String, String, Bound<'py, pyo3::types::PyBytes>)>> {
         let figs = py
             .detach(|| slushsim::figures::calibration::render(&self.c))
-            .map_err(|e| Failure::Io(e.to_string()).into_py())?;
+            .map_err(|e| Failure::Io(chain(&e)).into_py())?;
         Ok(figs
             .into_iter()
             .map(|f| (f.name, f.title, pyo3::types::PyBytes::new(py, &f.png)))

@@ -62,7 +62,7 @@ impl PyConvergence {
     ) -> PyResult<Vec<(String, String, Bound<'py, PyBytes>)>> {
         let figs = py
             .detach(|| slushsim::figures::convergence::render(&self.r))
-            .map_err(|e| Failure::Io(e).into_py())?;
+            .map_err(|e| Failure::Io(chain(&e)).into_py())?;
         Ok(figs
             .into_iter()
             .map(|f| (f.name, f.title, PyBytes::new(py, &f.png)))

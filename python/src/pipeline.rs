@@ -192,7 +192,7 @@ pub fn figures_of(
         columns: out.table.figure_data(),
         summary: out.summary.clone(),
     };
-    render_all(&r, o).map_err(Failure::Io)
+    render_all(&r, o).map_err(|e| Failure::Io(chain(&e)))
 }
 
 /// Writes the result set `slushsim run --out dir` writes: timeseries.csv,

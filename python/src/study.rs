@@ -30,7 +30,7 @@ fn study_failure(e: study::StudyError) -> Failure {
         }
         study::StudyError::Io { .. }
         | study::StudyError::KeptRun { .. }
-        | study::StudyError::Figures { .. } => Failure::Io(chain(&e)),
+        | study::StudyError::Figures(_) => Failure::Io(chain(&e)),
         _ => Failure::Run(chain(&e)),
     }
 }

@@ -68,8 +68,7 @@ pub fn load_results(dir: &Path) -> Result<Results> {
         .with_context(|| format!("cannot read {}", json_path.display()))?;
     let summary: Summary = serde_json::from_str(&json)
         .with_context(|| format!("{} is not a slushsim summary", json_path.display()))?;
-    let columns =
-        Columns::read(&dir.join("timeseries.csv"), None, &["mu_T"]).map_err(anyhow::Error::msg)?;
+    let columns = Columns::read(&dir.join("timeseries.csv"), None, &["mu_T"])?;
     Ok(Results { columns, summary })
 }
 
@@ -89,7 +88,7 @@ pub fn run(a: PlotCmd) -> Result<()> {
             return super::rolling::plot(dir);
         }
         let r = load_results(dir)?;
-        let figs = render_all(&r, &a.plot.options()).map_err(anyhow::Error::msg)?;
+        let figs = render_all(&r, &a.plot.options())?;
         let k = write_figures(dir, &figs)?;
         if !a.quiet {
             outln!(
@@ -105,13 +104,10 @@ pub fn run(a: PlotCmd) -> Result<()> {
             &d.join("timeseries.csv"),
             Some(cols),
             &cols.iter().map(String::as_str).collect::<Vec<_>>(),
-        )
-        .map_err(anyhow::Error::msg)?;
+        )?;
         series.push((d.display().to_string(), c));
     }
-    let fig = overlay(&series, cols)
-        .map_err(anyhow::Error::msg)
-        .context("--columns")?;
+    let fig = overlay(&series, cols).context("--columns")?;
     let written = match &a.out {
         Some(p) => {
             let bytes = match p.extension().and_then(|e| e.to_str()) {

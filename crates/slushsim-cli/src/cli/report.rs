@@ -34,7 +34,7 @@ pub fn run(a: ReportCmd) -> Result<()> {
         return calibration_report(&a.dir, a.quiet);
     }
     let r = load_results(&a.dir)?;
-    let figs = render_all(&r, &a.plot.options()).map_err(anyhow::Error::msg)?;
+    let figs = render_all(&r, &a.plot.options())?;
     let path = a.dir.join("report.html");
     write_atomic(&path, slushsim::report::html(&r, &figs).as_bytes())
         .with_context(|| format!("cannot write {}", path.display()))?;

@@ -217,7 +217,7 @@ fn print_fit_and_measurement(s: &RollingSummary) {
 }
 
 fn write_figures(dir: &Path, data: &RollingData) -> Result<usize> {
-    let figs = render_rolling(data).map_err(anyhow::Error::msg)?;
+    let figs = render_rolling(data)?;
     let fdir = dir.join("figures");
     std::fs::create_dir_all(&fdir).with_context(|| format!("cannot create {}", fdir.display()))?;
     for f in &figs {
@@ -243,15 +243,11 @@ fn read(dir: &Path, name: &str) -> Result<String> {
 fn load(dir: &Path) -> Result<RollingData> {
     let summary: RollingSummary = serde_json::from_str(&read(dir, "summary.json")?)
         .with_context(|| format!("{}/summary.json is not a rolling summary", dir.display()))?;
-    let passages =
-        Columns::parse(&read(dir, "passages.csv")?, "passages.csv").map_err(anyhow::Error::msg)?;
+    let passages = Columns::parse(&read(dir, "passages.csv")?, "passages.csv")?;
     let mut series = Vec::new();
     for &k in &summary.recorded_passages {
         let name = format!("passage_{k}.csv");
-        series.push((
-            k,
-            Columns::parse(&read(dir, &name)?, &name).map_err(anyhow::Error::msg)?,
-        ));
+        series.push((k, Columns::parse(&read(dir, &name)?, &name)?));
     }
     Ok(RollingData {
         summary,
@@ -273,7 +269,7 @@ pub fn plot(dir: &Path) -> Result<()> {
 /// `slushsim report DIR` of a rolling run.
 pub fn report(dir: &Path) -> Result<()> {
     let data = load(dir)?;
-    let figs = render_rolling(&data).map_err(anyhow::Error::msg)?;
+    let figs = render_rolling(&data)?;
     let tir = std::fs::read_to_string(dir.join("mu_bar.tir")).ok();
     let html = slushsim::report::rolling_html(&data.summary, tir.as_deref(), &figs);
     let path = dir.join("report.html");

@@ -363,7 +363,7 @@ fn write_set(
             columns: f.columns(),
             summary: summary.clone(),
         };
-        let figs = render_all(&r, &plot.options()).map_err(anyhow::Error::msg)?;
+        let figs = render_all(&r, &plot.options())?;
         check_interrupt(" while drawing the figures")?;
         let k = write_figures(dir.path(), &figs)?;
         return Ok((summary, Some(k)));

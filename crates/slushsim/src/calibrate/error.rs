@@ -59,10 +59,8 @@ pub enum CalibrateError {
     },
 }
 
-/// Why the model cannot be evaluated at a point of a calibration: the
-/// bounded least-squares method rejects a trial step there
-/// ([`crate::lsq::Problem::Error`]), and reports it (as its source) when it
-/// happens at a start or in the Jacobian.
+/// Why the model cannot be evaluated at a point of a calibration (one run
+/// at one set of parameter values).
 #[derive(Debug, Error)]
 pub enum EvalError {
     /// The fitted values cannot be set in the scenario.
@@ -70,13 +68,13 @@ pub enum EvalError {
     Parameters(Box<CalibrateError>),
     /// The scenario with the fitted values is not a valid model.
     #[error(transparent)]
-    Scenario(#[from] ScenarioError),
+    Scenario(Box<ScenarioError>),
     /// The run of the force coefficient failed.
     #[error(transparent)]
-    Trace(#[from] TraceError),
+    Trace(Box<TraceError>),
     /// The rolling run (compared = "mu_bar") failed.
     #[error(transparent)]
-    Rolling(#[from] RollingError),
+    Rolling(Box<RollingError>),
     /// A compared passage is not in the rolling run: the fitted parameters
     /// changed the schedule.
     #[error("passage {0} is not in the rolling run")]
@@ -84,6 +82,37 @@ pub enum EvalError {
     /// A compared passage's mean force coefficient is not finite.
     #[error("mu_bar of passage {0} is not finite")]
     MuBarNotFinite(usize),
+}
+
+// The run errors are boxed: they are large, and an error of every
+// rejected trial moves through the least-squares method.
+impl From<ScenarioError> for EvalError {
+    fn from(e: ScenarioError) -> Self {
+        EvalError::Scenario(Box::new(e))
+    }
+}
+
+impl From<TraceError> for EvalError {
+    fn from(e: TraceError) -> Self {
+        EvalError::Trace(Box::new(e))
+    }
+}
+
+impl From<RollingError> for EvalError {
+    fn from(e: RollingError) -> Self {
+        EvalError::Rolling(Box::new(e))
+    }
+}
+
+/// Why the calibration's residuals or a column of their Jacobian cannot be
+/// evaluated at a point: the bounded least-squares method rejects a trial
+/// step there ([`crate::lsq::Problem::Error`]), and reports it (as its
+/// source) when it happens at a start or in the Jacobian.
+#[derive(Debug, Error)]
+pub enum ObjectiveError {
+    /// The model run at the point failed.
+    #[error(transparent)]
+    Run(#[from] EvalError),
     /// A Jacobian column: the model fails at both difference points.
     #[error("the model fails on both sides of {key} = {value}: {source}")]
     BothSides {
@@ -91,8 +120,9 @@ pub enum EvalError {
         key: String,
         /// Its value at the point.
         value: f64,
+        /// The failure of the last difference point tried.
         #[source]
-        source: Box<EvalError>,
+        source: EvalError,
     },
     /// A Jacobian column: neither difference step stays inside the bounds.
     #[error(

@@ -52,7 +52,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-pub use error::{CalibrateError, EvalError};
+pub use error::{CalibrateError, EvalError, ObjectiveError};
 pub use multistart::latin_hypercube;
 pub use options::{CalibrationOptions, Compared, DEFAULT_BANDWIDTH_HZ, Target, Weighting};
 pub use result::{

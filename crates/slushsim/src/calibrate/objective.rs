@@ -29,7 +29,7 @@ use rayon::prelude::*;
 
 use super::Compared;
 use super::compare::Comparison;
-use super::error::EvalError;
+use super::error::{EvalError, ObjectiveError};
 pub use super::options::JacobianKind;
 use super::spec::{FitParameter, with_params};
 use crate::lsq::Problem;
@@ -278,7 +278,7 @@ impl Objective {
     }
 
     /// The step sequence of a run at `z`: remembered, or by a new run.
-    fn steps_at(&self, z: &[f64]) -> Result<Arc<Vec<f64>>, EvalError> {
+    fn steps_at(&self, z: &[f64]) -> Result<Arc<Vec<f64>>, ObjectiveError> {
         let found = self
             .steps
             .lock()
@@ -329,16 +329,12 @@ impl Objective {
         r: &[f64],
         k: usize,
         steps: &[f64],
-    ) -> Result<Vec<f64>, EvalError> {
+    ) -> Result<Vec<f64>, ObjectiveError> {
         let h = self.fd_step;
         let (key, value) = (self.params[k].key.clone(), self.params[k].from_unit(z[k]));
         let fails = |e: Option<EvalError>| match e {
-            Some(e) => EvalError::BothSides {
-                key,
-                value,
-                source: Box::new(e),
-            },
-            None => EvalError::StepOutside { key, value },
+            Some(source) => ObjectiveError::BothSides { key, value, source },
+            None => ObjectiveError::StepOutside { key, value },
         };
         if self.jacobian == JacobianKind::Central {
             let up = self.shifted(z, k, h, &[]);
@@ -371,7 +367,12 @@ impl Objective {
     }
 
     /// One Jacobian column at `z` (see [`Objective::column_with`]).
-    pub(crate) fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, EvalError> {
+    pub(crate) fn column(
+        &self,
+        z: &[f64],
+        r: &[f64],
+        k: usize,
+    ) -> Result<Vec<f64>, ObjectiveError> {
         let steps = match self.jacobian {
             JacobianKind::Replay => self.steps_at(z)?,
             JacobianKind::Central | JacobianKind::Forward => Arc::new(Vec::new()),
@@ -393,23 +394,23 @@ impl Objective {
 }
 
 impl Problem for Objective {
-    type Error = EvalError;
+    type Error = ObjectiveError;
     fn residual_count(&self) -> usize {
         self.weights.len()
     }
-    fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), EvalError> {
+    fn residuals(&self, z: &[f64], r: &mut [f64]) -> Result<(), ObjectiveError> {
         let e = self.evaluate(&self.values(z), None, None)?;
         self.remember(z, e.steps.clone());
         self.residuals_of(&e.mu, r);
         Ok(())
     }
-    fn jacobian(&self, z: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), EvalError> {
+    fn jacobian(&self, z: &[f64], r: &[f64], jac: &mut [f64]) -> Result<(), ObjectiveError> {
         let n = r.len();
         let steps = match self.jacobian {
             JacobianKind::Replay => self.steps_at(z)?,
             JacobianKind::Central | JacobianKind::Forward => Arc::new(Vec::new()),
         };
-        let cols: Vec<Result<Vec<f64>, EvalError>> = (0..z.len())
+        let cols: Vec<Result<Vec<f64>, ObjectiveError>> = (0..z.len())
             .into_par_iter()
             .map(|k| self.column_with(z, r, k, &steps))
             .collect();
@@ -445,7 +446,7 @@ impl Residuals for Objective {
     fn params(&self) -> &[FitParameter] {
         &self.params
     }
-    fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, EvalError> {
+    fn column(&self, z: &[f64], r: &[f64], k: usize) -> Result<Vec<f64>, ObjectiveError> {
         Objective::column(self, z, r, k)
     }
     fn values(&self, z: &[f64]) -> Vec<f64> {
@@ -522,11 +523,11 @@ mod tests {
             1e-2,
         );
         let e = obj.column(&[0.5], &[0.0, 0.0], 0).unwrap_err();
-        let EvalError::BothSides { key, value, source } = &e else {
+        let ObjectiveError::BothSides { key, value, source } = &e else {
             panic!("{e:?}");
         };
         assert_eq!((key.as_str(), *value), ("friction.no_such_key", 1.0));
-        assert!(matches!(**source, EvalError::Parameters(_)), "{source:?}");
+        assert!(matches!(source, EvalError::Parameters(_)), "{source:?}");
         let text = e.to_string();
         assert!(
             text.starts_with("the model fails on both sides of friction.no_such_key = 1: ")
@@ -534,13 +535,14 @@ mod tests {
             "{text}"
         );
         let cause = std::error::Error::source(&e).expect("the run's error");
+        assert!(cause.is::<EvalError>(), "{cause:?}");
         assert_eq!(cause.to_string(), source.to_string());
         // no difference step inside the bounds: its own variant
         let mut narrow = obj.with_weights(vec![1.0, 1.0]);
         narrow.fd_step = 2.0;
         narrow.jacobian = JacobianKind::Central;
         let e = narrow.column(&[0.5], &[0.0, 0.0], 0).unwrap_err();
-        assert!(matches!(e, EvalError::StepOutside { .. }), "{e:?}");
+        assert!(matches!(e, ObjectiveError::StepOutside { .. }), "{e:?}");
         assert!(
             e.to_string()
                 .ends_with("the difference step leaves the bounds"),

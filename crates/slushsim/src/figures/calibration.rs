@@ -6,8 +6,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    COLORS, DrawResult, Figure, H, Line, W, axes, draw_legend, draw_lines, encode_png, err, range,
-    register_font,
+    COLORS, DrawResult, Figure, FigureError, H, Line, W, axes, draw_legend, draw_lines, encode_png,
+    err, range, register_font,
 };
 use crate::calibrate::Calibration;
 
@@ -277,10 +277,10 @@ fn draw<DB: DrawingBackend>(
 }
 
 /// Draws the calibration figures (the heat map only with two or more parameters).
-pub fn render(c: &Calibration) -> Result<Vec<Figure>, String> {
+pub fn render(c: &Calibration) -> Result<Vec<Figure>, FigureError> {
     register_font();
     if c.series.t.len() < 2 {
-        return Err("the calibration has fewer than 2 compared samples to draw".into());
+        return Err(FigureError::TooFewSamples);
     }
     let mut kinds = vec![Kind::Time, Kind::Slip, Kind::Residuals];
     if c.parameters.len() > 1 {

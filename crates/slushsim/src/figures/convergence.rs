@@ -6,7 +6,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    COLORS, DrawResult, Figure, H, Line, W, encode_png, err, line_chart_at, register_font,
+    COLORS, DrawResult, Figure, FigureError, H, Line, W, encode_png, err, line_chart_at,
+    register_font,
 };
 use crate::convergence::{ConvergenceResult, MetricStudy};
 
@@ -213,7 +214,7 @@ fn profile<DB: DrawingBackend>(r: &ConvergenceResult, root: &DrawingArea<DB, Shi
 }
 
 /// Every figure of a study: `convergence_<metric>` and `convergence_heat_profile`.
-pub fn render(r: &ConvergenceResult) -> Result<Vec<Figure>, String> {
+pub fn render(r: &ConvergenceResult) -> Result<Vec<Figure>, FigureError> {
     register_font();
     let mut kinds: Vec<(Kind, String, String)> = r
         .metrics

@@ -6,11 +6,14 @@
 use std::collections::HashMap;
 use std::io::BufRead;
 
+use super::{FigureError, MissingColumn};
 use crate::output::Summary;
 
 /// Columns of a time series by header name.
 #[derive(Debug, Clone, Default)]
 pub struct Columns {
+    /// The file the columns come from (messages).
+    file: String,
     names: Vec<String>,
     data: HashMap<String, Vec<f64>>,
 }
@@ -18,30 +21,47 @@ pub struct Columns {
 impl Columns {
     /// Parses `timeseries.csv` text (comment lines starting with `#`
     /// skipped, an empty cell is NaN), keeping every row.
-    pub fn parse(text: &str, file: &str) -> Result<Self, String> {
+    pub fn parse(text: &str, file: &str) -> Result<Self, FigureError> {
         let mut lines = text
             .lines()
             .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
-        let header = lines.next().ok_or_else(|| format!("{file}: empty file"))?;
+        let header = lines.next().ok_or_else(|| FigureError::EmptyFile {
+            file: file.to_string(),
+        })?;
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
         let mut rows = Vec::new();
         for (k, line) in lines.enumerate() {
             let mut row = vec![0.0; names.len()];
-            parse_row(line, &names, &mut row)
-                .map_err(|m| format!("{file}, line {}: {m}", k + 2))?;
+            parse_row(line, &names, &mut row).map_err(|e| e.at(file, k + 2))?;
             rows.push(row);
         }
-        Ok(Columns::from_rows(names, &rows))
+        Ok(Columns::from_rows(names, &rows).named(file))
     }
 
-    /// Columns from names and rows (each row one value per name).
+    /// Columns from names and rows (each row one value per name), of the
+    /// run's `timeseries.csv` until [`Columns::named`] names another file.
     pub fn from_rows(names: Vec<String>, rows: &[Vec<f64>]) -> Self {
         let data = names
             .iter()
             .enumerate()
             .map(|(j, n)| (n.clone(), rows.iter().map(|r| r[j]).collect()))
             .collect();
-        Columns { names, data }
+        Columns {
+            file: "timeseries.csv".to_string(),
+            names,
+            data,
+        }
+    }
+
+    /// The same columns, from the file `file` (as the messages name it).
+    pub fn named(mut self, file: &str) -> Self {
+        self.file = file.to_string();
+        self
+    }
+
+    /// The file the columns come from.
+    pub fn file(&self) -> &str {
+        &self.file
     }
 
     /// Reads `timeseries.csv` line by line through a [`Decimator`] (so a
@@ -52,15 +72,19 @@ impl Columns {
         path: &std::path::Path,
         wanted: Option<&[String]>,
         keys: &[&str],
-    ) -> Result<Self, String> {
+    ) -> Result<Self, FigureError> {
         let file = path.display().to_string();
-        let f = std::fs::File::open(path).map_err(|e| format!("cannot read {file}: {e}"))?;
+        let unread = |error| FigureError::Read {
+            file: file.clone(),
+            error,
+        };
+        let f = std::fs::File::open(path).map_err(unread)?;
         let mut lines = std::io::BufReader::new(f).lines().enumerate();
         let header = loop {
             match lines.next() {
-                None => return Err(format!("{file}: empty file")),
+                None => return Err(FigureError::EmptyFile { file }),
                 Some((_, l)) => {
-                    let l = l.map_err(|e| format!("cannot read {file}: {e}"))?;
+                    let l = l.map_err(unread)?;
                     if !l.starts_with('#') && !l.trim().is_empty() {
                         break l;
                     }
@@ -73,9 +97,14 @@ impl Columns {
             Some(w) => {
                 let mut p = vec![0];
                 for name in w {
-                    let j = all.iter().position(|n| n == name).ok_or_else(|| {
-                        format!("{file} has no column `{name}`; it has {}", all.join(", "))
-                    })?;
+                    let j = all
+                        .iter()
+                        .position(|n| n == name)
+                        .ok_or_else(|| MissingColumn {
+                            file: file.clone(),
+                            column: name.clone(),
+                            available: all.clone(),
+                        })?;
                     if !p.contains(&j) {
                         p.push(j);
                     }
@@ -91,22 +120,26 @@ impl Columns {
         let mut dec = Decimator::new(names.len(), key_idx);
         let mut row = vec![0.0; all.len()];
         for (k, line) in lines {
-            let line = line.map_err(|e| format!("cannot read {file}: {e}"))?;
+            let line = line.map_err(unread)?;
             if line.starts_with('#') || line.trim().is_empty() {
                 continue;
             }
-            parse_row(&line, &all, &mut row).map_err(|m| format!("{file}, line {}: {m}", k + 1))?;
+            parse_row(&line, &all, &mut row).map_err(|e| e.at(&file, k + 1))?;
             dec.push(pick.iter().map(|&j| row[j]).collect());
         }
-        Ok(Columns::from_rows(names, &dec.rows()))
+        Ok(Columns::from_rows(names, &dec.rows()).named(&file))
     }
 
-    /// A column, or an error naming it.
-    pub fn get(&self, name: &str) -> Result<&[f64], String> {
+    /// A column, or an error naming it, the file and the columns it has.
+    pub fn get(&self, name: &str) -> Result<&[f64], MissingColumn> {
         self.data
             .get(name)
             .map(Vec::as_slice)
-            .ok_or_else(|| format!("timeseries.csv has no column `{name}`"))
+            .ok_or_else(|| MissingColumn {
+                file: self.file.clone(),
+                column: name.to_string(),
+                available: self.names.clone(),
+            })
     }
 
     /// Whether a column exists.
@@ -132,18 +165,43 @@ impl Columns {
     }
 }
 
-fn parse_row(line: &str, names: &[String], row: &mut [f64]) -> Result<(), String> {
+/// What is wrong with a row, before the file and line are known.
+enum RowError {
+    NotANumber { cell: String, column: String },
+    Length { values: usize, columns: usize },
+}
+
+impl RowError {
+    /// The error at line `line` of `file`.
+    fn at(self, file: &str, line: usize) -> FigureError {
+        let file = file.to_string();
+        match self {
+            RowError::NotANumber { cell, column } => FigureError::NotANumber {
+                file,
+                line,
+                cell,
+                column,
+            },
+            RowError::Length { values, columns } => FigureError::RowLength {
+                file,
+                line,
+                values,
+                columns,
+            },
+        }
+    }
+}
+
+fn parse_row(line: &str, names: &[String], row: &mut [f64]) -> Result<(), RowError> {
     let mut n = 0;
     for (j, cell) in line.split(',').enumerate() {
         let c = cell.trim();
         let v = if c.is_empty() {
             f64::NAN
         } else {
-            c.parse().map_err(|_| {
-                format!(
-                    "`{cell}` in column `{}` is not a number",
-                    names.get(j).map(String::as_str).unwrap_or("?")
-                )
+            c.parse().map_err(|_| RowError::NotANumber {
+                cell: cell.to_string(),
+                column: names.get(j).map_or("?", String::as_str).to_string(),
             })?
         };
         if j < row.len() {
@@ -152,7 +210,10 @@ fn parse_row(line: &str, names: &[String], row: &mut [f64]) -> Result<(), String
         n += 1;
     }
     if n != names.len() {
-        return Err(format!("{n} values for {} columns", names.len()));
+        return Err(RowError::Length {
+            values: n,
+            columns: names.len(),
+        });
     }
     Ok(())
 }
@@ -291,6 +352,73 @@ pub struct Results {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A missing column names the column, the file and the columns it has;
+    /// a bad cell names the file, the line and the column.
+    #[test]
+    fn errors_name_the_file_the_line_and_the_column() {
+        let c =
+            Columns::parse("# a comment\nt,v_1\n0,1\n0.1,2\n", "runs/a/timeseries.csv").unwrap();
+        let e = c.get("v_9").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "runs/a/timeseries.csv has no column `v_9`; it has t, v_1"
+        );
+        assert_eq!(
+            (e.file.as_str(), e.column.as_str(), e.available.len()),
+            ("runs/a/timeseries.csv", "v_9", 2)
+        );
+        let e = Columns::parse("t,v_1\n0,1\n0.1,x\n", "p.csv").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "p.csv, line 3: `x` in column `v_1` is not a number"
+        );
+        let e = Columns::parse("t,v_1\n0,1,2\n", "p.csv").unwrap_err();
+        assert_eq!(e.to_string(), "p.csv, line 2: 3 values for 2 columns");
+        let e = Columns::parse("# only a comment\n", "p.csv").unwrap_err();
+        assert_eq!(e.to_string(), "p.csv: empty file");
+        // the run's own columns are those of its timeseries.csv
+        let own = Columns::from_rows(vec!["t".into()], &[vec![0.0]]);
+        assert!(
+            own.get("h")
+                .unwrap_err()
+                .to_string()
+                .starts_with("timeseries.csv has no column `h`")
+        );
+    }
+
+    /// A file that cannot be opened keeps the I/O error as its source; an
+    /// overlay's series that lacks a column is named, with the missing
+    /// column as its source.
+    #[test]
+    fn a_read_error_and_an_overlay_series_keep_their_cause() {
+        let e = Columns::read(
+            std::path::Path::new("/no/such/dir/timeseries.csv"),
+            None,
+            &[],
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("cannot read /no/such/dir/timeseries.csv: "),
+            "{e}"
+        );
+        let io = std::error::Error::source(&e).and_then(|s| s.downcast_ref::<std::io::Error>());
+        assert_eq!(
+            io.map(std::io::Error::kind),
+            Some(std::io::ErrorKind::NotFound)
+        );
+        let c = Columns::parse("t,v_1\n0,1\n0.1,2\n", "timeseries.csv").unwrap();
+        let e = super::super::overlay(&[("run a".into(), c)], &["v_2".into()]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "run a: timeseries.csv has no column `v_2`; it has t, v_1"
+        );
+        let source = std::error::Error::source(&e).and_then(|s| s.downcast_ref::<MissingColumn>());
+        assert_eq!(source.map(|m| m.column.as_str()), Some("v_2"), "{e:?}");
+        let e = super::super::overlay(&[], &[]).unwrap_err();
+        assert!(matches!(e, FigureError::NoColumns), "{e}");
+    }
 
     #[test]
     fn decimator_keeps_short_streams_whole_and_peaks_of_long_ones() {

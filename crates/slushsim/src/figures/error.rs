@@ -40,3 +40,91 @@ impl PlotOptionError {
         }
     }
 }
+
+/// A column that is not in its file.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("{file} has no column `{column}`; it has {}", available.join(", "))]
+pub struct MissingColumn {
+    /// The file, as the messages name it.
+    pub file: String,
+    pub column: String,
+    /// The columns the file has.
+    pub available: Vec<String>,
+}
+
+/// Why a figure cannot be drawn: data that lacks what it needs (naming the
+/// file and the column), or a failure of the drawing backend or the PNG
+/// encoder (their text kept).
+#[derive(Debug, Error)]
+pub enum FigureError {
+    /// A file cannot be read.
+    #[error("cannot read {file}: {error}")]
+    Read {
+        file: String,
+        #[source]
+        error: std::io::Error,
+    },
+    /// A file without a header line.
+    #[error("{file}: empty file")]
+    EmptyFile { file: String },
+    /// A cell that is not a number (an empty cell is NaN, not an error).
+    #[error("{file}, line {line}: `{cell}` in column `{column}` is not a number")]
+    NotANumber {
+        file: String,
+        /// 1-based line of the file.
+        line: usize,
+        cell: String,
+        column: String,
+    },
+    /// A row with another number of values than the header has names.
+    #[error("{file}, line {line}: {values} values for {columns} columns")]
+    RowLength {
+        file: String,
+        /// 1-based line of the file.
+        line: usize,
+        values: usize,
+        columns: usize,
+    },
+    /// A column the figure (or the caller) needs is not in the file.
+    #[error(transparent)]
+    MissingColumn(#[from] MissingColumn),
+    /// A time series without the layer velocities the run figures are built on.
+    #[error("{file} has no layer velocity columns v_1..v_N")]
+    NoLayers { file: String },
+    /// A time series too short to draw.
+    #[error("{file} needs at least 2 rows to draw, it has {rows}")]
+    TooFewRows { file: String, rows: usize },
+    /// An overlay without columns.
+    #[error("no columns to draw: name at least one column of timeseries.csv")]
+    NoColumns,
+    /// An overlay's series (a results directory) that cannot be drawn.
+    #[error("{label}: {source}")]
+    Series {
+        /// The series' label (its directory).
+        label: String,
+        #[source]
+        source: MissingColumn,
+    },
+    /// A velocity-profile instant `t` \[s\] outside the run `[0, t_end]`.
+    #[error("instant {t} s is outside the run (0 to {t_end} s)")]
+    InstantOutside { t: f64, t_end: f64 },
+    /// A rolling run without passages.
+    #[error("passages.csv has no passages to draw")]
+    NoPassages,
+    /// A calibration with fewer than 2 compared samples.
+    #[error("the calibration has fewer than 2 compared samples to draw")]
+    TooFewSamples,
+    /// A study figure of a metric the study does not have.
+    #[error("the study has no metric `{0}`")]
+    NoSuchMetric(String),
+    /// A figure option that does not fit the data.
+    #[error(transparent)]
+    Option(#[from] PlotOptionError),
+    /// The drawing backend failed (plotters' error, as text: its type is
+    /// generic over the backend).
+    #[error("drawing failed: {message}")]
+    Draw { message: String },
+    /// The PNG encoder failed.
+    #[error("PNG encoding failed: {0}")]
+    Png(#[source] png::EncodingError),
+}

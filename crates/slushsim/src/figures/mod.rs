@@ -24,7 +24,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 pub use data::{Columns, Decimator, Results};
-pub use error::PlotOptionError;
+pub use error::{FigureError, MissingColumn, PlotOptionError};
 
 use crate::measure::fit::{MagicFormula, fit_magic_formula};
 
@@ -177,12 +177,16 @@ fn range<'a>(lines: impl Iterator<Item = &'a Line>, axis: usize, pad: f64) -> (f
     (lo - d, hi + d)
 }
 
-type DrawResult = Result<(), String>;
+type DrawResult = Result<(), FigureError>;
 
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-fn err<E: std::fmt::Display>(e: E) -> String {
-    format!("drawing failed: {e}")
+/// A drawing backend's error, as its text (plotters' error type is generic
+/// over the backend).
+fn err<E: std::fmt::Display>(e: E) -> FigureError {
+    FigureError::Draw {
+        message: e.to_string(),
+    }
 }
 
 /// The chart frame every line figure shares: caption, margins, labelled mesh.
@@ -193,7 +197,7 @@ fn axes<'a, DB: DrawingBackend>(
     yl: &str,
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
-) -> Result<Chart<'a, DB>, String> {
+) -> Result<Chart<'a, DB>, FigureError> {
     let size = if title.chars().count() > 60 { 26 } else { 28 };
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", size))
@@ -357,8 +361,8 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn col(&self, name: &str) -> Result<&[f64], String> {
-        self.c.get(name)
+    fn col(&self, name: &str) -> Result<&[f64], FigureError> {
+        Ok(self.c.get(name)?)
     }
 
     /// Fig. 4b: μ_x against slip with the Magic Formula fit, and the model's
@@ -485,8 +489,7 @@ impl Ctx<'_> {
             vec![n.saturating_sub(1).max(1), n],
             n,
             "velocity layers",
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         let mut lines = self.layer_lines(&ls, "v")?;
         let mut d = Line::new("drum V_dr", t, self.col("V_dr")?, 5);
         d.width = 1;
@@ -537,8 +540,7 @@ impl Ctx<'_> {
             vec![n.saturating_sub(1).max(1), (n / 2).max(1)],
             n,
             "heat layers",
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         let lines = self.layer_lines(&ls, "Q")?;
         line_chart(
             root,
@@ -589,7 +591,7 @@ impl Ctx<'_> {
     }
 
     /// One line per layer of the column `SYM_i` against time.
-    fn layer_lines(&self, layers: &[usize], sym: &str) -> Result<Vec<Line>, String> {
+    fn layer_lines(&self, layers: &[usize], sym: &str) -> Result<Vec<Line>, FigureError> {
         let t = self.col("t")?;
         layers
             .iter()
@@ -604,7 +606,10 @@ impl Ctx<'_> {
     fn velocity_profile<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let t = self.col("t")?;
         let n = self.n;
-        let t_end = *t.last().ok_or("empty time series")?;
+        let t_end = *t.last().ok_or_else(|| FigureError::TooFewRows {
+            file: self.c.file().to_string(),
+            rows: 0,
+        })?;
         let t_peak = self.r.summary.peak_time;
         let instants = self
             .o
@@ -615,9 +620,7 @@ impl Ctx<'_> {
         let mut lines = Vec::new();
         for (k, &ti) in instants.iter().enumerate() {
             if !(ti.is_finite() && ti >= t[0] && ti <= t_end) {
-                return Err(format!(
-                    "instant {ti} s is outside the run (0 to {t_end} s)"
-                ));
+                return Err(FigureError::InstantOutside { t: ti, t_end });
             }
             let j = t.partition_point(|&x| x < ti).min(t.len() - 1);
             let hh = h[j] * 1e3;
@@ -749,17 +752,14 @@ fn draw_with_scatter<DB: DrawingBackend>(
     draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
 
-fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, String> {
+fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, FigureError> {
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        let mut wr = enc
-            .write_header()
-            .map_err(|e| format!("PNG encoding failed: {e}"))?;
-        wr.write_image_data(rgb)
-            .map_err(|e| format!("PNG encoding failed: {e}"))?;
+        let mut wr = enc.write_header().map_err(FigureError::Png)?;
+        wr.write_image_data(rgb).map_err(FigureError::Png)?;
     }
     Ok(out)
 }
@@ -794,7 +794,7 @@ fn render(
     title: &str,
     draw: impl Fn(&DrawingArea<bitmap::Png, Shift>) -> DrawResult,
     draw_svg: impl Fn(&DrawingArea<SVGBackend, Shift>) -> DrawResult,
-) -> Result<Figure, String> {
+) -> Result<Figure, FigureError> {
     let mut rgb = vec![0u8; (W * H * 3) as usize];
     {
         let root = bitmap::Png::with_buffer(&mut rgb, (W, H)).into_drawing_area();
@@ -819,14 +819,18 @@ fn render(
 }
 
 /// Draws every figure that applies to these results.
-pub fn render_all(r: &Results, o: &PlotOptions) -> Result<Vec<Figure>, String> {
+pub fn render_all(r: &Results, o: &PlotOptions) -> Result<Vec<Figure>, FigureError> {
     register_font();
     let n = r.columns.layers();
+    let file = || r.columns.file().to_string();
     if n == 0 {
-        return Err("timeseries.csv has no layer velocity columns v_1..v_N".into());
+        return Err(FigureError::NoLayers { file: file() });
     }
     if r.columns.len() < 2 {
-        return Err("timeseries.csv needs at least 2 rows to draw".into());
+        return Err(FigureError::TooFewRows {
+            file: file(),
+            rows: r.columns.len(),
+        });
     }
     let ctx = Ctx {
         c: &r.columns,
@@ -849,16 +853,20 @@ pub fn render_all(r: &Results, o: &PlotOptions) -> Result<Vec<Figure>, String> {
 
 /// One figure of `columns` against time for each labelled series (results
 /// directories): the everyday comparison of runs.
-pub fn overlay(series: &[(String, Columns)], columns: &[String]) -> Result<Figure, String> {
+pub fn overlay(series: &[(String, Columns)], columns: &[String]) -> Result<Figure, FigureError> {
     register_font();
     if columns.is_empty() {
-        return Err("no columns to draw: name at least one column of timeseries.csv".into());
+        return Err(FigureError::NoColumns);
     }
     let mut lines = Vec::new();
     for (label, c) in series {
-        let t = c.get("t")?;
+        let in_series = |source| FigureError::Series {
+            label: label.clone(),
+            source,
+        };
+        let t = c.get("t").map_err(in_series)?;
         for name in columns {
-            let y = c.get(name).map_err(|e| format!("{label}: {e}"))?;
+            let y = c.get(name).map_err(in_series)?;
             let l = if series.len() > 1 {
                 format!("{label}: {name}")
             } else {

@@ -8,8 +8,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    Columns, DrawResult, Figure, H, Line, W, axes, draw_legend, draw_lines, encode_png, err,
-    line_chart, line_chart_at, range, register_font,
+    Columns, DrawResult, Figure, FigureError, H, Line, W, axes, draw_legend, draw_lines,
+    encode_png, err, line_chart, line_chart_at, range, register_font,
 };
 use crate::measure::fit::MagicFormula;
 use crate::rolling::output::RollingSummary;
@@ -289,10 +289,10 @@ fn name(kind: Kind, data: &RollingData) -> (String, String) {
 }
 
 /// Draws every rolling figure (PNG and SVG).
-pub fn render_rolling(data: &RollingData) -> Result<Vec<Figure>, String> {
+pub fn render_rolling(data: &RollingData) -> Result<Vec<Figure>, FigureError> {
     register_font();
     if data.passages.is_empty() {
-        return Err("passages.csv has no passages to draw".into());
+        return Err(FigureError::NoPassages);
     }
     let mut kinds = vec![Kind::MuSlip];
     if data.passages.has("mu_bar_y") {
@@ -339,10 +339,12 @@ mod planar {
 
     use super::RollingData;
     use crate::figures::planar::{self as figs, circle, spreads, static_coefficient};
-    use crate::figures::{DrawResult, Line, axes, draw_legend, draw_lines, line_chart_at, range};
+    use crate::figures::{
+        DrawResult, FigureError, Line, axes, draw_legend, draw_lines, line_chart_at, range,
+    };
 
     /// The x axis of the per-passage figures: α where it varies, else S_x.
-    fn axis(data: &RollingData) -> Result<(&[f64], &'static str), String> {
+    fn axis(data: &RollingData) -> Result<(&[f64], &'static str), FigureError> {
         let a = data.passages.get("alpha")?;
         Ok(if spreads(a) {
             (a, "slip angle α [deg]")

@@ -7,7 +7,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{COLORS, Chart, DrawResult, Figure, H, W, encode_png, err, register_font};
+use super::{COLORS, Chart, DrawResult, Figure, FigureError, H, W, encode_png, err, register_font};
 use crate::study::StudyData;
 use crate::study::analysis::MetricIndices;
 use crate::study::plan::DesignKind;
@@ -96,7 +96,7 @@ fn frame<'a, DB: DrawingBackend>(
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
     (fx, fy): (Fmt, Fmt),
-) -> Result<Chart<'a, DB>, String> {
+) -> Result<Chart<'a, DB>, FigureError> {
     let small = title_size < 24;
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", title_size))
@@ -164,7 +164,10 @@ impl Ctx<'_> {
     ) -> DrawResult {
         let keys = self.keys();
         let k = keys.len();
-        let y = self.d.column(metric).ok_or("no such metric")?;
+        let y = self
+            .d
+            .column(metric)
+            .ok_or_else(|| FigureError::NoSuchMetric(metric.to_string()))?;
         let cols = if k == 1 { 1 } else { 2 };
         let rows = k.div_ceil(cols);
         let panels = root.split_evenly((rows, cols));
@@ -310,7 +313,10 @@ impl Ctx<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> DrawResult {
         let keys = self.keys();
-        let z = self.d.column(metric).ok_or("no such metric")?;
+        let z = self
+            .d
+            .column(metric)
+            .ok_or_else(|| FigureError::NoSuchMetric(metric.to_string()))?;
         let (x, y) = (self.d.parameter(0), self.d.parameter(1));
         let levels = |v: &[f64]| {
             let mut l: Vec<f64> = v.iter().copied().filter(|a| a.is_finite()).collect();
@@ -454,7 +460,7 @@ fn affine_misfit(x: &[f64], y: &[f64]) -> Option<f64> {
     Some(worst / (hi - lo))
 }
 
-pub fn render(d: &StudyData) -> Result<Vec<Figure>, String> {
+pub fn render(d: &StudyData) -> Result<Vec<Figure>, FigureError> {
     register_font();
     let ctx = Ctx { d };
     let k = d.info.parameters.len();

@@ -304,7 +304,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, kind: Kind, p: &Panel
 pub fn render(
     r: &TireTestResult,
     compare: Option<(&str, &Mf61)>,
-) -> Result<Vec<super::Figure>, String> {
+) -> Result<Vec<super::Figure>, super::FigureError> {
     super::register_font();
     let mut figs = Vec::new();
     for kind in [Kind::Fx, Kind::Fy, Kind::Mz, Kind::Ellipse] {

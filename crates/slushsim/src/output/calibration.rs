@@ -19,7 +19,7 @@ pub enum CalibrationWriteError {
         error: std::io::Error,
     },
     #[error("cannot draw the calibration's figures: {0}")]
-    Figures(String),
+    Figures(#[source] crate::figures::FigureError),
     #[error("calibration.json: {0}")]
     Json(#[from] serde_json::Error),
 }

@@ -16,7 +16,7 @@ pub enum ConvergenceWriteError {
         source: std::io::Error,
     },
     #[error("cannot draw the figures: {0}")]
-    Figures(String),
+    Figures(#[source] crate::figures::FigureError),
 }
 
 /// Writes `dir/convergence.json`, `dir/convergence.csv` and, with

@@ -13,8 +13,8 @@ use thiserror::Error;
 use super::curve::{self, MeasuredComparison};
 use super::output::{RollingMeasurement, RollingSummary, passage_csv, passages_csv};
 use super::{RollingError, RollingResult, record_passage, rolling};
-use crate::figures::Columns;
 use crate::figures::rolling::{RollingData, render_rolling};
+use crate::figures::{Columns, FigureError};
 use crate::measure::{AnalysisOptions, Measurement};
 use crate::model::{Model, Signal};
 use crate::output::measurement::{fit_measured, tir_file};
@@ -37,8 +37,9 @@ pub enum RollingSetError {
         last: usize,
         steps: String,
     },
+    /// The passages' files cannot be read back, or their figures drawn.
     #[error("{0}")]
-    Output(String),
+    Figures(#[source] FigureError),
 }
 
 /// What a rolling run needs: the set-up of `slushsim run` ([`crate::setup::RunSetup`]).
@@ -244,7 +245,7 @@ impl RollingSet {
 
     /// The figures' data, from the files' text as `plot` reads them back.
     pub fn figure_data(&self) -> Result<RollingData, RollingSetError> {
-        let parse = |t: &str, name: &str| Columns::parse(t, name).map_err(RollingSetError::Output);
+        let parse = |t: &str, name: &str| Columns::parse(t, name).map_err(RollingSetError::Figures);
         Ok(RollingData {
             summary: self.summary.clone(),
             passages: parse(&self.passages_csv, "passages.csv")?,
@@ -258,7 +259,7 @@ impl RollingSet {
 
     /// The figures (PNG and SVG in memory).
     pub fn figures(&self) -> Result<Vec<crate::figures::Figure>, RollingSetError> {
-        render_rolling(&self.figure_data()?).map_err(RollingSetError::Output)
+        render_rolling(&self.figure_data()?).map_err(RollingSetError::Figures)
     }
 
     /// Writes passages.csv, passage_K.csv, mu_bar.tir and summary.json

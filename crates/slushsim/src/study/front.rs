@@ -94,7 +94,7 @@ pub fn run(
 
 /// The figures of a finished study directory, rendered (not written).
 pub fn figures(d: &StudyData) -> Result<Vec<Figure>, StudyError> {
-    crate::figures::study::render(d).map_err(|message| StudyError::Figures { message })
+    crate::figures::study::render(d).map_err(StudyError::Figures)
 }
 
 /// Reads the finished study in `dir` and draws its figures into

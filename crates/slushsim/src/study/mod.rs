@@ -119,8 +119,8 @@ pub enum StudyError {
         done: usize,
         points: usize,
     },
-    #[error("cannot draw the study's figures: {message}")]
-    Figures { message: String },
+    #[error("cannot draw the study's figures: {0}")]
+    Figures(#[source] crate::figures::FigureError),
 }
 
 /// Reads, checks and lays out a study file.

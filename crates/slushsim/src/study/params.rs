@@ -227,7 +227,7 @@ pub enum ParameterError {
     #[error("a grid design needs `values = [...]` or `from`, `to` and `steps`")]
     NotAGridDomain,
     #[error("cannot be set in the base scenario: {0}")]
-    NotSettable(#[source] ScenarioError),
+    NotSettable(#[source] Box<ScenarioError>),
     #[error("`values` is empty")]
     NoValues,
     #[error("`values` must be all numbers or all words (strings, booleans)")]
@@ -333,7 +333,7 @@ fn resolve_spec(
         _ => p.at_unit(0.5),
     };
     base.with_values(&[(p.key.clone(), probe)])
-        .map_err(ParameterError::NotSettable)?;
+        .map_err(|e| ParameterError::NotSettable(Box::new(e)))?;
     Ok(p)
 }
 

@@ -56,7 +56,7 @@ pub enum TireTestError {
     )]
     DifferentTest { dir: String },
     #[error("cannot draw the tire test's figures: {0}")]
-    Figures(String),
+    Figures(#[source] crate::figures::FigureError),
     #[error("cannot write {path}: {message}")]
     Io { path: String, message: String },
 }
