@@ -527,7 +527,10 @@ mod tests {
             ) && e.to_string().ends_with(&scenario.to_string()),
             "{e}"
         );
-        assert!(std::error::Error::source(error).is_some_and(|c| c.is::<ScenarioError>()));
+        // the scenario's error is the source, boxed (it is large)
+        let cause = std::error::Error::source(error).expect("the scenario's error");
+        assert!(cause.is::<Box<ScenarioError>>(), "{cause:?}");
+        assert_eq!(cause.to_string(), scenario.to_string());
     }
 
     #[test]
