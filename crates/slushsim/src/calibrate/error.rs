@@ -4,6 +4,9 @@ use thiserror::Error;
 
 use crate::measure::AnalysisError;
 use crate::measure::condition::ConditionError;
+use crate::rolling::RollingError;
+use crate::scenario::ScenarioError;
+use crate::trace::TraceError;
 
 /// Why a calibration could not be made. The messages name the option or
 /// parameter and what would be valid; they do not name command-line flags
@@ -61,7 +64,8 @@ pub enum CalibrateError {
     /// The model failed at every point of the global phase, at every start, or at the optimum; carries the failures.
     #[error("no start could be calibrated: {0}")]
     AllStartsFailed(String),
-    /// The compared quantity cannot be made (the model at the start values cannot be built or run); carries why.
+    #[error("no start could be calibrated: the model fails at the optimum: {0}")]
+    AtOptimum(#[source] EvalError),
     #[error("{0}")]
     Compared(String),
     /// The fitted scenario cannot be made or written as TOML; carries why.
@@ -83,5 +87,82 @@ pub enum CalibrateError {
         ratio: f64,
         /// The measurement's own warnings, or advice to check its units and columns.
         hint: String,
+    },
+}
+
+/// Why the model cannot be evaluated at a point of a calibration (one run
+/// at one set of parameter values).
+#[derive(Debug, Error)]
+pub enum EvalError {
+    /// The fitted values cannot be set in the scenario.
+    #[error(transparent)]
+    Parameters(Box<CalibrateError>),
+    /// The scenario with the fitted values is not a valid model.
+    #[error(transparent)]
+    Scenario(Box<ScenarioError>),
+    /// The run of the force coefficient failed.
+    #[error(transparent)]
+    Trace(Box<TraceError>),
+    /// The rolling run (compared = "mu_bar") failed.
+    #[error(transparent)]
+    Rolling(Box<RollingError>),
+    /// A compared passage is not in the rolling run: the fitted parameters
+    /// changed the schedule.
+    #[error("passage {0} is not in the rolling run")]
+    NoSuchPassage(usize),
+    /// A compared passage's mean force coefficient is not finite.
+    #[error("mu_bar of passage {0} is not finite")]
+    MuBarNotFinite(usize),
+}
+
+// The run errors are boxed: they are large, and an error of every
+// rejected trial moves through the least-squares method.
+impl From<ScenarioError> for EvalError {
+    fn from(e: ScenarioError) -> Self {
+        EvalError::Scenario(Box::new(e))
+    }
+}
+
+impl From<TraceError> for EvalError {
+    fn from(e: TraceError) -> Self {
+        EvalError::Trace(Box::new(e))
+    }
+}
+
+impl From<RollingError> for EvalError {
+    fn from(e: RollingError) -> Self {
+        EvalError::Rolling(Box::new(e))
+    }
+}
+
+/// Why the calibration's residuals or a column of their Jacobian cannot be
+/// evaluated at a point: the bounded least-squares method rejects a trial
+/// step there ([`crate::lsq::Problem::Error`]), and reports it (as its
+/// source) when it happens at a start or in the Jacobian.
+#[derive(Debug, Error)]
+pub enum ObjectiveError {
+    /// The model run at the point failed.
+    #[error(transparent)]
+    Run(#[from] EvalError),
+    /// A Jacobian column: the model fails at both difference points.
+    #[error("the model fails on both sides of {key} = {value}: {source}")]
+    BothSides {
+        /// The parameter's scenario key.
+        key: String,
+        /// Its value at the point.
+        value: f64,
+        /// The failure of the last difference point tried.
+        #[source]
+        source: EvalError,
+    },
+    /// A Jacobian column: neither difference step stays inside the bounds.
+    #[error(
+        "the model fails on both sides of {key} = {value}: the difference step leaves the bounds"
+    )]
+    StepOutside {
+        /// The parameter's scenario key.
+        key: String,
+        /// Its value at the point.
+        value: f64,
     },
 }

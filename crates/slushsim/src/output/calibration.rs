@@ -23,8 +23,7 @@ pub enum CalibrationWriteError {
     },
     /// Drawing the figures failed; carries why.
     #[error("cannot draw the calibration's figures: {0}")]
-    Figures(String),
-    /// `calibration.json` cannot be serialised.
+    Figures(#[source] crate::figures::FigureError),
     #[error("calibration.json: {0}")]
     Json(#[from] serde_json::Error),
 }

@@ -20,7 +20,7 @@ pub enum ConvergenceWriteError {
     },
     /// Drawing the figures failed; carries why.
     #[error("cannot draw the figures: {0}")]
-    Figures(String),
+    Figures(#[source] crate::figures::FigureError),
 }
 
 /// Writes `dir/convergence.json`, `dir/convergence.csv` and, with

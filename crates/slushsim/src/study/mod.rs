@@ -44,6 +44,7 @@ pub use exec::{
 pub use front::{Finished, complete, draw_figures, open, plan_from_text, run, write_report};
 pub use lock::{Holder, WriterLock};
 pub use metrics::{metric_names, metrics};
+pub use params::ParameterError;
 pub use plan::{TEMPLATE, parse_study, read_study_file};
 pub use steady::{Runner, steady_metric_names};
 
@@ -60,15 +61,23 @@ pub enum StudyError {
         /// What is wrong and what is valid.
         message: String,
     },
-    /// Reading or writing a file of the study failed.
-    #[error("{path}: {message}")]
-    Io {
-        /// The file or directory.
-        path: String,
-        /// The operating system's message.
-        message: String,
+    #[error("study {file}: parameter {key}: {error}")]
+    Parameter {
+        file: String,
+        /// The parameter's scenario key path.
+        key: String,
+        #[source]
+        error: ParameterError,
     },
-    /// A file the study wrote cannot be read back (a row that does not parse or does not belong to it).
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    /// The files of a kept run (`DIR/runs/<i>/`) cannot be written.
+    #[error("cannot write {}: {error}", dir.display())]
+    KeptRun {
+        dir: std::path::PathBuf,
+        #[source]
+        error: std::io::Error,
+    },
     #[error("{file} line {line}: {message}")]
     Corrupt {
         /// The file.
@@ -152,12 +161,8 @@ pub enum StudyError {
         /// Points of the plan (of this shard).
         points: usize,
     },
-    /// Drawing the study's figures failed.
-    #[error("cannot draw the study's figures: {message}")]
-    Figures {
-        /// The drawing's error.
-        message: String,
-    },
+    #[error("cannot draw the study's figures: {0}")]
+    Figures(#[source] crate::figures::FigureError),
 }
 
 /// Reads, checks and lays out a study file.

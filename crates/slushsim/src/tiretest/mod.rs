@@ -64,8 +64,7 @@ pub enum TireTestError {
     },
     /// Drawing the test's figures failed; carries why.
     #[error("cannot draw the tire test's figures: {0}")]
-    Figures(String),
-    /// Writing an output file failed.
+    Figures(#[source] crate::figures::FigureError),
     #[error("cannot write {path}: {message}")]
     Io {
         /// The file.
