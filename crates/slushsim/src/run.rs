@@ -447,28 +447,46 @@ pub fn residual_limit(solver: &SolverOptions) -> f64 {
     }
 }
 
-/// Gauss–Legendre nodes and weights on [0, 1].
-const GL_NODES: [f64; 3] = [
-    0.5 - 0.387_298_334_620_741_7, // √15/10
-    0.5,
-    0.5 + 0.387_298_334_620_741_7,
+/// Nodes of the quadratures over a step, on [0, 1]: the four of the
+/// Gauss–Lobatto rule, the step's ends and `½ ∓ √5/10`. The rule is exact
+/// for polynomials of degree 5, an error O(h⁷) per step as the three-point
+/// Gauss–Legendre rule it replaced (a constant 4/3 of its), but its first
+/// node is the last step's end: two new observations a step instead of three
+/// (docs/decisions.md, "Quadrature nodes that two steps share").
+const NODES: [f64; 4] = [
+    0.0,
+    0.5 - 0.223_606_797_749_978_97, // √5/10
+    0.5 + 0.223_606_797_749_978_97,
+    1.0,
 ];
-const GL_WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
+const WEIGHTS: [f64; 4] = [1.0 / 12.0, 5.0 / 12.0, 5.0 / 12.0, 1.0 / 12.0];
 
-/// `∫₀^σ L_k(s) ds` of the Lagrange basis through the Gauss nodes.
-const fn partial_weights(sigma: f64) -> [f64; 3] {
-    let mut w = [0.0; 3];
+/// `∫₀^σ L_k(s) ds` of the Lagrange basis through the [`NODES`]: the
+/// integral from a step's start to the fraction σ of it, of the cubic through
+/// the node integrands (exact for cubics, O(h⁵) for a step's part).
+const fn partial_weights(sigma: f64) -> [f64; 4] {
+    let mut w = [0.0; 4];
     let mut k = 0;
-    while k < 3 {
-        let (a, b) = match k {
-            0 => (GL_NODES[1], GL_NODES[2]),
-            1 => (GL_NODES[0], GL_NODES[2]),
-            _ => (GL_NODES[0], GL_NODES[1]),
-        };
-        let den = (GL_NODES[k] - a) * (GL_NODES[k] - b);
-        // (s − a)(s − b) = s² − (a + b) s + ab
+    while k < 4 {
+        // the three other nodes: L_k ∝ (s − x)(s − y)(s − z)
+        let mut o = [0.0; 3];
+        let (mut m, mut j) = (0, 0);
+        while m < 4 {
+            if m != k {
+                o[j] = NODES[m];
+                j += 1;
+            }
+            m += 1;
+        }
+        let (x, y, z) = (o[0], o[1], o[2]);
+        let den = (NODES[k] - x) * (NODES[k] - y) * (NODES[k] - z);
+        // (s − x)(s − y)(s − z) = s³ − e1 s² + e2 s − e3
+        let e1 = x + y + z;
+        let e2 = x * y + x * z + y * z;
+        let e3 = x * y * z;
         let s = sigma;
-        w[k] = (s * s * s / 3.0 - (a + b) * s * s / 2.0 + a * b * s) / den;
+        let s2 = s * s;
+        w[k] = (s2 * s2 / 4.0 - e1 * s2 * s / 3.0 + e2 * s2 / 2.0 - e3 * s) / den;
         k += 1;
     }
     w
@@ -485,39 +503,42 @@ fn net_work(q: &[f64], l: &QuadLayout) -> f64 {
         - q[l.budget(QuadLayout::MASS_CHANGE)]
 }
 
-/// The exact one-way melting (MODEL.md section 16) at the three nodes of a
-/// step `[a, a + h]`: the melt potentials X_i at each node from the
-/// quadratic through the node integrands (as for an output time), then the
-/// ice-exchange and heat-out integrands from them.
+/// The exact one-way melting (MODEL.md section 16) at the nodes `from..4`
+/// of a step `[a, a + h]` (node 0 is the last step's end when it was
+/// shared, its integrands already complete): the melt potentials X_i at each
+/// node from the cubic through the node integrands (as for an output time),
+/// then the ice-exchange and heat-out integrands from them.
 fn exact_thermal_nodes(
     model: &Model,
     l: &QuadLayout,
     quad: &[f64],
     h: f64,
-    mass_rate: [f64; 3],
-    g: &mut [Vec<f64>; 3],
+    mass_rate: [f64; 4],
+    from: usize,
+    g: &mut [Vec<f64>; 4],
     potential: &mut [f64],
 ) {
-    for k in 0..3 {
+    for k in from..4 {
         if mass_rate[k] != 0.0 {
             let w = NODE_WEIGHTS[k];
             for (i, x) in potential.iter_mut().enumerate() {
                 let j = l.potential(i);
-                *x = quad[j] + h * (w[0] * g[0][j] + w[1] * g[1][j] + w[2] * g[2][j]);
+                *x = quad[j]
+                    + h * (w[0] * g[0][j] + w[1] * g[1][j] + w[2] * g[2][j] + w[3] * g[3][j]);
             }
         }
         model.exact_thermal_integrands(mass_rate[k], potential, &mut g[k]);
     }
 }
 
-/// [`partial_weights`] at the three nodes themselves.
-const NODE_WEIGHTS: [[f64; 3]; 3] = node_weights();
+/// [`partial_weights`] at the nodes themselves.
+const NODE_WEIGHTS: [[f64; 4]; 4] = node_weights();
 
-const fn node_weights() -> [[f64; 3]; 3] {
-    let mut out = [[0.0; 3]; 3];
+const fn node_weights() -> [[f64; 4]; 4] {
+    let mut out = [[0.0; 4]; 4];
     let mut k = 0;
-    while k < 3 {
-        out[k] = partial_weights(GL_NODES[k]);
+    while k < 4 {
+        out[k] = partial_weights(NODES[k]);
         k += 1;
     }
     out
@@ -572,8 +593,11 @@ pub fn run(
     d.emit(0.0, &y0, None, observer)?;
     let mut stops = Stops::new(model, solver, t_end);
     while stepper.t() < t_end {
-        stepper.step(model, stops.next(stepper.t()))?;
-        d.after_step(stepper.as_ref(), observer)?;
+        let target = stops.next(stepper.t());
+        stepper.step(model, target)?;
+        // a step that reached its target ended at a breakpoint or at t_end
+        let at_corner = stepper.t() >= target;
+        d.after_step(stepper.as_ref(), at_corner, observer)?;
         observer.on_progress(stepper.t(), t_end);
         if observer.interrupted() {
             return Err(RunError::Interrupted { t: stepper.t() });
@@ -661,8 +685,15 @@ struct Driver<'m> {
     e0: f64,
     quad: Vec<f64>,
     quad_s: Vec<f64>,
-    g: [Vec<f64>; 3],
-    nodes: [Node; 3],
+    /// The quadrature integrands at the [`NODES`] of the last step.
+    g: [Vec<f64>; 4],
+    /// The last step's [`NODES`]; `nodes[3]` its end, `nodes[0]` its start
+    /// (boxed: handing the end on to the next step swaps two pointers, not
+    /// two observations).
+    nodes: [Box<Node>; 4],
+    /// `nodes[3]` (and `g[3]`) can serve as the next step's start: the step
+    /// did not end at a corner of the inputs, where the integrands jump.
+    end_shared: bool,
     end: Node,
     probe: Node,
     best: Node,
@@ -700,8 +731,9 @@ impl<'m> Driver<'m> {
             e0: 0.0,
             quad: vec![0.0; nq],
             quad_s: vec![0.0; nq],
-            g: [vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]],
-            nodes: [Node::new(model), Node::new(model), Node::new(model)],
+            g: std::array::from_fn(|_| vec![0.0; nq]),
+            nodes: std::array::from_fn(|_| Box::new(Node::new(model))),
+            end_shared: false,
             end: Node::new(model),
             probe: Node::new(model),
             best: Node::new(model),
@@ -759,20 +791,43 @@ impl<'m> Driver<'m> {
     }
 
     /// Quadrature nodes, checks, claims and samples of the step just taken.
+    /// `at_corner`: the step ended at a corner of the inputs (a breakpoint
+    /// of [`Stops`], or the run's end), where the integrands jump; its end
+    /// node is then taken from the left (one ulp before the end, as the
+    /// step's own last stages) and not shared with the next step.
     fn after_step(
         &mut self,
         st: &dyn Stepper,
+        at_corner: bool,
         observer: &mut dyn Observer,
     ) -> Result<(), RunError> {
         let model = self.model;
         let (a, b) = (st.t_prev(), st.t());
         let h = b - a;
-        for k in 0..3 {
+        // node 0, the step's start: the last step's end if it is shared
+        let fresh_start = !(self.end_shared && self.nodes[3].t == a);
+        if fresh_start {
+            let node = &mut self.nodes[0];
+            node.at_dense(model, st, a);
+            node.check()?;
+            model.integrands(&node.y, &node.obs, &mut self.g[0]);
+        } else {
+            self.nodes.swap(0, 3);
+            self.g.swap(0, 3);
+        }
+        for k in 1..3 {
             let node = &mut self.nodes[k];
-            node.at_dense(model, st, a + GL_NODES[k] * h);
+            node.at_dense(model, st, a + NODES[k] * h);
             node.check()?;
             model.integrands(&node.y, &node.obs, &mut self.g[k]);
-            self.contact_heat += h * GL_WEIGHTS[k] * node.obs.contact_heat;
+        }
+        let t_end_node = if at_corner { b.next_down() } else { b };
+        let node = &mut self.nodes[3];
+        node.set(model, t_end_node, st.y());
+        node.check()?;
+        model.integrands(&node.y, &node.obs, &mut self.g[3]);
+        for k in 0..4 {
+            self.contact_heat += h * WEIGHTS[k] * self.nodes[k].obs.contact_heat;
         }
         if self.melting && !model.has_thermal_states() {
             let l = &self.layout;
@@ -786,11 +841,14 @@ impl<'m> Driver<'m> {
                 &self.quad,
                 h,
                 rate,
+                if fresh_start { 0 } else { 1 },
                 &mut self.g,
                 &mut self.potential,
             );
         }
+        self.end_shared = !at_corner;
         check_finite(b, "quadrature integrand", &self.g[1])?;
+        check_finite(b, "quadrature integrand", &self.g[3])?;
         self.track(st, a, b);
         if b >= self.clock.duration {
             // the run's last point (C4 compares the end with the peak)
@@ -798,15 +856,14 @@ impl<'m> Driver<'m> {
             self.end.check()?;
             let e = &self.end;
             self.tracker.point(model, e.t, &e.y, &e.obs);
-        } else {
-            check_finite(b, "state y", st.y())?;
         }
         while self.next < self.clock.count && self.clock.time(self.next) <= b {
             let ts = self.clock.time(self.next);
             let w = partial_weights((ts - a) / h);
+            let g = &self.g;
             for i in 0..self.quad.len() {
                 self.quad_s[i] = self.quad[i]
-                    + h * (w[0] * self.g[0][i] + w[1] * self.g[1][i] + w[2] * self.g[2][i]);
+                    + h * (w[0] * g[0][i] + w[1] * g[1][i] + w[2] * g[2][i] + w[3] * g[3][i]);
             }
             let mut ys = std::mem::take(&mut self.probe.y);
             if ts == b {
@@ -820,58 +877,55 @@ impl<'m> Driver<'m> {
             self.probe.y = ys;
             r?;
         }
+        let g = &self.g;
         for i in 0..self.quad.len() {
             self.quad[i] += h
-                * (GL_WEIGHTS[0] * self.g[0][i]
-                    + GL_WEIGHTS[1] * self.g[1][i]
-                    + GL_WEIGHTS[2] * self.g[2][i]);
+                * (WEIGHTS[0] * g[0][i]
+                    + WEIGHTS[1] * g[1][i]
+                    + WEIGHTS[2] * g[2][i]
+                    + WEIGHTS[3] * g[3][i]);
         }
         Ok(())
     }
 
-    /// Feeds the claim tracker the step's Gauss nodes in time order, and,
-    /// where the step holds a new extreme of |F_T/F_n|, that extreme located
-    /// on the dense output (golden section on the bracket of the best node).
+    /// Feeds the claim tracker the step's new nodes in time order (its
+    /// start, node 0, was the last step's end and was fed then), and, where
+    /// the step holds a new extreme of |F_T/F_n|, that extreme located on the
+    /// dense output (golden section on the bracket of the best node).
     /// Steps across which |F_T/F_n| varies by less than 1e-9 (the explicit
     /// methods' ≈ 1e-7 s steps) are not refined: the nodes are then as good.
     ///
     /// While |F_T/F_n| still rises at the step end (the best node is the
-    /// last and `b` is above it, rising over the last 1e-3 of the bracket),
-    /// the extreme of the bracket is the end itself: the tracker gets the
-    /// point `b` instead of a golden section that would converge to it. On
-    /// a force coefficient that rises for half the run this is most steps.
-    /// The golden section evaluates only the force coefficient
-    /// ([`Model::force_coefficient_at`]), the full observation is taken at
-    /// the point it finds.
+    /// end and above the dense output just before it, 1e-3 of the last
+    /// bracket back), the extreme of the bracket is the end itself: the
+    /// end node stands for it, instead of a golden section that would
+    /// converge to it. On a force coefficient that rises for half the run
+    /// this is most steps. The golden section evaluates only the force
+    /// coefficient ([`Model::force_coefficient_at`]), the full observation
+    /// is taken at the point it finds.
     fn track(&mut self, st: &dyn Stepper, a: f64, b: f64) {
         let model = self.model;
-        let mags = [
-            self.nodes[0].magnitude(),
-            self.nodes[1].magnitude(),
-            self.nodes[2].magnitude(),
-        ];
-        let j = (0..3).fold(0, |j, k| if mags[k] > mags[j] { k } else { j });
+        let mags = self.nodes.each_ref().map(|n| n.magnitude());
+        let j = (0..4).fold(0, |j, k| if mags[k] > mags[j] { k } else { j });
         let spread = mags[j] - mags.iter().cloned().fold(f64::INFINITY, f64::min);
         let mut refined = None;
         if mags[j] > self.tracker.peak_magnitude() && spread > 1e-9 {
+            let t_of = |k: usize| self.nodes[k].t;
             let (lo, hi) = match j {
-                0 => (a, self.nodes[1].t),
-                1 => (self.nodes[0].t, self.nodes[2].t),
-                _ => (self.nodes[1].t, b),
+                0 => (a, t_of(1)),
+                3 => (t_of(2), b),
+                _ => (t_of(j - 1), t_of(j + 1)),
             };
-            let rising_at_end = j == 2 && {
-                let f_end = model.force_coefficient_at(b, st.y()).abs();
-                let back = b - 1e-3 * (b - self.nodes[2].t);
-                f_end >= mags[2] && f_end >= self.magnitude_on_dense(st, back)
+            let rising_at_end = j == 3 && {
+                let back = b - 1e-3 * (b - t_of(2));
+                mags[3] >= self.magnitude_on_dense(st, back)
             };
-            if rising_at_end {
-                self.best.set(model, b, st.y());
-                refined = Some(b);
-            } else {
+            // rising at the end: the end node is the extreme, fed below
+            if !rising_at_end {
                 refined = Some(self.golden(st, lo, hi));
             }
         }
-        for k in 0..3 {
+        for k in 1..4 {
             if refined.is_some_and(|t| t < self.nodes[k].t) {
                 let p = &self.best;
                 self.tracker.point(model, p.t, &p.y, &p.obs);
@@ -1210,16 +1264,23 @@ mod tests {
     }
 
     #[test]
-    fn partial_weights_end_in_gauss_weights_and_integrate_quadratics() {
+    fn partial_weights_end_in_lobatto_weights_and_integrate_cubics() {
         let w = partial_weights(1.0);
-        for k in 0..3 {
-            assert!((w[k] - GL_WEIGHTS[k]).abs() < 1e-14);
+        for k in 0..4 {
+            assert!((w[k] - WEIGHTS[k]).abs() < 1e-15, "{k}: {}", w[k]);
         }
-        // ∫0^0.3 (1 + 2s + 3s²) ds = 0.3 + 0.09 + 0.027
-        let f = |s: f64| 1.0 + 2.0 * s + 3.0 * s * s;
+        assert_eq!(partial_weights(0.0), [0.0; 4]);
+        // ∫0^0.3 (1 + 2s + 3s² + 4s³) ds = 0.3 + 0.09 + 0.027 + 0.0081
+        let f = |s: f64| 1.0 + 2.0 * s + 3.0 * s * s + 4.0 * s * s * s;
         let w = partial_weights(0.3);
-        let v: f64 = (0..3).map(|k| w[k] * f(GL_NODES[k])).sum();
-        assert!((v - 0.417).abs() < 1e-14);
+        let v: f64 = (0..4).map(|k| w[k] * f(NODES[k])).sum();
+        assert!((v - 0.4251).abs() < 1e-15, "{v}");
+        // the full rule is exact for degree 5: ∫0^1 s⁵ ds = 1/6
+        let v: f64 = (0..4).map(|k| WEIGHTS[k] * NODES[k].powi(5)).sum();
+        assert!((v - 1.0 / 6.0).abs() < 1e-15, "{v}");
+        // and not for degree 6 (1/7): the order is not overstated
+        let v: f64 = (0..4).map(|k| WEIGHTS[k] * NODES[k].powi(6)).sum();
+        assert!((v - 1.0 / 7.0).abs() > 1e-4, "{v}");
     }
 
     #[test]

@@ -183,7 +183,10 @@ fn paper_default_is_unchanged() {
     // (pinned after the ramp-corner fix of issue 7, which changed the step
     // sequence from 465/27/3391 and the results within the tolerance, and
     // again after the stages at a step's end moved inside it, issue 28:
-    // 471/35/3473 before)
+    // 471/35/3473 before; one right-hand side fewer, 3259 before, since f
+    // comes with the Jacobian at a step's start and the last step needs none;
+    // the heats moved by 4e-15 with the Gauss–Lobatto quadrature nodes,
+    // 108.75377224164677 and 75.375986617748 J before)
     let (_, rec, res) = solve(ModelParams::default(), 1e-3);
     assert_eq!(
         (
@@ -191,10 +194,10 @@ fn paper_default_is_unchanged() {
             res.stats.rejected_steps,
             res.stats.rhs_evals
         ),
-        (449, 23, 3259)
+        (449, 23, 3258)
     );
-    assert_eq!(res.budget.friction_heat, 108.75377224164677);
-    assert_eq!(res.heat_per_layer[8], 75.375986617748);
+    assert_eq!(res.budget.friction_heat, 108.7537722416429);
+    assert_eq!(res.heat_per_layer[8], 75.37598661774817);
     let k = rec.peak_index();
     assert_eq!(rec.force_coefficient[k], 0.29779328906081304);
 }

@@ -119,12 +119,30 @@ pub struct Contact {
 #[derive(Debug, Clone)]
 pub struct Friction {
     p: FrictionParams,
+    /// A contact pressure \[Pa\] and its pressure factor [-], computed once:
+    /// under a constant load every evaluation has that pressure, and the
+    /// factor `μ_p1 + (μ_p0 − μ_p1)·exp(−γ_p p)` is then one exponential a
+    /// run instead of one per right-hand side (the same value, so the same
+    /// bits). Any other pressure computes its own.
+    fixed: Option<(f64, f64)>,
 }
 
 impl Friction {
     /// The friction law of the parameters `p`.
     pub fn new(p: &FrictionParams) -> Self {
-        Friction { p: p.clone() }
+        Friction {
+            p: p.clone(),
+            fixed: None,
+        }
+    }
+
+    /// Computes the pressure factor at `pressure` \[Pa\] once, for the
+    /// evaluations at that pressure (a constant load); any other pressure
+    /// is evaluated as before.
+    pub fn fix_pressure(&mut self, pressure: f64) {
+        self.fixed = None;
+        let factor = self.pressure_factor(0.0, pressure).0;
+        self.fixed = Some((pressure, factor));
     }
 
     /// Velocity factor `μ_v1 + (μ_v0 − μ_v1)·exp(−γ_v|Δv|)` and its derivative.
@@ -143,10 +161,13 @@ impl Friction {
     fn pressure_factor(&self, dv: f64, pressure: f64) -> (f64, f64) {
         let span = self.p.mu_p0 - self.p.mu_p1;
         match self.p.pressure_factor_argument {
-            PressureFactorArgument::Pressure => (
-                self.p.mu_p1 + span * (-self.p.gamma_p * pressure).exp(),
-                0.0,
-            ),
+            PressureFactorArgument::Pressure => match self.fixed {
+                Some((p, factor)) if p == pressure => (factor, 0.0),
+                _ => (
+                    self.p.mu_p1 + span * (-self.p.gamma_p * pressure).exp(),
+                    0.0,
+                ),
+            },
             PressureFactorArgument::SlipVelocity => {
                 let e = (-self.p.gamma_p * dv.abs()).exp();
                 (

@@ -414,7 +414,7 @@ impl Model {
         let layer_mass0 = column.at(0.0).layer_mass;
         let layout = StateLayout::new(params.column.layers, thermal_states, planar);
         let sb = &params.sub_block;
-        Ok(Model {
+        let mut m = Model {
             thermal,
             thermal_states,
             layer_mass0,
@@ -439,7 +439,16 @@ impl Model {
             radius,
             params,
             passage: None,
-        })
+        };
+        // a constant load: one contact pressure for the whole run
+        let load_signal = match &m.load {
+            Load::Wheel(s) | Load::SubBlock(s) => s,
+        };
+        if matches!(load_signal, Signal::Constant(_)) {
+            let p = m.contact_pressure(0.0);
+            m.friction.fix_pressure(p);
+        }
+        Ok(m)
     }
 
     /// Parameters as validated.
@@ -861,6 +870,78 @@ impl Model {
         dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force
             + cf)
             / sb.mass;
+    }
+
+    /// [`Model::rhs`] and [`Model::jacobian`] at one `(t, y)`, the values
+    /// of the two calls to the bit, computed in one pass where the state is
+    /// `[v_1..v_N, v_b, d]`: the inputs, the shear of every interface and the
+    /// contact once, for both (the implicit integrators need both at every
+    /// step's start).
+    pub fn rhs_and_jacobian(&self, t: f64, y: &[f64], dydt: &mut [f64], jac: &mut [f64]) {
+        if self.layout.planar || self.thermal_states {
+            self.rhs(t, y, dydt);
+            self.jacobian(t, y, jac);
+            return;
+        }
+        let inp = self.inputs(t);
+        let n = self.n;
+        let dim = n + 2;
+        let (ivb, id) = (n, n + 1);
+        let (y, dydt, jac) = (&y[..dim], &mut dydt[..dim], &mut jac[..dim * dim]);
+        // the band of [`Model::jacobian`] (kl = ku = 1), zeroed as there
+        for r in 0..dim {
+            let row = &mut jac[r * dim..(r + 1) * dim];
+            row[r.saturating_sub(1)..=(r + 1).min(dim - 1)].fill(0.0);
+        }
+        let at = |r: usize, c: usize| r * dim + c;
+        jac[at(id, ivb)] = 1.0;
+        let dh = inp.column.layer_thickness;
+        let scale = inp.inertia_scale;
+        let c = inp.layer_damping;
+        let vref = self.damping_reference(&inp);
+        let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
+        let finish = |sum: f64, v: f64| (sum - c * (v - vref) - mdot * v) / m;
+        let mut below = 0.0;
+        for j in 0..n {
+            let (dv, delta) = if j == 0 {
+                (y[0] - inp.drum_speed, 0.5 * dh)
+            } else {
+                (y[j] - y[j - 1], dh)
+            };
+            let s = self.viscous.shear(dv, delta, scale);
+            let f = s.force;
+            let k = s.slope / m;
+            let vl = j.saturating_sub(1);
+            jac[at(j, j)] -= k;
+            if j > 0 {
+                dydt[j - 1] = finish(below + f, y[j - 1]);
+                jac[at(j, vl)] += k;
+                jac[at(vl, vl)] -= k;
+                jac[at(vl, j)] += k;
+            }
+            below = 0.0 - f;
+        }
+        for i in 0..n {
+            jac[at(i, i)] -= (c + mdot) / m;
+        }
+        let top = n - 1;
+        let contact = self
+            .friction
+            .contact(y[ivb] - y[top], inp.load, inp.pressure);
+        dydt[top] = finish(below + contact.force, y[top]);
+        dydt[id] = y[ivb] - inp.tire_speed;
+        let sb = &self.params.sub_block;
+        let d = y[id];
+        let (cf, dcf) = self.centrifugal(&inp, d);
+        dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force
+            + cf)
+            / sb.mass;
+        let slope = contact.slope;
+        jac[at(top, top)] -= slope / m;
+        jac[at(top, ivb)] += slope / m;
+        jac[at(ivb, id)] = (-sb.stiffness + dcf) / sb.mass;
+        jac[at(ivb, ivb)] = (-sb.damping - slope) / sb.mass;
+        jac[at(ivb, top)] = slope / sb.mass;
     }
 
     /// Contact pressure p = F_n/A \[Pa\] at `t` \[s\], as [`Model::inputs`] gives it.

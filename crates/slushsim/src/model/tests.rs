@@ -230,6 +230,39 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, rng_seed: proptest::test_runner::RngSeed::Fixed(13), ..ProptestConfig::default() })]
+
+    /// The one-pass `rhs_and_jacobian` (the stepper's start of every step)
+    /// is `rhs` and `jacobian` to the bit, for every option (the thermal
+    /// variants take the two calls), and writes the same band into a
+    /// buffer that is not zero outside it.
+    #[test]
+    fn rhs_and_jacobian_in_one_pass_is_the_two_calls_to_the_bit(
+        k in 0u8..9,
+        t in 0.0f64..14.0,
+        seeds in proptest::collection::vec(-1.0f64..1.0, 4),
+        centrifugal in any::<bool>(),
+    ) {
+        let mut p = variant(k);
+        p.sub_block.centrifugal = centrifugal;
+        let m = Model::new(p, 14.0).unwrap();
+        let y = state(&m, &seeds);
+        let n = m.dim();
+        let (mut f1, mut f2) = (vec![7.0; n], vec![-3.0; n]);
+        let (mut j1, mut j2) = (vec![0.0; n * n], vec![0.0; n * n]);
+        m.rhs(t, &y, &mut f1);
+        m.jacobian(t, &y, &mut j1);
+        m.rhs_and_jacobian(t, &y, &mut f2, &mut j2);
+        for r in 0..n {
+            prop_assert_eq!(f1[r].to_bits(), f2[r].to_bits(), "f[{}] of variant {}", r, k);
+        }
+        for e in 0..n * n {
+            prop_assert_eq!(j1[e].to_bits(), j2[e].to_bits(), "J[{}, {}] of variant {}", e / n, e % n, k);
+        }
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig { cases: 200, rng_seed: proptest::test_runner::RngSeed::Fixed(11), ..ProptestConfig::default() })]
 
     /// The melting states (MODEL.md section 16): their Jacobian rows and the

@@ -51,6 +51,13 @@ pub trait OdeSystem {
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]);
     /// Row-major `∂f/∂y`.
     fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]);
+    /// [`OdeSystem::rhs`] and [`OdeSystem::jacobian`] at one `(t, y)` (the
+    /// implicit methods need both at a step's start); a system may compute
+    /// them in one pass, with the values of the two calls.
+    fn rhs_and_jacobian(&self, t: f64, y: &[f64], dydt: &mut [f64], jac: &mut [f64]) {
+        self.rhs(t, y, dydt);
+        self.jacobian(t, y, jac);
+    }
     /// `(kl, ku)` when `∂f/∂y` is zero outside `kl` sub- and `ku`
     /// super-diagonals at every state; the implicit solver then factorises
     /// banded. `None` (the default): dense.
@@ -83,6 +90,9 @@ impl OdeSystem for crate::model::Model {
     }
     fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
         crate::model::Model::jacobian(self, t, y, jac)
+    }
+    fn rhs_and_jacobian(&self, t: f64, y: &[f64], dydt: &mut [f64], jac: &mut [f64]) {
+        crate::model::Model::rhs_and_jacobian(self, t, y, dydt, jac)
     }
     fn bandwidth(&self) -> Option<(usize, usize)> {
         // each body couples to its neighbours only (see Model::bandwidth)

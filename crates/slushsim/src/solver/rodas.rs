@@ -147,8 +147,6 @@ impl Rodas4 {
     pub fn new(sys: &dyn OdeSystem, t0: f64, y0: &[f64], opts: &SolverOptions) -> Self {
         let n = y0.len();
         let z = || vec![0.0; n];
-        let mut f0 = z();
-        sys.rhs(t0, y0, &mut f0);
         Rodas4 {
             rtol: opts.rtol(),
             atol: opts.atol(),
@@ -159,7 +157,7 @@ impl Rodas4 {
             t_prev: t0,
             y: y0.to_vec(),
             y_prev: y0.to_vec(),
-            f0,
+            f0: z(),
             ft: z(),
             jac: vec![0.0; n * n],
             lu: vec![0.0; n * n],
@@ -172,10 +170,7 @@ impl Rodas4 {
             fx: z(),
             cont: [z(), z()],
             control: Gustafsson::new(0.25),
-            stats: Stats {
-                rhs_evals: 1,
-                ..Stats::default()
-            },
+            stats: Stats::default(),
         }
     }
 
@@ -286,8 +281,12 @@ impl Rodas4 {
     /// The Jacobian and `∂f/∂t` (a forward difference) at the step start.
     fn prepare(&mut self, sys: &dyn OdeSystem) {
         let n = self.y.len();
-        sys.jacobian(self.t, &self.y, &mut self.jac);
+        // f(t, y) and the Jacobian in one evaluation of the model (the
+        // stage 1 right-hand side; computed here, not at the last step's
+        // end, so a run's last step computes none it does not use)
+        sys.rhs_and_jacobian(self.t, &self.y, &mut self.f0, &mut self.jac);
         self.stats.jacobian_evals += 1;
+        self.stats.rhs_evals += 1;
         let dt = 1e-7 * self.t.abs().max(1e-2);
         sys.rhs(self.t + dt, &self.y, &mut self.ft);
         self.stats.rhs_evals += 1;
@@ -298,7 +297,7 @@ impl Rodas4 {
 
     /// Moves the state to the stage result in `arg` at `t_new`, with the
     /// dense output of the step.
-    fn accept(&mut self, sys: &dyn OdeSystem, t_new: f64) {
+    fn accept(&mut self, t_new: f64) {
         let [c2, c3] = &mut self.cont;
         c2.fill(0.0);
         c3.fill(0.0);
@@ -313,8 +312,6 @@ impl Rodas4 {
         self.y.copy_from_slice(&self.arg);
         self.t_prev = self.t;
         self.t = t_new;
-        sys.rhs(self.t, &self.y, &mut self.f0);
-        self.stats.rhs_evals += 1;
         self.stats.steps += 1;
     }
 }
@@ -408,7 +405,7 @@ impl Stepper for Rodas4 {
             // Gustafsson's predictive controller, as in Hairer's rodas.f
             match self.control.judge(err, h) {
                 Ok(h_new) => {
-                    self.accept(sys, t_new);
+                    self.accept(t_new);
                     if !last {
                         self.h = h_new;
                     }
@@ -432,7 +429,7 @@ impl Stepper for Rodas4 {
         if !self.arg.iter().all(|v| v.is_finite()) {
             return Err(SolverError::ReplayFailed { t: self.t, h });
         }
-        self.accept(sys, t_next);
+        self.accept(t_next);
         Ok(())
     }
 

@@ -259,8 +259,6 @@ impl Rodas5P {
     pub fn new(sys: &dyn OdeSystem, t0: f64, y0: &[f64], opts: &SolverOptions) -> Self {
         let n = y0.len();
         let z = || vec![0.0; n];
-        let mut f0 = z();
-        sys.rhs(t0, y0, &mut f0);
         Rodas5P {
             rtol: opts.rtol(),
             atol: opts.atol(),
@@ -271,7 +269,7 @@ impl Rodas5P {
             t_prev: t0,
             y: y0.to_vec(),
             y_prev: y0.to_vec(),
-            f0,
+            f0: z(),
             ft: z(),
             jac: vec![0.0; n * n],
             lu: vec![0.0; n * n],
@@ -284,10 +282,7 @@ impl Rodas5P {
             fx: z(),
             cont: [z(), z(), z()],
             control: Gustafsson::new(0.2),
-            stats: Stats {
-                rhs_evals: 1,
-                ..Stats::default()
-            },
+            stats: Stats::default(),
         }
     }
 
@@ -349,8 +344,12 @@ impl Rodas5P {
     /// The Jacobian and `∂f/∂t` (a forward difference) at the step start.
     fn prepare(&mut self, sys: &dyn OdeSystem) {
         let n = self.y.len();
-        sys.jacobian(self.t, &self.y, &mut self.jac);
+        // f(t, y) and the Jacobian in one evaluation of the model (the
+        // stage 1 right-hand side; computed here, not at the last step's
+        // end, so a run's last step computes none it does not use)
+        sys.rhs_and_jacobian(self.t, &self.y, &mut self.f0, &mut self.jac);
         self.stats.jacobian_evals += 1;
+        self.stats.rhs_evals += 1;
         let dt = 1e-7 * self.t.abs().max(1e-2);
         sys.rhs(self.t + dt, &self.y, &mut self.ft);
         self.stats.rhs_evals += 1;
@@ -361,7 +360,7 @@ impl Rodas5P {
 
     /// Moves the state to the stage result in `arg` at `t_new`, with the
     /// dense output of the step.
-    fn accept(&mut self, sys: &dyn OdeSystem, t_new: f64) {
+    fn accept(&mut self, t_new: f64) {
         let n = self.y.len();
         let [c1, c2, c3] = &mut self.cont;
         let (c1, c2, c3) = (&mut c1[..n], &mut c2[..n], &mut c3[..n]);
@@ -381,8 +380,6 @@ impl Rodas5P {
         self.y.copy_from_slice(&self.arg);
         self.t_prev = self.t;
         self.t = t_new;
-        sys.rhs(self.t, &self.y, &mut self.f0);
-        self.stats.rhs_evals += 1;
         self.stats.steps += 1;
     }
 }
@@ -458,7 +455,7 @@ impl Stepper for Rodas5P {
             // exponent 1/(q + 1) = 1/5 of the order-4 estimate
             match self.control.judge(err, h) {
                 Ok(h_new) => {
-                    self.accept(sys, t_new);
+                    self.accept(t_new);
                     if !last {
                         self.h = h_new;
                     }
@@ -482,7 +479,7 @@ impl Stepper for Rodas5P {
         if !self.arg.iter().all(|v| v.is_finite()) {
             return Err(SolverError::ReplayFailed { t: self.t, h });
         }
-        self.accept(sys, t_next);
+        self.accept(t_next);
         Ok(())
     }
 

@@ -395,9 +395,10 @@ impl OdeSystem for Counting<'_> {
 /// The statistics a run reports (summary.json, the CLI's solver line) are
 /// the calls the stepper made: counted by a wrapper around the system, and
 /// per step as each method spends them (RK4 4 stages; Dopri5 6 new stages
-/// per attempt, the 7th is the next step's first; Rodas4 one Jacobian, one
-/// ∂f/∂t difference and one LU per step, 5 stages per attempt and f at the
-/// accepted end; Rodas5P the same with 7 stages per attempt). A rejection is provoked by a first step far too long.
+/// per attempt, the 7th is the next step's first; Rodas4 one Jacobian with f
+/// at the step's start, one ∂f/∂t difference and one LU per step and 5
+/// stages per attempt, none at the run's end; Rodas5P the same with 7
+/// stages per attempt). A rejection is provoked by a first step far too long.
 #[test]
 fn the_reported_statistics_are_the_calls_made() {
     let inner = Prothero { lambda: -50.0 };
@@ -419,8 +420,8 @@ fn the_reported_statistics_are_the_calls_made() {
         let (rhs, jac, lu) = match m {
             Method::Rk4 => (1 + 4 * s.steps, 0, 0),
             Method::Dopri5 => (1 + 6 * attempts, 0, 0),
-            Method::Rodas4 => (1 + 2 * s.steps + 5 * attempts, s.steps, attempts),
-            Method::Rodas5p => (1 + 2 * s.steps + 7 * attempts, s.steps, attempts),
+            Method::Rodas4 => (2 * s.steps + 5 * attempts, s.steps, attempts),
+            Method::Rodas5p => (2 * s.steps + 7 * attempts, s.steps, attempts),
         };
         assert_eq!(
             (s.rhs_evals, s.jacobian_evals, s.lu_decompositions),

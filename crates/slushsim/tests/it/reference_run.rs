@@ -79,3 +79,47 @@ fn the_reference_instants_show_stick_then_sliding() {
     let peak = REFERENCE.iter().find(|r| r[0] == 6.792).unwrap();
     assert!(REFERENCE.iter().all(|r| r[N + 2] <= peak[N + 2]));
 }
+
+/// The reference run's peak F_T/F_n is the breakaway: the sub-block slips
+/// past the maximum of the friction law `μ_f(Δv)·s(Δv)` under the constant
+/// load, so the peak the run reports is that maximum (docs/model.md §5),
+/// found here by a golden section on the law's formula written out, not
+/// through the crate. A tracker that kept only its quadrature nodes, or
+/// the largest 1 ms sample (0.297793289, 8e-8 below), fails.
+#[test]
+fn the_reference_peak_is_the_friction_laws_maximum() {
+    let p = ModelParams::default();
+    let f = &p.friction;
+    let ro = RunOptions {
+        output_interval: 0.1,
+        ..RunOptions::default()
+    };
+    let m = Model::new(p.clone(), ro.duration).unwrap();
+    // the drive's contact pressure, constant over the reference run
+    let pressure = m.contact_pressure(0.0);
+    assert_eq!(pressure, m.contact_pressure(6.8));
+    let law = |dv: f64| {
+        let fv = f.mu_v1 + (f.mu_v0 - f.mu_v1) * (-f.gamma_v * dv).exp();
+        let fp = f.mu_p1 + (f.mu_p0 - f.mu_p1) * (-f.gamma_p * pressure).exp();
+        fv * fp * (dv / f.epsilon_v).tanh()
+    };
+    let (mut lo, mut hi) = (0.0, 50.0 * f.epsilon_v);
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..200 {
+        let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+        if law(x1) > law(x2) {
+            hi = x2;
+        } else {
+            lo = x1;
+        }
+    }
+    let max = law(0.5 * (lo + hi));
+    let mut rec = Recorder::default();
+    let res = run(&m, &ro, &SolverOptions::default(), &mut rec).unwrap();
+    let peak = res.peak.force_coefficient;
+    eprintln!("peak {peak:.17}, law maximum {max:.17}");
+    assert!(
+        ((peak - max) / max).abs() < 1e-13,
+        "peak {peak:e} against the law's maximum {max:e}"
+    );
+}

@@ -24,8 +24,8 @@ fn solve() -> (Recorder, RunResult) {
     (rec, res)
 }
 
-/// Measured: 284 steps (23 rejected), 2718 right-hand sides (rodas4 449,
-/// 23, 3259); relative energy residual 9.2e-10 (rodas4 1.1e-8); against
+/// Measured: 284 steps (23 rejected), 2717 right-hand sides (rodas4 449,
+/// 23, 3258); relative energy residual 9.2e-10 (rodas4 1.1e-8); against
 /// SciPy's LSODA at rtol 1e-12 the largest relative difference of v_i and
 /// v_b 9.8e-9, of μ_T 2.6e-8, of E_i 7.8e-7 at the six instants (printed
 /// by `cargo test --release --test it rodas5p -- --nocapture`). Between
