@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Result, bail};
 
 use slushsim::calibrate::{
-    Calibration, CalibrationOptions, Compared, Target, Weighting, calibrate,
+    Calibration, CalibrationOptions, Compared, FittedParameter, Target, Weighting, calibrate,
 };
 use slushsim::output::calibration::write_calibration;
 use slushsim::scenario::{MeasurementSource, Scenario};
@@ -190,6 +190,48 @@ fn with_measurement_args(a: &CalibrateArgs, sc: &mut Scenario) -> Result<()> {
     Ok(())
 }
 
+/// One fitted parameter's line: value, standard errors, the intervals and
+/// what to note (at a bound, cut interval, not determined).
+fn print_parameter(p: &FittedParameter) {
+    let prof = p.profile_ci95.as_ref().map_or(String::new(), |pi| {
+        format!(
+            ", profile [{:.6}{}, {:.6}{}]",
+            pi.lower,
+            if pi.lower_open { " open" } else { "" },
+            pi.upper,
+            if pi.upper_open { " open" } else { "" }
+        )
+    });
+    let boot = p.bootstrap_ci95.as_ref().map_or(String::new(), |b| {
+        format!(", bootstrap [{:.6}, {:.6}]", b.ci95[0], b.ci95[1])
+    });
+    let mut notes = Vec::new();
+    if let Some(b) = &p.at_bound {
+        notes.push(format!("at {b} bound"));
+    }
+    if let Some(cl) = &p.clipped {
+        notes.push(format!("interval cut at the {cl} bound"));
+    }
+    if !p.determined {
+        notes.push("NOT DETERMINED".to_string());
+    }
+    outln!(
+        "  {:<28} = {:<12.6} ± {:.2e} (noise {:.1e}, drive {:.1e})  95 % [{:.6}, {:.6}]{prof}{boot}{}",
+        p.key,
+        p.value,
+        p.standard_error,
+        p.standard_error_noise,
+        p.standard_error_drive,
+        p.ci95[0],
+        p.ci95[1],
+        if notes.is_empty() {
+            String::new()
+        } else {
+            format!("  ({})", notes.join(", "))
+        }
+    );
+}
+
 fn print_summary(c: &Calibration, out: &Path, figures: usize) {
     outln!(
         "slushsim calibrate: {} parameters on {}{}, {} {} of t = {:.3}..{:.3} s",
@@ -205,43 +247,7 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
         c.window[1]
     );
     for p in &c.parameters {
-        let prof = p.profile_ci95.as_ref().map_or(String::new(), |pi| {
-            format!(
-                ", profile [{:.6}{}, {:.6}{}]",
-                pi.lower,
-                if pi.lower_open { " open" } else { "" },
-                pi.upper,
-                if pi.upper_open { " open" } else { "" }
-            )
-        });
-        let boot = p.bootstrap_ci95.as_ref().map_or(String::new(), |b| {
-            format!(", bootstrap [{:.6}, {:.6}]", b.ci95[0], b.ci95[1])
-        });
-        let mut notes = Vec::new();
-        if let Some(b) = &p.at_bound {
-            notes.push(format!("at {b} bound"));
-        }
-        if let Some(cl) = &p.clipped {
-            notes.push(format!("interval cut at the {cl} bound"));
-        }
-        if !p.determined {
-            notes.push("NOT DETERMINED".to_string());
-        }
-        outln!(
-            "  {:<28} = {:<12.6} ± {:.2e} (noise {:.1e}, drive {:.1e})  95 % [{:.6}, {:.6}]{prof}{boot}{}",
-            p.key,
-            p.value,
-            p.standard_error,
-            p.standard_error_noise,
-            p.standard_error_drive,
-            p.ci95[0],
-            p.ci95[1],
-            if notes.is_empty() {
-                String::new()
-            } else {
-                format!("  ({})", notes.join(", "))
-            }
-        );
+        print_parameter(p);
     }
     let compared = match c.bandwidth_hz {
         Some(f) => format!("compared below {f} Hz ({} residuals)", c.compared_residuals),
