@@ -135,16 +135,26 @@ pub struct Minimum {
 /// evaluated.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum LmError<E: std::error::Error + 'static> {
+    /// [`Problem::residuals`] failed at the start point (`x0` clipped to
+    /// the bounds); the problem's error is the source.
     #[error("the residuals cannot be evaluated at the start point: {0}")]
     Start(#[source] E),
+    /// The residuals at the start point were evaluated, but their sum of
+    /// squares S is not finite (a NaN or infinite residual).
     #[error("the residuals cannot be evaluated at the start point: the residuals are not finite")]
     StartNotFinite,
+    /// [`Problem::jacobian`] failed at the current point; the problem's
+    /// error is the source.
     #[error("the Jacobian cannot be evaluated (iteration {iteration}): {source}")]
     Jacobian {
+        /// Iterations completed when it failed (0: at the start point).
         iteration: usize,
+        /// The problem's error.
         #[source]
         source: E,
     },
+    /// [`Options::lower`] or [`Options::upper`] is neither empty nor one entry
+    /// per unknown.
     #[error("the bounds have {got} entries for {expected} unknowns")]
     Bounds {
         /// The number of unknowns.

@@ -61,11 +61,19 @@ pub enum CalibrateError {
     /// The measurement's analysis failed.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
-    /// The model failed at every point of the global phase, at every start, or at the optimum; carries the failures.
+    /// The model failed at every point of the global phase, or every start
+    /// of the local phase failed or stalled; carries the failures (one per
+    /// start).
     #[error("no start could be calibrated: {0}")]
     AllStartsFailed(String),
+    /// The local phase converged, but the model cannot be evaluated at the
+    /// optimum it found; the run's error is the source.
     #[error("no start could be calibrated: the model fails at the optimum: {0}")]
     AtOptimum(#[source] EvalError),
+    /// The compared quantity cannot be made at the start values: the
+    /// scenario cannot be built (target = "force", which needs the drive's
+    /// load) or its rolling run fails (compared = "mu_bar", whose passages
+    /// are taken from it); carries why.
     #[error("{0}")]
     Compared(String),
     /// The fitted scenario cannot be made or written as TOML; carries why.

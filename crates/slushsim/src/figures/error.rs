@@ -55,42 +55,54 @@ impl PlotOptionError {
 pub struct MissingColumn {
     /// The file, as the messages name it.
     pub file: String,
+    /// The column asked for.
     pub column: String,
     /// The columns the file has.
     pub available: Vec<String>,
 }
 
 /// Why a figure cannot be drawn: data that lacks what it needs (naming the
-/// file and the column), or a failure of the drawing backend or the PNG
-/// encoder (their text kept).
+/// file and the column), or a failure of the drawing backend (its text
+/// kept) or of the PNG encoder (its error kept as the source).
 #[derive(Debug, Error)]
 pub enum FigureError {
     /// A file cannot be read.
     #[error("cannot read {file}: {error}")]
     Read {
+        /// The file's path, as displayed.
         file: String,
+        /// The I/O error opening or reading it.
         #[source]
         error: std::io::Error,
     },
     /// A file without a header line.
     #[error("{file}: empty file")]
-    EmptyFile { file: String },
+    EmptyFile {
+        /// The file, as the messages name it.
+        file: String,
+    },
     /// A cell that is not a number (an empty cell is NaN, not an error).
     #[error("{file}, line {line}: `{cell}` in column `{column}` is not a number")]
     NotANumber {
+        /// The file, as the messages name it.
         file: String,
         /// 1-based line of the file.
         line: usize,
+        /// The cell's text, as written.
         cell: String,
+        /// The header's name of the cell's column (`?` past the last name).
         column: String,
     },
     /// A row with another number of values than the header has names.
     #[error("{file}, line {line}: {values} values for {columns} columns")]
     RowLength {
+        /// The file, as the messages name it.
         file: String,
         /// 1-based line of the file.
         line: usize,
+        /// Values (comma-separated cells) in the row.
         values: usize,
+        /// Column names in the header.
         columns: usize,
     },
     /// A column the figure (or the caller) needs is not in the file.
@@ -98,10 +110,18 @@ pub enum FigureError {
     MissingColumn(#[from] MissingColumn),
     /// A time series without the layer velocities the run figures are built on.
     #[error("{file} has no layer velocity columns v_1..v_N")]
-    NoLayers { file: String },
+    NoLayers {
+        /// The file, as the messages name it.
+        file: String,
+    },
     /// A time series too short to draw.
     #[error("{file} needs at least 2 rows to draw, it has {rows}")]
-    TooFewRows { file: String, rows: usize },
+    TooFewRows {
+        /// The file, as the messages name it.
+        file: String,
+        /// Data rows it has (after any thinning on reading).
+        rows: usize,
+    },
     /// An overlay without columns.
     #[error("no columns to draw: name at least one column of timeseries.csv")]
     NoColumns,
@@ -110,12 +130,18 @@ pub enum FigureError {
     Series {
         /// The series' label (its directory).
         label: String,
+        /// The column the series lacks (`t` or one asked for).
         #[source]
         source: MissingColumn,
     },
     /// A velocity-profile instant `t` \[s\] outside the run `[0, t_end]`.
     #[error("instant {t} s is outside the run (0 to {t_end} s)")]
-    InstantOutside { t: f64, t_end: f64 },
+    InstantOutside {
+        /// The instant \[s\].
+        t: f64,
+        /// End of the run (its last time) \[s\].
+        t_end: f64,
+    },
     /// A rolling run without passages.
     #[error("passages.csv has no passages to draw")]
     NoPassages,
@@ -131,7 +157,10 @@ pub enum FigureError {
     /// The drawing backend failed (plotters' error, as text: its type is
     /// generic over the backend).
     #[error("drawing failed: {message}")]
-    Draw { message: String },
+    Draw {
+        /// The backend's error text.
+        message: String,
+    },
     /// The PNG encoder failed.
     #[error("PNG encoding failed: {0}")]
     Png(#[source] png::EncodingError),

@@ -459,6 +459,10 @@ fn affine_misfit(x: &[f64], y: &[f64]) -> Option<f64> {
     Some(worst / (hi - lo))
 }
 
+/// Draws every study figure that applies to `d` (PNG and SVG in memory): the
+/// scatter of each main metric against the parameters, the Sobol' indices
+/// (with a Sobol' design), the heat map of a two-parameter grid; the error
+/// says what could not be drawn.
 pub fn render(d: &StudyData) -> Result<Vec<Figure>, FigureError> {
     register_font();
     let ctx = Ctx { d };

@@ -106,7 +106,7 @@ pub struct ColumnParams {
     pub height_change_time: Option<f64>,
     /// Time constant τ_h of the exponential profile \[s\] (default: 5.0, assumed).
     pub height_time_constant: f64,
-    /// `(t \[s\], h \[m\])` samples of the `table` profile (default: none).
+    /// `(t [s], h [m])` samples of the `table` profile (default: none).
     pub height_table: Option<HeightTable>,
     /// Slush density at the initial height ρ0 [kg/m³] (default: 850, derived).
     pub density_initial: f64,

@@ -41,7 +41,7 @@ pub enum SignalError {
         index: usize,
         /// The earlier time `t[index − 1]` \[s\].
         t0: f64,
-        /// The later time `t\[index\]` \[s\].
+        /// The later time `t[index]` \[s\].
         t1: f64,
     },
     /// A time or value is NaN or infinite.

@@ -21,9 +21,10 @@ pub enum CalibrationWriteError {
         /// The operating system's error.
         error: std::io::Error,
     },
-    /// Drawing the figures failed; carries why.
+    /// Drawing the figures failed; the drawing's error is the source.
     #[error("cannot draw the calibration's figures: {0}")]
     Figures(#[source] crate::figures::FigureError),
+    /// `calibration.json` cannot be serialised.
     #[error("calibration.json: {0}")]
     Json(#[from] serde_json::Error),
 }

@@ -18,7 +18,7 @@ pub enum ConvergenceWriteError {
         #[source]
         source: std::io::Error,
     },
-    /// Drawing the figures failed; carries why.
+    /// Drawing the figures failed; the drawing's error is the source.
     #[error("cannot draw the figures: {0}")]
     Figures(#[source] crate::figures::FigureError),
 }

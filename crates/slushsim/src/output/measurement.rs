@@ -32,14 +32,18 @@ pub enum MeasurementOutputError {
     /// The Magic Formula fit failed.
     #[error("Magic Formula fit of the measurement {file}: {error}")]
     Fit {
+        /// Where the measurement came from ([`Measurement::source`]).
         file: String,
+        /// Why the fit failed.
         #[source]
         error: FitError,
     },
+    /// A file cannot be written.
     #[error("cannot write {path}: {error}")]
     Io {
         /// The file.
         path: PathBuf,
+        /// The operating system's error.
         #[source]
         error: std::io::Error,
     },

@@ -61,23 +61,37 @@ pub enum StudyError {
         /// What is wrong and what is valid.
         message: String,
     },
+    /// A `[[parameter]]` of the study file cannot be used (its domain or
+    /// distribution is invalid, or its key cannot be set in the base
+    /// scenario).
     #[error("study {file}: parameter {key}: {error}")]
     Parameter {
+        /// The study file's name.
         file: String,
         /// The parameter's scenario key path.
         key: String,
+        /// What is wrong with it and what is valid.
         #[source]
         error: ParameterError,
     },
+    /// Reading or writing a file or directory of the study failed.
     #[error("{path}: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file or directory.
+        path: String,
+        /// The operating system's message, or what the path should be.
+        message: String,
+    },
     /// The files of a kept run (`DIR/runs/<i>/`) cannot be written.
     #[error("cannot write {}: {error}", dir.display())]
     KeptRun {
+        /// The kept run's directory, `DIR/runs/<i>`.
         dir: std::path::PathBuf,
+        /// The operating system's error.
         #[source]
         error: std::io::Error,
     },
+    /// A file the study wrote cannot be read back (a row that does not parse or does not belong to it).
     #[error("{file} line {line}: {message}")]
     Corrupt {
         /// The file.
@@ -161,6 +175,8 @@ pub enum StudyError {
         /// Points of the plan (of this shard).
         points: usize,
     },
+    /// Drawing the study's figures failed; the drawing's error is the
+    /// source.
     #[error("cannot draw the study's figures: {0}")]
     Figures(#[source] crate::figures::FigureError),
 }

@@ -234,59 +234,135 @@ pub fn normal_quantile(p: f64) -> f64 {
 /// key).
 #[derive(Debug, Error)]
 pub enum ParameterError {
+    /// Not exactly one domain given: none, or more than one of `values`, a
+    /// range (`from`, `to`, `steps`) and a `distribution`.
     #[error(
         "give exactly one of `values = [...]`, a range (`from`, `to`, `steps`) or a `distribution`"
     )]
     NotOneDomain,
+    /// A field given that the chosen domain does not use (`spacing` without
+    /// a range; `low`, `high` without a distribution; `mean`, `sd` without
+    /// a normal one); carries the field's name.
     #[error("`{0}` does not apply to this parameter's domain")]
     DoesNotApply(&'static str),
+    /// A grid design with a parameter given as a `distribution`: a grid
+    /// needs a finite list of points (a range without `steps` is
+    /// [`ParameterError::NoSteps`]).
     #[error("a grid design needs `values = [...]` or `from`, `to` and `steps`")]
     NotAGridDomain,
+    /// The key does not exist in the base scenario or does not take this
+    /// kind of value (one of the parameter's values is set on the base as a
+    /// probe); the scenario's error is the source.
     #[error("cannot be set in the base scenario: {0}")]
     NotSettable(#[source] Box<ScenarioError>),
+    /// `values = []`.
     #[error("`values` is empty")]
     NoValues,
+    /// `values` mixes numbers with words (strings, booleans), or holds
+    /// another kind of TOML value.
     #[error("`values` must be all numbers or all words (strings, booleans)")]
     MixedValues,
+    /// `values` holds a NaN or an infinite number; carries that value.
     #[error("`values` holds {0}; values must be finite")]
     NotFiniteValue(toml::Value),
+    /// A range with `from` or `to` missing (`steps` or one bound given).
     #[error("a range needs both `from` and `to`")]
     NoRangeBounds,
+    /// A range bound is NaN or infinite.
     #[error("range {from} to {to}: bounds must be finite")]
-    NotFiniteRange { from: f64, to: f64 },
+    NotFiniteRange {
+        /// The range start, in the key's unit.
+        from: f64,
+        /// The range end, in the key's unit.
+        to: f64,
+    },
+    /// `spacing = "log"` with `from` ≤ 0; carries `from` (in the key's unit).
     #[error("log spacing needs from > 0, got from = {0}")]
     LogRangeFrom(f64),
+    /// A range with `from` > `to`.
     #[error("range bounds in the wrong order: from = {from} > to = {to}")]
-    RangeOrder { from: f64, to: f64 },
+    RangeOrder {
+        /// The range start, in the key's unit.
+        from: f64,
+        /// The range end, in the key's unit.
+        to: f64,
+    },
+    /// A range of a grid design without `steps`.
     #[error("a grid range needs `steps` (the number of points)")]
     NoSteps,
+    /// A range of a grid design with `steps = 0`.
     #[error("empty range: steps = 0")]
     ZeroSteps,
+    /// A range of a grid design with `from` = `to` and more than one step
+    /// (the same point repeated).
     #[error("empty range: from = to = {from} with steps = {steps}; use values = [{from}]")]
-    EmptyGridRange { from: f64, steps: usize },
+    EmptyGridRange {
+        /// The range's one value (`from` = `to`), in the key's unit.
+        from: f64,
+        /// The steps given (> 1).
+        steps: usize,
+    },
+    /// `steps` given for an lhs or sobol design, which samples the range.
     #[error("`steps` is for grid designs; lhs and sobol draw from the whole range")]
     StepsNotForSampling,
+    /// A range of an lhs or sobol design with `from` = `to`; carries that
+    /// value (in the key's unit).
     #[error("empty range: from = to = {0}")]
     EmptyRange(f64),
+    /// A uniform or log_uniform distribution without `low` or `high`.
     #[error("this distribution needs `low` and `high`")]
     NoBounds,
+    /// A uniform or log_uniform bound is NaN or infinite.
     #[error("bounds {low}, {high} must be finite")]
-    NotFiniteBounds { low: f64, high: f64 },
+    NotFiniteBounds {
+        /// The lower bound, in the key's unit.
+        low: f64,
+        /// The upper bound, in the key's unit.
+        high: f64,
+    },
+    /// A uniform or log_uniform distribution with `low` ≥ `high`.
     #[error("bounds in the wrong order: low = {low} must be < high = {high}")]
-    BoundsOrder { low: f64, high: f64 },
+    BoundsOrder {
+        /// The lower bound, in the key's unit.
+        low: f64,
+        /// The upper bound, in the key's unit.
+        high: f64,
+    },
+    /// A log_uniform distribution with `low` ≤ 0; carries `low` (in the
+    /// key's unit).
     #[error("log_uniform needs low > 0, got low = {0}")]
     LogUniformLow(f64),
+    /// A normal distribution without `mean` or `sd`.
     #[error("normal needs `mean` and `sd`")]
     NoMeanSd,
+    /// A normal distribution whose mean is not finite or whose standard
+    /// deviation is not finite and > 0.
     #[error("normal needs a finite mean and sd > 0, got mean = {mean}, sd = {sd}")]
-    BadNormal { mean: f64, sd: f64 },
+    BadNormal {
+        /// The mean, in the key's unit.
+        mean: f64,
+        /// The standard deviation, in the key's unit.
+        sd: f64,
+    },
+    /// A truncated normal distribution with `low` ≥ `high`.
     #[error("truncation bounds in the wrong order: low = {low} must be < high = {high}")]
-    TruncationOrder { low: f64, high: f64 },
+    TruncationOrder {
+        /// The lower truncation bound, in the key's unit.
+        low: f64,
+        /// The upper truncation bound, in the key's unit.
+        high: f64,
+    },
+    /// A truncation of a normal distribution that keeps a probability
+    /// below 1e-12 (the bounds lie far in one tail): nothing can be drawn.
     #[error("the truncation [{low:?}, {high:?}] holds no probability of normal({mean}, {sd})")]
     EmptyTruncation {
+        /// The lower truncation bound, in the key's unit (`None`: none).
         low: Option<f64>,
+        /// The upper truncation bound, in the key's unit (`None`: none).
         high: Option<f64>,
+        /// The mean, in the key's unit.
         mean: f64,
+        /// The standard deviation, in the key's unit.
         sd: f64,
     },
 }

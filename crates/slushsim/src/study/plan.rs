@@ -64,7 +64,7 @@ pub struct ParameterSpec {
     pub sd: Option<f64>,
 }
 
-/// The spacing of a `from`..`to` range (`spacing` of a `[\[parameter\]]`): of a grid's points, and of the draws of lhs and sobol designs.
+/// The spacing of a `from`..`to` range (`spacing` of a `[[parameter]]`): of a grid's points, and of the draws of lhs and sobol designs.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Spacing {
@@ -74,7 +74,7 @@ pub enum Spacing {
     Log,
 }
 
-/// A parameter's distribution in lhs and sobol designs (`distribution` of a `[\[parameter\]]`).
+/// A parameter's distribution in lhs and sobol designs (`distribution` of a `[[parameter]]`).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum DistributionKind {
@@ -179,7 +179,7 @@ pub struct StudyFile {
     pub base: Scenario,
     /// `base = "…"` as written, if given.
     pub base_file: Option<String>,
-    /// The `[\[parameter\]]` entries.
+    /// The `[[parameter]]` entries.
     pub parameters: Vec<ParameterSpec>,
     /// `[design]`.
     pub design: DesignSpec,

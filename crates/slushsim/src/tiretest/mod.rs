@@ -62,9 +62,10 @@ pub enum TireTestError {
         /// The output directory.
         dir: String,
     },
-    /// Drawing the test's figures failed; carries why.
+    /// Drawing the test's figures failed; the drawing's error is the source.
     #[error("cannot draw the tire test's figures: {0}")]
     Figures(#[source] crate::figures::FigureError),
+    /// Writing an output file failed.
     #[error("cannot write {path}: {message}")]
     Io {
         /// The file.
