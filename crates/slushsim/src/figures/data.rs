@@ -22,17 +22,21 @@ impl Columns {
     /// Parses `timeseries.csv` text (comment lines starting with `#`
     /// skipped, an empty cell is NaN), keeping every row.
     pub fn parse(text: &str, file: &str) -> Result<Self, FigureError> {
+        // (1-based line of the file, text): the messages name the file's
+        // own line, comments and blank lines counted
         let mut lines = text
             .lines()
-            .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
-        let header = lines.next().ok_or_else(|| FigureError::EmptyFile {
+            .enumerate()
+            .map(|(k, l)| (k + 1, l))
+            .filter(|(_, l)| !l.starts_with('#') && !l.trim().is_empty());
+        let (_, header) = lines.next().ok_or_else(|| FigureError::EmptyFile {
             file: file.to_string(),
         })?;
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
         let mut rows = Vec::new();
-        for (k, line) in lines.enumerate() {
+        for (number, line) in lines {
             let mut row = vec![0.0; names.len()];
-            parse_row(line, &names, &mut row).map_err(|e| e.at(file, k + 2))?;
+            parse_row(line, &names, &mut row).map_err(|e| e.at(file, number))?;
             rows.push(row);
         }
         Ok(Columns::from_rows(names, &rows).named(file))
@@ -378,6 +382,12 @@ mod tests {
         );
         let e = Columns::parse("t,v_1\n0,1,2\n", "p.csv").unwrap_err();
         assert_eq!(e.to_string(), "p.csv, line 2: 3 values for 2 columns");
+        // the file's own line, with its comments and blank lines counted
+        let e = Columns::parse("# a comment\nt,v_1\n\n0,1\n0.1,x\n", "p.csv").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "p.csv, line 5: `x` in column `v_1` is not a number"
+        );
         let e = Columns::parse("# only a comment\n", "p.csv").unwrap_err();
         assert_eq!(e.to_string(), "p.csv: empty file");
         // the run's own columns are those of its timeseries.csv
