@@ -1,4 +1,4 @@
-"""Independent check of the rolling-contact passages (MODEL.md section 17).
+"""Independent check of the rolling-contact passages (docs/model.md §17).
 
 A NumPy implementation of one passage of the sub-block - slush layers - drum
 model (sections 2-6, reference parameters of section 11) from the entry state

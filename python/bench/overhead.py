@@ -2,7 +2,7 @@
 
     python python/bench/overhead.py            # after `pip install ./python`
 
-For the reference run (MODEL.md section 11, rodas4, 14 s) it times
+For the reference run (docs/model.md §11, rodas4, 14 s) it times
 `slushsim.run()` from Python and compares it with the library call behind it
 (`result.library_wall_s` and `result.library_cpu_s`, timed inside Rust:
 model build, solve, sampling, claims, summary). Overhead = Python time -

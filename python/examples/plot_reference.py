@@ -3,7 +3,7 @@
     pip install ./python matplotlib
     python python/examples/plot_reference.py [OUT.png]
 
-Runs the reference scenario (MODEL.md section 11) and the same test with a
+Runs the reference scenario (docs/model.md §11) and the same test with a
 lower static friction (mu_v0 = 0.28), and draws the paper's Fig. 4 (force
 coefficient over time) and Fig. 6 (velocities of the top layers with drum
 and tire speed) from `result.t` and `result["..."]`, and mu over slip.

@@ -5,7 +5,7 @@ Quick start::
 
     import slushsim
 
-    sc = slushsim.reference_scenario()        # MODEL.md section 11, dict-like
+    sc = slushsim.reference_scenario()        # docs/model.md §11, dict-like
     sc["friction"]["mu_v0"] = 0.35
     r = slushsim.run(sc, output_interval=0.01)
     r.t, r["v_9"], r["F_T"]                   # float64 NumPy arrays

@@ -217,7 +217,7 @@ class Scenario(MutableMapping):
 
 
 def reference_scenario() -> Scenario:
-    """The reference scenario of MODEL.md section 11 (the paper's drum test)."""
+    """The reference scenario of docs/model.md §11 (the paper's drum test)."""
     return Scenario()
 
 

@@ -35,7 +35,7 @@ pub struct PyScenario {
 
 #[pymethods]
 impl PyScenario {
-    /// The reference scenario of MODEL.md section 11.
+    /// The reference scenario of docs/model.md §11.
     #[staticmethod]
     fn reference() -> Self {
         PyScenario {
@@ -64,7 +64,7 @@ impl PyScenario {
 
     /// The value at a key path (`None` if the key is absent or unset);
     /// `solver.rtol` and `solver.atol` left unset read as the value in
-    /// force, which depends on `contact.mode` (docs/model.md §13).
+    /// force, which depends on `contact.mode` (docs/model.md §14).
     fn get<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
         match self.inner.value_at(path) {
             None => match in_force(&self.inner, path) {

@@ -62,7 +62,7 @@ def test_the_notebook_is_valid_nbformat_4_with_markdown_and_code():
 
 def test_the_reference_run_and_its_plots(ns):
     r, s = ns["r"], ns["s"]
-    assert s["peak_force_coefficient"] == pytest.approx(0.2978, abs=5e-4)  # MODEL.md §13
+    assert s["peak_force_coefficient"] == pytest.approx(0.2978, abs=5e-4)  # docs/model.md §13
     assert all(c["pass"] for c in r.claims)
     v = ns["velocities"]
     assert v.dtype == np.float64 and v.shape == (ns["layers"], len(r))

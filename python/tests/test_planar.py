@@ -79,7 +79,7 @@ def test_steady_rolling_gives_model_md_s_reference_passage():
     sc["column.height_final"] = 0.04
     s = slushsim.steady_rolling(sc, wheel_load=4000.0, slip=0.0, slip_angle=4.0)
     assert s["steady"] and s["passages"] == 2
-    # MODEL.md section 18: mu_bar_y = -0.0501, mu_bar_x = 0.1096, trail ~ -5.0 mm
+    # docs/model.md §18: mu_bar_y = -0.0501, mu_bar_x = 0.1096, trail ~ -5.0 mm
     assert s["mu_bar_y"] == pytest.approx(-0.0501, abs=5e-5)
     assert s["mu_bar_x"] == pytest.approx(0.1096, abs=5e-5)
     assert s["trail"] == pytest.approx(-5.0e-3, abs=5e-5)

@@ -1,15 +1,15 @@
 """Expected values for tests/it/planar_scipy.rs: the planar model (slip angle
-and combined slip, MODEL.md section 18; docs/model.md section 18) integrated
+and combined slip, docs/model.md §18) integrated
 independently with SciPy.
 
-A NumPy implementation written from the equations of MODEL.md section 18
+A NumPy implementation written from the equations of docs/model.md §18
 (not from slushsim's code): every velocity, deflection and force a vector
 in the contact plane, isotropic friction F_T = F_n mu_f(|dv|, p) tanh(|dv|/eps)
 dv/|dv|, the viscous interfaces F_j = A mu(I_j) gdot_j with I_j from
 |gdot_j|, the sub-block with K = diag(k_e, k_y), C = diag(c_e, c_y) and the
 centrifugal term along x, the drum surface at V_dr (cos a, sin a), the belt at
-(V_T, 0), V_T = V_dr cos a (1 + kappa). Reference parameters of MODEL.md
-section 11 (paper column, ground-referenced layer damping) unless a case says
+(V_T, 0), V_T = V_dr cos a (1 + kappa). Reference parameters of
+docs/model.md §11 (paper column, ground-referenced layer damping) unless a case says
 otherwise. Integrated with scipy.integrate.solve_ivp(method="Radau",
 rtol=1e-10, atol=1e-12), the heat and the passage integrals as extra states.
 
@@ -22,7 +22,7 @@ Cases:
   heat (all interfaces and the contact) and the contact heat;
 - PASSAGE_A4: one rolling passage (section 17: entry state, column of 40 mm
   frozen, parabolic load) at a = 4 deg, kappa = 0: mu_bar_x, mu_bar_y, M_z_bar
-  and the trail (MODEL.md section 18 prints -0.0501, 0.1096 and -5.0 mm);
+  and the trail (docs/model.md §18 prints -0.0501, 0.1096 and -5.0 mm);
 - PASSAGE_COMBINED: one rolling passage at a = -6 deg, kappa = 0.15,
   k_y = 12 kN/m, drum-referenced layer damping.
 

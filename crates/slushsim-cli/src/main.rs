@@ -37,7 +37,7 @@ enum Command {
     Study(cli::study::StudyArgs),
     /// Fit scenario parameters to a drum test: values, 95 % intervals, correlations, identifiability.
     Calibrate(Box<cli::calibrate::CalibrateArgs>),
-    /// Run a scenario at several layer counts N and report how its results converge (MODEL.md §15).
+    /// Run a scenario at several layer counts N and report how its results converge (docs/model.md §15).
     Convergence(cli::convergence::ConvergenceArgs),
     /// Virtual tire test: the [tire_test] matrix of steady rolling conditions, its MF 6.1 fit as tire.tir, tire_test.csv, figures.
     TireTest(cli::tiretest::TireTestArgs),

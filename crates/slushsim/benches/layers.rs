@@ -1,4 +1,4 @@
-//! Cost against the layer count N (MODEL.md sections 15–16).
+//! Cost against the layer count N (docs/model.md §15–16).
 //!
 //! `cargo bench --bench layers` runs the reference scenario with the
 //! consistent column at N = 9 … 144, with one-way melting (`thermal.coupling

@@ -1,4 +1,4 @@
-//! Benchmark of the reference run (MODEL.md section 11) with each integrator.
+//! Benchmark of the reference run (docs/model.md §11) with each integrator.
 //!
 //! `cargo bench --bench reference` prints, per integrator, the wall time of
 //! the solve (best and median of repeated runs), accepted and rejected steps,

@@ -1,4 +1,4 @@
-//! Benchmark of the reference scenario in rolling mode (MODEL.md section 17):
+//! Benchmark of the reference scenario in rolling mode (docs/model.md §17):
 //! ≈ 114 passages of ≈ 9 ms over the 14 s slip ramp, each integrated with
 //! rodas4 from the entry state.
 //!

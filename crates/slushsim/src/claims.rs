@@ -1,4 +1,4 @@
-//! The paper's claims C1–C4 (MODEL.md section 13), checked on the solution
+//! The paper's claims C1–C4 (docs/model.md §13), checked on the solution
 //! itself: [`ClaimTracker`] receives points of the solution (the run driver
 //! sends the Gauss nodes and the end of every accepted step, and the peak of
 //! the force coefficient located on the step's dense output), never the
@@ -14,7 +14,7 @@
 //! the velocity profile decreases from the drum to the sub-block. C1 is
 //! checked from 0.5 s on wherever the force has the direction of the peak:
 //! with the paper's ground-referenced layer damping F_T/F_n starts at
-//! +0.12 at zero slip (MODEL.md section 17), so a braking run starts in
+//! +0.12 at zero slip (docs/model.md §17), so a braking run starts in
 //! traction. C2 and C4 speak of magnitudes and hold as stated. C3 (the heat
 //! grows towards the sub-block) has no mirrored statement: in braking the
 //! layer damping and the sub-block both hold the column back against the

@@ -1,9 +1,9 @@
-//! Convergence study in the layer count N (MODEL.md section 15): the same
+//! Convergence study in the layer count N (docs/model.md §15): the same
 //! scenario at several N (in parallel), and for every scalar result the
 //! observed order, the Richardson estimate of the N → ∞ value and the error
 //! of the scenario's own N.
 //!
-//! For three levels `N, rN, r²N` (MODEL.md: r = 2) with results `a, b, c`:
+//! For three levels `N, rN, r²N` (docs/model.md §15: r = 2 in the default list) with results `a, b, c`:
 //!
 //! ```text
 //! p   = ln(|a − b| / |b − c|) / ln r          observed order

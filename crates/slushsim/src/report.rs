@@ -8,7 +8,7 @@ use crate::figures::{Figure, Results};
 use crate::output::Summary;
 use markup::{esc, row};
 
-/// The melting section (MODEL.md section 16): which layers melt out, when.
+/// The melting section (docs/model.md §16): which layers melt out, when.
 fn melting(m: &crate::output::MeltSummary) -> String {
     let mut h = String::from("<h2>Melting (MODEL.md section 16)</h2>\n");
     h.push_str(&format!("<p>{}</p>\n", esc(&m.describe())));
@@ -218,7 +218,7 @@ fn energy_table(b: &crate::run::Budget) -> String {
     h
 }
 
-/// The report of a rolling run (MODEL.md section 17) as HTML text: the
+/// The report of a rolling run (docs/model.md §17) as HTML text: the
 /// model's μ̄(S_x) (peak, slip stiffness, the zero-slip offset), its Magic
 /// Formula fit as a `.tir` block, the comparison with a measurement that
 /// drove the run, solver work, the passages' energy residual and the figures.

@@ -1,6 +1,6 @@
 //! The run driver: integrates the model from 0 to `duration`, integrates the
 //! heat and energy quadratures along every accepted step, and hands a sample
-//! to the observer at every output time (MODEL.md sections 8, 9, 14).
+//! to the observer at every output time (docs/model.md §8, 9, 14).
 //!
 //! Quadrature: on each accepted step `[a, b]` the integrands (heat flow of each
 //! layer, budget powers, `V_T`) are evaluated at the three Gauss–Legendre
@@ -230,11 +230,11 @@ pub struct Sample<'a> {
     pub mechanical_energy: f64,
     /// Energy residual `(K+U)(t) − (K+U)(0) − ∫ rhs dt` \[J\].
     pub energy_residual: f64,
-    /// Ice fractions, temperatures and melted mass (MODEL.md section 16).
+    /// Ice fractions, temperatures and melted mass (docs/model.md §16).
     pub melt: &'a MeltValues,
 }
 
-/// The melting state of a sample (MODEL.md section 16).
+/// The melting state of a sample (docs/model.md §16).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeltValues {
     /// Ice mass fraction φ_i of every layer [-].
@@ -313,7 +313,7 @@ impl MeltOutTracker {
     }
 }
 
-/// What a run melted (MODEL.md section 16).
+/// What a run melted (docs/model.md §16).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeltResult {
     /// Melt-out instant of every layer \[s\] (`None`: still holds ice).
@@ -336,8 +336,8 @@ pub trait Observer {
         false
     }
     /// Whether this observer reads the one-way melting of the samples
-    /// ([`Sample::melt`]) or the run's [`RunResult::melting`] (MODEL.md
-    /// section 16). An observer that reads only the mechanics, the heat and
+    /// ([`Sample::melt`]) or the run's [`RunResult::melting`] (docs/model.md
+    /// §16). An observer that reads only the mechanics, the heat and
     /// the budget (a study's metrics) returns `false`: a model without
     /// thermal states then skips the melting quadratures of every step and
     /// sample (about an eighth of a solve), the samples carry NaN ice,
@@ -378,7 +378,7 @@ impl Observer for Observers<'_> {
     }
 }
 
-/// Final energy budget \[J\] (MODEL.md section 9).
+/// Final energy budget \[J\] (docs/model.md §9).
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]
 pub struct Budget {
     /// ∫ P_drum dt.
@@ -431,7 +431,7 @@ pub struct RunResult {
     /// What the run doubts about itself (an energy residual far above the
     /// integration error); empty when all is well.
     pub warnings: Vec<String>,
-    /// Melting of the slush's ice (MODEL.md section 16), from the samples.
+    /// Melting of the slush's ice (docs/model.md §16), from the samples.
     #[serde(default)]
     pub melting: MeltResult,
 }
@@ -503,7 +503,7 @@ fn net_work(q: &[f64], l: &QuadLayout) -> f64 {
         - q[l.budget(QuadLayout::MASS_CHANGE)]
 }
 
-/// The exact one-way melting (MODEL.md section 16) at the nodes `from..4`
+/// The exact one-way melting (docs/model.md §16) at the nodes `from..4`
 /// of a step `[a, a + h]` (node 0 is the last step's end when it was
 /// shared, its integrands already complete): the melt potentials X_i at each
 /// node from the cubic through the node integrands (as for an output time),
@@ -1086,7 +1086,7 @@ pub struct Recorder {
     pub budget: Vec<[f64; 8]>,
     /// Mechanical energy K + U \[J\].
     pub mechanical_energy: Vec<f64>,
-    /// Ice mass fraction φ_i of every layer [-] (MODEL.md section 16).
+    /// Ice mass fraction φ_i of every layer [-] (docs/model.md §16).
     pub ice: Vec<Vec<f64>>,
     /// Temperature T_i of every layer \[°C\].
     pub temperature: Vec<Vec<f64>>,

@@ -264,7 +264,7 @@ impl RunSetup {
             }
             let mut recorded = sc.resolved(&name)?;
             if sc.contact.mode == crate::model::ContactMode::Rolling {
-                // every passage starts from the entry state of MODEL.md §17:
+                // every passage starts from the entry state of docs/model.md §17:
                 // `[initial]` stays as given (rolling refuses a set one)
                 recorded.initial = sc.initial.clone();
             }

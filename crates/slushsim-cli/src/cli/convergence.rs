@@ -1,5 +1,5 @@
 //! `slushsim convergence [SCENARIO] --layers 9,18,36,72,144 --out DIR`: the
-//! convergence study of [`slushsim::convergence`] (MODEL.md section 15).
+//! convergence study of [`slushsim::convergence`] (docs/model.md §15).
 
 use std::path::PathBuf;
 
@@ -13,7 +13,7 @@ pub struct ConvergenceArgs {
     /// Scenario file (default: the built-in reference).
     scenario: Option<PathBuf>,
     /// Layer counts N, strictly increasing; the observed order needs three
-    /// levels in a constant ratio (MODEL.md: doubling).
+    /// levels in a constant ratio (docs/model.md §15: doubling).
     #[arg(long, value_delimiter = ',', default_value = "9,18,36,72,144")]
     layers: Vec<usize>,
     /// Output directory: convergence.json, convergence.csv, figures/.

@@ -1,4 +1,4 @@
-//! `slushsim run` with `contact.mode = "rolling"` (MODEL.md section 17), and
+//! `slushsim run` with `contact.mode = "rolling"` (docs/model.md §17), and
 //! `plot` / `report` of a rolling results directory: a thin front over
 //! [`slushsim::rolling`].
 

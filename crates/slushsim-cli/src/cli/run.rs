@@ -30,7 +30,7 @@ use super::{Interrupted, OutDir, check_interrupt, num};
 
 #[derive(clap::Args)]
 pub struct RunArgs {
-    /// Scenario file (TOML); without it the reference scenario of MODEL.md section 11 runs.
+    /// Scenario file (TOML); without it the reference scenario of docs/model.md §11 runs.
     scenario: Option<PathBuf>,
     /// Directory for the results; a run replaces the whole directory (an existing one must hold only an earlier run's results).
     #[arg(long, default_value = "results")]

@@ -1,4 +1,4 @@
-//! The convergence study in N (MODEL.md section 15): first order with the
+//! The convergence study in N (docs/model.md §15): first order with the
 //! consistent column, no convergence with the paper's, and the command's
 //! files and messages.
 

@@ -1,6 +1,7 @@
 #![allow(clippy::needless_range_loop)]
 //! The command line's integration tests (they run the `slushsim` binary):
-//! one binary, a module per feature (STYLE.md).
+//! one binary with a module per feature (one link for all of them,
+//! and shared helpers such as the temp-dir helper in one place).
 
 mod calibrate;
 mod cli;

@@ -1,4 +1,4 @@
-//! Melting and liquid water (MODEL.md section 16): the heat identity at
+//! Melting and liquid water (docs/model.md §16): the heat identity at
 //! every sample, melt-out against a hand calculation from E_i(t), the
 //! viscosity coupling, and the one-way model leaving the mechanics alone.
 
@@ -88,7 +88,7 @@ fn melt_out_matches_a_hand_calculation_from_the_heat_of_the_run() {
             (h, r) => panic!("layer {}: hand {h:?} run {r:?}", i + 1),
         }
     }
-    // MODEL.md's rough estimate: the top layer near 3.5 s, layer 8 near 4.4 s, layer 5 near 7.4 s
+    // docs/model.md §16's rough estimate: the top layer near 3.5 s, layer 8 near 4.4 s, layer 5 near 7.4 s
     let t = &summary.melt_out_time;
     for (layer, lo, hi) in [(9, 3.3, 4.0), (8, 4.1, 4.9), (5, 7.0, 8.0)] {
         let tm = t[layer - 1].unwrap();

@@ -42,7 +42,7 @@ fn reference_outputs_hold_the_quantities_their_names_promise() {
     assert_eq!(t[14000], 14.0);
     for k in 0..t.len() {
         let tk = t[k];
-        // the reference drive (MODEL.md §11): V_dr = 48 km/h, S_x = 0.3 t/14,
+        // the reference drive (docs/model.md §11): V_dr = 48 km/h, S_x = 0.3 t/14,
         // V_T = V_dr (1 + S_x), F_z = 4000 N, F_n = F_z A/A_print, h linear 40 → 20 mm
         let s = 0.3 * tk / 14.0;
         assert!((col("V_dr")[k] - VDR).abs() < 1e-12, "V_dr at {tk}");
@@ -69,7 +69,7 @@ fn reference_outputs_hold_the_quantities_their_names_promise() {
             (q - x_t).abs() < 1e-9 * x_t.max(1.0),
             "x_T at {tk}: {q} vs {x_t}"
         );
-        // Q_i = P_{i−1}, Q_N = P_{N−1} + P_T (MODEL.md §8)
+        // Q_i = P_{i−1}, Q_N = P_{N−1} + P_T (docs/model.md §8)
         for i in 1..N {
             assert_eq!(col(&format!("Q_{i}"))[k], col(&format!("P_{}", i - 1))[k]);
         }

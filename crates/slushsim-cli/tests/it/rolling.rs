@@ -1,4 +1,4 @@
-//! Rolling contact from the command line (MODEL.md section 17): the files it
+//! Rolling contact from the command line (docs/model.md §17): the files it
 //! writes, the report and the figures, the measured comparison, and bad input.
 
 use predicates::prelude::*;

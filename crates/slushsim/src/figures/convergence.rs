@@ -1,4 +1,4 @@
-//! Figures of a convergence study (MODEL.md section 15): every metric
+//! Figures of a convergence study (docs/model.md §15): every metric
 //! against N with its Richardson estimate, the error against N on log axes,
 //! and the heat-density profile of every N on one plot.
 

@@ -1,4 +1,4 @@
-//! The `melt` figure (MODEL.md section 16): the ice fraction of every layer
+//! The `melt` figure (docs/model.md §16): the ice fraction of every layer
 //! over time, each layer's melt-out instant marked.
 
 use plotters::coord::Shift;

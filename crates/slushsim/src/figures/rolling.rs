@@ -1,4 +1,4 @@
-//! Figures of a rolling run (MODEL.md section 17): the model's μ̄ against
+//! Figures of a rolling run (docs/model.md §17): the model's μ̄ against
 //! slip (with the measured μ_x and its Magic Formula fit when a measurement
 //! drove the run, and the zero-slip offset of ground-referenced layer
 //! damping marked), and F_T/F_n, Δv and the layer velocities within the

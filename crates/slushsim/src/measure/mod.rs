@@ -1,4 +1,4 @@
-//! Drum-test measurements (MODEL.md sections 7 and 10): the measured channels,
+//! Drum-test measurements (docs/model.md §7 and 10): the measured channels,
 //! the derived quantities, optional zero-phase filtering, summary figures,
 //! the Magic Formula fit of μ_x(S_x), a synthetic reference test, and the
 //! drive signals that let the model run on a measurement.

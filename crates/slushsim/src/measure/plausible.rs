@@ -5,7 +5,7 @@
 //! numbers off by a factor of 1000 or 10; the checks turn it into a warning
 //! that names the channel and the option that fixes it.
 //!
-//! The ranges are those of a passenger-tire drum test (MODEL.md section 10:
+//! The ranges are those of a passenger-tire drum test (docs/model.md §10:
 //! F_z ≈ 4 kN, V_dr ≈ 13 m/s, sampled at hundreds of Hz over seconds), wide
 //! enough that any real test of a tire lies inside.
 

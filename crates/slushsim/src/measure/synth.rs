@@ -1,4 +1,4 @@
-//! A synthetic drum test with the paper's conditions (MODEL.md section 10):
+//! A synthetic drum test with the paper's conditions (docs/model.md §10):
 //! 48 km/h drum (R_drum = 1.9 m), 2.2 bar, wheel load ≈ 4000 N with a
 //! once-per-revolution fluctuation and noise, one 14 s acceleration run with
 //! the slip rising linearly from 0 to 0.30, and μ_x following a Magic Formula

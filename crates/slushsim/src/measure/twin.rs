@@ -4,7 +4,7 @@
 //! noise, so that a calibration can be checked against known parameters
 //! (a twin experiment).
 //!
-//! Channels, from the run's samples (MODEL.md sections 7, 10):
+//! Channels, from the run's samples (docs/model.md §7, 10):
 //!
 //! ```text
 //! F_z = F_z(t) + ε_z          F_x = (F_T/F_n)·F_z(t) + ε_x
@@ -101,7 +101,7 @@ impl Observer for Channels {
     }
 }
 
-/// The channels of a rolling run (MODEL.md section 17): the drive inputs
+/// The channels of a rolling run (docs/model.md §17): the drive inputs
 /// at every sample, and μ_x(t) the passages' μ̄_k interpolated linearly
 /// between the passage midpoints `t_k + t_c/2` (constant before the first
 /// and after the last): the tire's force coefficient is the passage mean

@@ -1,6 +1,6 @@
 //! The slush column under the sub-block: height `h(t)`, density `ρ(t)`, layer
 //! mass `m_i = ρ·A·h/N` and its exact rate `ṁ_i = (ρ̇·h + ρ·ḣ)·A/N`
-//! (eq. 3 and 5, MODEL.md section 2).
+//! (eq. 3 and 5, docs/model.md §2).
 
 use super::error::ParamError;
 use super::params::{ColumnParams, HeightProfile};
@@ -91,7 +91,7 @@ impl Column {
     /// (`h1 ≤ h0` for the linear and exponential profiles, non-increasing
     /// samples for a table, which PCHIP keeps monotone) and `κ ≤ 1`, so that
     /// `ṁ = A/N·ρ ḣ (1 − κ) ≤ 0` (and `ρ̇ = 0` at ρ_max). The exact one-way
-    /// melting solution needs this (MODEL.md section 16).
+    /// melting solution needs this (docs/model.md §16).
     pub fn never_gains_mass(&self) -> bool {
         let falling = match &self.height {
             Height::Signal(s) => s.is_non_increasing(),

@@ -1,4 +1,4 @@
-//! Contact mode and the passage window of rolling contact (MODEL.md section 17).
+//! Contact mode and the passage window of rolling contact (docs/model.md §17).
 //!
 //! In `continuous` mode (the paper) the sub-block stays on the same slush for
 //! the whole run. In `rolling` mode the run is a sequence of passages through
@@ -45,7 +45,7 @@ pub enum PressureDistribution {
 }
 
 /// Print-area to contact-length ratio of the default contact length: the
-/// print's width, `L_c = A_print / 0.16 m` \[m\] (MODEL.md section 17).
+/// print's width, `L_c = A_print / 0.16 m` \[m\] (docs/model.md §17).
 pub const PRINT_WIDTH: f64 = 0.16;
 
 /// `[contact]`: the contact mode and the rolling-contact options.

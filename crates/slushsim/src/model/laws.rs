@@ -1,5 +1,5 @@
-//! Constitutive laws: slush viscosity (eq. 1–2, MODEL.md section 3) and the
-//! tire–slush friction law (eq. 11 restored, MODEL.md section 5), each with
+//! Constitutive laws: slush viscosity (eq. 1–2, docs/model.md §3) and the
+//! tire–slush friction law (eq. 11 restored, docs/model.md §5), each with
 //! the exact derivative the stiff integrator's Jacobian needs.
 
 use super::params::{FrictionParams, PressureFactorArgument, SignLaw};
@@ -73,8 +73,8 @@ impl Viscous {
     }
 
     /// [`Viscous::shear`] with the slush part of the viscosity weighted by
-    /// `w` and the rest water: `μ = μ_w + w·(μ0 + a·I^b − μ_w)` (MODEL.md
-    /// section 16, viscosity coupling). Also returns `∂F/∂w` \[N\].
+    /// `w` and the rest water: `μ = μ_w + w·(μ0 + a·I^b − μ_w)` (docs/model.md
+    /// §16, viscosity coupling). Also returns `∂F/∂w` \[N\].
     #[inline]
     pub fn shear_weighted(
         &self,
@@ -449,7 +449,7 @@ mod tests {
         }
     }
 
-    /// The viscosity coupling of melting (MODEL.md section 16) by hand, at a
+    /// The viscosity coupling of melting (docs/model.md §16) by hand, at a
     /// water viscosity large enough (50 Pa·s against μ0 = 200 Pa·s) that
     /// every term shows: γ̇ = 0.3/0.004 = 75 1/s, I = 75·6e-5 = 4.5e-3,
     /// μ_slush = 200 + 5000·√I = 535.410 197 Pa·s,

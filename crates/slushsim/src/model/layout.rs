@@ -23,7 +23,7 @@ pub struct StateLayout {
     /// Number of layers N.
     pub layers: usize,
     /// Whether φ_i and T_i are states (viscosity coupling, or a column that
-    /// can gain mass; MODEL.md section 16).
+    /// can gain mass; docs/model.md §16).
     pub thermal: bool,
     /// Whether velocities and the deflection are vectors in the contact
     /// plane (docs/model.md §18).

@@ -1,4 +1,4 @@
-//! The melting part of the model (MODEL.md section 16, law in
+//! The melting part of the model (docs/model.md §16, law in
 //! [`super::thermal`]): the ice-fraction and temperature rows of the
 //! right-hand side and the Jacobian when they are states of the stiff
 //! system, their quadrature integrands, and the thermal state of a sample.

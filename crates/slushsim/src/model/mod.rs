@@ -1,6 +1,6 @@
-//! The sub-block – slush layers – drum model (MODEL.md sections 1–9).
+//! The sub-block – slush layers – drum model (docs/model.md §1–9).
 //!
-//! Integrated state (MODEL.md section 1, two changes): `y = [v_1..v_N, v_b, d]`,
+//! Integrated state (docs/model.md §1, two changes): `y = [v_1..v_N, v_b, d]`,
 //! N + 2 values, in this order because every body then couples only to its
 //! neighbours and the Jacobian is tridiagonal (the implicit solver factorises
 //! it in O(N)), with
@@ -22,10 +22,10 @@
 //! `[T_1, φ_1, v_1, …, T_N, φ_N, v_N, v_b, d]` (band (3, 3), see
 //! [`thermal`]); otherwise melting is the exact one-way solution from the
 //! melt potentials, a quadrature, and the state above is unchanged.
-//! `column.formulation = "consistent"` (MODEL.md section 15) sets
+//! `column.formulation = "consistent"` (docs/model.md §15) sets
 //! `c_i = c_h·Δh(t)` and the granular inertial number in [`Model::inputs`].
 //!
-//! Equations of motion (eq. 4, 7, 8, 9, 10 as repaired in MODEL.md section 6):
+//! Equations of motion (eq. 4, 7, 8, 9, 10 as repaired in docs/model.md §6):
 //!
 //! ```text
 //! m_i v̇_i = −F_{i−1} + F_i − c (v_i − v_ref) − ṁ_i v_i     (F_N := Φ(v_b − v_N))
@@ -99,13 +99,13 @@ pub struct Inputs {
     /// Factor turning |γ̇| into the inertial number I.
     pub inertia_scale: f64,
     /// Damping coefficient of every layer c_i [N·s/m]: `layer_damping.coefficient`
-    /// (paper column) or `c_h·Δh(t)` (consistent column, MODEL.md section 15).
+    /// (paper column) or `c_h·Δh(t)` (consistent column, docs/model.md §15).
     pub layer_damping: f64,
     /// Column height, density, masses.
     pub column: ColumnState,
 }
 
-/// Instantaneous forces and powers at one state (MODEL.md sections 4, 5, 8, 9).
+/// Instantaneous forces and powers at one state (docs/model.md §4, 5, 8, 9).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Observation {
     /// The time-dependent inputs at this state's time.
@@ -126,7 +126,7 @@ pub struct Observation {
     pub lateral: LateralObservation,
 }
 
-/// The power terms of the energy budget \[W\] (MODEL.md section 9).
+/// The power terms of the energy budget \[W\] (docs/model.md §9).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Powers {
     /// P_drum = −F_0·V_dr.
@@ -198,7 +198,7 @@ impl QuadLayout {
         2 * self.layers + k
     }
     /// Melt potential X_i = ∫ Q_i/(L_f m_i) dt of layer i (0-based) [-]
-    /// (MODEL.md section 16; see [`thermal`]).
+    /// (docs/model.md §16; see [`thermal`]).
     pub fn potential(&self, i: usize) -> usize {
         2 * self.layers + 8 + i
     }
@@ -238,7 +238,7 @@ pub struct Model {
     tire: Tire,
     load: Load,
     radius: Signal,
-    /// Rolling contact: the passage the inputs describe (MODEL.md section 17).
+    /// Rolling contact: the passage the inputs describe (docs/model.md §17).
     passage: Option<PassageWindow>,
     thermal: Thermal,
     /// Whether φ_i and T_i are states of the stiff system (viscosity
@@ -557,7 +557,7 @@ impl Model {
 
     /// Sets (or clears) the rolling-contact passage window: inside it the
     /// load is shaped by the pressure distribution and the column is frozen
-    /// at the passage start (MODEL.md section 17; [`contact`]).
+    /// at the passage start (docs/model.md §17; [`contact`]).
     pub fn set_passage(&mut self, window: Option<PassageWindow>) {
         self.passage = window;
     }
@@ -732,7 +732,7 @@ impl Model {
         (w * d / root, w * r * r / (root * root * root))
     }
 
-    /// Initial state of MODEL.md section 6 (or as set in [`InitialParams`]).
+    /// Initial state of docs/model.md §6 (or as set in [`InitialParams`]).
     pub fn initial_state(&self) -> Vec<f64> {
         let inp = self.inputs(0.0);
         if self.layout.planar {
@@ -1104,7 +1104,7 @@ impl Model {
         self.thermal_integrands(y, obs, g);
     }
 
-    /// Mechanical energy K + U \[J\] at `(t, y)` (MODEL.md section 9).
+    /// Mechanical energy K + U \[J\] at `(t, y)` (docs/model.md §9).
     pub fn mechanical_energy(&self, t: f64, y: &[f64]) -> f64 {
         self.mechanical_energy_with(self.column_at(t).layer_mass, y)
     }

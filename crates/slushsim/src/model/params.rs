@@ -1,5 +1,5 @@
 //! Physical parameters of the sub-block – slush layers – drum model, with the
-//! reference values of MODEL.md section 11 as defaults.
+//! reference values of docs/model.md §11 as defaults.
 //!
 //! These structs are plain data (they derive serde so that the scenario edge can
 //! read and echo them; the core itself never touches a file). Every field states
@@ -61,7 +61,7 @@ impl SignalSpec {
     }
 }
 
-/// Shape of the slush height `h(t)` (MODEL.md section 2).
+/// Shape of the slush height `h(t)` (docs/model.md §2).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum HeightProfile {
@@ -74,7 +74,7 @@ pub enum HeightProfile {
 }
 
 /// How the column's damping and inertial number scale with the layer
-/// thickness (MODEL.md section 15).
+/// thickness (docs/model.md §15).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Formulation {
@@ -88,13 +88,13 @@ pub enum Formulation {
     Consistent,
 }
 
-/// Slush column: layers, height profile, compaction (MODEL.md section 2).
+/// Slush column: layers, height profile, compaction (docs/model.md §2).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct ColumnParams {
     /// Number of slush layers N [-] (default: 9, paper).
     pub layers: usize,
-    /// `paper` or `consistent` (MODEL.md section 15; default: `paper`).
+    /// `paper` or `consistent` (docs/model.md §15; default: `paper`).
     pub formulation: Formulation,
     /// Initial slush height h0 \[m\] (default: 0.040, paper).
     pub height_initial: f64,
@@ -144,7 +144,7 @@ impl Default for ColumnParams {
     }
 }
 
-/// Which inertial number enters the viscosity law (MODEL.md section 3).
+/// Which inertial number enters the viscosity law (docs/model.md §3).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum InertialNumber {
@@ -164,7 +164,7 @@ pub enum ConfiningPressure {
     Contact,
 }
 
-/// Slush viscosity law `μ = μ0 + a·I^b` (eq. 1–2, MODEL.md section 3).
+/// Slush viscosity law `μ = μ0 + a·I^b` (eq. 1–2, docs/model.md §3).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct ViscosityParams {
@@ -201,7 +201,7 @@ impl Default for ViscosityParams {
     }
 }
 
-/// Velocity the layer damping acts against (MODEL.md section 6).
+/// Velocity the layer damping acts against (docs/model.md §6).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum DampingReference {
@@ -235,7 +235,7 @@ impl Default for LayerDampingParams {
     }
 }
 
-/// The tread sub-block (MODEL.md section 7, eq. 9–10).
+/// The tread sub-block (docs/model.md §7, eq. 9–10).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct SubBlockParams {
@@ -303,13 +303,13 @@ pub enum SignLaw {
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum PressureFactorArgument {
-    /// `exp(−γ_p·p)`, `p = F_n/A` (MODEL.md's restoration).
+    /// `exp(−γ_p·p)`, `p = F_n/A` (the restoration of docs/model.md §5 and §12).
     Pressure,
     /// `exp(−γ_p·|Δv|)`, the printed eq. 11.
     SlipVelocity,
 }
 
-/// Tire–slush friction law (eq. 11 restored, MODEL.md section 5).
+/// Tire–slush friction law (eq. 11 restored, docs/model.md §5).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct FrictionParams {
@@ -349,7 +349,7 @@ impl Default for FrictionParams {
     }
 }
 
-/// Drum-bench drive signals (MODEL.md sections 1, 7, 10, 11).
+/// Drum-bench drive signals (docs/model.md §1, 7, 10, 11).
 ///
 /// Give exactly one of `slip` and `tire_speed`, and at most one of
 /// `wheel_load` and `sub_block_load`; what is left out takes the reference
@@ -401,7 +401,7 @@ impl Default for DriveParams {
     }
 }
 
-/// Initial state (MODEL.md section 6).
+/// Initial state (docs/model.md §6).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct InitialParams {

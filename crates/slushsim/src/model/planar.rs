@@ -520,7 +520,7 @@ impl Model {
         h
     }
 
-    /// `φ̇_i` and `Ṫ_i` (MODEL.md section 16) of the planar model.
+    /// `φ̇_i` and `Ṫ_i` (docs/model.md §16) of the planar model.
     fn thermal_rhs_planar(&self, y: &[f64], inp: &Inputs, dydt: &mut [f64]) {
         let th = &self.thermal;
         let l = &self.layout;

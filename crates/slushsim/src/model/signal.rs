@@ -1,6 +1,6 @@
 //! Time signals that drive the model: drum speed `V_dr(t)`, tire speed `V_T(t)`
 //! or slip `S_x(t)`, wheel load `F_z(t)`, dynamic radius `R_dyn(t)` and the
-//! slush height `h(t)` of a `table` profile (MODEL.md sections 2, 6, 11).
+//! slush height `h(t)` of a `table` profile (docs/model.md §2, 6, 11).
 //!
 //! A signal is a constant, a linear ramp, or a table of `(t, value)` samples.
 //! Tables are interpolated with the monotone piecewise-cubic Hermite scheme of

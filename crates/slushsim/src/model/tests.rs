@@ -1,5 +1,5 @@
 //! Model invariants over random states: the analytic Jacobian against finite
-//! differences, and the instantaneous energy identity of MODEL.md section 9.
+//! differences, and the instantaneous energy identity of docs/model.md §9.
 
 use super::*;
 use proptest::prelude::*;
@@ -265,7 +265,7 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 200, rng_seed: proptest::test_runner::RngSeed::Fixed(11), ..ProptestConfig::default() })]
 
-    /// The melting states (MODEL.md section 16): their Jacobian rows and the
+    /// The melting states (docs/model.md §16): their Jacobian rows and the
     /// viscosity coupling's columns against finite differences, in the band.
     #[test]
     fn thermal_jacobian_matches_finite_differences(

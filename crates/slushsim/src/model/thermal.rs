@@ -1,4 +1,4 @@
-//! Melting and liquid water (MODEL.md section 16): per-layer ice mass
+//! Melting and liquid water (docs/model.md §16): per-layer ice mass
 //! fraction `φ_i` and temperature `T_i` with latent heat.
 //!
 //! ```text
@@ -10,7 +10,8 @@
 //! Slush that leaves the column (`ṁ_i < 0`) leaves at the layer's own
 //! composition and temperature, which changes neither; slush that enters is
 //! fresh (`φ0`, 0 °C). The `−max(ṁ,0)/m·T` term is that mixing for the
-//! temperature, which MODEL.md leaves implicit (docs/decisions.md).
+//! temperature, which the specification leaves implicit (docs/model.md §16,
+//! docs/decisions.md).
 //!
 //! **Exact one-way solution.** With `ṁ_i ≤ 0` over the whole run the two
 //! equations depend on time only through the *melt potential*
@@ -37,14 +38,14 @@ pub const MELT_OUT_SHARE: f64 = 1e-6;
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ThermalCoupling {
-    /// One-way: the mechanics of MODEL.md sections 2–7, melting follows.
+    /// One-way: the mechanics of docs/model.md §2–7, melting follows.
     #[default]
     None,
     /// The viscosity tends to that of water as the ice melts.
     Viscosity,
 }
 
-/// `[thermal]`: ice, water and latent heat (MODEL.md section 16).
+/// `[thermal]`: ice, water and latent heat (docs/model.md §16).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct ThermalParams {

@@ -58,7 +58,7 @@ pub enum Quantity {
     InterfaceHeat(usize),
     /// Heat flow `P_T` of the tire contact \[W\].
     ContactHeat,
-    /// Ice mass fraction of layer i (MODEL.md section 16).
+    /// Ice mass fraction of layer i (docs/model.md §16).
     Ice(usize),
     /// Temperature of layer i.
     Temperature(usize),
@@ -171,7 +171,7 @@ impl Quantity {
     }
 }
 
-/// Cumulative budget integrals \[J\] (MODEL.md section 9), in [`QuadLayout`](crate::model::QuadLayout)
+/// Cumulative budget integrals \[J\] (docs/model.md §9), in [`QuadLayout`](crate::model::QuadLayout)
 /// budget order, then the mechanical energy K + U \[J\].
 pub const BUDGET_COLUMNS: [&str; 8] = [
     "W_drum",

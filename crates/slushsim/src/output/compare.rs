@@ -5,7 +5,7 @@
 //! counted: the gaps of the measurement (between two samples further apart
 //! than 1.5 median steps the measured μ_x is not known, only interpolated;
 //! the CSV leaves its cell empty there), and the start-up `t < compare_from`
-//! (the model starts from the state of MODEL.md section 6 with the
+//! (the model starts from the state of docs/model.md §6 with the
 //! measured V_T(0) ≠ V_dr(0): the contact starts in full slide and needs
 //! a moment to settle into the measured state; see docs/decisions.md).
 

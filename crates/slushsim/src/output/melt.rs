@@ -1,4 +1,4 @@
-//! What a run melted (MODEL.md section 16), for summary.json and the report.
+//! What a run melted (docs/model.md §16), for summary.json and the report.
 
 use serde::{Deserialize, Serialize};
 
@@ -8,7 +8,7 @@ use crate::model::thermal::Thermal;
 use crate::run::RunResult;
 use crate::scenario::Scenario;
 
-/// What the run melted (MODEL.md section 16).
+/// What the run melted (docs/model.md §16).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct MeltSummary {
     /// `thermal.coupling` of the run.

@@ -210,7 +210,7 @@ pub struct Summary {
     /// Model against measurement, when a measurement drove the run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub measurement: Option<Comparison>,
-    /// Melting of the slush's ice (MODEL.md section 16); absent in
+    /// Melting of the slush's ice (docs/model.md §16); absent in
     /// summaries written before it existed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub melting: Option<MeltSummary>,

@@ -1,5 +1,5 @@
 //! The model's force coefficient over slip, `μ̄(S_x)`, from the passages of
-//! a rolling run (MODEL.md section 17): its peak, its slope near zero slip,
+//! a rolling run (docs/model.md §17): its peak, its slope near zero slip,
 //! its value at zero slip (the offset of ground-referenced layer damping), a
 //! Magic Formula fit (reusing [`crate::measure::fit`]) and the comparison
 //! with a measured `μ_x(S_x)`.

@@ -1,5 +1,5 @@
 //! Rolling contact: one passage per wheel revolution and the model's
-//! `μ̄(S_x)` curve (MODEL.md section 17, beyond the paper).
+//! `μ̄(S_x)` curve (docs/model.md §17, beyond the paper).
 //!
 //! The paper keeps the sub-block on the same slush for the whole run. On a
 //! rolling tire a tread block is in the contact patch for `t_c = L_c / V_T`

@@ -1,4 +1,4 @@
-//! One passage through the contact patch (MODEL.md section 17): the model of
+//! One passage through the contact patch (docs/model.md §17): the model of
 //! section 6 with a [`PassageWindow`] on its inputs, from the entry state,
 //! integrated with the solver of the run over `[t_k, t_k + t_c]`.
 //!
@@ -32,7 +32,7 @@ const GL_WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
 /// threshold are evaluated on the dense output.
 pub const SUB_POINTS: usize = 9;
 
-/// Slip velocity above which the sub-block counts as sliding [m/s] (MODEL.md section 17).
+/// Slip velocity above which the sub-block counts as sliding [m/s] (docs/model.md §17).
 pub const SLIDING_THRESHOLD: f64 = 0.01;
 
 /// What one passage gives.
@@ -51,11 +51,11 @@ pub struct PassageOutcome {
     pub peak_coefficient: f64,
     /// Time with `|Δv| > 0.01 m/s` \[s\].
     pub sliding_time: f64,
-    /// Heat E_i of every layer over the passage \[J\] (MODEL.md section 8).
+    /// Heat E_i of every layer over the passage \[J\] (docs/model.md §8).
     pub heat_per_layer: Vec<f64>,
     /// Heat of the tire–slush contact `∫ P_T dτ` \[J\] (part of E_N).
     pub contact_heat: f64,
-    /// `(K+U)(end) − (K+U)(start) − ∫ rhs dτ` \[J\] (MODEL.md section 9).
+    /// `(K+U)(end) − (K+U)(start) − ∫ rhs dτ` \[J\] (docs/model.md §9).
     pub energy_residual: f64,
     /// `∫ (|P_drum| + |P_carcass| + |P_cf|) dτ` \[J\].
     pub gross_energy: f64,
@@ -109,7 +109,7 @@ pub struct LateralSeries {
     pub moment: Vec<f64>,
 }
 
-/// The entry state of MODEL.md section 17 at time `t` \[s\]: every layer at
+/// The entry state of docs/model.md §17 at time `t` \[s\]: every layer at
 /// V_dr(t), the sub-block at V_T(t), deflection 0. Built on the model's own
 /// initial state, so any state the model adds keeps its initial value.
 /// In the planar model the layers move at the drum's velocity vector and

@@ -1,5 +1,5 @@
 //! A rolling run's result set, as `slushsim run` writes it with
-//! `contact.mode = "rolling"` (MODEL.md section 17, docs/model.md §17):
+//! `contact.mode = "rolling"` (docs/model.md §17):
 //! the passages ([`super::rolling`]), the recorded passages' time series,
 //! `summary.json`, the Magic Formula fit of μ̄(S_x) as `mu_bar.tir`, the
 //! comparison with a driving measurement and the figures, assembled in

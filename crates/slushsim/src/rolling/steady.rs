@@ -1,5 +1,5 @@
 //! Steady rolling at one operating point: the entry point of a virtual tire
-//! test (MODEL.md section 19; docs/model.md §18).
+//! test (docs/model.md §19; steady rolling: docs/model.md §18).
 //!
 //! [`steady_state`] holds the wheel load F_z, the longitudinal slip κ and the
 //! slip angle α constant, runs the rolling contact of a scenario passage by
@@ -10,7 +10,7 @@
 //! change_k = max(|μ̄_x,k − μ̄_x,k−1|, |μ̄_y,k − μ̄_y,k−1|, |M̄_z,k − M̄_z,k−1| / L_c)
 //! ```
 //!
-//! A passage starts from the entry state of MODEL.md section 17, so it
+//! A passage starts from the entry state of docs/model.md §17, so it
 //! remembers nothing of the one before; what changes from passage to passage
 //! is the column of the scenario's height profile at t_k. With a constant
 //! height (`column.height_final = column.height_initial`) the second passage

@@ -1,4 +1,4 @@
-//! Rolling contact against known answers (MODEL.md section 17): zero force
+//! Rolling contact against known answers (docs/model.md §17): zero force
 //! at zero slip, the independently integrated μ̄ of section 17, an analytic
 //! sub-block response, the energy budget, and independence of the output
 //! sampling and of every-k-th subsampling.

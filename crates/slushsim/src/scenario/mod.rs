@@ -1,5 +1,5 @@
 //! Scenario files (TOML): every parameter of the model, the run and the
-//! solver, each optional, the reference value (MODEL.md section 11) where it
+//! solver, each optional, the reference value (docs/model.md §11) where it
 //! is left out. Unknown keys and wrong types are rejected by the parser with
 //! the key and its line; ranges are checked by [`Scenario::build`], naming
 //! the key, the value and what is allowed.
@@ -31,7 +31,7 @@ pub use error::{KeyError, ScenarioError};
 pub struct Scenario {
     /// `[run]`: duration and output interval.
     pub run: RunOptions,
-    /// `[solver]`: the integrator and its tolerances (docs/model.md §13).
+    /// `[solver]`: the integrator and its tolerances (docs/model.md §14).
     pub solver: SolverOptions,
     /// `[column]`: the slush column's height, density and layers (docs/model.md §2).
     pub column: ColumnParams,
@@ -47,15 +47,15 @@ pub struct Scenario {
     pub drive: DriveParams,
     /// `[initial]`: the state at t = 0.
     pub initial: InitialParams,
-    /// Melting and liquid water (MODEL.md section 16).
+    /// Melting and liquid water (docs/model.md §16).
     pub thermal: ThermalParams,
     /// A measurement that drives the run (replaces the drive signals).
     pub measurement: Option<MeasurementSource>,
-    /// Contact mode: continuous (the paper) or rolling (MODEL.md section 17).
+    /// Contact mode: continuous (the paper) or rolling (docs/model.md §17).
     pub contact: ContactParams,
     /// What `slushsim calibrate` fits (ignored by `run`).
     pub calibration: Option<crate::calibrate::options::CalibrationOptions>,
-    /// The matrix of the virtual tire test (MODEL.md section 19; ignored by
+    /// The matrix of the virtual tire test (docs/model.md §19; ignored by
     /// `run`).
     pub tire_test: Option<crate::tiretest::spec::TireTestSpec>,
 }

@@ -1,4 +1,4 @@
-//! Time integrators for `y' = f(t, y)` (MODEL.md section 14).
+//! Time integrators for `y' = f(t, y)` (docs/model.md §14).
 //!
 //! - [`Rk4`]: classical fixed-step Runge–Kutta 4, the paper's set-up, with
 //!   divergence detection.

@@ -14,7 +14,7 @@
 //! the last stage's argument plus its solve) and the error estimate `k_8`,
 //! the difference to the embedded order-4 solution `y + Σ_j a_8j k_j` (which
 //! is itself stage 8's argument, stiffly accurate at order 4). The dense
-//! output (docs/model.md §13):
+//! output (docs/model.md §14):
 //!
 //! ```text
 //! y(θ) = (1−θ) y_n + θ (y_{n+1} + (1−θ)(h_1 + θ (h_2 + θ h_3))),  h_r = Σ_i H_ri k_i

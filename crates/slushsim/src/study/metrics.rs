@@ -5,8 +5,8 @@
 //! The run keeps no time series: [`MetricsObserver`] holds a handful of
 //! numbers, so a study's memory does not grow with the output interval.
 //!
-//! Hook for the modes beyond the paper (rolling contact, MODEL.md 17; melt
-//! water, MODEL.md 16): their scalars are appended to [`metric_names`] and,
+//! Hook for the modes beyond the paper (rolling contact, docs/model.md §17; melt
+//! water, docs/model.md §16): their scalars are appended to [`metric_names`] and,
 //! in the same order, to the values in [`metrics`].
 
 use std::time::Instant;

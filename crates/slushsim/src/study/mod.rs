@@ -1,5 +1,5 @@
 //! Studies: parameter sweeps and global sensitivity analysis over scenario
-//! variants (issue 8; MODEL.md is silent on studies, docs/decisions.md
+//! variants (issue 8; docs/model.md does not cover studies, docs/decisions.md
 //! records the choices). A study file ([`plan`]) names a base scenario and
 //! parameters by scenario key path ([`crate::scenario::Scenario::with_values`]);
 //! a [`Plan`] lays out every design point ([`design`]); [`execute`] runs

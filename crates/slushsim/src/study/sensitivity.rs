@@ -1,4 +1,4 @@
-//! Sobol' indices from a Saltelli design (MODEL.md is silent; the issue
+//! Sobol' indices from a Saltelli design (docs/model.md does not cover it; the issue
 //! names the estimators): with f_A, f_B and f_AB^(j) the outputs at the rows
 //! of [`Saltelli`] and V = Var([f_A, f_B]),
 //!

@@ -298,7 +298,7 @@ impl Coefficients {
 }
 
 /// Default inflation pressure of the file when the source does not give one
-/// \[Pa\]: the paper's drum test, 2.2 bar (MODEL.md section 10). The model
+/// \[Pa\]: the paper's drum test, 2.2 bar (docs/model.md §10). The model
 /// has no pressure dependence, so every `PP*` coefficient is 0 and the value
 /// has no effect; MF 6.1 tools need it to be > 0.
 pub const DEFAULT_PRESSURE_PA: f64 = 2.2e5;

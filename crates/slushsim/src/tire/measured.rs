@@ -16,7 +16,7 @@ use super::file::{Channel, Header, Ranges, Residual, TireFile};
 use crate::measure::fit::{FitResult, FitWarning};
 
 /// The reference scenario's dynamic radius \[m\] and drum speed [m/s]
-/// (MODEL.md section 11: 0.30 m, 48 km/h): a plain file's radius and speed
+/// (docs/model.md §11: 0.30 m, 48 km/h): a plain file's radius and speed
 /// when its data do not give them.
 pub const REFERENCE_RADIUS_SPEED: (f64, f64) = (0.30, 48.0 / 3.6);
 

@@ -1,7 +1,7 @@
 //! Analytic solutions for the model's options: the sub-block oscillator with
 //! the centrifugal term, steady Couette flow with a rate-dependent viscosity
 //! (a ≠ 0) for both inertial-number forms, and drum-referenced damping at zero
-//! slip. Each expected value is computed here from MODEL.md's formulas, not
+//! slip. Each expected value is computed here from docs/model.md's formulas, not
 //! from the model's code.
 
 use slushsim::model::laws::Friction;
@@ -92,7 +92,7 @@ fn rate_for_stress(tau: f64, mu0: f64, a: f64, b: f64, s: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// Steady Couette flow with μ = μ0 + a I^b (MODEL.md §3-4): no layer damping,
+/// Steady Couette flow with μ = μ0 + a I^b (docs/model.md §3–4): no layer damping,
 /// constant height and drive, so the stress τ is uniform and every interface
 /// has the same shear rate γ̇(τ) (the same I scale at every interface);
 /// interface 0 spans Δh/2, the others Δh, so v_i = V_dr + γ̇ (i − ½) Δh.
@@ -139,7 +139,7 @@ fn couette_flow_with_rate_dependent_viscosity_for_both_inertial_numbers() {
     let area = base.sub_block.contact_area;
     let h = base.column.height_initial;
     let n = base.column.layers as f64;
-    // I scales (MODEL.md §3), from the parameters:
+    // I scales (docs/model.md §3), from the parameters:
     // paper: sqrt(m_j / p0), m_j = ρ A h / N; granular: d_g sqrt(ρ_s / p)
     let m_j = base.column.density_initial * area * h / n;
     let paper = (m_j / 1e5).sqrt();

@@ -1,4 +1,4 @@
-//! The claim checks C1–C4 (MODEL.md §13, crates/slushsim/src/claims.rs, `Recorder::claims`) on recorders built by
+//! The claim checks C1–C4 (docs/model.md §13, crates/slushsim/src/claims.rs, `Recorder::claims`) on recorders built by
 //! hand to sit just either side of each threshold, so that a changed
 //! threshold, comparison, layer index or sample range changes a verdict.
 //!

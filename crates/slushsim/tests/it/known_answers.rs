@@ -1,7 +1,7 @@
 //! Every constitutive law and every term of the right-hand side at a few
-//! points, against values computed by hand from MODEL.md's formulas (the
+//! points, against values computed by hand from docs/model.md's formulas (the
 //! formula is written next to each number; the numbers were evaluated with
-//! Python's `math` module as a calculator). Reference parameters (MODEL.md
+//! Python's `math` module as a calculator). Reference parameters (docs/model.md
 //! §11) unless a test says otherwise.
 
 use slushsim::model::laws::{Friction, Viscous};
@@ -16,12 +16,12 @@ fn near(got: f64, want: f64, rel: f64, what: &str) {
     );
 }
 
-/// F_n = F_z A / A_print = 4000 · 1e-4 / 0.0191 [N] (MODEL.md §7).
+/// F_n = F_z A / A_print = 4000 · 1e-4 / 0.0191 [N] (docs/model.md §7).
 const F_N: f64 = 20.942408376963353;
 /// p = F_n / A [Pa].
 const P: f64 = 209424.08376963352;
 
-// ---- friction law (MODEL.md §5) ----
+// ---- friction law (docs/model.md §5) ----
 
 #[test]
 fn friction_law_by_hand_for_both_sign_forms() {
@@ -103,7 +103,7 @@ fn friction_law_by_hand_for_both_pressure_factor_readings() {
     );
 }
 
-// ---- viscosity law (MODEL.md §3-4) ----
+// ---- viscosity law (docs/model.md §3–4) ----
 
 #[test]
 fn viscosity_law_by_hand() {
@@ -173,7 +173,7 @@ fn inertial_number_scale_by_hand_for_both_forms_and_both_pressures() {
     );
 }
 
-// ---- drive and load (MODEL.md §7, §10-11) ----
+// ---- drive and load (docs/model.md §7, §10-11) ----
 
 #[test]
 fn load_scaling_and_tire_speed_by_hand() {
@@ -215,7 +215,7 @@ fn initial_state_and_a_direct_tire_speed_by_hand() {
         "S_x = (V_T − V_dr)/V_dr",
     );
     near(inp.omega, 50.0, 1e-15, "ω_T = 15/0.3");
-    // MODEL.md §6: layers at V_dr(0), the sub-block at V_T(0), no deflection
+    // docs/model.md §6: layers at V_dr(0), the sub-block at V_T(0), no deflection
     let y = m.initial_state();
     assert_eq!(y.len(), 11);
     for i in 0..9 {
@@ -273,7 +273,7 @@ fn exponential_height_profile_by_hand() {
     near(c.layer_mass_rate, -1.3897667777587823e-05, 1e-13, "ṁ");
 }
 
-// ---- terms of the right-hand side (MODEL.md §6) ----
+// ---- terms of the right-hand side (docs/model.md §6) ----
 
 fn rhs(m: &Model, t: f64, y: &[f64]) -> Vec<f64> {
     let mut f = vec![0.0; y.len()];
@@ -398,7 +398,7 @@ fn drum_interface_uses_half_a_layer_and_interior_interfaces_a_whole_one() {
 
 #[test]
 fn top_layer_heat_includes_the_contact() {
-    // Q_N = P_{N−1} + P_T with P_T = Φ(Δv)·Δv (MODEL.md §8)
+    // Q_N = P_{N−1} + P_T with P_T = Φ(Δv)·Δv (docs/model.md §8)
     let m = short_column(2);
     let mut y = m.initial_state();
     y[m.ivb()] = y[m.iv(1)] + 0.5;

@@ -1,5 +1,6 @@
 #![allow(clippy::needless_range_loop)]
-//! The library's integration tests: one binary, a module per feature (STYLE.md).
+//! The library's integration tests: one binary with a module per feature
+//! (one link for all of them, and shared helpers in one place).
 
 mod analytic;
 mod claims;

@@ -204,7 +204,7 @@ fn turning_drum_and_belt_turns_the_1d_results() {
     }
 }
 
-/// The energy budget (dot products, MODEL.md section 9 made planar) closes
+/// The energy budget (dot products, docs/model.md §9 made planar) closes
 /// to the integration error at a slip angle and in combined slip, in a
 /// continuous run and in every rolling passage, as in 1D.
 #[test]
@@ -287,7 +287,7 @@ fn the_energy_budget_closes_at_a_slip_angle_and_in_combined_slip() {
 /// the vehicle forward: V_T > V_dr cos α, κ > 0), and a positive slip angle
 /// gives a negative lateral force, so the cornering stiffness
 /// `C_Fα = ∂F_y/∂α` at α = 0, and PKY1 in a `.tir` file, is negative. With
-/// drum-referenced layer damping (no zero-slip offset, MODEL.md section 18)
+/// drum-referenced layer damping (no zero-slip offset, docs/model.md §17)
 /// braking gives F_x < 0.
 #[test]
 fn traction_gives_positive_fx_and_positive_slip_angle_negative_fy() {
@@ -340,7 +340,7 @@ fn traction_gives_positive_fx_and_positive_slip_angle_negative_fy() {
     assert!(lat.peak_mu_bar_y.abs() > 0.02);
 }
 
-/// The brush-model limit (MODEL.md section 18): slush that moves with the
+/// The brush-model limit (docs/model.md §18): slush that moves with the
 /// drum (very viscous and thin: its damping μ0 A/h = 5e5 N·s/m against
 /// k_y t_c = 170 N·s/m) and α ≈ 0.01°, so that the block sticks through the
 /// patch: the lateral deflection grows linearly at V_dr sin α, and the

@@ -1,4 +1,4 @@
-//! The full 14 s reference run (MODEL.md §11), sliding phase included,
+//! The full 14 s reference run (docs/model.md §11), sliding phase included,
 //! against the independent NumPy/SciPy implementation `bench/scipy_lsoda.py`
 //! (LSODA at rtol 1e-12, atol 1e-14; its values at rtol 1e-10 agree with
 //! these to 2.5e-9): layer and sub-block velocities, the force coefficient
@@ -67,7 +67,7 @@ fn reference_run_agrees_with_the_scipy_script_at_six_instants() {
 #[test]
 fn the_reference_instants_show_stick_then_sliding() {
     // the expected values themselves: the sub-block follows the top layer
-    // before the peak (6.792 s) and slides after it (MODEL.md §13, C2 and C4)
+    // before the peak (6.792 s) and slides after it (docs/model.md §13, C2 and C4)
     for row in REFERENCE.iter() {
         let slip = (row[N + 1] - row[N]).abs() / (48.0 / 3.6);
         if row[0] < 6.79 {

@@ -1,4 +1,4 @@
-//! The reference run (MODEL.md §11, 14 s) with `solver.method = "rodas5p"`
+//! The reference run (docs/model.md §11, 14 s) with `solver.method = "rodas5p"`
 //! at the default tolerances: the paper's claims C1–C4, the energy budget,
 //! and the agreement with the independent SciPy script at its six instants
 //! (`reference_values.rs`), the checks the rodas4 reference run has
