@@ -284,7 +284,7 @@ fn verdict(f: Formulation, converges: bool, pt: &MetricStudy, heat: &MetricStudy
         (Formulation::Paper, false) => format!(
             "The results do not converge as N grows ({orders}): with column.formulation = \"paper\" \
              the damping is per layer and the inertial number uses the layer mass, so the model \
-             itself changes with N (MODEL.md section 15). Use column.formulation = \"consistent\"."
+             itself changes with N (docs/model.md §15). Use column.formulation = \"consistent\"."
         ),
         (_, false) => format!(
             "The results do not converge over these layer counts ({orders}); try finer levels."

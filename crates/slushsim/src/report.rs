@@ -10,7 +10,7 @@ use markup::{esc, row};
 
 /// The melting section (docs/model.md §16): which layers melt out, when.
 fn melting(m: &crate::output::MeltSummary) -> String {
-    let mut h = String::from("<h2>Melting (MODEL.md section 16)</h2>\n");
+    let mut h = String::from("<h2>Melting (docs/model.md §16)</h2>\n");
     h.push_str(&format!("<p>{}</p>\n", esc(&m.describe())));
     h.push_str(&markup::table_head(&[
         "layer",
@@ -229,7 +229,7 @@ pub fn rolling_html(
 ) -> String {
     let mut h = markup::head("slushsim rolling-contact report");
     h.push_str(&format!(
-        "<p>slushsim {} — rolling contact (MODEL.md section 17): {} passages of {} revolutions, contact length {:.4} m. Peak mean force coefficient <b>μ̄ = {:.4}</b> at S_x = {:.4} (passage {}).</p>\n",
+        "<p>slushsim {} — rolling contact (docs/model.md §17): {} passages of {} revolutions, contact length {:.4} m. Peak mean force coefficient <b>μ̄ = {:.4}</b> at S_x = {:.4} (passage {}).</p>\n",
         esc(&s.slushsim_version),
         s.passages,
         s.revolutions,
@@ -258,7 +258,7 @@ pub fn rolling_html(
         && z.abs() > 0.01
     {
         h.push_str(&format!(
-            "<p><b>Zero-slip offset μ̄(0) = {z:.3}.</b> A free-rolling tire transmits almost no force; this offset comes from the ground-referenced layer damping (<code>layer_damping.reference = \"ground\"</code>), which brakes the slush against the ground even at zero slip (MODEL.md section 17). It is a property of that damping, not a result; with <code>reference = \"drum\"</code> it vanishes.</p>\n"
+            "<p><b>Zero-slip offset μ̄(0) = {z:.3}.</b> A free-rolling tire transmits almost no force; this offset comes from the ground-referenced layer damping (<code>layer_damping.reference = \"ground\"</code>), which brakes the slush against the ground even at zero slip (docs/model.md §17). It is a property of that damping, not a result; with <code>reference = \"drum\"</code> it vanishes.</p>\n"
         ));
     }
     if let Some(l) = &s.lateral {

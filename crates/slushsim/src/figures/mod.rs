@@ -918,7 +918,7 @@ fn caption(kind: Kind) -> &'static str {
             "Energy budget over time: work put in, frictional heat, damping, stored energy."
         }
         Kind::Melt => {
-            "Ice mass fraction of every layer over time (MODEL.md section 16), melt-out instants marked."
+            "Ice mass fraction of every layer over time (docs/model.md §16), melt-out instants marked."
         }
         Kind::LateralCoefficient => {
             "Lateral force coefficient μ_y = F_y/F_n (ISO 8855: negative for α > 0) and μ_x against the slip angle (docs/model.md §18)."

@@ -54,7 +54,7 @@ fn rounds_to(x: f64, expected: f64, digits: i32, what: &str) {
     let unit = 10f64.powi(expected.abs().log10().floor() as i32 - digits + 1);
     assert!(
         (x - expected).abs() <= 0.5 * unit,
-        "{what}: mu_bar = {x:.6}, MODEL.md section 17 gives {expected} (±{})",
+        "{what}: mu_bar = {x:.6}, docs/model.md §17 gives {expected} (±{})",
         0.5 * unit
     );
 }

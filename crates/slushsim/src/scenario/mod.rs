@@ -230,7 +230,7 @@ pub fn plain_words(message: &str) -> String {
 }
 
 /// The reference scenario as a commented file a user can copy and edit.
-pub const REFERENCE_TOML: &str = r#"# slushsim scenario: the reference run of MODEL.md section 11.
+pub const REFERENCE_TOML: &str = r#"# slushsim scenario: the reference run of docs/model.md §11.
 # Every key is optional; a key left out takes the value shown here.
 # SI units throughout. Signals are { kind = "constant", value = ... },
 # { kind = "ramp", from = ..., to = ..., t_start = 0.0, t_end = <run.duration> }
@@ -321,14 +321,14 @@ planar = false             # run the planar model even where the slip angle is 0
 # cutoff_hz = 20.0         # zero-phase low-pass of the channels [Hz]
 # compare_from = 0.01      # compare model and measured mu_x (F_x over the drive's F_z) from this time on [s] (start-up left out)
 
-[contact]                  # MODEL.md section 17
+[contact]                  # docs/model.md §17
 mode = "continuous"        # "continuous" (the paper) | "rolling" (one passage per wheel revolution)
 # length = 0.119375        # contact length L_c [m] (default: sub_block.print_area / 0.16 m)
 pressure_distribution = "parabolic"  # "parabolic" (1.5 (1 - xi^2)) | "uniform"
 every = 1                  # simulate only every k-th passage
 passage_samples = 201      # samples of a recorded passage's passage_K.csv
 
-[thermal]                  # melting of the slush's ice by the frictional heat (MODEL.md section 16)
+[thermal]                  # melting of the slush's ice by the frictional heat (docs/model.md §16)
 ice_fraction = 0.02        # phi0, ice mass fraction of the slush [-] in [0, 1] (110 l water + 22 l snow)
 coupling = "none"          # "none": melting follows, the mechanics are unchanged
                            # "viscosity": mu -> water's as the ice melts, mu = mu_w + (mu0 + a I^b - mu_w) (phi/phi0)^n
