@@ -507,27 +507,31 @@ fn net_work(q: &[f64], l: &QuadLayout) -> f64 {
 /// of a step `[a, a + h]` (node 0 is the last step's end when it was
 /// shared, its integrands already complete): the melt potentials X_i at each
 /// node from the cubic through the node integrands (as for an output time),
-/// then the ice-exchange and heat-out integrands from them.
-fn exact_thermal_nodes(
-    model: &Model,
-    l: &QuadLayout,
-    quad: &[f64],
+/// then the ice-exchange and heat-out integrands from them. `mass_rate` is
+/// each node's layer mass rate ṁ \[kg/s\].
+struct ThermalNodes<'a> {
+    model: &'a Model,
+    l: &'a QuadLayout,
+    quad: &'a [f64],
     h: f64,
     mass_rate: [f64; 4],
-    from: usize,
-    g: &mut [Vec<f64>; 4],
-    potential: &mut [f64],
-) {
-    for k in from..4 {
-        if mass_rate[k] != 0.0 {
-            let w = NODE_WEIGHTS[k];
-            for (i, x) in potential.iter_mut().enumerate() {
-                let j = l.potential(i);
-                *x = quad[j]
-                    + h * (w[0] * g[0][j] + w[1] * g[1][j] + w[2] * g[2][j] + w[3] * g[3][j]);
+}
+
+impl ThermalNodes<'_> {
+    fn fill(&self, from: usize, g: &mut [Vec<f64>; 4], potential: &mut [f64]) {
+        let (l, quad, h) = (self.l, self.quad, self.h);
+        for k in from..4 {
+            if self.mass_rate[k] != 0.0 {
+                let w = NODE_WEIGHTS[k];
+                for (i, x) in potential.iter_mut().enumerate() {
+                    let j = l.potential(i);
+                    *x = quad[j]
+                        + h * (w[0] * g[0][j] + w[1] * g[1][j] + w[2] * g[2][j] + w[3] * g[3][j]);
+                }
             }
+            self.model
+                .exact_thermal_integrands(self.mass_rate[k], potential, &mut g[k]);
         }
-        model.exact_thermal_integrands(mass_rate[k], potential, &mut g[k]);
     }
 }
 
@@ -835,12 +839,14 @@ impl<'m> Driver<'m> {
                 .nodes
                 .each_ref()
                 .map(|n| n.obs.inputs.column.layer_mass_rate);
-            exact_thermal_nodes(
+            ThermalNodes {
                 model,
                 l,
-                &self.quad,
+                quad: &self.quad,
                 h,
-                rate,
+                mass_rate: rate,
+            }
+            .fill(
                 if fresh_start { 0 } else { 1 },
                 &mut self.g,
                 &mut self.potential,
