@@ -388,6 +388,38 @@ pub fn unidentified(
 mod tests {
     use super::*;
 
+    /// The χ² 0.95 quantile (the several-minima threshold) against the
+    /// tables (Abramowitz & Stegun 26.8; NIST/SEMATECH e-Handbook 1.3.6.7.4):
+    /// the table of df ≤ 10 to 1e-6, the Wilson–Hilferty branch above
+    /// within its stated 0.1 %.
+    #[test]
+    fn chi2_quantile_matches_the_tables() {
+        for (df, want) in [
+            (1.0, 3.841459),
+            (2.0, 5.991465),
+            (3.0, 7.814728),
+            (5.0, 11.070498),
+            (10.0, 18.307038),
+        ] {
+            let got = chi2_quantile_95(df);
+            assert!((got - want).abs() < 1e-6, "df {df}: {got} against {want}");
+        }
+        for (df, want) in [
+            (11.0, 19.675138),
+            (15.0, 24.995790),
+            (20.0, 31.410433),
+            (30.0, 43.772972),
+            (50.0, 67.504807),
+            (100.0, 124.342113),
+        ] {
+            let got = chi2_quantile_95(df);
+            assert!(
+                ((got - want) / want).abs() < 1e-3,
+                "df {df}: {got} against {want}"
+            );
+        }
+    }
+
     #[test]
     fn t_quantile_matches_tables() {
         // tables: t_{0.975}(5) = 2.5706, (10) = 2.2281, (30) = 2.0423, (∞) = 1.9600
