@@ -835,41 +835,7 @@ impl Model {
     /// states): the same operations in the same order, in one pass over the
     /// interfaces, each layer finished as soon as the force above it is known.
     fn rhs_mechanical(&self, inp: &Inputs, y: &[f64], dydt: &mut [f64]) {
-        let n = self.n;
-        let (ivb, id) = (n, n + 1);
-        let (y, dydt) = (&y[..n + 2], &mut dydt[..n + 2]);
-        let dh = inp.column.layer_thickness;
-        let scale = inp.inertia_scale;
-        let c = inp.layer_damping;
-        let vref = self.damping_reference(inp);
-        let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
-        let finish = |sum: f64, v: f64| (sum - c * (v - vref) - mdot * v) / m;
-        // Σ of the forces on layer j − 1 so far: −F_{j−1} (+ F_j below)
-        let mut below = 0.0;
-        for j in 0..n {
-            let (dv, delta) = if j == 0 {
-                (y[0] - inp.drum_speed, 0.5 * dh)
-            } else {
-                (y[j] - y[j - 1], dh)
-            };
-            let f = self.viscous.force(dv, delta, scale);
-            if j > 0 {
-                dydt[j - 1] = finish(below + f, y[j - 1]);
-            }
-            below = 0.0 - f;
-        }
-        let top = n - 1;
-        let contact = self
-            .friction
-            .contact(y[ivb] - y[top], inp.load, inp.pressure);
-        dydt[top] = finish(below + contact.force, y[top]);
-        dydt[id] = y[ivb] - inp.tire_speed;
-        let sb = &self.params.sub_block;
-        let d = y[id];
-        let (cf, _) = self.centrifugal(inp, d);
-        dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force
-            + cf)
-            / sb.mass;
+        self.mechanical_pass::<false>(inp, y, dydt, &mut []);
     }
 
     /// [`Model::rhs`] and [`Model::jacobian`] at one `(t, y)`, the values
@@ -884,23 +850,43 @@ impl Model {
             return;
         }
         let inp = self.inputs(t);
+        self.mechanical_pass::<true>(&inp, y, dydt, jac);
+    }
+
+    /// The one pass over the mechanical state `[v_1..v_N, v_b, d]`: `dydt`,
+    /// and with `JAC` the band of the Jacobian (kl = ku = 1, zeroed first as
+    /// [`Model::jacobian`] does; without `JAC`, `jac` is not touched). The
+    /// right-hand side takes the same operations either way (the shear's
+    /// force is the same expression with or without its slope), so
+    /// [`Model::rhs`] and [`Model::rhs_and_jacobian`] agree to the bit.
+    #[inline(always)]
+    fn mechanical_pass<const JAC: bool>(
+        &self,
+        inp: &Inputs,
+        y: &[f64],
+        dydt: &mut [f64],
+        jac: &mut [f64],
+    ) {
         let n = self.n;
         let dim = n + 2;
         let (ivb, id) = (n, n + 1);
-        let (y, dydt, jac) = (&y[..dim], &mut dydt[..dim], &mut jac[..dim * dim]);
-        // the band of [`Model::jacobian`] (kl = ku = 1), zeroed as there
-        for r in 0..dim {
-            let row = &mut jac[r * dim..(r + 1) * dim];
-            row[r.saturating_sub(1)..=(r + 1).min(dim - 1)].fill(0.0);
-        }
+        let (y, dydt) = (&y[..dim], &mut dydt[..dim]);
+        let jac = if JAC { &mut jac[..dim * dim] } else { jac };
         let at = |r: usize, c: usize| r * dim + c;
-        jac[at(id, ivb)] = 1.0;
+        if JAC {
+            for r in 0..dim {
+                let row = &mut jac[r * dim..(r + 1) * dim];
+                row[r.saturating_sub(1)..=(r + 1).min(dim - 1)].fill(0.0);
+            }
+            jac[at(id, ivb)] = 1.0;
+        }
         let dh = inp.column.layer_thickness;
         let scale = inp.inertia_scale;
         let c = inp.layer_damping;
-        let vref = self.damping_reference(&inp);
+        let vref = self.damping_reference(inp);
         let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
         let finish = |sum: f64, v: f64| (sum - c * (v - vref) - mdot * v) / m;
+        // Σ of the forces on layer j − 1 so far: −F_{j−1} (+ F_j below)
         let mut below = 0.0;
         for j in 0..n {
             let (dv, delta) = if j == 0 {
@@ -908,21 +894,30 @@ impl Model {
             } else {
                 (y[j] - y[j - 1], dh)
             };
-            let s = self.viscous.shear(dv, delta, scale);
-            let f = s.force;
-            let k = s.slope / m;
-            let vl = j.saturating_sub(1);
-            jac[at(j, j)] -= k;
+            let f = if JAC {
+                // −F_j on the upper layer j, +F_j on the lower layer j−1
+                let s = self.viscous.shear(dv, delta, scale);
+                let k = s.slope / m;
+                let vl = j.saturating_sub(1);
+                jac[at(j, j)] -= k;
+                if j > 0 {
+                    jac[at(j, vl)] += k;
+                    jac[at(vl, vl)] -= k;
+                    jac[at(vl, j)] += k;
+                }
+                s.force
+            } else {
+                self.viscous.force(dv, delta, scale)
+            };
             if j > 0 {
                 dydt[j - 1] = finish(below + f, y[j - 1]);
-                jac[at(j, vl)] += k;
-                jac[at(vl, vl)] -= k;
-                jac[at(vl, j)] += k;
             }
             below = 0.0 - f;
         }
-        for i in 0..n {
-            jac[at(i, i)] -= (c + mdot) / m;
+        if JAC {
+            for i in 0..n {
+                jac[at(i, i)] -= (c + mdot) / m;
+            }
         }
         let top = n - 1;
         let contact = self
@@ -932,16 +927,18 @@ impl Model {
         dydt[id] = y[ivb] - inp.tire_speed;
         let sb = &self.params.sub_block;
         let d = y[id];
-        let (cf, dcf) = self.centrifugal(&inp, d);
+        let (cf, dcf) = self.centrifugal(inp, d);
         dydt[ivb] = (-sb.stiffness * d - sb.damping * (y[ivb] - inp.tire_speed) - contact.force
             + cf)
             / sb.mass;
-        let slope = contact.slope;
-        jac[at(top, top)] -= slope / m;
-        jac[at(top, ivb)] += slope / m;
-        jac[at(ivb, id)] = (-sb.stiffness + dcf) / sb.mass;
-        jac[at(ivb, ivb)] = (-sb.damping - slope) / sb.mass;
-        jac[at(ivb, top)] = slope / sb.mass;
+        if JAC {
+            let slope = contact.slope;
+            jac[at(top, top)] -= slope / m;
+            jac[at(top, ivb)] += slope / m;
+            jac[at(ivb, id)] = (-sb.stiffness + dcf) / sb.mass;
+            jac[at(ivb, ivb)] = (-sb.damping - slope) / sb.mass;
+            jac[at(ivb, top)] = slope / sb.mass;
+        }
     }
 
     /// Contact pressure p = F_n/A \[Pa\] at `t` \[s\], as [`Model::inputs`] gives it.
