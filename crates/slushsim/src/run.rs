@@ -601,7 +601,7 @@ pub fn run(
         stepper.step(model, target)?;
         // a step that reached its target ended at a breakpoint or at t_end
         let at_corner = stepper.t() >= target;
-        d.after_step(stepper.as_ref(), at_corner, observer)?;
+        d.after_step(stepper.as_mut(), at_corner, observer)?;
         observer.on_progress(stepper.t(), t_end);
         if observer.interrupted() {
             return Err(RunError::Interrupted { t: stepper.t() });
@@ -801,7 +801,7 @@ impl<'m> Driver<'m> {
     /// step's own last stages) and not shared with the next step.
     fn after_step(
         &mut self,
-        st: &dyn Stepper,
+        st: &mut dyn Stepper,
         at_corner: bool,
         observer: &mut dyn Observer,
     ) -> Result<(), RunError> {
@@ -825,9 +825,19 @@ impl<'m> Driver<'m> {
             node.check()?;
             model.integrands(&node.y, &node.obs, &mut self.g[k]);
         }
-        let t_end_node = if at_corner { b.next_down() } else { b };
         let node = &mut self.nodes[3];
-        node.set(model, t_end_node, st.y());
+        // inside the drive's smooth pieces the next step starts at this end:
+        // its f and ∂f/∂y come with the observation, in one pass
+        let started = !at_corner && {
+            node.t = b;
+            node.y.copy_from_slice(st.y());
+            let obs = &mut node.obs;
+            st.start_from(&mut |t, y, f, jac| model.observe_rhs_jacobian(t, y, obs, f, jac))
+        };
+        if !started {
+            let t_end_node = if at_corner { b.next_down() } else { b };
+            node.set(model, t_end_node, st.y());
+        }
         node.check()?;
         model.integrands(&node.y, &node.obs, &mut self.g[3]);
         for k in 0..4 {

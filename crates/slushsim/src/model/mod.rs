@@ -835,7 +835,9 @@ impl Model {
     /// states): the same operations in the same order, in one pass over the
     /// interfaces, each layer finished as soon as the force above it is known.
     fn rhs_mechanical(&self, inp: &Inputs, y: &[f64], dydt: &mut [f64]) {
-        self.mechanical_pass::<false>(inp, y, dydt, &mut []);
+        let shear = |dv, delta| (self.viscous.force(dv, delta, inp.inertia_scale), 0.0);
+        let contact = |dv| self.friction.contact(dv, inp.load, inp.pressure);
+        self.mechanical_pass::<false>(inp, y, dydt, &mut [], shear, contact);
     }
 
     /// [`Model::rhs`] and [`Model::jacobian`] at one `(t, y)`, the values
@@ -850,7 +852,42 @@ impl Model {
             return;
         }
         let inp = self.inputs(t);
-        self.mechanical_pass::<true>(&inp, y, dydt, jac);
+        let shear = |dv, delta| {
+            let s = self.viscous.shear(dv, delta, inp.inertia_scale);
+            (s.force, s.slope)
+        };
+        let contact = |dv| self.friction.contact(dv, inp.load, inp.pressure);
+        self.mechanical_pass::<true>(&inp, y, dydt, jac, shear, contact);
+    }
+
+    /// [`Model::observe`], [`Model::rhs`] and [`Model::jacobian`] at one
+    /// `(t, y)`, the values of the three calls to the bit: where the state
+    /// is `[v_1..v_N, v_b, d]`, the right-hand side and the Jacobian are
+    /// assembled from the observation's shears and contact (each interface's
+    /// law evaluated once for all three). The run driver observes every
+    /// step's end, where the next step of an implicit method starts
+    /// ([`crate::solver::Stepper::start_from`]).
+    pub fn observe_rhs_jacobian(
+        &self,
+        t: f64,
+        y: &[f64],
+        obs: &mut Observation,
+        dydt: &mut [f64],
+        jac: &mut [f64],
+    ) {
+        self.observe(t, y, obs);
+        if self.layout.planar || self.thermal_states {
+            self.rhs_and_jacobian(t, y, dydt, jac);
+            return;
+        }
+        let obs = &*obs;
+        let mut j = 0;
+        let shear = |_, _| {
+            let s = &obs.shear[j];
+            j += 1;
+            (s.force, s.slope)
+        };
+        self.mechanical_pass::<true>(&obs.inputs, y, dydt, jac, shear, |_| obs.contact);
     }
 
     /// The one pass over the mechanical state `[v_1..v_N, v_b, d]`: `dydt`,
@@ -859,6 +896,9 @@ impl Model {
     /// right-hand side takes the same operations either way (the shear's
     /// force is the same expression with or without its slope), so
     /// [`Model::rhs`] and [`Model::rhs_and_jacobian`] agree to the bit.
+    ///
+    /// `shear(Δv, δ)` gives the force \[N\] and slope \[N·s/m\] of the
+    /// interfaces in order, bottom to top; `contact(Δv)` the contact's.
     #[inline(always)]
     fn mechanical_pass<const JAC: bool>(
         &self,
@@ -866,6 +906,8 @@ impl Model {
         y: &[f64],
         dydt: &mut [f64],
         jac: &mut [f64],
+        mut shear: impl FnMut(f64, f64) -> (f64, f64),
+        contact: impl FnOnce(f64) -> Contact,
     ) {
         let n = self.n;
         let dim = n + 2;
@@ -881,7 +923,6 @@ impl Model {
             jac[at(id, ivb)] = 1.0;
         }
         let dh = inp.column.layer_thickness;
-        let scale = inp.inertia_scale;
         let c = inp.layer_damping;
         let vref = self.damping_reference(inp);
         let (m, mdot) = (inp.column.layer_mass, inp.column.layer_mass_rate);
@@ -894,10 +935,10 @@ impl Model {
             } else {
                 (y[j] - y[j - 1], dh)
             };
-            let f = if JAC {
+            let (f, slope) = shear(dv, delta);
+            if JAC {
                 // −F_j on the upper layer j, +F_j on the lower layer j−1
-                let s = self.viscous.shear(dv, delta, scale);
-                let k = s.slope / m;
+                let k = slope / m;
                 let vl = j.saturating_sub(1);
                 jac[at(j, j)] -= k;
                 if j > 0 {
@@ -905,10 +946,7 @@ impl Model {
                     jac[at(vl, vl)] -= k;
                     jac[at(vl, j)] += k;
                 }
-                s.force
-            } else {
-                self.viscous.force(dv, delta, scale)
-            };
+            }
             if j > 0 {
                 dydt[j - 1] = finish(below + f, y[j - 1]);
             }
@@ -920,9 +958,7 @@ impl Model {
             }
         }
         let top = n - 1;
-        let contact = self
-            .friction
-            .contact(y[ivb] - y[top], inp.load, inp.pressure);
+        let contact = contact(y[ivb] - y[top]);
         dydt[top] = finish(below + contact.force, y[top]);
         dydt[id] = y[ivb] - inp.tire_speed;
         let sb = &self.params.sub_block;

@@ -232,12 +232,12 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 200, rng_seed: proptest::test_runner::RngSeed::Fixed(13), ..ProptestConfig::default() })]
 
-    /// The one-pass `rhs_and_jacobian` (the stepper's start of every step)
-    /// is `rhs` and `jacobian` to the bit, for every option (the thermal
-    /// variants take the two calls), and writes the same band into a
-    /// buffer that is not zero outside it.
+    /// The one-pass `rhs_and_jacobian` (the stepper's start of a step after
+    /// a corner) is `rhs` and `jacobian` to the bit, and so is
+    /// `observe_rhs_jacobian` (the run's step ends) with `observe`, for
+    /// every option (the planar and thermal variants take the separate calls).
     #[test]
-    fn rhs_and_jacobian_in_one_pass_is_the_two_calls_to_the_bit(
+    fn rhs_and_jacobian_in_one_pass_are_the_separate_calls_to_the_bit(
         k in 0u8..9,
         t in 0.0f64..14.0,
         seeds in proptest::collection::vec(-1.0f64..1.0, 4),
@@ -258,6 +258,18 @@ proptest! {
         }
         for e in 0..n * n {
             prop_assert_eq!(j1[e].to_bits(), j2[e].to_bits(), "J[{}, {}] of variant {}", e / n, e % n, k);
+        }
+        // and with the observation (the run's step ends): the three calls
+        let (mut f3, mut j3) = (vec![5.0; n], vec![0.0; n * n]);
+        let (mut o1, mut o3) = (m.new_observation(), m.new_observation());
+        m.observe(t, &y, &mut o1);
+        m.observe_rhs_jacobian(t, &y, &mut o3, &mut f3, &mut j3);
+        prop_assert_eq!(format!("{o1:?}"), format!("{o3:?}"), "observation of variant {}", k);
+        for r in 0..n {
+            prop_assert_eq!(f1[r].to_bits(), f3[r].to_bits(), "f[{}] of variant {} with the observation", r, k);
+        }
+        for e in 0..n * n {
+            prop_assert_eq!(j1[e].to_bits(), j3[e].to_bits(), "J[{}, {}] of variant {} with the observation", e / n, e % n, k);
         }
     }
 }

@@ -356,6 +356,17 @@ pub trait Stepper {
     }
     /// State at `t ∈ [t_prev, t]` from the last step's interpolant.
     fn dense(&self, t: f64, out: &mut [f64]);
+    /// Lets the caller compute `f` and `∂f/∂y` at the current point
+    /// (`t()`, `y()`) together with other work it does there (the run
+    /// driver observes every step's end): `fill(t, y, f, jac)` writes them
+    /// into the stepper's buffers, `jac` row-major and zero outside the
+    /// system's band as [`OdeSystem::jacobian`] leaves it, and the next
+    /// step starts from them instead of evaluating them itself. A method
+    /// that needs no Jacobian does not call `fill` and returns false (the
+    /// default); the caller then does its work on its own.
+    fn start_from(&mut self, _fill: &mut dyn FnMut(f64, &[f64], &mut [f64], &mut [f64])) -> bool {
+        false
+    }
     /// Work so far.
     fn stats(&self) -> Stats;
 }

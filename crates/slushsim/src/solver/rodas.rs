@@ -137,6 +137,9 @@ pub struct Rodas4 {
     arg: Vec<f64>,
     fx: Vec<f64>,
     cont: [Vec<f64>; 2],
+    /// `f0` and `jac` hold f and ∂f/∂y at `(t, y)`, handed in by
+    /// [`Stepper::start_from`]: the next step does not evaluate them.
+    started: bool,
     /// Gustafsson's predictive controller.
     control: Gustafsson,
     stats: Stats,
@@ -169,6 +172,7 @@ impl Rodas4 {
             arg: z(),
             fx: z(),
             cont: [z(), z()],
+            started: false,
             control: Gustafsson::new(0.25),
             stats: Stats::default(),
         }
@@ -284,9 +288,11 @@ impl Rodas4 {
         // f(t, y) and the Jacobian in one evaluation of the model (the
         // stage 1 right-hand side; computed here, not at the last step's
         // end, so a run's last step computes none it does not use)
-        sys.rhs_and_jacobian(self.t, &self.y, &mut self.f0, &mut self.jac);
-        self.stats.jacobian_evals += 1;
-        self.stats.rhs_evals += 1;
+        if !std::mem::take(&mut self.started) {
+            sys.rhs_and_jacobian(self.t, &self.y, &mut self.f0, &mut self.jac);
+            self.stats.jacobian_evals += 1;
+            self.stats.rhs_evals += 1;
+        }
         let dt = 1e-7 * self.t.abs().max(1e-2);
         sys.rhs(self.t + dt, &self.y, &mut self.ft);
         self.stats.rhs_evals += 1;
@@ -431,6 +437,14 @@ impl Stepper for Rodas4 {
         }
         self.accept(t_next);
         Ok(())
+    }
+
+    fn start_from(&mut self, fill: &mut dyn FnMut(f64, &[f64], &mut [f64], &mut [f64])) -> bool {
+        fill(self.t, &self.y, &mut self.f0, &mut self.jac);
+        self.stats.jacobian_evals += 1;
+        self.stats.rhs_evals += 1;
+        self.started = true;
+        true
     }
 
     fn dense(&self, t: f64, out: &mut [f64]) {
