@@ -34,6 +34,7 @@ pub mod linalg;
 pub mod rk4;
 pub mod rodas;
 pub mod rodas5;
+mod rosenbrock;
 
 pub use dopri5::Dopri5;
 pub use rk4::Rk4;

@@ -25,10 +25,12 @@
 //! system above, so its `A`, `C`, `c`, `d` and `H` carry over unchanged.
 //! `∂f/∂t` is one forward difference in `t` at the step start, as in
 //! RODAS4; the three stages at c = 1 see the drive from inside the step
-//! (`solver::rodas::stage_time`).
+//! (`solver::rosenbrock::stage_time`).
 //!
 //! Per step: one Jacobian, one LU, 8 solves, 7 stage right-hand sides per
-//! attempt, one for `∂f/∂t` and one at acceptance (RODAS4: 6 solves, 5 + 2).
+//! attempt, one for `∂f/∂t` and one with the Jacobian at the step start
+//! (RODAS4: 6 solves, 5 + 2; inside a run both take f at the start from
+//! the observation of the last step's end, [`super::Stepper::start_from`]).
 //! The step controller is Gustafsson's predictive one of RODAS4 with the
 //! exponent 1/5 of an order-4 estimate.
 //!
@@ -43,8 +45,7 @@
 //!   stage loop of `rosenbrock_perform_step.jl` and the interpolant of
 //!   `rosenbrock_interpolants.jl` (`interp_order == 3`).
 
-use super::linalg::{lu_factor_banded, lu_solve_banded};
-use super::rodas::{Gustafsson, stage_time};
+use super::rosenbrock::{self, Core, Rosenbrock, stage_time};
 use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper};
 
 /// Number of stages.
@@ -229,97 +230,44 @@ pub const H: [[f64; STAGES]; 3] = [
 
 /// Rosenbrock Rodas5P, order 5(4).
 pub struct Rodas5P {
-    rtol: f64,
-    atol: f64,
-    h: f64,
-    h_max: f64,
-    max_steps: u64,
-    t: f64,
-    t_prev: f64,
-    y: Vec<f64>,
-    y_prev: Vec<f64>,
-    f0: Vec<f64>,
-    ft: Vec<f64>,
-    jac: Vec<f64>,
-    lu: Vec<f64>,
-    piv: Vec<usize>,
-    /// Sub- and super-diagonals of the Jacobian (dense: n − 1 each).
-    band: (usize, usize),
+    core: Core,
     k: [Vec<f64>; STAGES],
-    arg: Vec<f64>,
-    fx: Vec<f64>,
     cont: [Vec<f64>; 3],
-    /// `f0` and `jac` hold f and ∂f/∂y at `(t, y)`, handed in by
-    /// [`Stepper::start_from`]: the next step does not evaluate them.
-    started: bool,
-    /// Gustafsson's predictive controller.
-    control: Gustafsson,
-    stats: Stats,
 }
 
 impl Rodas5P {
     /// A stepper for `sys` from `y0` at `t0` with the tolerances and step limits of `opts`.
     pub fn new(sys: &dyn OdeSystem, t0: f64, y0: &[f64], opts: &SolverOptions) -> Self {
-        let n = y0.len();
-        let z = || vec![0.0; n];
+        let z = || vec![0.0; y0.len()];
         Rodas5P {
-            rtol: opts.rtol(),
-            atol: opts.atol(),
-            h: opts.initial_step,
-            h_max: opts.max_step,
-            max_steps: opts.max_steps,
-            t: t0,
-            t_prev: t0,
-            y: y0.to_vec(),
-            y_prev: y0.to_vec(),
-            f0: z(),
-            ft: z(),
-            jac: vec![0.0; n * n],
-            lu: vec![0.0; n * n],
-            piv: vec![0; n],
-            band: sys
-                .bandwidth()
-                .unwrap_or((n.saturating_sub(1), n.saturating_sub(1))),
+            // the order-4 estimate: exponent 1/5
+            core: Core::new(sys, t0, y0, opts, 0.2),
             k: std::array::from_fn(|_| z()),
-            arg: z(),
-            fx: z(),
             cont: [z(), z(), z()],
-            started: false,
-            control: Gustafsson::new(0.2),
-            stats: Stats::default(),
         }
     }
+}
 
-    /// The eight stages for step `h` ending at `t_new` (= t + h, or the stop
-    /// it was shortened to); leaves `y + Σ… + k_8` in `arg`, `k_8` in `k[7]`.
+impl Rosenbrock for Rodas5P {
+    fn core(&self) -> &Core {
+        &self.core
+    }
+    fn core_mut(&mut self) -> &mut Core {
+        &mut self.core
+    }
+
+    /// The eight stages; leaves `y + Σ… + k_8` in `arg`, `k_8` in `k[7]`.
     fn stages(&mut self, sys: &dyn OdeSystem, h: f64, t_new: f64) -> Result<(), SolverError> {
-        let n = self.y.len();
-        let inv = 1.0 / (GAMMA * h);
-        let (kl, ku) = self.band;
-        // only the band and the LU's fill (kl + ku super-diagonals) are read,
-        // so only they are set: O(n) per step instead of O(n²)
-        for i in 0..n {
-            let row = i * n;
-            for c in i.saturating_sub(kl)..=(i + kl + ku).min(n - 1) {
-                self.lu[row + c] = -self.jac[row + c];
-            }
-            self.lu[row + i] += inv;
-        }
-        lu_factor_banded(&mut self.lu, n, kl, ku, &mut self.piv).map_err(|e| {
-            SolverError::Singular {
-                t: self.t,
-                column: e.column,
-            }
-        })?;
-        self.stats.lu_decompositions += 1;
+        let c = &mut self.core;
+        c.factor(GAMMA, h)?;
         for s in 0..STAGES {
             // stage argument and right-hand side; k_s holds Σ_j c_sj k_j
             // first, then the stage's right-hand side
-            if s == 0 {
-                self.fx.copy_from_slice(&self.f0);
+            let time = if s == 0 {
                 self.k[0].fill(0.0);
+                None
             } else {
-                let (y, arg, k) = (&self.y, &mut self.arg, &mut self.k);
+                let (y, arg, k) = (&c.y, &mut c.arg, &mut self.k);
                 match s {
                     1 => combine::<1>(y, k, arg),
                     2 => combine::<2>(y, k, arg),
@@ -329,45 +277,23 @@ impl Rodas5P {
                     6 => combine::<6>(y, k, arg),
                     _ => combine::<7>(y, k, arg),
                 }
-                sys.rhs(stage_time(self.t, h, C[s], t_new), &self.arg, &mut self.fx);
-                self.stats.rhs_evals += 1;
-            }
-            let ks = &mut self.k[s];
-            let hd = h * D[s];
-            for ((x, f), ft) in ks.iter_mut().zip(&self.fx).zip(&self.ft) {
-                *x = f + hd * ft + *x / h;
-            }
-            lu_solve_banded(&self.lu, n, kl, ku, &self.piv, ks);
+                Some(stage_time(c.t, h, C[s], t_new))
+            };
+            c.solve_stage(sys, time, h, h * D[s], &mut self.k[s]);
         }
-        for (a, k) in self.arg.iter_mut().zip(&self.k[STAGES - 1]) {
+        for (a, k) in c.arg.iter_mut().zip(&self.k[STAGES - 1]) {
             *a += k;
         }
         Ok(())
     }
 
-    /// The Jacobian and `∂f/∂t` (a forward difference) at the step start.
-    fn prepare(&mut self, sys: &dyn OdeSystem) {
-        let n = self.y.len();
-        // f(t, y) and the Jacobian in one evaluation of the model (the
-        // stage 1 right-hand side; computed here, not at the last step's
-        // end, so a run's last step computes none it does not use)
-        if !std::mem::take(&mut self.started) {
-            sys.rhs_and_jacobian(self.t, &self.y, &mut self.f0, &mut self.jac);
-            self.stats.jacobian_evals += 1;
-            self.stats.rhs_evals += 1;
-        }
-        let dt = 1e-7 * self.t.abs().max(1e-2);
-        sys.rhs(self.t + dt, &self.y, &mut self.ft);
-        self.stats.rhs_evals += 1;
-        for i in 0..n {
-            self.ft[i] = (self.ft[i] - self.f0[i]) / dt;
-        }
+    fn estimate(&self) -> &[f64] {
+        &self.k[STAGES - 1]
     }
 
-    /// Moves the state to the stage result in `arg` at `t_new`, with the
-    /// dense output of the step.
+    /// The dense output's coefficients, then the state to `arg` at `t_new`.
     fn accept(&mut self, t_new: f64) {
-        let n = self.y.len();
+        let n = self.core.y.len();
         let [c1, c2, c3] = &mut self.cont;
         let (c1, c2, c3) = (&mut c1[..n], &mut c2[..n], &mut c3[..n]);
         let k: [&[f64]; STAGES] = std::array::from_fn(|j| &self.k[j][..n]);
@@ -382,11 +308,7 @@ impl Rodas5P {
             c2[i] = x2;
             c3[i] = x3;
         }
-        self.y_prev.copy_from_slice(&self.y);
-        self.y.copy_from_slice(&self.arg);
-        self.t_prev = self.t;
-        self.t = t_new;
-        self.stats.steps += 1;
+        self.core.advance(t_new);
     }
 }
 
@@ -418,96 +340,33 @@ impl Stepper for Rodas5P {
         "rodas5p"
     }
     fn t(&self) -> f64 {
-        self.t
+        self.core.t
     }
     fn t_prev(&self) -> f64 {
-        self.t_prev
+        self.core.t_prev
     }
     fn y(&self) -> &[f64] {
-        &self.y
+        &self.core.y
     }
     fn stats(&self) -> Stats {
-        self.stats
+        self.core.stats
     }
-
     fn step(&mut self, sys: &dyn OdeSystem, t_end: f64) -> Result<(), SolverError> {
-        self.prepare(sys);
-        loop {
-            if self.stats.steps + self.stats.rejected_steps >= self.max_steps {
-                return Err(SolverError::TooManySteps {
-                    t: self.t,
-                    steps: self.stats.steps,
-                    hint: "loosen rtol/atol or check the scenario",
-                });
-            }
-            let mut h = self.h.min(self.h_max);
-            let last = self.t + h >= t_end - 1e-12 * h;
-            if last {
-                h = t_end - self.t;
-            }
-            if h <= 1e-14 * self.t.abs().max(1.0) {
-                return Err(SolverError::StepTooSmall { t: self.t, h });
-            }
-            let t_new = if last { t_end } else { self.t + h };
-            self.stages(sys, h, t_new)?;
-            let err = sys.error_norm(
-                &self.k[STAGES - 1],
-                &self.y,
-                &self.arg,
-                self.rtol,
-                self.atol,
-            );
-            // Gustafsson's predictive controller, as in RODAS4, with the
-            // exponent 1/(q + 1) = 1/5 of the order-4 estimate
-            match self.control.judge(err, h) {
-                Ok(h_new) => {
-                    self.accept(t_new);
-                    if !last {
-                        self.h = h_new;
-                    }
-                    return Ok(());
-                }
-                Err(h_retry) => {
-                    self.stats.rejected_steps += 1;
-                    self.h = h_retry;
-                }
-            }
-        }
+        rosenbrock::step(self, sys, t_end)
     }
-
     fn step_exact(&mut self, sys: &dyn OdeSystem, t_next: f64) -> Result<(), SolverError> {
-        let h = t_next - self.t;
-        if h <= 1e-14 * self.t.abs().max(1.0) {
-            return Err(SolverError::StepTooSmall { t: self.t, h });
-        }
-        self.prepare(sys);
-        self.stages(sys, h, t_next)?;
-        if !self.arg.iter().all(|v| v.is_finite()) {
-            return Err(SolverError::ReplayFailed { t: self.t, h });
-        }
-        self.accept(t_next);
-        Ok(())
+        rosenbrock::step_exact(self, sys, t_next)
     }
-
     fn start_from(&mut self, fill: &mut dyn FnMut(f64, &[f64], &mut [f64], &mut [f64])) -> bool {
-        fill(self.t, &self.y, &mut self.f0, &mut self.jac);
-        self.stats.jacobian_evals += 1;
-        self.stats.rhs_evals += 1;
-        self.started = true;
-        true
+        self.core.start_from(fill)
     }
-
     fn dense(&self, t: f64, out: &mut [f64]) {
-        let h = self.t - self.t_prev;
-        if h <= 0.0 {
-            out.copy_from_slice(&self.y);
-            return;
-        }
-        let s = (t - self.t_prev) / h;
-        let s1 = 1.0 - s;
+        let c = &self.core;
         let [c1, c2, c3] = &self.cont;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.y_prev[i] * s1 + s * (self.y[i] + s1 * (c1[i] + s * (c2[i] + s * c3[i])));
-        }
+        c.dense_with(t, out, |s, s1, out| {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = c.y_prev[i] * s1 + s * (c.y[i] + s1 * (c1[i] + s * (c2[i] + s * c3[i])));
+            }
+        });
     }
 }
