@@ -333,6 +333,10 @@ pub enum SolverError {
     },
 }
 
+/// What [`Stepper::start_from`] calls: `fill(t, y, f, jac)` writes
+/// `f(t, y)` and `∂f/∂y` (row-major) into the stepper's buffers.
+pub type StartFill<'a> = dyn FnMut(f64, &[f64], &mut [f64], &mut [f64]) + 'a;
+
 /// One-step integrator with dense output.
 pub trait Stepper {
     /// Method name.
@@ -365,7 +369,7 @@ pub trait Stepper {
     /// step starts from them instead of evaluating them itself. A method
     /// that needs no Jacobian does not call `fill` and returns false (the
     /// default); the caller then does its work on its own.
-    fn start_from(&mut self, _fill: &mut dyn FnMut(f64, &[f64], &mut [f64], &mut [f64])) -> bool {
+    fn start_from(&mut self, _fill: &mut StartFill<'_>) -> bool {
         false
     }
     /// Work so far.

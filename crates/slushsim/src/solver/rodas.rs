@@ -25,7 +25,7 @@
 //! piecewise smooth; the difference is taken on the side of the step).
 
 use super::rosenbrock::{self, Core, Rosenbrock, stage_time};
-use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper};
+use super::{OdeSystem, SolverError, SolverOptions, StartFill, Stats, Stepper};
 
 /// γ, the diagonal of the method.
 pub const GAMMA: f64 = 0.25;
@@ -240,7 +240,7 @@ impl Stepper for Rodas4 {
     fn step_exact(&mut self, sys: &dyn OdeSystem, t_next: f64) -> Result<(), SolverError> {
         rosenbrock::step_exact(self, sys, t_next)
     }
-    fn start_from(&mut self, fill: &mut dyn FnMut(f64, &[f64], &mut [f64], &mut [f64])) -> bool {
+    fn start_from(&mut self, fill: &mut StartFill<'_>) -> bool {
         self.core.start_from(fill)
     }
     fn dense(&self, t: f64, out: &mut [f64]) {

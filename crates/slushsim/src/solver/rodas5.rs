@@ -46,7 +46,7 @@
 //!   `rosenbrock_interpolants.jl` (`interp_order == 3`).
 
 use super::rosenbrock::{self, Core, Rosenbrock, stage_time};
-use super::{OdeSystem, SolverError, SolverOptions, Stats, Stepper};
+use super::{OdeSystem, SolverError, SolverOptions, StartFill, Stats, Stepper};
 
 /// Number of stages.
 pub const STAGES: usize = 8;
@@ -357,7 +357,7 @@ impl Stepper for Rodas5P {
     fn step_exact(&mut self, sys: &dyn OdeSystem, t_next: f64) -> Result<(), SolverError> {
         rosenbrock::step_exact(self, sys, t_next)
     }
-    fn start_from(&mut self, fill: &mut dyn FnMut(f64, &[f64], &mut [f64], &mut [f64])) -> bool {
+    fn start_from(&mut self, fill: &mut StartFill<'_>) -> bool {
         self.core.start_from(fill)
     }
     fn dense(&self, t: f64, out: &mut [f64]) {

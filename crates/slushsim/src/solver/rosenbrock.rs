@@ -12,7 +12,7 @@
 //! ```
 
 use super::linalg::{lu_factor_banded, lu_solve_banded};
-use super::{OdeSystem, SolverError, SolverOptions, Stats};
+use super::{OdeSystem, SolverError, SolverOptions, StartFill, Stats};
 
 /// The state of a Rosenbrock integrator between steps and its work buffers.
 pub(super) struct Core {
@@ -109,10 +109,7 @@ impl Core {
     }
 
     /// See [`super::Stepper::start_from`].
-    pub(super) fn start_from(
-        &mut self,
-        fill: &mut dyn FnMut(f64, &[f64], &mut [f64], &mut [f64]),
-    ) -> bool {
+    pub(super) fn start_from(&mut self, fill: &mut StartFill<'_>) -> bool {
         fill(self.t, &self.y, &mut self.f0, &mut self.jac);
         self.stats.jacobian_evals += 1;
         self.stats.rhs_evals += 1;
