@@ -873,6 +873,29 @@ impl<'m> Driver<'m> {
             let e = &self.end;
             self.tracker.point(model, e.t, &e.y, &e.obs);
         }
+        self.emit_samples(st, a, b, observer)?;
+        let g = &self.g;
+        for i in 0..self.quad.len() {
+            self.quad[i] += h
+                * (WEIGHTS[0] * g[0][i]
+                    + WEIGHTS[1] * g[1][i]
+                    + WEIGHTS[2] * g[2][i]
+                    + WEIGHTS[3] * g[3][i]);
+        }
+        Ok(())
+    }
+
+    /// Hands the observer the samples inside the step `[a, b]` just taken:
+    /// the state from its dense output, the quadratures to the sample time
+    /// from the node integrands (before they are added up for the whole step).
+    fn emit_samples(
+        &mut self,
+        st: &dyn Stepper,
+        a: f64,
+        b: f64,
+        observer: &mut dyn Observer,
+    ) -> Result<(), RunError> {
+        let h = b - a;
         while self.next < self.clock.count && self.clock.time(self.next) <= b {
             let ts = self.clock.time(self.next);
             let w = partial_weights((ts - a) / h);
@@ -892,14 +915,6 @@ impl<'m> Driver<'m> {
             self.quad_s = qs;
             self.probe.y = ys;
             r?;
-        }
-        let g = &self.g;
-        for i in 0..self.quad.len() {
-            self.quad[i] += h
-                * (WEIGHTS[0] * g[0][i]
-                    + WEIGHTS[1] * g[1][i]
-                    + WEIGHTS[2] * g[2][i]
-                    + WEIGHTS[3] * g[3][i]);
         }
         Ok(())
     }
