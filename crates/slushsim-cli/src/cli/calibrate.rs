@@ -48,8 +48,8 @@ pub struct CalibrateArgs {
     #[arg(long, value_name = "T0:T1", allow_hyphen_values = true)]
     window: Option<String>,
     /// Compared model quantity: F_T/F_n at every sample, or the rolling contact's mean force coefficient per passage [default: mu_bar with contact.mode = "rolling", else force_coefficient].
-    #[arg(long, value_parser = ["force_coefficient", "mu_bar"])]
-    compare: Option<String>,
+    #[arg(long, value_enum)]
+    compare: Option<Compared>,
     #[arg(long, value_name = "HZ|none", help = with_default("Compared bandwidth (Hz): model and measured mu_x compared after the same zero-phase low-pass, or `none` to compare sample by sample", slushsim::calibrate::DEFAULT_BANDWIDTH_HZ))]
     bandwidth: Option<String>,
     #[arg(long, help = with_default("Points of the global phase (a Latin hypercube over the bounds, the start values first; 0: max(16, 8 per parameter))", D.design))]
@@ -57,11 +57,11 @@ pub struct CalibrateArgs {
     #[arg(long, help = with_default("Draws of the drive's conditioning error (weights and intervals; 0: the drive taken as exact)", D.drive_draws))]
     drive_draws: Option<usize>,
     /// Measured mu_x to fit: F_x over the drive's conditioned F_z, F_x/F_z sample by sample, or the low-pass filtered one [default: force].
-    #[arg(long, value_parser = ["force", "raw", "filtered"])]
-    target: Option<String>,
+    #[arg(long, value_enum)]
+    target: Option<Target>,
     /// Weights of the residuals [default: uniform].
-    #[arg(long, value_parser = ["uniform", "load"])]
-    weighting: Option<String>,
+    #[arg(long, value_enum)]
+    weighting: Option<Weighting>,
     /// Also compute profile-likelihood 95 % intervals.
     #[arg(long)]
     profile: bool,
@@ -74,8 +74,8 @@ pub struct CalibrateArgs {
     #[arg(long, allow_hyphen_values = true, help = with_default("Finite-difference step as a fraction of each parameter's range", format!("{:e}", D.fd_step)))]
     fd_step: Option<f64>,
     /// How the final refinement's Jacobian is differenced: central differences of adaptive runs, forward ones, or forward ones replaying the nominal run's steps [default: central].
-    #[arg(long, value_parser = ["central", "forward", "replay"])]
-    jacobian: Option<String>,
+    #[arg(long, value_enum)]
+    jacobian: Option<slushsim::calibrate::objective::JacobianKind>,
     #[arg(long, help = with_default("Levenberg-Marquardt iterations per refinement", D.max_iterations))]
     max_iterations: Option<usize>,
     /// How to read the measurement CSV and filter its drive channels (as in measure analyze).
@@ -134,39 +134,22 @@ fn options(a: &CalibrateArgs, mut o: CalibrationOptions) -> Result<CalibrationOp
     if let Some(w) = &a.window {
         o.window = Some(window(w)?);
     }
-    if let Some(c) = &a.compare {
-        o.compared = Some(if c == "mu_bar" {
-            Compared::MuBar
-        } else {
-            Compared::ForceCoefficient
-        });
+    if let Some(c) = a.compare {
+        o.compared = Some(c);
     }
-    if let Some(t) = &a.target {
-        o.target = match t.as_str() {
-            "filtered" => Target::Filtered,
-            "raw" => Target::Raw,
-            _ => Target::Force,
-        };
+    if let Some(t) = a.target {
+        o.target = t;
     }
-    if let Some(w) = &a.weighting {
-        o.weighting = if w == "load" {
-            Weighting::Load
-        } else {
-            Weighting::Uniform
-        };
+    if let Some(w) = a.weighting {
+        o.weighting = w;
     }
     o.profile |= a.profile;
     o.bootstrap = a.bootstrap.unwrap_or(o.bootstrap);
     o.rtol = a.rtol.unwrap_or(o.rtol);
     o.atol = a.atol.unwrap_or(o.atol);
     o.fd_step = a.fd_step.unwrap_or(o.fd_step);
-    if let Some(j) = &a.jacobian {
-        use slushsim::calibrate::objective::JacobianKind;
-        o.jacobian = match j.as_str() {
-            "replay" => JacobianKind::Replay,
-            "forward" => JacobianKind::Forward,
-            _ => JacobianKind::Central,
-        };
+    if let Some(j) = a.jacobian {
+        o.jacobian = j;
     }
     o.max_iterations = a.max_iterations.unwrap_or(o.max_iterations);
     Ok(o)

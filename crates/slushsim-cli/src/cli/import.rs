@@ -39,20 +39,15 @@ pub struct ImportArgs {
 #[derive(clap::Args, Default)]
 pub struct DriveArgs {
     /// How the measured drive channels (V_dr, V_T, F_z, R_dyn) become the model's drive: a GCV smoothing spline of each channel, or the samples as they are (PCHIP between them; the low-pass filtered ones with --cutoff) [default: spline].
-    #[arg(long, value_parser = ["spline", "raw"])]
-    pub conditioning: Option<String>,
+    #[arg(long, value_enum)]
+    pub conditioning: Option<slushsim::measure::condition::Conditioning>,
 }
 
 impl DriveArgs {
     /// The choice into a scenario's `[measurement]`.
     pub fn apply(&self, ms: &mut slushsim::scenario::MeasurementSource) {
-        use slushsim::measure::condition::Conditioning;
-        if let Some(c) = &self.conditioning {
-            ms.conditioning = Some(if c == "raw" {
-                Conditioning::Raw
-            } else {
-                Conditioning::Spline
-            });
+        if let Some(c) = self.conditioning {
+            ms.conditioning = Some(c);
         }
     }
 }

@@ -39,8 +39,8 @@ pub struct RunArgs {
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     set: Vec<String>,
     /// Override solver.method.
-    #[arg(long, value_parser = ["rodas4", "rodas5p", "dopri5", "rk4"])]
-    method: Option<String>,
+    #[arg(long, value_enum)]
+    method: Option<Method>,
     /// Override solver.rtol (from 1e-14 to 1e-2), or `default` to unset it: the contact mode's default (1e-8, rolling contact 1e-7).
     #[arg(long, allow_hyphen_values = true, value_parser = tolerance)]
     rtol: Option<Tolerance>,
@@ -78,8 +78,8 @@ pub struct RunArgs {
     #[command(flatten)]
     plot: PlotArgs,
     /// Override contact.mode: continuous (the paper) or rolling (one passage per wheel revolution).
-    #[arg(long, value_parser = ["continuous", "rolling"])]
-    contact: Option<String>,
+    #[arg(long, value_enum)]
+    contact: Option<slushsim::model::ContactMode>,
     /// Rolling contact: passages (revolution indices) to write as passage_K.csv [default: first, nearest the mu_bar peak, last].
     #[arg(long, value_delimiter = ',')]
     passages: Option<Vec<usize>>,
@@ -88,13 +88,8 @@ pub struct RunArgs {
 /// The file's scenario with `--set` and the flags applied, in that order.
 fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
     let (mut sc, name) = super::load_scenario(a.scenario.as_deref(), &a.set)?;
-    if let Some(m) = &a.method {
-        sc.solver.method = match m.as_str() {
-            "rk4" => Method::Rk4,
-            "dopri5" => Method::Dopri5,
-            "rodas5p" => Method::Rodas5p,
-            _ => Method::Rodas4,
-        };
+    if let Some(m) = a.method {
+        sc.solver.method = m;
     }
     if let Some(v) = a.rtol {
         sc.solver.rtol = v.value();
@@ -108,11 +103,8 @@ fn scenario_with_overrides(a: &RunArgs) -> Result<(Scenario, String)> {
     if let Some(v) = a.drum_radius() {
         sc.drive.drum_radius = v;
     }
-    if let Some(c) = &a.contact {
-        sc.contact.mode = match c.as_str() {
-            "rolling" => slushsim::model::ContactMode::Rolling,
-            _ => slushsim::model::ContactMode::Continuous,
-        };
+    if let Some(c) = a.contact {
+        sc.contact.mode = c;
     }
     if let Some(f) = &a.drive {
         sc.measurement = Some(slushsim::setup::file_source(&f.display().to_string()));

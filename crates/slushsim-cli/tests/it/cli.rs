@@ -293,3 +293,55 @@ fn library_errors_end_with_the_flag_that_sets_what_they_name() {
         "{err}"
     );
 }
+
+/// The command line's choices are the library enums' own (`clap::ValueEnum`
+/// behind the library's `clap` feature): each flag's names are the
+/// scenario file's names of the same values, and a wrong one is refused
+/// with the list.
+#[test]
+fn choice_flags_take_the_scenario_files_names() {
+    use clap::ValueEnum;
+    use serde::Serialize;
+    fn names<T: ValueEnum + Serialize>() -> Vec<(String, String)> {
+        T::value_variants()
+            .iter()
+            .map(|v| {
+                let clap = v.to_possible_value().unwrap().get_name().to_string();
+                let serde = serde_json::to_string(v)
+                    .unwrap()
+                    .trim_matches('"')
+                    .to_string();
+                (clap, serde)
+            })
+            .collect()
+    }
+    let all = [
+        names::<slushsim::solver::Method>(),
+        names::<slushsim::model::ContactMode>(),
+        names::<slushsim::calibrate::Compared>(),
+        names::<slushsim::calibrate::Target>(),
+        names::<slushsim::calibrate::Weighting>(),
+        names::<slushsim::calibrate::objective::JacobianKind>(),
+        names::<slushsim::measure::condition::Conditioning>(),
+    ];
+    for (clap, serde) in all.iter().flatten() {
+        assert_eq!(clap, serde);
+    }
+    assert_eq!(
+        all[0].iter().map(|p| p.0.as_str()).collect::<Vec<_>>(),
+        ["rk4", "dopri5", "rodas4", "rodas5p"]
+    );
+    let out = assert_cmd::Command::cargo_bin("slushsim")
+        .unwrap()
+        .args(["calibrate", "--compare", "mu-bar"])
+        .assert()
+        .failure()
+        .get_output()
+        .clone();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("invalid value 'mu-bar' for '--compare <COMPARE>'")
+            && err.contains("[possible values: force_coefficient, mu_bar]"),
+        "{err}"
+    );
+}

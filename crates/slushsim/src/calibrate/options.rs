@@ -13,6 +13,11 @@ use serde::{Deserialize, Serialize};
 /// scenario's `contact.mode`, see [`CalibrationOptions::compared_for`]).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
+#[cfg_attr(
+    feature = "clap",
+    derive(clap::ValueEnum),
+    value(rename_all = "snake_case")
+)]
 pub enum Compared {
     /// The model's `F_T/F_n` at each sample time against the measured
     /// `μ_x = F_x/F_z` of that sample (default).
@@ -22,12 +27,23 @@ pub enum Compared {
     /// (docs/model.md §17, [`crate::rolling`](mod@crate::rolling)) against the mean of the
     /// measured μ_x over that passage's contact time `[t_k, t_k + t_c]`:
     /// what a drum measures, the tire's force coefficient over slip.
+    #[cfg_attr(
+        feature = "clap",
+        value(
+            help = "The rolling contact's mean force coefficient per passage μ̄_k against the mean measured μ_x over that passage's contact time [t_k, t_k + t_c] (docs/model.md §17)"
+        )
+    )]
     MuBar,
 }
 
 /// Which measured μ_x is the target.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
+#[cfg_attr(
+    feature = "clap",
+    derive(clap::ValueEnum),
+    value(rename_all = "snake_case")
+)]
 pub enum Target {
     /// The measured F_x of every sample over the wheel load of the drive
     /// the model runs with, `F_x,k / F̂_z(t_k)` (default): the model's
@@ -49,6 +65,11 @@ pub enum Target {
 /// Weights of the residuals (before the drive-uncertainty weights).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
+#[cfg_attr(
+    feature = "clap",
+    derive(clap::ValueEnum),
+    value(rename_all = "snake_case")
+)]
 pub enum Weighting {
     /// Every sample alike (default).
     #[default]
@@ -126,6 +147,11 @@ impl FitParameter {
 /// How the Jacobian's columns are differenced.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[cfg_attr(
+    feature = "clap",
+    derive(clap::ValueEnum),
+    value(rename_all = "snake_case")
+)]
 pub enum JacobianKind {
     /// Central differences of adaptive runs (default): robust where the
     /// objective is rough on the scale of the step (a stick–slip transient).

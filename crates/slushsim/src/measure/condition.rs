@@ -26,6 +26,11 @@ use crate::model::{DriveParams, SignalSpec};
 /// How a measurement's drive channels become drive signals.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
+#[cfg_attr(
+    feature = "clap",
+    derive(clap::ValueEnum),
+    value(rename_all = "snake_case")
+)]
 pub enum Conditioning {
     /// A GCV smoothing spline of every channel (default).
     #[default]

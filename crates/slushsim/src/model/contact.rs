@@ -25,6 +25,11 @@ use super::error::ParamError;
 /// How the sub-block meets the slush.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
+#[cfg_attr(
+    feature = "clap",
+    derive(clap::ValueEnum),
+    value(rename_all = "snake_case")
+)]
 pub enum ContactMode {
     /// The same slush for the whole run (the paper).
     #[default]

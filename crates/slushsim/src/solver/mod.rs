@@ -111,6 +111,11 @@ impl OdeSystem for crate::model::Model {
 /// Which integrator.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
+#[cfg_attr(
+    feature = "clap",
+    derive(clap::ValueEnum),
+    value(rename_all = "snake_case")
+)]
 pub enum Method {
     /// Fixed-step RK4.
     Rk4,
