@@ -578,6 +578,98 @@ mod tests {
         assert_ne!(pts, latin_hypercube(5, 3, 8));
     }
 
+    /// The per-sample series of a filtered comparison: every sample takes
+    /// the value of the nearest compared residual at or before it, the
+    /// samples before the first compared one that of the first (the
+    /// compared residuals are samples 1, 3 and 4 of 6).
+    #[test]
+    fn each_sample_takes_the_last_compared_residual_at_or_before_it() {
+        let comparison = compare::Comparison {
+            fs: 100.0,
+            cutoff_hz: 5.0,
+            kept: vec![1, 3, 4],
+            energy: 0.5,
+            independent_every: 1,
+            pad: 0,
+        };
+        let obj = objective::Objective::new(
+            Scenario::default(),
+            Vec::new(),
+            Compared::ForceCoefficient,
+            Vec::new(),
+            vec![0.0, 0.01, 0.02, 0.03, 0.04, 0.05],
+            vec![0.0; 6],
+            Some(comparison),
+            vec![1.0, 2.0, 4.0],
+            1e-2,
+        );
+        assert_eq!(
+            expand(&obj, &[1.0, 2.0, 4.0]),
+            vec![1.0, 1.0, 1.0, 2.0, 4.0, 4.0]
+        );
+        // compared sample by sample: the values as they are
+        let plain = objective::Objective::new(
+            Scenario::default(),
+            Vec::new(),
+            Compared::ForceCoefficient,
+            Vec::new(),
+            vec![0.0, 0.01, 0.02],
+            vec![0.0; 3],
+            None,
+            vec![1.0; 3],
+            1e-2,
+        );
+        assert_eq!(expand(&plain, &[0.5, 0.25, 2.0]), vec![0.5, 0.25, 2.0]);
+    }
+
+    /// A parameter whose optimum lies on a face of the unit box (within
+    /// 1e-6) is marked at that bound; one inside is not; an interval past
+    /// a bound is cut there and marked clipped.
+    #[test]
+    fn a_parameter_on_a_face_of_the_box_is_marked_at_that_bound() {
+        let o = CalibrationOptions {
+            parameters: spec::parse_fit_list(
+                "friction.mu_v0=0.1:0.5,friction.gamma_v=0.5:1.5,friction.epsilon_v=0.01:0.03",
+            )
+            .unwrap(),
+            ..Default::default()
+        };
+        let line = |se: f64, ci95: [f64; 2]| stats::Linearised {
+            standard_error: se,
+            noise: se,
+            drive: 0.0,
+            dof: 100.0,
+            ci95,
+        };
+        let unc = stats::Uncertainty {
+            per_parameter: vec![
+                line(0.01, [0.08, 0.12]),
+                line(0.1, [0.8, 1.2]),
+                line(0.001, [0.0285, 0.0305]),
+            ],
+            se_u: vec![0.01, 0.1, 0.001],
+            dof: vec![100.0; 3],
+            correlation: Vec::new(),
+            covariance_u: None,
+            s: 1.0,
+            singular_values: Vec::new(),
+            condition_number: 1.0,
+            weakest_direction: Vec::new(),
+            insensitive: Vec::new(),
+        };
+        let f = fitted_parameters(&o, &[0.1, 1.0, 0.03], &unc, &[0.0, 0.5, 1.0 - 1e-7]);
+        let marks: Vec<Option<&str>> = f.iter().map(|p| p.at_bound.as_deref()).collect();
+        assert_eq!(marks, [Some("lower"), None, Some("upper")]);
+        assert_eq!(f[0].ci95, [0.1, 0.12]);
+        assert_eq!(f[0].clipped.as_deref(), Some("lower"));
+        assert_eq!((f[1].ci95, f[1].clipped.as_deref()), ([0.8, 1.2], None));
+        assert_eq!(f[2].ci95, [0.0285, 0.03]);
+        assert_eq!(f[2].clipped.as_deref(), Some("upper"));
+        // 1e-5 from a face is inside
+        let f = fitted_parameters(&o, &[0.1, 1.0, 0.03], &unc, &[1e-5, 0.5, 1.0 - 1e-5]);
+        assert!(f.iter().all(|p| p.at_bound.is_none()), "{f:?}");
+    }
+
     /// The solver tolerance of the calibration's runs (rtol 1e-9, atol 1e-11)
     /// is tight enough: 100x tighter moves the compared RMS at the truth of a
     /// twin by less than 1 % (the error of the model runs is well below the

@@ -345,3 +345,90 @@ pub(super) fn objective(
         drive,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn passage(index: usize, start: f64, duration: f64) -> Passage {
+        Passage {
+            index,
+            start,
+            duration,
+            slip: 0.1,
+            drum_speed: 10.0,
+            tire_speed: 11.0,
+            mean_load: 100.0,
+            height: 0.04,
+            mu_bar: 0.2,
+            slip_angle: 0.0,
+            mu_bar_y: 0.0,
+            aligning_moment: 0.0,
+            trail: None,
+            peak_coefficient: 0.3,
+            sliding_fraction: 0.0,
+            heat_per_layer: Vec::new(),
+            contact_heat: 0.0,
+            energy_residual: 0.0,
+            relative_residual: 0.0,
+            stats: Default::default(),
+        }
+    }
+
+    /// Samples every 0.1 s from t = 5 s (model time from the first sample),
+    /// μ_x = k at sample k, F_z = 1000 + 100 k \[N\]. A passage with samples
+    /// in its contact time takes their mean; one between two samples takes
+    /// the sample nearest its midpoint, the earlier or the later one; one
+    /// that leaves the window is not compared.
+    #[test]
+    fn a_passage_is_the_mean_of_its_samples_or_the_sample_nearest_its_midpoint() {
+        let n = 11;
+        let m = Measurement {
+            source: "passages.csv".into(),
+            synthetic: false,
+            t: (0..n).map(|k| 5.0 + 0.1 * k as f64).collect(),
+            wheel_load: vec![0.0; n],
+            longitudinal_force: vec![0.0; n],
+            tire_speed: vec![0.0; n],
+            drum_speed: vec![0.0; n],
+            dynamic_radius: vec![0.3; n],
+            slip_angle: None,
+            lateral_force: None,
+            gaps: Vec::new(),
+            warnings: Vec::new(),
+        };
+        let d = Derived {
+            wheel_load: (0..n).map(|k| 1000.0 + 100.0 * k as f64).collect(),
+            force_coefficient: (0..n).map(|k| k as f64).collect(),
+            slip: (0..n).map(|k| 0.01 * k as f64).collect(),
+            ..Derived::default()
+        };
+        let passages = [
+            // [0.12, 0.17]: no sample; midpoint 0.145, 0.045 from sample 1
+            passage(3, 0.12, 0.05),
+            // [0.34, 0.38]: no sample; midpoint 0.36, 0.04 from sample 4
+            passage(4, 0.34, 0.04),
+            // [0.45, 0.75]: samples 5, 6, 7
+            passage(5, 0.45, 0.3),
+            // [0.95, 1.05]: past the window's end (1 s)
+            passage(6, 0.95, 0.1),
+        ];
+        let (s, revs) = passage_points(&m, &d, [0.0, 1.0], Weighting::Load, &passages);
+        assert_eq!(revs, vec![3, 4, 5]);
+        let close = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12)
+        };
+        assert!(close(&s.times, &[0.145, 0.36, 0.6]), "{:?}", s.times);
+        assert!(close(&s.target, &[1.0, 4.0, 6.0]), "{:?}", s.target);
+        assert!(close(&s.slip, &[0.01, 0.04, 0.06]), "{:?}", s.slip);
+        // F_z of those samples over the mean F_z of all, 1500 N
+        let w = [1100.0 / 1500.0, 1400.0 / 1500.0, 1600.0 / 1500.0];
+        assert!(close(&s.weights, &w), "{:?}", s.weights);
+        let (u, _) = passage_points(&m, &d, [0.0, 1.0], Weighting::Uniform, &passages);
+        assert_eq!(u.weights, vec![1.0; 3]);
+        // a passage after the last sample (a window past it) takes the last
+        let late = [passage(7, 1.05, 0.05)];
+        let (s, revs) = passage_points(&m, &d, [0.0, 1.2], Weighting::Uniform, &late);
+        assert_eq!((s.target, revs), (vec![10.0], vec![7]));
+    }
+}

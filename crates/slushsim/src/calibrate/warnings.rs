@@ -570,6 +570,53 @@ mod tests {
         );
     }
 
+    /// A parameter marked at a bound gets a warning that names it, its
+    /// value, the bound and the bounds; one inside its bounds gets none.
+    #[test]
+    fn a_parameter_at_its_bound_is_warned_about_and_one_inside_is_not() {
+        let param = |key: &str, value: f64, at: Option<&str>| FittedParameter {
+            key: key.into(),
+            value,
+            standard_error: 0.01,
+            standard_error_noise: 0.01,
+            standard_error_drive: 0.0,
+            ci95: [value - 0.02, value + 0.02],
+            clipped: None,
+            determined: true,
+            profile_ci95: None,
+            bootstrap_ci95: None,
+            lower: 0.1,
+            upper: 0.45,
+            scale: crate::calibrate::Scale::Linear,
+            at_bound: at.map(String::from),
+        };
+        let inside = param("friction.mu_v0", 0.3, None);
+        assert!(at_bound(std::slice::from_ref(&inside)).is_empty());
+        let fitted = [
+            inside,
+            param("friction.gamma_v", 0.45, Some("upper")),
+            param("friction.epsilon_v", 0.1, Some("lower")),
+        ];
+        let w = at_bound(&fitted);
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(w.iter().all(|w| w.kind == WarningKind::AtBound));
+        assert_eq!(w[0].parameters, vec!["friction.gamma_v".to_string()]);
+        assert_eq!(w[1].parameters, vec!["friction.epsilon_v".to_string()]);
+        assert!(
+            w[0].message.starts_with(
+                "friction.gamma_v = 0.45 is at its upper bound: the optimum may lie outside [0.1, 0.45]"
+            ),
+            "{}",
+            w[0].message
+        );
+        assert!(
+            w[1].message
+                .starts_with("friction.epsilon_v = 0.1 is at its lower bound"),
+            "{}",
+            w[1].message
+        );
+    }
+
     #[test]
     fn the_worst_window_is_found() {
         let mut r = vec![0.1; 200];

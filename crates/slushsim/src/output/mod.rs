@@ -256,3 +256,65 @@ impl Summary {
         serde_json::to_string_pretty(self).expect("a summary serialises")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Model, ModelParams};
+    use crate::run::{Observer, Observers, RunOptions, run};
+    use crate::solver::SolverOptions;
+
+    /// The text of a [`Recorder`] (a study's kept `runs/<i>/timeseries.csv`)
+    /// is, byte for byte, the file the stream writes for a plain run, and
+    /// every row has one field per header name; `measured` adds its value
+    /// as the last field of each row.
+    #[test]
+    fn a_recorders_timeseries_is_the_streamed_file_row_by_row() {
+        let opts = RunOptions {
+            duration: 0.02,
+            output_interval: 1e-3,
+        };
+        let model = Model::new(ModelParams::default(), opts.duration).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("timeseries.csv");
+        let mut stream =
+            stream::CsvStream::create(&path, TableShape::of(&model), Vec::new()).unwrap();
+        let mut rec = Recorder::default();
+        {
+            let list: Vec<&mut dyn Observer> = vec![&mut stream, &mut rec];
+            run(
+                &model,
+                &opts,
+                &SolverOptions::default(),
+                &mut Observers(list),
+            )
+            .unwrap();
+        }
+        stream.finish().unwrap();
+        let streamed = std::fs::read_to_string(&path).unwrap();
+        let text = timeseries_csv(&rec, None);
+        assert_eq!(rec.len(), 21);
+        let (a, b): (Vec<&str>, Vec<&str>) = (text.lines().collect(), streamed.lines().collect());
+        assert_eq!(a.len(), 22, "a header and 21 rows");
+        assert_eq!(a.len(), b.len());
+        let width = a[0].split(',').count();
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(x, y, "line {}", k + 1);
+            // no empty field: a misplaced comma would leave one
+            assert!(
+                x.split(',').count() == width && x.split(',').all(|f| !f.is_empty()),
+                "line {}: {x}",
+                k + 1
+            );
+        }
+        assert_eq!(text, streamed);
+        // the measured column: one more header name and one more field a row
+        let m: Vec<f64> = (0..rec.len()).map(|k| 0.25 + k as f64).collect();
+        let with = timeseries_csv(&rec, Some(&m));
+        let lines: Vec<&str> = with.lines().collect();
+        assert_eq!(lines[0], format!("{},mu_x_measured", b[0]));
+        for (k, line) in lines[1..].iter().enumerate() {
+            assert_eq!(*line, format!("{},{}", b[k + 1], 0.25 + k as f64));
+        }
+    }
+}

@@ -130,6 +130,24 @@ mod tests {
     use crate::run::{Observers, RunOptions, run};
     use crate::solver::SolverOptions;
 
+    /// A table without rows is empty, whether or not it has columns; one
+    /// row is not.
+    #[test]
+    fn a_table_is_empty_exactly_when_it_has_no_rows() {
+        assert!(Table::default().is_empty() && Table::default().len() == 0);
+        let mut t = Table {
+            names: vec!["t".into(), "mu_T".into()],
+            columns: vec![Vec::new(), Vec::new()],
+            model_columns: 2,
+        };
+        assert!(t.is_empty(), "{t:?}");
+        assert_eq!(t.to_csv(), "t,mu_T\n");
+        t.columns[0].push(0.0);
+        t.columns[1].push(0.25);
+        assert!(!t.is_empty() && t.len() == 1, "{t:?}");
+        assert_eq!(t.to_csv(), "t,mu_T\n0.0,0.25\n");
+    }
+
     #[test]
     fn the_table_writes_the_bytes_the_stream_writes() {
         let opts = RunOptions {

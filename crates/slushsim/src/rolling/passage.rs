@@ -446,3 +446,139 @@ fn crossing(g: &Probe, mut lo: f64, mut hi: f64, g_lo: f64, ys: &mut [f64]) -> f
     }
     0.5 * (lo + hi)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{ModelParams, SignalSpec};
+    use crate::solver::{OdeSystem, Stepper};
+
+    /// F_T/F_n of isotropic friction in the planar model (docs/model.md §18):
+    /// the 1D law's μ_f(|Δv|)·s(|Δv|) pointed along Δv. At Δv = (0.3, 0.4)
+    /// m/s, |Δv| = 0.5 m/s: the x component is 0.6 of it, the y component
+    /// 0.8, and their magnitude the 1D coefficient at 0.5 m/s.
+    #[test]
+    fn a_planar_points_coefficient_is_the_friction_law_along_the_slip_velocity() {
+        let mut p = ModelParams::default();
+        p.drive.slip_angle = Some(SignalSpec::constant(4.0));
+        let model = Model::new(p, 14.0).unwrap();
+        assert!(model.is_planar());
+        let friction = Friction::new(&model.params().friction);
+        let t = 2.0;
+        let l = *model.layout();
+        let top = model.layers() - 1;
+        let mut y = entry_state(&model, t);
+        y[l.ivb()] = y[l.iv(top)] + 0.3;
+        y[l.ivby()] = y[l.ivy(top)] + 0.4;
+        let pt = point(&model, &friction, t, &y);
+        let pressure = model.contact_pressure(t);
+        let mu = friction.coefficient(0.5, pressure) * friction.sign(0.5).0;
+        assert!(mu > 0.01, "{mu}");
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs().max(1e-300);
+        assert!((pt.slip_speed - 0.5).abs() < 1e-12, "{}", pt.slip_speed);
+        assert!(
+            near(pt.coefficient, 0.6 * mu),
+            "{} vs {}",
+            pt.coefficient,
+            0.6 * mu
+        );
+        assert!(
+            near(pt.coefficient_y, 0.8 * mu),
+            "{} vs {}",
+            pt.coefficient_y,
+            0.8 * mu
+        );
+        assert!(near(pt.coefficient.hypot(pt.coefficient_y), mu));
+        assert!((pt.slip_velocity - 0.3).abs() < 1e-12 && (pt.slip_velocity_y - 0.4).abs() < 1e-12);
+        // the 1D model's point at the same |Δv|: the same magnitude
+        let one = Model::new(ModelParams::default(), 14.0).unwrap();
+        let mut y1 = entry_state(&one, t);
+        y1[one.ivb()] = y1[one.iv(one.layers() - 1)] + 0.5;
+        let p1 = point(&one, &friction, t, &y1);
+        let mu1 = friction.coefficient(0.5, one.contact_pressure(t)) * friction.sign(0.5).0;
+        assert!(near(p1.coefficient, mu1) && p1.coefficient_y == 0.0);
+    }
+
+    /// A stand-in for a solver's last step over `[a, b]` whose dense output
+    /// is the entry state with the slip velocity `Δv(t) = A sin(π (t − a)/(b − a))`.
+    struct Bump {
+        y0: Vec<f64>,
+        ivb: usize,
+        iv_top: usize,
+        span: (f64, f64),
+        amplitude: f64,
+    }
+
+    impl Bump {
+        fn slip(&self, t: f64) -> f64 {
+            let (a, b) = self.span;
+            self.amplitude * (std::f64::consts::PI * (t - a) / (b - a)).sin()
+        }
+    }
+
+    impl Stepper for Bump {
+        fn name(&self) -> &'static str {
+            "bump"
+        }
+        fn t(&self) -> f64 {
+            self.span.1
+        }
+        fn t_prev(&self) -> f64 {
+            self.span.0
+        }
+        fn y(&self) -> &[f64] {
+            &self.y0
+        }
+        fn step(&mut self, _: &dyn OdeSystem, _: f64) -> Result<(), SolverError> {
+            unreachable!("the test steps nothing")
+        }
+        fn dense(&self, t: f64, out: &mut [f64]) {
+            out.copy_from_slice(&self.y0);
+            out[self.ivb] = self.y0[self.iv_top] + self.slip(t);
+        }
+        fn stats(&self) -> Stats {
+            Stats::default()
+        }
+    }
+
+    /// A slip that starts and ends inside one step (Δv = 0.1 sin(π τ) m/s
+    /// over τ ∈ [0, 1] of the step): the sliding time is the part of the
+    /// step with Δv > 0.01 m/s, (1 − 2 asin(0.1)/π) of it, found by
+    /// bisection between the sub-points; the peak is the largest F_T/F_n
+    /// at the step's 8 sub-points after its start, the largest at τ = 1/2.
+    #[test]
+    fn a_steps_peak_and_sliding_time_come_from_its_sub_points() {
+        let model = Model::new(ModelParams::default(), 14.0).unwrap();
+        let friction = Friction::new(&model.params().friction);
+        let (a, b) = (2.0, 2.004);
+        let bump = Bump {
+            y0: entry_state(&model, a),
+            ivb: model.ivb(),
+            iv_top: model.iv(model.layers() - 1),
+            span: (a, b),
+            amplitude: 0.1,
+        };
+        let mut ys = vec![0.0; bump.y0.len()];
+        let g_a = bump.slip(a) - SLIDING_THRESHOLD;
+        let (peak, sliding, g_b) = step_extremes(&model, &friction, &bump, (a, b), g_a, &mut ys);
+        let tau = (SLIDING_THRESHOLD / 0.1f64).asin() / std::f64::consts::PI;
+        let exact = (b - a) * (1.0 - 2.0 * tau);
+        assert!(
+            (sliding - exact).abs() < 1e-12 * (b - a),
+            "sliding {sliding} s, exact {exact} s"
+        );
+        let m = SUB_POINTS - 1;
+        let at = |j: usize| a + (b - a) * j as f64 / m as f64;
+        let c = |t: f64| {
+            let dv = bump.slip(t);
+            friction.coefficient(dv, model.contact_pressure(t)) * friction.sign(dv).0
+        };
+        let largest = (1..=m).map(|j| c(at(j))).fold(f64::NEG_INFINITY, f64::max);
+        assert!(largest >= c(at(m / 2)) && c(at(m / 2)) > 0.01);
+        assert!(
+            (peak - largest).abs() <= 1e-14 * largest,
+            "peak {peak}, at the sub-points {largest}"
+        );
+        assert!((g_b - (bump.slip(b) - SLIDING_THRESHOLD)).abs() < 1e-15);
+    }
+}

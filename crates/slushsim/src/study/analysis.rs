@@ -641,6 +641,78 @@ mod tests {
         assert_eq!(w, None, "{m:?}");
     }
 
+    /// study.json's wall times: the total and the mean over the runs that
+    /// report one (a failed run's empty wall_s is left out), from rows
+    /// written by hand (0.5 + 1 + 1.5 + 3 = 6 s over 4 runs: 1.5 s).
+    #[test]
+    fn the_mean_run_wall_time_is_the_total_over_the_runs_that_have_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let plan = crate::study::plan_from_text(
+            "[run]\nduration = 0.02\noutput_interval = 0.01\n[design]\nkind = \"grid\"\n\
+             [[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.32, 0.34, 0.36, 0.38]\n",
+            "inline",
+            dir.path(),
+        )
+        .unwrap();
+        let head = header(&plan);
+        let wall = head.iter().position(|h| h == "wall_s").unwrap();
+        let status = head.len() - 2;
+        let walls = ["0.5", "1", "", "1.5", "3"];
+        let rows: Vec<Row> = walls
+            .iter()
+            .enumerate()
+            .map(|(i, w)| {
+                let mut fields = vec![String::new(); head.len()];
+                fields[0] = i.to_string();
+                fields[1] = format!("{}", 0.3 + 0.02 * i as f64);
+                fields[wall] = w.to_string();
+                fields[status] = if w.is_empty() { "solver" } else { "ok" }.into();
+                Row {
+                    index: i,
+                    line: csv_line(&fields),
+                    fields,
+                }
+            })
+            .collect();
+        let out = dir.path().join("s");
+        std::fs::create_dir_all(&out).unwrap();
+        let refs: Vec<&Row> = rows.iter().rev().collect();
+        let info = finish(&plan, &out, &refs, 7.0, None).unwrap();
+        assert_eq!((info.ok, info.failed), (4, 1));
+        assert_eq!(info.run_wall_total_s, 6.0);
+        assert_eq!(info.run_wall_mean_s, 1.5);
+        assert_eq!(info.wall_s, 7.0);
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap())
+                .unwrap();
+        assert_eq!(json["run_wall_mean_s"], 1.5);
+    }
+
+    /// The missing points by shard, at most 10 indices a shard and the
+    /// count of the rest.
+    #[test]
+    fn missing_points_are_listed_by_shard_ten_at_most() {
+        assert_eq!(
+            missing_listing(&[2, 6, 3], 4),
+            "shard 2/4: 2, 6; shard 3/4: 3"
+        );
+        let ten: Vec<usize> = (0..10).map(|i| 1 + 3 * i).collect();
+        assert_eq!(
+            missing_listing(&ten, 3),
+            "shard 1/3: 1, 4, 7, 10, 13, 16, 19, 22, 25, 28"
+        );
+        let twelve: Vec<usize> = (0..12).map(|i| 3 * i).collect();
+        assert_eq!(
+            missing_listing(&twelve, 3),
+            "shard 0/3: 0, 3, 6, 9, 12, 15, 18, 21, 24, 27 and 2 more"
+        );
+        let eleven: Vec<usize> = (0..11).collect();
+        assert_eq!(
+            missing_listing(&eleven, 1),
+            "shard 0/1: 0, 1, 2, 3, 4, 5, 6, 7, 8, 9 and 1 more"
+        );
+    }
+
     #[test]
     fn shards_come_from_slurm_or_kubernetes() {
         let s = shard_from_env(

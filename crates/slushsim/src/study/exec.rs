@@ -533,6 +533,56 @@ mod tests {
     const STUDY: &str = "[run]\nduration = 0.02\noutput_interval = 0.01\n[design]\nkind = \"grid\"\n\
                          [[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.32, 0.34, 0.36]\n";
 
+    /// A kept run's `runs/<i>/timeseries.csv` is the file a plain run of
+    /// that point's scenario streams, row by row; its summary.json is that
+    /// run's summary; a run not kept has no directory.
+    #[test]
+    fn a_kept_runs_timeseries_is_the_plain_runs_row_by_row() {
+        let dir = tempfile::tempdir().unwrap();
+        let plan = plan_from_text(&format!("keep = [2]\n{STUDY}"), "inline", dir.path()).unwrap();
+        let out = dir.path().join("s");
+        let (row, ok) = run_point(&plan, 2, &out);
+        assert!(ok, "{row}");
+        assert!(run_point(&plan, 1, &out).1);
+        assert!(!out.join("runs").join("1").exists());
+        let kept = std::fs::read_to_string(out.join("runs/2/timeseries.csv")).unwrap();
+        // the plain run: the point's scenario through the stream a run writes
+        let sc = plan.scenario(2).unwrap();
+        let model = sc.build("plain").unwrap();
+        let path = dir.path().join("plain.csv");
+        let mut stream = crate::output::stream::CsvStream::create(
+            &path,
+            crate::output::TableShape::of(&model),
+            Vec::new(),
+        )
+        .unwrap();
+        let res = crate::run::run(&model, &sc.run, &sc.solver, &mut stream).unwrap();
+        stream.finish().unwrap();
+        let plain = std::fs::read_to_string(&path).unwrap();
+        let (a, b): (Vec<&str>, Vec<&str>) = (kept.lines().collect(), plain.lines().collect());
+        assert_eq!(a.len(), 4, "a header and 3 samples at 0, 0.01, 0.02 s");
+        assert_eq!(a.len(), b.len());
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(x, y, "line {}", k + 1);
+        }
+        // every row's fields are numbers, the first the sample's time
+        let width = a[0].split(',').count();
+        for (k, line) in a[1..].iter().enumerate() {
+            let v: Vec<f64> = line.split(',').map(|f| f.parse().unwrap()).collect();
+            assert_eq!(v.len(), width, "{line}");
+            assert!((v[0] - 0.01 * k as f64).abs() < 1e-12, "{line}");
+        }
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("runs/2/summary.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(
+            summary["peak_force_coefficient"],
+            res.peak.force_coefficient
+        );
+        assert_eq!(summary["scenario"]["friction"]["mu_v0"], 0.34);
+    }
+
     #[test]
     fn the_writer_records_each_point_once_and_refuses_rows_of_other_points() {
         let dir = tempfile::tempdir().unwrap();

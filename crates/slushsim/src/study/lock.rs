@@ -305,14 +305,20 @@ fn break_stale(path: &Path, held: &str) -> Result<(), StudyError> {
     guard.lock().map_err(|e| io(&bp, e))?;
     let still = std::fs::read_to_string(path).ok();
     if still.as_deref() == Some(held) {
-        match std::fs::remove_file(path) {
-            Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => return Err(io(path, e)),
-        }
+        remove_if_present(path)?;
     }
     drop(guard);
     Ok(())
+}
+
+/// Removes the file `path`; one that is already gone is not an error (its
+/// holder ended and removed it in between), any other failure is.
+fn remove_if_present(path: &Path) -> Result<(), StudyError> {
+    match std::fs::remove_file(path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(io(path, e)),
+    }
 }
 
 fn locked(rows: &Path, lock: &Path, h: &Holder) -> StudyError {
@@ -415,6 +421,56 @@ mod tests {
             "{e}"
         );
         assert!(e.contains("remove") && e.contains("runs.csv.lock"), "{e}");
+    }
+
+    /// The holder names this boot (Linux's boot id, read here from /proc):
+    /// a live holder of this boot is not stale, the same process under
+    /// another boot id (the host rebooted since) is, and its lock is
+    /// recovered; a live holder's lock is refused.
+    #[test]
+    fn a_holder_of_another_boot_is_stale_and_one_of_this_boot_is_not() {
+        let Ok(id) = std::fs::read_to_string("/proc/sys/kernel/random/boot_id") else {
+            return; // not Linux: no boot id to compare
+        };
+        let me = Holder::this_process();
+        assert_eq!(me.boot_id, id.trim());
+        assert!(!me.is_stale_here(), "{me:?}");
+        let dir = tempfile::tempdir().unwrap();
+        let rows = dir.path().join("runs.csv");
+        std::fs::write(lock_path(&rows), serde_json::to_string(&me).unwrap() + "\n").unwrap();
+        let e = WriterLock::acquire(&rows).unwrap_err().to_string();
+        assert!(e.contains("still running"), "{e}");
+        let rebooted = Holder {
+            boot_id: "00000000-0000-4000-8000-000000000000".into(),
+            ..me
+        };
+        assert!(rebooted.is_stale_here(), "{rebooted:?}");
+        std::fs::write(
+            lock_path(&rows),
+            serde_json::to_string(&rebooted).unwrap() + "\n",
+        )
+        .unwrap();
+        let l = WriterLock::acquire(&rows).unwrap();
+        assert_eq!(l.recovered.as_ref(), Some(&rebooted));
+    }
+
+    /// Breaking a stale lock: a lock file already gone is no error, one that
+    /// cannot be removed (here a directory in its place) is, naming it.
+    #[test]
+    fn a_lock_gone_in_between_is_no_error_and_one_that_stays_is() {
+        let dir = tempfile::tempdir().unwrap();
+        let gone = dir.path().join("runs.csv.lock");
+        assert!(remove_if_present(&gone).is_ok());
+        std::fs::write(&gone, "x").unwrap();
+        assert!(remove_if_present(&gone).is_ok() && !gone.exists());
+        let stuck = dir.path().join("stuck.lock");
+        std::fs::create_dir(&stuck).unwrap();
+        let e = remove_if_present(&stuck).unwrap_err();
+        assert!(
+            matches!(&e, StudyError::Io { path, .. } if path.ends_with("stuck.lock")),
+            "{e:?}"
+        );
+        assert!(stuck.exists());
     }
 
     #[test]

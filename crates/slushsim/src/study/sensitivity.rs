@@ -590,6 +590,67 @@ mod tests {
         assert!(back.variance.is_nan() && back.samples_used == 0);
     }
 
+    /// Two usable base samples are the fewest the indices are defined on:
+    /// with two the variance and indices are those of the formulas by hand
+    /// (k = 1: the rows A_i, AB_i^(1), B_i); with one, or none, every
+    /// estimate is NaN (a single sample has a variance but no index).
+    #[test]
+    fn two_usable_base_samples_give_indices_and_one_gives_none() {
+        let s = Saltelli {
+            n: 4,
+            k: 1,
+            second_order: false,
+        };
+        //            A    AB1  B
+        let rows = [
+            [1.0, 3.0, 2.0],
+            [f64::NAN, 0.0, 1.0],
+            [4.0, 0.5, 1.5],
+            [2.0, 1.0, f64::NAN],
+        ];
+        let y: Vec<f64> = rows.iter().flatten().copied().collect();
+        let ind = sobol_indices(&s, &y, 20, 0.9, 3);
+        assert_eq!(ind.samples_used, 2);
+        // f_A, f_B of samples 0 and 2: 1, 2, 4, 1.5; mean 2.125
+        let mean = 8.5 / 4.0;
+        let var = [1.0f64, 2.0, 4.0, 1.5]
+            .iter()
+            .map(|v| (v - mean).powi(2))
+            .sum::<f64>()
+            / 4.0;
+        assert!(
+            (ind.variance - var).abs() < 1e-15,
+            "{} vs {var}",
+            ind.variance
+        );
+        // S_1 = mean((f_B − f̄)(f_AB − f_A))/V, S_T1 = mean((f_A − f_AB)²)/(2V)
+        let s1 = ((2.0 - mean) * (3.0 - 1.0) + (1.5 - mean) * (0.5 - 4.0)) / 2.0 / var;
+        let st = ((1.0f64 - 3.0).powi(2) + (4.0f64 - 0.5).powi(2)) / 4.0 / var;
+        assert!(
+            (ind.first[0].value - s1).abs() < 1e-14,
+            "{:?} vs {s1}",
+            ind.first[0]
+        );
+        assert!(
+            (ind.total[0].value - st).abs() < 1e-14,
+            "{:?} vs {st}",
+            ind.total[0]
+        );
+        assert!(ind.first[0].low.is_finite() && ind.total[0].high.is_finite());
+        // sample 2 failed too: one left
+        let mut one = y.clone();
+        one[s.b(2)] = f64::NAN;
+        let ind = sobol_indices(&s, &one, 20, 0.9, 3);
+        assert_eq!(ind.samples_used, 1);
+        assert!(ind.variance.is_nan(), "{}", ind.variance);
+        for e in ind.first.iter().chain(&ind.total) {
+            assert!(
+                e.value.is_nan() && e.low.is_nan() && e.high.is_nan(),
+                "{e:?}"
+            );
+        }
+    }
+
     #[test]
     fn failed_runs_drop_their_base_sample() {
         let s = Saltelli {

@@ -93,3 +93,67 @@ pub fn steady_point(
         started.elapsed().as_secs_f64(),
     ])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A steady point's values are the steady rolling result's, each under
+    /// its own name and unit (steady_state run independently here); a
+    /// drive that is not constant is an invalid point naming the key.
+    #[test]
+    fn a_steady_points_values_are_the_steady_results_under_their_names() {
+        let mut sc = Scenario::default();
+        sc.column.height_final = sc.column.height_initial;
+        sc.drive.wheel_load = Some(SignalSpec::constant(4000.0));
+        sc.drive.slip = Some(SignalSpec::constant(0.05));
+        sc.drive.slip_angle = Some(SignalSpec::constant(4.0));
+        let opts = SteadyOptions::default();
+        let values = steady_point(&sc, &opts, Instant::now()).unwrap();
+        let cond = SteadyCondition {
+            wheel_load: 4000.0,
+            slip: 0.05,
+            slip_angle: 4.0,
+        };
+        let r = steady_state(&sc, &cond, &opts).unwrap();
+        let names = steady_metric_names();
+        assert_eq!(names.len(), values.len());
+        let by_name: std::collections::BTreeMap<&str, (f64, &str)> = names
+            .iter()
+            .zip(&values)
+            .map(|((n, u), v)| (n.as_str(), (*v, *u)))
+            .collect();
+        assert_eq!(by_name.len(), names.len(), "names are unique: {names:?}");
+        let expect = [
+            ("mu_bar_x", r.mu_bar_x, "-"),
+            ("mu_bar_y", r.mu_bar_y, "-"),
+            ("aligning_moment", r.aligning_moment, "m"),
+            ("trail", r.trail.unwrap(), "m"),
+            ("passages", r.passages as f64, "-"),
+            ("steady", 1.0, "-"),
+            ("change", r.change, "-"),
+            ("contact_length", r.contact_length, "m"),
+            ("steps", r.stats.steps as f64, "-"),
+            ("rejected_steps", r.stats.rejected_steps as f64, "-"),
+            ("rhs_evals", r.stats.rhs_evals as f64, "-"),
+        ];
+        for (name, want, unit) in expect {
+            let (got, u) = by_name[name];
+            assert_eq!((got, u), (want, unit), "{name}");
+        }
+        assert!(r.steady && r.mu_bar_x > 0.0 && r.mu_bar_y < 0.0, "{r:?}");
+        let (wall, unit) = by_name["wall_s"];
+        assert!(wall > 0.0 && wall.is_finite() && unit == "s", "{wall}");
+        // the reference drive's slip is a ramp
+        let mut ramp = sc.clone();
+        ramp.drive.slip = Scenario::default().drive.slip;
+        let e = steady_point(&ramp, &opts, Instant::now()).unwrap_err();
+        assert_eq!(
+            e,
+            (
+                "invalid",
+                "a steady point needs a constant drive.slip (kind = \"constant\")".to_string()
+            )
+        );
+    }
+}

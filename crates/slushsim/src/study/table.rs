@@ -249,6 +249,74 @@ mod tests {
         assert_eq!(row_fields(""), None);
     }
 
+    /// Whole numbers (step counts) without a fraction, every other finite
+    /// number in its shortest round-trip form, NaN empty, infinities by name.
+    #[test]
+    fn runs_csv_numbers_are_whole_shortest_empty_or_named() {
+        let mut fmt = ryu::Buffer::new();
+        let mut n = |x: f64| number(x, &mut fmt);
+        assert_eq!(n(3.0), "3");
+        assert_eq!(n(-2.0), "-2");
+        assert_eq!(n(0.0), "0");
+        assert_eq!(n(449.0), "449");
+        assert_eq!(n(0.25), "0.25");
+        assert_eq!(n(-1.5), "-1.5");
+        assert_eq!(n(0.1 + 0.2), "0.30000000000000004");
+        // from 1e15 on, the shortest form (a whole number there, with ".0")
+        assert_eq!(n(1e15), "1000000000000000.0");
+        assert_eq!(n(1e16), "1e16");
+        assert_eq!(n(f64::NAN), "");
+        assert_eq!(n(f64::INFINITY), "inf");
+        assert_eq!(n(f64::NEG_INFINITY), "-inf");
+        for x in [0.25, -1.5, 1e-300, 2.5e20, 0.30000000000000004] {
+            assert_eq!(n(x).parse::<f64>().unwrap(), x);
+        }
+    }
+
+    /// A corrupt row's error names the file and the row's own line (the
+    /// header is line 1), for each way a row can be corrupt.
+    #[test]
+    fn a_corrupt_rows_error_names_its_line() {
+        let h: Vec<String> = ["index", "a", "status", "error"].map(String::from).into();
+        let head = csv_line(&h);
+        let line_of = |rows: &str| -> (usize, String) {
+            match parse_rows(&format!("{head}{rows}"), &h, "runs.csv").unwrap_err() {
+                StudyError::Corrupt {
+                    file,
+                    line,
+                    message,
+                } => {
+                    assert_eq!(file, "runs.csv");
+                    (line, message)
+                }
+                e => panic!("{e:?}"),
+            }
+        };
+        let ok = "0,1.5,ok,\n1,2.5,ok,\n";
+        assert_eq!(line_of(&format!("{ok}\n")), (4, "not a CSV row".into()));
+        assert_eq!(
+            line_of(&format!("{ok}2,3.5,ok\n")),
+            (4, "3 fields, the header has 4".into())
+        );
+        assert_eq!(
+            line_of("x,3.5,ok,\n"),
+            (2, "index `x` is not a number".into())
+        );
+        assert_eq!(line_of("0,1.5,ok,\n1,2\n").0, 3);
+        let e = parse_rows("index,b,status,error\n", &h, "runs.csv").unwrap_err();
+        assert!(matches!(e, StudyError::Corrupt { line: 1, .. }), "{e:?}");
+        assert_eq!(
+            e.to_string(),
+            "runs.csv line 1: its header is not this study's (another plan or another slushsim version wrote it)"
+        );
+        assert_eq!(
+            parse_rows(&format!("{head}{ok}"), &h, "runs.csv")
+                .unwrap()
+                .len(),
+            2
+        );
+    }
+
     #[test]
     fn an_incomplete_last_line_is_dropped_and_done_rows_kept() {
         let dir = tempfile::tempdir().unwrap();
