@@ -624,7 +624,7 @@ mod tests {
 
     /// A parameter whose optimum lies on a face of the unit box (within
     /// 1e-6) is marked at that bound; one inside is not; an interval past
-    /// a bound is cut there and marked clipped.
+    /// a bound is cut there and marked clipped, one that reaches it is not.
     #[test]
     fn a_parameter_on_a_face_of_the_box_is_marked_at_that_bound() {
         let o = CalibrationOptions {
@@ -644,7 +644,8 @@ mod tests {
         let unc = stats::Uncertainty {
             per_parameter: vec![
                 line(0.01, [0.08, 0.12]),
-                line(0.1, [0.8, 1.2]),
+                // reaching its lower bound exactly: not cut
+                line(0.1, [0.5, 1.2]),
                 line(0.001, [0.0285, 0.0305]),
             ],
             se_u: vec![0.01, 0.1, 0.001],
@@ -662,7 +663,7 @@ mod tests {
         assert_eq!(marks, [Some("lower"), None, Some("upper")]);
         assert_eq!(f[0].ci95, [0.1, 0.12]);
         assert_eq!(f[0].clipped.as_deref(), Some("lower"));
-        assert_eq!((f[1].ci95, f[1].clipped.as_deref()), ([0.8, 1.2], None));
+        assert_eq!((f[1].ci95, f[1].clipped.as_deref()), ([0.5, 1.2], None));
         assert_eq!(f[2].ci95, [0.0285, 0.03]);
         assert_eq!(f[2].clipped.as_deref(), Some("upper"));
         // 1e-5 from a face is inside
