@@ -134,7 +134,8 @@ mod tests {
     /// row is not.
     #[test]
     fn a_table_is_empty_exactly_when_it_has_no_rows() {
-        assert!(Table::default().is_empty() && Table::default().len() == 0);
+        assert!(Table::default().is_empty());
+        assert_eq!(Table::default().len(), 0);
         let mut t = Table {
             names: vec!["t".into(), "mu_T".into()],
             columns: vec![Vec::new(), Vec::new()],
