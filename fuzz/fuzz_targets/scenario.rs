@@ -1,5 +1,5 @@
 //! Scenario text → parse → validate → a short run (capped in the harness).
 #![no_main]
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    slushsim_fuzz::cases::scenario_bytes(data);
+    slushsim_testkit::fuzz_cases::scenario_bytes(data);
 });

@@ -1,7 +1,9 @@
-//! What one fuzz input does. Included by the libFuzzer targets and, through
-//! `#[path]`, by the property tests of the default suite, so both exercise
-//! exactly the same path. Every function here must return (an error or a
-//! checked result) and never panic, whatever the input.
+//! What one fuzz input does: the harnesses of the libFuzzer targets
+//! (`fuzz/fuzz_targets/`) and of the property tests of the default suite
+//! (`crates/slushsim-testkit/tests/fuzz_props.rs`), which both call this
+//! module, so they exercise exactly the same path. Every function here must
+//! return (an error or a checked result) and never panic, whatever the
+//! input.
 
 use slushsim::measure::csv::parse;
 use slushsim::measure::fit::fit_magic_formula;

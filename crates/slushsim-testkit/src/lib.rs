@@ -1,12 +1,17 @@
 //! Helpers shared by the tests of the slushsim workspace (a dev-only crate,
 //! never published): temporary directories and files, the `slushsim`
 //! binary, the CSV and JSON outputs read back, the SciPy reference values
-//! of the reference run ([`reference_values`]) and the import-graph check
-//! that keeps the layers free of circles ([`imports`]).
+//! of the reference run ([`reference_values`]), the import-graph check
+//! that keeps the layers free of circles ([`imports`]) and, with the
+//! `fuzz-cases` feature (on by default), the fuzz harnesses' cases
+//! (`fuzz_cases`), shared by the libFuzzer targets in `fuzz/` and the
+//! property tests in `tests/fuzz_props.rs`.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+#[cfg(feature = "fuzz-cases")]
+pub mod fuzz_cases;
 pub mod imports;
 pub mod reference_values;
 

@@ -1,13 +1,13 @@
 //! The fuzz harnesses as property tests (issue 7, "Fuzzing"): arbitrary
 //! scenario text and measurement bytes never panic; each gives an error
 //! with a message or a checked result. The coverage-guided version of the
-//! same harnesses is `fuzz/` (README.md, "Fuzzing"); this one runs a few
-//! hundred cases in the default suite.
-
-#[path = "../../../../fuzz/src/cases.rs"]
-mod cases;
+//! same harnesses ([`slushsim_testkit::fuzz_cases`]) is `fuzz/`
+//! (docs/guide/testing.md, "Fuzzing"); this one runs a few hundred cases in
+//! the default suite.
 
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
+use slushsim_testkit::fuzz_cases as cases;
 
 /// Keys of every section, as a scenario file spells them.
 const KEYS: &[(&str, &str)] = &[
@@ -150,7 +150,14 @@ fn measurement_text() -> impl Strategy<Value = String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    // failing cases are kept beside this file, in
+    // fuzz_props.proptest-regressions (this crate's tests have no main.rs
+    // for proptest's default place), and replayed first
+    #![proptest_config(ProptestConfig {
+        cases: 96,
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("proptest-regressions"))),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn any_scenario_text_gives_an_error_or_a_run(text in scenario_text()) {

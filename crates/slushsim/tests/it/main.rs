@@ -4,7 +4,6 @@
 
 mod analytic;
 mod claims;
-mod fuzz_props;
 mod known_answers;
 mod measure_known;
 mod mf61_reference;
