@@ -142,30 +142,40 @@ fn rolling_run() -> (Model, ContactParams, slushsim::rolling::RollingResult) {
     (model, contact, r)
 }
 
-/// Every column of passages.csv, in its unit (README: `t_start`, `t_c` [s],
-/// `S_x` [–], `V_dr`, `V_T` [m/s], `F_n_mean` [N], `h` [m], `mu_bar`,
-/// `mu_peak`, `sliding_fraction` [–], `E_i`, `E_contact`,
-/// `energy_residual` [J], `relative_residual` [–], `steps`), against what it
-/// is by its definition: the revolution times t_{k+1} = t_k + 2πR/V_T and
-/// t_c = L_c/V_T with L_c = 0.0191/0.16 m, the drive's speeds and load at
-/// t_k, the linear height profile, and the passage's own time series
-/// (recorded on 4001 points) for μ̄ = ∫F_T dτ / ∫F_n dτ, the peak of
-/// F_T/F_n, the sliding share, ∫P_T dτ and the gross energy that
-/// normalises the residual, ∫(|P_drum| + |P_carcass| + |P_cf|) dτ of the
-/// recorded states (trapezoids within 1e-4, the
-/// largest sample within 1e-3, the sliding share within 2e-3).
+/// passages.csv of a rolling run: its header and its rows of numbers.
+struct PassagesCsv {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl PassagesCsv {
+    fn of(r: &slushsim::rolling::RollingResult) -> Self {
+        let csv = passages_csv(r, None);
+        let mut lines = csv.lines();
+        let header = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        PassagesCsv { header, rows }
+    }
+
+    /// Column `name` of passage `k`.
+    fn get(&self, k: usize, name: &str) -> f64 {
+        let j = self.header.iter().position(|h| h == name).unwrap();
+        self.rows[k][j]
+    }
+}
+
+/// The contact length L_c = A_contact/a_print of the default scenario \[m\].
+const CONTACT_LENGTH: f64 = 0.0191 / 0.16;
+
+/// A rolling run's work is the sum of its passages' (steps, rejections,
+/// evaluations, Jacobians, LU decompositions), one passage a revolution.
 #[test]
-fn every_passages_csv_column_is_its_quantity_in_its_unit() {
-    let (model, contact, r) = rolling_run();
-    let csv = passages_csv(&r, None);
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    assert_eq!(rows.len(), 8);
+fn a_rolling_runs_work_is_the_sum_of_its_passages() {
+    let (_, _, r) = rolling_run();
     assert_eq!(r.revolutions, 8);
-    // the run's work is the sum of its passages'
+    assert_eq!(r.passages.len(), 8);
     let sum = |f: &dyn Fn(&slushsim::solver::Stats) -> u64| -> u64 {
         r.passages.iter().map(|p| f(&p.stats)).sum()
     };
@@ -174,11 +184,22 @@ fn every_passages_csv_column_is_its_quantity_in_its_unit() {
     assert_eq!(r.stats.rhs_evals, sum(&|s| s.rhs_evals));
     assert_eq!(r.stats.jacobian_evals, sum(&|s| s.jacobian_evals));
     assert_eq!(r.stats.lu_decompositions, sum(&|s| s.lu_decompositions));
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let length = 0.0191 / 0.16;
+}
+
+/// The columns of passages.csv that the schedule and the drive give
+/// (README: `t_start`, `t_c` \[s\], `S_x` \[–\], `V_dr`, `V_T` \[m/s\],
+/// `F_n_mean` \[N\], `h` \[m\], `steps`), against what they are by their
+/// definition: the revolution times t_{k+1} = t_k + 2πR/V_T and
+/// t_c = L_c/V_T with L_c = 0.0191/0.16 m, the drive's speeds and load at
+/// t_k, the linear height profile; `steps` is the passage's own count.
+#[test]
+fn passages_csv_schedule_and_drive_columns_are_the_drive_at_each_revolution() {
+    let (model, _, r) = rolling_run();
+    let csv = PassagesCsv::of(&r);
+    assert_eq!(csv.rows.len(), 8);
     let mut t = 0.0;
-    for (k, row) in rows.iter().enumerate() {
-        let get = |name: &str| row[col(name)];
+    for (k, p) in r.passages.iter().enumerate() {
+        let get = |name: &str| csv.get(k, name);
         let inp = model.inputs(t);
         let v_t = 13.333_333_333_333_334 * (1.0 + 0.3 * t);
         let what = |c: &str| format!("passage {k}, {c}");
@@ -186,7 +207,7 @@ fn every_passages_csv_column_is_its_quantity_in_its_unit() {
         close(get("t_start"), t, 1e-12, &what("t_start [s]"));
         close(get("V_dr"), 48.0 / 3.6, 1e-12, &what("V_dr [m/s]"));
         close(get("V_T"), v_t, 1e-12, &what("V_T [m/s]"));
-        close(get("t_c"), length / v_t, 1e-12, &what("t_c [s]"));
+        close(get("t_c"), CONTACT_LENGTH / v_t, 1e-12, &what("t_c [s]"));
         if t > 0.0 {
             close(get("S_x"), 0.3 * t, 1e-12, &what("S_x [-]"));
         } else {
@@ -199,83 +220,133 @@ fn every_passages_csv_column_is_its_quantity_in_its_unit() {
             &what("F_n_mean [N]"),
         );
         close(get("h"), 0.040 - 0.020 * t, 1e-12, &what("h [m]"));
-        let p = &r.passages[k];
-        let series = record_passage(&model, &contact, &SolverOptions::default(), p, 4001).unwrap();
-        let trapz = |y: &dyn Fn(usize) -> f64| -> f64 {
-            (1..series.t.len())
-                .map(|i| 0.5 * (y(i) + y(i - 1)) * (series.t[i] - series.t[i - 1]))
-                .sum()
-        };
-        let mu_bar = trapz(&|i| series.force[i]) / trapz(&|i| series.load[i]);
-        close(get("mu_bar"), mu_bar, 1e-4, &what("mu_bar [-]"));
-        let peak = series.coefficient.iter().cloned().fold(f64::MIN, f64::max);
-        // (the passage's own peak is located on 9 points of every step:
-        // the samples miss a sharp peak by up to 2e-4 of it)
-        close(get("mu_peak"), peak, 1e-3, &what("mu_peak [-]"));
-        let sliding = trapz(&|i| (series.slip_velocity[i].abs() > 0.01) as u8 as f64);
-        assert!(
-            (get("sliding_fraction") - sliding / get("t_c")).abs() < 2e-3,
-            "{}: {} vs sampled {}",
-            what("sliding_fraction [-]"),
-            get("sliding_fraction"),
-            sliding / get("t_c")
-        );
-        let contact_heat = trapz(&|i| series.contact_heat_flow[i]);
-        close(get("E_contact"), contact_heat, 1e-4, &what("E_contact [J]"));
-        let layers: Vec<f64> = (1..=9).map(|i| get(&format!("E_{i}"))).collect();
-        assert_eq!(layers, p.heat_per_layer);
-        assert!(layers.iter().all(|e| *e >= 0.0) && get("E_9") >= get("E_contact"));
-        close(
-            get("energy_residual"),
-            p.energy_residual,
-            1e-15,
-            &what("energy_residual [J]"),
-        );
-        // relative_residual = energy_residual / ∫(|P_drum| + |P_carcass| +
-        // |P_cf|) dτ, the gross energy from the recorded states observed by
-        // the model with the passage's window (section 17: the column of t_k,
-        // frozen)
-        let mut windowed = model.clone();
-        let mut column = model.column_at(t);
-        column.height_rate = 0.0;
-        column.density_rate = 0.0;
-        column.layer_mass_rate = 0.0;
-        windowed.set_passage(Some(PassageWindow {
-            start: t,
-            duration: p.duration,
-            distribution: contact.pressure_distribution,
-            column,
-        }));
-        let mut obs = windowed.new_observation();
-        let mut y = windowed.initial_state();
-        let gross_power: Vec<f64> = (0..series.t.len())
-            .map(|i| {
-                for (j, v) in series.layer_velocity.iter().enumerate() {
-                    y[windowed.iv(j)] = v[i];
-                }
-                y[windowed.ivb()] = series.sub_block_velocity[i];
-                y[windowed.id()] = series.deflection[i];
-                windowed.observe(series.t[i], &y, &mut obs);
-                obs.power.drum.abs() + obs.power.carcass.abs() + obs.power.centrifugal.abs()
-            })
-            .collect();
-        let gross = trapz(&|i| gross_power[i]);
-        if get("energy_residual") == 0.0 {
-            assert_eq!(get("relative_residual"), 0.0);
-        } else {
-            close(
-                get("energy_residual") / get("relative_residual"),
-                gross,
-                1e-4,
-                &what("relative_residual [-] (energy_residual / gross energy)"),
-            );
-        }
-        assert!(get("relative_residual").abs() < 1e-6);
         assert_eq!(get("steps"), p.stats.steps as f64);
         assert!(get("steps") >= 1.0 && get("steps").fract() == 0.0);
         // the next revolution starts one wheel turn later
         t += 2.0 * std::f64::consts::PI * inp.radius / inp.tire_speed;
         assert_eq!(inp.radius, 0.30);
+    }
+}
+
+/// `∫ y dτ` over a recorded passage by trapezoids.
+fn trapz(series: &slushsim::rolling::PassageSeries, y: &dyn Fn(usize) -> f64) -> f64 {
+    (1..series.t.len())
+        .map(|i| 0.5 * (y(i) + y(i - 1)) * (series.t[i] - series.t[i - 1]))
+        .sum()
+}
+
+/// The integrals and extremes of passage `k` in passages.csv (README:
+/// `mu_bar`, `mu_peak`, `sliding_fraction` \[–\], `E_i`, `E_contact` \[J\])
+/// against its own time series: μ̄ = ∫F_T dτ / ∫F_n dτ, the peak of F_T/F_n,
+/// the sliding share, ∫P_T dτ (trapezoids within 1e-4, the largest sample
+/// within 1e-3, the sliding share within 2e-3); the layers' heat is the
+/// passage's.
+fn check_integrals(
+    csv: &PassagesCsv,
+    k: usize,
+    p: &slushsim::rolling::Passage,
+    series: &slushsim::rolling::PassageSeries,
+) {
+    let get = |name: &str| csv.get(k, name);
+    let what = |c: &str| format!("passage {k}, {c}");
+    let mu_bar = trapz(series, &|i| series.force[i]) / trapz(series, &|i| series.load[i]);
+    close(get("mu_bar"), mu_bar, 1e-4, &what("mu_bar [-]"));
+    let peak = series.coefficient.iter().cloned().fold(f64::MIN, f64::max);
+    // (the passage's own peak is located on 9 points of every step:
+    // the samples miss a sharp peak by up to 2e-4 of it)
+    close(get("mu_peak"), peak, 1e-3, &what("mu_peak [-]"));
+    let sliding = trapz(series, &|i| {
+        (series.slip_velocity[i].abs() > 0.01) as u8 as f64
+    });
+    assert!(
+        (get("sliding_fraction") - sliding / get("t_c")).abs() < 2e-3,
+        "{}: {} vs sampled {}",
+        what("sliding_fraction [-]"),
+        get("sliding_fraction"),
+        sliding / get("t_c")
+    );
+    let contact_heat = trapz(series, &|i| series.contact_heat_flow[i]);
+    close(get("E_contact"), contact_heat, 1e-4, &what("E_contact [J]"));
+    let layers: Vec<f64> = (1..=9).map(|i| get(&format!("E_{i}"))).collect();
+    assert_eq!(layers, p.heat_per_layer);
+    assert!(layers.iter().all(|e| *e >= 0.0) && get("E_9") >= get("E_contact"));
+}
+
+/// The gross energy that normalises a passage's residual,
+/// ∫(|P_drum| + |P_carcass| + |P_cf|) dτ of the recorded states observed by
+/// the model with the passage's window (section 17: the column of t_k,
+/// frozen) \[J\].
+fn gross_energy(
+    model: &Model,
+    contact: &ContactParams,
+    p: &slushsim::rolling::Passage,
+    series: &slushsim::rolling::PassageSeries,
+) -> f64 {
+    let mut windowed = model.clone();
+    let mut column = model.column_at(p.start);
+    column.height_rate = 0.0;
+    column.density_rate = 0.0;
+    column.layer_mass_rate = 0.0;
+    windowed.set_passage(Some(PassageWindow {
+        start: p.start,
+        duration: p.duration,
+        distribution: contact.pressure_distribution,
+        column,
+    }));
+    let mut obs = windowed.new_observation();
+    let mut y = windowed.initial_state();
+    let gross_power: Vec<f64> = (0..series.t.len())
+        .map(|i| {
+            for (j, v) in series.layer_velocity.iter().enumerate() {
+                y[windowed.iv(j)] = v[i];
+            }
+            y[windowed.ivb()] = series.sub_block_velocity[i];
+            y[windowed.id()] = series.deflection[i];
+            windowed.observe(series.t[i], &y, &mut obs);
+            obs.power.drum.abs() + obs.power.carcass.abs() + obs.power.centrifugal.abs()
+        })
+        .collect();
+    trapz(series, &|i| gross_power[i])
+}
+
+/// The energy columns of passage `k` (README: `energy_residual` \[J\],
+/// `relative_residual` \[–\]): the passage's residual, and the residual over
+/// the gross energy of its recorded states (within 1e-4).
+fn check_residual(csv: &PassagesCsv, k: usize, p: &slushsim::rolling::Passage, gross: f64) {
+    let get = |name: &str| csv.get(k, name);
+    let what = |c: &str| format!("passage {k}, {c}");
+    close(
+        get("energy_residual"),
+        p.energy_residual,
+        1e-15,
+        &what("energy_residual [J]"),
+    );
+    if get("energy_residual") == 0.0 {
+        assert_eq!(get("relative_residual"), 0.0);
+    } else {
+        close(
+            get("energy_residual") / get("relative_residual"),
+            gross,
+            1e-4,
+            &what("relative_residual [-] (energy_residual / gross energy)"),
+        );
+    }
+    assert!(get("relative_residual").abs() < 1e-6);
+}
+
+/// The columns of passages.csv that integrate a passage, against the
+/// passage's own time series (recorded on 4001 points): its integrals and
+/// extremes ([`check_integrals`]) and its energy residual
+/// ([`check_residual`]).
+#[test]
+fn passages_csv_integrals_are_those_of_the_recorded_passage() {
+    let (model, contact, r) = rolling_run();
+    let csv = PassagesCsv::of(&r);
+    assert_eq!(csv.rows.len(), r.passages.len());
+    for (k, p) in r.passages.iter().enumerate() {
+        let series = record_passage(&model, &contact, &SolverOptions::default(), p, 4001).unwrap();
+        check_integrals(&csv, k, p, &series);
+        check_residual(&csv, k, p, gross_energy(&model, &contact, p, &series));
     }
 }
 
