@@ -354,6 +354,29 @@ pub fn drive_load(model: &crate::model::Model, m: &Measurement) -> Vec<f64> {
         .collect()
 }
 
+/// A steady drum test of `n` samples at 100 Hz from t = 0 (the unit
+/// tests' fixture of the measurement's readers and writers): F_z = 4 kN,
+/// F_x = 1.6 kN (μ_x = 0.4), V_T = 14.3 m/s on V_dr = 13 m/s (S_x = 0.1),
+/// R_dyn = 0.3 m; every channel inside the plausible ranges of
+/// [`plausible::check`].
+#[cfg(test)]
+pub(crate) fn steady_drum_test(n: usize) -> Measurement {
+    Measurement {
+        source: "test".into(),
+        synthetic: true,
+        t: (0..n).map(|i| i as f64 * 0.01).collect(),
+        wheel_load: vec![4000.0; n],
+        longitudinal_force: vec![1600.0; n],
+        tire_speed: vec![14.3; n],
+        drum_speed: vec![13.0; n],
+        dynamic_radius: vec![0.3; n],
+        slip_angle: None,
+        lateral_force: None,
+        gaps: Vec::new(),
+        warnings: Vec::new(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

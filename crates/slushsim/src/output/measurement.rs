@@ -194,22 +194,14 @@ pub fn write_fit(dir: &Path, f: &MeasuredFit) -> Result<(), MeasurementOutputErr
 mod tests {
     use super::*;
 
-    /// Three samples of a drum test (100 Hz, F_z = 4 kN, slip 0.1).
+    /// Three samples of a drum test (100 Hz, F_z = 4 kN, slip 0.1) whose
+    /// F_x rises, from a file `three.csv`.
     fn three_samples() -> Measurement {
-        let n = 3;
         Measurement {
             source: "three.csv".into(),
             synthetic: false,
-            t: (0..n).map(|i| i as f64 * 0.01).collect(),
-            wheel_load: vec![4000.0; n],
             longitudinal_force: vec![1600.0, 1700.0, 1800.0],
-            tire_speed: vec![14.3; n],
-            drum_speed: vec![13.0; n],
-            dynamic_radius: vec![0.3; n],
-            slip_angle: None,
-            lateral_force: None,
-            gaps: Vec::new(),
-            warnings: Vec::new(),
+            ..crate::measure::steady_drum_test(3)
         }
     }
 
