@@ -181,6 +181,13 @@ class Measurement:
         """Gaps in the sampling (dicts line, from, to), reported and never filled in."""
         return self._inner.gaps
 
+    @property
+    def warnings(self) -> list:
+        """Channels whose numbers look like a wrong unit (time stamps in ms
+        read as s, kN read as N, ...): messages whose hints name the keyword
+        argument of :meth:`from_csv` that fixes the file (``units={"F_z": "kN"}``)."""
+        return self._inner.warnings
+
     def __len__(self) -> int:
         return len(self._inner)
 

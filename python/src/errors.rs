@@ -5,6 +5,8 @@
 use pyo3::PyErr;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use slushsim::measure::csv::ImportError;
+use slushsim::measure::remedy::{Remedy, quoted_alternatives};
 
 create_exception!(
     slushsim,
@@ -33,4 +35,30 @@ pub fn scenario_err(e: impl std::fmt::Display) -> PyErr {
 /// `e` as a [`MeasurementError`].
 pub fn measurement_err(e: impl std::fmt::Display) -> PyErr {
     MeasurementError::new_err(e.to_string())
+}
+
+/// A setting of the measurement import as the keyword argument of
+/// `Measurement.from_csv` that sets it (python/slushsim/_measure.py).
+pub fn keyword(r: &Remedy) -> String {
+    match *r {
+        Remedy::Delimiter(c) => format!(
+            "delimiter=\"{}\"",
+            if c == '\t' { "\\t".to_string() } else { c.to_string() }
+        ),
+        Remedy::DecimalComma(b) => format!("decimal_comma={}", if b { "True" } else { "False" }),
+        Remedy::Column => "columns={\"CHANNEL\": \"NAME\"}".into(),
+        Remedy::Unit { channel, unit } => format!("units={{\"{channel}\": \"{unit}\"}}"),
+        Remedy::UnitOf { channel, allowed } => {
+            format!("units={{\"{channel}\": {}}}", quoted_alternatives(allowed))
+        }
+        Remedy::Units => "units=".into(),
+        Remedy::DynamicRadius => "dynamic_radius=".into(),
+        Remedy::DrumRadius => "drum_radius=".into(),
+    }
+}
+
+/// An error of `Measurement.from_csv` as a [`MeasurementError`], its hint
+/// in the keyword arguments that fix it.
+pub fn import_err(e: ImportError) -> PyErr {
+    MeasurementError::new_err(e.message_with(&keyword))
 }

@@ -21,7 +21,7 @@ use slushsim::output::measurement::{
 use slushsim::tire::measured::PlainNominal;
 
 use crate::convert::to_py_via_json;
-use crate::errors::measurement_err;
+use crate::errors::{import_err, keyword, measurement_err};
 
 /// A drum-test measurement in SI units.
 #[pyclass(name = "_Measurement", module = "slushsim._slushsim", frozen)]
@@ -105,7 +105,7 @@ impl PyMeasurement {
             decimal_comma,
             ..import_options(columns, units, dynamic_radius, drum_radius)
         };
-        let inner = parse(text, source_name, &import).map_err(measurement_err)?;
+        let inner = parse(text, source_name, &import).map_err(import_err)?;
         Ok(PyMeasurement { inner, import })
     }
 
@@ -133,6 +133,17 @@ impl PyMeasurement {
         )
         .map_err(measurement_err)?;
         Ok(PyMeasurement { inner, import })
+    }
+
+    /// The import's warnings (a channel whose numbers look like a wrong
+    /// unit), each hint in the keyword arguments of `from_csv`.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.inner
+            .warnings
+            .iter()
+            .map(|w| w.message_with(&keyword))
+            .collect()
     }
 
     #[getter]
@@ -331,6 +342,6 @@ pub fn synthetic_measurement(seed: u64) -> PyResult<(PyMeasurement, String)> {
         &format!("synthetic drum test (seed {seed})"),
         &import,
     )
-    .map_err(measurement_err)?;
+    .map_err(import_err)?;
     Ok((PyMeasurement { inner, import }, text))
 }

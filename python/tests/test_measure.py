@@ -77,7 +77,7 @@ def test_arrays_give_the_measurement_the_csv_gives():
         (lambda s: s.replace("4010", "nan"), ["line 3", "F_z", "not finite"]),
         (lambda s: s.replace("0.002,", "0.001,"), ["line 4", "does not increase", "duplicate"]),
         # the library names the scenario key, the command line adds its flag
-        (lambda s: s.replace("F_x", "Fx"), ["missing column `F_x`", "[measurement] columns", "(--column CHANNEL=NAME)"]),
+        (lambda s: s.replace("F_x", "Fx"), ["missing column `F_x`", "with --column CHANNEL=NAME"]),
         (lambda s: s.replace("120", "abc"), ["line 4", "`abc` is not a number"]),
         (lambda s: s.splitlines()[0] + "\n", ["no data rows"]),
     ],
@@ -89,9 +89,35 @@ def test_bad_files_raise_measurement_error_with_the_cli_message(tmp_path: Path, 
     with pytest.raises(MeasurementError) as e:
         Measurement.from_csv(p)
     assert isinstance(e.value, ValueError)
-    assert cli_message in (str(e.value), f"{e.value} (--column CHANNEL=NAME)")
+    # the same message, its hint in the keyword argument instead of the flag
+    assert str(e.value) == cli_message.replace("--column CHANNEL=NAME", 'columns={"CHANNEL": "NAME"}')
     for w in words:
         assert w in cli_message, cli_message
+
+
+def test_hints_name_the_keyword_argument_not_a_flag():
+    semicolons = SMALL.replace(",", ";")
+    # a semicolon file read at commas: the header hint names delimiter=
+    with pytest.raises(MeasurementError) as e:
+        Measurement.from_csv(semicolons, delimiter=",")
+    m = str(e.value)
+    assert m.endswith('holds `;`: give delimiter=";"'), m
+    assert 'columns={"CHANNEL": "NAME"}' in m, m
+    # a decimal comma read with decimal points: decimal_comma=True
+    with pytest.raises(MeasurementError) as e:
+        Measurement.from_csv(semicolons.replace(";120;", ";1,5;"), decimal_comma=False)
+    m = str(e.value)
+    assert "`1,5` is not a number (a decimal comma? give decimal_comma=True)" in m, m
+    # a comma delimiter cannot have decimal commas: the other delimiters
+    with pytest.raises(MeasurementError) as e:
+        Measurement.from_csv(SMALL, decimal_comma=True)
+    assert str(e.value).endswith('(give delimiter=";" or delimiter="\\t")'), str(e.value)
+    # kN read as N: the warnings name units=
+    m = Measurement.from_csv(SMALL.replace(",4000,", ",4,").replace(",4010,", ",4,").replace(",3990,", ",4,"))
+    assert any(w.endswith('if F_z is in kN, give units={"F_z": "kN"}') for w in m.warnings), m.warnings
+    for text in [*m.warnings, str(e.value)]:
+        assert "--" not in text and "[measurement]" not in text, text
+    assert Measurement.from_csv(SMALL).warnings == []
 
 
 def test_bad_mapping_and_arrays_raise_measurement_error():

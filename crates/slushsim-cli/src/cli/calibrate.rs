@@ -9,8 +9,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Result, bail};
 
 use slushsim::calibrate::{
-    Calibration, CalibrationOptions, Compared, FittedParameter, Target, Weighting, calibrate,
+    CalibrateError, Calibration, CalibrationOptions, Compared, FittedParameter, Target, Weighting,
+    calibrate,
 };
+use slushsim::measure::Measurement;
 use slushsim::output::calibration::write_calibration;
 use slushsim::scenario::{MeasurementSource, Scenario};
 use slushsim::setup::{CalibrationInput, file_source};
@@ -232,7 +234,7 @@ fn print_parameter(p: &FittedParameter) {
     );
 }
 
-fn print_summary(c: &Calibration, out: &Path, figures: usize) {
+fn print_summary(c: &Calibration, m: &Measurement, out: &Path, figures: usize) {
     outln!(
         "slushsim calibrate: {} parameters on {}{}, {} {} of t = {:.3}..{:.3} s",
         c.parameters.len(),
@@ -286,7 +288,10 @@ fn print_summary(c: &Calibration, out: &Path, figures: usize) {
     );
     print_drive_and_runs(c);
     for w in &c.warnings {
-        outln!("  warning: {}", w.message);
+        outln!(
+            "  warning: {}",
+            super::hints::with_flags(&w.message, &m.warnings)
+        );
     }
     outln!(
         "  wrote {0}/calibration.json, {0}/fitted.toml{1}",
@@ -334,7 +339,13 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
             )
         }
     });
-    let c = calibrate(&sc, &m, &o)?;
+    // a fit that failed may quote the measurement's warnings: in flags
+    let c = calibrate(&sc, &m, &o).map_err(|e| match e {
+        CalibrateError::FitFailed { .. } => {
+            anyhow::anyhow!(super::hints::with_flags(&e.to_string(), &m.warnings))
+        }
+        e => e.into(),
+    })?;
     let fitted = c.fitted_toml(&name)?;
     let figures = {
         // an interrupt waits until every file is in place
@@ -344,7 +355,7 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
         n
     };
     if !a.quiet {
-        print_summary(&c, &a.out, figures);
+        print_summary(&c, &m, &a.out, figures);
     }
     Ok(())
 }

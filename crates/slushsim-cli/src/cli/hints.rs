@@ -1,21 +1,26 @@
 //! An error as the command line prints it: the chain of causes on one line,
 //! and the flag to change where the library's message names a setting in
 //! its own terms (the library, which Python users see too, never names a
-//! command-line flag; issue 27).
+//! command-line flag; issue 27). A measurement's hints are typed
+//! ([`Remedy`]): the command line spells each as its flag ([`flag_of`]).
 
 use std::error::Error;
 
 use slushsim::calibrate::CalibrateError;
 use slushsim::convergence::ConvergenceError;
 use slushsim::measure::csv::ImportError;
+use slushsim::measure::plausible::ImportWarning;
+use slushsim::measure::remedy::Remedy;
 use slushsim::output::resultdir::OutputError;
 use slushsim::rolling::set::RollingSetError;
 use slushsim::setup::SetupError;
 use slushsim::study::StudyError;
+use slushsim::tiretest::TireTestError;
 
 /// `e` and its causes joined by `: `, a cause left out where the message
 /// before already ends with it (a library error that prints its source),
-/// then the flag hint of the first cause that has one, in parentheses.
+/// a measurement's hints spelt as flags, then the flag hint of the first
+/// cause that has one, in parentheses.
 pub fn message(e: &anyhow::Error) -> String {
     let mut text = String::new();
     for cause in e.chain() {
@@ -28,9 +33,57 @@ pub fn message(e: &anyhow::Error) -> String {
         }
         text.push_str(&m);
     }
+    // an import error's text may stand inside an outer one's
+    for ie in e.chain().filter_map(import_error) {
+        text = text.replace(&ie.to_string(), &ie.message_with(&flag_of));
+    }
     match e.chain().find_map(flag) {
         Some(f) => format!("{text} ({f})"),
         None => text,
+    }
+}
+
+/// A setting of the measurement import as the command line's flag
+/// (crates/slushsim-cli/src/cli/import.rs).
+pub fn flag_of(r: &Remedy) -> String {
+    match *r {
+        Remedy::Delimiter(c) => format!(
+            "--delimiter {}",
+            match c {
+                '\t' => "tab".to_string(),
+                ';' => "';'".to_string(),
+                c => c.to_string(),
+            }
+        ),
+        Remedy::DecimalComma(true) => "--decimal-comma".into(),
+        Remedy::DecimalComma(false) => "--decimal-comma=false".into(),
+        Remedy::Column => "--column CHANNEL=NAME".into(),
+        Remedy::Unit { channel, unit } => format!("--unit {channel}={unit}"),
+        Remedy::UnitOf { channel, allowed } => format!("--unit {channel}={}", allowed.join("|")),
+        Remedy::Units => "--unit".into(),
+        Remedy::DynamicRadius => "--dynamic-radius".into(),
+        Remedy::DrumRadius => "--drum-radius".into(),
+    }
+}
+
+/// An import warning as the command line prints it: its hint in flags.
+pub fn warning(w: &ImportWarning) -> String {
+    w.message_with(&flag_of)
+}
+
+/// `text` (a library message that may quote a measurement's `warnings`,
+/// e.g. a calibration's) with each quoted warning's hint in flags.
+pub fn with_flags(text: &str, warnings: &[ImportWarning]) -> String {
+    warnings.iter().fold(text.to_string(), |t, w| {
+        t.replace(&w.to_string(), &warning(w))
+    })
+}
+
+/// The import error `e` is or wraps, where it is one.
+fn import_error<'a>(e: &'a (dyn Error + 'static)) -> Option<&'a ImportError> {
+    match e.downcast_ref::<SetupError>() {
+        Some(SetupError::Import(ie)) => Some(ie),
+        _ => e.downcast_ref::<ImportError>(),
     }
 }
 
@@ -54,6 +107,9 @@ fn flag(e: &(dyn Error + 'static)) -> Option<&'static str> {
             SetupError::Calibration(e) => calibrate(e),
             _ => None,
         };
+    }
+    if let Some(TireTestError::DifferentTest { .. }) = e.downcast_ref::<TireTestError>() {
+        return Some("--out");
     }
     if let Some(RollingSetError::NoSuchPassage { .. }) = e.downcast_ref::<RollingSetError>() {
         return Some("--passages");
@@ -88,13 +144,11 @@ fn output(e: &OutputError) -> Option<&'static str> {
     }
 }
 
+/// The flag of an import error whose message names no typed setting (those
+/// that do are spelt in flags where they stand, [`flag_of`]).
 fn import(e: &ImportError) -> Option<&'static str> {
     match e {
-        ImportError::MissingColumn { .. } => Some("--column CHANNEL=NAME"),
         ImportError::BadDelimiter { .. } => Some("--delimiter , ; or tab"),
-        ImportError::DecimalCommaWithCommaDelimiter { .. } => {
-            Some("--delimiter ';' or --delimiter tab")
-        }
         _ => None,
     }
 }
@@ -136,5 +190,47 @@ mod tests {
             "{}",
             message(&e)
         );
+    }
+
+    /// Each typed setting as the flag that sets it (the flags of
+    /// cli/import.rs), and an import error, also inside the set-up's, with
+    /// its hint in flags and no scenario key left.
+    #[test]
+    fn a_measurement_hint_is_spelt_as_the_flag() {
+        let cases = [
+            (Remedy::Delimiter(';'), "--delimiter ';'"),
+            (Remedy::Delimiter('\t'), "--delimiter tab"),
+            (Remedy::Delimiter(','), "--delimiter ,"),
+            (Remedy::DecimalComma(true), "--decimal-comma"),
+            (Remedy::DecimalComma(false), "--decimal-comma=false"),
+            (Remedy::Column, "--column CHANNEL=NAME"),
+            (
+                Remedy::Unit {
+                    channel: "F_z",
+                    unit: "kN",
+                },
+                "--unit F_z=kN",
+            ),
+            (
+                Remedy::UnitOf {
+                    channel: "t",
+                    allowed: &["s", "ms"],
+                },
+                "--unit t=s|ms",
+            ),
+            (Remedy::Units, "--unit"),
+            (Remedy::DynamicRadius, "--dynamic-radius"),
+            (Remedy::DrumRadius, "--drum-radius"),
+        ];
+        for (r, flag) in cases {
+            assert_eq!(flag_of(&r), flag);
+        }
+        let ie = ImportError::DecimalCommaWithCommaDelimiter {
+            file: "f.csv".into(),
+        };
+        let want = "f.csv: a decimal comma needs a delimiter other than `,` (give --delimiter ';' or --delimiter tab)";
+        assert_eq!(message(&anyhow::Error::new(ie.clone())), want);
+        let e = anyhow::Error::new(SetupError::Import(ie)).context("run");
+        assert_eq!(message(&e), format!("run: {want}"));
     }
 }

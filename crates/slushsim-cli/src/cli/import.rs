@@ -30,9 +30,15 @@ pub struct ImportArgs {
     /// Field delimiter: `,` `;` or `tab` [default: detected from the header row].
     #[arg(long, value_parser = parse_delimiter)]
     pub delimiter: Option<char>,
-    /// Numbers are written with a decimal comma (0,5) [default: detected when the delimiter is not `,`].
-    #[arg(long)]
-    pub decimal_comma: bool,
+    /// Numbers are written with a decimal comma (0,5); --decimal-comma=false reads decimal points (0.5) even where a field of the first rows holds a comma [default: detected when the delimiter is not `,`].
+    #[arg(
+        long,
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = "true",
+        value_name = "BOOL"
+    )]
+    pub decimal_comma: Option<bool>,
 }
 
 /// How a measurement drives the model (`run --drive`, `calibrate`).
@@ -86,7 +92,7 @@ impl ImportArgs {
             dynamic_radius: self.dynamic_radius.unwrap_or(d.dynamic_radius),
             drum_radius: self.drum_radius.unwrap_or(d.drum_radius),
             delimiter: self.delimiter,
-            decimal_comma: self.decimal_comma.then_some(true),
+            decimal_comma: self.decimal_comma,
         })
     }
     /// Sets the options given on the command line in a scenario's
@@ -108,7 +114,7 @@ impl ImportArgs {
             || self.drum_radius.is_some()
             || self.cutoff.is_some()
             || self.delimiter.is_some()
-            || self.decimal_comma
+            || self.decimal_comma.is_some()
     }
 }
 
@@ -118,7 +124,7 @@ pub fn read_measurement(path: &Path, o: &ImportOptions) -> Result<Measurement> {
         .with_context(|| format!("cannot read measurement file {name}"))?;
     let m = parse(&text, &name, o)?;
     for w in &m.warnings {
-        eprintln!("slushsim: warning: {name}: {w}");
+        eprintln!("slushsim: warning: {name}: {}", super::hints::warning(w));
     }
     Ok(m)
 }

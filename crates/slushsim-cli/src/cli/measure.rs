@@ -216,8 +216,9 @@ fn analyze(
             g.to
         );
     }
-    for w in &s.warnings {
-        outln!("  warning: {w}");
+    // the summary's warnings, the import's, with their hints in flags
+    for w in &m.warnings {
+        outln!("  warning: {}", super::hints::warning(w));
     }
     match &fit {
         Ok(f) => {

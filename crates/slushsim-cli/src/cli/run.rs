@@ -155,7 +155,11 @@ fn plan(a: &RunArgs) -> Result<RunSetup> {
     let plan = RunSetup::new(sc, name, base, a.drive.is_some(), a.duration)?;
     if let Some(d) = &plan.driven {
         for w in &d.m.warnings {
-            eprintln!("slushsim: warning: {}: {w}", d.m.source);
+            eprintln!(
+                "slushsim: warning: {}: {}",
+                d.m.source,
+                super::hints::warning(w)
+            );
         }
     }
     Ok(plan)

@@ -802,7 +802,16 @@ fn a_measurement_in_wrong_units_fails_loudly_and_writes_nothing() {
         .arg(&res)
         .assert()
         .failure()
-        .stderr(predicate::str::contains("times the noise"));
+        .stderr(
+            // the measurement's own warnings, their hints in flags
+            predicate::str::contains("times the noise")
+                .and(predicate::str::contains("the measurement itself warns"))
+                .and(predicate::str::contains(
+                    "if the time stamps are milliseconds, give --unit t=ms",
+                ))
+                .and(predicate::str::contains("give --unit F_z=kN"))
+                .and(predicate::str::contains("[measurement]").not()),
+        );
     assert!(!res.join("fitted.toml").exists() && !res.join("calibration.json").exists());
 }
 

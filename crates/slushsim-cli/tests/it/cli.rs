@@ -265,8 +265,10 @@ fn library_errors_end_with_the_flag_that_sets_what_they_name() {
     let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
     assert!(
         err.contains("missing column `omega_dr`")
-            && err.contains("[measurement] columns")
-            && err.trim_end().ends_with("(--column CHANNEL=NAME)"),
+            && err
+                .trim_end()
+                .ends_with("; map a column to the channel with --column CHANNEL=NAME")
+            && !err.contains("[measurement]"),
         "{err}"
     );
     let file = write(dir.path(), "f", "x");

@@ -124,6 +124,39 @@ fn a_duplicated_header_and_a_wrong_delimiter_are_errors_naming_the_option() {
         .stderr(predicate::str::contains("must be `,`, `;` or `tab`"));
 }
 
+/// A comma in a text column makes the detection read decimal commas; the
+/// error's hint names the flag that turns them off, and that flag reads
+/// the file.
+#[test]
+fn a_detected_decimal_comma_is_turned_off_by_the_flag_its_hint_names() {
+    let dir = tempdir();
+    let mut text = String::from("t;F_z;F_x;omega_T;omega_dr;note\n");
+    for k in 0..50 {
+        let note = if k == 0 { "new tire, warm" } else { "" };
+        text.push_str(&format!("{};4000;1200;44.4;7.0;{note}\n", k as f64 * 1e-3));
+    }
+    let f = write(dir.path(), "note.csv", &text);
+    let out = dir.path().join("o");
+    slushsim()
+        .args(["measure", "analyze"])
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "line 2, column `omega_T`: `44.4` is not a number (the file is read with decimal commas, detected from its first rows; give --decimal-comma=false for decimal points)",
+        ));
+    slushsim()
+        .args(["measure", "analyze", "--decimal-comma=false"])
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("50 samples"));
+}
+
 #[test]
 fn implausible_units_are_warned_about_in_the_output_and_measurement_json() {
     let dir = tempdir();
@@ -143,14 +176,21 @@ fn implausible_units_are_warned_about_in_the_output_and_measurement_json() {
         .success()
         .stdout(
             predicate::str::contains("warning: sampling at 1.000e0 Hz over 1.9980e3 s")
-                .and(predicate::str::contains("--unit t=ms")),
+                .and(predicate::str::contains(
+                    "if the time stamps are milliseconds, give --unit t=ms\n",
+                )),
         );
     let j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("measurement.json")).unwrap())
             .unwrap();
     let w = j["warnings"].as_array().unwrap();
     assert_eq!(w.len(), 1, "{w:?}");
-    assert!(w[0].as_str().unwrap().contains("--unit t=ms"));
+    // the file holds the library's words: the setting as a scenario spells it
+    let w0 = w[0].as_str().unwrap();
+    assert!(
+        w0.contains("give units = { t = \"ms\" } in [measurement]") && !w0.contains("--"),
+        "{w0}"
+    );
     // with the unit given, no warning
     slushsim()
         .args(["measure", "analyze", "--unit", "t=ms"])

@@ -308,7 +308,7 @@ impl Calibration {
     pub fn fitted_toml(&self, name: &str) -> Result<String, CalibrateError> {
         let sc = self.fitted_scenario()?;
         let mut s = format!(
-            "# slushsim calibrate: {name} fitted to {}{} (residual RMS {:.6}, {:.2} times the noise of the data).\n# Run it with: slushsim run fitted.toml --out DIR\n",
+            "# slushsim calibrate: {name} fitted to {}{} (residual RMS {:.6}, {:.2} times the noise of the data).\n# Run it with: slushsim run fitted.toml --out DIR (Python: slushsim.run(slushsim.Scenario.from_toml(\"fitted.toml\")))\n",
             self.measurement,
             if self.synthetic { " (SYNTHETIC)" } else { "" },
             self.residual_rms,

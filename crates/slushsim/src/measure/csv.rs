@@ -125,7 +125,7 @@ impl Columns {
             column: name(ch),
             channel: label.into(),
             present: header.join(", "),
-            hint: dialect.header_hint(&header),
+            hint: super::error::missing_column_hint(dialect.header_hint(&header)),
         };
         let required = |ch: &str| -> Result<(usize, f64), ImportError> {
             Ok((find(ch).ok_or_else(|| missing(ch, ch))?, unit(ch)?))
@@ -556,7 +556,7 @@ mod tests {
             e.contains("m.csv")
                 && e.contains("missing column `F_z`")
                 && e.contains("t, F_x, omega_T, omega_dr")
-                && e.contains("[measurement] columns")
+                && e.contains("columns = { CHANNEL = \"NAME\" } in [measurement]")
                 && !e.contains("--column"),
             "{e}"
         );
@@ -701,7 +701,7 @@ mod tests {
         assert!(
             e.contains("missing column `t`")
                 && e.contains("split at `,`")
-                && e.contains("--delimiter ';'"),
+                && e.ends_with("give delimiter = \";\" in [measurement]"),
             "{e}"
         );
         // a decimal comma in a comma file cannot be told from a delimiter:
@@ -716,7 +716,8 @@ mod tests {
             &o,
         );
         assert!(
-            e.contains("`1,5` is not a number") && e.contains("--decimal-comma"),
+            e.contains("`1,5` is not a number")
+                && e.contains("give decimal_comma = true in [measurement]"),
             "{e}"
         );
         // decimal commas detected, then a decimal point
@@ -770,14 +771,15 @@ mod tests {
         let m = parse(&series(1999, 1.0, 4000.0, 800.0), "m.csv", &o).unwrap();
         let w = text(&m);
         assert!(
-            w.contains("1.000e0 Hz over 1.9980e3 s") && w.contains("--unit t=ms"),
+            w.contains("1.000e0 Hz over 1.9980e3 s")
+                && w.contains("give units = { t = \"ms\" } in [measurement]"),
             "{w}"
         );
         // kN read as N
         let m = parse(&series(50, 1e-3, 4.0, 0.8), "m.csv", &o).unwrap();
         let w = text(&m);
         assert!(
-            w.contains("F_z = 4.0000e0 N") && w.contains("--unit F_z=kN"),
+            w.contains("F_z = 4.0000e0 N") && w.contains("give units = { F_z = \"kN\" }"),
             "{w}"
         );
         // F_x in N, F_z in kN (the unit given for F_z only)
@@ -787,7 +789,7 @@ mod tests {
         assert!(m.warnings.is_empty(), "{:?}", m.warnings);
         let m = parse(&series(50, 1e-3, 4000.0, 800.0), "m.csv", &o2).unwrap();
         let w = text(&m);
-        assert!(w.contains("drop --unit F_z=kN"), "{w}");
+        assert!(w.contains("drop units = { F_z = \"kN\" }"), "{w}");
         // drum speed in rpm read as rad/s: 7 rad/s → 13 m/s, 67 rpm read as rad/s → 127 m/s
         let m = parse(
             "t,F_z,F_x,omega_T,omega_dr\n0,4000,0,420,67\n0.001,4000,0,420,67\n",
@@ -797,7 +799,7 @@ mod tests {
         .unwrap();
         let w = text(&m);
         assert!(
-            w.contains("drum speed") && w.contains("--unit omega_dr=rpm"),
+            w.contains("drum speed") && w.contains("(units = { omega_dr = \"rpm\" } in [measurement])"),
             "{w}"
         );
         // R_dyn in mm read as m
@@ -808,6 +810,7 @@ mod tests {
         )
         .unwrap();
         let w = text(&m);
-        assert!(w.contains("--unit R_dyn=mm"), "{w}");
+        assert!(w.contains("give units = { R_dyn = \"mm\" }"), "{w}");
+        assert!(!w.contains("--"), "{w}");
     }
 }

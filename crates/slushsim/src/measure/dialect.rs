@@ -4,6 +4,7 @@
 //! delimiter from the header row, the decimal comma from the first data rows.
 
 use super::error::ImportError;
+use super::remedy::{Hint, Remedy};
 
 /// The delimiters a file may use.
 pub const DELIMITERS: [char; 3] = [',', ';', '\t'];
@@ -24,7 +25,7 @@ pub struct Dialect {
     pub decimal_comma_detected: bool,
 }
 
-/// A delimiter as the user writes it on the command line.
+/// A delimiter as a message names it: `` `,` ``, `` `;` `` or `tab`.
 pub fn delimiter_name(c: char) -> &'static str {
     match c {
         ',' => "`,`",
@@ -104,34 +105,38 @@ impl Dialect {
         }
     }
 
-    /// Why a field that is not a number may have failed, for the message.
-    pub fn hint_for(&self, raw: &str) -> String {
+    /// Why a field that is not a number may have failed, for the message
+    /// (empty when the decimal separator is not the likely cause).
+    pub fn hint_for(&self, raw: &str) -> Hint {
         if !self.decimal_comma && raw.contains(',') {
-            " (a decimal comma? give --decimal-comma, or decimal_comma = true in [measurement])"
-                .into()
+            Hint::text(" (a decimal comma? give ")
+                .setting(Remedy::DecimalComma(true))
+                .then(")")
         } else if self.decimal_comma && raw.contains('.') {
-            format!(
-                " (the file is read with decimal commas{}; give --delimiter and no --decimal-comma for decimal points)",
+            Hint::text(format!(
+                " (the file is read with decimal commas{}; give ",
                 if self.decimal_comma_detected {
                     ", detected from its first rows"
                 } else {
                     ""
                 }
-            )
+            ))
+            .setting(Remedy::DecimalComma(false))
+            .then(" for decimal points)")
         } else {
-            String::new()
+            Hint::default()
         }
     }
 
     /// A hint for a header that has none of the expected columns: it may
-    /// be split at the wrong delimiter.
-    pub fn header_hint(&self, header: &[String]) -> String {
+    /// be split at the wrong delimiter (empty when no name holds another).
+    pub fn header_hint(&self, header: &[String]) -> Hint {
         let other = DELIMITERS
             .iter()
             .find(|&&d| d != self.delimiter && header.iter().any(|h| h.contains(d)));
         match other {
-            Some(&d) => format!(
-                "; the header was split at {}{} but holds {}: give --delimiter {} (or delimiter = \"{}\" in [measurement])",
+            Some(&d) => Hint::text(format!(
+                "; the header was split at {}{} but holds {}: give ",
                 delimiter_name(self.delimiter),
                 if self.delimiter_detected {
                     " (detected)"
@@ -139,18 +144,9 @@ impl Dialect {
                     ""
                 },
                 delimiter_name(d),
-                match d {
-                    '\t' => "tab",
-                    ';' => "';'",
-                    _ => ",",
-                },
-                match d {
-                    '\t' => "\\t",
-                    ';' => ";",
-                    _ => ",",
-                },
-            ),
-            None => String::new(),
+            ))
+            .setting(Remedy::Delimiter(d)),
+            None => Hint::default(),
         }
     }
 }
@@ -174,11 +170,31 @@ mod tests {
             decimal_comma: true,
             ..points
         };
-        assert!(points.hint_for("1,5").contains("a decimal comma?"));
-        assert_eq!(points.hint_for("n/a"), "");
-        assert!(commas.hint_for("1.5").contains("read with decimal commas"));
-        assert_eq!(commas.hint_for("1,5,2"), "");
-        assert_eq!(commas.hint_for("n/a"), "");
+        let h = points.hint_for("1,5");
+        assert_eq!(
+            h.to_string(),
+            " (a decimal comma? give decimal_comma = true in [measurement])"
+        );
+        assert_eq!(h.remedies(), [Remedy::DecimalComma(true)]);
+        assert!(points.hint_for("n/a").is_empty());
+        let h = commas.hint_for("1.5");
+        assert_eq!(
+            h.to_string(),
+            " (the file is read with decimal commas; give decimal_comma = false in [measurement] for decimal points)"
+        );
+        assert_eq!(h.remedies(), [Remedy::DecimalComma(false)]);
+        let detected = Dialect {
+            decimal_comma_detected: true,
+            ..commas
+        };
+        assert!(
+            detected
+                .hint_for("1.5")
+                .to_string()
+                .contains("decimal commas, detected from its first rows;")
+        );
+        assert!(commas.hint_for("1,5,2").is_empty());
+        assert!(commas.hint_for("n/a").is_empty());
     }
 
     #[test]
@@ -232,23 +248,24 @@ mod tests {
             decimal_comma_detected: false,
         };
         let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-        assert_eq!(comma.header_hint(&names(&["time", "force"])), "");
+        assert!(comma.header_hint(&names(&["time", "force"])).is_empty());
         let h = comma.header_hint(&names(&["t;F_z;F_x"]));
-        assert!(
-            h.contains("split at `,` (detected) but holds `;`") && h.contains("--delimiter ';'"),
-            "{h}"
-        );
-        let h = comma.header_hint(&names(&["t\tF_z"]));
         assert_eq!(
-            h,
-            "; the header was split at `,` (detected) but holds tab: give --delimiter tab \
-             (or delimiter = \"\\t\" in [measurement])"
+            h.to_string(),
+            "; the header was split at `,` (detected) but holds `;`: give delimiter = \";\" in [measurement]"
+        );
+        assert_eq!(h.remedies(), [Remedy::Delimiter(';')]);
+        let h = comma.header_hint(&names(&["t\tF_z"]));
+        assert_eq!(h.remedies(), [Remedy::Delimiter('\t')]);
+        assert!(
+            h.to_string().ends_with("holds tab: give delimiter = \"\\t\" in [measurement]"),
+            "{h}"
         );
         let tab = Dialect {
             delimiter: '\t',
             ..comma
         };
-        let h = tab.header_hint(&names(&["t;F_z"]));
+        let h = tab.header_hint(&names(&["t;F_z"])).to_string();
         assert!(
             h.starts_with("; the header was split at tab (detected) but holds `;`"),
             "{h}"
@@ -259,10 +276,11 @@ mod tests {
             delimiter_detected: false,
             ..comma
         };
-        assert_eq!(semicolon.header_hint(&names(&["t F_z"])), "");
+        assert!(semicolon.header_hint(&names(&["t F_z"])).is_empty());
         let h = semicolon.header_hint(&names(&["t,F_z"]));
+        assert_eq!(h.remedies(), [Remedy::Delimiter(',')]);
         assert!(
-            h.contains("--delimiter ,") && !h.contains("detected"),
+            h.to_string().contains("split at `;` but holds `,`"),
             "{h}"
         );
     }

@@ -4,6 +4,7 @@
 
 use thiserror::Error;
 
+use super::remedy::{self, Hint, Remedy};
 use crate::model::Num;
 
 /// Why a file could not be read; every variant names the file.
@@ -16,9 +17,7 @@ pub enum ImportError {
         file: String,
     },
     /// A channel's column (its default name or the one mapped in `[measurement] columns`) is not in the header.
-    #[error(
-        "{file}: missing column `{column}` for channel {channel} (columns present: {present}); map a column to the channel with [measurement] columns = {{ CHANNEL = \"NAME\" }}{hint}"
-    )]
+    #[error("{file}: missing column `{column}` for channel {channel} (columns present: {present}){hint}")]
     MissingColumn {
         /// The file's name.
         file: String,
@@ -28,8 +27,9 @@ pub enum ImportError {
         channel: String,
         /// The header's column names, comma-separated.
         present: String,
-        /// Why the header may have been misread (a wrong delimiter), or empty.
-        hint: String,
+        /// How to map a column to the channel, and why the header may have
+        /// been misread (a wrong delimiter).
+        hint: Hint,
     },
     /// A column name appears twice in the header, so a channel could be read from either.
     #[error(
@@ -59,7 +59,7 @@ pub enum ImportError {
         /// The field as written in the file.
         value: String,
         /// A decimal comma or point where the other was expected, or empty.
-        hint: String,
+        hint: Hint,
     },
     /// The `delimiter` option is not `,`, `;` or a tab.
     #[error(
@@ -70,9 +70,7 @@ pub enum ImportError {
         delimiter: char,
     },
     /// A decimal comma was asked for together with the `,` delimiter, which cannot both hold.
-    #[error(
-        "{file}: a decimal comma needs a delimiter other than `,` (give delimiter = \";\" or a tab)"
-    )]
+    #[error("{file}: a decimal comma needs a delimiter other than `,`{}", other_delimiter())]
     DecimalCommaWithCommaDelimiter {
         /// The file's name.
         file: String,
@@ -152,4 +150,84 @@ pub enum ImportError {
         /// The value given \[m\].
         value: f64,
     },
+}
+
+/// The hint of [`ImportError::DecimalCommaWithCommaDelimiter`].
+fn other_delimiter() -> Hint {
+    Hint::text(" (give ")
+        .setting(Remedy::Delimiter(';'))
+        .then(" or ")
+        .setting(Remedy::Delimiter('\t'))
+        .then(")")
+}
+
+/// The hint of [`ImportError::MissingColumn`]: the mapping of a column,
+/// then `header` (a delimiter the header holds, or empty).
+pub(super) fn missing_column_hint(header: Hint) -> Hint {
+    Hint::text("; map a column to the channel with ")
+        .setting(Remedy::Column)
+        .and(header)
+}
+
+impl ImportError {
+    /// The settings the message names as a hint (empty where it names none).
+    pub fn hint(&self) -> Hint {
+        match self {
+            ImportError::MissingColumn { hint, .. } | ImportError::NotANumber { hint, .. } => {
+                hint.clone()
+            }
+            ImportError::DecimalCommaWithCommaDelimiter { .. } => other_delimiter(),
+            _ => Hint::default(),
+        }
+    }
+
+    /// The message with its hint's settings spelt by `spell` (a front end's
+    /// flag or keyword; the [`fmt::Display`](std::fmt::Display) message
+    /// spells them as the scenario does).
+    pub fn message_with(&self, spell: &dyn Fn(&Remedy) -> String) -> String {
+        remedy::respelt(self.to_string(), &self.hint(), spell)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every hinted message ends with its hint, so that a front end can
+    /// spell it: the command line's flags replace the scenario's keys and
+    /// nothing else of the message changes.
+    #[test]
+    fn a_hinted_error_is_spelt_in_a_front_ends_words() {
+        let flag = |r: &Remedy| match r {
+            Remedy::Delimiter(c) => format!("--delimiter {c:?}"),
+            Remedy::Column => "--column CHANNEL=NAME".into(),
+            r => format!("{r:?}"),
+        };
+        let e = ImportError::DecimalCommaWithCommaDelimiter { file: "f.csv".into() };
+        assert_eq!(
+            e.to_string(),
+            "f.csv: a decimal comma needs a delimiter other than `,` (give delimiter = \";\" in [measurement] or delimiter = \"\\t\" in [measurement])"
+        );
+        assert_eq!(
+            e.message_with(&flag),
+            "f.csv: a decimal comma needs a delimiter other than `,` (give --delimiter ';' or --delimiter '\\t')"
+        );
+        let e = ImportError::MissingColumn {
+            file: "f.csv".into(),
+            column: "F_x".into(),
+            channel: "F_x".into(),
+            present: "t;F_x".into(),
+            hint: missing_column_hint(Hint::text("; split at `,`: give ").setting(Remedy::Delimiter(';'))),
+        };
+        assert_eq!(e.hint().remedies(), [Remedy::Column, Remedy::Delimiter(';')]);
+        assert_eq!(
+            e.message_with(&flag),
+            "f.csv: missing column `F_x` for channel F_x (columns present: t;F_x); map a column to the channel with --column CHANNEL=NAME; split at `,`: give --delimiter ';'"
+        );
+        assert!(e.to_string().contains("columns = { CHANNEL = \"NAME\" } in [measurement]; split"));
+        // an error without a hint is the same in every front end
+        let e = ImportError::Empty { file: "f.csv".into() };
+        assert!(e.hint().is_empty());
+        assert_eq!(e.message_with(&flag), e.to_string());
+    }
 }

@@ -21,6 +21,7 @@ pub mod filter;
 pub mod fit;
 pub mod noise;
 pub mod plausible;
+pub mod remedy;
 pub mod smooth;
 pub mod synth;
 pub mod twin;

@@ -3,16 +3,18 @@
 //! used another (time stamps in ms read as s, kN read as N, rpm read as
 //! rad/s, mm read as m). Such a file imports without error but gives
 //! numbers off by a factor of 1000 or 10; the checks turn it into a warning
-//! that names the channel and the option that fixes it.
+//! that names the channel and the setting that fixes it (a [`Hint`], which
+//! a front end spells as its flag or keyword).
 //!
 //! The ranges are those of a passenger-tire drum test (docs/model.md §10:
 //! F_z ≈ 4 kN, V_dr ≈ 13 m/s, sampled at hundreds of Hz over seconds), wide
 //! enough that any real test of a tire lies inside.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::Measurement;
 use super::error::ImportError;
+use super::remedy::{self, Hint, Remedy};
 
 /// Conversion factor of `unit` to SI for `channel` (`None`: SI already).
 pub fn unit_factor(channel: &str, unit: Option<&str>) -> Result<f64, ImportError> {
@@ -76,8 +78,10 @@ pub const MAX_MEDIAN_SLIP: f64 = 1.0;
 /// Plausible dynamic radius \[m\].
 pub const DYNAMIC_RADIUS_RANGE_M: (f64, f64) = (0.1, 2.0);
 
-/// A file that imported but whose numbers look like a wrong unit.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, thiserror::Error)]
+/// A file that imported but whose numbers look like a wrong unit. Each
+/// message ends with its [`ImportWarning::hint`]; serialized, the hint is
+/// its text in the library's words.
+#[derive(Debug, Clone, Serialize, PartialEq, thiserror::Error)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ImportWarning {
     /// The median sampling rate lies outside what a drum test uses (often time stamps in ms read as s).
@@ -90,7 +94,7 @@ pub enum ImportWarning {
         /// Duration of the file \[s\].
         duration_s: f64,
         /// Which time unit the file may use.
-        hint: String,
+        hint: Hint,
     },
     /// The mean wheel load lies outside the plausible range (often kN read as N).
     #[error(
@@ -102,19 +106,17 @@ pub enum ImportWarning {
         /// Mean wheel load F_z \[N\].
         mean_n: f64,
         /// Which unit the load may be in.
-        hint: String,
+        hint: Hint,
     },
     /// |F_x/F_z| exceeds what a tire gives (about 2): F_x and F_z may be in different units.
-    #[error(
-        "|F_x/F_z| reaches {max:.4e} (a tire gives at most about 2); are F_x and F_z in different units? (--unit F_x=kN or --unit F_z=kN)"
-    )]
+    #[error("|F_x/F_z| reaches {max:.4e} (a tire gives at most about 2); {}", force_ratio_hint())]
     ForceRatio {
         /// Largest |F_x/F_z| [-].
         max: f64,
     },
     /// The mean drum speed exceeds [`MAX_DRUM_SPEED_M_S`] (a wrong speed unit or drum radius).
     #[error(
-        "mean drum speed V_dr = {mean_m_s:.4e} m/s is implausible (above {MAX_DRUM_SPEED_M_S} m/s = 360 km/h); is omega_dr in rpm or deg/s (--unit omega_dr=rpm), V_dr in km/h (--unit V_dr=km/h), or --drum-radius wrong?"
+        "mean drum speed V_dr = {mean_m_s:.4e} m/s is implausible (above {MAX_DRUM_SPEED_M_S} m/s = 360 km/h); {}", drum_speed_hint()
     )]
     DrumSpeed {
         /// Mean drum speed V_dr [m/s].
@@ -122,7 +124,7 @@ pub enum ImportWarning {
     },
     /// The median |S_x| exceeds [`MAX_MEDIAN_SLIP`] (a wrong speed unit or radius).
     #[error(
-        "median slip |S_x| = {median:.4e} is implausible (above {MAX_MEDIAN_SLIP}); check the units of omega_T or V_T and of omega_dr or V_dr (--unit), the dynamic radius and --drum-radius"
+        "median slip |S_x| = {median:.4e} is implausible (above {MAX_MEDIAN_SLIP}); {}", slip_hint()
     )]
     Slip {
         /// Median |S_x| [-].
@@ -138,8 +140,77 @@ pub enum ImportWarning {
         /// Mean dynamic radius R_dyn \[m\].
         mean_m: f64,
         /// Which unit the radius may be in.
-        hint: String,
+        hint: Hint,
     },
+}
+
+fn in_unit(channel: &'static str, unit: &'static str) -> Remedy {
+    Remedy::Unit { channel, unit }
+}
+
+fn force_ratio_hint() -> Hint {
+    Hint::text("are F_x and F_z in different units? (")
+        .setting(in_unit("F_x", "kN"))
+        .then(" or ")
+        .setting(in_unit("F_z", "kN"))
+        .then(")")
+}
+
+fn drum_speed_hint() -> Hint {
+    Hint::text("is omega_dr in rpm or deg/s (")
+        .setting(in_unit("omega_dr", "rpm"))
+        .then("), V_dr in km/h (")
+        .setting(in_unit("V_dr", "km/h"))
+        .then("), or the drum radius wrong (")
+        .setting(Remedy::DrumRadius)
+        .then(")?")
+}
+
+fn slip_hint() -> Hint {
+    Hint::text("check the units of omega_T or V_T and of omega_dr or V_dr (")
+        .setting(Remedy::Units)
+        .then("), the dynamic radius (")
+        .setting(Remedy::DynamicRadius)
+        .then(") and the drum radius (")
+        .setting(Remedy::DrumRadius)
+        .then(")")
+}
+
+/// "if the time stamps are milliseconds, give" `channel = unit`; "if … are
+/// seconds, drop" it; or "check the unit of" the channel.
+fn give(condition: &str, channel: &'static str, u: &'static str) -> Hint {
+    Hint::text(format!("if {condition}, give ")).setting(in_unit(channel, u))
+}
+
+fn drop_unit(condition: &str, channel: &'static str, u: &'static str) -> Hint {
+    Hint::text(format!("if {condition}, drop ")).setting(in_unit(channel, u))
+}
+
+fn check_unit(channel: &'static str, allowed: &'static [&'static str]) -> Hint {
+    Hint::text(format!("check the unit of {channel} ("))
+        .setting(Remedy::UnitOf { channel, allowed })
+        .then(")")
+}
+
+impl ImportWarning {
+    /// The settings that may fix the file, in the words that end the message.
+    pub fn hint(&self) -> Hint {
+        match self {
+            ImportWarning::SampleRate { hint, .. }
+            | ImportWarning::WheelLoad { hint, .. }
+            | ImportWarning::DynamicRadius { hint, .. } => hint.clone(),
+            ImportWarning::ForceRatio { .. } => force_ratio_hint(),
+            ImportWarning::DrumSpeed { .. } => drum_speed_hint(),
+            ImportWarning::Slip { .. } => slip_hint(),
+        }
+    }
+
+    /// The message with its hint's settings spelt by `spell` (a front end's
+    /// flag or keyword; the [`std::fmt::Display`] message spells them as
+    /// the scenario does).
+    pub fn message_with(&self, spell: &dyn Fn(&Remedy) -> String) -> String {
+        remedy::respelt(self.to_string(), &self.hint(), spell)
+    }
 }
 
 fn mean(x: &[f64]) -> f64 {
@@ -156,17 +227,17 @@ fn sample_rate(m: &Measurement, t_unit: Option<&str>) -> Option<ImportWarning> {
     let rate = 1.0 / super::median_step(&m.t);
     let duration_s = m.t[m.t.len() - 1] - m.t[0];
     let hint = if rate < MIN_SAMPLE_RATE_HZ && t_unit != Some("ms") {
-        "if the time stamps are milliseconds, give --unit t=ms (or units = { t = \"ms\" } in [measurement])"
+        give("the time stamps are milliseconds", "t", "ms")
     } else if rate > MAX_SAMPLE_RATE_HZ && t_unit == Some("ms") {
-        "if the time stamps are seconds, drop --unit t=ms"
+        drop_unit("the time stamps are seconds", "t", "ms")
     } else {
-        "check the unit of t (--unit t=s|ms)"
+        check_unit("t", &["s", "ms"])
     };
     (!(MIN_SAMPLE_RATE_HZ..=MAX_SAMPLE_RATE_HZ).contains(&rate)).then(|| {
         ImportWarning::SampleRate {
             rate_hz: rate,
             duration_s,
-            hint: hint.into(),
+            hint,
         }
     })
 }
@@ -175,15 +246,15 @@ fn wheel_load(m: &Measurement, unit: Option<&str>) -> Option<ImportWarning> {
     let mean_n = mean(&m.wheel_load);
     let (lo, hi) = WHEEL_LOAD_RANGE_N;
     let hint = if mean_n < lo && unit != Some("kN") {
-        "if F_z is in kN, give --unit F_z=kN"
+        give("F_z is in kN", "F_z", "kN")
     } else if mean_n > hi && unit == Some("kN") {
-        "if F_z is in N, drop --unit F_z=kN"
+        drop_unit("F_z is in N", "F_z", "kN")
     } else {
-        "check the unit of F_z (--unit F_z=N|kN)"
+        check_unit("F_z", &["N", "kN"])
     };
     (!(lo..=hi).contains(&mean_n)).then(|| ImportWarning::WheelLoad {
         mean_n,
-        hint: hint.into(),
+        hint,
     })
 }
 
@@ -191,13 +262,16 @@ fn dynamic_radius(m: &Measurement, unit: Option<&str>) -> Option<ImportWarning> 
     let mean_m = mean(&m.dynamic_radius);
     let (lo, hi) = DYNAMIC_RADIUS_RANGE_M;
     let hint = if mean_m > hi && unit != Some("mm") {
-        "if R_dyn is in mm, give --unit R_dyn=mm"
+        give("R_dyn is in mm", "R_dyn", "mm")
     } else {
-        "check the unit of R_dyn (--unit R_dyn=m|mm) or --dynamic-radius"
+        check_unit("R_dyn", &["m", "mm"])
+            .then(" or the dynamic radius (")
+            .setting(Remedy::DynamicRadius)
+            .then(")")
     };
     (!(lo..=hi).contains(&mean_m)).then(|| ImportWarning::DynamicRadius {
         mean_m,
-        hint: hint.into(),
+        hint,
     })
 }
 
@@ -239,21 +313,7 @@ mod tests {
     /// A plausible drum test: 100 Hz over 1 s, F_z = 4 kN, F_x = 0.4 F_z,
     /// V_dr = 13 m/s, slip 0.1, R_dyn = 0.3 m.
     fn plausible() -> Measurement {
-        let n = 101;
-        Measurement {
-            source: "test".into(),
-            synthetic: true,
-            t: (0..n).map(|i| i as f64 * 0.01).collect(),
-            wheel_load: vec![4000.0; n],
-            longitudinal_force: vec![1600.0; n],
-            tire_speed: vec![14.3; n],
-            drum_speed: vec![13.0; n],
-            dynamic_radius: vec![0.3; n],
-            slip_angle: None,
-            lateral_force: None,
-            gaps: Vec::new(),
-            warnings: Vec::new(),
-        }
+        super::super::steady_drum_test(101)
     }
 
     fn kinds(m: &Measurement) -> Vec<String> {
@@ -367,19 +427,27 @@ mod tests {
     #[test]
     fn hints_name_the_unit_that_fixes_the_file() {
         let hint = |w: &ImportWarning| w.to_string();
+        let kn = [in_unit("F_z", "kN")];
         // kN read as N: a mean of 4 N; told kN and still huge: drop it
         let mut m = plausible();
         m.wheel_load = vec![4.0; 101];
         m.longitudinal_force = vec![1.6; 101];
-        assert!(hint(&check(&m, |_| None)[0]).contains("give --unit F_z=kN"));
+        let w = &check(&m, |_| None)[0];
+        assert!(
+            hint(w).ends_with("; if F_z is in kN, give units = { F_z = \"kN\" } in [measurement]"),
+            "{}",
+            hint(w)
+        );
+        assert_eq!(w.hint().remedies(), kn);
         m.wheel_load = vec![4e6; 101];
         m.longitudinal_force = vec![1.6e6; 101];
         let w = check(&m, |c| (c == "F_z").then_some("kN"));
         assert!(
-            hint(&w[0]).contains("drop --unit F_z=kN"),
+            hint(&w[0]).ends_with("; if F_z is in N, drop units = { F_z = \"kN\" } in [measurement]"),
             "{}",
             hint(&w[0])
         );
+        assert_eq!(w[0].hint().remedies(), kn);
         // told kN and still tiny (40 N), or huge without a unit: neither
         // giving nor dropping kN brings it into range
         for (load, unit) in [(40.0, Some("kN")), (4e6, None)] {
@@ -395,7 +463,13 @@ mod tests {
         // ms read as s: a step of 10 s
         let mut m = plausible();
         m.t = (0..101).map(|i| i as f64 * 10.0).collect();
-        assert!(hint(&check(&m, |_| None)[0]).contains("give --unit t=ms"));
+        let w = &check(&m, |_| None)[0];
+        assert!(
+            hint(w).contains("if the time stamps are milliseconds, give units = { t = \"ms\" }"),
+            "{}",
+            hint(w)
+        );
+        assert_eq!(w.hint().remedies(), [in_unit("t", "ms")]);
         let w = check(&m, |c| (c == "t").then_some("ms"));
         assert!(
             hint(&w[0]).contains("check the unit of t"),
@@ -407,7 +481,11 @@ mod tests {
         let mut m = plausible();
         m.t = (0..101).map(|i| i as f64 * 1e-7).collect();
         let w = check(&m, |c| (c == "t").then_some("ms"));
-        assert!(hint(&w[0]).contains("drop --unit t=ms"), "{}", hint(&w[0]));
+        assert!(
+            hint(&w[0]).contains("if the time stamps are seconds, drop units = { t = \"ms\" }"),
+            "{}",
+            hint(&w[0])
+        );
         let w = check(&m, |_| None);
         assert!(
             hint(&w[0]).contains("check the unit of t"),
@@ -417,7 +495,12 @@ mod tests {
         // mm read as m
         let mut m = plausible();
         m.dynamic_radius = vec![300.0; 101];
-        assert!(hint(&check(&m, |_| None)[0]).contains("give --unit R_dyn=mm"));
+        let w = &check(&m, |_| None)[0];
+        assert!(
+            hint(w).contains("if R_dyn is in mm, give units = { R_dyn = \"mm\" }"),
+            "{}",
+            hint(w)
+        );
         // already in mm and still too large, or too small: no mm to give
         let w = check(&m, |c| (c == "R_dyn").then_some("mm"));
         assert!(
@@ -431,6 +514,60 @@ mod tests {
             hint(&w[0]).contains("check the unit of R_dyn"),
             "{}",
             hint(&w[0])
+        );
+    }
+
+    /// Every warning ends with its hint, so that a front end spells all of
+    /// it: no setting is left in the library's words, no word but the
+    /// settings changes; the library's own words name no flag.
+    #[test]
+    fn every_warning_is_spelt_in_a_front_ends_words() {
+        let warnings = [
+            ImportWarning::SampleRate {
+                rate_hz: 0.1,
+                duration_s: 1e3,
+                hint: check_unit("t", &["s", "ms"]),
+            },
+            ImportWarning::WheelLoad {
+                mean_n: 4.0,
+                hint: give("F_z is in kN", "F_z", "kN"),
+            },
+            ImportWarning::ForceRatio { max: 40.0 },
+            ImportWarning::DrumSpeed { mean_m_s: 1e3 },
+            ImportWarning::Slip { median: 5.0 },
+            ImportWarning::DynamicRadius {
+                mean_m: 0.03,
+                hint: check_unit("R_dyn", &["m", "mm"]),
+            },
+        ];
+        let flag = |r: &Remedy| format!("<{r:?}>");
+        for w in &warnings {
+            let (neutral, spelt) = (w.to_string(), w.message_with(&flag));
+            assert!(!neutral.contains("--") && !neutral.contains('<'), "{neutral}");
+            assert!(!spelt.contains("[measurement]") && !spelt.contains("drive."), "{spelt}");
+            let n = w.hint().remedies().len();
+            assert!(n > 0 && spelt.matches('<').count() == n, "{spelt}");
+            let body = neutral.strip_suffix(&w.hint().to_string()).unwrap();
+            assert!(spelt.starts_with(body), "{spelt}");
+        }
+        assert_eq!(
+            warnings[3].hint().remedies(),
+            [
+                in_unit("omega_dr", "rpm"),
+                in_unit("V_dr", "km/h"),
+                Remedy::DrumRadius
+            ]
+        );
+        assert_eq!(
+            warnings[3].message_with(&flag),
+            "mean drum speed V_dr = 1.0000e3 m/s is implausible (above 100 m/s = 360 km/h); is omega_dr in rpm or deg/s (<Unit { channel: \"omega_dr\", unit: \"rpm\" }>), V_dr in km/h (<Unit { channel: \"V_dr\", unit: \"km/h\" }>), or the drum radius wrong (<DrumRadius>)?"
+        );
+        // serialized, the hint is the library's text
+        let j = serde_json::to_value(&warnings[1]).unwrap();
+        assert_eq!(j["kind"], "wheel_load");
+        assert_eq!(
+            j["hint"],
+            "if F_z is in kN, give units = { F_z = \"kN\" } in [measurement]"
         );
     }
 

@@ -56,7 +56,7 @@ pub enum TireTestError {
     Study(#[from] StudyError),
     /// The output directory holds another virtual test or study (its `plan.json` differs).
     #[error(
-        "{dir} holds another virtual test or study (its plan.json differs from this matrix); use another --out directory, or remove {dir} to start over"
+        "{dir} holds another virtual test or study (its plan.json differs from this matrix); use another output directory, or remove {dir} to start over"
     )]
     DifferentTest {
         /// The output directory.
