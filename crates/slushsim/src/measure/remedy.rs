@@ -2,7 +2,7 @@
 //! caller spells them (issue 27; docs/decisions.md, "Hints without
 //! command-line words").
 //!
-//! A file that reads badly ([`super::ImportError`]) or whose numbers look
+//! A file that reads badly ([`super::error::ImportError`]) or whose numbers look
 //! like a wrong unit ([`super::plausible::ImportWarning`]) says which
 //! setting of the import may fix it: the delimiter, the decimal comma, a
 //! channel's unit, a radius. The library names each [`Remedy`] as the
