@@ -43,7 +43,11 @@ pub fn keyword(r: &Remedy) -> String {
     match *r {
         Remedy::Delimiter(c) => format!(
             "delimiter=\"{}\"",
-            if c == '\t' { "\\t".to_string() } else { c.to_string() }
+            if c == '\t' {
+                "\\t".to_string()
+            } else {
+                c.to_string()
+            }
         ),
         Remedy::DecimalComma(b) => format!("decimal_comma={}", if b { "True" } else { "False" }),
         Remedy::Column => "columns={\"CHANNEL\": \"NAME\"}".into(),

@@ -175,10 +175,9 @@ fn implausible_units_are_warned_about_in_the_output_and_measurement_json() {
         .assert()
         .success()
         .stdout(
-            predicate::str::contains("warning: sampling at 1.000e0 Hz over 1.9980e3 s")
-                .and(predicate::str::contains(
-                    "if the time stamps are milliseconds, give --unit t=ms\n",
-                )),
+            predicate::str::contains("warning: sampling at 1.000e0 Hz over 1.9980e3 s").and(
+                predicate::str::contains("if the time stamps are milliseconds, give --unit t=ms\n"),
+            ),
         );
     let j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("measurement.json")).unwrap())

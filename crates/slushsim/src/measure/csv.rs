@@ -799,7 +799,8 @@ mod tests {
         .unwrap();
         let w = text(&m);
         assert!(
-            w.contains("drum speed") && w.contains("(units = { omega_dr = \"rpm\" } in [measurement])"),
+            w.contains("drum speed")
+                && w.contains("(units = { omega_dr = \"rpm\" } in [measurement])"),
             "{w}"
         );
         // R_dyn in mm read as m

@@ -258,7 +258,8 @@ mod tests {
         let h = comma.header_hint(&names(&["t\tF_z"]));
         assert_eq!(h.remedies(), [Remedy::Delimiter('\t')]);
         assert!(
-            h.to_string().ends_with("holds tab: give delimiter = \"\\t\" in [measurement]"),
+            h.to_string()
+                .ends_with("holds tab: give delimiter = \"\\t\" in [measurement]"),
             "{h}"
         );
         let tab = Dialect {
@@ -279,9 +280,6 @@ mod tests {
         assert!(semicolon.header_hint(&names(&["t F_z"])).is_empty());
         let h = semicolon.header_hint(&names(&["t,F_z"]));
         assert_eq!(h.remedies(), [Remedy::Delimiter(',')]);
-        assert!(
-            h.to_string().contains("split at `;` but holds `,`"),
-            "{h}"
-        );
+        assert!(h.to_string().contains("split at `;` but holds `,`"), "{h}");
     }
 }

@@ -17,7 +17,9 @@ pub enum ImportError {
         file: String,
     },
     /// A channel's column (its default name or the one mapped in `[measurement] columns`) is not in the header.
-    #[error("{file}: missing column `{column}` for channel {channel} (columns present: {present}){hint}")]
+    #[error(
+        "{file}: missing column `{column}` for channel {channel} (columns present: {present}){hint}"
+    )]
     MissingColumn {
         /// The file's name.
         file: String,
@@ -70,7 +72,10 @@ pub enum ImportError {
         delimiter: char,
     },
     /// A decimal comma was asked for together with the `,` delimiter, which cannot both hold.
-    #[error("{file}: a decimal comma needs a delimiter other than `,`{}", other_delimiter())]
+    #[error(
+        "{file}: a decimal comma needs a delimiter other than `,`{}",
+        other_delimiter()
+    )]
     DecimalCommaWithCommaDelimiter {
         /// The file's name.
         file: String,
@@ -203,7 +208,9 @@ mod tests {
             Remedy::Column => "--column CHANNEL=NAME".into(),
             r => format!("{r:?}"),
         };
-        let e = ImportError::DecimalCommaWithCommaDelimiter { file: "f.csv".into() };
+        let e = ImportError::DecimalCommaWithCommaDelimiter {
+            file: "f.csv".into(),
+        };
         assert_eq!(
             e.to_string(),
             "f.csv: a decimal comma needs a delimiter other than `,` (give delimiter = \";\" in [measurement] or delimiter = \"\\t\" in [measurement])"
@@ -217,16 +224,26 @@ mod tests {
             column: "F_x".into(),
             channel: "F_x".into(),
             present: "t;F_x".into(),
-            hint: missing_column_hint(Hint::text("; split at `,`: give ").setting(Remedy::Delimiter(';'))),
+            hint: missing_column_hint(
+                Hint::text("; split at `,`: give ").setting(Remedy::Delimiter(';')),
+            ),
         };
-        assert_eq!(e.hint().remedies(), [Remedy::Column, Remedy::Delimiter(';')]);
+        assert_eq!(
+            e.hint().remedies(),
+            [Remedy::Column, Remedy::Delimiter(';')]
+        );
         assert_eq!(
             e.message_with(&flag),
             "f.csv: missing column `F_x` for channel F_x (columns present: t;F_x); map a column to the channel with --column CHANNEL=NAME; split at `,`: give --delimiter ';'"
         );
-        assert!(e.to_string().contains("columns = { CHANNEL = \"NAME\" } in [measurement]; split"));
+        assert!(
+            e.to_string()
+                .contains("columns = { CHANNEL = \"NAME\" } in [measurement]; split")
+        );
         // an error without a hint is the same in every front end
-        let e = ImportError::Empty { file: "f.csv".into() };
+        let e = ImportError::Empty {
+            file: "f.csv".into(),
+        };
         assert!(e.hint().is_empty());
         assert_eq!(e.message_with(&flag), e.to_string());
     }

@@ -109,14 +109,18 @@ pub enum ImportWarning {
         hint: Hint,
     },
     /// |F_x/F_z| exceeds what a tire gives (about 2): F_x and F_z may be in different units.
-    #[error("|F_x/F_z| reaches {max:.4e} (a tire gives at most about 2); {}", force_ratio_hint())]
+    #[error(
+        "|F_x/F_z| reaches {max:.4e} (a tire gives at most about 2); {}",
+        force_ratio_hint()
+    )]
     ForceRatio {
         /// Largest |F_x/F_z| [-].
         max: f64,
     },
     /// The mean drum speed exceeds [`MAX_DRUM_SPEED_M_S`] (a wrong speed unit or drum radius).
     #[error(
-        "mean drum speed V_dr = {mean_m_s:.4e} m/s is implausible (above {MAX_DRUM_SPEED_M_S} m/s = 360 km/h); {}", drum_speed_hint()
+        "mean drum speed V_dr = {mean_m_s:.4e} m/s is implausible (above {MAX_DRUM_SPEED_M_S} m/s = 360 km/h); {}",
+        drum_speed_hint()
     )]
     DrumSpeed {
         /// Mean drum speed V_dr [m/s].
@@ -124,7 +128,8 @@ pub enum ImportWarning {
     },
     /// The median |S_x| exceeds [`MAX_MEDIAN_SLIP`] (a wrong speed unit or radius).
     #[error(
-        "median slip |S_x| = {median:.4e} is implausible (above {MAX_MEDIAN_SLIP}); {}", slip_hint()
+        "median slip |S_x| = {median:.4e} is implausible (above {MAX_MEDIAN_SLIP}); {}",
+        slip_hint()
     )]
     Slip {
         /// Median |S_x| [-].
@@ -233,13 +238,13 @@ fn sample_rate(m: &Measurement, t_unit: Option<&str>) -> Option<ImportWarning> {
     } else {
         check_unit("t", &["s", "ms"])
     };
-    (!(MIN_SAMPLE_RATE_HZ..=MAX_SAMPLE_RATE_HZ).contains(&rate)).then(|| {
+    (!(MIN_SAMPLE_RATE_HZ..=MAX_SAMPLE_RATE_HZ).contains(&rate)).then_some(
         ImportWarning::SampleRate {
             rate_hz: rate,
             duration_s,
             hint,
-        }
-    })
+        },
+    )
 }
 
 fn wheel_load(m: &Measurement, unit: Option<&str>) -> Option<ImportWarning> {
@@ -252,10 +257,7 @@ fn wheel_load(m: &Measurement, unit: Option<&str>) -> Option<ImportWarning> {
     } else {
         check_unit("F_z", &["N", "kN"])
     };
-    (!(lo..=hi).contains(&mean_n)).then(|| ImportWarning::WheelLoad {
-        mean_n,
-        hint,
-    })
+    (!(lo..=hi).contains(&mean_n)).then_some(ImportWarning::WheelLoad { mean_n, hint })
 }
 
 fn dynamic_radius(m: &Measurement, unit: Option<&str>) -> Option<ImportWarning> {
@@ -269,10 +271,7 @@ fn dynamic_radius(m: &Measurement, unit: Option<&str>) -> Option<ImportWarning> 
             .setting(Remedy::DynamicRadius)
             .then(")")
     };
-    (!(lo..=hi).contains(&mean_m)).then(|| ImportWarning::DynamicRadius {
-        mean_m,
-        hint,
-    })
+    (!(lo..=hi).contains(&mean_m)).then_some(ImportWarning::DynamicRadius { mean_m, hint })
 }
 
 /// Every implausible channel of `m`, read with the units `unit(channel)`.
@@ -443,7 +442,8 @@ mod tests {
         m.longitudinal_force = vec![1.6e6; 101];
         let w = check(&m, |c| (c == "F_z").then_some("kN"));
         assert!(
-            hint(&w[0]).ends_with("; if F_z is in N, drop units = { F_z = \"kN\" } in [measurement]"),
+            hint(&w[0])
+                .ends_with("; if F_z is in N, drop units = { F_z = \"kN\" } in [measurement]"),
             "{}",
             hint(&w[0])
         );
@@ -543,8 +543,14 @@ mod tests {
         let flag = |r: &Remedy| format!("<{r:?}>");
         for w in &warnings {
             let (neutral, spelt) = (w.to_string(), w.message_with(&flag));
-            assert!(!neutral.contains("--") && !neutral.contains('<'), "{neutral}");
-            assert!(!spelt.contains("[measurement]") && !spelt.contains("drive."), "{spelt}");
+            assert!(
+                !neutral.contains("--") && !neutral.contains('<'),
+                "{neutral}"
+            );
+            assert!(
+                !spelt.contains("[measurement]") && !spelt.contains("drive."),
+                "{spelt}"
+            );
             let n = w.hint().remedies().len();
             assert!(n > 0 && spelt.matches('<').count() == n, "{spelt}");
             let body = neutral.strip_suffix(&w.hint().to_string()).unwrap();

@@ -190,8 +190,14 @@ mod tests {
     fn the_library_spells_each_setting_as_the_scenario_does() {
         let cases = [
             (Remedy::Delimiter(';'), "delimiter = \";\" in [measurement]"),
-            (Remedy::Delimiter('\t'), "delimiter = \"\\t\" in [measurement]"),
-            (Remedy::DecimalComma(false), "decimal_comma = false in [measurement]"),
+            (
+                Remedy::Delimiter('\t'),
+                "delimiter = \"\\t\" in [measurement]",
+            ),
+            (
+                Remedy::DecimalComma(false),
+                "decimal_comma = false in [measurement]",
+            ),
             (
                 Remedy::Column,
                 "columns = { CHANNEL = \"NAME\" } in [measurement]",
@@ -234,10 +240,7 @@ mod tests {
         );
         let flag = |r: &Remedy| format!("<{r:?}>");
         assert_eq!(h.spelt(&flag), "give <Delimiter(';')> or <DrumRadius>");
-        assert_eq!(
-            h.remedies(),
-            [Remedy::Delimiter(';'), Remedy::DrumRadius]
-        );
+        assert_eq!(h.remedies(), [Remedy::Delimiter(';'), Remedy::DrumRadius]);
         let m = format!("f.csv: bad; {h}");
         assert_eq!(
             respelt(m, &h, &flag),
