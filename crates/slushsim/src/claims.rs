@@ -183,13 +183,14 @@ impl ClaimTracker {
     }
 
     /// |F_T/F_n| of the current peak (0 before the first point).
-    pub fn peak_magnitude(&self) -> f64 {
+    pub(crate) fn peak_magnitude(&self) -> f64 {
         self.at
             .as_ref()
             .map_or(0.0, |a| a.peak.force_coefficient.abs())
     }
 
     /// The current peak (time 0, value 0 before the first point).
+    #[cfg(test)]
     pub fn peak(&self) -> Peak {
         self.at.as_ref().map(|a| a.peak).unwrap_or_default()
     }

@@ -188,7 +188,7 @@ pub struct ConvergenceResult {
 }
 
 /// Checks a layer list: at least three, each ≥ 1, strictly increasing.
-pub fn check_layers(layers: &[usize]) -> Result<(), ConvergenceError> {
+pub(crate) fn check_layers(layers: &[usize]) -> Result<(), ConvergenceError> {
     let bad = |problem: &str| ConvergenceError::Layers {
         given: layers.to_vec(),
         problem: problem.to_string(),

@@ -8,7 +8,7 @@
 /// Appends one CSV row of numbers, each in the shortest form that reads back
 /// to the same f64 (ryu: several times faster than `core::fmt` on the 770 000
 /// numbers of a reference run).
-pub fn push_csv_row(s: &mut String, row: &[f64], fmt: &mut ryu::Buffer) {
+pub(crate) fn push_csv_row(s: &mut String, row: &[f64], fmt: &mut ryu::Buffer) {
     for (j, v) in row.iter().enumerate() {
         if j > 0 {
             s.push(',');

@@ -202,15 +202,15 @@
 //!
 //! Layers, inside out: [`model`] (the physics, no I/O) → [`solver`] (the
 //! integrators) → [`mod@run`] (the driver, observers, budgets) → [`claims`] (the
-//! paper's checks C1–C4) and [`peak`] (how every peak is located and
-//! signed); [`trace`] is a lean integration of F_T/F_n for fits.
+//! paper's checks C1–C4), which locate and sign every peak alike (a
+//! crate-private helper); [`trace`] is a lean integration of F_T/F_n for fits.
 //! On top: [`measure`] (drum tests), [`lsq`] (bounded Levenberg–Marquardt),
 //! [`mod@calibrate`], [`study`], [`mod@rolling`], [`tire`] (the MF 6.1 tire),
 //! [`tiretest`] (the virtual tire test) and [`convergence`]. At the edge:
 //! [`scenario`] (TOML files), [`setup`] (a run as the front ends plan it),
-//! [`output`] (CSV, JSON, atomic writes), [`csvfmt`] (numbers as CSV text, a
-//! leaf), [`figures`] (PNG and SVG) and [`report`] (HTML). The `slushsim`
-//! binary is the CLI.
+//! [`output`] (CSV, JSON, atomic writes; numbers as CSV text by a
+//! crate-private leaf), [`figures`] (PNG and SVG) and [`report`] (HTML). The
+//! `slushsim` binary is the CLI.
 
 // Index loops mirror the formulas of the numerical kernels (stage sums over
 // i, j of a tableau); iterator chains would hide them.
@@ -220,13 +220,13 @@
 pub mod calibrate;
 pub mod claims;
 pub mod convergence;
-pub mod csvfmt;
+pub(crate) mod csvfmt;
 pub mod figures;
 pub mod lsq;
 pub mod measure;
 pub mod model;
 pub mod output;
-pub mod peak;
+pub(crate) mod peak;
 pub mod report;
 pub mod rolling;
 pub mod run;

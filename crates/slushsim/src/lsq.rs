@@ -180,7 +180,7 @@ fn sum_sq(r: &[f64]) -> f64 {
 }
 
 /// `JᵀJ` (row-major p × p) and `Jᵀr` of a column-major Jacobian.
-pub fn normal_equations(jac: &[f64], r: &[f64], p: usize) -> (Vec<f64>, Vec<f64>) {
+pub(crate) fn normal_equations(jac: &[f64], r: &[f64], p: usize) -> (Vec<f64>, Vec<f64>) {
     let n = r.len();
     let col = |k: usize| &jac[k * n..(k + 1) * n];
     let mut a = vec![0.0; p * p];
@@ -398,7 +398,7 @@ pub fn minimize<P: Problem + ?Sized>(
 
 /// Inverse of a symmetric positive definite p × p matrix (row-major), or
 /// `None` when it is singular.
-pub fn inverse(a: &[f64], p: usize) -> Option<Vec<f64>> {
+pub(crate) fn inverse(a: &[f64], p: usize) -> Option<Vec<f64>> {
     let mut lu = a.to_vec();
     let mut piv = vec![0; p];
     lu_factor(&mut lu, p, &mut piv).ok()?;
@@ -431,7 +431,7 @@ pub fn covariance(jac: &[f64], r: &[f64], p: usize) -> Option<Vec<f64>> {
 /// the right singular vectors (`v[k]` belongs to `sigma[k]`, p values each).
 /// Accurate to the working precision also for tiny singular values, unlike
 /// the eigenvalues of `JᵀJ`.
-pub fn svd(a: &[f64], n: usize, p: usize) -> (Vec<f64>, Vec<Vec<f64>>) {
+pub(crate) fn svd(a: &[f64], n: usize, p: usize) -> (Vec<f64>, Vec<Vec<f64>>) {
     let mut u = a.to_vec();
     let mut v = vec![0.0; p * p];
     for k in 0..p {

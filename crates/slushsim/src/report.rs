@@ -2,7 +2,7 @@
 //! no external resource) with the scenario, the summary, solver statistics,
 //! the energy budget and the check of the paper's claims C1–C4.
 
-pub mod markup;
+pub(crate) mod markup;
 
 use crate::figures::{Figure, Results};
 use crate::output::Summary;

@@ -98,7 +98,7 @@ impl Comparison {
     }
 
     /// `D F x` for `x` of the window's length.
-    pub fn project(&self, x: &[f64]) -> Vec<f64> {
+    pub(crate) fn project(&self, x: &[f64]) -> Vec<f64> {
         match lowpass_zero_phase_padded(x, self.fs, self.cutoff_hz, self.pad) {
             Ok(f) => self.kept.iter().map(|&k| f[k]).collect(),
             Err(_) => self.kept.iter().map(|&k| x[k]).collect(),

@@ -176,7 +176,7 @@ impl Objective {
     }
 
     /// The model's compared quantity at values `theta` (adaptive steps).
-    pub fn model_mu(&self, theta: &[f64]) -> Result<Vec<f64>, EvalError> {
+    pub(crate) fn model_mu(&self, theta: &[f64]) -> Result<Vec<f64>, EvalError> {
         self.evaluate(theta, None, None).map(|e| e.mu)
     }
 

@@ -89,7 +89,7 @@ pub struct FitParameter {
 
 impl FitParameter {
     /// The bounds in search coordinates `u` (the value, or its logarithm).
-    pub fn u_bounds(&self) -> (f64, f64) {
+    pub(crate) fn u_bounds(&self) -> (f64, f64) {
         match self.scale {
             Scale::Linear => (self.lower, self.upper),
             Scale::Log => (self.lower.ln(), self.upper.ln()),
@@ -114,11 +114,11 @@ impl FitParameter {
         }
     }
     /// The start value (given, or the middle of the bounds).
-    pub fn start_value(&self) -> f64 {
+    pub(crate) fn start_value(&self) -> f64 {
         self.start.unwrap_or_else(|| self.from_unit(0.5))
     }
     /// The last part of the key (`mu_v0` of `friction.mu_v0`).
-    pub fn short_name(&self) -> &str {
+    pub(crate) fn short_name(&self) -> &str {
         self.key.rsplit('.').next().unwrap_or(&self.key)
     }
 }
@@ -146,14 +146,14 @@ pub const DEFAULT_BANDWIDTH_HZ: f64 = 20.0;
 mod bandwidth {
     use serde::{Deserialize, Deserializer, Serializer};
 
-    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    pub(crate) fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
         match v {
             Some(x) => s.serialize_f64(*x),
             None => s.serialize_str("none"),
         }
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
         #[derive(Deserialize)]
         #[serde(untagged)]
         enum V {
@@ -258,7 +258,7 @@ impl Default for CalibrationOptions {
 
 impl CalibrationOptions {
     /// Points of the global phase for `p` parameters.
-    pub fn design_points(&self) -> usize {
+    pub(crate) fn design_points(&self) -> usize {
         if self.design > 0 {
             self.design
         } else {

@@ -32,7 +32,7 @@ use super::stats::Uncertainty;
 use crate::lsq::{self, LmError, Minimum, Problem};
 
 /// χ²₁ quantile 0.95.
-pub const CHI2_1_95: f64 = 3.841_458_820_694_124;
+pub(crate) const CHI2_1_95: f64 = 3.841_458_820_694_124;
 
 /// A profile-likelihood interval.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]

@@ -139,12 +139,12 @@ pub fn validate(params: &[FitParameter], scenario: &Scenario) -> Result<(), Cali
 }
 
 /// The start values of the first start.
-pub fn start_values(params: &[FitParameter]) -> Vec<f64> {
+pub(crate) fn start_values(params: &[FitParameter]) -> Vec<f64> {
     params.iter().map(FitParameter::start_value).collect()
 }
 
 /// The scenario with the parameters set to `values`.
-pub fn with_params(
+pub(crate) fn with_params(
     scenario: &Scenario,
     params: &[FitParameter],
     values: &[f64],

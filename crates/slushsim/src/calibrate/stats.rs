@@ -25,7 +25,7 @@ use crate::lsq::{inverse, normal_equations, svd};
 /// The 0.975 quantile of Student's t with `df` degrees of freedom
 /// (Cornish–Fisher expansion; within 3e-3 for df ≥ 5, 1e-4 for df ≥ 30,
 /// exact as df → ∞; a calibration has df ≥ 18).
-pub fn t_quantile_975(df: f64) -> f64 {
+pub(crate) fn t_quantile_975(df: f64) -> f64 {
     let z: f64 = 1.959_963_984_540_054;
     let (z3, z5, z7) = (z.powi(3), z.powi(5), z.powi(7));
     z + (z3 + z) / (4.0 * df)
@@ -69,7 +69,7 @@ pub struct Linearised {
 /// linearisation (see `drive_error`, `compare`): with
 /// them the covariance of `u` is `σ² A⁻¹ M A⁻¹ + (1/R) Σ_r Δu_r Δu_rᵀ`,
 /// `A = JᵀJ`, `Δu_r = A⁻¹ Jᵀ e_r`, J the Jacobian of the residuals in u.
-pub struct DriveTerms<'a> {
+pub(crate) struct DriveTerms<'a> {
     /// `M` (p × p, row-major, in u): `Jᵀ Cov(noise) J / σ²`, e.g.
     /// `Σ_k d_k J_k J_kᵀ` for independent noise whose share of sample k's
     /// variance is d_k.
@@ -107,7 +107,7 @@ pub struct Uncertainty {
 }
 
 /// Jacobian in u coordinates from the unit-box one (column-major, in place).
-pub fn jacobian_u(jac_z: &[f64], n: usize, params: &[FitParameter]) -> Vec<f64> {
+pub(crate) fn jacobian_u(jac_z: &[f64], n: usize, params: &[FitParameter]) -> Vec<f64> {
     let mut j = jac_z.to_vec();
     for (k, p) in params.iter().enumerate() {
         let (a, b) = p.u_bounds();
@@ -196,7 +196,7 @@ fn covariance_u(
 }
 
 /// [`uncertainty`] with the drive's terms (see [`DriveTerms`]).
-pub fn uncertainty_with(
+pub(crate) fn uncertainty_with(
     params: &[FitParameter],
     values: &[f64],
     r: &[f64],
@@ -299,7 +299,7 @@ pub fn uncertainty_with(
 /// of them that the data do determine, e.g. `mu_v0 · mu_p0` for two
 /// parameters that enter only as a product.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Unidentified {
+pub(crate) struct Unidentified {
     /// Indices of the parameters in the weakest direction (|component| > 0.3).
     pub parameters: Vec<usize>,
     /// The determined combination, in words.
@@ -308,7 +308,7 @@ pub struct Unidentified {
 
 /// Names the parameters of the weakest direction `v` (column-normalised
 /// coordinates) and, for two of them, the combination that is determined.
-pub fn unidentified(
+pub(crate) fn unidentified(
     params: &[FitParameter],
     values: &[f64],
     jac_z: &[f64],

@@ -24,11 +24,11 @@ use crate::measure::Measurement;
 /// Residual-to-noise ratio above which a fit is warned of.
 pub const POOR_FIT_RATIO: f64 = 1.5;
 /// Residual-to-noise ratio above which a fit is an error.
-pub const FAILED_FIT_RATIO: f64 = 100.0;
+pub(crate) const FAILED_FIT_RATIO: f64 = 100.0;
 /// The smallest noise level [-] the ratio is taken against: noise-free
 /// (synthetic) data are fitted to the integration's accuracy, ≈ 1e-6 in
 /// F_T/F_n at the calibration's tolerance, not to zero.
-pub const NOISE_FLOOR: f64 = 1e-5;
+pub(crate) const NOISE_FLOOR: f64 = 1e-5;
 
 /// What the warnings look at.
 pub(super) struct Context<'a> {
@@ -162,7 +162,7 @@ fn poor_fit(c: &Context) -> Option<Warning> {
 
 /// Wald–Wolfowitz runs of the residuals' signs, over the samples that keep
 /// at least half their weight: `(runs, expected, z)`.
-pub fn runs_test(residuals: &[f64]) -> Option<(usize, f64, f64)> {
+pub(crate) fn runs_test(residuals: &[f64]) -> Option<(usize, f64, f64)> {
     let signs: Vec<bool> = residuals
         .iter()
         .filter(|r| **r != 0.0)

@@ -42,12 +42,12 @@ pub(super) fn bitmap_text(text: &str) -> std::borrow::Cow<'_, str> {
 
 /// [`BitMapBackend`] with [`bitmap_text`] applied to every text it draws
 /// or measures; everything else passed through as it is.
-pub struct Png<'a>(pub BitMapBackend<'a>);
+pub(crate) struct Png<'a>(pub BitMapBackend<'a>);
 
 impl<'a> Png<'a> {
     /// An RGB buffer of `size` (width, height) pixels, as
     /// [`BitMapBackend::with_buffer`].
-    pub fn with_buffer(buf: &'a mut [u8], size: (u32, u32)) -> Self {
+    pub(crate) fn with_buffer(buf: &'a mut [u8], size: (u32, u32)) -> Self {
         Png(BitMapBackend::with_buffer(buf, size))
     }
 }

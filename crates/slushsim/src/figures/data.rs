@@ -44,7 +44,7 @@ impl Columns {
 
     /// Columns from names and rows (each row one value per name), of the
     /// run's `timeseries.csv` until [`Columns::named`] names another file.
-    pub fn from_rows(names: Vec<String>, rows: &[Vec<f64>]) -> Self {
+    pub(crate) fn from_rows(names: Vec<String>, rows: &[Vec<f64>]) -> Self {
         let data = names
             .iter()
             .enumerate()

@@ -96,7 +96,7 @@ const COLORS: [RGBColor; 6] = [
 ];
 
 /// Keeps first, last, and each bucket's minimum and maximum in time order.
-pub fn decimate(x: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
+pub(crate) fn decimate(x: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
     let n = x.len().min(y.len());
     if n <= max_points || max_points < 4 {
         return x.iter().zip(y).map(|(a, b)| (*a, *b)).collect();

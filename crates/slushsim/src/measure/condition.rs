@@ -274,7 +274,7 @@ impl Measurement {
     /// to noise (linear in the samples), the error the conditioning leaves
     /// in the drive; for the raw drive it is the noise itself (low-passed
     /// with the filtered channels).
-    pub fn perturbed_drive(
+    pub(crate) fn perturbed_drive(
         &self,
         nominal: &DriveParams,
         report: &DriveReport,

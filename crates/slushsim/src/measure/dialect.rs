@@ -7,14 +7,14 @@ use super::error::ImportError;
 use super::remedy::{Hint, Remedy};
 
 /// The delimiters a file may use.
-pub const DELIMITERS: [char; 3] = [',', ';', '\t'];
+pub(crate) const DELIMITERS: [char; 3] = [',', ';', '\t'];
 
 /// How many data rows the decimal-comma detection looks at.
 const SNIFF_ROWS: usize = 20;
 
 /// A file's delimiter and decimal separator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Dialect {
+pub(crate) struct Dialect {
     /// The field delimiter: `,`, `;` or a tab.
     pub delimiter: char,
     /// Whether numbers use a decimal comma.
@@ -26,7 +26,7 @@ pub struct Dialect {
 }
 
 /// A delimiter as a message names it: `` `,` ``, `` `;` `` or `tab`.
-pub fn delimiter_name(c: char) -> &'static str {
+pub(crate) fn delimiter_name(c: char) -> &'static str {
     match c {
         ',' => "`,`",
         ';' => "`;`",
@@ -107,7 +107,7 @@ impl Dialect {
 
     /// Why a field that is not a number may have failed, for the message
     /// (empty when the decimal separator is not the likely cause).
-    pub fn hint_for(&self, raw: &str) -> Hint {
+    pub(crate) fn hint_for(&self, raw: &str) -> Hint {
         if !self.decimal_comma && raw.contains(',') {
             Hint::text(" (a decimal comma? give ")
                 .setting(Remedy::DecimalComma(true))
@@ -130,7 +130,7 @@ impl Dialect {
 
     /// A hint for a header that has none of the expected columns: it may
     /// be split at the wrong delimiter (empty when no name holds another).
-    pub fn header_hint(&self, header: &[String]) -> Hint {
+    pub(crate) fn header_hint(&self, header: &[String]) -> Hint {
         let other = DELIMITERS
             .iter()
             .find(|&&d| d != self.delimiter && header.iter().any(|h| h.contains(d)));

@@ -33,7 +33,7 @@ pub struct MagicFormula {
 
 impl MagicFormula {
     /// From (B, C, D, E, S_h, S_v).
-    pub fn from_params(p: [f64; 6]) -> Self {
+    pub(crate) fn from_params(p: [f64; 6]) -> Self {
         MagicFormula {
             b: p[0],
             c: p[1],

@@ -108,7 +108,7 @@ pub struct Gap {
 }
 
 /// Median time step \[s\].
-pub fn median_step(t: &[f64]) -> f64 {
+pub(crate) fn median_step(t: &[f64]) -> f64 {
     let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     if d.is_empty() {
         return f64::NAN;
@@ -118,7 +118,7 @@ pub fn median_step(t: &[f64]) -> f64 {
 }
 
 /// Gaps of `t` (with the file line of each sample in `lines`).
-pub fn find_gaps(t: &[f64], lines: &[u64]) -> Vec<Gap> {
+pub(crate) fn find_gaps(t: &[f64], lines: &[u64]) -> Vec<Gap> {
     let m = median_step(t);
     t.windows(2)
         .enumerate()
@@ -322,7 +322,7 @@ impl Measurement {
 
     /// `F_x,k / load_k` at every sample: the measured force over a load
     /// (the drive's conditioned F_z, [`drive_load`]) [-].
-    pub fn force_over_load(&self, load: &[f64]) -> Vec<f64> {
+    pub(crate) fn force_over_load(&self, load: &[f64]) -> Vec<f64> {
         self.longitudinal_force
             .iter()
             .zip(load)
@@ -349,7 +349,7 @@ impl Measurement {
 
 /// The wheel load the model `model` runs with at every sample time of `m`
 /// (model time from the first sample) \[N\].
-pub fn drive_load(model: &crate::model::Model, m: &Measurement) -> Vec<f64> {
+pub(crate) fn drive_load(model: &crate::model::Model, m: &Measurement) -> Vec<f64> {
     m.t.iter()
         .map(|t| model.inputs(t - m.t[0]).wheel_load)
         .collect()

@@ -17,7 +17,7 @@ use super::error::ImportError;
 use super::remedy::{self, Hint, Remedy};
 
 /// Conversion factor of `unit` to SI for `channel` (`None`: SI already).
-pub fn unit_factor(channel: &str, unit: Option<&str>) -> Result<f64, ImportError> {
+pub(crate) fn unit_factor(channel: &str, unit: Option<&str>) -> Result<f64, ImportError> {
     let Some(u) = unit else {
         return Ok(1.0);
     };
@@ -64,19 +64,19 @@ pub fn unit_factor(channel: &str, unit: Option<&str>) -> Result<f64, ImportError
 }
 
 /// Slowest plausible sampling of a drum test \[Hz\].
-pub const MIN_SAMPLE_RATE_HZ: f64 = 10.0;
+pub(crate) const MIN_SAMPLE_RATE_HZ: f64 = 10.0;
 /// Fastest plausible sampling \[Hz\].
-pub const MAX_SAMPLE_RATE_HZ: f64 = 1.0e6;
+pub(crate) const MAX_SAMPLE_RATE_HZ: f64 = 1.0e6;
 /// Plausible mean wheel load \[N\]: a bicycle to a heavy truck tire.
-pub const WHEEL_LOAD_RANGE_N: (f64, f64) = (100.0, 1.0e5);
+pub(crate) const WHEEL_LOAD_RANGE_N: (f64, f64) = (100.0, 1.0e5);
 /// Largest plausible |F_x/F_z| [-] (racing slicks on dry asphalt reach ≈ 2).
-pub const MAX_FORCE_RATIO: f64 = 3.0;
+pub(crate) const MAX_FORCE_RATIO: f64 = 3.0;
 /// Fastest plausible drum surface speed [m/s] (360 km/h).
 pub const MAX_DRUM_SPEED_M_S: f64 = 100.0;
 /// Largest plausible median |S_x| [-].
 pub const MAX_MEDIAN_SLIP: f64 = 1.0;
 /// Plausible dynamic radius \[m\].
-pub const DYNAMIC_RADIUS_RANGE_M: (f64, f64) = (0.1, 2.0);
+pub(crate) const DYNAMIC_RADIUS_RANGE_M: (f64, f64) = (0.1, 2.0);
 
 /// A file that imported but whose numbers look like a wrong unit. Each
 /// message ends with its [`ImportWarning::hint`]; serialized, the hint is

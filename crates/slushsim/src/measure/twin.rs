@@ -28,9 +28,9 @@ use crate::run::{Observer, ObserverError, RunError, Sample, run};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Relative tolerance of a continuous twin's run when `solver.rtol` is unset [-].
-pub const TWIN_RTOL: f64 = 1e-10;
+pub(crate) const TWIN_RTOL: f64 = 1e-10;
 /// Absolute tolerance of a continuous twin's run when `solver.atol` is unset [m, m/s].
-pub const TWIN_ATOL: f64 = 1e-12;
+pub(crate) const TWIN_ATOL: f64 = 1e-12;
 
 /// Settings of [`from_model`].
 #[derive(Debug, Clone, PartialEq)]

@@ -92,7 +92,7 @@ impl Column {
     /// samples for a table, which PCHIP keeps monotone) and `κ ≤ 1`, so that
     /// `ṁ = A/N·ρ ḣ (1 − κ) ≤ 0` (and `ρ̇ = 0` at ρ_max). The exact one-way
     /// melting solution needs this (docs/model.md §16).
-    pub fn never_gains_mass(&self) -> bool {
+    pub(crate) fn never_gains_mass(&self) -> bool {
         let falling = match &self.height {
             Height::Signal(s) => s.is_non_increasing(),
             Height::Exponential { h0, h1, .. } => h1 <= h0,

@@ -46,7 +46,7 @@ pub enum PressureDistribution {
 
 /// Print-area to contact-length ratio of the default contact length: the
 /// print's width, `L_c = A_print / 0.16 m` \[m\] (docs/model.md §17).
-pub const PRINT_WIDTH: f64 = 0.16;
+pub(crate) const PRINT_WIDTH: f64 = 0.16;
 
 /// `[contact]`: the contact mode and the rolling-contact options.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]

@@ -76,7 +76,7 @@ impl Viscous {
     /// `w` and the rest water: `μ = μ_w + w·(μ0 + a·I^b − μ_w)` (docs/model.md
     /// §16, viscosity coupling). Also returns `∂F/∂w` \[N\].
     #[inline]
-    pub fn shear_weighted(
+    pub(crate) fn shear_weighted(
         &self,
         dv: f64,
         delta: f64,
@@ -139,7 +139,7 @@ impl Friction {
     /// Computes the pressure factor at `pressure` \[Pa\] once, for the
     /// evaluations at that pressure (a constant load); any other pressure
     /// is evaluated as before.
-    pub fn fix_pressure(&mut self, pressure: f64) {
+    pub(crate) fn fix_pressure(&mut self, pressure: f64) {
         self.fixed = None;
         let factor = self.pressure_factor(0.0, pressure).0;
         self.fixed = Some((pressure, factor));
@@ -257,7 +257,7 @@ pub fn isotropic_block(along: f64, across: f64, n: [f64; 2]) -> [f64; 3] {
 /// What one interface transmits in the planar model (docs/model.md §18):
 /// the force `F = A μ(I) γ̇` along the shear-rate vector, `I` from `|γ̇|`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct PlanarShear {
+pub(crate) struct PlanarShear {
     /// Shear-rate vector γ̇ = Δv/δ [1/s].
     pub rate: [f64; 2],
     /// Viscosity μ [Pa·s].
@@ -284,7 +284,7 @@ impl Viscous {
     /// [`Viscous::shear`] for the velocity jump vector `(dvx, dvy)` [m/s]:
     /// the same operations on the x component when `dvy = 0`.
     #[inline]
-    pub fn shear_planar(&self, dvx: f64, dvy: f64, delta: f64, scale: f64) -> PlanarShear {
+    pub(crate) fn shear_planar(&self, dvx: f64, dvy: f64, delta: f64, scale: f64) -> PlanarShear {
         let (rx, ry) = (dvx / delta, dvy / delta);
         let i = norm2(rx, ry) * scale;
         let ib = if self.b == 0.5 {
@@ -307,7 +307,7 @@ impl Viscous {
     /// The force of [`Viscous::shear_planar`] alone \[N\] (the same
     /// operations, so the same bits), for the right-hand side.
     #[inline]
-    pub fn force_planar(&self, dvx: f64, dvy: f64, delta: f64, scale: f64) -> [f64; 2] {
+    pub(crate) fn force_planar(&self, dvx: f64, dvy: f64, delta: f64, scale: f64) -> [f64; 2] {
         let (rx, ry) = (dvx / delta, dvy / delta);
         let i = norm2(rx, ry) * scale;
         let ib = if self.b == 0.5 {
@@ -322,7 +322,7 @@ impl Viscous {
     /// [`Viscous::shear_weighted`] for a velocity jump vector; also returns
     /// `∂F/∂w` \[N\] (a vector along γ̇).
     #[inline]
-    pub fn shear_planar_weighted(
+    pub(crate) fn shear_planar_weighted(
         &self,
         dvx: f64,
         dvy: f64,
@@ -362,7 +362,7 @@ impl Viscous {
 /// `F_T = F_n μ_f(|Δv|, p) s(|Δv|) Δv/|Δv|`, `s(u)/u` continued by its limit
 /// at `u = 0`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct PlanarContact {
+pub(crate) struct PlanarContact {
     /// F_n μ_f \[N\].
     pub magnitude: f64,
     /// Transmitted force vector \[N\]: acts +F on layer N, −F on the sub-block.
@@ -391,7 +391,13 @@ impl Friction {
     /// With `dvy = 0` the x component is [`Friction::contact`]'s force to
     /// the bit (the law is odd in Δv: `s(−u) = −s(u)`).
     #[inline]
-    pub fn contact_planar(&self, dvx: f64, dvy: f64, f_n: f64, pressure: f64) -> PlanarContact {
+    pub(crate) fn contact_planar(
+        &self,
+        dvx: f64,
+        dvy: f64,
+        f_n: f64,
+        pressure: f64,
+    ) -> PlanarContact {
         let u = norm2(dvx, dvy);
         let c = self.contact(u, f_n, pressure);
         if u > 0.0 {

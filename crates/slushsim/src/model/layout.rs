@@ -55,7 +55,7 @@ impl StateLayout {
     }
 
     /// This layout made planar (or not).
-    pub fn with_planar(self, planar: bool) -> Self {
+    pub(crate) fn with_planar(self, planar: bool) -> Self {
         StateLayout::new(self.layers, self.thermal, planar)
     }
 
@@ -71,12 +71,12 @@ impl StateLayout {
     }
     /// Index of v_iy (planar only).
     #[inline]
-    pub fn ivy(&self, i: usize) -> usize {
+    pub(crate) fn ivy(&self, i: usize) -> usize {
         self.iv(i) + 1
     }
     /// Index of the temperature T_i (thermal states only).
     #[inline]
-    pub fn itemp(&self, i: usize) -> usize {
+    pub(crate) fn itemp(&self, i: usize) -> usize {
         self.stride() * i
     }
     /// Index of the ice fraction φ_i (thermal states only).
@@ -91,7 +91,7 @@ impl StateLayout {
     }
     /// Index of v_by (planar only).
     #[inline]
-    pub fn ivby(&self) -> usize {
+    pub(crate) fn ivby(&self) -> usize {
         self.ivb() + 1
     }
     /// Index of the deflection d (d_x in the planar model).
@@ -105,7 +105,7 @@ impl StateLayout {
     }
     /// Index of d_y (planar only).
     #[inline]
-    pub fn idy(&self) -> usize {
+    pub(crate) fn idy(&self) -> usize {
         self.id() + 1
     }
     /// State dimension.
@@ -128,7 +128,7 @@ impl StateLayout {
     /// Whether index `k` is the x component of a planar vector (a layer
     /// velocity, v_b or d), whose y component is `k + 1`.
     #[inline]
-    pub fn is_vector_start(&self, k: usize) -> bool {
+    pub(crate) fn is_vector_start(&self, k: usize) -> bool {
         if !self.planar {
             return false;
         }

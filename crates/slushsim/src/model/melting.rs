@@ -21,7 +21,7 @@ struct LayerHeat {
 
 /// What a sample reports of the melting.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct MeltTotals {
+pub(crate) struct MeltTotals {
     /// Ice melted since t = 0, `Σ m_i(0) φ_i(0) − Σ m_i φ_i + ∫ ice exchanged` \[kg\].
     pub melted_mass: f64,
     /// Sensible heat carried out of the column by the slush that left \[J\].
@@ -152,7 +152,7 @@ impl Model {
     /// progress `progress[i]` [-] of every layer at a sample `(y, quad)`
     /// where the layer mass is `layer_mass` m_i \[kg\], with the melted mass
     /// and the heat carried out.
-    pub fn thermal_sample(
+    pub(crate) fn thermal_sample(
         &self,
         layer_mass: f64,
         y: &[f64],

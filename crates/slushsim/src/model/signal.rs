@@ -87,7 +87,7 @@ pub enum Signal {
 
 impl Signal {
     /// Whether the signal never rises (PCHIP keeps monotone samples monotone).
-    pub fn is_non_increasing(&self) -> bool {
+    pub(crate) fn is_non_increasing(&self) -> bool {
         match self {
             Signal::Constant(_) => true,
             Signal::Ramp { from, to, .. } => to <= from,
@@ -478,7 +478,7 @@ impl KnotSpline {
     }
 
     /// Smallest and largest slope over the knots' span [unit/s].
-    pub fn slope_range(&self) -> (f64, f64) {
+    pub(crate) fn slope_range(&self) -> (f64, f64) {
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
         for k in 0..self.t.len() - 1 {

@@ -32,7 +32,7 @@ use super::error::ParamError;
 /// Latent heat of fusion of ice L_f [J/kg].
 pub const LATENT_HEAT: f64 = 333.55e3;
 /// A layer has melted out when its ice fraction is below this share of φ0.
-pub const MELT_OUT_SHARE: f64 = 1e-6;
+pub(crate) const MELT_OUT_SHARE: f64 = 1e-6;
 
 /// Whether melting acts back on the mechanics.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
@@ -149,7 +149,7 @@ impl Thermal {
 
     /// The switch `H(φ) = φ/(φ + ε_φ)` (0 for φ ≤ 0) and `dH/dφ`.
     #[inline]
-    pub fn switch(&self, phi: f64) -> (f64, f64) {
+    pub(crate) fn switch(&self, phi: f64) -> (f64, f64) {
         if phi <= 0.0 {
             return (0.0, 0.0);
         }
@@ -161,7 +161,7 @@ impl Thermal {
     /// derivative in φ (the viscosity coupling). Without ice (φ0 = 0) the
     /// layer is water from the start: weight 0.
     #[inline]
-    pub fn viscosity_weight(&self, phi: f64) -> (f64, f64) {
+    pub(crate) fn viscosity_weight(&self, phi: f64) -> (f64, f64) {
         if self.phi0 <= 0.0 || phi <= 0.0 {
             return (0.0, 0.0);
         }

@@ -72,7 +72,7 @@ pub fn write_figures(dir: &Path, figs: &[crate::figures::Figure]) -> std::io::Re
 /// Appends one CSV row of numbers, each in the shortest form that reads back
 /// to the same f64 (ryu: several times faster than `core::fmt` on the 770 000
 /// numbers of a reference run).
-pub fn push_csv_row(s: &mut String, row: &[f64], fmt: &mut ryu::Buffer) {
+pub(crate) fn push_csv_row(s: &mut String, row: &[f64], fmt: &mut ryu::Buffer) {
     for (j, v) in row.iter().enumerate() {
         if j > 0 {
             s.push(',');
@@ -85,7 +85,7 @@ pub fn push_csv_row(s: &mut String, row: &[f64], fmt: &mut ryu::Buffer) {
 /// The time series of a [`Recorder`] as CSV text (the columns of
 /// [`columns::timeseries_columns`]); `measured` adds a `mu_x_measured`
 /// column. For runs of any length, stream with [`stream::CsvStream`] instead.
-pub fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
+pub(crate) fn timeseries_csv(rec: &Recorder, measured: Option<&[f64]>) -> String {
     let n = rec.v.len();
     let cols = columns::timeseries_columns(n);
     let mut s = String::with_capacity(rec.len() * cols.len() * 20);

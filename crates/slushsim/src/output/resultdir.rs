@@ -17,7 +17,7 @@ use thiserror::Error;
 
 /// Names a result set may hold (and a rolling run's `passage_K.csv`, see
 /// [`is_result_file`]).
-pub const RESULT_FILES: [&str; 6] = [
+pub(crate) const RESULT_FILES: [&str; 6] = [
     "timeseries.csv",
     "summary.json",
     "figures",
@@ -28,7 +28,7 @@ pub const RESULT_FILES: [&str; 6] = [
 
 /// Whether `name` is one of a result set's files: [`RESULT_FILES`], or a
 /// rolling run's within-passage series `passage_K.csv` (K a passage index).
-pub fn is_result_file(name: &str) -> bool {
+pub(crate) fn is_result_file(name: &str) -> bool {
     RESULT_FILES.contains(&name)
         || name
             .strip_prefix("passage_")
@@ -87,7 +87,7 @@ pub struct ResultDir {
 }
 
 /// Whether `dir` holds nothing but the files of a result set.
-pub fn is_result_set(dir: &Path) -> io::Result<Result<(), Vec<String>>> {
+pub(crate) fn is_result_set(dir: &Path) -> io::Result<Result<(), Vec<String>>> {
     let mut foreign = Vec::new();
     for e in fs::read_dir(dir)? {
         let name = e?.file_name().to_string_lossy().into_owned();

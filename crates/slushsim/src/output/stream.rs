@@ -143,7 +143,7 @@ impl FigureData {
 
     /// A copy fed with whole rows ([`FigureData::push_row`]) of the columns
     /// `names`, rather than by observing a run.
-    pub fn with_names(names: Vec<String>) -> Self {
+    pub(crate) fn with_names(names: Vec<String>) -> Self {
         // the extremes of F_T/F_n (and of F_y/F_n in a planar run) survive
         let key = names
             .iter()
@@ -160,7 +160,7 @@ impl FigureData {
     }
 
     /// Adds one row (a value for every column, NaN where unknown).
-    pub fn push_row(&mut self, row: Vec<f64>) {
+    pub(crate) fn push_row(&mut self, row: Vec<f64>) {
         if let Some(d) = &mut self.dec {
             d.push(row);
         }

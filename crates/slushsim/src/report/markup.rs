@@ -8,7 +8,7 @@ use base64::Engine as _;
 use crate::figures::Figure;
 
 /// `s` with the characters HTML gives a meaning escaped.
-pub fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -35,7 +35,7 @@ pub fn row(k: &str, v: String) -> String {
 }
 
 /// The opening of a table with the column headers `columns`.
-pub fn table_head(columns: &[&str]) -> String {
+pub(crate) fn table_head(columns: &[&str]) -> String {
     let mut h = String::from("<table><tr>");
     for c in columns {
         h.push_str(&format!("<th>{}</th>", esc(c)));
@@ -63,7 +63,7 @@ pub fn figures(figures: &[Figure]) -> String {
 }
 
 /// The last section, `heading` over the scenario as TOML text, and the end of the page.
-pub fn scenario_and_end<T: serde::Serialize>(heading: &str, scenario: &T) -> String {
+pub(crate) fn scenario_and_end<T: serde::Serialize>(heading: &str, scenario: &T) -> String {
     format!(
         "<h2>{}</h2>\n<pre>{}</pre>\n</body></html>\n",
         esc(heading),

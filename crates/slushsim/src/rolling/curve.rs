@@ -10,7 +10,7 @@ use super::{Passage, RollingResult};
 use crate::measure::fit::{FitError, FitResult, MagicFormula, fit_magic_formula};
 
 /// Slip range from zero over which the slip stiffness is fitted [-].
-pub const STIFFNESS_SLIP_WINDOW: f64 = 0.02;
+pub(crate) const STIFFNESS_SLIP_WINDOW: f64 = 0.02;
 
 /// Peak and small-slip behaviour of `μ̄(S_x)`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -137,7 +137,7 @@ impl LateralSummary {
 /// The least-squares line `(intercept, slope per rad)` of `mu` against the
 /// slip angles `alpha` \[deg\] with |α| ≤ [`CORNERING_ANGLE_WINDOW`] (at least
 /// the three of smallest |α|), and the indices of the points it has.
-pub fn small_angle_line(alpha: &[f64], mu: &[f64]) -> (Option<(f64, f64)>, Vec<usize>) {
+pub(crate) fn small_angle_line(alpha: &[f64], mu: &[f64]) -> (Option<(f64, f64)>, Vec<usize>) {
     let mut near: Vec<usize> = (0..alpha.len())
         .filter(|&k| alpha[k].abs() <= CORNERING_ANGLE_WINDOW)
         .collect();

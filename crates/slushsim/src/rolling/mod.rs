@@ -168,7 +168,7 @@ pub struct RollingResult {
 
 impl RollingResult {
     /// The `(S_x, μ̄)` points of the passages.
-    pub fn mu_slip(&self) -> (Vec<f64>, Vec<f64>) {
+    pub(crate) fn mu_slip(&self) -> (Vec<f64>, Vec<f64>) {
         self.passages.iter().map(|p| (p.slip, p.mu_bar)).unzip()
     }
 

@@ -14,16 +14,10 @@ use crate::solver::Stats;
 /// The columns a planar run adds to `passages.csv`, after the 1D ones
 /// (whose `mu_bar` is then μ̄_x): α \[deg\], μ̄_y [-], M̄_z \[m\] and the
 /// pneumatic trail t_p \[m\] (empty where μ̄_y = 0).
-pub const PLANAR_PASSAGE_COLUMNS: [&str; 4] = ["alpha", "mu_bar_y", "M_z_bar", "trail"];
-
-/// Header of `passages.csv` for N layers (a 1D run; [`passages_header_for`]
-/// for a planar one).
-pub fn passages_header(n: usize, measured: bool) -> Vec<String> {
-    passages_header_for(n, measured, false)
-}
+pub(crate) const PLANAR_PASSAGE_COLUMNS: [&str; 4] = ["alpha", "mu_bar_y", "M_z_bar", "trail"];
 
 /// Header of `passages.csv` for N layers, planar or not.
-pub fn passages_header_for(n: usize, measured: bool, planar: bool) -> Vec<String> {
+pub(crate) fn passages_header_for(n: usize, measured: bool, planar: bool) -> Vec<String> {
     let mut h: Vec<String> = [
         "index",
         "t_start",
@@ -101,7 +95,7 @@ pub fn passages_csv(r: &RollingResult, measured: Option<&[f64]>) -> String {
 }
 
 /// `passage_K.csv`: the passage's time series, `tau = t − t_k`.
-pub fn passage_csv(series: &PassageSeries, start: f64) -> String {
+pub(crate) fn passage_csv(series: &PassageSeries, start: f64) -> String {
     let n = series.layer_velocity.len();
     let mut h: Vec<String> = ["t", "tau", "F_n", "F_T", "mu_T", "dv"]
         .iter()

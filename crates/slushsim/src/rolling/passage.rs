@@ -114,7 +114,7 @@ pub struct LateralSeries {
 /// initial state, so any state the model adds keeps its initial value.
 /// In the planar model the layers move at the drum's velocity vector and
 /// the sub-block at the belt's, with the deflection vector 0.
-pub fn entry_state(model: &Model, t: f64) -> Vec<f64> {
+pub(crate) fn entry_state(model: &Model, t: f64) -> Vec<f64> {
     let inp = model.inputs(t);
     let mut y = model.initial_state();
     let l = *model.layout();

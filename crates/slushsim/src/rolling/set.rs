@@ -249,7 +249,7 @@ impl RollingSet {
     }
 
     /// summary.json's text.
-    pub fn summary_json(&self) -> String {
+    pub(crate) fn summary_json(&self) -> String {
         serde_json::to_string_pretty(&self.summary).unwrap_or_default()
     }
 

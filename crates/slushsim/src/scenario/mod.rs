@@ -190,7 +190,7 @@ const SIGNAL_WORDS: &str = "a signal table { kind = \"constant\", value = ... } 
 /// The parser's words for what it expected, in a user's words: serde names
 /// the Rust types (`usize`, `f64`, `struct HeightTable`, `internally tagged
 /// enum SignalSpec`), which mean nothing to someone writing a TOML file.
-pub fn plain_words(message: &str) -> String {
+pub(crate) fn plain_words(message: &str) -> String {
     let mut m = message
         .replace(
             "expected internally tagged enum SignalSpec",

@@ -86,7 +86,7 @@ impl Scenario {
 impl Scenario {
     /// Warnings about tables that do not cover the run `[0, run.duration]`
     /// (outside a table its end values are held, which is rarely meant).
-    pub fn coverage_warnings(&self) -> Vec<String> {
+    pub(crate) fn coverage_warnings(&self) -> Vec<String> {
         let d = &self.drive;
         let mut tables: Vec<(&str, &[f64])> = Vec::new();
         let signals = [

@@ -154,7 +154,7 @@ pub fn column(rows: &[&Row], header: &[String], name: &str) -> Option<Vec<f64>> 
 }
 
 /// Metrics whose Sobol' indices are computed (all but the wall time).
-pub fn analysed_metrics(plan: &Plan) -> Vec<String> {
+pub(crate) fn analysed_metrics(plan: &Plan) -> Vec<String> {
     plan.metric_names()
         .into_iter()
         .map(|m| m.0)

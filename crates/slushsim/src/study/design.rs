@@ -26,7 +26,7 @@ use super::plan::{AnalysisSpec, DesignKind, DesignSpec, KeepSpec, StudyFile};
 use crate::scenario::Scenario;
 
 /// Largest design (points), a guard against a typing slip in a grid.
-pub const MAX_POINTS: usize = 10_000_000;
+pub(crate) const MAX_POINTS: usize = 10_000_000;
 
 /// A study ready to run: every point known, keyed by its index.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -93,7 +93,7 @@ pub struct Saltelli {
 
 impl Saltelli {
     /// Rows per base sample.
-    pub fn stride(&self) -> usize {
+    pub(crate) fn stride(&self) -> usize {
         if self.second_order {
             2 * self.k + 2
         } else {
@@ -109,11 +109,11 @@ impl Saltelli {
         i * self.stride()
     }
     /// Row of AB_i^(j): A_i with column j from B_i.
-    pub fn ab(&self, i: usize, j: usize) -> usize {
+    pub(crate) fn ab(&self, i: usize, j: usize) -> usize {
         i * self.stride() + 1 + j
     }
     /// Row of BA_i^(j): B_i with column j from A_i (second order only).
-    pub fn ba(&self, i: usize, j: usize) -> usize {
+    pub(crate) fn ba(&self, i: usize, j: usize) -> usize {
         i * self.stride() + 1 + self.k + j
     }
     /// Row of B_i.
@@ -122,7 +122,7 @@ impl Saltelli {
     }
 
     /// Unit points of the design (Owen-scrambled Sobol', seed `seed`).
-    pub fn unit_points(&self, seed: u32) -> Vec<Vec<f64>> {
+    pub(crate) fn unit_points(&self, seed: u32) -> Vec<Vec<f64>> {
         let k = self.k;
         let mut rows = Vec::with_capacity(self.runs());
         for i in 0..self.n {
@@ -301,7 +301,7 @@ impl Plan {
     }
 
     /// Same study, for a restart check (ignores version and file name).
-    pub fn same_study(&self, other: &Plan) -> bool {
+    pub(crate) fn same_study(&self, other: &Plan) -> bool {
         self.base == other.base
             && self.parameters == other.parameters
             && self.design.kind == other.design.kind

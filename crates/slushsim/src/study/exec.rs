@@ -117,7 +117,7 @@ fn io(path: &Path, e: impl std::fmt::Display) -> StudyError {
 }
 
 /// Writes DIR/plan.json, or checks that the one there is this study's.
-pub fn claim_dir(plan: &Plan, out: &Path) -> Result<(), StudyError> {
+pub(crate) fn claim_dir(plan: &Plan, out: &Path) -> Result<(), StudyError> {
     std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
     let path = out.join("plan.json");
     if path.exists() {
@@ -135,7 +135,7 @@ pub fn claim_dir(plan: &Plan, out: &Path) -> Result<(), StudyError> {
 }
 
 /// The rows file of `shard` in `out`: `runs.csv` or `shards/K-of-N.csv`.
-pub fn rows_path(out: &Path, shard: Option<Shard>) -> PathBuf {
+pub(crate) fn rows_path(out: &Path, shard: Option<Shard>) -> PathBuf {
     match shard {
         None => out.join("runs.csv"),
         Some(s) => out.join("shards").join(s.file_name()),

@@ -58,7 +58,7 @@ pub struct Holder {
 
 impl Holder {
     /// This process, now.
-    pub fn this_process() -> Holder {
+    pub(crate) fn this_process() -> Holder {
         let now = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map(|d| d.as_secs_f64())
@@ -94,7 +94,7 @@ impl Holder {
 
     /// Whether the holder is known to be gone (see the module docs): only
     /// ever true for a holder on this host.
-    pub fn is_stale_here(&self) -> bool {
+    pub(crate) fn is_stale_here(&self) -> bool {
         if self.host != host_name() {
             return false;
         }
@@ -116,7 +116,7 @@ impl Holder {
 /// stable name for a writer whose host changes when it is restarted, e.g.
 /// a Kubernetes pod of an Indexed Job replaced on another node: its shard
 /// index), else `gethostname` (`HOSTNAME` where that fails).
-pub fn host_name() -> String {
+pub(crate) fn host_name() -> String {
     if let Ok(h) = std::env::var("SLUSHSIM_LOCK_HOST")
         && !h.trim().is_empty()
     {
@@ -157,7 +157,7 @@ fn process_start(pid: u32) -> Option<u64> {
 
 /// Whether process `pid` runs on this host (a process we may not signal
 /// still runs; where this cannot be asked, it is taken to run).
-pub fn pid_alive(pid: u32) -> bool {
+pub(crate) fn pid_alive(pid: u32) -> bool {
     #[cfg(unix)]
     {
         let Ok(p) = libc::pid_t::try_from(pid) else {
@@ -177,7 +177,7 @@ pub fn pid_alive(pid: u32) -> bool {
 }
 
 /// `YYYY-MM-DDTHH:MM:SSZ` of UNIX seconds (proleptic Gregorian, UTC).
-pub fn utc_text(unix_s: f64) -> String {
+pub(crate) fn utc_text(unix_s: f64) -> String {
     let secs = unix_s.floor() as i64;
     let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
     // civil from days (H. Hinnant's algorithm)
@@ -208,7 +208,7 @@ pub struct WriterLock {
 }
 
 /// The lock file of a rows file: `runs.csv` → `runs.csv.lock`.
-pub fn lock_path(rows: &Path) -> PathBuf {
+pub(crate) fn lock_path(rows: &Path) -> PathBuf {
     let mut name = rows.file_name().unwrap_or_default().to_os_string();
     name.push(".lock");
     rows.with_file_name(name)
@@ -243,7 +243,7 @@ fn read_holder(path: &Path) -> Result<Option<(String, Holder)>, StudyError> {
 impl WriterLock {
     /// Takes the lock of the rows file `rows` for this process, recovering
     /// a stale one; a live holder is [`StudyError::Locked`].
-    pub fn acquire(rows: &Path) -> Result<WriterLock, StudyError> {
+    pub(crate) fn acquire(rows: &Path) -> Result<WriterLock, StudyError> {
         let me = Holder::this_process();
         let path = lock_path(rows);
         let dir = path.parent().unwrap_or(Path::new("."));

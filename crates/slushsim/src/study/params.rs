@@ -109,7 +109,7 @@ impl Parameter {
     }
 
     /// The value at unit coordinate `u` ∈ [0, 1) (lhs and sobol designs).
-    pub fn at_unit(&self, u: f64) -> toml::Value {
+    pub(crate) fn at_unit(&self, u: f64) -> toml::Value {
         let lin = |a: f64, b: f64| a + u * (b - a);
         let log = |a: f64, b: f64| (a.ln() + u * (b.ln() - a.ln())).exp();
         let x = match &self.domain {
@@ -174,7 +174,7 @@ fn truncation(mean: f64, sd: f64, low: Option<f64>, high: Option<f64>) -> (f64, 
 /// Standard normal quantile Φ⁻¹(p): Acklam's rational approximation
 /// (relative error 1.2e-9) refined by one Halley step on Φ computed with
 /// `erfc`, which brings it to full double precision.
-pub fn normal_quantile(p: f64) -> f64 {
+pub(crate) fn normal_quantile(p: f64) -> f64 {
     const A: [f64; 6] = [
         -3.969683028665376e+01,
         2.209460984245205e+02,

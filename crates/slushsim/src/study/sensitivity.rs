@@ -149,7 +149,7 @@ fn interval(value: f64, mut boot: Vec<f64>, confidence: f64) -> Estimate {
 /// First, total (and second) order indices of the output `y` (one value per
 /// design row, NaN for a failed run) with `resamples` bootstrap resamples
 /// at `confidence`, seeded by `seed`.
-pub fn sobol_indices(
+pub(crate) fn sobol_indices(
     s: &Saltelli,
     y: &[f64],
     resamples: usize,

@@ -61,7 +61,7 @@ fn constant(spec: &Option<SignalSpec>, key: &str) -> Result<f64, (&'static str, 
 /// Runs the steady point of scenario `sc`: the values in the order of
 /// [`steady_metric_names`] (`steady` 1 or 0, the trail NaN where μ̄_y = 0),
 /// or the error's kind and message.
-pub fn steady_point(
+pub(crate) fn steady_point(
     sc: &Scenario,
     opts: &SteadyOptions,
     started: Instant,

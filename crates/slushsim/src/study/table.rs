@@ -25,7 +25,7 @@ pub fn header(plan: &Plan) -> Vec<String> {
 }
 
 /// One CSV line (with its newline), quoted where needed.
-pub fn csv_line(fields: &[String]) -> String {
+pub(crate) fn csv_line(fields: &[String]) -> String {
     let mut w = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());
@@ -51,7 +51,7 @@ pub fn number(x: f64, fmt: &mut ryu::Buffer) -> String {
 }
 
 /// A parameter value as written (strings without TOML quotes).
-pub fn value_text(v: &toml::Value, fmt: &mut ryu::Buffer) -> String {
+pub(crate) fn value_text(v: &toml::Value, fmt: &mut ryu::Buffer) -> String {
     match v {
         toml::Value::String(s) => s.clone(),
         toml::Value::Float(x) => number(*x, fmt),
@@ -92,7 +92,11 @@ fn row_fields(line: &str) -> Option<Vec<String>> {
 }
 
 /// Parses the data lines of a rows file; `name` for messages.
-pub fn parse_rows(text: &str, header: &[String], name: &str) -> Result<Vec<Row>, StudyError> {
+pub(crate) fn parse_rows(
+    text: &str,
+    header: &[String],
+    name: &str,
+) -> Result<Vec<Row>, StudyError> {
     let corrupt = |line: usize, m: String| StudyError::Corrupt {
         file: name.to_string(),
         line,
@@ -209,7 +213,11 @@ impl RowFile {
 }
 
 /// Writes `rows` sorted by index under `header` to `path`, atomically.
-pub fn write_sorted(path: &Path, header: &[String], rows: &[&Row]) -> Result<(), StudyError> {
+pub(crate) fn write_sorted(
+    path: &Path,
+    header: &[String],
+    rows: &[&Row],
+) -> Result<(), StudyError> {
     let mut sorted: Vec<&&Row> = rows.iter().collect();
     sorted.sort_by_key(|r| r.index);
     let mut s = csv_line(header);

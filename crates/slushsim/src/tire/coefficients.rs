@@ -43,7 +43,7 @@ impl Section {
     }
 
     /// All sections in file order.
-    pub const ALL: [Section; 6] = [
+    pub(crate) const ALL: [Section; 6] = [
         Section::Scaling,
         Section::Longitudinal,
         Section::Overturning,

@@ -111,7 +111,7 @@ pub struct TireFile {
 }
 
 /// The mark of a file that should not be used as is.
-pub const DO_NOT_USE: &str = "DO NOT USE AS IS";
+pub(crate) const DO_NOT_USE: &str = "DO NOT USE AS IS";
 
 fn rule(s: &mut String, name: &str) {
     let _ = writeln!(s, "${:->69}", name);

@@ -916,8 +916,3 @@ pub fn residuals(tire: &Mf61, points: &[TirePoint]) -> Vec<Residual> {
     }
     out
 }
-
-/// The distinct loads of the points \[N\], ascending.
-pub fn distinct_loads(points: &[TirePoint]) -> Vec<f64> {
-    loads(&points.iter().collect::<Vec<_>>())
-}

@@ -22,7 +22,7 @@
 use super::coefficients::Mf61;
 
 /// The small numbers ε_x, ε_y, ε_K of eqs. 4.E16, 4.E26, 4.E39 \[N\].
-pub const EPSILON: f64 = 1e-6;
+pub(crate) const EPSILON: f64 = 1e-6;
 
 /// Forces and moment of one steady condition, with the intermediate
 /// quantities a fit or a report needs.
@@ -170,7 +170,7 @@ pub(super) struct Stages {
 
 impl Stages {
     /// Every stage.
-    pub const ALL: Stages = Stages {
+    pub(crate) const ALL: Stages = Stages {
         longitudinal: true,
         lateral: true,
         combined_x: true,

@@ -59,7 +59,7 @@ impl PlainNominal {
 }
 
 /// The (smallest, largest) finite slip of `slip`, (0, 0) without one.
-pub fn slip_range(slip: &[f64]) -> (f64, f64) {
+pub(crate) fn slip_range(slip: &[f64]) -> (f64, f64) {
     let (lo, hi) = slip
         .iter()
         .filter(|v| v.is_finite())
@@ -73,7 +73,7 @@ pub fn slip_range(slip: &[f64]) -> (f64, f64) {
 /// PHX1, PVX1 with shifts); the fit's quality warnings (a poor fit,
 /// structured residuals, a missed peak, E > 1) mark it `DO NOT USE AS IS`,
 /// its other warnings are cautions.
-pub fn plain_tire_file(fit: &FitResult, nominal: &PlainNominal) -> TireFile {
+pub(crate) fn plain_tire_file(fit: &FitResult, nominal: &PlainNominal) -> TireFile {
     let m = &fit.coefficients;
     let se = &fit.standard_errors;
     let mut tire = Mf61::neutral(nominal.fnomin, nominal.unloaded_radius, nominal.longvl);

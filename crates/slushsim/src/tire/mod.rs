@@ -37,7 +37,7 @@ pub use point::TirePoint;
 
 /// Largest |slip angle| of a condition \[rad\]: 60° (beyond it tan α, the
 /// slip of eq. 4.E3, grows without bound and no tire test goes there).
-pub const MAX_SLIP_ANGLE: f64 = std::f64::consts::FRAC_PI_3;
+pub(crate) const MAX_SLIP_ANGLE: f64 = std::f64::consts::FRAC_PI_3;
 
 /// Checks a steady condition: κ finite, |α| ≤ 60°, F_z finite and > 0.
 pub fn check_condition(kappa: f64, alpha: f64, fz: f64) -> Result<(), ConditionError> {

@@ -47,10 +47,10 @@ use super::point::TirePoint;
 pub const SINGULAR: f64 = 1e-7;
 
 /// Levenberg–Marquardt iterations a group's minimisation may take.
-pub const MAX_ITERATIONS: usize = 1000;
+pub(crate) const MAX_ITERATIONS: usize = 1000;
 
 /// A group to fit.
-pub struct GroupSpec<'a> {
+pub(crate) struct GroupSpec<'a> {
     /// The group's name in messages, e.g. `pure longitudinal`.
     pub name: &'static str,
     /// The channel whose residuals it minimises.
@@ -69,7 +69,7 @@ pub struct GroupSpec<'a> {
 
 /// What a group's fit gives.
 #[derive(Debug, Clone)]
-pub struct GroupFit {
+pub(crate) struct GroupFit {
     /// The fitted coefficients with their standard errors.
     pub fitted: BTreeMap<String, f64>,
     /// Coefficients set neutral, with why.
@@ -234,7 +234,7 @@ fn lm_options(lower: Vec<f64>, upper: Vec<f64>) -> Options {
 }
 
 /// Iterations each start runs before the best of them is carried on [-].
-pub const RACE_ITERATIONS: usize = 40;
+pub(crate) const RACE_ITERATIONS: usize = 40;
 
 /// The minimum of `problem` from the best of `starts`: each start runs
 /// [`RACE_ITERATIONS`] iterations, the lowest is carried on to
@@ -287,7 +287,7 @@ enum Verdict {
 
 /// Fits `spec` on top of `base` (whose other coefficients stay) and writes
 /// the result into `base`.
-pub fn fit_group(base: &mut Mf61, spec: GroupSpec<'_>) -> GroupFit {
+pub(crate) fn fit_group(base: &mut Mf61, spec: GroupSpec<'_>) -> GroupFit {
     let mut out = GroupFit {
         fitted: BTreeMap::new(),
         not_determined: BTreeMap::new(),

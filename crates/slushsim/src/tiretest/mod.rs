@@ -167,7 +167,7 @@ pub struct TireTestResult {
 /// A fit's residual is poor when its RMS exceeds this share of the
 /// channel's largest |value| at that load (the 2 % of the measured fit's
 /// rule, docs/decisions.md).
-pub const POOR_FIT: f64 = 0.02;
+pub(crate) const POOR_FIT: f64 = 0.02;
 
 /// How to run.
 #[derive(Debug, Clone)]

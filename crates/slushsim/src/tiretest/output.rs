@@ -13,11 +13,8 @@ use crate::figures::Figure;
 use crate::report::markup::{self, esc, row};
 use crate::tire::{Mf61, TireFile, write_tir};
 
-/// The file names of a test's outputs (beside the study's own).
-pub const FILES: [&str; 4] = ["tire.tir", "tire_test.csv", "tire_test.json", "report.html"];
-
 /// The lines of the `.tir` header naming the source.
-pub fn source_lines(t: &TireTestRun, r: &TireTestResult) -> Vec<String> {
+pub(crate) fn source_lines(t: &TireTestRun, r: &TireTestResult) -> Vec<String> {
     vec![
         format!(
             "source: slushsim virtual tire test (docs/model.md section 19) of the scenario {}",
@@ -55,7 +52,7 @@ fn num(x: f64, fmt: &mut ryu::Buffer) -> String {
 }
 
 /// The columns of `tire_test.csv`.
-pub const CSV_COLUMNS: [&str; 22] = [
+pub(crate) const CSV_COLUMNS: [&str; 22] = [
     "index",
     "sweep",
     "load_factor",

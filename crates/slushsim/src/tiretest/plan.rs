@@ -37,7 +37,7 @@ pub const KEYS: [&str; 5] = [
 ];
 
 /// The steadiness options of the spec.
-pub fn steady_options(spec: &TireTestSpec) -> SteadyOptions {
+pub(crate) fn steady_options(spec: &TireTestSpec) -> SteadyOptions {
     SteadyOptions {
         tolerance: spec.tolerance,
         max_passages: spec.max_passages,

@@ -49,7 +49,7 @@ impl PatchGrowth {
 
 /// Largest |slip angle| of a condition \[deg\] (the MF 6.1 evaluator's limit,
 /// [`crate::tire::MAX_SLIP_ANGLE`]).
-pub const MAX_SLIP_ANGLE_DEG: f64 = 60.0;
+pub(crate) const MAX_SLIP_ANGLE_DEG: f64 = 60.0;
 
 /// `[tire_test]`: the matrix of the virtual test. Every list may be empty,
 /// but not all of `kappa`, `alpha` and `combined_alpha` (a matrix with no
