@@ -21,6 +21,7 @@ pub mod filter;
 pub mod fit;
 pub mod noise;
 pub mod plausible;
+pub mod remedy;
 pub mod smooth;
 pub mod synth;
 pub mod twin;
@@ -107,7 +108,7 @@ pub struct Gap {
 }
 
 /// Median time step \[s\].
-pub fn median_step(t: &[f64]) -> f64 {
+pub(crate) fn median_step(t: &[f64]) -> f64 {
     let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     if d.is_empty() {
         return f64::NAN;
@@ -117,7 +118,7 @@ pub fn median_step(t: &[f64]) -> f64 {
 }
 
 /// Gaps of `t` (with the file line of each sample in `lines`).
-pub fn find_gaps(t: &[f64], lines: &[u64]) -> Vec<Gap> {
+pub(crate) fn find_gaps(t: &[f64], lines: &[u64]) -> Vec<Gap> {
     let m = median_step(t);
     t.windows(2)
         .enumerate()
@@ -321,7 +322,7 @@ impl Measurement {
 
     /// `F_x,k / load_k` at every sample: the measured force over a load
     /// (the drive's conditioned F_z, [`drive_load`]) [-].
-    pub fn force_over_load(&self, load: &[f64]) -> Vec<f64> {
+    pub(crate) fn force_over_load(&self, load: &[f64]) -> Vec<f64> {
         self.longitudinal_force
             .iter()
             .zip(load)
@@ -348,10 +349,33 @@ impl Measurement {
 
 /// The wheel load the model `model` runs with at every sample time of `m`
 /// (model time from the first sample) \[N\].
-pub fn drive_load(model: &crate::model::Model, m: &Measurement) -> Vec<f64> {
+pub(crate) fn drive_load(model: &crate::model::Model, m: &Measurement) -> Vec<f64> {
     m.t.iter()
         .map(|t| model.inputs(t - m.t[0]).wheel_load)
         .collect()
+}
+
+/// A steady drum test of `n` samples at 100 Hz from t = 0 (the unit
+/// tests' fixture of the measurement's readers and writers): F_z = 4 kN,
+/// F_x = 1.6 kN (μ_x = 0.4), V_T = 14.3 m/s on V_dr = 13 m/s (S_x = 0.1),
+/// R_dyn = 0.3 m; every channel inside the plausible ranges of
+/// [`plausible::check`].
+#[cfg(test)]
+pub(crate) fn steady_drum_test(n: usize) -> Measurement {
+    Measurement {
+        source: "test".into(),
+        synthetic: true,
+        t: (0..n).map(|i| i as f64 * 0.01).collect(),
+        wheel_load: vec![4000.0; n],
+        longitudinal_force: vec![1600.0; n],
+        tire_speed: vec![14.3; n],
+        drum_speed: vec![13.0; n],
+        dynamic_radius: vec![0.3; n],
+        slip_angle: None,
+        lateral_force: None,
+        gaps: Vec::new(),
+        warnings: Vec::new(),
+    }
 }
 
 #[cfg(test)]

@@ -56,7 +56,7 @@ pub enum TireTestError {
     Study(#[from] StudyError),
     /// The output directory holds another virtual test or study (its `plan.json` differs).
     #[error(
-        "{dir} holds another virtual test or study (its plan.json differs from this matrix); use another --out directory, or remove {dir} to start over"
+        "{dir} holds another virtual test or study (its plan.json differs from this matrix); use another output directory, or remove {dir} to start over"
     )]
     DifferentTest {
         /// The output directory.
@@ -167,7 +167,7 @@ pub struct TireTestResult {
 /// A fit's residual is poor when its RMS exceeds this share of the
 /// channel's largest |value| at that load (the 2 % of the measured fit's
 /// rule, docs/decisions.md).
-pub const POOR_FIT: f64 = 0.02;
+pub(crate) const POOR_FIT: f64 = 0.02;
 
 /// How to run.
 #[derive(Debug, Clone)]
