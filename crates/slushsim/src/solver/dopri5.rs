@@ -146,14 +146,7 @@ impl Stepper for Dopri5 {
                     hint: "the problem is probably stiff: use solver.method = \"rodas4\"",
                 });
             }
-            let mut h = self.h.min(self.h_max);
-            let last = self.t + h >= t_end - 1e-12 * h;
-            if last {
-                h = t_end - self.t;
-            }
-            if h <= 1e-14 * self.t.abs().max(1.0) {
-                return Err(SolverError::StepTooSmall { t: self.t, h });
-            }
+            let (h, last) = super::next_step(self.t, self.h, self.h_max, t_end)?;
             for s in 1..7 {
                 for i in 0..n {
                     let mut acc = 0.0;

@@ -338,6 +338,27 @@ pub enum SolverError {
     },
 }
 
+/// The length of the next step of an adaptive method at `t` \[s\] from the
+/// step size `h` to try, at most `h_max`, and whether it is the `last`
+/// (shortened to end at `t_end` when it would reach it, or nearly); a step
+/// too short to move `t` is an error.
+pub(crate) fn next_step(
+    t: f64,
+    h: f64,
+    h_max: f64,
+    t_end: f64,
+) -> Result<(f64, bool), SolverError> {
+    let mut h = h.min(h_max);
+    let last = t + h >= t_end - 1e-12 * h;
+    if last {
+        h = t_end - t;
+    }
+    if h <= 1e-14 * t.abs().max(1.0) {
+        return Err(SolverError::StepTooSmall { t, h });
+    }
+    Ok((h, last))
+}
+
 /// What [`Stepper::start_from`] calls: `fill(t, y, f, jac)` writes
 /// `f(t, y)` and `∂f/∂y` (row-major) into the stepper's buffers.
 pub type StartFill<'a> = dyn FnMut(f64, &[f64], &mut [f64], &mut [f64]) + 'a;

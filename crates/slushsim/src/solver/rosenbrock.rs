@@ -12,7 +12,7 @@
 //! ```
 
 use super::linalg::{lu_factor_banded, lu_solve_banded};
-use super::{OdeSystem, SolverError, SolverOptions, StartFill, Stats};
+use super::{OdeSystem, SolverError, SolverOptions, StartFill, Stats, next_step};
 
 /// The state of a Rosenbrock integrator between steps and its work buffers.
 pub(super) struct Core {
@@ -231,14 +231,7 @@ pub(super) fn step<M: Rosenbrock>(
                 hint: "loosen rtol/atol or check the scenario",
             });
         }
-        let mut h = c.h.min(c.h_max);
-        let last = c.t + h >= t_end - 1e-12 * h;
-        if last {
-            h = t_end - c.t;
-        }
-        if h <= 1e-14 * c.t.abs().max(1.0) {
-            return Err(SolverError::StepTooSmall { t: c.t, h });
-        }
+        let (h, last) = next_step(c.t, c.h, c.h_max, t_end)?;
         let t_new = if last { t_end } else { c.t + h };
         m.stages(sys, h, t_new)?;
         let c = m.core();
