@@ -906,3 +906,42 @@ fn the_conditioned_drive_of_a_twin_keeps_the_breakaway_within_5_ms() {
         );
     }
 }
+
+/// The defaults docs/guide/calibration.md states are the code's
+/// (`CalibrationOptions::default`, the enums' defaults by their scenario
+/// names): a changed default fails here instead of misleading a reader.
+#[test]
+fn the_calibration_guide_states_the_codes_defaults() {
+    use slushsim::calibrate::{CalibrationOptions, DEFAULT_BANDWIDTH_HZ};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/guide/calibration.md"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    // the guide's line breaks and indentation as single spaces
+    let guide = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    let d = CalibrationOptions::default();
+    let name = |v: String| v.trim_matches('"').to_string();
+    let conditioning = name(
+        serde_json::to_string(&slushsim::measure::condition::Conditioning::default()).unwrap(),
+    );
+    let target = name(serde_json::to_string(&d.target).unwrap());
+    let jacobian = name(serde_json::to_string(&d.jacobian).unwrap());
+    for stated in [
+        format!("(`--conditioning {conditioning}`, the default;"),
+        format!("(`--target {target}`, default)"),
+        format!("(`--bandwidth {DEFAULT_BANDWIDTH_HZ}`, default)"),
+        format!(
+            "`--starts` best distinct design points (default {})",
+            d.starts
+        ),
+        format!("(`--jacobian {jacobian}`,"),
+        format!("`--drive-draws` (default {})", d.drive_draws),
+        format!("`--rtol {:e} --atol {:e}`", d.rtol, d.atol),
+    ] {
+        assert!(
+            guide.contains(&stated),
+            "docs/guide/calibration.md does not state {stated:?}"
+        );
+    }
+}

@@ -1,7 +1,8 @@
 //! What to fit and how: the `[calibration]` section of a scenario file, with
-//! every default in one place ([`CalibrationOptions::default`]; the command
-//! line's and the Python package's help text are generated from it, see
-//! [`CalibrationOptions::defaults_text`]).
+//! every default in one place ([`CalibrationOptions::default`]): the command
+//! line's help prints each flag's default from it, the Python package's
+//! docstring reads it as JSON (`CALIBRATION_DEFAULTS`), and a test checks
+//! the defaults the calibration guide states against it.
 //!
 //! Plain data that imports nothing of the crate: the scenario holds this
 //! section, and the calibration (which runs scenarios) reads it, so the
@@ -290,30 +291,5 @@ impl CalibrationOptions {
         } else {
             (8 * self.parameters.len()).max(16)
         }
-    }
-
-    /// The defaults, `key = value` per line, for help texts (written from
-    /// [`Default`], so that no help text can disagree with the code).
-    pub fn defaults_text() -> String {
-        let d = CalibrationOptions::default();
-        [
-            "design = 0 (max(16, 8·p) points)".to_string(),
-            format!("starts = {}", d.starts),
-            format!("seed = {}", d.seed),
-            format!("drive_draws = {}", d.drive_draws),
-            "window = [0.01 s, the last sample]".to_string(),
-            "compared = force_coefficient (mu_bar with contact.mode = \"rolling\")".to_string(),
-            format!("bandwidth_hz = {DEFAULT_BANDWIDTH_HZ} (\"none\": sample by sample)"),
-            "target = force (F_x over the drive's F_z)".to_string(),
-            "weighting = uniform".to_string(),
-            format!("rtol = {:e}", d.rtol),
-            format!("atol = {:e}", d.atol),
-            format!("fd_step = {:e}", d.fd_step),
-            format!("max_iterations = {}", d.max_iterations),
-            format!("profile = {}", d.profile),
-            format!("bootstrap = {}", d.bootstrap),
-            format!("condition_warning = {}", d.condition_warning),
-        ]
-        .join("\n")
     }
 }
