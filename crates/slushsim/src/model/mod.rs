@@ -835,7 +835,7 @@ impl Model {
     /// states): the same operations in the same order, in one pass over the
     /// interfaces, each layer finished as soon as the force above it is known.
     fn rhs_mechanical(&self, inp: &Inputs, y: &[f64], dydt: &mut [f64]) {
-        let shear = |dv, delta| (self.viscous.force(dv, delta, inp.inertia_scale), 0.0);
+        let shear = |_, dv, delta| (self.viscous.force(dv, delta, inp.inertia_scale), 0.0);
         let contact = |dv| self.friction.contact(dv, inp.load, inp.pressure);
         self.mechanical_pass::<false>(inp, y, dydt, &mut [], shear, contact);
     }
@@ -852,7 +852,7 @@ impl Model {
             return;
         }
         let inp = self.inputs(t);
-        let shear = |dv, delta| {
+        let shear = |_, dv, delta| {
             let s = self.viscous.shear(dv, delta, inp.inertia_scale);
             (s.force, s.slope)
         };
@@ -881,12 +881,7 @@ impl Model {
             return;
         }
         let obs = &*obs;
-        let mut j = 0;
-        let shear = |_, _| {
-            let s = &obs.shear[j];
-            j += 1;
-            (s.force, s.slope)
-        };
+        let shear = |j: usize, _, _| (obs.shear[j].force, obs.shear[j].slope);
         self.mechanical_pass::<true>(&obs.inputs, y, dydt, jac, shear, |_| obs.contact);
     }
 
@@ -897,8 +892,9 @@ impl Model {
     /// force is the same expression with or without its slope), so
     /// [`Model::rhs`] and [`Model::rhs_and_jacobian`] agree to the bit.
     ///
-    /// `shear(Δv, δ)` gives the force \[N\] and slope \[N·s/m\] of the
-    /// interfaces in order, bottom to top; `contact(Δv)` the contact's.
+    /// `shear(j, Δv, δ)` gives the force \[N\] and slope \[N·s/m\] of
+    /// interface j (0 at the drum) with velocity jump Δv across δ;
+    /// `contact(Δv)` the contact's.
     #[inline(always)]
     fn mechanical_pass<const JAC: bool>(
         &self,
@@ -906,7 +902,7 @@ impl Model {
         y: &[f64],
         dydt: &mut [f64],
         jac: &mut [f64],
-        mut shear: impl FnMut(f64, f64) -> (f64, f64),
+        shear: impl Fn(usize, f64, f64) -> (f64, f64),
         contact: impl FnOnce(f64) -> Contact,
     ) {
         let n = self.n;
@@ -935,7 +931,7 @@ impl Model {
             } else {
                 (y[j] - y[j - 1], dh)
             };
-            let (f, slope) = shear(dv, delta);
+            let (f, slope) = shear(j, dv, delta);
             if JAC {
                 // −F_j on the upper layer j, +F_j on the lower layer j−1
                 let k = slope / m;
