@@ -6,7 +6,7 @@ use pyo3::PyErr;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use slushsim::measure::csv::ImportError;
-use slushsim::measure::remedy::{Remedy, quoted_alternatives};
+use slushsim::measure::remedy::{Remedy, escaped, quoted_alternatives};
 
 create_exception!(
     slushsim,
@@ -41,14 +41,7 @@ pub fn measurement_err(e: impl std::fmt::Display) -> PyErr {
 /// `Measurement.from_csv` that sets it (python/slushsim/_measure.py).
 pub fn keyword(r: &Remedy) -> String {
     match *r {
-        Remedy::Delimiter(c) => format!(
-            "delimiter=\"{}\"",
-            if c == '\t' {
-                "\\t".to_string()
-            } else {
-                c.to_string()
-            }
-        ),
+        Remedy::Delimiter(c) => format!("delimiter=\"{}\"", escaped(c)),
         Remedy::DecimalComma(b) => format!("decimal_comma={}", if b { "True" } else { "False" }),
         Remedy::Column => "columns={\"CHANNEL\": \"NAME\"}".into(),
         Remedy::Unit { channel, unit } => format!("units={{\"{channel}\": \"{unit}\"}}"),

@@ -53,7 +53,7 @@ pub enum Remedy {
 }
 
 /// A delimiter as a TOML (and Python) string literal's content: `\t` for a tab.
-fn escaped(c: char) -> String {
+pub fn escaped(c: char) -> String {
     match c {
         '\t' => "\\t".into(),
         c => c.to_string(),
