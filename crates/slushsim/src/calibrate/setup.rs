@@ -383,19 +383,11 @@ mod tests {
     #[test]
     fn a_passage_is_the_mean_of_its_samples_or_the_sample_nearest_its_midpoint() {
         let n = 11;
+        // only the times of the measurement count; the rest comes with `d`
         let m = Measurement {
             source: "passages.csv".into(),
-            synthetic: false,
             t: (0..n).map(|k| 5.0 + 0.1 * k as f64).collect(),
-            wheel_load: vec![0.0; n],
-            longitudinal_force: vec![0.0; n],
-            tire_speed: vec![0.0; n],
-            drum_speed: vec![0.0; n],
-            dynamic_radius: vec![0.3; n],
-            slip_angle: None,
-            lateral_force: None,
-            gaps: Vec::new(),
-            warnings: Vec::new(),
+            ..crate::measure::steady_drum_test(n)
         };
         let d = Derived {
             wheel_load: (0..n).map(|k| 1000.0 + 100.0 * k as f64).collect(),
