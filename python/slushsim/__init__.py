@@ -37,7 +37,13 @@ from ._calibrate import Calibration, calibrate
 from ._convergence import Convergence, convergence
 from ._rolling import RollingResult, rolling, steady_rolling
 from ._tire_test import TireTestResult, tire_test
-from ._warnings import CalibrationWarning, RunWarning, SlushsimWarning, StudyWarning
+from ._warnings import (
+    CalibrationWarning,
+    MeasurementWarning,
+    RunWarning,
+    SlushsimWarning,
+    StudyWarning,
+)
 from ._measure import (
     Analysis,
     Measurement,
@@ -50,6 +56,7 @@ __all__ = [
     "Analysis",
     "Calibration",
     "CalibrationWarning",
+    "MeasurementWarning",
     "Convergence",
     "RollingResult",
     "RunWarning",

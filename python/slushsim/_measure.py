@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
-from . import _slushsim
+from . import _slushsim, _warnings
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
@@ -103,7 +103,7 @@ class Measurement:
                 text = f.read()
         else:
             name, text = "(text)", source
-        return cls(
+        m = cls(
             _slushsim._Measurement.from_csv(
                 text,
                 name,
@@ -115,6 +115,10 @@ class Measurement:
                 decimal_comma,
             )
         )
+        # a file that imported but looks like a wrong unit says so, as the
+        # command line prints it (also kept on ``.warnings``)
+        _warnings.emit(_warnings.MeasurementWarning, m.warnings)
+        return m
 
     @classmethod
     def from_arrays(

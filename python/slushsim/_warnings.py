@@ -42,6 +42,12 @@ class StudyWarning(SlushsimWarning):
     base sample count to rank the parameters, ..."""
 
 
+class MeasurementWarning(SlushsimWarning):
+    """A warning of a measurement's import: a channel whose numbers look
+    like a wrong unit (time stamps in ms read as s, kN read as N, ...),
+    its hint in the keyword argument of ``Measurement.from_csv`` that fixes it."""
+
+
 def emit(category: type, items: Iterable, stacklevel: int = 3) -> list:
     """Raises each item (a message, or a dict with kind, parameters,
     message) as a warning of ``category``; returns them as warnings."""
@@ -56,4 +62,4 @@ def emit(category: type, items: Iterable, stacklevel: int = 3) -> list:
     return out
 
 
-__all__ = ["CalibrationWarning", "RunWarning", "SlushsimWarning", "StudyWarning"]
+__all__ = ["CalibrationWarning", "MeasurementWarning", "RunWarning", "SlushsimWarning", "StudyWarning"]

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -113,11 +114,17 @@ def test_hints_name_the_keyword_argument_not_a_flag():
         Measurement.from_csv(SMALL, decimal_comma=True)
     assert str(e.value).endswith('(give delimiter=";" or delimiter="\\t")'), str(e.value)
     # kN read as N: the warnings name units=
-    m = Measurement.from_csv(SMALL.replace(",4000,", ",4,").replace(",4010,", ",4,").replace(",3990,", ",4,"))
+    with pytest.warns(slushsim.MeasurementWarning) as got:
+        m = Measurement.from_csv(SMALL.replace(",4000,", ",4,").replace(",4010,", ",4,").replace(",3990,", ",4,"))
     assert any(w.endswith('if F_z is in kN, give units={"F_z": "kN"}') for w in m.warnings), m.warnings
+    # raised as it is kept, one Python warning per import warning
+    assert [str(w.message) for w in got] == m.warnings
+    assert issubclass(slushsim.MeasurementWarning, slushsim.SlushsimWarning)
     for text in [*m.warnings, str(e.value)]:
         assert "--" not in text and "[measurement]" not in text, text
-    assert Measurement.from_csv(SMALL).warnings == []
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert Measurement.from_csv(SMALL).warnings == []
 
 
 def test_bad_mapping_and_arrays_raise_measurement_error():
