@@ -16,7 +16,9 @@
 //! `SLUSHSIM_BENCH_METHOD=rodas5p` (or any `solver.method` name) sets the
 //! solver method of the plan's base scenario (an inline `[solver]` section
 //! of the study file), in both modes; unset, the scenario's default
-//! (`rodas4`). Compare methods only in back-to-back pairs on one build.
+//! (`rodas4`). `SLUSHSIM_BENCH_RTOL=1e-7` sets `solver.rtol` there in
+//! the same way (unset, the default 1e-8). Compare methods and tolerances
+//! only in back-to-back pairs on one build.
 
 use std::path::Path;
 use std::time::Instant;
@@ -108,11 +110,20 @@ fn study(plan: &Plan, threads: usize) {
 }
 
 /// The study file: [`PLAN`] with `n` base samples, and the solver method
-/// of `SLUSHSIM_BENCH_METHOD` if it is set.
+/// of `SLUSHSIM_BENCH_METHOD` and the relative tolerance of
+/// `SLUSHSIM_BENCH_RTOL` where they are set.
 fn plan_text(n: usize) -> String {
     let mut text = PLAN.replace("n = 171", &format!("n = {n}"));
-    if let Ok(m) = std::env::var("SLUSHSIM_BENCH_METHOD") {
-        text.push_str(&format!("[solver]\nmethod = \"{m}\"\n"));
+    let method = std::env::var("SLUSHSIM_BENCH_METHOD").ok();
+    let rtol = std::env::var("SLUSHSIM_BENCH_RTOL").ok();
+    if method.is_some() || rtol.is_some() {
+        text.push_str("[solver]\n");
+    }
+    if let Some(m) = method {
+        text.push_str(&format!("method = \"{m}\"\n"));
+    }
+    if let Some(r) = rtol {
+        text.push_str(&format!("rtol = {r}\n"));
     }
     text
 }
@@ -129,9 +140,10 @@ fn main() {
         let plan = Plan::new(&file).expect("valid plan");
         study(&plan, 1);
         println!(
-            "study of {} runs ({}), once, 1 thread",
+            "study of {} runs ({}, rtol {:e}), once, 1 thread",
             plan.len(),
-            file.base.solver.method.name()
+            file.base.solver.method.name(),
+            file.base.solver.rtol()
         );
         return;
     }
@@ -159,8 +171,9 @@ fn main() {
     let one = best(|| study(&plan, 1));
     let two = best(|| study(&plan, 2));
     println!(
-        "study benchmark: Sobol' design, 4 parameters, {n} runs of the 14 s reference, output every 0.1 s, {}",
-        file.base.solver.method.name()
+        "study benchmark: Sobol' design, 4 parameters, {n} runs of the 14 s reference, output every 0.1 s, {} at rtol {:e}",
+        file.base.solver.method.name(),
+        file.base.solver.rtol()
     );
     println!("| what | wall time | runs/s | wall per run | CPU per run |");
     println!("|---|---|---|---|---|");

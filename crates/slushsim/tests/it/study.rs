@@ -454,3 +454,64 @@ fn a_point_in_two_shard_files_is_an_error_of_the_merge() {
         assert!(!dir.path().join("runs.csv").exists() && !dir.path().join("study.json").exists());
     }
 }
+
+/// The guide's way to a faster study (performance.md, "Studies"): an inline
+/// `[solver]` section sets the tolerance of every run, and at rtol 1e-7 the
+/// peak F_T/F_n and the heats of the bench's corners (the lowest and
+/// highest column and drum speed) stay within 1e-6 of the converged values
+/// (rtol 1e-11), the peak's time within 1 ms, while the runs take fewer
+/// steps than at the default.
+#[test]
+fn a_study_at_rtol_1e_7_keeps_its_peak_and_heats_within_1e_6_of_the_converged_ones() {
+    let study = |rtol: &str| {
+        plan(&format!(
+            "[run]\noutput_interval = 0.1\n[design]\nkind = \"grid\"\n\
+             [[parameter]]\nkey = \"column.height_initial\"\nvalues = [0.02, 0.06]\n\
+             [[parameter]]\nkey = \"drive.drum_speed\"\nvalues = [8.0, 20.0]\n\
+             [solver]\nrtol = {rtol}\n"
+        ))
+    };
+    let names = metric_names(9);
+    let col = |n: &str| names.iter().position(|x| x.0 == n).unwrap();
+    let metrics_of = |p: &Plan, i: usize| {
+        let sc = p.scenario(i).unwrap();
+        let model = sc.build("test").unwrap();
+        slushsim::study::metrics(&sc, &model, 9, false, std::time::Instant::now())
+            .unwrap()
+            .values
+    };
+    let (fast, converged, default) = (study("1e-7"), study("1e-11"), study("1e-8"));
+    assert_eq!(fast.len(), 4);
+    for i in 0..fast.len() {
+        assert_eq!(fast.scenario(i).unwrap().solver.rtol(), 1e-7);
+        let (a, b, d) = (
+            metrics_of(&fast, i),
+            metrics_of(&converged, i),
+            metrics_of(&default, i),
+        );
+        for m in [
+            "peak_force_coefficient",
+            "friction_heat",
+            "contact_heat",
+            "heat_layer_1",
+            "heat_layer_9",
+        ] {
+            let rel = (a[col(m)] - b[col(m)]).abs() / b[col(m)].abs();
+            assert!(
+                rel < 1e-6,
+                "point {i}: {m} {} against {}",
+                a[col(m)],
+                b[col(m)]
+            );
+        }
+        // the peak sits on a flat maximum: its time and slip are looser
+        assert!((a[col("peak_time")] - b[col("peak_time")]).abs() < 1e-3);
+        assert!((a[col("peak_slip")] - b[col("peak_slip")]).abs() < 1e-4);
+        assert!(
+            a[col("steps")] < d[col("steps")],
+            "point {i}: {} steps at 1e-7, {} at 1e-8",
+            a[col("steps")],
+            d[col("steps")]
+        );
+    }
+}
