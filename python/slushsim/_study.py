@@ -84,7 +84,8 @@ class Study:
             ("parameters", ", ".join(i["parameters"])),
             ("ok / failed", f"{i['ok']} / {i['failed']}"),
             ("wall time [s]", i["wall_s"]),
-            ("mean run wall time [s]", i["run_wall_mean_s"]),
+            # null in study.json when no run finished
+            ("mean run wall time [s]", "no run finished" if i["run_wall_mean_s"] is None else i["run_wall_mean_s"]),
         ]
         fig = os.path.join(self.dir, "figures")
         png = None

@@ -84,3 +84,22 @@ def test_a_bad_study_is_a_scenario_error_with_the_cli_message(tmp_path: Path, sl
     assert str(e.value) == msg
     assert "colum" in msg
     assert "[design]" in slushsim.study_template()
+
+
+def test_a_study_none_of_whose_points_can_run_is_refused_and_one_whose_runs_all_fail_is_kept(
+    tmp_path: Path, slushsim_cli
+):
+    grid = {"design": {"kind": "grid"}, "parameter": [{"key": "friction.mu_v0", "values": [0.3, 0.35]}]}
+    # a base setting out of range that no parameter changes: refused before it runs
+    bad = dict(grid, run={"duration": 0.01}, solver={"rtol": 0.5})
+    with pytest.raises(slushsim.ScenarioError) as e:
+        slushsim.run_study(bad, tmp_path / "bad")
+    assert "solver.rtol: none of the 2 design points can run" in str(e.value)
+    assert not (tmp_path / "bad").exists()
+    # every run fails while it runs: the study is complete and loads again
+    fails = dict(grid, run={"duration": 0.01}, solver={"max_steps": 1})
+    s = slushsim.run_study(fails, tmp_path / "fails", figures=False)
+    assert (s.info["ok"], s.info["failed"]) == (0, 2)
+    assert s.info["run_wall_mean_s"] is None
+    assert "no run finished" in s._repr_html_()
+    assert slushsim.load_study(tmp_path / "fails").info["failed"] == 2

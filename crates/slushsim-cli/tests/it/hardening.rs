@@ -322,6 +322,85 @@ fn a_study_or_convergence_study_of_rolling_contact_is_refused() {
     assert_eq!(names(dir.path()), vec!["r.toml", "s.toml"]);
 }
 
+/// A base setting out of range that no parameter changes makes every
+/// point invalid: the study is refused before anything runs (exit 2, no
+/// output), naming the setting, instead of a rows file of 2 failures that
+/// ended with exit 0. A parameter that leaves some points valid keeps the
+/// invalid ones as failed rows, as before.
+#[test]
+fn a_study_none_of_whose_points_can_run_is_refused_before_it_runs() {
+    let dir = tempdir();
+    let grid = "[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.35]\n";
+    let study = write(
+        dir.path(),
+        "s.toml",
+        &format!("[run]\nduration = 0.01\n[solver]\nrtol = 0.5\n{grid}"),
+    );
+    slushsim()
+        .arg("study")
+        .arg(&study)
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "solver.rtol: none of the 2 design points can run; the first: scenario run 0: invalid `solver.rtol` = 0.5: must be from 1e-14 to 1e-2",
+        ));
+    assert_eq!(names(dir.path()), vec!["s.toml"]);
+    let some = write(
+        dir.path(),
+        "some.toml",
+        "[run]\nduration = 0.01\n[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"solver.rtol\"\nvalues = [0.5, 1e-8]\n",
+    );
+    slushsim()
+        .arg("study")
+        .arg(&some)
+        .arg("--out")
+        .arg(dir.path().join("p"))
+        .args(["--no-figures", "-q"])
+        .assert()
+        .success();
+    let rows = std::fs::read_to_string(dir.path().join("p/runs.csv")).unwrap();
+    assert!(
+        rows.contains(",invalid,") && rows.contains(",ok,"),
+        "{rows}"
+    );
+}
+
+/// A study every run of which fails while it runs (here the solver gives up
+/// at once) is complete: its rows and study.json are written and read back
+/// (the figures read study.json), and the report says no run finished.
+/// Before, the mean run wall time of no run was NaN, written as `null`, and
+/// reading it back failed: the command ended with exit 2 after writing.
+#[test]
+fn a_study_whose_every_run_fails_is_written_and_read_back() {
+    let dir = tempdir();
+    let study = write(
+        dir.path(),
+        "s.toml",
+        "[run]\nduration = 0.01\n[solver]\nmax_steps = 1\n[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [0.3, 0.35]\n",
+    );
+    let out = dir.path().join("o");
+    slushsim()
+        .arg("study")
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("0 ok, 2 failed"));
+    let info = slushsim::study::load(&out).unwrap().info;
+    assert_eq!((info.ok, info.failed), (0, 2));
+    assert!(info.run_wall_mean_s.is_nan());
+    assert_eq!(info.run_wall_total_s.to_bits(), 0.0f64.to_bits());
+    slushsim().arg("report").arg(&out).assert().success();
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("the runs took 0.00 s in all, none of them finished."),
+        "{html}"
+    );
+}
+
 #[test]
 fn a_new_run_replaces_the_whole_result_set() {
     let dir = tempdir();

@@ -96,7 +96,8 @@ pub struct StudyInfo {
     pub wall_s: f64,
     /// Sum of the runs' wall times \[s\].
     pub run_wall_total_s: f64,
-    /// Their mean \[s\].
+    /// Their mean \[s\]; NaN (`null` in study.json) when no run finished.
+    #[serde(deserialize_with = "super::sensitivity::nan_from_null")]
     pub run_wall_mean_s: f64,
     /// Sobol' indices written (sensitivity.csv, .json).
     pub sensitivity: bool,
@@ -321,7 +322,8 @@ pub fn finish(
         .into_iter()
         .filter(|w| w.is_finite())
         .collect();
-    let total: f64 = walls.iter().sum();
+    // from +0: an empty f64 sum is −0.0, which the report would print as "-0.00 s"
+    let total: f64 = walls.iter().fold(0.0, |a, w| a + w);
     let sens = sensitivity(plan, rows, &head);
     if let Some(s) = &sens {
         let json = serde_json::to_string_pretty(s).map_err(|e| io(out, e))?;

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use super::StudyError;
 use super::params::{Domain, Parameter, resolve};
 use super::plan::{AnalysisSpec, DesignKind, DesignSpec, KeepSpec, StudyFile};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 
 /// Largest design (points), a guard against a typing slip in a grid.
 pub(crate) const MAX_POINTS: usize = 10_000_000;
@@ -159,6 +159,34 @@ fn bad(f: &StudyFile, key: &str, message: impl Into<String>) -> StudyError {
     }
 }
 
+/// The runs whose outputs a study keeps, from the file's `keep`, for a
+/// design of `points` points.
+fn keep_of(f: &StudyFile, points: usize) -> Result<Keep, StudyError> {
+    Ok(match &f.keep {
+        None => Keep::None,
+        Some(KeepSpec::Words(w)) if w.iter().all(|w| w == "timeseries") && !w.is_empty() => {
+            Keep::All
+        }
+        Some(KeepSpec::Words(w)) => {
+            return Err(bad(
+                f,
+                "keep",
+                format!("{w:?}: expected [\"timeseries\"] or a list of run indices"),
+            ));
+        }
+        Some(KeepSpec::Indices(v)) => {
+            if let Some(i) = v.iter().find(|i| **i >= points) {
+                return Err(bad(
+                    f,
+                    "keep",
+                    format!("run {i} does not exist; runs are 0 to {}", points - 1),
+                ));
+            }
+            Keep::Indices(v.clone())
+        }
+    })
+}
+
 impl Plan {
     /// Checks a study file and lays out its design.
     pub fn new(f: &StudyFile) -> Result<Plan, StudyError> {
@@ -211,29 +239,7 @@ impl Plan {
                  contact.mode cannot be a study parameter",
             ));
         }
-        let keep = match &f.keep {
-            None => Keep::None,
-            Some(KeepSpec::Words(w)) if w.iter().all(|w| w == "timeseries") && !w.is_empty() => {
-                Keep::All
-            }
-            Some(KeepSpec::Words(w)) => {
-                return Err(bad(
-                    f,
-                    "keep",
-                    format!("{w:?}: expected [\"timeseries\"] or a list of run indices"),
-                ));
-            }
-            Some(KeepSpec::Indices(v)) => {
-                if let Some(i) = v.iter().find(|i| **i >= points.len()) {
-                    return Err(bad(
-                        f,
-                        "keep",
-                        format!("run {i} does not exist; runs are 0 to {}", points.len() - 1),
-                    ));
-                }
-                Keep::Indices(v.clone())
-            }
-        };
+        let keep = keep_of(f, points.len())?;
         let a = &f.analysis;
         if !(a.confidence > 0.0 && a.confidence < 1.0) || a.bootstrap < 10 {
             return Err(bad(
@@ -246,7 +252,7 @@ impl Plan {
             ));
         }
         let layers = max_layers(&f.base, &parameters, &points);
-        Ok(Plan {
+        let plan = Plan {
             slushsim_version: env!("CARGO_PKG_VERSION").to_string(),
             source: f.source_name.clone(),
             base: f.base.clone(),
@@ -258,6 +264,43 @@ impl Plan {
             layers,
             points,
             runner: super::steady::Runner::Continuous,
+        };
+        plan.check_a_point_builds()?;
+        Ok(plan)
+    }
+
+    /// Refuses a plan none of whose points can run: each point's scenario
+    /// is invalid before it runs, as when the base scenario has a setting
+    /// out of range that no parameter changes (`solver.rtol = 0.5`). Such a
+    /// study would otherwise write a rows file of failures and analyses of
+    /// nothing, and end as if it had run. The first point that builds ends
+    /// the check: for a valid base scenario the first point, one build.
+    fn check_a_point_builds(&self) -> Result<(), StudyError> {
+        let mut first = None;
+        for i in 0..self.len() {
+            match self
+                .scenario(i)
+                .and_then(|sc| sc.build(&format!("run {i}")))
+            {
+                Ok(_) => return Ok(()),
+                Err(e) => {
+                    first.get_or_insert(e);
+                }
+            }
+        }
+        let Some(e) = first else { return Ok(()) };
+        let key = match &e {
+            ScenarioError::Invalid { error, .. } => error.key.clone(),
+            _ => "design".to_string(),
+        };
+        Err(StudyError::Plan {
+            file: self.source.clone(),
+            key,
+            message: format!(
+                "none of the {} design points can run; the first: {e}. Correct the base \
+                 scenario's setting, or make it a [[parameter]] whose values are valid",
+                self.len()
+            ),
         })
     }
 

@@ -58,7 +58,7 @@ pub fn html(d: &StudyData, figures: &[Figure]) -> String {
     let p = &i.plan;
     let mut h = markup::head("slushsim study report");
     h.push_str(&format!(
-        "<p>slushsim {}, study <code>{}</code>: {} design, {} runs, <b>{} ok, {} failed</b>{}. Wall time {:.2} s; the runs took {:.2} s in all, {:.4} s each on average.</p>\n",
+        "<p>slushsim {}, study <code>{}</code>: {} design, {} runs, <b>{} ok, {} failed</b>{}. Wall time {:.2} s; the runs took {:.2} s in all, {}.</p>\n",
         esc(&i.slushsim_version),
         esc(&i.source),
         esc(&i.design),
@@ -68,7 +68,11 @@ pub fn html(d: &StudyData, figures: &[Figure]) -> String {
         i.shards.map(|n| format!(", merged from {n} shards")).unwrap_or_default(),
         i.wall_s,
         i.run_wall_total_s,
-        i.run_wall_mean_s
+        if i.run_wall_mean_s.is_finite() {
+            format!("{:.4} s each on average", i.run_wall_mean_s)
+        } else {
+            "none of them finished".to_string()
+        }
     ));
     h.push_str("<h2>Parameters</h2>\n");
     h.push_str(&markup::table_head(&["key", "domain"]));

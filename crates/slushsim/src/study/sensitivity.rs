@@ -46,7 +46,7 @@ pub struct Estimate {
 
 /// serde_json writes a NaN as `null`; this reads it back as NaN (without
 /// it a study with one constant metric could not be loaded again).
-fn nan_from_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn nan_from_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
