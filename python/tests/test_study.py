@@ -98,7 +98,8 @@ def test_a_study_none_of_whose_points_can_run_is_refused_and_one_whose_runs_all_
     assert not (tmp_path / "bad").exists()
     # every run fails while it runs: the study is complete and loads again
     fails = dict(grid, run={"duration": 0.01}, solver={"max_steps": 1})
-    s = slushsim.run_study(fails, tmp_path / "fails", figures=False)
+    with pytest.warns(slushsim.StudyWarning, match="2 of 2 runs failed"):
+        s = slushsim.run_study(fails, tmp_path / "fails", figures=False)
     assert (s.info["ok"], s.info["failed"]) == (0, 2)
     assert s.info["run_wall_mean_s"] is None
     assert "no run finished" in s._repr_html_()

@@ -147,6 +147,8 @@ pub fn run(a: StudyArgs) -> Result<()> {
                 );
                 print_info(&dir, &m.info);
             }
+            // warnings also with -q ("nothing but errors and warnings")
+            super::print_warnings(&m.info.warnings);
             if !no_figures {
                 draw(&dir, quiet)?;
             }
@@ -191,6 +193,8 @@ fn run_plan(a: StudyArgs) -> Result<()> {
             if !a.quiet {
                 print_info(&a.out, &info);
             }
+            // warnings also with -q ("nothing but errors and warnings")
+            super::print_warnings(&info.warnings);
             if !a.no_figures {
                 draw(&a.out, a.quiet)?;
             }
@@ -279,7 +283,6 @@ fn print_info(dir: &Path, i: &StudyInfo) {
     if i.failures.len() > 5 {
         outln!("  … {} more failures in runs.csv", i.failures.len() - 5);
     }
-    super::print_warnings(&i.warnings);
 }
 
 fn draw(dir: &Path, quiet: bool) -> Result<()> {

@@ -326,7 +326,7 @@ fn a_study_or_convergence_study_of_rolling_contact_is_refused() {
 /// point invalid: the study is refused before anything runs (exit 2, no
 /// output), naming the setting, instead of a rows file of 2 failures that
 /// ended with exit 0. A parameter that leaves some points valid keeps the
-/// invalid ones as failed rows, as before.
+/// invalid ones as failed rows, as before, with a warning that says so.
 #[test]
 fn a_study_none_of_whose_points_can_run_is_refused_before_it_runs() {
     let dir = tempdir();
@@ -359,7 +359,11 @@ fn a_study_none_of_whose_points_can_run_is_refused_before_it_runs() {
         .arg(dir.path().join("p"))
         .args(["--no-figures", "-q"])
         .assert()
-        .success();
+        .success()
+        // the failed point is a warning, also with -q
+        .stderr(predicate::str::contains(
+            "slushsim: warning: 1 of 2 runs failed (the first: run 0 invalid: scenario run 0: invalid `solver.rtol` = 0.5",
+        ));
     let rows = std::fs::read_to_string(dir.path().join("p/runs.csv")).unwrap();
     assert!(
         rows.contains(",invalid,") && rows.contains(",ok,"),

@@ -101,8 +101,9 @@ pub struct StudyInfo {
     pub run_wall_mean_s: f64,
     /// Sobol' indices written (sensitivity.csv, .json).
     pub sensitivity: bool,
-    /// What the results should not be trusted for (today: Sobol' indices
-    /// too imprecise at the design's base sample count).
+    /// What the results should not be trusted for: failed runs (their
+    /// rows have no metrics), Sobol' indices too imprecise at the design's
+    /// base sample count.
     #[serde(default)]
     pub warnings: Vec<String>,
     /// The plan the study ran.
@@ -325,6 +326,10 @@ pub fn finish(
     // from +0: an empty f64 sum is −0.0, which the report would print as "-0.00 s"
     let total: f64 = walls.iter().fold(0.0, |a, w| a + w);
     let sens = sensitivity(plan, rows, &head);
+    let mut warnings: Vec<String> = failure_warning(&failures, rows.len(), sens.is_some())
+        .into_iter()
+        .collect();
+    warnings.extend(sens.iter().flat_map(|s| s.warnings.iter().cloned()));
     if let Some(s) = &sens {
         let json = serde_json::to_string_pretty(s).map_err(|e| io(out, e))?;
         let p = out.join("sensitivity.json");
@@ -355,10 +360,7 @@ pub fn finish(
             total / walls.len() as f64
         },
         sensitivity: sens.is_some(),
-        warnings: sens
-            .as_ref()
-            .map(|s| s.warnings.clone())
-            .unwrap_or_default(),
+        warnings,
         plan: plan.clone(),
     };
     let p = out.join("study.json");
@@ -549,6 +551,25 @@ impl StudyData {
             .map(|r| p.parameters[j].numeric(&p.points[r.index][j]))
             .collect()
     }
+}
+
+/// The warning of a study with failed runs: how many of its `runs`, the
+/// first of them, and what they leave out (`sobol`: a design whose indices
+/// drop the base samples of failed runs). None without failures.
+fn failure_warning(failures: &[Failure], runs: usize, sobol: bool) -> Option<String> {
+    let f = failures.first()?;
+    Some(format!(
+        "{} of {runs} runs failed (the first: run {} {}: {}); their rows in runs.csv hold the error and no metrics{}",
+        failures.len(),
+        f.index,
+        f.status,
+        f.error,
+        if sobol {
+            ", and the Sobol' indices leave out the base samples they belong to"
+        } else {
+            ""
+        }
+    ))
 }
 
 /// Reads a finished study directory (study.json, runs.csv, sensitivity.json).
