@@ -12,7 +12,6 @@ use slushsim::calibrate::{
     CalibrateError, Calibration, CalibrationOptions, Compared, FittedParameter, Target, Weighting,
     calibrate,
 };
-use slushsim::measure::Measurement;
 use slushsim::output::calibration::write_calibration;
 use slushsim::scenario::{MeasurementSource, Scenario};
 use slushsim::setup::{CalibrationInput, file_source};
@@ -217,7 +216,7 @@ fn print_parameter(p: &FittedParameter) {
     );
 }
 
-fn print_summary(c: &Calibration, m: &Measurement, out: &Path, figures: usize) {
+fn print_summary(c: &Calibration, out: &Path, figures: usize) {
     outln!(
         "slushsim calibrate: {} parameters on {}{}, {} {} of t = {:.3}..{:.3} s",
         c.parameters.len(),
@@ -270,12 +269,6 @@ fn print_summary(c: &Calibration, m: &Measurement, out: &Path, figures: usize) {
         c.iterations
     );
     print_drive_and_runs(c);
-    for w in &c.warnings {
-        outln!(
-            "  warning: {}",
-            super::hints::with_flags(&w.message, &m.warnings)
-        );
-    }
     outln!(
         "  wrote {0}/calibration.json, {0}/fitted.toml{1}",
         out.display(),
@@ -338,8 +331,15 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
         n
     };
     if !a.quiet {
-        print_summary(&c, &m, &a.out, figures);
+        print_summary(&c, &a.out, figures);
     }
+    // on standard error, also with -q: what the result should not be trusted for
+    let warnings: Vec<String> = c
+        .warnings
+        .iter()
+        .map(|w| super::hints::with_flags(&w.message, &m.warnings))
+        .collect();
+    super::print_warnings(&warnings);
     Ok(())
 }
 

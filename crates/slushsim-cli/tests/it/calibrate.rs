@@ -815,8 +815,10 @@ fn a_measurement_in_wrong_units_fails_loudly_and_writes_nothing() {
     assert!(!res.join("fitted.toml").exists() && !res.join("calibration.json").exists());
 }
 
-/// A gap in the measurement is warned about by calibrate too, in its output
-/// and in calibration.json (the import's warnings reach the result).
+/// A gap in the measurement is warned about by calibrate too, on standard
+/// error also with -q (which keeps warnings; before, the calibration's
+/// warnings were summary lines that -q dropped) and in calibration.json
+/// (the import's warnings reach the result).
 #[test]
 fn a_gap_in_the_measurement_is_a_calibration_warning() {
     let dir = tempdir();
@@ -838,11 +840,20 @@ fn a_gap_in_the_measurement_is_a_calibration_warning() {
         .arg(&sc)
         .arg("--drive")
         .arg(&gap)
-        .args(["--fit", "friction.mu_v0=0.2:0.5", "--no-figures", "--out"])
+        .args([
+            "--fit",
+            "friction.mu_v0=0.2:0.5",
+            "--no-figures",
+            "-q",
+            "--out",
+        ])
         .arg(&out)
         .assert()
         .success()
-        .stdout(predicate::str::contains("warning").and(predicate::str::contains("gap")));
+        .stdout("")
+        .stderr(
+            predicate::str::contains("slushsim: warning: ").and(predicate::str::contains("gap")),
+        );
     let c = std::fs::read_to_string(out.join("calibration.json")).unwrap();
     assert!(c.contains("gap"), "no gap in calibration.json");
 }
