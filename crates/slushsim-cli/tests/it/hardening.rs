@@ -343,10 +343,36 @@ fn a_study_none_of_whose_points_can_run_is_refused_before_it_runs() {
         .arg(dir.path().join("o"))
         .assert()
         .code(2)
-        .stderr(predicate::str::contains(
-            "solver.rtol: none of the 2 design points can run; the first: scenario run 0: invalid `solver.rtol` = 0.5: must be from 1e-14 to 1e-2",
-        ));
+        .stderr(
+            predicate::str::contains(
+                "solver.rtol: none of the 2 design points can run; the first: scenario run 0: invalid `solver.rtol` = 0.5: must be from 1e-14 to 1e-2",
+            )
+            .and(predicate::str::contains(
+                "Correct the base scenario's setting, or make it a [[parameter]]",
+            )),
+        );
     assert_eq!(names(dir.path()), vec!["s.toml"]);
+    // every value of a parameter out of range: the advice is the parameter's
+    let negative = write(
+        dir.path(),
+        "n.toml",
+        "[run]\nduration = 0.01\n[design]\nkind = \"grid\"\n[[parameter]]\nkey = \"friction.mu_v0\"\nvalues = [-1.0, -2.0]\n",
+    );
+    slushsim()
+        .arg("study")
+        .arg(&negative)
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .assert()
+        .code(2)
+        .stderr(
+            predicate::str::contains("friction.mu_v0: none of the 2 design points can run")
+                .and(predicate::str::contains(
+                    "Give this [[parameter]] values in range",
+                ))
+                .and(predicate::str::contains("Correct the base").not()),
+        );
+    assert_eq!(names(dir.path()), vec!["n.toml", "s.toml"]);
     let some = write(
         dir.path(),
         "some.toml",

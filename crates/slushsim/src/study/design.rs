@@ -293,14 +293,18 @@ impl Plan {
             ScenarioError::Invalid { error, .. } => error.key.clone(),
             _ => "design".to_string(),
         };
+        let advice = if self.parameters.iter().any(|p| p.key == key) {
+            "Give this [[parameter]] values in range"
+        } else {
+            "Correct the base scenario's setting, or make it a [[parameter]] whose values are valid"
+        };
         Err(StudyError::Plan {
             file: self.source.clone(),
-            key,
             message: format!(
-                "none of the {} design points can run; the first: {e}. Correct the base \
-                 scenario's setting, or make it a [[parameter]] whose values are valid",
+                "none of the {} design points can run; the first: {e}. {advice}",
                 self.len()
             ),
+            key,
         })
     }
 
