@@ -79,13 +79,14 @@ class Study:
 
     def _repr_html_(self) -> str:
         i = self.info
+        mean = i["run_wall_mean_s"]
         rows = [
             ("design", f"{i['design']}, {i['points']} points"),
             ("parameters", ", ".join(i["parameters"])),
             ("ok / failed", f"{i['ok']} / {i['failed']}"),
             ("wall time [s]", i["wall_s"]),
             # null in study.json when no run finished
-            ("mean run wall time [s]", "no run finished" if i["run_wall_mean_s"] is None else i["run_wall_mean_s"]),
+            ("mean run wall time [s]", "no run finished" if mean is None else mean),
         ]
         fig = os.path.join(self.dir, "figures")
         png = None

@@ -145,10 +145,8 @@ pub fn run(a: StudyArgs) -> Result<()> {
                     m.shards,
                     m.info.points
                 );
-                print_info(&dir, &m.info);
             }
-            // warnings also with -q ("nothing but errors and warnings")
-            super::print_warnings(&m.info.warnings);
+            print_info(&dir, &m.info, quiet);
             if !no_figures {
                 draw(&dir, quiet)?;
             }
@@ -190,11 +188,7 @@ fn run_plan(a: StudyArgs) -> Result<()> {
             }
         }
         Finished::Complete { info, .. } => {
-            if !a.quiet {
-                print_info(&a.out, &info);
-            }
-            // warnings also with -q ("nothing but errors and warnings")
-            super::print_warnings(&info.warnings);
+            print_info(&a.out, &info, a.quiet);
             if !a.no_figures {
                 draw(&a.out, a.quiet)?;
             }
@@ -265,7 +259,17 @@ fn print_ran(o: &study::ExecOutcome) {
     );
 }
 
-fn print_info(dir: &Path, i: &StudyInfo) {
+/// The finished study's counts and failures (not with `quiet`), then its
+/// warnings on standard error in any case (`-q` prints "nothing but errors
+/// and warnings").
+fn print_info(dir: &Path, i: &StudyInfo, quiet: bool) {
+    if !quiet {
+        print_counts(dir, i);
+    }
+    super::print_warnings(&i.warnings);
+}
+
+fn print_counts(dir: &Path, i: &StudyInfo) {
     outln!(
         "  {} ok, {} failed; wrote {}/runs.csv and study.json{}",
         i.ok,
